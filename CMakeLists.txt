@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.25)
+project(cabsusp VERSION 0.1.0 LANGUAGES C)
+
+# Two builds share this file: the host build (firmware as a library, tests, plant, HIL,
+# tools) and the Cortex-M4 build (toolchain file cmake/arm-none-eabi.cmake: firmware,
+# the bare-metal target image and cabsusp-ctl for qemu).
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings are errors for everything that can go on the ECU (firmware/, hal/, tools/ctl).
+set(CABSUSP_EMBEDDED_WARNINGS
+    -Wall -Wextra -Werror -Wconversion -Wsign-conversion -Wshadow -Wundef
+    -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wpedantic)
+
+add_subdirectory(firmware)
+add_subdirectory(hal)
+
+if(CMAKE_CROSSCOMPILING)
+  add_subdirectory(hal/target)
+  add_subdirectory(tools/ctl)
+else()
+  enable_language(CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  set(CMAKE_CXX_EXTENSIONS OFF)
+  enable_testing()
+  include(cmake/CabsuspTest.cmake)
+  add_subdirectory(tools/ctl)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plant/CMakeLists.txt)
+    add_subdirectory(plant)
+  endif()
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hil/CMakeLists.txt)
+    add_subdirectory(hil)
+  endif()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,45 @@
+/* failsafe.h — per-side fail-safe supervisor (DESIGN.md §4).
+ *
+ * A control step with any fault on the side's inputs (rail counts, stale or missing
+ * conversions) puts the side on the fallback current at once and raises the matching
+ * diagnostic bits; the bits stay raised, accumulated, for as long as the side is
+ * in fail-safe. The side returns to its controller after FAILSAFE_RECOVERY_STEPS
+ * consecutive fault-free control steps (1 s at 200 Hz), and the diagnostics clear.
+ */
+#ifndef FAILSAFE_H
+#define FAILSAFE_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+/* Diagnostic bits (ECU_STATUS wire values). */
+#define FAILSAFE_DIAG_RAIL_DISP   0x0001U  /* displacement channel at a rail         */
+#define FAILSAFE_DIAG_RAIL_VREL   0x0002U  /* relative velocity channel at a rail    */
+#define FAILSAFE_DIAG_RAIL_ACC    0x0004U  /* acceleration channel at a rail         */
+#define FAILSAFE_DIAG_STALE_DISP  0x0010U  /* displacement channel without new data  */
+#define FAILSAFE_DIAG_STALE_VREL  0x0020U  /* relative velocity without new data     */
+#define FAILSAFE_DIAG_STALE_ACC   0x0040U  /* acceleration without new data          */
+#define FAILSAFE_DIAG_RECOVERING  0x0100U  /* fault gone, counting good steps        */
+
+/* A channel is stale after this many consecutive 1 kHz samples without new data
+ * (one control period: the controller would otherwise act on a repeated sample). */
+#define FAILSAFE_STALE_SAMPLES    5U
+/* Fault-free control steps needed to leave fail-safe (1 s at 200 Hz). */
+#define FAILSAFE_RECOVERY_STEPS   200U
+
+typedef struct {
+    bool active;            /* side on the fallback current                */
+    uint16_t good_steps;    /* consecutive fault-free steps while active   */
+    uint16_t diag;          /* FAILSAFE_DIAG_* bits                        */
+} failsafe_t;
+
+/* Start healthy: not active, no diagnostics. NULL: nothing. */
+void failsafe_init(failsafe_t *fs);
+
+/* One control step. fault_bits: this step's FAILSAFE_DIAG_RAIL_* / _STALE_* bits for
+ * the side (0 = healthy). Returns the current to command, mA: fallback_ma while
+ * active, else controller_ma. NULL fs: fallback_ma. */
+uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16_t controller_ma,
+                       uint16_t fallback_ma);
+
+#endif /* FAILSAFE_H */

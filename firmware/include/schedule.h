@@ -1,0 +1,107 @@
+/* schedule.h — the b_sky gain schedule of HSAC (DESIGN.md §4, seed §8.4), one per side.
+ *
+ * At control step k (200 Hz), with d the relative displacement across the damper:
+ *   MA+ = sum(max(d_j, 0)) / 1000 and MA- = sum(min(d_j, 0)) / 1000, j = k-999 .. k
+ *         (5 s window; the window starts filled with zeros);
+ *   m_mean = max(T8.3(MA+), T8.3(MA-));
+ *   rising edge at k: |d_k| > 10000 um and |d_{k-1}| <= 10000 um (|d_{-1}| = 0);
+ *   an edge at step e counts at steps e .. e+199 (1 s); m_peak = T8.4(count);
+ *   b_sky = b_sky,nominal * m_mean * m_peak.
+ *
+ * Memory (per side): the window keeps d as int16_t in units of 2 um (d saturated to
+ * +-65534 um first; the LVDT spans +-50 mm), SCHED_WINDOW_STEPS * 2 = 2000 bytes; the
+ * peak memory is a 200-bit bitmap (25 bytes). No other copy of the window.
+ * Cost: O(1) per step: running sums of the positive and the negative parts (exact
+ * integers: the outgoing sample's part is subtracted, the incoming one's added), a
+ * running edge count, two 6- and 5-point table look-ups.
+ */
+#ifndef SCHEDULE_H
+#define SCHEDULE_H
+
+#include <stdint.h>
+
+#define SCHED_WINDOW_STEPS       1000U   /* 5 s at 200 Hz */
+#define SCHED_PEAK_MEMORY_STEPS  200U    /* 1 s at 200 Hz */
+#define SCHED_PEAK_THRESHOLD_UM  10000   /* |d| above 10 mm is a peak (seed §8.4.2) */
+#define SCHED_D_LIMIT_UM         65534   /* window samples saturate to +-this */
+#define SCHED_PEAK_BITMAP_BYTES  ((SCHED_PEAK_MEMORY_STEPS + 7U) / 8U)
+
+/* Caller-owned state; initialise with sched_init. Fields are private to schedule.c. */
+typedef struct {
+    int16_t ring_2um[SCHED_WINDOW_STEPS];   /* d_j / 2 um, rounded half away from zero */
+    int32_t sum_pos_2um;                    /* sum of max(ring, 0), exact              */
+    int32_t sum_neg_2um;                    /* sum of min(ring, 0), exact              */
+    uint16_t head;                          /* ring slot of the next (oldest) sample   */
+    uint8_t edge_bits[SCHED_PEAK_BITMAP_BYTES]; /* bit p: edge at the step stored at p */
+    uint8_t edge_pos;                       /* bitmap slot of the next step            */
+    uint8_t edge_count;                     /* set bits in edge_bits, 0..200           */
+    uint8_t prev_above;                     /* 1 if |d_{k-1}| > threshold              */
+} sched_state_t;
+
+/* Result of one step; every field is also reported on ECU_STATUS. */
+typedef struct {
+    int32_t ma_pos_um;      /* MA+, um, >= 0                                          */
+    int32_t ma_neg_um;      /* MA-, um, <= 0                                          */
+    uint8_t peak_count;     /* edges in the last 200 steps, this one included         */
+    int32_t m_mean_q16;     /* mean multiplier, Q16 (65536 = 1.0), 1.0 .. 20.0       */
+    int32_t m_peak_q16;     /* peak multiplier, Q16, 1.0 .. 3.0                      */
+    uint32_t bsky_nspm;     /* scheduled b_sky, N*s/m                                 */
+} sched_out_t;
+
+/**
+ * @brief  Empty the window (all zeros), the peak memory and the previous |d| (0).
+ * @param[out] s  state; NULL is ignored.
+ */
+void sched_init(sched_state_t *s);
+
+/**
+ * @brief  Same effect as sched_init (CMSIS-style reset).
+ * @param[out] s  state; NULL is ignored.
+ */
+void sched_reset(sched_state_t *s);
+
+/**
+ * @brief  One 200 Hz step of the schedule.
+ * @param[in,out] s                  state; NULL: *out gets the neutral result (MA 0,
+ *                                   no peaks, multipliers 1.0, b_sky = nominal).
+ * @param[in]     d_um               relative displacement, um, any int32. The window
+ *                                   stores round(clip(d, +-65534) / 2) (half away from
+ *                                   zero); the edge test uses d_um itself.
+ * @param[in]     bsky_nominal_nspm  nominal b_sky, N*s/m (seed: 50000), any uint32.
+ * @param[out]    out                results; NULL: the state still advances.
+ * Formats and rounding:
+ *   ma_pos_um / ma_neg_um = (window sum in 2 um) * 2 / 1000, rounded half away from zero:
+ *   exact for the stored samples; within 1.5 um of the mean of the unquantised d (each
+ *   sample is off by at most 1 um, plus the final 0.5 um) for |d| <= 65534 um.
+ *   m_mean_q16 = max(T8.3(MA+), T8.3(MA-)) evaluated on the exact window sums (not on
+ *   the rounded ma_*_um), so it is within 0.5 Q16 LSB of the table at the exact mean of
+ *   the stored samples.
+ *   m_peak_q16 = sched_peak_multiplier_q16(peak_count).
+ *   bsky_nspm = round(nominal * m_mean_q16 * m_peak_q16 / 2^32), half up, saturated to
+ *   UINT32_MAX (the product is exact in 64 bits or saturated, never wrapped). Against the
+ *   exact multipliers of the tables: relative error <= 1.1e-5 + 0.5 N*s/m.
+ */
+void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sched_out_t *out);
+
+/**
+ * @brief  Table 8.3: b_sky multiplier from a moving mean.
+ * @param[in] mean_um  moving mean of d, um, any int32.
+ * @return multiplier, Q16: breakpoints (-13, -6.5, -1.3, 1.3, 6.5, 13) mm ->
+ *         (20, 5, 1, 1, 5, 20), linear between them, clamped beyond the ends (20.0).
+ *         The table values are exact in Q16; interpolation rounds to the nearest LSB
+ *         (ties away from zero), so the error is <= 0.5 LSB (2^-17).
+ */
+int32_t sched_mean_multiplier_q16(int32_t mean_um);
+
+/**
+ * @brief  Table 8.4: b_sky multiplier from the number of peaks in the last second.
+ * @param[in] peaks  peak count, any uint32.
+ * @return multiplier, Q16: breakpoints (0, 1, 2, 3, 10) -> (1, 1.5, 2, 2.3, 3), linear
+ *         between them, clamped at 3.0 from 10 peaks on. 2.3 is not exact in Q16: it is
+ *         stored as 150733 (2.3 * 65536 = 150732.8, rounded), so the error is <= 0.2 LSB
+ *         at 3 peaks and <= 0.7 LSB (0.2 LSB of the stored value plus 0.5 LSB of
+ *         interpolation rounding) between 3 and 10.
+ */
+int32_t sched_peak_multiplier_q16(uint32_t peaks);
+
+#endif /* SCHEDULE_H */

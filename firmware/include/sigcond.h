@@ -1,0 +1,66 @@
+/* sigcond.h — the ECU's signal-conditioning chain for the six ADC channels
+ * (DESIGN.md §3), run at 1 kHz, output at 200 Hz.
+ *
+ * Per channel, per 1 kHz sample:
+ *   1. rail check (adc_cal_is_rail): a rail sample is replaced by the channel's last
+ *      good value, so a fault never enters the filter; the fault is reported in
+ *      rail_fault_mask;
+ *   2. counts -> engineering units (adc_cal: um, um/s, um/s^2; exact, rounded);
+ *   3. 15 Hz 2nd-order Butterworth low-pass (biquad, error < 1 LSB);
+ *   4. on the acceleration channels: leaky integration 1/(s + w_c) of the filtered
+ *      acceleration to the absolute velocity above each damper (leaky_int, 1 kHz).
+ * Every fifth sample (samples 5, 10, 15, ... counted from 1 after init/reset) the chain
+ * is decimated to 200 Hz: the outputs of that sample are published (no averaging: the
+ * 15 Hz low-pass is the anti-alias filter).
+ *
+ * After init/reset every filter and integrator is at rest and every channel's last good
+ * value is 0 (mid-scale, 0 V from the sensor): the first outputs carry the low-pass's
+ * start-up transient (time constant 1/(zeta w_n) = 15 ms: about 70 ms to settle to 1 %).
+ * Cost: O(1) per sample: 6 biquads, 2 integrators, no division except the 6 count
+ * conversions (one 64-bit division each).
+ */
+#ifndef SIGCOND_H
+#define SIGCOND_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "hal.h"
+#include "cs_types.h"
+#include "biquad.h"
+#include "leaky_int.h"
+
+/* Samples per control step: 1 kHz -> 200 Hz. */
+#define SIGCOND_DECIMATION  5U
+
+/* One 200 Hz output, per side (index CS_SIDE_L, CS_SIDE_R). */
+typedef struct {
+    int32_t d_um[2];           /* relative displacement, um, filtered                 */
+    int32_t vrel_umps[2];      /* relative velocity across the damper, um/s, filtered */
+    int32_t vabs_umps[2];      /* absolute velocity of the cab above the damper, um/s */
+    uint8_t rail_fault_mask;   /* bit HAL_CH_x set if that channel had a rail sample
+                                  in the last SIGCOND_DECIMATION samples              */
+} sigcond_out_t;
+
+/* Instance: the whole chain's state. */
+typedef struct {
+    biquad_t lp[HAL_ADC_CHANNELS];          /* low-pass per channel, index HAL_CH_x    */
+    leaky_int_t vabs[CS_NUM_SIDES];         /* integrator per side                     */
+    int32_t last_good[HAL_ADC_CHANNELS];    /* last non-rail sample, engineering units */
+    uint8_t fault_mask;                     /* rail channels since the last output     */
+    uint8_t phase;                          /* samples since the last output, 0..4     */
+} sigcond_t;
+
+/* Load the filter coefficients and reset. NULL: nothing. */
+void sigcond_init(sigcond_t *s);
+
+/* Back to the state right after init (filters at rest, last good = 0, phase 0,
+ * no faults). NULL: nothing. */
+void sigcond_reset(sigcond_t *s);
+
+/* One 1 kHz sample. counts: the six left-justified ADC words, index HAL_CH_x.
+ * Returns true on every SIGCOND_DECIMATION-th sample and then writes *out; otherwise
+ * returns false and leaves *out untouched. NULL s, counts or out: returns false,
+ * nothing changes. */
+bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigcond_out_t *out);
+
+#endif /* SIGCOND_H */

@@ -1,0 +1,133 @@
+/* ecu.c — the ECU task (see ecu.h). */
+#include <stddef.h>
+#include "ecu.h"
+
+/* Fail-safe fault bits of one side from the channel masks of this control period. */
+static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t stale_mask)
+{
+    static const uint16_t rail_bits[3] = {
+        FAILSAFE_DIAG_RAIL_DISP, FAILSAFE_DIAG_RAIL_VREL, FAILSAFE_DIAG_RAIL_ACC
+    };
+    /* The three channels of each side, in the order displacement, velocity, acceleration. */
+    static const uint8_t side_channels[CS_NUM_SIDES][3] = {
+        { (uint8_t)HAL_CH_LLV, (uint8_t)HAL_CH_VREL_L, (uint8_t)HAL_CH_ACC_L },
+        { (uint8_t)HAL_CH_RLV, (uint8_t)HAL_CH_VREL_R, (uint8_t)HAL_CH_ACC_R }
+    };
+    static const uint16_t stale_bits[3] = {
+        FAILSAFE_DIAG_STALE_DISP, FAILSAFE_DIAG_STALE_VREL, FAILSAFE_DIAG_STALE_ACC
+    };
+    uint16_t bits = 0U;
+    uint32_t k;
+    for (k = 0U; k < 3U; k++) {
+        uint32_t ch_bit = 1UL << side_channels[side][k];
+        if (((uint32_t)rail_mask & ch_bit) != 0U) {
+            bits = (uint16_t)(bits | rail_bits[k]);
+        }
+        if (((uint32_t)stale_mask & ch_bit) != 0U) {
+            bits = (uint16_t)(bits | stale_bits[k]);
+        }
+    }
+    return bits;
+}
+
+void ecu_init(ecu_t *ecu, const hal_port_t *port)
+{
+    if ((ecu != NULL) && (port != NULL)) {
+        static const hal_diag_t no_diag = { 0U };
+        static const sigcond_out_t no_signal = { { 0, 0 }, { 0, 0 }, { 0, 0 }, 0U };
+        uint32_t ch;
+        uint32_t side;
+        ecu->port = port;
+        cfg_defaults(&ecu->config);
+        sigcond_init(&ecu->sig);
+        ecu->sig_out = no_signal;
+        for (side = 0U; side < CS_NUM_SIDES; side++) {
+            hsac_init(&ecu->ctrl[side]);
+            failsafe_init(&ecu->failsafe[side]);
+        }
+        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            ecu->counts[ch] = 32768U;   /* mid-scale: 0 V from every sensor */
+            ecu->stale_ms[ch] = 0U;
+        }
+        ecu->rail_mask = 0U;
+        ecu->stale_mask = 0U;
+        ecu->sample_count = 0U;
+        ecu->diag = no_diag;
+        for (side = 0U; side < CS_NUM_SIDES; side++) {
+            port->driver_write_ma(port->ctx, side, 0U);
+        }
+    }
+}
+
+bool ecu_sample_step(ecu_t *ecu)
+{
+    bool control_due = false;
+    if ((ecu != NULL) && (ecu->port != NULL)) {
+        uint8_t fresh = ecu->port->adc_read(ecu->port->ctx, ecu->counts);
+        uint32_t ch;
+        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            if (((uint32_t)fresh & (1UL << ch)) != 0U) {
+                ecu->stale_ms[ch] = 0U;
+            } else if (ecu->stale_ms[ch] < UINT16_MAX) {
+                ecu->stale_ms[ch]++;
+            } else {
+                /* saturated: stays stale */
+            }
+            if (ecu->stale_ms[ch] >= FAILSAFE_STALE_SAMPLES) {
+                ecu->stale_mask = (uint8_t)(ecu->stale_mask | (1U << ch));
+            }
+        }
+        control_due = sigcond_sample(&ecu->sig, ecu->counts, &ecu->sig_out);
+        if (control_due) {
+            ecu->rail_mask = (uint8_t)(ecu->rail_mask | ecu->sig_out.rail_fault_mask);
+        }
+        ecu->sample_count++;
+    }
+    return control_due;
+}
+
+void ecu_control_step(ecu_t *ecu)
+{
+    if ((ecu != NULL) && (ecu->port != NULL)) {
+        uint32_t side;
+        for (side = 0U; side < CS_NUM_SIDES; side++) {
+            hsac_out_t out;
+            uint16_t fault_bits = ecu_side_fault_bits(side, ecu->rail_mask, ecu->stale_mask);
+            uint16_t current_ma;
+            hsac_step(&ecu->ctrl[side], &ecu->config, ecu->sig_out.d_um[side],
+                      ecu->sig_out.vrel_umps[side], ecu->sig_out.vabs_umps[side], &out);
+            current_ma = failsafe_step(&ecu->failsafe[side], fault_bits, out.current_ma,
+                                       ecu->config.fallback_ma);
+            ecu->port->driver_write_ma(ecu->port->ctx, side, current_ma);
+            ecu->diag.current_ma[side] = current_ma;
+            ecu->diag.bsky_nspm[side] = out.bsky_nspm;
+            ecu->diag.m_mean_q16[side] = out.m_mean_q16;
+            ecu->diag.m_peak_q16[side] = out.m_peak_q16;
+            ecu->diag.peak_count[side] = out.peak_count;
+            ecu->diag.endstop_active[side] = out.endstop_active && !ecu->failsafe[side].active;
+            ecu->diag.failsafe_active[side] = ecu->failsafe[side].active;
+            ecu->diag.diag_code[side] = ecu->failsafe[side].diag;
+        }
+        ecu->diag.mode = (uint8_t)ecu->config.mode;
+        ecu->rail_mask = 0U;
+        ecu->stale_mask = 0U;
+        ecu->port->diag_publish(ecu->port->ctx, &ecu->diag);
+        ecu->diag.control_step++;
+    }
+}
+
+void ecu_tick(ecu_t *ecu)
+{
+    if (ecu_sample_step(ecu)) {
+        ecu_control_step(ecu);
+    }
+}
+
+cs_status_t ecu_configure(ecu_t *ecu, const cs_config_t *request)
+{
+    cs_status_t st = CS_E_NULL;
+    if (ecu != NULL) {
+        st = cfg_apply(&ecu->config, request);
+    }
+    return st;
+}

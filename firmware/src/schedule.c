@@ -1,0 +1,194 @@
+/* schedule.c — b_sky gain schedule: 5 s moving means, 1 s peak counter, Tables 8.3/8.4
+ * (see schedule.h for formats and rounding). */
+#include "schedule.h"
+
+#include <stddef.h>
+
+#include "fx.h"
+
+#define SCHED_Q16_ONE        65536
+#define SCHED_MEAN_N         6U
+#define SCHED_PEAK_N         5U
+#define SCHED_PEAK_LAST      10U    /* last breakpoint of Table 8.4, peaks */
+#define SCHED_UM_PER_LSB     2      /* the window stores d in units of 2 um */
+#define SCHED_SUM_PER_UM     500    /* window sum (2-um units) per um of mean: 1000 / 2 */
+#define SCHED_Q32_SHIFT      32U    /* Q16 * Q16 -> integer */
+#define SCHED_BITS_PER_BYTE  8U
+
+static int32_t sched_pos_part(int32_t x)
+{
+    return (x > 0) ? x : 0;
+}
+
+static int32_t sched_neg_part(int32_t x)
+{
+    return (x < 0) ? x : 0;
+}
+
+/* Window sum in 2 um units -> mean in um: sum * 2 / 1000, rounded half away from zero. */
+static int32_t sched_mean_um(int32_t sum_2um)
+{
+    return fx_sat_s32(fx_div_round_s64((int64_t)sum_2um * (int64_t)SCHED_UM_PER_LSB,
+                                       (int64_t)SCHED_WINDOW_STEPS));
+}
+
+/* Empty window, peak memory and previous |d|. s is not NULL. */
+static void sched_clear(sched_state_t *s)
+{
+    uint32_t i;
+    for (i = 0U; i < SCHED_WINDOW_STEPS; i++) {
+        s->ring_2um[i] = 0;
+    }
+    for (i = 0U; i < SCHED_PEAK_BITMAP_BYTES; i++) {
+        s->edge_bits[i] = 0U;
+    }
+    s->sum_pos_2um = 0;
+    s->sum_neg_2um = 0;
+    s->head = 0U;
+    s->edge_pos = 0U;
+    s->edge_count = 0U;
+    s->prev_above = 0U;
+}
+
+void sched_init(sched_state_t *s)
+{
+    if (s != NULL) {
+        sched_clear(s);
+    }
+}
+
+void sched_reset(sched_state_t *s)
+{
+    if (s != NULL) {
+        sched_clear(s);
+    }
+}
+
+/* Table 8.3 with the mean given as a window sum of 2-um samples: mean_um = sum * 2 / 1000,
+ * so the breakpoints are the table's (um) times 500. Interpolating on the exact sum keeps
+ * the multiplier exact to its Q16 rounding (a mean rounded to 1 um first would cost up to
+ * 1e-3 of the multiplier on the table's steepest segment). */
+static int32_t sched_mean_lookup_q16(int32_t sum_2um)
+{
+    /* Table 8.3 (seed): mean relative displacement [um] * 500 -> b_sky mean multiplier. */
+    static const int32_t mean_x_sum[SCHED_MEAN_N] = {
+        -13000 * SCHED_SUM_PER_UM, -6500 * SCHED_SUM_PER_UM, -1300 * SCHED_SUM_PER_UM,
+        1300 * SCHED_SUM_PER_UM, 6500 * SCHED_SUM_PER_UM, 13000 * SCHED_SUM_PER_UM
+    };
+    static const int32_t mean_y_q16[SCHED_MEAN_N] = {
+        20 * SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, SCHED_Q16_ONE,
+        SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, 20 * SCHED_Q16_ONE
+    };
+    return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, sum_2um);
+}
+
+int32_t sched_mean_multiplier_q16(int32_t mean_um)
+{
+    /* Beyond +-13 mm the table is flat, so clamping before the scaling changes nothing. */
+    int32_t mean_clip_um = fx_clamp_s32(mean_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
+    return sched_mean_lookup_q16(mean_clip_um * SCHED_SUM_PER_UM);
+}
+
+/* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16. */
+static int32_t sched_peak_lookup_q16(uint32_t peaks)
+{
+    /* Table 8.4 (seed): number of peaks -> b_sky peak multiplier (Q16).
+     * 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
+    static const int32_t peak_x[SCHED_PEAK_N] = { 0, 1, 2, 3, (int32_t)SCHED_PEAK_LAST };
+    static const int32_t peak_y_q16[SCHED_PEAK_N] = {
+        SCHED_Q16_ONE, 98304, 2 * SCHED_Q16_ONE, 150733, 3 * SCHED_Q16_ONE
+    };
+    /* Clamp first (the table is flat beyond its last breakpoint), so the int32 cast is exact. */
+    uint32_t p = (peaks > SCHED_PEAK_LAST) ? SCHED_PEAK_LAST : peaks;
+    return fx_interp_q16(peak_x, peak_y_q16, SCHED_PEAK_N, (int32_t)p);
+}
+
+int32_t sched_peak_multiplier_q16(uint32_t peaks)
+{
+    return sched_peak_lookup_q16(peaks);
+}
+
+/* Push d into the window and update the two running sums. */
+static void sched_window_push(sched_state_t *s, int32_t d_um)
+{
+    int32_t d_clip = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
+    /* |d_clip| / 2 rounded is at most 32767: fits int16_t. */
+    int16_t in_2um = (int16_t)fx_rshift_round_s64((int64_t)d_clip, 1U);
+    int32_t out_2um = (int32_t)s->ring_2um[s->head];
+    uint32_t next = (uint32_t)s->head + 1U;
+    /* Both sums stay within +-1000 * 32767: no overflow. */
+    s->sum_pos_2um = (s->sum_pos_2um - sched_pos_part(out_2um)) + sched_pos_part((int32_t)in_2um);
+    s->sum_neg_2um = (s->sum_neg_2um - sched_neg_part(out_2um)) + sched_neg_part((int32_t)in_2um);
+    s->ring_2um[s->head] = in_2um;
+    if (next >= SCHED_WINDOW_STEPS) {
+        next = 0U;
+    }
+    s->head = (uint16_t)next;
+}
+
+/* Record whether step k has a rising edge; drop the edge of step k-200. */
+static void sched_peak_push(sched_state_t *s, int32_t d_um)
+{
+    uint8_t above = (fx_abs_u32(d_um) > (uint32_t)SCHED_PEAK_THRESHOLD_UM) ? 1U : 0U;
+    uint8_t edge = ((above != 0U) && (s->prev_above == 0U)) ? 1U : 0U;
+    uint32_t byte = (uint32_t)s->edge_pos / SCHED_BITS_PER_BYTE;
+    uint32_t bit = (uint32_t)s->edge_pos % SCHED_BITS_PER_BYTE;
+    uint8_t mask = (uint8_t)(1U << bit);
+    uint32_t next = (uint32_t)s->edge_pos + 1U;
+    uint32_t count = (uint32_t)s->edge_count;
+    /* The slot still holds the edge flag of step k - 200, which expires now. */
+    if ((s->edge_bits[byte] & mask) != 0U) {
+        count -= 1U;
+    }
+    if (edge != 0U) {
+        s->edge_bits[byte] = (uint8_t)(s->edge_bits[byte] | mask);
+        count += 1U;
+    } else {
+        s->edge_bits[byte] = (uint8_t)(s->edge_bits[byte] & (uint8_t)(~mask));
+    }
+    if (next >= SCHED_PEAK_MEMORY_STEPS) {
+        next = 0U;
+    }
+    s->edge_pos = (uint8_t)next;
+    s->edge_count = (uint8_t)count;  /* at most 200 set bits */
+    s->prev_above = above;
+}
+
+/* round(nominal * a_q16 * b_q16 / 2^32), half up, saturated to uint32. */
+static uint32_t sched_bsky(uint32_t nominal_nspm, int32_t a_q16, int32_t b_q16)
+{
+    /* Both multipliers are >= 1.0 by construction; a negative one would mean 0. */
+    uint64_t a = (a_q16 > 0) ? (uint64_t)a_q16 : 0U;
+    uint64_t b = (b_q16 > 0) ? (uint64_t)b_q16 : 0U;
+    uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)nominal_nspm, a), b);
+    uint64_t r = fx_rshift_round_u64(p, SCHED_Q32_SHIFT);
+    return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
+}
+
+void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sched_out_t *out)
+{
+    int32_t ma_pos = 0;
+    int32_t ma_neg = 0;
+    uint8_t count = 0U;
+    if (s != NULL) {
+        sched_window_push(s, d_um);
+        sched_peak_push(s, d_um);
+        ma_pos = sched_mean_um(s->sum_pos_2um);
+        ma_neg = sched_mean_um(s->sum_neg_2um);
+        count = s->edge_count;
+    }
+    if (out != NULL) {
+        int32_t m_mean = SCHED_Q16_ONE;   /* NULL state: neutral */
+        if (s != NULL) {
+            m_mean = fx_max_s32(sched_mean_lookup_q16(s->sum_pos_2um),
+                                sched_mean_lookup_q16(s->sum_neg_2um));
+        }
+        int32_t m_peak = sched_peak_lookup_q16((uint32_t)count);
+        out->ma_pos_um = ma_pos;
+        out->ma_neg_um = ma_neg;
+        out->peak_count = count;
+        out->m_mean_q16 = m_mean;
+        out->m_peak_q16 = m_peak;
+        out->bsky_nspm = sched_bsky(bsky_nominal_nspm, m_mean, m_peak);
+    }
+}

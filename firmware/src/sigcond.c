@@ -1,0 +1,101 @@
+/* sigcond.c — the six-channel signal-conditioning chain (see sigcond.h). */
+#include <stddef.h>
+#include "sigcond.h"
+#include "adc_cal.h"
+#include "cs_sensor_cal.h"
+#include "biquad_coeffs.h"
+
+/* Design consistency, checked at build time: the low-pass and the integrator are
+ * designed for the same sample rate (the rate sigcond_sample is called at), and the
+ * integrator's corner lies at least a decade below the low-pass corner, so that the
+ * pass band of the chain (up to 15 Hz) sees an integrator, not a low-pass. */
+#if (BIQUAD_LP15_FS_HZ != LEAKY_INT_FS_HZ)
+#error "biquad_coeffs.h and leaky_int.h are designed for different sample rates"
+#endif
+#if ((LEAKY_INT_FC_MHZ * 10U) > (BIQUAD_LP15_FC_HZ * 1000U))
+#error "leaky_int corner is not a decade below the low-pass corner"
+#endif
+
+/* Filters and integrators at rest, last good values 0, phase 0, no faults. */
+static void sigcond_clear(sigcond_t *s)
+{
+    uint32_t ch;
+    uint32_t side;
+    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+        biquad_reset(&s->lp[ch]);
+        s->last_good[ch] = 0;
+    }
+    for (side = 0U; side < CS_NUM_SIDES; side++) {
+        leaky_int_reset(&s->vabs[side]);
+    }
+    s->fault_mask = 0U;
+    s->phase = 0U;
+}
+
+void sigcond_reset(sigcond_t *s)
+{
+    if (s != NULL) {
+        sigcond_clear(s);
+    }
+}
+
+void sigcond_init(sigcond_t *s)
+{
+    if (s != NULL) {
+        biquad_coeffs_t lp15;
+        uint32_t ch;
+        biquad_coeffs_lp15(&lp15);
+        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            biquad_init(&s->lp[ch], &lp15);
+        }
+        sigcond_clear(s);
+    }
+}
+
+bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigcond_out_t *out)
+{
+    /* Sensitivity of each channel, engineering units per volt, index HAL_CH_x. */
+    static const int32_t eu_per_v[HAL_ADC_CHANNELS] = {
+        (int32_t)CS_CAL_DISP_UM_PER_V,      /* HAL_CH_LLV    */
+        (int32_t)CS_CAL_DISP_UM_PER_V,      /* HAL_CH_RLV    */
+        (int32_t)CS_CAL_VREL_UMPS_PER_V,    /* HAL_CH_VREL_L */
+        (int32_t)CS_CAL_VREL_UMPS_PER_V,    /* HAL_CH_VREL_R */
+        (int32_t)CS_CAL_ACC_UMPS2_PER_V,    /* HAL_CH_ACC_L  */
+        (int32_t)CS_CAL_ACC_UMPS2_PER_V     /* HAL_CH_ACC_R  */
+    };
+    bool due = false;
+    if ((s != NULL) && (counts != NULL) && (out != NULL)) {
+        int32_t filt[HAL_ADC_CHANNELS];
+        int32_t vabs_l;
+        int32_t vabs_r;
+        uint32_t ch;
+        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            if (adc_cal_is_rail(counts[ch])) {
+                s->fault_mask = (uint8_t)((uint32_t)s->fault_mask | ((uint32_t)1U << ch));
+            } else {
+                s->last_good[ch] = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
+            }
+            filt[ch] = biquad_process(&s->lp[ch], s->last_good[ch]);
+        }
+        vabs_l = leaky_int_process(&s->vabs[CS_SIDE_L], filt[HAL_CH_ACC_L]);
+        vabs_r = leaky_int_process(&s->vabs[CS_SIDE_R], filt[HAL_CH_ACC_R]);
+
+        /* phase counts the samples since the last output; a value out of 0..4 (a
+         * corrupted state) publishes at once and restarts the count. */
+        if ((uint32_t)s->phase >= (SIGCOND_DECIMATION - 1U)) {
+            out->d_um[CS_SIDE_L] = filt[HAL_CH_LLV];
+            out->d_um[CS_SIDE_R] = filt[HAL_CH_RLV];
+            out->vrel_umps[CS_SIDE_L] = filt[HAL_CH_VREL_L];
+            out->vrel_umps[CS_SIDE_R] = filt[HAL_CH_VREL_R];
+            out->vabs_umps[CS_SIDE_L] = vabs_l;
+            out->vabs_umps[CS_SIDE_R] = vabs_r;
+            out->rail_fault_mask = s->fault_mask;
+            s->fault_mask = 0U;
+            s->phase = 0U;
+            due = true;
+        } else {
+            s->phase = (uint8_t)((uint32_t)s->phase + 1U);
+        }
+    }
+    return due;
+}

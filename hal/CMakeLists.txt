@@ -1,0 +1,10 @@
+# hal.h is header-only; each port lives in its own folder.
+add_library(cabsusp_hal INTERFACE)
+target_include_directories(cabsusp_hal INTERFACE include)
+
+# The scripted port: inputs set by the caller, outputs recorded. Used by the unit tests
+# and by cabsusp-ctl (host and Cortex-M4 builds alike).
+add_library(cabsusp_hal_scripted STATIC scripted/hal_scripted.c)
+target_include_directories(cabsusp_hal_scripted PUBLIC scripted)
+target_link_libraries(cabsusp_hal_scripted PUBLIC cabsusp_hal)
+target_compile_options(cabsusp_hal_scripted PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})

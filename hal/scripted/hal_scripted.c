@@ -1,0 +1,61 @@
+/* hal_scripted.c — the scripted HAL port (see hal_scripted.h). */
+#include <stddef.h>
+#include "hal_scripted.h"
+
+static uint8_t scripted_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
+{
+    const hal_scripted_t *sp = (const hal_scripted_t *)ctx;
+    uint32_t ch;
+    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+        if ((sp->fresh_mask & (1U << ch)) != 0U) {
+            counts[ch] = sp->counts[ch];
+        }
+    }
+    return sp->fresh_mask;
+}
+
+static void scripted_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
+{
+    hal_scripted_t *sp = (hal_scripted_t *)ctx;
+    if (side < 2U) {
+        sp->current_ma[side] = current_ma;
+        sp->writes[side]++;
+    }
+}
+
+static uint32_t scripted_tick_ms(void *ctx)
+{
+    const hal_scripted_t *sp = (const hal_scripted_t *)ctx;
+    return sp->tick_ms;
+}
+
+static void scripted_diag_publish(void *ctx, const hal_diag_t *diag)
+{
+    hal_scripted_t *sp = (hal_scripted_t *)ctx;
+    sp->diag = *diag;
+    sp->diag_count++;
+}
+
+void hal_scripted_init(hal_scripted_t *sp, hal_port_t *port)
+{
+    if ((sp != NULL) && (port != NULL)) {
+        static const hal_diag_t no_diag = { 0U };
+        uint32_t ch;
+        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            sp->counts[ch] = 32768U;
+        }
+        sp->fresh_mask = (uint8_t)HAL_ADC_ALL_FRESH;
+        sp->tick_ms = 0U;
+        sp->current_ma[0] = 0U;
+        sp->current_ma[1] = 0U;
+        sp->writes[0] = 0U;
+        sp->writes[1] = 0U;
+        sp->diag = no_diag;
+        sp->diag_count = 0U;
+        port->adc_read = scripted_adc_read;
+        port->driver_write_ma = scripted_driver_write_ma;
+        port->tick_ms = scripted_tick_ms;
+        port->diag_publish = scripted_diag_publish;
+        port->ctx = sp;
+    }
+}

@@ -1,0 +1,6 @@
+add_subdirectory(firmware)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plant/CMakeLists.txt)
+  add_subdirectory(plant)
+endif()
+add_subdirectory(gates)
+add_subdirectory(tools)

@@ -1,0 +1,380 @@
+/* test_biquad.c — biquad.c (with the generated 15 Hz Butterworth coefficients) against
+ *   - the analytic Butterworth magnitude |H(f)| = 1 / sqrt(1 + (tan(pi f/fs) / tan(pi fc/fs))^4),
+ *   - a double-precision Direct Form I biquad with the exact (unquantised) design
+ *     coefficients computed here from fc and fs (bilinear transform, prewarped),
+ * fed with the same integer input. Error bound: 1 LSB of the output unit, sample by
+ * sample (0.5 output rounding + <= 0.26 state rounding + ~0.1 coefficient quantisation,
+ * see biquad.h), i.e. tighter than the 2 LSB of DESIGN.md §2. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include "biquad.h"
+#include "biquad_coeffs.h"
+#include "fx.h"
+
+/* C99 has no M_PI. */
+#define PI 3.14159265358979323846
+
+#define FC ((double)BIQUAD_LP15_FC_HZ)
+#define FS ((double)BIQUAD_LP15_FS_HZ)
+#define TOL_LSB 1.0
+/* Largest engineering value the sensor chain feeds: 10 V * 980665 (um/s^2)/V. */
+#define CHAIN_MAX 9806650
+
+/* ---- double-precision reference ------------------------------------------------ */
+typedef struct { double b0, b1, b2, a1, a2; } ref_coef_t;
+typedef struct { ref_coef_t c; double x1, x2, y1, y2; } ref_bq_t;
+
+static ref_coef_t ref_design(void)
+{
+    const double k = tan(PI * FC / FS);
+    const double q = 1.0 / sqrt(2.0);
+    const double n = 1.0 / (1.0 + k / q + k * k);
+    ref_coef_t c;
+    c.b0 = k * k * n;
+    c.b1 = 2.0 * c.b0;
+    c.b2 = c.b0;
+    c.a1 = 2.0 * (k * k - 1.0) * n;
+    c.a2 = (1.0 - k / q + k * k) * n;
+    return c;
+}
+
+static void ref_init(ref_bq_t *r)
+{
+    r->c = ref_design();
+    r->x1 = r->x2 = r->y1 = r->y2 = 0.0;
+}
+
+static double ref_process(ref_bq_t *r, double x)
+{
+    double y = r->c.b0 * x + r->c.b1 * r->x1 + r->c.b2 * r->x2 - r->c.a1 * r->y1 - r->c.a2 * r->y2;
+    r->x2 = r->x1;
+    r->x1 = x;
+    r->y2 = r->y1;
+    r->y1 = y;
+    return y;
+}
+
+static double butter_mag(double f)
+{
+    double ratio = tan(PI * f / FS) / tan(PI * FC / FS);
+    return 1.0 / sqrt(1.0 + pow(ratio, 4.0));
+}
+
+static void fx_lp15(biquad_t *f)
+{
+    biquad_coeffs_t c;
+    biquad_coeffs_lp15(&c);
+    biquad_init(f, &c);
+}
+
+/* Deterministic pseudo-random inputs. */
+static uint64_t lcg_state = 0x9E3779B97F4A7C15ULL;
+static uint64_t lcg_next(void)
+{
+    lcg_state = lcg_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lcg_state;
+}
+static int32_t lcg_range(int32_t lo, int32_t hi)
+{
+    uint64_t span = (uint64_t)((int64_t)hi - (int64_t)lo) + 1U;
+    return (int32_t)((int64_t)lo + (int64_t)((lcg_next() >> 11) % span));
+}
+
+/* ---- coefficients ----------------------------------------------------------------- */
+static double round_half_away(double x)
+{
+    return (x < 0.0) ? -floor(-x + 0.5) : floor(x + 0.5);
+}
+
+static void test_coeffs_are_the_design(void **state)
+{
+    (void)state;
+    ref_coef_t c = ref_design();
+    double s = ldexp(1.0, (int)BIQUAD_LP15_COEF_FRAC_BITS);
+    biquad_coeffs_t q;
+    biquad_coeffs_lp15(&q);
+    assert_int_equal(q.coef_frac_bits, BIQUAD_LP15_COEF_FRAC_BITS);
+    /* Each coefficient is the design value rounded to the format ... */
+    assert_int_equal(q.b0, (int32_t)round_half_away(c.b0 * s));
+    assert_int_equal(q.b2, (int32_t)round_half_away(c.b2 * s));
+    assert_int_equal(q.d1, (int32_t)round_half_away((c.a1 + 2.0) * s));
+    assert_int_equal(q.d2, (int32_t)round_half_away((c.a2 - 1.0) * s));
+    /* ... except b1, adjusted (by at most 2 LSB) so that the DC gain is exactly 1:
+     * sum(b) = 1 + a1 + a2 = d1 + d2. */
+    assert_true(fabs((double)q.b1 - c.b1 * s) <= 2.0);
+    assert_int_equal((int64_t)q.b0 + q.b1 + q.b2, (int64_t)q.d1 + q.d2);
+    /* The design itself: Butterworth poles, Q = 1/sqrt(2), unity DC gain. */
+    assert_true(fabs((c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2) - 1.0) < 1e-12);
+}
+
+/* ---- frequency response against the analytic magnitude ------------------------------ */
+/* Steady-state amplitude of the response to A sin(2 pi f n / fs): settle, then project
+ * on sin and cos over a whole number of periods. */
+static double measured_gain(double f, double amp)
+{
+    biquad_t bq;
+    fx_lp15(&bq);
+    const int settle = 2000;             /* 130 time constants of the poles (r = 0.935) */
+    const int periods = (f < 1.0) ? 1 : (int)f;
+    const int n_meas = (int)lround((double)periods * FS / f);
+    double s = 0.0, c = 0.0;
+    for (int n = 0; n < settle + n_meas; n++) {
+        double ph = 2.0 * PI * f * (double)n / FS;
+        int32_t x = (int32_t)lround(amp * sin(ph));
+        int32_t y = biquad_process(&bq, x);
+        if (n >= settle) {
+            s += (double)y * sin(ph);
+            c += (double)y * cos(ph);
+        }
+    }
+    return 2.0 * sqrt(s * s + c * c) / ((double)n_meas * amp);
+}
+
+static void test_magnitude_vs_analytic(void **state)
+{
+    (void)state;
+    static const double freqs[] = { 0.5, 2.0, 5.0, 10.0, 12.5, 15.0, 20.0, 25.0, 40.0, 50.0,
+                                    100.0, 125.0, 200.0, 250.0 };
+    const double amp = 4.0e6;
+    for (size_t i = 0; i < sizeof freqs / sizeof freqs[0]; i++) {
+        double g = measured_gain(freqs[i], amp);
+        double h = butter_mag(freqs[i]);
+        /* Per-sample error <= 1 LSB of output + 0.5 LSB input rounding: the projected
+         * amplitude is within 2 LSB, i.e. 2/amp relative. */
+        print_message("  f = %6.1f Hz: |H| fixed %.9f analytic %.9f (%+.4f dB)\n",
+                      freqs[i], g, h, 20.0 * log10(g));
+        assert_true(fabs(g - h) <= 2.0 / amp);
+    }
+    /* -3 dB at fc: 20 log10(1/sqrt(2)) = -3.0103 dB. */
+    assert_true(fabs(20.0 * log10(measured_gain(FC, amp)) + 3.0103) < 1e-3);
+}
+
+static void test_dc_gain_exactly_one(void **state)
+{
+    (void)state;
+    static const int32_t levels[] = { 1, -1, 7, 1000, -1000, 49998, -50000, 999969,
+                                      CHAIN_MAX, -CHAIN_MAX, BIQUAD_IN_MAX - 1000000 };
+    for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) {
+        biquad_t bq;
+        int32_t y = 0;
+        fx_lp15(&bq);
+        for (int n = 0; n < 3000; n++) {
+            y = biquad_process(&bq, levels[i]);
+        }
+        assert_int_equal(y, levels[i]);
+    }
+}
+
+/* ---- sample by sample against the double reference --------------------------------- */
+typedef int32_t (*gen_fn)(int n);
+
+static int32_t gen_step(int n) { (void)n; return CHAIN_MAX; }
+static int32_t gen_negstep(int n) { return (n < 1500) ? -CHAIN_MAX : CHAIN_MAX; }
+static int32_t gen_alt(int n) { return (n % 2) ? CHAIN_MAX : -CHAIN_MAX; }
+static int32_t gen_square33(int n) { return ((n / 33) % 2) ? CHAIN_MAX : -CHAIN_MAX; }
+static int32_t gen_sin15(int n) { return (int32_t)lround(CHAIN_MAX * sin(2.0 * PI * 15.0 * n / FS + 0.3)); }
+static int32_t gen_sin3(int n) { return (int32_t)lround(CHAIN_MAX * sin(2.0 * PI * 3.0 * n / FS)); }
+static int32_t gen_chirp(int n)
+{
+    double t = n / FS;   /* 0.5 Hz -> 100 Hz over 4 s */
+    return (int32_t)lround(CHAIN_MAX * sin(2.0 * PI * (0.5 * t + 12.4375 * t * t)));
+}
+static int32_t gen_random(int n) { (void)n; return lcg_range(-CHAIN_MAX, CHAIN_MAX); }
+static int32_t gen_small(int n) { (void)n; return lcg_range(-3, 3); }
+static int32_t gen_full_range(int n) { (void)n; return lcg_range(-BIQUAD_IN_MAX / 2, BIQUAD_IN_MAX / 2); }
+
+static double max_err(gen_fn g, int len)
+{
+    biquad_t bq;
+    ref_bq_t ref;
+    double worst = 0.0;
+    fx_lp15(&bq);
+    ref_init(&ref);
+    for (int n = 0; n < len; n++) {
+        int32_t x = g(n);
+        double e = fabs((double)biquad_process(&bq, x) - ref_process(&ref, (double)x));
+        worst = (e > worst) ? e : worst;
+    }
+    return worst;
+}
+
+static void test_vs_double_reference(void **state)
+{
+    (void)state;
+    struct { const char *name; gen_fn g; int len; } cases[] = {
+        { "full-scale step", gen_step, 3000 },
+        { "step -FS to +FS", gen_negstep, 3000 },
+        { "alternating +-FS", gen_alt, 3000 },
+        { "square 15 Hz +-FS", gen_square33, 10000 },
+        { "sine 15 Hz FS", gen_sin15, 4000 },
+        { "sine 3 Hz FS", gen_sin3, 4000 },
+        { "chirp 0.5-100 Hz FS", gen_chirp, 4000 },
+        { "uniform random FS", gen_random, 50000 },
+        { "random +-3 LSB", gen_small, 20000 },
+        { "random +-2^23", gen_full_range, 50000 },
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        double e = max_err(cases[i].g, cases[i].len);
+        print_message("  %-22s max |fixed - double| = %.3f LSB\n", cases[i].name, e);
+        assert_true(e <= TOL_LSB);
+    }
+}
+
+/* ---- extremes: saturate, never wrap ------------------------------------------------ */
+static void test_extreme_inputs(void **state)
+{
+    (void)state;
+    biquad_t bq;
+    int32_t y = 0;
+    fx_lp15(&bq);
+    /* INT32_MAX step: input saturates to BIQUAD_IN_MAX; the 4 % overshoot saturates the
+     * state at just under 2^24; the output never leaves [0, 2^24] and settles at the
+     * saturated input. */
+    for (int n = 0; n < 3000; n++) {
+        y = biquad_process(&bq, INT32_MAX);
+        assert_true((y >= 0) && (y <= (1 << 24)));
+    }
+    assert_int_equal(y, BIQUAD_IN_MAX);
+    /* Then INT32_MIN: the full 2^25 swing, mirrored. */
+    for (int n = 0; n < 3000; n++) {
+        y = biquad_process(&bq, INT32_MIN);
+        assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
+    }
+    assert_int_equal(y, -BIQUAD_IN_MAX);
+    /* Alternating rails at the Nyquist rate: no saturation inside, so the output is the
+     * linear response to +-BIQUAD_IN_MAX (within the 1 LSB bound), decaying to 0
+     * (|H(fs/2)| = 0). */
+    {
+        ref_bq_t ref;
+        ref_init(&ref);
+        biquad_reset(&bq);
+        for (int n = 0; n < 3000; n++) {
+            double r = ref_process(&ref, (n % 2) ? (double)BIQUAD_IN_MAX : -(double)BIQUAD_IN_MAX);
+            y = biquad_process(&bq, (n % 2) ? INT32_MAX : INT32_MIN);
+            assert_true(fabs((double)y - r) <= TOL_LSB);
+        }
+        assert_true(abs(y) <= 1);
+    }
+    /* Inputs beyond the saturation give exactly the response to the saturated input. */
+    {
+        biquad_t a, b;
+        fx_lp15(&a);
+        fx_lp15(&b);
+        for (int n = 0; n < 2000; n++) {
+            int32_t x = lcg_range(INT32_MIN, INT32_MAX);
+            int32_t xs = (x > BIQUAD_IN_MAX) ? BIQUAD_IN_MAX : ((x < -BIQUAD_IN_MAX) ? -BIQUAD_IN_MAX : x);
+            assert_int_equal(biquad_process(&a, x), biquad_process(&b, xs));
+        }
+    }
+}
+
+/* Any coefficients and any stored state: defined, bounded output (the sanitiser build
+ * of this test traps any signed overflow). */
+static void test_arbitrary_coeffs_and_state(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 20000; k++) {
+        biquad_t bq;
+        biquad_coeffs_t c;
+        c.b0 = lcg_range(INT32_MIN, INT32_MAX);
+        c.b1 = (k % 3 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
+        c.b2 = (k % 5 == 0) ? INT32_MAX : lcg_range(INT32_MIN, INT32_MAX);
+        c.d1 = (k % 7 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
+        c.d2 = lcg_range(INT32_MIN, INT32_MAX);
+        c.coef_frac_bits = (uint32_t)lcg_range(0, 80);
+        biquad_init(&bq, &c);
+        bq.x1 = lcg_range(INT32_MIN, INT32_MAX);
+        bq.x2 = INT32_MIN;
+        bq.y1_q8 = (k % 2) ? INT64_MAX : INT64_MIN;
+        bq.y2_q8 = (int64_t)lcg_next();
+        for (int n = 0; n < 8; n++) {
+            int32_t y = biquad_process(&bq, lcg_range(INT32_MIN, INT32_MAX));
+            assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
+            assert_true((bq.y1_q8 >= -BIQUAD_STATE_MAX) && (bq.y1_q8 <= BIQUAD_STATE_MAX));
+        }
+    }
+}
+
+/* After any excitation, zero input brings the output back to exactly 0 (no limit cycle
+ * visible at the output). */
+static void test_zero_input_returns_to_zero(void **state)
+{
+    (void)state;
+    biquad_t bq;
+    fx_lp15(&bq);
+    for (int trial = 0; trial < 50; trial++) {
+        for (int n = 0; n < 200; n++) {
+            (void)biquad_process(&bq, lcg_range(-CHAIN_MAX, CHAIN_MAX));
+        }
+        for (int n = 0; n < 600; n++) {
+            (void)biquad_process(&bq, 0);
+        }
+        for (int n = 0; n < 100; n++) {
+            assert_int_equal(biquad_process(&bq, 0), 0);
+        }
+    }
+}
+
+static void test_reset_and_null(void **state)
+{
+    (void)state;
+    biquad_t a, b;
+    fx_lp15(&a);
+    fx_lp15(&b);
+    for (int n = 0; n < 100; n++) {
+        (void)biquad_process(&a, lcg_range(-CHAIN_MAX, CHAIN_MAX));
+    }
+    biquad_reset(&a);
+    assert_int_equal(a.c.b0, b.c.b0);   /* reset keeps the coefficients */
+    for (int n = 0; n < 500; n++) {
+        int32_t x = lcg_range(-CHAIN_MAX, CHAIN_MAX);
+        assert_int_equal(biquad_process(&a, x), biquad_process(&b, x));
+    }
+    assert_int_equal(biquad_process(NULL, 12345), 0);
+    biquad_reset(NULL);
+    biquad_init(NULL, &a.c);
+    biquad_init(&a, NULL);            /* NULL coefficients: instance untouched */
+    assert_int_equal(a.c.b0, b.c.b0);
+    biquad_coeffs_lp15(NULL);
+}
+
+/* fx_add_s64 is the accumulator's saturating add (added to fx.h for this module). */
+static void test_fx_add_s64(void **state)
+{
+    (void)state;
+    assert_true(fx_add_s64(INT64_MAX, 1) == INT64_MAX);
+    assert_true(fx_add_s64(INT64_MAX, INT64_MAX) == INT64_MAX);
+    assert_true(fx_add_s64(INT64_MIN, -1) == INT64_MIN);
+    assert_true(fx_add_s64(INT64_MIN, INT64_MIN) == INT64_MIN);
+    assert_true(fx_add_s64(INT64_MAX, INT64_MIN) == -1);
+    assert_true(fx_add_s64(INT64_MAX - 5, 5) == INT64_MAX);
+    assert_true(fx_add_s64(INT64_MIN + 5, -5) == INT64_MIN);
+    assert_true(fx_add_s64(-3, 5) == 2);
+    for (int k = 0; k < 100000; k++) {
+        int64_t a = (int64_t)lcg_next(), b = (int64_t)lcg_next();
+        __int128 s = (__int128)a + b;
+        __int128 e = (s > INT64_MAX) ? INT64_MAX : ((s < INT64_MIN) ? INT64_MIN : s);
+        assert_true(fx_add_s64(a, b) == (int64_t)e);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_coeffs_are_the_design),
+        cmocka_unit_test(test_magnitude_vs_analytic),
+        cmocka_unit_test(test_dc_gain_exactly_one),
+        cmocka_unit_test(test_vs_double_reference),
+        cmocka_unit_test(test_extreme_inputs),
+        cmocka_unit_test(test_arbitrary_coeffs_and_state),
+        cmocka_unit_test(test_zero_input_returns_to_zero),
+        cmocka_unit_test(test_reset_and_null),
+        cmocka_unit_test(test_fx_add_s64),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,239 @@
+/* test_ecu.c — the ECU task through the scripted HAL port: timing (a control step on
+ * every fifth sample), driver writes, the fail-safe per side for rail and stale
+ * channels, run-time configuration, and the whole chain from ADC counts to current
+ * against a double-precision model of the sensor chain and the laws (DESIGN.md §3-4). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include "ecu.h"
+#include "hal_scripted.h"
+#include "cs_sensor_cal.h"
+
+static ecu_t ecu;
+static hal_scripted_t sp;
+static hal_port_t port;
+
+/* Counts the ADC gives for a sensor output of v_s volts (conditioning box, 16 bit). */
+static uint16_t counts_for_sensor_v(double v_s)
+{
+    double v_adc = v_s / CS_CAL_BOX_DIVIDER + CS_CAL_BOX_OFFSET_MV / 1000.0;
+    long c = lround(v_adc / (CS_CAL_ADC_FULL_SCALE_MV / 1000.0) * 65536.0);
+    return (uint16_t)(c < 0 ? 0 : (c > 65535 ? 65535 : c));
+}
+
+/* Sensor volts the firmware reads back from counts (exact inverse of the box). */
+static double sensor_v_of_counts(uint16_t c)
+{
+    return CS_CAL_BOX_DIVIDER * (c * (CS_CAL_ADC_FULL_SCALE_MV / 1000.0) / 65536.0 -
+                                 CS_CAL_BOX_OFFSET_MV / 1000.0);
+}
+
+static void set_physical(double d_m, double vrel_mps, double acc_mps2)
+{
+    uint16_t cd = counts_for_sensor_v(d_m * 1e6 / CS_CAL_DISP_UM_PER_V);
+    uint16_t cv = counts_for_sensor_v(vrel_mps * 1e6 / CS_CAL_VREL_UMPS_PER_V);
+    uint16_t ca = counts_for_sensor_v(acc_mps2 * 1e6 / CS_CAL_ACC_UMPS2_PER_V);
+    sp.counts[HAL_CH_LLV] = cd;
+    sp.counts[HAL_CH_RLV] = cd;
+    sp.counts[HAL_CH_VREL_L] = cv;
+    sp.counts[HAL_CH_VREL_R] = cv;
+    sp.counts[HAL_CH_ACC_L] = ca;
+    sp.counts[HAL_CH_ACC_R] = ca;
+}
+
+static void run_samples(long n)
+{
+    for (long k = 0; k < n; k++) {
+        sp.tick_ms++;
+        ecu_tick(&ecu);
+    }
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    hal_scripted_init(&sp, &port);
+    ecu_init(&ecu, &port);
+    return 0;
+}
+
+static void configure_mode(cs_mode_t mode, uint32_t bsky)
+{
+    cs_config_t c = ecu.config;
+    c.mode = mode;
+    c.bsky_nspm = bsky;
+    assert_int_equal(ecu_configure(&ecu, &c), CS_OK);
+}
+
+static void test_init_and_control_rate(void **state)
+{
+    (void)state;
+    /* init commands 0 mA on both sides before any control step */
+    assert_int_equal(sp.writes[0], 1);
+    assert_int_equal(sp.writes[1], 1);
+    assert_int_equal(sp.current_ma[0], 0);
+    for (int k = 1; k <= 50; k++) {
+        run_samples(1);
+        assert_int_equal(sp.diag_count, (uint32_t)(k / 5));      /* every fifth sample */
+        assert_int_equal(sp.writes[0], (uint32_t)(1 + k / 5));
+    }
+    assert_int_equal(sp.diag.control_step, 9);                   /* the tenth, 0 first */
+    assert_int_equal(sp.diag.mode, CS_MODE_HSAC);
+}
+
+static void test_mode_on_is_constant(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_ON, 50000U);
+    set_physical(0.004, 0.2, 1.0);
+    run_samples(500);
+    assert_int_equal(sp.current_ma[0], 1000);
+    assert_int_equal(sp.current_ma[1], 1000);
+    assert_int_equal(sp.diag.bsky_nspm[0], 50000);
+}
+
+static void test_rail_fault_one_side(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_OFF, 50000U);
+    run_samples(50);
+    assert_int_equal(sp.current_ma[0], 0);
+    sp.counts[HAL_CH_LLV] = CS_CAL_RAIL_LOW_COUNTS;            /* at the low rail */
+    run_samples(1);
+    sp.counts[HAL_CH_LLV] = 32768U;
+    run_samples(4);                                            /* completes the period */
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 1000);           /* fallback, 1 A */
+    assert_int_equal(sp.current_ma[CS_SIDE_R], 0);              /* right unaffected */
+    assert_true(sp.diag.failsafe_active[CS_SIDE_L]);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_R]);
+    assert_true(sp.diag.diag_code[CS_SIDE_L] & FAILSAFE_DIAG_RAIL_DISP);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_R], 0);
+    /* 199 good control steps: still fallback; the 200th recovers */
+    run_samples(199 * 5);
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 1000);
+    run_samples(5);
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 0);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], 0);
+    /* one below the high rail is healthy, the high rail is not */
+    sp.counts[HAL_CH_VREL_R] = CS_CAL_RAIL_HIGH_COUNTS - 1U;
+    run_samples(5);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_R]);
+    sp.counts[HAL_CH_VREL_R] = CS_CAL_RAIL_HIGH_COUNTS;
+    run_samples(5);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_R]);
+    assert_true(sp.diag.diag_code[CS_SIDE_R] & FAILSAFE_DIAG_RAIL_VREL);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_L]);
+}
+
+static void test_stale_channel(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_OFF, 50000U);
+    run_samples(10);
+    /* four samples without a new acc_r conversion: tolerated */
+    sp.fresh_mask = (uint8_t)(HAL_ADC_ALL_FRESH & ~(1U << HAL_CH_ACC_R));
+    run_samples(4);
+    sp.fresh_mask = (uint8_t)HAL_ADC_ALL_FRESH;
+    run_samples(6);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_R]);
+    /* five in a row: stale, right side on the fallback */
+    sp.fresh_mask = (uint8_t)(HAL_ADC_ALL_FRESH & ~(1U << HAL_CH_ACC_R));
+    run_samples(5);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_R]);
+    assert_true(sp.diag.diag_code[CS_SIDE_R] & FAILSAFE_DIAG_STALE_ACC);
+    assert_int_equal(sp.current_ma[CS_SIDE_R], 1000);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_L]);
+    /* all channels lost: both sides */
+    sp.fresh_mask = 0U;
+    run_samples(10);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_L]);
+    assert_true(sp.diag.diag_code[CS_SIDE_L] & FAILSAFE_DIAG_STALE_DISP);
+}
+
+static void test_configuration(void **state)
+{
+    (void)state;
+    cs_config_t before = ecu.config;
+    cs_config_t bad = ecu.config;
+    bad.on_current_ma = 2001U;
+    assert_int_equal(ecu_configure(&ecu, &bad), CS_E_CURRENT);
+    assert_memory_equal(&ecu.config, &before, sizeof before);
+    assert_int_equal(ecu_configure(NULL, &bad), CS_E_NULL);
+    cs_config_t good = before;
+    good.mode = CS_MODE_ON;
+    good.on_current_ma = 1500U;
+    assert_int_equal(ecu_configure(&ecu, &good), CS_OK);
+    run_samples(5);
+    assert_int_equal(sp.current_ma[0], 1500);
+    assert_int_equal(sp.diag.mode, CS_MODE_ON);
+}
+
+/* Skyhook from ADC counts: a steady acceleration integrates (leaky, w_c = 2*pi*0.3)
+ * to v_abs = a / w_c; with v_rel of the same sign I = b_sky * v_abs / K_F. Bound: 1 %
+ * (filter and integrator settle to within 0.1 % after 10 s) + 2 mA. */
+static void test_chain_skyhook(void **state)
+{
+    (void)state;
+    const double wc = 2.0 * M_PI * 0.3;
+    configure_mode(CS_MODE_SA, 2000U);
+    set_physical(0.005, 0.1, 0.05 * 9.80665);
+    run_samples(10000);
+    double a = sensor_v_of_counts(sp.counts[HAL_CH_ACC_L]) * CS_CAL_ACC_UMPS2_PER_V * 1e-6;
+    double want_ma = 2000.0 * (a / wc) / 1200.0 * 1000.0;
+    assert_true(want_ma > 300.0);
+    for (int side = 0; side < 2; side++) {
+        assert_true(fabs(sp.current_ma[side] - want_ma) <= 0.01 * want_ma + 2.0);
+    }
+    /* relative velocity of the other sign: the damper cannot push, 0 A */
+    set_physical(0.005, -0.1, 0.05 * 9.80665);
+    run_samples(200);
+    assert_int_equal(sp.current_ma[0], 0);
+    assert_int_equal(sp.current_ma[1], 0);
+}
+
+/* Endstop from ADC counts: d = 18 mm moving outward, no cab motion: only Eq. 8.2. */
+static void test_chain_endstop(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_HSAC, 50000U);
+    set_physical(0.018, 0.1, 0.0);
+    run_samples(1000);
+    double d = sensor_v_of_counts(sp.counts[HAL_CH_LLV]) * CS_CAL_DISP_UM_PER_V * 1e-6;
+    double want_ma = 2000.0 * (8750.0 * d * d - 2.0);
+    assert_true(want_ma > 1500.0 && want_ma < 2000.0);
+    assert_true(fabs(sp.current_ma[0] - want_ma) <= 3.0);
+    assert_true(sp.diag.endstop_active[0]);
+    /* moving back toward ride height: the endstop lets go */
+    set_physical(0.018, -0.1, 0.0);
+    run_samples(100);
+    assert_int_equal(sp.current_ma[0], 0);
+    assert_false(sp.diag.endstop_active[0]);
+}
+
+static void test_null_safety(void **state)
+{
+    (void)state;
+    ecu_init(NULL, &port);
+    ecu_init(&ecu, NULL);
+    assert_false(ecu_sample_step(NULL));
+    ecu_control_step(NULL);
+    ecu_tick(NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_init_and_control_rate, setup),
+        cmocka_unit_test_setup(test_mode_on_is_constant, setup),
+        cmocka_unit_test_setup(test_rail_fault_one_side, setup),
+        cmocka_unit_test_setup(test_stale_channel, setup),
+        cmocka_unit_test_setup(test_configuration, setup),
+        cmocka_unit_test_setup(test_chain_skyhook, setup),
+        cmocka_unit_test_setup(test_chain_endstop, setup),
+        cmocka_unit_test_setup(test_null_safety, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,225 @@
+/* test_endstop.c — endstop.c against a double-precision reference of seed Eq. 8.2.
+ *
+ * Reference (written here): Zone 2 = |d| >= zone and d * v_rel > 0 (strictly);
+ *   I = I_sat * clip(8750 * d^2 - 2, 0, 1), d in metres, I_sat = min(i_sat, 2000) mA.
+ * Bound asserted: |I - I_ref| <= 0.5 mA (the firmware is exact up to its final rounding),
+ * i.e. within 1 mA.
+ * Also compares Eq. 8.2 (as the firmware computes it) with the seed's exponential Eq. 8.1
+ *   I = 2 (exp((d - 0.015)/0.005) + exp((-0.015 - d)/0.005) - 1) A, clipped to [0, 2] A,
+ * over Zone 2 up to saturation, and reports the largest difference.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <math.h>
+#include <cmocka.h>
+
+#include "cs_types.h"
+#include "endstop.h"
+
+#define TOL_MA (0.5 + 1e-9)
+
+static double ref_eq82_ma(int32_t zone_um, uint16_t i_sat_ma, int32_t d_um, int32_t vrel)
+{
+    double isat = (i_sat_ma > 2000U) ? 2000.0 : (double)i_sat_ma;
+    double d = (double)d_um * 1e-6;
+    double p;
+    int toward = ((double)d_um * (double)vrel) > 0.0;
+    if ((fabs((double)d_um) < (double)zone_um) || !toward) {
+        return 0.0;
+    }
+    p = 8750.0 * d * d - 2.0;
+    p = (p < 0.0) ? 0.0 : ((p > 1.0) ? 1.0 : p);
+    return isat * p;
+}
+
+static double ref_eq81_ma(double d_m)
+{
+    double i = 2.0 * (exp((d_m - 0.015) / 0.005) + exp((-0.015 - d_m) / 0.005) - 1.0);
+    i = (i < 0.0) ? 0.0 : ((i > 2.0) ? 2.0 : i);
+    return 1000.0 * i;
+}
+
+static void check(const endstop_cfg_t *cfg, int32_t d, int32_t v)
+{
+    double ref = ref_eq82_ma(cfg->zone_um, cfg->i_sat_ma, d, v);
+    uint16_t got = endstop_current_ma(cfg, d, v);
+    if (fabs((double)got - ref) > TOL_MA) {
+        print_error("zone=%d isat=%u d=%d v=%d: got %u ref %.6f\n", cfg->zone_um,
+                    cfg->i_sat_ma, d, v, got, ref);
+    }
+    assert_true(fabs((double)got - ref) <= TOL_MA);
+    assert_true(got <= CS_I_MAX_MA);
+}
+
+static void test_init_defaults(void **state)
+{
+    endstop_cfg_t cfg = { 0, 0U };
+    (void)state;
+    endstop_init(&cfg);
+    assert_int_equal(cfg.zone_um, 15000);
+    assert_int_equal(cfg.i_sat_ma, 2000);
+    endstop_init(NULL); /* ignored, must not crash */
+    assert_int_equal(endstop_current_ma(NULL, 19000, 1), 0);
+}
+
+/* Every d from -25 mm to +25 mm, three velocity signs, against the reference. */
+static void test_sweep_vs_reference(void **state)
+{
+    endstop_cfg_t cfg;
+    int32_t d;
+    (void)state;
+    endstop_init(&cfg);
+    for (d = -25000; d <= 25000; d++) {
+        check(&cfg, d, 1);
+        check(&cfg, d, -1);
+        check(&cfg, d, 0);
+        check(&cfg, d, INT32_MAX);
+        check(&cfg, d, INT32_MIN);
+    }
+}
+
+/* The zone edge: |d| = zone is Zone 2, |d| = zone - 1 is Zone 1. At the default 15 mm the
+ * polynomial is still negative (8750 * 0.015^2 - 2 = -0.03125), so both give 0; a 17 mm
+ * zone shows the gate itself (Eq. 8.2 is 0.52875 there, 1057.5 mA). */
+static void test_zone_boundary(void **state)
+{
+    endstop_cfg_t cfg;
+    (void)state;
+    endstop_init(&cfg);
+    assert_int_equal(endstop_current_ma(&cfg, 15000, 1), 0);
+    assert_int_equal(endstop_current_ma(&cfg, -15000, -1), 0);
+    assert_int_equal(endstop_current_ma(&cfg, 14999, 1), 0);
+    assert_int_equal(endstop_current_ma(&cfg, -14999, -1), 0);
+    check(&cfg, 15000, 1);
+    check(&cfg, -15000, -1);
+    /* first positive current: 8750 d^2 = 2 at d = 15.119 mm */
+    assert_int_equal(endstop_current_ma(&cfg, 15119, 1), 0);   /* ref 0.00 */
+    assert_true(endstop_current_ma(&cfg, 15120, 1) <= 1U);
+    cfg.zone_um = 17000;
+    assert_int_equal(endstop_current_ma(&cfg, 16999, 1), 0);
+    assert_int_equal(endstop_current_ma(&cfg, -16999, -1), 0);
+    assert_true(endstop_current_ma(&cfg, 17000, 1) >= 1057U);
+    assert_true(endstop_current_ma(&cfg, -17000, -1) >= 1057U);
+    check(&cfg, 17000, 1);
+    check(&cfg, -17000, -1);
+    check(&cfg, 16999, 1);
+    /* zone <= 0: always Zone 2 (the polynomial is 0 near d = 0 anyway) */
+    cfg.zone_um = 0;
+    check(&cfg, 0, 1);
+    check(&cfg, 16000, 1);
+    cfg.zone_um = INT32_MIN;
+    check(&cfg, INT32_MIN, -1);
+    /* zone beyond every |d|: never on */
+    cfg.zone_um = INT32_MAX;
+    assert_int_equal(endstop_current_ma(&cfg, INT32_MAX - 1, 1), 0);
+    assert_int_equal(endstop_current_ma(&cfg, INT32_MIN, -1), 2000); /* |INT32_MIN| > MAX */
+}
+
+/* Direction gate: only d * v_rel > 0 strictly. */
+static void test_direction_gate(void **state)
+{
+    endstop_cfg_t cfg;
+    (void)state;
+    endstop_init(&cfg);
+    assert_true(endstop_current_ma(&cfg, 17000, 1) > 1000U);     /* extension, toward + stop */
+    assert_true(endstop_current_ma(&cfg, -17000, -1) > 1000U);   /* compression, toward - */
+    assert_int_equal(endstop_current_ma(&cfg, 17000, -1), 0);    /* moving away */
+    assert_int_equal(endstop_current_ma(&cfg, -17000, 1), 0);    /* moving away */
+    assert_int_equal(endstop_current_ma(&cfg, 17000, 0), 0);     /* at rest */
+    assert_int_equal(endstop_current_ma(&cfg, -17000, 0), 0);
+    assert_int_equal(endstop_current_ma(&cfg, 30000, INT32_MIN), 0);
+    assert_int_equal(endstop_current_ma(&cfg, -30000, INT32_MIN), 2000);
+    /* symmetric in d */
+    assert_int_equal(endstop_current_ma(&cfg, 16500, 5), endstop_current_ma(&cfg, -16500, -5));
+}
+
+/* Saturation: the polynomial reaches 1 at d = sqrt(3/8750) = 18.5164 mm. */
+static void test_saturation(void **state)
+{
+    endstop_cfg_t cfg;
+    int32_t d;
+    (void)state;
+    endstop_init(&cfg);
+    for (d = 18517; d <= 60000; d++) {
+        assert_int_equal(endstop_current_ma(&cfg, d, 1), 2000);
+        assert_int_equal(endstop_current_ma(&cfg, -d, -1), 2000);
+    }
+    assert_true(endstop_current_ma(&cfg, 18500, 1) < 2000U);
+    check(&cfg, 18516, 1);
+    check(&cfg, 18500, 1);
+    /* I_sat below the driver limit scales the curve; above it is capped at 2000 */
+    cfg.i_sat_ma = 1000U;
+    assert_int_equal(endstop_current_ma(&cfg, 19000, 1), 1000);
+    check(&cfg, 17000, 1);
+    check(&cfg, 18000, 1);
+    cfg.i_sat_ma = 65535U;
+    assert_int_equal(endstop_current_ma(&cfg, 19000, 1), 2000);
+    check(&cfg, 17500, 1);
+    cfg.i_sat_ma = 0U;
+    assert_int_equal(endstop_current_ma(&cfg, 19000, 1), 0);
+}
+
+static void test_integer_extremes(void **state)
+{
+    static const int32_t ds[] = { INT32_MIN, INT32_MIN + 1, -65535, -20000, -19999, 0,
+                                  19999, 20000, 65535, INT32_MAX - 1, INT32_MAX };
+    static const int32_t vs[] = { INT32_MIN, -1, 0, 1, INT32_MAX };
+    endstop_cfg_t cfg;
+    size_t i;
+    size_t j;
+    (void)state;
+    endstop_init(&cfg);
+    for (i = 0U; i < (sizeof ds / sizeof ds[0]); i++) {
+        for (j = 0U; j < (sizeof vs / sizeof vs[0]); j++) {
+            check(&cfg, ds[i], vs[j]);
+        }
+    }
+    assert_int_equal(endstop_current_ma(&cfg, INT32_MIN, INT32_MIN), 2000);
+    assert_int_equal(endstop_current_ma(&cfg, INT32_MAX, INT32_MAX), 2000);
+    assert_int_equal(endstop_current_ma(&cfg, INT32_MAX, INT32_MIN), 0);
+}
+
+/* Eq. 8.2 approximates Eq. 8.1 (seed: "yields a similar response", Figure 8.3). Over
+ * Zone 2 from 15 mm to the saturation of both curves (18.52 mm), in 1 um steps. */
+static void test_eq82_approximates_eq81(void **state)
+{
+    endstop_cfg_t cfg;
+    int32_t d;
+    double max_diff = 0.0;
+    int32_t at = 0;
+    (void)state;
+    endstop_init(&cfg);
+    for (d = 15000; d <= 18600; d++) {
+        double e81 = ref_eq81_ma((double)d * 1e-6);
+        double diff = fabs((double)endstop_current_ma(&cfg, d, 1) - e81);
+        double diff_neg = fabs((double)endstop_current_ma(&cfg, -d, -1) - ref_eq81_ma((double)-d * 1e-6));
+        if (diff > max_diff) {
+            max_diff = diff;
+            at = d;
+        }
+        if (diff_neg > max_diff) {
+            max_diff = diff_neg;
+            at = -d;
+        }
+    }
+    printf("Eq. 8.2 vs Eq. 8.1 over Zone 2 up to saturation: max |diff| %.1f mA at d = %d um\n",
+           max_diff, at);
+    assert_true(max_diff < 500.0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_defaults),
+        cmocka_unit_test(test_sweep_vs_reference),
+        cmocka_unit_test(test_zone_boundary),
+        cmocka_unit_test(test_direction_gate),
+        cmocka_unit_test(test_saturation),
+        cmocka_unit_test(test_integer_extremes),
+        cmocka_unit_test(test_eq82_approximates_eq81),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

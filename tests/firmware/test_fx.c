@@ -1,0 +1,213 @@
+/* test_fx.c — fx.c against exact references: 128-bit integer arithmetic for the
+ * rounding helpers, double precision for the table interpolation. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include "fx.h"
+
+typedef __int128 i128;
+
+/* Reference: n / d rounded half away from zero, exact in 128 bits. */
+static i128 ref_div_round(i128 n, i128 d)
+{
+    i128 an = (n < 0) ? -n : n;
+    i128 ad = (d < 0) ? -d : d;
+    i128 q = (2 * an + ad) / (2 * ad);
+    return ((n < 0) != (d < 0)) ? -q : q;
+}
+
+static i128 ref_sat(i128 x, i128 lo, i128 hi)
+{
+    return (x < lo) ? lo : ((x > hi) ? hi : x);
+}
+
+/* Deterministic test inputs: a 64-bit LCG (Knuth MMIX constants). */
+static uint64_t lcg_state = 0x2545F4914F6CDD1DULL;
+static uint64_t lcg_next(void)
+{
+    lcg_state = lcg_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return lcg_state;
+}
+
+static const int64_t edge_s64[] = {
+    0, 1, -1, 2, -2, 3, -3, 7, -7, 8, -8, INT32_MAX, INT32_MIN, (int64_t)INT32_MAX + 1,
+    (int64_t)INT32_MIN - 1, INT64_MAX, INT64_MIN, INT64_MAX - 1, INT64_MIN + 1,
+    1LL << 40, -(1LL << 40), (1LL << 62), -(1LL << 62)
+};
+#define N_EDGE (sizeof edge_s64 / sizeof edge_s64[0])
+
+static void test_sat_and_clamp(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < N_EDGE; i++) {
+        int64_t x = edge_s64[i];
+        assert_true((i128)fx_sat_s32(x) == ref_sat(x, INT32_MIN, INT32_MAX));
+        assert_true((i128)fx_clamp_s64(x, -5, 9) == ref_sat(x, -5, 9));
+    }
+    assert_int_equal(fx_clamp_s32(5, 9, -5), 9);          /* lo > hi: lo */
+    assert_int_equal(fx_clamp_s32(-100, -5, 9), -5);
+    assert_int_equal(fx_clamp_s32(100, -5, 9), 9);
+}
+
+static void test_add_sub_abs(void **state)
+{
+    (void)state;
+    const int32_t v[] = { 0, 1, -1, 1000, -1000, INT32_MAX, INT32_MIN, INT32_MAX - 1,
+                          INT32_MIN + 1 };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+            i128 a = v[i];
+            i128 b = v[j];
+            assert_true((i128)fx_add_s32(v[i], v[j]) == ref_sat(a + b, INT32_MIN, INT32_MAX));
+            assert_true((i128)fx_sub_s32(v[i], v[j]) == ref_sat(a - b, INT32_MIN, INT32_MAX));
+        }
+        i128 mag = (v[i] < 0) ? -(i128)v[i] : (i128)v[i];
+        assert_true((i128)fx_abs_u32(v[i]) == mag);
+        assert_true((i128)fx_abs_s32(v[i]) == ref_sat(mag, 0, INT32_MAX));
+    }
+    for (size_t i = 0; i < N_EDGE; i++) {
+        for (size_t j = 0; j < N_EDGE; j++) {
+            i128 sum = (i128)edge_s64[i] + edge_s64[j];
+            assert_true((i128)fx_add_s64(edge_s64[i], edge_s64[j]) == ref_sat(sum, INT64_MIN, INT64_MAX));
+        }
+    }
+    assert_true(fx_abs_u64(INT64_MIN) == (uint64_t)1 << 63);
+    assert_true(fx_abs_u64(-5) == 5U);
+}
+
+static void test_rshift_round(void **state)
+{
+    (void)state;
+    for (uint32_t s = 0; s <= 64; s++) {
+        uint32_t es = (s > 62U) ? 62U : s;
+        for (size_t i = 0; i < N_EDGE; i++) {
+            int64_t x = edge_s64[i];
+            i128 ref = (es == 0U) ? (i128)x : ref_div_round(x, (i128)1 << es);
+            assert_true((i128)fx_rshift_round_s64(x, s) == ref);
+        }
+        for (int k = 0; k < 2000; k++) {
+            int64_t x = (int64_t)lcg_next();
+            i128 ref = (es == 0U) ? (i128)x : ref_div_round(x, (i128)1 << es);
+            assert_true((i128)fx_rshift_round_s64(x, s) == ref);
+            uint64_t ux = lcg_next();
+            uint32_t us = (s > 63U) ? 63U : s;
+            i128 uref = (us == 0U) ? (i128)ux
+                : (((i128)ux + ((i128)1 << (us - 1U))) >> us);
+            assert_true((i128)fx_rshift_round_u64(ux, s) == uref);
+        }
+    }
+    /* half rounds away from zero, symmetrically */
+    assert_int_equal(fx_rshift_round_s64(3, 1), 2);
+    assert_int_equal(fx_rshift_round_s64(-3, 1), -2);
+    assert_int_equal(fx_rshift_round_s64(-5, 2), -1);
+}
+
+static void test_div_round(void **state)
+{
+    (void)state;
+    for (size_t i = 0; i < N_EDGE; i++) {
+        for (size_t j = 0; j < N_EDGE; j++) {
+            int64_t n = edge_s64[i];
+            int64_t d = edge_s64[j];
+            i128 ref;
+            if (d == 0) {
+                ref = (n > 0) ? INT64_MAX : ((n < 0) ? INT64_MIN : 0);
+            } else {
+                ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
+            }
+            assert_true((i128)fx_div_round_s64(n, d) == ref);
+        }
+    }
+    for (int k = 0; k < 20000; k++) {
+        int64_t n = (int64_t)lcg_next() >> (lcg_next() % 63U);
+        int64_t d = (int64_t)lcg_next() >> (lcg_next() % 63U);
+        if (d != 0) {
+            i128 ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
+            assert_true((i128)fx_div_round_s64(n, d) == ref);
+            uint64_t un = (uint64_t)n;
+            uint64_t ud = (uint64_t)d;
+            assert_true((i128)fx_div_round_u64(un, ud) == ((2 * (i128)un + ud) / (2 * (i128)ud)));
+        }
+    }
+    assert_true(fx_div_round_u64(5U, 0U) == UINT64_MAX);
+    assert_true(fx_div_round_u64(0U, 0U) == 0U);
+    assert_true(fx_div_round_u64(UINT64_MAX, 2U) == ((uint64_t)1 << 63));
+}
+
+static void test_mul_shift(void **state)
+{
+    (void)state;
+    const int32_t v[] = { 0, 1, -1, 3, -3, 46341, -46341, INT32_MAX, INT32_MIN, 1 << 15 };
+    for (size_t i = 0; i < sizeof v / sizeof v[0]; i++) {
+        for (size_t j = 0; j < sizeof v / sizeof v[0]; j++) {
+            for (uint32_t s = 0; s < 40; s += 3) {
+                i128 p = (i128)v[i] * v[j];
+                i128 ref = (s == 0U) ? p : ref_div_round(p, (i128)1 << s);
+                assert_true((i128)fx_mul_shift_s32(v[i], v[j], s) == ref_sat(ref, INT32_MIN, INT32_MAX));
+            }
+        }
+    }
+    assert_true(fx_mul_sat_u64(UINT64_MAX, 2U) == UINT64_MAX);
+    assert_true(fx_mul_sat_u64(0U, UINT64_MAX) == 0U);
+    assert_true(fx_mul_sat_u64(1ULL << 31, 1ULL << 32) == 1ULL << 63);
+    assert_true(fx_mul_sat_u64(1ULL << 32, 1ULL << 32) == UINT64_MAX);
+}
+
+static void test_min_max(void **state)
+{
+    (void)state;
+    assert_int_equal(fx_min_s32(INT32_MIN, INT32_MAX), INT32_MIN);
+    assert_int_equal(fx_max_s32(INT32_MIN, INT32_MAX), INT32_MAX);
+    assert_int_equal(fx_max_u16(7U, 65535U), 65535U);
+    assert_int_equal(fx_max_u16(7U, 3U), 7U);
+}
+
+static void test_interp(void **state)
+{
+    (void)state;
+    const int32_t x_bp[] = { -13000, -6500, -1300, 1300, 6500, 13000 };
+    const double y[] = { 20.0, 5.0, 1.0, 1.0, 5.0, 20.0 };
+    int32_t y_q16[6];
+    for (int i = 0; i < 6; i++) {
+        y_q16[i] = (int32_t)lround(y[i] * 65536.0);
+    }
+    for (int32_t x = -20000; x <= 20000; x += 37) {
+        double ref;
+        if (x <= x_bp[0]) {
+            ref = y[0];
+        } else if (x >= x_bp[5]) {
+            ref = y[5];
+        } else {
+            int i = 1;
+            while (x >= x_bp[i] && i < 5) {
+                i++;
+            }
+            double t = (double)(x - x_bp[i - 1]) / (double)(x_bp[i] - x_bp[i - 1]);
+            ref = y[i - 1] + t * (y[i] - y[i - 1]);
+        }
+        /* exact Q16 breakpoints: the result is within half an LSB (+ rounding) */
+        assert_true(fabs(fx_interp_q16(x_bp, y_q16, 6U, x) / 65536.0 - ref) <= 0.5 / 65536.0 + 1e-12);
+    }
+    assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MIN), y_q16[0]);
+    assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MAX), y_q16[5]);
+    assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, -6500), y_q16[1]);
+    assert_int_equal(fx_interp_q16(x_bp, y_q16, 1U, 123), y_q16[0]);
+    assert_int_equal(fx_interp_q16(x_bp, y_q16, 0U, 123), 0);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sat_and_clamp),
+        cmocka_unit_test(test_add_sub_abs),
+        cmocka_unit_test(test_rshift_round),
+        cmocka_unit_test(test_div_round),
+        cmocka_unit_test(test_mul_shift),
+        cmocka_unit_test(test_min_max),
+        cmocka_unit_test(test_interp),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,61 @@
+#!/bin/sh
+# cabsusp-ctl's command-line contract: bad options and malformed rows exit 2 with a
+# message naming the option or "line N:", and the rows before a bad one stay printed.
+set -u
+ctl=$1
+fails=0
+expect() {  # expect NAME WANT_STATUS WANT_STDERR_PATTERN WANT_STDOUT_ROWS -- ARGS (stdin from $input)
+  name=$1 want=$2 pattern=$3 rows=$4
+  shift 5
+  printf '%b' "$input" | "$ctl" "$@" >out.$$ 2>err.$$
+  got=$?
+  n=$(($(wc -l <out.$$) - 1))
+  if [ "$pattern" = "(none)" ]; then
+    [ ! -s err.$$ ]; stderr_ok=$?
+  else
+    grep -q -- "$pattern" err.$$; stderr_ok=$?
+  fi
+  if [ "$got" -ne "$want" ] || [ "$stderr_ok" -ne 0 ] || [ "$n" -ne "$rows" ]; then
+    echo "FAIL $name: status $got (want $want), stdout rows $n (want $rows), stderr: $(cat err.$$)"
+    fails=$((fails + 1))
+  else
+    echo "ok   $name"
+  fi
+}
+H="d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps\n"
+A="llv,rlv,vrel_l,vrel_r,acc_l,acc_r\n"
+input="$H""1,2,3,4,5,6\n"
+expect good 0 '(none)' 1 -- --mode sa
+expect unknown-option 2 'unknown option' -1 -- --frobnicate 1
+expect bad-mode 2 '--mode: expected off, on, sa, nj or hsac' -1 -- --mode skyhook
+expect bsky-low 2 '--bsky: expected an integer in \[1000, 1000000\]' -1 -- --bsky 999
+expect bsky-text 2 '--bsky' -1 -- --bsky 5e4
+expect vo-zero 2 '--vo' -1 -- --vo 0
+expect on-ma-high 2 '--on-ma' -1 -- --on-ma 2001
+expect missing-value 2 'missing value' -1 -- --mode
+expect bad-input-kind 2 '--input' -1 -- --input volts
+input="1,2,3,4,5,6\n"
+expect no-header 2 'line 1: expected header' 0 --
+input=""
+expect empty 2 'line 1: empty input' 0 --
+input="$H""1,2,3,4,5,6\n1,2,3,4,5\n7,8,9,10,11,12\n"
+expect short-row 2 'line 3: field 6: wrong number of fields' 1 --
+input="$H""1,2,3,4,5,6\n1,2,3,4,5,6,7\n"
+expect long-row 2 'line 3: field 7: wrong number of fields' 1 --
+input="$H""1,2,3,4,5,6\n1,2,x,4,5,6\n"
+expect not-integer 2 'line 3: field 3: not an integer' 1 --
+input="$H""1,2,3,4,5,6\n1,2,,4,5,6\n"
+expect empty-field 2 'line 3: field 3: not an integer' 1 --
+input="$H""1,2,3,4,5,6\n1,2,3,4,5,2147483648\n"
+expect int32-overflow 2 'line 3: field 6: out of range' 1 --
+input="$H""1,2,3,4,5,6\r\n\n"
+expect crlf-and-blank 0 '(none)' 1 --
+input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,65536\n"
+expect adc-range 2 'line 3: field 6: out of range' 0 -- --input adc
+input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n-1,0,0,0,0,0\n"
+expect adc-negative-after-a-step 2 'line 7: field 1: out of range' 1 -- --input adc
+input="$H""$(printf '%0300d' 1),2,3,4,5,6\n"
+expect line-too-long 2 'line 2: longer than' 0 --
+rm -f out.$$ err.$$
+echo "$fails failed"
+[ "$fails" -eq 0 ]
