@@ -21,6 +21,7 @@
 #define CS_CAL_BOX_OFFSET_MV          2500
 
 /* Sensor output swing, volts (sensors are bipolar +-10 V). */
+/* MISRA Ref 2.5.1 [design constant] */
 #define CS_CAL_SENSOR_LIMIT_MV        10000
 
 /* Per-volt sensitivities of the sensor output, in the firmware's units. */
@@ -34,6 +35,7 @@
 #define CS_CAL_RAIL_HIGH_COUNTS       (CS_CAL_ADC_MAX_COUNTS - CS_CAL_RAIL_MARGIN_COUNTS)
 
 /* Accelerometer AC coupling (modelled by the plant; the firmware cannot undo it). */
+/* MISRA Ref 2.5.1 [design constant] */
 #define CS_CAL_ACC_HIGHPASS_MHZ       500       /* 0.5 Hz lower limit */
 
 #endif /* CS_SENSOR_CAL_H */

@@ -14,6 +14,7 @@ void cfg_defaults(cs_config_t *cfg)
     }
 }
 
+/* MISRA Ref 8.7.1 [public API] */
 cs_status_t cfg_validate(const cs_config_t *cfg)
 {
     cs_status_t st = CS_OK;

@@ -59,6 +59,7 @@ void ecu_init(ecu_t *ecu, const hal_port_t *port)
     }
 }
 
+/* MISRA Ref 8.7.1 [public API] */
 bool ecu_sample_step(ecu_t *ecu)
 {
     bool control_due = false;
@@ -86,6 +87,7 @@ bool ecu_sample_step(ecu_t *ecu)
     return control_due;
 }
 
+/* MISRA Ref 8.7.1 [public API] */
 void ecu_control_step(ecu_t *ecu)
 {
     if ((ecu != NULL) && (ecu->port != NULL)) {

@@ -4,6 +4,7 @@
 
 static uint8_t scripted_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 {
+    /* MISRA Ref 11.5.1 [HAL context pointer] */
     const hal_scripted_t *sp = (const hal_scripted_t *)ctx;
     uint32_t ch;
     for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
@@ -16,6 +17,7 @@ static uint8_t scripted_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 
 static void scripted_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
 {
+    /* MISRA Ref 11.5.1 [HAL context pointer] */
     hal_scripted_t *sp = (hal_scripted_t *)ctx;
     if (side < 2U) {
         sp->current_ma[side] = current_ma;
@@ -25,12 +27,14 @@ static void scripted_driver_write_ma(void *ctx, uint32_t side, uint16_t current_
 
 static uint32_t scripted_tick_ms(void *ctx)
 {
+    /* MISRA Ref 11.5.1 [HAL context pointer] */
     const hal_scripted_t *sp = (const hal_scripted_t *)ctx;
     return sp->tick_ms;
 }
 
 static void scripted_diag_publish(void *ctx, const hal_diag_t *diag)
 {
+    /* MISRA Ref 11.5.1 [HAL context pointer] */
     hal_scripted_t *sp = (hal_scripted_t *)ctx;
     sp->diag = *diag;
     sp->diag_count++;

@@ -1,13 +1,10 @@
 # cabsusp-ctl: the golden-vector runner, for the host and for the Cortex-M4 (qemu).
 set(CTL_SOURCES cabsusp_ctl.c csv_row.c)
 if(CMAKE_CROSSCOMPILING)
-  if(COMMAND cabsusp_add_qemu_executable)
-    cabsusp_add_qemu_executable(cabsusp-ctl SOURCES ${CTL_SOURCES})
-    target_link_libraries(cabsusp-ctl PRIVATE cabsusp_fw cabsusp_hal_scripted)
-    target_compile_options(cabsusp-ctl PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
-  endif()
+  # cabsusp_add_qemu_executable comes from cmake/CabsuspQemu.cmake (via hal/target).
+  cabsusp_add_qemu_executable(cabsusp-ctl SOURCES ${CTL_SOURCES})
 else()
   add_executable(cabsusp-ctl ${CTL_SOURCES})
-  target_link_libraries(cabsusp-ctl PRIVATE cabsusp_fw cabsusp_hal_scripted)
-  target_compile_options(cabsusp-ctl PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 endif()
+target_link_libraries(cabsusp-ctl PRIVATE cabsusp_fw cabsusp_hal_scripted)
+target_compile_options(cabsusp-ctl PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})

@@ -1,0 +1,14 @@
+/* cm4_startup.h — entry points of the Cortex-M4 reference image: the handlers the vector
+ * table (startup_cm4.c) names, and main(). */
+#ifndef CM4_STARTUP_H
+#define CM4_STARTUP_H
+
+/* Reset: copy .data from flash, zero .bss (tables made by cabsusp_m4.ld), call main(). */
+void cm4_reset_handler(void);
+
+/* 1 kHz tick (main.c). */
+void SysTick_Handler(void);
+
+int main(void);
+
+#endif /* CM4_STARTUP_H */

@@ -1,0 +1,71 @@
+# tests/gates — checks on the Cortex-M4 build and on the sources (host build, ctest).
+#
+#   gate_no_float     the Cortex-M4 image and libcabsusp_fw.a use no soft-float helper;
+#                     firmware/ and hal/ have no float/double token (tests/gates/no_float.py)
+#   gate_misra        cppcheck + MISRA C:2012 addon over firmware/ and hal/, zero findings
+#                     outside the register firmware/MISRA.md (tests/gates/misra_gate.py)
+#   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
+#   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
+#   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
+#
+# The Cortex-M4 tree is built separately (its own toolchain); these tests read it from
+# CABSUSP_M4_BUILD_DIR and fail, not skip, if it is not there.
+set(CABSUSP_M4_BUILD_DIR ${CMAKE_SOURCE_DIR}/build/m4 CACHE PATH
+    "Cortex-M4 build tree (cmake/arm-none-eabi.cmake) that the gates inspect")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(CABSUSP_ARM_NM arm-none-eabi-nm REQUIRED)
+find_program(CABSUSP_CPPCHECK cppcheck REQUIRED)
+find_program(CABSUSP_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
+
+set(CABSUSP_QEMU_M4_RUN ${CMAKE_SOURCE_DIR}/tools/qemu-m4-run)
+set(_gates ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME gate_no_float
+  COMMAND Python3::Interpreter ${_gates}/no_float.py
+    --nm ${CABSUSP_ARM_NM}
+    --elf ${CABSUSP_M4_BUILD_DIR}/hal/target/cabsusp-target.elf
+    --lib ${CABSUSP_M4_BUILD_DIR}/firmware/libcabsusp_fw.a
+    --src ${CMAKE_SOURCE_DIR}/firmware
+    --src ${CMAKE_SOURCE_DIR}/hal)
+
+add_test(NAME gate_misra
+  COMMAND Python3::Interpreter ${_gates}/misra_gate.py
+    --root ${CMAKE_SOURCE_DIR}
+    --work ${CMAKE_CURRENT_BINARY_DIR}/cppcheck
+    --cppcheck ${CABSUSP_CPPCHECK})
+
+add_test(NAME gate_qemu_runner
+  COMMAND sh ${_gates}/qemu_runner_test.sh ${CABSUSP_QEMU_M4_RUN}
+    ${CABSUSP_M4_BUILD_DIR}/hal/target/qemu-hello.elf)
+
+add_test(NAME gate_target_smoke
+  COMMAND sh ${_gates}/target_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM} ${CABSUSP_ARM_NM}
+    ${CABSUSP_M4_BUILD_DIR}/hal/target/cabsusp-target-mps2.elf)
+
+set_tests_properties(gate_no_float gate_misra gate_qemu_runner gate_target_smoke
+  PROPERTIES LABELS gates)
+
+# cabsusp_add_ctl_bitexact_test(<name> INPUT <csv> [ARGS <arg>...])
+#   Registers ctl_bitexact_<name>: host cabsusp-ctl and the Cortex-M4 cabsusp-ctl.elf
+#   (${CABSUSP_M4_BUILD_DIR}/tools/ctl/cabsusp-ctl.elf under tools/qemu-m4-run) on the same
+#   input and arguments; stdout must be byte-identical, stderr and exit status equal.
+function(cabsusp_add_ctl_bitexact_test name)
+  cmake_parse_arguments(B "" "INPUT" "ARGS" ${ARGN})
+  if(NOT B_INPUT)
+    message(FATAL_ERROR "cabsusp_add_ctl_bitexact_test(${name}): INPUT <csv> is required")
+  endif()
+  add_test(NAME ctl_bitexact_${name}
+    COMMAND sh ${_gates}/ctl_host_vs_m4.sh
+      $<TARGET_FILE:cabsusp-ctl>
+      ${CABSUSP_M4_BUILD_DIR}/tools/ctl/cabsusp-ctl.elf
+      ${CABSUSP_QEMU_M4_RUN}
+      ${B_INPUT}
+      ${CMAKE_CURRENT_BINARY_DIR}/ctl_bitexact/${name}
+      ${B_ARGS})
+  set_tests_properties(ctl_bitexact_${name} PROPERTIES LABELS "gates;qemu")
+endfunction()
+
+# The cases: the golden vectors of tools/ctl, both input kinds, every mode.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ctl_cases.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/ctl_cases.cmake)
+endif()
