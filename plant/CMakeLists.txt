@@ -1,0 +1,50 @@
+# plant/ — the cab and its suspension (C++17, Eigen, SUNDIALS CVODE, toml++). Knows nothing
+# of CAN. Library cabsusp_plant (used by the tests and the HIL node) and program cabsusp-plant.
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+
+# SUNDIALS 6.x (Debian 12: 6.4.1). Its CMake package if it is there, else the libraries.
+find_package(SUNDIALS 6 QUIET)
+if(SUNDIALS_FOUND AND TARGET SUNDIALS::cvode_shared)
+  set(CABSUSP_SUNDIALS_LIBS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+else()
+  find_path(CABSUSP_CVODE_INCLUDE_DIR cvode/cvode.h REQUIRED)
+  set(CABSUSP_SUNDIALS_LIBS)
+  foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
+    find_library(CABSUSP_LIB_${lib} ${lib} REQUIRED)
+    list(APPEND CABSUSP_SUNDIALS_LIBS ${CABSUSP_LIB_${lib}})
+  endforeach()
+endif()
+
+set(CABSUSP_PLANT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+add_library(cabsusp_plant STATIC
+  src/cvode_solver.cpp
+  src/model.cpp
+  src/modal.cpp
+  src/params.cpp
+  src/scenario.cpp
+  src/sensor_chain.cpp
+  src/simulation.cpp
+  src/toml_reader.cpp)
+add_library(cabsusp::plant ALIAS cabsusp_plant)
+target_compile_features(cabsusp_plant PUBLIC cxx_std_17)
+target_include_directories(cabsusp_plant
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+          ${CMAKE_CURRENT_SOURCE_DIR}/../firmware/include)   # cs_sensor_cal.h, the one source
+if(CABSUSP_CVODE_INCLUDE_DIR)
+  target_include_directories(cabsusp_plant SYSTEM PUBLIC ${CABSUSP_CVODE_INCLUDE_DIR})
+endif()
+target_link_libraries(cabsusp_plant
+  PUBLIC Eigen3::Eigen ${CABSUSP_SUNDIALS_LIBS}
+  PRIVATE tomlplusplus::tomlplusplus)
+target_compile_definitions(cabsusp_plant PRIVATE
+  CABSUSP_PLANT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_options(cabsusp_plant PRIVATE ${CABSUSP_PLANT_WARNINGS})
+
+add_executable(cabsusp-plant app/cabsusp_plant.cpp)
+target_link_libraries(cabsusp-plant PRIVATE cabsusp_plant)
+target_compile_options(cabsusp-plant PRIVATE ${CABSUSP_PLANT_WARNINGS})

@@ -1,0 +1,218 @@
+// cabsusp-plant — the plant, open loop: modal analysis and scenario runs.
+// Exit status: 0 ok, 1 the run failed, 2 bad usage or bad input (message names FILE:KEY or
+// the option).
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/modal.hpp"
+#include "cabsusp/plant/params.hpp"
+#include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/simulation.hpp"
+
+namespace cp = cabsusp::plant;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+const char* kUsage =
+    "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
+    "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
+    "                         [--current-a X] --out TRACE.csv [--rtol X]\n"
+    "       cabsusp-plant --help\n"
+    "\n"
+    "modes  the modes of the plant linearised about static equilibrium (stock dampers by\n"
+    "       default; MR linearised at v = 0 and the given current), one line per mode:\n"
+    "       mode=<name> f_hz=<|lambda|/2pi> zeta=<-Re lambda/|lambda|>\n"
+    "run    simulate a scenario from static equilibrium; write a 1 kHz trace (CSV) with\n"
+    "       t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,\n"
+    "       adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r and extra columns;\n"
+    "       print the bump-stop impact count, peak bump-stop force and run time.\n"
+    "\n"
+    "NAME is a file in the plant data directory: params/NAME.toml, scenarios/NAME.toml\n"
+    "(parameter sets: table-3.2 (default), nominal, lab-3.5hz). --current-a is the constant\n"
+    "MR current, 0..i_max A (default 0 A), only with --damper mr. --rtol: CVODE relative\n"
+    "tolerance (default 1e-8).\n"
+    "Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n";
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Args {
+  std::string command;
+  std::map<std::string, std::string> opt;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  if (argc < 2) throw Usage("missing command (modes or run)");
+  a.command = argv[1];
+  if (a.command == "--help" || a.command == "-h") return a;
+  if (a.command != "modes" && a.command != "run") throw Usage("unknown command '" + a.command + "'");
+  const std::vector<std::string> allowed =
+      a.command == "modes" ? std::vector<std::string>{"--params", "--damper", "--current-a"}
+                           : std::vector<std::string>{"--params", "--scenario", "--damper",
+                                                      "--current-a", "--out", "--rtol"};
+  for (int i = 2; i < argc; ++i) {
+    const std::string o = argv[i];
+    if (o == "--help" || o == "-h") {
+      a.command = "--help";
+      return a;
+    }
+    bool ok = false;
+    for (const auto& al : allowed) ok = ok || al == o;
+    if (!ok) throw Usage("unknown option '" + o + "' for " + a.command);
+    if (i + 1 >= argc) throw Usage("option " + o + " needs a value");
+    if (a.opt.count(o)) throw Usage("option " + o + " given twice");
+    a.opt[o] = argv[++i];
+  }
+  return a;
+}
+
+double number_option(const Args& a, const std::string& name, double lo, double hi, double dflt) {
+  auto it = a.opt.find(name);
+  if (it == a.opt.end()) return dflt;
+  const char* s = it->second.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !std::isfinite(v)) {
+    throw Usage("option " + name + ": not a number: '" + it->second + "'");
+  }
+  if (v < lo || v > hi) {
+    throw Usage("option " + name + ": " + it->second + " is outside [" + std::to_string(lo) +
+                ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
+struct Setup {
+  cp::Params params;
+  cp::DamperKind damper = cp::DamperKind::stock;
+  double current_a = 0.0;
+};
+
+Setup common_setup(const Args& a) {
+  Setup s;
+  const std::string pname = a.opt.count("--params") ? a.opt.at("--params") : "table-3.2";
+  s.params = cp::load_params(cp::resolve_data_file(pname, "params"));
+  const std::string d = a.opt.count("--damper") ? a.opt.at("--damper") : "stock";
+  if (d == "mr") {
+    s.damper = cp::DamperKind::mr;
+  } else if (d != "stock") {
+    throw Usage("option --damper: must be stock or mr, got '" + d + "'");
+  }
+  if (a.opt.count("--current-a") && s.damper != cp::DamperKind::mr) {
+    throw Usage("option --current-a: only with --damper mr");
+  }
+  s.current_a = number_option(a, "--current-a", 0.0, s.params.mr.i_max_a, 0.0);
+  return s;
+}
+
+int cmd_modes(const Args& a) {
+  const Setup s = common_setup(a);
+  const cp::Model model(s.params, s.damper, /*leveling=*/true);
+  for (const cp::Mode& m : cp::modes(model, {s.current_a, s.current_a})) {
+    std::printf("mode=%s f_hz=%.6g zeta=%.6g\n", m.name.c_str(), m.f_hz, m.zeta);
+  }
+  return 0;
+}
+
+int cmd_run(const Args& a) {
+  const Setup s = common_setup(a);
+  if (!a.opt.count("--scenario")) throw Usage("run: --scenario is required");
+  if (!a.opt.count("--out")) throw Usage("run: --out is required");
+  const cp::Scenario sc = cp::load_scenario(cp::resolve_data_file(a.opt.at("--scenario"), "scenarios"));
+  cp::SimulationOptions so;
+  so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
+
+  const std::string out_path = a.opt.at("--out");
+  std::FILE* out = std::fopen(out_path.c_str(), "w");
+  if (!out) throw Usage("option --out: cannot write '" + out_path + "': " + std::strerror(errno));
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> out_guard(out, &std::fclose);
+  static char buffer[1 << 16];
+  std::setvbuf(out, buffer, _IOFBF, sizeof buffer);
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
+  std::fputs(
+      "t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,"
+      "adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r,"
+      "u_L_mps,u_R_mps,zdot_mps,rollrate_radps,pitchrate_radps,f_bump_L_N,f_bump_R_N,"
+      "f_damper_L_N,f_damper_R_N,dP_N\n",
+      out);
+  const long n = std::lround(sc.duration_s / so.sample_s);
+  int status = 0;
+  for (long k = 0;; ++k) {
+    const cp::PlantSample& p = sim.sample();
+    const cp::ModelOutputs& o = p.phys;
+    const auto& c = p.adc.counts;
+    std::fprintf(out,
+                 "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%u,%u,%u,%u,"
+                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
+                 p.t_s, o.d_m[0], o.d_m[1], o.vrel_mps[0], o.vrel_mps[1], o.acc_mps2[0],
+                 o.acc_mps2[1], o.current_a[0], o.current_a[1], unsigned{c[0]}, unsigned{c[1]},
+                 unsigned{c[2]}, unsigned{c[3]}, unsigned{c[4]}, unsigned{c[5]},
+                 p.frame_velocity_mps[0], p.frame_velocity_mps[1], o.rdot[0], o.rdot[1],
+                 o.rdot[2], o.bump_force_n[0], o.bump_force_n[1], o.damper_force_n[0],
+                 o.damper_force_n[1], sim.state()[cp::Model::DP]);
+    if (k >= n) break;
+    if (g_stop) {
+      std::fprintf(stderr, "cabsusp-plant: interrupted at t=%.3f s; trace flushed\n", p.t_s);
+      status = 1;
+      break;
+    }
+    sim.step();
+  }
+  if (std::fflush(out) != 0 || std::ferror(out)) {
+    std::fprintf(stderr, "cabsusp-plant: %s: write error\n", out_path.c_str());
+    return 1;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const auto& b = sim.bump_stops();
+  const auto& cl = sim.clipped_samples();
+  std::printf("bump_stop_impacts=%ld impacts_L=%ld impacts_R=%ld peak_force_L_N=%.1f peak_force_R_N=%.1f\n",
+              b.impacts[0] + b.impacts[1], b.impacts[0], b.impacts[1], b.peak_force_n[0],
+              b.peak_force_n[1]);
+  std::printf("clipped_samples llv=%ld rlv=%ld vrel_l=%ld vrel_r=%ld acc_l=%ld acc_r=%ld\n", cl[0],
+              cl[1], cl[2], cl[3], cl[4], cl[5]);
+  std::printf("sim_s=%.3f wall_s=%.3f sim_per_wall=%.1f solver_steps=%ld restarts=%ld\n",
+              sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, sim.solver_steps(), sim.restarts());
+  return status;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Args a = parse(argc, argv);
+    if (a.command == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    return a.command == "modes" ? cmd_modes(a) : cmd_run(a);
+  } catch (const Usage& e) {
+    std::fprintf(stderr, "cabsusp-plant: %s\n%s", e.what(), kUsage);
+    return 2;
+  } catch (const cp::InputError& e) {
+    std::fprintf(stderr, "cabsusp-plant: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cabsusp-plant: run failed: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,110 @@
+// cvode_solver.hpp — the one owner of SUNDIALS in the plant.
+//
+// CvodeSolver owns the SUNContext, the CVODE memory, the dense matrix and linear solver and
+// the N_Vectors (which wrap the solver's own Eigen storage, no copies). The constructor
+// creates everything, the destructor frees it; no copies, no moves (CVODE keeps a pointer to
+// this object as user data). Method: BDF, Newton iteration with a dense direct solver and the
+// caller's analytic Jacobian (or CVODE's difference quotient if none is given).
+//
+// advance(tout) sets tout as the stop time, so the solver never steps past it: the state is
+// exactly at tout on return (not interpolated), or at a root of the root functions.
+// reinit() restarts the method (order 1, fresh history) after an input discontinuity.
+//
+// Every negative flag becomes a CvodeError naming the call, the flag and the simulated time.
+// Exceptions thrown by the callbacks are caught at the C boundary and rethrown from the call
+// that ran them. A non-finite derivative is reported to CVODE as a recoverable failure (it
+// retries with a smaller step); a non-finite state after a step is an error. SUNDIALS 6.x
+// (Debian 12 ships 6.4.1) and 7.x differences are kept inside cvode_solver.cpp.
+#ifndef CABSUSP_PLANT_CVODE_SOLVER_HPP
+#define CABSUSP_PLANT_CVODE_SOLVER_HPP
+
+#include <Eigen/Dense>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+namespace cabsusp::plant {
+
+class CvodeSolver {
+ public:
+  using VecRef = Eigen::Ref<Eigen::VectorXd>;
+  using ConstVecRef = Eigen::Ref<const Eigen::VectorXd>;
+  using MatRef = Eigen::Ref<Eigen::MatrixXd>;
+  // xdot = f(t, x)
+  using RhsFn = std::function<void(double t, ConstVecRef x, VecRef xdot)>;
+  // J = df/dx (n x n, column-major, zeroed before the call)
+  using JacFn = std::function<void(double t, ConstVecRef x, MatRef jac)>;
+  // g(t, x), one value per root function
+  using RootFn = std::function<void(double t, ConstVecRef x, VecRef g)>;
+
+  struct Options {
+    double rtol = 1e-8;
+    Eigen::VectorXd atol;  // one per state (required, all > 0)
+    long max_steps = 100000;  // per advance() call
+  };
+
+  enum class Stop { reached, root };
+
+  CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn jac, int num_roots,
+              RootFn roots, const Options& options);
+  ~CvodeSolver();
+  CvodeSolver(const CvodeSolver&) = delete;
+  CvodeSolver& operator=(const CvodeSolver&) = delete;
+  CvodeSolver(CvodeSolver&&) = delete;
+  CvodeSolver& operator=(CvodeSolver&&) = delete;
+
+  // Integrate to tout (> t()); returns at tout exactly, or earlier at a root.
+  Stop advance(double tout);
+  // Restart at (t, x) with fresh history.
+  void reinit(double t, const Eigen::VectorXd& x);
+  // After Stop::root: per root function 0, +1 (g rising) or -1 (g falling).
+  std::vector<int> roots_found() const;
+
+  double t() const noexcept { return t_; }
+  const Eigen::VectorXd& x() const noexcept { return y_; }
+  long num_steps() const;
+  long num_rhs_evals() const;
+  long num_jac_evals() const;
+
+ private:
+  void check(int flag, const char* call);
+
+  friend struct CvodeCallbacks;
+
+  struct ContextDeleter { void operator()(SUNContext c) const noexcept; };
+  struct VectorDeleter { void operator()(N_Vector v) const noexcept; };
+  struct MatrixDeleter { void operator()(SUNMatrix m) const noexcept; };
+  struct SolverDeleter { void operator()(SUNLinearSolver s) const noexcept; };
+  struct MemoryDeleter { void operator()(void* mem) const noexcept; };
+
+  Eigen::Index n_;
+  int num_roots_;
+  RhsFn rhs_;
+  JacFn jac_;
+  RootFn roots_;
+  Eigen::VectorXd y_;
+  Eigen::VectorXd atol_;
+  double t_;
+  std::exception_ptr pending_;
+  std::string last_message_;
+
+  // Declared in creation order; destroyed in reverse (CVODE memory first, context last).
+  std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> ctx_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_y_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_atol_;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> mat_;
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls_;
+  std::unique_ptr<void, MemoryDeleter> mem_;
+};
+
+}  // namespace cabsusp::plant
+
+#endif

@@ -1,0 +1,108 @@
+// model.hpp — the cab and its suspension as a first-order ODE (bond graph states).
+//
+// See plant/MODEL.md for the equations; the names here follow it. State vector (10):
+//   x = [ p_z, p_x, p_y,            generalized momenta of heave, roll, pitch (M * rdot)
+//         q_FL, q_FR, q_RL, q_RR,   spring deflections = corner relative displacements d, m
+//         dP,                       load-leveling preload trim per rear air spring, N
+//         i_L, i_R ]                actual MR damper currents (after the lag), A
+// Positive d is extension (cab corner above its equilibrium relative to the frame/ground).
+#ifndef CABSUSP_PLANT_MODEL_HPP
+#define CABSUSP_PLANT_MODEL_HPP
+
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+
+#include "cabsusp/plant/params.hpp"
+#include "cabsusp/plant/scenario.hpp"
+
+namespace cabsusp::plant {
+
+enum class DamperKind { stock, mr };
+
+// Force the MR damper law gives (DESIGN.md §6), positive for extension (v > 0): the force on
+// the cab is minus this.  F = (fy0 + fy1 tanh(k I)) tanh(v/v0) + (c0 + c1 I) v.
+double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a);
+// dF/dv and dF/dI of mr_force_n.
+double mr_dforce_dv(const MrDamperParams& mr, double v_mps, double i_a);
+double mr_dforce_di(const MrDamperParams& mr, double v_mps, double i_a);
+
+// Progressive elastomer bump stop: force on the cab (opposes d) for relative displacement d.
+double bump_stop_force_n(const BumpStopParams& b, double d_m);
+double bump_stop_dforce_dd(const BumpStopParams& b, double d_m);
+
+struct ModelInputs {
+  Eigen::Vector2d frame_velocity_mps{0.0, 0.0};  // frame input points under the beam, L/R
+  double lateral_mps2 = 0.0;   // + toward the left
+  double braking_mps2 = 0.0;   // + = braking
+  Eigen::Vector2d current_cmd_a{0.0, 0.0};  // MR current commands L/R (clamped to [0, i_max])
+};
+
+// Physical outputs at the rear corners (above the dampers) and a few internals.
+struct ModelOutputs {
+  Eigen::Vector2d d_m;          // relative displacement, rear L/R
+  Eigen::Vector2d vrel_mps;     // relative velocity, rear L/R
+  Eigen::Vector2d acc_mps2;     // absolute vertical acceleration of the cab corner, rear L/R
+  Eigen::Vector2d current_a;    // actual damper current L/R
+  Eigen::Vector2d damper_force_n;     // force the rear dampers put on the cab
+  Eigen::Vector2d bump_force_n;       // force the bump stops put on the cab
+  Eigen::Vector3d rdot;         // [zdot, theta_x dot, theta_y dot]
+  Eigen::Vector2d base_velocity_mps;  // velocity of the rear spring seats (cross beam)
+};
+
+class Model {
+ public:
+  static constexpr int kNumStates = 10;
+  enum Index : int {
+    P_Z = 0, P_X = 1, P_Y = 2, Q_FL = 3, Q_FR = 4, Q_RL = 5, Q_RR = 6, DP = 7, I_L = 8, I_R = 9
+  };
+  using Vec = Eigen::Matrix<double, kNumStates, 1>;
+  using Mat = Eigen::Matrix<double, kNumStates, kNumStates>;
+
+  Model(const Params& p, DamperKind damper, bool leveling, const SleeperLoad& sleeper = {});
+
+  void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
+           Eigen::Ref<Eigen::VectorXd> xdot) const;
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
+                Eigen::Ref<Eigen::MatrixXd> jac) const;
+  ModelOutputs outputs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u) const;
+
+  // Static equilibrium with the frame still, no lateral/braking acceleration, the currents
+  // settled at current_a, and (if leveling is on) the leveling settled: rear centre d = 0.
+  Vec equilibrium(const Eigen::Vector2d& current_a = {0.0, 0.0}) const;
+
+  // Bump-stop root functions: [d_L - gap, d_L + gap, d_R - gap, d_R + gap].
+  static constexpr int kNumRoots = 4;
+  void roots(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) const;
+
+  // Rear spring seat velocities from the frame input velocities (massless rigid cross beam).
+  Eigen::Vector2d beam(const Eigen::Vector2d& frame_velocity) const;
+
+  const Params& params() const { return p_; }
+  DamperKind damper() const { return damper_; }
+  bool leveling() const { return leveling_; }
+  const Eigen::Matrix3d& mass_matrix() const { return m_; }
+  const Eigen::Vector3d& lever(int corner) const { return a_[static_cast<std::size_t>(corner)]; }
+  double preload_n(int corner) const { return f_pre_[static_cast<std::size_t>(corner)]; }
+  double leveling_gain_n_per_m_s() const { return g_lev_; }
+
+ private:
+  double damper_force(int corner, double vrel, double i) const;
+  double damper_dfdv(int corner, double vrel, double i) const;
+
+  Params p_;
+  DamperKind damper_;
+  bool leveling_;
+  SleeperLoad sleeper_;
+  Eigen::Matrix3d m_, m_inv_;
+  std::array<Eigen::Vector3d, 4> a_;  // corner lever vectors [1, y, -x]
+  Eigen::Vector3d a_sleeper_;
+  std::array<double, 4> f_pre_{};     // nominal preloads (carry the params mass)
+  double m_total_;
+  double m_h_;                        // sum of mass x CG height (lateral/braking moments)
+  double g_lev_ = 0.0;
+};
+
+}  // namespace cabsusp::plant
+
+#endif

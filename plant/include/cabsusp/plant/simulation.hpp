@@ -1,0 +1,89 @@
+// simulation.hpp — the plant advanced in 1 ms samples, with the sensor chain on the output.
+//
+// Starts at static equilibrium (leveling settled if enabled, damper currents settled at the
+// initial command). step() integrates exactly to the next sample; it also stops at every
+// scenario breakpoint and after every current-command change and restarts CVODE there, and
+// it stops at bump-stop contact (CVODE root finding) to count the impact and restart.
+#ifndef CABSUSP_PLANT_SIMULATION_HPP
+#define CABSUSP_PLANT_SIMULATION_HPP
+
+#include <Eigen/Dense>
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "cabsusp/plant/cvode_solver.hpp"
+#include "cabsusp/plant/model.hpp"
+#include "cabsusp/plant/params.hpp"
+#include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/sensor_chain.hpp"
+
+namespace cabsusp::plant {
+
+struct SimulationOptions {
+  double sample_s = 1e-3;
+  double rtol = 1e-8;
+  // Absolute tolerances are rtol times these scales (velocity 1 m/s on the inertias,
+  // deflection 1 mm, preload 1 N, current 1 A), so atol stays well below resolution.
+  bool analytic_jacobian = true;
+};
+
+struct PlantSample {
+  long index = 0;
+  double t_s = 0.0;
+  ModelOutputs phys;
+  Eigen::Vector2d frame_velocity_mps{0.0, 0.0};
+  SensorSample adc;
+};
+
+struct BumpStopStats {
+  std::array<long, 2> impacts{0, 0};
+  std::array<double, 2> peak_force_n{0.0, 0.0};
+};
+
+class Simulation {
+ public:
+  Simulation(const Params& p, const Scenario& s, DamperKind damper,
+             const Eigen::Vector2d& initial_current_a = {0.0, 0.0},
+             const SimulationOptions& options = {});
+
+  // New current command (A); applies from the present time (CVODE restarts here).
+  void set_current_command(const Eigen::Vector2d& current_a);
+  // Advance one sample period and compute the sample there.
+  void step();
+  // Replace the state at the present time (tests, HIL resets); CVODE restarts from it.
+  void set_state(const Eigen::VectorXd& x);
+
+  const PlantSample& sample() const { return sample_; }
+  double t() const { return sample_.t_s; }
+  const Eigen::VectorXd& state() const { return solver_->x(); }
+  const Model& model() const { return model_; }
+  const ScenarioInputs& inputs() const { return inputs_; }
+  const BumpStopStats& bump_stops() const { return bump_; }
+  const std::array<long, kNumChannels>& clipped_samples() const { return clipped_; }
+  long solver_steps() const { return steps_before_reinit_ + solver_->num_steps(); }
+  long restarts() const { return restarts_; }
+
+ private:
+  ModelInputs inputs_at(double t) const;
+  void reinit(double t);
+  void take_sample();
+
+  Model model_;
+  ScenarioInputs inputs_;
+  SimulationOptions options_;
+  SensorChain sensors_;
+  Eigen::Vector2d current_cmd_;
+  std::unique_ptr<CvodeSolver> solver_;
+  PlantSample sample_;
+  std::size_t next_breakpoint_ = 0;
+  bool reinit_pending_ = false;
+  BumpStopStats bump_;
+  std::array<long, kNumChannels> clipped_{};
+  long steps_before_reinit_ = 0;
+  long restarts_ = 0;
+};
+
+}  // namespace cabsusp::plant
+
+#endif

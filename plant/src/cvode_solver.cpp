@@ -1,0 +1,240 @@
+// cvode_solver.cpp — SUNDIALS CVODE behind one RAII class (see the header).
+#include "cabsusp/plant/cvode_solver.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include <cvode/cvode.h>
+#include <sundials/sundials_config.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "cabsusp/plant/errors.hpp"
+
+namespace cabsusp::plant {
+
+namespace {
+
+// Own table rather than CVodeGetReturnFlagName (whose ownership of the returned string
+// differs between SUNDIALS versions). The constants are the same in 6.x and 7.x.
+std::string flag_name(int flag) {
+  switch (flag) {
+    case CV_SUCCESS: return "CV_SUCCESS";
+    case CV_TSTOP_RETURN: return "CV_TSTOP_RETURN";
+    case CV_ROOT_RETURN: return "CV_ROOT_RETURN";
+    case CV_TOO_MUCH_WORK: return "CV_TOO_MUCH_WORK";
+    case CV_TOO_MUCH_ACC: return "CV_TOO_MUCH_ACC";
+    case CV_ERR_FAILURE: return "CV_ERR_FAILURE";
+    case CV_CONV_FAILURE: return "CV_CONV_FAILURE";
+    case CV_LINIT_FAIL: return "CV_LINIT_FAIL";
+    case CV_LSETUP_FAIL: return "CV_LSETUP_FAIL";
+    case CV_LSOLVE_FAIL: return "CV_LSOLVE_FAIL";
+    case CV_RHSFUNC_FAIL: return "CV_RHSFUNC_FAIL";
+    case CV_FIRST_RHSFUNC_ERR: return "CV_FIRST_RHSFUNC_ERR";
+    case CV_REPTD_RHSFUNC_ERR: return "CV_REPTD_RHSFUNC_ERR";
+    case CV_UNREC_RHSFUNC_ERR: return "CV_UNREC_RHSFUNC_ERR";
+    case CV_RTFUNC_FAIL: return "CV_RTFUNC_FAIL";
+    case CV_NLS_INIT_FAIL: return "CV_NLS_INIT_FAIL";
+    case CV_NLS_SETUP_FAIL: return "CV_NLS_SETUP_FAIL";
+    case CV_MEM_FAIL: return "CV_MEM_FAIL";
+    case CV_MEM_NULL: return "CV_MEM_NULL";
+    case CV_ILL_INPUT: return "CV_ILL_INPUT";
+    case CV_NO_MALLOC: return "CV_NO_MALLOC";
+    case CV_TOO_CLOSE: return "CV_TOO_CLOSE";
+    default: return "flag " + std::to_string(flag);
+  }
+}
+
+std::string describe(const std::string& call, int flag, double t_s, const std::string& detail) {
+  std::ostringstream os;
+  os.precision(9);
+  os << call << " failed: flag " << flag << " (" << flag_name(flag) << ") at t=" << t_s << " s";
+  if (!detail.empty()) os << ": " << detail;
+  return os.str();
+}
+
+}  // namespace
+
+CvodeError::CvodeError(std::string call, int flag, double t_s, const std::string& detail)
+    : RunError(describe(call, flag, t_s, detail)), call_(std::move(call)), flag_(flag), t_s_(t_s) {}
+
+// C trampolines. They never let an exception cross into C: it is kept and rethrown by the
+// CvodeSolver method that called CVODE.
+struct CvodeCallbacks {
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* s = static_cast<CvodeSolver*>(user);
+    try {
+      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
+      Eigen::Map<Eigen::VectorXd> xd(N_VGetArrayPointer(ydot), s->n_);
+      s->rhs_(t, x, xd);
+      return xd.allFinite() ? 0 : 1;  // 1: recoverable, CVODE retries with a smaller step
+    } catch (...) {
+      s->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
+                 N_Vector, N_Vector, N_Vector) {
+    auto* s = static_cast<CvodeSolver*>(user);
+    try {
+      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
+      Eigen::Map<Eigen::MatrixXd> m(SUNDenseMatrix_Data(J), s->n_, s->n_);  // column-major
+      m.setZero();
+      s->jac_(t, x, m);
+      return m.allFinite() ? 0 : 1;
+    } catch (...) {
+      s->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {
+    auto* s = static_cast<CvodeSolver*>(user);
+    try {
+      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
+      Eigen::Map<Eigen::VectorXd> g(gout, s->num_roots_);
+      s->roots_(t, x, g);
+      return 0;
+    } catch (...) {
+      s->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+
+#if SUNDIALS_VERSION_MAJOR < 7
+  static void error(int /*code*/, const char* module, const char* function, char* msg,
+                    void* user) {
+    auto* s = static_cast<CvodeSolver*>(user);
+    s->last_message_ = std::string(module ? module : "") + "::" + (function ? function : "") +
+                       ": " + (msg ? msg : "");
+  }
+#endif
+};
+
+void CvodeSolver::ContextDeleter::operator()(SUNContext c) const noexcept { SUNContext_Free(&c); }
+void CvodeSolver::VectorDeleter::operator()(N_Vector v) const noexcept { N_VDestroy(v); }
+void CvodeSolver::MatrixDeleter::operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
+void CvodeSolver::SolverDeleter::operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+void CvodeSolver::MemoryDeleter::operator()(void* mem) const noexcept { CVodeFree(&mem); }
+
+void CvodeSolver::check(int flag, const char* call) {
+  if (flag >= 0) return;
+  std::string detail = last_message_;
+  if (pending_) {
+    std::exception_ptr p = std::exchange(pending_, nullptr);
+    try {
+      std::rethrow_exception(p);
+    } catch (const std::exception& e) {
+      detail = std::string("callback threw: ") + e.what();
+    } catch (...) {
+      detail = "callback threw a non-standard exception";
+    }
+  }
+  throw CvodeError(call, flag, t_, detail);
+}
+
+CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn jac,
+                         int num_roots, RootFn roots, const Options& options)
+    : n_(x0.size()),
+      num_roots_(num_roots),
+      rhs_(std::move(rhs)),
+      jac_(std::move(jac)),
+      roots_(std::move(roots)),
+      y_(x0),
+      atol_(options.atol),
+      t_(t0) {
+  if (n_ <= 0 || atol_.size() != n_ || !(atol_.array() > 0.0).all() || !(options.rtol > 0.0) ||
+      !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_)) {
+    throw CvodeError("CvodeSolver", CV_ILL_INPUT, t0,
+                     "bad problem definition (size, tolerances, initial state or callbacks)");
+  }
+
+  SUNContext ctx = nullptr;
+#if SUNDIALS_VERSION_MAJOR >= 7
+  int flag = SUNContext_Create(SUN_COMM_NULL, &ctx);
+#else
+  int flag = SUNContext_Create(nullptr, &ctx);
+#endif
+  if (flag < 0 || ctx == nullptr) throw CvodeError("SUNContext_Create", flag, t0, "");
+  ctx_.reset(ctx);
+
+  const auto n = static_cast<sunindextype>(n_);
+  nv_y_.reset(N_VMake_Serial(n, y_.data(), ctx));  // wraps y_'s storage, no copy
+  nv_atol_.reset(N_VMake_Serial(n, atol_.data(), ctx));
+  if (!nv_y_ || !nv_atol_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
+
+  mem_.reset(CVodeCreate(CV_BDF, ctx));
+  if (!mem_) throw CvodeError("CVodeCreate", CV_MEM_FAIL, t0, "");
+  void* mem = mem_.get();
+#if SUNDIALS_VERSION_MAJOR < 7
+  check(CVodeSetErrHandlerFn(mem, &CvodeCallbacks::error, this), "CVodeSetErrHandlerFn");
+#endif
+  check(CVodeInit(mem, &CvodeCallbacks::rhs, t0, nv_y_.get()), "CVodeInit");
+  check(CVodeSetUserData(mem, this), "CVodeSetUserData");
+  check(CVodeSVtolerances(mem, options.rtol, nv_atol_.get()), "CVodeSVtolerances");
+  check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+
+  mat_.reset(SUNDenseMatrix(n, n, ctx));
+  if (!mat_) throw CvodeError("SUNDenseMatrix", CV_MEM_FAIL, t0, "");
+  ls_.reset(SUNLinSol_Dense(nv_y_.get(), mat_.get(), ctx));
+  if (!ls_) throw CvodeError("SUNLinSol_Dense", CV_MEM_FAIL, t0, "");
+  check(CVodeSetLinearSolver(mem, ls_.get(), mat_.get()), "CVodeSetLinearSolver");
+  if (jac_) check(CVodeSetJacFn(mem, &CvodeCallbacks::jac), "CVodeSetJacFn");
+  if (num_roots_ > 0) check(CVodeRootInit(mem, num_roots_, &CvodeCallbacks::roots), "CVodeRootInit");
+}
+
+CvodeSolver::~CvodeSolver() = default;
+
+CvodeSolver::Stop CvodeSolver::advance(double tout) {
+  if (!(tout > t_)) throw CvodeError("CVode", CV_ILL_INPUT, t_, "tout not after t");
+  check(CVodeSetStopTime(mem_.get(), tout), "CVodeSetStopTime");
+  sunrealtype tret = t_;
+  last_message_.clear();
+  const int flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
+  t_ = tret;
+  check(flag, "CVode");
+  if (!y_.allFinite()) throw CvodeError("CVode", flag, t_, "non-finite state after the step");
+  if (flag == CV_ROOT_RETURN) return Stop::root;
+  t_ = tout;  // CV_TSTOP_RETURN: tret == tout exactly
+  return Stop::reached;
+}
+
+void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
+  if (x.size() != n_ || !x.allFinite()) {
+    throw CvodeError("CVodeReInit", CV_ILL_INPUT, t, "bad state");
+  }
+  y_ = x;  // same storage the N_Vector wraps
+  t_ = t;
+  check(CVodeReInit(mem_.get(), t, nv_y_.get()), "CVodeReInit");
+}
+
+std::vector<int> CvodeSolver::roots_found() const {
+  std::vector<int> found(static_cast<std::size_t>(num_roots_), 0);
+  if (num_roots_ > 0) {
+    const int flag = CVodeGetRootInfo(mem_.get(), found.data());
+    if (flag < 0) throw CvodeError("CVodeGetRootInfo", flag, t_, "");
+  }
+  return found;
+}
+
+long CvodeSolver::num_steps() const {
+  long v = 0;
+  CVodeGetNumSteps(mem_.get(), &v);
+  return v;
+}
+
+long CvodeSolver::num_rhs_evals() const {
+  long v = 0;
+  CVodeGetNumRhsEvals(mem_.get(), &v);
+  return v;
+}
+
+long CvodeSolver::num_jac_evals() const {
+  long v = 0;
+  CVodeGetNumJacEvals(mem_.get(), &v);
+  return v;
+}
+
+}  // namespace cabsusp::plant

@@ -1,0 +1,286 @@
+// scenario.cpp — scenario files and their input time functions.
+#include "cabsusp/plant/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "cabsusp/plant/errors.hpp"
+#include "toml_reader.hpp"
+
+namespace cabsusp::plant {
+
+using detail::Sign;
+using detail::TomlReader;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
+
+// Uniform [0, 1) from the top 53 bits: the same on every platform (std distributions are not).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+}  // namespace
+
+double Trapezoid::value(double t) const {
+  if (magnitude == 0.0 || t <= start_s) return 0.0;
+  const double t1 = start_s + ramp_s, t2 = t1 + hold_s, t3 = t2 + ramp_s;
+  if (t < t1) return magnitude * (t - start_s) / ramp_s;
+  if (t <= t2) return magnitude;
+  if (t < t3) return magnitude * (t3 - t) / ramp_s;
+  return 0.0;
+}
+
+void Trapezoid::breakpoints(std::vector<double>& out) const {
+  if (magnitude == 0.0) return;
+  const double t1 = start_s + ramp_s, t2 = t1 + hold_s;
+  for (double t : {start_s, t1, t2, t2 + ramp_s}) out.push_back(t);
+}
+
+namespace {
+Trapezoid read_trapezoid(TomlReader& r, const std::string& table, const std::string& mag_key,
+                         Sign sign, double lo, double hi) {
+  Trapezoid tz;
+  if (!r.has(table)) return tz;
+  tz.magnitude = r.number(table + "." + mag_key, sign, lo, hi);
+  tz.start_s = r.number(table + ".start_s", Sign::non_negative, 0.0, 1.0e5);
+  tz.ramp_s = r.number(table + ".ramp_s", Sign::positive, 1.0e-3, 1.0e3);
+  tz.hold_s = r.number(table + ".hold_s", Sign::non_negative, 0.0, 1.0e5);
+  return tz;
+}
+
+Scenario::Pattern read_pattern(TomlReader& r, bool allow_independent) {
+  const std::string p = allow_independent
+                            ? r.string("input.pattern", {"heave", "roll", "independent"})
+                            : r.string("input.pattern", {"heave", "roll"});
+  if (p == "roll") return Scenario::Pattern::roll;
+  if (p == "independent") return Scenario::Pattern::independent;
+  return Scenario::Pattern::heave;
+}
+}  // namespace
+
+Scenario load_scenario(const std::string& path) {
+  TomlReader r(path);
+  Scenario s;
+  s.source = path;
+  s.name = r.string("name", {});
+  s.duration_s = r.number("duration_s", Sign::positive, 1.0e-3, 1.0e5);
+
+  const std::string kind = r.string("input.kind", {"none", "sine", "random", "bump"});
+  if (kind == "sine") {
+    s.kind = Scenario::Kind::sine;
+    s.pattern = read_pattern(r, false);
+    s.frequency_hz = r.number("input.frequency_hz", Sign::positive, 0.01, 100.0);
+    s.amplitude_m = r.number("input.amplitude_m", Sign::positive, 1.0e-6, 0.1);
+  } else if (kind == "random") {
+    s.kind = Scenario::Kind::random;
+    s.pattern = read_pattern(r, true);
+    s.rms_m = r.number("input.rms_m", Sign::positive, 1.0e-6, 0.1);
+    s.f_min_hz = r.number("input.f_min_hz", Sign::positive, 0.01, 100.0);
+    s.f_max_hz = r.number("input.f_max_hz", Sign::positive, 0.01, 100.0);
+    s.resolution_hz = r.number("input.resolution_hz", Sign::positive, 1.0e-3, 10.0);
+    s.seed = static_cast<std::uint64_t>(r.integer("input.seed", 0, INT64_MAX));
+    if (s.f_max_hz <= s.f_min_hz) r.fail("input.f_max_hz", "must be above input.f_min_hz");
+    if ((s.f_max_hz - s.f_min_hz) / s.resolution_hz > 20000.0) {
+      r.fail("input.resolution_hz", "too fine: more than 20000 components");
+    }
+  } else if (kind == "bump") {
+    s.kind = Scenario::Kind::bump;
+    s.bump_start_s = r.number("input.start_s", Sign::non_negative, 0.0, 1.0e5);
+    s.bump_length_s = r.number("input.length_s", Sign::positive, 1.0e-3, 100.0);
+    s.bump_height_left_m = r.number("input.height_left_m", Sign::any, -0.2, 0.2);
+    s.bump_height_right_m = r.number("input.height_right_m", Sign::any, -0.2, 0.2);
+    s.bump_right_delay_s = r.optional_number("input.right_delay_s", Sign::non_negative, 0.0, 100.0)
+                               .value_or(0.0);
+  }
+
+  s.lateral_mps2 = read_trapezoid(r, "lateral", "accel_mps2", Sign::any, -8.0, 8.0);
+  s.braking_mps2 = read_trapezoid(r, "braking", "decel_mps2", Sign::non_negative, 0.0, 10.0);
+
+  if (r.has("sleeper")) {
+    s.sleeper.mass_kg = r.number("sleeper.mass_kg", Sign::non_negative, 0.0, 2000.0);
+    s.sleeper.x_m = r.number("sleeper.x_m", Sign::any, -3.0, 3.0);
+    s.sleeper.y_m = r.number("sleeper.y_m", Sign::any, -1.5, 1.5);
+    s.sleeper.z_m = r.optional_number("sleeper.z_m", Sign::any, -2.0, 2.0).value_or(0.0);
+  }
+  s.leveling = r.optional_boolean("leveling.enabled").value_or(true);
+  if (r.has("sensor")) {
+    s.noise_rms_mv = r.number("sensor.noise_rms_mv", Sign::non_negative, 0.0, 1000.0);
+    s.noise_seed = static_cast<std::uint64_t>(r.integer("sensor.noise_seed", 0, INT64_MAX));
+  }
+  r.finish();
+  return s;
+}
+
+ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
+  if (s_.kind == Scenario::Kind::random) {
+    const auto n = static_cast<Eigen::Index>(
+        std::floor((s_.f_max_hz - s_.f_min_hz) / s_.resolution_hz + 1e-9)) + 1;
+    omega_.resize(n);
+    amp_.resize(n);
+    phase_l_.resize(n);
+    phase_r_.resize(n);
+    std::mt19937_64 rng(s_.seed);
+    double sum_inv_w2 = 0.0;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      omega_[k] = 2.0 * kPi * (s_.f_min_hz + static_cast<double>(k) * s_.resolution_hz);
+      sum_inv_w2 += 1.0 / (omega_[k] * omega_[k]);
+    }
+    for (Eigen::Index k = 0; k < n; ++k) phase_l_[k] = 2.0 * kPi * uniform01(rng);
+    for (Eigen::Index k = 0; k < n; ++k) phase_r_[k] = 2.0 * kPi * uniform01(rng);
+    // Flat velocity amplitude V on every line: rms displacement^2 = sum (V/w_k)^2 / 2.
+    const double v_amp = s_.rms_m / std::sqrt(0.5 * sum_inv_w2);
+    for (Eigen::Index k = 0; k < n; ++k) amp_[k] = v_amp / omega_[k];
+    wa_ = omega_.cwiseProduct(amp_);
+    w2a_ = omega_.cwiseProduct(wa_);
+    rot_c_ = (omega_ * kHermiteStep_s).array().cos();
+    rot_s_ = (omega_ * kHermiteStep_s).array().sin();
+    pc_l_.resize(n);
+    ps_l_.resize(n);
+    pc_r_.resize(n);
+    ps_r_.resize(n);
+  }
+
+  std::vector<double> b{0.0};
+  if (s_.kind == Scenario::Kind::bump) {
+    for (double t0 : {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s}) {
+      b.push_back(t0);
+      b.push_back(t0 + s_.bump_length_s);
+    }
+  }
+  s_.lateral_mps2.breakpoints(b);
+  s_.braking_mps2.breakpoints(b);
+  std::sort(b.begin(), b.end());
+  for (double t : b) {
+    if (t >= 0.0 && t <= s_.duration_s && (breakpoints_.empty() || t > breakpoints_.back() + 1e-12)) {
+      breakpoints_.push_back(t);
+    }
+  }
+}
+
+void ScenarioInputs::random_grid(long j) const {
+  // Phasors at t_j = j h: advanced from t_(j-1) by one rotation when stepping forward (the
+  // usual case), recomputed exactly every 1024 points and on any jump, so rounding drift
+  // stays at the 1e-13 level.
+  const double t = static_cast<double>(j) * kHermiteStep_s;
+  const bool independent = s_.pattern == Scenario::Pattern::independent;
+  if (grid_valid_ && j == grid_j_ + 1 && (j % 1024) != 0) {
+    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
+      const double c = pc_l_[k], sn = ps_l_[k];
+      pc_l_[k] = c * rot_c_[k] - sn * rot_s_[k];
+      ps_l_[k] = sn * rot_c_[k] + c * rot_s_[k];
+      if (independent) {
+        const double cr = pc_r_[k], sr = ps_r_[k];
+        pc_r_[k] = cr * rot_c_[k] - sr * rot_s_[k];
+        ps_r_[k] = sr * rot_c_[k] + cr * rot_s_[k];
+      }
+    }
+  } else if (!grid_valid_ || j != grid_j_) {
+    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
+      pc_l_[k] = std::cos(omega_[k] * t + phase_l_[k]);
+      ps_l_[k] = std::sin(omega_[k] * t + phase_l_[k]);
+      if (independent) {
+        pc_r_[k] = std::cos(omega_[k] * t + phase_r_[k]);
+        ps_r_[k] = std::sin(omega_[k] * t + phase_r_[k]);
+      }
+    }
+  }
+  grid_j_ = j;
+  grid_valid_ = true;
+  v1_[0] = wa_.dot(pc_l_);
+  a1_[0] = -w2a_.dot(ps_l_);
+  if (independent) {
+    v1_[1] = wa_.dot(pc_r_);
+    a1_[1] = -w2a_.dot(ps_r_);
+  } else {
+    const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
+    v1_[1] = sign * v1_[0];
+    a1_[1] = sign * a1_[0];
+  }
+}
+
+Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
+  switch (s_.kind) {
+    case Scenario::Kind::none:
+      return {0.0, 0.0};
+    case Scenario::Kind::sine: {
+      const double w = 2.0 * kPi * s_.frequency_hz;
+      const double v = s_.amplitude_m * w * std::cos(w * t);
+      return {v, s_.pattern == Scenario::Pattern::roll ? -v : v};
+    }
+    case Scenario::Kind::random: {
+      // The sum of hundreds of sines is evaluated exactly (velocity and its derivative) at the
+      // 1 ms grid and interpolated by a cubic Hermite in between: C1, and within ~(w h)^4/384
+      // (2e-7 relative at 15 Hz) of the exact sum, at a fraction of the cost per RHS call.
+      const long j = static_cast<long>(std::floor(t / kHermiteStep_s));
+      if (!cache_valid_ || j != cache_index_) {
+        if (cache_valid_ && j == cache_index_ + 1) {
+          v0_ = v1_;
+          a0_ = a1_;
+        } else {
+          random_grid(j);
+          v0_ = v1_;
+          a0_ = a1_;
+        }
+        random_grid(j + 1);
+        cache_index_ = j;
+        cache_valid_ = true;
+      }
+      const double h = kHermiteStep_s;
+      const double u = (t - static_cast<double>(j) * h) / h;
+      const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+      const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+      return h00 * v0_ + h10 * h * a0_ + h01 * v1_ + h11 * h * a1_;
+    }
+    case Scenario::Kind::bump: {
+      Eigen::Vector2d v(0.0, 0.0);
+      const double T = s_.bump_length_s;
+      const double h[2] = {s_.bump_height_left_m, s_.bump_height_right_m};
+      const double t0[2] = {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s};
+      for (int i = 0; i < 2; ++i) {
+        if (t > t0[i] && t < t0[i] + T) {
+          v[i] = h[i] * kPi / T * std::sin(2.0 * kPi * (t - t0[i]) / T);
+        }
+      }
+      return v;
+    }
+  }
+  return {0.0, 0.0};
+}
+
+Eigen::Vector2d ScenarioInputs::frame_displacement(double t) const {
+  switch (s_.kind) {
+    case Scenario::Kind::none:
+      return {0.0, 0.0};
+    case Scenario::Kind::sine: {
+      const double z = s_.amplitude_m * std::sin(2.0 * kPi * s_.frequency_hz * t);
+      return {z, s_.pattern == Scenario::Pattern::roll ? -z : z};
+    }
+    case Scenario::Kind::random: {
+      Eigen::Vector2d z(0.0, 0.0);
+      for (Eigen::Index k = 0; k < omega_.size(); ++k) {
+        z[0] += amp_[k] * (std::sin(omega_[k] * t + phase_l_[k]) - std::sin(phase_l_[k]));
+        if (s_.pattern == Scenario::Pattern::independent) {
+          z[1] += amp_[k] * (std::sin(omega_[k] * t + phase_r_[k]) - std::sin(phase_r_[k]));
+        }
+      }
+      if (s_.pattern == Scenario::Pattern::heave) z[1] = z[0];
+      if (s_.pattern == Scenario::Pattern::roll) z[1] = -z[0];
+      return z;
+    }
+    case Scenario::Kind::bump: {
+      Eigen::Vector2d z(0.0, 0.0);
+      const double T = s_.bump_length_s;
+      const double h[2] = {s_.bump_height_left_m, s_.bump_height_right_m};
+      const double t0[2] = {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s};
+      for (int i = 0; i < 2; ++i) {
+        if (t > t0[i] && t < t0[i] + T) {
+          z[i] = 0.5 * h[i] * (1.0 - std::cos(2.0 * kPi * (t - t0[i]) / T));
+        }
+      }
+      return z;
+    }
+  }
+  return {0.0, 0.0};
+}
+
+}  // namespace cabsusp::plant

@@ -1,0 +1,144 @@
+// simulation.cpp — see simulation.hpp.
+#include "cabsusp/plant/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "cabsusp/plant/errors.hpp"
+
+namespace cabsusp::plant {
+
+Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
+                       const Eigen::Vector2d& initial_current_a, const SimulationOptions& options)
+    : model_(p, damper, s.leveling, s.sleeper),
+      inputs_(s),
+      options_(options),
+      sensors_(options.sample_s, s.noise_rms_mv, s.noise_seed),
+      current_cmd_(initial_current_a) {
+  const Model::Vec x0 = model_.equilibrium(current_cmd_);
+
+  Eigen::VectorXd atol(Model::kNumStates);
+  const Eigen::Matrix3d& m = model_.mass_matrix();
+  atol << m(0, 0), m(1, 1), m(2, 2), 1e-3, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0;
+  CvodeSolver::Options so;
+  so.rtol = options_.rtol;
+  so.atol = options_.rtol * atol;
+
+  auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
+    model_.rhs(x, inputs_at(t), xdot);
+  };
+  CvodeSolver::JacFn jac;
+  if (options_.analytic_jacobian) {
+    jac = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::MatRef j) {
+      model_.jacobian(x, inputs_at(t), j);
+    };
+  }
+  auto roots = [this](double, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef g) {
+    model_.roots(x, g);
+  };
+  solver_ = std::make_unique<CvodeSolver>(0.0, Eigen::VectorXd(x0), rhs, jac, Model::kNumRoots,
+                                          roots, so);
+  while (next_breakpoint_ < inputs_.breakpoints().size() &&
+         inputs_.breakpoints()[next_breakpoint_] <= 1e-12) {
+    ++next_breakpoint_;
+  }
+  sample_.index = 0;
+  take_sample();
+}
+
+ModelInputs Simulation::inputs_at(double t) const {
+  ModelInputs u;
+  u.frame_velocity_mps = inputs_.frame_velocity(t);
+  u.lateral_mps2 = inputs_.lateral_mps2(t);
+  u.braking_mps2 = inputs_.braking_mps2(t);
+  u.current_cmd_a = current_cmd_;
+  return u;
+}
+
+void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
+  if (!current_a.allFinite()) throw RunError("set_current_command: non-finite current");
+  if (current_a != current_cmd_) {
+    current_cmd_ = current_a;
+    reinit_pending_ = true;
+  }
+}
+
+void Simulation::set_state(const Eigen::VectorXd& x) {
+  if (x.size() != Model::kNumStates || !x.allFinite()) throw RunError("set_state: bad state vector");
+  steps_before_reinit_ += solver_->num_steps();
+  solver_->reinit(solver_->t(), x);
+  ++restarts_;
+  reinit_pending_ = false;
+  // The sample at the present time is recomputed (the sensor filters are not advanced again).
+  const ModelInputs u = inputs_at(sample_.t_s);
+  sample_.phys = model_.outputs(solver_->x(), u);
+}
+
+void Simulation::reinit(double t) {
+  steps_before_reinit_ += solver_->num_steps();
+  solver_->reinit(t, solver_->x());
+  ++restarts_;
+}
+
+void Simulation::step() {
+  const double h = options_.sample_s;
+  const double target = static_cast<double>(sample_.index + 1) * h;
+  if (reinit_pending_) {
+    reinit(solver_->t());
+    reinit_pending_ = false;
+  }
+  const auto& bps = inputs_.breakpoints();
+  while (solver_->t() < target) {
+    double stop = target;
+    bool at_breakpoint = false;
+    if (next_breakpoint_ < bps.size() && bps[next_breakpoint_] <= target + 1e-12) {
+      stop = std::min(target, bps[next_breakpoint_]);
+      at_breakpoint = true;
+    }
+    if (stop <= solver_->t()) {  // breakpoint already behind us
+      ++next_breakpoint_;
+      continue;
+    }
+    const CvodeSolver::Stop r = solver_->advance(stop);
+    if (r == CvodeSolver::Stop::root) {
+      const std::vector<int> found = solver_->roots_found();
+      // [d_L - gap, d_L + gap, d_R - gap, d_R + gap]: rising through +gap or falling
+      // through -gap is an impact (entering contact).
+      for (int s = 0; s < 2; ++s) {
+        const auto si = static_cast<std::size_t>(s);
+        if (found[2 * si] > 0 || found[2 * si + 1] < 0) ++bump_.impacts[si];
+      }
+      reinit(solver_->t());  // the force law has a kink at contact
+      continue;
+    }
+    if (at_breakpoint) {
+      ++next_breakpoint_;
+      reinit(solver_->t());
+    }
+  }
+  sample_.index += 1;
+  take_sample();
+}
+
+void Simulation::take_sample() {
+  const double t = static_cast<double>(sample_.index) * options_.sample_s;
+  sample_.t_s = t;
+  const ModelInputs u = inputs_at(t);
+  sample_.frame_velocity_mps = u.frame_velocity_mps;
+  sample_.phys = model_.outputs(solver_->x(), u);
+  const ModelOutputs& o = sample_.phys;
+  bool finite = o.acc_mps2.allFinite() && o.vrel_mps.allFinite() && o.d_m.allFinite();
+  if (!finite) {
+    throw RunError("Simulation: non-finite plant output at t=" + std::to_string(t) + " s");
+  }
+  for (int s = 0; s < 2; ++s) {
+    const auto si = static_cast<std::size_t>(s);
+    bump_.peak_force_n[si] = std::max(bump_.peak_force_n[si], std::fabs(o.bump_force_n[s]));
+  }
+  sample_.adc = sensors_.sample({o.d_m[0], o.d_m[1], o.vrel_mps[0], o.vrel_mps[1], o.acc_mps2[0],
+                                 o.acc_mps2[1]});
+  for (std::size_t c = 0; c < kNumChannels; ++c) clipped_[c] += sample_.adc.clipped[c] ? 1 : 0;
+}
+
+}  // namespace cabsusp::plant

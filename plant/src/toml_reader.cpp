@@ -1,0 +1,163 @@
+// toml_reader.cpp — see toml_reader.hpp.
+#include "toml_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "cabsusp/plant/errors.hpp"
+
+namespace cabsusp::plant::detail {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+void walk(const toml::table& t, const std::string& prefix, const std::set<std::string>& used,
+          const std::string& path) {
+  for (const auto& [k, v] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (const auto* sub = v.as_table()) {
+      if (sub->empty() && used.count(key) == 0) {
+        throw InputError(path + ":" + key + ": unknown table");
+      }
+      walk(*sub, key, used, path);
+    } else if (used.count(key) == 0) {
+      throw InputError(path + ":" + key + ": unknown key (line " +
+                       std::to_string(v.source().begin.line) + ")");
+    }
+  }
+}
+
+}  // namespace
+
+TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
+  if (!std::ifstream(path_)) throw InputError(path_ + ": cannot open file");
+  try {
+    table_ = toml::parse_file(path_);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    const auto& b = e.source().begin;
+    if (b.line == 0) {
+      os << path_ << ": cannot read: " << e.description();
+    } else {
+      os << path_ << ":" << b.line << ":" << b.column << ": TOML syntax error: " << e.description();
+    }
+    throw InputError(os.str());
+  }
+}
+
+void TomlReader::fail(const std::string& key, const std::string& what) const {
+  std::string line;
+  if (auto n = node(key); n && n.node()) {
+    line = " (line " + std::to_string(n.node()->source().begin.line) + ")";
+  }
+  throw InputError(path_ + ":" + key + ": " + what + line);
+}
+
+toml::node_view<const toml::node> TomlReader::node(const std::string& key) const {
+  return table_.at_path(key);
+}
+
+bool TomlReader::has(const std::string& key) const { return static_cast<bool>(node(key)); }
+
+double TomlReader::checked_number(const std::string& key, toml::node_view<const toml::node> n,
+                                  Sign sign, double lo, double hi) {
+  used_.insert(key);
+  double v = 0.0;
+  if (auto f = n.value_exact<double>()) {
+    v = *f;
+  } else if (auto i = n.value_exact<std::int64_t>()) {
+    v = static_cast<double>(*i);
+  } else {
+    std::ostringstream os;
+    os << "expected a number, got a " << n.type();
+    fail(key, os.str());
+  }
+  if (!std::isfinite(v)) fail(key, "not a finite number");
+  if (sign == Sign::positive && !(v > 0.0)) fail(key, "must be > 0 (wrong sign), got " + fmt(v));
+  if (sign == Sign::non_negative && v < 0.0) fail(key, "must be >= 0 (wrong sign), got " + fmt(v));
+  if (v < lo || v > hi) {
+    fail(key, "out of range [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v));
+  }
+  return v;
+}
+
+double TomlReader::number(const std::string& key, Sign sign, double lo, double hi) {
+  auto n = node(key);
+  if (!n) fail(key, "missing key");
+  return checked_number(key, n, sign, lo, hi);
+}
+
+std::optional<double> TomlReader::optional_number(const std::string& key, Sign sign, double lo,
+                                                  double hi) {
+  auto n = node(key);
+  if (!n) return std::nullopt;
+  return checked_number(key, n, sign, lo, hi);
+}
+
+std::int64_t TomlReader::integer(const std::string& key, std::int64_t lo, std::int64_t hi) {
+  auto v = optional_integer(key, lo, hi);
+  if (!v) fail(key, "missing key");
+  return *v;
+}
+
+std::optional<std::int64_t> TomlReader::optional_integer(const std::string& key, std::int64_t lo,
+                                                         std::int64_t hi) {
+  auto n = node(key);
+  if (!n) return std::nullopt;
+  used_.insert(key);
+  auto i = n.value_exact<std::int64_t>();
+  if (!i) fail(key, "expected an integer");
+  if (*i < lo || *i > hi) {
+    fail(key, "out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                  std::to_string(*i));
+  }
+  return *i;
+}
+
+std::string TomlReader::string(const std::string& key, std::initializer_list<const char*> allowed) {
+  auto v = optional_string(key);
+  if (!v) fail(key, "missing key");
+  if (allowed.size() == 0) return *v;
+  std::string list;
+  for (const char* a : allowed) {
+    if (*v == a) return *v;
+    list += list.empty() ? "" : "|";
+    list += a;
+  }
+  fail(key, "must be one of " + list + ", got \"" + *v + "\"");
+}
+
+std::optional<std::string> TomlReader::optional_string(const std::string& key) {
+  auto n = node(key);
+  if (!n) return std::nullopt;
+  used_.insert(key);
+  auto s = n.value_exact<std::string>();
+  if (!s) fail(key, "expected a string");
+  return *s;
+}
+
+bool TomlReader::boolean(const std::string& key) {
+  auto v = optional_boolean(key);
+  if (!v) fail(key, "missing key");
+  return *v;
+}
+
+std::optional<bool> TomlReader::optional_boolean(const std::string& key) {
+  auto n = node(key);
+  if (!n) return std::nullopt;
+  used_.insert(key);
+  auto b = n.value_exact<bool>();
+  if (!b) fail(key, "expected true or false");
+  return *b;
+}
+
+void TomlReader::finish() const { walk(table_, "", used_, path_); }
+
+}  // namespace cabsusp::plant::detail

@@ -1,0 +1,54 @@
+// toml_reader.hpp (internal) — validated, key-by-key access to a TOML file with toml++.
+//
+// Every getter names "FILE:KEY" in its error. finish() rejects every key that no getter
+// asked for, so a misspelt key is an error rather than a silently ignored value.
+#ifndef CABSUSP_PLANT_TOML_READER_HPP
+#define CABSUSP_PLANT_TOML_READER_HPP
+
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <set>
+#include <string>
+
+#include <toml++/toml.h>
+
+namespace cabsusp::plant::detail {
+
+enum class Sign { any, positive, non_negative };
+
+class TomlReader {
+ public:
+  explicit TomlReader(std::string path);  // parses; throws InputError on a syntax error
+
+  // Required number (TOML float or integer) in [lo, hi] with the given sign rule.
+  double number(const std::string& key, Sign sign, double lo, double hi);
+  std::optional<double> optional_number(const std::string& key, Sign sign, double lo, double hi);
+  std::int64_t integer(const std::string& key, std::int64_t lo, std::int64_t hi);
+  std::optional<std::int64_t> optional_integer(const std::string& key, std::int64_t lo,
+                                               std::int64_t hi);
+  std::string string(const std::string& key, std::initializer_list<const char*> allowed);
+  std::optional<std::string> optional_string(const std::string& key);
+  bool boolean(const std::string& key);
+  std::optional<bool> optional_boolean(const std::string& key);
+  bool has(const std::string& key) const;
+
+  // Throws on the first key nobody read.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  toml::node_view<const toml::node> node(const std::string& key) const;
+  double checked_number(const std::string& key, toml::node_view<const toml::node> n, Sign sign,
+                        double lo, double hi);
+
+  std::string path_;
+  toml::table table_;
+  std::set<std::string> used_;
+};
+
+}  // namespace cabsusp::plant::detail
+
+#endif

@@ -1,0 +1,14 @@
+# tests/plant — cmocka tests of plant/ (C++), one executable per source module or concern.
+# cs_sensor_cal.h is included directly by the sensor-chain test (the single calibration source).
+
+set(PLANT_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware/include)
+
+foreach(t statics modes integrator freqresp mr_damper sensor_chain scenario files bumpstop)
+  add_cmocka_test(plant_${t} SOURCES test_${t}.cpp LIBS cabsusp_plant LABELS plant)
+  target_include_directories(plant_${t} PRIVATE ${PLANT_TEST_INCLUDES})
+endforeach()
+
+add_cmocka_test(plant_cli SOURCES test_cli.cpp ARGS $<TARGET_FILE:cabsusp-plant> LABELS plant)
+target_include_directories(plant_cli PRIVATE ${PLANT_TEST_INCLUDES})
+target_link_libraries(plant_cli PRIVATE cabsusp_plant)
+add_dependencies(plant_cli cabsusp-plant)

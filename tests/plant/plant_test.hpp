@@ -1,0 +1,58 @@
+// plant_test.hpp — shared bits of the plant tests (cmocka from C++).
+#ifndef CABSUSP_TESTS_PLANT_TEST_HPP
+#define CABSUSP_TESTS_PLANT_TEST_HPP
+
+// Include this header last: cmocka defines a fail() macro that clashes with
+// std::basic_ios::fail, so every C++ header must come before it.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "cabsusp/plant/params.hpp"
+#include "cabsusp/plant/scenario.hpp"
+
+// clang-format off
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+extern "C" {  // cmocka 1.1 declares its functions without C linkage for C++
+#include <cmocka.h>
+}
+// clang-format on
+
+namespace plant_test {
+
+inline cabsusp::plant::Params params(const std::string& name) {
+  return cabsusp::plant::load_params(cabsusp::plant::resolve_data_file(name, "params"));
+}
+
+inline cabsusp::plant::Scenario still(double duration_s, bool leveling) {
+  cabsusp::plant::Scenario s;
+  s.name = "test";
+  s.duration_s = duration_s;
+  s.kind = cabsusp::plant::Scenario::Kind::none;
+  s.leveling = leveling;
+  return s;
+}
+
+// |got - want| <= tol, with both values printed on failure.
+#define ASSERT_NEAR(got, want, tol)                                                        \
+  do {                                                                                     \
+    const double g_ = (got), w_ = (want), t_ = (tol);                                      \
+    if (!(std::fabs(g_ - w_) <= t_)) {                                                     \
+      print_error("%s = %.12g, expected %.12g within %.3g (%s:%d)\n", #got, g_, w_, t_,   \
+                  __FILE__, __LINE__);                                                     \
+      fail();                                                                              \
+    }                                                                                      \
+  } while (0)
+
+// Relative: |got - want| <= rel * |want|.
+#define ASSERT_REL(got, want, rel) ASSERT_NEAR((got), (want), (rel) * std::fabs(want))
+
+}  // namespace plant_test
+
+#endif

@@ -1,0 +1,161 @@
+// test_files.cpp — parameter and scenario files (plant/src/params.cpp, scenario.cpp):
+// the shipped files load with the seed's values; every kind of bad file is refused with
+// the file and the key named.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "cabsusp/plant/errors.hpp"
+
+#include "plant_test.hpp"  // last: cmocka.h
+
+namespace cp = cabsusp::plant;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir() {
+  static fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("plant_files_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  assert_true(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+template <typename Load>
+void expect_error(Load load, const std::string& path, const std::string& key, const char* what) {
+  try {
+    load(path);
+  } catch (const cp::InputError& e) {
+    const std::string msg = e.what();
+    print_message("  %s\n", msg.c_str());
+    assert_true(msg.find(path + ":" + key) != std::string::npos);
+    assert_true(msg.find(what) != std::string::npos);
+    return;
+  }
+  print_error("no error for %s (%s)\n", path.c_str(), key.c_str());
+  fail();
+}
+
+}  // namespace
+
+static void shipped_parameter_sets_hold_table_3_2(void** state) {
+  (void)state;
+  const cp::Params b = plant_test::params("table-3.2");
+  assert_string_equal(b.name.c_str(), "table-3.2");
+  assert_true(b.mass_kg == 1702.0 && b.jx_kg_m2 == 4560.0 && b.jy_kg_m2 == 4600.0);
+  assert_true(b.k_n_per_m[cp::FL] == 39100.0 && b.k_n_per_m[cp::FR] == 39100.0);
+  assert_true(b.c_n_s_per_m[cp::FL] == 4993.0 && b.c_n_s_per_m[cp::FR] == 4993.0);
+  assert_true(b.k_n_per_m[cp::RL] == 32967.0 && b.c_n_s_per_m[cp::RL] == 5972.0);
+  assert_true(b.k_n_per_m[cp::RR] == 32957.0 && b.c_n_s_per_m[cp::RR] == 5630.0);
+  const cp::Params n = plant_test::params("nominal");
+  assert_true(n.mass_kg == 1534.0 && n.jy_kg_m2 == 4080.0 && n.c_n_s_per_m[cp::RL] == 8000.0 &&
+              n.c_n_s_per_m[cp::FL] == 5000.0 && n.k_n_per_m[cp::RR] == 33000.0);
+  const cp::Params l = plant_test::params("lab-3.5hz");
+  for (int c = 0; c < 4; ++c) {
+    assert_true(l.k_n_per_m[c] == 10.0 * b.k_n_per_m[c]);
+    assert_true(l.c_n_s_per_m[c] == b.c_n_s_per_m[c]);
+  }
+  assert_true(l.mass_kg == b.mass_kg);
+}
+
+static void shipped_scenarios_all_load(void** state) {
+  (void)state;
+  int count = 0;
+  bool kinds[4] = {false, false, false, false};
+  for (const auto& e : fs::directory_iterator(cp::data_dir() + "/scenarios")) {
+    if (e.path().extension() != ".toml") continue;
+    const cp::Scenario s = cp::load_scenario(e.path().string());
+    kinds[static_cast<int>(s.kind)] = true;
+    ++count;
+  }
+  print_message("%d scenario files\n", count);
+  assert_true(count >= 4);
+  assert_true(kinds[1] && kinds[2] && kinds[3]);  // sine, random, bump
+  const cp::Scenario r = cp::load_scenario(cp::resolve_data_file("random-15hz", "scenarios"));
+  assert_true(r.f_max_hz == 15.0);
+  const cp::Scenario roll = cp::load_scenario(cp::resolve_data_file("lab-roll-3.5hz", "scenarios"));
+  assert_true(roll.pattern == cp::Scenario::Pattern::roll && roll.frequency_hz == 3.5);
+}
+
+static void bad_parameter_files_name_the_key(void** state) {
+  (void)state;
+  const std::string good = read(cp::resolve_data_file("table-3.2", "params"));
+  auto load = [](const std::string& p) { cp::load_params(p); };
+  expect_error(load, write_temp("unknown.toml", replace(good, "k_left_n_per_m = 39100.0\n", "k_left_n_per_m = 39100.0\nk_frnt_n_per_m = 1.0\n")),
+               "front.k_frnt_n_per_m", "unknown key");
+  expect_error(load, write_temp("missing.toml", replace(good, "jx_kg_m2 = 4560.0\n", "")),
+               "cab.jx_kg_m2", "missing key");
+  expect_error(load, write_temp("sign.toml", replace(good, "c_left_n_s_per_m = 5972.0", "c_left_n_s_per_m = -5972.0")),
+               "rear.c_left_n_s_per_m", "wrong sign");
+  expect_error(load, write_temp("range.toml", replace(good, "mass_kg = 1702.0", "mass_kg = 1.702")),
+               "cab.mass_kg", "out of range");
+  expect_error(load, write_temp("type.toml", replace(good, "mass_kg = 1702.0", "mass_kg = \"heavy\"")),
+               "cab.mass_kg", "expected a number");
+  expect_error(load, write_temp("table.toml", good + "\n[extra]\nfoo_m = 1.0\n"), "extra.foo_m",
+               "unknown key");
+  expect_error(load, write_temp("zero.toml", replace(good, "v0_m_per_s = 0.015", "v0_m_per_s = 0.0")),
+               "mr_damper.v0_m_per_s", "wrong sign");
+  // Syntax error: file and line.
+  const std::string bad = write_temp("syntax.toml", replace(good, "mass_kg = 1702.0", "mass_kg = = 1702.0"));
+  expect_error(load, bad, "6:", "TOML syntax error");
+  expect_error(load, (temp_dir() / "does-not-exist.toml").string(), "", "cannot open");
+}
+
+static void bad_scenario_files_name_the_key(void** state) {
+  (void)state;
+  const std::string sine = read(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
+  auto load = [](const std::string& p) { cp::load_scenario(p); };
+  expect_error(load, write_temp("s_kind.toml", replace(sine, "kind = \"sine\"", "kind = \"square\"")),
+               "input.kind", "must be one of");
+  expect_error(load, write_temp("s_missing.toml", replace(sine, "frequency_hz = 3.5\n", "")),
+               "input.frequency_hz", "missing key");
+  expect_error(load, write_temp("s_extra.toml", replace(sine, "frequency_hz = 3.5\n", "frequency_hz = 3.5\nseed = 3\n")),
+               "input.seed", "unknown key");
+  expect_error(load, write_temp("s_dur.toml", replace(sine, "duration_s = 20.0", "duration_s = -1.0")),
+               "duration_s", "wrong sign");
+  expect_error(load, write_temp("s_pat.toml", replace(sine, "pattern = \"heave\"", "pattern = \"pitch\"")),
+               "input.pattern", "must be one of");
+  const std::string rnd = read(cp::resolve_data_file("random-15hz", "scenarios"));
+  expect_error(load, write_temp("s_band.toml", replace(rnd, "f_min_hz = 0.5", "f_min_hz = 20.0")),
+               "input.f_max_hz", "must be above");
+  expect_error(load, write_temp("s_seed.toml", replace(rnd, "seed = 20090101", "seed = 1.5")),
+               "input.seed", "expected an integer");
+  const std::string turn = read(cp::resolve_data_file("turn-left", "scenarios"));
+  expect_error(load, write_temp("s_ramp.toml", replace(turn, "ramp_s = 1.0", "ramp_s = 0.0")),
+               "lateral.ramp_s", "wrong sign");
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(shipped_parameter_sets_hold_table_3_2),
+      cmocka_unit_test(shipped_scenarios_all_load),
+      cmocka_unit_test(bad_parameter_files_name_the_key),
+      cmocka_unit_test(bad_scenario_files_name_the_key),
+  };
+  const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
+  std::error_code ec;
+  fs::remove_all(temp_dir(), ec);
+  return rc;
+}
