@@ -1,0 +1,671 @@
+/* cs_frames.c — see cs_frames.h. The bit layout is the generated cantools codec's
+ * (generated/cabsusp.c, from hil/cabsusp.dbc); this file adds scaling, range checks,
+ * the rolling counter, the CRC and the receiver's sequence rules. Integers only. */
+#include "cs_frames.h"
+
+#include <string.h>
+
+#include "cabsusp.h"
+#include "config.h"
+
+/* The DBC ranges must be the firmware's (config.h, cs_types.h): checked at compile time
+ * here and against the generated range checks in tests/hil/test_cs_frames.c. */
+typedef char cs_fr_assert_bsky_min[(CFG_BSKY_MIN_NSPM % CS_FR_BSKY_LSB_NSPM == 0U) ? 1 : -1];
+typedef char cs_fr_assert_bsky_max[(CFG_BSKY_MAX_NSPM % CS_FR_BSKY_LSB_NSPM == 0U) ? 1 : -1];
+typedef char cs_fr_assert_imax[(CS_I_MAX_MA % CS_FR_CURRENT_CFG_LSB_MA == 0U) ? 1 : -1];
+typedef char cs_fr_assert_modes[(CS_NUM_MODES == 5U) ? 1 : -1];
+typedef char cs_fr_assert_len[(CABSUSP_SENSOR_A_LENGTH == CS_FRAME_LEN) ? 1 : -1];
+
+/* Reserved bits per message (bit = 1 must be 0 on the wire), bytes 0..6. */
+static const uint8_t k_reserved[CS_MSG_COUNT][7] = {
+    /* DAMPER_CMD: bit 47, bits 52..55 */ {0, 0, 0, 0, 0, 0x80U, 0xF0U},
+    /* SENSOR_A */ {0, 0, 0, 0, 0, 0, 0},
+    /* SENSOR_B */ {0, 0, 0, 0, 0, 0, 0},
+    /* ECU_CONFIG: bits 3..5 */ {0x38U, 0, 0, 0, 0, 0, 0},
+    /* ECU_CONFIG_ACK */ {0, 0, 0, 0, 0, 0, 0},
+    /* ECU_STATUS */ {0, 0, 0, 0, 0, 0, 0},
+};
+
+static const uint32_t k_ids[CS_MSG_COUNT] = {
+    CABSUSP_DAMPER_CMD_FRAME_ID, CABSUSP_SENSOR_A_FRAME_ID, CABSUSP_SENSOR_B_FRAME_ID,
+    CABSUSP_ECU_CONFIG_FRAME_ID, CABSUSP_ECU_CONFIG_ACK_FRAME_ID, CABSUSP_ECU_STATUS_FRAME_ID,
+};
+
+static const char *const k_names[CS_MSG_COUNT] = {
+    CABSUSP_DAMPER_CMD_NAME, CABSUSP_SENSOR_A_NAME, CABSUSP_SENSOR_B_NAME,
+    CABSUSP_ECU_CONFIG_NAME, CABSUSP_ECU_CONFIG_ACK_NAME, CABSUSP_ECU_STATUS_NAME,
+};
+
+/* ---- CRC ------------------------------------------------------------------------ */
+
+static uint8_t crc8_step(uint8_t crc, uint8_t byte)
+{
+    uint8_t c = (uint8_t)(crc ^ byte);
+    unsigned bit;
+    for (bit = 0U; bit < 8U; ++bit) {
+        if ((c & 0x80U) != 0U) {
+            c = (uint8_t)((uint8_t)(c << 1) ^ 0x1DU);
+        } else {
+            c = (uint8_t)(c << 1);
+        }
+    }
+    return c;
+}
+
+uint8_t cs_crc8_j1850(const uint8_t *data, size_t len)
+{
+    uint8_t crc = 0xFFU;
+    size_t i;
+    if (data == NULL) {
+        return 0x00U;
+    }
+    for (i = 0U; i < len; ++i) {
+        crc = crc8_step(crc, data[i]);
+    }
+    return (uint8_t)(crc ^ 0xFFU);
+}
+
+uint8_t cs_frame_crc(uint32_t id, const uint8_t data[CS_CAN_MAX_LEN])
+{
+    uint8_t crc = 0xFFU;
+    unsigned i;
+    if (data == NULL) {
+        return 0x00U;
+    }
+    crc = crc8_step(crc, (uint8_t)(id & 0xFFU));
+    crc = crc8_step(crc, (uint8_t)((id >> 8) & 0xFFU));
+    for (i = 0U; i < 7U; ++i) {
+        crc = crc8_step(crc, data[i]);
+    }
+    return (uint8_t)(crc ^ 0xFFU);
+}
+
+void cs_frame_seal(cs_can_frame_t *f)
+{
+    if (f != NULL) {
+        f->data[7] = cs_frame_crc(f->id, f->data);
+    }
+}
+
+uint8_t cs_frame_counter(const cs_can_frame_t *f)
+{
+    return (f == NULL) ? 0U : (uint8_t)(f->data[6] & CS_FR_COUNTER_MASK);
+}
+
+bool cs_msg_of_id(uint32_t id, cs_msg_t *msg)
+{
+    unsigned i;
+    for (i = 0U; i < CS_MSG_COUNT; ++i) {
+        if (k_ids[i] == id) {
+            if (msg != NULL) {
+                *msg = (cs_msg_t)i;
+            }
+            return true;
+        }
+    }
+    return false;
+}
+
+uint32_t cs_msg_id(cs_msg_t msg)
+{
+    return ((unsigned)msg < CS_MSG_COUNT) ? k_ids[msg] : 0U;
+}
+
+const char *cs_msg_name(cs_msg_t msg)
+{
+    return ((unsigned)msg < CS_MSG_COUNT) ? k_names[msg] : "?";
+}
+
+/* ---- Scaling helpers ---------------------------------------------------------------- */
+
+/* Q16 -> 0.1 steps above offset_q16, rounded to nearest (ties up). false if negative or
+ * above 255 steps. */
+static bool q16_to_tenths(int32_t q16, int32_t offset_q16, uint8_t *raw)
+{
+    int64_t v = ((int64_t)q16 - (int64_t)offset_q16) * CS_FR_MULT_STEPS_PER_ONE
+                + (int64_t)(CS_FR_Q16_ONE / 2);
+    int64_t r;
+    if (v < 0) {
+        return false;
+    }
+    r = v / CS_FR_Q16_ONE;
+    if (r > 255) {
+        return false;
+    }
+    *raw = (uint8_t)r;
+    return true;
+}
+
+/* 0.1 steps above offset -> Q16, rounded to nearest. */
+static int32_t tenths_to_q16(uint8_t raw, int32_t offset_q16)
+{
+    int32_t q = ((int32_t)raw * CS_FR_Q16_ONE + CS_FR_MULT_STEPS_PER_ONE / 2)
+                / CS_FR_MULT_STEPS_PER_ONE;
+    return q + offset_q16;
+}
+
+static void frame_start(cs_can_frame_t *f, cs_msg_t msg)
+{
+    memset(f, 0, sizeof(*f));
+    f->id = k_ids[msg];
+    f->flags = 0U;
+    f->len = CS_FRAME_LEN;
+}
+
+static uint8_t next_counter(const cs_tx_t *tx, cs_msg_t msg)
+{
+    return (uint8_t)(tx->counter[msg] & CS_FR_COUNTER_MASK);
+}
+
+static void advance_counter(cs_tx_t *tx, cs_msg_t msg)
+{
+    tx->counter[msg] = (uint8_t)((tx->counter[msg] + 1U) & CS_FR_COUNTER_MASK);
+}
+
+/* ---- Encoders ----------------------------------------------------------------------- */
+
+void cs_tx_init(cs_tx_t *tx)
+{
+    if (tx != NULL) {
+        memset(tx, 0, sizeof(*tx));
+    }
+}
+
+cs_fr_status_t cs_enc_sensor_a(const cs_sensor_a_t *v, cs_can_frame_t *out)
+{
+    struct cabsusp_sensor_a_t m;
+    cs_can_frame_t f;
+    if ((v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    (void)cabsusp_sensor_a_init(&m);
+    m.llv = v->llv;
+    m.rlv = v->rlv;
+    m.vrel_l = v->vrel_l;
+    m.seq = v->seq;
+    frame_start(&f, CS_MSG_SENSOR_A);
+    (void)cabsusp_sensor_a_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    return CS_FR_OK;
+}
+
+cs_fr_status_t cs_enc_sensor_b(const cs_sensor_b_t *v, cs_can_frame_t *out)
+{
+    struct cabsusp_sensor_b_t m;
+    cs_can_frame_t f;
+    if ((v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    (void)cabsusp_sensor_b_init(&m);
+    m.vrel_r = v->vrel_r;
+    m.acc_l = v->acc_l;
+    m.acc_r = v->acc_r;
+    m.seq = v->seq;
+    frame_start(&f, CS_MSG_SENSOR_B);
+    (void)cabsusp_sensor_b_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    return CS_FR_OK;
+}
+
+cs_fr_status_t cs_enc_sample(uint8_t seq, const uint16_t counts[HAL_ADC_CHANNELS],
+                             cs_can_frame_t *out_a, cs_can_frame_t *out_b)
+{
+    cs_sensor_a_t a;
+    cs_sensor_b_t b;
+    if ((counts == NULL) || (out_a == NULL) || (out_b == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    a.seq = seq;
+    a.llv = counts[HAL_CH_LLV];
+    a.rlv = counts[HAL_CH_RLV];
+    a.vrel_l = counts[HAL_CH_VREL_L];
+    b.seq = seq;
+    b.vrel_r = counts[HAL_CH_VREL_R];
+    b.acc_l = counts[HAL_CH_ACC_L];
+    b.acc_r = counts[HAL_CH_ACC_R];
+    (void)cs_enc_sensor_a(&a, out_a);
+    return cs_enc_sensor_b(&b, out_b);
+}
+
+cs_fr_status_t cs_enc_damper_cmd(cs_tx_t *tx, const cs_damper_cmd_t *v, cs_can_frame_t *out)
+{
+    struct cabsusp_damper_cmd_t m;
+    cs_can_frame_t f;
+    if ((tx == NULL) || (v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    if (!cabsusp_damper_cmd_current_l_is_in_range(v->current_ma[CS_SIDE_L]) ||
+        !cabsusp_damper_cmd_current_r_is_in_range(v->current_ma[CS_SIDE_R]) ||
+        !cabsusp_damper_cmd_mode_is_in_range(v->mode)) {
+        return CS_FR_E_RANGE;
+    }
+    (void)cabsusp_damper_cmd_init(&m);
+    m.current_l = v->current_ma[CS_SIDE_L];
+    m.current_r = v->current_ma[CS_SIDE_R];
+    m.seq = v->seq;
+    m.mode = v->mode;
+    m.endstop_l = v->endstop[CS_SIDE_L] ? 1U : 0U;
+    m.endstop_r = v->endstop[CS_SIDE_R] ? 1U : 0U;
+    m.failsafe_l = v->failsafe[CS_SIDE_L] ? 1U : 0U;
+    m.failsafe_r = v->failsafe[CS_SIDE_R] ? 1U : 0U;
+    m.counter = next_counter(tx, CS_MSG_DAMPER_CMD);
+    frame_start(&f, CS_MSG_DAMPER_CMD);
+    (void)cabsusp_damper_cmd_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    advance_counter(tx, CS_MSG_DAMPER_CMD);
+    return CS_FR_OK;
+}
+
+cs_fr_status_t cs_enc_ecu_status(cs_tx_t *tx, const cs_ecu_status_t *v, cs_can_frame_t *out)
+{
+    struct cabsusp_ecu_status_t m;
+    cs_can_frame_t f;
+    uint8_t mean[CS_NUM_SIDES];
+    uint8_t peak[CS_NUM_SIDES];
+    unsigned s;
+    if ((tx == NULL) || (v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    for (s = 0U; s < CS_NUM_SIDES; ++s) {
+        if (!q16_to_tenths(v->m_mean_q16[s], 0, &mean[s]) ||
+            !q16_to_tenths(v->m_peak_q16[s], CS_FR_M_PEAK_MIN_Q16, &peak[s]) ||
+            ((v->diag[s] & (uint16_t)~CS_FR_DIAG_MASK) != 0U)) {
+            return CS_FR_E_RANGE;
+        }
+    }
+    if (!cabsusp_ecu_status_m_mean_l_is_in_range(mean[CS_SIDE_L]) ||
+        !cabsusp_ecu_status_m_mean_r_is_in_range(mean[CS_SIDE_R]) ||
+        !cabsusp_ecu_status_m_peak_l_is_in_range(peak[CS_SIDE_L]) ||
+        !cabsusp_ecu_status_m_peak_r_is_in_range(peak[CS_SIDE_R])) {
+        return CS_FR_E_RANGE;
+    }
+    (void)cabsusp_ecu_status_init(&m);
+    m.m_mean_l = mean[CS_SIDE_L];
+    m.m_mean_r = mean[CS_SIDE_R];
+    m.m_peak_l = peak[CS_SIDE_L];
+    m.m_peak_r = peak[CS_SIDE_R];
+    m.diag_l = v->diag[CS_SIDE_L];
+    m.diag_r = v->diag[CS_SIDE_R];
+    m.peaks_l = (v->peaks[CS_SIDE_L] > CS_FR_PEAKS_MAX) ? (uint8_t)CS_FR_PEAKS_MAX
+                                                        : v->peaks[CS_SIDE_L];
+    m.peaks_r = (v->peaks[CS_SIDE_R] > CS_FR_PEAKS_MAX) ? (uint8_t)CS_FR_PEAKS_MAX
+                                                        : v->peaks[CS_SIDE_R];
+    m.counter = next_counter(tx, CS_MSG_ECU_STATUS);
+    frame_start(&f, CS_MSG_ECU_STATUS);
+    (void)cabsusp_ecu_status_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    advance_counter(tx, CS_MSG_ECU_STATUS);
+    return CS_FR_OK;
+}
+
+/* Configuration fields -> raw, exact (no rounding). false if out of range or off-step. */
+static bool cfg_to_raw(uint8_t mode, uint32_t bsky, uint16_t vo, uint16_t on_ma,
+                       uint16_t fb_ma, uint16_t *r_bsky, uint8_t *r_on, uint8_t *r_fb)
+{
+    if ((mode > 4U) || (bsky % CS_FR_BSKY_LSB_NSPM != 0U) || (bsky > 0xFFFFU * 250U) ||
+        (on_ma % CS_FR_CURRENT_CFG_LSB_MA != 0U) || (on_ma > 255U * 10U) ||
+        (fb_ma % CS_FR_CURRENT_CFG_LSB_MA != 0U) || (fb_ma > 255U * 10U)) {
+        return false;
+    }
+    *r_bsky = (uint16_t)(bsky / CS_FR_BSKY_LSB_NSPM);
+    *r_on = (uint8_t)(on_ma / CS_FR_CURRENT_CFG_LSB_MA);
+    *r_fb = (uint8_t)(fb_ma / CS_FR_CURRENT_CFG_LSB_MA);
+    return cabsusp_ecu_config_mode_is_in_range(mode) &&
+           cabsusp_ecu_config_bsky_is_in_range(*r_bsky) &&
+           cabsusp_ecu_config_vo_is_in_range(vo) &&
+           cabsusp_ecu_config_on_current_is_in_range(*r_on) &&
+           cabsusp_ecu_config_fallback_is_in_range(*r_fb);
+}
+
+cs_fr_status_t cs_enc_ecu_config(cs_tx_t *tx, const cs_ecu_config_t *v, cs_can_frame_t *out)
+{
+    struct cabsusp_ecu_config_t m;
+    cs_can_frame_t f;
+    uint16_t r_bsky = 0U;
+    uint8_t r_on = 0U;
+    uint8_t r_fb = 0U;
+    if ((tx == NULL) || (v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    if (!cfg_to_raw(v->mode, v->bsky_nspm, v->vo_mmps, v->on_current_ma, v->fallback_ma,
+                    &r_bsky, &r_on, &r_fb) ||
+        !cabsusp_ecu_config_req_id_is_in_range(v->req_id)) {
+        return CS_FR_E_RANGE;
+    }
+    (void)cabsusp_ecu_config_init(&m);
+    m.mode = v->mode;
+    m.bsky = r_bsky;
+    m.vo = v->vo_mmps;
+    m.on_current = r_on;
+    m.fallback = r_fb;
+    m.req_id = v->req_id;
+    m.counter = next_counter(tx, CS_MSG_ECU_CONFIG);
+    frame_start(&f, CS_MSG_ECU_CONFIG);
+    (void)cabsusp_ecu_config_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    advance_counter(tx, CS_MSG_ECU_CONFIG);
+    return CS_FR_OK;
+}
+
+cs_fr_status_t cs_enc_ecu_config_ack(cs_tx_t *tx, const cs_ecu_config_ack_t *v,
+                                     cs_can_frame_t *out)
+{
+    struct cabsusp_ecu_config_ack_t m;
+    cs_can_frame_t f;
+    uint16_t r_bsky = 0U;
+    uint8_t r_on = 0U;
+    uint8_t r_fb = 0U;
+    if ((tx == NULL) || (v == NULL) || (out == NULL)) {
+        return CS_FR_E_NULL;
+    }
+    if (!cfg_to_raw(v->mode, v->bsky_nspm, v->vo_mmps, v->on_current_ma, v->fallback_ma,
+                    &r_bsky, &r_on, &r_fb) ||
+        !cabsusp_ecu_config_ack_req_id_is_in_range(v->req_id) ||
+        !cabsusp_ecu_config_ack_result_is_in_range(v->result)) {
+        return CS_FR_E_RANGE;
+    }
+    (void)cabsusp_ecu_config_ack_init(&m);
+    m.mode = v->mode;
+    m.result = v->result;
+    m.bsky = r_bsky;
+    m.vo = v->vo_mmps;
+    m.on_current = r_on;
+    m.fallback = r_fb;
+    m.req_id = v->req_id;
+    m.counter = next_counter(tx, CS_MSG_ECU_CONFIG_ACK);
+    frame_start(&f, CS_MSG_ECU_CONFIG_ACK);
+    (void)cabsusp_ecu_config_ack_pack(f.data, &m, sizeof(f.data));
+    cs_frame_seal(&f);
+    *out = f;
+    advance_counter(tx, CS_MSG_ECU_CONFIG_ACK);
+    return CS_FR_OK;
+}
+
+void cs_ecu_status_from_diag(const hal_diag_t *d, cs_ecu_status_t *out)
+{
+    unsigned s;
+    if ((d == NULL) || (out == NULL)) {
+        return;
+    }
+    for (s = 0U; s < CS_NUM_SIDES; ++s) {
+        out->m_mean_q16[s] = d->m_mean_q16[s];
+        out->m_peak_q16[s] = d->m_peak_q16[s];
+        out->diag[s] = d->diag_code[s];
+        out->peaks[s] = (d->peak_count[s] > CS_FR_PEAKS_MAX) ? (uint8_t)CS_FR_PEAKS_MAX
+                                                             : d->peak_count[s];
+    }
+}
+
+void cs_damper_cmd_from_diag(const hal_diag_t *d, uint8_t seq, cs_damper_cmd_t *out)
+{
+    unsigned s;
+    if ((d == NULL) || (out == NULL)) {
+        return;
+    }
+    for (s = 0U; s < CS_NUM_SIDES; ++s) {
+        out->current_ma[s] = d->current_ma[s];
+        out->endstop[s] = d->endstop_active[s];
+        out->failsafe[s] = d->failsafe_active[s];
+    }
+    out->seq = seq;
+    out->mode = d->mode;
+}
+
+/* ---- Decoding (no checks beyond the bit layout) --------------------------------------- */
+
+/* Decode the signals of a DLC-8 frame of msg into out; false if a value is outside its
+ * DBC range or a reserved bit is set (out is filled either way). */
+static bool decode(cs_msg_t msg, const uint8_t *d, cs_rx_msg_t *out)
+{
+    bool ok = true;
+    unsigned i;
+    for (i = 0U; i < 7U; ++i) {
+        if ((d[i] & k_reserved[msg][i]) != 0U) {
+            ok = false;
+        }
+    }
+    out->msg = msg;
+    out->counter = (uint8_t)(d[6] & CS_FR_COUNTER_MASK);
+    switch (msg) {
+    case CS_MSG_DAMPER_CMD: {
+        struct cabsusp_damper_cmd_t m;
+        (void)cabsusp_damper_cmd_unpack(&m, d, CS_FRAME_LEN);
+        out->u.damper_cmd.current_ma[CS_SIDE_L] = m.current_l;
+        out->u.damper_cmd.current_ma[CS_SIDE_R] = m.current_r;
+        out->u.damper_cmd.seq = m.seq;
+        out->u.damper_cmd.mode = m.mode;
+        out->u.damper_cmd.endstop[CS_SIDE_L] = (m.endstop_l != 0U);
+        out->u.damper_cmd.endstop[CS_SIDE_R] = (m.endstop_r != 0U);
+        out->u.damper_cmd.failsafe[CS_SIDE_L] = (m.failsafe_l != 0U);
+        out->u.damper_cmd.failsafe[CS_SIDE_R] = (m.failsafe_r != 0U);
+        ok = ok && cabsusp_damper_cmd_current_l_is_in_range(m.current_l) &&
+             cabsusp_damper_cmd_current_r_is_in_range(m.current_r) &&
+             cabsusp_damper_cmd_mode_is_in_range(m.mode);
+        break;
+    }
+    case CS_MSG_SENSOR_A: {
+        struct cabsusp_sensor_a_t m;
+        (void)cabsusp_sensor_a_unpack(&m, d, CS_FRAME_LEN);
+        out->u.sensor_a.seq = m.seq;
+        out->u.sensor_a.llv = m.llv;
+        out->u.sensor_a.rlv = m.rlv;
+        out->u.sensor_a.vrel_l = m.vrel_l;
+        break;
+    }
+    case CS_MSG_SENSOR_B: {
+        struct cabsusp_sensor_b_t m;
+        (void)cabsusp_sensor_b_unpack(&m, d, CS_FRAME_LEN);
+        out->u.sensor_b.seq = m.seq;
+        out->u.sensor_b.vrel_r = m.vrel_r;
+        out->u.sensor_b.acc_l = m.acc_l;
+        out->u.sensor_b.acc_r = m.acc_r;
+        break;
+    }
+    case CS_MSG_ECU_CONFIG: {
+        struct cabsusp_ecu_config_t m;
+        (void)cabsusp_ecu_config_unpack(&m, d, CS_FRAME_LEN);
+        out->u.ecu_config.req_id = m.req_id;
+        out->u.ecu_config.mode = m.mode;
+        out->u.ecu_config.bsky_nspm = (uint32_t)m.bsky * CS_FR_BSKY_LSB_NSPM;
+        out->u.ecu_config.vo_mmps = m.vo;
+        out->u.ecu_config.on_current_ma = (uint16_t)(m.on_current * CS_FR_CURRENT_CFG_LSB_MA);
+        out->u.ecu_config.fallback_ma = (uint16_t)(m.fallback * CS_FR_CURRENT_CFG_LSB_MA);
+        ok = ok && cabsusp_ecu_config_mode_is_in_range(m.mode) &&
+             cabsusp_ecu_config_bsky_is_in_range(m.bsky) &&
+             cabsusp_ecu_config_vo_is_in_range(m.vo) &&
+             cabsusp_ecu_config_on_current_is_in_range(m.on_current) &&
+             cabsusp_ecu_config_fallback_is_in_range(m.fallback);
+        break;
+    }
+    case CS_MSG_ECU_CONFIG_ACK: {
+        struct cabsusp_ecu_config_ack_t m;
+        (void)cabsusp_ecu_config_ack_unpack(&m, d, CS_FRAME_LEN);
+        out->u.ecu_config_ack.req_id = m.req_id;
+        out->u.ecu_config_ack.result = m.result;
+        out->u.ecu_config_ack.mode = m.mode;
+        out->u.ecu_config_ack.bsky_nspm = (uint32_t)m.bsky * CS_FR_BSKY_LSB_NSPM;
+        out->u.ecu_config_ack.vo_mmps = m.vo;
+        out->u.ecu_config_ack.on_current_ma =
+            (uint16_t)(m.on_current * CS_FR_CURRENT_CFG_LSB_MA);
+        out->u.ecu_config_ack.fallback_ma = (uint16_t)(m.fallback * CS_FR_CURRENT_CFG_LSB_MA);
+        ok = ok && cabsusp_ecu_config_ack_mode_is_in_range(m.mode) &&
+             cabsusp_ecu_config_ack_result_is_in_range(m.result) &&
+             cabsusp_ecu_config_ack_bsky_is_in_range(m.bsky) &&
+             cabsusp_ecu_config_ack_vo_is_in_range(m.vo) &&
+             cabsusp_ecu_config_ack_on_current_is_in_range(m.on_current) &&
+             cabsusp_ecu_config_ack_fallback_is_in_range(m.fallback);
+        break;
+    }
+    case CS_MSG_ECU_STATUS:
+    default: {
+        struct cabsusp_ecu_status_t m;
+        (void)cabsusp_ecu_status_unpack(&m, d, CS_FRAME_LEN);
+        out->u.ecu_status.m_mean_q16[CS_SIDE_L] = tenths_to_q16(m.m_mean_l, 0);
+        out->u.ecu_status.m_mean_q16[CS_SIDE_R] = tenths_to_q16(m.m_mean_r, 0);
+        out->u.ecu_status.m_peak_q16[CS_SIDE_L] = tenths_to_q16(m.m_peak_l, CS_FR_M_PEAK_MIN_Q16);
+        out->u.ecu_status.m_peak_q16[CS_SIDE_R] = tenths_to_q16(m.m_peak_r, CS_FR_M_PEAK_MIN_Q16);
+        out->u.ecu_status.diag[CS_SIDE_L] = m.diag_l;
+        out->u.ecu_status.diag[CS_SIDE_R] = m.diag_r;
+        out->u.ecu_status.peaks[CS_SIDE_L] = m.peaks_l;
+        out->u.ecu_status.peaks[CS_SIDE_R] = m.peaks_r;
+        ok = ok && cabsusp_ecu_status_m_mean_l_is_in_range(m.m_mean_l) &&
+             cabsusp_ecu_status_m_mean_r_is_in_range(m.m_mean_r) &&
+             cabsusp_ecu_status_m_peak_l_is_in_range(m.m_peak_l) &&
+             cabsusp_ecu_status_m_peak_r_is_in_range(m.m_peak_r) &&
+             ((m.diag_l & (uint16_t)~CS_FR_DIAG_MASK) == 0U) &&
+             ((m.diag_r & (uint16_t)~CS_FR_DIAG_MASK) == 0U);
+        break;
+    }
+    }
+    return ok;
+}
+
+static uint8_t msg_seq(const cs_rx_msg_t *m)
+{
+    switch (m->msg) {
+    case CS_MSG_SENSOR_A: return m->u.sensor_a.seq;
+    case CS_MSG_SENSOR_B: return m->u.sensor_b.seq;
+    case CS_MSG_DAMPER_CMD: return m->u.damper_cmd.seq;
+    default: return 0U;
+    }
+}
+
+/* ---- Receiver ----------------------------------------------------------------------- */
+
+void cs_rx_init(cs_rx_t *rx, uint32_t subscribed)
+{
+    if (rx != NULL) {
+        memset(rx, 0, sizeof(*rx));
+        rx->subscribed = subscribed & CS_RX_SUB_ALL;
+    }
+}
+
+void cs_rx_reset_stream(cs_rx_t *rx, cs_msg_t msg)
+{
+    if ((rx != NULL) && ((unsigned)msg < CS_MSG_COUNT)) {
+        memset(&rx->stream[msg], 0, sizeof(rx->stream[msg]));
+    }
+}
+
+void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq)
+{
+    if ((rx != NULL) && (msg == CS_MSG_DAMPER_CMD)) {
+        rx->stream[msg].have_min = true;
+        rx->stream[msg].min_seq = min_seq;
+    }
+}
+
+cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out)
+{
+    cs_msg_t msg = CS_MSG_DAMPER_CMD;
+    cs_rx_msg_t m;
+    cs_rx_stream_t *st;
+    cs_rx_counts_t *c;
+    bool in_range;
+    bool wide;            /* SENSOR: 8-bit SEQ is the counter */
+    uint8_t cnt;
+    uint8_t delta;
+    uint8_t lost = 0U;
+    uint8_t seq;
+
+    if ((rx == NULL) || (f == NULL)) {
+        return CS_RX_E_NULL;
+    }
+    if ((f->flags & (CS_CAN_FLAG_EFF | CS_CAN_FLAG_RTR | CS_CAN_FLAG_ERR)) != 0U) {
+        rx->bad_kind++;
+        return CS_RX_E_KIND;
+    }
+    if ((f->id > CS_CAN_SFF_MASK) || !cs_msg_of_id(f->id, &msg)) {
+        rx->unknown_id++;
+        return CS_RX_E_ID;
+    }
+    if ((rx->subscribed & CS_RX_SUB(msg)) == 0U) {
+        rx->ignored++;
+        return CS_RX_IGNORED;
+    }
+    st = &rx->stream[msg];
+    c = &rx->counts[msg];
+    if (f->len != CS_FRAME_LEN) {
+        c->bad_dlc++;
+        return CS_RX_E_DLC;
+    }
+    if (cs_frame_crc(f->id, f->data) != f->data[7]) {
+        c->bad_crc++;
+        return CS_RX_E_CRC;
+    }
+    memset(&m, 0, sizeof(m));
+    in_range = decode(msg, f->data, &m);
+    if (!in_range) {
+        c->out_of_range++;
+        if (out != NULL) {
+            *out = m;
+        }
+        return CS_RX_E_RANGE;
+    }
+    wide = (msg == CS_MSG_SENSOR_A) || (msg == CS_MSG_SENSOR_B);
+    seq = msg_seq(&m);
+    cnt = wide ? seq : m.counter;
+    if (st->have) {
+        delta = wide ? (uint8_t)(cnt - st->counter)
+                     : (uint8_t)((uint8_t)(cnt - st->counter) & CS_FR_COUNTER_MASK);
+        if (delta == 0U) {
+            c->repeated++;
+            return CS_RX_E_REPEAT;
+        }
+        if (wide ? (delta >= 128U) : (delta >= 9U)) {
+            c->late++;
+            return CS_RX_E_LATE;
+        }
+        if ((msg == CS_MSG_DAMPER_CMD) && ((uint8_t)(seq - st->seq) >= 128U ||
+                                           (uint8_t)(seq - st->seq) == 0U)) {
+            c->late++;
+            return CS_RX_E_LATE;
+        }
+        lost = (uint8_t)(delta - 1U);
+    }
+    if ((msg == CS_MSG_DAMPER_CMD) && st->have_min &&
+        ((uint8_t)(seq - st->min_seq) >= 128U)) {
+        c->late++;
+        return CS_RX_E_LATE;
+    }
+    st->have = true;
+    st->counter = cnt;
+    st->seq = seq;
+    c->accepted++;
+    if (out != NULL) {
+        *out = m;
+    }
+    if (lost != 0U) {
+        c->gaps++;
+        c->lost += lost;
+        return CS_RX_OK_GAP;
+    }
+    return CS_RX_OK;
+}
+
+uint32_t cs_rx_rejected_total(const cs_rx_t *rx)
+{
+    uint32_t t;
+    unsigned i;
+    if (rx == NULL) {
+        return 0U;
+    }
+    t = rx->unknown_id + rx->bad_kind;
+    for (i = 0U; i < CS_MSG_COUNT; ++i) {
+        const cs_rx_counts_t *c = &rx->counts[i];
+        t += c->bad_dlc + c->bad_crc + c->out_of_range + c->repeated + c->late;
+    }
+    return t;
+}
+
+const char *cs_rx_verdict_name(cs_rx_verdict_t v)
+{
+    static const char *const names[] = {"ok", "gap", "ignored", "null", "kind", "id",
+                                        "dlc", "crc", "range", "repeat", "late"};
+    return ((unsigned)v < (sizeof(names) / sizeof(names[0]))) ? names[v] : "?";
+}

@@ -1,0 +1,319 @@
+/* cs_frames.h — the cabsusp CAN contract in C: encode, seal and receive every frame of
+ * hil/cabsusp.dbc (the source of truth; generated/cabsusp.[ch] is its cantools codec).
+ *
+ * Used by both ends of the bus (the host HAL port of the ECU and the plant node).
+ * C99, integers only (the plant converts to and from SI), no dynamic memory, no globals:
+ * every state lives in a caller-owned struct. Every function is total: NULL pointers and
+ * any input bytes give a defined result, never a crash.
+ *
+ * End-to-end protection, the same in every frame (README "CAN contract"):
+ *   byte 7      CRC-8 SAE J1850: poly 0x1D, init 0xFF, final XOR 0xFF, no reflection,
+ *               over the data ID (CAN ID & 0xFF, CAN ID >> 8) then bytes 0..6.
+ *   bits 48..51 4-bit rolling counter, +1 mod 16 per frame of the message. In SENSOR_A/B
+ *               these are the low four bits of the 8-bit sample sequence SEQ (bits
+ *               48..55), which is the rolling counter of those streams.
+ *
+ * Units on the wire and here (engineering integers):
+ *   SENSOR_A/B   ADC counts 0..65535; SEQ 0..255
+ *   DAMPER_CMD   current 0..2000 mA (1 mA), SEQ 0..255, mode 0..4 (cs_mode_t), flags
+ *   ECU_STATUS   m_mean Q16 1.0..20.0 sent in 0.1 steps; m_peak Q16 1.0..3.0 sent in
+ *                0.1 steps; diag FAILSAFE_DIAG_* bits (mask CS_FR_DIAG_MASK); peaks 0..15
+ *   ECU_CONFIG   b_sky 1000..1000000 N*s/m in 250 N*s/m steps, V_o 1..10000 mm/s,
+ *   and _ACK     on/fallback current 0..2000 mA in 10 mA steps, request id 0..15,
+ *                (ACK) result = cs_status_t 0..7
+ */
+#ifndef CS_FRAMES_H
+#define CS_FRAMES_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hal.h"
+#include "cs_types.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- Raw CAN frames ------------------------------------------------------------- */
+
+#define CS_CAN_ID_DAMPER_CMD      0x100U
+#define CS_CAN_ID_SENSOR_A        0x110U
+#define CS_CAN_ID_SENSOR_B        0x111U
+#define CS_CAN_ID_ECU_CONFIG      0x200U
+#define CS_CAN_ID_ECU_CONFIG_ACK  0x201U
+#define CS_CAN_ID_ECU_STATUS      0x300U
+
+#define CS_CAN_SFF_MASK           0x7FFU
+#define CS_CAN_EFF_MASK           0x1FFFFFFFU
+#define CS_CAN_MAX_LEN            8U
+#define CS_FRAME_LEN              8U      /* every contract frame: DLC 8            */
+
+#define CS_CAN_FLAG_EFF           0x01U   /* 29-bit identifier                      */
+#define CS_CAN_FLAG_RTR           0x02U   /* remote transmission request            */
+#define CS_CAN_FLAG_ERR           0x04U   /* error frame (id = error class bits)    */
+
+/* One classic CAN frame, independent of any socket API (transports convert). */
+typedef struct {
+    uint32_t id;                  /* 11-bit, or 29-bit with CS_CAN_FLAG_EFF           */
+    uint8_t flags;                /* CS_CAN_FLAG_*                                    */
+    uint8_t len;                  /* data length 0..8; > 8 is invalid                 */
+    uint8_t data[CS_CAN_MAX_LEN];
+} cs_can_frame_t;
+
+/* The messages of the contract, in ID order. */
+typedef enum {
+    CS_MSG_DAMPER_CMD = 0,
+    CS_MSG_SENSOR_A = 1,
+    CS_MSG_SENSOR_B = 2,
+    CS_MSG_ECU_CONFIG = 3,
+    CS_MSG_ECU_CONFIG_ACK = 4,
+    CS_MSG_ECU_STATUS = 5
+} cs_msg_t;
+#define CS_MSG_COUNT 6U
+
+/* Result of an encoder. */
+typedef enum {
+    CS_FR_OK = 0,
+    CS_FR_E_NULL = 1,     /* a required pointer was NULL                                */
+    CS_FR_E_RANGE = 2     /* a value outside its signal's range, or (configuration) not
+                           * a multiple of its resolution: refused, nothing written      */
+} cs_fr_status_t;
+
+/* ---- Scaling (the DBC's factors, as integers) ------------------------------------ */
+
+#define CS_FR_BSKY_LSB_NSPM       250U    /* ECU_CONFIG(_ACK).BSKY                      */
+#define CS_FR_CURRENT_CFG_LSB_MA  10U     /* ECU_CONFIG(_ACK).ON_CURRENT / FALLBACK     */
+#define CS_FR_MULT_STEPS_PER_ONE  10      /* ECU_STATUS M_MEAN / M_PEAK: 0.1 per bit    */
+#define CS_FR_Q16_ONE             65536
+#define CS_FR_M_MEAN_MIN_Q16      (1 * CS_FR_Q16_ONE)
+#define CS_FR_M_MEAN_MAX_Q16      (20 * CS_FR_Q16_ONE)
+#define CS_FR_M_PEAK_MIN_Q16      (1 * CS_FR_Q16_ONE)
+#define CS_FR_M_PEAK_MAX_Q16      (3 * CS_FR_Q16_ONE)
+#define CS_FR_DIAG_MASK           0x0177U /* FAILSAFE_DIAG_* bits; 0x008, 0x080 reserved */
+#define CS_FR_PEAKS_MAX           15U     /* ECU_STATUS PEAKS: saturates ("15 or more")  */
+#define CS_FR_REQ_ID_MAX          15U
+#define CS_FR_COUNTER_MASK        0x0FU
+
+/* ---- Engineering-integer views of each message ------------------------------------ */
+
+typedef struct {                  /* SENSOR_A, 1 kHz, plant -> ECU                     */
+    uint8_t seq;                  /* sample sequence, shared with SENSOR_B; counter     */
+    uint16_t llv;                 /* counts: left displacement                          */
+    uint16_t rlv;                 /* counts: right displacement                         */
+    uint16_t vrel_l;              /* counts: left relative velocity                     */
+} cs_sensor_a_t;
+
+typedef struct {                  /* SENSOR_B, 1 kHz, plant -> ECU                     */
+    uint8_t seq;
+    uint16_t vrel_r;              /* counts: right relative velocity                    */
+    uint16_t acc_l;               /* counts: left cab acceleration                      */
+    uint16_t acc_r;               /* counts: right cab acceleration                     */
+} cs_sensor_b_t;
+
+typedef struct {                  /* DAMPER_CMD, 200 Hz, ECU -> plant                  */
+    uint16_t current_ma[CS_NUM_SIDES];
+    uint8_t seq;                  /* SEQ of the sample this command answers             */
+    uint8_t mode;                 /* cs_mode_t value 0..4                               */
+    bool endstop[CS_NUM_SIDES];
+    bool failsafe[CS_NUM_SIDES];
+} cs_damper_cmd_t;
+
+typedef struct {                  /* ECU_STATUS, 200 Hz, ECU -> bus                    */
+    int32_t m_mean_q16[CS_NUM_SIDES];  /* Q16, 1.0..20.0 (rounded to 0.1 on the wire) */
+    int32_t m_peak_q16[CS_NUM_SIDES];  /* Q16, 1.0..3.0  (rounded to 0.1 on the wire) */
+    uint16_t diag[CS_NUM_SIDES];       /* FAILSAFE_DIAG_* bits                        */
+    uint8_t peaks[CS_NUM_SIDES];       /* encode saturates at 15; decode gives 0..15  */
+} cs_ecu_status_t;
+
+typedef struct {                  /* ECU_CONFIG, on demand, tool -> ECU                */
+    uint8_t req_id;               /* 0..15                                              */
+    uint8_t mode;                 /* cs_mode_t 0..4                                     */
+    uint32_t bsky_nspm;           /* 1000..1000000, multiple of 250                     */
+    uint16_t vo_mmps;             /* 1..10000                                           */
+    uint16_t on_current_ma;       /* 0..2000, multiple of 10                            */
+    uint16_t fallback_ma;         /* 0..2000, multiple of 10                            */
+} cs_ecu_config_t;
+
+typedef struct {                  /* ECU_CONFIG_ACK, ECU -> tool                       */
+    uint8_t req_id;               /* REQ_ID of the request answered                     */
+    uint8_t result;               /* cs_status_t 0..7                                   */
+    uint8_t mode;                 /* the configuration running after the request:      */
+    uint32_t bsky_nspm;           /*   same ranges and steps as cs_ecu_config_t        */
+    uint16_t vo_mmps;
+    uint16_t on_current_ma;
+    uint16_t fallback_ma;
+} cs_ecu_config_ack_t;
+
+/* ---- CRC and sealing -------------------------------------------------------------- */
+
+/* CRC-8 SAE J1850 of len bytes (poly 0x1D, init 0xFF, xorout 0xFF): "123456789" -> 0x4B.
+ * NULL data: the CRC of no bytes (0x00). */
+uint8_t cs_crc8_j1850(const uint8_t *data, size_t len);
+
+/* The contract CRC of an 8-byte frame: over (id & 0xFF, (id >> 8) & 0xFF, data[0..6]).
+ * NULL data: 0x00. */
+uint8_t cs_frame_crc(uint32_t id, const uint8_t data[CS_CAN_MAX_LEN]);
+
+/* Write cs_frame_crc() into data[7] (fault injection and tests re-seal edited frames).
+ * NULL: nothing. */
+void cs_frame_seal(cs_can_frame_t *f);
+
+/* The 4-bit rolling counter of a frame (data[6] & 0x0F). NULL: 0. */
+uint8_t cs_frame_counter(const cs_can_frame_t *f);
+
+/* The message of an 11-bit data-frame ID; false (and *msg untouched) if none. */
+bool cs_msg_of_id(uint32_t id, cs_msg_t *msg);
+
+/* CAN ID and name of a message; 0 / "?" for a value outside cs_msg_t. */
+uint32_t cs_msg_id(cs_msg_t msg);
+const char *cs_msg_name(cs_msg_t msg);
+
+/* ---- Encoders --------------------------------------------------------------------- */
+
+/* Transmit state: the next rolling counter of each message (SENSOR frames take theirs
+ * from seq and leave this untouched). */
+typedef struct {
+    uint8_t counter[CS_MSG_COUNT];
+} cs_tx_t;
+
+/* Counters start at 0. NULL: nothing. */
+void cs_tx_init(cs_tx_t *tx);
+
+/* Each encoder checks every field, then fills *out (ID, DLC 8, signals, counter, CRC)
+ * and advances tx's counter of that message. CS_FR_E_NULL / CS_FR_E_RANGE: *out and
+ * *tx are left untouched. Q16 multipliers are rounded to the nearest 0.1 (ties up) and
+ * must round into 1.0..20.0 (m_mean) / 1.0..3.0 (m_peak); diag must have no bit outside
+ * CS_FR_DIAG_MASK; peaks saturate at 15 (telemetry, stated in the DBC). Configuration
+ * values are never rounded: not a multiple of the step is CS_FR_E_RANGE. */
+cs_fr_status_t cs_enc_sensor_a(const cs_sensor_a_t *v, cs_can_frame_t *out);
+cs_fr_status_t cs_enc_sensor_b(const cs_sensor_b_t *v, cs_can_frame_t *out);
+cs_fr_status_t cs_enc_damper_cmd(cs_tx_t *tx, const cs_damper_cmd_t *v, cs_can_frame_t *out);
+cs_fr_status_t cs_enc_ecu_status(cs_tx_t *tx, const cs_ecu_status_t *v, cs_can_frame_t *out);
+cs_fr_status_t cs_enc_ecu_config(cs_tx_t *tx, const cs_ecu_config_t *v, cs_can_frame_t *out);
+cs_fr_status_t cs_enc_ecu_config_ack(cs_tx_t *tx, const cs_ecu_config_ack_t *v,
+                                     cs_can_frame_t *out);
+
+/* Both SENSOR frames of one sample: counts in HAL_CH_* order. */
+cs_fr_status_t cs_enc_sample(uint8_t seq, const uint16_t counts[HAL_ADC_CHANNELS],
+                             cs_can_frame_t *out_a, cs_can_frame_t *out_b);
+
+/* From one control step's hal_diag_t: the ECU_STATUS values (peaks saturated at 15) and
+ * the DAMPER_CMD answering sample seq. NULL: nothing. */
+void cs_ecu_status_from_diag(const hal_diag_t *d, cs_ecu_status_t *out);
+void cs_damper_cmd_from_diag(const hal_diag_t *d, uint8_t seq, cs_damper_cmd_t *out);
+
+/* ---- Receiver --------------------------------------------------------------------- */
+
+/* What a received frame was. Checks run in this order and the first that fails is the
+ * verdict (so a bad frame is counted under exactly one reason):
+ *   kind (remote/error/29-bit) -> ID -> subscribed -> DLC -> CRC -> range
+ *   -> repeat -> late -> gap.
+ * Sequence windows ("delta" = received minus last accepted, modulo the counter size):
+ *   SENSOR_A/B (8-bit SEQ):     0 repeat, 1 next, 2..127 gap (delta-1 lost),
+ *                               128..255 late (older than the newest accepted).
+ *   other messages (4-bit):     0 repeat, 1 next, 2..8 gap, 9..15 late.
+ *   DAMPER_CMD additionally:    late if its SEQ is not newer (1..127 ahead mod 256) than
+ *                               the newest SEQ accepted, or older than the floor set
+ *                               with cs_rx_set_min_seq().
+ * The first frame of a stream after init/reset is accepted whatever its counter.
+ * A rejected frame changes nothing in the receiver but its one reason counter, so after
+ * a gap longer than the window the stream is late until the counter comes round (at
+ * most 8 frames for 4-bit, 128 for SENSOR): call cs_rx_reset_stream() to resync now. */
+typedef enum {
+    CS_RX_OK = 0,          /* accepted: the next frame of its stream (or the first)    */
+    CS_RX_OK_GAP = 1,      /* accepted after a counter jump; counted in gaps and lost   */
+    CS_RX_IGNORED = 2,     /* a contract message this receiver does not subscribe to   */
+    CS_RX_E_NULL = 3,      /* rx or frame NULL; nothing counted                         */
+    CS_RX_E_KIND = 4,      /* remote, error or 29-bit frame: not in the contract        */
+    CS_RX_E_ID = 5,        /* 11-bit ID not in the contract                             */
+    CS_RX_E_DLC = 6,       /* length not 8                                              */
+    CS_RX_E_CRC = 7,       /* byte 7 is not the CRC                                     */
+    CS_RX_E_RANGE = 8,     /* a value outside its DBC range, or a reserved bit set      */
+    CS_RX_E_REPEAT = 9,    /* same counter as the last accepted frame                   */
+    CS_RX_E_LATE = 10      /* older than the newest accepted (see above)                */
+} cs_rx_verdict_t;
+
+/* Per-stream statistics. */
+typedef struct {
+    uint32_t accepted;     /* CS_RX_OK + CS_RX_OK_GAP                                  */
+    uint32_t gaps;         /* counter jumps (accepted frames after lost ones)           */
+    uint32_t lost;         /* frames missing in those jumps                             */
+    uint32_t bad_dlc;
+    uint32_t bad_crc;
+    uint32_t out_of_range;
+    uint32_t repeated;
+    uint32_t late;
+} cs_rx_counts_t;
+
+/* Per-stream sequence state. */
+typedef struct {
+    bool have;             /* a frame accepted since init/reset                         */
+    uint8_t counter;       /* last accepted counter (SENSOR: the 8-bit SEQ)             */
+    uint8_t seq;           /* newest accepted SEQ (SENSOR_A/B, DAMPER_CMD)              */
+    bool have_min;         /* DAMPER_CMD: min_seq set                                   */
+    uint8_t min_seq;
+} cs_rx_stream_t;
+
+typedef struct {
+    uint32_t subscribed;                   /* bit (1U << cs_msg_t) per message listened */
+    cs_rx_stream_t stream[CS_MSG_COUNT];
+    cs_rx_counts_t counts[CS_MSG_COUNT];
+    uint32_t unknown_id;                   /* CS_RX_E_ID                                */
+    uint32_t bad_kind;                     /* CS_RX_E_KIND                              */
+    uint32_t ignored;                      /* CS_RX_IGNORED                             */
+} cs_rx_t;
+
+#define CS_RX_SUB(msg)     (1UL << (unsigned)(msg))
+#define CS_RX_SUB_ECU      (CS_RX_SUB(CS_MSG_SENSOR_A) | CS_RX_SUB(CS_MSG_SENSOR_B) | \
+                            CS_RX_SUB(CS_MSG_ECU_CONFIG))
+#define CS_RX_SUB_PLANT    (CS_RX_SUB(CS_MSG_DAMPER_CMD) | CS_RX_SUB(CS_MSG_ECU_STATUS) | \
+                            CS_RX_SUB(CS_MSG_ECU_CONFIG_ACK))
+#define CS_RX_SUB_ALL      0x3FUL
+
+/* A decoded, accepted frame. */
+typedef struct {
+    cs_msg_t msg;
+    uint8_t counter;
+    union {
+        cs_sensor_a_t sensor_a;
+        cs_sensor_b_t sensor_b;
+        cs_damper_cmd_t damper_cmd;
+        cs_ecu_status_t ecu_status;
+        cs_ecu_config_t ecu_config;
+        cs_ecu_config_ack_t ecu_config_ack;
+    } u;
+} cs_rx_msg_t;
+
+/* Clear every state and counter; listen to the messages in subscribed (CS_RX_SUB_*).
+ * NULL: nothing. */
+void cs_rx_init(cs_rx_t *rx, uint32_t subscribed);
+
+/* Forget the sequence state of one stream (its next frame is accepted as a first);
+ * counters kept. NULL or bad msg: nothing. */
+void cs_rx_reset_stream(cs_rx_t *rx, cs_msg_t msg);
+
+/* DAMPER_CMD only: from now on a command answering a sample older than min_seq (mod 256,
+ * half window) is late; e.g. the lockstep plant waiting for the answer to sample s.
+ * Other messages or NULL: nothing. */
+void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq);
+
+/* Validate one frame. CS_RX_OK / CS_RX_OK_GAP: stream state advanced and *out (if not
+ * NULL) holds the frame. CS_RX_E_RANGE: nothing in rx changes but out_of_range, and
+ * *out holds the values as decoded (CRC-valid but out of range), for reporting only:
+ * e.g. the ECU answers a refused ECU_CONFIG with the reason cfg_validate() gives.
+ * Any other verdict: *out untouched. Never reads beyond data[7]. */
+cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out);
+
+/* Sum of every rejection (all reasons, all streams, unknown ID, bad kind). NULL: 0. */
+uint32_t cs_rx_rejected_total(const cs_rx_t *rx);
+
+/* Short name of a verdict ("ok", "gap", "crc", ...); "?" outside the enum. */
+const char *cs_rx_verdict_name(cs_rx_verdict_t v);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* CS_FRAMES_H */

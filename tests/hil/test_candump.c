@@ -1,0 +1,289 @@
+/* test_candump.c — hil/candump/cs_candump.c: the writer's exact format, the reader's
+ * acceptance of can-utils' formats and its FILE:LINE: what rejections, flush per line. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "cs_candump.h"
+
+static cs_candump_rec_t rec_of(uint64_t sec, uint32_t usec, uint32_t id, uint8_t flags,
+                               uint8_t len, const char *bytes)
+{
+    cs_candump_rec_t r;
+    memset(&r, 0, sizeof(r));
+    r.sec = sec;
+    r.usec = usec;
+    strcpy(r.ifname, "vcan0");
+    r.frame.id = id;
+    r.frame.flags = flags;
+    r.frame.len = len;
+    if (bytes != NULL) {
+        memcpy(r.frame.data, bytes, len);
+    }
+    return r;
+}
+
+static void expect_format(const cs_candump_rec_t *r, const char *want)
+{
+    char buf[CS_CANDUMP_LINE_MAX];
+    cs_candump_rec_t back;
+    int n = cs_candump_format(buf, sizeof(buf), r);
+    assert_int_equal(n, (int)strlen(want));
+    assert_string_equal(buf, want);
+    /* and it parses back to the same record */
+    assert_null(cs_candump_parse(buf, &back));
+    assert_memory_equal(&back.frame, &r->frame, sizeof(back.frame));
+    assert_true(back.sec == r->sec);
+    assert_int_equal(back.usec, r->usec);
+    assert_string_equal(back.ifname, r->ifname);
+}
+
+static void test_writer_format(void **state)
+{
+    cs_candump_rec_t r;
+    char buf[CS_CANDUMP_LINE_MAX];
+    (void)state;
+    r = rec_of(1700000000U, 123456U, 0x123U, 0U, 4U, "\xDE\xAD\xBE\xEF");
+    expect_format(&r, "(1700000000.123456) vcan0 123#DEADBEEF\n");
+    r = rec_of(0U, 0U, 0x005U, 0U, 0U, NULL);
+    expect_format(&r, "(0.000000) vcan0 005#\n");
+    r = rec_of(18446744073709551615ULL, 999999U, 0x7FFU, 0U, 8U,
+               "\x00\x01\x02\x03\xFC\xFD\xFE\xFF");
+    expect_format(&r, "(18446744073709551615.999999) vcan0 7FF#00010203FCFDFEFF\n");
+    r = rec_of(1U, 1U, 0x1FFFFFFFU, CS_CAN_FLAG_EFF, 2U, "\xAB\xCD");
+    expect_format(&r, "(1.000001) vcan0 1FFFFFFF#ABCD\n");
+    r = rec_of(1U, 2U, 0x00000123U, CS_CAN_FLAG_EFF, 0U, NULL);
+    expect_format(&r, "(1.000002) vcan0 00000123#\n");
+    r = rec_of(1U, 3U, 0x123U, CS_CAN_FLAG_RTR, 0U, NULL);
+    expect_format(&r, "(1.000003) vcan0 123#R\n");
+    r = rec_of(1U, 4U, 0x12345678U, CS_CAN_FLAG_EFF | CS_CAN_FLAG_RTR, 5U, NULL);
+    expect_format(&r, "(1.000004) vcan0 12345678#R5\n");
+    r = rec_of(1U, 5U, 0x00000004U, CS_CAN_FLAG_ERR, 8U, "\x00\x00\x08\x00\x00\x00\x00\x00");
+    expect_format(&r, "(1.000005) vcan0 20000004#0000080000000000\n");
+    r = rec_of(1U, 6U, 0x123U, 0U, 1U, "\x42");
+    r.dir = 'T';
+    expect_format(&r, "(1.000006) vcan0 123#42 T\n");
+    r.dir = 'X';
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r.dir = 0;
+    strcpy(r.ifname, "can0123456789ab");   /* 15 characters: the longest */
+    assert_true(cs_candump_format(buf, sizeof(buf), &r) > 0);
+
+    /* invalid records are refused */
+    r = rec_of(1U, 1000000U, 0x123U, 0U, 0U, NULL);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r = rec_of(1U, 0U, 0x800U, 0U, 0U, NULL);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r = rec_of(1U, 0U, 0x20000000U, CS_CAN_FLAG_EFF, 0U, NULL);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r = rec_of(1U, 0U, 0x123U, 0U, 9U, NULL);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r = rec_of(1U, 0U, 0x123U, 0U, 0U, NULL);
+    r.ifname[0] = '\0';
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    strcpy(r.ifname, "vc an");
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    memset(r.ifname, 'x', sizeof(r.ifname));   /* not terminated */
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r = rec_of(1U, 0U, 0x123U, 0U, 0U, NULL);
+    assert_int_equal(cs_candump_format(buf, 10U, &r), -1);   /* buffer too small */
+    assert_int_equal(cs_candump_format(NULL, 10U, &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), NULL), -1);
+    assert_int_equal(cs_candump_write(NULL, &r), -2);
+}
+
+static void test_parse_accepts(void **state)
+{
+    cs_candump_rec_t r;
+    (void)state;
+    assert_null(cs_candump_parse("(1700000000.123456) vcan0 123#DEADBEEF", &r));
+    assert_true(r.sec == 1700000000U);
+    assert_int_equal(r.usec, 123456U);
+    assert_string_equal(r.ifname, "vcan0");
+    assert_int_equal(r.frame.id, 0x123U);
+    assert_int_equal(r.frame.flags, 0U);
+    assert_int_equal(r.frame.len, 4U);
+    assert_memory_equal(r.frame.data, "\xDE\xAD\xBE\xEF", 4U);
+    assert_null(cs_candump_parse("(1.000000) can0 1a2#deadbeef\n", &r));   /* lower case */
+    assert_int_equal(r.frame.id, 0x1A2U);
+    assert_null(cs_candump_parse("(1.000000)\tcan0\t123#11.22.33  \n", &r));   /* dots */
+    assert_int_equal(r.frame.len, 3U);
+    assert_int_equal(r.frame.data[2], 0x33U);
+    assert_null(cs_candump_parse("(1.000000) can0 123#\r\n", &r));
+    assert_int_equal(r.frame.len, 0U);
+    assert_null(cs_candump_parse("(1.000000) can0 00000123#01", &r));
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_EFF);
+    assert_int_equal(r.frame.id, 0x123U);
+    assert_null(cs_candump_parse("(1.000000) can0 123#R", &r));
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_RTR);
+    assert_int_equal(r.frame.len, 0U);
+    assert_null(cs_candump_parse("(1.000000) can0 1ABCDEF0#r8", &r));
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_RTR | CS_CAN_FLAG_EFF);
+    assert_int_equal(r.frame.len, 8U);
+    assert_null(cs_candump_parse("(1.000000) can0 20000080#0000000000000000", &r));
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_ERR);
+    assert_int_equal(r.frame.id, 0x80U);
+    assert_int_equal(r.frame.len, 8U);
+    assert_int_equal(r.dir, 0);
+    /* direction flags as can-utils' asc2log writes them */
+    assert_null(cs_candump_parse("(1797140931.181603) can0 110#00000080FFFF0047 R\n", &r));
+    assert_int_equal(r.dir, 'R');
+    assert_int_equal(r.frame.len, 8U);
+    assert_null(cs_candump_parse("(1.000000) can0 123#R T", &r));
+    assert_int_equal(r.dir, 'T');
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_RTR);
+}
+
+static void expect_bad(const char *line, const char *what)
+{
+    cs_candump_rec_t r;
+    cs_candump_rec_t before;
+    const char *got;
+    memset(&r, 0x3C, sizeof(r));
+    before = r;
+    got = cs_candump_parse(line, &r);
+    assert_non_null(got);
+    assert_string_equal(got, what);
+    assert_memory_equal(&r, &before, sizeof(r));
+}
+
+static void test_parse_rejects(void **state)
+{
+    (void)state;
+    expect_bad("1700000000.123456 vcan0 123#00", "bad timestamp");
+    expect_bad("(1700000000.12345) vcan0 123#00", "bad timestamp");
+    expect_bad("(1700000000.1234567) vcan0 123#00", "bad timestamp");
+    expect_bad("(1700000000,123456) vcan0 123#00", "bad timestamp");
+    expect_bad("(.123456) vcan0 123#00", "bad timestamp");
+    expect_bad("(1700000000.123456 vcan0 123#00", "bad timestamp");
+    expect_bad("(99999999999999999999.000000) vcan0 123#00", "bad timestamp");
+    expect_bad("(1.000000)vcan0 123#00", "bad timestamp");
+    expect_bad("(1.000000) 123#00", "missing interface");
+    expect_bad("(1.000000)", "missing interface");
+    expect_bad("(1.000000)   \n", "missing interface");
+    expect_bad("(1.000000) averyveryverylongname 123#00", "bad interface name");
+    expect_bad("(1.000000) vcan0", "bad id");
+    expect_bad("(1.000000) vcan0 ", "bad id");
+    expect_bad("(1.000000) vcan0 12#00", "bad id");
+    expect_bad("(1.000000) vcan0 1234#00", "bad id");
+    expect_bad("(1.000000) vcan0 800#00", "bad id");
+    expect_bad("(1.000000) vcan0 123456789#00", "bad id");
+    expect_bad("(1.000000) vcan0 40000000#", "bad id");
+    expect_bad("(1.000000) vcan0 G23#00", "bad id");
+    expect_bad("(1.000000) vcan0 123 00", "bad id");
+    expect_bad("(1.000000) vcan0 123#0", "odd number of hex digits");
+    expect_bad("(1.000000) vcan0 123#DEADBEE", "odd number of hex digits");
+    expect_bad("(1.000000) vcan0 123#001122334455667788", "more than 8 data bytes");
+    expect_bad("(1.000000) vcan0 123#R9", "bad remote frame length");
+    expect_bad("(1.000000) vcan0 123#R12", "bad remote frame length");
+    expect_bad("(1.000000) vcan0 123##0112233", "CAN FD frame not supported");
+    expect_bad("(1.000000) vcan0 123#00 X", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00 T R", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00 TX", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00T", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00Z", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00.", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#00\nxyz", "trailing junk");
+    expect_bad("(1.000000) vcan0 123#RX", "trailing junk");
+    {
+        cs_candump_rec_t r;
+        assert_string_equal(cs_candump_parse(NULL, &r), "no line");
+        assert_string_equal(cs_candump_parse("(1.000000) vcan0 123#", NULL), "no line");
+    }
+}
+
+static void test_reader_file_line(void **state)
+{
+    static const char text[] =
+        "(1.000000) vcan0 123#00\n"
+        "\n"
+        "(1.000001) vcan0 123#0\n"                      /* line 3: odd hex */
+        "(1.000002) vcan0 7FF#0102030405060708\n"
+        "(1.000003) vcan0 123#00\0X\n"                  /* line 5: NUL */
+        "(1.000004) vcan0 123#00 0123456789012345678901234567890123456789"
+        "0123456789012345678901234567890123456789012345678901234567890123456789\n"
+        "(1.000005) vcan0 124#FF";                      /* line 7, no newline */
+    FILE *fp = tmpfile();
+    cs_candump_reader_t rd;
+    cs_candump_rec_t rec;
+    char err[128];
+    (void)state;
+    assert_non_null(fp);
+    assert_int_equal(fwrite(text, 1U, sizeof(text) - 1U, fp), sizeof(text) - 1U);
+    rewind(fp);
+    cs_candump_reader_init(&rd, fp, "bus.log");
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+    assert_int_equal(rec.frame.id, 0x123U);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_string_equal(err, "bus.log:3: odd number of hex digits");
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+    assert_int_equal(rec.frame.id, 0x7FFU);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_string_equal(err, "bus.log:5: NUL byte in line");
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_string_equal(err, "bus.log:6: line too long");
+    assert_int_equal(cs_candump_read(&rd, &rec, NULL, 0U), 1);
+    assert_int_equal(rec.frame.id, 0x124U);
+    assert_int_equal(rd.line, 7UL);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
+    fclose(fp);
+    assert_int_equal(cs_candump_read(NULL, &rec, err, sizeof(err)), -2);
+    cs_candump_reader_init(NULL, NULL, NULL);
+}
+
+/* Every line is on disk as soon as cs_candump_write returns (seen through another
+ * stream on the same file, as a process reading a log of an interrupted run would). */
+static void test_writer_flushes_each_line(void **state)
+{
+    char path[] = "/tmp/cs_candump_testXXXXXX";
+    FILE *w;
+    FILE *rdf;
+    cs_candump_reader_t rd;
+    cs_candump_rec_t rec;
+    char err[128];
+    unsigned i;
+    int fd;
+    (void)state;
+    fd = mkstemp(path);
+    assert_true(fd >= 0);
+    w = fdopen(fd, "w");
+    assert_non_null(w);
+    rdf = fopen(path, "r");
+    assert_non_null(rdf);
+    cs_candump_reader_init(&rd, rdf, path);
+    for (i = 0U; i < 200U; ++i) {
+        cs_candump_rec_t r = rec_of(1700000000U + i, i * 7U, 0x100U + i, 0U, 8U,
+                                    "\x01\x02\x03\x04\x05\x06\x07\x08");
+        assert_int_equal(cs_candump_write(w, &r), 0);
+        clearerr(rdf);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(rec.frame.id, 0x100U + i);
+        assert_int_equal(rec.usec, i * 7U);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);   /* no more yet */
+    }
+    {
+        cs_candump_rec_t bad = rec_of(1U, 1000000U, 0x100U, 0U, 0U, NULL);
+        assert_int_equal(cs_candump_write(w, &bad), -1);
+    }
+    fclose(w);
+    fclose(rdf);
+    remove(path);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_writer_format),
+        cmocka_unit_test(test_parse_accepts),
+        cmocka_unit_test(test_parse_rejects),
+        cmocka_unit_test(test_reader_file_line),
+        cmocka_unit_test(test_writer_flushes_each_line),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
