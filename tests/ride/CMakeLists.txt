@@ -1,0 +1,25 @@
+# Ride metrics (tools/ride/, issue 5): the ISO 2631-1 weightings against the standard's
+# Table 3, the evaluation values against closed forms, trace files, the ride-metrics
+# CLI, and (with the plant built) real plant traces. Python unittest in the pinned venv.
+if(NOT DEFINED CABSUSP_VENV)
+  set(CABSUSP_VENV ${PROJECT_SOURCE_DIR}/build/venv CACHE PATH
+      "Python virtual environment with tools/deps/requirements.txt installed")
+endif()
+set(RIDE_ENV "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools" "CABSUSP_VENV=${CABSUSP_VENV}"
+             "PYTHONDONTWRITEBYTECODE=1")
+
+function(add_ride_test name)
+  add_test(NAME ride_${name}
+           COMMAND ${CABSUSP_VENV}/bin/python -B -m unittest -v test_${name}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set(env ${RIDE_ENV} ${ARGN})
+  set_tests_properties(ride_${name} PROPERTIES ENVIRONMENT "${env}"
+                       LABELS ride TIMEOUT 120)
+endfunction()
+
+add_ride_test(iso2631)
+add_ride_test(metrics)
+add_ride_test(tracefile)
+if(TARGET cabsusp-plant)
+  add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
+endif()
