@@ -1,9 +1,11 @@
 /* ecu.h — the ECU task: the whole controller behind hal.h.
  *
  * Timing: ecu_sample_step() at 1 kHz (SysTick), ecu_control_step() at 200 Hz, on every
- * fifth sample, when ecu_sample_step() returns true. ecu_tick() does both in one call;
- * a port may instead run the sample step in the tick interrupt and the control step in
- * the background loop. One ecu_t holds every state of the firmware (no globals).
+ * fifth sample, when ecu_sample_step() returns true; ecu_tick() does both in one call.
+ * Both must run in the same context (e.g. both in the tick interrupt, as hal/target
+ * does): the sample step accumulates the rail and stale masks that the control step
+ * consumes and clears, with no locking between them. One ecu_t holds every state of the
+ * firmware (no globals).
  */
 #ifndef ECU_H
 #define ECU_H
@@ -28,7 +30,6 @@ typedef struct {
     uint16_t stale_ms[HAL_ADC_CHANNELS];    /* consecutive samples without new data  */
     uint8_t rail_mask;                      /* rail faults since the last control    */
     uint8_t stale_mask;                     /* stale channels since the last control */
-    uint32_t sample_count;                  /* 1 kHz samples since init (wraps)      */
     hal_diag_t diag;                        /* last published diagnostics            */
 } ecu_t;
 

@@ -36,6 +36,15 @@ typedef struct {
 /* Start healthy: not active, no diagnostics. NULL: nothing. */
 void failsafe_init(failsafe_t *fs);
 
+/* What failsafe_step(fs, fault_bits, ...) is about to do to a side in fail-safe, so the
+ * caller can clean up around it (bits, 0 = nothing of note):
+ *   FAILSAFE_EVT_CLEARED   this is the first fault-free step of a recovery run;
+ *   FAILSAFE_EVT_HANDOVER  this step ends the run: the side returns to its controller.
+ * Both bits can be set at once only if FAILSAFE_RECOVERY_STEPS were 1. NULL fs: 0. */
+#define FAILSAFE_EVT_CLEARED   0x01U
+#define FAILSAFE_EVT_HANDOVER  0x02U
+uint8_t failsafe_peek(const failsafe_t *fs, uint16_t fault_bits);
+
 /* One control step. fault_bits: this step's FAILSAFE_DIAG_RAIL_* / _STALE_* bits for
  * the side (0 = healthy). Returns the current to command, mA: fallback_ma while
  * active, else controller_ma. NULL fs: fallback_ma. */

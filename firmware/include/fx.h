@@ -64,8 +64,8 @@ uint16_t fx_max_u16(uint16_t a, uint16_t b);
 
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.
  * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.
- * n >= 1. Result rounded half up to the nearest Q16 LSB (y values are >= 0 here, but
- * the arithmetic is signed and exact for |y| < 2^31, |x span| < 2^31). */
+ * n == 0 gives 0. The interpolated step is rounded half away from zero to the nearest
+ * Q16 LSB (exact 64-bit arithmetic for |y| < 2^31 and x spans < 2^31). */
 int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, int32_t x);
 
 #endif /* FX_H */

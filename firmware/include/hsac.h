@@ -36,7 +36,8 @@ typedef struct {
 /* Zero the schedule's window and peak memory, load the endstop defaults. */
 void hsac_init(hsac_side_t *side);
 
-/* Same as init: forget the history (used after a fail-safe period). */
+/* Same as init: forget the history (the ECU calls it when a side's inputs come back
+ * after a fault). */
 void hsac_reset(hsac_side_t *side);
 
 /* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative

@@ -8,9 +8,11 @@
  *   an edge at step e counts at steps e .. e+199 (1 s); m_peak = T8.4(count);
  *   b_sky = b_sky,nominal * m_mean * m_peak.
  *
- * Memory (per side): the window keeps d as int16_t in units of 2 um (d saturated to
- * +-65534 um first; the LVDT spans +-50 mm), SCHED_WINDOW_STEPS * 2 = 2000 bytes; the
- * peak memory is a 200-bit bitmap (25 bytes). No other copy of the window.
+ * Memory (per side): the window keeps d exactly, as int32_t um (saturated to +-1 m, far
+ * beyond the +-50 mm LVDT, so that 1000 samples sum without overflow), SCHED_WINDOW_STEPS
+ * * 4 = 4000 bytes; the peak memory is a 200-bit bitmap (25 bytes). No other copy of the
+ * window. (A 16-bit ring would halve that but cost either the um resolution or the range
+ * beyond the bump stops, and so the exact definition above.)
  * Cost: O(1) per step: running sums of the positive and the negative parts (exact
  * integers: the outgoing sample's part is subtracted, the incoming one's added), a
  * running edge count, two 6- and 5-point table look-ups.
@@ -23,14 +25,14 @@
 #define SCHED_WINDOW_STEPS       1000U   /* 5 s at 200 Hz */
 #define SCHED_PEAK_MEMORY_STEPS  200U    /* 1 s at 200 Hz */
 #define SCHED_PEAK_THRESHOLD_UM  10000   /* |d| above 10 mm is a peak (seed §8.4.2) */
-#define SCHED_D_LIMIT_UM         65534   /* window samples saturate to +-this */
+#define SCHED_D_LIMIT_UM         1000000 /* window samples saturate to +-this (1 m) */
 #define SCHED_PEAK_BITMAP_BYTES  ((SCHED_PEAK_MEMORY_STEPS + 7U) / 8U)
 
 /* Caller-owned state; initialise with sched_init. Fields are private to schedule.c. */
 typedef struct {
-    int16_t ring_2um[SCHED_WINDOW_STEPS];   /* d_j / 2 um, rounded half away from zero */
-    int32_t sum_pos_2um;                    /* sum of max(ring, 0), exact              */
-    int32_t sum_neg_2um;                    /* sum of min(ring, 0), exact              */
+    int32_t ring_um[SCHED_WINDOW_STEPS];    /* d_j, um (saturated to +-SCHED_D_LIMIT_UM) */
+    int32_t sum_pos_um;                     /* sum of max(ring, 0), exact              */
+    int32_t sum_neg_um;                     /* sum of min(ring, 0), exact              */
     uint16_t head;                          /* ring slot of the next (oldest) sample   */
     uint8_t edge_bits[SCHED_PEAK_BITMAP_BYTES]; /* bit p: edge at the step stored at p */
     uint8_t edge_pos;                       /* bitmap slot of the next step            */

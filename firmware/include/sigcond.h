@@ -57,6 +57,12 @@ void sigcond_init(sigcond_t *s);
  * no faults). NULL: nothing. */
 void sigcond_reset(sigcond_t *s);
 
+/* Restart one side's absolute-velocity integrator from rest (v_abs = 0), e.g. when that
+ * side's inputs come back after a fault: what it integrated from held samples is not a
+ * velocity. Filters and the other side untouched. NULL s or side >= CS_NUM_SIDES:
+ * nothing. */
+void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side);
+
 /* One 1 kHz sample. counts: the six left-justified ADC words, index HAL_CH_x.
  * Returns true on every SIGCOND_DECIMATION-th sample and then writes *out; otherwise
  * returns false and leaves *out untouched. NULL s, counts or out: returns false,

@@ -51,7 +51,6 @@ void ecu_init(ecu_t *ecu, const hal_port_t *port)
         }
         ecu->rail_mask = 0U;
         ecu->stale_mask = 0U;
-        ecu->sample_count = 0U;
         ecu->diag = no_diag;
         for (side = 0U; side < CS_NUM_SIDES; side++) {
             port->driver_write_ma(port->ctx, side, 0U);
@@ -82,7 +81,6 @@ bool ecu_sample_step(ecu_t *ecu)
         if (control_due) {
             ecu->rail_mask = (uint8_t)(ecu->rail_mask | ecu->sig_out.rail_fault_mask);
         }
-        ecu->sample_count++;
     }
     return control_due;
 }
@@ -96,8 +94,24 @@ void ecu_control_step(ecu_t *ecu)
             hsac_out_t out;
             uint16_t fault_bits = ecu_side_fault_bits(side, ecu->rail_mask, ecu->stale_mask);
             uint16_t current_ma;
+            uint8_t evt = failsafe_peek(&ecu->failsafe[side], fault_bits);
+            int32_t vabs_umps = ecu->sig_out.vabs_umps[side];
+            if ((evt & FAILSAFE_EVT_CLEARED) != 0U) {
+                /* First clean step after a fault: the 5 s window and the peak memory hold
+                 * samples that were held, not measured. Restart them now, so the
+                 * recovery run refills them with good data before the handover. */
+                hsac_reset(&ecu->ctrl[side]);
+            }
+            if ((evt & FAILSAFE_EVT_HANDOVER) != 0U) {
+                /* Handover: what the integrator made of held samples (and of the filter's
+                 * step from held to live values) is not a velocity. Restart it from rest;
+                 * the skyhook level gives 0 until it has seen real motion, the endstop
+                 * level works from d at once. */
+                sigcond_reset_side_velocity(&ecu->sig, side);
+                vabs_umps = 0;
+            }
             hsac_step(&ecu->ctrl[side], &ecu->config, ecu->sig_out.d_um[side],
-                      ecu->sig_out.vrel_umps[side], ecu->sig_out.vabs_umps[side], &out);
+                      ecu->sig_out.vrel_umps[side], vabs_umps, &out);
             current_ma = failsafe_step(&ecu->failsafe[side], fault_bits, out.current_ma,
                                        ecu->config.fallback_ma);
             ecu->port->driver_write_ma(ecu->port->ctx, side, current_ma);

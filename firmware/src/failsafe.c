@@ -11,6 +11,20 @@ void failsafe_init(failsafe_t *fs)
     }
 }
 
+uint8_t failsafe_peek(const failsafe_t *fs, uint16_t fault_bits)
+{
+    uint8_t evt = 0U;
+    if ((fs != NULL) && fs->active && (fault_bits == 0U)) {
+        if (fs->good_steps == 0U) {
+            evt = (uint8_t)(evt | FAILSAFE_EVT_CLEARED);
+        }
+        if (((uint32_t)fs->good_steps + 1U) >= FAILSAFE_RECOVERY_STEPS) {
+            evt = (uint8_t)(evt | FAILSAFE_EVT_HANDOVER);
+        }
+    }
+    return evt;
+}
+
 uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16_t controller_ma,
                        uint16_t fallback_ma)
 {

@@ -10,8 +10,7 @@
 #define SCHED_MEAN_N         6U
 #define SCHED_PEAK_N         5U
 #define SCHED_PEAK_LAST      10U    /* last breakpoint of Table 8.4, peaks */
-#define SCHED_UM_PER_LSB     2      /* the window stores d in units of 2 um */
-#define SCHED_SUM_PER_UM     500    /* window sum (2-um units) per um of mean: 1000 / 2 */
+#define SCHED_SUM_PER_UM     1000   /* window sum (um) per um of mean: the window length */
 #define SCHED_Q32_SHIFT      32U    /* Q16 * Q16 -> integer */
 #define SCHED_BITS_PER_BYTE  8U
 
@@ -25,11 +24,10 @@ static int32_t sched_neg_part(int32_t x)
     return (x < 0) ? x : 0;
 }
 
-/* Window sum in 2 um units -> mean in um: sum * 2 / 1000, rounded half away from zero. */
-static int32_t sched_mean_um(int32_t sum_2um)
+/* Window sum (um) -> mean in um: sum / 1000, rounded half away from zero. */
+static int32_t sched_mean_um(int32_t sum_um)
 {
-    return fx_sat_s32(fx_div_round_s64((int64_t)sum_2um * (int64_t)SCHED_UM_PER_LSB,
-                                       (int64_t)SCHED_WINDOW_STEPS));
+    return fx_sat_s32(fx_div_round_s64((int64_t)sum_um, (int64_t)SCHED_WINDOW_STEPS));
 }
 
 /* Empty window, peak memory and previous |d|. s is not NULL. */
@@ -37,13 +35,13 @@ static void sched_clear(sched_state_t *s)
 {
     uint32_t i;
     for (i = 0U; i < SCHED_WINDOW_STEPS; i++) {
-        s->ring_2um[i] = 0;
+        s->ring_um[i] = 0;
     }
     for (i = 0U; i < SCHED_PEAK_BITMAP_BYTES; i++) {
         s->edge_bits[i] = 0U;
     }
-    s->sum_pos_2um = 0;
-    s->sum_neg_2um = 0;
+    s->sum_pos_um = 0;
+    s->sum_neg_um = 0;
     s->head = 0U;
     s->edge_pos = 0U;
     s->edge_count = 0U;
@@ -64,13 +62,13 @@ void sched_reset(sched_state_t *s)
     }
 }
 
-/* Table 8.3 with the mean given as a window sum of 2-um samples: mean_um = sum * 2 / 1000,
- * so the breakpoints are the table's (um) times 500. Interpolating on the exact sum keeps
- * the multiplier exact to its Q16 rounding (a mean rounded to 1 um first would cost up to
- * 1e-3 of the multiplier on the table's steepest segment). */
-static int32_t sched_mean_lookup_q16(int32_t sum_2um)
+/* Table 8.3 with the mean given as the window sum (um): mean_um = sum / 1000, so the
+ * breakpoints are the table's (um) times 1000. Interpolating on the exact sum keeps the
+ * multiplier exact to its Q16 rounding (a mean rounded to 1 um first would cost up to
+ * 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9 < 2^31. */
+static int32_t sched_mean_lookup_q16(int32_t sum_um)
 {
-    /* Table 8.3 (seed): mean relative displacement [um] * 500 -> b_sky mean multiplier. */
+    /* Table 8.3 (seed): mean relative displacement [um] * 1000 -> b_sky mean multiplier. */
     static const int32_t mean_x_sum[SCHED_MEAN_N] = {
         -13000 * SCHED_SUM_PER_UM, -6500 * SCHED_SUM_PER_UM, -1300 * SCHED_SUM_PER_UM,
         1300 * SCHED_SUM_PER_UM, 6500 * SCHED_SUM_PER_UM, 13000 * SCHED_SUM_PER_UM
@@ -79,12 +77,13 @@ static int32_t sched_mean_lookup_q16(int32_t sum_2um)
         20 * SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, SCHED_Q16_ONE,
         SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, 20 * SCHED_Q16_ONE
     };
-    return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, sum_2um);
+    return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, sum_um);
 }
 
 int32_t sched_mean_multiplier_q16(int32_t mean_um)
 {
-    /* Beyond +-13 mm the table is flat, so clamping before the scaling changes nothing. */
+    /* Beyond +-13 mm the table is flat, so clamping before the scaling changes nothing;
+     * +-1e6 um * 1000 fits int32. */
     int32_t mean_clip_um = fx_clamp_s32(mean_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
     return sched_mean_lookup_q16(mean_clip_um * SCHED_SUM_PER_UM);
 }
@@ -111,15 +110,15 @@ int32_t sched_peak_multiplier_q16(uint32_t peaks)
 /* Push d into the window and update the two running sums. */
 static void sched_window_push(sched_state_t *s, int32_t d_um)
 {
-    int32_t d_clip = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
-    /* |d_clip| / 2 rounded is at most 32767: fits int16_t. */
-    int16_t in_2um = (int16_t)fx_rshift_round_s64((int64_t)d_clip, 1U);
-    int32_t out_2um = (int32_t)s->ring_2um[s->head];
-    uint32_t next = (uint32_t)s->head + 1U;
-    /* Both sums stay within +-1000 * 32767: no overflow. */
-    s->sum_pos_2um = (s->sum_pos_2um - sched_pos_part(out_2um)) + sched_pos_part((int32_t)in_2um);
-    s->sum_neg_2um = (s->sum_neg_2um - sched_neg_part(out_2um)) + sched_neg_part((int32_t)in_2um);
-    s->ring_2um[s->head] = in_2um;
+    int32_t in_um = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
+    /* A corrupted index restarts the ring rather than write outside it. */
+    uint32_t head = ((uint32_t)s->head < SCHED_WINDOW_STEPS) ? (uint32_t)s->head : 0U;
+    int32_t out_um = s->ring_um[head];
+    uint32_t next = head + 1U;
+    /* Both sums stay within +-1000 * 1e6 < 2^31: no overflow. */
+    s->sum_pos_um = (s->sum_pos_um - sched_pos_part(out_um)) + sched_pos_part(in_um);
+    s->sum_neg_um = (s->sum_neg_um - sched_neg_part(out_um)) + sched_neg_part(in_um);
+    s->ring_um[head] = in_um;
     if (next >= SCHED_WINDOW_STEPS) {
         next = 0U;
     }
@@ -131,13 +130,15 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
 {
     uint8_t above = (fx_abs_u32(d_um) > (uint32_t)SCHED_PEAK_THRESHOLD_UM) ? 1U : 0U;
     uint8_t edge = ((above != 0U) && (s->prev_above == 0U)) ? 1U : 0U;
-    uint32_t byte = (uint32_t)s->edge_pos / SCHED_BITS_PER_BYTE;
-    uint32_t bit = (uint32_t)s->edge_pos % SCHED_BITS_PER_BYTE;
+    /* A corrupted index restarts the bitmap position rather than touch outside it. */
+    uint32_t pos = ((uint32_t)s->edge_pos < SCHED_PEAK_MEMORY_STEPS) ? (uint32_t)s->edge_pos : 0U;
+    uint32_t byte = pos / SCHED_BITS_PER_BYTE;
+    uint32_t bit = pos % SCHED_BITS_PER_BYTE;
     uint8_t mask = (uint8_t)(1U << bit);
-    uint32_t next = (uint32_t)s->edge_pos + 1U;
+    uint32_t next = pos + 1U;
     uint32_t count = (uint32_t)s->edge_count;
     /* The slot still holds the edge flag of step k - 200, which expires now. */
-    if ((s->edge_bits[byte] & mask) != 0U) {
+    if (((s->edge_bits[byte] & mask) != 0U) && (count > 0U)) {
         count -= 1U;
     }
     if (edge != 0U) {
@@ -150,7 +151,7 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
         next = 0U;
     }
     s->edge_pos = (uint8_t)next;
-    s->edge_count = (uint8_t)count;  /* at most 200 set bits */
+    s->edge_count = (uint8_t)((count > SCHED_PEAK_MEMORY_STEPS) ? SCHED_PEAK_MEMORY_STEPS : count);
     s->prev_above = above;
 }
 
@@ -173,15 +174,15 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
     if (s != NULL) {
         sched_window_push(s, d_um);
         sched_peak_push(s, d_um);
-        ma_pos = sched_mean_um(s->sum_pos_2um);
-        ma_neg = sched_mean_um(s->sum_neg_2um);
+        ma_pos = sched_mean_um(s->sum_pos_um);
+        ma_neg = sched_mean_um(s->sum_neg_um);
         count = s->edge_count;
     }
     if (out != NULL) {
         int32_t m_mean = SCHED_Q16_ONE;   /* NULL state: neutral */
         if (s != NULL) {
-            m_mean = fx_max_s32(sched_mean_lookup_q16(s->sum_pos_2um),
-                                sched_mean_lookup_q16(s->sum_neg_2um));
+            m_mean = fx_max_s32(sched_mean_lookup_q16(s->sum_pos_um),
+                                sched_mean_lookup_q16(s->sum_neg_um));
         }
         int32_t m_peak = sched_peak_lookup_q16((uint32_t)count);
         out->ma_pos_um = ma_pos;

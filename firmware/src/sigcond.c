@@ -52,6 +52,13 @@ void sigcond_init(sigcond_t *s)
     }
 }
 
+void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side)
+{
+    if ((s != NULL) && (side < CS_NUM_SIDES)) {
+        leaky_int_reset(&s->vabs[side]);
+    }
+}
+
 bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigcond_out_t *out)
 {
     /* Sensitivity of each channel, engineering units per volt, index HAL_CH_x. */

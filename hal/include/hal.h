@@ -1,6 +1,6 @@
 /* hal.h — the hardware boundary of the ECU task: everything the firmware needs from the
  * board, and nothing else. The firmware includes only this header; a port (hal/target/
- * for the bare-metal Cortex-M4, hal/test/ for unit tests, hal/host/ for the HIL over CAN)
+ * for the bare-metal Cortex-M4, hal/scripted/ for unit tests and cabsusp-ctl, hal/host/ for the HIL over CAN)
  * fills a hal_port_t with its functions and a context pointer, in the style of the
  * CMSIS-Driver access structs. No port header is ever included by firmware/.
  */

@@ -213,6 +213,55 @@ static void test_chain_endstop(void **state)
     assert_false(sp.diag.endstop_active[0]);
 }
 
+/* After a fault the side must not act on what it made of held samples. An acceleration
+ * channel at its rail for 1 s while the cab was accelerating at 0.97 g: at the handover
+ * the velocity estimate restarts from rest, so with the cab still the skyhook current is
+ * 0 (without the restart the wound-up v_abs gave 2 A). */
+static void test_recovery_restarts_velocity(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_SA, 50000U);
+    set_physical(0.0, 0.1, 0.97 * 9.80665);
+    run_samples(2000);
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 2000);          /* v_abs large, same sign */
+    sp.counts[HAL_CH_ACC_L] = 65535U;                           /* rail for 1 s */
+    run_samples(1000);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_L]);
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 1000);
+    set_physical(0.0, 0.1, 0.0);                                /* the cab is still */
+    run_samples(199 * 5);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_L]);
+    run_samples(5);                                             /* the handover step */
+    assert_false(sp.diag.failsafe_active[CS_SIDE_L]);
+    assert_int_equal(sp.current_ma[CS_SIDE_L], 0);
+    run_samples(200);
+    assert_true(sp.current_ma[CS_SIDE_L] <= 2);                 /* still at rest */
+}
+
+/* The schedule restarts when the fault clears: a displacement held at 45 mm during a
+ * 4 s fault must not drive b_sky to its 20x ceiling after the handover (the window is
+ * refilled with the live d = 0 during the recovery run). */
+static void test_recovery_restarts_schedule(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_HSAC, 50000U);
+    set_physical(0.045, 0.0, 0.0);
+    run_samples(5000);
+    assert_true(sp.diag.bsky_nspm[CS_SIDE_L] > 900000U);        /* 45 mm mean: 20x */
+    sp.counts[HAL_CH_LLV] = 0U;                                 /* rail for 4 s */
+    run_samples(4000);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_L]);
+    set_physical(0.0, 0.0, 0.0);
+    run_samples(200 * 5);                                       /* recovery run */
+    assert_false(sp.diag.failsafe_active[CS_SIDE_L]);
+    /* At most the edge of the filtered step from the held 45 mm down to 0 (x1.5), which
+     * is gone one step later: nothing of the held window is left. */
+    assert_true(sp.diag.bsky_nspm[CS_SIDE_L] <= 75000U);
+    run_samples(5);
+    assert_int_equal(sp.diag.bsky_nspm[CS_SIDE_L], 50000U);
+    assert_int_equal(sp.diag.m_mean_q16[CS_SIDE_L], 65536);
+}
+
 static void test_null_safety(void **state)
 {
     (void)state;
@@ -233,6 +282,8 @@ int main(void)
         cmocka_unit_test_setup(test_configuration, setup),
         cmocka_unit_test_setup(test_chain_skyhook, setup),
         cmocka_unit_test_setup(test_chain_endstop, setup),
+        cmocka_unit_test_setup(test_recovery_restarts_velocity, setup),
+        cmocka_unit_test_setup(test_recovery_restarts_schedule, setup),
         cmocka_unit_test_setup(test_null_safety, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -61,6 +61,26 @@ static void test_fault_during_recovery_restarts_count(void **state)
     assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), CTRL_MA);
 }
 
+/* failsafe_peek announces the first clean step and the handover, and nothing else. */
+static void test_peek_events(void **state)
+{
+    (void)state;
+    failsafe_t fs;
+    failsafe_init(&fs);
+    assert_int_equal(failsafe_peek(&fs, 0U), 0);                    /* healthy */
+    assert_int_equal(failsafe_peek(&fs, FAILSAFE_DIAG_RAIL_ACC), 0);
+    (void)failsafe_step(&fs, FAILSAFE_DIAG_RAIL_ACC, CTRL_MA, FALLBACK_MA);
+    assert_int_equal(failsafe_peek(&fs, FAILSAFE_DIAG_RAIL_ACC), 0); /* still faulty */
+    assert_int_equal(failsafe_peek(&fs, 0U), FAILSAFE_EVT_CLEARED);
+    for (int k = 1; k < RECOVERY; k++) {
+        (void)failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA);
+        assert_int_equal(failsafe_peek(&fs, 0U), (k == RECOVERY - 1) ? FAILSAFE_EVT_HANDOVER : 0);
+    }
+    assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), CTRL_MA);  /* handed over */
+    assert_int_equal(failsafe_peek(&fs, 0U), 0);
+    assert_int_equal(failsafe_peek(NULL, 0U), 0);
+}
+
 static void test_null_gives_fallback(void **state)
 {
     (void)state;
@@ -81,6 +101,7 @@ int main(void)
         cmocka_unit_test(test_healthy_passes_controller),
         cmocka_unit_test(test_fault_falls_back_at_once_and_recovers_after_1s),
         cmocka_unit_test(test_fault_during_recovery_restarts_count),
+        cmocka_unit_test(test_peek_events),
         cmocka_unit_test(test_null_gives_fallback),
         cmocka_unit_test(test_constants_match_design),
     };

@@ -1,9 +1,9 @@
 /* test_hsac.c — one side's controller (hsac.c) against a double-precision model of
  * DESIGN.md §4 written here: skyhook, no-jerk skyhook (tanh), endstop Eq. 8.2, the
  * 5 s moving means, the 1 s peak counter, Tables 8.3/8.4, I = max(I_nj, I_es).
- * Inputs are multiples of 2 um so the firmware's 2-um window storage is exact.
- * Bounds: current within 2 mA (1 mA per law + 1 mA for the b_sky rounding carried
- * through), b_sky within 1 N*s/m per 10^5 of its value. */
+ * Bounds (the modules' own, carried through): current exact in off/on, within 0.5 mA in
+ * sa, 1 mA in nj, 1.1 mA in hsac (nj's 1 mA plus the b_sky rounding at most 2000 mA *
+ * 2e-5); b_sky within 1 N*s/m + 1e-5 of its value. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -131,17 +131,17 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs;
         trajectory(k, &d, &vrel, &vabs);
-        int32_t d_um = 2 * (int32_t)lround(d * 5e5);    /* multiple of 2 um */
+        int32_t d_um = (int32_t)lround(d * 1e6);
         int32_t vrel_umps = (int32_t)lround(vrel * 1e6);
         int32_t vabs_umps = (int32_t)lround(vabs * 1e6);
         double dq = d_um * 1e-6, vq = vrel_umps * 1e-6, aq = vabs_umps * 1e-6;
         double bsky_sched = ref_sched_step(&ref, dq, bsky);
-        double want_a, want_bsky = bsky;
+        double want_a, want_bsky = bsky, tol_ma = 1.1;
         switch (mode) {
-        case CS_MODE_OFF: want_a = 0.0; break;
-        case CS_MODE_ON: want_a = cfg.on_current_ma / 1000.0; break;
-        case CS_MODE_SA: want_a = ref_sa_a(bsky, 1200.0, aq, vq); break;
-        case CS_MODE_NJ: want_a = ref_nj_a(bsky, vo * 1e-3, 1200.0, aq, vq); break;
+        case CS_MODE_OFF: want_a = 0.0; tol_ma = 0.0; break;
+        case CS_MODE_ON: want_a = cfg.on_current_ma / 1000.0; tol_ma = 0.0; break;
+        case CS_MODE_SA: want_a = ref_sa_a(bsky, 1200.0, aq, vq); tol_ma = 0.5 + 1e-9; break;
+        case CS_MODE_NJ: want_a = ref_nj_a(bsky, vo * 1e-3, 1200.0, aq, vq); tol_ma = 1.0; break;
         default:
             want_bsky = bsky_sched;
             want_a = fmax(ref_nj_a(bsky_sched, vo * 1e-3, 1200.0, aq, vq), ref_es_a(dq, vq));
@@ -149,7 +149,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         }
         hsac_out_t out;
         hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, &out);
-        if (fabs(out.current_ma - want_a * 1000.0) > 2.0 ||
+        if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
             fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 1e-5) {
             fail_msg("mode %d step %ld: got %u mA b_sky %u, want %.2f mA b_sky %.1f", mode, k,
                      out.current_ma, out.bsky_nspm, want_a * 1000.0, want_bsky);
@@ -195,6 +195,16 @@ static void test_entering_zone2_never_drops_current(void **state)
     hsac_step(&side, &cfg, 15000, 300000, 20000, &after);
     assert_true(before.current_ma > 0);
     assert_true(after.current_ma >= before.current_ma);
+    /* At 17 mm Eq. 8.2 gives 2 * (8750 * 0.017^2 - 2) = 1.0575 A: with a slow cab the
+     * endstop level sets the current, with a fast one no-jerk does, and the other level
+     * never pulls it down. */
+    hsac_out_t slow, fast;
+    hsac_step(&side, &cfg, 17000, 300000, 10000, &slow);   /* nj: 50000*0.01/1200 ~ 0.4 A */
+    hsac_step(&side, &cfg, 17000, 300000, 60000, &fast);   /* nj: ~2 A (saturated) */
+    assert_true(slow.endstop_active);
+    assert_true(fabs(slow.current_ma - 1057.5) <= 1.0);
+    assert_false(fast.endstop_active);
+    assert_true(fast.current_ma >= 1058);
 }
 
 static void test_null_and_bad_mode(void **state)

@@ -1,13 +1,12 @@
 /* test_schedule.c — schedule.c against a plain reference of DESIGN.md §4.
  *
  * Reference (written here): the whole input history in an array; at step k the window is
- * j = k-999 .. k (j < 0 counts as a zero sample), each sample quantised as the contract
- * says (clip to +-65534 um, halve, round half away from zero), MA = round(2 * sum / 1000)
- * half away from zero; edges from the raw history (|d_k| > 10000 and |d_{k-1}| <= 10000,
+ * j = k-999 .. k (j < 0 counts as a zero sample), each sample as given (clipped to +-1 m,
+ * beyond any real input), MA = round(sum / 1000) half away from zero; edges from the raw history (|d_k| > 10000 and |d_{k-1}| <= 10000,
  * |d_{-1}| = 0), count = edges at j = k-199 .. k; multipliers by double-precision linear
  * interpolation of the seed's tables (2.3 exact); b_sky = nominal * m_mean * m_peak.
  * Bounds asserted:
- *   MA+, MA-, peak count: exact.  MA against the unquantised mean: within 1.5 um.
+ *   MA+, MA-, peak count: exact (MA within 0.5 um of the exact mean, by rounding).
  *   m_mean: 0.5 LSB Q16;  m_peak: 0.7 LSB Q16 (2.3 is stored rounded).
  *   b_sky: 0.5 + nominal * (m_mean * e_p + m_peak * e_m + e_m * e_p), e_m = 0.5 / 2^16,
  *          e_p = 0.7 / 2^16 (N*s/m); UINT32_MAX where the exact value is above it.
@@ -40,11 +39,10 @@ static double round_half_away(double x)
     return (x < 0.0) ? -floor(-x + 0.5) : floor(x + 0.5);
 }
 
-static double ref_quant_2um(int32_t d)
+static double ref_clip(int32_t d)
 {
     double c = (double)d;
-    c = (c > 65534.0) ? 65534.0 : ((c < -65534.0) ? -65534.0 : c);
-    return round_half_away(c / 2.0);
+    return (c > 1e6) ? 1e6 : ((c < -1e6) ? -1e6 : c);
 }
 
 static double ref_interp(const double *x, const double *y, int n, double v)
@@ -105,7 +103,7 @@ static void ref_eval(const ref_t *r, double nominal, ref_out_t *o)
     o->count = 0;
     for (j = k - 999; j <= k; j++) {
         if (j >= 0) {
-            double q = ref_quant_2um(r->d[j]);
+            double q = ref_clip(r->d[j]);
             sp += (q > 0.0) ? q : 0.0;
             sn += (q < 0.0) ? q : 0.0;
             ep += (r->d[j] > 0) ? (double)r->d[j] : 0.0;
@@ -120,13 +118,13 @@ static void ref_eval(const ref_t *r, double nominal, ref_out_t *o)
             }
         }
     }
-    o->ma_pos = round_half_away(2.0 * sp / 1000.0);
-    o->ma_neg = round_half_away(2.0 * sn / 1000.0);
+    o->ma_pos = round_half_away(sp / 1000.0);
+    o->ma_neg = round_half_away(sn / 1000.0);
     o->ma_pos_exact = ep / 1000.0;
     o->ma_neg_exact = en / 1000.0;
-    /* the multiplier is taken at the exact mean of the stored samples, not at the
-     * rounded ma_pos / ma_neg (DESIGN.md: MA is the window mean itself) */
-    o->m_mean = fmax(ref_mean_mult(2.0 * sp / 1000.0), ref_mean_mult(2.0 * sn / 1000.0));
+    /* the multiplier is taken at the exact mean, not at the rounded ma_pos / ma_neg
+     * (DESIGN.md: MA is the window mean itself) */
+    o->m_mean = fmax(ref_mean_mult(sp / 1000.0), ref_mean_mult(sn / 1000.0));
     o->m_peak = ref_peak_mult((double)o->count);
     o->bsky = nominal * o->m_mean * o->m_peak;
 }
@@ -176,13 +174,13 @@ static void step(int32_t d, uint32_t nominal)
     }
 }
 
-/* The moving means against the unquantised mean (inputs within +-65534 um). */
+/* The moving means against the exact mean. */
 static void check_exact_mean(void)
 {
     ref_out_t o;
     ref_eval(&ref, 50000.0, &o);
-    assert_true(fabs((double)last.ma_pos_um - o.ma_pos_exact) <= 1.5);
-    assert_true(fabs((double)last.ma_neg_um - o.ma_neg_exact) <= 1.5);
+    assert_true(fabs((double)last.ma_pos_um - o.ma_pos_exact) <= 0.5 + 1e-9);
+    assert_true(fabs((double)last.ma_neg_um - o.ma_neg_exact) <= 0.5 + 1e-9);
 }
 
 /* ---- tests ----------------------------------------------------------------------------- */
@@ -190,10 +188,10 @@ static void check_exact_mean(void)
 static void test_ram_budget(void **state)
 {
     (void)state;
-    assert_int_equal(sizeof(((sched_state_t *)0)->ring_2um), 2000);
+    assert_int_equal(sizeof(((sched_state_t *)0)->ring_um), 4000);
     assert_int_equal(sizeof(((sched_state_t *)0)->edge_bits), 25);
     printf("sizeof(sched_state_t) = %u bytes\n", (unsigned)sizeof(sched_state_t));
-    assert_true(sizeof(sched_state_t) <= 2048U);
+    assert_true(sizeof(sched_state_t) <= 4096U);   /* the window and a few counters */
 }
 
 /* The window starts full of zeros: one sample of 5000 um gives a mean of 5 um, not 5000. */
@@ -399,8 +397,8 @@ static void test_bsky_product(void **state)
     step(7000, 12345678U);
 }
 
-/* Huge d saturates the window samples (65534 um -> mean 65534 um, multiplier 20) and a
- * huge nominal saturates b_sky to UINT32_MAX. */
+/* Huge d saturates the window samples (1 m -> mean 1e6 um, multiplier 20) and a huge
+ * nominal saturates b_sky to UINT32_MAX. */
 static void test_saturation_huge_inputs(void **state)
 {
     int k;
@@ -410,13 +408,13 @@ static void test_saturation_huge_inputs(void **state)
         step((k % 2 == 0) ? INT32_MAX : INT32_MIN, UINT32_MAX);
         assert_int_equal(last.bsky_nspm, UINT32_MAX);
     }
-    assert_int_equal(last.ma_pos_um, 32767);  /* 500 samples of 32767 * 2 / 1000 */
-    assert_int_equal(last.ma_neg_um, -32767);
+    assert_int_equal(last.ma_pos_um, 500000);  /* 500 samples of 1e6 / 1000 */
+    assert_int_equal(last.ma_neg_um, -500000);
     start();
     for (k = 0; k < 1000; k++) {
         step(INT32_MAX, 1000U);
     }
-    assert_int_equal(last.ma_pos_um, 65534);
+    assert_int_equal(last.ma_pos_um, 1000000);
     assert_int_equal(last.m_mean_q16, 20 * 65536);
     assert_int_equal(last.bsky_nspm, 20000U); /* 1000 * 20 * 1 (one edge, long gone) */
     step(65533, 1000U);

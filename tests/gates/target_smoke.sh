@@ -2,8 +2,9 @@
 # target_smoke.sh — gate_target_smoke: the bare-metal reference port runs.
 # cabsusp-target-mps2.elf is cabsusp-target.elf's code (start-up, vector table, SysTick,
 # ECU task, ADC/DAC layer) linked for qemu's mps2-an386 memory map. qemu runs it for
-# about 2 s (-icount shift=0); its monitor then reads the port's tgt_board_t (main.c's
-# s_board: ms, overruns, adc_overflows, diag_count, dac_code[2]) and checks:
+# about 2 s of wall time (-icount shift=0,sleep=off: virtual time follows the instruction
+# count only, so a loaded host cannot bunch the ticks up); its monitor then reads the
+# port's tgt_board_t (main.c's s_board: ms, overruns, adc_overflows, diag_count, dac_code[2]) and checks:
 #   - SysTick ran and the ECU published once per five ticks (control step at 200 Hz):
 #     ms >= 200, |diag_count - ms/5| <= 1       (.data/.bss set up, vectors, SysTick)
 #   - no tick overran and no ADC overflow was seen
@@ -22,7 +23,7 @@ if [ -z "$addr" ]; then echo "no s_board in $elf"; exit 2; fi
 # xp prints "<address>: w0 w1 w2 w3" lines; keep the words of the lines of s_board.
 out=$( (sleep 2; echo "xp /5wx 0x$addr"; sleep 0.3; echo quit) |
        timeout 30 "$qemu" -M mps2-an386 -cpu cortex-m4 -nographic -serial none \
-           -monitor stdio -icount shift=0 -kernel "$elf" 2>&1 | tr -d '\r' |
+           -monitor stdio -icount shift=0,sleep=off -kernel "$elf" 2>&1 | tr -d '\r' |
        grep -a -o '[0-9a-f]\{16\}: \(0x[0-9a-f]\{8\} *\)*' | sed 's/^[0-9a-f]*://' | tr '\n' ' ')
 set -- $out
 if [ $# -lt 5 ]; then echo "no monitor output from qemu (got: $out)"; exit 1; fi

@@ -48,8 +48,10 @@ input="$H""1,2,3,4,5,6\n1,2,,4,5,6\n"
 expect empty-field 2 'line 3: field 3: not an integer' 1 --
 input="$H""1,2,3,4,5,6\n1,2,3,4,5,2147483648\n"
 expect int32-overflow 2 'line 3: field 6: out of range' 1 --
-input="$H""1,2,3,4,5,6\r\n\n"
-expect crlf-and-blank 0 '(none)' 1 --
+input="$H""1,2,3,4,5,6\r\n\n\n"
+expect crlf-and-blank-at-end 0 '(none)' 1 --
+input="$H""1,2,3,4,5,6\n\n1,2,3,4,5,6\n"
+expect blank-in-the-middle 2 'line 3: empty row' 1 --
 input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,65536\n"
 expect adc-range 2 'line 3: field 6: out of range' 0 -- --input adc
 input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n-1,0,0,0,0,0\n"

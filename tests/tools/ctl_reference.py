@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """cabsusp-ctl --input law against a double-precision model of DESIGN.md §4, written
 here independently of the firmware: each output row (i_L_mA,i_R_mA,bsky_L,bsky_R) must
-match within 2 mA and 1e-5 relative b_sky. Checks the CLI's wiring (columns, sides,
+match within the modules' stated bounds (off/on exact, sa 0.5 mA, nj 1 mA, hsac 1.1 mA)
+and b_sky within 1 N*s/m + 1e-5 relative. Checks the CLI's wiring (columns, sides,
 options) as much as the laws.
 
 usage: ctl_reference.py CTL VECTORS_CSV MODE BSKY VO
@@ -25,6 +26,7 @@ def interp(xs, ys, v):
 T83 = ([-13, -6.5, -1.3, 1.3, 6.5, 13], [20, 5, 1, 1, 5, 20])
 T84 = ([0, 1, 2, 3, 10], [1, 1.5, 2, 2.3, 3])
 KF = 1200.0
+TOL_MA = {"off": 0.0, "on": 0.0, "sa": 0.5 + 1e-9, "nj": 1.0, "hsac": 1.1}
 
 
 class Side:
@@ -35,11 +37,8 @@ class Side:
         self.edges = []
 
     def bsky(self, d_um, nominal):
-        # The firmware documents its window storage as d in 2-um steps (2 kB per side),
-        # rounded half away from zero: model that stated resolution, not the code.
-        stored_2um = (abs(d_um) + 1) // 2 * (1 if d_um >= 0 else -1)
-        self.window[self.k % 1000] = stored_2um * 2e-6
         d = d_um * 1e-6
+        self.window[self.k % 1000] = d
         pos = sum(max(x, 0.0) for x in self.window) / 1000
         neg = sum(min(x, 0.0) for x in self.window) / 1000
         m_mean = max(interp(*T83, pos * 1e3), interp(*T83, neg * 1e3))
@@ -96,7 +95,7 @@ def main():
             sched = sides[s].bsky(v_int[3 * s], bsky)
             b = sched if mode == "hsac" else bsky
             want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
-            if abs(g[s] - want_ma) > 2.0 or abs(g[2 + s] - b) > 1.0 + 1e-5 * b:
+            if abs(g[s] - want_ma) > TOL_MA[mode] or abs(g[2 + s] - b) > 1.0 + 1e-5 * b:
                 bad += 1
                 if bad <= 5:
                     print(f"input line {n} side {'LR'[s]}: got {g[s]} mA b_sky {g[2 + s]}, "

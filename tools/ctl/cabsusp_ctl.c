@@ -109,6 +109,7 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
     hal_port_t port;
     char line[CTL_LINE_MAX];
     unsigned long line_no = 0U;
+    unsigned long blank_line_no = 0U;   /* first blank line seen, 0 = none */
     int status = CTL_EXIT_OK;
     const char *header = (input == CTL_INPUT_LAW) ? ctl_law_header : ctl_adc_header;
 
@@ -132,7 +133,14 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                 status = CTL_EXIT_USAGE;
             }
         } else if ((line[0] == '\n') || ((line[0] == '\r') && (line[1] == '\n'))) {
-            /* blank line (e.g. at the end of the file): nothing to run */
+            /* Blank lines are allowed at the end of the file only: one in the middle would
+             * shift every later row against its control step. */
+            if (blank_line_no == 0U) {
+                blank_line_no = line_no;
+            }
+        } else if (blank_line_no != 0U) {
+            fprintf(stderr, "line %lu: empty row\n", blank_line_no);
+            status = CTL_EXIT_USAGE;
         } else {
             int64_t v[6];
             csv_row_result_t r;

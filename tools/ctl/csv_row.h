@@ -6,8 +6,6 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#define CSV_ROW_MAX_FIELDS 8U
-
 typedef enum {
     CSV_ROW_OK = 0,
     CSV_ROW_FIELD_COUNT,   /* not the expected number of fields   */
