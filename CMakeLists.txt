@@ -17,6 +17,21 @@ set(CABSUSP_EMBEDDED_WARNINGS
     -Wall -Wextra -Werror -Wconversion -Wsign-conversion -Wshadow -Wundef
     -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Wpedantic)
 
+# Evidence builds of the host tree (Makefile: build/asan, build/cov).
+option(CABSUSP_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer on every host target" OFF)
+option(CABSUSP_COVERAGE "gcov instrumentation on every host target" OFF)
+if(NOT CMAKE_CROSSCOMPILING)
+  if(CABSUSP_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+  endif()
+  if(CABSUSP_COVERAGE)
+    add_compile_options(--coverage)
+    add_link_options(--coverage)
+  endif()
+endif()
+
 add_subdirectory(firmware)
 add_subdirectory(hal)
 

@@ -1,17 +1,20 @@
 # Front end for the CMake builds. `make check` is the README's test command and CI's.
 #   make deps    install missing Debian packages and the pinned Python venv
 #   make build   configure and build the Cortex-M4 tree (build/m4) and the host tree (build/host)
-#   make check   deps + build + ctest
+#   make check   deps + build + ctest, then the same tests in an ASan+UBSan build
+#                (build/asan) and in a coverage build (build/cov) with the firmware/hal floors
 #   make demo    the main job (see README)
 #   make size    Cortex-M4 flash/RAM table and deepest stack
 BUILD   ?= build
 HOST    := $(BUILD)/host
 M4      := $(BUILD)/m4
+ASAN    := $(BUILD)/asan
+COV     := $(BUILD)/cov
 VENV    := $(BUILD)/venv
 JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
-.PHONY: all deps build host m4 check demo size clean
+.PHONY: all deps build host m4 check test sanitize coverage demo size clean
 
 all: build
 
@@ -22,8 +25,7 @@ $(M4)/build.ninja:
 	cmake -S . -B $(M4) $(CMAKE_GEN) -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake
 
 $(HOST)/build.ninja:
-	cmake -S . -B $(HOST) $(CMAKE_GEN) -DCABSUSP_M4_BUILD_DIR=$(abspath $(M4)) \
-	      -DCABSUSP_VENV=$(abspath $(VENV))
+	cmake -S . -B $(HOST) $(CMAKE_GEN) $(HOST_ARGS)
 
 m4: $(M4)/build.ninja
 	cmake --build $(M4) -j $(JOBS)
@@ -33,9 +35,34 @@ host: $(HOST)/build.ninja
 
 build: m4 host
 
+HOST_ARGS := -DCABSUSP_M4_BUILD_DIR=$(abspath $(M4)) -DCABSUSP_VENV=$(abspath $(VENV))
+# The evidence builds rerun the host tests; the Cortex-M4 gates and the VM tests check
+# no host code of their own, so they run once, in the plain tree.
+EVIDENCE_TESTS := -LE 'vm|gates|qemu'
+
 check: deps
 	$(MAKE) build
+	$(MAKE) test sanitize coverage
+
+test:
 	ctest --test-dir $(HOST) --output-on-failure -j $(JOBS)
+
+$(ASAN)/build.ninja:
+	cmake -S . -B $(ASAN) $(CMAKE_GEN) $(HOST_ARGS) -DCABSUSP_SANITIZE=ON
+
+sanitize: $(ASAN)/build.ninja
+	cmake --build $(ASAN) -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir $(ASAN) --output-on-failure -j $(JOBS) $(EVIDENCE_TESTS)
+
+$(COV)/build.ninja:
+	cmake -S . -B $(COV) $(CMAKE_GEN) $(HOST_ARGS) -DCABSUSP_COVERAGE=ON -DCMAKE_BUILD_TYPE=Debug
+
+coverage: $(COV)/build.ninja
+	cmake --build $(COV) -j $(JOBS)
+	find $(COV) -name '*.gcda' -delete
+	ctest --test-dir $(COV) --output-on-failure -j $(JOBS) $(EVIDENCE_TESTS)
+	tools/coverage-report $(COV)
 
 demo: deps
 	$(MAKE) build
@@ -46,4 +73,4 @@ size: deps
 	tools/size-report $(M4)
 
 clean:
-	rm -rf $(HOST) $(M4)
+	rm -rf $(HOST) $(M4) $(ASAN) $(COV)

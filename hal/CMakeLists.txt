@@ -8,3 +8,13 @@ add_library(cabsusp_hal_scripted STATIC scripted/hal_scripted.c)
 target_include_directories(cabsusp_hal_scripted PUBLIC scripted)
 target_link_libraries(cabsusp_hal_scripted PUBLIC cabsusp_hal)
 target_compile_options(cabsusp_hal_scripted PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+
+# The host port (HIL over CAN frames, hil/): SENSOR frames in, DAMPER_CMD / ECU_STATUS /
+# ECU_CONFIG_ACK out. Host build only; cabsusp_codec comes from hil/ (added later, CMake
+# resolves target names at generation).
+if(NOT CMAKE_CROSSCOMPILING)
+  add_library(cabsusp_hal_host STATIC host/hal_host.c)
+  target_include_directories(cabsusp_hal_host PUBLIC host)
+  target_link_libraries(cabsusp_hal_host PUBLIC cabsusp_hal cabsusp_fw cabsusp_codec)
+  target_compile_options(cabsusp_hal_host PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+endif()

@@ -20,3 +20,47 @@ add_library(cabsusp_candump STATIC candump/cs_candump.c)
 target_include_directories(cabsusp_candump PUBLIC candump)
 target_link_libraries(cabsusp_candump PUBLIC cabsusp_codec)
 target_compile_options(cabsusp_candump PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+
+# ---- The plant node (hil/node/plant_node.cpp): the CAN-free plant library on a Transport.
+add_library(cabsusp_plant_node STATIC node/plant_node.cpp)
+target_include_directories(cabsusp_plant_node PUBLIC include)
+target_link_libraries(cabsusp_plant_node PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump)
+target_compile_options(cabsusp_plant_node PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
+
+# ---- Transports, the ECU node and its programs (issue 4) ----------------------------
+# cabsusp_hil_transport: InprocBus, SocketCAN, FaultyTransport (include/cabsusp/hil/).
+# cabsusp_hil_ecu_node:  EcuNode, the firmware behind hal/host on a Transport.
+set(CABSUSP_HIL_CXX_WARNINGS -Wall -Wextra -Werror)
+find_package(Threads REQUIRED)
+add_library(cabsusp_hil_transport STATIC
+  transport/inproc.cpp
+  transport/socketcan.cpp
+  transport/faulty_transport.cpp)
+target_include_directories(cabsusp_hil_transport PUBLIC include transport)
+target_link_libraries(cabsusp_hil_transport PUBLIC cabsusp_codec Threads::Threads)
+target_compile_options(cabsusp_hil_transport PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
+
+add_library(cabsusp_hil_ecu_node STATIC node/ecu_node.cpp)
+target_link_libraries(cabsusp_hil_ecu_node
+  PUBLIC cabsusp_hil_transport cabsusp_hal_host cabsusp_fw)
+target_compile_options(cabsusp_hil_ecu_node PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
+
+add_executable(cabsusp-ecu apps/cabsusp_ecu.cpp)
+target_link_libraries(cabsusp-ecu PRIVATE cabsusp_hil_ecu_node)
+target_compile_options(cabsusp-ecu PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
+
+add_executable(cabsusp-replay apps/cabsusp_replay.cpp)
+target_link_libraries(cabsusp-replay PRIVATE cabsusp_hil_ecu_node cabsusp_candump)
+target_compile_options(cabsusp-replay PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
+
+# ---- The plant node's programs: cabsusp-hil (both nodes, one process) and `cabsusp-plant hil`.
+add_executable(cabsusp-hil apps/cabsusp_hil.cpp)
+target_link_libraries(cabsusp-hil PRIVATE cabsusp_plant_node cabsusp_hil_ecu_node)
+target_compile_options(cabsusp-hil PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
+# plant/app/cabsusp_plant.cpp owns the cabsusp-plant CLI; its `hil` subcommand is added here, so
+# the plant library and plant/ stay free of CAN (without hil/ the program has no `hil`).
+target_sources(cabsusp-plant PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/apps/plant_hil.cpp)
+target_link_libraries(cabsusp-plant PRIVATE cabsusp_plant_node cabsusp_hil_transport)
+target_compile_definitions(cabsusp-plant PRIVATE CABSUSP_PLANT_WITH_HIL)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/apps/plant_hil.cpp
+  TARGET_DIRECTORY cabsusp-plant PROPERTIES COMPILE_OPTIONS "-Werror")

@@ -25,10 +25,13 @@ add_library(cabsusp_plant STATIC
   src/model.cpp
   src/modal.cpp
   src/params.cpp
+  src/road.cpp
   src/scenario.cpp
   src/sensor_chain.cpp
   src/simulation.cpp
-  src/toml_reader.cpp)
+  src/toml_reader.cpp
+  src/tractor.cpp
+  src/trace.cpp)
 add_library(cabsusp::plant ALIAS cabsusp_plant)
 target_compile_features(cabsusp_plant PUBLIC cxx_std_17)
 target_include_directories(cabsusp_plant
@@ -44,6 +47,7 @@ target_link_libraries(cabsusp_plant
 target_compile_definitions(cabsusp_plant PRIVATE
   CABSUSP_PLANT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(cabsusp_plant PRIVATE ${CABSUSP_PLANT_WARNINGS})
+set_source_files_properties(src/trace.cpp PROPERTIES COMPILE_OPTIONS -Werror)
 
 add_executable(cabsusp-plant app/cabsusp_plant.cpp)
 target_link_libraries(cabsusp-plant PRIVATE cabsusp_plant)

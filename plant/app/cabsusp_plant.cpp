@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,15 @@
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
 #include "cabsusp/plant/simulation.hpp"
+#include "cabsusp/plant/trace.hpp"
 
 namespace cp = cabsusp::plant;
+
+#ifdef CABSUSP_PLANT_WITH_HIL
+// `cabsusp-plant hil ...`: the plant as a node on a CAN bus. Defined in hil/apps/plant_hil.cpp,
+// which hil/CMakeLists.txt adds to this program; the plant library itself knows nothing of CAN.
+int cabsusp_plant_hil_main(int argc, char** argv);
+#endif
 
 namespace {
 
@@ -30,6 +38,8 @@ const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
     "                         [--current-a X] --out TRACE.csv [--rtol X]\n"
+    "       cabsusp-plant hil --bus IFACE --scenario NAME|FILE [--params P] [--realtime] ...\n"
+    "                         (the plant as a CAN node; see cabsusp-plant hil --help)\n"
     "       cabsusp-plant --help\n"
     "\n"
     "modes  the modes of the plant linearised about static equilibrium (stock dampers by\n"
@@ -138,48 +148,34 @@ int cmd_run(const Args& a) {
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
 
   const std::string out_path = a.opt.at("--out");
-  std::FILE* out = std::fopen(out_path.c_str(), "w");
-  if (!out) throw Usage("option --out: cannot write '" + out_path + "': " + std::strerror(errno));
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> out_guard(out, &std::fclose);
-  static char buffer[1 << 16];
-  std::setvbuf(out, buffer, _IOFBF, sizeof buffer);
+  std::unique_ptr<cp::TraceWriter> trace;
+  try {
+    trace = std::make_unique<cp::TraceWriter>(out_path);
+  } catch (const cp::InputError& e) {
+    throw Usage(std::string("option --out: ") + e.what());
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
   const auto wall0 = std::chrono::steady_clock::now();
   cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
-  std::fputs(
-      "t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,"
-      "adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r,"
-      "u_L_mps,u_R_mps,zdot_mps,rollrate_radps,pitchrate_radps,f_bump_L_N,f_bump_R_N,"
-      "f_damper_L_N,f_damper_R_N,dP_N\n",
-      out);
   const long n = std::lround(sc.duration_s / so.sample_s);
   int status = 0;
   for (long k = 0;; ++k) {
-    const cp::PlantSample& p = sim.sample();
-    const cp::ModelOutputs& o = p.phys;
-    const auto& c = p.adc.counts;
-    std::fprintf(out,
-                 "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%u,%u,%u,%u,"
-                 "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n",
-                 p.t_s, o.d_m[0], o.d_m[1], o.vrel_mps[0], o.vrel_mps[1], o.acc_mps2[0],
-                 o.acc_mps2[1], o.current_a[0], o.current_a[1], unsigned{c[0]}, unsigned{c[1]},
-                 unsigned{c[2]}, unsigned{c[3]}, unsigned{c[4]}, unsigned{c[5]},
-                 p.frame_velocity_mps[0], p.frame_velocity_mps[1], o.rdot[0], o.rdot[1],
-                 o.rdot[2], o.bump_force_n[0], o.bump_force_n[1], o.damper_force_n[0],
-                 o.damper_force_n[1], sim.state()[cp::Model::DP]);
+    trace->row(sim);
     if (k >= n) break;
     if (g_stop) {
-      std::fprintf(stderr, "cabsusp-plant: interrupted at t=%.3f s; trace flushed\n", p.t_s);
+      std::fprintf(stderr, "cabsusp-plant: interrupted at t=%.3f s; trace flushed\n", sim.t());
       status = 1;
       break;
     }
     sim.step();
   }
-  if (std::fflush(out) != 0 || std::ferror(out)) {
-    std::fprintf(stderr, "cabsusp-plant: %s: write error\n", out_path.c_str());
+  try {
+    trace->flush();
+  } catch (const cp::RunError& e) {
+    std::fprintf(stderr, "cabsusp-plant: %s\n", e.what());
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -198,6 +194,14 @@ int cmd_run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::strcmp(argv[1], "hil") == 0) {
+#ifdef CABSUSP_PLANT_WITH_HIL
+    return cabsusp_plant_hil_main(argc - 1, argv + 1);
+#else
+    std::fprintf(stderr, "cabsusp-plant: hil: this build has no HIL (hil/ not configured)\n");
+    return 2;
+#endif
+  }
   try {
     const Args a = parse(argc, argv);
     if (a.command == "--help") {

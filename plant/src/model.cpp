@@ -57,6 +57,10 @@ Model::Model(const Params& p, DamperKind damper, bool leveling, const SleeperLoa
   m_ += ms * a_sleeper_ * a_sleeper_.transpose();
   m_(1, 1) += ms * sleeper.z_m * sleeper.z_m;
   m_(2, 2) += ms * sleeper.z_m * sleeper.z_m;
+  if (!(p.mass_kg + ms > 0.0) || m_.llt().info() != Eigen::Success) {
+    throw InputError("sleeper load: " + std::to_string(ms) +
+                     " kg leaves the cab without positive mass or inertia");
+  }
   m_inv_ = m_.inverse();
   m_total_ = p.mass_kg + ms;
   m_h_ = p.mass_kg * p.h_cg_m + ms * (p.h_cg_m + sleeper.z_m);
@@ -98,7 +102,9 @@ void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u
                 Eigen::Ref<Eigen::VectorXd> xdot) const {
   const Eigen::Vector3d rdot = m_inv_ * x.segment<3>(P_Z);
   const Eigen::Vector2d base = beam(u.frame_velocity_mps);
-  const double base_v[4] = {0.0, 0.0, base[0], base[1]};  // front bushings sit on ground
+  // Front bushing seats: the frame under them (0 in the lab: on ground).
+  const double base_v[4] = {u.front_frame_velocity_mps[0], u.front_frame_velocity_mps[1], base[0],
+                            base[1]};
   Eigen::Vector3d pdot = Eigen::Vector3d::Zero();
   for (int c = 0; c < 4; ++c) {
     const auto ci = static_cast<std::size_t>(c);
@@ -127,7 +133,8 @@ void Model::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInpu
   jac.setZero();
   const Eigen::Vector3d rdot = m_inv_ * x.segment<3>(P_Z);
   const Eigen::Vector2d base = beam(u.frame_velocity_mps);
-  const double base_v[4] = {0.0, 0.0, base[0], base[1]};
+  const double base_v[4] = {u.front_frame_velocity_mps[0], u.front_frame_velocity_mps[1], base[0],
+                            base[1]};
   for (int c = 0; c < 4; ++c) {
     const auto ci = static_cast<std::size_t>(c);
     const double q = x[Q_FL + c];
@@ -162,6 +169,8 @@ ModelOutputs Model::outputs(const Eigen::Ref<const Eigen::VectorXd>& x, const Mo
   o.rdot = m_inv_ * x.segment<3>(P_Z);
   const Eigen::Vector3d rddot = m_inv_ * xdot.segment<3>(P_Z);
   o.base_velocity_mps = beam(u.frame_velocity_mps);
+  const double xb = p_.b_post_x_m, yb = p_.b_post_y_m, zb = p_.b_post_z_m;
+  o.bpost_acc_mps2 = {rddot[2] * zb, -rddot[1] * zb, rddot[0] + yb * rddot[1] - xb * rddot[2]};
   for (int s = 0; s < 2; ++s) {
     const int c = RL + s;
     const auto ci = static_cast<std::size_t>(c);

@@ -46,6 +46,9 @@ Params load_params(const std::string& path) {
   p.w_rear_m = r.number("geometry.w_rear_m", Sign::positive, 0.05, 2.0);
   p.h_cg_m = r.number("geometry.h_cg_m", Sign::non_negative, 0.0, 3.0);
   p.w_frame_input_m = r.number("geometry.w_frame_input_m", Sign::positive, 0.05, 2.0);
+  p.b_post_x_m = r.number("geometry.b_post_x_m", Sign::any, -3.0, 3.0);
+  p.b_post_y_m = r.number("geometry.b_post_y_m", Sign::any, -1.5, 1.5);
+  p.b_post_z_m = r.number("geometry.b_post_z_m", Sign::any, -2.0, 2.0);
 
   const char* sides[2] = {"left", "right"};
   for (int s = 0; s < 2; ++s) {

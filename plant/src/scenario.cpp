@@ -6,6 +6,7 @@
 #include <random>
 
 #include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/params.hpp"
 #include "toml_reader.hpp"
 
 namespace cabsusp::plant {
@@ -16,6 +17,8 @@ using detail::TomlReader;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
+constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
+constexpr double kMph_mps = 0.44704;     // 1 mph in m/s (exact)
 
 // Uniform [0, 1) from the top 53 bits: the same on every platform (std distributions are not).
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -56,6 +59,78 @@ Scenario::Pattern read_pattern(TomlReader& r, bool allow_independent) {
   if (p == "independent") return Scenario::Pattern::independent;
   return Scenario::Pattern::heave;
 }
+
+void read_road(TomlReader& r, Scenario& s) {
+  RoadScenario& rd = s.road;
+  const std::string tractor = r.string("input.tractor", {});
+  try {
+    rd.tractor = load_tractor_params(resolve_data_file(tractor, "params"));
+  } catch (const InputError& e) {
+    r.fail("input.tractor", std::string("bad tractor file: ") + e.what());
+  }
+  rd.speed_mps = r.number("input.speed_mph", Sign::non_negative, 0.0, 90.0) * kMph_mps;
+
+  double t_free = 0.0;
+  for (std::size_t i = 0, n = r.table_array("road.speed_change"); i < n; ++i) {
+    const std::string k = "road.speed_change[" + std::to_string(i) + "].";
+    SpeedChange c;
+    c.start_s = r.number(k + "start_s", Sign::non_negative, 0.0, 1.0e5);
+    c.duration_s = r.number(k + "duration_s", Sign::positive, 0.1, 1000.0);
+    c.to_mps = r.number(k + "to_mph", Sign::non_negative, 0.0, 90.0) * kMph_mps;
+    if (c.start_s < t_free) r.fail(k + "start_s", "overlaps the previous speed change");
+    t_free = c.start_s + c.duration_s;
+    rd.speed_changes.push_back(c);
+  }
+  for (std::size_t i = 0, n = r.table_array("road.iso8608"); i < n; ++i) {
+    const std::string k = "road.iso8608[" + std::to_string(i) + "].";
+    IsoRoad iso;
+    iso.road_class = r.string(k + "class", {"A", "B", "C", "D", "E", "F", "G", "H"})[0];
+    iso.seed = static_cast<std::uint64_t>(r.integer(k + "seed", 0, INT64_MAX));
+    iso.identical_tracks = r.string(k + "tracks", {"independent", "identical"}) == "identical";
+    iso.n_min_cycles_per_m = r.number(k + "n_min_cycles_per_m", Sign::positive, 1.0e-3, 1.0);
+    iso.n_max_cycles_per_m = r.number(k + "n_max_cycles_per_m", Sign::positive, 1.0e-2, 10.0);
+    iso.resolution_cycles_per_m = r.number(k + "resolution_cycles_per_m", Sign::positive, 1.0e-4, 1.0);
+    iso.from_m = r.optional_number(k + "from_m", Sign::non_negative, 0.0, 1.0e6).value_or(0.0);
+    iso.to_m = r.optional_number(k + "to_m", Sign::positive, 1.0, 1.0e9).value_or(1.0e9);
+    iso.taper_m = r.optional_number(k + "taper_m", Sign::positive, 0.5, 1000.0).value_or(10.0);
+    if (iso.n_max_cycles_per_m <= iso.n_min_cycles_per_m) {
+      r.fail(k + "n_max_cycles_per_m", "must be above n_min_cycles_per_m");
+    }
+    if ((iso.n_max_cycles_per_m - iso.n_min_cycles_per_m) / iso.resolution_cycles_per_m > 20000.0) {
+      r.fail(k + "resolution_cycles_per_m", "too fine: more than 20000 components");
+    }
+    if (iso.to_m < iso.from_m + 2.0 * iso.taper_m) {
+      r.fail(k + "to_m", "must be at least from_m + 2 taper_m");
+    }
+    rd.iso.push_back(iso);
+  }
+  for (std::size_t i = 0, n = r.table_array("road.bump"); i < n; ++i) {
+    const std::string k = "road.bump[" + std::to_string(i) + "].";
+    RoadBump b;
+    b.at_m = r.number(k + "at_m", Sign::non_negative, 0.0, 1.0e6);
+    b.length_m = r.number(k + "length_m", Sign::positive, 0.05, 100.0);
+    b.height_m = r.number(k + "height_m", Sign::any, -0.2, 0.2);
+    const std::string tracks = r.string(k + "tracks", {"both", "left", "right"});
+    b.left = tracks != "right";
+    b.right = tracks != "left";
+    rd.bumps.push_back(b);
+  }
+  if (r.has("road.crown")) {
+    rd.crown.cross_slope = r.number("road.crown.cross_slope_pct", Sign::any, -10.0, 10.0) / 100.0;
+    rd.crown.start_m = r.number("road.crown.start_m", Sign::non_negative, 0.0, 1.0e6);
+    rd.crown.ramp_m = r.number("road.crown.ramp_m", Sign::positive, 0.5, 1000.0);
+  }
+  for (std::size_t i = 0, n = r.table_array("road.turn"); i < n; ++i) {
+    const std::string k = "road.turn[" + std::to_string(i) + "].";
+    const bool left = r.string(k + "direction", {"left", "right"}) == "left";
+    Trapezoid tz;
+    tz.magnitude = r.number(k + "lateral_mps2", Sign::positive, 0.05, 8.0) * (left ? 1.0 : -1.0);
+    tz.start_s = r.number(k + "start_s", Sign::non_negative, 0.0, 1.0e5);
+    tz.ramp_s = r.number(k + "ramp_s", Sign::positive, 1.0e-2, 1.0e3);
+    tz.hold_s = r.number(k + "hold_s", Sign::non_negative, 0.0, 1.0e5);
+    rd.turns.push_back(tz);
+  }
+}
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -65,7 +140,7 @@ Scenario load_scenario(const std::string& path) {
   s.name = r.string("name", {});
   s.duration_s = r.number("duration_s", Sign::positive, 1.0e-3, 1.0e5);
 
-  const std::string kind = r.string("input.kind", {"none", "sine", "random", "bump"});
+  const std::string kind = r.string("input.kind", {"none", "sine", "random", "bump", "road"});
   if (kind == "sine") {
     s.kind = Scenario::Kind::sine;
     s.pattern = read_pattern(r, false);
@@ -91,13 +166,20 @@ Scenario load_scenario(const std::string& path) {
     s.bump_height_right_m = r.number("input.height_right_m", Sign::any, -0.2, 0.2);
     s.bump_right_delay_s = r.optional_number("input.right_delay_s", Sign::non_negative, 0.0, 100.0)
                                .value_or(0.0);
+  } else if (kind == "road") {
+    s.kind = Scenario::Kind::road;
+    // The tractor's frame motion is tabulated at 1 kHz (~100 bytes per ms).
+    if (s.duration_s > 600.0) r.fail("duration_s", "road scenarios: at most 600 s");
+    read_road(r, s);
   }
 
   s.lateral_mps2 = read_trapezoid(r, "lateral", "accel_mps2", Sign::any, -8.0, 8.0);
   s.braking_mps2 = read_trapezoid(r, "braking", "decel_mps2", Sign::non_negative, 0.0, 10.0);
 
   if (r.has("sleeper")) {
-    s.sleeper.mass_kg = r.number("sleeper.mass_kg", Sign::non_negative, 0.0, 2000.0);
+    // Negative: lighter than the design load (a light sleeper); the model checks that the
+    // mass matrix stays positive definite.
+    s.sleeper.mass_kg = r.number("sleeper.mass_kg", Sign::any, -500.0, 2000.0);
     s.sleeper.x_m = r.number("sleeper.x_m", Sign::any, -3.0, 3.0);
     s.sleeper.y_m = r.number("sleeper.y_m", Sign::any, -1.5, 1.5);
     s.sleeper.z_m = r.optional_number("sleeper.z_m", Sign::any, -2.0, 2.0).value_or(0.0);
@@ -141,6 +223,17 @@ ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
   }
 
   std::vector<double> b{0.0};
+  if (s_.kind == Scenario::Kind::road) {
+    const RoadScenario& rd = s_.road;
+    speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
+    const double behind_m = rd.tractor.axle_offset_m(2) + 1.0;
+    road_ = std::make_shared<const RoadProfile>(rd.iso, rd.bumps, rd.crown, -behind_m,
+                                                speed_.distance_m(s_.duration_s + 0.01) + 1.0);
+    frame_ = FrameMotion(rd.tractor, s_.duration_s, kRoadStep_s,
+                         [this](double t) { return tractor_input(t); });
+    speed_.breakpoints(b);
+    for (const Trapezoid& tz : rd.turns) tz.breakpoints(b);
+  }
   if (s_.kind == Scenario::Kind::bump) {
     for (double t0 : {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s}) {
       b.push_back(t0);
@@ -198,10 +291,56 @@ void ScenarioInputs::random_grid(long j) const {
   }
 }
 
+double ScenarioInputs::lateral_mps2(double t) const {
+  double a = s_.lateral_mps2.value(t);
+  if (road_) {
+    const RoadScenario& rd = s_.road;
+    for (const Trapezoid& tz : rd.turns) a += tz.value(t);
+    // Crown: gravity's component along the tilted y axis, g sin(slope) ~ g slope toward the
+    // low side, acts like a lateral acceleration toward the high side (evaluated at the
+    // frame CG, x_steer behind the steer axle).
+    a += kRoadGravity_mps2 * rd.crown.cross_slope *
+         rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+  }
+  return a;
+}
+
+double ScenarioInputs::braking_mps2(double t) const {
+  double a = s_.braking_mps2.value(t);
+  if (road_) a -= speed_.accel_mps2(t);
+  return a;
+}
+
+TractorInput ScenarioInputs::tractor_input(double t) const {
+  TractorInput in;
+  if (!road_) return in;
+  const RoadScenario& rd = s_.road;
+  const double s = speed_.distance_m(t), v = speed_.speed_mps(t);
+  for (int a = 0; a < 3; ++a) {
+    const double sa = s - rd.tractor.axle_offset_m(a);  // wheelbase delay: same road, later
+    const double yt = rd.tractor.axles[static_cast<std::size_t>(a)].tire_half_track_m;
+    const Eigen::Vector2d z = road_->height_m(sa), dz = road_->slope(sa);
+    in.z_m[2 * a] = z[0] + road_->crown_height_m(sa, yt);
+    in.z_m[2 * a + 1] = z[1] + road_->crown_height_m(sa, -yt);
+    in.zdot_mps[2 * a] = v * (dz[0] + road_->crown_slope(sa, yt));
+    in.zdot_mps[2 * a + 1] = v * (dz[1] + road_->crown_slope(sa, -yt));
+  }
+  in.lateral_mps2 = lateral_mps2(t);
+  in.braking_mps2 = braking_mps2(t);
+  return in;
+}
+
+Eigen::Vector2d ScenarioInputs::front_frame_velocity(double t) const {
+  if (s_.kind != Scenario::Kind::road) return {0.0, 0.0};
+  return frame_.velocity_mps(t).tail<2>();
+}
+
 Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
   switch (s_.kind) {
     case Scenario::Kind::none:
       return {0.0, 0.0};
+    case Scenario::Kind::road:
+      return frame_.velocity_mps(t).head<2>();
     case Scenario::Kind::sine: {
       const double w = 2.0 * kPi * s_.frequency_hz;
       const double v = s_.amplitude_m * w * std::cos(w * t);
@@ -251,6 +390,8 @@ Eigen::Vector2d ScenarioInputs::frame_displacement(double t) const {
   switch (s_.kind) {
     case Scenario::Kind::none:
       return {0.0, 0.0};
+    case Scenario::Kind::road:
+      return frame_.displacement_m(t).head<2>();
     case Scenario::Kind::sine: {
       const double z = s_.amplitude_m * std::sin(2.0 * kPi * s_.frequency_hz * t);
       return {z, s_.pattern == Scenario::Pattern::roll ? -z : z};

@@ -50,6 +50,7 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
 ModelInputs Simulation::inputs_at(double t) const {
   ModelInputs u;
   u.frame_velocity_mps = inputs_.frame_velocity(t);
+  u.front_frame_velocity_mps = inputs_.front_frame_velocity(t);  // 0 unless a road scenario
   u.lateral_mps2 = inputs_.lateral_mps2(t);
   u.braking_mps2 = inputs_.braking_mps2(t);
   u.current_cmd_a = current_cmd_;

@@ -30,6 +30,10 @@ void walk(const toml::table& t, const std::string& prefix, const std::set<std::s
     } else if (used.count(key) == 0) {
       throw InputError(path + ":" + key + ": unknown key (line " +
                        std::to_string(v.source().begin.line) + ")");
+    } else if (const auto* arr = v.as_array(); arr && arr->is_array_of_tables()) {
+      for (std::size_t i = 0; i < arr->size(); ++i) {
+        walk(*arr->get(i)->as_table(), key + "[" + std::to_string(i) + "]", used, path);
+      }
     }
   }
 }
@@ -65,6 +69,17 @@ toml::node_view<const toml::node> TomlReader::node(const std::string& key) const
 }
 
 bool TomlReader::has(const std::string& key) const { return static_cast<bool>(node(key)); }
+
+std::size_t TomlReader::table_array(const std::string& key) {
+  auto n = node(key);
+  if (!n) return 0;
+  used_.insert(key);
+  const auto* arr = n.as_array();
+  if (!arr || !arr->is_array_of_tables() || arr->empty()) {
+    fail(key, "expected an array of tables ([[" + key + "]])");
+  }
+  return arr->size();
+}
 
 double TomlReader::checked_number(const std::string& key, toml::node_view<const toml::node> n,
                                   Sign sign, double lo, double hi) {

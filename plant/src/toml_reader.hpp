@@ -32,6 +32,9 @@ class TomlReader {
   bool boolean(const std::string& key);
   std::optional<bool> optional_boolean(const std::string& key);
   bool has(const std::string& key) const;
+  // Number of tables in the array of tables [[key]] (0 if absent); their keys are then read
+  // as "key[i].name" and checked by finish() like any other.
+  std::size_t table_array(const std::string& key);
 
   // Throws on the first key nobody read.
   void finish() const;

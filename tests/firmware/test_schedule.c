@@ -426,6 +426,28 @@ static void test_saturation_huge_inputs(void **state)
     assert_true(last.bsky_nspm < UINT32_MAX);
 }
 
+/* Total on a corrupted state: out-of-range indices restart at slot 0 and the edge count
+ * stays within 0..200 instead of writing outside the ring or wrapping. */
+static void test_corrupted_state_stays_in_bounds(void **state)
+{
+    int k;
+    (void)state;
+    sched_init(&st);
+    st.head = 60000U;
+    st.edge_pos = 250U;
+    st.edge_count = 0U;
+    st.edge_bits[0] = 0xFFU;      /* an edge bit set with a count of 0: no wrap below 0 */
+    sched_step(&st, 20000, 50000U, &last);
+    assert_int_equal(st.head, 1);
+    assert_int_equal(st.edge_pos, 1);
+    assert_true(last.peak_count <= 200U);
+    st.edge_count = 255U;          /* above the 200 the bitmap can hold */
+    for (k = 0; k < 10; k++) {
+        sched_step(&st, (k % 2 == 0) ? 0 : 20000, 50000U, &last);
+        assert_true(last.peak_count <= 200U);
+    }
+}
+
 static void test_null_and_reset(void **state)
 {
     sched_out_t o;
@@ -477,6 +499,7 @@ int main(void)
         cmocka_unit_test(test_peak_table_ends_and_breakpoints),
         cmocka_unit_test(test_bsky_product),
         cmocka_unit_test(test_saturation_huge_inputs),
+        cmocka_unit_test(test_corrupted_state_stays_in_bounds),
         cmocka_unit_test(test_null_and_reset),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

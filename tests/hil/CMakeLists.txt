@@ -30,3 +30,65 @@ add_test(NAME hil_contract_py
 add_test(NAME hil_log2asc
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_log2asc.sh $<TARGET_FILE:hil_codec_tool>
                  ${CMAKE_CURRENT_BINARY_DIR}/log2asc)
+include(${CMAKE_CURRENT_SOURCE_DIR}/plant_node.cmake)
+
+# ---- Transports, host HAL port, ECU node, cabsusp-ecu / cabsusp-replay (issue 4) ----
+add_cmocka_test(hil_transport_inproc SOURCES test_transport_inproc.cpp
+                LIBS cabsusp_hil_transport)
+add_cmocka_test(hil_transport_socketcan SOURCES test_transport_socketcan.cpp
+                LIBS cabsusp_hil_transport)
+add_cmocka_test(hil_transport_faulty SOURCES test_transport_faulty.cpp
+                LIBS cabsusp_hil_transport)
+add_cmocka_test(hil_host_port SOURCES test_host_port.c LIBS cabsusp_hal_host)
+target_compile_options(hil_host_port PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+foreach(t lockstep faults realtime)
+  add_cmocka_test(hil_ecu_node_${t} SOURCES test_ecu_node_${t}.cpp
+                  LIBS cabsusp_hil_ecu_node cabsusp_hal_scripted)
+  target_compile_options(hil_ecu_node_${t} PRIVATE -Wall -Wextra -Werror)
+endforeach()
+foreach(t hil_transport_inproc hil_transport_socketcan hil_transport_faulty)
+  target_compile_options(${t} PRIVATE -Wall -Wextra -Werror)
+endforeach()
+set_tests_properties(hil_ecu_node_realtime PROPERTIES TIMEOUT 60)
+
+# cabsusp-replay: malformed input, --fast/--only/--map/paced, --ecu on a generated loop log.
+add_executable(hil_loop_log loop_log.cpp)
+target_link_libraries(hil_loop_log PRIVATE cabsusp_hil_ecu_node cabsusp_candump cabsusp_hal_scripted)
+target_compile_options(hil_loop_log PRIVATE -Wall -Wextra -Werror)
+foreach(t malformed fast ecu)
+  add_test(NAME hil_replay_${t}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_replay.sh ${t}
+                   $<TARGET_FILE:cabsusp-replay> $<TARGET_FILE:hil_loop_log>
+                   ${CMAKE_CURRENT_BINARY_DIR}/replay_${t})
+endforeach()
+
+# SocketCAN through tools/vcanvm (the kernel here has no CAN): label vm, one VM at a time,
+# the cache fixture of tests/vcan.
+set(HIL_VCANVM ${PROJECT_SOURCE_DIR}/tools/vcanvm)
+set(HIL_VCANVM_CACHE ${CMAKE_BINARY_DIR}/vcanvm-cache)
+add_executable(hil_vm_socketcan_guest vm_socketcan_guest.cpp)
+target_link_libraries(hil_vm_socketcan_guest PRIVATE cabsusp_hil_transport)
+target_compile_options(hil_vm_socketcan_guest PRIVATE -Wall -Wextra -Werror)
+add_test(NAME hil_vm_socketcan
+         COMMAND ${HIL_VCANVM} --cache ${HIL_VCANVM_CACHE} --timeout 150 --native-ok
+                 --file $<TARGET_FILE:hil_vm_socketcan_guest>
+                 --file ${CMAKE_CURRENT_SOURCE_DIR}/vm_socketcan_guest.sh:guest.sh
+                 -- sh guest.sh 20000)
+add_test(NAME hil_vm_canplayer_ecu
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/vm_canplayer_ecu.sh ${HIL_VCANVM}
+                 ${HIL_VCANVM_CACHE} $<TARGET_FILE:cabsusp-ecu> $<TARGET_FILE:cabsusp-replay>
+                 $<TARGET_FILE:hil_loop_log> 2000)
+set_tests_properties(hil_vm_socketcan hil_vm_canplayer_ecu PROPERTIES
+  LABELS vm TIMEOUT 180 RESOURCE_LOCK vcanvm FIXTURES_REQUIRED vcanvm)
+
+# cabsusp-ecu: usage, exit status, clean stop on SIGTERM/SIGINT with its statistics.
+add_test(NAME hil_ecu_node_app
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_ecu_app.sh $<TARGET_FILE:cabsusp-ecu>
+                 ${CMAKE_CURRENT_BINARY_DIR}/ecu_app)
+# cabsusp-replay --ecu on the bus.log of the colleague's cabsusp-hil run (when built).
+if(TARGET cabsusp-hil)
+  add_test(NAME hil_replay_hil_run
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_replay.sh hilrun
+                   $<TARGET_FILE:cabsusp-replay> $<TARGET_FILE:cabsusp-hil>
+                   ${CMAKE_CURRENT_BINARY_DIR}/replay_hil_run ${PROJECT_SOURCE_DIR}/plant)
+endif()

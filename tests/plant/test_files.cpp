@@ -83,7 +83,7 @@ static void shipped_parameter_sets_hold_table_3_2(void** state) {
 static void shipped_scenarios_all_load(void** state) {
   (void)state;
   int count = 0;
-  bool kinds[4] = {false, false, false, false};
+  bool kinds[5] = {false, false, false, false, false};
   for (const auto& e : fs::directory_iterator(cp::data_dir() + "/scenarios")) {
     if (e.path().extension() != ".toml") continue;
     const cp::Scenario s = cp::load_scenario(e.path().string());

@@ -33,6 +33,8 @@ double bump_stop_dforce_dd(const BumpStopParams& b, double d_m);
 
 struct ModelInputs {
   Eigen::Vector2d frame_velocity_mps{0.0, 0.0};  // frame input points under the beam, L/R
+  // Frame under the front bushings L/R (road scenarios; 0 = bushings on ground, as in the lab).
+  Eigen::Vector2d front_frame_velocity_mps{0.0, 0.0};
   double lateral_mps2 = 0.0;   // + toward the left
   double braking_mps2 = 0.0;   // + = braking
   Eigen::Vector2d current_cmd_a{0.0, 0.0};  // MR current commands L/R (clamped to [0, i_max])
@@ -48,6 +50,11 @@ struct ModelOutputs {
   Eigen::Vector2d bump_force_n;       // force the bump stops put on the cab
   Eigen::Vector3d rdot;         // [zdot, theta_x dot, theta_y dot]
   Eigen::Vector2d base_velocity_mps;  // velocity of the rear spring seats (cross beam)
+  // Acceleration of the B-post point (params geometry.b_post_*), [x fore, y left, z up], of the
+  // cab's rigid-body motion (heave, roll, pitch; small angles): x = thetay_dd z_b,
+  // y = -thetax_dd z_b, z = z_dd + y_b thetax_dd - x_b thetay_dd. The vehicle's own lateral and
+  // braking accelerations (inputs) are not included.
+  Eigen::Vector3d bpost_acc_mps2;
 };
 
 class Model {

@@ -49,6 +49,10 @@ struct Params {
   double w_rear_m = 0.0;         // half-width of the rear air springs / dampers
   double h_cg_m = 0.0;           // CG height over the mounts (lateral and braking moments)
   double w_frame_input_m = 0.0;  // half-spacing of the frame inputs under the cross beam
+  // B-post accelerometer point, from the CG (assumed; ModelOutputs::bpost_acc_mps2).
+  double b_post_x_m = 0.0;
+  double b_post_y_m = 0.0;
+  double b_post_z_m = 0.0;
 
   // Springs and (stock) dampers per corner (FL, FR, RL, RR).
   std::array<double, 4> k_n_per_m{};

@@ -1,15 +1,22 @@
-// scenario.hpp — what drives the plant: frame motion under the rear cross beam, lateral and
-// braking accelerations, the sleeper load, the leveling switch and sensor noise.
+// scenario.hpp — what drives the plant: frame motion under the rear cross beam (and, on the
+// road, at the front mounts), lateral and braking accelerations, the sleeper load, the
+// leveling switch and sensor noise.
 //
 // Scenario files live in plant/scenarios/ and are validated like parameter files
 // ("FILE:KEY: what"). ScenarioInputs turns a Scenario into time functions for the model.
+// Road scenarios (kind = "road") drive a tractor model (tractor.hpp) with a road profile
+// (road.hpp) at a speed profile; its frame motion at the cab mounts is precomputed once.
 #ifndef CABSUSP_PLANT_SCENARIO_HPP
 #define CABSUSP_PLANT_SCENARIO_HPP
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "cabsusp/plant/road.hpp"
+#include "cabsusp/plant/tractor.hpp"
 
 namespace cabsusp::plant {
 
@@ -25,6 +32,7 @@ struct Trapezoid {
 };
 
 // Sleeper load offset: a point mass rigidly fixed to the cab at (x, y, z) from the CG.
+// Negative mass: a sleeper lighter than the design load the parameter file's mass carries.
 struct SleeperLoad {
   double mass_kg = 0.0;
   double x_m = 0.0;
@@ -32,8 +40,22 @@ struct SleeperLoad {
   double z_m = 0.0;
 };
 
+// Road run (plant/MODEL.md "Road"): the tractor, the speed profile and the road under it.
+struct RoadScenario {
+  TractorParams tractor;
+  double speed_mps = 0.0;                 // at t = 0
+  std::vector<SpeedChange> speed_changes;  // sorted, non-overlapping
+  std::vector<IsoRoad> iso;
+  std::vector<RoadBump> bumps;
+  Crown crown;
+  std::vector<Trapezoid> turns;  // lateral acceleration, + = toward the left (left turn)
+};
+
+// Standard gravity for the crown's lateral component (the cab's own g is in its Params).
+constexpr double kRoadGravity_mps2 = 9.80665;
+
 struct Scenario {
-  enum class Kind { none, sine, random, bump };
+  enum class Kind { none, sine, random, bump, road };
   // heave: left = right; roll: right = -left; independent (random only): own phases.
   enum class Pattern { heave, roll, independent };
 
@@ -60,6 +82,9 @@ struct Scenario {
   double bump_height_right_m = 0.0;
   double bump_right_delay_s = 0.0;
 
+  // road: frame motion at the cab mounts from the tractor model
+  RoadScenario road;
+
   Trapezoid lateral_mps2;  // lateral acceleration, + = toward the left (left turn)
   Trapezoid braking_mps2;  // deceleration, + = braking (nose dives)
   SleeperLoad sleeper;
@@ -80,8 +105,19 @@ class ScenarioInputs {
   Eigen::Vector2d frame_velocity(double t) const;
   // Their displacement from the start, m.
   Eigen::Vector2d frame_displacement(double t) const;
-  double lateral_mps2(double t) const { return s_.lateral_mps2.value(t); }
-  double braking_mps2(double t) const { return s_.braking_mps2.value(t); }
+  // Vertical velocity of the frame under the front bushings L/R (road only; else 0), m/s.
+  Eigen::Vector2d front_frame_velocity(double t) const;
+  // Lateral acceleration (+ left): the [lateral] pulse, road turns and the crown's lateral
+  // gravity component g * cross_slope.
+  double lateral_mps2(double t) const;
+  // Deceleration (+ braking): the [braking] pulse and, on the road, -dv/dt of the speed.
+  double braking_mps2(double t) const;
+  // Road only: speed, distance of the steer axle, the tractor's inputs, its frame motion.
+  double speed_mps(double t) const { return speed_.speed_mps(t); }
+  double distance_m(double t) const { return speed_.distance_m(t); }
+  TractorInput tractor_input(double t) const;
+  const FrameMotion& frame_motion() const { return frame_; }
+  const RoadProfile* road_profile() const { return road_.get(); }
   // Times where an input or its first derivative jumps, sorted, within [0, duration].
   const std::vector<double>& breakpoints() const { return breakpoints_; }
   const Scenario& scenario() const { return s_; }
@@ -102,6 +138,10 @@ class ScenarioInputs {
   mutable long cache_index_ = 0;
   mutable Eigen::Vector2d v0_, v1_, a0_, a1_;
   std::vector<double> breakpoints_;
+  // road
+  SpeedProfile speed_;
+  std::shared_ptr<const RoadProfile> road_;  // immutable once built; shared by copies
+  FrameMotion frame_;
 };
 
 }  // namespace cabsusp::plant

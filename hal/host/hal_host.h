@@ -1,0 +1,126 @@
+/* hal_host.h — the host HAL port: the ECU task behind CAN frames (HIL, issue 4).
+ *
+ * ADC samples come from SENSOR_A / SENSOR_B frames (hil/cabsusp.dbc), current-driver
+ * writes and diagnostics go out as DAMPER_CMD and ECU_STATUS, ECU_CONFIG requests are
+ * applied with ecu_configure() and answered with ECU_CONFIG_ACK. Every received frame
+ * goes through a cs_rx_t (CS_RX_SUB_ECU), so each rejection is counted under one reason.
+ * The port sends through a callback given at init (the bus belongs to the caller).
+ *
+ * Channels per frame: SENSOR_A = LLV, RLV, VREL_L (HAL_CH 0..2, mask 0x07);
+ *                     SENSOR_B = VREL_R, ACC_L, ACC_R (HAL_CH 3..5, mask 0x38).
+ *
+ * Two clocks (hal_host_mode_t):
+ *  LOCKSTEP  the ECU clock is the sample sequence SEQ. The port assembles one sample at a
+ *            time (the "open" SEQ). A sample is ready when both frames of its SEQ
+ *            arrived, or, with one frame only, when a frame of a newer SEQ arrives
+ *            (the missing half is then stale for that tick, counted in `incomplete`).
+ *            hal_host_ticks_due() then says how many ecu_tick() calls are due: one per
+ *            SEQ from the one after the last ticked up to the ready one. The ticks for
+ *            SEQs that never arrived (a SEQ gap of n) read no fresh channel, so the
+ *            firmware's stale counters advance exactly as on a target whose frames were
+ *            lost; the last tick reads the ready sample. A half arriving for a SEQ that
+ *            is already closed is counted in `late_halves` and not used.
+ *  REALTIME  the caller ticks on its own 1 kHz clock. Every accepted SENSOR frame
+ *            updates its three channels at once and marks them fresh; adc_read returns
+ *            the channels fresh since the previous adc_read and clears the mask.
+ * DAMPER_CMD carries the SEQ of the sample whose tick ran the control step (LOCKSTEP),
+ * or the newest SENSOR SEQ accepted (REALTIME).
+ * C99, integers only, no dynamic memory, no globals.
+ */
+#ifndef HAL_HOST_H
+#define HAL_HOST_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include "hal.h"
+#include "cs_frames.h"
+#include "ecu.h"
+
+#define HAL_HOST_MASK_A 0x07U    /* channels carried by SENSOR_A */
+#define HAL_HOST_MASK_B 0x38U    /* channels carried by SENSOR_B */
+
+typedef enum {
+    HAL_HOST_LOCKSTEP = 0,
+    HAL_HOST_REALTIME = 1
+} hal_host_mode_t;
+
+/* What a received frame was (hal_host_on_frame). */
+typedef enum {
+    HAL_HOST_EV_HALF = 0,        /* a SENSOR frame accepted; its sample is not ready yet  */
+    HAL_HOST_EV_SAMPLE = 1,      /* LOCKSTEP: a sample is ready, ticks are due            */
+    HAL_HOST_EV_CONFIG = 2,      /* an ECU_CONFIG request accepted: hal_host_configure()  */
+    HAL_HOST_EV_CONFIG_BAD = 3,  /* an ECU_CONFIG out of range: hal_host_configure()
+                                  * answers with the reason, nothing changes             */
+    HAL_HOST_EV_LATE_HALF = 4,   /* LOCKSTEP: SENSOR frame of a SEQ already closed        */
+    HAL_HOST_EV_IGNORED = 5,     /* a contract frame not for the ECU (cs_rx IGNORED)      */
+    HAL_HOST_EV_REJECTED = 6     /* refused by the receiver; counted in rx                */
+} hal_host_event_t;
+
+/* Sends one frame on the bus. */
+typedef void (*hal_host_send_fn)(void *send_ctx, const cs_can_frame_t *frame);
+
+typedef struct {
+    uint8_t seq;                         /* SEQ of the sample                        */
+    uint8_t mask;                        /* HAL_HOST_MASK_A / _B: halves present     */
+    uint16_t counts[HAL_ADC_CHANNELS];   /* counts of the halves present             */
+} hal_host_sample_t;
+
+typedef struct {
+    hal_host_mode_t mode;
+    cs_rx_t rx;                          /* receiver: counts by stream and reason    */
+    cs_tx_t tx;                          /* transmit counters                        */
+    hal_host_send_fn send;
+    void *send_ctx;
+    /* ADC side */
+    uint16_t counts[HAL_ADC_CHANNELS];   /* latest counts (REALTIME: as they arrive) */
+    uint8_t fresh;                       /* channels fresh since the last adc_read   */
+    bool have_sensor;                    /* a SENSOR frame accepted since init       */
+    uint8_t last_seq;                    /* newest SENSOR SEQ accepted               */
+    /* LOCKSTEP sample assembly and ECU clock */
+    bool open;                           /* a sample is being assembled              */
+    hal_host_sample_t open_sample;
+    bool ready;                          /* a closed sample waits for its tick       */
+    hal_host_sample_t ready_sample;
+    bool clock_started;                  /* next_seq is valid                        */
+    uint8_t next_seq;                    /* SEQ the next tick stands for             */
+    uint8_t tick_seq;                    /* SEQ of the tick in progress / last tick  */
+    uint32_t tick_ms;                    /* adc_read calls since init                */
+    /* outputs */
+    uint16_t current_ma[CS_NUM_SIDES];   /* last driver write per side, mA           */
+    uint32_t writes[CS_NUM_SIDES];       /* driver writes per side                   */
+    hal_diag_t diag;                     /* last diagnostics published               */
+    uint32_t diag_count;                 /* control steps published                  */
+    /* ECU_CONFIG */
+    cs_ecu_config_t cfg_req;             /* last ECU_CONFIG decoded                  */
+    bool cfg_pending;                    /* a request (good or bad) to answer        */
+    bool cfg_bad;                        /* it was out of range (CS_RX_E_RANGE)      */
+    /* statistics */
+    uint32_t samples_complete;           /* LOCKSTEP: samples with both halves       */
+    uint32_t incomplete;                 /* LOCKSTEP: samples closed with one half   */
+    uint32_t late_halves;                /* LOCKSTEP: halves for a closed SEQ        */
+    uint32_t missing_ticks;              /* LOCKSTEP: ticks for SEQs never received  */
+    uint32_t tx_frames;                  /* frames handed to send                    */
+    uint32_t tx_encode_errors;           /* frames the encoder refused (not sent)    */
+} hal_host_t;
+
+/* Reset everything (counts mid-scale, nothing fresh, rx on CS_RX_SUB_ECU) and fill port
+ * with the port's functions, ctx = h. send may be NULL (nothing is sent). NULL h or
+ * port: nothing. */
+void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
+                   hal_host_send_fn send, void *send_ctx);
+
+/* Hand one received frame to the port. NULL: HAL_HOST_EV_REJECTED, nothing counted. */
+hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame);
+
+/* LOCKSTEP: ecu_tick() calls due now (0 when no sample is ready). Each ecu_tick() reads
+ * one tick's worth; call until 0 before the next hal_host_on_frame(). REALTIME: 0. */
+uint32_t hal_host_ticks_due(const hal_host_t *h);
+
+/* Apply the pending ECU_CONFIG to ecu: the request as a cs_config_t with K_F kept from
+ * the running set, ecu_configure(), then ECU_CONFIG_ACK (REQ_ID echoed, RESULT, the set
+ * running afterwards). An out-of-range request is not applied: RESULT is the reason
+ * cfg_validate() gives, or CS_E_MODE when only reserved bits (which share the MODE
+ * byte) were set. Returns the result; CS_E_NULL if nothing was pending. */
+cs_status_t hal_host_configure(hal_host_t *h, ecu_t *ecu);
+
+#endif /* HAL_HOST_H */

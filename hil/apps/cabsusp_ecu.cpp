@@ -1,0 +1,135 @@
+// cabsusp-ecu — the firmware (ECU task) behind the host HAL port, on a CAN bus.
+//
+//   cabsusp-ecu --bus vcan0|can0|inproc [--realtime] [--quiet]
+//
+// Lockstep (default): one ecu_tick() per sample received (SENSOR_A + SENSOR_B of one SEQ),
+// DAMPER_CMD + ECU_STATUS on every fifth. --realtime: ticks on its own 1 kHz clock.
+// SIGINT/SIGTERM stop it cleanly; on exit it prints its statistics on stdout.
+// Exit status: 0 stopped by a signal after a clean run, 1 a bus failure, 2 bad usage.
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "cabsusp/hil/ecu_node.hpp"
+#include "cabsusp/hil/transport.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void usage(std::FILE* out) {
+  std::fprintf(out,
+               "usage: cabsusp-ecu --bus IFACE|inproc [--realtime] [--quiet]\n"
+               "  The cabsusp firmware behind the host HAL port, on a CAN bus.\n"
+               "  --bus IFACE   SocketCAN interface (vcan0, can0, ...); 'inproc' is accepted\n"
+               "                for symmetry with cabsusp-hil, but an in-process bus is only\n"
+               "                reachable from inside one process: the node then waits for\n"
+               "                a signal with nothing to talk to\n"
+               "  --realtime    tick on the node's own 1 kHz clock (absolute-time sleeps)\n"
+               "                instead of once per received sample (lockstep, default)\n"
+               "  --quiet       no statistics on exit\n"
+               "  SIGINT/SIGTERM stop the node; it prints its statistics and exits 0.\n"
+               "  Exit status: 0 ok, 1 bus failure, 2 bad usage.\n");
+}
+
+void print_counts(const char* name, const cs_rx_counts_t& c) {
+  std::printf("%-12s accepted %u gaps %u lost %u | rejected: dlc %u crc %u range %u "
+              "repeat %u late %u\n",
+              name, c.accepted, c.gaps, c.lost, c.bad_dlc, c.bad_crc, c.out_of_range,
+              c.repeated, c.late);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bus_name;
+  bool realtime = false;
+  bool quiet = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--bus" && i + 1 < argc) {
+      bus_name = argv[++i];
+    } else if (a == "--realtime") {
+      realtime = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else {
+      std::fprintf(stderr, "cabsusp-ecu: bad argument '%s'\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+  }
+  if (bus_name.empty()) {
+    std::fprintf(stderr, "cabsusp-ecu: --bus is required\n");
+    usage(stderr);
+    return 2;
+  }
+
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;  // no SA_RESTART: a blocking wait returns on the signal
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  using cabsusp::hil::EcuNode;
+  std::unique_ptr<cabsusp::hil::InprocBus> inproc;
+  std::unique_ptr<cabsusp::hil::Transport> bus;
+  int status = 0;
+  try {
+    if (bus_name == "inproc") {
+      std::fprintf(stderr,
+                   "cabsusp-ecu: note: --bus inproc: an in-process bus has no other node in "
+                   "this process; waiting for SIGINT/SIGTERM (use cabsusp-hil run --bus "
+                   "inproc for a closed loop)\n");
+      inproc = std::make_unique<cabsusp::hil::InprocBus>();
+      bus = inproc->endpoint();
+    } else {
+      bus = cabsusp::hil::open_socketcan(bus_name);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cabsusp-ecu: %s\n", e.what());
+    return 1;
+  }
+
+  EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep);
+  if (!quiet) {
+    std::fprintf(stderr, "cabsusp-ecu: on %s, %s\n", bus->name().c_str(),
+                 realtime ? "real time (1 kHz)" : "lockstep");
+  }
+  try {
+    node.run(g_stop);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cabsusp-ecu: %s\n", e.what());
+    status = 1;
+  }
+  if (!quiet) {
+    const cabsusp::hil::EcuNodeStats& s = node.stats();
+    std::printf("cabsusp-ecu: stopped (%s)\n", status == 0 ? "signal" : "bus failure");
+    std::printf("samples %llu control_steps %llu incomplete %llu late_halves %llu "
+                "missing_ticks %llu configs_applied %llu configs_refused %llu "
+                "deadline_misses %llu tx_frames %llu\n",
+                static_cast<unsigned long long>(s.samples),
+                static_cast<unsigned long long>(s.control_steps),
+                static_cast<unsigned long long>(s.incomplete_samples),
+                static_cast<unsigned long long>(s.late_halves),
+                static_cast<unsigned long long>(s.missing_ticks),
+                static_cast<unsigned long long>(s.configs_applied),
+                static_cast<unsigned long long>(s.configs_refused),
+                static_cast<unsigned long long>(s.deadline_misses),
+                static_cast<unsigned long long>(s.tx_frames));
+    print_counts("SENSOR_A", s.rx.counts[CS_MSG_SENSOR_A]);
+    print_counts("SENSOR_B", s.rx.counts[CS_MSG_SENSOR_B]);
+    print_counts("ECU_CONFIG", s.rx.counts[CS_MSG_ECU_CONFIG]);
+    std::printf("other        unknown_id %u bad_kind %u ignored %u\n", s.rx.unknown_id,
+                s.rx.bad_kind, s.rx.ignored);
+    std::fflush(stdout);
+  }
+  return status;
+}

@@ -1,0 +1,200 @@
+// cabsusp-hil — the closed loop in one process: the firmware (EcuNode) and the plant
+// (PlantNode) on one bus, in-process or SocketCAN, each node on its own endpoint and thread.
+// Exit status: 0 ok, 1 the run failed (or was interrupted), 2 bad usage or bad input.
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "cabsusp/hil/ecu_node.hpp"
+#include "cabsusp/hil/plant_node.hpp"
+#include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/errors.hpp"
+
+namespace ch = cabsusp::hil;
+namespace cp = cabsusp::plant;
+
+namespace {
+
+const char* const kUsage =
+    "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
+    "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S] --out DIR\n"
+    "       cabsusp-hil --help\n"
+    "\n"
+    "run  starts the ECU node (the firmware behind the host HAL port) and the plant node on one\n"
+    "     bus (inproc: an in-process queue, two endpoints; vcan0/can0: two SocketCAN sockets),\n"
+    "     writes DIR/bus.log (candump format, every frame both ways) and DIR/trace.csv (the\n"
+    "     trace of `cabsusp-plant run` plus the commanded currents and the ECU_STATUS values)\n"
+    "     and prints one summary line. Lockstep by default (deterministic: the same log over\n"
+    "     every transport); --realtime paces the plant to the wall clock. SIGINT/SIGTERM stop\n"
+    "     both nodes; the files are whole up to there.\n"
+    "\n"
+    "options:\n";
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from a signal thread");
+
+// SIGINT/SIGTERM are blocked in every thread; this one waits for them and sets g_stop.
+class SignalWatch {
+ public:
+  SignalWatch() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+    thread_ = std::thread([this] {
+      const struct timespec slice = {0, 50000000};
+      while (!done_.load()) {
+        const int s = sigtimedwait(&set_, nullptr, &slice);
+        if (s == SIGINT || s == SIGTERM) {
+          signal_ = s;
+          g_stop.store(true);
+        }
+      }
+    });
+  }
+  ~SignalWatch() {
+    done_.store(true);
+    thread_.join();
+  }
+  SignalWatch(const SignalWatch&) = delete;
+  SignalWatch& operator=(const SignalWatch&) = delete;
+  int signal() const { return signal_.load(); }
+
+ private:
+  sigset_t set_{};
+  std::atomic<bool> done_{false};
+  std::atomic<int> signal_{0};
+  std::thread thread_;
+};
+
+int cmd_run(int argc, char** argv) {
+  ch::HilCli cli;
+  try {
+    cli = ch::parse_hil_cli(argc, argv, 2);
+  } catch (const ch::HilUsage& e) {
+    throw Usage(e.what());
+  }
+  if (cli.help) {
+    std::fputs(kUsage, stdout);
+    std::fputs(ch::kHilCliOptions, stdout);
+    return 0;
+  }
+  if (cli.out_dir.empty()) throw Usage("run: --out is required");
+  std::error_code ec;
+  std::filesystem::create_directories(cli.out_dir, ec);
+  if (ec) throw Usage("option --out: cannot create '" + cli.out_dir + "': " + ec.message());
+
+  SignalWatch signals;
+  // Declared before the endpoints and nodes: destroyed after them.
+  std::unique_ptr<ch::InprocBus> inproc;
+  std::unique_ptr<ch::Transport> ecu_ep, plant_ep;
+  try {
+    if (cli.bus == "inproc") {
+      inproc = std::make_unique<ch::InprocBus>();
+      ecu_ep = inproc->endpoint();
+      plant_ep = inproc->endpoint();
+    } else {
+      ecu_ep = ch::open_socketcan(cli.bus);
+      plant_ep = ch::open_socketcan(cli.bus);
+    }
+  } catch (const ch::TransportError& e) {
+    std::fprintf(stderr, "cabsusp-hil: --bus %s: %s\n", cli.bus.c_str(), e.what());
+    return 1;
+  }
+  ch::EcuNode ecu(*ecu_ep, cli.node.realtime ? ch::EcuNode::Clock::realtime : ch::EcuNode::Clock::lockstep);
+  ch::PlantNode plant(*plant_ep, cli.node);  // InputError: exit 2 (in main)
+
+  std::atomic<bool> ecu_stop{false};
+  std::exception_ptr ecu_error;
+  std::thread ecu_thread([&] {
+    try {
+      ecu.run(ecu_stop);
+    } catch (...) {
+      ecu_error = std::current_exception();
+      g_stop.store(true);  // the plant stops too (and times out at worst)
+    }
+  });
+  ch::PlantNodeResult r;
+  std::exception_ptr plant_error;
+  try {
+    r = plant.run(g_stop);
+  } catch (...) {
+    plant_error = std::current_exception();
+  }
+  ecu_stop.store(true);
+  ecu_thread.join();
+
+  const ch::PlantNodeStats& s = plant.stats();
+  const ch::EcuNodeStats& es = ecu.stats();
+  const double rtf = s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0;
+  std::printf("cabsusp-hil: %s controller=%s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f "
+              "bump_stop_impacts=%ld %s ecu_rejected=%u ecu_deadline_misses=%llu "
+              "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
+              r.status == ch::PlantNodeResult::Status::ok && !plant_error && !ecu_error ? "ok" : "FAILED",
+              ch::controller_name(cli.node.controller), cli.bus.c_str(),
+              cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s, rtf, s.bump_impacts,
+              s.fault_report().c_str(), cs_rx_rejected_total(&es.rx),
+              static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
+              ch::percentile(s.rtt_us, 99.0));
+  std::fflush(stdout);
+  auto report = [](const char* who, const std::exception_ptr& e) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      std::fprintf(stderr, "cabsusp-hil: %s failed: %s\n", who, x.what());
+    }
+  };
+  if (ecu_error) report("ECU node", ecu_error);
+  if (plant_error) report("plant node", plant_error);
+  if (ecu_error || plant_error) return 1;
+  if (r.status == ch::PlantNodeResult::Status::interrupted) {
+    std::fprintf(stderr, "cabsusp-hil: %s%s; %s and %s flushed\n", r.message.c_str(),
+                 signals.signal() ? (std::string(" by ") + strsignal(signals.signal())).c_str() : "",
+                 cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
+    return 1;
+  }
+  if (r.status == ch::PlantNodeResult::Status::failed) {
+    std::fprintf(stderr, "cabsusp-hil: run failed: %s\n", r.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    if (argc < 2) throw Usage("missing command (run)");
+    const std::string c = argv[1];
+    if (c == "--help" || c == "-h") {
+      std::fputs(kUsage, stdout);
+      std::fputs(ch::kHilCliOptions, stdout);
+      return 0;
+    }
+    if (c != "run") throw Usage("unknown command '" + c + "'");
+    return cmd_run(argc, argv);
+  } catch (const Usage& e) {
+    std::fprintf(stderr, "cabsusp-hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
+    return 2;
+  } catch (const cp::InputError& e) {
+    std::fprintf(stderr, "cabsusp-hil: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cabsusp-hil: run failed: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,94 @@
+// plant_hil.cpp — `cabsusp-plant hil`: the plant node alone on a SocketCAN bus, the ECU being
+// elsewhere (cabsusp-ecu, or a real ECU on can0). plant/app/cabsusp_plant.cpp owns the CLI and
+// calls this when hil/ is part of the build (hil/CMakeLists.txt adds this file and the node
+// library to the cabsusp-plant program); the plant library stays free of CAN.
+// Exit status: 0 ok, 1 the run failed (or was interrupted), 2 bad usage or bad input.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cabsusp/hil/plant_node.hpp"
+#include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/errors.hpp"
+
+int cabsusp_plant_hil_main(int argc, char** argv);
+
+namespace {
+
+namespace ch = cabsusp::hil;
+
+const char* const kUsage =
+    "usage: cabsusp-plant hil --bus vcan0 --scenario S [--params P] [--realtime]\n"
+    "                         [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
+    "                         [--duration S] [--out DIR]\n"
+    "\n"
+    "The plant as a node on a SocketCAN bus: configures the ECU there (ECU_CONFIG/ACK), then\n"
+    "sends SENSOR_A/B at 1 kHz and applies the DAMPER_CMDs, lockstep (waiting for each\n"
+    "control step's answer) or --realtime. With --out, DIR/bus.log and DIR/trace.csv as\n"
+    "cabsusp-hil run writes them. The ECU runs elsewhere (cabsusp-ecu --bus vcan0).\n"
+    "\n"
+    "options:\n";
+
+std::atomic<bool> g_stop{false};
+extern "C" void plant_hil_on_signal(int) { g_stop.store(true); }
+
+}  // namespace
+
+int cabsusp_plant_hil_main(int argc, char** argv) {
+  ch::HilCli cli;
+  try {
+    cli = ch::parse_hil_cli(argc, argv, 1);
+    if (cli.help) {
+      std::fputs(kUsage, stdout);
+      std::fputs(ch::kHilCliOptions, stdout);
+      return 0;
+    }
+    if (cli.bus == "inproc") {
+      throw ch::HilUsage("option --bus: inproc needs both nodes in one process (cabsusp-hil run); "
+                         "give a SocketCAN interface");
+    }
+    if (!cli.out_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(cli.out_dir, ec);
+      if (ec) throw ch::HilUsage("option --out: cannot create '" + cli.out_dir + "': " + ec.message());
+    }
+  } catch (const ch::HilUsage& e) {
+    std::fprintf(stderr, "cabsusp-plant hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
+    return 2;
+  } catch (const cabsusp::plant::InputError& e) {
+    std::fprintf(stderr, "cabsusp-plant hil: %s\n", e.what());
+    return 2;
+  }
+  try {
+    struct sigaction sa {};
+    sa.sa_handler = plant_hil_on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    std::unique_ptr<ch::Transport> bus = ch::open_socketcan(cli.bus);
+    ch::PlantNode node(*bus, cli.node);
+    const ch::PlantNodeResult r = node.run(g_stop);
+    const ch::PlantNodeStats& s = node.stats();
+    std::printf("cabsusp-plant hil: %s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f bump_stop_impacts=%ld %s "
+                "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
+                r.status == ch::PlantNodeResult::Status::ok ? "ok" : "FAILED", cli.bus.c_str(),
+                cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s,
+                s.wall_s > 0 ? s.sim_s / s.wall_s : 0.0, s.bump_impacts, s.fault_report().c_str(),
+                ch::percentile(s.rtt_us, 50.0), ch::percentile(s.rtt_us, 99.0));
+    if (r.status != ch::PlantNodeResult::Status::ok) {
+      std::fprintf(stderr, "cabsusp-plant hil: %s\n", r.message.c_str());
+      return 1;
+    }
+    return 0;
+  } catch (const cabsusp::plant::InputError& e) {
+    std::fprintf(stderr, "cabsusp-plant hil: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cabsusp-plant hil: run failed: %s\n", e.what());
+    return 1;
+  }
+}

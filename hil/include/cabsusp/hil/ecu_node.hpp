@@ -1,0 +1,78 @@
+// ecu_node.hpp — the firmware's ECU task behind the host HAL port (hal/host/), on a bus.
+//
+// The firmware is the same code as on the target: ecu_tick() from firmware/, with a
+// hal_port_t whose ADC is the latest SENSOR_A/SENSOR_B pair received and whose driver
+// writes and diagnostics go out as DAMPER_CMD and ECU_STATUS. ECU_CONFIG requests are
+// applied with ecu_configure() and answered with ECU_CONFIG_ACK.
+//
+// Lockstep (default): one ecu_tick() per complete sample received (both frames of one
+// SEQ); a control step (every fifth sample) sends DAMPER_CMD (SEQ = the sample's) and
+// then ECU_STATUS, in that order. Real time: ecu_tick() on the node's own 1 kHz clock
+// (absolute-time sleeps), on whatever has arrived; missing samples make the channels
+// stale and the firmware's fail-safe acts.
+//
+// Lockstep and missing samples (hal/host/hal_host.h): the ECU clock is the sample SEQ.
+// A sample is ready when both frames of its SEQ arrived, or, with one frame only, when a
+// frame of a newer SEQ arrives (the missing half's channels are then not fresh for that
+// tick). A SEQ gap of n before the ready sample runs n ticks that read no fresh channel
+// (the firmware's stale counters advance as on a target that lost the frames), then the
+// ready sample's tick. So FAILSAFE_STALE_SAMPLES (5) samples lost in a row make the
+// channels stale and the next control step puts the side on its fallback current; the
+// clock never stops as long as either SENSOR stream keeps coming. A control step falling
+// on a missing SEQ still sends its DAMPER_CMD, with that SEQ, when the next sample is
+// ready. A half arriving for a SEQ already ticked is counted in late_halves, unused.
+// Real time: frames are read at each 1 kHz tick (latency up to one period); a tick
+// started more than one period after its deadline is a deadline miss; more than 50
+// periods behind, the clock resyncs to now (the skipped ticks are counted as misses).
+#ifndef CABSUSP_HIL_ECU_NODE_HPP
+#define CABSUSP_HIL_ECU_NODE_HPP
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+
+#include "cabsusp/hil/transport.hpp"
+#include "cs_frames.h"
+
+namespace cabsusp::hil {
+
+struct EcuNodeStats {
+  cs_rx_t rx;                      // per-stream counts, rejections by reason
+  std::uint64_t samples = 0;       // ecu_tick() calls
+  std::uint64_t control_steps = 0; // DAMPER_CMD frames sent
+  std::uint64_t incomplete_samples = 0;  // lockstep: a SEQ whose other frame never came;
+                                         // real time: a tick without both frames fresh
+  std::uint64_t configs_applied = 0;
+  std::uint64_t configs_refused = 0;
+  std::uint64_t deadline_misses = 0;     // real time only
+  std::uint64_t late_halves = 0;         // lockstep: a SENSOR frame for a SEQ already ticked
+  std::uint64_t missing_ticks = 0;       // lockstep: ticks for SEQs that never arrived
+  std::uint64_t tx_frames = 0;           // frames sent (DAMPER_CMD, ECU_STATUS, ACK)
+};
+
+class EcuNode {
+ public:
+  enum class Clock { lockstep, realtime };
+  EcuNode(Transport& bus, Clock clock = Clock::lockstep);
+  ~EcuNode();
+  EcuNode(const EcuNode&) = delete;
+  EcuNode& operator=(const EcuNode&) = delete;
+
+  // Lockstep: handle the frames that arrive within timeout (at least one wait); returns
+  // false when none arrived. Real time: runs ticks due by now, then returns true.
+  bool poll(std::chrono::nanoseconds timeout);
+  // poll() until stop is set.
+  void run(const std::atomic<bool>& stop);
+  // Up to date after every poll(); read it from the thread that polls, or after run().
+  const EcuNodeStats& stats() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cabsusp::hil
+
+#endif

@@ -1,0 +1,194 @@
+// ecu_node.cpp — the firmware's ECU task on a bus (ecu_node.hpp).
+#include "cabsusp/hil/ecu_node.hpp"
+
+#include <cerrno>
+#include <ctime>
+#include <exception>
+
+extern "C" {
+#include "ecu.h"
+#include "hal_host.h"
+}
+
+namespace cabsusp::hil {
+
+namespace {
+constexpr long kPeriodNs = 1000000L;          // 1 kHz
+constexpr std::uint64_t kMaxCatchUp = 50;     // ticks run at once before a resync
+
+void add_ns(struct timespec& t, long ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+}
+bool not_before(const struct timespec& a, const struct timespec& b) {  // a >= b
+  return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec >= b.tv_nsec);
+}
+long long diff_ns(const struct timespec& a, const struct timespec& b) {  // a - b
+  return (static_cast<long long>(a.tv_sec) - b.tv_sec) * 1000000000LL + (a.tv_nsec - b.tv_nsec);
+}
+}  // namespace
+
+struct EcuNode::Impl {
+  Impl(Transport& b, Clock c) : bus(b), clock(c) {
+    hal_host_init(&host, &port, c == Clock::lockstep ? HAL_HOST_LOCKSTEP : HAL_HOST_REALTIME,
+                  &Impl::send_cb, this);
+    ecu_init(&ecu, &port);
+    update();
+  }
+
+  // The port sends from inside ecu_tick() (C): an exception must not cross the C frames,
+  // so it is kept and rethrown once the firmware call has returned.
+  static void send_cb(void* ctx, const cs_can_frame_t* f) {
+    Impl* self = static_cast<Impl*>(ctx);
+    if (self->pending_error) {
+      return;
+    }
+    try {
+      self->bus.send(*f);
+    } catch (...) {
+      self->pending_error = std::current_exception();
+    }
+  }
+  void rethrow() {
+    if (pending_error) {
+      std::exception_ptr e = pending_error;
+      pending_error = nullptr;
+      std::rethrow_exception(e);
+    }
+  }
+
+  void tick() {
+    ecu_tick(&ecu);
+    ++stats.samples;
+    rethrow();
+  }
+
+  void handle(const cs_can_frame_t& f) {
+    switch (hal_host_on_frame(&host, &f)) {
+      case HAL_HOST_EV_SAMPLE:
+        while (hal_host_ticks_due(&host) > 0U) {
+          tick();
+        }
+        break;
+      case HAL_HOST_EV_CONFIG:
+      case HAL_HOST_EV_CONFIG_BAD:
+        if (hal_host_configure(&host, &ecu) == CS_OK) {
+          ++stats.configs_applied;
+        } else {
+          ++stats.configs_refused;
+        }
+        rethrow();
+        break;
+      default:
+        break;
+    }
+  }
+
+  void update() {
+    stats.rx = host.rx;
+    stats.control_steps = host.diag_count;
+    stats.late_halves = host.late_halves;
+    stats.missing_ticks = host.missing_ticks;
+    stats.tx_frames = host.tx_frames;
+    if (clock == Clock::lockstep) {
+      stats.incomplete_samples = host.incomplete;
+    }
+  }
+
+  bool poll_lockstep(std::chrono::nanoseconds timeout) {
+    std::optional<cs_can_frame_t> f = bus.receive(timeout);
+    if (!f) {
+      return false;
+    }
+    do {
+      handle(*f);
+      f = bus.receive(std::chrono::nanoseconds::zero());
+    } while (f);
+    update();
+    return true;
+  }
+
+  bool poll_realtime(std::chrono::nanoseconds timeout) {
+    struct timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    if (!started) {
+      next = now;
+      add_ns(next, kPeriodNs);
+      started = true;
+    }
+    // Sleep to the next tick (or the end of the timeout, if sooner).
+    if (!not_before(now, next)) {
+      struct timespec until = now;
+      const long long to = timeout.count();
+      if (to < diff_ns(next, now)) {
+        add_ns(until, static_cast<long>(to < 0 ? 0 : to));
+      } else {
+        until = next;
+      }
+      // EINTR (a signal): not retried, the caller's stop flag decides; a tick not yet
+      // due is simply not run by this poll.
+      (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &until, nullptr);
+      clock_gettime(CLOCK_MONOTONIC, &now);
+    }
+    // Frames that arrived, then the ticks due by now.
+    while (std::optional<cs_can_frame_t> f = bus.receive(std::chrono::nanoseconds::zero())) {
+      handle(*f);
+    }
+    std::uint64_t ran = 0;
+    while (not_before(now, next) && ran < kMaxCatchUp) {
+      struct timespec late_by = next;
+      add_ns(late_by, kPeriodNs);
+      if (not_before(now, late_by)) {
+        ++stats.deadline_misses;       // started more than a period after its deadline
+      }
+      const std::uint8_t fresh = host.fresh;
+      if (fresh != HAL_ADC_ALL_FRESH) {
+        ++stats.incomplete_samples;    // real time: a tick without a full sample
+      }
+      tick();
+      add_ns(next, kPeriodNs);
+      ++ran;
+    }
+    if (not_before(now, next)) {       // still behind: resync, count what is skipped
+      stats.deadline_misses += static_cast<std::uint64_t>(diff_ns(now, next) / kPeriodNs) + 1U;
+      next = now;
+      add_ns(next, kPeriodNs);
+    }
+    update();
+    return true;
+  }
+
+  Transport& bus;
+  Clock clock;
+  hal_host_t host{};
+  hal_port_t port{};
+  ecu_t ecu{};
+  EcuNodeStats stats{};
+  std::exception_ptr pending_error;
+  bool started = false;
+  struct timespec next {};
+};
+
+EcuNode::EcuNode(Transport& bus, Clock clock) : impl_(std::make_unique<Impl>(bus, clock)) {}
+EcuNode::~EcuNode() = default;
+
+bool EcuNode::poll(std::chrono::nanoseconds timeout) {
+  return impl_->clock == Clock::lockstep ? impl_->poll_lockstep(timeout)
+                                         : impl_->poll_realtime(timeout);
+}
+
+void EcuNode::run(const std::atomic<bool>& stop) {
+  const auto step = impl_->clock == Clock::lockstep
+                        ? std::chrono::nanoseconds(std::chrono::milliseconds(50))
+                        : std::chrono::nanoseconds(kPeriodNs);
+  while (!stop.load()) {
+    poll(step);
+  }
+}
+
+const EcuNodeStats& EcuNode::stats() const { return impl_->stats; }
+
+}  // namespace cabsusp::hil

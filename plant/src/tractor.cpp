@@ -1,0 +1,206 @@
+// tractor.cpp — see tractor.hpp and plant/MODEL.md "Tractor".
+#include "cabsusp/plant/tractor.hpp"
+
+#include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "cabsusp/plant/errors.hpp"
+#include "toml_reader.hpp"
+
+namespace cabsusp::plant {
+
+using detail::Sign;
+using detail::TomlReader;
+
+TractorParams load_tractor_params(const std::string& path) {
+  TomlReader r(path);
+  TractorParams p;
+  p.source = path;
+  p.name = r.string("name", {});
+  // Ranges: any road tractor, narrow enough to catch unit slips (tonnes, mm, N/mm).
+  p.sprung_mass_kg = r.number("frame.sprung_mass_kg", Sign::positive, 1000.0, 60000.0);
+  p.jx_kg_m2 = r.number("frame.jx_kg_m2", Sign::positive, 100.0, 1.0e6);
+  p.jy_kg_m2 = r.number("frame.jy_kg_m2", Sign::positive, 100.0, 1.0e7);
+  p.h_cg_m = r.number("frame.h_cg_m", Sign::non_negative, 0.0, 3.0);
+  const char* tables[3] = {"steer_axle", "drive_axle_1", "drive_axle_2"};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::string t = std::string(tables[a]) + ".";
+    TractorAxle& ax = p.axles[a];
+    ax.x_m = r.number(t + "x_m", Sign::any, -15.0, 15.0);
+    ax.mass_kg = r.number(t + "mass_kg", Sign::positive, 50.0, 5000.0);
+    ax.jx_kg_m2 = r.number(t + "jx_kg_m2", Sign::positive, 5.0, 1.0e4);
+    ax.tire_half_track_m = r.number(t + "tire_half_track_m", Sign::positive, 0.3, 1.5);
+    ax.spring_half_spacing_m = r.number(t + "spring_half_spacing_m", Sign::positive, 0.1, 1.5);
+    ax.k_tire_n_per_m = r.number(t + "k_tire_n_per_m", Sign::positive, 1.0e4, 1.0e8);
+    ax.c_tire_n_s_per_m = r.number(t + "c_tire_n_s_per_m", Sign::non_negative, 0.0, 1.0e6);
+    ax.k_spring_n_per_m = r.number(t + "k_spring_n_per_m", Sign::positive, 1.0e3, 1.0e8);
+    ax.c_damper_n_s_per_m = r.number(t + "c_damper_n_s_per_m", Sign::non_negative, 0.0, 1.0e6);
+  }
+  if (!(p.axles[0].x_m > p.axles[1].x_m)) {
+    r.fail("drive_axle_1.x_m", "must be behind the steer axle (smaller than steer_axle.x_m)");
+  }
+  if (!(p.axles[1].x_m > p.axles[2].x_m)) {
+    r.fail("drive_axle_2.x_m", "must be behind drive axle 1 (smaller than drive_axle_1.x_m)");
+  }
+  p.cab_front_x_m = r.number("cab_mounts.front_x_m", Sign::any, -15.0, 15.0);
+  p.cab_front_half_width_m = r.number("cab_mounts.front_half_width_m", Sign::positive, 0.05, 1.5);
+  p.cab_rear_x_m = r.number("cab_mounts.rear_x_m", Sign::any, -15.0, 15.0);
+  p.cab_rear_half_width_m = r.number("cab_mounts.rear_half_width_m", Sign::positive, 0.05, 1.5);
+  if (!(p.cab_front_x_m > p.cab_rear_x_m)) {
+    r.fail("cab_mounts.rear_x_m", "must be behind the front cab mounts (smaller than front_x_m)");
+  }
+  r.finish();
+  return p;
+}
+
+TractorModel::TractorModel(const TractorParams& p) : p_(p) {
+  const int n = kDof;
+  m_ = Eigen::MatrixXd::Zero(n, n);
+  k_ = Eigen::MatrixXd::Zero(n, n);
+  c_ = Eigen::MatrixXd::Zero(n, n);
+  ku_ = Eigen::MatrixXd::Zero(n, kWheels);
+  cu_ = Eigen::MatrixXd::Zero(n, kWheels);
+  fw_ = Eigen::MatrixXd::Zero(n, 2);
+  m_(0, 0) = p.sprung_mass_kg;
+  m_(1, 1) = p.jx_kg_m2;
+  m_(2, 2) = p.jy_kg_m2;
+  for (int a = 0; a < 3; ++a) {
+    const TractorAxle& ax = p.axles[static_cast<std::size_t>(a)];
+    const int iz = 3 + 2 * a, ir = iz + 1;  // axle heave, roll
+    m_(iz, iz) = ax.mass_kg;
+    m_(ir, ir) = ax.jx_kg_m2;
+    for (int side = 0; side < 2; ++side) {
+      const double sgn = side == 0 ? 1.0 : -1.0;  // left +y
+      // Primary suspension: deflection = frame point (x_a, y_s) - axle point (y_s).
+      const double ys = sgn * ax.spring_half_spacing_m;
+      Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+      e[0] = 1.0;
+      e[1] = ys;
+      e[2] = -ax.x_m;
+      e[iz] = -1.0;
+      e[ir] = -ys;
+      k_ += ax.k_spring_n_per_m * e * e.transpose();
+      c_ += ax.c_damper_n_s_per_m * e * e.transpose();
+      // Tire: road height u under the wheel at y_t minus the axle point there.
+      const double yt = sgn * ax.tire_half_track_m;
+      Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
+      b[iz] = 1.0;
+      b[ir] = yt;
+      k_ += ax.k_tire_n_per_m * b * b.transpose();
+      c_ += ax.c_tire_n_s_per_m * b * b.transpose();
+      const int w = 2 * a + side;
+      ku_.col(w) = ax.k_tire_n_per_m * b;
+      cu_.col(w) = ax.c_tire_n_s_per_m * b;
+    }
+  }
+  // Inertial side force -m a_y at h over the roll axis: roll moment +m h a_y (leans right in
+  // a left turn); braking: pitch moment +m h a_b (nose down). Same signs as the cab model.
+  fw_(1, 0) = p.sprung_mass_kg * p.h_cg_m;
+  fw_(2, 1) = p.sprung_mass_kg * p.h_cg_m;
+  m_inv_ = m_.inverse();  // diagonal
+}
+
+Eigen::MatrixXd TractorModel::a() const {
+  const int n = kDof;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(kStates, kStates);
+  a.block(0, n, n, n).setIdentity();
+  a.block(n, 0, n, n) = -m_inv_ * k_;
+  a.block(n, n, n, n) = -m_inv_ * c_;
+  return a;
+}
+
+Eigen::VectorXd TractorModel::accel(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                    const TractorInput& in) const {
+  const Eigen::Vector2d w(in.lateral_mps2, in.braking_mps2);
+  return m_inv_ * (-k_ * x.head(kDof) - c_ * x.tail(kDof) + ku_ * in.z_m + cu_ * in.zdot_mps + fw_ * w);
+}
+
+Eigen::RowVectorXd TractorModel::point_row(double x_m, double y_m) const {
+  Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(kDof);
+  r[0] = 1.0;
+  r[1] = y_m;
+  r[2] = -x_m;
+  return r;
+}
+
+FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
+                         const std::function<TractorInput(double)>& input)
+    : h_(h_s) {
+  const TractorModel model(p);
+  constexpr int n = TractorModel::kStates, dof = TractorModel::kDof;
+  constexpr int mu = TractorModel::kWheels + 2;  // inputs U = [u (6); a_y; a_b]
+  // Exact discretisation for inputs linear over each step (first-order hold): augment the
+  // state with U and its constant slope S, z = [x; U; S], zdot = [A x + B0 U + B1 S; S; 0].
+  Eigen::MatrixXd aug = Eigen::MatrixXd::Zero(n + 2 * mu, n + 2 * mu);
+  aug.topLeftCorner(n, n) = model.a();
+  const Eigen::MatrixXd minv = model.mass().inverse();
+  aug.block(dof, n, dof, TractorModel::kWheels) = minv * model.input_stiffness();
+  aug.block(dof, n + TractorModel::kWheels, dof, 2) = minv * model.accel_forcing();
+  aug.block(dof, n + mu, dof, TractorModel::kWheels) = minv * model.input_damping();
+  aug.block(n, n + mu, mu, mu).setIdentity();
+  const Eigen::MatrixXd e = (aug * h_).exp();
+  const Eigen::MatrixXd exx = e.topLeftCorner(n, n);
+  const Eigen::MatrixXd exu = e.block(0, n, n, mu);
+  const Eigen::MatrixXd exs = e.block(0, n + mu, n, mu);
+
+  const long count = static_cast<long>(std::floor(duration_s / h_ + 1e-9)) + 2;
+  q_.resize(3, count);
+  v_.resize(4, count);
+  a_.resize(4, count);
+  z_.resize(4, count);
+  const double mx[4] = {p.cab_rear_x_m, p.cab_rear_x_m, p.cab_front_x_m, p.cab_front_x_m};
+  const double my[4] = {p.cab_rear_half_width_m, -p.cab_rear_half_width_m,
+                        p.cab_front_half_width_m, -p.cab_front_half_width_m};
+  Eigen::Matrix<double, 4, dof> rows;
+  for (int m = 0; m < 4; ++m) rows.row(m) = model.point_row(mx[m], my[m]);
+
+  auto pack = [](const TractorInput& in) {
+    Eigen::Matrix<double, mu, 1> u;
+    u << in.z_m, in.lateral_mps2, in.braking_mps2;
+    return u;
+  };
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);  // static equilibrium on the undisturbed road
+  TractorInput in = input(0.0);
+  Eigen::Matrix<double, mu, 1> u = pack(in);
+  for (long j = 0; j < count; ++j) {
+    q_.col(j) = x.head<3>();
+    const Eigen::VectorXd qdd = model.accel(x, in);
+    v_.col(j) = rows * x.tail(dof);
+    a_.col(j) = rows * qdd;
+    z_.col(j) = rows * x.head(dof);
+    if (j + 1 == count) break;
+    const TractorInput next = input(static_cast<double>(j + 1) * h_);
+    const Eigen::Matrix<double, mu, 1> un = pack(next);
+    x = exx * x + exu * u + exs * ((un - u) / h_);
+    in = next;
+    u = un;
+  }
+  if (!q_.allFinite() || !v_.allFinite()) throw RunError("FrameMotion: non-finite tractor state");
+}
+
+namespace {
+// Cubic Hermite on grid interval j of (f, df) at fraction u.
+Eigen::Vector4d hermite(const Eigen::Matrix<double, 4, Eigen::Dynamic>& f,
+                        const Eigen::Matrix<double, 4, Eigen::Dynamic>& df, long j, double u,
+                        double h) {
+  const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
+  const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
+  return h00 * f.col(j) + h10 * h * df.col(j) + h01 * f.col(j + 1) + h11 * h * df.col(j + 1);
+}
+}  // namespace
+
+FrameMotion::Vec4 FrameMotion::velocity_mps(double t) const {
+  if (q_.cols() < 2) return Vec4::Zero();
+  const double xt = std::max(0.0, t / h_);
+  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
+  return hermite(v_, a_, j, xt - static_cast<double>(j), h_);
+}
+
+FrameMotion::Vec4 FrameMotion::displacement_m(double t) const {
+  if (q_.cols() < 2) return Vec4::Zero();
+  const double xt = std::max(0.0, t / h_);
+  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
+  return hermite(z_, v_, j, xt - static_cast<double>(j), h_);
+}
+
+}  // namespace cabsusp::plant

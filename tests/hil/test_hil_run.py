@@ -1,0 +1,307 @@
+#!/usr/bin/env python3
+"""hil_run_*: cabsusp-hil run (both nodes in one process) and cabsusp-plant hil, end to end.
+
+usage: test_hil_run.py CASE --hil EXE --plant EXE [--replay EXE] --dbc DBC --workdir DIR
+
+Cases (one ctest each, hil_run_<case>):
+  deterministic  two lockstep runs over inproc give byte-identical bus.log and trace.csv
+  protocol       ECU_CONFIG/ACK (RESULT 0) come first; every DAMPER_CMD answers the SEQ of a
+                 fifth sample, right after its SENSOR frames, at t_k + 500 us; the trace's
+                 i_cmd columns take each command exactly one sample after its sample
+  stock          --controller stock: the plant columns equal `cabsusp-plant run --damper
+                 stock` byte for byte; the ECU ran in mode off (0 mA commands)
+  decode         `python -m cantools decode --single-line DBC < bus.log` decodes every line
+                 (no unknown frame, no error); python-can's CanutilsLogReader reads every line
+  sigint         SIGINT (and SIGTERM) ~1 s into a 60 s run: exit 1, both files parseable up to
+                 there (every bus.log line matches the candump regex, every trace row whole)
+  usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
+  replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
+  realtime       --realtime over inproc, 2 s: exit 0 in about 2 s of wall time, wall-clock
+                 timestamps in order, config first, DAMPER_CMDs answer samples sent, the
+                 trace whole (2001 rows); deadline misses are reported, not asserted (shared host)
+"""
+import argparse
+import csv
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+LINE_RE = re.compile(r"^\(\d+\.\d{6}\) [A-Za-z0-9_.-]{1,15} [0-9A-F]{3}#([0-9A-F]{2}){0,8}$")
+N_HIL_COLUMNS = 8   # i_cmd_L_mA .. diag_R after the plant's own columns (plant_node.hpp)
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def check(cond, msg):
+    if not cond:
+        fail(msg)
+
+
+def run_hil(args, out, *extra, expect=0):
+    cmd = [args.hil, "run", "--out", out] + list(extra)
+    r = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    print("$ " + " ".join(cmd))
+    print(r.stdout + r.stderr, end="")
+    check(r.returncode == expect, f"exit {r.returncode}, want {expect}")
+    return r
+
+
+def read_log(path):
+    frames = []
+    with open(path, encoding="ascii") as f:
+        for n, line in enumerate(f, 1):
+            check(line.endswith("\n"), f"{path}:{n}: no newline")
+            line = line.rstrip("\n")
+            check(LINE_RE.match(line) is not None, f"{path}:{n}: not a candump line: {line!r}")
+            ts, ifname, frame = line.split(" ")
+            cid, data = frame.split("#")
+            frames.append((float(ts[1:-1]), int(cid, 16), bytes.fromhex(data)))
+    return frames
+
+
+def read_trace(path):
+    with open(path, encoding="ascii", newline="") as f:
+        text = f.read()
+    check(text.endswith("\n"), f"{path}: last line not whole")
+    rows = list(csv.reader(text.splitlines()))
+    header = rows[0]
+    check(len(header) > N_HIL_COLUMNS and header[-N_HIL_COLUMNS] == "i_cmd_L_mA",
+          f"{path}: header does not end in the {N_HIL_COLUMNS} HIL columns: {header}")
+    for i, r in enumerate(rows[1:], 2):
+        check(len(r) == len(header), f"{path}:{i}: {len(r)} columns, header has {len(header)}")
+        for c in r:
+            float(c)  # every cell a number
+    return header, rows[1:]
+
+
+def case_deterministic(args):
+    a, b = os.path.join(args.workdir, "a"), os.path.join(args.workdir, "b")
+    for d in (a, b):
+        run_hil(args, d, "--scenario", "random-15hz", "--controller", "hsac", "--duration", "3")
+    for name in ("bus.log", "trace.csv"):
+        with open(os.path.join(a, name), "rb") as fa, open(os.path.join(b, name), "rb") as fb:
+            check(fa.read() == fb.read(), f"{name} differs between two runs")
+    print("ok: two runs byte-identical")
+
+
+def case_protocol(args):
+    out = os.path.join(args.workdir, "p")
+    run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--duration", "1.5")
+    log = read_log(os.path.join(out, "bus.log"))
+    check(log[0][1] == 0x200 and log[1][1] == 0x201, "the ECU_CONFIG/ACK exchange is not first")
+    check((log[1][2][0] >> 3) & 7 == 0, "ECU_CONFIG_ACK RESULT not 0")
+    check(log[0][2][0] & 7 == 4, "ECU_CONFIG MODE is not hsac (4)")
+    k = -1
+    last_ts = 0.0
+    commands = []  # (sample index, CURRENT_L, CURRENT_R)
+    for i, (ts, cid, data) in enumerate(log[2:], 2):
+        check(ts >= last_ts, f"line {i + 1}: timestamps go back")
+        last_ts = ts
+        if cid == 0x110:
+            k += 1
+            check(data[6] == k & 0xFF, f"line {i + 1}: SENSOR_A SEQ {data[6]}, want {k & 0xFF}")
+            check(abs(ts - k * 1e-3) < 1e-9, f"line {i + 1}: sample {k} at {ts}")
+        elif cid == 0x111:
+            check(data[6] == k & 0xFF and log[i - 1][1] == 0x110, f"line {i + 1}: SENSOR_B out of place")
+        elif cid == 0x100:
+            check(k % 5 == 4, f"line {i + 1}: DAMPER_CMD after sample {k}, not a fifth sample")
+            check(log[i - 1][1] == 0x111, f"line {i + 1}: DAMPER_CMD not right after the sample")
+            check(data[4] == k & 0xFF, f"line {i + 1}: DAMPER_CMD SEQ {data[4]}, want {k & 0xFF}")
+            check(abs(ts - (k * 1e-3 + 5e-4)) < 1e-9, f"line {i + 1}: DAMPER_CMD at {ts}")
+            check(log[i + 1][1] == 0x300, f"line {i + 2}: no ECU_STATUS after the DAMPER_CMD")
+            commands.append((k, data[0] | data[1] << 8, data[2] | data[3] << 8))
+        elif cid != 0x300:
+            fail(f"line {i + 1}: unexpected ID {cid:03X}")
+    check(k == 1500 and len(commands) == 300, f"{k + 1} samples, {len(commands)} commands")
+    check(any(c[1] > 0 for c in commands), "hsac never commanded a current")
+    header, rows = read_trace(os.path.join(out, "trace.csv"))
+    il, ir = header.index("i_cmd_L_mA"), header.index("i_cmd_R_mA")
+    want_l, want_r, j = 0, 0, 0
+    changes = 0
+    for r, row in enumerate(rows):
+        while j < len(commands) and commands[j][0] < r:  # a command applies from the next sample
+            want_l, want_r = commands[j][1], commands[j][2]
+            j += 1
+        check(int(row[il]) == want_l and int(row[ir]) == want_r,
+              f"trace row {r}: i_cmd {row[il]},{row[ir]}, want {want_l},{want_r}")
+        if r > 0 and (row[il], row[ir]) != (rows[r - 1][il], rows[r - 1][ir]):
+            check((r - 1) % 5 == 4, f"trace row {r}: i_cmd changes, not one sample after a control step")
+            changes += 1
+    check(changes > 10, f"only {changes} command changes")
+    print(f"ok: config first, {len(commands)} commands answer fifth samples, {changes} changes one sample late")
+
+
+def case_stock(args):
+    out = os.path.join(args.workdir, "s")
+    run_hil(args, out, "--scenario", "bump-rear", "--controller", "stock", "--duration", "5")
+    ref = os.path.join(args.workdir, "plant_stock.csv")
+    r = subprocess.run([args.plant, "run", "--scenario", "bump-rear", "--damper", "stock", "--out", ref],
+                       capture_output=True, text=True, check=False)
+    check(r.returncode == 0, "cabsusp-plant run failed: " + r.stderr)
+    with open(ref, encoding="ascii") as f:
+        want = f.read().splitlines()
+    n_plant = len(want[0].split(","))   # the columns of `cabsusp-plant run`
+    with open(os.path.join(out, "trace.csv"), encoding="ascii") as f:
+        got = [",".join(line.split(",")[:n_plant]) for line in f.read().splitlines()]
+    check(len(got[0].split(",")) == n_plant and
+          len(open(os.path.join(out, "trace.csv"), encoding="ascii").readline().split(",")) ==
+          n_plant + N_HIL_COLUMNS, "trace.csv: not the plant columns plus the HIL columns")
+    check(len(got) == len(want) == 5002, f"{len(got)} rows vs {len(want)}")
+    for i, (g, w) in enumerate(zip(got, want), 1):
+        check(g == w, f"trace.csv:{i}: plant columns differ from cabsusp-plant run:\n  {g}\n  {w}")
+    log = read_log(os.path.join(out, "bus.log"))
+    check(log[0][2][0] & 7 == 0, "stock: the ECU is not configured in mode off")
+    cmds = [d for _, cid, d in log if cid == 0x100]
+    check(len(cmds) == 1000, f"stock: {len(cmds)} commands")
+    for d in cmds:  # mode off: 0 mA, but for a side on its fail-safe fallback (FAILSAFE_L/R)
+        check(d[5] & 7 == 0, "stock: a DAMPER_CMD not in mode off")
+        for side in (0, 1):
+            cur, fs = d[2 * side] | d[2 * side + 1] << 8, (d[5] >> (5 + side)) & 1
+            check(cur == 0 or fs == 1, f"stock: {cur} mA on side {side} without fail-safe")
+    print("ok: stock trace = cabsusp-plant run --damper stock (5002 rows)")
+
+
+def case_decode(args):
+    out = os.path.join(args.workdir, "d")
+    run_hil(args, out, "--scenario", "bump-rear-left", "--controller", "nj", "--bsky", "90000",
+            "--vo", "10", "--duration", "1")
+    path = os.path.join(out, "bus.log")
+    with open(path, encoding="ascii") as f:
+        lines = f.read().splitlines()
+    r = subprocess.run([sys.executable, "-m", "cantools", "decode", "--single-line", args.dbc],
+                       input="\n".join(lines) + "\n", capture_output=True, text=True, check=False)
+    check(r.returncode == 0, "cantools decode failed: " + r.stderr)
+    dec = r.stdout.splitlines()
+    check(len(dec) == len(lines), f"cantools decoded {len(dec)} of {len(lines)} lines")
+    names = {"200": "ECU_CONFIG", "201": "ECU_CONFIG_ACK", "110": "SENSOR_A", "111": "SENSOR_B",
+             "100": "DAMPER_CMD", "300": "ECU_STATUS"}
+    for line, d in zip(lines, dec):
+        cid = line.split(" ")[2].split("#")[0]
+        check(f" {names[cid]}(" in d and "Unknown" not in d and "rror" not in d,
+              f"cantools: {line!r} -> {d!r}")
+    check("BSKY: 90000" in dec[0] and "VO: 10" in dec[0], "ECU_CONFIG: " + dec[0])
+    import can  # python-can, from the same venv
+    msgs = list(can.io.CanutilsLogReader(path))
+    check(len(msgs) == len(lines), f"python-can read {len(msgs)} of {len(lines)} frames")
+    check(all(m.dlc == 8 and not m.is_extended_id for m in msgs), "python-can: odd frames")
+    check(abs(msgs[-1].timestamp - 1.0) < 1e-6, f"python-can: last timestamp {msgs[-1].timestamp}")
+    print(f"ok: cantools decoded and python-can read all {len(lines)} frames")
+
+
+def case_sigint(args):
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        out = os.path.join(args.workdir, f"sig{int(sig)}")
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.Popen([args.hil, "run", "--scenario", "random-15hz", "--controller", "hsac",
+                              "--out", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(1.0)
+        check(p.poll() is None, "the 60 s run ended within 1 s")
+        p.send_signal(sig)
+        try:
+            so, se = p.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            fail(f"{sig.name}: cabsusp-hil did not stop within 20 s")
+        print(so + se, end="")
+        check(p.returncode == 1, f"{sig.name}: exit {p.returncode}, want 1")
+        check("interrupted" in se, f"{sig.name}: no 'interrupted' message")
+        log = read_log(os.path.join(out, "bus.log"))
+        _, rows = read_trace(os.path.join(out, "trace.csv"))
+        check(100 < len(rows) < 60001, f"{sig.name}: {len(rows)} trace rows")
+        t_last = float(rows[-1][0])
+        # the log may hold the frames of the one sample being exchanged when the signal came
+        check(log[-1][0] <= t_last + 0.0015 + 1e-9, f"{sig.name}: log goes beyond the trace")
+        print(f"ok: {sig.name} at t={t_last:.3f} s: {len(log)} log lines, {len(rows)} rows, all whole")
+
+
+def case_usage(args):
+    def expect2(argv, what):
+        r = subprocess.run(argv, capture_output=True, text=True, check=False)
+        check(r.returncode == 2, f"{argv[1:]}: exit {r.returncode}, want 2\n{r.stderr}")
+        check(what in r.stderr, f"{argv[1:]}: stderr does not name {what!r}:\n{r.stderr}")
+    out = os.path.join(args.workdir, "u")
+    h = args.hil
+    expect2([h, "run", "--scenario", "no-such-scenario", "--out", out], "no-such-scenario")
+    expect2([h, "run", "--scenario", "still", "--controller", "turbo", "--out", out], "--controller")
+    expect2([h, "run", "--scenario", "still", "--bogus", "1", "--out", out], "--bogus")
+    expect2([h, "run", "--scenario", "still", "--bsky", "50001", "--out", out], "--bsky")
+    expect2([h, "run", "--scenario", "still", "--vo", "0", "--out", out], "--vo")
+    expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
+    expect2([h, "run", "--scenario", "still"], "--out")
+    expect2([h, "run", "--out", out], "--scenario")
+    expect2([h, "run", "--scenario", "still", "--params", "no-such-set", "--out", out], "no-such-set")
+    expect2([h, "frobnicate"], "frobnicate")
+    expect2([h], "missing command")
+    expect2([args.plant, "hil", "--scenario", "still", "--bus", "inproc"], "--bus")
+    expect2([args.plant, "hil", "--bus", "vcan0"], "--scenario")
+    for argv, what in (([h, "--help"], "usage: cabsusp-hil"), ([h, "run", "--help"], "--controller"),
+                       ([args.plant, "hil", "--help"], "usage: cabsusp-plant hil"),
+                       ([args.plant, "--help"], "cabsusp-plant hil")):
+        r = subprocess.run(argv, capture_output=True, text=True, check=False)
+        check(r.returncode == 0 and what in r.stdout, f"{argv[1:]}: exit {r.returncode}")
+    print("ok: bad usage and input exit 2 naming it; --help exits 0")
+
+
+def case_replay_ecu(args):
+    out = os.path.join(args.workdir, "r")
+    run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--duration", "10")
+    r = subprocess.run([args.replay, "--log", os.path.join(out, "bus.log"), "--ecu"],
+                       capture_output=True, text=True, check=False)
+    print(r.stdout + r.stderr, end="")
+    check(r.returncode == 0, f"cabsusp-replay --ecu: exit {r.returncode}")
+    n = sum(1 for _, cid, _ in read_log(os.path.join(out, "bus.log")) if cid == 0x100)
+    check(n == 2000 and f"{n} compared, 0 differ" in r.stdout, f"replay did not compare all {n} commands")
+    print(f"ok: cabsusp-replay --ecu reproduces all {n} DAMPER_CMDs")
+
+
+def case_realtime(args):
+    out = os.path.join(args.workdir, "rt")
+    t0 = time.time()
+    r = run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--realtime",
+                "--duration", "2")
+    wall = time.time() - t0
+    check(1.9 < wall < 10.0, f"a 2 s real-time run took {wall:.2f} s")
+    check(" realtime " in r.stdout and "rtt_median_us=" in r.stdout, "summary line")
+    log = read_log(os.path.join(out, "bus.log"))
+    check(log[0][1] == 0x200 and log[1][1] == 0x201, "the ECU_CONFIG/ACK exchange is not first")
+    check(all(b[0] >= a[0] for a, b in zip(log, log[1:])), "wall-clock timestamps go back")
+    check(log[0][0] > 1.6e9 and log[-1][0] - log[0][0] < 10.0, "not wall-clock timestamps")
+    seqs = [d[6] for _, cid, d in log if cid == 0x110]
+    check(len(seqs) == 2001 and seqs[:300] == list(range(256)) + list(range(44)), "samples")
+    cmds, sent = [], set()
+    for _, cid, d in log:
+        if cid == 0x111:
+            sent.add(d[6])
+        elif cid == 0x100 and sent:  # the ECU's own clock and phase: it answers a sample sent
+            check(d[4] in sent, f"DAMPER_CMD answers SEQ {d[4]}, never sent")
+            cmds.append(d[4])
+    check(len(cmds) > 300, f"{len(cmds)} commands in 2 s")
+    _, rows = read_trace(os.path.join(out, "trace.csv"))
+    check(len(rows) == 2001, f"{len(rows)} trace rows")
+    print(f"ok: real time 2 s in {wall:.2f} s wall, {len(cmds)} commands")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("case")
+    ap.add_argument("--hil", required=True)
+    ap.add_argument("--plant", required=True)
+    ap.add_argument("--replay")
+    ap.add_argument("--dbc", required=True)
+    ap.add_argument("--workdir", required=True)
+    args = ap.parse_args()
+    args.workdir = os.path.join(args.workdir, args.case)
+    shutil.rmtree(args.workdir, ignore_errors=True)
+    os.makedirs(args.workdir)
+    globals()["case_" + args.case](args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,116 @@
+#!/bin/sh
+# cabsusp-replay tests (no CAN needed: '--bus inproc' and '--map IF=inproc' replay into an
+# in-process bus with no listener).
+# usage: test_replay.sh malformed|fast|ecu REPLAY LOOP_LOG WORKDIR
+#        test_replay.sh hilrun REPLAY CABSUSP_HIL WORKDIR PLANT_DIR
+set -u
+what=$1 replay=$2 looplog=$3 work=$4
+case $work in /*) ;; *) work=$(pwd)/$work ;; esac
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+
+case $what in
+malformed)
+    printf '(1700000000.000000) vcan0 110#0080FF7F34122AB6\n\n(1700000000.001000) vcan0 110#00X0\n' > bad.log
+    "$replay" --log bad.log --fast --bus inproc 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "malformed line: exit $rc, want 2"
+    grep -q '^bad.log:3: ' err.txt || fail "no 'bad.log:3: ' on stderr: $(cat err.txt)"
+    "$replay" --log bad.log --ecu 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] && grep -q '^bad.log:3: ' err.txt || fail "--ecu: malformed line: exit $rc"
+    printf '(1700000000.5) vcan0 110#00\n' > ts.log
+    "$replay" --log ts.log --fast --bus inproc 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] && grep -q '^ts.log:1: bad timestamp' err.txt || fail "bad timestamp: $rc $(cat err.txt)"
+    "$replay" --log nosuch.log --bus inproc 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "missing file: exit $rc"
+    "$replay" 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "no --log: exit $rc"
+    "$replay" --log ts.log --only 1G 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "bad --only: exit $rc"
+    "$replay" --log ts.log --map vcan0 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "bad --map: exit $rc"
+    "$replay" --log ts.log --ecu --bus vcan0 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "--ecu with --bus: exit $rc"
+    "$replay" --frobnicate 2> err.txt; rc=$?
+    [ "$rc" -eq 2 ] || fail "unknown option: exit $rc"
+    "$replay" --help > help.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q -- '--ecu' help.txt || fail "--help: exit $rc"
+    echo "OK: malformed input and bad usage exit 2 with FILE:LINE"
+    ;;
+fast)
+    # 5 frames over 2 s, two interfaces, upper and lower case hex, an error frame
+    cat > small.log <<'LOG'
+(1700000000.000000) vcan0 110#0080FF7F34122AB6
+(1700000000.500000) vcan0 111#0102030405060708
+(1700000001.000000) vcan1 1ABCDEF0#
+(1700000001.500000) vcan0 110#deadbeef
+(1700000002.000000) vcan0 20000004#0000000000000000
+LOG
+    "$replay" --log small.log --fast --bus inproc > out.txt; rc=$?
+    [ "$rc" -eq 0 ] || fail "--fast: exit $rc"
+    grep -q '^cabsusp-replay: 5 frames replayed in 0\.[0-4]' out.txt || fail "--fast: $(cat out.txt)"
+    "$replay" --log small.log --fast --bus inproc --only 110 > out.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q '^cabsusp-replay: 2 frames' out.txt || fail "--only 110: $(cat out.txt)"
+    "$replay" --log small.log --fast --bus inproc --only 0x111,1abcdef0 > out.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q '^cabsusp-replay: 2 frames' out.txt || fail "--only list: $(cat out.txt)"
+    # --map renames the interface column; without it vcan0 is opened, which fails here
+    # (no CAN in this kernel) with exit 1 and the interface named, before anything is sent
+    "$replay" --log small.log --fast --map vcan0=inproc --map vcan1=inproc > out.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q '^cabsusp-replay: 5 frames' out.txt || fail "--map: $rc $(cat out.txt)"
+    if ! grep -q ' vcan0' /proc/net/dev 2>/dev/null; then
+        "$replay" --log small.log --fast --map vcan1=inproc 2> err.txt; rc=$?
+        [ "$rc" -eq 1 ] && grep -q 'vcan0' err.txt || fail "no vcan0: exit $rc $(cat err.txt)"
+    fi
+    # paced: 0.3 s of log takes at least 0.3 s, and not much more
+    cat > paced.log <<'LOG'
+(1700000000.000000) vcan0 110#00
+(1700000000.100000) vcan0 110#01
+(1700000000.200000) vcan0 110#02
+(1700000000.300000) vcan0 110#03
+LOG
+    "$replay" --log paced.log --bus inproc > out.txt; rc=$?
+    [ "$rc" -eq 0 ] || fail "paced: exit $rc"
+    wall=$(sed -n 's/^cabsusp-replay: 4 frames replayed in \([0-9.]*\) s.*paced.*/\1/p' out.txt)
+    [ -n "$wall" ] || fail "paced: $(cat out.txt)"
+    awk -v w="$wall" 'BEGIN { exit !(w >= 0.3 && w < 1.3) }' || fail "paced: 0.3 s log took $wall s"
+    echo "OK: --fast, --only, --map, paced replay ($wall s for 0.3 s of log)"
+    ;;
+ecu)
+    "$looplog" loop.log 3000 --config-at 1234 || fail "hil_loop_log"
+    lines=$(wc -l < loop.log)
+    "$replay" --log loop.log --ecu > out.txt; rc=$?
+    cat out.txt
+    [ "$rc" -eq 0 ] || fail "--ecu on its own loop's log: exit $rc"
+    grep -q '600 DAMPER_CMD produced, 600 recorded (0 unreadable): 600 compared, 0 differ.*identical' out.txt \
+        || fail "--ecu summary"
+    # one recorded command changed by 1 mA: exactly that difference, exit 1
+    "$looplog" tampered.log 3000 --config-at 1234 --tamper 300 || fail "hil_loop_log --tamper"
+    "$replay" --log tampered.log --ecu > out.txt; rc=$?
+    cat out.txt
+    [ "$rc" -eq 1 ] || fail "--ecu on a tampered log: exit $rc, want 1"
+    [ "$(grep -c '^SEQ ' out.txt)" -eq 1 ] || fail "want exactly one difference"
+    grep -q '^SEQ [0-9]*: recorded L [0-9]* mA .* produced L [0-9]* mA' out.txt || fail "difference line"
+    grep -q '1 differ' out.txt || fail "summary"
+    # without the config the firmware runs another mode from sample 1234: differences
+    grep -v ' 200#' loop.log > noconfig.log
+    "$replay" --log noconfig.log --ecu --quiet > out.txt; rc=$?
+    [ "$rc" -eq 1 ] || fail "--ecu without the ECU_CONFIG: exit $rc, want 1"
+    echo "OK: --ecu reproduces all 600 DAMPER_CMD of a $lines-line loop log; a 1 mA change and a missing ECU_CONFIG are found"
+    ;;
+hilrun)
+    # the colleague's closed loop: cabsusp-hil run writes bus.log; --ecu must reproduce it
+    # (LOOP_LOG is the cabsusp-hil program here, $5 the plant folder)
+    hil=$looplog plant=$5
+    for c in hsac nj; do
+        "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
+            --params "$plant/params/table-3.2.toml" --controller "$c" --duration 3 \
+            --out "run_$c" > run.txt || fail "cabsusp-hil run --controller $c: $(cat run.txt)"
+        "$replay" --log "run_$c/bus.log" --ecu > out.txt; rc=$?
+        cat out.txt
+        [ "$rc" -eq 0 ] || fail "--ecu on cabsusp-hil's bus.log ($c): exit $rc"
+        grep -q ' 600 DAMPER_CMD produced, 600 recorded (0 unreadable): 600 compared, 0 differ.*identical' out.txt ||
+            fail "--ecu summary ($c)"
+    done
+    echo "OK: cabsusp-replay --ecu reproduces every DAMPER_CMD of cabsusp-hil run (hsac, nj)"
+    ;;
+*) echo "usage: test_replay.sh malformed|fast|ecu|hilrun REPLAY LOOP_LOG|HIL WORKDIR [PLANT]"; exit 2 ;;
+esac

@@ -1,0 +1,165 @@
+// test_road_files.cpp — road scenario files and the tractor parameter file (scenario.cpp,
+// tractor.cpp): every shipped road-*.toml and route.toml loads and builds its inputs; bad
+// files are refused naming FILE:KEY (also inside [[arrays of tables]] and the tractor file).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "cabsusp/plant/errors.hpp"
+
+#include "plant_test.hpp"  // last: cmocka.h
+
+namespace cp = cabsusp::plant;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path temp_dir() {
+  static fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("plant_road_files_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const fs::path p = temp_dir() / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  assert_true(at != std::string::npos);
+  return s.replace(at, from.size(), to);
+}
+
+void expect_error(const std::string& path, const std::string& key, const char* what) {
+  try {
+    cp::load_scenario(path);
+  } catch (const cp::InputError& e) {
+    const std::string msg = e.what();
+    print_message("  %s\n", msg.c_str());
+    assert_true(msg.find(path + ":" + key) != std::string::npos);
+    assert_true(msg.find(what) != std::string::npos);
+    return;
+  }
+  print_error("no error for %s (%s)\n", path.c_str(), key.c_str());
+  fail();
+}
+
+}  // namespace
+
+static void shipped_road_scenarios_load_and_build(void** state) {
+  (void)state;
+  int count = 0;
+  bool route = false;
+  for (const auto& e : fs::directory_iterator(cp::data_dir() + "/scenarios")) {
+    const std::string f = e.path().filename().string();
+    if (e.path().extension() != ".toml" || (f.rfind("road-", 0) != 0 && f != "route.toml")) continue;
+    const cp::Scenario s = cp::load_scenario(e.path().string());
+    assert_true(s.kind == cp::Scenario::Kind::road);
+    assert_true(s.road.tractor.name == "tractor-class8");
+    const cp::ScenarioInputs in(s);
+    assert_true(in.frame_motion().size() >= static_cast<long>(s.duration_s / 1e-3));
+    print_message("%-28s %5.1f s, %4.1f mph at t=0, %zu ISO, %zu bumps, %zu turns, %zu speed changes, %.0f m\n",
+                  f.c_str(), s.duration_s, s.road.speed_mps / 0.44704, s.road.iso.size(), s.road.bumps.size(),
+                  s.road.turns.size(), s.road.speed_changes.size(), in.distance_m(s.duration_s));
+    if (f == "route.toml") {
+      route = true;
+      assert_true(s.duration_s >= 60.0);
+      assert_true(s.road.turns.size() >= 2 && s.road.bumps.size() >= 2 && s.road.iso.size() >= 2);
+      // City stop: standing still somewhere in the run.
+      bool stopped = false;
+      for (double t = 0.0; t < s.duration_s; t += 0.5) stopped = stopped || in.speed_mps(t) == 0.0;
+      assert_true(stopped);
+    }
+    ++count;
+  }
+  assert_true(route);
+  assert_true(count >= 12);
+  const cp::Scenario b35 = cp::load_scenario(cp::resolve_data_file("road-bump-35mph", "scenarios"));
+  const cp::Scenario b55 = cp::load_scenario(cp::resolve_data_file("road-bump-55mph", "scenarios"));
+  ASSERT_NEAR(b35.road.speed_mps, 35.0 * 0.44704, 1e-12);
+  ASSERT_NEAR(b55.road.speed_mps, 55.0 * 0.44704, 1e-12);
+  const cp::Scenario tl = cp::load_scenario(cp::resolve_data_file("road-turn-left-25mph", "scenarios"));
+  const cp::Scenario tr = cp::load_scenario(cp::resolve_data_file("road-turn-right-25mph", "scenarios"));
+  assert_true(tl.road.turns.at(0).magnitude > 0.0 && tr.road.turns.at(0).magnitude < 0.0);
+  const cp::Scenario lt = cp::load_scenario(cp::resolve_data_file("road-sleeper-light", "scenarios"));
+  assert_true(lt.sleeper.mass_kg < 0.0);
+}
+
+static void bad_road_files_name_the_key(void** state) {
+  (void)state;
+  const std::string bump = read(cp::resolve_data_file("road-bump-35mph", "scenarios"));
+  expect_error(write_temp("r_key.toml", replace(bump, "height_m = 0.06", "height_m = 0.06\nheigth_mm = 60.0")),
+               "road.bump[0].heigth_mm", "unknown key");
+  expect_error(write_temp("r_rename.toml", replace(bump, "height_m = 0.06", "heigth_m = 0.06")),
+               "road.bump[0].height_m", "missing key");
+  expect_error(write_temp("r_miss.toml", replace(bump, "length_m = 3.0\n", "")), "road.bump[0].length_m",
+               "missing key");
+  expect_error(write_temp("r_dur.toml", replace(bump, "duration_s = 6.0", "duration_s = 700.0")), "duration_s",
+               "at most 600 s");
+  expect_error(write_temp("r_speed.toml", replace(bump, "speed_mph = 35.0", "speed_mph = 350.0")),
+               "input.speed_mph", "out of range");
+  expect_error(write_temp("r_tracks.toml", replace(bump, "tracks = \"both\"", "tracks = \"middle\"")),
+               "road.bump[0].tracks", "must be one of");
+  expect_error(write_temp("r_tractor.toml", replace(bump, "tractor = \"tractor-class8\"", "tractor = \"no-such-tractor\"")),
+               "input.tractor", "cannot open");
+  expect_error(write_temp("r_table.toml", replace(bump, "[[road.bump]]", "[road.bump]")), "road.bump",
+               "expected an array of tables");
+  const std::string route = read(cp::resolve_data_file("route", "scenarios"));
+  expect_error(write_temp("r_class.toml", replace(route, "class = \"C\"", "class = \"Z\"")),
+               "road.iso8608[1].class", "must be one of");
+  expect_error(write_temp("r_band.toml", replace(route, "n_max_cycles_per_m = 3.0", "n_max_cycles_per_m = 0.01")),
+               "road.iso8608[0].n_max_cycles_per_m", "must be above");
+  expect_error(write_temp("r_overlap.toml", replace(route, "start_s = 45.0", "start_s = 27.0")),
+               "road.speed_change[1].start_s", "overlaps");
+  expect_error(write_temp("r_turn.toml", replace(route, "direction = \"right\"", "direction = \"up\"")),
+               "road.turn[1].direction", "must be one of");
+  expect_error(write_temp("r_turnkey.toml", replace(route, "hold_s = 3.0", "hold_s = 3.0\nradius_m = 40.0")),
+               "road.turn[0].radius_m", "unknown key");
+  expect_error(write_temp("r_crown.toml", replace(route, "cross_slope_pct = 2.0", "cross_slope_pct = 20.0")),
+               "road.crown.cross_slope_pct", "out of range");
+  // The tractor file's own errors name the tractor file and its key (inside the scenario's).
+  const std::string tractor = read(cp::resolve_data_file("tractor-class8", "params"));
+  const std::string bad_tractor =
+      write_temp("tractor-bad.toml", replace(tractor, "sprung_mass_kg = 12000.0", "sprung_mas_kg = 12000.0"));
+  const std::string with_bad = write_temp(
+      "r_badtractor.toml", replace(bump, "tractor = \"tractor-class8\"", "tractor = \"" + bad_tractor + "\""));
+  expect_error(with_bad, "input.tractor", (bad_tractor + ":frame.sprung_mass_kg: missing key").c_str());
+  const std::string order = write_temp("tractor-order.toml", replace(tractor, "x_m = -1.55", "x_m = 3.5"));
+  expect_error(write_temp("r_order.toml", replace(bump, "tractor = \"tractor-class8\"", "tractor = \"" + order + "\"")),
+               "input.tractor", (order + ":drive_axle_1.x_m: must be behind").c_str());
+}
+
+static void tractor_file_holds_its_values(void** state) {
+  (void)state;
+  const cp::TractorParams t = cp::load_tractor_params(cp::resolve_data_file("tractor-class8", "params"));
+  assert_true(t.sprung_mass_kg == 12000.0 && t.axles[0].x_m == 3.09 && t.axles[1].x_m == -1.55 &&
+              t.axles[2].x_m == -2.87);
+  assert_true(t.axles[1].k_tire_n_per_m == 1.8e6 && t.axles[0].k_spring_n_per_m == 230000.0);
+  ASSERT_NEAR(t.axle_offset_m(1), 4.64, 1e-12);
+  ASSERT_NEAR(t.cab_front_x_m - t.cab_rear_x_m, 2.6, 1e-12);  // = cab l_front + l_rear
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(shipped_road_scenarios_load_and_build),
+      cmocka_unit_test(bad_road_files_name_the_key),
+      cmocka_unit_test(tractor_file_holds_its_values),
+  };
+  const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
+  std::error_code ec;
+  fs::remove_all(temp_dir(), ec);
+  return rc;
+}
