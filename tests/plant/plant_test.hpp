@@ -6,10 +6,13 @@
 // std::basic_ios::fail, so every C++ header must come before it.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
+
+#include <unistd.h>
 
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
@@ -37,6 +40,36 @@ inline cabsusp::plant::Scenario still(double duration_s, bool leveling) {
   s.kind = cabsusp::plant::Scenario::Kind::none;
   s.leveling = leveling;
   return s;
+}
+
+// Files for the loader tests: the text of a file, and scratch copies in a per-process
+// temporary folder (tag names the test program).
+inline std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+inline std::filesystem::path temp_dir(const std::string& tag) {
+  const std::filesystem::path d =
+      std::filesystem::temp_directory_path() / (tag + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline std::string write_temp(const std::string& tag, const std::string& name,
+                              const std::string& text) {
+  const std::filesystem::path p = temp_dir(tag) / name;
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+// s with the first from replaced by to; from must be there.
+inline std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  assert_true(at != std::string::npos);
+  return s.replace(at, from.size(), to);
 }
 
 // |got - want| <= tol, with both values printed on failure.

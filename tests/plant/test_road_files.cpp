@@ -15,33 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-fs::path temp_dir() {
-  static fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("plant_road_files_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
-
 std::string write_temp(const std::string& name, const std::string& text) {
-  const fs::path p = temp_dir() / name;
-  std::ofstream(p) << text;
-  return p.string();
+  return plant_test::write_temp("plant_road_files", name, text);
 }
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto at = s.find(from);
-  assert_true(at != std::string::npos);
-  return s.replace(at, from.size(), to);
-}
+using plant_test::read;
+using plant_test::replace;
 
 void expect_error(const std::string& path, const std::string& key, const char* what) {
   try {
@@ -160,6 +139,6 @@ int main(void) {
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
   std::error_code ec;
-  fs::remove_all(temp_dir(), ec);
+  fs::remove_all(plant_test::temp_dir("plant_road_files"), ec);
   return rc;
 }
