@@ -3,7 +3,8 @@
 #   make build   configure and build the Cortex-M4 tree (build/m4) and the host tree (build/host)
 #   make check   deps + build + ctest, then the same tests in an ASan+UBSan build
 #                (build/asan) and in a coverage build (build/cov) with the firmware/hal floors
-#   make demo    the main job (see README)
+#   make demo    the main job (see README): closed-loop ride demo, report/ (< 2 min)
+#   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
 BUILD   ?= build
 HOST    := $(BUILD)/host
@@ -14,7 +15,7 @@ VENV    := $(BUILD)/venv
 JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
-.PHONY: all deps build host m4 check test sanitize coverage demo size clean
+.PHONY: all deps build host m4 check test sanitize coverage demo report size clean
 
 all: build
 
@@ -66,7 +67,11 @@ coverage: $(COV)/build.ninja
 
 demo: deps
 	$(MAKE) build
-	tools/demo $(HOST)
+	tools/demo $(HOST) report
+
+report: deps
+	$(MAKE) build
+	tools/ride-report --matrix full --bus auto --build $(HOST) --out report
 
 size: deps
 	$(MAKE) m4

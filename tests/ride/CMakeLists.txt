@@ -1,6 +1,7 @@
 # Ride metrics (tools/ride/, issue 5): the ISO 2631-1 weightings against the standard's
 # Table 3, the evaluation values against closed forms, trace files, the ride-metrics
-# CLI, and (with the plant built) real plant traces. Python unittest in the pinned venv.
+# CLI, (with the plant built) real plant traces, and (with the HIL built) the ride
+# report and the closed-loop physics. Python unittest in the pinned venv.
 if(NOT DEFINED CABSUSP_VENV)
   set(CABSUSP_VENV ${PROJECT_SOURCE_DIR}/build/venv CACHE PATH
       "Python virtual environment with tools/deps/requirements.txt installed")
@@ -22,4 +23,10 @@ add_ride_test(metrics)
 add_ride_test(tracefile)
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
+endif()
+# The closed loop (issue 5): the ride-report tool's contract and the physics claims on
+# lab-3.5hz (test_physics.py says which hold with the model and which do not).
+if(TARGET cabsusp-hil)
+  add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
 endif()

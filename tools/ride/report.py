@@ -1,0 +1,656 @@
+"""The ride report (issue 5, DESIGN.md §7): scenarios x controller configurations through
+the closed loop (`cabsusp-hil run`), the per-run metrics of tools/ride (run_metrics), and
+OUT/summary.csv, OUT/README.md (tables like the seed's Tables 7.5-7.7, the seed's own
+figure beside ours) and one PNG per scenario (rear-cab acceleration, time and Welch PSD).
+
+    tools/ride-report [--matrix full|demo] [--scenarios A,B] [--controllers C,D]
+                      [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
+                      [--keep-traces]
+
+Exit status: 0 ok, 1 a run failed (named, with the tail of its stderr), 2 bad usage
+(unknown scenario, params or configuration named).
+"""
+
+import argparse
+import concurrent.futures as cf
+import csv
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+import tomllib
+
+import numpy as np
+
+from . import metrics
+from .tracefile import read_trace
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+SCENARIO_DIR = os.path.join(ROOT, "plant", "scenarios")
+PARAMS_DIR = os.path.join(ROOT, "plant", "params")
+SEED_FIGURES = os.path.join(HERE, "seed_figures.toml")
+
+# name -> (controller, b_sky N*s/m, V_o mm/s, label); the order is the report's (stock first)
+CONFIGS = {
+    "stock": ("stock", None, None, "stock damper (passive)"),
+    "off": ("off", None, None, "MR off (0 A)"),
+    "on": ("on", None, None, "MR on (1 A)"),
+    "sa": ("sa", 50000, None, "skyhook, b_sky 50 000"),
+    "nj10": ("nj", 50000, 10, "no-jerk V_o 10, b_sky 50 000"),
+    "nj100": ("nj", 50000, 100, "no-jerk V_o 100, b_sky 50 000"),
+    "nj1000": ("nj", 50000, 1000, "no-jerk V_o 1000, b_sky 50 000"),
+    "nj10-90k": ("nj", 90000, 10, "no-jerk V_o 10, b_sky 90 000"),
+    "nj100-90k": ("nj", 90000, 100, "no-jerk V_o 100, b_sky 90 000"),
+    "nj1000-90k": ("nj", 90000, 1000, "no-jerk V_o 1000, b_sky 90 000"),
+    "hsac": ("hsac", 50000, 100, "HSAC (no-jerk V_o 100, b_sky 50 000 nominal)"),
+}
+# a controller kind named on --controllers stands for all its configurations
+KINDS = {kind: [n for n, c in CONFIGS.items() if c[0] == kind]
+         for kind in {c[0] for c in CONFIGS.values()}}
+
+# DESIGN.md §7: the lab sines and random on the lab cab, the road on the default cab
+LAB_SCENARIOS = [f"lab-{p}-{f}hz" for p in ("heave", "roll") for f in ("3", "3.5", "4", "4.5", "7")]
+LAB_SCENARIOS.insert(2, "lab-heave-3.5hz-6.5mm")
+LAB_SCENARIOS.append("random-15hz")
+ROAD_SCENARIOS = ["road-highway-iso-a", "road-rough-iso-c", "road-rough-iso-d",
+                  "road-bump-35mph", "road-bump-55mph", "road-turn-left-25mph",
+                  "road-turn-right-25mph", "road-crowned", "road-sleeper-heavy",
+                  "road-sleeper-light", "road-braking", "route"]
+MATRICES = {
+    "full": [(s, None, list(CONFIGS)) for s in LAB_SCENARIOS + ROAD_SCENARIOS],
+    "demo": [("route", "table-3.2", ["stock", "hsac"]),
+             ("lab-heave-3.5hz-6.5mm", "lab-3.5hz", ["stock", "on", "sa", "nj10", "hsac"])],
+}
+
+ADC_CHANNELS = ("adc_llv", "adc_rlv", "adc_vrel_l", "adc_vrel_r", "adc_acc_l", "adc_acc_r")
+ADC_WHAT = {"adc_llv": "LVDT L (±50 mm)", "adc_rlv": "LVDT R (±50 mm)",
+            "adc_vrel_l": "v_rel L (±1 m/s)", "adc_vrel_r": "v_rel R (±1 m/s)",
+            "adc_acc_l": "accelerometer L (±1 g)", "adc_acc_r": "accelerometer R (±1 g)"}
+ADC_RAIL = 65535
+
+
+class UsageError(Exception):
+    pass
+
+
+def default_params(scenario):
+    return "lab-3.5hz" if scenario.startswith(("lab-", "random-")) else "table-3.2"
+
+
+def _exists(name, folder):
+    return os.path.isfile(name) or os.path.isfile(os.path.join(folder, name + ".toml"))
+
+
+def _scenario_path(name):
+    return name if os.path.isfile(name) else os.path.join(SCENARIO_DIR, name + ".toml")
+
+
+def scenario_name(s):
+    b = os.path.basename(s)
+    return b[:-5] if b.endswith(".toml") else b
+
+
+def expand_configs(names):
+    out = []
+    for n in names:
+        if n in CONFIGS:
+            out.append(n)
+        elif n in KINDS:
+            out.extend(KINDS[n])
+        else:
+            raise UsageError(f"unknown controller configuration {n!r} (one of "
+                             f"{', '.join(CONFIGS)}, or a kind: {', '.join(sorted(KINDS))})")
+    return list(dict.fromkeys(out))
+
+
+def build_matrix(matrix, scenarios=None, controllers=None, params=None):
+    """[(scenario, params, config)] in report order; UsageError on unknown names."""
+    if matrix not in MATRICES:
+        raise UsageError(f"unknown matrix {matrix!r} (full or demo)")
+    base = MATRICES[matrix]
+    if scenarios:
+        known = {s: (p, c) for s, p, c in base}
+        base = [(s, *known.get(s, (None, list(CONFIGS)))) for s in scenarios]
+    cfg = expand_configs(controllers) if controllers else None
+    plist = params if params else None
+    runs = []
+    for s, p, cs in base:
+        if not _exists(s, SCENARIO_DIR):
+            raise UsageError(f"unknown scenario {s!r} (no {s} and no "
+                             f"plant/scenarios/{s}.toml)")
+        for pp in (plist or [p or default_params(scenario_name(s))]):
+            if not _exists(pp, PARAMS_DIR):
+                raise UsageError(f"unknown params {pp!r} (no plant/params/{pp}.toml)")
+            for c in (cfg or cs):
+                runs.append((s, pp, c))
+    return runs
+
+
+def run_dir(out, scenario, params, config):
+    return os.path.join(out, "runs", f"{scenario_name(scenario)}__{scenario_name(params)}__{config}")
+
+
+def hil_command(hil, scenario, params, config, out_dir, bus, duration):
+    controller, bsky, vo, _ = CONFIGS[config]
+    cmd = [hil, "run", "--scenario", _scenario_path(scenario), "--params", params,
+           "--controller", controller, "--bus", bus, "--out", out_dir]
+    if bsky is not None:
+        cmd += ["--bsky", str(bsky)]
+    if vo is not None:
+        cmd += ["--vo", str(vo)]
+    if duration is not None:
+        cmd += ["--duration", f"{duration:g}"]
+    return cmd
+
+
+def extra_metrics(tr):
+    """What the report adds to run_metrics: sensor clipping, fail-safe, HSAC multipliers."""
+    fs = tr.fs_hz
+    out = {}
+    for ch in ADC_CHANNELS:
+        if tr.has(ch):
+            x = tr[ch]
+            out[f"clip.{ch}"] = int(np.count_nonzero((x <= 0) | (x >= ADC_RAIL)))
+    for side in ("L", "R"):
+        if tr.has(f"diag_{side}"):
+            out[f"failsafe.{side}.time_s"] = float(np.count_nonzero(tr[f"diag_{side}"]) / fs)
+            out[f"failsafe.{side}.diag_bits"] = int(np.bitwise_or.reduce(
+                tr[f"diag_{side}"].astype(np.int64)))
+        for m in ("m_mean", "m_peak"):
+            if tr.has(f"{m}_{side}"):
+                out[f"hsac.{m}_{side}.max"] = float(np.max(tr[f"{m}_{side}"]))
+    out["displacement.peak_abs_m"] = float(max(np.max(np.abs(tr["d_L_m"])),
+                                               np.max(np.abs(tr["d_R_m"]))))
+    return out
+
+
+def plot_data(tr, scenario):
+    """Rear-cab acceleration for the figure: a time window and the Welch PSD to 30 Hz."""
+    t = tr.t_s
+    fs = tr.fs_hz
+    if scenario_name(scenario).startswith("lab-") and t[-1] > 3:
+        sel = t >= t[-1] - 2.0               # last 2 s of a sine: the steady state
+        step = 1
+    else:
+        sel = np.ones_like(t, dtype=bool)
+        step = max(1, int(round(fs / 200)))  # 200 Hz is plenty on paper
+    d = {"t": t[sel][::step]}
+    for name in ("a_L_mps2", "a_R_mps2"):
+        d[name] = tr[name][sel][::step]
+        f, p = metrics.welch_psd(tr[name], fs)
+        keep = f <= 30.0
+        d["f"] = f[keep]
+        d["psd_" + name] = p[keep]
+    return d
+
+
+def one_run(job):
+    """Worker: run the loop, compute the metrics, keep the plot data. Returns a dict."""
+    hil, scenario, params, config, out, bus, duration, keep = job
+    rdir = run_dir(out, scenario, params, config)
+    os.makedirs(rdir, exist_ok=True)
+    cmd = hil_command(hil, scenario, params, config, rdir, bus, duration)
+    t0 = time.monotonic()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    res = {"scenario": scenario_name(scenario), "params": scenario_name(params),
+           "config": config, "cmd": cmd, "wall_s": time.monotonic() - t0,
+           "returncode": p.returncode, "stderr": p.stderr, "summary": p.stdout.strip()}
+    if p.returncode != 0:
+        return res
+    try:
+        tr = read_trace(os.path.join(rdir, "trace.csv"))
+        res["metrics"] = metrics.flatten(metrics.run_metrics(tr))
+        res["metrics"].update(extra_metrics(tr))
+        np.savez_compressed(os.path.join(rdir, "plot.npz"), **plot_data(tr, scenario))
+    except Exception as e:  # a trace the metrics cannot read is a failed run
+        res["returncode"] = -1
+        res["stderr"] = f"{p.stderr}\nride-report: metrics: {e}"
+    if not keep:
+        for f in ("trace.csv", "bus.log"):
+            try:
+                os.remove(os.path.join(rdir, f))
+            except FileNotFoundError:
+                pass
+    return res
+
+
+# --- the report -----------------------------------------------------------------------
+
+def _fmt(v, nd=3):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    if isinstance(v, int):
+        return str(v)
+    text = f"{v:.{nd}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0 else text
+
+
+# column: (header, metric key, scale, decimals, better) ; better: 'min' | 'absmin' | None
+def _accel_cols(ch, short):
+    k = f"accel.{ch}."
+    return [(f"{short} RMS", k + "rms_mps2", 1, 3, "min"),
+            (f"{short} peak+", k + "peak_pos_mps2", 1, 2, "min"),
+            (f"{short} peak−", k + "peak_neg_mps2", 1, 2, "absmin"),
+            (f"{short} a_w", k + "wrms_mps2", 1, 3, "min"),
+            (f"{short} VDV", k + "vdv_mps175", 1, 2, "min")]
+
+
+TABLES = [
+    ("Rear-cab vertical acceleration (m/s²; a_w Wk-weighted, VDV m/s^1.75) — seed Table 7.6",
+     _accel_cols("a_L_mps2", "L") + _accel_cols("a_R_mps2", "R")),
+    ("B-post acceleration (m/s²; a_w: x, y Wd, z Wk) — seed Table 7.5",
+     [c for ch, s in (("a_bpost_x_mps2", "x"), ("a_bpost_y_mps2", "y"), ("a_bpost_z_mps2", "z"))
+      for c in _accel_cols(ch, s) if "VDV" not in c[0]]),
+    ("Relative displacement (mm) — seed Table 7.7",
+     [(f"{s} {h}", f"displacement.d_{s}_m.{k}", 1e3, 2, b)
+      for s in ("L", "R") for h, k, b in (("mean", "mean_m", None), ("RMS", "rms_m", "min"),
+                                          ("peak+", "peak_pos_m", "min"),
+                                          ("peak−", "peak_neg_m", "absmin"))]),
+    ("Bump stops, endstop zone (|d| ≥ 15 mm), current",
+     [(f"{s} {h}", f"dampers.{s}.{k}", sc, nd, b) for s in ("L", "R")
+      for h, k, sc, nd, b in (("impacts", "bump_impacts", 1, 0, "min"),
+                              ("peak F N", "bump_peak_force_n", 1, 0, "min"),
+                              ("endstop s", "endstop_time_s", 1, 2, "min"),
+                              ("mean I A", "current_mean_a", 1, 2, None),
+                              ("at 2 A s", "saturation_time_s", 1, 2, None))]),
+]
+
+
+def _best(values, better):
+    vals = [v for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
+    if not vals or better is None:
+        return None
+    if better == "min":
+        return min(vals)
+    return min(vals, key=abs)
+
+
+def md_table(rows, cols):
+    head = "| config | " + " | ".join(c[0] for c in cols) + " |"
+    sep = "|---|" + "---:|" * len(cols)
+    out = [head, sep]
+    bests = []
+    for _, key, sc, nd, better in cols:
+        vals = [r["metrics"].get(key) for r in rows]
+        vals = [v * sc if isinstance(v, (int, float)) else v for v in vals]
+        b = _best(vals, better)
+        bests.append(None if b is None else round(b, nd))
+    for r in rows:
+        cells = []
+        for (_, key, sc, nd, _), b in zip(cols, bests):
+            v = r["metrics"].get(key)
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                v = v * sc
+                text = _fmt(int(round(v)) if nd == 0 else float(v), nd)
+                if b is not None and math.isfinite(v) and round(v, nd) == b \
+                        and len(rows) > 1:
+                    text = f"**{text}**"
+            else:
+                text = "–"
+            cells.append(text)
+        out.append(f"| {r['config']} | " + " | ".join(cells) + " |")
+    return out
+
+
+def clipping_lines(rows):
+    lines = []
+    for r in rows:
+        m = r["metrics"]
+        clipped = [(ch, m.get(f"clip.{ch}", 0)) for ch in ADC_CHANNELS if m.get(f"clip.{ch}", 0)]
+        fs = [s for s in ("L", "R") if m.get(f"failsafe.{s}.time_s", 0) > 0]
+        if clipped:
+            fs_text = ("; the ECU was in fail-safe on " + ", ".join(
+                f"{s} for {m[f'failsafe.{s}.time_s']:.2f} s (diag bits "
+                f"{m[f'failsafe.{s}.diag_bits']})" for s in fs)) if fs else ""
+            lines.append(f"- **{r['config']}: sensor clipped** — " + ", ".join(
+                f"{ADC_WHAT[ch]} {n} samples ({n / m['fs_hz']:.3f} s)" for ch, n in clipped)
+                + fs_text + ". Values from the plant's true acceleration; the controller "
+                "saw the clipped signal.")
+        elif fs:
+            lines.append(f"- {r['config']}: fail-safe " + ", ".join(
+                f"{s} {m[f'failsafe.{s}.time_s']:.2f} s (diag {m[f'failsafe.{s}.diag_bits']})"
+                for s in fs) + " without a clipped channel.")
+    return lines
+
+
+def load_seed():
+    with open(SEED_FIGURES, "rb") as f:
+        return tomllib.load(f)
+
+
+def seed_lines(scen, rows, seed):
+    """The seed's figure for this experiment and ours beside it, with the ratio."""
+    by = {r["config"]: r["metrics"] for r in rows}
+    out = []
+    lr = seed["lab_resonance"]
+    if scen in lr["scenarios"]:
+        lo, hi = lr["reduction_pct_low"], lr["reduction_pct_high"]
+        mid = 0.5 * (lo + hi)
+        out.append(f"Seed ({lr['source']}): {lr['claim']} — a cut of {lo:g}–{hi:g} % "
+                   f"against MR on (1 A).")
+        base = by.get(lr["baseline"])
+        if base is None:
+            out.append("- (no MR-on run in this report to compare with)")
+        else:
+            out.append("")
+            out.append("| config | rear-cab RMS L m/s² | cut vs MR on | seed | ours/seed (vs 45 %) "
+                       "| peak abs(d) mm, vs MR on |")
+            out.append("|---|---:|---:|---:|---:|---:|")
+            b = base["accel.a_L_mps2.rms_mps2"]
+            for c in lr["controllers"]:
+                if c not in by:
+                    continue
+                v = by[c]["accel.a_L_mps2.rms_mps2"]
+                cut = 100.0 * (1.0 - v / b)
+                dd = by[c]["displacement.peak_abs_m"] * 1e3
+                db = base["displacement.peak_abs_m"] * 1e3
+                out.append(f"| {c} | {v:.3f} | {cut:.1f} % | {lo:g}–{hi:g} % | "
+                           f"{cut / mid:.2f} | {dd:.1f} vs {db:.1f} |")
+    for key in ("lab_above", "lab_random"):
+        s = seed[key]
+        if scen in s["scenarios"]:
+            out.append(f"Seed ({s['source']}): {s['claim']}.")
+            if "on" in by:
+                b = by["on"]["accel.a_L_mps2.rms_mps2"]
+                parts = [f"{c} {100 * (by[c]['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+                         for c in ("off", "stock", "sa", "nj10", "nj100", "hsac") if c in by]
+                out.append(f"- Ours, rear-cab RMS L against MR on: {', '.join(parts)}.")
+    for key in ("bump_35mph", "bump_55mph", "turns"):
+        s = seed.get(key)
+        if not s or scen not in s["scenarios"]:
+            continue
+        out.append(f"Seed ({s['source']}): {s['claim']}.")
+        if "peak_abs_d_mm" in s:
+            ref = s["peak_abs_d_mm"]
+            parts = [f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm "
+                     f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})"
+                     for c in s["peak_abs_d_configs"] if c in by]
+            if parts:
+                out.append(f"- Seed: at most {ref:g} mm of stroke; ours, peak abs(d): "
+                           + ", ".join(parts) + ".")
+        parts = [f"{c} {1e3 * m['displacement.peak_abs_m']:.1f} mm, "
+                 f"{m['dampers.L.bump_impacts'] + m['dampers.R.bump_impacts']} impacts"
+                 for c, m in by.items()]
+        out.append("- Ours, peak abs(d) and bump-stop impacts: " + "; ".join(parts) + ".")
+    for key in ("table_7_5", "table_7_6", "table_7_7"):
+        t = seed[key]
+        if scen not in t["scenarios"]:
+            continue
+        cm = t["unit"] == "cm"
+        out.append("")
+        out.append(f"Seed ({t['source']}) beside ours (ratio ours/seed; the seed's run is "
+                   f"its whole road test, ours the `{scen}` scenario):")
+        out.append("")
+        u = "cm" if cm else "m/s²"
+        out.append(f"| channel | config | RMS ours | seed | ratio | peak+ ours | seed | ratio "
+                   f"| peak− ours | seed | ratio |  ({u})")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+        for ch, cfgs in t.items():
+            if not isinstance(cfgs, dict):
+                continue
+            for c, vals in cfgs.items():
+                if c not in by:
+                    continue
+                m = by[c]
+                if cm:
+                    pre = f"displacement.{ch}."
+                    ours = [m[pre + "rms_m"] * 100, m[pre + "peak_pos_m"] * 100,
+                            m[pre + "peak_neg_m"] * 100]
+                else:
+                    pre = f"accel.{ch}."
+                    ours = [m[pre + "rms_mps2"], m[pre + "peak_pos_mps2"],
+                            m[pre + "peak_neg_mps2"]]
+                cells = []
+                for o, s in zip(ours, vals):
+                    cells += [f"{o:.2f}", f"{s:.2f}", f"{o / s:.2f}" if s else "–"]
+                out.append(f"| {ch} | {c} | " + " | ".join(cells) + " |")
+    return out
+
+
+def plot_scenario(job):
+    """One figure per scenario: rear-cab acceleration L/R, time traces and PSDs."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out, scen, params, configs = job
+    fig, ax = plt.subplots(2, 2, figsize=(12, 7))
+    for c in configs:
+        path = os.path.join(run_dir(out, scen, params, c), "plot.npz")
+        if not os.path.exists(path):
+            continue
+        d = np.load(path)
+        style = dict(lw=1.6, color="k") if c == "stock" else dict(lw=0.9)
+        for j, name in enumerate(("a_L_mps2", "a_R_mps2")):
+            ax[0, j].plot(d["t"], d[name], label=c, **style)
+            ax[1, j].semilogy(d["f"], d["psd_" + name], label=c, **style)
+    for j, side in enumerate(("left", "right")):
+        ax[0, j].set_title(f"rear-cab vertical acceleration, {side}")
+        ax[0, j].set_xlabel("t (s)")
+        ax[0, j].set_ylabel("m/s²")
+        ax[1, j].set_xlabel("f (Hz)")
+        ax[1, j].set_ylabel("PSD (m/s²)²/Hz")
+        ax[1, j].set_xlim(0, 30)
+        for a in ax[:, j]:
+            a.grid(True, alpha=0.3)
+    for j in range(2):
+        lo, hi = ax[1, j].get_ylim()
+        ax[1, j].set_ylim(max(lo, hi * 1e-9), hi)
+    if ax[0, 0].lines:
+        ax[0, 0].legend(fontsize=7, ncol=2)
+    fig.suptitle(f"{scen} on {params}: stock against each controller (Welch, 4.096 s Hann)")
+    fig.tight_layout()
+    name = f"{scen}__{params}.png"
+    fig.savefig(os.path.join(out, name), dpi=80)
+    plt.close(fig)
+    return name
+
+
+def csv_rows(results):
+    keys = []
+    for r in results:
+        for k in r["metrics"]:
+            if k not in keys:
+                keys.append(k)
+    keys = [k for k in keys if k != "file"]
+    head = ["scenario", "params", "controller", "config", "bsky_nspm", "vo_mmps", "wall_s"] + keys
+    rows = []
+    for r in results:
+        controller, bsky, vo, _ = CONFIGS[r["config"]]
+        row = [r["scenario"], r["params"], controller, r["config"],
+               "" if bsky is None else bsky, "" if vo is None else vo, f"{r['wall_s']:.2f}"]
+        for k in keys:
+            v = r["metrics"].get(k, "")
+            row.append(f"{v:.6g}" if isinstance(v, float) else v)
+        rows.append(row)
+    return head, rows
+
+
+HEADLINE_COLS = [("RMS a_L", "accel.a_L_mps2.rms_mps2", 1, 3, "min"),
+                 ("RMS a_R", "accel.a_R_mps2.rms_mps2", 1, 3, "min"),
+                 ("a_w L (Wk)", "accel.a_L_mps2.wrms_mps2", 1, 3, "min"),
+                 ("VDV L", "accel.a_L_mps2.vdv_mps175", 1, 2, "min"),
+                 ("B-post a_v", "bpost_total.av_mps2", 1, 3, "min"),
+                 ("peak abs(d) mm", "displacement.peak_abs_m", 1e3, 1, "min"),
+                 ("impacts L+R", "impacts", 1, 0, "min"),
+                 ("mean I L A", "dampers.L.current_mean_a", 1, 2, None)]
+
+
+def headline(groups):
+    """Short Markdown table per scenario (the demo's stdout and the README's top)."""
+    out = []
+    for (scen, params), rows in groups.items():
+        for r in rows:
+            m = r["metrics"]
+            m["impacts"] = m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"]
+        out.append(f"**{scen}** on {params} ({rows[0]['metrics']['duration_s']:.0f} s)")
+        out.append("")
+        out += md_table(rows, HEADLINE_COLS)
+        base = next((r for r in rows if r["config"] == ("on" if scen.startswith("lab-")
+                                                          else "stock")), None)
+        if base is not None:
+            b = base["metrics"]["accel.a_L_mps2.rms_mps2"]
+            parts = [f"{r['config']} {100 * (r['metrics']['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+                     for r in rows if r is not base]
+            out.append("")
+            out.append(f"Rear-cab RMS L against {base['config']}: " + ", ".join(parts) + ".")
+        out.append("")
+    return out
+
+
+def write_report(out, results, matrix_desc, wall_s, bus, figures):
+    seed = load_seed()
+    groups = {}
+    for r in results:
+        groups.setdefault((r["scenario"], r["params"]), []).append(r)
+    head, rows = csv_rows(results)
+    with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(head)
+        w.writerows(rows)
+    md = ["# Ride report", "",
+          f"{len(results)} closed-loop runs ({matrix_desc}) through `cabsusp-hil run` "
+          f"(firmware ECU node + plant node, lockstep, bus `{bus}`), {wall_s:.0f} s wall "
+          f"on {os.cpu_count()} cores. Written by `tools/ride-report`; metrics by "
+          "`tools/ride` (run_metrics: ISO 2631-1 Wk/Wd, VDV, Welch PSD). Every row: "
+          "`summary.csv`.", "",
+          "Configurations: " + "; ".join(f"`{n}` {CONFIGS[n][3]}" for n in CONFIGS
+                                        if any(r["config"] == n for r in results)) + ".", "",
+          "Bold: the best value in the column (smallest RMS, peak, a_w, VDV, impacts, force, "
+          "time; peak− closest to zero); means and currents are not ranked. Peaks and RMS "
+          "are of the plant's true signals (the seed's accelerometers clipped at ±1 g; "
+          "where ours did, it is said below the tables).", "",
+          "## Headline", ""]
+    md += headline(groups)
+    for (scen, params), rs in groups.items():
+        md += [f"## {scen} on {params}", ""]
+        fig = figures.get((scen, params))
+        if fig:
+            md += [f"![{scen}]({fig})", ""]
+        sl = seed_lines(scen, rs, seed)
+        if sl:
+            md += sl + [""]
+        else:
+            md += ["The seed gives no figure for this experiment.", ""]
+        for title, cols in TABLES:
+            md += [f"### {title}", ""] + md_table(rs, cols) + [""]
+        cl = clipping_lines(rs)
+        md += (["Sensor clipping:", ""] + cl if cl else
+               ["No sensor channel clipped (ADC rails never reached)."]) + [""]
+    with open(os.path.join(out, "README.md"), "w") as f:
+        f.write("\n".join(md) + "\n")
+    return headline(groups)
+
+
+def progress(done, total, failed, t0, last):
+    line = (f"ride-report: {done}/{total} runs, {failed} failed, "
+            f"{time.monotonic() - t0:.0f} s — {last}")
+    if sys.stderr.isatty():
+        sys.stderr.write("\r\033[K" + line)
+        if done == total:
+            sys.stderr.write("\n")
+    else:
+        sys.stderr.write(line + "\n")
+    sys.stderr.flush()
+
+
+def find_hil(build):
+    for cand in (os.environ.get("CABSUSP_HIL"), os.path.join(build, "hil", "cabsusp-hil")):
+        if cand and os.access(cand, os.X_OK):
+            return cand
+    return None
+
+
+def parse_args(argv):
+    ap = argparse.ArgumentParser(prog="ride-report", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--matrix", default="full", help="full (default) or demo")
+    ap.add_argument("--scenarios", help="comma list: names in plant/scenarios or paths")
+    ap.add_argument("--controllers", help="comma list of configurations: " + ", ".join(CONFIGS)
+                    + " (or a kind: stock, off, on, sa, nj, hsac)")
+    ap.add_argument("--params", help="comma list; default lab-3.5hz for lab-*/random-*, "
+                    "table-3.2 for the road")
+    ap.add_argument("--out", default="report", help="output folder (default report)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
+    ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
+                    "kernel has it (runs one at a time: one bus), or auto")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
+                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--keep-traces", action="store_true",
+                    help="keep every run's trace.csv and bus.log under OUT/runs/")
+    ap.add_argument("--quiet", action="store_true", help="no headline on stdout")
+
+    return ap.parse_args(argv)
+
+
+def main(argv=None):
+    try:
+        a = parse_args(sys.argv[1:] if argv is None else argv)
+    except SystemExit as e:      # argparse: --help 0, bad option 2
+        return 0 if not e.code else 2
+    split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
+    try:
+        runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers), split(a.params))
+        if a.jobs < 1:
+            raise UsageError("--jobs must be at least 1")
+        if a.duration is not None and not a.duration > 0:
+            raise UsageError("--duration must be > 0")
+        bus = a.bus
+        if bus == "auto":
+            bus = "vcan0" if os.path.exists("/sys/class/net/vcan0") else "inproc"
+        if bus != "inproc" and not os.path.exists(f"/sys/class/net/{bus}"):
+            raise UsageError(f"--bus {bus}: no such interface on this kernel (use inproc)")
+    except UsageError as e:
+        print(f"ride-report: {e}", file=sys.stderr)
+        return 2
+    hil = find_hil(a.build)
+    if hil is None:
+        print(f"ride-report: no cabsusp-hil in {a.build}/hil (build first: make build)",
+              file=sys.stderr)
+        return 2
+    jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
+    out = a.out
+    if os.path.isdir(os.path.join(out, "runs")):
+        shutil.rmtree(os.path.join(out, "runs"))
+    os.makedirs(out, exist_ok=True)
+    for f in os.listdir(out):
+        if f.endswith(".png"):
+            os.remove(os.path.join(out, f))
+    t0 = time.monotonic()
+    work = [(hil, s, p, c, out, bus, a.duration, a.keep_traces) for s, p, c in runs]
+    results, failed = {}, []
+    with cf.ProcessPoolExecutor(max_workers=jobs) as ex:
+        futs = {ex.submit(one_run, w): i for i, w in enumerate(work)}
+        for fut in cf.as_completed(futs):
+            r = fut.result()
+            results[futs[fut]] = r
+            if r["returncode"] != 0:
+                failed.append(r)
+            progress(len(results), len(work), len(failed), t0,
+                     f"{r['scenario']}/{r['params']}/{r['config']}"
+                     + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
+        ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
+        groups = {}
+        for r in ok:
+            groups.setdefault((r["scenario"], r["params"]), []).append(r["config"])
+        figures = {}
+        pj = [(out, s, p, cs) for (s, p), cs in groups.items()]
+        for (s, p, _), name in zip([(j[1], j[2], 0) for j in pj],
+                                   ex.map(plot_scenario, pj)):
+            figures[(s, p)] = name
+    wall = time.monotonic() - t0
+    desc = f"matrix {a.matrix}" + (f", --duration {a.duration:g} s" if a.duration else "")
+    head = write_report(out, ok, desc, wall, bus, figures) if ok else []
+    if not a.quiet:
+        print("\n".join(head))
+        print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {out}/README.md, "
+              f"{out}/summary.csv, {len(figures)} PNG")
+    for r in failed:
+        tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
+        print(f"ride-report: run FAILED: {r['scenario']} --params {r['params']} "
+              f"config {r['config']} (exit {r['returncode']}): {' '.join(r['cmd'])}\n{tail}",
+              file=sys.stderr)
+    return 1 if failed else 0
