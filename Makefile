@@ -6,6 +6,8 @@
 #   make demo    the main job (see README): closed-loop ride demo, report/ (< 2 min)
 #   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
+#   make fuzz-smoke  libFuzzer targets (clang tree build/fuzz, fuzz/), ~10 s each, fail on a finding
+#   make fuzz        the same, FUZZ_SECONDS (default 600) each, executions per target
 BUILD   ?= build
 HOST    := $(BUILD)/host
 M4      := $(BUILD)/m4
@@ -16,6 +18,7 @@ JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
 .PHONY: all deps build host m4 check test sanitize coverage demo report size clean
+.PHONY: fuzz-build fuzz-smoke fuzz
 
 all: build
 
@@ -79,3 +82,22 @@ size: deps
 
 clean:
 	rm -rf $(HOST) $(M4) $(ASAN) $(COV)
+
+# ---- Fuzzing (fuzz/README.md): its own CMake tree built with clang and libFuzzer.
+FUZZ          := $(BUILD)/fuzz
+FUZZ_SECONDS  ?= 600
+FUZZ_SMOKE_SECONDS ?= 9
+FUZZ_SMOKE_RUNS    ?= 2000000
+FUZZ_TARGETS  ?=
+
+$(FUZZ)/build.ninja:
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ) $(CMAKE_GEN) $(HOST_ARGS) -DCABSUSP_FUZZ=ON
+
+fuzz-build: $(FUZZ)/build.ninja
+	cmake --build $(FUZZ) -j $(JOBS) --target fuzzers
+
+fuzz-smoke: fuzz-build
+	fuzz/run $(FUZZ) $(FUZZ_SMOKE_SECONDS) $(FUZZ_SMOKE_RUNS) $(FUZZ_TARGETS)
+
+fuzz: fuzz-build
+	fuzz/run $(FUZZ) $(FUZZ_SECONDS) 0 $(FUZZ_TARGETS)

@@ -1,0 +1,74 @@
+/* fuzz_candump_line.c — cs_candump_parse() on any bytes (hil/candump).
+ *
+ * The input, up to its first NUL, is copied into a heap buffer of exactly its length
+ * plus the NUL, so AddressSanitizer catches any read past the line.
+ * Contract (abort on violation):
+ *  - parse never reads out of bounds and, on failure, leaves rec untouched and returns
+ *    a non-empty message;
+ *  - an accepted line formats back (cs_candump_format) without error, and that line
+ *    parses to the same record (timestamp, interface, direction, id, flags, len, data);
+ *    formatting that record again gives the same text (the writer is canonical).
+ */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cs_candump.h"
+
+static void check(int ok)
+{
+    if (!ok) {
+        abort();
+    }
+}
+
+static void same_rec(const cs_candump_rec_t *a, const cs_candump_rec_t *b)
+{
+    check(a->sec == b->sec && a->usec == b->usec && a->dir == b->dir);
+    check(strcmp(a->ifname, b->ifname) == 0);
+    check(a->frame.id == b->frame.id && a->frame.flags == b->frame.flags);
+    check(a->frame.len == b->frame.len && a->frame.len <= CS_CAN_MAX_LEN);
+    if ((a->frame.flags & CS_CAN_FLAG_RTR) == 0U) {
+        check(memcmp(a->frame.data, b->frame.data, a->frame.len) == 0);
+    }
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    size_t n = 0U;
+    char *line;
+    cs_candump_rec_t rec, rec2, untouched;
+    char buf[CS_CANDUMP_LINE_MAX + 64U], buf2[CS_CANDUMP_LINE_MAX + 64U];
+    const char *err;
+    int len, len2;
+    while (n < size && data[n] != 0U) {
+        n++;
+    }
+    line = malloc(n + 1U);
+    check(line != NULL);
+    memcpy(line, data, n);
+    line[n] = '\0';
+    memset(&rec, 0x5A, sizeof(rec));
+    memcpy(&untouched, &rec, sizeof(rec));
+    err = cs_candump_parse(line, &rec);
+    if (err != NULL) {
+        check(err[0] != '\0');
+        check(memcmp(&rec, &untouched, sizeof(rec)) == 0);
+        free(line);
+        return 0;
+    }
+    check(rec.usec <= 999999U);
+    check(rec.frame.len <= CS_CAN_MAX_LEN);
+    check(memchr(rec.ifname, '\0', sizeof(rec.ifname)) != NULL && rec.ifname[0] != '\0');
+    len = cs_candump_format(buf, sizeof(buf), &rec);
+    check(len > 0 && (size_t)len < sizeof(buf) && buf[len - 1] == '\n');
+    check(strlen(buf) == (size_t)len);
+    memset(&rec2, 0, sizeof(rec2));
+    err = cs_candump_parse(buf, &rec2);
+    check(err == NULL);
+    same_rec(&rec, &rec2);
+    len2 = cs_candump_format(buf2, sizeof(buf2), &rec2);
+    check(len2 == len && memcmp(buf, buf2, (size_t)len) == 0);
+    free(line);
+    return 0;
+}
