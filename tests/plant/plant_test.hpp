@@ -14,6 +14,7 @@
 
 #include <unistd.h>
 
+#include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
 
@@ -70,6 +71,22 @@ inline std::string replace(std::string s, const std::string& from, const std::st
   const auto at = s.find(from);
   assert_true(at != std::string::npos);
   return s.replace(at, from.size(), to);
+}
+
+// load(path) must throw InputError naming "path:key" and saying what.
+template <typename Load>
+void expect_error(Load load, const std::string& path, const std::string& key, const char* what) {
+  try {
+    load(path);
+  } catch (const cabsusp::plant::InputError& e) {
+    const std::string msg = e.what();
+    print_message("  %s\n", msg.c_str());
+    assert_true(msg.find(path + ":" + key) != std::string::npos);
+    assert_true(msg.find(what) != std::string::npos);
+    return;
+  }
+  print_error("no error for %s (%s)\n", path.c_str(), key.c_str());
+  fail();
 }
 
 // |got - want| <= tol, with both values printed on failure.

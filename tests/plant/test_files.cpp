@@ -22,20 +22,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 using plant_test::read;
 using plant_test::replace;
 
-template <typename Load>
-void expect_error(Load load, const std::string& path, const std::string& key, const char* what) {
-  try {
-    load(path);
-  } catch (const cp::InputError& e) {
-    const std::string msg = e.what();
-    print_message("  %s\n", msg.c_str());
-    assert_true(msg.find(path + ":" + key) != std::string::npos);
-    assert_true(msg.find(what) != std::string::npos);
-    return;
-  }
-  print_error("no error for %s (%s)\n", path.c_str(), key.c_str());
-  fail();
-}
+using plant_test::expect_error;
 
 }  // namespace
 

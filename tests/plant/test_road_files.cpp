@@ -23,17 +23,7 @@ using plant_test::read;
 using plant_test::replace;
 
 void expect_error(const std::string& path, const std::string& key, const char* what) {
-  try {
-    cp::load_scenario(path);
-  } catch (const cp::InputError& e) {
-    const std::string msg = e.what();
-    print_message("  %s\n", msg.c_str());
-    assert_true(msg.find(path + ":" + key) != std::string::npos);
-    assert_true(msg.find(what) != std::string::npos);
-    return;
-  }
-  print_error("no error for %s (%s)\n", path.c_str(), key.c_str());
-  fail();
+  plant_test::expect_error([](const std::string& p) { cp::load_scenario(p); }, path, key, what);
 }
 
 }  // namespace
