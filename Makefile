@@ -2,12 +2,14 @@
 #   make deps    install missing Debian packages and the pinned Python venv
 #   make build   configure and build the Cortex-M4 tree (build/m4) and the host tree (build/host)
 #   make check   deps + build + ctest, then the same tests in an ASan+UBSan build
-#                (build/asan) and in a coverage build (build/cov) with the firmware/hal floors
+#                (build/asan) and in a coverage build (build/cov) with the firmware/hal
+#                floors, then the deterministic fuzz smoke run (build/fuzz)
 #   make demo    the main job (see README): closed-loop ride demo, report/ (< 2 min)
 #   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
-#   make fuzz-smoke  libFuzzer targets (clang tree build/fuzz, fuzz/), ~10 s each, fail on a finding
-#   make fuzz        the same, FUZZ_SECONDS (default 600) each, executions per target
+#   make fuzz-smoke  libFuzzer targets (clang tree build/fuzz, fuzz/): a fixed seed and a
+#                    fixed number of executions each (~10 s), fail on a finding
+#   make fuzz        the same for FUZZ_SECONDS (default 600) each, random seed, growing corpus
 BUILD   ?= build
 HOST    := $(BUILD)/host
 M4      := $(BUILD)/m4
@@ -46,7 +48,7 @@ EVIDENCE_TESTS := -LE 'vm|gates|qemu'
 
 check: deps
 	$(MAKE) build
-	$(MAKE) test sanitize coverage
+	$(MAKE) test sanitize coverage fuzz-smoke
 
 test:
 	ctest --test-dir $(HOST) --output-on-failure -j $(JOBS)
@@ -81,13 +83,11 @@ size: deps
 	tools/size-report $(M4)
 
 clean:
-	rm -rf $(HOST) $(M4) $(ASAN) $(COV)
+	rm -rf $(HOST) $(M4) $(ASAN) $(COV) $(FUZZ)
 
 # ---- Fuzzing (fuzz/README.md): its own CMake tree built with clang and libFuzzer.
 FUZZ          := $(BUILD)/fuzz
 FUZZ_SECONDS  ?= 600
-FUZZ_SMOKE_SECONDS ?= 9
-FUZZ_SMOKE_RUNS    ?= 2000000
 FUZZ_TARGETS  ?=
 
 $(FUZZ)/build.ninja:
@@ -97,7 +97,7 @@ fuzz-build: $(FUZZ)/build.ninja
 	cmake --build $(FUZZ) -j $(JOBS) --target fuzzers
 
 fuzz-smoke: fuzz-build
-	fuzz/run $(FUZZ) $(FUZZ_SMOKE_SECONDS) $(FUZZ_SMOKE_RUNS) $(FUZZ_TARGETS)
+	fuzz/run $(FUZZ) smoke $(FUZZ_TARGETS)
 
 fuzz: fuzz-build
-	fuzz/run $(FUZZ) $(FUZZ_SECONDS) 0 $(FUZZ_TARGETS)
+	fuzz/run $(FUZZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)

@@ -41,13 +41,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(PLANT ${PROJECT_SOURCE_DIR}/plant)
 set(CABSUSP_FUZZ_PLANT_SOURCES ${PLANT}/src/params.cpp ${PLANT}/src/scenario.cpp
     ${PLANT}/src/toml_reader.cpp ${PLANT}/src/tractor.cpp ${PLANT}/src/road.cpp)
-# -fno-sanitize=unreachable: toml++ 3.3.0 (Debian 12) reaches TOML_UNREACHABLE in
-# is_non_ascii_horizontal_whitespace() on some non-ASCII characters (upstream
-# marzer/tomlplusplus#190, #295, fixed by #305; reproducer in regressions/toml_params/,
-# README "Findings"). Every other check stays on; drop this once toml++ is fixed.
 foreach(t fuzz_toml_params fuzz_toml_scenario)
   cabsusp_add_fuzzer(${t} ${t}.cpp ${CABSUSP_FUZZ_PLANT_SOURCES})
-  target_compile_options(${t} PRIVATE -fno-sanitize=unreachable)
   target_include_directories(${t} PRIVATE ${PLANT}/include ${PLANT}/src)
   target_include_directories(${t} SYSTEM PRIVATE ${CABSUSP_FUZZ_TOMLPP_DIR})
   target_compile_definitions(${t} PRIVATE CABSUSP_PLANT_DATA_DIR="${PLANT}" TOML_HEADER_ONLY=1)

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,7 @@ extern "C" void on_signal(int) { g_stop = 1; }
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
-    "                         [--current-a X] --out TRACE.csv [--rtol X]\n"
+    "                         [--current-a X] [--duration S] --out TRACE.csv [--rtol X]\n"
     "       cabsusp-plant hil --bus IFACE --scenario NAME|FILE [--params P] [--realtime] ...\n"
     "                         (the plant as a CAN node; see cabsusp-plant hil --help)\n"
     "       cabsusp-plant --help\n"
@@ -48,11 +49,13 @@ const char* kUsage =
     "run    simulate a scenario from static equilibrium; write a 1 kHz trace (CSV) with\n"
     "       t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,\n"
     "       adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r and extra columns;\n"
-    "       print the bump-stop impact count, peak bump-stop force and run time.\n"
+    "       print the bump-stop impact count, peak bump-stop force, run time and CVODE's\n"
+    "       work (steps, right-hand-side and Jacobian evaluations, restarts).\n"
     "\n"
     "NAME is a file in the plant data directory: params/NAME.toml, scenarios/NAME.toml\n"
     "(parameter sets: table-3.2 (default), nominal, lab-3.5hz). --current-a is the constant\n"
-    "MR current, 0..i_max A (default 0 A), only with --damper mr. --rtol: CVODE relative\n"
+    "MR current, 0..i_max A (default 0 A), only with --damper mr. --duration: simulated\n"
+    "seconds, up to the scenario's (default: the scenario's). --rtol: CVODE relative\n"
     "tolerance (default 1e-8).\n"
     "Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n";
 
@@ -74,7 +77,8 @@ Args parse(int argc, char** argv) {
   const std::vector<std::string> allowed =
       a.command == "modes" ? std::vector<std::string>{"--params", "--damper", "--current-a"}
                            : std::vector<std::string>{"--params", "--scenario", "--damper",
-                                                      "--current-a", "--out", "--rtol"};
+                                                      "--current-a", "--duration", "--out",
+                                                      "--rtol"};
   for (int i = 2; i < argc; ++i) {
     const std::string o = argv[i];
     if (o == "--help" || o == "-h") {
@@ -101,8 +105,9 @@ double number_option(const Args& a, const std::string& name, double lo, double h
     throw Usage("option " + name + ": not a number: '" + it->second + "'");
   }
   if (v < lo || v > hi) {
-    throw Usage("option " + name + ": " + it->second + " is outside [" + std::to_string(lo) +
-                ", " + std::to_string(hi) + "]");
+    std::ostringstream range;
+    range << "option " << name << ": " << it->second << " is outside [" << lo << ", " << hi << "]";
+    throw Usage(range.str());
   }
   return v;
 }
@@ -146,6 +151,7 @@ int cmd_run(const Args& a) {
   const cp::Scenario sc = cp::load_scenario(cp::resolve_data_file(a.opt.at("--scenario"), "scenarios"));
   cp::SimulationOptions so;
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
+  const double duration_s = number_option(a, "--duration", so.sample_s, sc.duration_s, sc.duration_s);
 
   const std::string out_path = a.opt.at("--out");
   std::unique_ptr<cp::TraceWriter> trace;
@@ -160,7 +166,7 @@ int cmd_run(const Args& a) {
 
   const auto wall0 = std::chrono::steady_clock::now();
   cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
-  const long n = std::lround(sc.duration_s / so.sample_s);
+  const long n = std::lround(duration_s / so.sample_s);
   int status = 0;
   for (long k = 0;; ++k) {
     trace->row(sim);
@@ -186,8 +192,11 @@ int cmd_run(const Args& a) {
               b.peak_force_n[1]);
   std::printf("clipped_samples llv=%ld rlv=%ld vrel_l=%ld vrel_r=%ld acc_l=%ld acc_r=%ld\n", cl[0],
               cl[1], cl[2], cl[3], cl[4], cl[5]);
-  std::printf("sim_s=%.3f wall_s=%.3f sim_per_wall=%.1f solver_steps=%ld restarts=%ld\n",
-              sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, sim.solver_steps(), sim.restarts());
+  const cp::SolverStats cv = sim.solver_stats();
+  std::printf("sim_s=%.3f wall_s=%.3f sim_per_wall=%.1f solver_steps=%ld rhs_evals=%ld "
+              "jac_evals=%ld restarts=%ld\n",
+              sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, cv.steps, cv.rhs_evals, cv.jac_evals,
+              sim.restarts());
   return status;
 }
 

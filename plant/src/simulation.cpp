@@ -67,7 +67,7 @@ void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
 
 void Simulation::set_state(const Eigen::VectorXd& x) {
   if (x.size() != Model::kNumStates || !x.allFinite()) throw RunError("set_state: bad state vector");
-  steps_before_reinit_ += solver_->num_steps();
+  before_reinit_ = solver_stats();
   solver_->reinit(solver_->t(), x);
   ++restarts_;
   reinit_pending_ = false;
@@ -76,8 +76,16 @@ void Simulation::set_state(const Eigen::VectorXd& x) {
   sample_.phys = model_.outputs(solver_->x(), u);
 }
 
+SolverStats Simulation::solver_stats() const {
+  SolverStats s = before_reinit_;
+  s.steps += solver_->num_steps();
+  s.rhs_evals += solver_->num_rhs_evals();
+  s.jac_evals += solver_->num_jac_evals();
+  return s;
+}
+
 void Simulation::reinit(double t) {
-  steps_before_reinit_ += solver_->num_steps();
+  before_reinit_ = solver_stats();
   solver_->reinit(t, solver_->x());
   ++restarts_;
 }

@@ -38,12 +38,92 @@ void walk(const toml::table& t, const std::string& prefix, const std::set<std::s
   }
 }
 
+// TOML 1.0 allows bytes >= 0x80 only inside comments and strings (bare keys, numbers,
+// dates, booleans and whitespace are ASCII), so this rejects no valid file. It runs before
+// toml++ because toml++ 3.3.0 (Debian 12) reaches __builtin_unreachable() on U+00A1..U+049A
+// and U+FB26..U+FEFE where it tests for whitespace (marzer/tomlplusplus#190, #295; fixed
+// upstream by #305; reproducers in fuzz/regressions/toml_params): undefined behaviour on
+// exactly the input that must get a clean error. Strings and comments are skipped by a
+// small lexer; toml++ still validates their UTF-8 and everything else.
+void reject_non_ascii_outside_strings(const std::string& doc, const std::string& path) {
+  enum class In { code, comment, basic, literal, ml_basic, ml_literal };
+  In in = In::code;
+  long line = 1;
+  std::size_t line_start = 0;
+  const auto starts = [&doc](std::size_t i, const char* delim) { return doc.compare(i, 3, delim) == 0; };
+  for (std::size_t i = 0; i < doc.size(); ++i) {
+    const auto c = static_cast<unsigned char>(doc[i]);
+    if (c == '\n') {
+      ++line;
+      line_start = i + 1;
+      if (in != In::ml_basic && in != In::ml_literal) in = In::code;  // unterminated: toml++'s error
+      continue;
+    }
+    switch (in) {
+      case In::code:
+        if (c >= 0x80U) {
+          long column = 1;  // in characters: UTF-8 continuation bytes do not count
+          for (std::size_t k = line_start; k < i; ++k) {
+            if ((static_cast<unsigned char>(doc[k]) & 0xC0U) != 0x80U) ++column;
+          }
+          std::ostringstream os;
+          os << path << ":" << line << ":" << column << ": non-ASCII byte 0x" << std::hex
+             << std::uppercase << static_cast<unsigned>(c)
+             << " outside a comment or a string (TOML allows none there)";
+          throw InputError(os.str());
+        }
+        if (c == '#') {
+          in = In::comment;
+        } else if (c == '"') {
+          in = starts(i, "\"\"\"") ? In::ml_basic : In::basic;
+          if (in == In::ml_basic) i += 2;
+        } else if (c == '\'') {
+          in = starts(i, "\'\'\'") ? In::ml_literal : In::literal;
+          if (in == In::ml_literal) i += 2;
+        }
+        break;
+      case In::comment:
+        break;
+      case In::basic:
+        if (c == '\\' && i + 1 < doc.size() && doc[i + 1] != '\n') {
+          ++i;
+        } else if (c == '"') {
+          in = In::code;
+        }
+        break;
+      case In::literal:
+        if (c == '\'') in = In::code;
+        break;
+      case In::ml_basic:
+      case In::ml_literal: {
+        const char q = in == In::ml_basic ? '"' : '\'';
+        if (in == In::ml_basic && c == '\\' && i + 1 < doc.size()) {
+          if (doc[i + 1] == '\n') continue;  // line-ending backslash: the newline counts
+          ++i;
+        } else if (c == static_cast<unsigned char>(q) && starts(i, q == '"' ? "\"\"\"" : "\'\'\'")) {
+          i += 2;
+          // Up to two more quotes belong to the string ("""a"""" is a").
+          for (int extra = 0; extra < 2 && i + 1 < doc.size() && doc[i + 1] == q; ++extra) ++i;
+          in = In::code;
+        }
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
-  if (!std::ifstream(path_)) throw InputError(path_ + ": cannot open file");
+  std::ifstream in(path_, std::ios::binary);
+  if (!in) throw InputError(path_ + ": cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(path_ + ": cannot read file");
+  const std::string doc = text.str();
+  reject_non_ascii_outside_strings(doc, path_);
   try {
-    table_ = toml::parse_file(path_);
+    table_ = toml::parse(doc, path_);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     const auto& b = e.source().begin;

@@ -6,6 +6,7 @@
 #                     outside the register firmware/MISRA.md (tests/gates/misra_gate.py)
 #   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
+#   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
 #
 # The Cortex-M4 tree is built separately (its own toolchain); these tests read it from
@@ -42,8 +43,14 @@ add_test(NAME gate_target_smoke
   COMMAND sh ${_gates}/target_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM} ${CABSUSP_ARM_NM}
     ${CABSUSP_M4_BUILD_DIR}/hal/target/cabsusp-target-mps2.elf)
 
+add_test(NAME gate_ecu_cycles
+  COMMAND sh ${_gates}/ecu_cycles_test.sh ${CABSUSP_QEMU_M4_RUN}
+    ${CABSUSP_M4_BUILD_DIR}/tools/bench/ecu-cycles.elf
+    ${CMAKE_SOURCE_DIR}/tests/vectors/adc_road.csv)
+
 set_tests_properties(gate_no_float gate_misra gate_qemu_runner gate_target_smoke
   PROPERTIES LABELS gates)
+set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
 
 # cabsusp_add_ctl_bitexact_test(<name> INPUT <csv> [ARGS <arg>...])
 #   Registers ctl_bitexact_<name>: host cabsusp-ctl and the Cortex-M4 cabsusp-ctl.elf

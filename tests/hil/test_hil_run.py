@@ -275,18 +275,22 @@ def case_realtime(args):
     check(log[0][0] > 1.6e9 and log[-1][0] - log[0][0] < 10.0, "not wall-clock timestamps")
     seqs = [d[6] for _, cid, d in log if cid == 0x110]
     check(len(seqs) == 2001 and seqs[:300] == list(range(256)) + list(range(44)), "samples")
-    cmds, sent = [], set()
+    # Each DAMPER_CMD answers the latest sample sent with its 8-bit SEQ: unwrapped against
+    # the samples sent so far, so a stall of the ECU thread longer than 256 ms (a loaded
+    # host) is a gap, not a command out of order.
+    cmds, n_sent = [], 0
     for _, cid, d in log:
         if cid == 0x111:
-            sent.add(d[6])
-        elif cid == 0x100 and sent:  # the ECU's own clock and phase: it answers a sample sent
-            check(d[4] in sent, f"DAMPER_CMD answers SEQ {d[4]}, never sent")
-            cmds.append(d[4])
+            n_sent += 1
+        elif cid == 0x100 and n_sent:  # the ECU's own clock and phase: it answers a sample sent
+            back = (n_sent - 1 - d[4]) % 256
+            check(back < n_sent, f"DAMPER_CMD answers SEQ {d[4]}, never sent")
+            cmds.append(n_sent - 1 - back)
     # How many of the 400 control steps make it depends on the machine's load (deadline
     # misses are counted, not failed: speed is a benchmark's business, not a test's); that
     # the ECU answers on its own clock, in order, is the behaviour.
     check(len(cmds) > 0, "no DAMPER_CMD in 2 s of real time")
-    check(all(((b - a) % 256) < 128 for a, b in zip(cmds, cmds[1:])), "commands out of order")
+    check(all(b >= a for a, b in zip(cmds, cmds[1:])), "commands out of order")
     _, rows = read_trace(os.path.join(out, "trace.csv"))
     check(len(rows) == 2001, f"{len(rows)} trace rows")
     print(f"ok: real time 2 s in {wall:.2f} s wall, {len(cmds)} commands")

@@ -86,6 +86,38 @@ static void run_writes_the_trace(void** state) {
   assert_true(last.rfind("5.000,", 0) == 0);
 }
 
+// --duration cuts the run short; the last line reports CVODE's work. A BDF step takes at
+// least one right-hand-side evaluation (the Newton iteration) and the dense solver needs
+// at least one Jacobian, so the counts are ordered, whatever their values.
+static void run_duration_and_solver_statistics(void** state) {
+  (void)state;
+  const fs::path csv = g_dir / "short.csv";
+  const Result r = run("run --scenario lab-heave-3.5hz --duration 2 --out '" + csv.string() + "'");
+  print_message("%s", r.out.c_str());
+  assert_int_equal(r.status, 0);
+  std::ifstream in(csv);
+  std::string line, last;
+  long rows = -1;  // the header
+  while (std::getline(in, line)) {
+    ++rows;
+    last = line;
+  }
+  assert_int_equal(rows, 2001);  // 0 .. 2 s at 1 kHz, not the scenario's 20 s
+  assert_true(last.rfind("2.000,", 0) == 0);
+  std::smatch m;
+  const std::regex re("sim_s=2\\.000 wall_s=[0-9.]+ sim_per_wall=[0-9.]+ solver_steps=([0-9]+) "
+                      "rhs_evals=([0-9]+) jac_evals=([0-9]+) restarts=([0-9]+)");
+  assert_true(std::regex_search(r.out, m, re));
+  const long steps = std::stol(m[1]), rhs = std::stol(m[2]), jac = std::stol(m[3]);
+  assert_true(steps >= 2000);  // CVODE stops at every 1 ms sample
+  assert_true(rhs >= steps);
+  assert_true(jac >= 1 && jac <= steps);
+  const Result longer = run("run --scenario lab-heave-3.5hz --duration 21 --out '" + csv.string() + "'");
+  print_message("%s", longer.err.c_str());
+  assert_int_equal(longer.status, 2);
+  assert_true(contains(longer.err, "--duration: 21 is outside [0.001, 20]"));
+}
+
 static void bad_usage_and_bad_input_exit_2_naming_it(void** state) {
   (void)state;
   Result r = run("modes --bogus 1");
@@ -131,6 +163,7 @@ int main(int argc, char** argv) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(modes_prints_one_line_per_mode),
       cmocka_unit_test(run_writes_the_trace),
+      cmocka_unit_test(run_duration_and_solver_statistics),
       cmocka_unit_test(bad_usage_and_bad_input_exit_2_naming_it),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

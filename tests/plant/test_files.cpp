@@ -89,6 +89,36 @@ static void bad_parameter_files_name_the_key(void** state) {
   expect_error(load, (plant_test::temp_dir("plant_files") / "does-not-exist.toml").string(), "", "cannot open");
 }
 
+// Non-ASCII text is TOML only inside comments and strings; anywhere else the loader names
+// file, line and column before toml++ sees it (toml++ 3.3.0 has undefined behaviour on some
+// of those characters, fuzz/regressions/toml_params).
+static void non_ascii_only_in_comments_and_strings(void** state) {
+  (void)state;
+  const std::string good = read(cp::resolve_data_file("table-3.2", "params"));
+  auto load = [](const std::string& p) { cp::load_params(p); };
+  const std::string commented = "# Kabine \u00a7 3.2 \u00b1 5 %, m\u00b2 \u2014 \uFC00\n" +
+                                replace(good, "mass_kg = 1702.0", "mass_kg = 1702.0  # \u00a7\u00b7\u00e9");
+  assert_true(cp::load_params(write_temp("na_comment.toml", commented)).mass_kg == 1702.0);
+  expect_error(load, write_temp("na_first.toml", "\u00a7"), "1:1", "non-ASCII byte 0xC2");
+  expect_error(load, write_temp("na_key.toml", replace(good, "mass_kg = 1702.0", "m\u00e4ss_kg = 1702.0")),
+               "6:2", "outside a comment or a string");
+  expect_error(load, write_temp("na_line.toml", "\n\uFC00a = 1\n"), "2:1", "0xEF");
+
+  const std::string sine = read(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
+  const std::string name_line = "name = \"lab-heave-3.5hz\"";
+  auto named = [&](const std::string& tag, const std::string& value) {
+    return cp::load_scenario(write_temp(tag, replace(sine, name_line, "name = " + value + " # \u00a7")));
+  };
+  assert_true(named("na_basic.toml", "\"Stra\u00dfe \\\" \u00a7\"").name == "Stra\u00dfe \" \u00a7");
+  assert_true(named("na_literal.toml", "'\u00a7 # no comment'").name == "\u00a7 # no comment");
+  // """a"""" is a": the closing run of quotes may be up to five long.
+  assert_true(named("na_ml.toml", "\"\"\"\u00a7\n\"\"\"\"\"").name == "\u00a7\n\"\"");
+  assert_true(named("na_mll.toml", "'''\u00a7'''").name == "\u00a7");
+  auto load_s = [](const std::string& p) { cp::load_scenario(p); };
+  expect_error(load_s, write_temp("na_after.toml", replace(sine, name_line, "name = \"\"\"\u00e9\"\"\"\u00a7")),
+               "3:15", "outside a comment or a string");
+}
+
 static void bad_scenario_files_name_the_key(void** state) {
   (void)state;
   const std::string sine = read(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
@@ -119,6 +149,7 @@ int main(void) {
       cmocka_unit_test(shipped_scenarios_all_load),
       cmocka_unit_test(bad_parameter_files_name_the_key),
       cmocka_unit_test(bad_scenario_files_name_the_key),
+      cmocka_unit_test(non_ascii_only_in_comments_and_strings),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
   std::error_code ec;

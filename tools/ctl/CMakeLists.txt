@@ -1,10 +1,13 @@
 # cabsusp-ctl: the golden-vector runner, for the host and for the Cortex-M4 (qemu).
-set(CTL_SOURCES cabsusp_ctl.c csv_row.c)
+# cabsusp_csv_row: its strict CSV row reader, shared with tools/bench (ecu-cycles).
+add_library(cabsusp_csv_row STATIC csv_row.c)
+target_include_directories(cabsusp_csv_row PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(cabsusp_csv_row PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 if(CMAKE_CROSSCOMPILING)
   # cabsusp_add_qemu_executable comes from cmake/CabsuspQemu.cmake (via hal/target).
-  cabsusp_add_qemu_executable(cabsusp-ctl SOURCES ${CTL_SOURCES})
+  cabsusp_add_qemu_executable(cabsusp-ctl SOURCES cabsusp_ctl.c)
 else()
-  add_executable(cabsusp-ctl ${CTL_SOURCES})
+  add_executable(cabsusp-ctl cabsusp_ctl.c)
 endif()
-target_link_libraries(cabsusp-ctl PRIVATE cabsusp_fw cabsusp_hal_scripted)
+target_link_libraries(cabsusp-ctl PRIVATE cabsusp_fw cabsusp_hal_scripted cabsusp_csv_row)
 target_compile_options(cabsusp-ctl PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})

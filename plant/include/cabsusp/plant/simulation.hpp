@@ -41,6 +41,13 @@ struct BumpStopStats {
   std::array<double, 2> peak_force_n{0.0, 0.0};
 };
 
+// CVODE's work since the start, summed over every restart (CVodeReInit zeroes its counters).
+struct SolverStats {
+  long steps = 0;
+  long rhs_evals = 0;
+  long jac_evals = 0;
+};
+
 class Simulation {
  public:
   Simulation(const Params& p, const Scenario& s, DamperKind damper,
@@ -61,7 +68,7 @@ class Simulation {
   const ScenarioInputs& inputs() const { return inputs_; }
   const BumpStopStats& bump_stops() const { return bump_; }
   const std::array<long, kNumChannels>& clipped_samples() const { return clipped_; }
-  long solver_steps() const { return steps_before_reinit_ + solver_->num_steps(); }
+  SolverStats solver_stats() const;
   long restarts() const { return restarts_; }
 
  private:
@@ -80,7 +87,7 @@ class Simulation {
   bool reinit_pending_ = false;
   BumpStopStats bump_;
   std::array<long, kNumChannels> clipped_{};
-  long steps_before_reinit_ = 0;
+  SolverStats before_reinit_;  // CVODE's counters at the restarts so far, summed
   long restarts_ = 0;
 };
 
