@@ -7,6 +7,9 @@
 #   make demo    the main job (see README): closed-loop ride demo, report/ (< 2 min)
 #   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
+#   make bench   deps + build, then tools/bench/run: instruction counts, sizes, plant and
+#                closed-loop speed, the VM run and the full ride matrix into BENCHMARKS.md
+#                (~35 min on 2 cores; tools/bench/README.md)
 #   make fuzz-smoke  libFuzzer targets (clang tree build/fuzz, fuzz/): a fixed seed and a
 #                    fixed number of executions each (~10 s), fail on a finding
 #   make fuzz        the same for FUZZ_SECONDS (default 600) each, random seed, growing corpus
@@ -19,7 +22,7 @@ VENV    := $(BUILD)/venv
 JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
-.PHONY: all deps build host m4 check test sanitize coverage demo report size clean
+.PHONY: all deps build host m4 check test sanitize coverage demo report size bench clean
 .PHONY: fuzz-build fuzz-smoke fuzz
 
 all: build
@@ -81,6 +84,10 @@ report: deps
 size: deps
 	$(MAKE) m4
 	tools/size-report $(M4)
+
+bench: deps
+	$(MAKE) build
+	tools/bench/run --build $(HOST) --m4 $(M4) --out BENCHMARKS.md
 
 clean:
 	rm -rf $(HOST) $(M4) $(ASAN) $(COV) $(FUZZ)

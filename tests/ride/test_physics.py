@@ -7,14 +7,35 @@
     2 mm the 1 A damper never breaks loose on lab-3.5hz (see that file) and the claim fails
     (MR on 0.69 m/s^2, sa 0.87, nj 0.90: the cab rides rigidly on the frame).
 (b) Well above resonance (7 Hz) controlled and uncontrolled (MR on vs sa/nj/hsac) stay
-    within 20 % of each other. DOES NOT HOLD with this model: marked expectedFailure (the
-    assertion is the issue's, unweakened; an unexpected success fails the suite, so the
-    marker must go when the model or the laws change). Measured on lab-heave-7hz (1 mm):
-    sa +18 %, nj +26 %, hsac +27 % over MR on; 0.5-3 mm heave at 7 Hz gave +16..+40 %.
+    within 20 % of each other. DOES NOT HOLD with this model and chain: marked
+    expectedFailure (the assertion is the issue's, unweakened; an unexpected success fails
+    the suite, so the marker must go when the model or the laws change). Measured on
+    lab-heave-7hz (1 mm): sa +18 %, nj V_o 10 +26 %, hsac +27 % over MR on. No honest
+    scenario change makes it hold: the seed (ch. 6, Fig. 6.5) names no baseline beyond "the
+    uncontrolled cab" (its passive settings are MR off and MR on) and gives no amplitude;
+    against MR off the controllers are +107..+122 % (off is 43 % below on at 7 Hz), heave
+    0.25-5 mm gives sa +9..+36 %, nj V_o 10 +19..+36 %, hsac -35..+38 % over MR on, and
+    roll at 7 Hz (0.5-4 mm) is further off (-82..+528 %). Why: the switching laws act on
+    signals ~16 ms old (the 15 Hz 2nd-order Butterworth on every channel is 40 deg at 7 Hz,
+    plus the 5 ms control period) and the current lags 8 ms more: i_cmd trails the
+    true-state skyhook law by 16 ms, the actual current by 22 ms, and the damper carries
+    current in the wrong quadrant (v_abs*v_rel < 0) 47 % of the time, so the 7 Hz
+    fundamental itself is amplified (sa 1.47 m/s^2 RMS vs MR on 1.32, frame input 1.37)
+    and a 3rd harmonic appears (0.49 vs 0.08). The current lag alone is not it (a params
+    copy with tau 0.5 ms: sa +12 %, nj V_o 10 +17 %, hsac +18 %; 16 ms: +15/+20/-1 %):
+    the claim sits at the edge of the loop delay, not of the laws.
 (c) On the 55 mph bump, hsac has no more bump-stop impacts than nj and a lower peak
-    relative displacement. Impacts: holds (4 = 4). Peak |d|: DOES NOT HOLD (equal to
-    0.1 mm; the bump clips the +-1 g accelerometers, the ECU goes to fail-safe on both
-    and the runs become identical) — expectedFailure.
+    relative displacement. Scenario road-bump-55mph-left-lab (100 mm x 10 m under the left
+    track): road-bump-55mph reaches the stops on lab-3.5hz only beyond +-1 g, the ECU goes
+    to fail-safe (1 A) in every run and hsac = nj to 0.1 mm; no both-track 55 mph bump of
+    50-200 mm x 1-30 m reaches the stops unclipped (most stroke without a fault 22 mm;
+    peak acceleration >= 0.43 m/s^2 per mm of stroke). On the one-track bump every run
+    stays inside +-1 g without fail-safe and nj reaches the stops, so the endstop level acts
+    (mean current in Zone 2 toward the stop: hsac 1.5-2.0 A, nj 0.07-0.75 A). Measured:
+    impacts hsac 3 vs nj 4, peak |d| 29.92 vs 30.31 mm. The endstop's margin is small (at
+    most 2 A, ~1.7 kN, against ~10 kN of spring at 30 mm): over 25 one-track bumps (left
+    or right) that reach the stops unclipped, impacts held in 25, the lower peak |d| in 23
+    (hsac - nj: -1.1..+0.09 mm).
 (d) On a sharp turn and a light sleeper (DC offset), hsac raises b_sky (m_mean or m_peak
     > 1 in the trace) and keeps the suspension further from the stops (smaller peak |d|)
     than nj. Scenario road-sleeper-light-lab (500 kg out of the sleeper: on lab-3.5hz's 10x
@@ -62,13 +83,15 @@ class Run:
                                                        "m_peak_L", "m_peak_R")))
         self.acc_clipped = int(sum(np.count_nonzero((tr[c] <= 0) | (tr[c] >= 65535))
                                    for c in ACC_CHANNELS))
+        self.failsafe_ms = int(np.count_nonzero((tr["diag_L"] != 0) | (tr["diag_R"] != 0)))
         self.peak_acc = max(m["accel"][c][k] if k == "peak_pos_mps2" else -m["accel"][c][k]
                             for c in ("a_L_mps2", "a_R_mps2")
                             for k in ("peak_pos_mps2", "peak_neg_mps2"))
 
     def __str__(self):
         return (f"rms={self.rms:.3f} m/s2 peak|d|={1e3 * self.peak_d:.2f} mm "
-                f"impacts={self.impacts} m_max={self.m_max:.1f} acc_clipped={self.acc_clipped}")
+                f"impacts={self.impacts} m_max={self.m_max:.1f} acc_clipped={self.acc_clipped} "
+                f"failsafe_ms={self.failsafe_ms}")
 
 
 def run_all(scenario, configs, duration):
@@ -122,8 +145,17 @@ class Physics(unittest.TestCase):
 
     def _bump(self):
         if not hasattr(Physics, "_bump_runs"):
-            Physics._bump_runs = run_all("road-bump-55mph", ["nj", "nj10", "hsac"], 6)
+            Physics._bump_runs = run_all("road-bump-55mph-left-lab", ["nj", "nj10", "hsac"], 6)
         return Physics._bump_runs
+
+    def test_c_bump_reaches_stops_inside_1g(self):
+        r = self._bump()   # the scenario is sensible: the stops reached, the sensors live
+        for cfg, run in r.items():
+            self.assertEqual(run.acc_clipped, 0, f"{cfg} clips the accelerometer")
+            self.assertEqual(run.failsafe_ms, 0, f"{cfg} goes to fail-safe")
+            self.assertLess(run.peak_acc, 9.80665, cfg)
+        self.assertGreater(r["nj"].impacts, 0, "nj does not reach the bump stops")
+        self.assertGreater(r["nj"].peak_d, 0.025, "nj does not reach the bump stops")
 
     def test_c_bump_impacts(self):
         r = self._bump()
@@ -131,7 +163,6 @@ class Physics(unittest.TestCase):
               f"(nj V_o 10: {r['nj10'].impacts})", file=sys.stderr)
         self.assertLessEqual(r["hsac"].impacts, r["nj"].impacts)
 
-    @unittest.expectedFailure   # does not hold with the model: see the module docstring
     def test_c_bump_peak_displacement(self):
         r = self._bump()
         print(f"(c) peak |d|: hsac {1e3 * r['hsac'].peak_d:.2f} mm, nj "
