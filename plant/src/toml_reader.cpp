@@ -2,7 +2,9 @@
 #include "toml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "cabsusp/plant/errors.hpp"
@@ -38,90 +40,160 @@ void walk(const toml::table& t, const std::string& prefix, const std::set<std::s
   }
 }
 
-// TOML 1.0 allows bytes >= 0x80 only inside comments and strings (bare keys, numbers,
-// dates, booleans and whitespace are ASCII), so this rejects no valid file. It runs before
-// toml++ because toml++ 3.3.0 (Debian 12) reaches __builtin_unreachable() on U+00A1..U+049A
-// and U+FB26..U+FEFE where it tests for whitespace (marzer/tomlplusplus#190, #295; fixed
-// upstream by #305; reproducers in fuzz/regressions/toml_params): undefined behaviour on
-// exactly the input that must get a clean error. Strings and comments are skipped by a
-// small lexer; toml++ still validates their UTF-8 and everything else.
-void reject_non_ascii_outside_strings(const std::string& doc, const std::string& path) {
-  enum class In { code, comment, basic, literal, ml_basic, ml_literal };
-  In in = In::code;
-  long line = 1;
-  std::size_t line_start = 0;
-  const auto starts = [&doc](std::size_t i, const char* delim) { return doc.compare(i, 3, delim) == 0; };
-  for (std::size_t i = 0; i < doc.size(); ++i) {
-    const auto c = static_cast<unsigned char>(doc[i]);
-    if (c == '\n') {
-      ++line;
-      line_start = i + 1;
-      if (in != In::ml_basic && in != In::ml_literal) in = In::code;  // unterminated: toml++'s error
-      continue;
-    }
-    switch (in) {
-      case In::code:
-        if (c >= 0x80U) {
-          long column = 1;  // in characters: UTF-8 continuation bytes do not count
-          for (std::size_t k = line_start; k < i; ++k) {
-            if ((static_cast<unsigned char>(doc[k]) & 0xC0U) != 0x80U) ++column;
-          }
-          std::ostringstream os;
-          os << path << ":" << line << ":" << column << ": non-ASCII byte 0x" << std::hex
-             << std::uppercase << static_cast<unsigned>(c)
-             << " outside a comment or a string (TOML allows none there)";
-          throw InputError(os.str());
-        }
-        if (c == '#') {
-          in = In::comment;
-        } else if (c == '"') {
-          in = starts(i, "\"\"\"") ? In::ml_basic : In::basic;
-          if (in == In::ml_basic) i += 2;
-        } else if (c == '\'') {
-          in = starts(i, "\'\'\'") ? In::ml_literal : In::literal;
-          if (in == In::ml_literal) i += 2;
-        }
-        break;
-      case In::comment:
-        break;
-      case In::basic:
-        if (c == '\\' && i + 1 < doc.size() && doc[i + 1] != '\n') {
-          ++i;
-        } else if (c == '"') {
-          in = In::code;
-        }
-        break;
-      case In::literal:
-        if (c == '\'') in = In::code;
-        break;
-      case In::ml_basic:
-      case In::ml_literal: {
-        const char q = in == In::ml_basic ? '"' : '\'';
-        if (in == In::ml_basic && c == '\\' && i + 1 < doc.size()) {
-          if (doc[i + 1] == '\n') continue;  // line-ending backslash: the newline counts
-          ++i;
-        } else if (c == static_cast<unsigned char>(q) && starts(i, q == '"' ? "\"\"\"" : "\'\'\'")) {
-          i += 2;
-          // Up to two more quotes belong to the string ("""a"""" is a").
-          for (int extra = 0; extra < 2 && i + 1 < doc.size() && doc[i + 1] == q; ++extra) ++i;
-          in = In::code;
-        }
-        break;
+// toml++ 3.3.0 (Debian 12) can reach __builtin_unreachable() whenever it asks whether a
+// non-ASCII character is whitespace (is_non_ascii_horizontal_whitespace();
+// marzer/tomlplusplus#190, #295, fixed upstream by #305; reproducers in
+// fuzz/regressions/toml_params): undefined behaviour on input that must get a clean error.
+// It asks that of every character outside strings and comments, and inside a multi-line
+// basic string of the character after a backslash and of those after a line-ending
+// backslash. TOML 1.0 allows non-ASCII only in comments and strings, so refusing it
+// elsewhere refuses no valid file; the one valid form refused is a non-ASCII character
+// first after a line-ending backslash. A small lexer finds the strings and comments (and
+// skips a UTF-8 byte-order mark, as toml++ does); toml++ still checks everything else.
+class NonAsciiGuard {
+ public:
+  NonAsciiGuard(const std::string& doc, const std::string& path) : doc_(doc), path_(path) {}
+
+  void run() {
+    std::size_t i = doc_.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    for (; i < doc_.size(); ++i) {
+      const auto c = byte(i);
+      if (c == '\n') {
+        ++line_;
+        line_start_ = i + 1;
+        closed_at_ = kNone;
+        if (in_ != In::ml_basic && in_ != In::ml_literal) in_ = In::code;  // unterminated: toml++'s error
+        continue;
+      }
+      switch (in_) {
+        case In::code: i = code(i); break;
+        case In::comment: break;
+        case In::basic: i = basic(i); break;
+        case In::literal:
+          if (c == '\'') close(i, 1);
+          break;
+        case In::ml_basic: i = ml_basic(i); break;
+        case In::ml_literal:
+          if (c == '\'' && starts(i, "'''")) i = close(i, 3);
+          break;
       }
     }
   }
-}
+
+ private:
+  enum class In { code, comment, basic, literal, ml_basic, ml_literal };
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
+  unsigned char byte(std::size_t i) const { return i < doc_.size() ? static_cast<unsigned char>(doc_[i]) : 0U; }
+  bool starts(std::size_t i, const char* delim) const { return doc_.compare(i, 3, delim) == 0; }
+
+  long column(std::size_t i) const {  // in characters: UTF-8 continuation bytes do not count
+    long col = 1;
+    for (std::size_t k = line_start_; k < i; ++k) col += (byte(k) & 0xC0U) != 0x80U ? 1 : 0;
+    return col;
+  }
+
+  std::size_t code(std::size_t i) {
+    const auto c = byte(i);
+    if (c >= 0x80U) {
+      reject(i, "outside a comment or a string (TOML allows none there)" +
+                    (closed_at_ != kNone ? " (a string closed at column " + std::to_string(column(closed_at_)) +
+                                               " of this line: check its quotes)"
+                                         : std::string()));
+    }
+    if (c == '#') {
+      in_ = In::comment;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = starts(i, c == '"' ? "\"\"\"" : "'''");
+      in_ = c == '"' ? (multi ? In::ml_basic : In::basic) : (multi ? In::ml_literal : In::literal);
+      return multi ? i + 2 : i;
+    }
+    return i;
+  }
+
+  std::size_t basic(std::size_t i) {
+    const auto c = byte(i);
+    if (c == '\\' && byte(i + 1) != '\n') return i + 1;  // the escaped character is toml++'s to judge
+    if (c == '"') close(i, 1);
+    return i;
+  }
+
+  std::size_t ml_basic(std::size_t i) {
+    const auto c = byte(i);
+    if (c == '"' && starts(i, "\"\"\"")) return close(i, 3);
+    if (c != '\\') return i;
+    std::size_t k = i + 1;
+    if (byte(k) >= 0x80U) reject(k, "right after a backslash in a multi-line string");
+    const auto blank = [](unsigned char b) { return b == ' ' || b == '\t' || b == '\r' || b == '\n'; };
+    if (!blank(byte(k))) return k;  // an ordinary escape
+    // A line-ending backslash: toml++ tests each following character for whitespace.
+    for (; k < doc_.size() && blank(byte(k)); ++k) {
+      if (byte(k) == '\n') {
+        ++line_;
+        line_start_ = k + 1;
+        closed_at_ = kNone;
+      }
+    }
+    if (byte(k) >= 0x80U) {
+      reject(k, "first after a line-ending backslash in a multi-line string (toml++ 3.3.0 "
+                "cannot parse that safely: put an ASCII character first)");
+    }
+    return k - 1;
+  }
+
+  // The closing delimiter of length n at i, plus up to two more quotes that belong to a
+  // multi-line string ("""a"""" is a"). Returns the index of its last byte.
+  std::size_t close(std::size_t i, std::size_t n) {
+    const auto q = byte(i);
+    i += n - 1;
+    for (int extra = 0; n == 3 && extra < 2 && byte(i + 1) == q; ++extra) ++i;
+    in_ = In::code;
+    closed_at_ = i;
+    return i;
+  }
+
+  [[noreturn]] void reject(std::size_t i, const std::string& why) const {
+    std::ostringstream os;
+    os << path_ << ":" << line_ << ":" << column(i) << ": non-ASCII character ";
+    const auto c = byte(i);
+    const std::size_t len = c >= 0xF0U ? 4 : c >= 0xE0U ? 3 : c >= 0xC0U ? 2 : 0;
+    unsigned long cp = len == 4 ? (c & 0x07U) : len == 3 ? (c & 0x0FU) : (c & 0x1FU);
+    bool utf8 = len > 0 && i + len <= doc_.size();
+    for (std::size_t k = 1; utf8 && k < len; ++k) {
+      utf8 = (byte(i + k) & 0xC0U) == 0x80U;
+      cp = (cp << 6) | (byte(i + k) & 0x3FU);
+    }
+    if (utf8) {
+      os << "U+" << std::hex << std::uppercase << std::setw(4) << std::setfill('0') << cp;
+    } else {
+      os << "(byte 0x" << std::hex << std::uppercase << static_cast<unsigned>(c) << ", not UTF-8)";
+    }
+    os << " " << why;
+    throw InputError(os.str());
+  }
+
+  const std::string& doc_;
+  const std::string& path_;
+  In in_ = In::code;
+  long line_ = 1;
+  std::size_t line_start_ = 0;
+  std::size_t closed_at_ = kNone;  // where a string last closed on this line
+};
 
 }  // namespace
 
 TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
+  std::error_code ec;
+  if (std::filesystem::exists(path_, ec) && !std::filesystem::is_regular_file(path_, ec)) {
+    throw InputError(path_ + ": not a regular file");
+  }
   std::ifstream in(path_, std::ios::binary);
   if (!in) throw InputError(path_ + ": cannot open file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string doc;
+  char chunk[4096];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) doc.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw InputError(path_ + ": cannot read file");
-  const std::string doc = text.str();
-  reject_non_ascii_outside_strings(doc, path_);
+  NonAsciiGuard(doc, path_).run();
   try {
     table_ = toml::parse(doc, path_);
   } catch (const toml::parse_error& e) {

@@ -3,8 +3,9 @@
 # (tools/bench/ecu_cycles.c) measures what it says. Under -icount shift=0 its calibration
 # must find the analytic 40 instructions per SysTick count (1 ns per instruction, 25 MHz
 # SysTick on mps2-an386); it times every sample and every fifth-sample control step of
-# the input; a tick's mean is the sample step's plus the control step's share; a bad row
-# exits 2 naming its line. Figures are printed, never judged.
+# the input; the ticks, timed in a pass of their own around ecu_tick(), average the
+# sample step plus a fifth of the control step to within 20 instructions (the call and
+# the reads); a bad row exits 2 naming its line. Figures are printed, never judged.
 #   ecu_cycles_test.sh QEMU_M4_RUN ECU_CYCLES_ELF ADC_CSV
 set -u
 run=$1; elf=$2; csv=$3
@@ -41,7 +42,7 @@ awk -v rows="$rows" '
     }
     if (length(med) != 3) { print "FAIL: missing a step line"; bad = 1 }
     share = mean["sample_step"] + mean["control_step"] * c / n
-    if (mean["tick"] < share - 0.2 || mean["tick"] > share + 0.2) {
+    if (mean["tick"] < share - 20 || mean["tick"] > share + 20) {
       print "FAIL: tick mean " mean["tick"] " is not sample + control share " share; bad = 1
     }
     if (worst["tick"] < worst["control_step"]) { print "FAIL: tick worst below control worst"; bad = 1 }

@@ -276,11 +276,12 @@ def case_realtime(args):
     seqs = [d[6] for _, cid, d in log if cid == 0x110]
     check(len(seqs) == 2001 and seqs[:300] == list(range(256)) + list(range(44)), "samples")
     # Each DAMPER_CMD answers the latest sample sent with its 8-bit SEQ: unwrapped against
-    # the samples sent so far, so a stall of the ECU thread longer than 256 ms (a loaded
+    # the samples sent so far, so a stall of the ECU thread longer than 128 ms (a loaded
     # host) is a gap, not a command out of order.
     cmds, n_sent = [], 0
     for _, cid, d in log:
         if cid == 0x111:
+            check(d[6] == n_sent % 256, f"SENSOR_B {n_sent} has SEQ {d[6]}")
             n_sent += 1
         elif cid == 0x100 and n_sent:  # the ECU's own clock and phase: it answers a sample sent
             back = (n_sent - 1 - d[4]) % 256

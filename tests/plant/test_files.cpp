@@ -89,9 +89,10 @@ static void bad_parameter_files_name_the_key(void** state) {
   expect_error(load, (plant_test::temp_dir("plant_files") / "does-not-exist.toml").string(), "", "cannot open");
 }
 
-// Non-ASCII text is TOML only inside comments and strings; anywhere else the loader names
-// file, line and column before toml++ sees it (toml++ 3.3.0 has undefined behaviour on some
-// of those characters, fuzz/regressions/toml_params).
+// Non-ASCII text is TOML only inside comments and strings; anywhere else, and where toml++
+// 3.3.0 would test it for whitespace inside a multi-line string, the loader names file,
+// line, column and character before toml++ sees it (toml++ has undefined behaviour there,
+// fuzz/regressions/toml_params).
 static void non_ascii_only_in_comments_and_strings(void** state) {
   (void)state;
   const std::string good = read(cp::resolve_data_file("table-3.2", "params"));
@@ -99,24 +100,42 @@ static void non_ascii_only_in_comments_and_strings(void** state) {
   const std::string commented = "# Kabine \u00a7 3.2 \u00b1 5 %, m\u00b2 \u2014 \uFC00\n" +
                                 replace(good, "mass_kg = 1702.0", "mass_kg = 1702.0  # \u00a7\u00b7\u00e9");
   assert_true(cp::load_params(write_temp("na_comment.toml", commented)).mass_kg == 1702.0);
-  expect_error(load, write_temp("na_first.toml", "\u00a7"), "1:1", "non-ASCII byte 0xC2");
+  assert_true(cp::load_params(write_temp("na_bom.toml", "\xEF\xBB\xBF" + good)).mass_kg == 1702.0);
+  std::string crlf;
+  for (const char c : commented) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  assert_true(cp::load_params(write_temp("na_crlf.toml", crlf)).mass_kg == 1702.0);
+  expect_error(load, write_temp("na_crlf_bad.toml", replace(crlf, "mass_kg", "m\u00e4ss_kg")), "7:2", "U+00E4");
+  expect_error(load, write_temp("na_first.toml", "\u00a7"), "1:1", "non-ASCII character U+00A7 outside");
   expect_error(load, write_temp("na_key.toml", replace(good, "mass_kg = 1702.0", "m\u00e4ss_kg = 1702.0")),
-               "6:2", "outside a comment or a string");
-  expect_error(load, write_temp("na_line.toml", "\n\uFC00a = 1\n"), "2:1", "0xEF");
+               "6:2", "U+00E4 outside a comment or a string");
+  expect_error(load, write_temp("na_line.toml", "\n\uFC00a = 1\n"), "2:1", "U+FC00");
+  expect_error(load, write_temp("na_utf8.toml", "a = 1 \xC3\n"), "1:7", "(byte 0xC3, not UTF-8)");
+  expect_error(load, plant_test::temp_dir("plant_files").string(), "", "not a regular file");
 
+  // Every string form, closed right before a non-ASCII character (rejected) or holding one
+  // (accepted, value as TOML defines it).
   const std::string sine = read(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
   const std::string name_line = "name = \"lab-heave-3.5hz\"";
-  auto named = [&](const std::string& tag, const std::string& value) {
-    return cp::load_scenario(write_temp(tag, replace(sine, name_line, "name = " + value + " # \u00a7")));
+  int n = 0;
+  const auto file = [&](const std::string& value) {
+    return write_temp("na_s" + std::to_string(++n) + ".toml", replace(sine, name_line, "name = " + value));
   };
-  assert_true(named("na_basic.toml", "\"Stra\u00dfe \\\" \u00a7\"").name == "Stra\u00dfe \" \u00a7");
-  assert_true(named("na_literal.toml", "'\u00a7 # no comment'").name == "\u00a7 # no comment");
-  // """a"""" is a": the closing run of quotes may be up to five long.
-  assert_true(named("na_ml.toml", "\"\"\"\u00a7\n\"\"\"\"\"").name == "\u00a7\n\"\"");
-  assert_true(named("na_mll.toml", "'''\u00a7'''").name == "\u00a7");
+  const auto name = [&](const std::string& value) { return cp::load_scenario(file(value + " # \u00a7")).name; };
+  assert_true(name("\"Stra\u00dfe \\\" \u00a7\"") == "Stra\u00dfe \" \u00a7");
+  assert_true(name("'\u00a7 # no comment'") == "\u00a7 # no comment");
+  assert_true(name("\"\"\"\u00a7\n\"\"\"\"\"") == "\u00a7\n\"\"");  // """a"""" is a"
+  assert_true(name("'''\u00a7'''''") == "\u00a7''");
+  assert_true(name("\"\"\"x\\\n   y\u00a7\"\"\"") == "xy\u00a7");     // line-ending backslash
   auto load_s = [](const std::string& p) { cp::load_scenario(p); };
-  expect_error(load_s, write_temp("na_after.toml", replace(sine, name_line, "name = \"\"\"\u00e9\"\"\"\u00a7")),
-               "3:15", "outside a comment or a string");
+  const char* outside = "outside a comment or a string";
+  expect_error(load_s, file("\"a\\\\\"\u00a7"), "3:13", outside);
+  expect_error(load_s, file("'a'\u00a7"), "3:11", outside);
+  expect_error(load_s, file("'''a'''''\u00a7"), "3:17", outside);
+  expect_error(load_s, file("\"\"\"\u00e9\"\"\"\"\"\u00a7"), "3:17", outside);
+  expect_error(load_s, file("'Driver's cab \u00a7'"), "3:22", "a string closed at column 15");
+  expect_error(load_s, file("\"\"\"\\\u00a7\"\"\""), "3:12", "right after a backslash");
+  expect_error(load_s, file("\"\"\"x\\  \u00a7\"\"\""), "3:15", "first after a line-ending backslash");
+  expect_error(load_s, file("\"\"\"x\\\r\n   \u00a7\"\"\""), "4:4", "first after a line-ending backslash");
 }
 
 static void bad_scenario_files_name_the_key(void** state) {

@@ -2,14 +2,17 @@
  *
  *   QEMU_M4_ICOUNT=1 tools/qemu-m4-run ecu-cycles.elf < tests/vectors/adc_road.csv
  *
- * Runs the whole ECU task (default configuration: HSAC, both sides) through the scripted
- * HAL port on the ADC rows of stdin (cabsusp-ctl's --input adc format, one row per 1 kHz
- * sample) and reads SysTick around every ecu_sample_step() and ecu_control_step() call.
+ * Reads the ADC rows of stdin (cabsusp-ctl's --input adc format, one row per 1 kHz
+ * sample), then runs the whole ECU task (default configuration: HSAC, both sides) over
+ * them twice through the scripted HAL port: once reading SysTick around every
+ * ecu_sample_step() and ecu_control_step() call, once around every ecu_tick() (the
+ * SysTick handler's work). The tick figures are thus measured, not summed, and their mean
+ * must agree with the two steps' (tests/gates/ecu_cycles_test.sh).
  * Under `-icount shift=0` one instruction is 1 ns of virtual time and SysTick counts the
  * 25 MHz processor clock, so one count is 40 instructions (DESIGN.md §8): each per-step
- * figure is known to one count, the mean over all steps far better. A timed loop of a
- * known instruction count measures that resolution instead of assuming it; without
- * icount the readings follow the host's clock and the program refuses to report.
+ * figure is known to one count, the mean over all steps far better. Two timed loops of
+ * known instruction counts must show exactly that; otherwise (no icount: the readings
+ * follow the host's clock) the program refuses to report.
  *
  * Output (stdout), instructions per step:
  *   ecu-cycles: resolution_insn=40 samples=10000 control_steps=2000
@@ -31,15 +34,18 @@
 #define CYC_EXIT_NO_ICOUNT 1
 #define CYC_EXIT_INPUT    2
 #define CYC_MAX_SAMPLES   20000U
+#define CYC_MAX_CONTROL   (CYC_MAX_SAMPLES / SIGCOND_DECIMATION)
 #define CYC_LINE_MAX      256U
 #define CYC_SYST_MASK     0x00FFFFFFUL
 #define CYC_CAL_LOOPS     10000U    /* two instructions each: 20 000 instructions */
+#define CYC_INSN_PER_COUNT 40U      /* 1 ns per instruction, SysTick at 25 MHz (40 ns) */
 
 static const char cyc_adc_header[] = "llv,rlv,vrel_l,vrel_r,acc_l,acc_r";
 
-/* SysTick counts per step; a tick's control part is 0 when no control step was due. */
+/* The input, and the SysTick counts per step of the two passes. */
+static uint16_t cyc_rows[CYC_MAX_SAMPLES][HAL_ADC_CHANNELS];
 static uint32_t cyc_sample_counts[CYC_MAX_SAMPLES];
-static uint32_t cyc_control_counts[CYC_MAX_SAMPLES / 5U];
+static uint32_t cyc_control_counts[CYC_MAX_CONTROL];
 static uint32_t cyc_tick_counts[CYC_MAX_SAMPLES];
 static uint32_t cyc_sort_buf[CYC_MAX_SAMPLES];
 
@@ -71,24 +77,16 @@ static uint32_t cyc_loop_counts(uint32_t loops)
     return cyc_elapsed(t0, cm4_reg_read(CM4_SYST_CVR));
 }
 
-/* Instructions per SysTick count, from the difference of two loops (the fixed cost
- * cancels): 4 * CYC_CAL_LOOPS instructions apart. 0 when that is not within 2 % of a
- * whole number, i.e. virtual time is not the instruction count. */
-static uint32_t cyc_insn_per_count(void)
+/* True when the difference of two loops 4 * CYC_CAL_LOOPS instructions apart (the fixed
+ * cost cancels) reads CYC_INSN_PER_COUNT instructions per count, to two counts of
+ * rounding: virtual time is the instruction count. */
+static bool cyc_icount_ok(void)
 {
     const uint32_t short_counts = cyc_loop_counts(CYC_CAL_LOOPS);
     const uint32_t long_counts = cyc_loop_counts(3U * CYC_CAL_LOOPS);
+    const uint32_t want = 4U * CYC_CAL_LOOPS / CYC_INSN_PER_COUNT;
     const uint32_t diff = long_counts - short_counts;
-    uint32_t per = 0U;
-    if ((long_counts > short_counts) && (diff <= 4U * CYC_CAL_LOOPS)) {
-        per = (4U * CYC_CAL_LOOPS + (diff / 2U)) / diff;
-        const uint32_t err = (per * diff > 4U * CYC_CAL_LOOPS) ? (per * diff - 4U * CYC_CAL_LOOPS)
-                                                               : (4U * CYC_CAL_LOOPS - per * diff);
-        if (err * 50U > 4U * CYC_CAL_LOOPS) {
-            per = 0U;
-        }
-    }
-    return per;
+    return (long_counts > short_counts) && (diff + 2U >= want) && (diff <= want + 2U);
 }
 
 static int cyc_compare(const void *a, const void *b)
@@ -98,9 +96,8 @@ static int cyc_compare(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* "<name> median=M worst=W mean=A" in instructions from n SysTick counts. */
-static void cyc_print_stats(const char *name, const uint32_t counts[], uint32_t n,
-                            uint32_t insn_per_count)
+/* "<name> median=M worst=W mean=A" in instructions from n SysTick counts (n > 0). */
+static void cyc_print_stats(const char *name, const uint32_t counts[], uint32_t n)
 {
     uint64_t sum = 0U;
     uint32_t worst = 0U;
@@ -112,27 +109,21 @@ static void cyc_print_stats(const char *name, const uint32_t counts[], uint32_t 
     }
     qsort(cyc_sort_buf, n, sizeof cyc_sort_buf[0], cyc_compare);
     /* Integer mean to 0.1 instruction: newlib's printf of double would pull in soft float. */
-    const uint64_t mean_tenths = (n > 0U) ? ((sum * insn_per_count * 10U) + (n / 2U)) / n : 0U;
+    const uint64_t mean_tenths = ((sum * CYC_INSN_PER_COUNT * 10U) + (n / 2U)) / n;
     printf("%s median=%lu worst=%lu mean=%lu.%lu\n", name,
-           (unsigned long)(cyc_sort_buf[n / 2U] * insn_per_count),
-           (unsigned long)(worst * insn_per_count), (unsigned long)(mean_tenths / 10U),
+           (unsigned long)(cyc_sort_buf[n / 2U] * CYC_INSN_PER_COUNT),
+           (unsigned long)(worst * CYC_INSN_PER_COUNT), (unsigned long)(mean_tenths / 10U),
            (unsigned long)(mean_tenths % 10U));
 }
 
-/* Reads and runs the rows; returns the exit status. n_samples/n_control: steps timed. */
-static int cyc_run(uint32_t *n_samples, uint32_t *n_control)
+/* Reads the rows of stdin into cyc_rows; returns the exit status, *n_rows the count. */
+static int cyc_read(uint32_t *n_rows)
 {
-    static ecu_t ecu;              /* large (the 5 s windows): not on the stack */
-    hal_scripted_t scripted;
-    hal_port_t port;
     char line[CYC_LINE_MAX];
     unsigned long line_no = 0U;
     int status = CYC_EXIT_OK;
 
-    hal_scripted_init(&scripted, &port);
-    ecu_init(&ecu, &port);
-    *n_samples = 0U;
-    *n_control = 0U;
+    *n_rows = 0U;
     while ((status == CYC_EXIT_OK) && (fgets(line, (int)sizeof line, stdin) != NULL)) {
         int64_t v[HAL_ADC_CHANNELS];
         csv_row_result_t r;
@@ -142,71 +133,93 @@ static int cyc_run(uint32_t *n_samples, uint32_t *n_control)
                 fprintf(stderr, "line 1: expected header \"%s\"\n", cyc_adc_header);
                 status = CYC_EXIT_INPUT;
             }
-            continue;
-        }
-        if ((line[0] == '\n') || (line[0] == '\r')) {
-            continue;   /* trailing blank lines */
-        }
-        if (*n_samples >= CYC_MAX_SAMPLES) {
+        } else if ((line[0] == '\n') || (line[0] == '\r')) {
+            /* trailing blank lines */
+        } else if (*n_rows >= CYC_MAX_SAMPLES) {
             fprintf(stderr, "line %lu: more than %u samples\n", line_no, CYC_MAX_SAMPLES);
             status = CYC_EXIT_INPUT;
-            continue;
+        } else {
+            r = csv_row_parse(line, HAL_ADC_CHANNELS, 0, 65535, v);
+            if (r.status != CSV_ROW_OK) {
+                fprintf(stderr, "line %lu: field %lu: not 6 ADC counts 0..65535\n", line_no,
+                        (unsigned long)r.field + 1UL);
+                status = CYC_EXIT_INPUT;
+            } else {
+                for (uint32_t ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+                    cyc_rows[*n_rows][ch] = (uint16_t)v[ch];
+                }
+                (*n_rows)++;
+            }
         }
-        r = csv_row_parse(line, HAL_ADC_CHANNELS, 0, 65535, v);
-        if (r.status != CSV_ROW_OK) {
-            fprintf(stderr, "line %lu: field %lu: not 6 ADC counts 0..65535\n", line_no,
-                    (unsigned long)r.field + 1UL);
-            status = CYC_EXIT_INPUT;
-            continue;
-        }
-        for (uint32_t ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            scripted.counts[ch] = (uint16_t)v[ch];
-        }
-        scripted.tick_ms++;
-
-        const uint32_t t0 = cm4_reg_read(CM4_SYST_CVR);
-        const bool control_due = ecu_sample_step(&ecu);
-        const uint32_t t1 = cm4_reg_read(CM4_SYST_CVR);
-        uint32_t control = 0U;
-        if (control_due) {
-            ecu_control_step(&ecu);
-            control = cyc_elapsed(t1, cm4_reg_read(CM4_SYST_CVR));
-            cyc_control_counts[*n_control] = control;
-            (*n_control)++;
-        }
-        cyc_sample_counts[*n_samples] = cyc_elapsed(t0, t1);
-        cyc_tick_counts[*n_samples] = cyc_sample_counts[*n_samples] + control;
-        (*n_samples)++;
     }
-    if ((status == CYC_EXIT_OK) && (*n_samples == 0U)) {
-        fprintf(stderr, "line %lu: no samples, expected header \"%s\" and rows\n", line_no,
-                cyc_adc_header);
+    if ((status == CYC_EXIT_OK) && (*n_rows < SIGCOND_DECIMATION)) {
+        fprintf(stderr, "line %lu: %lu samples, need at least %u (one control step)\n",
+                line_no, (unsigned long)*n_rows, SIGCOND_DECIMATION);
         status = CYC_EXIT_INPUT;
     }
     return status;
 }
 
+/* One pass over the rows from a fresh ECU. split: time the sample and control steps apart
+ * (cyc_sample_counts, cyc_control_counts, *n_control); else time ecu_tick()
+ * (cyc_tick_counts). */
+static void cyc_pass(uint32_t n_rows, bool split, uint32_t *n_control)
+{
+    static ecu_t ecu;              /* large (the 5 s windows): not on the stack */
+    hal_scripted_t scripted;
+    hal_port_t port;
+
+    hal_scripted_init(&scripted, &port);
+    ecu_init(&ecu, &port);
+    *n_control = 0U;
+    for (uint32_t k = 0U; k < n_rows; k++) {
+        for (uint32_t ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+            scripted.counts[ch] = cyc_rows[k][ch];
+        }
+        scripted.tick_ms++;
+        const uint32_t t0 = cm4_reg_read(CM4_SYST_CVR);
+        if (!split) {
+            ecu_tick(&ecu);
+            cyc_tick_counts[k] = cyc_elapsed(t0, cm4_reg_read(CM4_SYST_CVR));
+        } else {
+            /* Nothing between the reads but the calls: the stores come after both. */
+            const bool control_due = ecu_sample_step(&ecu);
+            const uint32_t t1 = cm4_reg_read(CM4_SYST_CVR);
+            uint32_t t2 = t1;
+            if (control_due) {
+                ecu_control_step(&ecu);
+                t2 = cm4_reg_read(CM4_SYST_CVR);
+            }
+            cyc_sample_counts[k] = cyc_elapsed(t0, t1);
+            if (control_due && (*n_control < CYC_MAX_CONTROL)) {
+                cyc_control_counts[*n_control] = cyc_elapsed(t1, t2);
+                (*n_control)++;
+            }
+        }
+    }
+}
+
 int main(void)
 {
-    uint32_t n_samples = 0U;
+    uint32_t n_rows = 0U;
     uint32_t n_control = 0U;
+    uint32_t unused = 0U;
     cyc_systick_start();
-
-    const uint32_t insn_per_count = cyc_insn_per_count();
-    if (insn_per_count == 0U) {
-        fprintf(stderr, "ecu-cycles: SysTick does not count whole instructions: run under "
-                "qemu -icount shift=0 (QEMU_M4_ICOUNT=1 tools/qemu-m4-run)\n");
+    if (!cyc_icount_ok()) {
+        fprintf(stderr, "ecu-cycles: SysTick does not count %u instructions per count: run under "
+                "qemu -icount shift=0 (QEMU_M4_ICOUNT=1 tools/qemu-m4-run)\n", CYC_INSN_PER_COUNT);
         return CYC_EXIT_NO_ICOUNT;
     }
-
-    const int status = cyc_run(&n_samples, &n_control);
+    const int status = cyc_read(&n_rows);
     if (status != CYC_EXIT_OK) {
         return status;
     }
-    printf("ecu-cycles: resolution_insn=%lu samples=%lu control_steps=%lu\n",
-           (unsigned long)insn_per_count, (unsigned long)n_samples, (unsigned long)n_control);
-    cyc_print_stats("sample_step", cyc_sample_counts, n_samples, insn_per_count);
-    cyc_print_stats("control_step", cyc_control_counts, n_control, insn_per_count);
-    cyc_print_stats("tick", cyc_tick_counts, n_samples, insn_per_count);
+    cyc_pass(n_rows, true, &n_control);
+    cyc_pass(n_rows, false, &unused);
+    printf("ecu-cycles: resolution_insn=%u samples=%lu control_steps=%lu\n", CYC_INSN_PER_COUNT,
+           (unsigned long)n_rows, (unsigned long)n_control);
+    cyc_print_stats("sample_step", cyc_sample_counts, n_rows);
+    cyc_print_stats("control_step", cyc_control_counts, n_control);
+    cyc_print_stats("tick", cyc_tick_counts, n_rows);
     return CYC_EXIT_OK;
 }
