@@ -23,7 +23,12 @@
     fundamental itself is amplified (sa 1.47 m/s^2 RMS vs MR on 1.32, frame input 1.37)
     and a 3rd harmonic appears (0.49 vs 0.08). The current lag alone is not it (a params
     copy with tau 0.5 ms: sa +12 %, nj V_o 10 +17 %, hsac +18 %; 16 ms: +15/+20/-1 %):
-    the claim sits at the edge of the loop delay, not of the laws.
+    the claim sits at the edge of the loop delay, not of the laws. Nor of the cab: with
+    masses, inertias and geometry fixed no spring set puts heave and pitch both in 3.5-4 Hz
+    (f_heave/f_pitch >= 1.27 for J_y/(m l_f l_r) = 1.61), the rear-corner transmissibility
+    of lab-3.5hz already peaks at 3.46 Hz (so 7 Hz is 2x the resonance the accelerometer
+    sees), and over springs x5.8..x10 and front/rear splits sa stays +16..+18 % and nj
+    V_o 10 +20..+26 % over MR on.
 (c) On the 55 mph bump, hsac has no more bump-stop impacts than nj and a lower peak
     relative displacement. Scenario road-bump-55mph-left-lab (100 mm x 10 m under the left
     track): road-bump-55mph reaches the stops on lab-3.5hz only beyond +-1 g, the ECU goes
