@@ -6,16 +6,22 @@
  *      good value, so a fault never enters the filter; the fault is reported in
  *      rail_fault_mask;
  *   2. counts -> engineering units (adc_cal: um, um/s, um/s^2; exact, rounded);
- *   3. 15 Hz 2nd-order Butterworth low-pass (biquad, error < 1 LSB);
+ *   3. 2nd-order Butterworth low-pass (biquad, error < 1 LSB): 15 Hz on the two
+ *      relative displacements, 40 Hz on the relative velocities and accelerations (a
+ *      departure from DESIGN.md §3's 15 Hz everywhere: 15 Hz is 16 ms of delay at 7 Hz,
+ *      40 Hz is 5.7 ms, and the skyhook switching needs the velocities on time; 40 Hz is
+ *      still -16.5 dB at the 100 Hz Nyquist frequency of the 200 Hz control rate and
+ *      -30 dB at 193 Hz, which folds onto 7 Hz);
  *   4. on the acceleration channels: leaky integration 1/(s + w_c) of the filtered
  *      acceleration to the absolute velocity above each damper (leaky_int, 1 kHz).
  * Every fifth sample (samples 5, 10, 15, ... counted from 1 after init/reset) the chain
  * is decimated to 200 Hz: the outputs of that sample are published (no averaging: the
- * 15 Hz low-pass is the anti-alias filter).
+ * low-passes are the anti-alias filters).
  *
  * After init/reset every filter and integrator is at rest and every channel's last good
  * value is 0 (mid-scale, 0 V from the sensor): the first outputs carry the low-pass's
- * start-up transient (time constant 1/(zeta w_n) = 15 ms: about 70 ms to settle to 1 %).
+ * start-up transient (time constant 1/(zeta w_n) = 15 ms at 15 Hz, 5.6 ms at 40 Hz:
+ * about 70 ms and 26 ms to settle to 1 %).
  * Cost: O(1) per sample: 6 biquads, 2 integrators, no division except the 6 count
  * conversions (one 64-bit division each).
  */

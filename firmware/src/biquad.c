@@ -16,6 +16,18 @@ void biquad_coeffs_lp15(biquad_coeffs_t *c)
     }
 }
 
+void biquad_coeffs_lp40(biquad_coeffs_t *c)
+{
+    if (c != NULL) {
+        c->b0 = (int32_t)BIQUAD_LP40_B0_Q32;
+        c->b1 = (int32_t)BIQUAD_LP40_B1_Q32;
+        c->b2 = (int32_t)BIQUAD_LP40_B2_Q32;
+        c->d1 = (int32_t)BIQUAD_LP40_D1_Q32;
+        c->d2 = (int32_t)BIQUAD_LP40_D2_Q32;
+        c->coef_frac_bits = BIQUAD_LP40_COEF_FRAC_BITS;
+    }
+}
+
 /* State to rest (shared by init and reset). */
 static void biquad_clear(biquad_t *f)
 {

@@ -8,12 +8,12 @@
 /* Design consistency, checked at build time: the low-pass and the integrator are
  * designed for the same sample rate (the rate sigcond_sample is called at), and the
  * integrator's corner lies at least a decade below the low-pass corner, so that the
- * pass band of the chain (up to 15 Hz) sees an integrator, not a low-pass. */
-#if (BIQUAD_LP15_FS_HZ != LEAKY_INT_FS_HZ)
+ * pass band of the acceleration path sees an integrator, not a low-pass. */
+#if (BIQUAD_LP15_FS_HZ != LEAKY_INT_FS_HZ) || (BIQUAD_LP40_FS_HZ != LEAKY_INT_FS_HZ)
 #error "biquad_coeffs.h and leaky_int.h are designed for different sample rates"
 #endif
-#if ((LEAKY_INT_FC_MHZ * 10U) > (BIQUAD_LP15_FC_HZ * 1000U))
-#error "leaky_int corner is not a decade below the low-pass corner"
+#if ((LEAKY_INT_FC_MHZ * 10U) > (BIQUAD_LP40_FC_HZ * 1000U))
+#error "leaky_int corner is not a decade below the acceleration low-pass corner"
 #endif
 
 /* Filters and integrators at rest, last good values 0, phase 0, no faults. */
@@ -43,10 +43,13 @@ void sigcond_init(sigcond_t *s)
 {
     if (s != NULL) {
         biquad_coeffs_t lp15;
+        biquad_coeffs_t lp40;
         uint32_t ch;
         biquad_coeffs_lp15(&lp15);
+        biquad_coeffs_lp40(&lp40);
         for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            biquad_init(&s->lp[ch], &lp15);
+            const bool displacement = (ch == HAL_CH_LLV) || (ch == HAL_CH_RLV);
+            biquad_init(&s->lp[ch], displacement ? &lp15 : &lp40);
         }
         sigcond_clear(s);
     }

@@ -1,4 +1,5 @@
-/* test_biquad.c — biquad.c (with the generated 15 Hz Butterworth coefficients) against
+/* test_biquad.c — biquad.c with each generated Butterworth coefficient set (15 Hz and
+ * 40 Hz; every test runs once per set, the group named by the set) against
  *   - the analytic Butterworth magnitude |H(f)| = 1 / sqrt(1 + (tan(pi f/fs) / tan(pi fc/fs))^4),
  *   - a double-precision Direct Form I biquad with the exact (unquantised) design
  *     coefficients computed here from fc and fs (bilinear transform, prewarped),
@@ -19,7 +20,17 @@
 /* C99 has no M_PI. */
 #define PI 3.14159265358979323846
 
-#define FC ((double)BIQUAD_LP15_FC_HZ)
+/* The coefficient set under test: the group's state. */
+typedef struct {
+    double fc_hz;
+    uint32_t coef_frac_bits;
+    void (*load)(biquad_coeffs_t *c);
+} filter_t;
+static const filter_t lp15 = { (double)BIQUAD_LP15_FC_HZ, BIQUAD_LP15_COEF_FRAC_BITS, biquad_coeffs_lp15 };
+static const filter_t lp40 = { (double)BIQUAD_LP40_FC_HZ, BIQUAD_LP40_COEF_FRAC_BITS, biquad_coeffs_lp40 };
+static const filter_t *g_filter = &lp15;
+
+#define FC (g_filter->fc_hz)
 #define FS ((double)BIQUAD_LP15_FS_HZ)
 #define TOL_LSB 1.0
 /* Largest engineering value the sensor chain feeds: 10 V * 980665 (um/s^2)/V. */
@@ -65,10 +76,10 @@ static double butter_mag(double f)
     return 1.0 / sqrt(1.0 + pow(ratio, 4.0));
 }
 
-static void fx_lp15(biquad_t *f)
+static void fx_init(biquad_t *f)
 {
     biquad_coeffs_t c;
-    biquad_coeffs_lp15(&c);
+    g_filter->load(&c);
     biquad_init(f, &c);
 }
 
@@ -95,10 +106,12 @@ static void test_coeffs_are_the_design(void **state)
 {
     (void)state;
     ref_coef_t c = ref_design();
-    double s = ldexp(1.0, (int)BIQUAD_LP15_COEF_FRAC_BITS);
+    double s = ldexp(1.0, (int)g_filter->coef_frac_bits);
     biquad_coeffs_t q;
-    biquad_coeffs_lp15(&q);
-    assert_int_equal(q.coef_frac_bits, BIQUAD_LP15_COEF_FRAC_BITS);
+    g_filter->load(&q);
+    assert_int_equal(q.coef_frac_bits, g_filter->coef_frac_bits);
+    /* The most fraction bits that fit: one more would overflow an int32. */
+    assert_true(fabs(c.a1 + 2.0) * s * 2.0 >= 2147483648.0 || fabs(c.a2 - 1.0) * s * 2.0 >= 2147483648.0);
     /* Each coefficient is the design value rounded to the format ... */
     assert_int_equal(q.b0, (int32_t)round_half_away(c.b0 * s));
     assert_int_equal(q.b2, (int32_t)round_half_away(c.b2 * s));
@@ -118,8 +131,8 @@ static void test_coeffs_are_the_design(void **state)
 static double measured_gain(double f, double amp)
 {
     biquad_t bq;
-    fx_lp15(&bq);
-    const int settle = 2000;             /* 130 time constants of the poles (r = 0.935) */
+    fx_init(&bq);
+    const int settle = 2000;             /* >= 130 time constants of the poles (r = 0.935 at 15 Hz) */
     const int periods = (f < 1.0) ? 1 : (int)f;
     const int n_meas = (int)lround((double)periods * FS / f);
     double s = 0.0, c = 0.0;
@@ -162,7 +175,7 @@ static void test_dc_gain_exactly_one(void **state)
     for (size_t i = 0; i < sizeof levels / sizeof levels[0]; i++) {
         biquad_t bq;
         int32_t y = 0;
-        fx_lp15(&bq);
+        fx_init(&bq);
         for (int n = 0; n < 3000; n++) {
             y = biquad_process(&bq, levels[i]);
         }
@@ -193,7 +206,7 @@ static double max_err(gen_fn g, int len)
     biquad_t bq;
     ref_bq_t ref;
     double worst = 0.0;
-    fx_lp15(&bq);
+    fx_init(&bq);
     ref_init(&ref);
     for (int n = 0; n < len; n++) {
         int32_t x = g(n);
@@ -231,7 +244,7 @@ static void test_extreme_inputs(void **state)
     (void)state;
     biquad_t bq;
     int32_t y = 0;
-    fx_lp15(&bq);
+    fx_init(&bq);
     /* INT32_MAX step: input saturates to BIQUAD_IN_MAX; the 4 % overshoot saturates the
      * state at just under 2^24; the output never leaves [0, 2^24] and settles at the
      * saturated input. */
@@ -263,8 +276,8 @@ static void test_extreme_inputs(void **state)
     /* Inputs beyond the saturation give exactly the response to the saturated input. */
     {
         biquad_t a, b;
-        fx_lp15(&a);
-        fx_lp15(&b);
+        fx_init(&a);
+        fx_init(&b);
         for (int n = 0; n < 2000; n++) {
             int32_t x = lcg_range(INT32_MIN, INT32_MAX);
             int32_t xs = (x > BIQUAD_IN_MAX) ? BIQUAD_IN_MAX : ((x < -BIQUAD_IN_MAX) ? -BIQUAD_IN_MAX : x);
@@ -306,7 +319,7 @@ static void test_zero_input_returns_to_zero(void **state)
 {
     (void)state;
     biquad_t bq;
-    fx_lp15(&bq);
+    fx_init(&bq);
     for (int trial = 0; trial < 50; trial++) {
         for (int n = 0; n < 200; n++) {
             (void)biquad_process(&bq, lcg_range(-CHAIN_MAX, CHAIN_MAX));
@@ -324,8 +337,8 @@ static void test_reset_and_null(void **state)
 {
     (void)state;
     biquad_t a, b;
-    fx_lp15(&a);
-    fx_lp15(&b);
+    fx_init(&a);
+    fx_init(&b);
     for (int n = 0; n < 100; n++) {
         (void)biquad_process(&a, lcg_range(-CHAIN_MAX, CHAIN_MAX));
     }
@@ -341,6 +354,7 @@ static void test_reset_and_null(void **state)
     biquad_init(&a, NULL);            /* NULL coefficients: instance untouched */
     assert_int_equal(a.c.b0, b.c.b0);
     biquad_coeffs_lp15(NULL);
+    biquad_coeffs_lp40(NULL);
 }
 
 /* fx_add_s64 is the accumulator's saturating add (added to fx.h for this module). */
@@ -363,6 +377,9 @@ static void test_fx_add_s64(void **state)
     }
 }
 
+static int use_lp15(void **state) { (void)state; g_filter = &lp15; return 0; }
+static int use_lp40(void **state) { (void)state; g_filter = &lp40; return 0; }
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -376,5 +393,7 @@ int main(void)
         cmocka_unit_test(test_reset_and_null),
         cmocka_unit_test(test_fx_add_s64),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    int failed = cmocka_run_group_tests_name("biquad 15 Hz", tests, use_lp15, NULL);
+    failed += cmocka_run_group_tests_name("biquad 40 Hz", tests, use_lp40, NULL);
+    return failed;
 }

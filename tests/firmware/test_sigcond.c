@@ -1,11 +1,13 @@
 /* test_sigcond.c — the whole six-channel chain (sigcond.c) against a double-precision
  * reference of the same chain written here and fed with the same ADC counts:
  *   counts -> V_s = 4 (counts * 5 V / 65536 - 2.5 V) -> V_s * sensitivity (unrounded)
- *   -> Butterworth biquad with the exact design coefficients -> every 5th sample;
+ *   -> Butterworth biquad with the exact design coefficients (15 Hz on the
+ *   displacements, 40 Hz on relative velocity and acceleration) -> every 5th sample;
  *   filtered acceleration -> exact-ZOH leaky integrator 1/(s + w_c);
  *   a rail sample (cs_sensor_cal.h limits) replaced by the channel's last good value.
  * Error bounds, derived from the module bounds:
- *   d, v_rel: 0.5 LSB input rounding * 1.0906 (sum |h| of the low-pass) + 1 LSB of the
+ *   d, v_rel: 0.5 LSB input rounding * 1.0906 (sum |h| of either low-pass: the same
+ *             impulse response shape, scaled in time) + 1 LSB of the
  *             biquad = 1.55 -> 2 LSB (um, um/s);
  *   v_abs:    1.55 um/s^2 at the integrator input * 1/w_c (0.53 s) + 1 um/s of the
  *             integrator = 1.83 -> 2 um/s. */
@@ -48,12 +50,15 @@ static const double ref_per_v[NCH] = {
 
 static void ref_init(ref_chain_t *r)
 {
-    const double k = tan(PI * (double)BIQUAD_LP15_FC_HZ / FS);
     const double q = 1.0 / sqrt(2.0);
-    const double n = 1.0 / (1.0 + k / q + k * k);
     const double wc = 2.0 * PI * (double)LEAKY_INT_FC_MHZ * 1e-3;
     memset(r, 0, sizeof *r);
     for (unsigned ch = 0; ch < NCH; ch++) {
+        /* 15 Hz on the displacements, 40 Hz on the velocity paths (sigcond.h). */
+        const bool displacement = (ch == HAL_CH_LLV) || (ch == HAL_CH_RLV);
+        const double fc = displacement ? (double)BIQUAD_LP15_FC_HZ : (double)BIQUAD_LP40_FC_HZ;
+        const double k = tan(PI * fc / FS);
+        const double n = 1.0 / (1.0 + k / q + k * k);
         r->lp[ch].b0 = k * k * n;
         r->lp[ch].b1 = 2.0 * k * k * n;
         r->lp[ch].b2 = k * k * n;

@@ -7,28 +7,22 @@
     2 mm the 1 A damper never breaks loose on lab-3.5hz (see that file) and the claim fails
     (MR on 0.69 m/s^2, sa 0.87, nj 0.90: the cab rides rigidly on the frame).
 (b) Well above resonance (7 Hz) controlled and uncontrolled (MR on vs sa/nj/hsac) stay
-    within 20 % of each other. DOES NOT HOLD with this model and chain: marked
-    expectedFailure (the assertion is the issue's, unweakened; an unexpected success fails
-    the suite, so the marker must go when the model or the laws change). Measured on
-    lab-heave-7hz (1 mm): sa +18 %, nj V_o 10 +26 %, hsac +27 % over MR on. No honest
-    scenario change makes it hold: the seed (ch. 6, Fig. 6.5) names no baseline beyond "the
-    uncontrolled cab" (its passive settings are MR off and MR on) and gives no amplitude;
-    against MR off the controllers are +107..+122 % (off is 43 % below on at 7 Hz), heave
-    0.25-5 mm gives sa +9..+36 %, nj V_o 10 +19..+36 %, hsac -35..+38 % over MR on, and
-    roll at 7 Hz (0.5-4 mm) is further off (-82..+528 %). Why: the switching laws act on
-    signals ~16 ms old (the 15 Hz 2nd-order Butterworth on every channel is 40 deg at 7 Hz,
-    plus the 5 ms control period) and the current lags 8 ms more: i_cmd trails the
-    true-state skyhook law by 16 ms, the actual current by 22 ms, and the damper carries
-    current in the wrong quadrant (v_abs*v_rel < 0) 47 % of the time, so the 7 Hz
-    fundamental itself is amplified (sa 1.47 m/s^2 RMS vs MR on 1.32, frame input 1.37)
-    and a 3rd harmonic appears (0.49 vs 0.08). The current lag alone is not it (a params
-    copy with tau 0.5 ms: sa +12 %, nj V_o 10 +17 %, hsac +18 %; 16 ms: +15/+20/-1 %):
-    the claim sits at the edge of the loop delay, not of the laws. Nor of the cab: with
-    masses, inertias and geometry fixed no spring set puts heave and pitch both in 3.5-4 Hz
-    (f_heave/f_pitch >= 1.27 for J_y/(m l_f l_r) = 1.61), the rear-corner transmissibility
-    of lab-3.5hz already peaks at 3.46 Hz (so 7 Hz is 2x the resonance the accelerometer
-    sees), and over springs x5.8..x10 and front/rear splits sa stays +16..+18 % and nj
-    V_o 10 +20..+26 % over MR on.
+    within 20 % of each other. Measured on lab-heave-7hz (1 mm): sa -9.9 %, nj V_o 10
+    -3.9 %, hsac -7.6 % against MR on (the seed's lab compares with "the uncontrolled cab",
+    its passive settings MR off and MR on; it gives no amplitude). It holds since the two
+    velocity paths are filtered at 40 Hz instead of DESIGN.md §3's 15 Hz (firmware/include/
+    sigcond.h). With 15 Hz on every channel it failed, sa +18 %, nj V_o 10 +26 %, hsac +26 %:
+    the laws acted on velocities ~16 ms old at 7 Hz (40 deg of the 15 Hz Butterworth, plus
+    the 5 ms control period; the current lags 8 ms more) and the damper carried current in
+    the wrong quadrant (v_abs*v_rel < 0) 47 % of the time, amplifying the 7 Hz fundamental.
+    Neither the cab nor the reference explained it: no spring set with this geometry puts
+    heave and pitch both in 3.5-4 Hz (f_heave/f_pitch >= 1.27), lab-3.5hz's rear-corner
+    transmissibility already peaks at 3.46 Hz, and springs x5.8..x10 left sa at +16..+18 %;
+    against MR off the controllers were +107..+122 %. A double-precision model of the loop
+    reproduced the closed loop to 1 % and gave 40 Hz as the smallest change that fixes it
+    without noise gain (30 Hz left hsac at +20 % at 2 mm; a phase lead of 10 ms did as well
+    at 3.6x the white-noise gain). The band is two-sided: with ideal, undelayed states
+    skyhook would be 28-38 % below MR on, outside it on the other side.
 (c) On the 55 mph bump, hsac has no more bump-stop impacts than nj and a lower peak
     relative displacement. Scenario road-bump-55mph-left-lab (100 mm x 10 m under the left
     track): road-bump-55mph reaches the stops on lab-3.5hz only beyond +-1 g, the ECU goes
@@ -37,7 +31,8 @@
     peak acceleration >= 0.43 m/s^2 per mm of stroke). On the one-track bump every run
     stays inside +-1 g without fail-safe and nj reaches the stops, so the endstop level acts
     (mean current in Zone 2 toward the stop: hsac 1.5-2.0 A, nj 0.07-0.75 A). Measured:
-    impacts hsac 3 vs nj 4, peak |d| 29.92 vs 30.31 mm. The endstop's margin is small (at
+    impacts hsac 3 vs nj 4, peak |d| 30.15 vs 30.60 mm (29.92 vs 30.31 with 15 Hz on the
+    velocity paths). The endstop's margin is small (at
     most 2 A, ~1.7 kN, against ~10 kN of spring at 30 mm): over 25 one-track bumps (left
     or right) that reach the stops unclipped, impacts held in 25, the lower peak |d| in 23
     (hsac - nj: -1.1..+0.09 mm).
@@ -136,7 +131,6 @@ class Physics(unittest.TestCase):
                   f"m/s2: {cut:.1f} % lower (seed ch. 6: 40-50 %)", file=sys.stderr)
             self.assertLess(r[cfg].rms, r["on"].rms, cfg)
 
-    @unittest.expectedFailure   # does not hold with the model: see the module docstring
     def test_b_above_resonance_within_20_percent(self):
         r = run_all("lab-heave-7hz", ["on", "sa", "nj10", "hsac"], 6)
         errors = []
