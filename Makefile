@@ -9,7 +9,7 @@
 #   make size    Cortex-M4 flash/RAM table and deepest stack
 #   make bench   deps + build, then tools/bench/run: instruction counts, sizes, plant and
 #                closed-loop speed, the VM run and the full ride matrix into BENCHMARKS.md
-#                (~35 min on 2 cores; tools/bench/README.md)
+#                (~16 min on 2 quiet cores; tools/bench/README.md)
 #   make fuzz-smoke  libFuzzer targets (clang tree build/fuzz, fuzz/): a fixed seed and a
 #                    fixed number of executions each (~10 s), fail on a finding
 #   make fuzz        the same for FUZZ_SECONDS (default 600) each, random seed, growing corpus
