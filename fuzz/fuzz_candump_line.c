@@ -14,13 +14,7 @@
 #include <string.h>
 
 #include "cs_candump.h"
-
-static void check(int ok)
-{
-    if (!ok) {
-        abort();
-    }
-}
+#include "fuzz_common.h"
 
 static void same_rec(const cs_candump_rec_t *a, const cs_candump_rec_t *b)
 {
@@ -35,19 +29,12 @@ static void same_rec(const cs_candump_rec_t *a, const cs_candump_rec_t *b)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    size_t n = 0U;
     char *line;
     cs_candump_rec_t rec, rec2, untouched;
     char buf[CS_CANDUMP_LINE_MAX + 64U], buf2[CS_CANDUMP_LINE_MAX + 64U];
     const char *err;
     int len, len2;
-    while (n < size && data[n] != 0U) {
-        n++;
-    }
-    line = malloc(n + 1U);
-    check(line != NULL);
-    memcpy(line, data, n);
-    line[n] = '\0';
+    line = fuzz_line_dup(data, size);
     memset(&rec, 0x5A, sizeof(rec));
     memcpy(&untouched, &rec, sizeof(rec));
     err = cs_candump_parse(line, &rec);

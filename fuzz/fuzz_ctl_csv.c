@@ -15,15 +15,9 @@
 #include <string.h>
 
 #include "csv_row.h"
+#include "fuzz_common.h"
 
 #define MAX_FIELDS 16U
-
-static void check(int ok)
-{
-    if (!ok) {
-        abort();
-    }
-}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -33,7 +27,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int64_t mn, mx;
     int64_t v[MAX_FIELDS], v2[MAX_FIELDS];
     char out[MAX_FIELDS * 24U];
-    size_t n = 0U, pos = 0U;
+    size_t pos = 0U;
     char *line;
     csv_row_result_t r;
     uint32_t i;
@@ -45,13 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     mx = hi[data[1] % 4U];
     data += 2;
     size -= 2U;
-    while (n < size && data[n] != 0U) {
-        n++;
-    }
-    line = malloc(n + 1U);
-    check(line != NULL);
-    memcpy(line, data, n);
-    line[n] = '\0';
+    line = fuzz_line_dup(data, size);
     r = csv_row_parse(line, nf, mn, mx, v);
     free(line);
     if (r.status != CSV_ROW_OK) {

@@ -24,21 +24,15 @@
 #include <string.h>
 
 #include "cs_frames.h"
+#include "fuzz_common.h"
+#include "fuzz_frame_record.h"
 #include "ecu.h"
 #include "hal_host.h"
 
-#define REC 12U
 #define NCOUNTERS (CS_MSG_COUNT * 5U + 6U)
 
 static void (*g_write)(void *ctx, uint32_t side, uint16_t current_ma);
 static uint32_t g_sent;
-
-static void check(int ok)
-{
-    if (!ok) {
-        abort();
-    }
-}
 
 static void checked_write(void *ctx, uint32_t side, uint16_t current_ma)
 {
@@ -113,17 +107,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     port.driver_write_ma = checked_write;
     ecu_init(ecu, &port);
     counters(h, prev);
-    for (off = 1U; off + REC <= size; off += REC) {
+    for (off = 1U; off + FUZZ_REC_BYTES <= size; off += FUZZ_REC_BYTES) {
         const uint8_t *r = data + off;
         cs_can_frame_t f;
         hal_host_event_t ev;
-        f.id = (uint32_t)r[0] | ((uint32_t)(r[1] & 0x1FU) << 8);
-        f.flags = (uint8_t)(r[1] >> 5);
-        f.len = r[2];
-        memcpy(f.data, r + 4, CS_CAN_MAX_LEN);
-        if ((r[3] & 1U) != 0U) {
-            cs_frame_seal(&f);
-        }
+        f = fuzz_record_frame(r);
         memcpy(&g_h_before, h, sizeof(*h));
         memcpy(&g_ecu_before, ecu, sizeof(*ecu));
         ev = hal_host_on_frame(h, &f);

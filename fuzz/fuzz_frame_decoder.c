@@ -17,15 +17,8 @@
 #include <string.h>
 
 #include "cs_frames.h"
-
-#define REC 12U
-
-static void check(int ok)
-{
-    if (!ok) {
-        abort();
-    }
-}
+#include "fuzz_common.h"
+#include "fuzz_frame_record.h"
 
 /* Re-encode an accepted message with the frame's counter; compare with the frame. */
 static void check_reencode(const cs_can_frame_t *f, const cs_rx_msg_t *m)
@@ -67,20 +60,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if ((data[2] & 1U) != 0U) {
         cs_rx_set_min_seq(&rx, CS_MSG_DAMPER_CMD, data[1]);
     }
-    for (off = 3U; off + REC <= size; off += REC) {
+    for (off = 3U; off + FUZZ_REC_BYTES <= size; off += FUZZ_REC_BYTES) {
         const uint8_t *r = data + off;
         cs_can_frame_t f;
         cs_rx_msg_t m, m0;
         cs_rx_verdict_t v;
         cs_msg_t msg = CS_MSG_DAMPER_CMD;
         int have_msg;
-        f.id = (uint32_t)r[0] | ((uint32_t)(r[1] & 0x1FU) << 8);
-        f.flags = (uint8_t)(r[1] >> 5);
-        f.len = r[2];
-        memcpy(f.data, r + 4, CS_CAN_MAX_LEN);
-        if ((r[3] & 1U) != 0U) {
-            cs_frame_seal(&f);
-        }
+        f = fuzz_record_frame(r);
         memset(&m, 0xA5, sizeof(m));
         memcpy(&m0, &m, sizeof(m));
         memcpy(&before, &rx, sizeof(rx));
