@@ -11,37 +11,206 @@
 
 #include <stdint.h>
 
+/* INT64_MIN spelled so that no literal exceeds INT64_MAX (cppcheck reads the libc macro
+ * as an unsigned constant and reports MISRA 7.2 on it). */
+#define FX_INT64_MIN ((int64_t)(-INT64_MAX - 1))
+
+/* The helpers of the per-sample and per-control-step paths are static inline here, so
+ * that each call compiles to the few instructions it needs (no call, no 64-bit helper
+ * call where the operands are 32-bit); the rest is in fx.c. */
+
 /* int64 -> int32, saturating to [INT32_MIN, INT32_MAX]. */
-int32_t fx_sat_s32(int64_t x);
+static inline int32_t fx_sat_s32(int64_t x)
+{
+    int32_t r;
+    if (x > (int64_t)INT32_MAX) {
+        r = INT32_MAX;
+    } else if (x < (int64_t)INT32_MIN) {
+        r = (int32_t)INT32_MIN;
+    } else {
+        r = (int32_t)x;
+    }
+    return r;
+}
 
 /* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). */
-int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi);
+static inline int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi)
+{
+    int64_t r = x;
+    if ((lo > hi) || (x < lo)) {
+        r = lo;
+    } else if (x > hi) {
+        r = hi;
+    } else {
+        /* inside [lo, hi]: unchanged */
+    }
+    return r;
+}
 
 /* int32 -> [lo, hi]; requires lo <= hi (if not, returns lo). */
-int32_t fx_clamp_s32(int32_t x, int32_t lo, int32_t hi);
+static inline int32_t fx_clamp_s32(int32_t x, int32_t lo, int32_t hi)
+{
+    int32_t r = x;
+    if ((lo > hi) || (x < lo)) {
+        r = lo;
+    } else if (x > hi) {
+        r = hi;
+    } else {
+        /* inside [lo, hi]: unchanged */
+    }
+    return r;
+}
 
 /* a + b and a - b, saturating to int32. */
-int32_t fx_add_s32(int32_t a, int32_t b);
-int32_t fx_sub_s32(int32_t a, int32_t b);
+static inline int32_t fx_add_s32(int32_t a, int32_t b)
+{
+    return fx_sat_s32((int64_t)a + (int64_t)b);
+}
+
+static inline int32_t fx_sub_s32(int32_t a, int32_t b)
+{
+    return fx_sat_s32((int64_t)a - (int64_t)b);
+}
 
 /* a + b, saturating to [INT64_MIN, INT64_MAX] (for 64-bit multiply-accumulate chains). */
-int64_t fx_add_s64(int64_t a, int64_t b);
+static inline int64_t fx_add_s64(int64_t a, int64_t b)
+{
+    int64_t r;
+    if ((b > 0) && (a > (INT64_MAX - b))) {
+        r = INT64_MAX;
+    } else if ((b < 0) && (a < (FX_INT64_MIN - b))) {
+        r = FX_INT64_MIN;
+    } else {
+        r = a + b;
+    }
+    return r;
+}
 
 /* |x| as uint32 (exact: |INT32_MIN| = 2^31 fits). */
-uint32_t fx_abs_u32(int32_t x);
+static inline uint32_t fx_abs_u32(int32_t x)
+{
+    uint32_t r;
+    if (x < 0) {
+        /* -(x + 1) is representable for every negative x; add the 1 back unsigned. */
+        r = (uint32_t)(-(x + 1)) + 1U;
+    } else {
+        r = (uint32_t)x;
+    }
+    return r;
+}
 
 /* |x| as int32, saturating: |INT32_MIN| -> INT32_MAX. */
-int32_t fx_abs_s32(int32_t x);
+static inline int32_t fx_abs_s32(int32_t x)
+{
+    return fx_sat_s32((int64_t)fx_abs_u32(x));
+}
 
 /* Magnitude of an int64 as uint64 (exact for every input). */
-uint64_t fx_abs_u64(int64_t x);
+static inline uint64_t fx_abs_u64(int64_t x)
+{
+    uint64_t r;
+    if (x < 0) {
+        /* -(x + 1) is representable for every negative x; add the 1 back unsigned. */
+        r = (uint64_t)(-(x + 1)) + 1U;
+    } else {
+        r = (uint64_t)x;
+    }
+    return r;
+}
+
+/* Unsigned x / 2^shift rounded half up; shift in 0..63 (larger: 63). */
+static inline uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift)
+{
+    uint64_t r;
+    const uint32_t s = (shift > 63U) ? 63U : shift;
+    if (s == 0U) {
+        r = x;
+    } else {
+        const uint32_t half_bit = s - 1U;
+        const uint64_t half = (uint64_t)1U << half_bit;
+        /* (x >> s) plus one when the dropped bits are at least half: no overflow. */
+        r = (x >> s) + (((x & ((half << 1U) - 1U)) >= half) ? 1U : 0U);
+    }
+    return r;
+}
 
 /* x / 2^shift rounded half away from zero; shift in 0..62 (larger: treated as 62).
  * Exact for every int64 input (no overflow: the rounding is done on the magnitude). */
-int64_t fx_rshift_round_s64(int64_t x, uint32_t shift);
+static inline int64_t fx_rshift_round_s64(int64_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 62U) ? 62U : shift;
+    const uint64_t mag = fx_rshift_round_u64(fx_abs_u64(x), s);
+    int64_t r;
+    /* s >= 1 keeps mag <= 2^62 + 1; s == 0 returns x unchanged. */
+    if (s == 0U) {
+        r = x;
+    } else if (x < 0) {
+        r = -(int64_t)mag;
+    } else {
+        r = (int64_t)mag;
+    }
+    return r;
+}
 
-/* Unsigned counterpart: x / 2^shift rounded half up; shift in 0..63 (larger: 63). */
-uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift);
+/* 32-bit counterpart: x / 2^shift rounded half away from zero; shift in 0..31 (larger:
+ * treated as 31). Exact for every int32 input: the magnitude plus the half fits a uint32
+ * and, for shift >= 1, the result (|r| <= 2^30) fits an int32. */
+static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 31U) ? 31U : shift;
+    int32_t r = x;
+    if (s != 0U) {
+        const uint32_t mag = (fx_abs_u32(x) + ((uint32_t)1U << (s - 1U))) >> s;
+        r = (x < 0) ? -(int32_t)mag : (int32_t)mag;
+    }
+    return r;
+}
+
+/* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is
+ * exact in 64 bits for any int32 a, b. */
+static inline int32_t fx_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
+{
+    return fx_sat_s32(fx_rshift_round_s64((int64_t)a * (int64_t)b, shift));
+}
+
+/* a * b saturated to uint64 (for unsigned gain chains). No division: the operands are
+ * split into 32-bit halves; if both high halves are non-zero the product is >= 2^64,
+ * otherwise it is lo*lo + (cross << 32) with one cross term, each checked for carry. */
+static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
+{
+    const uint64_t lo_mask = 0xFFFFFFFFU;
+    const uint64_t a_hi = a >> 32U;
+    const uint64_t b_hi = b >> 32U;
+    const uint64_t a_lo = a & lo_mask;
+    const uint64_t b_lo = b & lo_mask;
+    uint64_t r = UINT64_MAX;
+    if ((a_hi == 0U) || (b_hi == 0U)) {
+        /* One of the two cross products is 0, the other < 2^64. */
+        const uint64_t cross = (a_hi * b_lo) + (a_lo * b_hi);
+        if (cross <= lo_mask) {
+            const uint64_t low = a_lo * b_lo;
+            const uint64_t sum = low + (cross << 32U);
+            r = (sum < low) ? UINT64_MAX : sum;
+        }
+    }
+    return r;
+}
+
+/* Smaller / larger of two values. */
+static inline int32_t fx_min_s32(int32_t a, int32_t b)
+{
+    return (a < b) ? a : b;
+}
+
+static inline int32_t fx_max_s32(int32_t a, int32_t b)
+{
+    return (a > b) ? a : b;
+}
+
+static inline uint16_t fx_max_u16(uint16_t a, uint16_t b)
+{
+    return (a > b) ? a : b;
+}
 
 /* num / den rounded half away from zero. den == 0 saturates toward the sign of num
  * (0 / 0 = 0). INT64_MIN / -1 saturates to INT64_MAX. */
@@ -49,18 +218,6 @@ int64_t fx_div_round_s64(int64_t num, int64_t den);
 
 /* Unsigned division rounded half up; den == 0 gives UINT64_MAX (0 / 0 = 0). */
 uint64_t fx_div_round_u64(uint64_t num, uint64_t den);
-
-/* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is
- * exact in 64 bits for any int32 a, b. */
-int32_t fx_mul_shift_s32(int32_t a, int32_t b, uint32_t shift);
-
-/* a * b saturated to uint64 (for unsigned gain chains). */
-uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b);
-
-/* Smaller / larger of two values. */
-int32_t fx_min_s32(int32_t a, int32_t b);
-int32_t fx_max_s32(int32_t a, int32_t b);
-uint16_t fx_max_u16(uint16_t a, uint16_t b);
 
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.
  * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.

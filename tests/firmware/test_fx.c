@@ -1,5 +1,5 @@
-/* test_fx.c — fx.c against exact references: 128-bit integer arithmetic for the
- * rounding helpers, double precision for the table interpolation. */
+/* test_fx.c — fx.h / fx.c against exact references: 128-bit integer arithmetic for the
+ * rounding and saturating helpers, double precision for the table interpolation. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -99,6 +99,24 @@ static void test_rshift_round(void **state)
             assert_true((i128)fx_rshift_round_u64(ux, s) == uref);
         }
     }
+    /* The 32-bit form: every shift, the edges and random values, against the same
+     * exact reference. */
+    for (uint32_t s = 0; s <= 40; s++) {
+        uint32_t es = (s > 31U) ? 31U : s;
+        const int32_t e32[] = { 0, 1, -1, 2, -2, 3, -3, 63, -63, 64, -64, 65, -65,
+                                INT32_MAX, INT32_MIN, INT32_MAX - 1, INT32_MIN + 1 };
+        for (size_t i = 0; i < sizeof e32 / sizeof e32[0]; i++) {
+            i128 ref = (es == 0U) ? (i128)e32[i] : ref_div_round(e32[i], (i128)1 << es);
+            assert_true((i128)fx_rshift_round_s32(e32[i], s) == ref);
+        }
+        for (int k = 0; k < 2000; k++) {
+            int32_t x = (int32_t)(uint32_t)lcg_next();
+            i128 ref = (es == 0U) ? (i128)x : ref_div_round(x, (i128)1 << es);
+            assert_true((i128)fx_rshift_round_s32(x, s) == ref);
+        }
+    }
+    assert_int_equal(fx_rshift_round_s32(-192, 7), -2);   /* -1.5 -> -2 */
+    assert_int_equal(fx_rshift_round_s32(191, 7), 1);     /* 1.49 -> 1  */
     /* half rounds away from zero, symmetrically */
     assert_int_equal(fx_rshift_round_s64(3, 1), 2);
     assert_int_equal(fx_rshift_round_s64(-3, 1), -2);
@@ -154,6 +172,22 @@ static void test_mul_shift(void **state)
     assert_true(fx_mul_sat_u64(0U, UINT64_MAX) == 0U);
     assert_true(fx_mul_sat_u64(1ULL << 31, 1ULL << 32) == 1ULL << 63);
     assert_true(fx_mul_sat_u64(1ULL << 32, 1ULL << 32) == UINT64_MAX);
+    assert_true(fx_mul_sat_u64(UINT64_MAX, 1U) == UINT64_MAX);
+    assert_true(fx_mul_sat_u64(1U, UINT64_MAX) == UINT64_MAX);
+    assert_true(fx_mul_sat_u64(0xFFFFFFFFULL, 0xFFFFFFFFULL) == 0xFFFFFFFE00000001ULL);
+    assert_true(fx_mul_sat_u64(0x100000000ULL, 0xFFFFFFFFULL) == 0xFFFFFFFF00000000ULL);
+    assert_true(fx_mul_sat_u64(0x1FFFFFFFFULL, 0x80000000ULL) == 0xFFFFFFFF80000000ULL);
+    assert_true(fx_mul_sat_u64(0x200000000ULL, 0x80000000ULL) == UINT64_MAX);
+    assert_true(fx_mul_sat_u64(0x1FFFFFFFFULL, 0xFFFFFFFFULL) == UINT64_MAX);   /* carry out of the sum */
+    /* Against the 128-bit product, operands of every width (the carry cases sit where
+     * the product is near 2^64). */
+    for (int k = 0; k < 200000; k++) {
+        uint64_t a = lcg_next() >> (lcg_next() % 64U);
+        uint64_t b = lcg_next() >> (lcg_next() % 64U);
+        unsigned __int128 p = (unsigned __int128)a * b;
+        uint64_t ref = (p > UINT64_MAX) ? UINT64_MAX : (uint64_t)p;
+        assert_true(fx_mul_sat_u64(a, b) == ref);
+    }
 }
 
 static void test_min_max(void **state)
