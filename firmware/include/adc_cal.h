@@ -10,7 +10,13 @@
  * the nearest integer of the output unit (integer arithmetic only, 64-bit intermediates,
  * no overflow for any input). One count is 305.17578125 uV of sensor voltage, i.e.
  * 1.526 um, 30.52 um/s, 299.3 um/s^2 with the calibration of cs_sensor_cal.h.
- * Cost: constant, one 64-bit multiply and one 64-bit division (none for the uV form).
+ * Arithmetic: V_s * 2^16 in volts is the integer counts * 20 - 655360 (the conversion
+ * requires the full scale and the offset, times the divider, to be whole volts; the build
+ * fails otherwise), so each result is that integer times the per-volt factor, rounded by
+ * one shift of 16: the same rational as counts -> mV -> unit, without its division by
+ * 65 536 000. tests/firmware/test_adc_cal.c checks all 65536 counts against the exact
+ * rational for the three sensitivities and the extreme ones.
+ * Cost: constant, one 32x32 -> 64-bit multiply and one rounding shift, no division.
  */
 #ifndef ADC_CAL_H
 #define ADC_CAL_H
@@ -24,7 +30,7 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 
 /* V_s (volts, exact) * eu_per_v, rounded half away from zero, saturated to int32.
  * eu_per_v: any int32, the sensitivity of the channel in output units per volt.
- * Exact for every input: |V_s * 2^16 in mV| < 2^30, so the product fits 64 bits. */
+ * Exact for every input: |V_s * 2^16 in V| <= 655360 < 2^20, so the product fits 64 bits. */
 int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v);
 
 /* Relative displacement (LVDT), um: V_s * CS_CAL_DISP_UM_PER_V. Range -50000..+49998. */

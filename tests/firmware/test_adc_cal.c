@@ -121,15 +121,26 @@ static void test_umps2_all_counts(void **state)
     assert_int_equal(adc_cal_counts_to_umps2(32768U), 0);
 }
 
+/* Any sensitivity: every count against the exact rational (the divisor 1000 * 2^16 of
+ * the reference is not a power of two, so this checks the shift arithmetic's rounding of
+ * every tie and every saturation), for the extremes and for random sensitivities. */
 static void test_eu_extreme_sensitivities(void **state)
 {
     (void)state;
-    static const int32_t ks[] = { INT32_MAX, INT32_MIN, INT32_MIN + 1, 0, 1, -1, 999999, -7 };
-    static const unsigned cs[] = { 0U, 1U, 327U, 32767U, 32768U, 32769U, 65208U, 65535U };
-    for (size_t i = 0; i < sizeof ks / sizeof ks[0]; i++) {
-        for (size_t j = 0; j < sizeof cs / sizeof cs[0]; j++) {
-            i128 exact = ref_sat32(ref_div_round(ref_sensor_num(cs[j]) * ks[i], ref_sensor_den));
-            assert_int_equal(adc_cal_counts_to_eu((uint16_t)cs[j], ks[i]), (int32_t)exact);
+    static const int32_t ks[] = { INT32_MAX, INT32_MIN, INT32_MIN + 1, 0, 1, -1, 999999, -7,
+                                  3, 5, 1000, 65536, -980665, 3276800, 214748364, -214748365 };
+    uint32_t lcg = 12345U;
+    for (size_t i = 0; i < sizeof ks / sizeof ks[0] + 16U; i++) {
+        int32_t k;
+        if (i < sizeof ks / sizeof ks[0]) {
+            k = ks[i];
+        } else {
+            lcg = lcg * 1664525U + 1013904223U;   /* Numerical Recipes LCG */
+            k = (int32_t)lcg;
+        }
+        for (unsigned c = 0; c <= 65535U; c++) {
+            i128 exact = ref_sat32(ref_div_round(ref_sensor_num(c) * k, ref_sensor_den));
+            assert_int_equal(adc_cal_counts_to_eu((uint16_t)c, k), (int32_t)exact);
         }
     }
     /* Saturation, not wrap: -10 V * INT32_MAX/V and -10 V * INT32_MIN/V. */
