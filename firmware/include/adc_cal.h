@@ -17,12 +17,37 @@
  * 65 536 000. tests/firmware/test_adc_cal.c checks all 65536 counts against the exact
  * rational for the three sensitivities and the extreme ones.
  * Cost: constant, one 32x32 -> 64-bit multiply and one rounding shift, no division.
+ * adc_cal_counts_to_eu and adc_cal_is_rail, called per channel on every 1 kHz sample,
+ * are static inline here (a call would cost as much as the conversion).
  */
 #ifndef ADC_CAL_H
 #define ADC_CAL_H
 
 #include <stdbool.h>
 #include <stdint.h>
+#include "cs_sensor_cal.h"
+#include "fx.h"
+
+/* V_s * 2^16 in volts = (counts * full_scale_mv * divider - offset_mv * divider * 2^16)
+ * / 1000, an integer when both products are whole volts (20 V and 10 V with
+ * cs_sensor_cal.h): the 1000 cancels, and every conversion is one multiply and one
+ * rounding shift by 16 of the same numerator over the same denominator. */
+#if (((CS_CAL_ADC_FULL_SCALE_MV * CS_CAL_BOX_DIVIDER) % 1000) != 0) || \
+    (((CS_CAL_BOX_OFFSET_MV * CS_CAL_BOX_DIVIDER) % 1000) != 0)
+#error "cs_sensor_cal.h: ADC full scale * divider and offset * divider must be whole volts"
+#endif
+#define ADC_CAL_SPAN_V     ((CS_CAL_ADC_FULL_SCALE_MV * CS_CAL_BOX_DIVIDER) / 1000)
+#define ADC_CAL_OFFSET_V   ((CS_CAL_BOX_OFFSET_MV * CS_CAL_BOX_DIVIDER) / 1000)
+
+/* Sensor voltage V_s in volts times 2^16, exact: counts * 20 - 10 * 2^16 with
+ * cs_sensor_cal.h; |result| <= 655360 < 2^20. */
+static inline int32_t adc_cal_sensor_v_x65536(uint16_t counts)
+{
+    const int32_t span_v = ADC_CAL_SPAN_V;
+    const int32_t offset_v = ADC_CAL_OFFSET_V;
+    const uint32_t counts_span = (uint32_t)1U << (uint32_t)CS_CAL_ADC_COUNTS_LOG2;
+    return ((int32_t)counts * span_v) - (offset_v * (int32_t)counts_span);
+}
 
 /* Sensor voltage V_s, microvolts: counts * 20e6 / 65536 - 10e6, rounded half away from
  * zero. Range: -10000000 (counts 0) .. +9999695 (counts 65535); 0 at counts 32768. */
@@ -31,7 +56,12 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 /* V_s (volts, exact) * eu_per_v, rounded half away from zero, saturated to int32.
  * eu_per_v: any int32, the sensitivity of the channel in output units per volt.
  * Exact for every input: |V_s * 2^16 in V| <= 655360 < 2^20, so the product fits 64 bits. */
-int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v);
+static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
+{
+    /* eu = (V * 2^16) * eu_per_v / 2^16; |product| < 2^20 * 2^31 = 2^51. */
+    const int64_t eu_x65536 = (int64_t)adc_cal_sensor_v_x65536(counts) * (int64_t)eu_per_v;
+    return fx_sat_s32(fx_rshift_round_s64(eu_x65536, (uint32_t)CS_CAL_ADC_COUNTS_LOG2));
+}
 
 /* Relative displacement (LVDT), um: V_s * CS_CAL_DISP_UM_PER_V. Range -50000..+49998. */
 int32_t adc_cal_counts_to_um(uint16_t counts);
@@ -44,6 +74,11 @@ int32_t adc_cal_counts_to_umps2(uint16_t counts);
 
 /* Rail fault: true when counts <= CS_CAL_RAIL_LOW_COUNTS or counts >= CS_CAL_RAIL_HIGH_COUNTS
  * (within 0.5 % of either rail: sensor clipped, open or shorted). */
-bool adc_cal_is_rail(uint16_t counts);
+static inline bool adc_cal_is_rail(uint16_t counts)
+{
+    /* Compared as signed int32: the calibration limits are signed constants. */
+    const int32_t c = (int32_t)counts;
+    return (c <= CS_CAL_RAIL_LOW_COUNTS) || (c >= CS_CAL_RAIL_HIGH_COUNTS);
+}
 
 #endif /* ADC_CAL_H */

@@ -7,61 +7,93 @@
  * Transfer function: H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2).
  * Structure: Direct Form I with the feedback split into an exact integer part and a
  * small fractional part (a1 = -2 + d1, a2 = 1 + d2), so that the low-frequency poles
- * (|d1|, |d2| ~ 0.13 at 15 Hz, ~0.35 and 0.30 at 40 Hz) keep 30 significant coefficient
- * bits:
+ * (|d1|, |d2| ~ 0.13 at 15 Hz, ~0.35 and 0.30 at 40 Hz) keep 29-31 significant
+ * coefficient bits:
  *     y[n] = 2 y[n-1] - y[n-2]
  *            + (b0 x[n] + b1 x[n-1] + b2 x[n-2] - d1 y[n-1] - d2 y[n-2])
  *
- * Formats:
- *   x     input, any integer unit (the channel's engineering unit), int32; saturated to
- *         [-BIQUAD_IN_MAX, +BIQUAD_IN_MAX] before use.
- *   y     output, same unit, int32 in [-2^24, +2^24].
- *   b0, b1, b2, d1, d2   int32, Q(coef_frac_bits) (value * 2^coef_frac_bits).
- *   state previous inputs as int32 units; previous outputs as int64 with
- *         BIQUAD_STATE_FRAC_BITS fraction bits, saturated to +-BIQUAD_STATE_MAX.
- * Arithmetic: the five products are exact (each < 2^63); their sum is accumulated with
- * saturating 64-bit adds in Q(coef_frac_bits + BIQUAD_STATE_FRAC_BITS); one rounding per
- * sample (half away from zero) to the state format, one more to the integer output.
- * Saturate, never wrap, for any coefficients, any input and any stored state.
+ * Formats (all state int32, every product 32 x 32 -> 64 bit, one accumulator):
+ *   x       input, any integer unit (the channel's engineering unit), int32; saturated to
+ *           [BIQUAD_IN_MIN, BIQUAD_IN_MAX] = [-2^24, 2^24 - 1].
+ *   y       output, same unit, int32 in [-2^24, +2^24].
+ *   b0, b1, b2, d1, d2   int32, Q32 (BIQUAD_COEF_FRAC_BITS): any int32 is accepted.
+ *   state   the last two inputs and outputs, Q4 (BIQUAD_STATE_FRAC_BITS) in the int29
+ *           range [BIQUAD_STATE_MIN, BIQUAD_STATE_MAX] = [-2^24, 2^24 - 2^-4] units;
+ *           the fractions dropped by the last two requantisations, uint32 in units of
+ *           2^-36 (each in [0, 1) state LSB).
+ *           A stored word is read modulo 2^29 into the int29 range: every word this
+ *           module writes is in range and reads back unchanged; a corrupted one is
+ *           brought into the format, so no stored value can overflow the arithmetic.
+ * Arithmetic, one sample:
+ *     acc = b0 x0 + b1 x1 + b2 x2 - d1 y1 - d2 y2 + 2 e1 - e2     int64, Q36, exact:
+ *                                          |acc| <= 5 * 2^31 * 2^28 + 2^33 < 2^62
+ *     y0  = 2 y1 - y2 + floor(acc / 2^32)  int32, exact (|.| < 3 * 2^28 + 5 * 2^27 + 2),
+ *                                          then saturated to the int29 state range
+ *     e0  = acc - 2^32 floor(acc / 2^32)   the fraction the floor drops, fed back on the
+ *                                          next two samples (second-order error
+ *                                          feedback: the requantisation error is shaped
+ *                                          by (1 - z^-1)^2 / A(z), two zeros at DC, so
+ *                                          it has no DC part and no bias)
+ *     y   = y0 / 2^4, rounded half away from zero (the only rounding at the output).
+ * floor(acc / 2^32) and e0 are the high and low words of acc: no shift, no rounding
+ * step inside the loop. Saturate, never wrap, for any coefficients and any input.
  *
- * Error (15 Hz and 40 Hz designs, |x| <= 10^7; tests/firmware/test_biquad.c for both):
- * output within 1 LSB of a filter computed with real (unquantised) design coefficients
- * on the same input: 0.5 LSB output rounding, <= 0.26 LSB state rounding (2^-9 times the
- * absolute sum of the impulse response of 1/A(z): 131 at 15 Hz, 20 at 40 Hz), ~0.1 LSB
- * coefficient quantisation. DC gain exactly 1 (see biquad_coeffs.h).
- * Cost: 5 multiplies 32x64 bit (64-bit result), no division, O(1).
+ * Error bound against a filter computed in real arithmetic with the unquantised design
+ * coefficients on the same input (no saturation active; tests/firmware/test_biquad.c
+ * computes the same sums from the coefficients and checks the bound, sample by sample):
+ *     |e| <= 0.5                           output rounding
+ *          + 2^-4 * sum |h_E|              state requantisation; h_E is the impulse
+ *                                          response of (1 - z^-1)^2 / A(z)
+ *          + max|x| * sum |h_Q - h|        coefficient quantisation; h_Q, h the impulse
+ *                                          responses of H with Q32 and exact coefficients
+ *   15 Hz: 0.5 + 2.46 / 16 + 6.8e-9 * max|x|  <= 0.77 LSB for |x| <= 2^24
+ *   40 Hz: 0.5 + 2.52 / 16 + 7.0e-10 * max|x| <= 0.67 LSB for |x| <= 2^24
+ * i.e. within 1 LSB. DC gain exactly 1 (see biquad_coeffs.h): a constant input gives
+ * exactly that constant once the transient has decayed, and a zero input brings the
+ * output back to exactly 0 (the requantisation error stays below 0.16 LSB).
+ * Cost: 5 multiply-accumulates 32 x 32 -> 64 bit and one for the error feedback, no
+ * division, no 64-bit shift, O(1); about 45 Cortex-M4 instructions.
  */
 #ifndef BIQUAD_H
 #define BIQUAD_H
 
 #include <stdint.h>
 
-/* Fraction bits of the stored outputs y[n-1], y[n-2]. */
-#define BIQUAD_STATE_FRAC_BITS  8U
+/* Coefficient format: b0, b1, b2, d1, d2 all Q32. */
+#define BIQUAD_COEF_FRAC_BITS   32U
 
-/* Input saturation, units: 2^24 - 1. */
-#define BIQUAD_IN_MAX           16777215
+/* State format: inputs and outputs Q4 in the int29 range. */
+#define BIQUAD_STATE_FRAC_BITS  4U
+#define BIQUAD_STATE_BITS       29U
+#define BIQUAD_STATE_MIN        (-268435456)   /* -2^28     */
+#define BIQUAD_STATE_MAX        268435455      /* 2^28 - 1  */
 
-/* Saturation of the stored outputs, Q8: 2^32 - 1 (just under 2^24 units). */
-#define BIQUAD_STATE_MAX        4294967295LL
+/* Input saturation, units: the int25 range. */
+#define BIQUAD_IN_MIN           (-16777216)    /* -2^24     */
+#define BIQUAD_IN_MAX           16777215       /* 2^24 - 1  */
 
-/* Coefficients, Q(coef_frac_bits). d1 = a1 + 2, d2 = a2 - 1 (see above). */
+/* Coefficients, Q32: d1 = a1 + 2, d2 = a2 - 1 (see above). */
 typedef struct {
     int32_t b0;
     int32_t b1;
     int32_t b2;
     int32_t d1;
     int32_t d2;
-    uint32_t coef_frac_bits;   /* 0..62 (larger acts as 62) */
 } biquad_coeffs_t;
 
-/* Instance: coefficients and state. */
+/* Instance: the coefficients as the accumulation uses them, and the state. */
 typedef struct {
-    biquad_coeffs_t c;
-    int32_t x1;       /* x[n-1], units                  */
-    int32_t x2;       /* x[n-2], units                  */
-    int64_t y1_q8;    /* y[n-1], Q8 (BIQUAD_STATE_FRAC_BITS) */
-    int64_t y2_q8;    /* y[n-2], Q8                     */
+    int32_t b0;           /* Q32                                             */
+    int32_t b1;
+    int32_t b2;
+    int32_t neg_d1;       /* -d1, Q32 (-INT32_MIN saturates to INT32_MAX)    */
+    int32_t neg_d2;       /* -d2, Q32                                        */
+    int32_t x1_q4;        /* x[n-1], Q4                                      */
+    int32_t x2_q4;        /* x[n-2], Q4                                      */
+    int32_t y1_q4;        /* y[n-1], Q4, [BIQUAD_STATE_MIN, BIQUAD_STATE_MAX] */
+    int32_t y2_q4;        /* y[n-2], Q4                                      */
+    uint32_t e1;          /* fraction dropped from y[n-1], 2^-36 units       */
+    uint32_t e2;          /* fraction dropped from y[n-2], 2^-36 units       */
 } biquad_t;
 
 /* The generated 1 kHz Butterworth low-passes (biquad_coeffs.h), for biquad_init:
@@ -70,7 +102,7 @@ typedef struct {
 void biquad_coeffs_lp15(biquad_coeffs_t *c);
 void biquad_coeffs_lp40(biquad_coeffs_t *c);
 
-/* Copy the coefficients and clear the state. NULL f or c: nothing. */
+/* Load the coefficients (any int32 values) and clear the state. NULL f or c: nothing. */
 void biquad_init(biquad_t *f, const biquad_coeffs_t *c);
 
 /* Clear the state (inputs and outputs of the past are 0); coefficients kept. NULL: nothing. */

@@ -5,31 +5,32 @@
  * Sensor-chain anti-alias low-passes (DESIGN.md §3): 2nd-order Butterworth,
  * fs = 1000 Hz, Q = 1/sqrt(2), bilinear transform prewarped at fc.
  * H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2). Stored for biquad.c as
- * d1 = a1 + 2, d2 = a2 - 1 and b0, b1, b2, all Q(COEF_FRAC_BITS) (value * 2^frac, the
- * most fraction bits that fit an int32), each rounded half away from zero, except
- * b1 = d1 + d2 - b0 - b2 so that the DC gain is exactly 1.
+ * b0, b1, b2 and d1 = a1 + 2, d2 = a2 - 1, all Q32 (value * 2^32, the format of
+ * biquad.h), each rounded half away from zero, except b1 = d1 + d2 - b0 - b2 so that
+ * the DC gain is exactly 1.
  */
 #ifndef BIQUAD_COEFFS_H
 #define BIQUAD_COEFFS_H
+
+/* The format these values are written in (biquad.c checks it against biquad.h). */
+#define BIQUAD_COEFFS_FRAC_BITS    32U
 
 /* 15 Hz, for the relative displacement channels. Design values (12 significant digits):
  *   b0 = b2 = 0.00208056713549, b1 = 0.00416113427098
  *   a1 = -1.86689227971, a2 = 0.875214548254 */
 #define BIQUAD_LP15_FC_HZ           15U   /* MISRA Ref 2.5.1 [design constant] */
 #define BIQUAD_LP15_FS_HZ           1000U
-#define BIQUAD_LP15_COEF_FRAC_BITS  33U
-#define BIQUAD_LP15_B0_Q33          17871936
-#define BIQUAD_LP15_B1_Q33          35743870
-#define BIQUAD_LP15_B2_Q33          17871936
-#define BIQUAD_LP15_D1_Q33          1143386611
-#define BIQUAD_LP15_D2_Q33          (-1071898869)
+#define BIQUAD_LP15_B0_Q32          8935968
+#define BIQUAD_LP15_B1_Q32          17871935
+#define BIQUAD_LP15_B2_Q32          8935968
+#define BIQUAD_LP15_D1_Q32          571693305
+#define BIQUAD_LP15_D2_Q32          (-535949434)
 
 /* 40 Hz, for the relative velocity and acceleration channels. Design values (12 significant digits):
  *   b0 = b2 = 0.0133592000279, b1 = 0.0267184000557
  *   a1 = -1.64745998108, a2 = 0.700896781188 */
 #define BIQUAD_LP40_FC_HZ           40U   /* MISRA Ref 2.5.1 [design constant] */
 #define BIQUAD_LP40_FS_HZ           1000U
-#define BIQUAD_LP40_COEF_FRAC_BITS  32U
 #define BIQUAD_LP40_B0_Q32          57377327
 #define BIQUAD_LP40_B1_Q32          114754655
 #define BIQUAD_LP40_B2_Q32          57377327

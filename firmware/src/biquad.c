@@ -4,15 +4,24 @@
 #include "biquad_coeffs.h"
 #include "fx.h"
 
+#if BIQUAD_COEFFS_FRAC_BITS != BIQUAD_COEF_FRAC_BITS
+#error "biquad_coeffs.h is generated for another coefficient format than biquad.h's"
+#endif
+/* The accumulator is Q(32 + 4): its high word is the state format. */
+#if (BIQUAD_COEF_FRAC_BITS != 32U) || \
+    (BIQUAD_STATE_MAX != ((1 << (BIQUAD_STATE_BITS - 1U)) - 1)) || \
+    (BIQUAD_IN_MAX != (BIQUAD_STATE_MAX >> BIQUAD_STATE_FRAC_BITS))
+#error "biquad.h: the formats do not line up"
+#endif
+
 void biquad_coeffs_lp15(biquad_coeffs_t *c)
 {
     if (c != NULL) {
-        c->b0 = (int32_t)BIQUAD_LP15_B0_Q33;
-        c->b1 = (int32_t)BIQUAD_LP15_B1_Q33;
-        c->b2 = (int32_t)BIQUAD_LP15_B2_Q33;
-        c->d1 = (int32_t)BIQUAD_LP15_D1_Q33;
-        c->d2 = (int32_t)BIQUAD_LP15_D2_Q33;
-        c->coef_frac_bits = BIQUAD_LP15_COEF_FRAC_BITS;
+        c->b0 = (int32_t)BIQUAD_LP15_B0_Q32;
+        c->b1 = (int32_t)BIQUAD_LP15_B1_Q32;
+        c->b2 = (int32_t)BIQUAD_LP15_B2_Q32;
+        c->d1 = (int32_t)BIQUAD_LP15_D1_Q32;
+        c->d2 = (int32_t)BIQUAD_LP15_D2_Q32;
     }
 }
 
@@ -24,17 +33,18 @@ void biquad_coeffs_lp40(biquad_coeffs_t *c)
         c->b2 = (int32_t)BIQUAD_LP40_B2_Q32;
         c->d1 = (int32_t)BIQUAD_LP40_D1_Q32;
         c->d2 = (int32_t)BIQUAD_LP40_D2_Q32;
-        c->coef_frac_bits = BIQUAD_LP40_COEF_FRAC_BITS;
     }
 }
 
 /* State to rest (shared by init and reset). */
 static void biquad_clear(biquad_t *f)
 {
-    f->x1 = 0;
-    f->x2 = 0;
-    f->y1_q8 = 0;
-    f->y2_q8 = 0;
+    f->x1_q4 = 0;
+    f->x2_q4 = 0;
+    f->y1_q4 = 0;
+    f->y2_q4 = 0;
+    f->e1 = 0U;
+    f->e2 = 0U;
 }
 
 void biquad_reset(biquad_t *f)
@@ -47,43 +57,62 @@ void biquad_reset(biquad_t *f)
 void biquad_init(biquad_t *f, const biquad_coeffs_t *c)
 {
     if ((f != NULL) && (c != NULL)) {
-        f->c = *c;
+        f->b0 = c->b0;
+        f->b1 = c->b1;
+        f->b2 = c->b2;
+        /* Negated here so that the sample is one multiply-accumulate chain. */
+        f->neg_d1 = fx_sub_s32(0, c->d1);
+        f->neg_d2 = fx_sub_s32(0, c->d2);
         biquad_clear(f);
     }
+}
+
+/* A stored state word read in the int29 state range: its low 29 bits as a two's
+ * complement value (identity for every value biquad_process stores). One SBFX. */
+static int32_t biquad_state_word(int32_t v)
+{
+    const uint32_t sign = (uint32_t)1U << (BIQUAD_STATE_BITS - 1U);
+    const uint32_t mask = (sign << 1U) - 1U;
+    const uint32_t offset = ((uint32_t)v & mask) ^ sign;   /* v + 2^28 mod 2^29 */
+    return (int32_t)offset - (int32_t)sign;
 }
 
 int32_t biquad_process(biquad_t *f, int32_t x)
 {
     int32_t y = 0;
     if (f != NULL) {
-        /* Saturate everything that enters a product, so each product is < 2^63:
-         * |x * 2^8| < 2^32 and |y_q8| < 2^32, coefficients are int32. */
-        const int32_t x0 = fx_clamp_s32(x, -BIQUAD_IN_MAX, BIQUAD_IN_MAX);
-        const int32_t x1 = fx_clamp_s32(f->x1, -BIQUAD_IN_MAX, BIQUAD_IN_MAX);
-        const int32_t x2 = fx_clamp_s32(f->x2, -BIQUAD_IN_MAX, BIQUAD_IN_MAX);
-        const int64_t y1 = fx_clamp_s64(f->y1_q8, -BIQUAD_STATE_MAX, BIQUAD_STATE_MAX);
-        const int64_t y2 = fx_clamp_s64(f->y2_q8, -BIQUAD_STATE_MAX, BIQUAD_STATE_MAX);
-        const uint32_t one_u = (uint32_t)1U << BIQUAD_STATE_FRAC_BITS;
-        const int64_t one = (int64_t)one_u;   /* 1.0 in the state format */
-        int64_t acc;
-        int64_t y0;
+        const uint32_t in_one_u = (uint32_t)1U << BIQUAD_STATE_FRAC_BITS;
+        const int32_t in_one = (int32_t)in_one_u;   /* 1 unit in the state format */
+        /* Every operand of a product is in the int29 range, every coefficient an int32,
+         * each error term < 2^32: |acc| < 2^62 (biquad.h). */
+        const int32_t x0 = fx_clamp_s32(x, BIQUAD_IN_MIN, BIQUAD_IN_MAX) * in_one;
+        const int32_t x1 = biquad_state_word(f->x1_q4);
+        const int32_t x2 = biquad_state_word(f->x2_q4);
+        const int32_t y1 = biquad_state_word(f->y1_q4);
+        const int32_t y2 = biquad_state_word(f->y2_q4);
+        const int64_t acc = ((int64_t)f->b0 * (int64_t)x0)
+                            + ((int64_t)f->b1 * (int64_t)x1)
+                            + ((int64_t)f->b2 * (int64_t)x2)
+                            + ((int64_t)f->neg_d1 * (int64_t)y1)
+                            + ((int64_t)f->neg_d2 * (int64_t)y2)
+                            + (2 * (int64_t)f->e1) - (int64_t)f->e2;
+        /* floor(acc / 2^32) is the high word of acc's two's complement bits read as a
+         * signed value (C99 6.3.1.3 defines the conversion to uint64); |.| < 5 * 2^27 + 2. */
+        const uint64_t acc_bits = (uint64_t)acc;
+        const uint32_t hi = (uint32_t)(acc_bits >> 32U);
+        const uint32_t not_hi = ~hi;
+        const int32_t step = (hi >= 0x80000000U) ? (-(int32_t)not_hi - 1) : (int32_t)hi;
+        /* |2 y1 - y2| <= 3 * 2^28: the sum is exact in int32. */
+        const int32_t y0 = fx_clamp_s32(((2 * y1) - y2) + step, BIQUAD_STATE_MIN,
+                                        BIQUAD_STATE_MAX);
 
-        /* Accumulator: Q(coef_frac_bits + 8). */
-        acc = (int64_t)f->c.b0 * ((int64_t)x0 * one);
-        acc = fx_add_s64(acc, (int64_t)f->c.b1 * ((int64_t)x1 * one));
-        acc = fx_add_s64(acc, (int64_t)f->c.b2 * ((int64_t)x2 * one));
-        acc = fx_add_s64(acc, -((int64_t)f->c.d1 * y1));
-        acc = fx_add_s64(acc, -((int64_t)f->c.d2 * y2));
-
-        /* y[n] = 2 y[n-1] - y[n-2] + acc / 2^coef_frac_bits; |2 y1 - y2| < 3 * 2^32. */
-        y0 = fx_add_s64((2 * y1) - y2, fx_rshift_round_s64(acc, f->c.coef_frac_bits));
-        y0 = fx_clamp_s64(y0, -BIQUAD_STATE_MAX, BIQUAD_STATE_MAX);
-
-        f->x2 = x1;
-        f->x1 = x0;
-        f->y2_q8 = y1;
-        f->y1_q8 = y0;
-        y = fx_sat_s32(fx_rshift_round_s64(y0, BIQUAD_STATE_FRAC_BITS));
+        f->e2 = f->e1;
+        f->e1 = (uint32_t)acc_bits;
+        f->x2_q4 = x1;
+        f->x1_q4 = x0;
+        f->y2_q4 = y1;
+        f->y1_q4 = y0;
+        y = fx_rshift_round_s32(y0, BIQUAD_STATE_FRAC_BITS);
     }
     return y;
 }

@@ -3,9 +3,12 @@
  *   - the analytic Butterworth magnitude |H(f)| = 1 / sqrt(1 + (tan(pi f/fs) / tan(pi fc/fs))^4),
  *   - a double-precision Direct Form I biquad with the exact (unquantised) design
  *     coefficients computed here from fc and fs (bilinear transform, prewarped),
- * fed with the same integer input. Error bound: 1 LSB of the output unit, sample by
- * sample (0.5 output rounding + <= 0.26 state rounding + ~0.1 coefficient quantisation,
- * see biquad.h), i.e. tighter than the 2 LSB of DESIGN.md §2. */
+ * fed with the same integer input. Error bound, sample by sample, derived here from the
+ * formats of biquad.h: 0.5 LSB output rounding + 2^-4 * sum |h_E| (state requantisation
+ * with second-order error feedback, h_E the impulse response of (1 - z^-1)^2 / A(z)) +
+ * max|x| * sum |h_Q - h| (the Q32 coefficients against the exact ones), computed in
+ * double from the design; about 0.77 LSB (15 Hz) and 0.67 LSB (40 Hz) at full scale,
+ * i.e. within 1 LSB, tighter than the 2 LSB of DESIGN.md §2. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -15,7 +18,6 @@
 #include <stdlib.h>
 #include "biquad.h"
 #include "biquad_coeffs.h"
-#include "fx.h"
 
 /* C99 has no M_PI. */
 #define PI 3.14159265358979323846
@@ -23,16 +25,18 @@
 /* The coefficient set under test: the group's state. */
 typedef struct {
     double fc_hz;
-    uint32_t coef_frac_bits;
+    double stated_bound_lsb;   /* biquad.h's figure for |x| <= 2^24 */
     void (*load)(biquad_coeffs_t *c);
 } filter_t;
-static const filter_t lp15 = { (double)BIQUAD_LP15_FC_HZ, BIQUAD_LP15_COEF_FRAC_BITS, biquad_coeffs_lp15 };
-static const filter_t lp40 = { (double)BIQUAD_LP40_FC_HZ, BIQUAD_LP40_COEF_FRAC_BITS, biquad_coeffs_lp40 };
+static const filter_t lp15 = { (double)BIQUAD_LP15_FC_HZ, 0.77, biquad_coeffs_lp15 };
+static const filter_t lp40 = { (double)BIQUAD_LP40_FC_HZ, 0.67, biquad_coeffs_lp40 };
 static const filter_t *g_filter = &lp15;
 
 #define FC (g_filter->fc_hz)
 #define FS ((double)BIQUAD_LP15_FS_HZ)
-#define TOL_LSB 1.0
+/* Format of biquad.h: coefficients Q32, state Q4. */
+#define COEF_SCALE 4294967296.0
+#define STATE_LSB  (1.0 / 16.0)
 /* Largest engineering value the sensor chain feeds: 10 V * 980665 (um/s^2)/V. */
 #define CHAIN_MAX 9806650
 
@@ -54,10 +58,15 @@ static ref_coef_t ref_design(void)
     return c;
 }
 
+static void ref_init_with(ref_bq_t *r, ref_coef_t c)
+{
+    r->c = c;
+    r->x1 = r->x2 = r->y1 = r->y2 = 0.0;
+}
+
 static void ref_init(ref_bq_t *r)
 {
-    r->c = ref_design();
-    r->x1 = r->x2 = r->y1 = r->y2 = 0.0;
+    ref_init_with(r, ref_design());
 }
 
 static double ref_process(ref_bq_t *r, double x)
@@ -102,27 +111,91 @@ static double round_half_away(double x)
     return (x < 0.0) ? -floor(-x + 0.5) : floor(x + 0.5);
 }
 
+/* The design quantised by the rule of biquad_coeffs.h, computed here: each value rounded
+ * to Q32, b1 from the DC-gain identity. As a double-precision coefficient set. */
+static ref_coef_t ref_quantised(void)
+{
+    ref_coef_t c = ref_design();
+    double b0 = round_half_away(c.b0 * COEF_SCALE);
+    double d1 = round_half_away((c.a1 + 2.0) * COEF_SCALE);
+    double d2 = round_half_away((c.a2 - 1.0) * COEF_SCALE);
+    ref_coef_t q;
+    q.b0 = b0 / COEF_SCALE;
+    q.b1 = (d1 + d2 - 2.0 * b0) / COEF_SCALE;
+    q.b2 = q.b0;
+    q.a1 = d1 / COEF_SCALE - 2.0;
+    q.a2 = d2 / COEF_SCALE + 1.0;
+    return q;
+}
+
 static void test_coeffs_are_the_design(void **state)
 {
     (void)state;
     ref_coef_t c = ref_design();
-    double s = ldexp(1.0, (int)g_filter->coef_frac_bits);
     biquad_coeffs_t q;
     g_filter->load(&q);
-    assert_int_equal(q.coef_frac_bits, g_filter->coef_frac_bits);
-    /* The most fraction bits that fit: one more would overflow an int32. */
-    assert_true(fabs(c.a1 + 2.0) * s * 2.0 >= 2147483648.0 || fabs(c.a2 - 1.0) * s * 2.0 >= 2147483648.0);
-    /* Each coefficient is the design value rounded to the format ... */
-    assert_int_equal(q.b0, (int32_t)round_half_away(c.b0 * s));
-    assert_int_equal(q.b2, (int32_t)round_half_away(c.b2 * s));
-    assert_int_equal(q.d1, (int32_t)round_half_away((c.a1 + 2.0) * s));
-    assert_int_equal(q.d2, (int32_t)round_half_away((c.a2 - 1.0) * s));
+    /* Each coefficient is the design value rounded to Q32 ... */
+    assert_int_equal(q.b0, (int32_t)round_half_away(c.b0 * COEF_SCALE));
+    assert_int_equal(q.b2, (int32_t)round_half_away(c.b2 * COEF_SCALE));
+    assert_int_equal(q.d1, (int32_t)round_half_away((c.a1 + 2.0) * COEF_SCALE));
+    assert_int_equal(q.d2, (int32_t)round_half_away((c.a2 - 1.0) * COEF_SCALE));
     /* ... except b1, adjusted (by at most 2 LSB) so that the DC gain is exactly 1:
      * sum(b) = 1 + a1 + a2 = d1 + d2. */
-    assert_true(fabs((double)q.b1 - c.b1 * s) <= 2.0);
+    assert_true(fabs((double)q.b1 - c.b1 * COEF_SCALE) <= 2.0);
     assert_int_equal((int64_t)q.b0 + q.b1 + q.b2, (int64_t)q.d1 + q.d2);
     /* The design itself: Butterworth poles, Q = 1/sqrt(2), unity DC gain. */
     assert_true(fabs((c.b0 + c.b1 + c.b2) / (1.0 + c.a1 + c.a2) - 1.0) < 1e-12);
+}
+
+/* ---- the error bound, from the format ---------------------------------------------- */
+#define IMPULSE_LEN 6000   /* the slowest poles (r = 0.935 at 15 Hz) decay by e^-400 */
+
+/* sum |h_E| and sum |h_Q - h| (see the file comment), by running the impulse through the
+ * double-precision filters. */
+static void ref_error_sums(double *sum_noise, double *sum_coef)
+{
+    ref_coef_t q = ref_quantised();
+    ref_coef_t noise = q;
+    ref_bq_t e;
+    ref_bq_t hq;
+    ref_bq_t h;
+    double sn = 0.0;
+    double sc = 0.0;
+    noise.b0 = 1.0;
+    noise.b1 = -2.0;
+    noise.b2 = 1.0;
+    ref_init_with(&e, noise);
+    ref_init_with(&hq, q);
+    ref_init(&h);
+    for (int n = 0; n < IMPULSE_LEN; n++) {
+        double u = (n == 0) ? 1.0 : 0.0;
+        sn += fabs(ref_process(&e, u));
+        sc += fabs(ref_process(&hq, u) - ref_process(&h, u));
+    }
+    *sum_noise = sn;
+    *sum_coef = sc;
+}
+
+/* The bound for inputs up to max_abs_x; the 1e-9 covers the reference's own rounding. */
+static double error_bound(double max_abs_x)
+{
+    double sn;
+    double sc;
+    ref_error_sums(&sn, &sc);
+    return 0.5 + STATE_LSB * sn + max_abs_x * sc + 1e-9;
+}
+
+static void test_error_bound_is_the_stated_one(void **state)
+{
+    (void)state;
+    double sn;
+    double sc;
+    double full = error_bound(16777216.0);
+    ref_error_sums(&sn, &sc);
+    print_message("  sum |h_E| = %.3f, sum |h_Q - h| = %.3g: bound %.3f LSB at |x| <= 2^24\n",
+                  sn, sc, full);
+    assert_true(full <= g_filter->stated_bound_lsb);
+    assert_true(full < 1.0);
 }
 
 /* ---- frequency response against the analytic magnitude ------------------------------ */
@@ -200,19 +273,26 @@ static int32_t gen_chirp(int n)
 static int32_t gen_random(int n) { (void)n; return lcg_range(-CHAIN_MAX, CHAIN_MAX); }
 static int32_t gen_small(int n) { (void)n; return lcg_range(-3, 3); }
 static int32_t gen_full_range(int n) { (void)n; return lcg_range(-BIQUAD_IN_MAX / 2, BIQUAD_IN_MAX / 2); }
+/* Near the top of the state: the 4.3 % overshoot of a step from 0 to 0.952 * 2^24 peaks
+ * at 0.993 * 2^24, inside the state range, so no saturation. */
+static int32_t gen_big_step(int n) { return (n < 100) ? 0 : 15978300; }
 
-static double max_err(gen_fn g, int len)
+/* Largest |fixed - double| over the sequence, and the largest |x| in it. */
+static double max_err(gen_fn g, int len, double *max_abs_x)
 {
     biquad_t bq;
     ref_bq_t ref;
     double worst = 0.0;
+    double xmax = 0.0;
     fx_init(&bq);
     ref_init(&ref);
     for (int n = 0; n < len; n++) {
         int32_t x = g(n);
         double e = fabs((double)biquad_process(&bq, x) - ref_process(&ref, (double)x));
         worst = (e > worst) ? e : worst;
+        xmax = (fabs((double)x) > xmax) ? fabs((double)x) : xmax;
     }
+    *max_abs_x = xmax;
     return worst;
 }
 
@@ -230,15 +310,24 @@ static void test_vs_double_reference(void **state)
         { "uniform random FS", gen_random, 50000 },
         { "random +-3 LSB", gen_small, 20000 },
         { "random +-2^23", gen_full_range, 50000 },
+        { "step 0 to 0.952 * 2^24", gen_big_step, 3000 },
     };
     for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
-        double e = max_err(cases[i].g, cases[i].len);
-        print_message("  %-22s max |fixed - double| = %.3f LSB\n", cases[i].name, e);
-        assert_true(e <= TOL_LSB);
+        double xmax;
+        double e = max_err(cases[i].g, cases[i].len, &xmax);
+        double bound = error_bound(xmax);
+        print_message("  %-22s max |fixed - double| = %.3f LSB (bound %.3f)\n", cases[i].name,
+                      e, bound);
+        assert_true(e <= bound);
     }
 }
 
 /* ---- extremes: saturate, never wrap ------------------------------------------------ */
+static int32_t sat_in(int32_t x)
+{
+    return (x > BIQUAD_IN_MAX) ? BIQUAD_IN_MAX : ((x < BIQUAD_IN_MIN) ? BIQUAD_IN_MIN : x);
+}
+
 static void test_extreme_inputs(void **state)
 {
     (void)state;
@@ -253,23 +342,25 @@ static void test_extreme_inputs(void **state)
         assert_true((y >= 0) && (y <= (1 << 24)));
     }
     assert_int_equal(y, BIQUAD_IN_MAX);
-    /* Then INT32_MIN: the full 2^25 swing, mirrored. */
+    /* Then INT32_MIN: the full 2^25 swing, to BIQUAD_IN_MIN. */
     for (int n = 0; n < 3000; n++) {
         y = biquad_process(&bq, INT32_MIN);
         assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
     }
-    assert_int_equal(y, -BIQUAD_IN_MAX);
+    assert_int_equal(y, BIQUAD_IN_MIN);
     /* Alternating rails at the Nyquist rate: no saturation inside, so the output is the
-     * linear response to +-BIQUAD_IN_MAX (within the 1 LSB bound), decaying to 0
+     * linear response to the saturated inputs (within the bound), decaying to 0
      * (|H(fs/2)| = 0). */
     {
         ref_bq_t ref;
+        const double bound = error_bound(16777216.0);
         ref_init(&ref);
         biquad_reset(&bq);
         for (int n = 0; n < 3000; n++) {
-            double r = ref_process(&ref, (n % 2) ? (double)BIQUAD_IN_MAX : -(double)BIQUAD_IN_MAX);
-            y = biquad_process(&bq, (n % 2) ? INT32_MAX : INT32_MIN);
-            assert_true(fabs((double)y - r) <= TOL_LSB);
+            int32_t x = (n % 2) ? INT32_MAX : INT32_MIN;
+            double r = ref_process(&ref, (double)sat_in(x));
+            y = biquad_process(&bq, x);
+            assert_true(fabs((double)y - r) <= bound);
         }
         assert_true(abs(y) <= 1);
     }
@@ -280,14 +371,22 @@ static void test_extreme_inputs(void **state)
         fx_init(&b);
         for (int n = 0; n < 2000; n++) {
             int32_t x = lcg_range(INT32_MIN, INT32_MAX);
-            int32_t xs = (x > BIQUAD_IN_MAX) ? BIQUAD_IN_MAX : ((x < -BIQUAD_IN_MAX) ? -BIQUAD_IN_MAX : x);
-            assert_int_equal(biquad_process(&a, x), biquad_process(&b, xs));
+            assert_int_equal(biquad_process(&a, x), biquad_process(&b, sat_in(x)));
         }
     }
 }
 
-/* Any coefficients and any stored state: defined, bounded output (the sanitiser build
- * of this test traps any signed overflow). */
+/* Every word biquad_process stores is inside the state format. */
+static void assert_state_in_format(const biquad_t *bq)
+{
+    const int32_t w[4] = { bq->x1_q4, bq->x2_q4, bq->y1_q4, bq->y2_q4 };
+    for (int i = 0; i < 4; i++) {
+        assert_true((w[i] >= BIQUAD_STATE_MIN) && (w[i] <= BIQUAD_STATE_MAX));
+    }
+}
+
+/* Any coefficients and any stored state: defined, bounded output and state (the
+ * sanitiser build of this test traps any signed overflow). */
 static void test_arbitrary_coeffs_and_state(void **state)
 {
     (void)state;
@@ -298,18 +397,45 @@ static void test_arbitrary_coeffs_and_state(void **state)
         c.b1 = (k % 3 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
         c.b2 = (k % 5 == 0) ? INT32_MAX : lcg_range(INT32_MIN, INT32_MAX);
         c.d1 = (k % 7 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
-        c.d2 = lcg_range(INT32_MIN, INT32_MAX);
-        c.coef_frac_bits = (uint32_t)lcg_range(0, 80);
+        c.d2 = (k % 11 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
         biquad_init(&bq, &c);
-        bq.x1 = lcg_range(INT32_MIN, INT32_MAX);
-        bq.x2 = INT32_MIN;
-        bq.y1_q8 = (k % 2) ? INT64_MAX : INT64_MIN;
-        bq.y2_q8 = (int64_t)lcg_next();
+        bq.x1_q4 = lcg_range(INT32_MIN, INT32_MAX);
+        bq.x2_q4 = INT32_MIN;
+        bq.y1_q4 = (k % 2) ? INT32_MAX : INT32_MIN;
+        bq.y2_q4 = (int32_t)lcg_next();
+        bq.e1 = (uint32_t)lcg_next();
+        bq.e2 = UINT32_MAX;
         for (int n = 0; n < 8; n++) {
             int32_t y = biquad_process(&bq, lcg_range(INT32_MIN, INT32_MAX));
             assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
-            assert_true((bq.y1_q8 >= -BIQUAD_STATE_MAX) && (bq.y1_q8 <= BIQUAD_STATE_MAX));
+            assert_state_in_format(&bq);
         }
+    }
+}
+
+/* A stored word outside the state format is read as its low 29 bits (biquad.h): a
+ * filter whose words differ by multiples of 2^29 gives the same outputs. */
+static void test_state_words_read_in_format(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 2000; k++) {
+        biquad_t a;
+        biquad_t b;
+        const int32_t wrap = 1 << 29;
+        fx_init(&a);
+        for (int n = 0; n < 50; n++) {
+            (void)biquad_process(&a, lcg_range(-CHAIN_MAX, CHAIN_MAX));
+        }
+        b = a;
+        b.x1_q4 = (b.x1_q4 < 0) ? b.x1_q4 + wrap : b.x1_q4 - wrap;
+        b.x2_q4 = (b.x2_q4 < 0) ? b.x2_q4 + 3 * wrap : b.x2_q4 - 2 * wrap;
+        b.y1_q4 = (b.y1_q4 < 0) ? b.y1_q4 + 2 * wrap : b.y1_q4 - 3 * wrap;
+        b.y2_q4 = (b.y2_q4 < 0) ? b.y2_q4 + wrap : b.y2_q4 - wrap;
+        for (int n = 0; n < 20; n++) {
+            int32_t x = lcg_range(-CHAIN_MAX, CHAIN_MAX);
+            assert_int_equal(biquad_process(&a, x), biquad_process(&b, x));
+        }
+        assert_state_in_format(&b);
     }
 }
 
@@ -343,38 +469,23 @@ static void test_reset_and_null(void **state)
         (void)biquad_process(&a, lcg_range(-CHAIN_MAX, CHAIN_MAX));
     }
     biquad_reset(&a);
-    assert_int_equal(a.c.b0, b.c.b0);   /* reset keeps the coefficients */
+    assert_int_equal(a.b0, b.b0);   /* reset keeps the coefficients */
+    assert_int_equal(a.neg_d2, b.neg_d2);
     for (int n = 0; n < 500; n++) {
         int32_t x = lcg_range(-CHAIN_MAX, CHAIN_MAX);
         assert_int_equal(biquad_process(&a, x), biquad_process(&b, x));
     }
     assert_int_equal(biquad_process(NULL, 12345), 0);
     biquad_reset(NULL);
-    biquad_init(NULL, &a.c);
+    {
+        biquad_coeffs_t c;
+        g_filter->load(&c);
+        biquad_init(NULL, &c);
+    }
     biquad_init(&a, NULL);            /* NULL coefficients: instance untouched */
-    assert_int_equal(a.c.b0, b.c.b0);
+    assert_int_equal(a.b0, b.b0);
     biquad_coeffs_lp15(NULL);
     biquad_coeffs_lp40(NULL);
-}
-
-/* fx_add_s64 is the accumulator's saturating add (added to fx.h for this module). */
-static void test_fx_add_s64(void **state)
-{
-    (void)state;
-    assert_true(fx_add_s64(INT64_MAX, 1) == INT64_MAX);
-    assert_true(fx_add_s64(INT64_MAX, INT64_MAX) == INT64_MAX);
-    assert_true(fx_add_s64(INT64_MIN, -1) == INT64_MIN);
-    assert_true(fx_add_s64(INT64_MIN, INT64_MIN) == INT64_MIN);
-    assert_true(fx_add_s64(INT64_MAX, INT64_MIN) == -1);
-    assert_true(fx_add_s64(INT64_MAX - 5, 5) == INT64_MAX);
-    assert_true(fx_add_s64(INT64_MIN + 5, -5) == INT64_MIN);
-    assert_true(fx_add_s64(-3, 5) == 2);
-    for (int k = 0; k < 100000; k++) {
-        int64_t a = (int64_t)lcg_next(), b = (int64_t)lcg_next();
-        __int128 s = (__int128)a + b;
-        __int128 e = (s > INT64_MAX) ? INT64_MAX : ((s < INT64_MIN) ? INT64_MIN : s);
-        assert_true(fx_add_s64(a, b) == (int64_t)e);
-    }
 }
 
 static int use_lp15(void **state) { (void)state; g_filter = &lp15; return 0; }
@@ -384,14 +495,15 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_coeffs_are_the_design),
+        cmocka_unit_test(test_error_bound_is_the_stated_one),
         cmocka_unit_test(test_magnitude_vs_analytic),
         cmocka_unit_test(test_dc_gain_exactly_one),
         cmocka_unit_test(test_vs_double_reference),
         cmocka_unit_test(test_extreme_inputs),
         cmocka_unit_test(test_arbitrary_coeffs_and_state),
+        cmocka_unit_test(test_state_words_read_in_format),
         cmocka_unit_test(test_zero_input_returns_to_zero),
         cmocka_unit_test(test_reset_and_null),
-        cmocka_unit_test(test_fx_add_s64),
     };
     int failed = cmocka_run_group_tests_name("biquad 15 Hz", tests, use_lp15, NULL);
     failed += cmocka_run_group_tests_name("biquad 40 Hz", tests, use_lp40, NULL);

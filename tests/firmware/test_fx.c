@@ -74,6 +74,11 @@ static void test_add_sub_abs(void **state)
             assert_true((i128)fx_add_s64(edge_s64[i], edge_s64[j]) == ref_sat(sum, INT64_MIN, INT64_MAX));
         }
     }
+    for (int k = 0; k < 100000; k++) {
+        int64_t a = (int64_t)lcg_next();
+        int64_t b = (int64_t)lcg_next();
+        assert_true((i128)fx_add_s64(a, b) == ref_sat((i128)a + b, INT64_MIN, INT64_MAX));
+    }
     assert_true(fx_abs_u64(INT64_MIN) == (uint64_t)1 << 63);
     assert_true(fx_abs_u64(-5) == 5U);
 }

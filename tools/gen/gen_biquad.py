@@ -11,11 +11,11 @@ the cut-off prewarped (K = tan(pi fc / fs)), so |H| = 1/sqrt(2) exactly at fc:
     a1 = 2 (K^2 - 1) n,  a2 = (1 - K/Q + K^2) n
 
 The firmware (biquad.c) runs the feedback as y = 2 y1 - y2 - d1 y1 - d2 y2 + (b . x)
-with d1 = a1 + 2 and d2 = a2 - 1, all five coefficients as integers in Q(frac), frac the
-most fraction bits that keep every coefficient an int32. Quantisation: each value
-rounded half away from zero to the nearest 2^-frac, except b1 = (d1 + d2) - b0 - b2,
-which makes the sum of the numerator equal the sum of the denominator exactly, i.e. a
-DC gain of exactly 1 (b1 moves from 2 b0 by at most 2 LSB of the coefficient format).
+with d1 = a1 + 2 and d2 = a2 - 1, all five coefficients as int32 in one fixed format for
+every filter, Q32 (biquad.h; |d| < 0.5: the script fails when a design does not fit).
+Quantisation: each value rounded half away from zero to the nearest 2^-32, except
+b1 = (d1 + d2) - b0 - b2, which makes the sum of the numerator equal the sum of the
+denominator exactly, i.e. a DC gain of exactly 1 (b1 moves from 2 b0 by at most 2 LSB).
 
 Python 3 standard library only. Usage:
     gen_biquad.py [--out FILE]     (default: stdout)
@@ -52,9 +52,13 @@ def design(fc_hz, fs_hz):
     return b0, 2.0 * b0, b0, 2.0 * (k * k - 1.0) * n, (1.0 - k / q + k * k) * n
 
 
-def quantise(b0, a1, a2, frac):
-    """Integer coefficients (b0, b1, b2, d1, d2) in Q(frac), DC gain exactly 1."""
-    scale = float(1 << frac)
+# The coefficient format of biquad.h (BIQUAD_COEF_FRAC_BITS).
+COEF_FRAC_BITS = 32
+
+
+def quantise(b0, a1, a2):
+    """Integer coefficients (b0, b1, b2, d1, d2) in Q32, DC gain exactly 1."""
+    scale = float(1 << COEF_FRAC_BITS)
     qb0 = round_half_away(b0 * scale)
     qd1 = round_half_away((a1 + 2.0) * scale)
     qd2 = round_half_away((a2 - 1.0) * scale)
@@ -63,22 +67,13 @@ def quantise(b0, a1, a2, frac):
     return qb0, qb1, qb2, qd1, qd2
 
 
-def frac_bits(b0, a1, a2):
-    """The most fraction bits with every stored coefficient inside int32."""
-    biggest = max(abs(b0), abs(2.0 * b0), abs(a1 + 2.0), abs(a2 - 1.0))
-    frac = 0
-    while biggest * float(1 << (frac + 1)) < float(1 << 31) - 4.0 and frac < 40:
-        frac += 1
-    return frac
-
-
 def render_filter(prefix, fc_hz, channels):
     b0, b1, b2, a1, a2 = design(fc_hz, FS_HZ)
-    frac = frac_bits(b0, a1, a2)
-    q = quantise(b0, a1, a2, frac)
-    for v in q:
+    q = quantise(b0, a1, a2)
+    for name, v in zip(("b0", "b1", "b2", "d1", "d2"), q):
         if not (-(1 << 31) <= v < (1 << 31)):
-            raise ValueError("%s: coefficient %d does not fit int32" % (prefix, v))
+            raise ValueError("%s: %s = %d does not fit an int32 in Q%d (biquad.h)"
+                             % (prefix, name, v, COEF_FRAC_BITS))
     g = lambda v: "%.12g" % v  # noqa: E731
     lines = [
         "/* %d Hz, for the %s channels. Design values (12 significant digits):" % (fc_hz, channels),
@@ -87,11 +82,10 @@ def render_filter(prefix, fc_hz, channels):
         # The cut-off states the design; the firmware may not use every one (MISRA.md).
         "#define %s_FC_HZ           %dU   /* MISRA Ref 2.5.1 [design constant] */" % (prefix, fc_hz),
         "#define %s_FS_HZ           %dU" % (prefix, FS_HZ),
-        "#define %s_COEF_FRAC_BITS  %dU" % (prefix, frac),
     ]
     for name, v in zip(("B0", "B1", "B2", "D1", "D2"), q):
         lit = "(%d)" % v if v < 0 else "%d" % v
-        lines.append("#define %s_%s_Q%d          %s" % (prefix, name, frac, lit))
+        lines.append("#define %s_%s_Q%d          %s" % (prefix, name, COEF_FRAC_BITS, lit))
     return lines
 
 
@@ -104,12 +98,15 @@ def render():
         " * Sensor-chain anti-alias low-passes (DESIGN.md §3): 2nd-order Butterworth,",
         " * fs = %d Hz, Q = 1/sqrt(2), bilinear transform prewarped at fc." % FS_HZ,
         " * H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2). Stored for biquad.c as",
-        " * d1 = a1 + 2, d2 = a2 - 1 and b0, b1, b2, all Q(COEF_FRAC_BITS) (value * 2^frac, the",
-        " * most fraction bits that fit an int32), each rounded half away from zero, except",
-        " * b1 = d1 + d2 - b0 - b2 so that the DC gain is exactly 1.",
+        " * b0, b1, b2 and d1 = a1 + 2, d2 = a2 - 1, all Q%d (value * 2^%d, the format of" % (COEF_FRAC_BITS, COEF_FRAC_BITS),
+        " * biquad.h), each rounded half away from zero, except b1 = d1 + d2 - b0 - b2 so that",
+        " * the DC gain is exactly 1.",
         " */",
         "#ifndef BIQUAD_COEFFS_H",
         "#define BIQUAD_COEFFS_H",
+        "",
+        "/* The format these values are written in (biquad.c checks it against biquad.h). */",
+        "#define BIQUAD_COEFFS_FRAC_BITS    %dU" % COEF_FRAC_BITS,
     ]
     for prefix, fc_hz, channels in FILTERS:
         lines.append("")
