@@ -30,6 +30,8 @@ typedef struct {
     uint16_t stale_ms[HAL_ADC_CHANNELS];    /* consecutive samples without new data  */
     uint8_t rail_mask;                      /* rail faults since the last control    */
     uint8_t stale_mask;                     /* stale channels since the last control */
+    uint8_t overrange_sides;                /* bit per side: over range at the last
+                                               control step (for the event count)     */
     hal_diag_t diag;                        /* last published diagnostics            */
 } ecu_t;
 

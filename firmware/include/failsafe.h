@@ -15,7 +15,11 @@
 /* Diagnostic bits (ECU_STATUS wire values). */
 #define FAILSAFE_DIAG_RAIL_DISP   0x0001U  /* displacement channel at a rail         */
 #define FAILSAFE_DIAG_RAIL_VREL   0x0002U  /* relative velocity channel at a rail    */
-#define FAILSAFE_DIAG_RAIL_ACC    0x0004U  /* acceleration channel at a rail         */
+#define FAILSAFE_DIAG_RAIL_ACC    0x0004U  /* acceleration channel at a rail (fault)  */
+/* Not a fault: the accelerometer was over range (at a rail for at most
+ * SIGCOND_OVERRANGE_MAX_SAMPLES) in this control step. It rides in the same diagnostic
+ * word, but failsafe_step never receives it and the side stays on its controller. */
+#define FAILSAFE_DIAG_OVERRANGE_ACC 0x0008U
 #define FAILSAFE_DIAG_STALE_DISP  0x0010U  /* displacement channel without new data  */
 #define FAILSAFE_DIAG_STALE_VREL  0x0020U  /* relative velocity without new data     */
 #define FAILSAFE_DIAG_STALE_ACC   0x0040U  /* acceleration without new data          */

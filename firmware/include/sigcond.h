@@ -2,9 +2,16 @@
  * (DESIGN.md §3), run at 1 kHz, output at 200 Hz.
  *
  * Per channel, per 1 kHz sample:
- *   1. rail check (adc_cal_is_rail): a rail sample is replaced by the channel's last
- *      good value, so a fault never enters the filter; the fault is reported in
- *      rail_fault_mask;
+ *   1. rail check (adc_cal_is_rail): on the displacement and relative-velocity channels a
+ *      rail sample is a fault: it is replaced by the channel's last good value, so a fault
+ *      never enters the filter, and reported in rail_fault_mask. On the two accelerometers
+ *      (+-1 g) a rail sample is first a physical over-range: the cab really accelerates
+ *      beyond full scale (a bump-stop impact clips them for 20-40 ms), so the sample is
+ *      used as read (full scale, the best reading the sensor gives) and reported in
+ *      overrange_mask, not as a fault. Only a run of more than
+ *      SIGCOND_OVERRANGE_MAX_SAMPLES consecutive rail samples (a stuck or shorted sensor,
+ *      not an impact) is a fault: from then on the channel holds its last non-rail value
+ *      and reports rail_fault_mask until a sample leaves the rail;
  *   2. counts -> engineering units (adc_cal: um, um/s, um/s^2; exact, rounded);
  *   3. 2nd-order Butterworth low-pass (biquad, error < 1 LSB): 15 Hz on the two
  *      relative displacements, 40 Hz on the relative velocities and accelerations (a
@@ -38,13 +45,22 @@
 /* Samples per control step: 1 kHz -> 200 Hz. */
 #define SIGCOND_DECIMATION  5U
 
+/* Longest run of rail samples on an accelerometer that is still an over-range, not a
+ * fault: 50 ms (ten control steps). A bump-stop impact keeps the cab beyond 1 g for
+ * 20-40 ms (26 ms measured in the closed loop at the 55 mph bump); a sensor stuck at a
+ * rail stays there. */
+#define SIGCOND_OVERRANGE_MAX_SAMPLES  50U
+
 /* One 200 Hz output, per side (index CS_SIDE_L, CS_SIDE_R). */
 typedef struct {
     int32_t d_um[2];           /* relative displacement, um, filtered                 */
     int32_t vrel_umps[2];      /* relative velocity across the damper, um/s, filtered */
     int32_t vabs_umps[2];      /* absolute velocity of the cab above the damper, um/s */
-    uint8_t rail_fault_mask;   /* bit HAL_CH_x set if that channel had a rail sample
+    uint8_t rail_fault_mask;   /* bit HAL_CH_x set if that channel had a rail fault
                                   in the last SIGCOND_DECIMATION samples              */
+    uint8_t overrange_mask;    /* bit HAL_CH_ACC_x set if that accelerometer was over
+                                  range (a rail sample that is not yet a fault) in the
+                                  last SIGCOND_DECIMATION samples                     */
 } sigcond_out_t;
 
 /* Instance: the whole chain's state. */
@@ -52,7 +68,10 @@ typedef struct {
     biquad_t lp[HAL_ADC_CHANNELS];          /* low-pass per channel, index HAL_CH_x    */
     leaky_int_t vabs[CS_NUM_SIDES];         /* integrator per side                     */
     int32_t last_good[HAL_ADC_CHANNELS];    /* last non-rail sample, engineering units */
-    uint8_t fault_mask;                     /* rail channels since the last output     */
+    uint8_t rail_run[CS_NUM_SIDES];         /* consecutive rail samples per accelerometer,
+                                               saturating at 255                       */
+    uint8_t fault_mask;                     /* rail faults since the last output       */
+    uint8_t overrange_mask;                 /* over-range samples since the last output */
     uint8_t phase;                          /* samples since the last output, 0..4     */
 } sigcond_t;
 
@@ -60,7 +79,7 @@ typedef struct {
 void sigcond_init(sigcond_t *s);
 
 /* Back to the state right after init (filters at rest, last good = 0, phase 0,
- * no faults). NULL: nothing. */
+ * no faults, no over-range run). NULL: nothing. */
 void sigcond_reset(sigcond_t *s);
 
 /* Restart one side's absolute-velocity integrator from rest (v_abs = 0), e.g. when that

@@ -30,11 +30,30 @@ static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t st
     return bits;
 }
 
+/* Flag an accelerometer over-range of this control step in the side's diagnostic word
+ * and count each run of over-range steps as one event. */
+static void ecu_note_overrange(ecu_t *ecu, uint32_t side)
+{
+    const uint32_t ch_bit = 1UL << (HAL_CH_ACC_L + side);
+    const uint8_t side_bit = (uint8_t)(1U << side);
+    if (((uint32_t)ecu->sig_out.overrange_mask & ch_bit) != 0U) {
+        ecu->diag.diag_code[side] = (uint16_t)(ecu->diag.diag_code[side] |
+                                               FAILSAFE_DIAG_OVERRANGE_ACC);
+        if (((ecu->overrange_sides & side_bit) == 0U) &&
+            (ecu->diag.overrange_events[side] < UINT16_MAX)) {
+            ecu->diag.overrange_events[side]++;
+        }
+        ecu->overrange_sides = (uint8_t)(ecu->overrange_sides | side_bit);
+    } else {
+        ecu->overrange_sides = (uint8_t)(ecu->overrange_sides & (uint8_t)~side_bit);
+    }
+}
+
 void ecu_init(ecu_t *ecu, const hal_port_t *port)
 {
     if ((ecu != NULL) && (port != NULL)) {
         static const hal_diag_t no_diag = { 0U };
-        static const sigcond_out_t no_signal = { { 0, 0 }, { 0, 0 }, { 0, 0 }, 0U };
+        static const sigcond_out_t no_signal = { { 0, 0 }, { 0, 0 }, { 0, 0 }, 0U, 0U };
         uint32_t ch;
         uint32_t side;
         ecu->port = port;
@@ -51,6 +70,7 @@ void ecu_init(ecu_t *ecu, const hal_port_t *port)
         }
         ecu->rail_mask = 0U;
         ecu->stale_mask = 0U;
+        ecu->overrange_sides = 0U;
         ecu->diag = no_diag;
         for (side = 0U; side < CS_NUM_SIDES; side++) {
             port->driver_write_ma(port->ctx, side, 0U);
@@ -123,6 +143,7 @@ void ecu_control_step(ecu_t *ecu)
             ecu->diag.endstop_active[side] = out.endstop_active && !ecu->failsafe[side].active;
             ecu->diag.failsafe_active[side] = ecu->failsafe[side].active;
             ecu->diag.diag_code[side] = ecu->failsafe[side].diag;
+            ecu_note_overrange(ecu, side);
         }
         ecu->diag.mode = (uint8_t)ecu->config.mode;
         ecu->rail_mask = 0U;

@@ -27,8 +27,10 @@ static void sigcond_clear(sigcond_t *s)
     }
     for (side = 0U; side < CS_NUM_SIDES; side++) {
         leaky_int_reset(&s->vabs[side]);
+        s->rail_run[side] = 0U;
     }
     s->fault_mask = 0U;
+    s->overrange_mask = 0U;
     s->phase = 0U;
 }
 
@@ -53,6 +55,22 @@ void sigcond_init(sigcond_t *s)
         }
         sigcond_clear(s);
     }
+}
+
+/* Track the run of rail samples of accelerometer side (0 left, 1 right); true while the
+ * sample is a rail sample within the first SIGCOND_OVERRANGE_MAX_SAMPLES of its run. */
+static bool sigcond_accel_overrange(sigcond_t *s, uint32_t side, uint16_t counts)
+{
+    bool overrange = false;
+    if (adc_cal_is_rail(counts)) {
+        if (s->rail_run[side] < UINT8_MAX) {
+            s->rail_run[side]++;
+        }
+        overrange = ((uint32_t)s->rail_run[side] <= SIGCOND_OVERRANGE_MAX_SAMPLES);
+    } else {
+        s->rail_run[side] = 0U;
+    }
+    return overrange;
 }
 
 void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side)
@@ -80,12 +98,27 @@ bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigco
         int32_t vabs_r;
         uint32_t ch;
         for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            if (adc_cal_is_rail(counts[ch])) {
-                s->fault_mask = (uint8_t)((uint32_t)s->fault_mask | ((uint32_t)1U << ch));
-            } else {
-                s->last_good[ch] = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
+            const uint8_t bit = (uint8_t)(1U << ch);
+            int32_t x = s->last_good[ch];
+            if (!adc_cal_is_rail(counts[ch])) {
+                x = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
+                s->last_good[ch] = x;
             }
-            filt[ch] = biquad_process(&s->lp[ch], s->last_good[ch]);
+            if ((ch == HAL_CH_ACC_L) || (ch == HAL_CH_ACC_R)) {
+                if (sigcond_accel_overrange(s, ch - HAL_CH_ACC_L, counts[ch])) {
+                    x = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
+                    s->overrange_mask = (uint8_t)(s->overrange_mask | bit);
+                } else if (adc_cal_is_rail(counts[ch])) {
+                    s->fault_mask = (uint8_t)(s->fault_mask | bit);
+                } else {
+                    /* in range */
+                }
+            } else if (adc_cal_is_rail(counts[ch])) {
+                s->fault_mask = (uint8_t)(s->fault_mask | bit);
+            } else {
+                /* in range */
+            }
+            filt[ch] = biquad_process(&s->lp[ch], x);
         }
         vabs_l = leaky_int_process(&s->vabs[CS_SIDE_L], filt[HAL_CH_ACC_L]);
         vabs_r = leaky_int_process(&s->vabs[CS_SIDE_R], filt[HAL_CH_ACC_R]);
@@ -100,7 +133,9 @@ bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigco
             out->vabs_umps[CS_SIDE_L] = vabs_l;
             out->vabs_umps[CS_SIDE_R] = vabs_r;
             out->rail_fault_mask = s->fault_mask;
+            out->overrange_mask = s->overrange_mask;
             s->fault_mask = 0U;
+            s->overrange_mask = 0U;
             s->phase = 0U;
             due = true;
         } else {

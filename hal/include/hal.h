@@ -30,6 +30,9 @@ typedef struct {
     int32_t  m_mean_q16[2];                /* moving-mean multiplier, Q16           */
     int32_t  m_peak_q16[2];                /* peak-counter multiplier, Q16          */
     uint16_t diag_code[2];                 /* FAILSAFE_DIAG_* bits per side         */
+    uint16_t overrange_events[2];          /* accelerometer over-range events per side
+                                              since init (runs of over-range control
+                                              steps), saturating at 65535           */
     uint8_t  peak_count[2];                /* peaks remembered in the last second   */
     uint8_t  mode;                         /* cs_mode_t value in use                */
     bool     endstop_active[2];            /* endstop level raised the current      */

@@ -91,7 +91,7 @@ typedef enum {
 #define CS_FR_M_MEAN_MAX_Q16      (20 * CS_FR_Q16_ONE)
 #define CS_FR_M_PEAK_MIN_Q16      (1 * CS_FR_Q16_ONE)
 #define CS_FR_M_PEAK_MAX_Q16      (3 * CS_FR_Q16_ONE)
-#define CS_FR_DIAG_MASK           0x0177U /* FAILSAFE_DIAG_* bits; 0x008, 0x080 reserved */
+#define CS_FR_DIAG_MASK           0x017FU /* FAILSAFE_DIAG_* bits; 0x080 reserved */
 #define CS_FR_PEAKS_MAX           15U     /* ECU_STATUS PEAKS: saturates ("15 or more")  */
 #define CS_FR_REQ_ID_MAX          15U
 #define CS_FR_COUNTER_MASK        0x0FU

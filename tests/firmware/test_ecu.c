@@ -213,6 +213,41 @@ static void test_chain_endstop(void **state)
     assert_false(sp.diag.endstop_active[0]);
 }
 
+/* An accelerometer at its rail for at most 50 samples is a physical over-range (a
+ * bump-stop impact), not a fault: the side stays on its controller, the step carries
+ * FAILSAFE_DIAG_OVERRANGE_ACC and each burst counts once. A run one sample longer is a
+ * fault: fail-safe at the control step that holds its 51st sample. */
+static void test_accel_overrange_is_not_a_fault(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_ON, 50000U);
+    set_physical(0.0, 0.0, 0.0);
+    run_samples(500);
+    for (int burst = 1; burst <= 2; burst++) {
+        sp.counts[HAL_CH_ACC_R] = (burst == 1) ? 65535U : 0U;       /* +1 g, then -1 g */
+        for (int k = 0; k < (int)SIGCOND_OVERRANGE_MAX_SAMPLES; k += 5) {
+            run_samples(5);
+            assert_false(sp.diag.failsafe_active[CS_SIDE_R]);
+            assert_int_equal(sp.diag.diag_code[CS_SIDE_R], FAILSAFE_DIAG_OVERRANGE_ACC);
+            assert_int_equal(sp.diag.diag_code[CS_SIDE_L], 0);
+            assert_int_equal(sp.current_ma[CS_SIDE_R], 1000);
+        }
+        assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], burst);
+        set_physical(0.0, 0.0, 0.0);
+        run_samples(5);
+        assert_int_equal(sp.diag.diag_code[CS_SIDE_R], 0);
+    }
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_L], 0);
+    /* 51 rail samples: the 51st is a fault. */
+    sp.counts[HAL_CH_ACC_R] = 65535U;
+    run_samples((long)SIGCOND_OVERRANGE_MAX_SAMPLES);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_R]);
+    run_samples(5);
+    assert_true(sp.diag.failsafe_active[CS_SIDE_R]);
+    assert_true((sp.diag.diag_code[CS_SIDE_R] & FAILSAFE_DIAG_RAIL_ACC) != 0U);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], 3);
+}
+
 /* After a fault the side must not act on what it made of held samples. An acceleration
  * channel at its rail for 1 s while the cab was accelerating at 0.97 g: at the handover
  * the velocity estimate restarts from rest, so with the cab still the skyhook current is
@@ -278,6 +313,7 @@ int main(void)
         cmocka_unit_test_setup(test_init_and_control_rate, setup),
         cmocka_unit_test_setup(test_mode_on_is_constant, setup),
         cmocka_unit_test_setup(test_rail_fault_one_side, setup),
+        cmocka_unit_test_setup(test_accel_overrange_is_not_a_fault, setup),
         cmocka_unit_test_setup(test_stale_channel, setup),
         cmocka_unit_test_setup(test_configuration, setup),
         cmocka_unit_test_setup(test_chain_skyhook, setup),

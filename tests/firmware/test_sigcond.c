@@ -4,7 +4,10 @@
  *   -> Butterworth biquad with the exact design coefficients (15 Hz on the
  *   displacements, 40 Hz on relative velocity and acceleration) -> every 5th sample;
  *   filtered acceleration -> exact-ZOH leaky integrator 1/(s + w_c);
- *   a rail sample (cs_sensor_cal.h limits) replaced by the channel's last good value.
+ *   a rail sample (cs_sensor_cal.h limits) on a displacement or relative-velocity channel
+ *   replaced by the channel's last good value (a fault); on an accelerometer used as read
+ *   for the first SIGCOND_OVERRANGE_MAX_SAMPLES of a run (an over-range), held and a
+ *   fault from then on.
  * Error bounds, derived from the module bounds:
  *   d, v_rel: 0.5 LSB input rounding * 1.0906 (sum |h| of either low-pass: the same
  *             impulse response shape, scaled in time) + 1 LSB of the
@@ -37,11 +40,12 @@ typedef struct {
     ref_bq_t lp[NCH];
     double p, g, v[2];          /* leaky integrators */
     double last_good[NCH];
+    unsigned run[NCH];          /* consecutive rail samples */
     unsigned phase;
-    unsigned mask;
+    unsigned mask, ovr;
 } ref_chain_t;
 
-typedef struct { double d[2], vrel[2], vabs[2]; unsigned mask; } ref_out_t;
+typedef struct { double d[2], vrel[2], vabs[2]; unsigned mask, ovr; } ref_out_t;
 
 static const double ref_per_v[NCH] = {
     CS_CAL_DISP_UM_PER_V, CS_CAL_DISP_UM_PER_V, CS_CAL_VREL_UMPS_PER_V,
@@ -88,14 +92,21 @@ static bool ref_sample(ref_chain_t *r, const uint16_t counts[NCH], ref_out_t *o)
 {
     double y[NCH];
     for (unsigned ch = 0; ch < NCH; ch++) {
-        if (ref_is_rail(counts[ch])) {
-            r->mask |= 1U << ch;
+        const bool accel = (ch == HAL_CH_ACC_L) || (ch == HAL_CH_ACC_R);
+        double v_adc = (double)counts[ch] * (CS_CAL_ADC_FULL_SCALE_MV * 1e-3) / 65536.0;
+        double reading = CS_CAL_BOX_DIVIDER * (v_adc - CS_CAL_BOX_OFFSET_MV * 1e-3) * ref_per_v[ch];
+        double x = r->last_good[ch];
+        r->run[ch] = ref_is_rail(counts[ch]) ? r->run[ch] + 1U : 0U;
+        if (r->run[ch] == 0U) {
+            r->last_good[ch] = reading;
+            x = reading;
+        } else if (accel && (r->run[ch] <= SIGCOND_OVERRANGE_MAX_SAMPLES)) {
+            r->ovr |= 1U << ch;
+            x = reading;
         } else {
-            double v_adc = (double)counts[ch] * (CS_CAL_ADC_FULL_SCALE_MV * 1e-3) / 65536.0;
-            double v_s = CS_CAL_BOX_DIVIDER * (v_adc - CS_CAL_BOX_OFFSET_MV * 1e-3);
-            r->last_good[ch] = v_s * ref_per_v[ch];
+            r->mask |= 1U << ch;
         }
-        y[ch] = ref_bq(&r->lp[ch], r->last_good[ch]);
+        y[ch] = ref_bq(&r->lp[ch], x);
     }
     r->v[0] = r->p * r->v[0] + r->g * y[HAL_CH_ACC_L];
     r->v[1] = r->p * r->v[1] + r->g * y[HAL_CH_ACC_R];
@@ -108,7 +119,9 @@ static bool ref_sample(ref_chain_t *r, const uint16_t counts[NCH], ref_out_t *o)
         o->vabs[0] = r->v[0];
         o->vabs[1] = r->v[1];
         o->mask = r->mask;
+        o->ovr = r->ovr;
         r->mask = 0U;
+        r->ovr = 0U;
         r->phase = 0U;
         return true;
     }
@@ -148,6 +161,7 @@ static void check_out(const sigcond_out_t *o, const ref_out_t *r, double *worst_
         assert_true(e3 <= TOL_VABS);
     }
     assert_int_equal(o->rail_fault_mask, r->mask);
+    assert_int_equal(o->overrange_mask, r->ovr);
 }
 
 /* Field-by-field equality (the struct has padding after the mask). */
@@ -159,6 +173,7 @@ static void assert_out_equal(const sigcond_out_t *a, const sigcond_out_t *b)
         assert_int_equal(a->vabs_umps[s], b->vabs_umps[s]);
     }
     assert_int_equal(a->rail_fault_mask, b->rail_fault_mask);
+    assert_int_equal(a->overrange_mask, b->overrange_mask);
 }
 
 /* ---- tests ------------------------------------------------------------------------- */
@@ -249,14 +264,22 @@ static const fault_t faults[] = {
 };
 #define N_FAULTS (sizeof faults / sizeof faults[0])
 
+static bool is_accel(unsigned ch)
+{
+    return (ch == HAL_CH_ACC_L) || (ch == HAL_CH_ACC_R);
+}
+
+/* Short rail bursts: on the displacement and velocity channels a fault, held at the last
+ * good value; on the accelerometers (every burst here is far shorter than
+ * SIGCOND_OVERRANGE_MAX_SAMPLES) an over-range, used as read and not a fault. */
 static void test_rail_fault_hold_last_good(void **state)
 {
     (void)state;
     static sigcond_t with_faults, held_by_hand;
     ref_chain_t ref;
     uint16_t last_good[NCH];
-    unsigned masks_seen = 0;
-    unsigned window_bits = 0;
+    unsigned masks_seen = 0, ovr_seen = 0;
+    unsigned window_bits = 0, window_ovr = 0;
     double worst_eu = 0.0, worst_v = 0.0;
     sigcond_init(&with_faults);
     sigcond_init(&held_by_hand);
@@ -266,7 +289,7 @@ static void test_rail_fault_hold_last_good(void **state)
     }
     for (int n = 1; n <= 3000; n++) {
         uint16_t counts[NCH], held[NCH];
-        unsigned expect_bits = 0;
+        unsigned expect_bits = 0, expect_ovr = 0;
         sigcond_out_t a, b;
         ref_out_t r;
         memset(&a, 0, sizeof a);
@@ -278,37 +301,45 @@ static void test_rail_fault_hold_last_good(void **state)
             }
         }
         for (unsigned ch = 0; ch < NCH; ch++) {
-            if (ref_is_rail(counts[ch])) {
+            held[ch] = counts[ch];
+            if (!ref_is_rail(counts[ch])) {
+                last_good[ch] = counts[ch];
+            } else if (is_accel(ch)) {
+                expect_ovr |= 1U << ch;          /* passed through, in both chains */
+            } else {
                 held[ch] = last_good[ch];
                 expect_bits |= 1U << ch;
-            } else {
-                held[ch] = counts[ch];
-                last_good[ch] = counts[ch];
             }
         }
         window_bits |= expect_bits;
+        window_ovr |= expect_ovr;
         bool da = sigcond_sample(&with_faults, counts, &a);
         bool db = sigcond_sample(&held_by_hand, held, &b);
         bool dr = ref_sample(&ref, counts, &r);
         assert_int_equal(da, db);
         assert_int_equal(da, dr);
         if (da) {
-            /* The fault never reaches the filters: bit-identical to feeding the last good
-             * counts by hand; only the mask differs. */
+            /* A fault never reaches the filters: bit-identical to feeding the last good
+             * counts by hand; only the fault mask differs. */
             assert_memory_equal(a.d_um, b.d_um, sizeof a.d_um);
             assert_memory_equal(a.vrel_umps, b.vrel_umps, sizeof a.vrel_umps);
             assert_memory_equal(a.vabs_umps, b.vabs_umps, sizeof a.vabs_umps);
             assert_int_equal(b.rail_fault_mask, 0U);
-            check_out(&a, &r, &worst_eu, &worst_v);   /* includes the mask */
+            assert_int_equal(b.overrange_mask, window_ovr);
+            check_out(&a, &r, &worst_eu, &worst_v);   /* includes both masks */
             assert_int_equal(a.rail_fault_mask, window_bits);
+            assert_int_equal(a.overrange_mask, window_ovr);
             masks_seen |= a.rail_fault_mask;
+            ovr_seen |= a.overrange_mask;
             window_bits = 0;
+            window_ovr = 0;
         }
         /* Spot checks of the expected masks (windows: samples 5k-4 .. 5k). */
         if (!da) {
             /* not an output sample */
         } else if (n == 5) {
-            assert_int_equal(a.rail_fault_mask, (1U << HAL_CH_ACC_R) | (1U << HAL_CH_LLV));
+            assert_int_equal(a.rail_fault_mask, 1U << HAL_CH_LLV);
+            assert_int_equal(a.overrange_mask, 1U << HAL_CH_ACC_R);
         } else if (n == 10) {
             assert_int_equal(a.rail_fault_mask, 1U << HAL_CH_RLV);
         } else if (n == 15) {
@@ -316,51 +347,124 @@ static void test_rail_fault_hold_last_good(void **state)
         } else if (n == 20) {
             assert_int_equal(a.rail_fault_mask, 1U << HAL_CH_VREL_R);
         } else if (n == 25) {
-            assert_int_equal(a.rail_fault_mask, 0U);
+            assert_int_equal(a.rail_fault_mask | a.overrange_mask, 0U);
         } else if ((n == 400) || (n == 405) || (n == 410) || (n == 415)) {
-            assert_int_equal(a.rail_fault_mask, 1U << HAL_CH_ACC_L);
+            assert_int_equal(a.rail_fault_mask, 0U);
+            assert_int_equal(a.overrange_mask, 1U << HAL_CH_ACC_L);
         } else if (n == 420) {
-            assert_int_equal(a.rail_fault_mask, 0U);
+            assert_int_equal(a.rail_fault_mask | a.overrange_mask, 0U);
         } else if (n == 735) {
-            assert_int_equal(a.rail_fault_mask, 0x3FU);
+            assert_int_equal(a.rail_fault_mask, 0x0FU);
+            assert_int_equal(a.overrange_mask, 0x30U);
         } else if (n == 740) {
-            assert_int_equal(a.rail_fault_mask, 0U);
+            assert_int_equal(a.rail_fault_mask | a.overrange_mask, 0U);
         }
     }
-    assert_int_equal(masks_seen, 0x3FU);
+    assert_int_equal(masks_seen, 0x0FU);
+    assert_int_equal(ovr_seen, 0x30U);
+}
+
+/* An accelerometer on its rail: an over-range for SIGCOND_OVERRANGE_MAX_SAMPLES samples
+ * (used as read), a fault from the next one on (held at the last good value), and a good
+ * sample ends the run, so the next burst is an over-range again. */
+static void test_accel_overrange_then_fault(void **state)
+{
+    (void)state;
+    static sigcond_t sc;
+    ref_chain_t ref;
+    double worst_eu = 0.0, worst_v = 0.0;
+    const int start = 1001, fault_from = start + (int)SIGCOND_OVERRANGE_MAX_SAMPLES;
+    const int end = start + 300;               /* 300 rail samples on ACC_L */
+    int first_fault = 0, last_ovr = 0, second_ovr = 0;
+    sigcond_init(&sc);
+    ref_init(&ref);
+    for (int n = 1; n <= 2000; n++) {
+        uint16_t counts[NCH];
+        sigcond_out_t o;
+        ref_out_t r;
+        gen_counts(n, counts);
+        if ((n >= start) && (n < end)) {
+            counts[HAL_CH_ACC_L] = (n % 2) ? 65535U : 65300U;   /* both inside the rail band */
+        }
+        if ((n >= 1600) && (n < 1610)) {
+            counts[HAL_CH_ACC_L] = 0U;          /* a second, short burst after good samples */
+        }
+        bool due = sigcond_sample(&sc, counts, &o);
+        assert_int_equal(due, ref_sample(&ref, counts, &r));
+        if (due) {
+            check_out(&o, &r, &worst_eu, &worst_v);
+            if ((o.rail_fault_mask & (1U << HAL_CH_ACC_L)) && (first_fault == 0)) {
+                first_fault = n;
+            }
+            if (o.overrange_mask & (1U << HAL_CH_ACC_L)) {
+                if (n < 1600) {
+                    last_ovr = n;
+                } else if (second_ovr == 0) {
+                    second_ovr = n;
+                }
+            }
+            assert_false((o.rail_fault_mask | o.overrange_mask) & (1U << HAL_CH_ACC_R));
+        }
+    }
+    /* Sample fault_from (the 51st rail sample) is in the window that ends at the next
+     * multiple of 5; the last over-range sample, fault_from - 1, in the window before or
+     * the same one. */
+    assert_int_equal(first_fault, ((fault_from + 4) / 5) * 5);
+    assert_int_equal(last_ovr, ((fault_from - 1 + 4) / 5) * 5);
+    assert_int_equal(second_ovr, 1600);
 }
 
 static void test_rail_from_power_up_holds_zero(void **state)
 {
     (void)state;
     static sigcond_t sc;
+    ref_chain_t ref;
+    ref_out_t r;
+    double worst_eu = 0.0, worst_v = 0.0;
     uint16_t counts[NCH];
     sigcond_out_t o;
     sigcond_init(&sc);
-    /* Every channel on a rail from the first sample: the chain sees 0 (its initial last
-     * good value) everywhere, so every output is exactly 0, every mask is 0x3F. */
+    ref_init(&ref);
+    /* Every channel on a rail from the first sample: the displacement and velocity
+     * channels see 0 (their initial last good value), so those outputs are exactly 0 and
+     * faults from the start; the accelerometers are over range for their first
+     * SIGCOND_OVERRANGE_MAX_SAMPLES samples, then faults held at 0. */
     for (int n = 1; n <= 1000; n++) {
         for (unsigned ch = 0; ch < NCH; ch++) {
             counts[ch] = (((unsigned)n + ch) % 2U) ? 0U : 65535U;
         }
-        if (sigcond_sample(&sc, counts, &o)) {
+        bool due = sigcond_sample(&sc, counts, &o);
+        assert_int_equal(due, ref_sample(&ref, counts, &r));
+        if (due) {
+            check_out(&o, &r, &worst_eu, &worst_v);
             for (unsigned s = 0; s < 2; s++) {
                 assert_int_equal(o.d_um[s], 0);
                 assert_int_equal(o.vrel_umps[s], 0);
-                assert_int_equal(o.vabs_umps[s], 0);
             }
-            assert_int_equal(o.rail_fault_mask, 0x3FU);
+            if (n <= (int)SIGCOND_OVERRANGE_MAX_SAMPLES) {
+                assert_int_equal(o.rail_fault_mask, 0x0FU);
+                assert_int_equal(o.overrange_mask, 0x30U);
+            } else if (n > (int)SIGCOND_OVERRANGE_MAX_SAMPLES + 5) {
+                assert_int_equal(o.rail_fault_mask, 0x3FU);
+                assert_int_equal(o.overrange_mask, 0U);
+            } else {
+                /* the window in which the run turns into a fault */
+            }
         }
     }
     /* A constant good value then comes through with DC gain 1: about 4 V on the LVDT
      * (counts 45875 = 3.99963 V = 19998.2 um) reads that value within the 0.5 LSB of
-     * its rounding; the other channels stay at exactly 0. */
+     * its rounding; the other displacement and velocity channels stay at exactly 0, and
+     * v_abs decays from what the over-range fed the integrators as the reference's does. */
     for (unsigned ch = 0; ch < NCH; ch++) {
         counts[ch] = 32768U;
     }
     counts[HAL_CH_LLV] = volts_to_counts(4.0);
     for (int n = 1; n <= 1000; n++) {
-        if (sigcond_sample(&sc, counts, &o)) {
+        bool due = sigcond_sample(&sc, counts, &o);
+        assert_int_equal(due, ref_sample(&ref, counts, &r));
+        if (due) {
+            check_out(&o, &r, &worst_eu, &worst_v);
             assert_int_equal(o.rail_fault_mask, 0U);
         }
     }
@@ -369,7 +473,7 @@ static void test_rail_from_power_up_holds_zero(void **state)
                                            - CS_CAL_BOX_OFFSET_MV * 1e-3);
         assert_true(fabs((double)o.d_um[0] - v_s * CS_CAL_DISP_UM_PER_V) <= 0.5);
         assert_int_equal(o.d_um[1], 0);
-        assert_int_equal(o.vabs_umps[0], 0);
+        assert_int_equal(o.vrel_umps[0], 0);
     }
 }
 
@@ -417,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_chain_vs_reference),
         cmocka_unit_test(test_decimation_phase),
         cmocka_unit_test(test_rail_fault_hold_last_good),
+        cmocka_unit_test(test_accel_overrange_then_fault),
         cmocka_unit_test(test_rail_from_power_up_holds_zero),
         cmocka_unit_test(test_reset_equals_init_and_null),
     };

@@ -70,7 +70,7 @@ def table(rng: random.Random):
         rows.append(("DAMPER_CMD", [(len(rows) * 5) & 0xFF, cur, 2000 - cur, rng.randrange(5),
                                     rng.randrange(2), rng.randrange(2), rng.randrange(2),
                                     rng.randrange(2)]))
-    diags = [0, 0x001, 0x002, 0x004, 0x010, 0x020, 0x040, 0x100, 0x177]
+    diags = [0, 0x001, 0x002, 0x004, 0x008, 0x010, 0x020, 0x040, 0x100, 0x17F]
     for i in range(30):
         mm = [Q16, 20 * Q16] if i == 0 else [rng.randrange(Q16 - 3000, 20 * Q16 + 3000) for _ in range(2)]
         mp = [Q16, 3 * Q16] if i == 0 else [rng.randrange(Q16 - 3000, 3 * Q16 + 3000) for _ in range(2)]

@@ -128,7 +128,7 @@ static void test_dbc_matches_firmware(void **state)
     assert_int_equal(CABSUSP_DAMPER_CMD_MODE_HSAC_CHOICE, CS_MODE_HSAC);
     assert_int_equal(CS_FR_DIAG_MASK,
                      FAILSAFE_DIAG_RAIL_DISP | FAILSAFE_DIAG_RAIL_VREL | FAILSAFE_DIAG_RAIL_ACC |
-                         FAILSAFE_DIAG_STALE_DISP | FAILSAFE_DIAG_STALE_VREL |
+                         FAILSAFE_DIAG_OVERRANGE_ACC | FAILSAFE_DIAG_STALE_DISP | FAILSAFE_DIAG_STALE_VREL |
                          FAILSAFE_DIAG_STALE_ACC | FAILSAFE_DIAG_RECOVERING);
     /* defaults are representable on the wire */
     assert_int_equal(CFG_DEFAULT_BSKY_NSPM % CS_FR_BSKY_LSB_NSPM, 0);
@@ -312,7 +312,7 @@ static void test_ecu_status_round_trip(void **state)
         s.m_mean_q16[0] = 2147483647;
         assert_int_equal(cs_enc_ecu_status(&tx, &s, &f), CS_FR_E_RANGE);
         s = status_value();
-        s.diag[0] = 0x0008U;
+        s.diag[0] = 0x0080U;
         assert_int_equal(cs_enc_ecu_status(&tx, &s, &f), CS_FR_E_RANGE);
         s.diag[0] = 0x0200U;
         assert_int_equal(cs_enc_ecu_status(&tx, &s, &f), CS_FR_E_RANGE);
@@ -626,7 +626,7 @@ static void test_reject_each_reason(void **state)
         cs_frame_seal(&f);
         expect_reject(&rx, &f, CS_RX_E_RANGE, CNT(CS_MSG_ECU_STATUS, out_of_range));
         f = good;
-        f.data[2] = (uint8_t)(f.data[2] | 0x08U);      /* DIAG_L reserved bit 3 */
+        f.data[2] = (uint8_t)(f.data[2] | 0x80U);      /* DIAG_L reserved bit 7 */
         cs_frame_seal(&f);
         expect_reject(&rx, &f, CS_RX_E_RANGE, CNT(CS_MSG_ECU_STATUS, out_of_range));
         f = good;

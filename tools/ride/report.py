@@ -70,6 +70,9 @@ ADC_WHAT = {"adc_llv": "LVDT L (±50 mm)", "adc_rlv": "LVDT R (±50 mm)",
             "adc_vrel_l": "v_rel L (±1 m/s)", "adc_vrel_r": "v_rel R (±1 m/s)",
             "adc_acc_l": "accelerometer L (±1 g)", "adc_acc_r": "accelerometer R (±1 g)"}
 ADC_RAIL = 65535
+# ECU_STATUS DIAG bit "accelerometer over range" (FAILSAFE_DIAG_OVERRANGE_ACC): the side
+# stays on its controller; every other bit is a fault or a recovery (fail-safe)
+DIAG_OVERRANGE_ACC = 0x008
 
 
 class UsageError(Exception):
@@ -156,9 +159,15 @@ def extra_metrics(tr):
             out[f"clip.{ch}"] = int(np.count_nonzero((x <= 0) | (x >= ADC_RAIL)))
     for side in ("L", "R"):
         if tr.has(f"diag_{side}"):
-            out[f"failsafe.{side}.time_s"] = float(np.count_nonzero(tr[f"diag_{side}"]) / fs)
-            out[f"failsafe.{side}.diag_bits"] = int(np.bitwise_or.reduce(
-                tr[f"diag_{side}"].astype(np.int64)))
+            diag = tr[f"diag_{side}"].astype(np.int64)
+            fault = diag & ~DIAG_OVERRANGE_ACC
+            over = (diag & DIAG_OVERRANGE_ACC) != 0
+            out[f"failsafe.{side}.time_s"] = float(np.count_nonzero(fault) / fs)
+            out[f"failsafe.{side}.diag_bits"] = int(np.bitwise_or.reduce(fault))
+            # over range: a flag of the firmware, not a fault (firmware/include/sigcond.h)
+            out[f"overrange.{side}.time_s"] = float(np.count_nonzero(over) / fs)
+            out[f"overrange.{side}.events"] = int(np.count_nonzero(np.diff(
+                np.concatenate(([0], over.astype(np.int8)))) == 1))
         for m in ("m_mean", "m_peak"):
             if tr.has(f"{m}_{side}"):
                 out[f"hsac.{m}_{side}.max"] = float(np.max(tr[f"{m}_{side}"]))
@@ -302,7 +311,11 @@ def clipping_lines(rows):
         clipped = [(ch, m.get(f"clip.{ch}", 0)) for ch in ADC_CHANNELS if m.get(f"clip.{ch}", 0)]
         fs = [s for s in ("L", "R") if m.get(f"failsafe.{s}.time_s", 0) > 0]
         if clipped:
-            fs_text = ("; the ECU was in fail-safe on " + ", ".join(
+            over = [s for s in ("L", "R") if m.get(f"overrange.{s}.events", 0) > 0]
+            fs_text = ("; the ECU flagged accelerometer over-range on " + ", ".join(
+                f"{s} {m[f'overrange.{s}.events']} times ({m[f'overrange.{s}.time_s']:.3f} s)"
+                for s in over)) if over else ""
+            fs_text += ("; the ECU was in fail-safe on " + ", ".join(
                 f"{s} for {m[f'failsafe.{s}.time_s']:.2f} s (diag bits "
                 f"{m[f'failsafe.{s}.diag_bits']})" for s in fs)) if fs else ""
             lines.append(f"- **{r['config']}: sensor clipped** — " + ", ".join(

@@ -867,22 +867,22 @@ bool cabsusp_ecu_status_m_mean_r_is_in_phys_range(double value)
 
 bool cabsusp_ecu_status_diag_l_is_in_range(uint16_t value)
 {
-    return (value <= 375u);
+    return (value <= 383u);
 }
 
 bool cabsusp_ecu_status_diag_l_is_in_phys_range(double value)
 {
-    return ((value >= 0.0) && (value <= 375.0));
+    return ((value >= 0.0) && (value <= 383.0));
 }
 
 bool cabsusp_ecu_status_diag_r_is_in_range(uint16_t value)
 {
-    return (value <= 375u);
+    return (value <= 383u);
 }
 
 bool cabsusp_ecu_status_diag_r_is_in_phys_range(double value)
 {
-    return ((value >= 0.0) && (value <= 375.0));
+    return ((value >= 0.0) && (value <= 383.0));
 }
 
 bool cabsusp_ecu_status_m_peak_l_is_in_range(uint8_t value)

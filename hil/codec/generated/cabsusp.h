@@ -564,9 +564,9 @@ struct cabsusp_ecu_status_t {
     uint8_t m_mean_r;
 
     /**
-     * Left diagnostic bits, the FAILSAFE_DIAG_* values of failsafe.h: 0x001 rail disp, 0x002 rail vrel, 0x004 rail acc, 0x010 stale disp, 0x020 stale vrel, 0x040 stale acc, 0x100 recovering. Bits 0x008 and 0x080 are reserved (0).
+     * Left diagnostic bits, the FAILSAFE_DIAG_* values of failsafe.h: 0x001 rail disp, 0x002 rail vrel, 0x004 rail acc (fault), 0x008 acc over range this step (not a fault: a rail sample within the first 50 ms of its run; the side stays on its controller), 0x010 stale disp, 0x020 stale vrel, 0x040 stale acc, 0x100 recovering. Bit 0x080 is reserved (0).
      *
-     * Range: 0..375 (0..375 -)
+     * Range: 0..383 (0..383 -)
      * Scale: 1
      * Offset: 0
      */
@@ -575,7 +575,7 @@ struct cabsusp_ecu_status_t {
     /**
      * Right diagnostic bits, as DIAG_L.
      *
-     * Range: 0..375 (0..375 -)
+     * Range: 0..383 (0..383 -)
      * Scale: 1
      * Offset: 0
      */
