@@ -46,6 +46,10 @@ const char* kUsage =
     "modes  the modes of the plant linearised about static equilibrium (stock dampers by\n"
     "       default; MR linearised at v = 0 and the given current), one line per mode:\n"
     "       mode=<name> f_hz=<|lambda|/2pi> zeta=<-Re lambda/|lambda|>\n"
+    "       then the roll stiffness about the CG (frame still), springs and front\n"
+    "       anti-roll bar:\n"
+    "       stiffness=roll springs_n_m_per_rad=<sum k y^2> bar_n_m_per_rad=<k_bar>\n"
+    "       total_n_m_per_rad=<sum>\n"
     "run    simulate a scenario from static equilibrium; write a 1 kHz trace (CSV) with\n"
     "       t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,\n"
     "       adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r and extra columns;\n"
@@ -141,6 +145,10 @@ int cmd_modes(const Args& a) {
   for (const cp::Mode& m : cp::modes(model, {s.current_a, s.current_a})) {
     std::printf("mode=%s f_hz=%.6g zeta=%.6g\n", m.name.c_str(), m.f_hz, m.zeta);
   }
+  // K(1,1): roll moment per radian of pure roll; the springs' part is sum k_c y_c^2.
+  const double total = model.stiffness_matrix()(1, 1), bar = s.params.anti_roll_n_m_per_rad;
+  std::printf("stiffness=roll springs_n_m_per_rad=%.6g bar_n_m_per_rad=%.6g total_n_m_per_rad=%.6g\n",
+              total - bar, bar, total);
   return 0;
 }
 

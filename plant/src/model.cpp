@@ -74,10 +74,17 @@ Model::Model(const Params& p, DamperKind damper, bool leveling, const SleeperLoa
 
   // Leveling gain: the quasi-static loop dP/dt = -g_lev d_c closes with time constant tau.
   // A trim dP on both rear springs gives d_c = 2 b^T K^-1 b dP, b = (a_RL + a_RR)/2.
-  Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
-  for (int c = 0; c < 4; ++c) k += p.k_n_per_m[static_cast<std::size_t>(c)] * a_[c] * a_[c].transpose();
+  k_.setZero();
+  for (int c = 0; c < 4; ++c) k_ += p.k_n_per_m[static_cast<std::size_t>(c)] * a_[c] * a_[c].transpose();
+  k_(1, 1) += p.anti_roll_n_m_per_rad;  // the bar: torque -k_bar theta_x with the frame still
   const Eigen::Vector3d b = 0.5 * (a_[RL] + a_[RR]);
-  g_lev_ = 1.0 / (2.0 * b.dot(k.ldlt().solve(b)) * p.leveling_tau_s);
+  g_lev_ = 1.0 / (2.0 * b.dot(k_.ldlt().solve(b)) * p.leveling_tau_s);
+}
+
+double Model::anti_roll_force_fl_n(double q_fl, double q_fr) const {
+  // Torque -k phi on the relative roll angle, as a vertical couple at the two front mounts.
+  const double two_wf = 2.0 * p_.w_front_m;
+  return -p_.anti_roll_n_m_per_rad * (q_fl - q_fr) / (two_wf * two_wf);
 }
 
 Eigen::Vector2d Model::beam(const Eigen::Vector2d& v) const {
@@ -105,6 +112,7 @@ void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u
   // Front bushing seats: the frame under them (0 in the lab: on ground).
   const double base_v[4] = {u.front_frame_velocity_mps[0], u.front_frame_velocity_mps[1], base[0],
                             base[1]};
+  const double f_bar = anti_roll_force_fl_n(x[Q_FL], x[Q_FR]);
   Eigen::Vector3d pdot = Eigen::Vector3d::Zero();
   for (int c = 0; c < 4; ++c) {
     const auto ci = static_cast<std::size_t>(c);
@@ -112,6 +120,8 @@ void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u
     const double vrel = a_[ci].dot(rdot) - base_v[c];
     const double i = c >= RL ? x[I_L + (c - RL)] : 0.0;
     double f = f_pre_[ci] - p_.k_n_per_m[ci] * q - damper_force(c, vrel, i);
+    if (c == FL) f += f_bar;
+    if (c == FR) f -= f_bar;
     if (c >= RL) f += x[DP] + bump_stop_force_n(p_.bump, q);
     pdot += a_[ci] * f;
     xdot[Q_FL + c] = vrel;
@@ -154,6 +164,11 @@ void Model::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInpu
     jac.block<3, 1>(P_Z, Q_FL + c) += df_dq * a_[ci];
     jac.block<1, 3>(Q_FL + c, P_Z) = dv_dp;
   }
+  // Anti-roll bar: pdot += (a_FL - a_FR) f_bar, f_bar = -k (q_FL - q_FR) / (2 w_f)^2.
+  const double dfbar_dq = anti_roll_force_fl_n(1.0, 0.0);
+  const Eigen::Vector3d a_diff = a_[FL] - a_[FR];
+  jac.block<3, 1>(P_Z, Q_FL) += dfbar_dq * a_diff;
+  jac.block<3, 1>(P_Z, Q_FR) -= dfbar_dq * a_diff;
   if (leveling_) {
     jac(DP, Q_RL) = -0.5 * g_lev_;
     jac(DP, Q_RR) = -0.5 * g_lev_;
@@ -213,6 +228,10 @@ Model::Vec Model::equilibrium(const Eigen::Vector2d& current_a) const {
       res.head<3>() += a_[ci] * f;
       jac.block<3, 3>(0, 0) += df * a_[ci] * a_[ci].transpose();
     }
+    // Anti-roll bar (linear): its force couple at FL/FR, derivative through q_FL - q_FR.
+    const Eigen::Vector3d a_diff = a_[FL] - a_[FR];
+    res.head<3>() += a_diff * anti_roll_force_fl_n(a_[FL].dot(r), a_[FR].dot(r));
+    jac.block<3, 3>(0, 0) += anti_roll_force_fl_n(1.0, 0.0) * a_diff * a_diff.transpose();
     res[0] -= p_.mass_kg * p_.g_mps2;
     res.head<3>() -= sleeper_.mass_kg * p_.g_mps2 * a_sleeper_;
     if (leveling_) {

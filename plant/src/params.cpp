@@ -61,6 +61,10 @@ Params load_params(const std::string& path) {
         r.number("rear.c_" + side + "_n_s_per_m", Sign::non_negative, 0.0, 1.0e6);
   }
 
+  // Up to 1e8 N*m/rad, the roll stiffness 2 k w^2 of two corner springs at their 1e8 N/m
+  // limit 0.7 m apart from the centre; a cab's bar is ~1e5 (plant/MODEL.md).
+  p.anti_roll_n_m_per_rad = r.number("front.anti_roll_n_m_per_rad", Sign::non_negative, 0.0, 1.0e8);
+
   auto& mr = p.mr;
   mr.fy0_n = r.number("mr_damper.fy0_n", Sign::non_negative, 0.0, 1.0e5);
   mr.fy1_n = r.number("mr_damper.fy1_n", Sign::non_negative, 0.0, 1.0e5);

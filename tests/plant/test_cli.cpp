@@ -40,6 +40,8 @@ bool contains(const std::string& s, const std::string& what) { return s.find(wha
 
 }  // namespace
 
+// One line per mode, then one roll-stiffness line whose figures match the parameter file:
+// springs 2 k_f w_f^2 + (k_RL + k_RR) w_r^2 (corners at y = +-w_f, +-w_r), bar as given.
 static void modes_prints_one_line_per_mode(void** state) {
   (void)state;
   for (const char* p : {"table-3.2", "nominal", "lab-3.5hz"}) {
@@ -50,11 +52,30 @@ static void modes_prints_one_line_per_mode(void** state) {
     std::string line;
     int n = 0;
     const std::regex re("^mode=[a-z_0-9A-Z]+ f_hz=[0-9.e+-]+ zeta=[0-9.e+-]+$");
+    const std::regex stiff("^stiffness=roll springs_n_m_per_rad=([0-9.e+-]+) "
+                           "bar_n_m_per_rad=([0-9.e+-]+) total_n_m_per_rad=([0-9.e+-]+)$");
+    std::smatch m;
+    bool last_is_stiffness = false;
+    double got[3] = {0.0, 0.0, 0.0};  // springs, bar, total
     while (std::getline(in, line)) {
+      assert_false(last_is_stiffness);  // the stiffness line comes last
+      if (std::regex_match(line, m, stiff)) {
+        for (int i = 0; i < 3; ++i) got[i] = std::stod(m[i + 1]);
+        last_is_stiffness = true;
+        continue;
+      }
       assert_true(std::regex_match(line, re));
       ++n;
     }
     assert_true(n >= 3);
+    assert_true(last_is_stiffness);
+    const cabsusp::plant::Params par = plant_test::params(p);
+    const double wf = par.w_front_m, wr = par.w_rear_m;
+    const double springs = (par.k_n_per_m[0] + par.k_n_per_m[1]) * wf * wf +
+                           (par.k_n_per_m[2] + par.k_n_per_m[3]) * wr * wr;
+    ASSERT_REL(got[0], springs, 1e-5);  // printed to 6 digits
+    ASSERT_REL(got[1], par.anti_roll_n_m_per_rad, 1e-5);
+    ASSERT_REL(got[2], springs + par.anti_roll_n_m_per_rad, 1e-5);
   }
   const Result mr = run("modes --damper mr --current-a 1.0");
   assert_int_equal(mr.status, 0);

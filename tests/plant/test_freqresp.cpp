@@ -1,6 +1,8 @@
 // test_freqresp.cpp — steady heave sine through the plant vs the linear transfer function
 // built here by hand: (K + j w C - w^2 M) r = sum_rear a_i (k_i + j w c_i) U,
-// d_RL = a_RL^T r - U, a_RL = -w^2 a_RL^T r.
+// d_RL = a_RL^T r - U, a_RL = -w^2 a_RL^T r. K includes the front anti-roll bar, k_bar on
+// the roll entry (front on ground: its twist is theta_x); table-3.2's small left/right
+// asymmetry lets the heave input reach roll.
 #include <complex>
 
 #include "cabsusp/plant/model.hpp"
@@ -28,6 +30,7 @@ static void heave_sine_amplitude_ratio_matches_transfer_function(void** state) {
       dyn += z * (a[i] * a[i].transpose()).cast<cd>();
       if (i >= 2) rhs += z * a[i].cast<cd>();  // heave: both rear seats move with U
     }
+    dyn(1, 1) += p.anti_roll_n_m_per_rad;
     const Eigen::Vector3cd r = dyn.lu().solve(rhs);
     const double h_d = std::abs(a[2].cast<cd>().dot(r) - 1.0);
     const double h_a = w * w * std::abs(a[2].cast<cd>().dot(r));

@@ -95,10 +95,11 @@ static void solver_failure_names_call_flag_and_time(void** state) {
 }
 
 // The analytic Jacobian against central differences, MR dampers, bump stop engaged,
-// leveling on, frame moving.
+// leveling on, frame moving, front anti-roll bar twisted (q_FL != q_FR).
 static void model_jacobian_matches_finite_differences(void** state) {
   (void)state;
   const cp::Params p = plant_test::params("table-3.2");
+  assert_true(p.anti_roll_n_m_per_rad > 0.0);
   const cp::SleeperLoad sl{120.0, -0.7, 0.1, 0.2};
   const cp::Model model(p, cp::DamperKind::mr, true, sl);
   Eigen::VectorXd x(Model::kNumStates);
@@ -121,11 +122,17 @@ static void model_jacobian_matches_finite_differences(void** state) {
       ASSERT_NEAR(j(r, c), fd[r], 1e-6 * std::max(1.0, std::fabs(fd[r])));
     }
   }
+  // The roll-moment entry of the front-left deflection by hand: the bushing's -k y and the
+  // bar's couple, d/dq_FL of -k_bar (q_FL - q_FR)/(2 wf) on the roll axis.
+  const double wf = p.w_front_m;
+  ASSERT_REL(j(Model::P_X, Model::Q_FL), -p.k_n_per_m[cp::FL] * wf - p.anti_roll_n_m_per_rad / (2 * wf), 1e-12);
+  ASSERT_REL(j(Model::P_X, Model::Q_FR), p.k_n_per_m[cp::FR] * wf + p.anti_roll_n_m_per_rad / (2 * wf), 1e-12);
 }
 
 // Whole plant, closed form: the nominal set is left/right symmetric, so a pure roll start
 // stays pure roll, a single damped oscillator Jx th'' + c th' + k th = 0 with
-// k = 2 kf wf^2 + 2 kr wr^2, c = 2 cf wf^2 + 2 cr wr^2 (rear left corner d = wr th).
+// k = 2 kf wf^2 + 2 kr wr^2 + k_bar (the front anti-roll bar twists by th, front on ground),
+// c = 2 cf wf^2 + 2 cr wr^2 (rear left corner d = wr th).
 static void plant_matches_closed_form_roll_mode(void** state) {
   (void)state;
   const cp::Params p = plant_test::params("nominal");
@@ -139,7 +146,8 @@ static void plant_matches_closed_form_roll_mode(void** state) {
   sim.set_state(x);
 
   const double wf = p.w_front_m, wr = p.w_rear_m;
-  const double k = 2 * p.k_n_per_m[cp::FL] * wf * wf + 2 * p.k_n_per_m[cp::RL] * wr * wr;
+  const double k = 2 * p.k_n_per_m[cp::FL] * wf * wf + 2 * p.k_n_per_m[cp::RL] * wr * wr +
+                   p.anti_roll_n_m_per_rad;
   const double c = 2 * p.c_n_s_per_m[cp::FL] * wf * wf + 2 * p.c_n_s_per_m[cp::RL] * wr * wr;
   const double wn = std::sqrt(k / p.jx_kg_m2), zeta = c / (2 * std::sqrt(k * p.jx_kg_m2));
   const double wd = wn * std::sqrt(1 - zeta * zeta);

@@ -29,13 +29,16 @@ Eigen::Matrix3d corner_matrix(const cp::Params& p, double fl, double fr, double 
   return k;
 }
 
-// Eigenvalues of [0 I; -M^-1 K, -M^-1 C], upper half-plane members and real ones.
+// Eigenvalues of [0 I; -M^-1 K, -M^-1 C], upper half-plane members and real ones. The front
+// anti-roll bar: torque -k_bar phi on the front mounts' relative roll angle
+// phi = (d_FL - d_FR) / (2 wf) = theta_x (front on ground), so it adds k_bar to K(roll, roll).
 std::vector<std::complex<double>> hand_eigenvalues(const cp::Params& p, double c_rear_l,
                                                    double c_rear_r) {
   const Eigen::Matrix3d m = Eigen::Vector3d(p.mass_kg, p.jx_kg_m2, p.jy_kg_m2).asDiagonal();
   const auto& k = p.k_n_per_m;
   const auto& c = p.c_n_s_per_m;
-  const Eigen::Matrix3d kk = corner_matrix(p, k[0], k[1], k[2], k[3]);
+  Eigen::Matrix3d kk = corner_matrix(p, k[0], k[1], k[2], k[3]);
+  kk(1, 1) += p.anti_roll_n_m_per_rad;
   const Eigen::Matrix3d cc = corner_matrix(p, c[0], c[1], c_rear_l, c_rear_r);
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
   a.topRightCorner<3, 3>() = Eigen::Matrix3d::Identity();
@@ -107,13 +110,37 @@ static void mr_modes_use_the_linearised_damper(void** state) {
   }
 }
 
-// Names and the data-set facts DESIGN.md §6 states.
+// The roll mode against an undamped one-degree-of-freedom roll oscillator of the same numbers:
+// Jx theta'' + (sum_c k_c y_c^2 + k_bar) theta = 0, corners at y = +-wf, +-wr. The sets are
+// (nearly: table-3.2's rear k differ by 10 N/m, its rear c by 342 N s/m) left/right
+// symmetric, so roll decouples from heave and pitch; |lambda| of a damped 1-DOF mode is its
+// undamped natural frequency.
+static void roll_mode_matches_one_dof_oscillator(void** state) {
+  (void)state;
+  for (const char* name : {"table-3.2", "nominal", "lab-3.5hz"}) {
+    const cp::Params p = plant_test::params(name);
+    const auto& k = p.k_n_per_m;
+    const double wf = p.w_front_m, wr = p.w_rear_m;
+    const double k_roll = (k[0] + k[1]) * wf * wf + (k[2] + k[3]) * wr * wr + p.anti_roll_n_m_per_rad;
+    const double f_hand = std::sqrt(k_roll / p.jx_kg_m2) / (2 * M_PI);
+    double f_roll = 0.0;
+    for (const auto& m : cp::modes(cp::Model(p, cp::DamperKind::stock, true))) {
+      if (m.name == "roll") f_roll = m.f_hz;
+    }
+    print_message("%s: roll %.6f Hz, 1-DOF %.6f Hz (K_roll %.1f N m/rad)\n", name, f_roll, f_hand,
+                  k_roll);
+    ASSERT_REL(f_roll, f_hand, 1e-4);
+  }
+}
+
+// Names and the data-set facts DESIGN.md §6 states; roll at about 1 Hz with the front
+// anti-roll bar (the value plant/MODEL.md chose it for; 0.44 Hz on the springs alone).
 static void mode_names_and_data_set_facts(void** state) {
   (void)state;
   const auto t32 = cp::modes(cp::Model(plant_test::params("table-3.2"), cp::DamperKind::stock, true));
   assert_int_equal(t32.size(), 3);
   assert_string_equal(t32[0].name.c_str(), "roll");
-  assert_true(t32[0].f_hz > 0.35 && t32[0].f_hz < 0.55);  // "roll near 0.5 Hz"
+  assert_true(t32[0].f_hz > 0.95 && t32[0].f_hz < 1.05);  // "roll about 1 Hz"
   for (int i = 1; i < 3; ++i) assert_true(t32[i].f_hz > 1.1 && t32[i].f_hz < 1.5);  // 1.2-1.4 Hz
   const auto lab = cp::modes(cp::Model(plant_test::params("lab-3.5hz"), cp::DamperKind::stock, true));
   double first_vertical = 1e9;
@@ -128,6 +155,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(modes_match_hand_matrices_for_the_three_sets),
       cmocka_unit_test(mr_modes_use_the_linearised_damper),
+      cmocka_unit_test(roll_mode_matches_one_dof_oscillator),
       cmocka_unit_test(mode_names_and_data_set_facts),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

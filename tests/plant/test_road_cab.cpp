@@ -67,10 +67,12 @@ static void crowned_road_leans_right_by_the_static_roll(void** state) {
   dl /= static_cast<double>(cnt);
   dr /= static_cast<double>(cnt);
   // Static prediction: lateral gravity component g*slope toward the right = a roll moment
-  // m h g slope (same sign as a left turn's), on the cab's linear stiffness.
+  // m h g slope (same sign as a left turn's), on the cab's linear stiffness: the corner
+  // springs and the front anti-roll bar (k_bar on roll: its twist is the relative roll).
   const cp::Model& m = sim.model();
   Eigen::Matrix3d k = Eigen::Matrix3d::Zero();
   for (int c = 0; c < 4; ++c) k += p.k_n_per_m[static_cast<std::size_t>(c)] * m.lever(c) * m.lever(c).transpose();
+  k(1, 1) += p.anti_roll_n_m_per_rad;
   const Eigen::Vector3d r =
       k.ldlt().solve(Eigen::Vector3d(0.0, p.mass_kg * p.h_cg_m * cp::kRoadGravity_mps2 * s.road.crown.cross_slope, 0.0));
   const double want = (m.lever(cp::RL) - m.lever(cp::RR)).dot(r);

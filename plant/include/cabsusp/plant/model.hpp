@@ -92,6 +92,12 @@ class Model {
   const Eigen::Vector3d& lever(int corner) const { return a_[static_cast<std::size_t>(corner)]; }
   double preload_n(int corner) const { return f_pre_[static_cast<std::size_t>(corner)]; }
   double leveling_gain_n_per_m_s() const { return g_lev_; }
+  // Linear stiffness about the CG in r = [z, theta_x, theta_y], frame still, bump stops off:
+  // K = sum_c k_c a_c a_c^T + k_bar e_x e_x^T (the anti-roll bar acts on roll alone).
+  const Eigen::Matrix3d& stiffness_matrix() const { return k_; }
+  // Vertical force the anti-roll bar puts on the cab at FL (FR gets minus this), N:
+  // -k_bar phi_rel / (2 w_f), phi_rel = (q_FL - q_FR) / (2 w_f).
+  double anti_roll_force_fl_n(double q_fl_m, double q_fr_m) const;
 
  private:
   double damper_force(int corner, double vrel, double i) const;
@@ -104,6 +110,7 @@ class Model {
   Eigen::Matrix3d m_, m_inv_;
   std::array<Eigen::Vector3d, 4> a_;  // corner lever vectors [1, y, -x]
   Eigen::Vector3d a_sleeper_;
+  Eigen::Matrix3d k_;                 // stiffness_matrix()
   std::array<double, 4> f_pre_{};     // nominal preloads (carry the params mass)
   double m_total_;
   double m_h_;                        // sum of mass x CG height (lateral/braking moments)

@@ -57,6 +57,9 @@ struct Params {
   // Springs and (stock) dampers per corner (FL, FR, RL, RR).
   std::array<double, 4> k_n_per_m{};
   std::array<double, 4> c_n_s_per_m{};
+  // Front anti-roll (torsion) bar across FL/FR: torque -k phi_rel on the relative roll angle
+  // at the front mounts, phi_rel = (q_FL - q_FR) / (2 w_front) (plant/MODEL.md).
+  double anti_roll_n_m_per_rad = 0.0;
 
   MrDamperParams mr;
   BumpStopParams bump;
