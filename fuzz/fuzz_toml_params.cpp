@@ -24,6 +24,7 @@ static void validate(const Params& p) {
     in_range(p.k_n_per_m[i], 1.0e2, 1.0e8, true);
     in_range(p.c_n_s_per_m[i], 0.0, 1.0e6);
   }
+  in_range(p.anti_roll_n_m_per_rad, 0.0, 1.0e8);
   in_range(p.mr.fy0_n, 0.0, 1.0e5);
   in_range(p.mr.fy1_n, 0.0, 1.0e5);
   in_range(p.mr.fy_gain_per_a, 0.0, 100.0);
