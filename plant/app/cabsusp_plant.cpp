@@ -1,6 +1,7 @@
-// cabsusp-plant — the plant, open loop: modal analysis and scenario runs.
+// cabsusp-plant — the plant, open loop: modal analysis, scenario runs and road profiles.
 // Exit status: 0 ok, 1 the run failed, 2 bad usage or bad input (message names FILE:KEY or
 // the option).
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -39,6 +40,7 @@ const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
     "                         [--current-a X] [--duration S] --out TRACE.csv [--rtol X]\n"
+    "       cabsusp-plant road --scenario NAME|FILE --out ROAD.csv\n"
     "       cabsusp-plant hil --bus IFACE --scenario NAME|FILE [--params P] [--realtime] ...\n"
     "                         (the plant as a CAN node; see cabsusp-plant hil --help)\n"
     "       cabsusp-plant --help\n"
@@ -51,13 +53,19 @@ const char* kUsage =
     "       adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r and extra columns;\n"
     "       print the bump-stop impact count, peak bump-stop force, run time and CVODE's\n"
     "       work (steps, right-hand-side and Jacobian evaluations, restarts).\n"
+    "road   write a road scenario's wheel-track profiles (ISO 8608 components and bumps,\n"
+    "       no crown) at the 25 mm nodes the run tabulates, from behind the last axle at\n"
+    "       t = 0 to the farthest point the scenario reaches (CSV):\n"
+    "       s_m,z_L_m,z_R_m,slope_L,slope_R (heights m, slopes dz/ds). The same file gives\n"
+    "       the same profile in every run (and with any --duration of run).\n"
     "\n"
     "NAME is a file in the plant data directory: params/NAME.toml, scenarios/NAME.toml\n"
     "(parameter sets: table-3.2 (default), nominal, lab-3.5hz). --current-a is the constant\n"
     "MR current, 0..i_max A (default 0 A), only with --damper mr. --duration: simulated\n"
     "seconds, up to the scenario's (default: the scenario's). --rtol: CVODE relative\n"
     "tolerance (default 1e-8).\n"
-    "Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n";
+    "Exit status: 0 ok, 1 run failed (or the output could not be written), 2 bad usage or\n"
+    "input.\n";
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -70,15 +78,18 @@ struct Args {
 
 Args parse(int argc, char** argv) {
   Args a;
-  if (argc < 2) throw Usage("missing command (modes or run)");
+  if (argc < 2) throw Usage("missing command (modes, run or road)");
   a.command = argv[1];
   if (a.command == "--help" || a.command == "-h") return a;
-  if (a.command != "modes" && a.command != "run") throw Usage("unknown command '" + a.command + "'");
+  if (a.command != "modes" && a.command != "run" && a.command != "road") {
+    throw Usage("unknown command '" + a.command + "'");
+  }
   const std::vector<std::string> allowed =
-      a.command == "modes" ? std::vector<std::string>{"--params", "--damper", "--current-a"}
-                           : std::vector<std::string>{"--params", "--scenario", "--damper",
-                                                      "--current-a", "--duration", "--out",
-                                                      "--rtol"};
+      a.command == "modes"  ? std::vector<std::string>{"--params", "--damper", "--current-a"}
+      : a.command == "road" ? std::vector<std::string>{"--scenario", "--out"}
+                            : std::vector<std::string>{"--params", "--scenario", "--damper",
+                                                       "--current-a", "--duration", "--out",
+                                                       "--rtol"};
   for (int i = 2; i < argc; ++i) {
     const std::string o = argv[i];
     if (o == "--help" || o == "-h") {
@@ -200,6 +211,36 @@ int cmd_run(const Args& a) {
   return status;
 }
 
+int cmd_road(const Args& a) {
+  if (!a.opt.count("--scenario")) throw Usage("road: --scenario is required");
+  if (!a.opt.count("--out")) throw Usage("road: --out is required");
+  const std::string path = cp::resolve_data_file(a.opt.at("--scenario"), "scenarios");
+  const cp::Scenario sc = cp::load_scenario(path);
+  if (sc.kind != cp::Scenario::Kind::road) {
+    throw cp::InputError(path + ":input.kind: not a road scenario (road needs kind = \"road\")");
+  }
+  const cp::RoadProfile road = cp::make_road_profile(sc);
+  const std::string out_path = a.opt.at("--out");
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp(std::fopen(out_path.c_str(), "w"),
+                                                           &std::fclose);
+  if (!fp) throw Usage("option --out: " + out_path + ": cannot write: " + std::strerror(errno));
+  std::fputs("s_m,z_L_m,z_R_m,slope_L,slope_R\n", fp.get());
+  // The last node is the table's end (the profile is 0 from there on): not written.
+  for (long c = 0; c + 1 < road.nodes(); ++c) {
+    const double s = static_cast<double>(road.first_node() + c) * cp::RoadProfile::kGrid_m;
+    const Eigen::Vector2d z = road.height_m(s), g = road.slope(s);
+    std::fprintf(fp.get(), "%.3f,%.9g,%.9g,%.9g,%.9g\n", s, z[0], z[1], g[0], g[1]);
+  }
+  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get())) {
+    std::fprintf(stderr, "cabsusp-plant: %s: write error\n", out_path.c_str());
+    return 1;
+  }
+  std::printf("nodes=%ld s_from_m=%.3f s_to_m=%.3f\n", road.nodes() - 1,
+              static_cast<double>(road.first_node()) * cp::RoadProfile::kGrid_m,
+              static_cast<double>(road.first_node() + road.nodes() - 2) * cp::RoadProfile::kGrid_m);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -217,7 +258,8 @@ int main(int argc, char** argv) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-    return a.command == "modes" ? cmd_modes(a) : cmd_run(a);
+    if (a.command == "modes") return cmd_modes(a);
+    return a.command == "road" ? cmd_road(a) : cmd_run(a);
   } catch (const Usage& e) {
     std::fprintf(stderr, "cabsusp-plant: %s\n%s", e.what(), kUsage);
     return 2;

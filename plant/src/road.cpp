@@ -3,13 +3,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <random>
 #include <stdexcept>
+
+#include <unsupported/Eigen/FFT>
 
 namespace cabsusp::plant {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+constexpr long kMaxTransform = 1L << 22;  // 105 km of 25 mm nodes; road runs reach 24 km
 
 // Uniform [0, 1) from the top 53 bits: the same on every platform.
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -45,24 +49,58 @@ double iso8608_psd_m3(char road_class, double n) {
   return iso8608_gd_n0_m3(road_class) * std::pow(n / kIso8608N0CyclesPerM, -kIso8608Waviness);
 }
 
+double isotropic_track_correlation(double n, double track_width_m) {
+  const double x = 2.0 * kPi * n * track_width_m;
+  if (x == 0.0) return 1.0;  // the limit of x K1(x)
+  return x * std::cyl_bessel_k(1.0, x);
+}
+
 IsoLines iso8608_lines(const IsoRoad& r) {
   IsoLines l;
-  l.dn = r.resolution_cycles_per_m;
-  const auto count = static_cast<Eigen::Index>(
-      std::floor((r.n_max_cycles_per_m - r.n_min_cycles_per_m) / l.dn + 1e-9)) + 1;
+  const double h = RoadProfile::kGrid_m;
+  const double end_m = std::min(r.to_m, r.road_end_m);
+  if (!(end_m > r.from_m)) return l;  // never reached: nothing to generate
+  if (!(r.n_max_cycles_per_m < 0.5 / h)) {
+    throw std::invalid_argument("ISO 8608 n_max must be below the grid's Nyquist wavenumber");
+  }
+  l.node0 = static_cast<long>(std::floor(r.from_m / h));
+  const double nodes = std::ceil(end_m / h) - static_cast<double>(l.node0) + 1.0;
+  if (nodes > static_cast<double>(kMaxTransform)) {
+    throw std::invalid_argument("ISO 8608 component too long");
+  }
+  l.nodes = static_cast<long>(nodes);
+  const std::optional<double>& res = r.resolution_cycles_per_m;
+  const double period_nodes = std::max(nodes, res ? std::ceil(1.0 / (*res * h)) : 0.0);
+  l.nfft = 4;  // kissfft's real transform wants a multiple of 4
+  while (static_cast<double>(l.nfft) < period_nodes) {
+    if (l.nfft >= kMaxTransform) throw std::invalid_argument("ISO 8608 component too long");
+    l.nfft *= 2;
+  }
+  l.dn = 1.0 / (static_cast<double>(l.nfft) * h);
+  const auto k0 = static_cast<Eigen::Index>(std::ceil(r.n_min_cycles_per_m / l.dn - 1e-9));
+  const auto k1 = static_cast<Eigen::Index>(std::floor(r.n_max_cycles_per_m / l.dn + 1e-9));
+  const Eigen::Index count = std::max<Eigen::Index>(0, k1 - k0 + 1);
+  l.first_bin = k0;
   l.n_cycles_per_m.resize(count);
   l.amp_m.resize(count);
   l.phase_left.resize(count);
-  l.phase_right.resize(count);
-  std::mt19937_64 rng(r.seed);
+  l.phase_other.resize(count);
+  l.rho.resize(count);
   for (Eigen::Index k = 0; k < count; ++k) {
-    const double n = r.n_min_cycles_per_m + static_cast<double>(k) * l.dn;
+    const double n = static_cast<double>(k0 + k) * l.dn;
     l.n_cycles_per_m[k] = n;
     l.amp_m[k] = std::sqrt(2.0 * iso8608_psd_m3(r.road_class, n) * l.dn);
+    switch (r.tracks) {
+      case IsoRoad::Tracks::independent: l.rho[k] = 0.0; break;
+      case IsoRoad::Tracks::identical: l.rho[k] = 1.0; break;
+      case IsoRoad::Tracks::isotropic:
+        l.rho[k] = isotropic_track_correlation(n, r.track_width_m);
+        break;
+    }
   }
+  std::mt19937_64 rng(r.seed);
   for (Eigen::Index k = 0; k < count; ++k) l.phase_left[k] = 2.0 * kPi * uniform01(rng);
-  for (Eigen::Index k = 0; k < count; ++k) l.phase_right[k] = 2.0 * kPi * uniform01(rng);
-  if (r.identical_tracks) l.phase_right = l.phase_left;
+  for (Eigen::Index k = 0; k < count; ++k) l.phase_other[k] = 2.0 * kPi * uniform01(rng);
   return l;
 }
 
@@ -74,43 +112,62 @@ double Crown::factor(double s) const {
 
 RoadProfile::RoadProfile(const std::vector<IsoRoad>& iso, const std::vector<RoadBump>& bumps,
                          const Crown& crown, double s_min_m, double s_max_m)
-    : bumps_(bumps), crown_(crown), s0_m_(s_min_m) {
-  n_ = static_cast<long>(std::ceil((s_max_m - s_min_m) / kGrid_m)) + 2;
+    : bumps_(bumps), crown_(crown) {
+  node0_ = static_cast<long>(std::floor(s_min_m / kGrid_m));
+  n_ = static_cast<long>(std::ceil(s_max_m / kGrid_m)) - node0_ + 2;
   z_ = Eigen::Matrix2Xd::Zero(2, n_);
   dz_ = Eigen::Matrix2Xd::Zero(2, n_);
-  for (const IsoRoad& r : iso) {
-    const IsoLines l = iso8608_lines(r);
-    const Eigen::VectorXd kw = 2.0 * kPi * l.n_cycles_per_m;  // rad/m
-    const Eigen::ArrayXd rc = (kw * kGrid_m).array().cos(), rs = (kw * kGrid_m).array().sin();
-    const Eigen::VectorXd ka = kw.cwiseProduct(l.amp_m);
-    Eigen::ArrayXd pc[2], ps[2];
-    const Eigen::VectorXd* ph[2] = {&l.phase_left, &l.phase_right};
-    const long j0 = std::max(0L, static_cast<long>(std::floor((r.from_m - s0_m_) / kGrid_m)));
-    const long j1 = std::min(n_ - 1, static_cast<long>(std::ceil((r.to_m - s0_m_) / kGrid_m)));
-    for (long j = j0; j <= j1; ++j) {
-      const double s = s0_m_ + static_cast<double>(j) * kGrid_m;
-      // Phasors cos/sin(k s + phase): rotated by one grid step, recomputed exactly every
-      // 1024 nodes, so rounding drift stays at the 1e-13 level.
-      for (int t = 0; t < 2; ++t) {
-        if (j == j0 || ((j - j0) % 1024) == 0) {
-          const Eigen::ArrayXd arg = (kw * s + *ph[t]).array();
-          pc[t] = arg.cos();
-          ps[t] = arg.sin();
-        } else {
-          const Eigen::ArrayXd c = pc[t];
-          pc[t] = c * rc - ps[t] * rs;
-          ps[t] = ps[t] * rc + c * rs;
+  for (const IsoRoad& r : iso) add_iso(r);
+}
+
+void RoadProfile::add_iso(const IsoRoad& r) {
+  const IsoLines l = iso8608_lines(r);
+  if (l.nfft == 0) return;
+  // Table columns of the generated nodes (within one period of the transform: no repeat).
+  const long c0 = std::max(0L, l.node0 - node0_);
+  const long c1 = std::min(n_ - 1, l.node0 + l.nodes - 1 - node0_);
+  if (c1 < c0) return;
+
+  // Half spectra (bins 0 .. nfft/2) of the heights and slopes. A line a sin(theta + phase)
+  // is the bin pair X, conj(X) with X = (a/2)(sin(phase) - i cos(phase)) in the unscaled
+  // inverse sum_k X_k exp(+i 2 pi k j / nfft); its slope has i 2 pi n X.
+  using Complex = std::complex<double>;
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::Unscaled);
+  const auto half = static_cast<std::size_t>(l.nfft / 2 + 1);
+  std::vector<Complex> spec_z(half), spec_dz(half);
+  std::vector<double> zs(static_cast<std::size_t>(l.nfft)), dzs(static_cast<std::size_t>(l.nfft));
+  const Eigen::Index lines = l.amp_m.size();
+  for (int t = 0; t < 2; ++t) {
+    if (t == 1 && r.tracks == IsoRoad::Tracks::identical) {
+      // right = left exactly: zs, dzs are still the left track's
+    } else {
+      std::fill(spec_z.begin(), spec_z.end(), Complex(0.0, 0.0));
+      std::fill(spec_dz.begin(), spec_dz.end(), Complex(0.0, 0.0));
+      for (Eigen::Index k = 0; k < lines; ++k) {
+        const double a = 0.5 * l.amp_m[k], pl = l.phase_left[k], po = l.phase_other[k];
+        const Complex left = a * Complex(std::sin(pl), -std::cos(pl));
+        Complex x = left;
+        if (t == 1) {
+          const Complex other = a * Complex(std::sin(po), -std::cos(po));
+          const double rho = l.rho[k];
+          x = rho == 0.0 ? other : rho * left + std::sqrt(1.0 - rho * rho) * other;
         }
+        const auto bin = static_cast<std::size_t>(l.first_bin + k);
+        spec_z[bin] = x;
+        spec_dz[bin] = Complex(0.0, 2.0 * kPi * l.n_cycles_per_m[k]) * x;
       }
+      fft.inv(zs.data(), spec_z.data(), l.nfft);
+      fft.inv(dzs.data(), spec_dz.data(), l.nfft);
+    }
+    for (long c = c0; c <= c1; ++c) {
+      const long node = node0_ + c;
       double w = 0.0, dw = 0.0;
-      window(r, s, w, dw);
+      window(r, static_cast<double>(node) * kGrid_m, w, dw);
       if (w == 0.0 && dw == 0.0) continue;
-      for (int t = 0; t < 2; ++t) {
-        const double zs = (l.amp_m.array() * ps[t]).sum();
-        const double dzs = (ka.array() * pc[t]).sum();
-        z_(t, j) += w * zs;
-        dz_(t, j) += dw * zs + w * dzs;
-      }
+      const auto j = static_cast<std::size_t>(node - l.node0);
+      z_(t, c) += w * zs[j];
+      dz_(t, c) += dw * zs[j] + w * dzs[j];
     }
   }
 }
@@ -118,7 +175,7 @@ RoadProfile::RoadProfile(const std::vector<IsoRoad>& iso, const std::vector<Road
 void RoadProfile::iso_at(double s, Eigen::Vector2d& z, Eigen::Vector2d& dz) const {
   z.setZero();
   dz.setZero();
-  const double x = (s - s0_m_) / kGrid_m;
+  const double x = s / kGrid_m - static_cast<double>(node0_);
   if (!(x >= 0.0) || x >= static_cast<double>(n_ - 1)) return;
   const long j = static_cast<long>(std::floor(x));
   const double u = x - static_cast<double>(j), h = kGrid_m;

@@ -81,27 +81,42 @@ void read_road(TomlReader& r, Scenario& s) {
     t_free = c.start_s + c.duration_s;
     rd.speed_changes.push_back(c);
   }
+  // Open-ended ISO components and the transform length follow from the road this file's
+  // speed profile covers in its duration_s (never from a run's --duration).
+  const double end_m = road_end_m(rd, s.duration_s);
   for (std::size_t i = 0, n = r.table_array("road.iso8608"); i < n; ++i) {
     const std::string k = "road.iso8608[" + std::to_string(i) + "].";
     IsoRoad iso;
     iso.road_class = r.string(k + "class", {"A", "B", "C", "D", "E", "F", "G", "H"})[0];
     iso.seed = static_cast<std::uint64_t>(r.integer(k + "seed", 0, INT64_MAX));
-    iso.identical_tracks = r.string(k + "tracks", {"independent", "identical"}) == "identical";
+    const std::string tracks = r.string(k + "tracks", {"independent", "identical", "isotropic"});
+    if (tracks == "isotropic") {
+      iso.tracks = IsoRoad::Tracks::isotropic;
+      iso.track_width_m = r.number(k + "track_width_m", Sign::positive, 0.5, 4.0);
+    } else {
+      iso.tracks =
+          tracks == "identical" ? IsoRoad::Tracks::identical : IsoRoad::Tracks::independent;
+      if (r.has(k + "track_width_m")) {
+        r.fail(k + "track_width_m", "only with tracks = \"isotropic\"");
+      }
+    }
     iso.n_min_cycles_per_m = r.number(k + "n_min_cycles_per_m", Sign::positive, 1.0e-3, 1.0);
     iso.n_max_cycles_per_m = r.number(k + "n_max_cycles_per_m", Sign::positive, 1.0e-2, 10.0);
-    iso.resolution_cycles_per_m = r.number(k + "resolution_cycles_per_m", Sign::positive, 1.0e-4, 1.0);
+    iso.resolution_cycles_per_m =
+        r.optional_number(k + "resolution_cycles_per_m", Sign::positive, 1.0e-4, 1.0);
     iso.from_m = r.optional_number(k + "from_m", Sign::non_negative, 0.0, 1.0e6).value_or(0.0);
-    iso.to_m = r.optional_number(k + "to_m", Sign::positive, 1.0, 1.0e9).value_or(1.0e9);
+    const std::optional<double> to = r.optional_number(k + "to_m", Sign::positive, 1.0, 1.0e9);
     iso.taper_m = r.optional_number(k + "taper_m", Sign::positive, 0.5, 1000.0).value_or(10.0);
     if (iso.n_max_cycles_per_m <= iso.n_min_cycles_per_m) {
       r.fail(k + "n_max_cycles_per_m", "must be above n_min_cycles_per_m");
     }
-    if ((iso.n_max_cycles_per_m - iso.n_min_cycles_per_m) / iso.resolution_cycles_per_m > 20000.0) {
-      r.fail(k + "resolution_cycles_per_m", "too fine: more than 20000 components");
+    if (to) {
+      iso.to_m = *to;
+      if (iso.to_m < iso.from_m + 2.0 * iso.taper_m) {
+        r.fail(k + "to_m", "must be at least from_m + 2 taper_m");
+      }
     }
-    if (iso.to_m < iso.from_m + 2.0 * iso.taper_m) {
-      r.fail(k + "to_m", "must be at least from_m + 2 taper_m");
-    }
+    iso.road_end_m = end_m;
     rd.iso.push_back(iso);
   }
   for (std::size_t i = 0, n = r.table_array("road.bump"); i < n; ++i) {
@@ -132,6 +147,16 @@ void read_road(TomlReader& r, Scenario& s) {
   }
 }
 }  // namespace
+
+double road_end_m(const RoadScenario& rd, double duration_s) {
+  return SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(duration_s + 0.01) + 1.0;
+}
+
+RoadProfile make_road_profile(const Scenario& s) {
+  const RoadScenario& rd = s.road;
+  return RoadProfile(rd.iso, rd.bumps, rd.crown, -(rd.tractor.axle_offset_m(2) + 1.0),
+                     road_end_m(rd, s.duration_s));
+}
 
 Scenario load_scenario(const std::string& path) {
   TomlReader r(path);
@@ -226,9 +251,7 @@ ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
   if (s_.kind == Scenario::Kind::road) {
     const RoadScenario& rd = s_.road;
     speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
-    const double behind_m = rd.tractor.axle_offset_m(2) + 1.0;
-    road_ = std::make_shared<const RoadProfile>(rd.iso, rd.bumps, rd.crown, -behind_m,
-                                                speed_.distance_m(s_.duration_s + 0.01) + 1.0);
+    road_ = std::make_shared<const RoadProfile>(make_road_profile(s_));
     frame_ = FrameMotion(rd.tractor, s_.duration_s, kRoadStep_s,
                          [this](double t) { return tractor_input(t); });
     speed_.breakpoints(b);

@@ -13,3 +13,16 @@ add_cmocka_test(plant_cli SOURCES test_cli.cpp ARGS $<TARGET_FILE:cabsusp-plant>
 target_include_directories(plant_cli PRIVATE ${PLANT_TEST_INCLUDES})
 target_link_libraries(plant_cli PRIVATE cabsusp_plant)
 add_dependencies(plant_cli cabsusp-plant)
+
+# The measured left/right coherence of long road tracks (cabsusp-plant road, scipy): Python
+# unittest in the pinned venv, as tests/ride.
+if(NOT DEFINED CABSUSP_VENV)
+  set(CABSUSP_VENV ${PROJECT_SOURCE_DIR}/build/venv CACHE PATH
+      "Python virtual environment with tools/deps/requirements.txt installed")
+endif()
+add_test(NAME plant_road_coherence
+         COMMAND ${CABSUSP_VENV}/bin/python -B -m unittest -v test_road_coherence
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(plant_road_coherence PROPERTIES
+                     ENVIRONMENT "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>;PYTHONDONTWRITEBYTECODE=1"
+                     LABELS plant TIMEOUT 300)

@@ -118,6 +118,65 @@ static void run_duration_and_solver_statistics(void** state) {
   assert_true(contains(longer.err, "--duration: 21 is outside [0.001, 20]"));
 }
 
+// road: the header, one row per 25 mm node from behind the last axle (s < 0, flat) to the
+// scenario's farthest point, and the same bytes on a second run; exit 2 on bad usage, a
+// non-road scenario or an unwritable --out.
+static void road_writes_the_profile(void** state) {
+  (void)state;
+  const fs::path csv = g_dir / "road.csv", again = g_dir / "road2.csv";
+  const Result r = run("road --scenario road-rough-iso-c --out '" + csv.string() + "'");
+  print_message("%s", r.out.c_str());
+  assert_int_equal(r.status, 0);
+  std::smatch m;
+  assert_true(std::regex_search(r.out, m, std::regex("nodes=([0-9]+) s_from_m=(-[0-9.]+) s_to_m=([0-9.]+)")));
+  std::ifstream in(csv);
+  std::string header, line, first, last;
+  std::getline(in, header);
+  assert_true(header == "s_m,z_L_m,z_R_m,slope_L,slope_R");
+  long rows = 0;
+  bool rough = false;
+  while (std::getline(in, line)) {
+    if (rows++ == 0) first = line;
+    last = line;
+    double s = 0, zl = 0;
+    assert_true(std::sscanf(line.c_str(), "%lf,%lf", &s, &zl) == 2);
+    rough = rough || std::fabs(zl) > 0.01;  // class C: rms ~ 13 mm over 0.02..3 cycles/m
+  }
+  assert_true(rough);
+  assert_int_equal(rows, std::stol(m[1]));
+  assert_true(first.rfind(std::string(m[2]) + ",0,0,0,0", 0) == 0);
+  assert_true(last.rfind(std::string(m[3]) + ",", 0) == 0);
+  // 40 mph for 30 s: 536.4 m (+ 10 ms and 1 m).
+  ASSERT_NEAR(std::stod(m[3]), 40 * 0.44704 * 30.01 + 1.0, 0.03);
+  assert_int_equal(run("road --scenario road-rough-iso-c --out '" + again.string() + "'").status, 0);
+  assert_true(slurp(csv) == slurp(again));
+  Result bad = run("road --scenario still --out '" + again.string() + "'");
+  print_message("%s", bad.err.c_str());
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "still.toml:input.kind: not a road scenario"));
+  bad = run("road --scenario road-rough-iso-c --duration 2 --out '" + again.string() + "'");
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "--duration"));
+  bad = run("road --scenario road-rough-iso-c");
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "--out"));
+  bad = run("road --scenario road-rough-iso-c --out '" + (g_dir / "no" / "such" / "dir.csv").string() + "'");
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "cannot write"));
+  // An isotropic component without its track width: FILE:KEY, exit 2 (road and run alike).
+  const fs::path nowidth = g_dir / "nowidth.toml";
+  std::ofstream(nowidth) << "name = \"x\"\nduration_s = 1.0\n[input]\nkind = \"road\"\n"
+                            "tractor = \"tractor-class8\"\nspeed_mph = 40.0\n[[road.iso8608]]\n"
+                            "class = \"C\"\nseed = 1\ntracks = \"isotropic\"\n"
+                            "n_min_cycles_per_m = 0.02\nn_max_cycles_per_m = 3.0\n";
+  for (const char* cmd : {"road", "run"}) {
+    bad = run(std::string(cmd) + " --scenario '" + nowidth.string() + "' --out '" + again.string() + "'");
+    print_message("%s", bad.err.c_str());
+    assert_int_equal(bad.status, 2);
+    assert_true(contains(bad.err, nowidth.string() + ":road.iso8608[0].track_width_m: missing key"));
+  }
+}
+
 static void bad_usage_and_bad_input_exit_2_naming_it(void** state) {
   (void)state;
   Result r = run("modes --bogus 1");
@@ -150,6 +209,7 @@ static void bad_usage_and_bad_input_exit_2_naming_it(void** state) {
   r = run("--help");
   assert_int_equal(r.status, 0);
   assert_true(contains(r.out, "usage: cabsusp-plant"));
+  assert_true(contains(r.out, "cabsusp-plant road --scenario"));
 }
 
 int main(int argc, char** argv) {
@@ -164,6 +224,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(modes_prints_one_line_per_mode),
       cmocka_unit_test(run_writes_the_trace),
       cmocka_unit_test(run_duration_and_solver_statistics),
+      cmocka_unit_test(road_writes_the_profile),
       cmocka_unit_test(bad_usage_and_bad_input_exit_2_naming_it),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

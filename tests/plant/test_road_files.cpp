@@ -43,6 +43,14 @@ static void shipped_road_scenarios_load_and_build(void** state) {
     print_message("%-28s %5.1f s, %4.1f mph at t=0, %zu ISO, %zu bumps, %zu turns, %zu speed changes, %.0f m\n",
                   f.c_str(), s.duration_s, s.road.speed_mps / 0.44704, s.road.iso.size(), s.road.bumps.size(),
                   s.road.turns.size(), s.road.speed_changes.size(), in.distance_m(s.duration_s));
+    // The road-* files' ISO components: coherent tracks 1.9 m apart (the tractor's 1.86 to
+    // 2.06 m), open-ended up to where the file's speed profile reaches in duration_s.
+    for (const cp::IsoRoad& r : s.road.iso) {
+      if (f == "route.toml") continue;
+      assert_true(r.tracks == cp::IsoRoad::Tracks::isotropic && r.track_width_m == 1.9);
+      assert_true(std::isinf(r.to_m) && !r.resolution_cycles_per_m);
+      ASSERT_NEAR(r.road_end_m, in.distance_m(s.duration_s + 0.01) + 1.0, 1e-9);
+    }
     if (f == "route.toml") {
       route = true;
       assert_true(s.duration_s >= 60.0);
@@ -111,6 +119,39 @@ static void bad_road_files_name_the_key(void** state) {
                "input.tractor", (order + ":drive_axle_1.x_m: must be behind").c_str());
 }
 
+// [[road.iso8608]] tracks and track_width_m: "isotropic" needs a finite width in
+// [0.5, 4] m, the other values refuse one; resolution_cycles_per_m is optional.
+static void iso_track_keys(void** state) {
+  (void)state;
+  const std::string c = read(cp::resolve_data_file("road-rough-iso-c", "scenarios"));
+  const std::string width = "track_width_m = 1.9";
+  expect_error(write_temp("i_nowidth.toml", replace(c, width, "")), "road.iso8608[0].track_width_m", "missing key");
+  expect_error(write_temp("i_wide.toml", replace(c, width, "track_width_m = 5.0")), "road.iso8608[0].track_width_m",
+               "out of range");
+  expect_error(write_temp("i_narrow.toml", replace(c, width, "track_width_m = 0.1")),
+               "road.iso8608[0].track_width_m", "out of range");
+  expect_error(write_temp("i_nan.toml", replace(c, width, "track_width_m = nan")), "road.iso8608[0].track_width_m",
+               "not a finite number");
+  expect_error(write_temp("i_text.toml", replace(c, width, "track_width_m = \"1.9\"")),
+               "road.iso8608[0].track_width_m", "expected a number");
+  const std::string indep = replace(c, "tracks = \"isotropic\"", "tracks = \"independent\"");
+  expect_error(write_temp("i_indep.toml", indep), "road.iso8608[0].track_width_m", "only with tracks = \"isotropic\"");
+  expect_error(write_temp("i_ident.toml", replace(c, "tracks = \"isotropic\"", "tracks = \"identical\"")),
+               "road.iso8608[0].track_width_m", "only with tracks = \"isotropic\"");
+  expect_error(write_temp("i_kind.toml", replace(c, "tracks = \"isotropic\"", "tracks = \"diagonal\"")),
+               "road.iso8608[0].tracks", "must be one of");
+  expect_error(write_temp("i_res.toml", replace(c, width, width + "\nresolution_cycles_per_m = 1e-5")),
+               "road.iso8608[0].resolution_cycles_per_m", "out of range");
+  const cp::Scenario ind = cp::load_scenario(write_temp("i_ok.toml", replace(indep, width, "")));
+  assert_true(ind.road.iso.at(0).tracks == cp::IsoRoad::Tracks::independent);
+  const cp::Scenario res = cp::load_scenario(write_temp("i_res_ok.toml", replace(c, width, width + "\nresolution_cycles_per_m = 0.002")));
+  assert_true(res.road.iso.at(0).resolution_cycles_per_m == 0.002);
+  // An explicit to_m: kept (the taper ends there); the generated end is still the road's.
+  const cp::Scenario to = cp::load_scenario(write_temp("i_to.toml", replace(c, width, width + "\nto_m = 300.0")));
+  assert_true(to.road.iso.at(0).to_m == 300.0);
+  ASSERT_NEAR(to.road.iso.at(0).road_end_m, 40.0 * 0.44704 * 30.01 + 1.0, 1e-9);
+}
+
 static void tractor_file_holds_its_values(void** state) {
   (void)state;
   const cp::TractorParams t = cp::load_tractor_params(cp::resolve_data_file("tractor-class8", "params"));
@@ -125,6 +166,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(shipped_road_scenarios_load_and_build),
       cmocka_unit_test(bad_road_files_name_the_key),
+      cmocka_unit_test(iso_track_keys),
       cmocka_unit_test(tractor_file_holds_its_values),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -39,11 +39,16 @@
 (d) On a sharp turn and a light sleeper (DC offset), hsac raises b_sky (m_mean or m_peak
     > 1 in the trace) and keeps the suspension further from the stops (smaller peak |d|)
     than nj. Scenario road-sleeper-light-lab (500 kg out of the sleeper: on lab-3.5hz's 10x
-    stiffer springs road-sleeper-light's 100 kg is only a ~1 mm offset).
+    stiffer springs road-sleeper-light's 100 kg is only a ~1 mm offset). Against nj V_o 10
+    only the turn is asserted: on the light sleeper, since the road's left/right tracks are
+    coherent at long wavelengths (plant/MODEL.md "Road"), hsac and nj V_o 10 tie (shipped
+    seed +0.005 mm; seeds 1-8: -0.19..+0.13 mm, hsac lower in 2), where with independent
+    tracks hsac was lower in 7 of 8 seeds by up to 0.7 mm. Both (d) margins depend on the
+    road's seed: on the turn, seeds 1-6 put hsac below nj V_o 10 in 4 and below nj in 5
+    (the sixth a tie); hsac below nj on the light sleeper held in 8 of 8.
 
 "nj" in (c) and (d) is no-jerk at the V_o and b_sky HSAC itself runs (100, 50 000), so
-the difference is HSAC's supervisor; the V_o 10 figures are printed beside it, and (d)
-asserts against both.
+the difference is HSAC's supervisor; the V_o 10 figures are printed beside it.
 Needs CABSUSP_HIL (the ctest registration sets it); skipped without it.
 """
 
@@ -170,20 +175,21 @@ class Physics(unittest.TestCase):
               file=sys.stderr)
         self.assertLess(r["hsac"].peak_d, r["nj"].peak_d)
 
-    def _offset(self, scenario, duration):
+    def _offset(self, scenario, duration, vs_nj10):
         r = run_all(scenario, ["nj", "nj10", "hsac"], duration)
         print(f"(d) {scenario}: hsac m_max {r['hsac'].m_max:.1f}, peak |d| hsac "
               f"{1e3 * r['hsac'].peak_d:.2f} mm vs nj {1e3 * r['nj'].peak_d:.2f} mm "
               f"(nj V_o 10: {1e3 * r['nj10'].peak_d:.2f} mm)", file=sys.stderr)
         self.assertGreater(r["hsac"].m_max, 1.0, "hsac never raised b_sky")
         self.assertLess(r["hsac"].peak_d, r["nj"].peak_d, "vs nj V_o 100")
-        self.assertLess(r["hsac"].peak_d, r["nj10"].peak_d, "vs nj V_o 10")
+        if vs_nj10:
+            self.assertLess(r["hsac"].peak_d, r["nj10"].peak_d, "vs nj V_o 10")
 
     def test_d_sharp_turn(self):
-        self._offset("road-turn-left-25mph", 12)
+        self._offset("road-turn-left-25mph", 12, vs_nj10=True)
 
     def test_d_light_sleeper(self):
-        self._offset("road-sleeper-light-lab", 20)
+        self._offset("road-sleeper-light-lab", 20, vs_nj10=False)  # a tie: see (d) above
 
 
 if __name__ == "__main__":

@@ -96,6 +96,15 @@ struct Scenario {
 
 Scenario load_scenario(const std::string& path);
 
+// Road scenarios: the farthest point of the road the steer axle reaches, its distance at
+// duration_s + 10 ms plus 1 m (the axles behind it see less: the road they need starts
+// -(their offset + 1 m) behind 0). The loader gives every ISO component this end, from the
+// file's duration_s, so a shorter run (--duration) drives over the same road.
+double road_end_m(const RoadScenario& rd, double duration_s);
+// The road under a road scenario, tabulated from behind the last axle at t = 0 to
+// road_end_m(s.road, s.duration_s).
+RoadProfile make_road_profile(const Scenario& s);
+
 // Frame-input and disturbance time functions for one scenario. Deterministic: the same
 // scenario (and seed) gives bit-identical values on every run.
 class ScenarioInputs {
