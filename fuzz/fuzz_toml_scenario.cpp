@@ -1,11 +1,14 @@
 // fuzz_toml_scenario.cpp — cabsusp::plant::load_scenario() on any file content (plant/).
 // Contract: a Scenario whose values are in the ranges scenario.cpp validates (finite,
 // duration > 0, per kind: frequency, amplitude, rms, f_min < f_max, at most 20000 random
-// components, road at most 600 s, ...), or InputError; any other exception or a crash
-// is a finding. (A road scenario may name a tractor file: that load is checked the same.)
+// components, road at most 600 s, its ISO components' band, tracks and track width, and the
+// road they are generated on no longer than the speed profile can reach in 600 s, ...), or
+// InputError; any other exception or a crash is a finding. (A road scenario may name a
+// tractor file: that load is checked the same.)
 #include "cabsusp/plant/scenario.hpp"
 #include "fuzz_toml_common.hpp"
 
+using cabsusp::plant::IsoRoad;
 using cabsusp::plant::Scenario;
 using cabsusp::plant::Trapezoid;
 using fuzz::check;
@@ -46,6 +49,24 @@ static void validate(const Scenario& s) {
       check(s.duration_s <= 600.0);
       check(std::isfinite(s.road.speed_mps) && s.road.speed_mps >= 0.0);
       check(s.road.speed_mps <= 90.0 * 0.44704 + 1e-9);
+      for (const IsoRoad& r : s.road.iso) {
+        check(r.road_class >= 'A' && r.road_class <= 'H');
+        if (r.tracks == IsoRoad::Tracks::isotropic) {
+          in_range(r.track_width_m, 0.5, 4.0, true);
+        } else {
+          check(r.track_width_m == 0.0);
+        }
+        in_range(r.n_min_cycles_per_m, 1.0e-3, 1.0, true);
+        in_range(r.n_max_cycles_per_m, 1.0e-2, 10.0, true);
+        check(r.n_max_cycles_per_m > r.n_min_cycles_per_m);
+        if (r.resolution_cycles_per_m) in_range(*r.resolution_cycles_per_m, 1.0e-4, 1.0, true);
+        in_range(r.from_m, 0.0, 1.0e6);
+        in_range(r.taper_m, 0.5, 1000.0, true);
+        check(std::isinf(r.to_m) ? r.to_m > 0.0
+                                 : r.to_m <= 1.0e9 && r.to_m >= r.from_m + 2.0 * r.taper_m);
+        // The generator's transform covers [from_m, min(to_m, road_end_m)]: 600 s at 90 mph.
+        in_range(r.road_end_m, 1.0, 600.01 * 90.0 * 0.44704 + 1.0 + 1e-6, true);
+      }
       for (const auto& b : s.road.bumps) {
         in_range(b.at_m, 0.0, 1.0e6);
         in_range(b.length_m, 0.05, 100.0, true);
