@@ -27,7 +27,8 @@ namespace {
 
 const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
-    "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S] --out DIR\n"
+    "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S]\n"
+    "                       [--road-seed N] --out DIR\n"
     "       cabsusp-hil --help\n"
     "\n"
     "run  starts the ECU node (the firmware behind the host HAL port) and the plant node on one\n"

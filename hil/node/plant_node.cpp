@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -484,6 +485,9 @@ const char* const kHilCliOptions =
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds (default: the scenario's)\n"
+    "  --road-seed N          another realisation of the same road: every ISO 8608\n"
+    "                         component reseeded from its file seed and N (0 = the\n"
+    "                         file's); an error for a scenario without one\n"
     "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n";
 
@@ -506,6 +510,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   std::string scenario, params = "table-3.2";
   bool have_scenario = false;
   double duration = -1.0;
+  std::optional<std::uint64_t> road_seed;
   std::vector<std::string> seen;
   for (int i = first; i < argc; ++i) {
     const std::string o = argv[i];
@@ -520,7 +525,8 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       continue;
     }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
-                                             "--bus", "--duration", "--out", "--timeout-ms"};
+                                             "--bus", "--duration", "--road-seed", "--out",
+                                             "--timeout-ms"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
     }
@@ -550,6 +556,9 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       if (v.empty() || *end != '\0' || !std::isfinite(duration) || duration < 0.0 || duration > 86400.0) {
         throw HilUsage("option --duration: not a duration in seconds (0..86400): '" + v + "'");
       }
+    } else if (o == "--road-seed") {
+      road_seed = cp::parse_road_seed(v);
+      if (!road_seed) throw HilUsage("option --road-seed: not an integer 0..2^63-1: '" + v + "'");
     } else if (o == "--out") {
       if (v.empty()) throw HilUsage("option --out: empty directory name");
       cli.out_dir = v;
@@ -560,6 +569,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   if (!have_scenario) throw HilUsage("--scenario is required");
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
   cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));
+  if (road_seed) cp::reseed_road(cli.node.scenario, *road_seed);
   cli.node.duration_s = duration;
   if (!cli.out_dir.empty()) {
     cli.node.bus_log_path = cli.out_dir + "/bus.log";

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -39,8 +40,9 @@ extern "C" void on_signal(int) { g_stop = 1; }
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
-    "                         [--current-a X] [--duration S] --out TRACE.csv [--rtol X]\n"
-    "       cabsusp-plant road --scenario NAME|FILE --out ROAD.csv\n"
+    "                         [--current-a X] [--duration S] [--road-seed N] --out TRACE.csv\n"
+    "                         [--rtol X]\n"
+    "       cabsusp-plant road --scenario NAME|FILE [--road-seed N] --out ROAD.csv\n"
     "       cabsusp-plant hil --bus IFACE --scenario NAME|FILE [--params P] [--realtime] ...\n"
     "                         (the plant as a CAN node; see cabsusp-plant hil --help)\n"
     "       cabsusp-plant --help\n"
@@ -66,8 +68,10 @@ const char* kUsage =
     "NAME is a file in the plant data directory: params/NAME.toml, scenarios/NAME.toml\n"
     "(parameter sets: table-3.2 (default), nominal, lab-3.5hz). --current-a is the constant\n"
     "MR current, 0..i_max A (default 0 A), only with --damper mr. --duration: simulated\n"
-    "seconds, up to the scenario's (default: the scenario's). --rtol: CVODE relative\n"
-    "tolerance (default 1e-8).\n"
+    "seconds, up to the scenario's (default: the scenario's). --road-seed N: another\n"
+    "realisation of the same road, every ISO 8608 component reseeded from its file seed\n"
+    "and N (0 = the file's seeds; an error for a scenario without one). --rtol: CVODE\n"
+    "relative tolerance (default 1e-8).\n"
     "Exit status: 0 ok, 1 run failed (or the output could not be written), 2 bad usage or\n"
     "input.\n";
 
@@ -90,10 +94,10 @@ Args parse(int argc, char** argv) {
   }
   const std::vector<std::string> allowed =
       a.command == "modes"  ? std::vector<std::string>{"--params", "--damper", "--current-a"}
-      : a.command == "road" ? std::vector<std::string>{"--scenario", "--out"}
+      : a.command == "road" ? std::vector<std::string>{"--scenario", "--road-seed", "--out"}
                             : std::vector<std::string>{"--params", "--scenario", "--damper",
-                                                       "--current-a", "--duration", "--out",
-                                                       "--rtol"};
+                                                       "--current-a", "--duration", "--road-seed",
+                                                       "--out", "--rtol"};
   for (int i = 2; i < argc; ++i) {
     const std::string o = argv[i];
     if (o == "--help" || o == "-h") {
@@ -125,6 +129,18 @@ double number_option(const Args& a, const std::string& name, double lo, double h
     throw Usage(range.str());
   }
   return v;
+}
+
+// The scenario of run/road, with --road-seed applied.
+cp::Scenario scenario_option(const Args& a) {
+  cp::Scenario sc = cp::load_scenario(cp::resolve_data_file(a.opt.at("--scenario"), "scenarios"));
+  const auto it = a.opt.find("--road-seed");
+  if (it != a.opt.end()) {
+    const std::optional<std::uint64_t> seed = cp::parse_road_seed(it->second);
+    if (!seed) throw Usage("option --road-seed: not an integer 0..2^63-1: '" + it->second + "'");
+    cp::reseed_road(sc, *seed);
+  }
+  return sc;
 }
 
 struct Setup {
@@ -167,7 +183,7 @@ int cmd_run(const Args& a) {
   const Setup s = common_setup(a);
   if (!a.opt.count("--scenario")) throw Usage("run: --scenario is required");
   if (!a.opt.count("--out")) throw Usage("run: --out is required");
-  const cp::Scenario sc = cp::load_scenario(cp::resolve_data_file(a.opt.at("--scenario"), "scenarios"));
+  const cp::Scenario sc = scenario_option(a);
   cp::SimulationOptions so;
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
   const double duration_s = number_option(a, "--duration", so.sample_s, sc.duration_s, sc.duration_s);
@@ -222,10 +238,9 @@ int cmd_run(const Args& a) {
 int cmd_road(const Args& a) {
   if (!a.opt.count("--scenario")) throw Usage("road: --scenario is required");
   if (!a.opt.count("--out")) throw Usage("road: --out is required");
-  const std::string path = cp::resolve_data_file(a.opt.at("--scenario"), "scenarios");
-  const cp::Scenario sc = cp::load_scenario(path);
+  const cp::Scenario sc = scenario_option(a);
   if (sc.kind != cp::Scenario::Kind::road) {
-    throw cp::InputError(path + ":input.kind: not a road scenario (road needs kind = \"road\")");
+    throw cp::InputError(sc.source + ":input.kind: not a road scenario (road needs kind = \"road\")");
   }
   const cp::RoadProfile road = cp::make_road_profile(sc);
   const std::string out_path = a.opt.at("--out");

@@ -218,6 +218,39 @@ Scenario load_scenario(const std::string& path) {
   return s;
 }
 
+namespace {
+// SplitMix64's output function (Steele, Lea & Flood 2014): a bijection that scatters
+// neighbouring seeds.
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30U)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27U)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31U);
+}
+}  // namespace
+
+std::optional<std::uint64_t> parse_road_seed(const std::string& text) {
+  constexpr std::uint64_t kMax = 9223372036854775807ULL;  // 2^63 - 1, as the files' seeds
+  if (text.empty() || text.size() > 19U) return std::nullopt;
+  std::uint64_t v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    const auto digit = static_cast<std::uint64_t>(c - '0');
+    if (v > (kMax - digit) / 10U) return std::nullopt;
+    v = v * 10U + digit;
+  }
+  return v;
+}
+
+void reseed_road(Scenario& s, std::uint64_t road_seed) {
+  if (s.kind != Scenario::Kind::road || s.road.iso.empty()) {
+    throw InputError(s.source + ": a road seed needs an ISO 8608 road component ([[road.iso8608]])");
+  }
+  if (road_seed == 0U) return;
+  const std::uint64_t mix = splitmix64(road_seed);
+  for (IsoRoad& iso : s.road.iso) iso.seed = splitmix64(iso.seed ^ mix);
+}
+
 ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
   if (s_.kind == Scenario::Kind::random) {
     const auto n = static_cast<Eigen::Index>(

@@ -9,7 +9,8 @@ Cases (one ctest each, hil_run_<case>):
                  fifth sample, right after its SENSOR frames, at t_k + 500 us; the trace's
                  i_cmd columns take each command exactly one sample after its sample
   stock          --controller stock: the plant columns equal `cabsusp-plant run --damper
-                 stock` byte for byte; the ECU ran in mode off (0 mA commands)
+                 stock` byte for byte; the ECU ran in mode off (0 mA commands); the same with
+                 --road-seed on a road scenario (both programs reseed the same road)
   decode         `python -m cantools decode --single-line DBC < bus.log` decodes every line
                  (no unknown frame, no error); python-can's CanutilsLogReader reads every line
   sigint         SIGINT (and SIGTERM) ~1 s into a 60 s run: exit 1, both files parseable up to
@@ -166,6 +167,22 @@ def case_stock(args):
             cur, fs = d[2 * side] | d[2 * side + 1] << 8, (d[5] >> (5 + side)) & 1
             check(cur == 0 or fs == 1, f"stock: {cur} mA on side {side} without fail-safe")
     print("ok: stock trace = cabsusp-plant run --damper stock (5002 rows)")
+    seeded = os.path.join(args.workdir, "s_seed")
+    run_hil(args, seeded, "--scenario", "road-rough-iso-c", "--controller", "stock",
+            "--road-seed", "5", "--duration", "1")
+    for seed_opt in (["--road-seed", "5"], []):
+        ref = os.path.join(args.workdir, "plant_seed.csv")
+        r = subprocess.run([args.plant, "run", "--scenario", "road-rough-iso-c", "--damper", "stock",
+                            "--duration", "1", "--out", ref] + seed_opt,
+                           capture_output=True, text=True, check=False)
+        check(r.returncode == 0, "cabsusp-plant run failed: " + r.stderr)
+        with open(ref, encoding="ascii") as f:
+            want = f.read().splitlines()
+        with open(os.path.join(seeded, "trace.csv"), encoding="ascii") as f:
+            got = [",".join(line.split(",")[:len(want[0].split(","))]) for line in f.read().splitlines()]
+        check((got == want) == bool(seed_opt),
+              f"--road-seed 5: cabsusp-hil and cabsusp-plant run {'differ' if seed_opt else 'agree without it'}")
+    print("ok: --road-seed 5 gives the same road in cabsusp-hil run and cabsusp-plant run")
 
 
 def case_decode(args):
@@ -234,6 +251,9 @@ def case_usage(args):
     expect2([h, "run", "--scenario", "still", "--bsky", "50001", "--out", out], "--bsky")
     expect2([h, "run", "--scenario", "still", "--vo", "0", "--out", out], "--vo")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
+    expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
+            "--road-seed")
+    expect2([h, "run", "--scenario", "still", "--road-seed", "1", "--out", out], "still.toml")
     expect2([h, "run", "--scenario", "still"], "--out")
     expect2([h, "run", "--out", out], "--scenario")
     expect2([h, "run", "--scenario", "still", "--params", "no-such-set", "--out", out], "no-such-set")

@@ -198,6 +198,58 @@ static void road_writes_the_profile(void** state) {
   }
 }
 
+// --road-seed: 0 is the file's road, n > 0 a new realisation of the same spectrum (the same
+// bytes for the same n, other bytes for another n; the slope RMS, which ~10^4 lines of a flat
+// slope spectrum make stable to ~1 %, within 5 % of the file's), in run as in road; a
+// scenario without an ISO component, or a seed that is not an integer 0..2^63-1, is bad input.
+static void road_seed_reseeds_the_iso_components(void** state) {
+  (void)state;
+  auto profile = [](const std::string& seed_opt) {
+    const fs::path csv = g_dir / ("seed" + seed_opt + ".csv");
+    const Result r = run("road --scenario road-rough-iso-c " +
+                         (seed_opt.empty() ? std::string() : "--road-seed " + seed_opt + " ") +
+                         "--out '" + csv.string() + "'");
+    assert_int_equal(r.status, 0);
+    return slurp(csv);
+  };
+  auto slope_rms = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    double sum = 0.0;
+    long n = 0;
+    while (std::getline(in, line)) {
+      double s = 0, zl = 0, zr = 0, gl = 0;
+      assert_true(std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf", &s, &zl, &zr, &gl) == 4);
+      sum += gl * gl;
+      ++n;
+    }
+    return std::sqrt(sum / static_cast<double>(n));
+  };
+  const std::string file = profile(""), zero = profile("0"), seven = profile("7");
+  assert_true(zero == file);
+  assert_true(profile("7") == seven);
+  assert_true(seven != file);
+  assert_true(profile("8") != seven);
+  const double ratio = slope_rms(seven) / slope_rms(file);
+  print_message("slope rms, road seed 7 / file: %.4f\n", ratio);
+  assert_true(std::fabs(ratio - 1.0) < 0.05);
+  const fs::path out = g_dir / "seeded.csv";
+  assert_int_equal(run("run --scenario road-rough-iso-c --road-seed 7 --duration 0.1 --out '" +
+                       out.string() + "'").status, 0);
+  Result bad = run("run --scenario still --road-seed 7 --out '" + out.string() + "'");
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "still.toml: a road seed needs an ISO 8608 road component"));
+  for (const char* text : {"-1", "x", "1.5", "", "9223372036854775808"}) {
+    bad = run(std::string("road --scenario road-rough-iso-c --road-seed '") + text + "' --out '" +
+              out.string() + "'");
+    assert_int_equal(bad.status, 2);
+    assert_true(contains(bad.err, "option --road-seed: not an integer"));
+  }
+  assert_int_equal(run("road --scenario road-rough-iso-c --road-seed 9223372036854775807 --out '" +
+                       out.string() + "'").status, 0);
+}
+
 static void bad_usage_and_bad_input_exit_2_naming_it(void** state) {
   (void)state;
   Result r = run("modes --bogus 1");
@@ -246,6 +298,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(run_writes_the_trace),
       cmocka_unit_test(run_duration_and_solver_statistics),
       cmocka_unit_test(road_writes_the_profile),
+      cmocka_unit_test(road_seed_reseeds_the_iso_components),
       cmocka_unit_test(bad_usage_and_bad_input_exit_2_naming_it),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

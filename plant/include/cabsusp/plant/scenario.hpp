@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,16 @@ struct Scenario {
 };
 
 Scenario load_scenario(const std::string& path);
+
+// Road-seed sweeps: a new realisation of the same road. Road seed 0 keeps the file's
+// seeds; road seed n > 0 replaces the seed of every ISO 8608 component by
+// splitmix64(file seed XOR splitmix64(n)) (Steele, Lea & Flood 2014), so every component
+// still gets its own stream and the same (file, n) always gives the same road. Throws
+// InputError naming the file when the scenario has no ISO 8608 component (a seed would
+// change nothing).
+void reseed_road(Scenario& s, std::uint64_t road_seed);
+// The text of a --road-seed option: decimal digits only, 0..2^63-1; nullopt otherwise.
+std::optional<std::uint64_t> parse_road_seed(const std::string& text);
 
 // Road scenarios: the farthest point of the road the steer axle reaches, its distance at
 // duration_s + 10 ms plus 1 m (the axles behind it see less: the road they need starts
