@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 
 #include "cabsusp/plant/errors.hpp"
 
@@ -40,29 +41,50 @@ void walk(const toml::table& t, const std::string& prefix, const std::set<std::s
   }
 }
 
-// toml++ 3.3.0 (Debian 12) can reach __builtin_unreachable() whenever it asks whether a
-// non-ASCII character is whitespace (is_non_ascii_horizontal_whitespace();
-// marzer/tomlplusplus#190, #295, fixed upstream by #305; reproducers in
-// fuzz/regressions/toml_params): undefined behaviour on input that must get a clean error.
-// It asks that of every character outside strings and comments, and inside a multi-line
-// basic string of the character after a backslash and of those after a line-ending
-// backslash. TOML 1.0 allows non-ASCII only in comments and strings, so refusing it
-// elsewhere refuses no valid file; the one valid form refused is a non-ASCII character
-// first after a line-ending backslash. A small lexer finds the strings and comments (and
-// skips a UTF-8 byte-order mark, as toml++ does); toml++ still checks everything else.
-class NonAsciiGuard {
+// Limits checked before toml++ sees a file. toml++ 3.3.0 recurses once per part of a
+// dotted key or table header (and so does the reader's own walk()): a header of tens of
+// thousands of parts overflows the stack. Nested arrays and inline tables toml++ caps
+// itself; these caps bound the rest, far above any parameter or scenario file (a few kB,
+// lines under 200 bytes, keys 3 levels deep, under 100 keys).
+constexpr std::size_t kMaxFileBytes = std::size_t{1} << 20;  // 1 MiB
+constexpr std::size_t kMaxLineBytes = 4096;
+constexpr int kMaxKeyDepth = 32;         // parts of a key from the root
+constexpr long kMaxKeys = 10000;         // key/value pairs and table headers
+constexpr std::size_t kMaxNesting = 32;  // arrays and inline tables inside each other
+
+// A small lexer over the whole file, run before toml++. It finds the strings and comments
+// (skipping a UTF-8 byte-order mark, as toml++ does), the keys and the table headers, and
+// refuses
+//  - a line longer than kMaxLineBytes, more than kMaxKeys keys, a key deeper than
+//    kMaxKeyDepth parts (table header + dotted key + the keys of the inline tables around
+//    it), arrays and inline tables nested deeper than kMaxNesting (the file size is
+//    checked while reading);
+//  - non-ASCII outside comments and strings. toml++ 3.3.0 (Debian 12) can reach
+//    __builtin_unreachable() whenever it asks whether a non-ASCII character is whitespace
+//    (is_non_ascii_horizontal_whitespace(); marzer/tomlplusplus#190, #295, fixed upstream
+//    by #305; reproducers in fuzz/regressions/toml_params): undefined behaviour on input
+//    that must get a clean error. It asks that of every character outside strings and
+//    comments, and inside a multi-line basic string of the character after a backslash
+//    and of those after a line-ending backslash. TOML 1.0 allows non-ASCII only in
+//    comments and strings, so refusing it elsewhere refuses no valid file; the one valid
+//    form refused is a non-ASCII character first after a line-ending backslash.
+// Anything else malformed is left to toml++, which names it.
+class Preflight {
  public:
-  NonAsciiGuard(const std::string& doc, const std::string& path) : doc_(doc), path_(path) {}
+  Preflight(const std::string& doc, const std::string& path) : doc_(doc), path_(path) {}
 
   void run() {
     std::size_t i = doc_.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    key_.start(false);
     for (; i < doc_.size(); ++i) {
       const auto c = byte(i);
       if (c == '\n') {
-        ++line_;
-        line_start_ = i + 1;
-        closed_at_ = kNone;
+        new_line(i);
         if (in_ != In::ml_basic && in_ != In::ml_literal) in_ = In::code;  // unterminated: toml++'s error
+        if (in_ == In::code && frames_.empty()) {  // a new top-level line: a key or a header
+          key_.start(false);
+          at_line_start_ = true;
+        }
         continue;
       }
       switch (in_) {
@@ -78,14 +100,33 @@ class NonAsciiGuard {
           break;
       }
     }
+    check_line_length(doc_.size());
   }
 
  private:
   enum class In { code, comment, basic, literal, ml_basic, ml_literal };
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
 
+  // The key being read (at a line start, after '{' or ',' in an inline table).
+  struct Key {
+    bool active = false;
+    bool header = false;  // of a table header [a.b] or [[a.b]]
+    int dots = 0;         // separators so far: parts = dots + 1
+    void start(bool is_header) {
+      active = true;
+      header = is_header;
+      dots = 0;
+    }
+    void stop() { active = header = false; }
+  };
+  struct Frame {
+    bool inline_table;
+    int depth;  // depth of the key whose value this array or inline table is
+  };
+
   unsigned char byte(std::size_t i) const { return i < doc_.size() ? static_cast<unsigned char>(doc_[i]) : 0U; }
   bool starts(std::size_t i, const char* delim) const { return doc_.compare(i, 3, delim) == 0; }
+  static bool blank(unsigned char b) { return b == ' ' || b == '\t' || b == '\r'; }
 
   long column(std::size_t i) const {  // in characters: UTF-8 continuation bytes do not count
     long col = 1;
@@ -93,6 +134,37 @@ class NonAsciiGuard {
     return col;
   }
 
+  [[noreturn]] void refuse(const std::string& what) const {
+    throw InputError(path_ + ":" + std::to_string(line_) + ": " + what);
+  }
+
+  void check_line_length(std::size_t end) const {
+    if (end - line_start_ > kMaxLineBytes) {
+      refuse("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    }
+  }
+
+  void new_line(std::size_t i) {
+    check_line_length(i);
+    ++line_;
+    line_start_ = i + 1;
+    closed_at_ = kNone;
+  }
+
+  int base_depth() const { return frames_.empty() ? table_depth_ : frames_.back().depth; }
+
+  void check_depth(int depth) const {
+    if (depth > kMaxKeyDepth) {
+      refuse("key nested deeper than " + std::to_string(kMaxKeyDepth) +
+             " levels (table header, dotted key and inline tables together)");
+    }
+  }
+
+  void count_key() {
+    if (++keys_ > kMaxKeys) refuse("more than " + std::to_string(kMaxKeys) + " keys");
+  }
+
+  // One character outside strings and comments.
   std::size_t code(std::size_t i) {
     const auto c = byte(i);
     if (c >= 0x80U) {
@@ -101,14 +173,57 @@ class NonAsciiGuard {
                                                " of this line: check its quotes)"
                                          : std::string()));
     }
+    const bool first = at_line_start_ && !blank(c);
+    if (!blank(c)) at_line_start_ = false;
     if (c == '#') {
       in_ = In::comment;
-    } else if (c == '"' || c == '\'') {
+    } else if (c == '"' || c == '\'') {  // a string: a value, or a quoted part of a key
       const bool multi = starts(i, c == '"' ? "\"\"\"" : "'''");
       in_ = c == '"' ? (multi ? In::ml_basic : In::basic) : (multi ? In::ml_literal : In::literal);
       return multi ? i + 2 : i;
+    } else if (key_.active) {
+      return key_char(i, c, first);
+    } else {
+      value_char(c);
     }
     return i;
+  }
+
+  std::size_t key_char(std::size_t i, unsigned char c, bool first) {
+    if (first && c == '[' && frames_.empty()) {  // [table] or [[array of tables]]
+      key_.start(true);
+      return byte(i + 1) == '[' ? i + 1 : i;
+    }
+    if (c == '.') {
+      ++key_.dots;
+      check_depth((key_.header ? 0 : base_depth()) + key_.dots + 1);
+    } else if (c == '=' && !key_.header) {
+      value_depth_ = base_depth() + key_.dots + 1;
+      check_depth(value_depth_);
+      count_key();
+      key_.stop();
+    } else if (c == ']' && key_.header) {
+      table_depth_ = key_.dots + 1;
+      count_key();
+      key_.stop();
+      return byte(i + 1) == ']' ? i + 1 : i;
+    }
+    return i;  // bare-key characters, blanks, or what toml++ will call an error
+  }
+
+  void value_char(unsigned char c) {
+    if (c == '[' || c == '{') {
+      if (frames_.size() >= kMaxNesting) {
+        refuse("arrays and inline tables nested deeper than " + std::to_string(kMaxNesting));
+      }
+      frames_.push_back(Frame{c == '{', value_depth_});
+      if (c == '{') key_.start(false);
+    } else if ((c == ']' || c == '}') && !frames_.empty()) {
+      frames_.pop_back();
+      if (!frames_.empty()) value_depth_ = frames_.back().depth;
+    } else if (c == ',' && !frames_.empty() && frames_.back().inline_table) {
+      key_.start(false);
+    }
   }
 
   std::size_t basic(std::size_t i) {
@@ -124,15 +239,11 @@ class NonAsciiGuard {
     if (c != '\\') return i;
     std::size_t k = i + 1;
     if (byte(k) >= 0x80U) reject(k, "right after a backslash in a multi-line string");
-    const auto blank = [](unsigned char b) { return b == ' ' || b == '\t' || b == '\r' || b == '\n'; };
-    if (!blank(byte(k))) return k;  // an ordinary escape
+    const auto white = [](unsigned char b) { return b == ' ' || b == '\t' || b == '\r' || b == '\n'; };
+    if (!white(byte(k))) return k;  // an ordinary escape
     // A line-ending backslash: toml++ tests each following character for whitespace.
-    for (; k < doc_.size() && blank(byte(k)); ++k) {
-      if (byte(k) == '\n') {
-        ++line_;
-        line_start_ = k + 1;
-        closed_at_ = kNone;
-      }
+    for (; k < doc_.size() && white(byte(k)); ++k) {
+      if (byte(k) == '\n') new_line(k);
     }
     if (byte(k) >= 0x80U) {
       reject(k, "first after a line-ending backslash in a multi-line string (toml++ 3.3.0 "
@@ -178,6 +289,12 @@ class NonAsciiGuard {
   long line_ = 1;
   std::size_t line_start_ = 0;
   std::size_t closed_at_ = kNone;  // where a string last closed on this line
+  bool at_line_start_ = true;      // only blanks so far on this top-level line
+  Key key_;
+  int table_depth_ = 0;            // parts of the last table header
+  int value_depth_ = 0;            // depth of the key whose value is being read
+  long keys_ = 0;
+  std::vector<Frame> frames_;      // open arrays and inline tables
 };
 
 }  // namespace
@@ -191,9 +308,15 @@ TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
   if (!in) throw InputError(path_ + ": cannot open file");
   std::string doc;
   char chunk[4096];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) doc.append(chunk, static_cast<std::size_t>(in.gcount()));
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    doc.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (doc.size() > kMaxFileBytes) {
+      throw InputError(path_ + ": larger than " + std::to_string(kMaxFileBytes) +
+                       " bytes (parameter and scenario files are a few kB)");
+    }
+  }
   if (in.bad()) throw InputError(path_ + ": cannot read file");
-  NonAsciiGuard(doc, path_).run();
+  Preflight(doc, path_).run();
   try {
     table_ = toml::parse(doc, path_);
   } catch (const toml::parse_error& e) {
