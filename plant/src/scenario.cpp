@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/params.hpp"
@@ -40,14 +41,36 @@ void Trapezoid::breakpoints(std::vector<double>& out) const {
 }
 
 namespace {
+// An event that starts at or after the end of the scenario can never happen: refused, so
+// a typo (100 s in a 5 s scenario) is not a silent no-op.
+void check_starts_in_time(TomlReader& r, const std::string& key, double start_s, double duration_s) {
+  if (start_s >= duration_s) {
+    std::ostringstream os;
+    os << "starts at " << start_s << " s, at or after the end of the scenario (duration_s = "
+       << duration_s << " s): it never happens";
+    r.fail(key, os.str());
+  }
+}
+
+// A place on the road the steer axle never reaches within the scenario.
+void check_reached(TomlReader& r, const std::string& key, double at_m, double travelled_m) {
+  if (at_m >= travelled_m) {
+    std::ostringstream os;
+    os << "at " << at_m << " m, but the tractor covers " << travelled_m
+       << " m in the scenario (speed profile and duration_s): it is never reached";
+    r.fail(key, os.str());
+  }
+}
+
 Trapezoid read_trapezoid(TomlReader& r, const std::string& table, const std::string& mag_key,
-                         Sign sign, double lo, double hi) {
+                         Sign sign, double lo, double hi, double duration_s) {
   Trapezoid tz;
   if (!r.has(table)) return tz;
   tz.magnitude = r.number(table + "." + mag_key, sign, lo, hi);
   tz.start_s = r.number(table + ".start_s", Sign::non_negative, 0.0, 1.0e5);
   tz.ramp_s = r.number(table + ".ramp_s", Sign::positive, 1.0e-3, 1.0e3);
   tz.hold_s = r.number(table + ".hold_s", Sign::non_negative, 0.0, 1.0e5);
+  if (tz.magnitude != 0.0) check_starts_in_time(r, table + ".start_s", tz.start_s, duration_s);
   return tz;
 }
 
@@ -78,8 +101,15 @@ void read_road(TomlReader& r, Scenario& s) {
     c.duration_s = r.number(k + "duration_s", Sign::positive, 0.1, 1000.0);
     c.to_mps = r.number(k + "to_mph", Sign::non_negative, 0.0, 90.0) * kMph_mps;
     if (c.start_s < t_free) r.fail(k + "start_s", "overlaps the previous speed change");
+    check_starts_in_time(r, k + "start_s", c.start_s, s.duration_s);
     t_free = c.start_s + c.duration_s;
     rd.speed_changes.push_back(c);
+  }
+  // What the steer axle covers in the scenario: everything on the road must lie within it.
+  const double travelled_m = SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(s.duration_s);
+  if (!(travelled_m > 0.0)) {
+    r.fail("input.speed_mph", "the tractor never moves (0 mph and no speed change to a higher "
+                              "speed within duration_s): a road scenario needs it to drive");
   }
   for (std::size_t i = 0, n = r.table_array("road.iso8608"); i < n; ++i) {
     const std::string k = "road.iso8608[" + std::to_string(i) + "].";
@@ -102,6 +132,7 @@ void read_road(TomlReader& r, Scenario& s) {
     if (iso.to_m < iso.from_m + 2.0 * iso.taper_m) {
       r.fail(k + "to_m", "must be at least from_m + 2 taper_m");
     }
+    check_reached(r, k + "from_m", iso.from_m, travelled_m);
     rd.iso.push_back(iso);
   }
   for (std::size_t i = 0, n = r.table_array("road.bump"); i < n; ++i) {
@@ -113,12 +144,14 @@ void read_road(TomlReader& r, Scenario& s) {
     const std::string tracks = r.string(k + "tracks", {"both", "left", "right"});
     b.left = tracks != "right";
     b.right = tracks != "left";
+    check_reached(r, k + "at_m", b.at_m, travelled_m);
     rd.bumps.push_back(b);
   }
   if (r.has("road.crown")) {
     rd.crown.cross_slope = r.number("road.crown.cross_slope_pct", Sign::any, -10.0, 10.0) / 100.0;
     rd.crown.start_m = r.number("road.crown.start_m", Sign::non_negative, 0.0, 1.0e6);
     rd.crown.ramp_m = r.number("road.crown.ramp_m", Sign::positive, 0.5, 1000.0);
+    if (rd.crown.cross_slope != 0.0) check_reached(r, "road.crown.start_m", rd.crown.start_m, travelled_m);
   }
   for (std::size_t i = 0, n = r.table_array("road.turn"); i < n; ++i) {
     const std::string k = "road.turn[" + std::to_string(i) + "].";
@@ -128,6 +161,7 @@ void read_road(TomlReader& r, Scenario& s) {
     tz.start_s = r.number(k + "start_s", Sign::non_negative, 0.0, 1.0e5);
     tz.ramp_s = r.number(k + "ramp_s", Sign::positive, 1.0e-2, 1.0e3);
     tz.hold_s = r.number(k + "hold_s", Sign::non_negative, 0.0, 1.0e5);
+    check_starts_in_time(r, k + "start_s", tz.start_s, s.duration_s);
     rd.turns.push_back(tz);
   }
 }
@@ -166,6 +200,10 @@ Scenario load_scenario(const std::string& path) {
     s.bump_height_right_m = r.number("input.height_right_m", Sign::any, -0.2, 0.2);
     s.bump_right_delay_s = r.optional_number("input.right_delay_s", Sign::non_negative, 0.0, 100.0)
                                .value_or(0.0);
+    check_starts_in_time(r, "input.start_s", s.bump_start_s, s.duration_s);
+    if (s.bump_height_right_m != 0.0 && s.bump_right_delay_s > 0.0) {
+      check_starts_in_time(r, "input.right_delay_s", s.bump_start_s + s.bump_right_delay_s, s.duration_s);
+    }
   } else if (kind == "road") {
     s.kind = Scenario::Kind::road;
     // The tractor's frame motion is tabulated at 1 kHz (~100 bytes per ms).
@@ -173,8 +211,8 @@ Scenario load_scenario(const std::string& path) {
     read_road(r, s);
   }
 
-  s.lateral_mps2 = read_trapezoid(r, "lateral", "accel_mps2", Sign::any, -8.0, 8.0);
-  s.braking_mps2 = read_trapezoid(r, "braking", "decel_mps2", Sign::non_negative, 0.0, 10.0);
+  s.lateral_mps2 = read_trapezoid(r, "lateral", "accel_mps2", Sign::any, -8.0, 8.0, s.duration_s);
+  s.braking_mps2 = read_trapezoid(r, "braking", "decel_mps2", Sign::non_negative, 0.0, 10.0, s.duration_s);
 
   if (r.has("sleeper")) {
     // Negative: lighter than the design load (a light sleeper); the model checks that the

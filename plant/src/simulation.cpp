@@ -93,6 +93,13 @@ void Simulation::reinit(double t) {
 void Simulation::step() {
   const double h = options_.sample_s;
   const double target = static_cast<double>(sample_.index + 1) * h;
+  // A scenario is defined up to its duration_s (a road scenario's tables end there): no
+  // step goes past it (half a sample of slack for a duration off the 1 ms grid).
+  const double end_s = inputs_.scenario().duration_s;
+  if (target > end_s + 0.5 * h + 1e-9) {
+    throw RunError("Simulation: a step to t=" + std::to_string(target) + " s is past the end of scenario " +
+                   inputs_.scenario().name + " (duration_s = " + std::to_string(end_s) + " s)");
+  }
   if (reinit_pending_) {
     reinit(solver_->t());
     reinit_pending_ = false;

@@ -1,7 +1,9 @@
 // tractor.cpp — see tractor.hpp and plant/MODEL.md "Tractor".
 #include "cabsusp/plant/tractor.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "cabsusp/plant/errors.hpp"
@@ -189,18 +191,35 @@ Eigen::Vector4d hermite(const Eigen::Matrix<double, 4, Eigen::Dynamic>& f,
 }
 }  // namespace
 
+double FrameMotion::end_s() const { return q_.cols() < 2 ? 0.0 : static_cast<double>(size() - 1) * h_; }
+
+long FrameMotion::interval(double t, double& u) const {
+  // Past the last grid point the Hermite would extrapolate (a cubic running away): the
+  // table ends there, and so does every input built on it.
+  if (!(t <= end_s() * (1.0 + 1e-12))) {
+    std::ostringstream os;
+    os << "FrameMotion: t = " << t << " s is past the end of the tractor's frame motion, "
+       << end_s() << " s (precomputed for the scenario's duration_s)";
+    throw RunError(os.str());
+  }
+  const double xt = std::max(0.0, t / h_);  // before the start: the state at t = 0
+  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
+  u = std::min(1.0, xt - static_cast<double>(j));
+  return j;
+}
+
 FrameMotion::Vec4 FrameMotion::velocity_mps(double t) const {
   if (q_.cols() < 2) return Vec4::Zero();
-  const double xt = std::max(0.0, t / h_);
-  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
-  return hermite(v_, a_, j, xt - static_cast<double>(j), h_);
+  double u = 0.0;
+  const long j = interval(t, u);
+  return hermite(v_, a_, j, u, h_);
 }
 
 FrameMotion::Vec4 FrameMotion::displacement_m(double t) const {
   if (q_.cols() < 2) return Vec4::Zero();
-  const double xt = std::max(0.0, t / h_);
-  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
-  return hermite(z_, v_, j, xt - static_cast<double>(j), h_);
+  double u = 0.0;
+  const long j = interval(t, u);
+  return hermite(z_, v_, j, u, h_);
 }
 
 }  // namespace cabsusp::plant

@@ -121,11 +121,58 @@ static void tractor_file_holds_its_values(void** state) {
   ASSERT_NEAR(t.cab_front_x_m - t.cab_rear_x_m, 2.6, 1e-12);  // = cab l_front + l_rear
 }
 
+// Events that can never happen in the scenario are refused, naming the key: anything that
+// starts at or after duration_s, anything on the road past the distance the steer axle
+// covers (35 mph for 6 s: 93.88 m), a road scenario whose tractor never moves. Just inside
+// is accepted.
+static void impossible_events_are_refused(void** state) {
+  (void)state;
+  const double covered_m = 35.0 * 0.44704 * 6.0;  // 93.8784 m
+  const std::string bump = read(cp::resolve_data_file("road-bump-35mph", "scenarios"));
+  expect_error(write_temp("e_at.toml", replace(bump, "at_m = 20.0", "at_m = 94.0")), "road.bump[0].at_m",
+               "never reached");
+  expect_error(write_temp("e_at2.toml", replace(bump, "at_m = 20.0", "at_m = 5000.0")), "road.bump[0].at_m",
+               "the tractor covers 93.8784 m");
+  assert_true(cp::load_scenario(write_temp("e_at_ok.toml", replace(bump, "at_m = 20.0", "at_m = 93.8"))).road.bumps[0].at_m <
+              covered_m);
+  expect_error(write_temp("e_0mph.toml", replace(bump, "speed_mph = 35.0", "speed_mph = 0.0")), "input.speed_mph",
+               "never moves");
+  const std::string stopped_then_go = replace(bump, "speed_mph = 35.0",
+                                              "speed_mph = 0.0\n[[road.speed_change]]\nstart_s = 1.0\n"
+                                              "duration_s = 2.0\nto_mph = 35.0");
+  expect_error(write_temp("e_0mph_late.toml", replace(stopped_then_go, "at_m = 20.0", "at_m = 80.0")),
+               "road.bump[0].at_m", "never reached");  // 0 for 1 s, 35 mph from 3 s: 62.6 m
+  assert_true(cp::load_scenario(write_temp("e_0mph_go.toml", stopped_then_go)).road.speed_mps == 0.0);
+  const std::string route = read(cp::resolve_data_file("route", "scenarios"));
+  expect_error(write_temp("e_change.toml", replace(route, "start_s = 79.0", "start_s = 95.0")),
+               "road.speed_change[3].start_s", "at or after the end of the scenario");
+  expect_error(write_temp("e_turn.toml", replace(route, "start_s = 59.5", "start_s = 90.0")),
+               "road.turn[1].start_s", "never happens");
+  expect_error(write_temp("e_iso.toml", replace(route, "from_m = 620.0", "from_m = 99999.0")),
+               "road.iso8608[1].from_m", "never reached");
+  expect_error(write_temp("e_crown.toml", replace(route, "start_m = 100.0", "start_m = 5000.0")),
+               "road.crown.start_m", "never reached");
+  const std::string rear = read(cp::resolve_data_file("bump-rear", "scenarios"));
+  expect_error(write_temp("e_bump.toml", replace(rear, "start_s = 0.5", "start_s = 100.0")), "input.start_s",
+               "starts at 100 s, at or after the end of the scenario (duration_s = 5 s)");
+  expect_error(write_temp("e_bump_r.toml", replace(rear, "right_delay_s = 0.0", "right_delay_s = 4.5")),
+               "input.right_delay_s", "never happens");
+  assert_true(cp::load_scenario(write_temp("e_bump_ok.toml", replace(rear, "start_s = 0.5", "start_s = 4.95"))).bump_start_s ==
+              4.95);
+  const std::string turn = read(cp::resolve_data_file("turn-left", "scenarios"));
+  expect_error(write_temp("e_lat.toml", replace(turn, "start_s = 1.0", "start_s = 10.0")), "lateral.start_s",
+               "never happens");
+  const std::string brake = read(cp::resolve_data_file("braking", "scenarios"));
+  expect_error(write_temp("e_brake.toml", replace(brake, "start_s = 1.0", "start_s = 1e4")), "braking.start_s",
+               "never happens");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(shipped_road_scenarios_load_and_build),
       cmocka_unit_test(bad_road_files_name_the_key),
       cmocka_unit_test(tractor_file_holds_its_values),
+      cmocka_unit_test(impossible_events_are_refused),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
   std::error_code ec;

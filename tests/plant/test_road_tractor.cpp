@@ -4,7 +4,9 @@
 #include <complex>
 #include <vector>
 
+#include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/simulation.hpp"
 #include "cabsusp/plant/tractor.hpp"
 
 #include "plant_test.hpp"  // last: cmocka.h
@@ -137,10 +139,74 @@ static void bump_reaches_drive_axles_wheelbase_over_speed_later(void** state) {
   assert_true(in.front_frame_velocity(t_steer + 0.05).cwiseAbs().maxCoeff() > 1e-3);
 }
 
+// The frame-motion table ends at its last grid point, one step past duration_s: up to
+// there it interpolates (the endpoints are grid values), past it RunError, never a cubic
+// extrapolated into nonsense. Before 0: the values at 0.
+static void frame_motion_table_refuses_past_its_end(void** state) {
+  (void)state;
+  const cp::TractorParams p = cp::load_tractor_params(cp::resolve_data_file("tractor-class8", "params"));
+  const double h = 1e-3, dur = 0.0505;
+  cp::TractorInput in;
+  in.z_m.setConstant(0.01);  // a 10 mm step under every wheel at t = 0: the frame moves
+  const cp::FrameMotion fm(p, dur, h, [&](double) { return in; });
+  assert_int_equal(fm.size(), 52);  // floor(50.5) + 2 grid points: 0 .. 51 ms
+  ASSERT_NEAR(fm.end_s(), 0.051, 1e-15);
+  assert_true(fm.velocity_mps(fm.end_s()).allFinite());
+  assert_true((fm.velocity_mps(-1.0) - fm.velocity_mps(0.0)).norm() == 0.0);
+  for (double t : {0.0511, 0.06, 6.0, 60.0, 1e9}) {
+    bool threw = false;
+    try {
+      (void)fm.velocity_mps(t);
+    } catch (const cp::RunError& e) {
+      threw = std::string(e.what()).find("past the end") != std::string::npos;
+    }
+    assert_true(threw);
+    threw = false;
+    try {
+      (void)fm.displacement_m(t);
+    } catch (const cp::RunError&) {
+      threw = true;
+    }
+    assert_true(threw);
+  }
+}
+
+// A simulation steps to its scenario's end and no further: the road scenario's inputs are
+// tabulated for duration_s only (before the fix, 60 s of a 6 s scenario ran on an
+// extrapolated table: u_L 591 m/s).
+static void simulation_refuses_to_step_past_the_scenario(void** state) {
+  (void)state;
+  const cp::Params prm = plant_test::params("table-3.2");
+  cp::Scenario sc = cp::load_scenario(cp::resolve_data_file("road-bump-35mph", "scenarios"));
+  sc.duration_s = 0.02;
+  cp::Simulation sim(prm, sc, cp::DamperKind::stock);
+  for (int k = 0; k < 20; ++k) sim.step();
+  ASSERT_NEAR(sim.t(), 0.02, 1e-12);
+  bool threw = false;
+  try {
+    sim.step();
+  } catch (const cp::RunError& e) {
+    threw = std::string(e.what()).find("past the end of scenario road-bump-35mph") != std::string::npos;
+  }
+  assert_true(threw);
+  cp::Scenario still = plant_test::still(0.0105, true);  // off the 1 ms grid: 11 steps (10.5 rounds up)
+  cp::Simulation s2(prm, still, cp::DamperKind::stock);
+  for (int k = 0; k < 11; ++k) s2.step();
+  threw = false;
+  try {
+    s2.step();
+  } catch (const cp::RunError&) {
+    threw = true;
+  }
+  assert_true(threw);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(frame_heave_matches_hand_built_model),
       cmocka_unit_test(bump_reaches_drive_axles_wheelbase_over_speed_later),
+      cmocka_unit_test(frame_motion_table_refuses_past_its_end),
+      cmocka_unit_test(simulation_refuses_to_step_past_the_scenario),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

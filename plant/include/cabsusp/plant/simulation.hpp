@@ -56,7 +56,8 @@ class Simulation {
 
   // New current command (A); applies from the present time (CVODE restarts here).
   void set_current_command(const Eigen::Vector2d& current_a);
-  // Advance one sample period and compute the sample there.
+  // Advance one sample period and compute the sample there. RunError past the scenario's
+  // duration_s (its inputs end there; a program checks its --duration against it first).
   void step();
   // Replace the state at the present time (tests, HIL resets); CVODE restarts from it.
   void set_state(const Eigen::VectorXd& x);

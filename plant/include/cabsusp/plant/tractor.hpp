@@ -100,8 +100,12 @@ class FrameMotion {
   FrameMotion(const TractorParams& p, double duration_s, double h_s,
               const std::function<TractorInput(double)>& input);
 
-  Vec4 velocity_mps(double t) const;      // frame vertical velocity at the cab mounts
-  Vec4 displacement_m(double t) const;    // from the start
+  // Frame vertical velocity at the cab mounts, and displacement from the start, for t in
+  // [0, end_s()] (before 0: the values at 0). Past end_s() the table has nothing: RunError
+  // naming t and the end, never an extrapolation.
+  Vec4 velocity_mps(double t) const;
+  Vec4 displacement_m(double t) const;
+  double end_s() const;                   // time of the last grid point (0 if empty)
   long size() const { return static_cast<long>(q_.cols()); }
   double step_s() const { return h_; }
   // Frame [z, phi, theta] at grid point j (t = j h), m and rad.
@@ -109,6 +113,7 @@ class FrameMotion {
   bool empty() const { return q_.cols() == 0; }
 
  private:
+  long interval(double t, double& u) const;  // grid interval of t and the fraction in it
   double h_ = 1e-3;
   Eigen::Matrix<double, 3, Eigen::Dynamic> q_;        // frame z, phi, theta
   Eigen::Matrix<double, 4, Eigen::Dynamic> v_, a_, z_;  // mounts: velocity, accel, displacement
