@@ -46,7 +46,7 @@ target_link_libraries(cabsusp_hil_ecu_node
 target_compile_options(cabsusp_hil_ecu_node PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
 
 add_executable(cabsusp-ecu apps/cabsusp_ecu.cpp)
-target_link_libraries(cabsusp-ecu PRIVATE cabsusp_hil_ecu_node)
+target_link_libraries(cabsusp-ecu PRIVATE cabsusp_hil_ecu_node cabsusp_stop_signals)
 target_compile_options(cabsusp-ecu PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
 
 add_executable(cabsusp-replay apps/cabsusp_replay.cpp)

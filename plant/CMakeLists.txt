@@ -20,10 +20,18 @@ endif()
 
 set(CABSUSP_PLANT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+# The signals that stop a run cleanly (stop_signals.hpp): shared by every program that
+# writes files, cabsusp-ecu too, which needs nothing else of the plant.
+add_library(cabsusp_stop_signals STATIC src/stop_signals.cpp)
+target_compile_features(cabsusp_stop_signals PUBLIC cxx_std_17)
+target_include_directories(cabsusp_stop_signals PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(cabsusp_stop_signals PRIVATE ${CABSUSP_PLANT_WARNINGS} -Werror)
+
 add_library(cabsusp_plant STATIC
   src/cvode_solver.cpp
   src/model.cpp
   src/modal.cpp
+  src/output_file.cpp
   src/params.cpp
   src/road.cpp
   src/scenario.cpp
@@ -42,7 +50,7 @@ if(CABSUSP_CVODE_INCLUDE_DIR)
   target_include_directories(cabsusp_plant SYSTEM PUBLIC ${CABSUSP_CVODE_INCLUDE_DIR})
 endif()
 target_link_libraries(cabsusp_plant
-  PUBLIC Eigen3::Eigen ${CABSUSP_SUNDIALS_LIBS}
+  PUBLIC Eigen3::Eigen ${CABSUSP_SUNDIALS_LIBS} cabsusp_stop_signals
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(cabsusp_plant PRIVATE
   CABSUSP_PLANT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -8,17 +8,23 @@
 // Exit status: 0 stopped by a signal after a clean run, 1 a bus failure, 2 bad usage.
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
 #include <string>
 
 #include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
 
 void usage(std::FILE* out) {
   std::fprintf(out,
@@ -31,8 +37,10 @@ void usage(std::FILE* out) {
                "  --realtime    tick on the node's own 1 kHz clock (absolute-time sleeps)\n"
                "                instead of once per received sample (lockstep, default)\n"
                "  --quiet       no statistics on exit\n"
-               "  SIGINT/SIGTERM stop the node; it prints its statistics and exits 0.\n"
-               "  Exit status: 0 ok, 1 bus failure, 2 bad usage.\n");
+               "  A signal that would end it (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, ...) stops\n"
+               "  the node; it prints its statistics and exits 0.\n"
+               "  Exit status: 0 stopped by a signal after a clean run; 1 a bus failure (or the\n"
+               "  statistics could not be printed); 2 bad usage.\n");
 }
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -71,12 +79,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;  // no SA_RESTART: a blocking wait returns on the signal
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // Every signal that would end the program stops it cleanly (SIGINT, SIGTERM, SIGHUP,
+  // SIGPIPE, ...: plant/stop_signals.hpp), with its statistics.
+  cabsusp::plant::install_stop_handler(on_signal);
 
   using cabsusp::hil::EcuNode;
   std::unique_ptr<cabsusp::hil::InprocBus> inproc;
@@ -111,7 +116,8 @@ int main(int argc, char** argv) {
   }
   if (!quiet) {
     const cabsusp::hil::EcuNodeStats& s = node.stats();
-    std::printf("cabsusp-ecu: stopped (%s)\n", status == 0 ? "signal" : "bus failure");
+    std::printf("cabsusp-ecu: stopped (%s)%s\n", status == 0 ? "signal" : "bus failure",
+                g_signal ? (": " + cabsusp::plant::signal_text(g_signal)).c_str() : "");
     std::printf("samples %llu control_steps %llu incomplete %llu late_halves %llu "
                 "missing_ticks %llu configs_applied %llu configs_refused %llu "
                 "deadline_misses %llu tx_frames %llu\n",
@@ -129,7 +135,10 @@ int main(int argc, char** argv) {
     print_counts("ECU_CONFIG", s.rx.counts[CS_MSG_ECU_CONFIG]);
     std::printf("other        unknown_id %u bad_kind %u ignored %u\n", s.rx.unknown_id,
                 s.rx.bad_kind, s.rx.ignored);
-    std::fflush(stdout);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "cabsusp-ecu: stdout: %s (statistics lost)\n", std::strerror(EPIPE));
+      status = 1;
+    }
   }
   return status;
 }

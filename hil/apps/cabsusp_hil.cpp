@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,6 +18,7 @@
 #include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 
 namespace ch = cabsusp::hil;
 namespace cp = cabsusp::plant;
@@ -28,6 +28,7 @@ namespace {
 const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
     "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S] --out DIR\n"
+    "       cabsusp-hil run --check ...   (validate the options and files only)\n"
     "       cabsusp-hil --help\n"
     "\n"
     "run  starts the ECU node (the firmware behind the host HAL port) and the plant node on one\n"
@@ -35,8 +36,15 @@ const char* const kUsage =
     "     writes DIR/bus.log (candump format, every frame both ways) and DIR/trace.csv (the\n"
     "     trace of `cabsusp-plant run` plus the commanded currents and the ECU_STATUS values)\n"
     "     and prints one summary line. Lockstep by default (deterministic: the same log over\n"
-    "     every transport); --realtime paces the plant to the wall clock. SIGINT/SIGTERM stop\n"
-    "     both nodes; the files are whole up to there.\n"
+    "     every transport); --realtime paces the plant to the wall clock. Both files are\n"
+    "     written as DIR/bus.log.partial and DIR/trace.csv.partial and renamed when the run\n"
+    "     succeeds. A signal that would end the program (SIGINT, SIGTERM, SIGHUP, SIGPIPE,\n"
+    "     SIGQUIT, ...) stops both nodes: the .partial files are whole, both up to the same\n"
+    "     sample, and the bus.log and trace.csv there before are left as they were; so are\n"
+    "     they when the run fails.\n"
+    "exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
+    "     not be printed); 2 bad usage or bad input (the option, or FILE:KEY: what), nothing\n"
+    "     written.\n"
     "\n"
     "options:\n";
 
@@ -47,20 +55,20 @@ struct Usage : std::runtime_error {
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the stop flag is set from a signal thread");
 
-// SIGINT/SIGTERM are blocked in every thread; this one waits for them and sets g_stop.
+// The stop signals (plant/stop_signals.hpp) are blocked in every thread; this one waits
+// for them and sets g_stop (the first one is reported). A write to a closed stdout then
+// gets EPIPE instead of killing the process.
 class SignalWatch {
  public:
-  SignalWatch() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
+  SignalWatch() : set_(cp::stop_signal_set()) {
     pthread_sigmask(SIG_BLOCK, &set_, nullptr);
     thread_ = std::thread([this] {
       const struct timespec slice = {0, 50000000};
       while (!done_.load()) {
         const int s = sigtimedwait(&set_, nullptr, &slice);
-        if (s == SIGINT || s == SIGTERM) {
-          signal_ = s;
+        if (s > 0) {
+          int none = 0;
+          signal_.compare_exchange_strong(none, s);
           g_stop.store(true);
         }
       }
@@ -93,10 +101,15 @@ int cmd_run(int argc, char** argv) {
     std::fputs(ch::kHilCliOptions, stdout);
     return 0;
   }
+  if (cli.check) {
+    ch::check_plant_node_config(cli.node);  // InputError: exit 2 (in main)
+    std::printf("cabsusp-hil: check ok: scenario %s, params %s, controller %s, %.3f s\n",
+                cli.node.scenario.name.c_str(), cli.node.params.name.c_str(),
+                ch::controller_name(cli.node.controller),
+                cli.node.duration_s >= 0.0 ? cli.node.duration_s : cli.node.scenario.duration_s);
+    return 0;
+  }
   if (cli.out_dir.empty()) throw Usage("run: --out is required");
-  std::error_code ec;
-  std::filesystem::create_directories(cli.out_dir, ec);
-  if (ec) throw Usage("option --out: cannot create '" + cli.out_dir + "': " + ec.message());
 
   SignalWatch signals;
   // Declared before the endpoints and nodes: destroyed after them.
@@ -116,7 +129,7 @@ int cmd_run(int argc, char** argv) {
     return 1;
   }
   ch::EcuNode ecu(*ecu_ep, cli.node.realtime ? ch::EcuNode::Clock::realtime : ch::EcuNode::Clock::lockstep);
-  ch::PlantNode plant(*plant_ep, cli.node);  // InputError: exit 2 (in main)
+  ch::PlantNode plant(*plant_ep, cli.node);  // InputError (nothing written yet): exit 2 (in main)
 
   std::atomic<bool> ecu_stop{false};
   std::exception_ptr ecu_error;
@@ -137,6 +150,14 @@ int cmd_run(int argc, char** argv) {
   }
   ecu_stop.store(true);
   ecu_thread.join();
+  const bool ok = r.status == ch::PlantNodeResult::Status::ok && !plant_error && !ecu_error;
+  if (ok) {
+    try {
+      plant.commit();
+    } catch (...) {
+      plant_error = std::current_exception();
+    }
+  }
 
   const ch::PlantNodeStats& s = plant.stats();
   const ch::EcuNodeStats& es = ecu.stats();
@@ -144,13 +165,15 @@ int cmd_run(int argc, char** argv) {
   std::printf("cabsusp-hil: %s controller=%s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f "
               "bump_stop_impacts=%ld %s ecu_rejected=%u ecu_deadline_misses=%llu "
               "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
-              r.status == ch::PlantNodeResult::Status::ok && !plant_error && !ecu_error ? "ok" : "FAILED",
+              ok && !plant_error ? "ok" : "FAILED",
               ch::controller_name(cli.node.controller), cli.bus.c_str(),
               cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s, rtf, s.bump_impacts,
               s.fault_report().c_str(), cs_rx_rejected_total(&es.rx),
               static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
               ch::percentile(s.rtt_us, 99.0));
-  std::fflush(stdout);
+  const bool printed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+  const std::string kept = "; " + plant.partial_files() + " hold the run up to there (" +
+                           cli.node.bus_log_path + " and " + cli.node.trace_path + " left as they were)";
   auto report = [](const char* who, const std::exception_ptr& e) {
     try {
       std::rethrow_exception(e);
@@ -160,15 +183,22 @@ int cmd_run(int argc, char** argv) {
   };
   if (ecu_error) report("ECU node", ecu_error);
   if (plant_error) report("plant node", plant_error);
-  if (ecu_error || plant_error) return 1;
+  if (ecu_error || plant_error) {
+    std::fprintf(stderr, "cabsusp-hil: run failed%s\n", kept.c_str());
+    return 1;
+  }
   if (r.status == ch::PlantNodeResult::Status::interrupted) {
-    std::fprintf(stderr, "cabsusp-hil: %s%s; %s and %s flushed\n", r.message.c_str(),
-                 signals.signal() ? (std::string(" by ") + strsignal(signals.signal())).c_str() : "",
-                 cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
+    const std::string by = signals.signal() ? " by " + cp::signal_text(signals.signal()) : "";
+    std::fprintf(stderr, "cabsusp-hil: %s%s%s\n", r.message.c_str(), by.c_str(), kept.c_str());
     return 1;
   }
   if (r.status == ch::PlantNodeResult::Status::failed) {
-    std::fprintf(stderr, "cabsusp-hil: run failed: %s\n", r.message.c_str());
+    std::fprintf(stderr, "cabsusp-hil: run failed: %s%s\n", r.message.c_str(), kept.c_str());
+    return 1;
+  }
+  if (!printed) {
+    std::fprintf(stderr, "cabsusp-hil: stdout: %s (the summary is lost; %s and %s are written)\n",
+                 std::strerror(EPIPE), cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
     return 1;
   }
   return 0;

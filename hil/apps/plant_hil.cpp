@@ -7,13 +7,14 @@
 
 #include <atomic>
 #include <cstdio>
-#include <filesystem>
+#include <csignal>
 #include <memory>
 #include <string>
 
 #include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 
 int cabsusp_plant_hil_main(int argc, char** argv);
 
@@ -29,12 +30,20 @@ const char* const kUsage =
     "The plant as a node on a SocketCAN bus: configures the ECU there (ECU_CONFIG/ACK), then\n"
     "sends SENSOR_A/B at 1 kHz and applies the DAMPER_CMDs, lockstep (waiting for each\n"
     "control step's answer) or --realtime. With --out, DIR/bus.log and DIR/trace.csv as\n"
-    "cabsusp-hil run writes them. The ECU runs elsewhere (cabsusp-ecu --bus vcan0).\n"
+    "cabsusp-hil run writes them (as .partial files, renamed when the run succeeds; a run\n"
+    "that fails or is stopped by a signal leaves the files there before as they were). The\n"
+    "ECU runs elsewhere (cabsusp-ecu --bus vcan0).\n"
+    "Exit status: 0 ok; 1 the run failed or was stopped by a signal; 2 bad usage or bad\n"
+    "input (the option, or FILE:KEY: what), nothing written.\n"
     "\n"
     "options:\n";
 
 std::atomic<bool> g_stop{false};
-extern "C" void plant_hil_on_signal(int) { g_stop.store(true); }
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void plant_hil_on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
 
 }  // namespace
 
@@ -51,11 +60,6 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
       throw ch::HilUsage("option --bus: inproc needs both nodes in one process (cabsusp-hil run); "
                          "give a SocketCAN interface");
     }
-    if (!cli.out_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(cli.out_dir, ec);
-      if (ec) throw ch::HilUsage("option --out: cannot create '" + cli.out_dir + "': " + ec.message());
-    }
   } catch (const ch::HilUsage& e) {
     std::fprintf(stderr, "cabsusp-plant hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
     return 2;
@@ -64,14 +68,11 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
     return 2;
   }
   try {
-    struct sigaction sa {};
-    sa.sa_handler = plant_hil_on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    cabsusp::plant::install_stop_handler(plant_hil_on_signal);
     std::unique_ptr<ch::Transport> bus = ch::open_socketcan(cli.bus);
     ch::PlantNode node(*bus, cli.node);
     const ch::PlantNodeResult r = node.run(g_stop);
+    if (r.status == ch::PlantNodeResult::Status::ok) node.commit();
     const ch::PlantNodeStats& s = node.stats();
     std::printf("cabsusp-plant hil: %s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f bump_stop_impacts=%ld %s "
                 "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
@@ -80,7 +81,12 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
                 s.wall_s > 0 ? s.sim_s / s.wall_s : 0.0, s.bump_impacts, s.fault_report().c_str(),
                 ch::percentile(s.rtt_us, 50.0), ch::percentile(s.rtt_us, 99.0));
     if (r.status != ch::PlantNodeResult::Status::ok) {
-      std::fprintf(stderr, "cabsusp-plant hil: %s\n", r.message.c_str());
+      const std::string by = g_signal ? " by " + cabsusp::plant::signal_text(g_signal) : "";
+      const std::string kept = node.partial_files().empty()
+                                   ? ""
+                                   : "; " + node.partial_files() + " hold the run up to there (the files there "
+                                                                   "before are left as they were)";
+      std::fprintf(stderr, "cabsusp-plant hil: %s%s%s\n", r.message.c_str(), by.c_str(), kept.c_str());
       return 1;
     }
     return 0;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/output_file.hpp"
 #include "cabsusp/plant/simulation.hpp"
 #include "cabsusp/plant/trace.hpp"
 #include "config.h"
@@ -32,6 +33,8 @@ constexpr long kAnswerOffsetUs = 500;   // lockstep: the ECU's answers, after th
 constexpr long kDecimation = 5;         // a control tick every 5th sample
 constexpr std::uint8_t kConfigReqId = 1;
 constexpr std::chrono::microseconds kRtGuard{200};  // real time: stop receiving this early
+// The shortest run: one control period, the first DAMPER_CMD exchanged.
+constexpr double kMinDuration_s = static_cast<double>(kDecimation) * static_cast<double>(kSampleUs) * 1e-6;
 
 const char* status_name(unsigned s) {
   static const char* const names[] = {"CS_OK",     "CS_E_NULL",    "CS_E_MODE", "CS_E_BSKY",
@@ -151,11 +154,57 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(i, v.size() - 1)];
 }
 
+namespace {
+cs_ecu_config_t ecu_config_request(const PlantNodeConfig& cfg) {
+  cs_ecu_config_t r{};
+  r.req_id = kConfigReqId;
+  r.mode = controller_mode(cfg.controller);
+  r.bsky_nspm = cfg.bsky_nspm;
+  r.vo_mmps = cfg.vo_mmps;
+  r.on_current_ma = CFG_DEFAULT_ON_MA;
+  r.fallback_ma = CFG_DEFAULT_FALLBACK_MA;
+  return r;
+}
+
+// The checks that need no simulation: the ECU request encodable (b_sky on its 250 N*s/m
+// step, ranges), the duration within the scenario. Returns the run's duration, s.
+double checked_duration(const PlantNodeConfig& cfg) {
+  const cs_ecu_config_t req = ecu_config_request(cfg);
+  cs_can_frame_t f{};
+  cs_tx_t probe;
+  cs_tx_init(&probe);
+  if (cs_enc_ecu_config(&probe, &req, &f) != CS_FR_OK) {
+    throw cp::InputError("ECU configuration out of range: b_sky " + std::to_string(cfg.bsky_nspm) +
+                         " N*s/m (1000..1000000, step 250), V_o " + std::to_string(cfg.vo_mmps) +
+                         " mm/s (1..10000)");
+  }
+  const double duration = cfg.duration_s >= 0.0 ? cfg.duration_s : cfg.scenario.duration_s;
+  if (!(duration >= kMinDuration_s) || duration > cfg.scenario.duration_s) {
+    std::ostringstream os;
+    os << "run duration " << duration << " s: outside [" << kMinDuration_s << ", "
+       << cfg.scenario.duration_s << "] s (one control period to the end of scenario "
+       << cfg.scenario.name << ")";
+    throw cp::InputError(os.str());
+  }
+  return duration;
+}
+
+cp::DamperKind damper_of(const PlantNodeConfig& cfg) {
+  return cfg.controller == Controller::stock ? cp::DamperKind::stock : cp::DamperKind::mr;
+}
+}  // namespace
+
+void check_plant_node_config(const PlantNodeConfig& cfg) {
+  checked_duration(cfg);
+  const cp::Simulation sim(cfg.params, cfg.scenario, damper_of(cfg));
+  if (!cfg.out_dir.empty()) cp::check_output_dir(cfg.out_dir);
+}
+
 struct PlantNode::Impl {
   Transport& bus;
   PlantNodeConfig cfg;
   PlantNodeStats stats;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log{nullptr, &std::fclose};
+  std::unique_ptr<cp::OutputFile> log;
   std::unique_ptr<cp::TraceWriter> trace;
   std::unique_ptr<cp::Simulation> sim;
   cs_tx_t tx{};
@@ -182,41 +231,22 @@ struct PlantNode::Impl {
   Impl(Transport& b, PlantNodeConfig c) : bus(b), cfg(std::move(c)) {
     cs_rx_init(&stats.rx, CS_RX_SUB_PLANT);
     cs_tx_init(&tx);
-    // The request must be encodable (b_sky on its 250 N*s/m step, ranges): else bad input.
-    cs_ecu_config_t req = config_request();
-    cs_can_frame_t f{};
-    cs_tx_t probe = tx;
-    if (cs_enc_ecu_config(&probe, &req, &f) != CS_FR_OK) {
-      throw cp::InputError("ECU configuration out of range: b_sky " +
-                           std::to_string(cfg.bsky_nspm) + " N*s/m (1000..1000000, step 250), V_o " +
-                           std::to_string(cfg.vo_mmps) + " mm/s (1..10000)");
-    }
-    const double duration = cfg.duration_s >= 0.0 ? cfg.duration_s : cfg.scenario.duration_s;
-    n_samples = std::lround(duration / 1e-3);
+    n_samples = std::lround(checked_duration(cfg) / 1e-3);
     applied_status.m_mean_q16[0] = applied_status.m_mean_q16[1] = CS_FR_Q16_ONE;
     applied_status.m_peak_q16[0] = applied_status.m_peak_q16[1] = CS_FR_Q16_ONE;
-    if (!cfg.bus_log_path.empty()) {
-      log.reset(std::fopen(cfg.bus_log_path.c_str(), "w"));
-      if (!log) throw cp::InputError(cfg.bus_log_path + ": cannot write: " + std::strerror(errno));
-    }
+    // The model first (a sleeper the cab cannot carry is refused here), then the files:
+    // nothing is created or written before everything that can be checked is.
+    sim = std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg));
+    if (!cfg.out_dir.empty()) cp::make_output_dir(cfg.out_dir);
+    // Both files buffered, written out together at every control period (sync_files), so
+    // they always end at the same sample.
+    if (!cfg.bus_log_path.empty()) log = std::make_unique<cp::OutputFile>(cfg.bus_log_path, 0);
     if (!cfg.trace_path.empty()) {
-      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, kTraceColumns);
+      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, kTraceColumns, 0);
     }
-    const cp::DamperKind damper =
-        cfg.controller == Controller::stock ? cp::DamperKind::stock : cp::DamperKind::mr;
-    sim = std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper);
   }
 
-  cs_ecu_config_t config_request() const {
-    cs_ecu_config_t r{};
-    r.req_id = kConfigReqId;
-    r.mode = controller_mode(cfg.controller);
-    r.bsky_nspm = cfg.bsky_nspm;
-    r.vo_mmps = cfg.vo_mmps;
-    r.on_current_ma = CFG_DEFAULT_ON_MA;
-    r.fallback_ma = CFG_DEFAULT_FALLBACK_MA;
-    return r;
-  }
+  cs_ecu_config_t config_request() const { return ecu_config_request(cfg); }
 
   std::string log_ifname() const {
     if (!cfg.realtime) return cfg.log_ifname;
@@ -240,9 +270,16 @@ struct PlantNode::Impl {
     std::snprintf(rec.ifname, sizeof rec.ifname, "%s", ifn.c_str());
     rec.dir = 0;
     rec.frame = f;
-    if (cs_candump_write(log.get(), &rec) == -2) {
-      throw cp::RunError(cfg.bus_log_path + ": write error");
-    }
+    char line[CS_CANDUMP_LINE_MAX];
+    const int n = cs_candump_format(line, sizeof line, &rec);
+    if (n < 0) throw cp::RunError(log->partial_path() + ": frame not formattable as a candump line");
+    log->write(line, static_cast<std::size_t>(n));
+  }
+
+  // Both files out to the same sample (the log first: the trace never runs ahead of it).
+  void sync_files() {
+    if (log) log->flush();
+    if (trace) trace->flush();
   }
 
   void send(const cs_can_frame_t& f, long long stamp_us) {
@@ -381,7 +418,7 @@ struct PlantNode::Impl {
             },
             cfg.answer_timeout, stop);
         if (!ok) {
-          if (stop.load()) return interrupted();
+          if (stop.load()) return interrupted_at_sample();
           ++stats.timeouts;
           return {PlantNodeResult::Status::failed,
                   "no DAMPER_CMD answering sample " + std::to_string(k) + " (SEQ " +
@@ -394,11 +431,12 @@ struct PlantNode::Impl {
                               std::min<std::chrono::nanoseconds>(cfg.answer_timeout, std::chrono::milliseconds(50)),
                               stop);
         if (!got_status) {
-          if (stop.load()) return interrupted();
+          if (stop.load()) return interrupted_at_sample();
           ++stats.missing_status;
         }
       }
       trace_row();
+      if (k % kDecimation == kDecimation - 1) sync_files();
       if (k >= n_samples) break;
       sim->step();
     }
@@ -426,6 +464,7 @@ struct PlantNode::Impl {
       cmd_since_tick = false;
       send_sample(k, 0);
       trace_row();
+      if (k % kDecimation == kDecimation - 1) sync_files();
       if (k >= n_samples) break;
       sim->step();
       // Take frames as they come until just before the next tick (exact arrival times).
@@ -450,6 +489,13 @@ struct PlantNode::Impl {
     return {PlantNodeResult::Status::interrupted, "interrupted at t=" + fmt_t(std::lround(sim->t() * 1e3)) + " s"};
   }
 
+  // Stopped while waiting for the answer to the sample just sent: its row too, so the
+  // trace ends at the sample the log ends at.
+  PlantNodeResult interrupted_at_sample() {
+    trace_row();
+    return interrupted();
+  }
+
   PlantNodeResult run(const std::atomic<bool>& stop) {
     const steady::time_point w0 = steady::now();
     PlantNodeResult r = configure(stop);
@@ -469,8 +515,12 @@ struct PlantNode::Impl {
     stats.wall_s = std::chrono::duration<double>(steady::now() - w0).count();
     stats.sim_s = sim->t();
     stats.bump_impacts = sim->bump_stops().impacts[0] + sim->bump_stops().impacts[1];
-    if (trace) trace->flush();
-    if (log) std::fflush(log.get());
+    sync_files();
+  }
+
+  void commit() {
+    if (log) log->commit();
+    if (trace) trace->commit();
   }
 };
 
@@ -483,11 +533,24 @@ const char* const kHilCliOptions =
     "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100)\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
-    "  --duration S           simulated seconds (default: the scenario's)\n"
-    "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv\n"
-    "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n";
+    "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
+    "                         scenario's duration_s (default: all of it)\n"
+    "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv: as .partial\n"
+    "                         files, renamed when the run succeeds (a failed or stopped run\n"
+    "                         leaves the files there before as they were); DIR is created\n"
+    "                         if missing, its parent must exist\n"
+    "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
+    "  --check                check the options and files (the model built, --duration\n"
+    "                         against the scenario, --out's parent), run nothing, write\n"
+    "                         nothing: exit 0 if a run would start, else 2\n";
 
 namespace {
+std::string fmt_s(double s) {
+  std::ostringstream os;
+  os << s;
+  return os.str();
+}
+
 long long integer_value(const std::string& opt, const std::string& v, long long lo, long long hi) {
   char* end = nullptr;
   errno = 0;
@@ -519,6 +582,10 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       cli.node.realtime = true;
       continue;
     }
+    if (o == "--check") {
+      cli.check = true;
+      continue;
+    }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
                                              "--bus", "--duration", "--out", "--timeout-ms"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
@@ -547,8 +614,12 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--duration") {
       char* end = nullptr;
       duration = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(duration) || duration < 0.0 || duration > 86400.0) {
-        throw HilUsage("option --duration: not a duration in seconds (0..86400): '" + v + "'");
+      if (v.empty() || *end != '\0' || !std::isfinite(duration)) {
+        throw HilUsage("option --duration: not a number of seconds: '" + v + "'");
+      }
+      if (!(duration >= kMinDuration_s)) {
+        throw HilUsage("option --duration: " + v + " s is shorter than one control period (" +
+                       fmt_s(kMinDuration_s) + " s): nothing would be exchanged with the ECU");
       }
     } else if (o == "--out") {
       if (v.empty()) throw HilUsage("option --out: empty directory name");
@@ -560,8 +631,19 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   if (!have_scenario) throw HilUsage("--scenario is required");
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
   cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));
+  if (duration > cli.node.scenario.duration_s) {
+    throw HilUsage("option --duration: " + fmt_s(duration) + " s is past the end of scenario " +
+                   cli.node.scenario.name + " (" + cli.node.scenario.source + ", duration_s = " +
+                   fmt_s(cli.node.scenario.duration_s) + " s): its inputs end there");
+  }
   cli.node.duration_s = duration;
   if (!cli.out_dir.empty()) {
+    try {
+      cp::check_output_dir(cli.out_dir);  // before any bus is opened; created by the node
+    } catch (const cp::InputError& e) {
+      throw HilUsage(std::string("option --out: ") + e.what());
+    }
+    cli.node.out_dir = cli.out_dir;
     cli.node.bus_log_path = cli.out_dir + "/bus.log";
     cli.node.trace_path = cli.out_dir + "/trace.csv";
   }
@@ -573,6 +655,13 @@ PlantNode::PlantNode(Transport& bus, PlantNodeConfig cfg)
 PlantNode::~PlantNode() = default;
 
 PlantNodeResult PlantNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
+void PlantNode::commit() { impl_->commit(); }
+std::string PlantNode::partial_files() const {
+  std::string s;
+  if (impl_->log) s = impl_->log->partial_path();
+  if (impl_->trace) s += (s.empty() ? "" : " and ") + impl_->trace->partial_path();
+  return s;
+}
 const PlantNodeStats& PlantNode::stats() const { return impl_->stats; }
 
 }  // namespace cabsusp::hil

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <cerrno>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -20,6 +22,7 @@
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
 #include "cabsusp/plant/simulation.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 #include "cabsusp/plant/trace.hpp"
 
 namespace cp = cabsusp::plant;
@@ -32,8 +35,8 @@ int cabsusp_plant_hil_main(int argc, char** argv);
 
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
+volatile std::sig_atomic_t g_stop = 0;  // the stop signal received, 0 = none
+extern "C" void on_signal(int sig) { g_stop = sig; }
 
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
@@ -57,7 +60,13 @@ const char* kUsage =
     "MR current, 0..i_max A (default 0 A), only with --damper mr. --duration: simulated\n"
     "seconds, up to the scenario's (default: the scenario's). --rtol: CVODE relative\n"
     "tolerance (default 1e-8).\n"
-    "Exit status: 0 ok, 1 run failed, 2 bad usage or input.\n";
+    "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
+    "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
+    "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
+    "existing TRACE.csv as it was. The directory must exist.\n"
+    "Exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
+    "not be printed); 2 bad usage or bad input (FILE:KEY: what, or the option), nothing\n"
+    "written.\n";
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -153,6 +162,10 @@ int cmd_run(const Args& a) {
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
   const double duration_s = number_option(a, "--duration", so.sample_s, sc.duration_s, sc.duration_s);
 
+  // Everything that can be checked is checked before the first byte is written: the model
+  // (a sleeper the cab cannot carry), CVODE's set-up, then the output file.
+  const auto wall0 = std::chrono::steady_clock::now();
+  cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
   const std::string out_path = a.opt.at("--out");
   std::unique_ptr<cp::TraceWriter> trace;
   try {
@@ -160,28 +173,36 @@ int cmd_run(const Args& a) {
   } catch (const cp::InputError& e) {
     throw Usage(std::string("option --out: ") + e.what());
   }
+  cp::install_stop_handler(on_signal);
 
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-
-  const auto wall0 = std::chrono::steady_clock::now();
-  cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
   const long n = std::lround(duration_s / so.sample_s);
-  int status = 0;
-  for (long k = 0;; ++k) {
-    trace->row(sim);
-    if (k >= n) break;
-    if (g_stop) {
-      std::fprintf(stderr, "cabsusp-plant: interrupted at t=%.3f s; trace flushed\n", sim.t());
-      status = 1;
-      break;
-    }
-    sim.step();
-  }
+  std::string failure;
+  bool done = false;
   try {
-    trace->flush();
+    for (long k = 0;; ++k) {
+      trace->row(sim);
+      if (k >= n) {
+        done = true;
+        break;
+      }
+      if (g_stop) break;
+      sim.step();
+    }
+    if (done) trace->commit();
   } catch (const cp::RunError& e) {
-    std::fprintf(stderr, "cabsusp-plant: %s\n", e.what());
+    failure = e.what();
+    done = false;
+  }
+  if (!done) {
+    try {
+      trace->flush();
+    } catch (const cp::RunError& e) {
+      failure += (failure.empty() ? "" : "; ") + std::string(e.what());
+    }
+    const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "run failed: " + failure;
+    std::fprintf(stderr, "cabsusp-plant: %s at t=%.3f s; the trace up to there is in %s (%s %s)\n",
+                 what.c_str(), sim.t(), trace->partial_path().c_str(), out_path.c_str(),
+                 std::filesystem::exists(out_path) ? "left as it was" : "not written");
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -197,7 +218,12 @@ int cmd_run(const Args& a) {
               "jac_evals=%ld restarts=%ld\n",
               sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, cv.steps, cv.rhs_evals, cv.jac_evals,
               sim.restarts());
-  return status;
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "cabsusp-plant: stdout: %s (the summary is lost; %s is written)\n",
+                 std::strerror(errno), out_path.c_str());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace

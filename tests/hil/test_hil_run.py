@@ -12,8 +12,10 @@ Cases (one ctest each, hil_run_<case>):
                  stock` byte for byte; the ECU ran in mode off (0 mA commands)
   decode         `python -m cantools decode --single-line DBC < bus.log` decodes every line
                  (no unknown frame, no error); python-can's CanutilsLogReader reads every line
-  sigint         SIGINT (and SIGTERM) ~1 s into a 60 s run: exit 1, both files parseable up to
-                 there (every bus.log line matches the candump regex, every trace row whole)
+  sigint         SIGINT (and TERM, HUP, PIPE, QUIT) ~1 s into a 60 s run: exit 1 naming the
+                 signal; the bus.log and trace.csv of an earlier run in the same DIR untouched;
+                 bus.log.partial and trace.csv.partial parseable up to there (every line whole)
+                 and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
   realtime       --realtime over inproc, 2 s: exit 0 in about 2 s of wall time, wall-clock
@@ -196,9 +198,11 @@ def case_decode(args):
 
 
 def case_sigint(args):
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        out = os.path.join(args.workdir, f"sig{int(sig)}")
-        shutil.rmtree(out, ignore_errors=True)
+    # A good run first: its files must survive the interrupted runs into the same DIR.
+    out = os.path.join(args.workdir, "sig")
+    run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--duration", "0.2")
+    good = {n: open(os.path.join(out, n), "rb").read() for n in ("bus.log", "trace.csv")}
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGPIPE, signal.SIGQUIT):
         p = subprocess.Popen([args.hil, "run", "--scenario", "random-15hz", "--controller", "hsac",
                               "--out", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         time.sleep(1.0)
@@ -211,14 +215,21 @@ def case_sigint(args):
             fail(f"{sig.name}: cabsusp-hil did not stop within 20 s")
         print(so + se, end="")
         check(p.returncode == 1, f"{sig.name}: exit {p.returncode}, want 1")
-        check("interrupted" in se, f"{sig.name}: no 'interrupted' message")
-        log = read_log(os.path.join(out, "bus.log"))
-        _, rows = read_trace(os.path.join(out, "trace.csv"))
+        check("interrupted" in se and sig.name in se and "bus.log.partial" in se,
+              f"{sig.name}: no 'interrupted ... by {sig.name}' message naming the partial files")
+        for n, data in good.items():
+            check(open(os.path.join(out, n), "rb").read() == data, f"{sig.name}: {n} was changed")
+        log = read_log(os.path.join(out, "bus.log.partial"))
+        _, rows = read_trace(os.path.join(out, "trace.csv.partial"))
         check(100 < len(rows) < 60001, f"{sig.name}: {len(rows)} trace rows")
         t_last = float(rows[-1][0])
-        # the log may hold the frames of the one sample being exchanged when the signal came
-        check(log[-1][0] <= t_last + 0.0015 + 1e-9, f"{sig.name}: log goes beyond the trace")
-        print(f"ok: {sig.name} at t={t_last:.3f} s: {len(log)} log lines, {len(rows)} rows, all whole")
+        # Both end at the same sample: the log at its frames (and the ECU's answer to it).
+        last_sample = max(ts for ts, cid, _ in log if cid == 0x110)
+        check(abs(last_sample - t_last) < 1e-9, f"{sig.name}: log ends at sample {last_sample}, "
+                                                f"trace at {t_last}")
+        check(log[-1][0] <= t_last + 0.0005 + 1e-9, f"{sig.name}: log goes beyond the trace")
+        print(f"ok: {sig.name} at t={t_last:.3f} s: {len(log)} log lines, {len(rows)} rows, "
+              "all whole, at the same sample; the files there before untouched")
 
 
 def case_usage(args):

@@ -166,6 +166,7 @@ static void hil_plant_node_config_first(void** state) {
   ch::PlantNode node(bus, cfg);
   std::atomic<bool> stop{false};
   const ch::PlantNodeResult r = node.run(stop);
+  if (r.status == ch::PlantNodeResult::Status::ok) node.commit();
   assert_int_equal(static_cast<int>(r.status), static_cast<int>(ch::PlantNodeResult::Status::ok));
   assert_int_equal(bus.config.mode, CS_MODE_NJ);
   assert_int_equal(bus.config.bsky_nspm, 90000);
@@ -193,6 +194,7 @@ static void hil_plant_node_command_timing(void** state) {
   ch::PlantNode node(bus, cfg);
   std::atomic<bool> stop{false};
   assert_int_equal(static_cast<int>(node.run(stop).status), 0);
+  node.commit();
   const auto log = read_log(cfg.bus_log_path);
   long k = -1, cmds = 0;
   long long prev = 0;
@@ -248,6 +250,7 @@ static void hil_plant_node_deterministic(void** state) {
     ch::PlantNode node(bus, config(tag, ch::Controller::sa, 0.5));
     std::atomic<bool> stop{false};
     assert_int_equal(static_cast<int>(node.run(stop).status), 0);
+    node.commit();
   }
   assert_true(slurp(g_dir / "det1.log") == slurp(g_dir / "det2.log"));
   assert_true(slurp(g_dir / "det1.csv") == slurp(g_dir / "det2.csv"));
@@ -263,6 +266,7 @@ static void hil_plant_node_stock_is_the_plant(void** state) {
     ch::PlantNode node(bus, cfg);
     std::atomic<bool> stop{false};
     assert_int_equal(static_cast<int>(node.run(stop).status), 0);
+    node.commit();
   }
   assert_int_equal(bus.config.mode, CS_MODE_OFF);
   const std::string ref = (g_dir / "stock_ref.csv").string();
@@ -274,6 +278,7 @@ static void hil_plant_node_stock_is_the_plant(void** state) {
       if (k == 1000) break;
       sim.step();
     }
+    w.commit();
   }
   std::ifstream a(cfg.trace_path), b(ref);
   std::string la, lb;
@@ -301,11 +306,13 @@ static void hil_plant_node_timeout_fails(void** state) {
   assert_true(r.message.find("sample 14") != std::string::npos);
   assert_true(r.message.find("ECU is gone") != std::string::npos);
   assert_int_equal(node.stats().timeouts, 1);
-  // The trace and log are whole up to there.
+  // Not committed: the trace and log are whole up to there, under their .partial names.
+  assert_false(fs::exists(cfg.trace_path) || fs::exists(cfg.bus_log_path));
   std::vector<std::string> h;
-  const auto rows = read_csv(cfg.trace_path, &h);
+  const auto rows = read_csv(cfg.trace_path + ".partial", &h);
   assert_int_equal(rows.size(), 14);
   for (const auto& row : rows) assert_int_equal(row.size(), h.size());
+  assert_true(read_log(cfg.bus_log_path + ".partial").size() > 28);
 }
 
 // A refused configuration fails the run with the reason; a corrupt frame is counted.

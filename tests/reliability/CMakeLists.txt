@@ -6,7 +6,8 @@
 # code they test (tests/plant/test_toml_reader.cpp, tests/hil/test_host_port.c, ...).
 if(TARGET cabsusp-hil)
   set(REL_PY "${CABSUSP_VENV}/bin/python")
-  foreach(case toml_limits)
+  foreach(case toml_limits duration_past_end output_kept duration_zero signals
+               impossible_events out_parent)
     add_test(NAME reliability_${case}
              COMMAND ${REL_PY} -B ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.py ${case}
                      --plant $<TARGET_FILE:cabsusp-plant> --hil $<TARGET_FILE:cabsusp-hil>

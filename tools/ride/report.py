@@ -7,8 +7,16 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
                       [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
                       [--keep-traces]
 
-Exit status: 0 ok, 1 a run failed (named, with the tail of its stderr), 2 bad usage
-(unknown scenario, params or configuration named).
+Every scenario and parameter set is checked first (`cabsusp-hil run --check`: the files,
+the model, --duration against each scenario's duration_s): bad input exits 2 before
+anything is written. The report is written in OUT/partial/ and replaces the one in OUT
+(runs/, summary.csv, README.md, PNGs) only when every run succeeded; OUT is created if
+missing (its parent must exist).
+
+Exit status: 0 ok; 1 a run failed (named, with the tail of its stderr; OUT is left as it
+was, the report of the runs that worked is in OUT/partial) or a signal stopped it (OUT left
+as it was); 2 bad usage or bad input (unknown scenario, params or configuration, a bad
+file, --duration past a scenario's end, named), nothing written.
 """
 
 import argparse
@@ -17,6 +25,7 @@ import csv
 import math
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -564,7 +573,9 @@ def find_hil(build):
 
 
 def parse_args(argv):
-    ap = argparse.ArgumentParser(prog="ride-report", description=__doc__.split("\n\n")[0],
+    paras = __doc__.split("\n\n")
+    ap = argparse.ArgumentParser(prog="ride-report", description=paras[0],
+                                 epilog="\n\n".join(paras[2:]),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--matrix", default="full", help="full (default) or demo")
     ap.add_argument("--scenarios", help="comma list: names in plant/scenarios or paths")
@@ -572,7 +583,8 @@ def parse_args(argv):
                     + " (or a kind: stock, off, on, sa, nj, hsac)")
     ap.add_argument("--params", help="comma list; default lab-3.5hz for lab-*/random-*, "
                     "table-3.2 for the road")
-    ap.add_argument("--out", default="report", help="output folder (default report)")
+    ap.add_argument("--out", default="report", help="output folder (default report; created "
+                    "if missing, its parent must exist)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
     ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
@@ -586,6 +598,85 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
+class Stopped(Exception):
+    """A signal asked ride-report to stop."""
+
+
+def _stop(signum, _frame):
+    raise Stopped(signal.Signals(signum).name)
+
+
+def _worker_init():
+    # Ctrl-C reaches the whole process group: the cabsusp-hil runs stop on it (exit 1) and
+    # their workers just report that; the main process decides.
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for sig in STOP_SIGNALS:
+        if sig != signal.SIGINT:
+            signal.signal(sig, signal.SIG_DFL)
+
+
+# Every signal that would end ride-report: it stops, leaves OUT as it was and says where
+# the runs done so far are.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGPIPE,
+                signal.SIGUSR1, signal.SIGUSR2, signal.SIGALRM)
+
+
+def check_runs(hil, runs, duration, jobs):
+    """Everything cabsusp-hil can check before a run (files, the model, --duration against
+    each scenario), once per scenario and parameter set, before anything is written.
+    UsageError with cabsusp-hil's own message on the first refusal."""
+    pairs = list(dict.fromkeys((s, p) for s, p, _ in runs))
+
+    def one(pair):
+        s, p = pair
+        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", p]
+        if duration is not None:
+            cmd += ["--duration", f"{duration:g}"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        return pair, r
+
+    with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
+        for (s, p), r in ex.map(one, pairs):
+            if r.returncode != 0:
+                first = next((l for l in r.stderr.splitlines() if l.strip()), "")
+                raise UsageError(f"scenario {scenario_name(s)} on params {p}: "
+                                 f"{first.removeprefix('cabsusp-hil: ')}")
+
+
+def check_out(out):
+    """OUT: an existing directory, or one to create in an existing parent (only the last
+    level is created)."""
+    if os.path.isdir(out):
+        return
+    if os.path.exists(out):
+        raise UsageError(f"--out {out}: exists and is not a directory")
+    parent = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(parent):
+        raise UsageError(f"--out {out}: parent directory {parent} does not exist "
+                         "(only the last level is created)")
+
+
+def publish(staging, out):
+    """Replace the report in OUT with the one in staging: the old runs/, PNGs, summary.csv
+    and README.md go, the new ones take their names (each file by one rename)."""
+    old_runs = os.path.join(out, "runs")
+    new_runs = os.path.join(staging, "runs")
+    if os.path.isdir(old_runs):
+        trash = os.path.join(out, ".runs.old")
+        shutil.rmtree(trash, ignore_errors=True)
+        os.replace(old_runs, trash)
+        shutil.rmtree(trash, ignore_errors=True)
+    if os.path.isdir(new_runs):
+        os.replace(new_runs, old_runs)
+    fresh = set(os.listdir(staging))
+    for f in os.listdir(out):
+        if f.endswith(".png") and f not in fresh:
+            os.remove(os.path.join(out, f))
+    for f in fresh:
+        os.replace(os.path.join(staging, f), os.path.join(out, f))
+    os.rmdir(staging)
+
+
 def main(argv=None):
     try:
         a = parse_args(sys.argv[1:] if argv is None else argv)
@@ -596,61 +687,81 @@ def main(argv=None):
         runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers), split(a.params))
         if a.jobs < 1:
             raise UsageError("--jobs must be at least 1")
-        if a.duration is not None and not a.duration > 0:
-            raise UsageError("--duration must be > 0")
+        if a.duration is not None and not (math.isfinite(a.duration) and a.duration > 0):
+            raise UsageError("--duration must be a number of seconds > 0")
         bus = a.bus
         if bus == "auto":
             bus = "vcan0" if os.path.exists("/sys/class/net/vcan0") else "inproc"
         if bus != "inproc" and not os.path.exists(f"/sys/class/net/{bus}"):
             raise UsageError(f"--bus {bus}: no such interface on this kernel (use inproc)")
+        check_out(a.out)
+        hil = find_hil(a.build)
+        if hil is None:
+            raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+        check_runs(hil, runs, a.duration, a.jobs)
     except UsageError as e:
         print(f"ride-report: {e}", file=sys.stderr)
         return 2
-    hil = find_hil(a.build)
-    if hil is None:
-        print(f"ride-report: no cabsusp-hil in {a.build}/hil (build first: make build)",
-              file=sys.stderr)
-        return 2
     jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
     out = a.out
-    if os.path.isdir(os.path.join(out, "runs")):
-        shutil.rmtree(os.path.join(out, "runs"))
     os.makedirs(out, exist_ok=True)
-    for f in os.listdir(out):
-        if f.endswith(".png"):
-            os.remove(os.path.join(out, f))
+    # The new report is written in OUT/partial and takes the place of the old one only
+    # when every run succeeded: a failed or stopped report leaves OUT as it was.
+    staging = os.path.join(out, "partial")
+    shutil.rmtree(staging, ignore_errors=True)
+    os.makedirs(staging)
+    for sig in STOP_SIGNALS:
+        signal.signal(sig, _stop)
     t0 = time.monotonic()
-    work = [(hil, s, p, c, out, bus, a.duration, a.keep_traces) for s, p, c in runs]
+    work = [(hil, s, p, c, staging, bus, a.duration, a.keep_traces) for s, p, c in runs]
     results, failed = {}, []
-    with cf.ProcessPoolExecutor(max_workers=jobs) as ex:
-        futs = {ex.submit(one_run, w): i for i, w in enumerate(work)}
-        for fut in cf.as_completed(futs):
-            r = fut.result()
-            results[futs[fut]] = r
-            if r["returncode"] != 0:
-                failed.append(r)
-            progress(len(results), len(work), len(failed), t0,
-                     f"{r['scenario']}/{r['params']}/{r['config']}"
-                     + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
-        ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
-        groups = {}
-        for r in ok:
-            groups.setdefault((r["scenario"], r["params"]), []).append(r["config"])
-        figures = {}
-        pj = [(out, s, p, cs) for (s, p), cs in groups.items()]
-        for (s, p, _), name in zip([(j[1], j[2], 0) for j in pj],
-                                   ex.map(plot_scenario, pj)):
-            figures[(s, p)] = name
-    wall = time.monotonic() - t0
-    desc = f"matrix {a.matrix}" + (f", --duration {a.duration:g} s" if a.duration else "")
-    head = write_report(out, ok, desc, wall, bus, figures) if ok else []
+    try:
+        with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init) as ex:
+            try:
+                futs = {ex.submit(one_run, w): i for i, w in enumerate(work)}
+                for fut in cf.as_completed(futs):
+                    r = fut.result()
+                    results[futs[fut]] = r
+                    if r["returncode"] != 0:
+                        failed.append(r)
+                    progress(len(results), len(work), len(failed), t0,
+                             f"{r['scenario']}/{r['params']}/{r['config']}"
+                             + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
+                ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
+                groups = {}
+                for r in ok:
+                    groups.setdefault((r["scenario"], r["params"]), []).append(r["config"])
+                figures = {}
+                pj = [(staging, s, p, cs) for (s, p), cs in groups.items()]
+                for (s, p, _), name in zip([(j[1], j[2], 0) for j in pj],
+                                           ex.map(plot_scenario, pj)):
+                    figures[(s, p)] = name
+            except Stopped:
+                ex.shutdown(wait=True, cancel_futures=True)
+                raise
+        wall = time.monotonic() - t0
+        desc = f"matrix {a.matrix}" + (f", --duration {a.duration:g} s" if a.duration else "")
+        head = write_report(staging, ok, desc, wall, bus, figures) if ok else []
+        if not failed:
+            publish(staging, out)
+    except Stopped as e:
+        print(f"\nride-report: stopped by {e}: {out} is left as it was; the {len(results)} "
+              f"runs done so far are in {staging}/runs", file=sys.stderr)
+        return 1
+    finally:
+        for sig in STOP_SIGNALS:
+            signal.signal(sig, signal.SIG_DFL if sig != signal.SIGINT else signal.default_int_handler)
+    where = out if not failed else staging
     if not a.quiet:
         print("\n".join(head))
-        print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {out}/README.md, "
-              f"{out}/summary.csv, {len(figures)} PNG")
+        print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
+              f"{where}/summary.csv, {len(figures)} PNG")
     for r in failed:
         tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
         print(f"ride-report: run FAILED: {r['scenario']} --params {r['params']} "
               f"config {r['config']} (exit {r['returncode']}): {' '.join(r['cmd'])}\n{tail}",
               file=sys.stderr)
+    if failed:
+        print(f"ride-report: {len(failed)} of {len(work)} runs failed: {out} is left as it "
+              f"was; the report of the {len(ok)} that ran is in {staging}", file=sys.stderr)
     return 1 if failed else 0

@@ -18,8 +18,9 @@
 // ECU runs in mode off (its commands are still logged and traced).
 //
 // Every received frame goes through a cs_rx_t (CS_RX_SUB_PLANT); rejections are counted by
-// reason and reported. bus.log (candump, one flushed line per frame) holds every frame the
-// node sends and receives, in that order. Lockstep timestamps are simulated time, base 0:
+// reason and reported. bus.log (candump, one line per frame) holds every frame the node
+// sends and receives, in that order; it and trace.csv are written out together at every
+// control period and at the end, so both end at the same sample. Lockstep timestamps are simulated time, base 0:
 // frames of sample k at t_k, the ECU's answers at t_k + 500 us, the configuration exchange at
 // 0; interface name log_ifname whatever the transport, so logs over inproc and vcan0 are
 // byte-identical. Real time: wall-clock (CLOCK_REALTIME) timestamps, the transport's name.
@@ -61,9 +62,11 @@ struct PlantNodeConfig {
   std::uint32_t bsky_nspm = 50000;      // CFG_DEFAULT_BSKY_NSPM; multiple of 250
   std::uint16_t vo_mmps = 100;          // CFG_DEFAULT_VO_MMPS
   bool realtime = false;
-  double duration_s = -1.0;             // < 0: the scenario's duration
+  double duration_s = -1.0;             // < 0: the scenario's duration; else 0.005 s (one
+                                        // control period) up to it (InputError otherwise)
   std::chrono::milliseconds answer_timeout{2000};  // lockstep wait for DAMPER_CMD / ACK
   std::string log_ifname = "vcan0";     // interface named in a lockstep bus.log
+  std::string out_dir;                  // created (last level only) once all else is checked
   std::string bus_log_path;             // empty: no bus.log
   std::string trace_path;               // empty: no trace.csv
 };
@@ -97,16 +100,23 @@ struct PlantNodeResult {
 
 class PlantNode {
  public:
-  // Opens bus.log and trace.csv (plant::InputError if one cannot be written) and builds the
-  // simulation (plant::InputError / RunError from the plant).
+  // Builds the simulation (plant::InputError / RunError from the plant), then creates
+  // out_dir and opens bus.log and trace.csv as .partial files (plant::OutputFile;
+  // plant::InputError if one cannot be written): nothing is written if anything is wrong.
   PlantNode(Transport& bus, PlantNodeConfig cfg);
   ~PlantNode();
   PlantNode(const PlantNode&) = delete;
   PlantNode& operator=(const PlantNode&) = delete;
 
   // Configure the ECU, then run the scenario to its end, until stop is set, or until a
-  // failure. bus.log and trace.csv are complete (whole lines) when it returns.
+  // failure. The .partial files are complete (whole lines, both up to the same sample:
+  // they are written out together every control period) when it returns.
   PlantNodeResult run(const std::atomic<bool>& stop);
+  // The run succeeded: rename the .partial files to bus.log and trace.csv. RunError on
+  // failure. Not called, the files there before are left as they were.
+  void commit();
+  // "DIR/bus.log.partial and DIR/trace.csv.partial" (what is written), for messages.
+  std::string partial_files() const;
   const PlantNodeStats& stats() const;
 
   struct Impl;
@@ -119,7 +129,7 @@ class PlantNode {
 // Options: --scenario NAME|FILE (required), --params NAME|FILE (table-3.2),
 // --controller stock|off|on|sa|nj|hsac (hsac), --bsky N (50000, N*s/m, step 250),
 // --vo V (100, mm/s), --bus inproc|IFNAME, --realtime, --duration S, --out DIR,
-// --timeout-ms N (2000). A bad option or value throws HilUsage naming it; an unreadable or
+// --timeout-ms N (2000), --check. A bad option or value throws HilUsage naming it; an unreadable or
 // invalid parameter/scenario file throws plant::InputError ("FILE:KEY: what").
 class HilUsage : public std::runtime_error {
  public:
@@ -131,7 +141,13 @@ struct HilCli {
   std::string bus = "inproc";
   std::string out_dir;                   // empty: no files
   bool help = false;
+  bool check = false;                    // --check: validate only
 };
+
+// Everything the PlantNode constructor checks before it writes (the ECU request, the
+// duration, the model built from params and scenario, out_dir creatable), without a bus
+// and without creating or writing anything. plant::InputError / RunError as it would.
+void check_plant_node_config(const PlantNodeConfig& cfg);
 
 // Parse argv[first..argc).
 HilCli parse_hil_cli(int argc, char** argv, int first);

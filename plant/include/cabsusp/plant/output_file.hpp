@@ -1,0 +1,65 @@
+// output_file.hpp — an output file that replaces the one at its path only when the run
+// that writes it succeeds.
+//
+// Written under PATH.partial, in the same directory (so the rename stays on one file
+// system), and renamed over PATH by commit(). A run that fails or is stopped never touches
+// an existing PATH: what it wrote stays in PATH.partial and the program says so.
+// The file buffers what write() is given and hands it to the kernel in one write per
+// flush(), so the file on disk always ends where a write() call ended: callers write
+// whole records (lines, rows), and even a process killed without warning leaves whole
+// records. flush() happens by itself once auto_flush_bytes are buffered (0: only when
+// called, e.g. to keep two files at the same simulated time). Everything that can be checked before the first byte
+// is checked by the constructor: PATH is not a directory, its directory exists (nothing
+// is created), PATH.partial can be written.
+#ifndef CABSUSP_PLANT_OUTPUT_FILE_HPP
+#define CABSUSP_PLANT_OUTPUT_FILE_HPP
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+namespace cabsusp::plant {
+
+class OutputFile {
+ public:
+  static constexpr const char* kPartialSuffix = ".partial";
+
+  // Opens PATH.partial for writing (truncating an older partial file). InputError
+  // "PATH: what" if PATH cannot be written there.
+  explicit OutputFile(std::string path, std::size_t auto_flush_bytes = std::size_t{1} << 16);
+  ~OutputFile();  // not committed: flushes and closes, PATH.partial stays
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  // Append n bytes (a whole record). RunError "PATH.partial: write error: why" on failure.
+  void write(const char* data, std::size_t n);
+  void write(const std::string& s) { write(s.data(), s.size()); }
+  // Hand the buffered bytes to the kernel. RunError on failure.
+  void flush();
+  // Flush, close and rename PATH.partial to PATH. RunError on failure (the partial file
+  // then stays). Idempotent.
+  void commit();
+
+  const std::string& path() const { return path_; }
+  const std::string& partial_path() const { return partial_; }
+  bool committed() const { return committed_; }
+
+ private:
+  [[noreturn]] void fail(const std::string& what) const;
+  std::string path_;
+  std::string partial_;
+  std::size_t auto_flush_bytes_;
+  std::string buffer_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp_;
+  bool committed_ = false;
+};
+
+// Create directory dir if it is missing, only its last level (the parent must exist);
+// an existing directory is fine. InputError "dir: what" otherwise.
+void make_output_dir(const std::string& dir);
+// The same checks, creating nothing: true if dir exists, false if it would be created.
+bool check_output_dir(const std::string& dir);
+
+}  // namespace cabsusp::plant
+
+#endif

@@ -1,0 +1,95 @@
+// output_file.cpp — see output_file.hpp.
+#include "cabsusp/plant/output_file.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "cabsusp/plant/errors.hpp"
+
+namespace cabsusp::plant {
+
+namespace fs = std::filesystem;
+
+namespace {
+// The directory a path is in ("." for a bare name; trailing slashes do not count).
+fs::path parent_of(std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  const fs::path p = fs::path(path).parent_path();
+  return p.empty() ? fs::path(".") : p;
+}
+}  // namespace
+
+OutputFile::OutputFile(std::string path, std::size_t auto_flush_bytes)
+    : path_(std::move(path)), partial_(path_ + kPartialSuffix), auto_flush_bytes_(auto_flush_bytes),
+      fp_(nullptr, &std::fclose) {
+  if (path_.empty()) throw InputError("empty output file name");
+  std::error_code ec;
+  if (fs::is_directory(path_, ec)) throw InputError(path_ + ": is a directory, not a file");
+  const fs::path dir = parent_of(path_);
+  if (!fs::is_directory(dir, ec)) {
+    throw InputError(path_ + ": directory " + dir.string() + " does not exist (it is not created)");
+  }
+  fp_.reset(std::fopen(partial_.c_str(), "w"));
+  if (!fp_) throw InputError(path_ + ": cannot write " + partial_ + ": " + std::strerror(errno));
+  std::setvbuf(fp_.get(), nullptr, _IONBF, 0);  // buffer_ is the buffer: one write per flush
+}
+
+OutputFile::~OutputFile() {
+  if (!fp_ || buffer_.empty()) return;
+  // Errors were reported by flush() if the user called it; here only what is left goes out.
+  (void)std::fwrite(buffer_.data(), 1, buffer_.size(), fp_.get());
+}
+
+void OutputFile::fail(const std::string& what) const { throw RunError(partial_ + ": " + what); }
+
+void OutputFile::write(const char* data, std::size_t n) {
+  if (!fp_) fail("write after commit");
+  buffer_.append(data, n);
+  if (auto_flush_bytes_ != 0 && buffer_.size() >= auto_flush_bytes_) flush();
+}
+
+void OutputFile::flush() {
+  if (!fp_ || buffer_.empty()) return;
+  const std::size_t n = std::fwrite(buffer_.data(), 1, buffer_.size(), fp_.get());
+  if (n != buffer_.size() || std::ferror(fp_.get())) {
+    buffer_.erase(0, n);
+    fail(std::string("write error: ") + std::strerror(errno));
+  }
+  buffer_.clear();
+}
+
+void OutputFile::commit() {
+  if (committed_) return;
+  flush();
+  std::FILE* f = fp_.release();
+  if (std::fclose(f) != 0) fail(std::string("close: ") + std::strerror(errno));
+  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
+    fail("cannot rename to " + path_ + ": " + std::strerror(errno));
+  }
+  committed_ = true;
+}
+
+bool check_output_dir(const std::string& dir) {
+  if (dir.empty()) throw InputError("empty output directory name");
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) return true;
+  if (fs::exists(dir, ec)) throw InputError(dir + ": exists and is not a directory");
+  const fs::path parent = parent_of(dir);
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError(dir + ": parent directory " + parent.string() +
+                     " does not exist (only the last level is created)");
+  }
+  return false;
+}
+
+void make_output_dir(const std::string& dir) {
+  if (check_output_dir(dir)) return;
+  if (::mkdir(dir.c_str(), 0777) != 0 && errno != EEXIST) {
+    throw InputError(dir + ": cannot create: " + std::strerror(errno));
+  }
+}
+
+}  // namespace cabsusp::plant
