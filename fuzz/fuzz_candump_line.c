@@ -5,9 +5,13 @@
  * Contract (abort on violation):
  *  - parse never reads out of bounds and, on failure, leaves rec untouched and returns
  *    a non-empty message;
- *  - an accepted line formats back (cs_candump_format) without error, and that line
- *    parses to the same record (timestamp, interface, direction, id, flags, len, data);
- *    formatting that record again gives the same text (the writer is canonical).
+ *  - an accepted line has a known kind; its timestamp fits 64-bit microseconds;
+ *  - a classic or raw-DLC line formats back (cs_candump_format) without error, and that
+ *    line parses to the same record (timestamp, interface, direction, kind, raw DLC, id,
+ *    flags, len, data); formatting that record again gives the same text (the writer is
+ *    canonical);
+ *  - an FD or XL line (kept without its data) has a length in range and is refused by the
+ *    formatter.
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -19,6 +23,7 @@
 static void same_rec(const cs_candump_rec_t *a, const cs_candump_rec_t *b)
 {
     check(a->sec == b->sec && a->usec == b->usec && a->dir == b->dir);
+    check(a->kind == b->kind && a->raw_dlc == b->raw_dlc && a->data_len == b->data_len);
     check(strcmp(a->ifname, b->ifname) == 0);
     check(a->frame.id == b->frame.id && a->frame.flags == b->frame.flags);
     check(a->frame.len == b->frame.len && a->frame.len <= CS_CAN_MAX_LEN);
@@ -45,8 +50,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         return 0;
     }
     check(rec.usec <= 999999U);
+    check(rec.sec <= CS_CANDUMP_SEC_MAX && cs_candump_time_us(&rec) >= 0);
     check(rec.frame.len <= CS_CAN_MAX_LEN);
     check(memchr(rec.ifname, '\0', sizeof(rec.ifname)) != NULL && rec.ifname[0] != '\0');
+    check(rec.kind <= (uint8_t)CS_CANDUMP_XL);
+    if ((rec.kind == (uint8_t)CS_CANDUMP_FD) || (rec.kind == (uint8_t)CS_CANDUMP_XL)) {
+        check(rec.data_len <= (rec.kind == (uint8_t)CS_CANDUMP_FD ? CS_CANDUMP_FD_MAX_LEN
+                                                                    : CS_CANDUMP_XL_MAX_LEN));
+        check(cs_candump_format(buf, sizeof(buf), &rec) == -1);
+        free(line);
+        return 0;
+    }
+    check(rec.kind == (uint8_t)CS_CANDUMP_CC ? rec.raw_dlc == 0U
+                                             : (rec.raw_dlc >= 9U && rec.frame.len == 8U));
     len = cs_candump_format(buf, sizeof(buf), &rec);
     check(len > 0 && (size_t)len < sizeof(buf) && buf[len - 1] == '\n');
     check(strlen(buf) == (size_t)len);

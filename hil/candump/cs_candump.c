@@ -61,9 +61,14 @@ int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
     const cs_can_frame_t *f;
     int len;
 
-    if ((buf == NULL) || (rec == NULL) || (rec->usec > 999999U) ||
+    if ((buf == NULL) || (rec == NULL) || (rec->usec > 999999U) || (rec->sec > CS_CANDUMP_SEC_MAX) ||
         ((rec->dir != '\0') && (rec->dir != 'R') && (rec->dir != 'T'))) {
         return -1;
+    }
+    if ((rec->kind != (uint8_t)CS_CANDUMP_CC) &&
+        ((rec->kind != (uint8_t)CS_CANDUMP_CC_RAW_DLC) || (rec->frame.len != 8U) ||
+         (rec->raw_dlc < 9U) || (rec->raw_dlc > 15U) || ((rec->frame.flags & CS_CAN_FLAG_ERR) != 0U))) {
+        return -1;   /* FD and XL data is not kept: not formattable */
     }
     f = &rec->frame;
     ifl = bounded_len(rec->ifname, CS_CANDUMP_IFNAME_MAX);
@@ -103,6 +108,10 @@ int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
             frame[n++] = k_hex[f->data[i] & 0xFU];
         }
     }
+    if (rec->kind == (uint8_t)CS_CANDUMP_CC_RAW_DLC) {
+        frame[n++] = '_';
+        frame[n++] = k_hex[rec->raw_dlc & 0xFU];
+    }
     if (rec->dir != '\0') {
         frame[n++] = ' ';
         frame[n++] = rec->dir;
@@ -137,61 +146,238 @@ int cs_candump_write(FILE *fp, const cs_candump_rec_t *rec)
 
 /* ---- Reader ------------------------------------------------------------------------- */
 
+int64_t cs_candump_time_us(const cs_candump_rec_t *rec)
+{
+    if ((rec == NULL) || (rec->sec > CS_CANDUMP_SEC_MAX)) {
+        return 0;
+    }
+    return (int64_t)rec->sec * 1000000 + (int64_t)rec->usec;
+}
+
+const char *cs_candump_kind_name(uint8_t kind)
+{
+    static const char *const names[] = {"classic", "raw-DLC", "FD", "XL"};
+    return (kind < (sizeof(names) / sizeof(names[0]))) ? names[kind] : "?";
+}
+
+/* The timestamp complaints: say what the line looks like and what is expected. */
+static const char k_ts_expected[] =
+    "bad timestamp: expected a candump -l line, '(SECONDS.UUUUUU) IFACE ID#DATA' with 6 "
+    "fractional digits; an ASC or BLF log converts with python-can: "
+    "python3 -m can.logconvert IN.asc OUT.log";
+static const char k_ts_bom[] =
+    "bad timestamp: a UTF-8 byte-order mark starts the line (candump -l writes none): "
+    "save the file without it";
+static const char k_ts_asc[] =
+    "bad timestamp: this is a Vector ASC log, not a candump -l log: convert it with "
+    "python-can: python3 -m can.logconvert IN.asc OUT.log";
+static const char k_ts_screen[] =
+    "bad timestamp: this is candump's screen output, not a log: record with candump -l "
+    "(or candump -L), which writes '(SECONDS.UUUUUU) IFACE ID#DATA'";
+static const char k_ts_digits[] =
+    "bad timestamp: not 6 fractional digits (candump -l writes microseconds: "
+    "'(SECONDS.UUUUUU)')";
+static const char k_ts_range[] =
+    "bad timestamp: more than 9223372036853 seconds (beyond 64-bit microseconds)";
+
+static int starts_with(const char *p, const char *word)
+{
+    size_t n = strlen(word);
+    return strncmp(p, word, n) == 0;
+}
+
+static int is_hex_run(const char *p, size_t n)
+{
+    size_t i;
+    for (i = 0U; i < n; ++i) {
+        if (hex_val(p[i]) < 0) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* What a line without a "(" timestamp is, as far as it can be told. */
+static const char *not_a_timestamp(const char *line)
+{
+    const char *p = line;
+    const char *q;
+    if (((unsigned char)p[0] == 0xEFU) && ((unsigned char)p[1] == 0xBBU) &&
+        ((unsigned char)p[2] == 0xBFU)) {
+        return k_ts_bom;
+    }
+    while (is_space(*p)) {
+        ++p;
+    }
+    /* ASC: a header line, or "   0.012345 1  123  Rx   d 8 ..." (time, channel, id) */
+    if (starts_with(p, "date ") || starts_with(p, "base hex") || starts_with(p, "base dec") ||
+        starts_with(p, "internal events") || starts_with(p, "no internal events") ||
+        starts_with(p, "Begin Triggerblock") || starts_with(p, "End TriggerBlock") ||
+        starts_with(p, "// version")) {
+        return k_ts_asc;
+    }
+    if ((*p >= '0') && (*p <= '9')) {
+        q = p;
+        while ((*q >= '0') && (*q <= '9')) {
+            ++q;
+        }
+        if ((*q == '.') && (q[1] >= '0') && (q[1] <= '9')) {
+            return k_ts_asc;
+        }
+    }
+    /* candump's screen output: "  vcan0  123   [8]  11 22 ..." */
+    if ((p != line) && (*p != '\0') && (*p != '#')) {
+        q = p;
+        while (!is_space(*q) && !is_eol(*q)) {
+            ++q;
+        }
+        while (is_space(*q)) {
+            ++q;
+        }
+        if (hex_val(*q) >= 0) {
+            while (hex_val(*q) >= 0) {
+                ++q;
+            }
+            while (is_space(*q)) {
+                ++q;
+            }
+            if (*q == '[') {
+                return k_ts_screen;
+            }
+        }
+    }
+    return k_ts_expected;
+}
+
+/* "(" sec "." usec ")" at *pp; advances past it. NULL or what is wrong. */
+static const char *parse_timestamp(const char *line, const char **pp, uint64_t *sec,
+                                   uint32_t *usec)
+{
+    const char *p = *pp;
+    size_t n = 0U;
+    uint64_t s = 0U;
+    uint32_t u = 0U;
+    int overflow = 0;
+    unsigned i;
+    if (*p != '(') {
+        return not_a_timestamp(line);
+    }
+    ++p;
+    while ((*p >= '0') && (*p <= '9')) {
+        uint64_t d = (uint64_t)(*p - '0');
+        if (s > (UINT64_MAX - d) / 10U) {
+            overflow = 1;
+        } else {
+            s = s * 10U + d;
+        }
+        ++p;
+        ++n;
+    }
+    if ((n == 0U) || (*p != '.')) {
+        return k_ts_expected;
+    }
+    ++p;
+    n = 0U;
+    while ((p[n] >= '0') && (p[n] <= '9')) {
+        ++n;
+    }
+    if ((n != 6U) && (p[n] == ')')) {
+        return k_ts_digits;
+    }
+    if ((n != 6U) || (p[6] != ')')) {
+        return k_ts_expected;
+    }
+    for (i = 0U; i < 6U; ++i) {
+        u = u * 10U + (uint32_t)(p[i] - '0');
+    }
+    if ((overflow != 0) || (s > CS_CANDUMP_SEC_MAX)) {
+        return k_ts_range;
+    }
+    *pp = p + 7;
+    *sec = s;
+    *usec = u;
+    return NULL;
+}
+
+/* Hex byte pairs at *pp (dots allowed between bytes, as can-utils writes them), at most
+ * max bytes, into data (NULL: only counted). Advances past them; *count gets the bytes. */
+static const char *parse_bytes(const char **pp, uint8_t *data, size_t max, size_t *count,
+                               const char *too_many)
+{
+    const char *p = *pp;
+    size_t n = 0U;
+    for (;;) {
+        int hi = hex_val(*p);
+        int lo;
+        if (hi < 0) {
+            if ((*p == '.') && (n > 0U) && (hex_val(p[1]) >= 0)) {
+                ++p;   /* can-utils accepts '.' between bytes */
+                continue;
+            }
+            break;
+        }
+        lo = hex_val(p[1]);
+        if (lo < 0) {
+            return "odd number of hex digits";
+        }
+        if (n >= max) {
+            return too_many;
+        }
+        if (data != NULL) {
+            data[n] = (uint8_t)((hi << 4) | lo);
+        }
+        ++n;
+        p += 2;
+    }
+    *pp = p;
+    *count = n;
+    return NULL;
+}
+
+/* A raw DLC "_X" (X = 9..F) after 8 bytes; *pp advanced past it. 0 when there is none. */
+static const char *parse_raw_dlc(const char **pp, size_t len, uint8_t *raw_dlc)
+{
+    const char *p = *pp;
+    int d;
+    *raw_dlc = 0U;
+    if (*p != '_') {
+        return NULL;
+    }
+    d = hex_val(p[1]);
+    if ((len != 8U) || (d < 9) || (hex_val(p[2]) >= 0)) {
+        return "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)";
+    }
+    *raw_dlc = (uint8_t)d;
+    *pp = p + 2;
+    return NULL;
+}
+
 const char *cs_candump_parse(const char *line, cs_candump_rec_t *rec)
 {
     cs_candump_rec_t r;
     const char *p = line;
     const char *q;
-    uint64_t sec = 0U;
-    uint32_t usec = 0U;
+    const char *what;
     uint32_t id = 0U;
     size_t n;
-    unsigned i;
+    size_t count = 0U;
 
     if ((line == NULL) || (rec == NULL)) {
         return "no line";
     }
     memset(&r, 0, sizeof(r));
 
-    /* "(" sec "." usec ")" */
     while (is_space(*p)) {
         ++p;
     }
-    if (*p != '(') {
-        return "bad timestamp";
+    what = parse_timestamp(line, &p, &r.sec, &r.usec);
+    if (what != NULL) {
+        return what;
     }
-    ++p;
-    n = 0U;
-    while ((*p >= '0') && (*p <= '9')) {
-        uint64_t d = (uint64_t)(*p - '0');
-        if (sec > (UINT64_MAX - d) / 10U) {
-            return "bad timestamp";
-        }
-        sec = sec * 10U + d;
-        ++p;
-        ++n;
-    }
-    if ((n == 0U) || (*p != '.')) {
-        return "bad timestamp";
-    }
-    ++p;
-    for (i = 0U; i < 6U; ++i) {
-        if ((p[i] < '0') || (p[i] > '9')) {
-            return "bad timestamp";
-        }
-        usec = usec * 10U + (uint32_t)(p[i] - '0');
-    }
-    p += 6;
-    if (*p != ')') {
-        return "bad timestamp";
-    }
-    ++p;
-    r.sec = sec;
-    r.usec = usec;
 
     /* interface */
     if (!is_space(*p)) {
-        return is_eol(*p) ? "missing interface" : "bad timestamp";
+        return is_eol(*p) ? "missing interface" : k_ts_expected;
     }
     while (is_space(*p)) {
         ++p;
@@ -226,67 +412,101 @@ const char *cs_candump_parse(const char *line, cs_candump_rec_t *rec)
         id = (id << 4) | (uint32_t)hex_val(p[n]);
         ++n;
     }
-    if ((p[n] != '#') || ((n != 3U) && (n != 8U))) {
-        return "bad id";
-    }
-    if (n == 3U) {
-        if (id > CS_CAN_SFF_MASK) {
-            return "bad id";
+    if ((n == 5U) && (p[5] == '#') && is_hex_run(p + 6, 2U) && (p[8] == ':') &&
+        is_hex_run(p + 9, 2U) && (p[11] == ':') && is_hex_run(p + 12, 8U) && (p[20] == '#')) {
+        /* CAN XL: VCID (2 digits) and priority (3), flags, SDU type, acceptance field */
+        r.kind = (uint8_t)CS_CANDUMP_XL;
+        r.frame.id = id & CS_CAN_SFF_MASK;
+        p += 21;
+        what = parse_bytes(&p, NULL, CS_CANDUMP_XL_MAX_LEN, &count,
+                           "more than 2048 data bytes (CAN XL)");
+        if ((what != NULL) || (count == 0U)) {
+            return (what != NULL) ? what : "bad CAN XL header";
         }
-        r.frame.id = id;
-    } else if ((id & CS_CANDUMP_ERR_FLAG) != 0U) {
-        if ((id & 0xC0000000UL) != 0U) {
-            return "bad id";
-        }
-        r.frame.id = id & CS_CAN_EFF_MASK;
-        r.frame.flags = CS_CAN_FLAG_ERR;
+        r.data_len = (uint16_t)count;
     } else {
-        if (id > CS_CAN_EFF_MASK) {
+        if ((p[n] != '#') || ((n != 3U) && (n != 8U))) {
             return "bad id";
         }
-        r.frame.id = id;
-        r.frame.flags = CS_CAN_FLAG_EFF;
-    }
-    p += n + 1U;
-
-    /* data */
-    if (*p == '#') {
-        return "CAN FD frame not supported";
-    }
-    if (((*p == 'R') || (*p == 'r')) && ((r.frame.flags & CS_CAN_FLAG_ERR) == 0U)) {
-        ++p;
-        r.frame.flags = (uint8_t)(r.frame.flags | CS_CAN_FLAG_RTR);
-        if (hex_val(*p) >= 0) {
-            int l = hex_val(*p);
-            if ((l > 8) || (hex_val(p[1]) >= 0)) {
-                return "bad remote frame length";
+        if (n == 3U) {
+            if (id > CS_CAN_SFF_MASK) {
+                return "bad id";
             }
-            r.frame.len = (uint8_t)l;
-            ++p;
+            r.frame.id = id;
+        } else if ((id & CS_CANDUMP_ERR_FLAG) != 0U) {
+            if ((id & 0xC0000000UL) != 0U) {
+                return "bad id";
+            }
+            r.frame.id = id & CS_CAN_EFF_MASK;
+            r.frame.flags = CS_CAN_FLAG_ERR;
+        } else {
+            if (id > CS_CAN_EFF_MASK) {
+                return "bad id";
+            }
+            r.frame.id = id;
+            r.frame.flags = CS_CAN_FLAG_EFF;
         }
-    } else {
-        n = 0U;
-        for (;;) {
-            int hi = hex_val(*p);
-            int lo;
-            if (hi < 0) {
-                if ((*p == '.') && (n > 0U) && (hex_val(p[1]) >= 0)) {
-                    ++p;   /* can-utils accepts '.' between bytes */
-                    continue;
-                }
-                break;
+        p += n + 1U;
+        if ((p[0] == '#') && (p[1] == '#')) {
+            /* the older CAN XL form ID###...: recognised, its header not checked */
+            if ((r.frame.flags & CS_CAN_FLAG_ERR) != 0U) {
+                return "bad id";
             }
-            lo = hex_val(p[1]);
-            if (lo < 0) {
-                return "odd number of hex digits";
-            }
-            if (n >= CS_CAN_MAX_LEN) {
-                return "more than 8 data bytes";
-            }
-            r.frame.data[n++] = (uint8_t)((hi << 4) | lo);
+            r.kind = (uint8_t)CS_CANDUMP_XL;
+            r.frame.flags = 0U;
+            r.frame.id &= CS_CAN_SFF_MASK;
             p += 2;
+            while ((hex_val(*p) >= 0) || (*p == '.') || (*p == ':') || (*p == '#')) {
+                ++p;
+            }
+        } else if (*p == '#') {
+            /* CAN FD: one hex digit of flags, then 0..64 bytes */
+            if (((r.frame.flags & CS_CAN_FLAG_ERR) != 0U) || (hex_val(p[1]) < 0)) {
+                return "bad CAN FD flags (one hex digit after ##)";
+            }
+            p += 2;
+            what = parse_bytes(&p, NULL, CS_CANDUMP_FD_MAX_LEN, &count,
+                               "more than 64 data bytes (CAN FD)");
+            if (what != NULL) {
+                return what;
+            }
+            r.kind = (uint8_t)CS_CANDUMP_FD;
+            r.data_len = (uint16_t)count;
+        } else if (((*p == 'R') || (*p == 'r')) && ((r.frame.flags & CS_CAN_FLAG_ERR) == 0U)) {
+            ++p;
+            r.frame.flags = (uint8_t)(r.frame.flags | CS_CAN_FLAG_RTR);
+            if (hex_val(*p) >= 0) {
+                int l = hex_val(*p);
+                if ((l > 8) || (hex_val(p[1]) >= 0)) {
+                    return "bad remote frame length";
+                }
+                r.frame.len = (uint8_t)l;
+                ++p;
+            }
+            what = parse_raw_dlc(&p, r.frame.len, &r.raw_dlc);
+            if (what != NULL) {
+                return what;
+            }
+        } else {
+            what = parse_bytes(&p, r.frame.data, CS_CAN_MAX_LEN, &count, "more than 8 data bytes");
+            if (what != NULL) {
+                return what;
+            }
+            r.frame.len = (uint8_t)count;
+            what = parse_raw_dlc(&p, count, &r.raw_dlc);
+            if (what != NULL) {
+                return what;
+            }
+            if ((r.raw_dlc != 0U) && ((r.frame.flags & CS_CAN_FLAG_ERR) != 0U)) {
+                return "bad raw DLC (not on an error frame)";
+            }
         }
-        r.frame.len = (uint8_t)n;
+        if (r.raw_dlc != 0U) {
+            r.kind = (uint8_t)CS_CANDUMP_CC_RAW_DLC;
+        }
+        if (r.kind != (uint8_t)CS_CANDUMP_FD) {
+            r.data_len = r.frame.len;
+        }
     }
     if (is_space(*p)) {
         while (is_space(*p)) {
@@ -348,7 +568,7 @@ int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
         while ((c != EOF) && (c != '\n')) {
             if (c == '\0') {
                 has_nul = 1;
-            } else if (len < CS_CANDUMP_LINE_MAX) {
+            } else if (len < CS_CANDUMP_READ_MAX) {
                 r->buf[len++] = (char)c;
             } else {
                 too_long = 1;

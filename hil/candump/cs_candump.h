@@ -1,15 +1,23 @@
 /* cs_candump.h — candump log format (can-utils `candump -l`), writer and reader.
  *
  * One frame per line:   (1700000000.123456) vcan0 123#DEADBEEF
- *   timestamp  "(" seconds "." exactly 6 digits of microseconds ")"
+ *   timestamp  "(" seconds "." exactly 6 digits of microseconds ")"; seconds at most
+ *              CS_CANDUMP_SEC_MAX, so every time fits a signed 64-bit count of
+ *              microseconds (cs_candump_time_us)
  *   interface  1..15 characters, no white space
  *   frame      3 hex digits: 11-bit ID;  8 hex digits: 29-bit ID, or, with bit 0x20000000
  *              set, an error frame (can-utils prints CAN_ERR_FLAG | error class);
  *              "#" then 0..8 data bytes as pairs of hex digits (upper or lower case; the
  *              writer uses upper case like candump), or "R" / "R<len>" for a remote frame;
- *              "##" (CAN FD) is reported as not supported.
+ *              after 8 data bytes (or R8) "_<dlc>" (9..F) gives a raw DLC (len8_dlc);
+ *   other      kinds, recognised and returned for the caller to skip and count (kind):
+ *              CAN FD "ID##<flags><0..64 bytes>", CAN XL "VVPPP#FF:SS:AAAAAAAA#<bytes>" (or
+ *              the older "ID###..."); their data is checked, not kept.
  *   direction  optional " R" (received) or " T" (transmitted) at the end, as can-utils'
  *              asc2log (and candump -x) write it.
+ * Anything else is refused with what is wrong; a line that is no candump -l line at all
+ * (a Vector ASC file, candump's screen output, a byte-order mark, 3 or 9 fractional
+ * digits) is named as such, with the format expected and how to convert ASC/BLF logs.
  * The writer puts out one complete line per call and flushes it, so a run stopped at any
  * point leaves a log that is complete and parseable up to the last frame written.
  * C99, no dynamic memory; the reader needs no state beyond its caller-owned struct.
@@ -28,41 +36,71 @@ extern "C" {
 #endif
 
 #define CS_CANDUMP_IFNAME_MAX 16U    /* with the terminating NUL (IFNAMSIZ)            */
-#define CS_CANDUMP_LINE_MAX   128U   /* longest accepted line, newline included        */
+#define CS_CANDUMP_LINE_MAX   128U   /* longest line the writer makes, newline included */
+#define CS_CANDUMP_READ_MAX   6400U  /* longest line read, newline included (a CAN XL
+                                      * frame of 2048 bytes with dots fits)             */
 #define CS_CANDUMP_ERR_FLAG   0x20000000UL
+#define CS_CANDUMP_SEC_MAX    9223372036853ULL  /* (sec + 1) * 10^6 - 1 <= INT64_MAX      */
+#define CS_CANDUMP_FD_MAX_LEN 64U
+#define CS_CANDUMP_XL_MAX_LEN 2048U
+
+/* What a line holds. Only CS_CANDUMP_CC frames are classic CAN frames a transport can
+ * send; the others are for the caller to skip and count. */
+typedef enum {
+    CS_CANDUMP_CC = 0,          /* classic frame, complete in frame                     */
+    CS_CANDUMP_CC_RAW_DLC = 1,  /* classic frame of 8 bytes with a raw DLC 9..15 (len8_dlc):
+                                 * frame holds the 8 bytes, raw_dlc the DLC             */
+    CS_CANDUMP_FD = 2,          /* CAN FD: frame.id / EFF flag only, data_len bytes     */
+    CS_CANDUMP_XL = 3           /* CAN XL: frame.id is the 11-bit priority, data_len
+                                 * bytes (as far as checked)                            */
+} cs_candump_kind_t;
 
 typedef struct {
-    uint64_t sec;                          /* timestamp, seconds                       */
+    uint64_t sec;                          /* timestamp, seconds, <= CS_CANDUMP_SEC_MAX */
     uint32_t usec;                         /* timestamp, microseconds 0..999999        */
     char ifname[CS_CANDUMP_IFNAME_MAX];    /* NUL-terminated                           */
     char dir;                              /* 'R', 'T', or 0 when the line has none    */
+    uint8_t kind;                          /* cs_candump_kind_t                        */
+    uint8_t raw_dlc;                       /* CS_CANDUMP_CC_RAW_DLC: 9..15, else 0      */
+    uint16_t data_len;                     /* FD/XL: their data length; else frame.len */
     cs_can_frame_t frame;                  /* flags: CS_CAN_FLAG_EFF / _RTR / _ERR;
                                             * an error frame's id is its class bits,
                                             * without CS_CANDUMP_ERR_FLAG              */
 } cs_candump_rec_t;
 
+/* The timestamp in microseconds (never overflows for a parsed record). */
+int64_t cs_candump_time_us(const cs_candump_rec_t *rec);
+
+/* Name of a kind: "classic", "raw-DLC", "FD", "XL"; "?" outside the enum. */
+const char *cs_candump_kind_name(uint8_t kind);
+
 /* Format rec as one line with its '\n' into buf (NUL-terminated); " R" / " T" appended
- * when rec->dir is 'R' / 'T'. Returns the length without the NUL, or -1 if rec is invalid
- * (usec > 999999, interface empty, too long or with white space, ID too big for its
- * format, len > 8, dir not 0/'R'/'T') or buf too small. */
+ * when rec->dir is 'R' / 'T'; "_<dlc>" for a raw-DLC frame. Returns the length without the
+ * NUL, or -1 if rec is invalid (sec > CS_CANDUMP_SEC_MAX, usec > 999999, interface empty,
+ * too long or with white space, ID too big for its format, len > 8, dir not 0/'R'/'T', a
+ * raw DLC not 9..15 on 8 bytes, an FD or XL record: their data is not kept) or buf too
+ * small. */
 int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec);
 
 /* Write one line and fflush it. 0 on success, -1 (nothing written) on an invalid rec,
  * -2 on an I/O error. */
 int cs_candump_write(FILE *fp, const cs_candump_rec_t *rec);
 
-/* Parse one line (with or without its '\n'). NULL on success (rec filled), else a
- * static description of what is wrong: "bad timestamp", "missing interface",
- * "bad interface name", "bad id", "odd number of hex digits", "more than 8 data bytes",
- * "bad remote frame length", "CAN FD frame not supported", "trailing junk".
- * rec is untouched on failure. NULL line or rec: "no line". */
+/* Parse one line (with or without its '\n'). NULL on success (rec filled; check
+ * rec->kind), else a static description of what is wrong: the timestamp (with the format
+ * expected, or what the line looks like instead: an ASC log, candump's screen output, a
+ * byte-order mark, not 6 fractional digits, out of range), "missing interface", "bad
+ * interface name", "bad id", "odd number of hex digits", "more than 8 data bytes", "more
+ * than 64 data bytes (CAN FD)", "bad CAN FD flags", "bad CAN XL header", "bad remote frame
+ * length", "bad raw DLC ...", "trailing junk". rec is untouched on failure. NULL line or
+ * rec: "no line". */
 const char *cs_candump_parse(const char *line, cs_candump_rec_t *rec);
 
 typedef struct {
     FILE *fp;
     const char *name;            /* file name for messages                            */
     unsigned long line;          /* number of the last line read                      */
-    char buf[CS_CANDUMP_LINE_MAX + 1U];
+    char buf[CS_CANDUMP_READ_MAX + 1U];
 } cs_candump_reader_t;
 
 /* name is kept (not copied) for messages; NULL name prints "-". */
@@ -70,7 +108,8 @@ void cs_candump_reader_init(cs_candump_reader_t *r, FILE *fp, const char *name);
 
 /* Read the next frame, skipping empty lines. Returns 1 with rec filled, 0 at end of
  * file, -1 for a malformed line (err gets "FILE:LINE: what"; the next call goes on with
- * the following line), -2 on a read error or NULL argument. err may be NULL. */
+ * the following line; a line longer than CS_CANDUMP_READ_MAX is one), -2 on a read error
+ * (errno says why: EISDIR for a directory) or NULL argument. err may be NULL. */
 int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
                     size_t err_size);
 

@@ -38,6 +38,8 @@ static void expect_format(const cs_candump_rec_t *r, const char *want)
     /* and it parses back to the same record */
     assert_null(cs_candump_parse(buf, &back));
     assert_memory_equal(&back.frame, &r->frame, sizeof(back.frame));
+    assert_int_equal(back.kind, r->kind);
+    assert_int_equal(back.raw_dlc, r->raw_dlc);
     assert_true(back.sec == r->sec);
     assert_int_equal(back.usec, r->usec);
     assert_string_equal(back.ifname, r->ifname);
@@ -52,9 +54,25 @@ static void test_writer_format(void **state)
     expect_format(&r, "(1700000000.123456) vcan0 123#DEADBEEF\n");
     r = rec_of(0U, 0U, 0x005U, 0U, 0U, NULL);
     expect_format(&r, "(0.000000) vcan0 005#\n");
-    r = rec_of(18446744073709551615ULL, 999999U, 0x7FFU, 0U, 8U,
+    r = rec_of(CS_CANDUMP_SEC_MAX, 999999U, 0x7FFU, 0U, 8U,
                "\x00\x01\x02\x03\xFC\xFD\xFE\xFF");
-    expect_format(&r, "(18446744073709551615.999999) vcan0 7FF#00010203FCFDFEFF\n");
+    expect_format(&r, "(9223372036853.999999) vcan0 7FF#00010203FCFDFEFF\n");
+    assert_true(cs_candump_time_us(&r) == INT64_MAX - 775808);  /* 9223372036853999999 */
+    r.sec = CS_CANDUMP_SEC_MAX + 1U;   /* beyond 64-bit microseconds: refused both ways */
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r.sec = 18446744073709551615ULL;
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    /* a raw DLC (len8_dlc) after 8 bytes, and after R8 */
+    r = rec_of(1U, 7U, 0x123U, 0U, 8U, "\x11\x22\x33\x44\x55\x66\x77\x88");
+    r.kind = (uint8_t)CS_CANDUMP_CC_RAW_DLC;
+    r.raw_dlc = 0xFU;
+    expect_format(&r, "(1.000007) vcan0 123#1122334455667788_F\n");
+    r.raw_dlc = 8U;
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r.kind = (uint8_t)CS_CANDUMP_FD;   /* FD and XL records have no data to write */
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    r.kind = (uint8_t)CS_CANDUMP_XL;
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
     r = rec_of(1U, 1U, 0x1FFFFFFFU, CS_CAN_FLAG_EFF, 2U, "\xAB\xCD");
     expect_format(&r, "(1.000001) vcan0 1FFFFFFF#ABCD\n");
     r = rec_of(1U, 2U, 0x00000123U, CS_CAN_FLAG_EFF, 0U, NULL);
@@ -137,6 +155,50 @@ static void test_parse_accepts(void **state)
     assert_null(cs_candump_parse("(1.000000) can0 123#R T", &r));
     assert_int_equal(r.dir, 'T');
     assert_int_equal(r.frame.flags, CS_CAN_FLAG_RTR);
+    assert_int_equal(r.kind, CS_CANDUMP_CC);
+
+    /* Other kinds: recognised, checked, returned for the caller to skip. */
+    assert_null(cs_candump_parse("(1.000000) can0 123##0112233", &r));
+    assert_int_equal(r.kind, CS_CANDUMP_FD);
+    assert_int_equal(r.frame.id, 0x123U);
+    assert_int_equal(r.data_len, 3U);
+    assert_null(cs_candump_parse("(1.000000) can0 1ABCDEF0##3", &r));   /* ESI|BRS, no data */
+    assert_int_equal(r.kind, CS_CANDUMP_FD);
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_EFF);
+    assert_int_equal(r.data_len, 0U);
+    {
+        char fd[400];
+        int i;
+        strcpy(fd, "(2.000000) can1 7FF##1");
+        for (i = 0; i < 64; ++i) {
+            strcat(fd, i ? ".A5" : "A5");
+        }
+        strcat(fd, " R\n");
+        assert_null(cs_candump_parse(fd, &r));
+        assert_int_equal(r.kind, CS_CANDUMP_FD);
+        assert_int_equal(r.data_len, 64U);
+        assert_int_equal(r.dir, 'R');
+    }
+    assert_null(cs_candump_parse("(1.000000) can0 45123#81:00:12345678#11223344.556677", &r));
+    assert_int_equal(r.kind, CS_CANDUMP_XL);
+    assert_int_equal(r.frame.id, 0x123U);
+    assert_int_equal(r.data_len, 7U);
+    assert_null(cs_candump_parse("(1.000000) can0 123###80.00.00000000.AA", &r));
+    assert_int_equal(r.kind, CS_CANDUMP_XL);
+    assert_null(cs_candump_parse("(1.000000) can0 123#1122334455667788_9", &r));
+    assert_int_equal(r.kind, CS_CANDUMP_CC_RAW_DLC);
+    assert_int_equal(r.raw_dlc, 9U);
+    assert_int_equal(r.frame.len, 8U);
+    assert_int_equal(r.frame.data[7], 0x88U);
+    assert_null(cs_candump_parse("(1.000000) can0 123#R8_A T", &r));
+    assert_int_equal(r.kind, CS_CANDUMP_CC_RAW_DLC);
+    assert_int_equal(r.raw_dlc, 0xAU);
+    assert_int_equal(r.frame.flags, CS_CAN_FLAG_RTR);
+    assert_int_equal(r.dir, 'T');
+    assert_string_equal(cs_candump_kind_name(CS_CANDUMP_FD), "FD");
+    assert_string_equal(cs_candump_kind_name(CS_CANDUMP_XL), "XL");
+    assert_string_equal(cs_candump_kind_name(CS_CANDUMP_CC_RAW_DLC), "raw-DLC");
+    assert_string_equal(cs_candump_kind_name(9U), "?");
 }
 
 static void expect_bad(const char *line, const char *what)
@@ -152,17 +214,50 @@ static void expect_bad(const char *line, const char *what)
     assert_memory_equal(&r, &before, sizeof(r));
 }
 
+/* A rejection whose message starts with prefix and says every one of the words. */
+static void expect_bad_says(const char *line, const char *prefix, const char *w1, const char *w2)
+{
+    cs_candump_rec_t r;
+    cs_candump_rec_t before;
+    const char *got;
+    memset(&r, 0x3C, sizeof(r));
+    before = r;
+    got = cs_candump_parse(line, &r);
+    assert_non_null(got);
+    print_message("  %s -> %s\n", line, got);
+    assert_true(strncmp(got, prefix, strlen(prefix)) == 0);
+    assert_non_null(strstr(got, w1));
+    assert_non_null(strstr(got, w2));
+    assert_memory_equal(&r, &before, sizeof(r));
+}
+
 static void test_parse_rejects(void **state)
 {
     (void)state;
-    expect_bad("1700000000.123456 vcan0 123#00", "bad timestamp");
-    expect_bad("(1700000000.12345) vcan0 123#00", "bad timestamp");
-    expect_bad("(1700000000.1234567) vcan0 123#00", "bad timestamp");
-    expect_bad("(1700000000,123456) vcan0 123#00", "bad timestamp");
-    expect_bad("(.123456) vcan0 123#00", "bad timestamp");
-    expect_bad("(1700000000.123456 vcan0 123#00", "bad timestamp");
-    expect_bad("(99999999999999999999.000000) vcan0 123#00", "bad timestamp");
-    expect_bad("(1.000000)vcan0 123#00", "bad timestamp");
+    /* Not a candump -l line at all: say what it looks like, what is expected, how to
+     * convert. */
+    expect_bad_says("1700000000.123456 vcan0 123#00", "bad timestamp", "ASC", "can.logconvert");
+    expect_bad_says("   0.010000 1  123             Rx   d 8 00 11 22 33 44 55 66 77", "bad timestamp",
+                    "Vector ASC", "can.logconvert");
+    expect_bad_says("date Wed Dec 17 10:00:00.000 am 2025", "bad timestamp", "ASC", "can.logconvert");
+    expect_bad_says("base hex  timestamps absolute", "bad timestamp", "ASC", "can.logconvert");
+    expect_bad_says("  vcan0  123   [8]  11 22 33 44 55 66 77 88", "bad timestamp", "screen output",
+                    "candump -l");
+    expect_bad_says("  can0  1ABCDEF0  [2]  01 02", "bad timestamp", "screen output", "(SECONDS.UUUUUU)");
+    expect_bad_says("\xEF\xBB\xBF(1.000000) vcan0 123#00", "bad timestamp", "byte-order mark", "without");
+    expect_bad_says("(1700000000.123) vcan0 123#00", "bad timestamp", "6 fractional digits", "microseconds");
+    expect_bad_says("(1700000000.123456789) vcan0 123#00", "bad timestamp", "6 fractional digits", "UUUUUU");
+    expect_bad_says("(1700000000.12345) vcan0 123#00", "bad timestamp", "6 fractional digits", "UUUUUU");
+    expect_bad_says("(1700000000,123456) vcan0 123#00", "bad timestamp", "candump -l", "6 fractional");
+    expect_bad_says("(.123456) vcan0 123#00", "bad timestamp", "candump -l", "can.logconvert");
+    expect_bad_says("(1700000000.123456 vcan0 123#00", "bad timestamp", "candump -l", "IFACE ID#DATA");
+    expect_bad_says("Timestamp: 1.0 ID: 0123", "bad timestamp", "candump -l", "can.logconvert");
+    /* Overflow: no 64-bit count of microseconds holds it. */
+    expect_bad_says("(99999999999999999999.000000) vcan0 123#00", "bad timestamp", "9223372036853", "64-bit");
+    expect_bad_says("(18446744073709551615.000000) vcan0 123#00", "bad timestamp", "9223372036853", "64-bit");
+    expect_bad_says("(10000000000000.000000) vcan0 123#00", "bad timestamp", "9223372036853", "64-bit");
+    expect_bad_says("(9223372036854.000000) vcan0 123#00", "bad timestamp", "9223372036853", "64-bit");
+    expect_bad_says("(1.000000)vcan0 123#00", "bad timestamp", "candump -l", "IFACE");
     expect_bad("(1.000000) 123#00", "missing interface");
     expect_bad("(1.000000)", "missing interface");
     expect_bad("(1.000000)   \n", "missing interface");
@@ -181,7 +276,22 @@ static void test_parse_rejects(void **state)
     expect_bad("(1.000000) vcan0 123#001122334455667788", "more than 8 data bytes");
     expect_bad("(1.000000) vcan0 123#R9", "bad remote frame length");
     expect_bad("(1.000000) vcan0 123#R12", "bad remote frame length");
-    expect_bad("(1.000000) vcan0 123##0112233", "CAN FD frame not supported");
+    expect_bad("(1.000000) vcan0 123##", "bad CAN FD flags (one hex digit after ##)");
+    expect_bad("(1.000000) vcan0 123##G11", "bad CAN FD flags (one hex digit after ##)");
+    expect_bad("(1.000000) vcan0 20000001##0", "bad CAN FD flags (one hex digit after ##)");
+    expect_bad("(1.000000) vcan0 123##011223", "odd number of hex digits");
+    expect_bad("(1.000000) vcan0 123##0"
+               "00112233445566778899AABBCCDDEEFF00112233445566778899AABBCCDDEEFF"
+               "00112233445566778899AABBCCDDEEFF00112233445566778899AABBCCDDEEFF00",
+               "more than 64 data bytes (CAN FD)");
+    expect_bad("(1.000000) vcan0 45123#81:00:12345678#", "bad CAN XL header");
+    expect_bad("(1.000000) vcan0 45123#81:00:1234567#11", "bad id");
+    expect_bad("(1.000000) vcan0 123#11223344_9", "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)");
+    expect_bad("(1.000000) vcan0 123#1122334455667788_8", "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)");
+    expect_bad("(1.000000) vcan0 123#1122334455667788_", "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)");
+    expect_bad("(1.000000) vcan0 123#1122334455667788_9A", "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)");
+    expect_bad("(1.000000) vcan0 123#R_9", "bad raw DLC (\"_9\"..\"_F\", only after 8 data bytes or R8)");
+    expect_bad("(1.000000) vcan0 20000001#0011223344556677_9", "bad raw DLC (not on an error frame)");
     expect_bad("(1.000000) vcan0 123#00 X", "trailing junk");
     expect_bad("(1.000000) vcan0 123#00 T R", "trailing junk");
     expect_bad("(1.000000) vcan0 123#00 TX", "trailing junk");
@@ -208,6 +318,7 @@ static void test_reader_file_line(void **state)
         "(1.000004) vcan0 123#00 0123456789012345678901234567890123456789"
         "0123456789012345678901234567890123456789012345678901234567890123456789\n"
         "(1.000005) vcan0 124#FF";                      /* line 7, no newline */
+    char *longer = malloc(CS_CANDUMP_READ_MAX + 64U);
     FILE *fp = tmpfile();
     cs_candump_reader_t rd;
     cs_candump_rec_t rec;
@@ -226,13 +337,44 @@ static void test_reader_file_line(void **state)
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
     assert_string_equal(err, "bus.log:5: NUL byte in line");
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
-    assert_string_equal(err, "bus.log:6: line too long");
+    assert_string_equal(err, "bus.log:6: trailing junk");
     assert_int_equal(cs_candump_read(&rd, &rec, NULL, 0U), 1);
     assert_int_equal(rec.frame.id, 0x124U);
     assert_int_equal(rd.line, 7UL);
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
     fclose(fp);
+
+    /* A CAN XL frame of 2048 bytes (a line of ~6 kB) reads whole; a longer line does not. */
+    {
+        size_t n = 0U;
+        unsigned i;
+        assert_non_null(longer);
+        n += (size_t)sprintf(longer, "(3.000000) can0 45123#81:00:12345678#");
+        for (i = 0U; i < 2048U; ++i) {
+            n += (size_t)sprintf(longer + n, (i % 4U == 0U && i != 0U) ? ".%02X" : "%02X", i & 0xFFU);
+        }
+        longer[n++] = '\n';
+        longer[n] = '\0';
+        fp = tmpfile();
+        assert_non_null(fp);
+        assert_int_equal(fwrite(longer, 1U, n, fp), n);
+        memset(longer, ' ', CS_CANDUMP_READ_MAX + 1U);
+        memcpy(longer, "(4.000000) can0 123#00", 22U);
+        assert_int_equal(fwrite(longer, 1U, CS_CANDUMP_READ_MAX + 1U, fp), CS_CANDUMP_READ_MAX + 1U);
+        fputs("\n(5.000000) can0 125#01\n", fp);
+        rewind(fp);
+        cs_candump_reader_init(&rd, fp, "xl.log");
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(rec.kind, CS_CANDUMP_XL);
+        assert_int_equal(rec.data_len, 2048U);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+        assert_string_equal(err, "xl.log:2: line too long");
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(rec.frame.id, 0x125U);
+        fclose(fp);
+        free(longer);
+    }
     assert_int_equal(cs_candump_read(NULL, &rec, err, sizeof(err)), -2);
     cs_candump_reader_init(NULL, NULL, NULL);
 }
