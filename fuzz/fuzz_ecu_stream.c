@@ -1,12 +1,15 @@
-/* fuzz_ecu_stream.c — the ECU behind the host HAL port (hal/host) on a stream of frames,
- * driven as hil/node/ecu_node.cpp drives it, with every state kept across frames
- * (receiver counters and windows, CRC, the LOCKSTEP clock, config requests).
+/* fuzz_ecu_stream.c — the ECU behind the host HAL port (hal/host) on a stream of frames
+ * with or without times, driven as hil/node/ecu_node.cpp drives it, with every state kept
+ * across frames (receiver counters and windows, CRC, the LOCKSTEP clock and its restarts
+ * after gaps measured by time, config requests).
  *
  * Input: byte 0 bit 0 = clock (0 LOCKSTEP, 1 REALTIME), then records of 12 bytes:
  *   [id lo][id hi: bits 0..4 id bits 8..12, bit 5 EFF, bit 6 RTR, bit 7 ERR][len][ctl]
  *   [8 data bytes]; ctl bit 0: seal (CRC into byte 7) so frames get past the CRC;
- *   ctl bits 1..3: REALTIME ecu_tick() calls after the frame.
- * LOCKSTEP: HAL_HOST_EV_SAMPLE -> ecu_tick() while hal_host_ticks_due() > 0.
+ *   ctl bits 1..3: REALTIME ecu_tick() calls after the frame; ctl bits 4..7: the frame's
+ *   time (fuzz_frame_record.h), given to hal_host_on_frame_at().
+ * LOCKSTEP: HAL_HOST_EV_SAMPLE -> ecu_tick() while hal_host_ticks_due() > 0 (at most
+ * HAL_HOST_GAP_TICKS_MAX + 1 at once).
  * ECU_CONFIG (good or out of range) -> hal_host_configure().
  * Contract (abort on violation):
  *  - every driver write is side 0/1 and 0..2000 mA, and so is every DAMPER_CMD sent;
@@ -17,7 +20,7 @@
  *  - a rejected frame (EV_REJECTED) changes nothing in the port but one rx counter, and
  *    nothing in the ECU;
  *  - the rejection counters (per reason, per stream, unknown ID, bad kind, ignored, late
- *    halves, incomplete samples, missing ticks) never decrease.
+ *    halves, incomplete samples, missing ticks, time gaps) never decrease.
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -29,7 +32,7 @@
 #include "ecu.h"
 #include "hal_host.h"
 
-#define NCOUNTERS (CS_MSG_COUNT * 5U + 6U)
+#define NCOUNTERS (CS_MSG_COUNT * 6U + 7U)
 
 static void (*g_write)(void *ctx, uint32_t side, uint16_t current_ma);
 static uint32_t g_sent;
@@ -67,6 +70,7 @@ static void counters(const hal_host_t *h, uint32_t c[NCOUNTERS])
         c[n++] = h->rx.counts[i].out_of_range;
         c[n++] = h->rx.counts[i].repeated;
         c[n++] = h->rx.counts[i].late;
+        c[n++] = h->rx.counts[i].time_gaps;
     }
     c[n++] = h->rx.unknown_id;
     c[n++] = h->rx.bad_kind;
@@ -74,6 +78,7 @@ static void counters(const hal_host_t *h, uint32_t c[NCOUNTERS])
     c[n++] = h->late_halves;
     c[n++] = h->incomplete;
     c[n++] = h->missing_ticks;
+    c[n++] = h->time_gaps;
 }
 
 static void check_outputs(const hal_host_t *h)
@@ -96,6 +101,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     uint32_t prev[NCOUNTERS], now[NCOUNTERS];
     size_t off;
     unsigned i;
+    int64_t t = 0;
     if (size < 1U) {
         return 0;
     }
@@ -114,7 +120,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         f = fuzz_record_frame(r);
         memcpy(&g_h_before, h, sizeof(*h));
         memcpy(&g_ecu_before, ecu, sizeof(*ecu));
-        ev = hal_host_on_frame(h, &f);
+        ev = hal_host_on_frame_at(h, &f, fuzz_record_time(r, &t));
         if (ev == HAL_HOST_EV_REJECTED) {
             /* nothing but one receiver counter moves */
             check(cs_rx_rejected_total(&h->rx) == cs_rx_rejected_total(&g_h_before.rx) + 1U);
@@ -130,7 +136,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         switch (ev) {
         case HAL_HOST_EV_SAMPLE: {
             uint32_t due = hal_host_ticks_due(h);
-            check(mode == HAL_HOST_LOCKSTEP && due >= 1U && due <= 256U);
+            check(mode == HAL_HOST_LOCKSTEP && due >= 1U && due <= HAL_HOST_GAP_TICKS_MAX + 1U);
             while (hal_host_ticks_due(h) > 0U) {
                 check(due-- > 0U);
                 ecu_tick(ecu);

@@ -1,14 +1,17 @@
-/* fuzz_frame_decoder.c — cs_rx_frame() on any id / flags / len / bytes (hil/codec).
+/* fuzz_frame_decoder.c — cs_rx_frame_at() on any id / flags / len / bytes and any frame
+ * times (hil/codec).
  *
  * Input: byte 0 = subscription mask (CS_RX_SUB_*), byte 1 = DAMPER_CMD min_seq (bit 0 of
  * byte 2 says whether to set it), then records of 12 bytes, each one frame:
  *   [id lo][id hi: bits 0..4 id bits 8..12, bit 5 EFF, bit 6 RTR, bit 7 ERR][len][ctl]
  *   [8 data bytes]; ctl bit 0: seal the frame (CRC into byte 7) so the fuzzer gets past
- *   the CRC check; ctl bit 1: decode into a NULL out.
+ *   the CRC check; ctl bit 1: decode into a NULL out; ctl bits 4..7: the frame's time
+ *   (fuzz_frame_record.h).
  * One receiver keeps its state across the records (sequence windows, counters).
  * Contract (abort on violation):
  *  - accepted (OK / OK_GAP): the decoded message re-encodes, with the same counter, to the
- *    same ID, DLC 8 and 8 bytes; rx changed only in that stream's state and counters;
+ *    same ID, DLC 8 and 8 bytes; rx changed only in that stream's state and its
+ *    accepted / gaps / lost / time_gaps counters (a time gap is a gap);
  *  - rejected (any other verdict): rx is byte-for-byte the same apart from exactly the one
  *    counter of the verdict's reason, incremented by one.
  */
@@ -53,6 +56,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     cs_rx_t rx, before, expect;
     size_t off;
+    int64_t t = 0;
     if (size < 3U) {
         return 0;
     }
@@ -71,7 +75,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         memset(&m, 0xA5, sizeof(m));
         memcpy(&m0, &m, sizeof(m));
         memcpy(&before, &rx, sizeof(rx));
-        v = cs_rx_frame(&rx, &f, (r[3] & 2U) != 0U ? NULL : &m);
+        v = cs_rx_frame_at(&rx, &f, fuzz_record_time(r, &t), (r[3] & 2U) != 0U ? NULL : &m);
         have_msg = (f.flags == 0U) && (f.id <= CS_CAN_SFF_MASK) && cs_msg_of_id(f.id, &msg);
         memcpy(&expect, &before, sizeof(rx));
         switch (v) {
@@ -83,10 +87,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             expect.counts[msg].accepted++;
             if (v == CS_RX_OK_GAP) {
                 check(rx.counts[msg].gaps == before.counts[msg].gaps + 1U);
-                check(rx.counts[msg].lost > before.counts[msg].lost);
+                check(rx.counts[msg].lost > before.counts[msg].lost ||
+                      rx.counts[msg].lost == UINT32_MAX);
                 expect.counts[msg].gaps = rx.counts[msg].gaps;
                 expect.counts[msg].lost = rx.counts[msg].lost;
             }
+            /* a gap longer than the counter's window is counted once, as a gap */
+            check(rx.counts[msg].time_gaps == before.counts[msg].time_gaps ||
+                  (v == CS_RX_OK_GAP && rx.counts[msg].time_gaps == before.counts[msg].time_gaps + 1U));
+            expect.counts[msg].time_gaps = rx.counts[msg].time_gaps;
             check(memcmp(&expect, &rx, sizeof(rx)) == 0);
             check(rx.stream[msg].have);
             if ((r[3] & 2U) == 0U) {

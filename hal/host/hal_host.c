@@ -6,6 +6,8 @@
 #define HAL_HOST_SEQ_MASK    0xFFU
 #define HAL_HOST_SEQ_HALF    128U     /* delta (mod 256) at or above this: older      */
 #define HAL_HOST_BOTH        (HAL_HOST_MASK_A | HAL_HOST_MASK_B)
+#define HAL_HOST_TIME_MIN    64U      /* samples of silence measured by the time      */
+#define HAL_HOST_PHASE       5U       /* ticks per control period                     */
 
 /* (b - a) mod 256 */
 static uint32_t host_seq_delta(uint8_t a, uint8_t b)
@@ -60,7 +62,48 @@ static void host_open(hal_host_t *h, uint8_t seq, uint8_t mask, const cs_rx_msg_
     h->open = true;
     h->open_sample.seq = seq;
     h->open_sample.mask = mask;
+    h->open_sample.gap_ticks = 0U;
     host_half_counts(m, h->open_sample.counts);
+}
+
+/* Ticks for the samples missed before a SENSOR frame of SEQ seq at time t_us, when the
+ * time since the newest accepted SENSOR frame says the gap is too long for the SEQ
+ * (128 samples or more); 0 when the SEQ can number it or no time is known. Capped at
+ * HAL_HOST_GAP_TICKS_MAX (a multiple of the control period) in the same phase modulo the
+ * control period as the gap itself. */
+static uint32_t host_time_gap_ticks(const hal_host_t *h, uint8_t seq, int64_t t_us)
+{
+    uint32_t ticks = 0U;
+    if (h->have_sensor && (t_us != HAL_HOST_NO_TIME) && (h->last_sensor_us != HAL_HOST_NO_TIME) &&
+        (t_us >= h->last_sensor_us)) {
+        uint64_t elapsed = (uint64_t)t_us - (uint64_t)h->last_sensor_us;
+        uint64_t e = (elapsed + ((uint64_t)HAL_HOST_SAMPLE_US / 2U)) / (uint64_t)HAL_HOST_SAMPLE_US;
+        if (e >= (uint64_t)HAL_HOST_TIME_MIN) {
+            uint64_t g = cs_rx_gap_by_time(e, host_seq_delta(h->last_seq, seq),
+                                           HAL_HOST_SEQ_MASK + 1U);
+            if (g >= (uint64_t)HAL_HOST_SEQ_HALF) {
+                uint64_t missed = g - 1U;
+                if (missed > (uint64_t)HAL_HOST_GAP_TICKS_MAX) {
+                    missed = ((uint64_t)HAL_HOST_GAP_TICKS_MAX - (uint64_t)HAL_HOST_PHASE) +
+                             (missed % (uint64_t)HAL_HOST_PHASE);
+                }
+                ticks = (uint32_t)missed;
+            }
+        }
+    }
+    return ticks;
+}
+
+/* LOCKSTEP: a SEQ already ticked (or older than the sample a restart waits for). */
+static bool host_is_late(const hal_host_t *h, uint8_t seq)
+{
+    bool late;
+    if (h->restart) {
+        late = host_seq_delta(h->restart_seq, seq) >= HAL_HOST_SEQ_HALF;
+    } else {
+        late = h->clock_started && (host_seq_delta(h->next_seq, seq) >= HAL_HOST_SEQ_HALF);
+    }
+    return late;
 }
 
 static void host_make_ready(hal_host_t *h)
@@ -74,13 +117,26 @@ static void host_make_ready(hal_host_t *h)
     h->open = false;
 }
 
-/* LOCKSTEP: one accepted SENSOR half of sample seq. */
+/* LOCKSTEP: one accepted SENSOR half of sample seq; gap_ticks > 0: the time says
+ * that many samples were missed before it, more than the SEQ can number. */
 static hal_host_event_t host_lockstep_half(hal_host_t *h, uint8_t seq, uint8_t mask,
-                                           const cs_rx_msg_t *m)
+                                           const cs_rx_msg_t *m, uint32_t gap_ticks)
 {
     hal_host_event_t ev = HAL_HOST_EV_HALF;
     bool late = false;
-    if (h->clock_started && (host_seq_delta(h->next_seq, seq) >= HAL_HOST_SEQ_HALF)) {
+    if (gap_ticks > 0U) {
+        /* Close what is open, restart the clock on this sample after the gap's ticks. */
+        if (h->open) {
+            h->incomplete++;
+            host_make_ready(h);
+            ev = HAL_HOST_EV_SAMPLE;
+        }
+        host_open(h, seq, mask, m);
+        h->open_sample.gap_ticks = gap_ticks;
+        h->restart = true;
+        h->restart_seq = seq;
+        h->time_gaps++;
+    } else if (host_is_late(h, seq)) {
         late = true;                               /* that SEQ has been ticked already */
     } else if (h->open) {
         uint32_t d = host_seq_delta(h->open_sample.seq, seq);
@@ -114,11 +170,12 @@ static hal_host_event_t host_lockstep_half(hal_host_t *h, uint8_t seq, uint8_t m
     return ev;
 }
 
-static hal_host_event_t host_sensor(hal_host_t *h, const cs_rx_msg_t *m)
+static hal_host_event_t host_sensor(hal_host_t *h, const cs_rx_msg_t *m, int64_t t_us)
 {
     hal_host_event_t ev = HAL_HOST_EV_HALF;
     uint8_t seq;
     uint8_t mask;
+    uint32_t gap_ticks = 0U;
     if (m->msg == CS_MSG_SENSOR_A) {
         seq = m->u.sensor_a.seq;
         mask = (uint8_t)HAL_HOST_MASK_A;
@@ -126,15 +183,20 @@ static hal_host_event_t host_sensor(hal_host_t *h, const cs_rx_msg_t *m)
         seq = m->u.sensor_b.seq;
         mask = (uint8_t)HAL_HOST_MASK_B;
     }
-    if ((!h->have_sensor) || (host_seq_delta(h->last_seq, seq) < HAL_HOST_SEQ_HALF)) {
+    if (h->mode == HAL_HOST_LOCKSTEP) {
+        gap_ticks = host_time_gap_ticks(h, seq, t_us);
+    }
+    if ((!h->have_sensor) || (gap_ticks > 0U) ||
+        (host_seq_delta(h->last_seq, seq) < HAL_HOST_SEQ_HALF)) {
         h->last_seq = seq;
+        h->last_sensor_us = t_us;
     }
     h->have_sensor = true;
     if (h->mode == HAL_HOST_REALTIME) {
         host_half_counts(m, h->counts);
         h->fresh = (uint8_t)(h->fresh | mask);
     } else {
-        ev = host_lockstep_half(h, seq, mask, m);
+        ev = host_lockstep_half(h, seq, mask, m, gap_ticks);
     }
     return ev;
 }
@@ -150,6 +212,16 @@ static uint8_t host_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
         host_copy_masked(counts, h->counts, fresh);
         h->fresh = 0U;
         h->tick_seq = h->last_seq;
+    } else if (h->ready && (h->ready_sample.gap_ticks > 0U)) {
+        /* a tick for a sample missed in a gap measured by time: nothing fresh; the clock
+         * then goes on from the sample after the gap */
+        h->tick_seq = (uint8_t)(((uint32_t)h->ready_sample.seq - h->ready_sample.gap_ticks) &
+                                HAL_HOST_SEQ_MASK);
+        h->ready_sample.gap_ticks--;
+        h->next_seq = h->ready_sample.seq;
+        h->clock_started = true;
+        h->restart = false;
+        h->missing_ticks++;
     } else if (h->ready) {
         if (!h->clock_started) {
             h->next_seq = h->ready_sample.seq;
@@ -230,12 +302,15 @@ void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
         h->fresh = 0U;
         h->have_sensor = false;
         h->last_seq = 0U;
+        h->last_sensor_us = HAL_HOST_NO_TIME;
         h->open = false;
         h->open_sample = no_sample;
         h->ready = false;
         h->ready_sample = no_sample;
         h->clock_started = false;
         h->next_seq = 0U;
+        h->restart = false;
+        h->restart_seq = 0U;
         h->tick_seq = 0U;
         h->tick_ms = 0U;
         h->current_ma[0] = 0U;
@@ -251,6 +326,7 @@ void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
         h->incomplete = 0U;
         h->late_halves = 0U;
         h->missing_ticks = 0U;
+        h->time_gaps = 0U;
         h->tx_frames = 0U;
         h->tx_encode_errors = 0U;
         port->adc_read = host_adc_read;
@@ -261,15 +337,15 @@ void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
     }
 }
 
-hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame)
+static hal_host_event_t host_on_frame(hal_host_t *h, const cs_can_frame_t *frame, int64_t t_us)
 {
     hal_host_event_t ev = HAL_HOST_EV_REJECTED;
     if ((h != NULL) && (frame != NULL)) {
         cs_rx_msg_t m;
-        cs_rx_verdict_t v = cs_rx_frame(&h->rx, frame, &m);
+        cs_rx_verdict_t v = cs_rx_frame_at(&h->rx, frame, t_us, &m);
         if ((v == CS_RX_OK) || (v == CS_RX_OK_GAP)) {
             if ((m.msg == CS_MSG_SENSOR_A) || (m.msg == CS_MSG_SENSOR_B)) {
-                ev = host_sensor(h, &m);
+                ev = host_sensor(h, &m, t_us);
             } else if (m.msg == CS_MSG_ECU_CONFIG) {
                 h->cfg_req = m.u.ecu_config;
                 h->cfg_pending = true;
@@ -292,11 +368,23 @@ hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame)
     return ev;
 }
 
+hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame)
+{
+    return host_on_frame(h, frame, HAL_HOST_NO_TIME);
+}
+
+hal_host_event_t hal_host_on_frame_at(hal_host_t *h, const cs_can_frame_t *frame, int64_t t_us)
+{
+    return host_on_frame(h, frame, t_us);
+}
+
 uint32_t hal_host_ticks_due(const hal_host_t *h)
 {
     uint32_t n = 0U;
     if ((h != NULL) && (h->mode == HAL_HOST_LOCKSTEP) && h->ready) {
-        if (h->clock_started) {
+        if (h->ready_sample.gap_ticks > 0U) {
+            n = h->ready_sample.gap_ticks + 1U;
+        } else if (h->clock_started) {
             n = host_seq_delta(h->next_seq, h->ready_sample.seq) + 1U;
         } else {
             n = 1U;

@@ -25,6 +25,19 @@
  *            the channels fresh since the previous adc_read and clears the mask.
  * DAMPER_CMD carries the SEQ of the sample whose tick ran the control step (LOCKSTEP),
  * or the newest SENSOR SEQ accepted (REALTIME).
+ *
+ * Frame times (hal_host_on_frame_at): the 8-bit SEQ wraps, so by itself it cannot tell a
+ * gap of 256 samples from none, nor one of 127..255 from a late frame. Given each frame's
+ * time (a log's timestamp in a replay, the receive time on a live bus), the receiver
+ * resyncs a SENSOR stream after a silence longer than its window (cs_rx_frame_at), and
+ * the LOCKSTEP clock measures a silence of 64 ms or more by the time: the number of
+ * samples missed is the one congruent to the SEQ jump nearest to the time elapsed. A gap
+ * too long for the SEQ (128 samples or more) restarts the clock on the new sample, after
+ * that many ticks that read nothing fresh (at most HAL_HOST_GAP_TICKS_MAX, in the same
+ * phase modulo the 5-tick control period as the whole gap): whatever its length, a gap of
+ * FAILSAFE_STALE_SAMPLES or more makes the channels stale and the next control step puts
+ * the side on its fallback current. Without times (hal_host_on_frame) the SEQ alone
+ * numbers the samples.
  * C99, integers only, no dynamic memory, no globals.
  */
 #ifndef HAL_HOST_H
@@ -38,6 +51,9 @@
 
 #define HAL_HOST_MASK_A 0x07U    /* channels carried by SENSOR_A */
 #define HAL_HOST_MASK_B 0x38U    /* channels carried by SENSOR_B */
+#define HAL_HOST_NO_TIME CS_RX_NO_TIME   /* no time known for a frame              */
+#define HAL_HOST_SAMPLE_US 1000          /* the sample period the times count in   */
+#define HAL_HOST_GAP_TICKS_MAX 1000U     /* ticks run for a gap the SEQ cannot tell */
 
 typedef enum {
     HAL_HOST_LOCKSTEP = 0,
@@ -63,6 +79,8 @@ typedef struct {
     uint8_t seq;                         /* SEQ of the sample                        */
     uint8_t mask;                        /* HAL_HOST_MASK_A / _B: halves present     */
     uint16_t counts[HAL_ADC_CHANNELS];   /* counts of the halves present             */
+    uint32_t gap_ticks;                  /* ticks for samples missed before it, when
+                                          * the time measured a gap the SEQ cannot  */
 } hal_host_sample_t;
 
 typedef struct {
@@ -76,6 +94,7 @@ typedef struct {
     uint8_t fresh;                       /* channels fresh since the last adc_read   */
     bool have_sensor;                    /* a SENSOR frame accepted since init       */
     uint8_t last_seq;                    /* newest SENSOR SEQ accepted               */
+    int64_t last_sensor_us;              /* its time, HAL_HOST_NO_TIME if unknown    */
     /* LOCKSTEP sample assembly and ECU clock */
     bool open;                           /* a sample is being assembled              */
     hal_host_sample_t open_sample;
@@ -83,6 +102,10 @@ typedef struct {
     hal_host_sample_t ready_sample;
     bool clock_started;                  /* next_seq is valid                        */
     uint8_t next_seq;                    /* SEQ the next tick stands for             */
+    bool restart;                        /* a sample after a gap the SEQ cannot tell
+                                          * is open or waits: lateness is judged
+                                          * against restart_seq, not next_seq        */
+    uint8_t restart_seq;
     uint8_t tick_seq;                    /* SEQ of the tick in progress / last tick  */
     uint32_t tick_ms;                    /* adc_read calls since init                */
     /* outputs */
@@ -99,6 +122,8 @@ typedef struct {
     uint32_t incomplete;                 /* LOCKSTEP: samples closed with one half   */
     uint32_t late_halves;                /* LOCKSTEP: halves for a closed SEQ        */
     uint32_t missing_ticks;              /* LOCKSTEP: ticks for SEQs never received  */
+    uint32_t time_gaps;                  /* LOCKSTEP: gaps measured by time beyond
+                                          * the SEQ (clock restarts)                 */
     uint32_t tx_frames;                  /* frames handed to send                    */
     uint32_t tx_encode_errors;           /* frames the encoder refused (not sent)    */
 } hal_host_t;
@@ -109,11 +134,17 @@ typedef struct {
 void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
                    hal_host_send_fn send, void *send_ctx);
 
-/* Hand one received frame to the port. NULL: HAL_HOST_EV_REJECTED, nothing counted. */
+/* Hand one received frame to the port, with its time t_us (microseconds, any epoch;
+ * HAL_HOST_NO_TIME: none): see "Frame times" above. NULL: HAL_HOST_EV_REJECTED, nothing
+ * counted. */
+hal_host_event_t hal_host_on_frame_at(hal_host_t *h, const cs_can_frame_t *frame, int64_t t_us);
+
+/* hal_host_on_frame_at() without a time: the SEQ alone numbers the samples. */
 hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame);
 
-/* LOCKSTEP: ecu_tick() calls due now (0 when no sample is ready). Each ecu_tick() reads
- * one tick's worth; call until 0 before the next hal_host_on_frame(). REALTIME: 0. */
+/* LOCKSTEP: ecu_tick() calls due now (0 when no sample is ready; after a gap measured by
+ * time, its ticks and then the sample's). Each ecu_tick() reads one tick's worth; call
+ * until 0 before the next hal_host_on_frame(). REALTIME: 0. */
 uint32_t hal_host_ticks_due(const hal_host_t *h);
 
 /* Apply the pending ECU_CONFIG to ecu: the request as a cs_config_t with K_F kept from

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cerrno>
 #include <cstring>
+#include <set>
 #include <string>
 
 #include "cabsusp/hil/ecu_node.hpp"
@@ -36,11 +37,15 @@ void usage(std::FILE* out) {
                "                a signal with nothing to talk to\n"
                "  --realtime    tick on the node's own 1 kHz clock (absolute-time sleeps)\n"
                "                instead of once per received sample (lockstep, default)\n"
+               "  Either way a silence on the bus is measured by the frames' arrival times\n"
+               "  as well as by the 8-bit SEQ, so samples lost in any number (256 as well as\n"
+               "  5) make the inputs stale and the sides go to their fail-safe current.\n"
                "  --quiet       no statistics on exit\n"
                "  A signal that would end it (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, ...) stops\n"
                "  the node; it prints its statistics and exits 0.\n"
                "  Exit status: 0 stopped by a signal after a clean run; 1 a bus failure (or the\n"
-               "  statistics could not be printed); 2 bad usage.\n");
+               "  statistics could not be printed); 2 bad usage (an unknown option, one given\n"
+               "  twice, a bad interface name).\n");
 }
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -56,13 +61,26 @@ int main(int argc, char** argv) {
   std::string bus_name;
   bool realtime = false;
   bool quiet = false;
+  std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       usage(stdout);
       return 0;
-    } else if (a == "--bus" && i + 1 < argc) {
+    }
+    if ((a == "--bus" || a == "--realtime" || a == "--quiet") && !seen.insert(a).second) {
+      std::fprintf(stderr, "cabsusp-ecu: option %s given twice\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+    if (a == "--bus" && i + 1 < argc) {
       bus_name = argv[++i];
+      if (bus_name.empty() || bus_name.size() >= 16 || bus_name.find_first_of(" \t/") != std::string::npos) {
+        std::fprintf(stderr, "cabsusp-ecu: --bus: bad interface name '%s' (1..15 characters, no blanks)\n",
+                     bus_name.c_str());
+        usage(stderr);
+        return 2;
+      }
     } else if (a == "--realtime") {
       realtime = true;
     } else if (a == "--quiet") {
@@ -103,7 +121,10 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep);
+  // A live bus: the source may not wait for the answers, so the ECU measures silences by
+  // the frames' arrival times as well as by the SEQ (ecu_node.hpp "Frame times").
+  EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep,
+               EcuNode::FrameTime::arrival);
   if (!quiet) {
     std::fprintf(stderr, "cabsusp-ecu: on %s, %s\n", bus->name().c_str(),
                  realtime ? "real time (1 kHz)" : "lockstep");

@@ -560,7 +560,65 @@ void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq)
     }
 }
 
+int32_t cs_rx_period_us(cs_msg_t msg)
+{
+    int32_t p = 0;
+    if ((msg == CS_MSG_SENSOR_A) || (msg == CS_MSG_SENSOR_B)) {
+        p = CS_RX_SENSOR_PERIOD_US;
+    } else if ((msg == CS_MSG_DAMPER_CMD) || (msg == CS_MSG_ECU_STATUS)) {
+        p = CS_RX_CONTROL_PERIOD_US;
+    } else {
+        p = 0;
+    }
+    return p;
+}
+
+uint64_t cs_rx_gap_by_time(uint64_t e, uint32_t d, uint32_t m)
+{
+    uint64_t g = 0U;
+    if ((m != 0U) && (d < m)) {
+        if (e >= (uint64_t)d) {
+            uint64_t k = (e - (uint64_t)d + (uint64_t)(m / 2U) - 1U) / (uint64_t)m;  /* ties down */
+            if (k > (UINT64_MAX - (uint64_t)d) / (uint64_t)m) {
+                k = (UINT64_MAX - (uint64_t)d) / (uint64_t)m;
+            }
+            g = (uint64_t)d + k * (uint64_t)m;
+        } else if ((uint64_t)d <= e + (uint64_t)(m / 2U)) {
+            g = (uint64_t)d;   /* nearer d than d - m (an older frame) */
+        } else {
+            g = 0U;
+        }
+    }
+    return g;
+}
+
 cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out)
+{
+    return cs_rx_frame_at(rx, f, CS_RX_NO_TIME, out);
+}
+
+/* The gap (in frames) a time-measured jump of the stream stands for when it is longer
+ * than the counter's window; 0 when the counter can judge it. */
+static uint64_t gap_beyond_window(const cs_rx_stream_t *st, cs_msg_t msg, uint8_t delta,
+                                  bool wide, int64_t t_us)
+{
+    uint64_t gap = 0U;
+    const int32_t period = cs_rx_period_us(msg);
+    const uint32_t window = wide ? 127U : 8U;     /* largest jump the counter accepts */
+    if (st->have && st->have_time && (t_us != CS_RX_NO_TIME) && (period > 0) &&
+        (t_us >= st->t_us)) {
+        const uint64_t elapsed = (uint64_t)t_us - (uint64_t)st->t_us;
+        const uint64_t e = (elapsed + ((uint64_t)period / 2U)) / (uint64_t)period;
+        if (e >= (uint64_t)((window + 1U) / 2U)) {
+            const uint64_t g = cs_rx_gap_by_time(e, delta, wide ? 256U : 16U);
+            gap = (g > (uint64_t)window) ? g : 0U;
+        }
+    }
+    return gap;
+}
+
+cs_rx_verdict_t cs_rx_frame_at(cs_rx_t *rx, const cs_can_frame_t *f, int64_t t_us,
+                               cs_rx_msg_t *out)
 {
     cs_msg_t msg = CS_MSG_DAMPER_CMD;
     cs_rx_msg_t m;
@@ -570,7 +628,8 @@ cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *o
     bool wide;            /* SENSOR: 8-bit SEQ is the counter */
     uint8_t cnt;
     uint8_t delta;
-    uint8_t lost = 0U;
+    uint32_t lost = 0U;
+    uint64_t time_gap;
     uint8_t seq;
 
     if ((rx == NULL) || (f == NULL)) {
@@ -610,9 +669,13 @@ cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *o
     wide = (msg == CS_MSG_SENSOR_A) || (msg == CS_MSG_SENSOR_B);
     seq = msg_seq(&m);
     cnt = wide ? seq : m.counter;
-    if (st->have) {
-        delta = wide ? (uint8_t)(cnt - st->counter)
-                     : (uint8_t)((uint8_t)(cnt - st->counter) & CS_FR_COUNTER_MASK);
+    delta = wide ? (uint8_t)(cnt - st->counter)
+                 : (uint8_t)((uint8_t)(cnt - st->counter) & CS_FR_COUNTER_MASK);
+    time_gap = gap_beyond_window(st, msg, delta, wide, t_us);
+    if (time_gap != 0U) {
+        /* longer than the counter can tell: the time says how long; resync on it */
+        lost = (time_gap - 1U > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)(time_gap - 1U);
+    } else if (st->have) {
         if (delta == 0U) {
             c->repeated++;
             return CS_RX_E_REPEAT;
@@ -626,7 +689,9 @@ cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *o
             c->late++;
             return CS_RX_E_LATE;
         }
-        lost = (uint8_t)(delta - 1U);
+        lost = (uint32_t)delta - 1U;
+    } else {
+        /* the first frame of the stream */
     }
     if ((msg == CS_MSG_DAMPER_CMD) && st->have_min &&
         ((uint8_t)(seq - st->min_seq) >= 128U)) {
@@ -636,13 +701,18 @@ cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *o
     st->have = true;
     st->counter = cnt;
     st->seq = seq;
+    st->have_time = (t_us != CS_RX_NO_TIME);
+    st->t_us = st->have_time ? t_us : 0;
     c->accepted++;
     if (out != NULL) {
         *out = m;
     }
+    if (time_gap != 0U) {
+        c->time_gaps++;
+    }
     if (lost != 0U) {
         c->gaps++;
-        c->lost += lost;
+        c->lost = (c->lost > UINT32_MAX - lost) ? UINT32_MAX : c->lost + lost;
         return CS_RX_OK_GAP;
     }
     return CS_RX_OK;

@@ -239,7 +239,9 @@ typedef enum {
 typedef struct {
     uint32_t accepted;     /* CS_RX_OK + CS_RX_OK_GAP                                  */
     uint32_t gaps;         /* counter jumps (accepted frames after lost ones)           */
-    uint32_t lost;         /* frames missing in those jumps                             */
+    uint32_t lost;         /* frames missing in those jumps (saturates)                 */
+    uint32_t time_gaps;    /* of those gaps, the ones longer than the counter's window,
+                            * measured by the frames' times (cs_rx_frame_at)            */
     uint32_t bad_dlc;
     uint32_t bad_crc;
     uint32_t out_of_range;
@@ -254,6 +256,8 @@ typedef struct {
     uint8_t seq;           /* newest accepted SEQ (SENSOR_A/B, DAMPER_CMD)              */
     bool have_min;         /* DAMPER_CMD: min_seq set                                   */
     uint8_t min_seq;
+    bool have_time;        /* t_us holds the time of the last accepted frame            */
+    int64_t t_us;
 } cs_rx_stream_t;
 
 typedef struct {
@@ -303,8 +307,38 @@ void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq);
  * NULL) holds the frame. CS_RX_E_RANGE: nothing in rx changes but out_of_range, and
  * *out holds the values as decoded (CRC-valid but out of range), for reporting only:
  * e.g. the ECU answers a refused ECU_CONFIG with the reason cfg_validate() gives.
- * Any other verdict: *out untouched. Never reads beyond data[7]. */
+ * Any other verdict: *out untouched. Never reads beyond data[7]. The same as
+ * cs_rx_frame_at() with CS_RX_NO_TIME. */
 cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out);
+
+/* No time known for a frame. */
+#define CS_RX_NO_TIME INT64_MIN
+/* Nominal period of the periodic streams, us (SENSOR_A/B 1 kHz, DAMPER_CMD and ECU_STATUS
+ * 200 Hz); ECU_CONFIG and its ACK are on demand: 0. */
+#define CS_RX_SENSOR_PERIOD_US   1000
+#define CS_RX_CONTROL_PERIOD_US  5000
+int32_t cs_rx_period_us(cs_msg_t msg);
+
+/* cs_rx_frame() with the frame's time t_us (a log's timestamp, or the receive time on a
+ * live bus; any epoch, only differences count; CS_RX_NO_TIME: none). A counter wraps, so
+ * the counter alone cannot tell a gap longer than its window (SENSOR: 127 frames, 4-bit:
+ * 8) from none at all, or from a late frame: a SENSOR stream silent for 127 ms shows the
+ * next frame as "late" for the following 128, one silent for 256 ms as the very next.
+ * For a periodic stream whose last accepted frame has a time, an elapsed time of at least
+ * half the window (64 ms for SENSOR, 20 ms for 4-bit at 200 Hz) decides how many times
+ * the counter went round: the gap is the count of periods that is congruent to the
+ * counter's jump and nearest to the elapsed time. A gap longer than the window is then
+ * accepted as CS_RX_OK_GAP (gaps, lost and time_gaps counted) however long it was, and
+ * the stream goes on from the new counter; an older or repeated frame keeps the counter's
+ * verdict. Time going backwards (or unknown) leaves the counter's rules alone. */
+cs_rx_verdict_t cs_rx_frame_at(cs_rx_t *rx, const cs_can_frame_t *f, int64_t t_us,
+                               cs_rx_msg_t *out);
+
+/* The gap, in periods, that elapsed periods e and a counter jump d (mod m) stand for: the
+ * value congruent to d mod m nearest to e (a tie goes to the smaller of the two, unless
+ * that is an older frame); 0 when that is not after the last frame (a repeat, or an older
+ * frame). Saturates near UINT64_MAX. */
+uint64_t cs_rx_gap_by_time(uint64_t e, uint32_t d, uint32_t m);
 
 /* Sum of every rejection (all reasons, all streams, unknown ID, bad kind). NULL: 0. */
 uint32_t cs_rx_rejected_total(const cs_rx_t *rx);

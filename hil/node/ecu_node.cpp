@@ -32,7 +32,7 @@ long long diff_ns(const struct timespec& a, const struct timespec& b) {  // a - 
 }  // namespace
 
 struct EcuNode::Impl {
-  Impl(Transport& b, Clock c) : bus(b), clock(c) {
+  Impl(Transport& b, Clock c, FrameTime t) : bus(b), clock(c), frame_time(t) {
     hal_host_init(&host, &port, c == Clock::lockstep ? HAL_HOST_LOCKSTEP : HAL_HOST_REALTIME,
                   &Impl::send_cb, this);
     ecu_init(&ecu, &port);
@@ -66,22 +66,26 @@ struct EcuNode::Impl {
     rethrow();
   }
 
-  void handle(const cs_can_frame_t& f) {
-    switch (hal_host_on_frame(&host, &f)) {
+  void handle(const cs_can_frame_t& f, std::int64_t t_us) {
+    switch (hal_host_on_frame_at(&host, &f, t_us)) {
       case HAL_HOST_EV_SAMPLE:
         while (hal_host_ticks_due(&host) > 0U) {
           tick();
         }
         break;
       case HAL_HOST_EV_CONFIG:
-      case HAL_HOST_EV_CONFIG_BAD:
-        if (hal_host_configure(&host, &ecu) == CS_OK) {
+      case HAL_HOST_EV_CONFIG_BAD: {
+        stats.last_config_req_id = host.cfg_req.req_id;
+        const cs_status_t r = hal_host_configure(&host, &ecu);
+        stats.last_config_result = static_cast<int>(r);
+        if (r == CS_OK) {
           ++stats.configs_applied;
         } else {
           ++stats.configs_refused;
         }
         rethrow();
         break;
+      }
       default:
         break;
     }
@@ -92,20 +96,31 @@ struct EcuNode::Impl {
     stats.control_steps = host.diag_count;
     stats.late_halves = host.late_halves;
     stats.missing_ticks = host.missing_ticks;
+    stats.time_gaps = host.time_gaps;
     stats.tx_frames = host.tx_frames;
     if (clock == Clock::lockstep) {
       stats.incomplete_samples = host.incomplete;
     }
   }
 
-  bool poll_lockstep(std::chrono::nanoseconds timeout) {
+  // The next frame and its time (HAL_HOST_NO_TIME unless FrameTime::arrival).
+  std::optional<Transport::Received> next_frame(std::chrono::nanoseconds timeout) {
+    if (frame_time == FrameTime::arrival) {
+      return bus.receive_timed(timeout);
+    }
     std::optional<cs_can_frame_t> f = bus.receive(timeout);
+    if (!f) return std::nullopt;
+    return Transport::Received{*f, HAL_HOST_NO_TIME};
+  }
+
+  bool poll_lockstep(std::chrono::nanoseconds timeout) {
+    std::optional<Transport::Received> f = next_frame(timeout);
     if (!f) {
       return false;
     }
     do {
-      handle(*f);
-      f = bus.receive(std::chrono::nanoseconds::zero());
+      handle(f->frame, f->t_us);
+      f = next_frame(std::chrono::nanoseconds::zero());
     } while (f);
     update();
     return true;
@@ -134,8 +149,8 @@ struct EcuNode::Impl {
       clock_gettime(CLOCK_MONOTONIC, &now);
     }
     // Frames that arrived, then the ticks due by now.
-    while (std::optional<cs_can_frame_t> f = bus.receive(std::chrono::nanoseconds::zero())) {
-      handle(*f);
+    while (std::optional<Transport::Received> f = next_frame(std::chrono::nanoseconds::zero())) {
+      handle(f->frame, f->t_us);
     }
     std::uint64_t ran = 0;
     while (not_before(now, next) && ran < kMaxCatchUp) {
@@ -163,6 +178,7 @@ struct EcuNode::Impl {
 
   Transport& bus;
   Clock clock;
+  FrameTime frame_time;
   hal_host_t host{};
   hal_port_t port{};
   ecu_t ecu{};
@@ -172,7 +188,15 @@ struct EcuNode::Impl {
   struct timespec next {};
 };
 
-EcuNode::EcuNode(Transport& bus, Clock clock) : impl_(std::make_unique<Impl>(bus, clock)) {}
+EcuNode::EcuNode(Transport& bus, Clock clock)
+    : EcuNode(bus, clock, clock == Clock::realtime ? FrameTime::arrival : FrameTime::none) {}
+EcuNode::EcuNode(Transport& bus, Clock clock, FrameTime time)
+    : impl_(std::make_unique<Impl>(bus, clock, time)) {}
+
+void EcuNode::deliver(const cs_can_frame_t& frame, std::int64_t t_us) {
+  impl_->handle(frame, t_us);
+  impl_->update();
+}
 EcuNode::~EcuNode() = default;
 
 bool EcuNode::poll(std::chrono::nanoseconds timeout) {

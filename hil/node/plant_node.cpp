@@ -287,11 +287,14 @@ struct PlantNode::Impl {
     bus.send(f);
   }
 
-  void handle(const cs_can_frame_t& f) {
+  // Real time: the receiver measures long silences by the arrival times as well as by the
+  // 4-bit counters (cs_rx_frame_at), so commands after an ECU stall are not "late".
+  // Lockstep: the counters and the SEQ floor alone (the wait is the protocol).
+  void handle(const cs_can_frame_t& f, std::int64_t t_us) {
     const steady::time_point now = steady::now();
     write_log(f, rx_stamp_us);
     cs_rx_msg_t m{};
-    const cs_rx_verdict_t v = cs_rx_frame(&stats.rx, &f, &m);
+    const cs_rx_verdict_t v = cs_rx_frame_at(&stats.rx, &f, cfg.realtime ? t_us : CS_RX_NO_TIME, &m);
     if (v != CS_RX_OK && v != CS_RX_OK_GAP) return;
     switch (m.msg) {
       case CS_MSG_DAMPER_CMD:
@@ -327,7 +330,7 @@ struct PlantNode::Impl {
       const auto left = deadline - steady::now();
       if (left <= std::chrono::nanoseconds::zero()) return false;
       const auto slice = std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(20));
-      if (auto f = bus.receive(slice)) handle(*f);
+      if (auto f = bus.receive_timed(slice)) handle(f->frame, f->t_us);
     }
     return true;
   }
@@ -452,7 +455,7 @@ struct PlantNode::Impl {
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
         if (stop.load()) return interrupted();
       }
-      while (auto f = bus.receive(std::chrono::nanoseconds::zero())) handle(*f);
+      while (auto f = bus.receive_timed(std::chrono::nanoseconds::zero())) handle(f->frame, f->t_us);
       apply_received();
       // The ECU controls on its own clock and phase: count each whole control period
       // (5 ticks) that passed without a new DAMPER_CMD.
@@ -473,7 +476,7 @@ struct PlantNode::Impl {
         const long long left = diff_ns(next, mono_now()) -
                                std::chrono::duration_cast<std::chrono::nanoseconds>(kRtGuard).count();
         if (left <= 0) break;
-        if (auto f = bus.receive(std::chrono::nanoseconds(left))) handle(*f);
+        if (auto f = bus.receive_timed(std::chrono::nanoseconds(left))) handle(f->frame, f->t_us);
       }
     }
     return {};
@@ -529,8 +532,9 @@ const char* const kHilCliOptions =
     "  --params NAME|FILE     plant parameters (default table-3.2)\n"
     "  --controller C         stock|off|on|sa|nj|hsac (default hsac); stock: passive plant,\n"
     "                         ECU in mode off, its commands logged but not applied\n"
-    "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000)\n"
-    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100)\n"
+    "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000);\n"
+    "                         sa, nj and hsac only\n"
+    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100); nj and hsac only\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
@@ -609,7 +613,9 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--vo") {
       cli.node.vo_mmps = static_cast<std::uint16_t>(integer_value(o, v, CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS));
     } else if (o == "--bus") {
-      if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX) throw HilUsage("option --bus: bad interface name '" + v + "'");
+      if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX || v.find_first_of(" \t/") != std::string::npos) {
+        throw HilUsage("option --bus: bad interface name '" + v + "' (1..15 characters, no blanks)");
+      }
       cli.bus = v;
     } else if (o == "--duration") {
       char* end = nullptr;
@@ -629,6 +635,20 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     }
   }
   if (!have_scenario) throw HilUsage("--scenario is required");
+  // Values the chosen controller never uses would be silently ignored: refused instead.
+  const Controller c = cli.node.controller;
+  const bool uses_bsky = c == Controller::sa || c == Controller::nj || c == Controller::hsac;
+  const bool uses_vo = c == Controller::nj || c == Controller::hsac;
+  const bool have_bsky = std::find(seen.begin(), seen.end(), "--bsky") != seen.end();
+  const bool have_vo = std::find(seen.begin(), seen.end(), "--vo") != seen.end();
+  if (have_bsky && !uses_bsky) {
+    throw HilUsage(std::string("option --bsky: --controller ") + controller_name(c) +
+                   " has no skyhook gain (only sa, nj and hsac)");
+  }
+  if (have_vo && !uses_vo) {
+    throw HilUsage(std::string("option --vo: --controller ") + controller_name(c) +
+                   " has no no-jerk V_o (only nj and hsac)");
+  }
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
   cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));
   if (duration > cli.node.scenario.duration_s) {

@@ -4,7 +4,8 @@
 // under it, so every receiver sees the frames of all senders in one global order (the
 // order in which the sends took the lock), like arbitration on a wire. Each endpoint has
 // its own condition variable; receive() waits on it with the timeout. Queues are
-// unbounded (a lockstep loop bounds them by its protocol).
+// unbounded (a lockstep loop bounds them by its protocol). Each frame carries the
+// steady-clock time it was sent (receive_timed).
 #include <algorithm>
 #include <condition_variable>
 #include <deque>
@@ -17,7 +18,7 @@ namespace cabsusp::hil {
 
 namespace {
 struct Queue {
-  std::deque<cs_can_frame_t> frames;
+  std::deque<Transport::Received> frames;  // with the time each was sent
   std::condition_variable cv;
 };
 }  // namespace
@@ -42,16 +43,23 @@ class InprocEndpoint final : public Transport {
   }
 
   void send(const cs_can_frame_t& frame) override {
+    const Received r{frame, monotonic_us()};
     std::lock_guard<std::mutex> lock(bus_->mu);
     for (Queue* q : bus_->queues) {
       if (q != &queue_) {
-        q->frames.push_back(frame);
+        q->frames.push_back(r);
         q->cv.notify_all();
       }
     }
   }
 
   std::optional<cs_can_frame_t> receive(std::chrono::nanoseconds timeout) override {
+    std::optional<Received> r = receive_timed(timeout);
+    if (!r) return std::nullopt;
+    return r->frame;
+  }
+
+  std::optional<Received> receive_timed(std::chrono::nanoseconds timeout) override {
     std::unique_lock<std::mutex> lock(bus_->mu);
     if (queue_.frames.empty() && timeout > std::chrono::nanoseconds::zero()) {
       // wait_for(now + a huge duration) would overflow the clock: cap at a day.
@@ -61,9 +69,9 @@ class InprocEndpoint final : public Transport {
     if (queue_.frames.empty()) {
       return std::nullopt;
     }
-    cs_can_frame_t f = queue_.frames.front();
+    const Received r = queue_.frames.front();
     queue_.frames.pop_front();
-    return f;
+    return r;
   }
 
   std::string name() const override { return "inproc"; }

@@ -9,6 +9,8 @@
 #include <net/if.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/time.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 namespace cabsusp::hil {
@@ -76,6 +78,8 @@ SocketCanTransport::SocketCanTransport(const std::string& ifname) : ifname_(ifna
     if (::setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask) != 0) {
       raise_error("setsockopt(CAN_RAW_ERR_FILTER)", errno);
     }
+    const int on = 1;  // receive timestamps (receive_timed); best effort
+    (void)::setsockopt(fd_, SOL_SOCKET, SO_TIMESTAMP, &on, sizeof on);
     set_receive_buffer(kDefaultRcvbuf);
     struct sockaddr_can addr;
     std::memset(&addr, 0, sizeof addr);
@@ -149,6 +153,12 @@ void SocketCanTransport::send(const cs_can_frame_t& frame) {
 }
 
 std::optional<cs_can_frame_t> SocketCanTransport::receive(std::chrono::nanoseconds timeout) {
+  std::optional<Received> r = receive_timed(timeout);
+  if (!r) return std::nullopt;
+  return r->frame;
+}
+
+std::optional<Transport::Received> SocketCanTransport::receive_timed(std::chrono::nanoseconds timeout) {
   if (timeout < std::chrono::nanoseconds::zero()) {
     timeout = std::chrono::nanoseconds::zero();
   }
@@ -174,8 +184,17 @@ std::optional<cs_can_frame_t> SocketCanTransport::receive(std::chrono::nanosecon
     raise_error("ppoll (socket error)", soerr != 0 ? soerr : EIO);
   }
   struct can_frame c;
+  // The kernel's receive timestamp (SO_TIMESTAMP) comes with the frame as ancillary data.
+  alignas(struct cmsghdr) char control[CMSG_SPACE(sizeof(struct timeval))];
+  struct iovec iov = {&c, sizeof c};
+  struct msghdr msg;
   for (;;) {
-    const ssize_t n = ::read(fd_, &c, sizeof c);
+    std::memset(&msg, 0, sizeof msg);
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t n = ::recvmsg(fd_, &msg, 0);
     if (n == static_cast<ssize_t>(sizeof c)) {
       break;
     }
@@ -195,7 +214,20 @@ std::optional<cs_can_frame_t> SocketCanTransport::receive(std::chrono::nanosecon
                          " bytes, not a classic CAN frame");
   }
   ++received_;
-  return from_can_frame(c);
+  std::int64_t t_us = -1;
+  for (struct cmsghdr* cm = CMSG_FIRSTHDR(&msg); cm != nullptr; cm = CMSG_NXTHDR(&msg, cm)) {
+    if (cm->cmsg_level == SOL_SOCKET && cm->cmsg_type == SCM_TIMESTAMP) {
+      struct timeval tv;
+      std::memcpy(&tv, CMSG_DATA(cm), sizeof tv);
+      t_us = static_cast<std::int64_t>(tv.tv_sec) * 1000000 + tv.tv_usec;
+    }
+  }
+  if (t_us < 0) {  // no timestamp (not enabled on this socket): now, on the same clock
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    t_us = static_cast<std::int64_t>(ts.tv_sec) * 1000000 + ts.tv_nsec / 1000;
+  }
+  return Received{from_can_frame(c), t_us};
 }
 
 std::unique_ptr<Transport> open_socketcan(const std::string& ifname) {

@@ -13,7 +13,9 @@
 // full) is waited out with poll(POLLOUT) and the write retried, up to enobufs_limit in
 // total, then TransportError; EINTR is retried. receive(): ppoll() with the timeout, then
 // read(); a signal interrupting the wait returns nullopt early (so a node's loop can see
-// its stop flag). Every failure throws TransportError naming the interface and the call.
+// its stop flag). The frame's time (receive_timed) is the kernel's receive timestamp
+// (SO_TIMESTAMP, enabled at open; CLOCK_REALTIME microseconds). Every failure throws
+// TransportError naming the interface and the call.
 #ifndef CABSUSP_HIL_SOCKETCAN_HPP
 #define CABSUSP_HIL_SOCKETCAN_HPP
 
@@ -48,6 +50,7 @@ class SocketCanTransport final : public Transport {
 
   void send(const cs_can_frame_t& frame) override;
   std::optional<cs_can_frame_t> receive(std::chrono::nanoseconds timeout) override;
+  std::optional<Received> receive_timed(std::chrono::nanoseconds timeout) override;
   std::string name() const override { return ifname_; }
 
   static constexpr int kDefaultRcvbuf = 4 << 20;

@@ -729,6 +729,109 @@ static void test_first_frame_and_reset(void **state)
     }
 }
 
+/* ---- Frame times: gaps longer than the counter's window ------------------------------ */
+
+/* The nearest value congruent to d mod m, found by walking: the reference for
+ * cs_rx_gap_by_time (0 when the nearest is not after the last frame). */
+static uint64_t nearest_by_walking(uint64_t e, uint32_t d, uint32_t m)
+{
+    int64_t best = -1000000;
+    int64_t g;
+    for (g = (int64_t)d - (int64_t)m; g <= (int64_t)e + (int64_t)m; g += (int64_t)m) {
+        int64_t dist = g > (int64_t)e ? g - (int64_t)e : (int64_t)e - g;
+        int64_t best_dist = best > (int64_t)e ? best - (int64_t)e : (int64_t)e - best;
+        /* ties: the smaller of the two (walking up: the one found first), unless that
+         * is an older frame */
+        if ((dist < best_dist) || ((dist == best_dist) && (best < 0))) {
+            best = g;
+        }
+    }
+    return best > 0 ? (uint64_t)best : 0U;
+}
+
+static void test_rx_gap_by_time(void **state)
+{
+    uint64_t e;
+    uint32_t d;
+    (void)state;
+    for (e = 0U; e < 1100U; e += 1U) {
+        for (d = 0U; d < 256U; d += 1U) {
+            assert_int_equal(cs_rx_gap_by_time(e, d, 256U), nearest_by_walking(e, d, 256U));
+        }
+        for (d = 0U; d < 16U; d += 1U) {
+            assert_int_equal(cs_rx_gap_by_time(e, d, 16U), nearest_by_walking(e, d, 16U));
+        }
+    }
+    assert_int_equal(cs_rx_gap_by_time(1000000000000ULL, 16U, 256U), 1000000000016ULL);  /* 10^12 = 0 mod 256 */
+    assert_true(cs_rx_gap_by_time(UINT64_MAX, 255U, 256U) % 256U == 255U);
+    assert_int_equal(cs_rx_gap_by_time(5U, 300U, 256U), 0U);   /* d outside the modulus */
+    assert_int_equal(cs_rx_gap_by_time(5U, 3U, 0U), 0U);
+}
+
+/* A SENSOR stream silent for n samples: with times every n is a gap of n - 1 lost (the
+ * counter alone: 127..255 "late", 256 "next"); a 4-bit stream at 200 Hz the same. */
+static void test_rx_frame_at_gaps_beyond_the_window(void **state)
+{
+    static const uint32_t silences[] = {2U, 100U, 127U, 128U, 129U, 200U, 255U, 256U, 257U, 1000U,
+                                        65536U};
+    size_t i;
+    cs_rx_t rx;
+    cs_can_frame_t f;
+    (void)state;
+    for (i = 0U; i < sizeof silences / sizeof silences[0]; ++i) {
+        const uint32_t n = silences[i];
+        cs_rx_init(&rx, CS_RX_SUB_ALL);
+        f = sensor_a_frame(10U);
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 1000000, NULL), CS_RX_OK);
+        f = sensor_a_frame((uint8_t)((10U + n) & 0xFFU));
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 1000000 + (int64_t)n * 1000 + 300, NULL),
+                         CS_RX_OK_GAP);
+        assert_int_equal(rx.counts[CS_MSG_SENSOR_A].lost, n - 1U);
+        assert_int_equal(rx.counts[CS_MSG_SENSOR_A].time_gaps, n > 127U ? 1U : 0U);
+        /* and the stream goes on from there */
+        f = sensor_a_frame((uint8_t)((11U + n) & 0xFFU));
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 1000000 + (int64_t)(n + 1U) * 1000, NULL), CS_RX_OK);
+    }
+    /* No time, or time going back: the counter's verdict. */
+    cs_rx_init(&rx, CS_RX_SUB_ALL);
+    f = sensor_a_frame(10U);
+    assert_int_equal(cs_rx_frame_at(&rx, &f, 500000, NULL), CS_RX_OK);
+    f = sensor_a_frame(160U);
+    assert_int_equal(cs_rx_frame_at(&rx, &f, CS_RX_NO_TIME, NULL), CS_RX_E_LATE);
+    assert_int_equal(cs_rx_frame_at(&rx, &f, 400000, NULL), CS_RX_E_LATE);
+    assert_int_equal(cs_rx_frame_at(&rx, &f, 500000 + 150000, NULL), CS_RX_OK_GAP);  /* 150 ms */
+    assert_int_equal(rx.counts[CS_MSG_SENSOR_A].lost, 149U);
+    /* An older frame after a silence stays late: 10 behind, 70 ms on */
+    f = sensor_a_frame(150U);
+    assert_int_equal(cs_rx_frame_at(&rx, &f, 650000 + 70000, NULL), CS_RX_E_LATE);
+    /* 4-bit: ECU_STATUS at 200 Hz, 100 ms (20 periods) of silence, counter +4 (20 mod 16) */
+    {
+        cs_tx_t tx;
+        cs_ecu_status_t st = status_value();
+        unsigned k;
+        cs_tx_init(&tx);
+        cs_rx_init(&rx, CS_RX_SUB_ALL);
+        assert_int_equal(cs_enc_ecu_status(&tx, &st, &f), CS_FR_OK);
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 0, NULL), CS_RX_OK);
+        for (k = 0U; k < 20U; ++k) {
+            assert_int_equal(cs_enc_ecu_status(&tx, &st, &f), CS_FR_OK);
+        }
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 100000, NULL), CS_RX_OK_GAP);
+        assert_int_equal(rx.counts[CS_MSG_ECU_STATUS].lost, 19U);
+        assert_int_equal(rx.counts[CS_MSG_ECU_STATUS].time_gaps, 1U);
+        /* 13 periods on, counter +13: the counter alone says late (13 >= 9) */
+        for (k = 0U; k < 13U; ++k) {
+            assert_int_equal(cs_enc_ecu_status(&tx, &st, &f), CS_FR_OK);
+        }
+        assert_int_equal(cs_rx_frame(&rx, &f, NULL), CS_RX_E_LATE);
+        assert_int_equal(cs_rx_frame_at(&rx, &f, 100000 + 13 * 5000, NULL), CS_RX_OK_GAP);
+        assert_int_equal(rx.counts[CS_MSG_ECU_STATUS].lost, 19U + 12U);
+    }
+    assert_int_equal(cs_rx_period_us(CS_MSG_SENSOR_B), 1000);
+    assert_int_equal(cs_rx_period_us(CS_MSG_DAMPER_CMD), 5000);
+    assert_int_equal(cs_rx_period_us(CS_MSG_ECU_CONFIG), 0);
+}
+
 /* ---- Random bytes ------------------------------------------------------------------- */
 
 static void test_random_frames_never_crash(void **state)
@@ -802,6 +905,8 @@ int main(void)
         cmocka_unit_test(test_reject_each_reason),
         cmocka_unit_test(test_first_frame_and_reset),
         cmocka_unit_test(test_random_frames_never_crash),
+        cmocka_unit_test(test_rx_gap_by_time),
+        cmocka_unit_test(test_rx_frame_at_gaps_beyond_the_window),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

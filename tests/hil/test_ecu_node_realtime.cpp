@@ -1,7 +1,8 @@
 // test_ecu_node_realtime.cpp — hil/node/ecu_node.cpp on its own 1 kHz clock.
 // A plant thread sends 600 samples paced with absolute-time sleeps, then goes silent for
 // 150 ms; the node (run() on its thread) ticks on its clock: it sends a DAMPER_CMD every
-// fifth tick whatever arrives, answering the newest SEQ, and once the samples stop the
+// fifth tick whatever arrives, answering the newest SEQ (never an older one, the send times
+// unwrapping the 8-bit SEQ across stalls of a loaded host), and once the samples stop the
 // channels go stale and both sides fail safe while the loop goes on. Wall-clock bounds
 // are generous (two shared cores); the measured tick count and deadline misses are printed.
 #include <stdarg.h>
@@ -57,10 +58,14 @@ static void test_realtime(void**) {
   const double wall_ms = (t1.tv_sec - t0.tv_sec) * 1e3 + (t1.tv_nsec - t0.tv_nsec) * 1e-6;
 
   std::vector<cs_damper_cmd_t> cmds;
-  while (auto f = plant->receive(0ns)) {
+  std::vector<std::int64_t> sent_us;  // when the node sent each (the in-process bus's stamp)
+  while (auto f = plant->receive_timed(0ns)) {
     cs_rx_msg_t m;
-    assert_true(decode(*f, m));
-    if (m.msg == CS_MSG_DAMPER_CMD) cmds.push_back(m.u.damper_cmd);
+    assert_true(decode(f->frame, m));
+    if (m.msg == CS_MSG_DAMPER_CMD) {
+      cmds.push_back(m.u.damper_cmd);
+      sent_us.push_back(f->t_us);
+    }
   }
   const EcuNodeStats& s = node.stats();
   std::printf("realtime: wall %.1f ms, %llu ticks, %llu control steps, %llu deadline misses, "
@@ -77,9 +82,15 @@ static void test_realtime(void**) {
   assert_int_equal(s.control_steps, s.samples / 5);
   assert_int_equal(cmds.size(), s.control_steps);
   assert_int_equal(s.rx.counts[CS_MSG_SENSOR_A].accepted, n);
-  // every command answers a SEQ that had arrived; the SEQs never go backwards
+  // every command answers a SEQ that had arrived; the SEQs never go backwards. The 8-bit
+  // SEQ alone cannot say so across a stall of the node longer than 128 ms (a loaded
+  // host): the send times say how many samples can have passed, and the SEQ's advance is
+  // the one congruent to its jump nearest to that (cs_rx_gap_by_time), never "older".
   for (std::size_t i = 1; i < cmds.size(); ++i) {
-    assert_true(static_cast<std::uint8_t>(cmds[i].seq - cmds[i - 1].seq) < 128);
+    const std::uint32_t jump = static_cast<std::uint8_t>(cmds[i].seq - cmds[i - 1].seq);
+    const std::int64_t dt_ms = (sent_us[i] - sent_us[i - 1] + 500) / 1000;
+    assert_true(dt_ms >= 0);
+    assert_true(jump == 0U || cs_rx_gap_by_time(static_cast<std::uint64_t>(dt_ms), jump, 256U) > 0U);
   }
   assert_int_equal(cmds.back().seq, static_cast<std::uint8_t>(n - 1));
   // 150 ms of silence: the last commands fail safe on both sides at the fallback current

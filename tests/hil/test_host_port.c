@@ -3,7 +3,9 @@
  * closed by a newer SEQ; SEQ gaps as ticks without fresh data; late halves), the fresh
  * masks in both clocks, DAMPER_CMD answering the SEQ of the sample that completed the
  * control step (and ECU_STATUS after it), ECU_CONFIG accepted / refused with the running
- * set unchanged, and receiver rejections counted under their reason. */
+ * set unchanged, and receiver rejections counted under their reason. With the frames'
+ * times: a gap of any length (those the 8-bit SEQ aliases too) is a stale input and the
+ * sides go fail-safe; the control phase is kept; older frames stay late. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -12,6 +14,7 @@
 #include <cmocka.h>
 #include "hal_host.h"
 #include "config.h"
+#include "failsafe.h"
 
 #define MAX_SENT 64U
 
@@ -356,6 +359,175 @@ static void test_config_accepted_and_refused(void **state)
     assert_int_equal(n_sent, 6U);
 }
 
+/* ---- SEQ wrap: a gap of any length is a stale input (frame times) ---------------------- */
+
+/* One sample k (SEQ k mod 256) with time t0 + k ms through the port and the firmware, every
+ * tick that falls due run. */
+static void timed_sample(uint64_t k, int64_t t_us, int timed)
+{
+    cs_can_frame_t a;
+    cs_can_frame_t b;
+    frames((uint8_t)(k & 0xFFU), &a, &b);
+    if (timed != 0) {
+        (void)hal_host_on_frame_at(&host, &a, t_us);
+        (void)hal_host_on_frame_at(&host, &b, t_us);
+    } else {
+        (void)hal_host_on_frame(&host, &a);
+        (void)hal_host_on_frame(&host, &b);
+    }
+    while (hal_host_ticks_due(&host) > 0U) {
+        ecu_tick(&ecu);
+    }
+}
+
+/* 50 samples, then n lost (both SENSOR frames), then 30 more: whether either side went to
+ * fail-safe with a STALE bit in the 30 samples after the gap. */
+static int failsafe_after_gap(uint64_t n, int timed)
+{
+    const int64_t t0 = 1700000000LL * 1000000LL;
+    uint64_t k;
+    int stale = 0;
+    n_sent = 0U;
+    hal_host_init(&host, &port, HAL_HOST_LOCKSTEP, record, NULL);
+    ecu_init(&ecu, &port);
+    for (k = 0U; k < 50U; ++k) {
+        timed_sample(k, t0 + (int64_t)k * 1000, timed);
+    }
+    assert_false(ecu.failsafe[0].active || ecu.failsafe[1].active);
+    for (k = 50U + n; k < 80U + n; ++k) {
+        timed_sample(k, t0 + (int64_t)k * 1000, timed);
+        if (ecu.failsafe[0].active && ecu.failsafe[1].active &&
+            ((ecu.failsafe[0].diag & FAILSAFE_DIAG_STALE_ACC) != 0U)) {
+            stale = 1;
+        }
+    }
+    return stale;
+}
+
+/* The firmware's rule (failsafe.h): FAILSAFE_STALE_SAMPLES samples without new data make a
+ * channel stale and the next control step goes fail-safe. With the frames' times that holds
+ * for every gap length, those the 8-bit SEQ aliases (127..255 looked late, 256 like none)
+ * included; a gap shorter than the stale limit never trips it. */
+static void test_seq_wrap_gap_of_any_length_is_stale(void **state)
+{
+    static const uint64_t stale_gaps[] = {5U,   6U,   25U,  63U,   64U,    100U,   126U,
+                                          127U, 128U, 129U, 200U,  254U,   255U,   256U,
+                                          257U, 300U, 383U, 384U,  511U,   512U,   513U,
+                                          999U, 1000U, 1001U, 4321U, 65536U, 1000000U,
+                                          86400000000ULL};
+    static const uint64_t short_gaps[] = {1U, 2U, 3U, 4U};
+    size_t i;
+    (void)state;
+    for (i = 0U; i < sizeof stale_gaps / sizeof stale_gaps[0]; ++i) {
+        print_message("  gap of %llu samples\n", (unsigned long long)stale_gaps[i]);
+        assert_true(failsafe_after_gap(stale_gaps[i], 1) == 1);
+        assert_int_equal(host.rx.counts[CS_MSG_SENSOR_A].late, 0U);   /* none turned away */
+        assert_int_equal(host.rx.counts[CS_MSG_SENSOR_B].late, 0U);
+        assert_int_equal(host.late_halves, 0U);
+        if (stale_gaps[i] >= 127U) {
+            assert_int_equal(host.time_gaps, 1U);
+            assert_int_equal(host.rx.counts[CS_MSG_SENSOR_A].time_gaps, 1U);
+        }
+    }
+    for (i = 0U; i < sizeof short_gaps / sizeof short_gaps[0]; ++i) {
+        assert_true(failsafe_after_gap(short_gaps[i], 1) == 0);
+    }
+    /* Without times the SEQ alone numbers the samples: 126 missing is seen, 256 is not
+     * (what the times are for). */
+    assert_true(failsafe_after_gap(126U, 0) == 1);
+    assert_true(failsafe_after_gap(256U, 0) == 0);
+}
+
+/* After a gap measured by time the control steps keep the phase they would have had had
+ * the ECU ticked through the whole gap: a control step at every sample k with k % 5 == 4
+ * (ticks counted from sample 0), and its DAMPER_CMD carries that sample's SEQ. Checked
+ * against that timeline, also past the HAL_HOST_GAP_TICKS_MAX cap. */
+static void test_seq_wrap_gap_keeps_the_control_phase(void **state)
+{
+    static const uint64_t gaps[] = {127U, 256U, 300U, 999U, 1001U, 2003U, 123457U};
+    const int64_t t0 = 5000000;
+    size_t i;
+    (void)state;
+    for (i = 0U; i < sizeof gaps / sizeof gaps[0]; ++i) {
+        const uint64_t n = gaps[i];
+        uint64_t k;
+        hal_host_init(&host, &port, HAL_HOST_LOCKSTEP, record, NULL);
+        ecu_init(&ecu, &port);
+        for (k = 0U; k < 50U; ++k) {
+            timed_sample(k, t0 + (int64_t)k * 1000, 1);
+        }
+        for (k = 50U + n; k < 70U + n; ++k) {
+            const uint32_t before = host.diag_count;
+            timed_sample(k, t0 + (int64_t)k * 1000, 1);
+            /* the sample's own tick is the last one run: a control step iff k % 5 == 4 */
+            if ((k % 5U) == 4U) {
+                assert_true(host.diag_count > before);
+                assert_int_equal(host.tick_seq, (uint8_t)(k & 0xFFU));
+            }
+        }
+        print_message("  gap %llu: %u missing ticks run\n", (unsigned long long)n, host.missing_ticks);
+        assert_true(host.missing_ticks == (n <= HAL_HOST_GAP_TICKS_MAX ? n : host.missing_ticks));
+        assert_true(host.missing_ticks <= HAL_HOST_GAP_TICKS_MAX);
+        assert_int_equal(host.missing_ticks % 5U, n % 5U);
+    }
+}
+
+/* An older frame is still late, a repeat still a repeat, after a silence; time going
+ * backwards leaves the SEQ's rules alone. */
+static void test_seq_wrap_old_frames_stay_late(void **state)
+{
+    cs_can_frame_t a;
+    cs_can_frame_t b;
+    uint64_t k;
+    (void)state;
+    ecu_init(&ecu, &port);
+    for (k = 0U; k < 100U; ++k) {
+        timed_sample(k, (int64_t)k * 1000, 1);
+    }
+    /* SEQ 90 (10 older than 99) 70 ms after sample 99: late, not a gap of 247 */
+    frames(90U, &a, &b);
+    assert_int_equal(hal_host_on_frame_at(&host, &a, 99000 + 70000), HAL_HOST_EV_REJECTED);
+    assert_int_equal(host.rx.counts[CS_MSG_SENSOR_A].late, 1U);
+    /* SEQ 99 again 256 ms later: sample 355, 256 on (not a repeat) */
+    frames(99U, &a, &b);
+    assert_int_equal(hal_host_on_frame_at(&host, &a, 355000), HAL_HOST_EV_HALF);
+    assert_int_equal(hal_host_on_frame_at(&host, &b, 355000), HAL_HOST_EV_SAMPLE);
+    assert_int_equal(host.time_gaps, 1U);
+    assert_int_equal(hal_host_ticks_due(&host), 256U);   /* 255 missed, then sample 355 */
+    /* a true repeat (no time passed) stays one, and so does one whose time went back */
+    assert_int_equal(hal_host_on_frame_at(&host, &b, 355000), HAL_HOST_EV_REJECTED);
+    assert_int_equal(hal_host_on_frame_at(&host, &b, 1000), HAL_HOST_EV_REJECTED);
+    assert_int_equal(host.rx.counts[CS_MSG_SENSOR_B].repeated, 2U);
+}
+
+/* Real time: the receiver resyncs a stream after a silence the SEQ cannot tell (the clock
+ * is the ECU's own; stale follows from nothing arriving). */
+static void test_seq_wrap_realtime_accepts_after_silence(void **state)
+{
+    cs_can_frame_t a;
+    cs_can_frame_t b;
+    uint16_t c[HAL_ADC_CHANNELS];
+    static const uint32_t silences[] = {127U, 128U, 200U, 255U, 256U, 1000U};
+    size_t i;
+    (void)state;
+    for (i = 0U; i < sizeof silences / sizeof silences[0]; ++i) {
+        uint32_t k;
+        hal_host_init(&host, &port, HAL_HOST_REALTIME, record, NULL);
+        for (k = 0U; k < 10U; ++k) {
+            frames((uint8_t)k, &a, &b);
+            (void)hal_host_on_frame_at(&host, &a, (int64_t)k * 1000);
+            (void)hal_host_on_frame_at(&host, &b, (int64_t)k * 1000);
+        }
+        k = 10U + silences[i];
+        frames((uint8_t)(k & 0xFFU), &a, &b);
+        assert_int_equal(hal_host_on_frame_at(&host, &a, (int64_t)k * 1000), HAL_HOST_EV_HALF);
+        assert_int_equal(hal_host_on_frame_at(&host, &b, (int64_t)k * 1000), HAL_HOST_EV_HALF);
+        assert_int_equal(read_adc(c), HAL_ADC_ALL_FRESH);
+        assert_int_equal(host.rx.counts[CS_MSG_SENSOR_A].late + host.rx.counts[CS_MSG_SENSOR_A].repeated, 0U);
+        assert_int_equal(host.rx.counts[CS_MSG_SENSOR_A].lost, silences[i]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -366,6 +538,10 @@ int main(void)
         cmocka_unit_test_setup(test_realtime_fresh_masks, setup_realtime),
         cmocka_unit_test_setup(test_damper_cmd_answers_seq, setup_lockstep),
         cmocka_unit_test_setup(test_config_accepted_and_refused, setup_lockstep),
+        cmocka_unit_test_setup(test_seq_wrap_gap_of_any_length_is_stale, setup_lockstep),
+        cmocka_unit_test_setup(test_seq_wrap_gap_keeps_the_control_phase, setup_lockstep),
+        cmocka_unit_test_setup(test_seq_wrap_old_frames_stay_late, setup_lockstep),
+        cmocka_unit_test_setup(test_seq_wrap_realtime_accepts_after_silence, setup_realtime),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -24,6 +24,17 @@
 // Real time: frames are read at each 1 kHz tick (latency up to one period); a tick
 // started more than one period after its deadline is a deadline miss; more than 50
 // periods behind, the clock resyncs to now (the skipped ticks are counted as misses).
+//
+// Frame times (FrameTime): the 8-bit SEQ wraps every 256 samples, so a gap of 256 lost
+// samples looks like none and one of 127..255 like a late frame. With FrameTime::arrival
+// every frame is handed to the port with its arrival time (Transport::receive_timed) and
+// the port measures long silences by it (hal/host/hal_host.h "Frame times"): any gap of
+// FAILSAFE_STALE_SAMPLES or more makes the channels stale, whatever its length. That is
+// the default in real time. In lockstep the default is FrameTime::none: a lockstep plant
+// waits for the answer to every control step, so it loses no sample without failing its
+// run, and a pause of that plant (a loaded host) is not lost time; a standalone ECU on a
+// live bus, whose source may not wait (canplayer, a real plant), asks for arrival times.
+// deliver() hands a frame over with a time of the caller's (a replay: the log's stamps).
 #ifndef CABSUSP_HIL_ECU_NODE_HPP
 #define CABSUSP_HIL_ECU_NODE_HPP
 
@@ -48,13 +59,19 @@ struct EcuNodeStats {
   std::uint64_t deadline_misses = 0;     // real time only
   std::uint64_t late_halves = 0;         // lockstep: a SENSOR frame for a SEQ already ticked
   std::uint64_t missing_ticks = 0;       // lockstep: ticks for SEQs that never arrived
+  std::uint64_t time_gaps = 0;           // lockstep: gaps measured by time beyond the SEQ
   std::uint64_t tx_frames = 0;           // frames sent (DAMPER_CMD, ECU_STATUS, ACK)
+  int last_config_result = -1;           // cs_status_t of the last ECU_CONFIG answered
+  std::uint8_t last_config_req_id = 0;   // its REQ_ID
 };
 
 class EcuNode {
  public:
   enum class Clock { lockstep, realtime };
-  EcuNode(Transport& bus, Clock clock = Clock::lockstep);
+  enum class FrameTime { none, arrival };
+  // FrameTime: arrival in real time, none in lockstep (see above).
+  explicit EcuNode(Transport& bus, Clock clock = Clock::lockstep);
+  EcuNode(Transport& bus, Clock clock, FrameTime time);
   ~EcuNode();
   EcuNode(const EcuNode&) = delete;
   EcuNode& operator=(const EcuNode&) = delete;
@@ -64,6 +81,9 @@ class EcuNode {
   bool poll(std::chrono::nanoseconds timeout);
   // poll() until stop is set.
   void run(const std::atomic<bool>& stop);
+  // Lockstep: handle one frame as if received, with its time t_us (HAL_HOST_NO_TIME:
+  // none); the answers go out on the bus as usual.
+  void deliver(const cs_can_frame_t& frame, std::int64_t t_us);
   // Up to date after every poll(); read it from the thread that polls, or after run().
   const EcuNodeStats& stats() const;
 

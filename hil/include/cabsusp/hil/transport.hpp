@@ -8,6 +8,7 @@
 #define CABSUSP_HIL_TRANSPORT_HPP
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -40,6 +41,27 @@ class Transport {
   virtual std::optional<cs_can_frame_t> receive(std::chrono::nanoseconds timeout) = 0;
   // "inproc" or the interface name.
   virtual std::string name() const = 0;
+
+  // A frame and the time it arrived, in microseconds of a clock of the transport's own
+  // (only differences between frames of one transport mean anything).
+  struct Received {
+    cs_can_frame_t frame;
+    std::int64_t t_us;
+  };
+  // receive() with the arrival time: in-process, when the frame was sent; SocketCAN, the
+  // kernel's receive timestamp (SO_TIMESTAMP, wall clock); this default: when receive()
+  // returned it. With the first two, frames that queued while the receiver was busy keep
+  // the times they arrived at, so a stalled receiver sees no silence that was not there.
+  virtual std::optional<Received> receive_timed(std::chrono::nanoseconds timeout) {
+    std::optional<cs_can_frame_t> f = receive(timeout);
+    if (!f) return std::nullopt;
+    return Received{*f, monotonic_us()};
+  }
+  static std::int64_t monotonic_us() {
+    return std::chrono::duration_cast<std::chrono::microseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
 };
 
 // The in-process bus. Endpoints share it (endpoints and bus share one state, so either may
