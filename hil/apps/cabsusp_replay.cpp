@@ -1,29 +1,40 @@
 // cabsusp-replay — replay a candump log into a bus, or through the firmware (--ecu).
 //
 //   cabsusp-replay --log FILE [--bus IFACE|inproc] [--map FROM=TO]... [--fast]
-//                  [--only ID,...] [--ecu] [--quiet]
+//                  [--only ID,...] [--max-gap S] [--ecu] [--quiet]
 //
-// Replay: every frame goes to the interface named on its line (renamed by --map), or to
-// --bus when given, at its original time relative to the first frame (absolute-time
-// pacing: clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) to start + (t_i - t_0), so
-// delays never accumulate), or back to back with --fast. --only keeps the listed IDs
-// (hex, with or without 0x). '--bus inproc' sends into an in-process bus with no
-// listener: a dry run that checks and paces the log.
-// --ecu: no bus. The SENSOR_A/B and ECU_CONFIG frames of the log are fed, in log order,
-// to the firmware (EcuNode, lockstep, over an in-process bus), and every DAMPER_CMD it
-// produces is compared with the recorded DAMPER_CMD of the same SEQ (matched in order:
-// SEQ is 8-bit and wraps). Each difference is printed (SEQ, recorded vs produced
-// currents, mode and flags), then a summary.
-// The whole log is read (and checked) before anything is sent.
-// Exit status: 0 replayed / identical, 1 bus failure / DAMPER_CMDs differ, 2 bad usage,
-// unreadable file or a malformed line ("FILE:LINE: what" on stderr).
+// Replay: every classic frame goes to the interface named on its line (renamed by --map),
+// or to --bus when given, at its original time relative to the previous frame, or back to
+// back with --fast. Pacing keeps an absolute schedule (clock_nanosleep(CLOCK_MONOTONIC,
+// TIMER_ABSTIME) to the sum of the gaps, so delays never accumulate); a gap longer than
+// --max-gap (default 10 s) is slept as --max-gap, and time going backwards as no wait,
+// each with a warning naming FILE:LINE. --only keeps the listed IDs (hex, with or without
+// 0x). '--bus inproc' sends into an in-process bus with no listener: a dry run that checks
+// and paces the log. The log is read twice, a line at a time (memory does not grow with
+// it): once to check every line and open every bus before anything is sent, once to send.
+// --ecu: no bus. The log is read once, a line at a time: the SENSOR_A/B and ECU_CONFIG
+// frames are fed, in log order and with the log's timestamps (so a gap longer than the
+// 8-bit SEQ can tell is still a gap: hal/host/hal_host.h), to the firmware (EcuNode,
+// lockstep), and every DAMPER_CMD it produces is compared with the recorded DAMPER_CMD of
+// the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps).
+// Each difference is printed, then what the firmware made of the log (frames read,
+// accepted, rejected by reason, skipped by kind, configurations refused) and the summary.
+// FD, XL and raw-DLC frames are skipped and counted in both modes (classic CAN only).
+// Exit status: 0 replayed / identical; 1 bus failure / DAMPER_CMDs differ; 2 bad usage,
+// unreadable file, a malformed line ("FILE:LINE: what"), nothing to replay, or (--ecu)
+// nothing compared: a log without a recorded DAMPER_CMD the firmware answered is not a
+// regression test that passed.
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <deque>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -38,30 +49,39 @@ using cabsusp::hil::EcuNode;
 using cabsusp::hil::InprocBus;
 using cabsusp::hil::Transport;
 
+constexpr double kDefaultMaxGap_s = 10.0;
+constexpr unsigned kMaxWarnings = 10;  // of each kind; then only counted
+constexpr std::size_t kWindow = 64;    // --ecu: commands matched within this many
+
 void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: cabsusp-replay --log FILE [--bus IFACE|inproc] [--map FROM=TO]...\n"
-               "                      [--fast] [--only ID,...] [--ecu] [--quiet]\n"
-               "  Replay a candump log (candump -l / -L format) into a CAN bus with the\n"
-               "  original inter-frame timing (absolute-time pacing), or as fast as possible.\n"
-               "  --log FILE     the log\n"
+               "                      [--fast] [--only ID,...] [--max-gap S] [--ecu] [--quiet]\n"
+               "  Replay a candump log (candump -l / -L format: '(SECONDS.UUUUUU) IFACE ID#DATA')\n"
+               "  into a CAN bus with the original inter-frame timing, or as fast as possible.\n"
+               "  Classic CAN only: CAN FD, CAN XL and raw-DLC frames are skipped and counted.\n"
+               "  --log FILE     the log (a file: it is read twice, checked then sent; with\n"
+               "                 --ecu once, so a pipe will do)\n"
                "  --bus IFACE    send every frame there (default: the interface on each line);\n"
                "                 'inproc': an in-process bus with no listener (dry run)\n"
-               "  --map FROM=TO  send frames logged on FROM to TO (repeatable)\n"
+               "  --map FROM=TO  send frames logged on FROM to TO (repeatable; not with --bus)\n"
                "  --fast         no pacing: back to back\n"
                "  --only IDS     only these IDs, hex, comma-separated (e.g. 110,111)\n"
+               "  --max-gap S    the longest wait between two frames, seconds (default 10): a\n"
+               "                 longer gap is warned about (FILE:LINE) and waited as S; time\n"
+               "                 going backwards is warned about and not waited\n"
                "  --ecu          no bus: feed the SENSOR and ECU_CONFIG frames to the firmware\n"
-               "                 in-process and compare every DAMPER_CMD it produces with the\n"
-               "                 recorded one of the same SEQ\n"
-               "  --quiet        print only differences and errors\n"
-               "  Exit status: 0 ok / identical, 1 bus failure / differences, 2 bad usage or\n"
-               "  bad input (FILE:LINE: what).\n");
+               "                 in-process, with the log's timestamps, and compare every\n"
+               "                 DAMPER_CMD it produces with the recorded one of the same SEQ;\n"
+               "                 prints what was read, accepted and rejected by reason, and\n"
+               "                 the comparison (not with --bus, --map or --fast)\n"
+               "  --quiet        print only warnings, differences and errors (--ecu: and the\n"
+               "                 counts and the summary)\n"
+               "  Exit status: 0 ok / identical; 1 bus failure / differences; 2 bad usage or\n"
+               "  bad input (FILE:LINE: what), a log with nothing to replay, or, with --ecu,\n"
+               "  one where nothing could be compared (no recorded DAMPER_CMD answered by the\n"
+               "  firmware: an empty or foreign log is not a pass).\n");
 }
-
-struct Rec {
-  cs_candump_rec_t r;
-  unsigned long line;
-};
 
 bool parse_ids(const std::string& s, std::set<std::uint32_t>& ids) {
   std::size_t pos = 0;
@@ -84,13 +104,110 @@ bool parse_ids(const std::string& s, std::set<std::uint32_t>& ids) {
   return true;
 }
 
-std::int64_t rec_us(const cs_candump_rec_t& r) {
-  return static_cast<std::int64_t>(r.sec) * 1000000 + r.usec;
-}
-
 bool is_data11(const cs_can_frame_t& f, std::uint32_t id) {
   return f.id == id && (f.flags & (CS_CAN_FLAG_EFF | CS_CAN_FLAG_RTR | CS_CAN_FLAG_ERR)) == 0U;
 }
+
+// ---- Reading the log ------------------------------------------------------------------
+
+// The log, read a line at a time; counts what it skips and warns about its timestamps.
+class LogReader {
+ public:
+  LogReader(std::FILE* fp, const std::string& name, double max_gap_s, bool warn)
+      : name_(name), max_gap_us_(static_cast<std::int64_t>(max_gap_s * 1e6)), warn_(warn) {
+    cs_candump_reader_init(&reader_, fp, name_.c_str());
+  }
+
+  // The next classic frame: 1, 0 at the end, -1 for a malformed line (printed), -2 on a
+  // read error (printed). Skipped kinds are counted.
+  int next(cs_candump_rec_t& r) {
+    for (;;) {
+      char err[512];
+      const int got = cs_candump_read(&reader_, &r, err, sizeof err);
+      if (got == -1) {
+        std::fprintf(stderr, "%s\n", err);
+        return -1;
+      }
+      if (got == -2) {
+        std::fprintf(stderr, "%s: read error: %s\n", name_.c_str(), std::strerror(errno));
+        return -2;
+      }
+      if (got == 0) return 0;
+      ++lines_with_frames_;
+      timing(r);
+      if (r.kind != CS_CANDUMP_CC) {
+        ++skipped_[r.kind];
+        continue;
+      }
+      return 1;
+    }
+  }
+
+  unsigned long line() const { return reader_.line; }
+  unsigned long frames() const { return lines_with_frames_; }
+  // The wait before the frame just read: its gap to the previous one, 0 if time went
+  // backwards, at most --max-gap.
+  std::int64_t wait_us() const { return wait_us_; }
+  std::int64_t first_us() const { return first_us_; }
+  std::int64_t last_us() const { return last_us_; }
+  std::string skipped_text() const {
+    std::string s;
+    for (const auto& [kind, n] : skipped_) {
+      s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + cs_candump_kind_name(kind);
+    }
+    return s;
+  }
+  unsigned long skipped() const {
+    unsigned long n = 0;
+    for (const auto& kv : skipped_) n += kv.second;
+    return n;
+  }
+  void print_warning_totals() const {
+    if (warn_ && backwards_ > kMaxWarnings) {
+      std::fprintf(stderr, "%s: time goes backwards %lu times in all\n", name_.c_str(), backwards_);
+    }
+    if (warn_ && long_gaps_ > kMaxWarnings) {
+      std::fprintf(stderr, "%s: %lu gaps longer than --max-gap in all\n", name_.c_str(), long_gaps_);
+    }
+  }
+
+ private:
+  void timing(const cs_candump_rec_t& r) {
+    const std::int64_t t = cs_candump_time_us(&r);
+    wait_us_ = 0;
+    if (!have_time_) {
+      first_us_ = t;
+      have_time_ = true;
+    } else if (t < last_us_) {
+      if (warn_ && ++backwards_ <= kMaxWarnings) {
+        std::fprintf(stderr, "%s:%lu: warning: time goes backwards by %.6f s (not waited)\n",
+                     name_.c_str(), reader_.line, static_cast<double>(last_us_ - t) * 1e-6);
+      }
+    } else {
+      wait_us_ = t - last_us_;
+      if (wait_us_ > max_gap_us_) {
+        if (warn_ && ++long_gaps_ <= kMaxWarnings) {
+          std::fprintf(stderr, "%s:%lu: warning: a gap of %.6f s after the previous frame, more "
+                       "than --max-gap %.6g s (waited as that)\n", name_.c_str(), reader_.line,
+                       static_cast<double>(wait_us_) * 1e-6, static_cast<double>(max_gap_us_) * 1e-6);
+        }
+        wait_us_ = max_gap_us_;
+      }
+    }
+    last_us_ = t;
+  }
+
+  std::string name_;
+  cs_candump_reader_t reader_;
+  std::int64_t max_gap_us_;
+  bool warn_;
+  bool have_time_ = false;
+  std::int64_t first_us_ = 0, last_us_ = 0, wait_us_ = 0;
+  unsigned long lines_with_frames_ = 0, backwards_ = 0, long_gaps_ = 0;
+  std::map<std::uint8_t, unsigned long> skipped_;
+};
+
+// ---- --ecu ----------------------------------------------------------------------------
 
 // A DAMPER_CMD decoded on its own (a fresh receiver: no sequence history); false with the
 // receiver's reason when the frame is not a valid DAMPER_CMD.
@@ -122,153 +239,286 @@ bool same_cmd(const cs_damper_cmd_t& a, const cs_damper_cmd_t& b) {
          a.failsafe[1] == b.failsafe[1];
 }
 
+const char* status_name(int s) {
+  static const char* const names[] = {"CS_OK",     "CS_E_NULL",    "CS_E_MODE", "CS_E_BSKY",
+                                      "CS_E_VO",   "CS_E_CURRENT", "CS_E_KF",   "CS_E_SIDE"};
+  return s >= 0 && s < static_cast<int>(sizeof names / sizeof names[0]) ? names[s] : "?";
+}
+
 struct Cmd {
   cs_damper_cmd_t c;
   unsigned long line;  // recorded: the log line; produced: the line of the frame fed last
 };
 
-int run_ecu(const std::vector<Rec>& recs, bool quiet) {
+// Produced and recorded commands matched in order as they come: a produced command takes
+// the first unmatched recorded one of its SEQ within the next kWindow recorded; recorded
+// ones skipped over are "not produced", a produced one without a match "not recorded".
+// Both queues stay within the window, so memory does not grow with the log.
+class Matcher {
+ public:
+  void recorded(const Cmd& c) {
+    rec_.push_back(c);
+    match(false);
+  }
+  void produced(const Cmd& c) {
+    prod_.push_back(c);
+    match(false);
+  }
+  void finish() { match(true); }
+  unsigned long compared = 0, differ = 0, missing = 0, extra = 0;
+
+ private:
+  void not_produced(const Cmd& r) {
+    ++missing;
+    std::printf("SEQ %u: recorded (line %lu: %s), not produced\n", r.c.seq, r.line, cmd_text(r.c).c_str());
+  }
+  void match(bool final) {
+    for (;;) {
+      if (prod_.empty()) {
+        while (rec_.size() > (final ? 0 : kWindow)) {
+          not_produced(rec_.front());
+          rec_.pop_front();
+        }
+        return;
+      }
+      const Cmd& p = prod_.front();
+      std::size_t k = 0;
+      while (k < rec_.size() && k < kWindow && rec_[k].c.seq != p.c.seq) ++k;
+      if (k < rec_.size() && k < kWindow) {
+        for (std::size_t j = 0; j < k; ++j) not_produced(rec_[j]);
+        ++compared;
+        if (!same_cmd(rec_[k].c, p.c)) {
+          ++differ;
+          std::printf("SEQ %u: recorded %s (line %lu), produced %s\n", p.c.seq,
+                      cmd_text(rec_[k].c).c_str(), rec_[k].line, cmd_text(p.c).c_str());
+        }
+        rec_.erase(rec_.begin(), rec_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        prod_.pop_front();
+      } else if (final || rec_.size() >= kWindow || prod_.size() > kWindow) {
+        ++extra;
+        std::printf("SEQ %u: produced %s (after line %lu), not recorded\n", p.c.seq,
+                    cmd_text(p.c).c_str(), p.line);
+        prod_.pop_front();
+      } else {
+        return;  // its recorded command may still come
+      }
+    }
+  }
+  std::deque<Cmd> rec_, prod_;
+};
+
+void print_counts(const char* name, const cs_rx_counts_t& c) {
+  std::printf("  %-11s accepted %u (gaps %u, lost %u, %u beyond the SEQ by time); rejected: dlc %u "
+              "crc %u range %u repeat %u late %u\n",
+              name, c.accepted, c.gaps, c.lost, c.time_gaps, c.bad_dlc, c.bad_crc, c.out_of_range,
+              c.repeated, c.late);
+}
+
+// The counts and the summary are printed whatever --quiet says.
+int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_t>* only) {
   InprocBus bus;
   std::unique_ptr<Transport> ecu_end = bus.endpoint();
-  std::unique_ptr<Transport> feed = bus.endpoint();
+  std::unique_ptr<Transport> out = bus.endpoint();
   EcuNode node(*ecu_end);
-  std::vector<Cmd> recorded;
-  std::vector<Cmd> produced;
-  unsigned long fed = 0;
-  unsigned long unreadable = 0;
-  for (const Rec& rec : recs) {
-    const cs_can_frame_t& f = rec.r.frame;
+  Matcher match;
+  unsigned long fed = 0, recorded = 0, unreadable = 0, filtered = 0;
+  std::map<std::string, unsigned long> not_fed;  // by what they are
+  std::uint64_t refused_before = 0;
+  cs_candump_rec_t r;
+  int got;
+  while ((got = log.next(r)) == 1) {
+    const cs_can_frame_t& f = r.frame;
+    if (only != nullptr && only->count(f.id) == 0U) {
+      ++filtered;
+      continue;
+    }
     if (is_data11(f, CS_CAN_ID_SENSOR_A) || is_data11(f, CS_CAN_ID_SENSOR_B) ||
         is_data11(f, CS_CAN_ID_ECU_CONFIG)) {
-      feed->send(f);
+      node.deliver(f, cs_candump_time_us(&r));
       ++fed;
-      while (node.poll(std::chrono::nanoseconds::zero())) {
-      }
-      while (std::optional<cs_can_frame_t> out = feed->receive(std::chrono::nanoseconds::zero())) {
+      while (std::optional<cs_can_frame_t> o = out->receive(std::chrono::nanoseconds::zero())) {
         cs_damper_cmd_t c;
         const char* why = nullptr;
-        if (is_data11(*out, CS_CAN_ID_DAMPER_CMD) && decode_cmd(*out, c, why)) {
-          produced.push_back(Cmd{c, rec.line});
+        if (is_data11(*o, CS_CAN_ID_DAMPER_CMD) && decode_cmd(*o, c, why)) {
+          match.produced(Cmd{c, log.line()});
         }
+      }
+      const cabsusp::hil::EcuNodeStats& s = node.stats();
+      if (s.configs_refused != refused_before) {
+        refused_before = s.configs_refused;
+        std::printf("line %lu: ECU_CONFIG (REQ_ID %u) refused by the firmware: RESULT %d %s\n",
+                    log.line(), s.last_config_req_id, s.last_config_result,
+                    status_name(s.last_config_result));
       }
     } else if (is_data11(f, CS_CAN_ID_DAMPER_CMD)) {
       cs_damper_cmd_t c;
       const char* why = nullptr;
       if (decode_cmd(f, c, why)) {
-        recorded.push_back(Cmd{c, rec.line});
+        ++recorded;
+        match.recorded(Cmd{c, log.line()});
       } else {
         ++unreadable;
-        std::printf("line %lu: recorded DAMPER_CMD not readable (%s), not compared\n",
-                    rec.line, why);
+        std::printf("line %lu: recorded DAMPER_CMD not readable (%s), not compared\n", log.line(), why);
       }
-    }
-  }
-  // Match in order by SEQ: for each produced command, the first unmatched recorded one
-  // with its SEQ within the next 64 recorded; recorded ones skipped over are missing.
-  constexpr std::size_t kWindow = 64;
-  std::size_t i = 0;
-  unsigned long compared = 0, differ = 0, missing = 0, extra = 0;
-  for (const Cmd& p : produced) {
-    std::size_t k = i;
-    while (k < recorded.size() && k < i + kWindow && recorded[k].c.seq != p.c.seq) {
-      ++k;
-    }
-    if (k < recorded.size() && k < i + kWindow) {
-      for (std::size_t j = i; j < k; ++j) {
-        ++missing;
-        std::printf("SEQ %u: recorded (line %lu: %s), not produced\n", recorded[j].c.seq,
-                    recorded[j].line, cmd_text(recorded[j].c).c_str());
-      }
-      ++compared;
-      if (!same_cmd(recorded[k].c, p.c)) {
-        ++differ;
-        std::printf("SEQ %u: recorded %s (line %lu), produced %s\n", p.c.seq,
-                    cmd_text(recorded[k].c).c_str(), recorded[k].line,
-                    cmd_text(p.c).c_str());
-      }
-      i = k + 1;
     } else {
-      ++extra;
-      std::printf("SEQ %u: produced %s (after line %lu), not recorded\n", p.c.seq,
-                  cmd_text(p.c).c_str(), p.line);
+      cs_msg_t m;
+      const char* what = (f.flags & CS_CAN_FLAG_ERR) != 0U   ? "error frames"
+                         : (f.flags & CS_CAN_FLAG_RTR) != 0U ? "remote frames"
+                         : (f.flags & CS_CAN_FLAG_EFF) != 0U ? "29-bit frames"
+                         : cs_msg_of_id(f.id, &m)              ? cs_msg_name(m)
+                                                               : "other 11-bit IDs";
+      ++not_fed[what];
     }
   }
-  for (std::size_t j = i; j < recorded.size(); ++j) {
-    ++missing;
-    std::printf("SEQ %u: recorded (line %lu: %s), not produced\n", recorded[j].c.seq,
-                recorded[j].line, cmd_text(recorded[j].c).c_str());
-  }
-  const bool same = differ == 0 && missing == 0 && extra == 0;
-  if (!quiet || !same) {
-    const cabsusp::hil::EcuNodeStats& s = node.stats();
-    std::printf("cabsusp-replay: --ecu: %lu frames fed, %llu samples, %zu DAMPER_CMD "
-                "produced, %zu recorded (%lu unreadable): %lu compared, %lu differ, "
-                "%lu not produced, %lu not recorded: %s\n",
-                fed, static_cast<unsigned long long>(s.samples), produced.size(),
-                recorded.size(), unreadable, compared, differ, missing, extra,
-                same ? "identical" : "DIFFERENT");
+  if (got != 0) return 2;
+  match.finish();
+  log.print_warning_totals();
+  const cabsusp::hil::EcuNodeStats& s = node.stats();
+  std::printf("cabsusp-replay: --ecu: %s: %lu lines, %lu frames read", name.c_str(), log.line(), log.frames());
+  if (log.skipped() != 0) std::printf(", skipped (not classic CAN): %s", log.skipped_text().c_str());
+  if (filtered != 0) std::printf(", %lu not in --only", filtered);
+  std::printf("\n  fed to the firmware: %lu frames (SENSOR_A, SENSOR_B, ECU_CONFIG)\n", fed);
+  print_counts("SENSOR_A", s.rx.counts[CS_MSG_SENSOR_A]);
+  print_counts("SENSOR_B", s.rx.counts[CS_MSG_SENSOR_B]);
+  print_counts("ECU_CONFIG", s.rx.counts[CS_MSG_ECU_CONFIG]);
+  std::printf("  ECU_CONFIG: %llu applied, %llu refused; samples ticked %llu (incomplete %llu, "
+              "missing %llu, late halves %llu, time gaps %llu)\n",
+              static_cast<unsigned long long>(s.configs_applied),
+              static_cast<unsigned long long>(s.configs_refused),
+              static_cast<unsigned long long>(s.samples),
+              static_cast<unsigned long long>(s.incomplete_samples),
+              static_cast<unsigned long long>(s.missing_ticks),
+              static_cast<unsigned long long>(s.late_halves),
+              static_cast<unsigned long long>(s.time_gaps));
+  std::string nf;
+  for (const auto& [what, n] : not_fed) nf += (nf.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  std::printf("  not fed: %lu recorded DAMPER_CMD%s%s\n", recorded + unreadable, nf.empty() ? "" : ", ",
+              nf.c_str());
+  const bool same = match.differ == 0 && match.missing == 0 && match.extra == 0;
+  const char* verdict = match.compared == 0 ? "NOTHING COMPARED" : same ? "identical" : "DIFFERENT";
+  std::printf("cabsusp-replay: --ecu: %lu frames fed, %llu samples, %llu DAMPER_CMD "
+              "produced, %lu recorded (%lu unreadable): %lu compared, %lu differ, "
+              "%lu not produced, %lu not recorded: %s\n",
+              fed, static_cast<unsigned long long>(s.samples),
+              static_cast<unsigned long long>(s.control_steps), recorded + unreadable, unreadable,
+              match.compared, match.differ, match.missing, match.extra, verdict);
+  std::fflush(stdout);
+  if (match.compared == 0) {
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: nothing compared (%s): not a log of the cabsusp contract "
+                 "the firmware can check\n",
+                 name.c_str(),
+                 recorded == 0 ? "no recorded DAMPER_CMD"
+                 : s.samples == 0 ? "no SENSOR sample accepted"
+                                  : "no recorded DAMPER_CMD answers a sample the firmware ticked");
+    return 2;
   }
   return same ? 0 : 1;
 }
 
-int run_replay(const std::vector<Rec>& recs, const std::string& bus_name,
-               const std::map<std::string, std::string>& map, bool fast, bool quiet) {
+// ---- replay to a bus ------------------------------------------------------------------
+
+struct ReplayOptions {
+  std::string bus_name;
+  std::map<std::string, std::string> map;
+  const std::set<std::uint32_t>* only = nullptr;
+  bool fast = false;
+  bool quiet = false;
+};
+
+// Microseconds as seconds with 6 decimals, exactly (a double would round 9.2e12 s).
+std::string seconds_text(std::int64_t us) {
+  const bool neg = us < 0;
+  const std::uint64_t a = neg ? 0U - static_cast<std::uint64_t>(us) : static_cast<std::uint64_t>(us);
+  char b[48];
+  std::snprintf(b, sizeof b, "%s%" PRIu64 ".%06" PRIu64, neg ? "-" : "", a / 1000000U, a % 1000000U);
+  return b;
+}
+
+std::string bus_of(const ReplayOptions& o, const std::string& logged) {
+  if (!o.bus_name.empty()) return o.bus_name;
+  auto it = o.map.find(logged);
+  return it == o.map.end() ? logged : it->second;
+}
+
+int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const ReplayOptions& o) {
+  // Pass 1: every line checked, the interfaces collected, nothing sent.
+  std::set<std::string> names;
+  unsigned long n_frames = 0, filtered = 0;
+  std::int64_t paced_us = 0;
+  LogReader check(fp, name, max_gap_s, true);
+  cs_candump_rec_t r;
+  int got;
+  while ((got = check.next(r)) == 1) {
+    paced_us += check.wait_us();
+    if (o.only != nullptr && o.only->count(r.frame.id) == 0U) {
+      ++filtered;
+      continue;
+    }
+    names.insert(bus_of(o, r.ifname));
+    ++n_frames;
+  }
+  if (got != 0) return 2;
+  check.print_warning_totals();
+  if (n_frames == 0) {
+    std::fprintf(stderr, "cabsusp-replay: %s: nothing to replay (%lu lines, %lu frames: %lu skipped%s%s%s)\n",
+                 name.c_str(), check.line(), check.frames(), check.skipped(),
+                 check.skipped() ? " (" : "", check.skipped_text().c_str(), check.skipped() ? ")" : "");
+    if (filtered != 0) std::fprintf(stderr, "cabsusp-replay: %lu frames not in --only\n", filtered);
+    return 2;
+  }
   std::map<std::string, std::unique_ptr<Transport>> buses;
   std::unique_ptr<InprocBus> inproc;
-  auto bus_for = [&](const std::string& logged) -> Transport& {
-    std::string name = bus_name;
-    if (name.empty()) {
-      auto it = map.find(logged);
-      name = it == map.end() ? logged : it->second;
-    }
-    auto& slot = buses[name];
-    if (!slot) {
-      if (name == "inproc") {
-        if (!inproc) {
-          inproc = std::make_unique<InprocBus>();
-        }
-        slot = inproc->endpoint();
+  try {
+    // Every bus opened first, so a missing interface fails before anything is sent.
+    for (const std::string& b : names) {
+      if (b == "inproc") {
+        if (!inproc) inproc = std::make_unique<InprocBus>();
+        buses[b] = inproc->endpoint();
       } else {
-        slot = cabsusp::hil::open_socketcan(name);
+        buses[b] = cabsusp::hil::open_socketcan(b);
       }
     }
-    return *slot;
-  };
-  try {
-    // Open every bus first, so a missing interface fails before anything is sent.
-    for (const Rec& rec : recs) {
-      bus_for(rec.r.ifname);
+    // Pass 2: send.
+    if (std::fseek(fp, 0, SEEK_SET) != 0) {
+      std::fprintf(stderr, "%s: cannot read it again: %s\n", name.c_str(), std::strerror(errno));
+      return 2;
     }
+    LogReader send(fp, name, max_gap_s, false);
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
-    const std::int64_t first_us = recs.empty() ? 0 : rec_us(recs.front().r);
-    for (const Rec& rec : recs) {
-      if (!fast) {
-        std::int64_t off_us = rec_us(rec.r) - first_us;
-        if (off_us > 0) {
-          struct timespec at = t0;
-          at.tv_sec += static_cast<time_t>(off_us / 1000000);
-          at.tv_nsec += static_cast<long>(off_us % 1000000) * 1000L;
-          if (at.tv_nsec >= 1000000000L) {
-            at.tv_nsec -= 1000000000L;
-            ++at.tv_sec;
-          }
-          while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
-          }
+    std::int64_t at_us = 0;  // the schedule: the sum of the (clamped) gaps
+    unsigned long sent = 0;
+    while ((got = send.next(r)) == 1) {
+      at_us += send.wait_us();
+      if (o.only != nullptr && o.only->count(r.frame.id) == 0U) continue;
+      if (!o.fast && at_us > 0) {
+        struct timespec at = t0;
+        at.tv_sec += static_cast<time_t>(at_us / 1000000);
+        at.tv_nsec += static_cast<long>(at_us % 1000000) * 1000L;
+        if (at.tv_nsec >= 1000000000L) {
+          at.tv_nsec -= 1000000000L;
+          ++at.tv_sec;
+        }
+        while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
         }
       }
-      bus_for(rec.r.ifname).send(rec.r.frame);
+      buses.at(bus_of(o, r.ifname))->send(r.frame);
+      ++sent;
     }
+    if (got != 0) return got == -1 ? 2 : 1;  // the file changed under us
     struct timespec t1;
     clock_gettime(CLOCK_MONOTONIC, &t1);
-    if (!quiet) {
+    if (!o.quiet) {
       const double wall = static_cast<double>(t1.tv_sec - t0.tv_sec) +
                           static_cast<double>(t1.tv_nsec - t0.tv_nsec) * 1e-9;
-      const double span =
-          recs.empty() ? 0.0
-                       : static_cast<double>(rec_us(recs.back().r) - first_us) * 1e-6;
-      std::printf("cabsusp-replay: %zu frames replayed in %.6f s (log span %.6f s, %s)\n",
-                  recs.size(), wall, span, fast ? "fast" : "paced");
+      std::printf("cabsusp-replay: %lu frames replayed in %.6f s (log span %s s, %s", sent, wall,
+                  seconds_text(check.last_us() - check.first_us()).c_str(), o.fast ? "fast" : "paced");
+      if (!o.fast) std::printf(" over %s s", seconds_text(paced_us).c_str());
+      std::printf(")");
+      if (check.skipped() != 0) std::printf("; skipped (not classic CAN): %s", check.skipped_text().c_str());
+      if (filtered != 0) std::printf("; %lu not in --only", filtered);
+      std::printf("\n");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cabsusp-replay: %s\n", e.what());
@@ -277,91 +527,106 @@ int run_replay(const std::vector<Rec>& recs, const std::string& bus_name,
   return 0;
 }
 
+int bad_usage(const std::string& what) {
+  std::fprintf(stderr, "cabsusp-replay: %s\n", what.c_str());
+  usage(stderr);
+  return 2;
+}
+
+bool good_ifname(const std::string& n) {
+  return !n.empty() && n.size() < CS_CANDUMP_IFNAME_MAX && n.find_first_of(" \t\n/") == std::string::npos;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log, bus_name;
-  std::map<std::string, std::string> map;
+  std::string log;
+  ReplayOptions o;
   std::set<std::uint32_t> only;
-  bool fast = false, ecu = false, quiet = false, have_only = false;
+  bool ecu = false, have_only = false;
+  double max_gap_s = kDefaultMaxGap_s;
+  std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    const bool has_val = i + 1 < argc;
     if (a == "--help" || a == "-h") {
       usage(stdout);
       return 0;
-    } else if (a == "--log" && has_val) {
-      log = argv[++i];
-    } else if (a == "--bus" && has_val) {
-      bus_name = argv[++i];
-    } else if (a == "--map" && has_val) {
-      const std::string m = argv[++i];
-      const std::size_t eq = m.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == m.size()) {
-        std::fprintf(stderr, "cabsusp-replay: --map needs FROM=TO, got '%s'\n", m.c_str());
-        return 2;
+    }
+    const bool takes_value = a == "--log" || a == "--bus" || a == "--map" || a == "--only" || a == "--max-gap";
+    const bool flag = a == "--fast" || a == "--ecu" || a == "--quiet";
+    if (!takes_value && !flag) return bad_usage("bad argument '" + a + "'");
+    if (a != "--map" && !seen.insert(a).second) return bad_usage("option " + a + " given twice");
+    if (takes_value && i + 1 >= argc) return bad_usage("option " + a + " needs a value");
+    const std::string v = takes_value ? argv[++i] : "";
+    if (a == "--log") {
+      if (v.empty()) return bad_usage("--log: empty file name");
+      log = v;
+    } else if (a == "--bus") {
+      if (!good_ifname(v)) {
+        return bad_usage("--bus: bad interface name '" + v + "' (1.." +
+                         std::to_string(CS_CANDUMP_IFNAME_MAX - 1) + " characters, no blanks)");
       }
-      map[m.substr(0, eq)] = m.substr(eq + 1);
-    } else if (a == "--only" && has_val) {
-      if (!parse_ids(argv[++i], only)) {
-        std::fprintf(stderr, "cabsusp-replay: --only needs hex IDs, e.g. 110,111\n");
-        return 2;
+      o.bus_name = v;
+    } else if (a == "--map") {
+      const std::size_t eq = v.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size()) {
+        return bad_usage("--map needs FROM=TO, got '" + v + "'");
       }
+      const std::string from = v.substr(0, eq), to = v.substr(eq + 1);
+      if (!good_ifname(from) || !good_ifname(to)) return bad_usage("--map " + v + ": bad interface name");
+      if (!o.map.emplace(from, to).second) return bad_usage("--map: " + from + " mapped twice");
+    } else if (a == "--only") {
+      if (!parse_ids(v, only)) return bad_usage("--only needs hex IDs, e.g. 110,111");
       have_only = true;
+    } else if (a == "--max-gap") {
+      char* end = nullptr;
+      max_gap_s = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
+        return bad_usage("--max-gap: a number of seconds in (0, 86400], got '" + v + "'");
+      }
     } else if (a == "--fast") {
-      fast = true;
+      o.fast = true;
     } else if (a == "--ecu") {
       ecu = true;
     } else if (a == "--quiet") {
-      quiet = true;
-    } else {
-      std::fprintf(stderr, "cabsusp-replay: bad argument '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
+      o.quiet = true;
     }
   }
-  if (log.empty()) {
-    std::fprintf(stderr, "cabsusp-replay: --log FILE is required\n");
-    usage(stderr);
-    return 2;
+  if (log.empty()) return bad_usage("--log FILE is required");
+  if (ecu && (!o.bus_name.empty() || !o.map.empty() || o.fast)) {
+    return bad_usage("--ecu feeds the firmware in-process: no --bus, --map or --fast");
   }
-  if (ecu && !bus_name.empty()) {
-    std::fprintf(stderr, "cabsusp-replay: --ecu feeds the firmware in-process: no --bus\n");
-    return 2;
+  if (!o.bus_name.empty() && !o.map.empty()) {
+    return bad_usage("--map has no effect with --bus (every frame goes to --bus)");
   }
+  o.only = have_only ? &only : nullptr;
 
+  struct stat st;
+  if (::stat(log.c_str(), &st) != 0) {
+    std::fprintf(stderr, "%s: %s\n", log.c_str(), std::strerror(errno));
+    return 2;
+  }
+  if (S_ISDIR(st.st_mode)) {
+    std::fprintf(stderr, "%s: is a directory, not a candump log\n", log.c_str());
+    return 2;
+  }
+  if (!ecu && !S_ISREG(st.st_mode) && !S_ISCHR(st.st_mode)) {
+    std::fprintf(stderr, "%s: not a regular file: a replay reads its log twice (checked, then sent); "
+                 "save it to a file first (--ecu reads once)\n", log.c_str());
+    return 2;
+  }
   std::FILE* fp = std::fopen(log.c_str(), "r");
   if (fp == nullptr) {
     std::fprintf(stderr, "%s: %s\n", log.c_str(), std::strerror(errno));
     return 2;
   }
-  std::vector<Rec> recs;
-  cs_candump_reader_t reader;
-  cs_candump_reader_init(&reader, fp, log.c_str());
-  char err[256];
-  int status = 0;
-  for (;;) {
-    cs_candump_rec_t r;
-    const int got = cs_candump_read(&reader, &r, err, sizeof err);
-    if (got == 1) {
-      if (!have_only || only.count(r.frame.id) != 0U) {
-        recs.push_back(Rec{r, reader.line});
-      }
-    } else if (got == 0) {
-      break;
-    } else if (got == -1) {
-      std::fprintf(stderr, "%s\n", err);
-      status = 2;
-      break;
-    } else {
-      std::fprintf(stderr, "%s: read error\n", log.c_str());
-      status = 2;
-      break;
-    }
+  int status;
+  if (ecu) {
+    LogReader reader(fp, log, max_gap_s, true);
+    status = run_ecu(reader, log, o.only);
+  } else {
+    status = run_replay(fp, log, max_gap_s, o);
   }
   std::fclose(fp);
-  if (status != 0) {
-    return status;
-  }
-  return ecu ? run_ecu(recs, quiet) : run_replay(recs, bus_name, map, fast, quiet);
+  return status;
 }
