@@ -34,6 +34,11 @@ expect vo-zero 2 '--vo' -1 -- --vo 0
 expect on-ma-high 2 '--on-ma' -1 -- --on-ma 2001
 expect missing-value 2 'missing value' -1 -- --mode
 expect bad-input-kind 2 '--input' -1 -- --input volts
+expect mode-twice 2 '--mode: given twice' -1 -- --mode off --mode on
+expect bsky-twice 2 '--bsky: given twice' -1 -- --bsky 50000 --mode sa --bsky 60000
+expect input-twice 2 '--input: given twice' -1 -- --input law --input law
+expect vo-twice 2 '--vo: given twice' -1 -- --vo 10 --vo 10
+expect on-ma-twice 2 '--on-ma: given twice' -1 -- --on-ma 100 --on-ma 200
 input="1,2,3,4,5,6\n"
 expect no-header 2 'line 1: expected header' 0 --
 input=""

@@ -10,6 +10,7 @@
  * Exit: 0 ok, 2 bad usage or bad input ("line N: what" on stderr; rows already
  * printed stay printed).
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,7 +44,10 @@ static void ctl_usage(FILE *f)
           "  --bsky       nominal skyhook gain, N*s/m (default 50000)\n"
           "  --vo         no-jerk shaping velocity, mm/s (default 100)\n"
           "  --on-ma      current of mode on, mA (default 1000)\n"
-          "output: i_L_mA,i_R_mA,bsky_L,bsky_R, one row per control step\n", f);
+          "output: i_L_mA,i_R_mA,bsky_L,bsky_R, one row per control step\n"
+          "exit status: 0 ok; 2 bad usage (an unknown option, a value out of range, an\n"
+          "option given twice) or bad input (line N: field M: what; rows already printed\n"
+          "stay printed)\n", f);
 }
 
 /* Parse a decimal option value in [min, max]; 0 on success. */
@@ -192,14 +196,30 @@ int main(int argc, char **argv)
     int status = CTL_EXIT_OK;
     int i;
 
+    static const char *const ctl_options[] = { "--input", "--mode", "--bsky", "--vo", "--on-ma" };
+    unsigned seen = 0U;   /* bit k: ctl_options[k] given */
+
     cfg_defaults(&cfg);
     for (i = 1; (i < argc) && (status == CTL_EXIT_OK); i++) {
         const char *opt = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
         unsigned long n = 0U;
+        unsigned k;
+        bool twice = false;
+        for (k = 0U; k < sizeof ctl_options / sizeof ctl_options[0]; k++) {
+            if (strcmp(opt, ctl_options[k]) == 0) {
+                break;
+            }
+        }
+        if (k < sizeof ctl_options / sizeof ctl_options[0]) {
+            twice = (seen & (1U << k)) != 0U;   /* a second value would silently win */
+            seen |= 1U << k;
+        }
         if ((strcmp(opt, "--help") == 0) || (strcmp(opt, "-h") == 0)) {
             ctl_usage(stdout);
             return CTL_EXIT_OK;
+        } else if (twice) {
+            status = ctl_bad_option(opt, "given twice");
         } else if (val == NULL) {
             status = ctl_bad_option(opt, "unknown option or missing value");
         } else if (strcmp(opt, "--input") == 0) {

@@ -4,13 +4,14 @@
 
 Prints metrics.run_metrics(TRACE) as Markdown tables (accelerations, relative
 displacement, dampers) or as JSON (the nested dict; NaN as null).
-Exit status: 0 printed, 2 bad usage or bad input (message `FILE: what` or
-`FILE:LINE: what` on stderr).
+Exit status: 0 printed, 1 the output could not be written (a closed pipe), 2 bad usage
+or bad input (message `FILE: what` or `FILE:LINE: what` on stderr). Reads only.
 """
 
 import argparse
 import json
 import math
+import os
 import sys
 
 from . import metrics
@@ -84,7 +85,8 @@ def main(argv=None, prog="ride-metrics"):
     parser = argparse.ArgumentParser(
         prog=prog, description="Ride metrics (ISO 2631-1, seed Tables 7.5-7.7) of a "
                                "cabsusp trace CSV.",
-        epilog="Exit status: 0 ok, 2 bad usage or bad input.")
+        epilog="Exit status: 0 ok, 1 the output could not be written (a closed pipe), 2 bad "
+               "usage or bad input (FILE:LINE: what).")
     parser.add_argument("trace", metavar="TRACE.csv", help="trace from cabsusp-plant run "
                                                            "--out (or the HIL)")
     fmt = parser.add_mutually_exclusive_group()
@@ -101,8 +103,14 @@ def main(argv=None, prog="ride-metrics"):
     except ValueError as e:  # a trace too short for a metric
         print(f"{prog}: {args.trace}: {e}", file=sys.stderr)
         return 2
-    if args.fmt == "json":
-        sys.stdout.write(json.dumps(_clean(m), indent=2, allow_nan=False) + "\n")
-    else:
-        sys.stdout.write(to_markdown(m))
+    try:
+        if args.fmt == "json":
+            sys.stdout.write(json.dumps(_clean(m), indent=2, allow_nan=False) + "\n")
+        else:
+            sys.stdout.write(to_markdown(m))
+        sys.stdout.flush()
+    except BrokenPipeError:
+        sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
+        print(f"{prog}: stdout: broken pipe (output lost)", file=sys.stderr)
+        return 1
     return 0

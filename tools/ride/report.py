@@ -678,8 +678,14 @@ def publish(staging, out):
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    given = [t.split("=")[0] for t in argv if t.startswith("--")]
+    twice = sorted({t for t in given if given.count(t) > 1})
+    if twice:   # argparse would let the last one win without a word
+        print(f"ride-report: option {twice[0]} given twice", file=sys.stderr)
+        return 2
     try:
-        a = parse_args(sys.argv[1:] if argv is None else argv)
+        a = parse_args(argv)
     except SystemExit as e:      # argparse: --help 0, bad option 2
         return 0 if not e.code else 2
     split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
@@ -710,8 +716,7 @@ def main(argv=None):
     staging = os.path.join(out, "partial")
     shutil.rmtree(staging, ignore_errors=True)
     os.makedirs(staging)
-    for sig in STOP_SIGNALS:
-        signal.signal(sig, _stop)
+    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
     t0 = time.monotonic()
     work = [(hil, s, p, c, staging, bus, a.duration, a.keep_traces) for s, p, c in runs]
     results, failed = {}, []
@@ -749,13 +754,19 @@ def main(argv=None):
               f"runs done so far are in {staging}/runs", file=sys.stderr)
         return 1
     finally:
-        for sig in STOP_SIGNALS:
-            signal.signal(sig, signal.SIG_DFL if sig != signal.SIGINT else signal.default_int_handler)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     where = out if not failed else staging
     if not a.quiet:
-        print("\n".join(head))
-        print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
-              f"{where}/summary.csv, {len(figures)} PNG")
+        try:
+            print("\n".join(head))
+            print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
+                  f"{where}/summary.csv, {len(figures)} PNG", flush=True)
+        except BrokenPipeError:
+            sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
+            print(f"ride-report: stdout: broken pipe (the headline is lost; {where} is "
+                  "written)", file=sys.stderr)
+            return 1
     for r in failed:
         tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
         print(f"ride-report: run FAILED: {r['scenario']} --params {r['params']} "
