@@ -6,8 +6,9 @@
 # code they test (tests/plant/test_toml_reader.cpp, tests/hil/test_host_port.c, ...).
 if(TARGET cabsusp-hil)
   set(REL_PY "${CABSUSP_VENV}/bin/python")
-  foreach(case toml_limits duration_past_end output_kept duration_zero signals
-               impossible_events out_parent)
+  foreach(case toml_limits duration_past_end output_kept replay_vacuous config_refused seq_wrap
+               timestamps duration_zero signals candump_kinds bad_timestamp_message
+               log_directory duplicate_options impossible_events out_parent replay_streams)
     add_test(NAME reliability_${case}
              COMMAND ${REL_PY} -B ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.py ${case}
                      --plant $<TARGET_FILE:cabsusp-plant> --hil $<TARGET_FILE:cabsusp-hil>

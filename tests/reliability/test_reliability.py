@@ -402,6 +402,348 @@ def case_out_parent():
     print("ok: --out creates only its last level")
 
 
+# ---- helpers for logs --------------------------------------------------------------------
+
+def loop_log(path, samples, *extra):
+    """A candump log of the ECU's own closed loop (hil_loop_log): sample k at 1700000000 s +
+    k ms, every frame both ways."""
+    run([ARGS.loop_log, path, str(samples), *extra], expect=0)
+    with open(path) as f:
+        return f.read().splitlines()
+
+
+def stamp_ms(line):
+    """Milliseconds since 1700000000 s of a loop-log line."""
+    sec, frac = line[1:line.index(")")].split(".")
+    return (int(sec) - 1700000000) * 1000 + int(frac) // 1000
+
+
+# ---- 4. comparing nothing is not "identical" -------------------------------------------------
+
+def case_replay_vacuous():
+    """cabsusp-replay --ecu said "identical" (exit 0) for an empty file, blank lines,
+    /dev/null, a foreign log, and a truck log of 765 frames on the same IDs with no sample
+    accepted. Comparing nothing now exits 2 and says why; the counts (read, accepted,
+    rejected by reason, skipped) are always printed, a refused ECU_CONFIG too."""
+    d = work("replay_vacuous")
+    good = loop_log(os.path.join(d, "loop.log"), 200)
+    logs = {
+        "empty": "",
+        "blank": "\n\n   \n\t\n",
+        "foreign": "".join(f"(1700000000.{i:06d}) can0 {0x123 + i % 5:03X}#{i % 256:02X}1122\n"
+                           for i in range(300)),
+        # a truck's J1939 log: 29-bit frames, and 11-bit frames on the contract's IDs whose
+        # bytes are not the contract's (no CRC matches): 765 on the same IDs
+        "truck": "".join(f"(1700000000.{i * 1000:06d}) can0 "
+                         f"{(0x110, 0x111, 0x100)[i % 3]:03X}#{(i * 37) % 256:02X}{i % 256:02X}00FF00FF00FF\n"
+                         for i in range(765)) +
+                 "".join(f"(1700000001.{i * 1000:06d}) can0 0CF00400#F17D7D0000F0FFFF\n" for i in range(50)),
+        # the contract's SENSOR frames alone: samples accepted, nothing recorded to compare
+        "sensors-only": "\n".join(l for l in good if " 110#" in l or " 111#" in l) + "\n",
+        # recorded commands only: the firmware never ticks
+        "commands-only": "\n".join(l for l in good if " 100#" in l) + "\n",
+    }
+    for name, text in logs.items():
+        path = write(os.path.join(d, name + ".log"), text)
+        r = run([ARGS.replay, "--log", path, "--ecu"], expect=2)
+        check("nothing compared" in r.stderr and "NOTHING COMPARED" in r.stdout,
+              f"{name}: not reported as nothing compared")
+        for counts in ("frames read", "SENSOR_A    accepted", "rejected: dlc", "crc", "repeat",
+                       "not fed"):
+            check(counts in r.stdout, f"{name}: no {counts!r} in the summary")
+        r = run([ARGS.replay, "--log", path, "--ecu", "--quiet"], expect=2)
+        check("frames read" in r.stdout, f"{name}: --quiet hides the counts")
+    r = run([ARGS.replay, "--log", "/dev/null", "--ecu"], expect=2)
+    truck = run([ARGS.replay, "--log", os.path.join(d, "truck.log"), "--ecu"], expect=2)
+    import re
+    crc = [int(m) for m in re.findall(r"rejected: dlc 0 crc (\d+)", truck.stdout)]
+    check(len(crc) == 3 and sum(crc[:2]) > 500 and "50 29-bit frames" in truck.stdout and
+          "255 recorded DAMPER_CMD" in truck.stdout,
+          "the truck log's rejections are not counted by reason")
+    # A refused ECU_CONFIG is reported (V_o 0 is out of range: CS_E_VO).
+    cfg = [l for l in loop_log(os.path.join(d, "cfg.log"), 300, "--config-at", "100") if " 200#" in l]
+    check(len(cfg) == 1, "no ECU_CONFIG in the loop log")
+    # The real thing still passes, with the counts.
+    r = run([ARGS.replay, "--log", os.path.join(d, "cfg.log"), "--ecu"], expect=0)
+    check("identical" in r.stdout and "ECU_CONFIG: 1 applied, 0 refused" in r.stdout,
+          "the loop log is not identical with its counts")
+    print("ok: empty, blank, /dev/null, foreign, truck and one-sided logs compare nothing: exit 2")
+
+
+def case_config_refused():
+    """A refused ECU_CONFIG is reported with its line, REQ_ID and reason."""
+    d = work("config_refused")
+    lines = loop_log(os.path.join(d, "cfg.log"), 300, "--config-at", "100")
+    # ECU_CONFIG fields (hil/cabsusp.dbc, Intel): VO bits 18..31, ON_CURRENT 32..39 (10 mA).
+    for field, (start, length, value), reason in (("vo0", (18, 14, 0), "CS_E_VO"),
+                                                  ("on2010mA", (32, 8, 201), "CS_E_CURRENT")):
+        out = []
+        for l in lines:
+            if " 200#" in l:
+                head, data = l.split("#")
+                v = int.from_bytes(bytes.fromhex(data), "little")
+                v = (v & ~(((1 << length) - 1) << start)) | (value << start)
+                b = bytearray(v.to_bytes(8, "little"))
+                b[7] = crc8_j1850(bytes([0x00, 0x02]) + bytes(b[:7]))   # re-sealed: valid CRC
+                l = head + "#" + b.hex().upper()
+                line_no = len(out) + 1
+            out.append(l)
+        path = write(os.path.join(d, field + ".log"), "\n".join(out) + "\n")
+        r = run([ARGS.replay, "--log", path, "--ecu"])
+        check(f"line {line_no}: ECU_CONFIG (REQ_ID" in r.stdout and
+              f"refused by the firmware: RESULT" in r.stdout and reason in r.stdout,
+              f"{field}: the refused configuration is not reported with its line and {reason}")
+        check("ECU_CONFIG: 0 applied, 1 refused" in r.stdout, f"{field}: the refusal is not counted")
+    print("ok: a refused ECU_CONFIG is reported with its line and reason")
+
+
+def crc8_j1850(data):
+    crc = 0xFF
+    for byte in data:
+        crc ^= byte
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
+    return crc ^ 0xFF
+
+
+# ---- 5. a SEQ wrap over a gap ----------------------------------------------------------------
+
+def case_seq_wrap():
+    """Both SENSOR frames missing for n samples: fail-safe for n = 126, but for 127, 200, 255
+    and 256 never. With the log's timestamps every gap of 5 samples or more makes the inputs
+    stale: the commands the firmware produces after it carry FAILSAFE on both sides, whatever
+    n is; shorter gaps do not."""
+    d = work("seq_wrap")
+    base = loop_log(os.path.join(d, "loop.log"), 4000)
+    k0 = 1000
+    for n in (5, 25, 126, 127, 128, 200, 255, 256, 257, 384, 511, 512, 1000, 2500):
+        kept = [l for l in base if not k0 <= stamp_ms(l) < k0 + n]
+        path = write(os.path.join(d, f"gap{n}.log"), "\n".join(kept) + "\n")
+        r = run([ARGS.replay, "--log", path, "--ecu"], expect=1)
+        failsafe = [l for l in r.stdout.splitlines() if "produced L" in l and "failsafe 1/1" in l]
+        check(failsafe, f"gap {n}: no produced command in fail-safe")
+        sa = next(l for l in r.stdout.splitlines() if l.startswith("  SENSOR_A    accepted"))
+        check(sa.endswith(" late 0"), f"gap {n}: SENSOR_A frames turned away as late: {sa}")
+        if n >= 127:
+            check("time gaps 1" in r.stdout, f"gap {n}: the clock did not measure the gap by time")
+        print(f"  gap {n}: {len(failsafe)} commands in fail-safe after it")
+    for n in (1, 2, 4):
+        kept = [l for l in base if not k0 <= stamp_ms(l) < k0 + n]
+        path = write(os.path.join(d, f"short{n}.log"), "\n".join(kept) + "\n")
+        r = run([ARGS.replay, "--log", path, "--ecu"])
+        check(not [l for l in r.stdout.splitlines() if "failsafe 1/1" in l],
+              f"short gap {n}: fail-safe for a gap under the stale limit")
+    print("ok: every gap of 5 samples or more is a stale input, 127..2500 included")
+
+
+# ---- 6. timestamps ------------------------------------------------------------------------------
+
+def case_timestamps():
+    """A paced replay of a log stamped +1e9 s slept ~31 years; 1e13 s overflowed (a negative
+    span), 2^64-1 s printed -1 s; time going backwards passed silently. Stamps past 64-bit
+    microseconds are refused (FILE:LINE); backwards time and gaps past --max-gap are warned
+    about with FILE:LINE and never slept longer than --max-gap."""
+    d = work("timestamps")
+    frame = "vcan0 123#00"
+    for stamp in ("10000000000000.000000", "18446744073709551615.000000",
+                  "99999999999999999999999.000000", "9223372036854.000000"):
+        path = write(os.path.join(d, "big.log"), f"(1.000000) {frame}\n({stamp}) {frame}\n")
+        for argv in ([ARGS.replay, "--log", path, "--bus", "inproc"],
+                     [ARGS.replay, "--log", path, "--ecu"]):
+            expect_bad(argv, path + ":2: bad timestamp", "9223372036853")
+    # The largest stamp parses and its span prints right.
+    path = write(os.path.join(d, "max.log"), f"(0.000000) {frame}\n(9223372036853.999999) {frame}\n")
+    r = run([ARGS.replay, "--log", path, "--bus", "inproc", "--fast"], expect=0)
+    check("log span 9223372036853.999999 s" in r.stdout, r.stdout)
+    # +1e9 s: warned, waited as --max-gap (0.3 s here), not 31 years.
+    path = write(os.path.join(d, "gap.log"),
+                 f"(1700000000.000000) {frame}\n(2700000000.000000) {frame}\n"
+                 f"(2700000000.100000) {frame}\n")
+    t0 = time.monotonic()
+    r = run([ARGS.replay, "--log", path, "--bus", "inproc", "--max-gap", "0.3"], expect=0, timeout=30)
+    wall = time.monotonic() - t0
+    check(path + ":2: warning: a gap of 1000000000.000000 s" in r.stderr, r.stderr)
+    check(wall < 10, f"slept {wall:.1f} s for a 1e9 s gap with --max-gap 0.3")
+    check("log span 1000000000.100000 s" in r.stdout and "over 0.400000 s" in r.stdout, r.stdout)
+    # The default limit (10 s) is in --help, and the gap is warned about with it too.
+    check("--max-gap" in run([ARGS.replay, "--help"], expect=0).stdout, "--max-gap not in --help")
+    # Backwards: warned with FILE:LINE, sent without a wait, the span signed.
+    path = write(os.path.join(d, "back.log"),
+                 f"(1700000005.000000) {frame}\n(1700000001.000000) {frame}\n"
+                 f"(1700000001.200000) {frame}\n")
+    t0 = time.monotonic()
+    r = run([ARGS.replay, "--log", path, "--bus", "inproc"], expect=0)
+    check(path + ":2: warning: time goes backwards by 4.000000 s" in r.stderr, r.stderr)
+    check(time.monotonic() - t0 < 3 and "log span -3.800000 s" in r.stdout, r.stdout)
+    r = run([ARGS.replay, "--log", path, "--ecu"], expect=2)
+    check(path + ":2: warning: time goes backwards" in r.stderr, "--ecu: no backwards warning")
+    for bad in ("0", "-1", "x", "nan", "1e9"):
+        expect_bad([ARGS.replay, "--log", path, "--bus", "inproc", "--max-gap", bad], "--max-gap")
+    print("ok: overflowing stamps refused, backwards time and long gaps warned and capped")
+
+
+# ---- smaller: foreign logs -----------------------------------------------------------------------
+
+def case_candump_kinds():
+    """One CAN FD frame anywhere made the whole log exit 2. FD, XL and raw-DLC frames are
+    skipped and counted (as 29-bit, remote and error frames are), in both modes, and the
+    summary says so."""
+    d = work("candump_kinds")
+    base = loop_log(os.path.join(d, "loop.log"), 500)
+    foreign = ["(1700000000.000100) vcan0 123##0112233",
+               "(1700000000.000200) vcan0 1ABCDEF0##1" + "A5" * 64,
+               "(1700000000.000300) vcan0 7FF##3",
+               "(1700000000.000400) vcan0 45123#81:00:12345678#" + "11223344." * 20 + "55",
+               "(1700000000.000500) vcan0 123###80.00.00000000.AABB",
+               "(1700000000.000600) vcan0 321#1122334455667788_9",
+               "(1700000000.000700) vcan0 321#R8_F T",
+               "(1700000000.000800) vcan0 45000#00:00:00000000#" + "00" * 2048]
+    mixed = base[:10] + foreign + base[10:]
+    path = write(os.path.join(d, "mixed.log"), "\n".join(mixed) + "\n")
+    r = run([ARGS.replay, "--log", path, "--bus", "inproc", "--fast"], expect=0)
+    check(f"{len(base)} frames replayed" in r.stdout, r.stdout)
+    check("skipped (not classic CAN): 2 raw-DLC, 3 FD, 3 XL" in r.stdout, r.stdout)
+    r = run([ARGS.replay, "--log", path, "--ecu"], expect=0)
+    check("identical" in r.stdout and "skipped (not classic CAN): 2 raw-DLC, 3 FD, 3 XL" in r.stdout,
+          r.stdout)
+    # A log of nothing else has nothing to replay.
+    path = write(os.path.join(d, "fd-only.log"), "\n".join(foreign) + "\n")
+    expect_bad([ARGS.replay, "--log", path, "--bus", "inproc"], "nothing to replay", "3 FD")
+    # Malformed FD/XL/raw-DLC lines are still errors naming FILE:LINE.
+    for bad, what in (("(1.000000) vcan0 123##", "bad CAN FD flags"),
+                      ("(1.000000) vcan0 123##0" + "00" * 65, "more than 64 data bytes"),
+                      ("(1.000000) vcan0 123#11_9", "bad raw DLC"),
+                      ("(1.000000) vcan0 45123#81:00:12345678#", "bad CAN XL header")):
+        path = write(os.path.join(d, "bad.log"), base[0] + "\n" + bad + "\n")
+        expect_bad([ARGS.replay, "--log", path, "--bus", "inproc"], path + ":2: " + what)
+    print("ok: FD, XL and raw-DLC frames skipped and counted")
+
+
+def case_bad_timestamp_message():
+    """"FILE:1: bad timestamp" for ASC files, candump's screen output, a BOM, 3 or 9
+    fractional digits: the message says what the line looks like, what is expected and how
+    to convert ASC/BLF logs."""
+    d = work("bad_timestamp_message")
+    cases = {
+        "asc": ("date Wed Dec 17 10:00:00.000 am 2025\nbase hex  timestamps absolute\n"
+                "   0.010000 1  110             Rx   d 8 00 80 FF 7F 34 12 2A B6\n",
+                ("Vector ASC", "can.logconvert")),
+        "asc-body": ("   0.010000 1  110             Rx   d 8 00 80 FF 7F 34 12 2A B6\n",
+                     ("ASC", "can.logconvert")),
+        "screen": ("  vcan0  110   [8]  00 80 FF 7F 34 12 2A B6\n", ("screen output", "candump -l")),
+        "bom": ("\ufeff(1700000000.000000) vcan0 110#0080FF7F34122AB6\n", ("byte-order mark",)),
+        "ms": ("(1700000000.123) vcan0 110#00\n", ("6 fractional digits", "UUUUUU")),
+        "ns": ("(1700000000.123456789) vcan0 110#00\n", ("6 fractional digits", "UUUUUU")),
+        "csv": ("Time,ID,Data\n0.001,110,0080FF7F34122AB6\n", ("candump -l", "can.logconvert")),
+    }
+    for name, (text, words) in cases.items():
+        path = write(os.path.join(d, name + ".log"), text)
+        for argv in ([ARGS.replay, "--log", path, "--bus", "inproc"], [ARGS.replay, "--log", path, "--ecu"]):
+            expect_bad(argv, path + ":1: bad timestamp", *words)
+    print("ok: non-candump logs are named as what they are, with the way to convert them")
+
+
+def case_log_directory():
+    """A directory as --log said "read error": it says it is a directory (and a FIFO for a
+    paced replay says it is read twice)."""
+    d = work("log_directory")
+    for argv in ([ARGS.replay, "--log", d, "--bus", "inproc"], [ARGS.replay, "--log", d, "--ecu"],
+                 [ARGS.replay, "--log", d + "/", "--fast", "--bus", "inproc"]):
+        expect_bad(argv, "is a directory")
+    fifo = os.path.join(d, "fifo")
+    os.mkfifo(fifo)
+    expect_bad([ARGS.replay, "--log", fifo, "--bus", "inproc"], "not a regular file", "--ecu reads once")
+    expect_bad([ARGS.replay, "--log", os.path.join(d, "missing.log"), "--ecu"], "No such file")
+    print("ok: a directory, a FIFO and a missing file as --log are named as such")
+
+
+def case_duplicate_options():
+    """Duplicate or conflicting options were accepted silently (the last one won, or one was
+    ignored): each is refused with exit 2 naming it; a too-long interface name is a usage
+    error (2), not a bus failure (1)."""
+    d = work("duplicate_options")
+    log = os.path.join(d, "loop.log")
+    loop_log(log, 50)
+    rows = "d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps\n1,2,3,4,5,6\n"
+    for argv, what in (
+            ([ARGS.ctl, "--mode", "off", "--mode", "on"], "--mode: given twice"),
+            ([ARGS.ctl, "--bsky", "50000", "--bsky", "60000"], "--bsky: given twice"),
+            ([ARGS.ctl, "--input", "adc", "--input", "law"], "--input: given twice"),
+            ([ARGS.replay, "--log", log, "--log", log, "--ecu"], "--log given twice"),
+            ([ARGS.replay, "--log", log, "--ecu", "--fast"], "--ecu"),
+            ([ARGS.replay, "--log", log, "--ecu", "--map", "vcan0=inproc"], "--ecu"),
+            ([ARGS.replay, "--log", log, "--ecu", "--ecu"], "--ecu given twice"),
+            ([ARGS.replay, "--log", log, "--fast", "--fast", "--bus", "inproc"], "--fast given twice"),
+            ([ARGS.replay, "--log", log, "--bus", ""], "--bus: bad interface name"),
+            ([ARGS.replay, "--log", log, "--bus", "averyveryverylongname"], "--bus: bad interface name"),
+            ([ARGS.replay, "--log", log, "--bus", "inproc", "--map", "vcan0=vcan1"], "--map has no effect"),
+            ([ARGS.replay, "--log", log, "--map", "vcan0=a", "--map", "vcan0=b"], "mapped twice"),
+            ([ARGS.replay, "--log", log, "--map", "vcan0=averyveryverylongname"], "bad interface name"),
+            ([ARGS.hil, "run", "--scenario", "still", "--controller", "stock", "--bsky", "90000",
+              "--out", os.path.join(d, "h")], "--bsky"),
+            ([ARGS.hil, "run", "--scenario", "still", "--controller", "on", "--vo", "10",
+              "--out", os.path.join(d, "h")], "--vo"),
+            ([ARGS.hil, "run", "--scenario", "still", "--controller", "sa", "--vo", "10",
+              "--out", os.path.join(d, "h")], "--vo"),
+            ([ARGS.hil, "run", "--scenario", "still", "--controller", "off", "--bsky", "50000",
+              "--out", os.path.join(d, "h")], "--bsky"),
+            ([ARGS.hil, "run", "--scenario", "still", "--scenario", "still", "--out",
+              os.path.join(d, "h")], "given twice"),
+            ([ARGS.hil, "run", "--scenario", "still", "--bus", "", "--out", os.path.join(d, "h")],
+             "--bus"),
+            ([ARGS.hil, "run", "--scenario", "still", "--bus", "averyveryverylongname", "--out",
+              os.path.join(d, "h")], "--bus"),
+            ([ARGS.plant, "hil", "--scenario", "still", "--bus", "averyveryverylongname"], "--bus"),
+            ([ARGS.ecu, "--bus", "averyveryverylongname"], "bad interface name"),
+            ([ARGS.ecu, "--bus", ""], "bad interface name"),
+            ([ARGS.ecu, "--bus", "vcan0", "--bus", "vcan1"], "given twice"),
+            ([ARGS.plant, "run", "--scenario", "still", "--scenario", "bump-rear", "--out",
+              os.path.join(d, "t.csv")], "given twice"),
+            ([sys.executable, os.path.join(ARGS.root, "tools", "ride-report"), "--jobs", "1",
+              "--jobs", "2", "--out", os.path.join(d, "r")], "--jobs given twice")):
+        r = subprocess.run([str(a) for a in argv], input=rows, capture_output=True, text=True, timeout=60)
+        print(f"$ {' '.join(str(a) for a in argv)} -> {r.returncode}: {r.stderr.splitlines()[:1]}")
+        check(r.returncode == 2 and what in r.stderr, f"{argv[1:]}: exit {r.returncode}\n{r.stderr}")
+    check(not os.path.exists(os.path.join(d, "h")) and not os.path.exists(os.path.join(d, "r")),
+          "a refused run wrote its folder")
+    # The combinations that make sense still run.
+    run([ARGS.hil, "run", "--scenario", "still", "--controller", "nj", "--bsky", "90000", "--vo",
+         "10", "--duration", "0.05", "--out", os.path.join(d, "h")], expect=0)
+    print("ok: duplicate and conflicting options refused everywhere")
+
+
+def case_replay_streams():
+    """Replay held the whole log in memory (100 MB: 232 MB of RSS). It reads a line at a
+    time: a log 20 times longer costs no more memory, in both modes."""
+    d = work("replay_streams")
+    base = loop_log(os.path.join(d, "loop.log"), 2000)
+    body = [l for l in base if " 110#" in l or " 111#" in l]
+
+    def big(path, copies):
+        # the sensor frames again and again, each copy 2 s later (a long drive)
+        with open(path, "w") as f:
+            for c in range(copies):
+                for l in body:
+                    ms = stamp_ms(l) + 2000 * c
+                    f.write(f"(1700{ms // 1000:06d}.{(ms % 1000) * 1000:06d}) " + l.split(") ", 1)[1] + "\n")
+        return os.path.getsize(path)
+
+    rss = {}
+    for copies in (2, 40):
+        path = os.path.join(d, f"big{copies}.log")
+        size = big(path, copies)
+        for mode in (["--bus", "inproc", "--fast"], ["--ecu"]):
+            pid = subprocess.Popen([ARGS.replay, "--log", path] + mode, stdout=subprocess.DEVNULL,
+                                   stderr=subprocess.DEVNULL)
+            _, status, usage = os.wait4(pid.pid, 0)
+            rss[(copies, mode[0])] = usage.ru_maxrss  # kB
+            print(f"  {size / 1e6:.1f} MB log, {mode[0]}: max RSS {usage.ru_maxrss / 1024:.1f} MB")
+    for mode in ("--bus", "--ecu"):
+        grow = rss[(40, mode)] - rss[(2, mode)]
+        check(grow < 4096, f"{mode}: {grow} kB more memory for a 20 times longer log")
+    print("ok: replay streams its log")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()
