@@ -135,18 +135,21 @@ class LogReader {
       if (got == 0) return 0;
       ++lines_with_frames_;
       timing(r);
+      pending_us_ += wait_us_;  // a skipped frame's gap still belongs to the schedule
       if (r.kind != CS_CANDUMP_CC) {
         ++skipped_[r.kind];
         continue;
       }
+      wait_us_ = pending_us_;
+      pending_us_ = 0;
       return 1;
     }
   }
 
   unsigned long line() const { return reader_.line; }
   unsigned long frames() const { return lines_with_frames_; }
-  // The wait before the frame just read: its gap to the previous one, 0 if time went
-  // backwards, at most --max-gap.
+  // The wait before the frame just read: the gaps since the previous frame returned (each
+  // 0 if time went backwards, at most --max-gap).
   std::int64_t wait_us() const { return wait_us_; }
   std::int64_t first_us() const { return first_us_; }
   std::int64_t last_us() const { return last_us_; }
@@ -202,7 +205,7 @@ class LogReader {
   std::int64_t max_gap_us_;
   bool warn_;
   bool have_time_ = false;
-  std::int64_t first_us_ = 0, last_us_ = 0, wait_us_ = 0;
+  std::int64_t first_us_ = 0, last_us_ = 0, wait_us_ = 0, pending_us_ = 0;
   unsigned long lines_with_frames_ = 0, backwards_ = 0, long_gaps_ = 0;
   std::map<std::uint8_t, unsigned long> skipped_;
 };

@@ -606,6 +606,12 @@ def case_candump_kinds():
     r = run([ARGS.replay, "--log", path, "--ecu"], expect=0)
     check("identical" in r.stdout and "skipped (not classic CAN): 2 raw-DLC, 3 FD, 3 XL" in r.stdout,
           r.stdout)
+    # A skipped frame's time still counts: 0.6 s of log with an FD frame half way is paced
+    # over 0.6 s.
+    path = write(os.path.join(d, "paced.log"), "(1700000000.000000) vcan0 110#00\n"
+                 "(1700000000.300000) vcan0 123##0112233\n(1700000000.600000) vcan0 110#01\n")
+    r = run([ARGS.replay, "--log", path, "--bus", "inproc"], expect=0)
+    check("2 frames replayed" in r.stdout and "over 0.600000 s" in r.stdout, r.stdout)
     # A log of nothing else has nothing to replay.
     path = write(os.path.join(d, "fd-only.log"), "\n".join(foreign) + "\n")
     expect_bad([ARGS.replay, "--log", path, "--bus", "inproc"], "nothing to replay", "3 FD")
