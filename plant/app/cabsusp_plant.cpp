@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -160,7 +161,14 @@ int cmd_run(const Args& a) {
   const cp::Scenario sc = cp::load_scenario(cp::resolve_data_file(a.opt.at("--scenario"), "scenarios"));
   cp::SimulationOptions so;
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
-  const double duration_s = number_option(a, "--duration", so.sample_s, sc.duration_s, sc.duration_s);
+  const double duration_s =
+      number_option(a, "--duration", so.sample_s, std::numeric_limits<double>::max(), sc.duration_s);
+  if (duration_s > sc.duration_s) {
+    std::ostringstream os;
+    os << "option --duration: " << duration_s << " s is past the end of scenario " << sc.name << " ("
+       << sc.source << ", duration_s = " << sc.duration_s << " s): its inputs end there";
+    throw Usage(os.str());
+  }
 
   // Everything that can be checked is checked before the first byte is written: the model
   // (a sleeper the cab cannot carry), CVODE's set-up, then the output file.

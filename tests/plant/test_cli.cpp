@@ -115,7 +115,7 @@ static void run_duration_and_solver_statistics(void** state) {
   const Result longer = run("run --scenario lab-heave-3.5hz --duration 21 --out '" + csv.string() + "'");
   print_message("%s", longer.err.c_str());
   assert_int_equal(longer.status, 2);
-  assert_true(contains(longer.err, "--duration: 21 is outside [0.001, 20]"));
+  assert_true(contains(longer.err, "--duration: 21 s is past the end of scenario lab-heave-3.5hz"));
 }
 
 static void bad_usage_and_bad_input_exit_2_naming_it(void** state) {

@@ -128,7 +128,7 @@ def case_duration_past_end():
             expect_bad([ARGS.plant, "hil", "--bus", "vcan0", "--scenario", scen, "--duration", p,
                         "--out", hil_out], "past the end of scenario " + scen)
             expect_bad([ARGS.plant, "run", "--scenario", scen, "--duration", p, "--out",
-                        os.path.join(d, "t.csv")], "--duration")
+                        os.path.join(d, "t.csv")], "--duration", "past the end of scenario " + scen)
         check(not os.path.exists(hil_out) and not os.path.exists(os.path.join(d, "t.csv")),
               "a refused run wrote files")
     ride = os.path.join(d, "ride")
