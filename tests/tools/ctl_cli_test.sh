@@ -41,6 +41,10 @@ expect vo-twice 2 '--vo: given twice' -1 -- --vo 10 --vo 10
 expect on-ma-twice 2 '--on-ma: given twice' -1 -- --on-ma 100 --on-ma 200
 input="1,2,3,4,5,6\n"
 expect no-header 2 'line 1: expected header' 0 --
+input="\0357\0273\0277$H""1,2,3,4,5,6\n"
+expect bom 2 'line 1: a UTF-8 byte-order mark' 0 --
+input="$H""1,2,3,4,5,6\n1,2,3\0000,5,6\n7,8,9,10,11,12\n"
+expect nul 2 'line 3: NUL byte' 1 --
 input=""
 expect empty 2 'line 1: empty input' 0 --
 input="$H""1,2,3,4,5,6\n1,2,3,4,5\n7,8,9,10,11,12\n"

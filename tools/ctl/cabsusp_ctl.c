@@ -124,12 +124,23 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
     hsac_init(&sides[CS_SIDE_R]);
 
     puts(ctl_out_header);
+    memset(line, 0, sizeof line);
     while ((status == CTL_EXIT_OK) && (fgets(line, (int)sizeof line, stdin) != NULL)) {
         size_t len = strlen(line);
+        /* the buffer is cleared before each read: a newline past strlen means a NUL byte */
+        const char *nl = memchr(line, '\n', sizeof line - 1U);
         line_no++;
         if ((len == (sizeof line - 1U)) && (line[len - 1U] != '\n')) {
             fprintf(stderr, "line %lu: longer than %u characters\n", line_no,
                     CTL_LINE_MAX - 2U);
+            status = CTL_EXIT_USAGE;
+        } else if ((nl != NULL) && ((size_t)(nl - line) > len)) {
+            fprintf(stderr, "line %lu: NUL byte in the line (a text CSV has none)\n", line_no);
+            status = CTL_EXIT_USAGE;
+        } else if ((line_no == 1U) && ((unsigned char)line[0] == 0xEFU) &&
+                   ((unsigned char)line[1] == 0xBBU) && ((unsigned char)line[2] == 0xBFU)) {
+            fprintf(stderr, "line 1: a UTF-8 byte-order mark before the header: save the file "
+                            "without it\n");
             status = CTL_EXIT_USAGE;
         } else if (line_no == 1U) {
             if (!csv_row_is_header(line, header)) {
@@ -180,6 +191,7 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                 }
             }
         }
+        memset(line, 0, sizeof line);
     }
     if ((status == CTL_EXIT_OK) && (line_no == 0U)) {
         fprintf(stderr, "line 1: empty input, expected header \"%s\"\n", header);
