@@ -174,6 +174,10 @@ static const char k_ts_asc[] =
 static const char k_ts_screen[] =
     "bad timestamp: this is candump's screen output, not a log: record with candump -l "
     "(or candump -L), which writes '(SECONDS.UUUUUU) IFACE ID#DATA'";
+static const char k_screen[] =
+    "bad id: this is candump's screen output ('ID  [DLC]  bytes'), not a log: record with "
+    "candump -l (or candump -L), which writes '(SECONDS.UUUUUU) IFACE ID#DATA'";
+
 static const char k_ts_digits[] =
     "bad timestamp: not 6 fractional digits (candump -l writes microseconds: "
     "'(SECONDS.UUUUUU)')";
@@ -425,6 +429,15 @@ const char *cs_candump_parse(const char *line, cs_candump_rec_t *rec)
         }
         r.data_len = (uint16_t)count;
     } else {
+        if ((n > 0U) && is_space(p[n])) {
+            q = p + n;
+            while (is_space(*q)) {
+                ++q;
+            }
+            if (*q == '[') {
+                return k_screen;   /* candump -t...: "(stamp)  can0  123   [8]  11 22" */
+            }
+        }
         if ((p[n] != '#') || ((n != 3U) && (n != 8U))) {
             return "bad id";
         }
@@ -585,7 +598,9 @@ int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
             return -1;
         }
         if (has_nul) {
-            set_err(err, err_size, r, "NUL byte in line");
+            set_err(err, err_size, r,
+                    "NUL byte in line: not a text log (a BLF or other binary log converts with "
+                    "python-can: python3 -m can.logconvert IN.blf OUT.log)");
             return -1;
         }
         p = r->buf;

@@ -244,6 +244,8 @@ static void test_parse_rejects(void **state)
     expect_bad_says("  vcan0  123   [8]  11 22 33 44 55 66 77 88", "bad timestamp", "screen output",
                     "candump -l");
     expect_bad_says("  can0  1ABCDEF0  [2]  01 02", "bad timestamp", "screen output", "(SECONDS.UUUUUU)");
+    expect_bad_says("(1700000000.123456)  vcan0  123   [8]  11 22 33 44 55 66 77 88", "bad id",
+                    "screen output", "candump -l");
     expect_bad_says("\xEF\xBB\xBF(1.000000) vcan0 123#00", "bad timestamp", "byte-order mark", "without");
     expect_bad_says("(1700000000.123) vcan0 123#00", "bad timestamp", "6 fractional digits", "microseconds");
     expect_bad_says("(1700000000.123456789) vcan0 123#00", "bad timestamp", "6 fractional digits", "UUUUUU");
@@ -322,7 +324,7 @@ static void test_reader_file_line(void **state)
     FILE *fp = tmpfile();
     cs_candump_reader_t rd;
     cs_candump_rec_t rec;
-    char err[128];
+    char err[256];
     (void)state;
     assert_non_null(fp);
     assert_int_equal(fwrite(text, 1U, sizeof(text) - 1U, fp), sizeof(text) - 1U);
@@ -335,7 +337,8 @@ static void test_reader_file_line(void **state)
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
     assert_int_equal(rec.frame.id, 0x7FFU);
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
-    assert_string_equal(err, "bus.log:5: NUL byte in line");
+    assert_true(strncmp(err, "bus.log:5: NUL byte in line: not a text log", 43U) == 0);
+    assert_non_null(strstr(err, "can.logconvert"));
     assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
     assert_string_equal(err, "bus.log:6: trailing junk");
     assert_int_equal(cs_candump_read(&rd, &rec, NULL, 0U), 1);

@@ -642,6 +642,14 @@ def case_bad_timestamp_message():
         "ns": ("(1700000000.123456789) vcan0 110#00\n", ("6 fractional digits", "UUUUUU")),
         "csv": ("Time,ID,Data\n0.001,110,0080FF7F34122AB6\n", ("candump -l", "can.logconvert")),
     }
+    # candump -ta's screen output (a timestamp, then the screen columns) and a binary log
+    path = write(os.path.join(d, "screen-ta.log"),
+                 "(1700000000.123456)  vcan0  110   [8]  00 80 FF 7F 34 12 2A B6\n")
+    expect_bad([ARGS.replay, "--log", path, "--ecu"], path + ":1: bad id", "screen output", "candump -l")
+    blf = os.path.join(d, "bus.blf")
+    with open(blf, "wb") as f:
+        f.write(b"LOGG\x90\x00\x00\x00\x01\x02" + bytes(200))
+    expect_bad([ARGS.replay, "--log", blf, "--bus", "inproc"], blf + ":1: NUL byte", "can.logconvert")
     for name, (text, words) in cases.items():
         path = write(os.path.join(d, name + ".log"), text)
         for argv in ([ARGS.replay, "--log", path, "--bus", "inproc"], [ARGS.replay, "--log", path, "--ecu"]):
