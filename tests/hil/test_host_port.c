@@ -500,6 +500,41 @@ static void test_seq_wrap_old_frames_stay_late(void **state)
     assert_int_equal(host.rx.counts[CS_MSG_SENSOR_B].repeated, 2U);
 }
 
+/* A half open when the silence starts (its pair lost with the rest): the restart closes it
+ * as an incomplete sample, ticks it, then the gap's ticks, then the new sample. */
+static void test_seq_wrap_gap_after_a_half(void **state)
+{
+    cs_can_frame_t a;
+    cs_can_frame_t b;
+    uint16_t c[HAL_ADC_CHANNELS] = { 0U };
+    uint64_t k;
+    (void)state;
+    ecu_init(&ecu, &port);
+    for (k = 0U; k < 10U; ++k) {
+        timed_sample(k, (int64_t)k * 1000, 1);
+    }
+    frames(10U, &a, &b);
+    assert_int_equal(hal_host_on_frame_at(&host, &a, 10000), HAL_HOST_EV_HALF);   /* B lost */
+    frames((uint8_t)(310U & 0xFFU), &a, &b);                    /* 299 samples later */
+    assert_int_equal(hal_host_on_frame_at(&host, &a, 310000), HAL_HOST_EV_SAMPLE);
+    assert_int_equal(host.incomplete, 1U);
+    assert_int_equal(hal_host_ticks_due(&host), 1U);            /* sample 10, A only */
+    assert_int_equal(read_adc(c), HAL_HOST_MASK_A);
+    assert_int_equal(hal_host_ticks_due(&host), 0U);
+    assert_int_equal(hal_host_on_frame_at(&host, &b, 310000), HAL_HOST_EV_SAMPLE);
+    assert_int_equal(hal_host_ticks_due(&host), 300U);          /* 299 missed + sample 310 */
+    while (hal_host_ticks_due(&host) > 1U) {
+        assert_int_equal(read_adc(c), 0U);
+    }
+    assert_int_equal(host.tick_seq, (uint8_t)(309U & 0xFFU));
+    assert_int_equal(read_adc(c), HAL_ADC_ALL_FRESH);
+    assert_int_equal(host.tick_seq, (uint8_t)(310U & 0xFFU));
+    assert_int_equal(host.missing_ticks, 299U);
+    /* a frame older than the restarted sample is late */
+    frames(200U, &a, &b);
+    assert_int_equal(hal_host_on_frame_at(&host, &a, 311000), HAL_HOST_EV_REJECTED);
+}
+
 /* Real time: the receiver resyncs a stream after a silence the SEQ cannot tell (the clock
  * is the ECU's own; stale follows from nothing arriving). */
 static void test_seq_wrap_realtime_accepts_after_silence(void **state)
@@ -541,6 +576,7 @@ int main(void)
         cmocka_unit_test_setup(test_seq_wrap_gap_of_any_length_is_stale, setup_lockstep),
         cmocka_unit_test_setup(test_seq_wrap_gap_keeps_the_control_phase, setup_lockstep),
         cmocka_unit_test_setup(test_seq_wrap_old_frames_stay_late, setup_lockstep),
+        cmocka_unit_test_setup(test_seq_wrap_gap_after_a_half, setup_lockstep),
         cmocka_unit_test_setup(test_seq_wrap_realtime_accepts_after_silence, setup_realtime),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
