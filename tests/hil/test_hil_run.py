@@ -12,7 +12,7 @@ Cases (one ctest each, hil_run_<case>):
                  stock` byte for byte; the ECU ran in mode off (0 mA commands)
   decode         `python -m cantools decode --single-line DBC < bus.log` decodes every line
                  (no unknown frame, no error); python-can's CanutilsLogReader reads every line
-  sigint         SIGINT (and TERM, HUP, PIPE, QUIT) ~1 s into a 60 s run: exit 1 naming the
+  sigint         SIGINT (and TERM, HUP, PIPE, QUIT) some 200 rows into a 60 s run: exit 1 naming the
                  signal; the bus.log and trace.csv of an earlier run in the same DIR untouched;
                  bus.log.partial and trace.csv.partial parseable up to there (every line whole)
                  and ending at the same sample
@@ -203,10 +203,19 @@ def case_sigint(args):
     run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--duration", "0.2")
     good = {n: open(os.path.join(out, n), "rb").read() for n in ("bus.log", "trace.csv")}
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGPIPE, signal.SIGQUIT):
+        for n in ("bus.log.partial", "trace.csv.partial"):   # the last run's: not this one's
+            if os.path.exists(os.path.join(out, n)):
+                os.remove(os.path.join(out, n))
         p = subprocess.Popen([args.hil, "run", "--scenario", "random-15hz", "--controller", "hsac",
                               "--out", out], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
-        check(p.poll() is None, "the 60 s run ended within 1 s")
+        # signal once the run has written a few hundred rows (whatever the host's speed)
+        partial = os.path.join(out, "trace.csv.partial")
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.05)
+            if os.path.exists(partial) and os.path.getsize(partial) > 200 * 300:
+                break
+        check(p.poll() is None, "the 60 s run ended before the signal")
         p.send_signal(sig)
         try:
             so, se = p.communicate(timeout=20)

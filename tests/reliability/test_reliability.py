@@ -193,8 +193,15 @@ def case_output_kept():
                           ([ARGS.hil, "run", "--scenario", "random-15hz", "--out", hil_dir],
                            [os.path.join(hil_dir, "bus.log.partial"),
                             os.path.join(hil_dir, "trace.csv.partial")])):
+        for f in partial:
+            if os.path.exists(f):
+                os.remove(f)
         p = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(1.0)
+        deadline = time.monotonic() + 60   # some rows out first, however slow the host
+        while time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.05)
+            if all(os.path.exists(f) and os.path.getsize(f) > 1 << 16 for f in partial):
+                break
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=30)
         print(err.strip())
@@ -276,14 +283,17 @@ def case_signals():
     for sig in sigs:
         name = (f"SIGRTMIN+{sig - signal.SIGRTMIN}" if signal.SIGRTMIN <= sig <= signal.SIGRTMAX
                 else signal.Signals(sig).name)
+        for n in ("bus.log.partial", "trace.csv.partial"):   # the last run's: not this one's
+            if os.path.exists(os.path.join(out, n)):
+                os.remove(os.path.join(out, n))
         p = subprocess.Popen([ARGS.hil, "run", "--scenario", "random-15hz", "--out", out],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # While it runs, as another program reads them: the log (written out first), the
         # trace, the log again; the trace must lie within one control period (5 ms) behind
         # the first look at the log and never ahead of the second.
         lag = []
-        t_end = time.monotonic() + 1.0
-        while time.monotonic() < t_end:
+        t_end = time.monotonic() + 60.0   # at least 10 looks, however slow the host
+        while time.monotonic() < t_end and len(lag) < 10 and p.poll() is None:
             time.sleep(0.05)
             try:
                 log1 = last_sample_s(tail(os.path.join(out, "bus.log.partial")))
@@ -312,15 +322,21 @@ def case_signals():
         t_trace = float(body[-1].split(",")[0])
         check(abs(last_sample_s(log) - t_trace) < 1e-9,
               f"signal {name}: log ends at {last_sample_s(log)}, trace at {t_trace}")
-        check(len(lag) > 3, f"signal {name}: the files were not seen while running")
+        check(len(lag) >= 10, f"signal {name}: the files were not seen while running")
         print(f"ok: {name}: stopped at {t_trace:.3f} s, both files whole at the same sample; "
               f"{len(lag)} looks while running, the trace within 5 ms of the log")
     # cabsusp-plant run: the same signals, whole rows.
     trace = os.path.join(d, "t.csv")
     for sig in (signal.SIGHUP, signal.SIGPIPE, signal.SIGQUIT, signal.SIGTERM):
+        if os.path.exists(trace + ".partial"):
+            os.remove(trace + ".partial")
         p = subprocess.Popen([ARGS.plant, "run", "--scenario", "random-15hz", "--out", trace],
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(0.8)
+        deadline = time.monotonic() + 60   # some rows out first, however slow the host
+        while time.monotonic() < deadline and p.poll() is None:
+            time.sleep(0.05)
+            if os.path.exists(trace + ".partial") and os.path.getsize(trace + ".partial") > 1 << 17:
+                break
         p.send_signal(sig)
         _, se = p.communicate(timeout=30)
         check(p.returncode == 1 and signal.Signals(sig).name in se, f"plant {sig}: {p.returncode} {se}")
