@@ -7,7 +7,9 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -87,6 +89,11 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
                                    : "; " + node.partial_files() + " hold the run up to there (the files there "
                                                                    "before are left as they were)";
       std::fprintf(stderr, "cabsusp-plant hil: %s%s%s\n", r.message.c_str(), by.c_str(), kept.c_str());
+      return 1;
+    }
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "cabsusp-plant hil: stdout: %s (the summary is lost; the files are written)\n",
+                   std::strerror(EPIPE));
       return 1;
     }
     return 0;
