@@ -1,9 +1,9 @@
 // test_ecu_node_realtime.cpp — hil/node/ecu_node.cpp on its own 1 kHz clock.
 // A plant thread sends 600 samples paced with absolute-time sleeps, then goes silent for
 // 150 ms; the node (run() on its thread) ticks on its clock: it sends a DAMPER_CMD every
-// fifth tick whatever arrives, answering the newest SEQ (never an older one, the send times
-// unwrapping the 8-bit SEQ across stalls of a loaded host), and once the samples stop the
-// channels go stale and both sides fail safe while the loop goes on. Wall-clock bounds
+// fifth tick whatever arrives, answering the newest SEQ (never an older sample, the bus's
+// send stamps unwrapping the 8-bit SEQ across stalls of a loaded host), and once the
+// samples stop the channels go stale and both sides fail safe while the loop goes on. Wall-clock bounds
 // are generous (two shared cores); the measured tick count and deadline misses are printed.
 #include <stdarg.h>
 #include <stddef.h>
@@ -38,6 +38,7 @@ static void test_realtime(void**) {
   struct timespec t0;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   const long n = 600;
+  std::vector<std::int64_t> sample_us(n);  // when each sample went out (the bus's clock)
   for (long k = 0; k < n; ++k) {
     struct timespec at = t0;
     const long ns = k * 1000000L;
@@ -48,6 +49,7 @@ static void test_realtime(void**) {
       ++at.tv_sec;
     }
     clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr);
+    sample_us[static_cast<std::size_t>(k)] = Transport::monotonic_us();
     send_sample(*plant, static_cast<std::uint8_t>(k), counts_at(k));
   }
   std::this_thread::sleep_for(150ms);
@@ -82,15 +84,19 @@ static void test_realtime(void**) {
   assert_int_equal(s.control_steps, s.samples / 5);
   assert_int_equal(cmds.size(), s.control_steps);
   assert_int_equal(s.rx.counts[CS_MSG_SENSOR_A].accepted, n);
-  // every command answers a SEQ that had arrived; the SEQs never go backwards. The 8-bit
-  // SEQ alone cannot say so across a stall of the node longer than 128 ms (a loaded
-  // host): the send times say how many samples can have passed, and the SEQ's advance is
-  // the one congruent to its jump nearest to that (cs_rx_gap_by_time), never "older".
-  for (std::size_t i = 1; i < cmds.size(); ++i) {
-    const std::uint32_t jump = static_cast<std::uint8_t>(cmds[i].seq - cmds[i - 1].seq);
-    const std::int64_t dt_ms = (sent_us[i] - sent_us[i - 1] + 500) / 1000;
-    assert_true(dt_ms >= 0);
-    assert_true(jump == 0U || cs_rx_gap_by_time(static_cast<std::uint64_t>(dt_ms), jump, 256U) > 0U);
+  // every command answers a sample that had been sent; the samples answered never go
+  // backwards. The 8-bit SEQ alone cannot say which sample across a stall of the node or a
+  // burst of the plant longer than 128 samples (a loaded host): each command stands for
+  // the newest sample of its SEQ sent before the command was (the bus's send stamps).
+  long prev = -1;
+  for (std::size_t i = 0; i < cmds.size(); ++i) {
+    long k = -1;
+    for (long j = cmds[i].seq; j < n; j += 256) {
+      if (sample_us[static_cast<std::size_t>(j)] <= sent_us[i]) k = j;
+    }
+    assert_true(k >= 0);
+    assert_true(k >= prev);
+    prev = k;
   }
   assert_int_equal(cmds.back().seq, static_cast<std::uint8_t>(n - 1));
   // 150 ms of silence: the last commands fail safe on both sides at the fallback current
