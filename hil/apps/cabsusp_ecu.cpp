@@ -8,17 +8,24 @@
 // Exit status: 0 stopped by a signal after a clean run, 1 a bus failure, 2 bad usage.
 #include <csignal>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
+#include <set>
 #include <string>
 
 #include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 
 namespace {
 
 std::atomic<bool> g_stop{false};
+volatile std::sig_atomic_t g_signal = 0;
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+  g_stop.store(true);
+}
 
 void usage(std::FILE* out) {
   std::fprintf(out,
@@ -30,9 +37,15 @@ void usage(std::FILE* out) {
                "                a signal with nothing to talk to\n"
                "  --realtime    tick on the node's own 1 kHz clock (absolute-time sleeps)\n"
                "                instead of once per received sample (lockstep, default)\n"
+               "  Either way a silence on the bus is measured by the frames' arrival times\n"
+               "  as well as by the 8-bit SEQ, so samples lost in any number (256 as well as\n"
+               "  5) make the inputs stale and the sides go to their fail-safe current.\n"
                "  --quiet       no statistics on exit\n"
-               "  SIGINT/SIGTERM stop the node; it prints its statistics and exits 0.\n"
-               "  Exit status: 0 ok, 1 bus failure, 2 bad usage.\n");
+               "  A signal that would end it (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, ...) stops\n"
+               "  the node; it prints its statistics and exits 0.\n"
+               "  Exit status: 0 stopped by a signal after a clean run; 1 a bus failure (or the\n"
+               "  statistics could not be printed); 2 bad usage (an unknown option, one given\n"
+               "  twice, a bad interface name).\n");
 }
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -48,13 +61,26 @@ int main(int argc, char** argv) {
   std::string bus_name;
   bool realtime = false;
   bool quiet = false;
+  std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
       usage(stdout);
       return 0;
-    } else if (a == "--bus" && i + 1 < argc) {
+    }
+    if ((a == "--bus" || a == "--realtime" || a == "--quiet") && !seen.insert(a).second) {
+      std::fprintf(stderr, "cabsusp-ecu: option %s given twice\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+    if (a == "--bus" && i + 1 < argc) {
       bus_name = argv[++i];
+      if (bus_name.empty() || bus_name.size() >= 16 || bus_name.find_first_of(" \t/") != std::string::npos) {
+        std::fprintf(stderr, "cabsusp-ecu: --bus: bad interface name '%s' (1..15 characters, no blanks)\n",
+                     bus_name.c_str());
+        usage(stderr);
+        return 2;
+      }
     } else if (a == "--realtime") {
       realtime = true;
     } else if (a == "--quiet") {
@@ -71,12 +97,9 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa;
-  std::memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_signal;  // no SA_RESTART: a blocking wait returns on the signal
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // Every signal that would end the program stops it cleanly (SIGINT, SIGTERM, SIGHUP,
+  // SIGPIPE, ...: plant/stop_signals.hpp), with its statistics.
+  cabsusp::plant::install_stop_handler(on_signal);
 
   using cabsusp::hil::EcuNode;
   std::unique_ptr<cabsusp::hil::InprocBus> inproc;
@@ -98,7 +121,10 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep);
+  // A live bus: the source may not wait for the answers, so the ECU measures silences by
+  // the frames' arrival times as well as by the SEQ (ecu_node.hpp "Frame times").
+  EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep,
+               EcuNode::FrameTime::arrival);
   if (!quiet) {
     std::fprintf(stderr, "cabsusp-ecu: on %s, %s\n", bus->name().c_str(),
                  realtime ? "real time (1 kHz)" : "lockstep");
@@ -111,7 +137,8 @@ int main(int argc, char** argv) {
   }
   if (!quiet) {
     const cabsusp::hil::EcuNodeStats& s = node.stats();
-    std::printf("cabsusp-ecu: stopped (%s)\n", status == 0 ? "signal" : "bus failure");
+    std::printf("cabsusp-ecu: stopped (%s)%s\n", status == 0 ? "signal" : "bus failure",
+                g_signal ? (": " + cabsusp::plant::signal_text(g_signal)).c_str() : "");
     std::printf("samples %llu control_steps %llu incomplete %llu late_halves %llu "
                 "missing_ticks %llu configs_applied %llu configs_refused %llu "
                 "deadline_misses %llu tx_frames %llu\n",
@@ -129,7 +156,10 @@ int main(int argc, char** argv) {
     print_counts("ECU_CONFIG", s.rx.counts[CS_MSG_ECU_CONFIG]);
     std::printf("other        unknown_id %u bad_kind %u ignored %u\n", s.rx.unknown_id,
                 s.rx.bad_kind, s.rx.ignored);
-    std::fflush(stdout);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+      std::fprintf(stderr, "cabsusp-ecu: stdout: %s (statistics lost)\n", std::strerror(EPIPE));
+      status = 1;
+    }
   }
   return status;
 }

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "cabsusp/plant/errors.hpp"
+#include "cabsusp/plant/output_file.hpp"
 #include "cabsusp/plant/simulation.hpp"
 #include "cabsusp/plant/trace.hpp"
 #include "config.h"
@@ -33,6 +34,8 @@ constexpr long kAnswerOffsetUs = 500;   // lockstep: the ECU's answers, after th
 constexpr long kDecimation = 5;         // a control tick every 5th sample
 constexpr std::uint8_t kConfigReqId = 1;
 constexpr std::chrono::microseconds kRtGuard{200};  // real time: stop receiving this early
+// The shortest run: one control period, the first DAMPER_CMD exchanged.
+constexpr double kMinDuration_s = static_cast<double>(kDecimation) * static_cast<double>(kSampleUs) * 1e-6;
 
 const char* status_name(unsigned s) {
   static const char* const names[] = {"CS_OK",     "CS_E_NULL",    "CS_E_MODE", "CS_E_BSKY",
@@ -152,11 +155,57 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(i, v.size() - 1)];
 }
 
+namespace {
+cs_ecu_config_t ecu_config_request(const PlantNodeConfig& cfg) {
+  cs_ecu_config_t r{};
+  r.req_id = kConfigReqId;
+  r.mode = controller_mode(cfg.controller);
+  r.bsky_nspm = cfg.bsky_nspm;
+  r.vo_mmps = cfg.vo_mmps;
+  r.on_current_ma = CFG_DEFAULT_ON_MA;
+  r.fallback_ma = CFG_DEFAULT_FALLBACK_MA;
+  return r;
+}
+
+// The checks that need no simulation: the ECU request encodable (b_sky on its 250 N*s/m
+// step, ranges), the duration within the scenario. Returns the run's duration, s.
+double checked_duration(const PlantNodeConfig& cfg) {
+  const cs_ecu_config_t req = ecu_config_request(cfg);
+  cs_can_frame_t f{};
+  cs_tx_t probe;
+  cs_tx_init(&probe);
+  if (cs_enc_ecu_config(&probe, &req, &f) != CS_FR_OK) {
+    throw cp::InputError("ECU configuration out of range: b_sky " + std::to_string(cfg.bsky_nspm) +
+                         " N*s/m (1000..1000000, step 250), V_o " + std::to_string(cfg.vo_mmps) +
+                         " mm/s (1..10000)");
+  }
+  const double duration = cfg.duration_s >= 0.0 ? cfg.duration_s : cfg.scenario.duration_s;
+  if (!(duration >= kMinDuration_s) || duration > cfg.scenario.duration_s) {
+    std::ostringstream os;
+    os << "run duration " << duration << " s: outside [" << kMinDuration_s << ", "
+       << cfg.scenario.duration_s << "] s (one control period to the end of scenario "
+       << cfg.scenario.name << ")";
+    throw cp::InputError(os.str());
+  }
+  return duration;
+}
+
+cp::DamperKind damper_of(const PlantNodeConfig& cfg) {
+  return cfg.controller == Controller::stock ? cp::DamperKind::stock : cp::DamperKind::mr;
+}
+}  // namespace
+
+void check_plant_node_config(const PlantNodeConfig& cfg) {
+  checked_duration(cfg);
+  const cp::Simulation sim(cfg.params, cfg.scenario, damper_of(cfg));
+  if (!cfg.out_dir.empty()) cp::check_output_dir(cfg.out_dir);
+}
+
 struct PlantNode::Impl {
   Transport& bus;
   PlantNodeConfig cfg;
   PlantNodeStats stats;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> log{nullptr, &std::fclose};
+  std::unique_ptr<cp::OutputFile> log;
   std::unique_ptr<cp::TraceWriter> trace;
   std::unique_ptr<cp::Simulation> sim;
   cs_tx_t tx{};
@@ -183,41 +232,22 @@ struct PlantNode::Impl {
   Impl(Transport& b, PlantNodeConfig c) : bus(b), cfg(std::move(c)) {
     cs_rx_init(&stats.rx, CS_RX_SUB_PLANT);
     cs_tx_init(&tx);
-    // The request must be encodable (b_sky on its 250 N*s/m step, ranges): else bad input.
-    cs_ecu_config_t req = config_request();
-    cs_can_frame_t f{};
-    cs_tx_t probe = tx;
-    if (cs_enc_ecu_config(&probe, &req, &f) != CS_FR_OK) {
-      throw cp::InputError("ECU configuration out of range: b_sky " +
-                           std::to_string(cfg.bsky_nspm) + " N*s/m (1000..1000000, step 250), V_o " +
-                           std::to_string(cfg.vo_mmps) + " mm/s (1..10000)");
-    }
-    const double duration = cfg.duration_s >= 0.0 ? cfg.duration_s : cfg.scenario.duration_s;
-    n_samples = std::lround(duration / 1e-3);
+    n_samples = std::lround(checked_duration(cfg) / 1e-3);
     applied_status.m_mean_q16[0] = applied_status.m_mean_q16[1] = CS_FR_Q16_ONE;
     applied_status.m_peak_q16[0] = applied_status.m_peak_q16[1] = CS_FR_Q16_ONE;
-    if (!cfg.bus_log_path.empty()) {
-      log.reset(std::fopen(cfg.bus_log_path.c_str(), "w"));
-      if (!log) throw cp::InputError(cfg.bus_log_path + ": cannot write: " + std::strerror(errno));
-    }
+    // The model first (a sleeper the cab cannot carry is refused here), then the files:
+    // nothing is created or written before everything that can be checked is.
+    sim = std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg));
+    if (!cfg.out_dir.empty()) cp::make_output_dir(cfg.out_dir);
+    // Both files buffered, written out together at every control period (sync_files), so
+    // they always end at the same sample.
+    if (!cfg.bus_log_path.empty()) log = std::make_unique<cp::OutputFile>(cfg.bus_log_path, 0);
     if (!cfg.trace_path.empty()) {
-      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, kTraceColumns);
+      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, kTraceColumns, 0);
     }
-    const cp::DamperKind damper =
-        cfg.controller == Controller::stock ? cp::DamperKind::stock : cp::DamperKind::mr;
-    sim = std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper);
   }
 
-  cs_ecu_config_t config_request() const {
-    cs_ecu_config_t r{};
-    r.req_id = kConfigReqId;
-    r.mode = controller_mode(cfg.controller);
-    r.bsky_nspm = cfg.bsky_nspm;
-    r.vo_mmps = cfg.vo_mmps;
-    r.on_current_ma = CFG_DEFAULT_ON_MA;
-    r.fallback_ma = CFG_DEFAULT_FALLBACK_MA;
-    return r;
-  }
+  cs_ecu_config_t config_request() const { return ecu_config_request(cfg); }
 
   std::string log_ifname() const {
     if (!cfg.realtime) return cfg.log_ifname;
@@ -241,9 +271,16 @@ struct PlantNode::Impl {
     std::snprintf(rec.ifname, sizeof rec.ifname, "%s", ifn.c_str());
     rec.dir = 0;
     rec.frame = f;
-    if (cs_candump_write(log.get(), &rec) == -2) {
-      throw cp::RunError(cfg.bus_log_path + ": write error");
-    }
+    char line[CS_CANDUMP_LINE_MAX];
+    const int n = cs_candump_format(line, sizeof line, &rec);
+    if (n < 0) throw cp::RunError(log->partial_path() + ": frame not formattable as a candump line");
+    log->write(line, static_cast<std::size_t>(n));
+  }
+
+  // Both files out to the same sample (the log first: the trace never runs ahead of it).
+  void sync_files() {
+    if (log) log->flush();
+    if (trace) trace->flush();
   }
 
   void send(const cs_can_frame_t& f, long long stamp_us) {
@@ -251,11 +288,14 @@ struct PlantNode::Impl {
     bus.send(f);
   }
 
-  void handle(const cs_can_frame_t& f) {
+  // Real time: the receiver measures long silences by the arrival times as well as by the
+  // 4-bit counters (cs_rx_frame_at), so commands after an ECU stall are not "late".
+  // Lockstep: the counters and the SEQ floor alone (the wait is the protocol).
+  void handle(const cs_can_frame_t& f, std::int64_t t_us) {
     const steady::time_point now = steady::now();
     write_log(f, rx_stamp_us);
     cs_rx_msg_t m{};
-    const cs_rx_verdict_t v = cs_rx_frame(&stats.rx, &f, &m);
+    const cs_rx_verdict_t v = cs_rx_frame_at(&stats.rx, &f, cfg.realtime ? t_us : CS_RX_NO_TIME, &m);
     if (v != CS_RX_OK && v != CS_RX_OK_GAP) return;
     switch (m.msg) {
       case CS_MSG_DAMPER_CMD:
@@ -291,7 +331,7 @@ struct PlantNode::Impl {
       const auto left = deadline - steady::now();
       if (left <= std::chrono::nanoseconds::zero()) return false;
       const auto slice = std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(20));
-      if (auto f = bus.receive(slice)) handle(*f);
+      if (auto f = bus.receive_timed(slice)) handle(f->frame, f->t_us);
     }
     return true;
   }
@@ -382,7 +422,7 @@ struct PlantNode::Impl {
             },
             cfg.answer_timeout, stop);
         if (!ok) {
-          if (stop.load()) return interrupted();
+          if (stop.load()) return interrupted_at_sample();
           ++stats.timeouts;
           return {PlantNodeResult::Status::failed,
                   "no DAMPER_CMD answering sample " + std::to_string(k) + " (SEQ " +
@@ -395,11 +435,12 @@ struct PlantNode::Impl {
                               std::min<std::chrono::nanoseconds>(cfg.answer_timeout, std::chrono::milliseconds(50)),
                               stop);
         if (!got_status) {
-          if (stop.load()) return interrupted();
+          if (stop.load()) return interrupted_at_sample();
           ++stats.missing_status;
         }
       }
       trace_row();
+      if (k % kDecimation == kDecimation - 1) sync_files();
       if (k >= n_samples) break;
       sim->step();
     }
@@ -415,7 +456,7 @@ struct PlantNode::Impl {
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) == EINTR) {
         if (stop.load()) return interrupted();
       }
-      while (auto f = bus.receive(std::chrono::nanoseconds::zero())) handle(*f);
+      while (auto f = bus.receive_timed(std::chrono::nanoseconds::zero())) handle(f->frame, f->t_us);
       apply_received();
       // The ECU controls on its own clock and phase: count each whole control period
       // (5 ticks) that passed without a new DAMPER_CMD.
@@ -427,6 +468,7 @@ struct PlantNode::Impl {
       cmd_since_tick = false;
       send_sample(k, 0);
       trace_row();
+      if (k % kDecimation == kDecimation - 1) sync_files();
       if (k >= n_samples) break;
       sim->step();
       // Take frames as they come until just before the next tick (exact arrival times).
@@ -435,7 +477,7 @@ struct PlantNode::Impl {
         const long long left = diff_ns(next, mono_now()) -
                                std::chrono::duration_cast<std::chrono::nanoseconds>(kRtGuard).count();
         if (left <= 0) break;
-        if (auto f = bus.receive(std::chrono::nanoseconds(left))) handle(*f);
+        if (auto f = bus.receive_timed(std::chrono::nanoseconds(left))) handle(f->frame, f->t_us);
       }
     }
     return {};
@@ -449,6 +491,13 @@ struct PlantNode::Impl {
 
   PlantNodeResult interrupted() {
     return {PlantNodeResult::Status::interrupted, "interrupted at t=" + fmt_t(std::lround(sim->t() * 1e3)) + " s"};
+  }
+
+  // Stopped while waiting for the answer to the sample just sent: its row too, so the
+  // trace ends at the sample the log ends at.
+  PlantNodeResult interrupted_at_sample() {
+    trace_row();
+    return interrupted();
   }
 
   PlantNodeResult run(const std::atomic<bool>& stop) {
@@ -470,8 +519,12 @@ struct PlantNode::Impl {
     stats.wall_s = std::chrono::duration<double>(steady::now() - w0).count();
     stats.sim_s = sim->t();
     stats.bump_impacts = sim->bump_stops().impacts[0] + sim->bump_stops().impacts[1];
-    if (trace) trace->flush();
-    if (log) std::fflush(log.get());
+    sync_files();
+  }
+
+  void commit() {
+    if (log) log->commit();
+    if (trace) trace->commit();
   }
 };
 
@@ -480,18 +533,32 @@ const char* const kHilCliOptions =
     "  --params NAME|FILE     plant parameters (default table-3.2)\n"
     "  --controller C         stock|off|on|sa|nj|hsac (default hsac); stock: passive plant,\n"
     "                         ECU in mode off, its commands logged but not applied\n"
-    "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000)\n"
-    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100)\n"
+    "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000);\n"
+    "                         sa, nj and hsac only\n"
+    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100); nj and hsac only\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
-    "  --duration S           simulated seconds (default: the scenario's)\n"
+    "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
+    "                         scenario's duration_s (default: all of it)\n"
     "  --road-seed N          another realisation of the same road: every ISO 8608\n"
     "                         component reseeded from its file seed and N (0 = the\n"
     "                         file's); an error for a scenario without one\n"
-    "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv\n"
-    "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n";
+    "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv: as .partial\n"
+    "                         files, renamed when the run succeeds (a failed or stopped run\n"
+    "                         leaves the files there before as they were); DIR is created\n"
+    "                         if missing, its parent must exist\n"
+    "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
+    "  --check                check the options and files (the model built, --duration\n"
+    "                         against the scenario, --out's parent), run nothing, write\n"
+    "                         nothing: exit 0 if a run would start, else 2\n";
 
 namespace {
+std::string fmt_s(double s) {
+  std::ostringstream os;
+  os << s;
+  return os.str();
+}
+
 long long integer_value(const std::string& opt, const std::string& v, long long lo, long long hi) {
   char* end = nullptr;
   errno = 0;
@@ -524,6 +591,10 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       cli.node.realtime = true;
       continue;
     }
+    if (o == "--check") {
+      cli.check = true;
+      continue;
+    }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
                                              "--bus", "--duration", "--road-seed", "--out",
                                              "--timeout-ms"};
@@ -548,13 +619,19 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--vo") {
       cli.node.vo_mmps = static_cast<std::uint16_t>(integer_value(o, v, CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS));
     } else if (o == "--bus") {
-      if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX) throw HilUsage("option --bus: bad interface name '" + v + "'");
+      if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX || v.find_first_of(" \t/") != std::string::npos) {
+        throw HilUsage("option --bus: bad interface name '" + v + "' (1..15 characters, no blanks)");
+      }
       cli.bus = v;
     } else if (o == "--duration") {
       char* end = nullptr;
       duration = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(duration) || duration < 0.0 || duration > 86400.0) {
-        throw HilUsage("option --duration: not a duration in seconds (0..86400): '" + v + "'");
+      if (v.empty() || *end != '\0' || !std::isfinite(duration)) {
+        throw HilUsage("option --duration: not a number of seconds: '" + v + "'");
+      }
+      if (!(duration >= kMinDuration_s)) {
+        throw HilUsage("option --duration: " + v + " s is shorter than one control period (" +
+                       fmt_s(kMinDuration_s) + " s): nothing would be exchanged with the ECU");
       }
     } else if (o == "--road-seed") {
       road_seed = cp::parse_road_seed(v);
@@ -567,11 +644,36 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     }
   }
   if (!have_scenario) throw HilUsage("--scenario is required");
+  // Values the chosen controller never uses would be silently ignored: refused instead.
+  const Controller c = cli.node.controller;
+  const bool uses_bsky = c == Controller::sa || c == Controller::nj || c == Controller::hsac;
+  const bool uses_vo = c == Controller::nj || c == Controller::hsac;
+  const bool have_bsky = std::find(seen.begin(), seen.end(), "--bsky") != seen.end();
+  const bool have_vo = std::find(seen.begin(), seen.end(), "--vo") != seen.end();
+  if (have_bsky && !uses_bsky) {
+    throw HilUsage(std::string("option --bsky: --controller ") + controller_name(c) +
+                   " has no skyhook gain (only sa, nj and hsac)");
+  }
+  if (have_vo && !uses_vo) {
+    throw HilUsage(std::string("option --vo: --controller ") + controller_name(c) +
+                   " has no no-jerk V_o (only nj and hsac)");
+  }
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
   cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));
   if (road_seed) cp::reseed_road(cli.node.scenario, *road_seed);
+  if (duration > cli.node.scenario.duration_s) {
+    throw HilUsage("option --duration: " + fmt_s(duration) + " s is past the end of scenario " +
+                   cli.node.scenario.name + " (" + cli.node.scenario.source + ", duration_s = " +
+                   fmt_s(cli.node.scenario.duration_s) + " s): its inputs end there");
+  }
   cli.node.duration_s = duration;
   if (!cli.out_dir.empty()) {
+    try {
+      cp::check_output_dir(cli.out_dir);  // before any bus is opened; created by the node
+    } catch (const cp::InputError& e) {
+      throw HilUsage(std::string("option --out: ") + e.what());
+    }
+    cli.node.out_dir = cli.out_dir;
     cli.node.bus_log_path = cli.out_dir + "/bus.log";
     cli.node.trace_path = cli.out_dir + "/trace.csv";
   }
@@ -583,6 +685,13 @@ PlantNode::PlantNode(Transport& bus, PlantNodeConfig cfg)
 PlantNode::~PlantNode() = default;
 
 PlantNodeResult PlantNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
+void PlantNode::commit() { impl_->commit(); }
+std::string PlantNode::partial_files() const {
+  std::string s;
+  if (impl_->log) s = impl_->log->partial_path();
+  if (impl_->trace) s += (s.empty() ? "" : " and ") + impl_->trace->partial_path();
+  return s;
+}
 const PlantNodeStats& PlantNode::stats() const { return impl_->stats; }
 
 }  // namespace cabsusp::hil

@@ -10,6 +10,7 @@
  * Exit: 0 ok, 2 bad usage or bad input ("line N: what" on stderr; rows already
  * printed stay printed).
  */
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,7 +44,10 @@ static void ctl_usage(FILE *f)
           "  --bsky       nominal skyhook gain, N*s/m (default 50000)\n"
           "  --vo         no-jerk shaping velocity, mm/s (default 100)\n"
           "  --on-ma      current of mode on, mA (default 1000)\n"
-          "output: i_L_mA,i_R_mA,bsky_L,bsky_R, one row per control step\n", f);
+          "output: i_L_mA,i_R_mA,bsky_L,bsky_R, one row per control step\n"
+          "exit status: 0 ok; 2 bad usage (an unknown option, a value out of range, an\n"
+          "option given twice) or bad input (line N: field M: what; rows already printed\n"
+          "stay printed)\n", f);
 }
 
 /* Parse a decimal option value in [min, max]; 0 on success. */
@@ -120,12 +124,23 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
     hsac_init(&sides[CS_SIDE_R]);
 
     puts(ctl_out_header);
+    memset(line, 0, sizeof line);
     while ((status == CTL_EXIT_OK) && (fgets(line, (int)sizeof line, stdin) != NULL)) {
         size_t len = strlen(line);
+        /* the buffer is cleared before each read: a newline past strlen means a NUL byte */
+        const char *nl = memchr(line, '\n', sizeof line - 1U);
         line_no++;
         if ((len == (sizeof line - 1U)) && (line[len - 1U] != '\n')) {
             fprintf(stderr, "line %lu: longer than %u characters\n", line_no,
                     CTL_LINE_MAX - 2U);
+            status = CTL_EXIT_USAGE;
+        } else if ((nl != NULL) && ((size_t)(nl - line) > len)) {
+            fprintf(stderr, "line %lu: NUL byte in the line (a text CSV has none)\n", line_no);
+            status = CTL_EXIT_USAGE;
+        } else if ((line_no == 1U) && ((unsigned char)line[0] == 0xEFU) &&
+                   ((unsigned char)line[1] == 0xBBU) && ((unsigned char)line[2] == 0xBFU)) {
+            fprintf(stderr, "line 1: a UTF-8 byte-order mark before the header: save the file "
+                            "without it\n");
             status = CTL_EXIT_USAGE;
         } else if (line_no == 1U) {
             if (!csv_row_is_header(line, header)) {
@@ -176,6 +191,7 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                 }
             }
         }
+        memset(line, 0, sizeof line);
     }
     if ((status == CTL_EXIT_OK) && (line_no == 0U)) {
         fprintf(stderr, "line 1: empty input, expected header \"%s\"\n", header);
@@ -192,14 +208,30 @@ int main(int argc, char **argv)
     int status = CTL_EXIT_OK;
     int i;
 
+    static const char *const ctl_options[] = { "--input", "--mode", "--bsky", "--vo", "--on-ma" };
+    unsigned seen = 0U;   /* bit k: ctl_options[k] given */
+
     cfg_defaults(&cfg);
     for (i = 1; (i < argc) && (status == CTL_EXIT_OK); i++) {
         const char *opt = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
         unsigned long n = 0U;
+        unsigned k;
+        bool twice = false;
+        for (k = 0U; k < sizeof ctl_options / sizeof ctl_options[0]; k++) {
+            if (strcmp(opt, ctl_options[k]) == 0) {
+                break;
+            }
+        }
+        if (k < sizeof ctl_options / sizeof ctl_options[0]) {
+            twice = (seen & (1U << k)) != 0U;   /* a second value would silently win */
+            seen |= 1U << k;
+        }
         if ((strcmp(opt, "--help") == 0) || (strcmp(opt, "-h") == 0)) {
             ctl_usage(stdout);
             return CTL_EXIT_OK;
+        } else if (twice) {
+            status = ctl_bad_option(opt, "given twice");
         } else if (val == NULL) {
             status = ctl_bad_option(opt, "unknown option or missing value");
         } else if (strcmp(opt, "--input") == 0) {
