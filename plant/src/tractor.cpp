@@ -49,8 +49,47 @@ TractorParams load_tractor_params(const std::string& path) {
   if (!(p.cab_front_x_m > p.cab_rear_x_m)) {
     r.fail("cab_mounts.rear_x_m", "must be behind the front cab mounts (smaller than front_x_m)");
   }
+  // The first bending mode of a loaded truck frame lies at 6-9 Hz (Marcu 2009 §2.1); the
+  // range catches a period or rad/s typed for Hz. The frame ends enclose every point the
+  // model attaches to it (axles, cab mounts).
+  FrameBeaming& b = p.beaming;
+  b.frequency_hz = r.number("frame_beaming.frequency_hz", Sign::positive, 2.0, 40.0);
+  b.damping_ratio = r.number("frame_beaming.damping_ratio", Sign::non_negative, 0.0, 0.5);
+  b.modal_mass_kg = r.number("frame_beaming.modal_mass_kg", Sign::positive, 100.0, 60000.0);
+  b.front_end_x_m = r.number("frame_beaming.front_end_x_m", Sign::any, -15.0, 15.0);
+  b.rear_end_x_m = r.number("frame_beaming.rear_end_x_m", Sign::any, -15.0, 15.0);
+  if (!(b.front_end_x_m > p.axles[0].x_m)) {
+    r.fail("frame_beaming.front_end_x_m", "must be ahead of the steer axle (larger than steer_axle.x_m)");
+  }
+  if (!(b.rear_end_x_m < p.axles[2].x_m)) {
+    r.fail("frame_beaming.rear_end_x_m", "must be behind drive axle 2 (smaller than drive_axle_2.x_m)");
+  }
+  if (!(p.cab_front_x_m < b.front_end_x_m)) {
+    r.fail("cab_mounts.front_x_m", "must be on the frame (smaller than frame_beaming.front_end_x_m)");
+  }
+  if (!(p.cab_rear_x_m > b.rear_end_x_m)) {
+    r.fail("cab_mounts.rear_x_m", "must be on the frame (larger than frame_beaming.rear_end_x_m)");
+  }
   r.finish();
   return p;
+}
+
+double FrameBeaming::shape(double x_m) const {
+  // First free-free mode of a uniform Euler-Bernoulli beam: bl the first non-zero root of
+  // cosh(bl) cos(bl) = 1; this sigma makes the shear and the moment vanish at both ends.
+  constexpr double bl = 4.730040744862704;
+  const double sigma = (std::cosh(bl) - std::cos(bl)) / (std::sinh(bl) - std::sin(bl));
+  const double u = bl * (front_end_x_m - x_m) / (front_end_x_m - rear_end_x_m);
+  return std::cosh(u) + std::cos(u) - sigma * (std::sinh(u) + std::sin(u));
+}
+
+double FrameBeaming::stiffness_n_per_m() const {
+  const double w = 2.0 * M_PI * frequency_hz;
+  return modal_mass_kg * w * w;
+}
+
+double FrameBeaming::damping_n_s_per_m() const {
+  return 2.0 * damping_ratio * modal_mass_kg * 2.0 * M_PI * frequency_hz;
 }
 
 TractorModel::TractorModel(const TractorParams& p) : p_(p) {
@@ -64,6 +103,13 @@ TractorModel::TractorModel(const TractorParams& p) : p_(p) {
   m_(0, 0) = p.sprung_mass_kg;
   m_(1, 1) = p.jx_kg_m2;
   m_(2, 2) = p.jy_kg_m2;
+  // Beaming: its own modal mass, stiffness and damping; no inertial coupling to heave and
+  // pitch (the mode is mass-orthogonal to them, as on a uniform beam) nor to roll (both
+  // rails bend alike).
+  const int ib = kBeaming;
+  m_(ib, ib) = p.beaming.modal_mass_kg;
+  k_(ib, ib) = p.beaming.stiffness_n_per_m();
+  c_(ib, ib) = p.beaming.damping_n_s_per_m();
   for (int a = 0; a < 3; ++a) {
     const TractorAxle& ax = p.axles[static_cast<std::size_t>(a)];
     const int iz = 3 + 2 * a, ir = iz + 1;  // axle heave, roll
@@ -71,12 +117,14 @@ TractorModel::TractorModel(const TractorParams& p) : p_(p) {
     m_(ir, ir) = ax.jx_kg_m2;
     for (int side = 0; side < 2; ++side) {
       const double sgn = side == 0 ? 1.0 : -1.0;  // left +y
-      // Primary suspension: deflection = frame point (x_a, y_s) - axle point (y_s).
+      // Primary suspension: deflection = frame point (x_a, y_s) - axle point (y_s); the frame
+      // point bends with the frame.
       const double ys = sgn * ax.spring_half_spacing_m;
       Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
       e[0] = 1.0;
       e[1] = ys;
       e[2] = -ax.x_m;
+      e[ib] = p.beaming.shape(ax.x_m);
       e[iz] = -1.0;
       e[ir] = -ys;
       k_ += ax.k_spring_n_per_m * e * e.transpose();
@@ -120,6 +168,7 @@ Eigen::RowVectorXd TractorModel::point_row(double x_m, double y_m) const {
   r[0] = 1.0;
   r[1] = y_m;
   r[2] = -x_m;
+  r[kBeaming] = p_.beaming.shape(x_m);
   return r;
 }
 
@@ -144,7 +193,7 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   const Eigen::MatrixXd exs = e.block(0, n + mu, n, mu);
 
   const long count = static_cast<long>(std::floor(duration_s / h_ + 1e-9)) + 2;
-  q_.resize(3, count);
+  q_.resize(4, count);
   v_.resize(4, count);
   a_.resize(4, count);
   z_.resize(4, count);
@@ -163,7 +212,7 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   TractorInput in = input(0.0);
   Eigen::Matrix<double, mu, 1> u = pack(in);
   for (long j = 0; j < count; ++j) {
-    q_.col(j) = x.head<3>();
+    q_.col(j) << x.head<3>(), x[TractorModel::kBeaming];
     const Eigen::VectorXd qdd = model.accel(x, in);
     v_.col(j) = rows * x.tail(dof);
     a_.col(j) = rows * qdd;

@@ -1,6 +1,7 @@
 // test_road_files.cpp — road scenario files and the tractor parameter file (scenario.cpp,
 // tractor.cpp): every shipped road-*.toml and route.toml loads and builds its inputs; bad
-// files are refused naming FILE:KEY (also inside [[arrays of tables]] and the tractor file).
+// files are refused naming FILE:KEY (also inside [[arrays of tables]] and the tractor file,
+// its [frame_beaming] keys).
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -152,6 +153,53 @@ static void iso_track_keys(void** state) {
   ASSERT_NEAR(to.road.iso.at(0).road_end_m, 40.0 * 0.44704 * 30.01 + 1.0, 1e-9);
 }
 
+// [frame_beaming]: every key required, finite, in its range; the frame ends enclose the
+// axles and the cab mounts. Errors name the tractor file and the key.
+static void bad_frame_beaming_keys_name_the_key(void** state) {
+  (void)state;
+  const std::string good = read(cp::resolve_data_file("tractor-class8", "params"));
+  auto expect = [](const std::string& path, const std::string& key, const char* what) {
+    plant_test::expect_error([](const std::string& f) { cp::load_tractor_params(f); }, path, key, what);
+  };
+  struct Key {
+    const char* line;  // as in the shipped file
+    const char* key;
+    const char* out_of_range;
+    const char* wrong_sign;  // nullptr: any sign allowed
+  };
+  const Key keys[] = {
+      {"frequency_hz = 7.0", "frequency_hz", "frequency_hz = 44.0", "frequency_hz = -7.0"},  // rad/s for Hz
+      {"damping_ratio = 0.05", "damping_ratio", "damping_ratio = 5.0", "damping_ratio = -0.05"},  // percent
+      {"modal_mass_kg = 12000.0", "modal_mass_kg", "modal_mass_kg = 12.0", "modal_mass_kg = -12000.0"},  // tonnes
+      {"front_end_x_m = 4.2", "front_end_x_m", "front_end_x_m = 4200.0", nullptr},  // mm
+      {"rear_end_x_m = -3.6", "rear_end_x_m", "rear_end_x_m = -3600.0", nullptr},
+  };
+  for (const Key& k : keys) {
+    const std::string key = std::string("frame_beaming.") + k.key;
+    const std::string tag = std::string("fb_") + k.key;
+    expect(write_temp(tag + "_miss.toml", replace(good, k.line, "")), key, "missing key");
+    expect(write_temp(tag + "_range.toml", replace(good, k.line, k.out_of_range)), key, "out of range");
+    expect(write_temp(tag + "_nan.toml", replace(good, k.line, std::string(k.key) + " = nan")), key,
+           "not a finite number");
+    expect(write_temp(tag + "_text.toml", replace(good, k.line, std::string(k.key) + " = \"7\"")), key,
+           "expected a number");
+    if (k.wrong_sign) expect(write_temp(tag + "_sign.toml", replace(good, k.line, k.wrong_sign)), key, "wrong sign");
+  }
+  expect(write_temp("fb_typo.toml", replace(good, "\n[frame_beaming]\n", "\n[frame_beaming]\nfrequency_rad_s = 44.0\n")),
+         "frame_beaming.frequency_rad_s", "unknown key");
+  // The ends: ahead of the steer axle (x 3.09), behind drive axle 2 (x -2.87), the cab mounts
+  // (x 2.7 and 0.1) between them.
+  expect(write_temp("fb_front.toml", replace(good, "front_end_x_m = 4.2", "front_end_x_m = 3.0")),
+         "frame_beaming.front_end_x_m", "must be ahead of the steer axle");
+  expect(write_temp("fb_rear.toml", replace(good, "rear_end_x_m = -3.6", "rear_end_x_m = -2.5")),
+         "frame_beaming.rear_end_x_m", "must be behind drive axle 2");
+  expect(write_temp("fb_mount_front.toml", replace(good, "front_x_m = 2.7", "front_x_m = 4.5")),
+         "cab_mounts.front_x_m", "must be on the frame");
+  expect(write_temp("fb_mount_rear.toml", replace(good, "rear_x_m = 0.1", "rear_x_m = -3.7")),
+         "cab_mounts.rear_x_m", "must be on the frame");
+  cp::load_tractor_params(write_temp("fb_zeta0.toml", replace(good, "damping_ratio = 0.05", "damping_ratio = 0.0")));
+}
+
 static void tractor_file_holds_its_values(void** state) {
   (void)state;
   const cp::TractorParams t = cp::load_tractor_params(cp::resolve_data_file("tractor-class8", "params"));
@@ -160,6 +208,9 @@ static void tractor_file_holds_its_values(void** state) {
   assert_true(t.axles[1].k_tire_n_per_m == 1.8e6 && t.axles[0].k_spring_n_per_m == 230000.0);
   ASSERT_NEAR(t.axle_offset_m(1), 4.64, 1e-12);
   ASSERT_NEAR(t.cab_front_x_m - t.cab_rear_x_m, 2.6, 1e-12);  // = cab l_front + l_rear
+  assert_true(t.beaming.frequency_hz == 7.0 && t.beaming.damping_ratio == 0.05 &&
+              t.beaming.modal_mass_kg == 12000.0 && t.beaming.front_end_x_m == 4.2 &&
+              t.beaming.rear_end_x_m == -3.6);
 }
 
 int main(void) {
@@ -167,6 +218,7 @@ int main(void) {
       cmocka_unit_test(shipped_road_scenarios_load_and_build),
       cmocka_unit_test(bad_road_files_name_the_key),
       cmocka_unit_test(iso_track_keys),
+      cmocka_unit_test(bad_frame_beaming_keys_name_the_key),
       cmocka_unit_test(tractor_file_holds_its_values),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

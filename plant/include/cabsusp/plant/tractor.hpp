@@ -1,10 +1,10 @@
 // tractor.hpp — the tractor that carries the cab: frame motion at the cab mounts from the road.
 //
-// Linear 9-DOF model (plant/MODEL.md "Tractor"): the frame a rigid body (heave z, roll phi,
-// pitch theta, about its sprung-mass CG; x forward, y left, z up; pitch + = nose down) on
-// three solid axles (steer, drive 1, drive 2; heave and roll each) through the primary
-// suspension (spring + damper per side), the axles on the tires (spring + damper per wheel
-// side). Deflections from static equilibrium (gravity cancels). Inputs: the road height under
+// Linear 10-DOF model (plant/MODEL.md "Tractor"): the frame a rigid body (heave z, roll phi,
+// pitch theta, about its sprung-mass CG; x forward, y left, z up; pitch + = nose down) plus
+// its first vertical bending ("beaming") mode q_b, on three solid axles (steer, drive 1,
+// drive 2; heave and roll each) through the primary suspension (spring + damper per side),
+// the axles on the tires (spring + damper per wheel side). Deflections from static equilibrium (gravity cancels). Inputs: the road height under
 // the six wheels, their rates, and the lateral and braking accelerations (roll and pitch
 // moments on the sprung mass). One-way coupling: the cab does not load the frame dynamically.
 //
@@ -33,6 +33,22 @@ struct TractorAxle {
   double c_damper_n_s_per_m = 0.0;  // primary suspension, per side
 };
 
+// The frame's first free-free vertical bending mode, one modal coordinate q_b: the shape of a
+// uniform free-free Euler-Bernoulli beam between the frame's ends, the same on both rails.
+struct FrameBeaming {
+  double frequency_hz = 0.0;   // f_b, uncoupled (frame on no suspension)
+  double damping_ratio = 0.0;  // zeta_b, modal
+  double modal_mass_kg = 0.0;  // m_b: generalised mass for the shape below
+  double front_end_x_m = 0.0;  // frame ends, x from the frame CG, + forward
+  double rear_end_x_m = 0.0;
+  // Mode shape at x (between the ends): phi = cosh(bl xi) + cos(bl xi) - sigma (sinh(bl xi) +
+  // sin(bl xi)), xi = (front_end_x_m - x) / L, bl = 4.7300..., so phi = 2 at both ends, the
+  // mean of phi^2 over the length is 1 and the nodes are at xi = 0.2242 and 0.7758.
+  double shape(double x_m) const;
+  double stiffness_n_per_m() const;  // k_b = m_b (2 pi f_b)^2
+  double damping_n_s_per_m() const;  // c_b = 2 zeta_b m_b (2 pi f_b)
+};
+
 struct TractorParams {
   std::string name;
   std::string source;
@@ -46,6 +62,7 @@ struct TractorParams {
   double cab_front_half_width_m = 0.0;
   double cab_rear_x_m = 0.0;
   double cab_rear_half_width_m = 0.0;
+  FrameBeaming beaming;
   // Distance from the steer axle back to axle a (0 for the steer axle).
   double axle_offset_m(int a) const { return axles[0].x_m - axles[static_cast<std::size_t>(a)].x_m; }
 };
@@ -62,11 +79,12 @@ struct TractorInput {
   double braking_mps2 = 0.0;  // + = braking
 };
 
-// The linear model: q = [z, phi, theta, z_s, phi_s, z_d1, phi_d1, z_d2, phi_d2],
+// The linear model: q = [z, phi, theta, z_s, phi_s, z_d1, phi_d1, z_d2, phi_d2, q_b],
 // M qdd + C qd + K q = Ku u + Cu udot + Fw [a_y, a_b].
 class TractorModel {
  public:
-  static constexpr int kDof = 9;
+  static constexpr int kDof = 10;
+  static constexpr int kBeaming = 9;  // index of q_b
   static constexpr int kStates = 2 * kDof;  // x = [q; qdot]
   static constexpr int kWheels = 6;
   explicit TractorModel(const TractorParams& p);
@@ -82,7 +100,8 @@ class TractorModel {
   Eigen::MatrixXd a() const;
   // qdd for state x and input in.
   Eigen::VectorXd accel(const Eigen::Ref<const Eigen::VectorXd>& x, const TractorInput& in) const;
-  // Vertical velocity/acceleration of frame point (x, y): row over qdot (or qdd).
+  // Vertical velocity/acceleration of frame point (x, y): row over qdot (or qdd); the point
+  // moves by z + y phi - x theta + shape(x) q_b.
   Eigen::RowVectorXd point_row(double x_m, double y_m) const;
 
  private:
@@ -104,13 +123,13 @@ class FrameMotion {
   Vec4 displacement_m(double t) const;    // from the start
   long size() const { return static_cast<long>(q_.cols()); }
   double step_s() const { return h_; }
-  // Frame [z, phi, theta] at grid point j (t = j h), m and rad.
-  Eigen::Vector3d frame(long j) const { return q_.col(j); }
+  // Frame [z, phi, theta, q_b] at grid point j (t = j h): m, rad, rad, m (modal).
+  Eigen::Vector4d frame(long j) const { return q_.col(j); }
   bool empty() const { return q_.cols() == 0; }
 
  private:
   double h_ = 1e-3;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> q_;        // frame z, phi, theta
+  Eigen::Matrix<double, 4, Eigen::Dynamic> q_;        // frame z, phi, theta, q_b
   Eigen::Matrix<double, 4, Eigen::Dynamic> v_, a_, z_;  // mounts: velocity, accel, displacement
 };
 
