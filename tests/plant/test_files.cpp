@@ -45,8 +45,8 @@ static void shipped_parameter_sets_hold_table_3_2(void** state) {
   }
   assert_true(l.mass_kg == b.mass_kg);
   // The front anti-roll bar (assumed, plant/MODEL.md): the same on the two road sets, none
-  // on lab-3.5hz (its x10 springs alone are stiffer in roll than table-3.2 with the bar).
-  assert_true(b.anti_roll_n_m_per_rad == 146000.0 && n.anti_roll_n_m_per_rad == 146000.0);
+  // on lab-3.5hz (its x10 springs alone are stiff in roll).
+  assert_true(b.anti_roll_n_m_per_rad == 371000.0 && n.anti_roll_n_m_per_rad == 371000.0);
   assert_true(l.anti_roll_n_m_per_rad == 0.0);
 }
 
@@ -88,16 +88,16 @@ static void bad_parameter_files_name_the_key(void** state) {
   expect_error(load, write_temp("zero.toml", replace(good, "v0_m_per_s = 0.015", "v0_m_per_s = 0.0")),
                "mr_damper.v0_m_per_s", "wrong sign");
   // The anti-roll bar key: required, >= 0 (0 = no bar), finite, at most 1e8 N m/rad.
-  const std::string bar = "anti_roll_n_m_per_rad = 146000.0\n";
+  const std::string bar = "anti_roll_n_m_per_rad = 371000.0\n";
   expect_error(load, write_temp("bar_missing.toml", replace(good, bar, "")),
                "front.anti_roll_n_m_per_rad", "missing key");
-  expect_error(load, write_temp("bar_sign.toml", replace(good, bar, "anti_roll_n_m_per_rad = -146000.0\n")),
+  expect_error(load, write_temp("bar_sign.toml", replace(good, bar, "anti_roll_n_m_per_rad = -371000.0\n")),
                "front.anti_roll_n_m_per_rad", "wrong sign");
   expect_error(load, write_temp("bar_nan.toml", replace(good, bar, "anti_roll_n_m_per_rad = nan\n")),
                "front.anti_roll_n_m_per_rad", "not a finite number");
   expect_error(load, write_temp("bar_inf.toml", replace(good, bar, "anti_roll_n_m_per_rad = inf\n")),
                "front.anti_roll_n_m_per_rad", "not a finite number");
-  expect_error(load, write_temp("bar_range.toml", replace(good, bar, "anti_roll_n_m_per_rad = 1.46e9\n")),
+  expect_error(load, write_temp("bar_range.toml", replace(good, bar, "anti_roll_n_m_per_rad = 3.71e9\n")),
                "front.anti_roll_n_m_per_rad", "out of range");
   expect_error(load, write_temp("bar_place.toml", replace(good, bar, "") + "\n[rear_bar]\nanti_roll_n_m_per_rad = 1.0\n"),
                "front.anti_roll_n_m_per_rad", "missing key");

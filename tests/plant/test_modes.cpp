@@ -133,15 +133,23 @@ static void roll_mode_matches_one_dof_oscillator(void** state) {
   }
 }
 
-// Names and the data-set facts DESIGN.md §6 states; roll at about 1 Hz with the front
-// anti-roll bar (the value plant/MODEL.md chose it for; 0.44 Hz on the springs alone).
+// Names and the data-set facts DESIGN.md §6 states; roll at 1.5 Hz with the front anti-roll
+// bar (the value plant/MODEL.md chose it for, clear of the tractor frame's roll at 1.02 Hz;
+// 0.44 Hz on the springs alone).
 static void mode_names_and_data_set_facts(void** state) {
   (void)state;
   const auto t32 = cp::modes(cp::Model(plant_test::params("table-3.2"), cp::DamperKind::stock, true));
   assert_int_equal(t32.size(), 3);
-  assert_string_equal(t32[0].name.c_str(), "roll");
-  assert_true(t32[0].f_hz > 0.95 && t32[0].f_hz < 1.05);  // "roll about 1 Hz"
-  for (int i = 1; i < 3; ++i) assert_true(t32[i].f_hz > 1.1 && t32[i].f_hz < 1.5);  // 1.2-1.4 Hz
+  int rolls = 0;
+  for (const auto& m : t32) {
+    if (m.name == "roll") {
+      ++rolls;
+      assert_true(m.f_hz > 1.45 && m.f_hz < 1.55);  // "roll at 1.5 Hz"
+    } else {
+      assert_true(m.f_hz > 1.1 && m.f_hz < 1.5);  // heave and pitch 1.2-1.4 Hz
+    }
+  }
+  assert_int_equal(rolls, 1);
   const auto lab = cp::modes(cp::Model(plant_test::params("lab-3.5hz"), cp::DamperKind::stock, true));
   double first_vertical = 1e9;
   for (const auto& m : lab) {
