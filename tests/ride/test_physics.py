@@ -31,21 +31,24 @@
     peak acceleration >= 0.43 m/s^2 per mm of stroke). On the one-track bump every run
     stays inside +-1 g without fail-safe and nj reaches the stops, so the endstop level acts
     (mean current in Zone 2 toward the stop: hsac 1.5-2.0 A, nj 0.07-0.75 A). Measured:
-    impacts hsac 3 vs nj 4, peak |d| 30.15 vs 30.60 mm (29.92 vs 30.31 with 15 Hz on the
-    velocity paths). The endstop's margin is small (at
+    impacts hsac 3 vs nj 4, peak |d| 30.32 vs 30.65 mm (with a rigid tractor frame, no
+    beaming mode: 30.15 vs 30.60, and 29.92 vs 30.31 with 15 Hz on the velocity paths).
+    The endstop's margin is small (at
     most 2 A, ~1.7 kN, against ~10 kN of spring at 30 mm): over 25 one-track bumps (left
     or right) that reach the stops unclipped, impacts held in 25, the lower peak |d| in 23
-    (hsac - nj: -1.1..+0.09 mm).
+    (hsac - nj: -1.1..+0.09 mm; rigid frame).
 (d) On a sharp turn and a light sleeper (DC offset), hsac raises b_sky (m_mean or m_peak
     > 1 in the trace) and keeps the suspension further from the stops (smaller peak |d|)
     than nj. Scenario road-sleeper-light-lab (500 kg out of the sleeper: on lab-3.5hz's 10x
     stiffer springs road-sleeper-light's 100 kg is only a ~1 mm offset). Against nj V_o 10
     only the turn is asserted: on the light sleeper, since the road's left/right tracks are
     coherent at long wavelengths (plant/MODEL.md "Road"), hsac and nj V_o 10 tie (shipped
-    seed +0.005 mm; seeds 1-8: -0.19..+0.13 mm, hsac lower in 2), where with independent
-    tracks hsac was lower in 7 of 8 seeds by up to 0.7 mm. Both (d) margins depend on the
+    seed +0.08 mm, 9.77 vs 9.69 mm; +0.005 mm with a rigid tractor frame; seeds 1-8, rigid
+    frame: -0.19..+0.13 mm, hsac lower in 2), where with independent tracks hsac was lower
+    in 7 of 8 seeds by up to 0.7 mm. On the turn (shipped seed) hsac 12.33 mm, nj 13.24,
+    nj V_o 10 13.28 (rigid frame 12.35, 12.94, 13.30). Both (d) margins depend on the
     road's seed: on the turn, seeds 1-6 put hsac below nj V_o 10 in 4 and below nj in 5
-    (the sixth a tie); hsac below nj on the light sleeper held in 8 of 8.
+    (the sixth a tie); hsac below nj on the light sleeper held in 8 of 8 (rigid frame).
 
 "nj" in (c) and (d) is no-jerk at the V_o and b_sky HSAC itself runs (100, 50 000), so
 the difference is HSAC's supervisor; the V_o 10 figures are printed beside it.
