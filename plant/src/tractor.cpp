@@ -49,7 +49,7 @@ TractorParams load_tractor_params(const std::string& path) {
   if (!(p.cab_front_x_m > p.cab_rear_x_m)) {
     r.fail("cab_mounts.rear_x_m", "must be behind the front cab mounts (smaller than front_x_m)");
   }
-  // The first bending mode of a loaded truck frame lies at 6-9 Hz (Marcu 2009 §2.1); the
+  // The first bending mode of a loaded truck frame lies at 6-9 Hz (Marcu 2009 §2.1.3); the
   // range catches a period or rad/s typed for Hz. The frame ends enclose every point the
   // model attaches to it (axles, cab mounts).
   FrameBeaming& b = p.beaming;

@@ -4,9 +4,10 @@
 // pitch theta, about its sprung-mass CG; x forward, y left, z up; pitch + = nose down) plus
 // its first vertical bending ("beaming") mode q_b, on three solid axles (steer, drive 1,
 // drive 2; heave and roll each) through the primary suspension (spring + damper per side),
-// the axles on the tires (spring + damper per wheel side). Deflections from static equilibrium (gravity cancels). Inputs: the road height under
-// the six wheels, their rates, and the lateral and braking accelerations (roll and pitch
-// moments on the sprung mass). One-way coupling: the cab does not load the frame dynamically.
+// the axles on the tires (spring + damper per wheel side). Deflections from static
+// equilibrium (gravity cancels). Inputs: the road height under the six wheels, their rates,
+// and the lateral and braking accelerations (roll and pitch moments on the sprung mass).
+// One-way coupling: the cab does not load the frame dynamically.
 //
 // FrameMotion integrates it exactly (matrix exponential, first-order hold on the inputs) on
 // the 1 ms grid of a scenario, once, and interpolates the cab-mount frame velocities with a
