@@ -1,5 +1,6 @@
 // test_road_files.cpp — road scenario files and the tractor parameter file (scenario.cpp,
-// tractor.cpp): every shipped road-*.toml and route.toml loads and builds its inputs; bad
+// tractor.cpp): every shipped road-*.toml, route.toml and route-events.toml loads and builds
+// its inputs (route: roughness only; route-events: the events); bad
 // files are refused naming FILE:KEY (also inside [[arrays of tables]] and the tractor file,
 // its [frame_beaming] keys).
 #include <filesystem>
@@ -32,10 +33,12 @@ void expect_error(const std::string& path, const std::string& key, const char* w
 static void shipped_road_scenarios_load_and_build(void** state) {
   (void)state;
   int count = 0;
-  bool route = false;
+  bool route = false, events = false;
   for (const auto& e : fs::directory_iterator(cp::data_dir() + "/scenarios")) {
     const std::string f = e.path().filename().string();
-    if (e.path().extension() != ".toml" || (f.rfind("road-", 0) != 0 && f != "route.toml")) continue;
+    if (e.path().extension() != ".toml" ||
+        (f.rfind("road-", 0) != 0 && f != "route.toml" && f != "route-events.toml"))
+      continue;
     const cp::Scenario s = cp::load_scenario(e.path().string());
     assert_true(s.kind == cp::Scenario::Kind::road);
     assert_true(s.road.tractor.name == "tractor-class8");
@@ -47,15 +50,20 @@ static void shipped_road_scenarios_load_and_build(void** state) {
     // The road-* files' ISO components: coherent tracks 1.9 m apart (the tractor's 1.86 to
     // 2.06 m), open-ended up to where the file's speed profile reaches in duration_s.
     for (const cp::IsoRoad& r : s.road.iso) {
-      if (f == "route.toml") continue;
       assert_true(r.tracks == cp::IsoRoad::Tracks::isotropic && r.track_width_m == 1.9);
+      if (f == "route.toml") continue;  // highway then secondary road: a finite first part
       assert_true(std::isinf(r.to_m) && !r.resolution_cycles_per_m);
       ASSERT_NEAR(r.road_end_m, in.distance_m(s.duration_s + 0.01) + 1.0, 1e-9);
     }
-    if (f == "route.toml") {
+    if (f == "route.toml") {  // the calibrated roughness alone (plant/MODEL.md "Route calibration")
       route = true;
+      assert_true(s.duration_s >= 60.0 && s.road.iso.size() >= 2);
+      assert_true(s.road.turns.empty() && s.road.bumps.empty());
+    }
+    if (f == "route-events.toml") {
+      events = true;
       assert_true(s.duration_s >= 60.0);
-      assert_true(s.road.turns.size() >= 2 && s.road.bumps.size() >= 2 && s.road.iso.size() >= 2);
+      assert_true(s.road.turns.size() >= 2 && s.road.bumps.size() >= 2 && !s.road.iso.empty());
       // City stop: standing still somewhere in the run.
       bool stopped = false;
       for (double t = 0.0; t < s.duration_s; t += 0.5) stopped = stopped || in.speed_mps(t) == 0.0;
@@ -63,7 +71,7 @@ static void shipped_road_scenarios_load_and_build(void** state) {
     }
     ++count;
   }
-  assert_true(route);
+  assert_true(route && events);
   assert_true(count >= 12);
   const cp::Scenario b35 = cp::load_scenario(cp::resolve_data_file("road-bump-35mph", "scenarios"));
   const cp::Scenario b55 = cp::load_scenario(cp::resolve_data_file("road-bump-55mph", "scenarios"));
@@ -96,15 +104,16 @@ static void bad_road_files_name_the_key(void** state) {
   expect_error(write_temp("r_table.toml", replace(bump, "[[road.bump]]", "[road.bump]")), "road.bump",
                "expected an array of tables");
   const std::string route = read(cp::resolve_data_file("route", "scenarios"));
+  const std::string events = read(cp::resolve_data_file("route-events", "scenarios"));
   expect_error(write_temp("r_class.toml", replace(route, "class = \"C\"", "class = \"Z\"")),
                "road.iso8608[1].class", "must be one of");
   expect_error(write_temp("r_band.toml", replace(route, "n_max_cycles_per_m = 3.0", "n_max_cycles_per_m = 0.01")),
                "road.iso8608[0].n_max_cycles_per_m", "must be above");
-  expect_error(write_temp("r_overlap.toml", replace(route, "start_s = 45.0", "start_s = 27.0")),
+  expect_error(write_temp("r_overlap.toml", replace(events, "start_s = 30.0", "start_s = 15.0")),
                "road.speed_change[1].start_s", "overlaps");
-  expect_error(write_temp("r_turn.toml", replace(route, "direction = \"right\"", "direction = \"up\"")),
+  expect_error(write_temp("r_turn.toml", replace(events, "direction = \"right\"", "direction = \"up\"")),
                "road.turn[1].direction", "must be one of");
-  expect_error(write_temp("r_turnkey.toml", replace(route, "hold_s = 3.0", "hold_s = 3.0\nradius_m = 40.0")),
+  expect_error(write_temp("r_turnkey.toml", replace(events, "hold_s = 3.0", "hold_s = 3.0\nradius_m = 40.0")),
                "road.turn[0].radius_m", "unknown key");
   expect_error(write_temp("r_crown.toml", replace(route, "cross_slope_pct = 2.0", "cross_slope_pct = 20.0")),
                "road.crown.cross_slope_pct", "out of range");
@@ -236,11 +245,12 @@ static void impossible_events_are_refused(void** state) {
                "road.bump[0].at_m", "never reached");  // 0 for 1 s, 35 mph from 3 s: 62.6 m
   assert_true(cp::load_scenario(write_temp("e_0mph_go.toml", stopped_then_go)).road.speed_mps == 0.0);
   const std::string route = read(cp::resolve_data_file("route", "scenarios"));
-  expect_error(write_temp("e_change.toml", replace(route, "start_s = 79.0", "start_s = 95.0")),
+  const std::string events = read(cp::resolve_data_file("route-events", "scenarios"));
+  expect_error(write_temp("e_change.toml", replace(events, "start_s = 70.0", "start_s = 95.0")),
                "road.speed_change[3].start_s", "at or after the end of the scenario");
-  expect_error(write_temp("e_turn.toml", replace(route, "start_s = 59.5", "start_s = 90.0")),
+  expect_error(write_temp("e_turn.toml", replace(events, "start_s = 48.0", "start_s = 95.0")),
                "road.turn[1].start_s", "never happens");
-  expect_error(write_temp("e_iso.toml", replace(route, "from_m = 620.0", "from_m = 99999.0")),
+  expect_error(write_temp("e_iso.toml", replace(route, "from_m = 680.0", "from_m = 99999.0")),
                "road.iso8608[1].from_m", "never reached");
   expect_error(write_temp("e_crown.toml", replace(route, "start_m = 100.0", "start_m = 5000.0")),
                "road.crown.start_m", "never reached");

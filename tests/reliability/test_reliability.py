@@ -385,9 +385,10 @@ def case_impossible_events():
         (variant("mph0", "road-bump-35mph", "speed_mph = 35.0", "speed_mph = 0.0"), "input.speed_mph"),
         (variant("far", "road-bump-35mph", "at_m = 20.0", "at_m = 200.0"), "road.bump[0].at_m"),
         (variant("crown", "road-crowned", "start_m = 20.0", "start_m = 2000.0"), "road.crown.start_m"),
-        (variant("change", "route", "start_s = 79.0", "start_s = 90.0"), "road.speed_change[3].start_s"),
-        (variant("turn", "route", "start_s = 50.0", "start_s = 95.0"), "road.turn[0].start_s"),
-        (variant("iso", "route", "from_m = 620.0", "from_m = 1.0e5"), "road.iso8608[1].from_m"),
+        (variant("change", "route-events", "start_s = 70.0", "start_s = 95.0"),
+         "road.speed_change[3].start_s"),
+        (variant("turn", "route-events", "start_s = 38.0", "start_s = 95.0"), "road.turn[0].start_s"),
+        (variant("iso", "route", "from_m = 680.0", "from_m = 1.0e5"), "road.iso8608[1].from_m"),
     ]
     for path, key in cases:
         for argv in ([ARGS.plant, "run", "--scenario", path, "--out", os.path.join(d, "t.csv")],
