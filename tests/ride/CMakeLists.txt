@@ -21,6 +21,7 @@ endfunction()
 add_ride_test(iso2631)
 add_ride_test(metrics)
 add_ride_test(tracefile)
+add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibration table
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()
@@ -28,5 +29,14 @@ endif()
 # lab-3.5hz (test_physics.py says which hold with the model and which do not).
 if(TARGET cabsusp-hil)
   add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  # about 70 s on 2 idle cores, each case a ride-report process (numpy, scipy, matplotlib)
+  set_tests_properties(ride_report PROPERTIES TIMEOUT 240)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  # The model's calibration (plant/MODEL.md "Route calibration"): stock on route over 10
+  # road seeds, two runs at a time (about 1-2 min on 2 cores). Plain build only: under the
+  # sanitizers or gcov the same physics runs several times slower and checks no new code.
+  if(NOT CABSUSP_SANITIZE AND NOT CABSUSP_COVERAGE)
+    add_ride_test(calibration "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    set_tests_properties(ride_calibration PROPERTIES TIMEOUT 600)
+  endif()
 endif()

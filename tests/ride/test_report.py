@@ -3,7 +3,10 @@ the scenario or configuration; a tiny matrix (two configurations, 0.5 s) writes
 summary.csv (one row per run, every metric), README.md (tables, stock first, bold best,
 the seed's figure and the ratio) and one PNG per scenario; bad input (a bad scenario file,
 --duration past its end) exits 2 before any run; a run that fails exits 1, names it and
-leaves the report already in OUT as it was. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
+leaves the report already in OUT as it was; --road-seeds runs each scenario with ISO 8608
+components once per seed (a note for the others), summary.csv names the seed, the report
+gives the median and the worst; a malformed seed list exits 2; --calibration writes its
+table. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 """
 
 import csv
@@ -33,6 +36,22 @@ class Usage(unittest.TestCase):
         p = report("--controllers", "stock,turbo", "--out", tempfile.mkdtemp())
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("turbo", p.stderr)
+
+    def test_bad_seed_list(self):
+        # one a range, one a list item (ride_seeds has every malformed form)
+        for text, what in (("5-1", "reversed"), ("1,x", "'x'")):
+            with self.subTest(text=text):
+                p = report("--scenarios", "route", "--road-seeds", text, "--out",
+                           tempfile.mkdtemp())
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertIn("--road-seeds", p.stderr)
+                self.assertIn(what, p.stderr)
+
+    def test_calibration_takes_no_matrix(self):
+        p = report("--calibration", "--scenarios", "road-bump-35mph", "--out", tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("--calibration runs stock on route", p.stderr)
+        self.assertIn("--scenarios", p.stderr)
 
     def test_unknown_matrix_and_option(self):
         self.assertEqual(report("--matrix", "huge").returncode, 2)
@@ -67,6 +86,53 @@ class Runs(unittest.TestCase):
         self.assertIn("40–50 %", text)                  # the seed's figure beside ours
         self.assertTrue(os.path.exists(os.path.join(out, "lab-heave-3.5hz__lab-3.5hz.png")))
         self.assertFalse(os.path.exists(os.path.join(out, "partial")))  # published
+
+    def test_road_seeds(self):
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        p = self.run_report(out, "--scenarios", "road-turn-left-25mph,road-bump-35mph",
+                            "--controllers", "stock", "--road-seeds", "1,2", "--duration", "1",
+                            "--jobs", "2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("3/3 runs", p.stderr)        # two seeds for the turn, one bump run
+        self.assertIn("road-bump-35mph has no ISO 8608 component", p.stderr)
+        with open(os.path.join(out, "summary.csv")) as f:
+            rows = list(csv.DictReader(f))
+        got = sorted((r["scenario"], r["road_seed"]) for r in rows)
+        self.assertEqual(got, [("road-bump-35mph", ""), ("road-turn-left-25mph", "1"),
+                               ("road-turn-left-25mph", "2")])
+        turn = [float(r["accel.a_L_mps2.rms_mps2"]) for r in rows
+                if r["scenario"] == "road-turn-left-25mph"]
+        self.assertNotAlmostEqual(turn[0], turn[1], places=4)   # two roads, not one
+        with open(os.path.join(out, "README.md")) as f:
+            text = f.read()
+        self.assertIn("median over road seeds 1-2", text)
+        self.assertIn("one run: no ISO 8608 component to reseed", text)
+        # the headline's median of two seeds is their mean, the worst their larger
+        head = text[text.index("median over road seeds 1-2"):]
+        median_row = head[head.index("| stock |"):].splitlines()[0]
+        worst = head[head.index("Worst over the 2 seeds"):]
+        worst_row = worst[worst.index("| stock |"):].splitlines()[0]
+        self.assertIn(f"{sum(turn) / 2:.3f}", median_row.replace("*", ""))
+        self.assertIn(f"{max(turn):.3f}", worst_row.replace("*", ""))
+        self.assertTrue(os.path.exists(os.path.join(out, "runs",
+                                                    "road-turn-left-25mph__table-3.2__stock__seed2")))
+
+    def test_calibration_files(self):
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--duration", "1",
+                            "--jobs", "2")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "calibration.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual([(r["side"], r["tolerance_pct"]) for r in rows],
+                         [("L", "35"), ("R", "35"), ("L/R mean", "15")] * 2)
+        with open(os.path.join(out, "summary.csv")) as f:
+            runs = list(csv.DictReader(f))
+        self.assertEqual(sorted(r["road_seed"] for r in runs), ["3", "4"])
+        a_l = sorted(float(r["accel.a_L_mps2.rms_mps2"]) for r in runs)
+        self.assertAlmostEqual(float(rows[0]["median"]), sum(a_l) / 2, places=5)
+        self.assertAlmostEqual(float(rows[0]["ratio"]), sum(a_l) / 2 / 0.50, places=5)
+        self.assertTrue(os.path.exists(os.path.join(out, "calibration.md")))
 
     def run_report(self, out, *args, hil=None):
         return subprocess.run([sys.executable, TOOL, *args, "--out", out, "--quiet"],

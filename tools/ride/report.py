@@ -5,7 +5,8 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
 
     tools/ride-report [--matrix full|demo] [--scenarios A,B] [--controllers C,D]
                       [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
-                      [--keep-traces]
+                      [--keep-traces] [--road-seeds LIST]
+    tools/ride-report --calibration [--road-seeds LIST] [--out DIR] [--jobs N]
 
 Every scenario and parameter set is checked first (`cabsusp-hil run --check`: the files,
 the model, --duration against each scenario's duration_s): bad input exits 2 before
@@ -33,7 +34,7 @@ import tomllib
 
 import numpy as np
 
-from . import metrics
+from . import calibration, metrics, seeds
 from .tracefile import read_trace
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -65,9 +66,11 @@ LAB_SCENARIOS = [f"lab-{p}-{f}hz" for p in ("heave", "roll") for f in ("3", "3.5
 LAB_SCENARIOS.insert(2, "lab-heave-3.5hz-6.5mm")
 LAB_SCENARIOS.append("random-15hz")
 ROAD_SCENARIOS = ["road-highway-iso-a", "road-rough-iso-c", "road-rough-iso-d",
-                  "road-bump-35mph", "road-bump-55mph", "road-turn-left-25mph",
-                  "road-turn-right-25mph", "road-crowned", "road-sleeper-heavy",
-                  "road-sleeper-light", "road-braking", "route"]
+                  "road-bump-35mph", "road-bump-35mph-left", "road-bump-35mph-right",
+                  "road-bump-55mph", "road-bump-55mph-left", "road-bump-55mph-right",
+                  "road-turn-left-25mph", "road-turn-right-25mph", "road-crowned",
+                  "road-sleeper-heavy", "road-sleeper-light", "road-braking", "route",
+                  "route-events"]
 MATRICES = {
     "full": [(s, None, list(CONFIGS)) for s in LAB_SCENARIOS + ROAD_SCENARIOS],
     "demo": [("route", "table-3.2", ["stock", "hsac"]),
@@ -141,14 +144,18 @@ def build_matrix(matrix, scenarios=None, controllers=None, params=None):
     return runs
 
 
-def run_dir(out, scenario, params, config):
-    return os.path.join(out, "runs", f"{scenario_name(scenario)}__{scenario_name(params)}__{config}")
+def run_dir(out, scenario, params, config, seed=None):
+    tail = "" if seed is None else f"__seed{seed}"
+    return os.path.join(out, "runs",
+                        f"{scenario_name(scenario)}__{scenario_name(params)}__{config}{tail}")
 
 
-def hil_command(hil, scenario, params, config, out_dir, bus, duration):
+def hil_command(hil, scenario, params, config, out_dir, bus, duration, seed=None):
     controller, bsky, vo, _ = CONFIGS[config]
     cmd = [hil, "run", "--scenario", _scenario_path(scenario), "--params", params,
            "--controller", controller, "--bus", bus, "--out", out_dir]
+    if seed is not None:
+        cmd += ["--road-seed", str(seed)]
     if bsky is not None:
         cmd += ["--bsky", str(bsky)]
     if vo is not None:
@@ -207,14 +214,14 @@ def plot_data(tr, scenario):
 
 def one_run(job):
     """Worker: run the loop, compute the metrics, keep the plot data. Returns a dict."""
-    hil, scenario, params, config, out, bus, duration, keep = job
-    rdir = run_dir(out, scenario, params, config)
+    hil, scenario, params, config, out, bus, duration, keep, seed = job
+    rdir = run_dir(out, scenario, params, config, seed)
     os.makedirs(rdir, exist_ok=True)
-    cmd = hil_command(hil, scenario, params, config, rdir, bus, duration)
+    cmd = hil_command(hil, scenario, params, config, rdir, bus, duration, seed)
     t0 = time.monotonic()
     p = subprocess.run(cmd, capture_output=True, text=True)
     res = {"scenario": scenario_name(scenario), "params": scenario_name(params),
-           "config": config, "cmd": cmd, "wall_s": time.monotonic() - t0,
+           "config": config, "road_seed": seed, "cmd": cmd, "wall_s": time.monotonic() - t0,
            "returncode": p.returncode, "stderr": p.stderr, "summary": p.stdout.strip()}
     if p.returncode != 0:
         return res
@@ -437,10 +444,10 @@ def plot_scenario(job):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    out, scen, params, configs = job
+    out, scen, params, configs, seed = job
     fig, ax = plt.subplots(2, 2, figsize=(12, 7))
     for c in configs:
-        path = os.path.join(run_dir(out, scen, params, c), "plot.npz")
+        path = os.path.join(run_dir(out, scen, params, c, seed), "plot.npz")
         if not os.path.exists(path):
             continue
         d = np.load(path)
@@ -462,7 +469,9 @@ def plot_scenario(job):
         ax[1, j].set_ylim(max(lo, hi * 1e-9), hi)
     if ax[0, 0].lines:
         ax[0, 0].legend(fontsize=7, ncol=2)
-    fig.suptitle(f"{scen} on {params}: stock against each controller (Welch, 4.096 s Hann)")
+    on_seed = "" if seed is None else f", road seed {seed}"
+    fig.suptitle(f"{scen} on {params}{on_seed}: stock against each controller "
+                 "(Welch, 4.096 s Hann)")
     fig.tight_layout()
     name = f"{scen}__{params}.png"
     fig.savefig(os.path.join(out, name), dpi=80)
@@ -477,12 +486,15 @@ def csv_rows(results):
             if k not in keys:
                 keys.append(k)
     keys = [k for k in keys if k != "file"]
-    head = ["scenario", "params", "controller", "config", "bsky_nspm", "vo_mmps", "wall_s"] + keys
+    head = ["scenario", "params", "controller", "config", "bsky_nspm", "vo_mmps", "road_seed",
+            "wall_s"] + keys
     rows = []
     for r in results:
         controller, bsky, vo, _ = CONFIGS[r["config"]]
+        seed = r.get("road_seed")
         row = [r["scenario"], r["params"], controller, r["config"],
-               "" if bsky is None else bsky, "" if vo is None else vo, f"{r['wall_s']:.2f}"]
+               "" if bsky is None else bsky, "" if vo is None else vo,
+               "" if seed is None else seed, f"{r['wall_s']:.2f}"]
         for k in keys:
             v = r["metrics"].get(k, "")
             row.append(f"{v:.6g}" if isinstance(v, float) else v)
@@ -506,7 +518,7 @@ def headline(groups):
     for (scen, params), rows in groups.items():
         for r in rows:
             m = r["metrics"]
-            m["impacts"] = m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"]
+            m.setdefault("impacts", m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"])
         out.append(f"**{scen}** on {params} ({rows[0]['metrics']['duration_s']:.0f} s)")
         out.append("")
         out += md_table(rows, HEADLINE_COLS)
@@ -522,18 +534,59 @@ def headline(groups):
     return out
 
 
+def _directions():
+    """Every ranked column of the report: metric -> 'min' | 'absmin' (the worst seed)."""
+    d = {k: b for _, cols in TABLES for _, k, _, _, b in cols if b}
+    d.update({k: b for _, k, _, _, b in HEADLINE_COLS if b})
+    return d
+
+
+def seed_sweep(results):
+    """Runs over road seeds -> (one result per scenario/params/config holding the median
+    of every metric over its seeds, the seeds.aggregate records)."""
+    for r in results:
+        m = r["metrics"]
+        m["impacts"] = m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"]
+    aggs = seeds.aggregate(results, _directions())
+    med = [{"scenario": a["scenario"], "params": a["params"], "config": a["config"],
+            "metrics": a["median"]} for a in aggs]
+    return med, aggs
+
+
+def seed_headline(groups, aggs):
+    """The headline over road seeds: per scenario the median table and the worst one."""
+    out = []
+    for key, rows in groups.items():
+        ag = [a for a in aggs if (a["scenario"], a["params"]) == key]
+        sd = sorted(s for s in ag[0]["seeds"] if s is not None)
+        part = headline({key: rows})
+        if sd:
+            part[0] += f", median over road seeds {seeds.format_seed_list(sd)}"
+            worst = [{"config": a["config"], "metrics": a["worst"]} for a in ag]
+            part += [f"Worst over the {len(sd)} seeds (largest RMS, peak, impacts; peak− "
+                     "farthest from zero):", ""] + md_table(worst, HEADLINE_COLS) + [""]
+        else:
+            part[0] += ", one run: no ISO 8608 component to reseed"
+        out += part
+    return out
+
+
 def write_report(out, results, matrix_desc, wall_s, bus, figures):
     seed = load_seed()
-    groups = {}
-    for r in results:
-        groups.setdefault((r["scenario"], r["params"]), []).append(r)
     head, rows = csv_rows(results)
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(head)
         w.writerows(rows)
+    n_runs = len(results)
+    aggs = None
+    if any(r.get("road_seed") is not None for r in results):
+        results, aggs = seed_sweep(results)
+    groups = {}
+    for r in results:
+        groups.setdefault((r["scenario"], r["params"]), []).append(r)
     md = ["# Ride report", "",
-          f"{len(results)} closed-loop runs ({matrix_desc}) through `cabsusp-hil run` "
+          f"{n_runs} closed-loop runs ({matrix_desc}) through `cabsusp-hil run` "
           f"(firmware ECU node + plant node, lockstep, bus `{bus}`), {wall_s:.0f} s wall "
           f"on {os.cpu_count()} cores. Written by `tools/ride-report`; metrics by "
           "`tools/ride` (run_metrics: ISO 2631-1 Wk/Wd, VDV, Welch PSD). Every row: "
@@ -544,8 +597,12 @@ def write_report(out, results, matrix_desc, wall_s, bus, figures):
           "time; peak− closest to zero); means and currents are not ranked. Peaks and RMS "
           "are of the plant's true signals (the seed's accelerometers clipped at ±1 g; "
           "where ours did, it is said below the tables).", "",
+          *(["Road seeds: every scenario with ISO 8608 components ran once per seed "
+             "(`--road-seed`); the tables give the median over the seeds, the headline also "
+             "the worst; `summary.csv` has every run (`road_seed`).", ""] if aggs else []),
           "## Headline", ""]
-    md += headline(groups)
+    top = seed_headline(groups, aggs) if aggs else headline(groups)
+    md += top
     for (scen, params), rs in groups.items():
         md += [f"## {scen} on {params}", ""]
         fig = figures.get((scen, params))
@@ -563,7 +620,7 @@ def write_report(out, results, matrix_desc, wall_s, bus, figures):
                ["No sensor channel clipped (ADC rails never reached)."]) + [""]
     with open(os.path.join(out, "README.md"), "w") as f:
         f.write("\n".join(md) + "\n")
-    return headline(groups)
+    return top
 
 
 def progress(done, total, failed, t0, last):
@@ -607,6 +664,14 @@ def parse_args(argv):
     ap.add_argument("--keep-traces", action="store_true",
                     help="keep every run's trace.csv and bus.log under OUT/runs/")
     ap.add_argument("--quiet", action="store_true", help="no headline on stdout")
+    ap.add_argument("--road-seeds", metavar="LIST",
+                    help="run every scenario once per road seed (cabsusp-hil --road-seed), "
+                    "e.g. 1-10 or 1,2,5; scenarios without ISO 8608 components run once; "
+                    "the report gives the median and the worst over the seeds")
+    ap.add_argument("--calibration", action="store_true",
+                    help="the model's calibration: stock on route (table-3.2) over the road "
+                    "seeds (default 1-10) against Marcu (2009) Tables 7.6/7.7, the table on "
+                    "stdout and in OUT/calibration.md, OUT/calibration.csv")
 
     return ap.parse_args(argv)
 
@@ -683,7 +748,7 @@ def publish(staging, out):
         os.replace(new_runs, old_runs)
     fresh = set(os.listdir(staging))
     for f in os.listdir(out):
-        if f.endswith(".png") and f not in fresh:
+        if (f.endswith(".png") or f in calibration.FILES) and f not in fresh:
             os.remove(os.path.join(out, f))
     for f in fresh:
         os.replace(os.path.join(staging, f), os.path.join(out, f))
@@ -702,8 +767,25 @@ def main(argv=None):
     except SystemExit as e:      # argparse: --help 0, bad option 2
         return 0 if not e.code else 2
     split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
+    cal = load_seed()["calibration"] if a.calibration else None
     try:
-        runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers), split(a.params))
+        if cal:
+            mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
+                     if o in given]
+            if mixed:
+                raise UsageError(f"--calibration runs {cal['config']} on {cal['scenario']} "
+                                 f"({cal['params']}); it takes no {mixed[0]}")
+            runs = build_matrix("full", [cal["scenario"]], [cal["config"]], [cal["params"]])
+        else:
+            runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers),
+                                split(a.params))
+        seed_list = None
+        if a.road_seeds is not None or cal:
+            try:
+                seed_list = seeds.parse_seed_list(a.road_seeds if a.road_seeds is not None
+                                                  else cal["road_seeds"])
+            except seeds.SeedListError as e:
+                raise UsageError(f"--road-seeds: {e}") from None
         if a.jobs < 1:
             raise UsageError("--jobs must be at least 1")
         if a.duration is not None and not (math.isfinite(a.duration) and a.duration > 0):
@@ -722,6 +804,16 @@ def main(argv=None):
         print(f"ride-report: {e}", file=sys.stderr)
         return 2
     jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
+    per_seed = [None]
+    if seed_list:
+        fixed = sorted({scenario_name(s) for s, _, _ in runs
+                        if not seeds.has_iso_components(_scenario_path(s))})
+        for name in fixed:
+            print(f"ride-report: note: {name} has no ISO 8608 component: one run on its "
+                  "file's road, not one per road seed", file=sys.stderr)
+        per_seed = seed_list
+    runs = [(s, p, c, sd) for s, p, c in runs
+            for sd in (per_seed if seeds.has_iso_components(_scenario_path(s)) else [None])]
     out = a.out
     os.makedirs(out, exist_ok=True)
     # The new report is written in OUT/partial and takes the place of the old one only
@@ -731,7 +823,8 @@ def main(argv=None):
     os.makedirs(staging)
     previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
     t0 = time.monotonic()
-    work = [(hil, s, p, c, staging, bus, a.duration, a.keep_traces) for s, p, c in runs]
+    work = [(hil, s, p, c, staging, bus, a.duration, a.keep_traces, sd)
+            for s, p, c, sd in runs]
     results, failed = {}, []
     try:
         with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init) as ex:
@@ -742,15 +835,19 @@ def main(argv=None):
                     results[futs[fut]] = r
                     if r["returncode"] != 0:
                         failed.append(r)
+                    seed_tag = "" if r["road_seed"] is None else f"/seed {r['road_seed']}"
                     progress(len(results), len(work), len(failed), t0,
-                             f"{r['scenario']}/{r['params']}/{r['config']}"
+                             f"{r['scenario']}/{r['params']}/{r['config']}{seed_tag}"
                              + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
                 ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
                 groups = {}
-                for r in ok:
-                    groups.setdefault((r["scenario"], r["params"]), []).append(r["config"])
+                for r in ok:   # the figure: the first seed's runs
+                    g = groups.setdefault((r["scenario"], r["params"]),
+                                          {"seed": r["road_seed"], "configs": []})
+                    if r["road_seed"] == g["seed"]:
+                        g["configs"].append(r["config"])
                 figures = {}
-                pj = [(staging, s, p, cs) for (s, p), cs in groups.items()]
+                pj = [(staging, s, p, g["configs"], g["seed"]) for (s, p), g in groups.items()]
                 for (s, p, _), name in zip([(j[1], j[2], 0) for j in pj],
                                            ex.map(plot_scenario, pj)):
                     figures[(s, p)] = name
@@ -758,8 +855,12 @@ def main(argv=None):
                 ex.shutdown(wait=True, cancel_futures=True)
                 raise
         wall = time.monotonic() - t0
-        desc = f"matrix {a.matrix}" + (f", --duration {a.duration:g} s" if a.duration else "")
+        desc = ("--calibration" if cal else f"matrix {a.matrix}") + (
+            f", --duration {a.duration:g} s" if a.duration else "") + (
+            f", road seeds {seeds.format_seed_list(sorted(seed_list))}" if seed_list else "")
         head = write_report(staging, ok, desc, wall, bus, figures) if ok else []
+        if cal and ok and not failed:
+            head = calibration.write(staging, ok, load_seed())
         if not failed:
             publish(staging, out)
     except Stopped as e:
@@ -773,8 +874,9 @@ def main(argv=None):
     if not a.quiet:
         try:
             print("\n".join(head))
+            extra = f", {where}/calibration.md, {where}/calibration.csv" if cal else ""
             print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
-                  f"{where}/summary.csv, {len(figures)} PNG", flush=True)
+                  f"{where}/summary.csv, {len(figures)} PNG{extra}", flush=True)
         except BrokenPipeError:
             sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
             print(f"ride-report: stdout: broken pipe (the headline is lost; {where} is "
