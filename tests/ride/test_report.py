@@ -114,8 +114,8 @@ class Runs(unittest.TestCase):
         worst_row = worst[worst.index("| stock |"):].splitlines()[0]
         self.assertIn(f"{sum(turn) / 2:.3f}", median_row.replace("*", ""))
         self.assertIn(f"{max(turn):.3f}", worst_row.replace("*", ""))
-        self.assertTrue(os.path.exists(os.path.join(out, "runs",
-                                                    "road-turn-left-25mph__table-3.2__stock__seed2")))
+        self.assertTrue(os.path.isdir(os.path.join(
+            out, "runs", "road-turn-left-25mph__table-3.2__stock__seed2")))
 
     def test_calibration_files(self):
         out = tempfile.mkdtemp(prefix="ride_report_")

@@ -8,6 +8,13 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
                       [--keep-traces] [--road-seeds LIST]
     tools/ride-report --calibration [--road-seeds LIST] [--out DIR] [--jobs N]
 
+--road-seeds LIST (1-10, 1,2,5) runs each scenario with ISO 8608 components once per
+`--road-seed` (the others once, with a note); summary.csv has a road_seed column, the
+report the median and the worst over the seeds (tools/ride/seeds.py). --calibration runs
+stock on route (table-3.2) over road seeds 1-10 (or --road-seeds) and prints the table
+against Marcu (2009) Tables 7.6/7.7, also OUT/calibration.md and .csv
+(tools/ride/calibration.py). A malformed seed list exits 2.
+
 Every scenario and parameter set is checked first (`cabsusp-hil run --check`: the files,
 the model, --duration against each scenario's duration_s): bad input exits 2 before
 anything is written. The report is written in OUT/partial/ and replaces the one in OUT
