@@ -29,8 +29,8 @@ endif()
 # lab-3.5hz (test_physics.py says which hold with the model and which do not).
 if(TARGET cabsusp-hil)
   add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
-  # about 70 s on 2 idle cores, each case a ride-report process (numpy, scipy, matplotlib)
-  set_tests_properties(ride_report PROPERTIES TIMEOUT 240)
+  # 70-140 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib)
+  set_tests_properties(ride_report PROPERTIES TIMEOUT 300)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
   # The model's calibration (plant/MODEL.md "Route calibration"): stock on route over 10
   # road seeds, two runs at a time (about 1-2 min on 2 cores). Plain build only: under the
