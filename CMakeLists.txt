@@ -20,6 +20,9 @@ set(CABSUSP_EMBEDDED_WARNINGS
 # Evidence builds of the host tree (Makefile: build/asan, build/cov).
 option(CABSUSP_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer on every host target" OFF)
 option(CABSUSP_COVERAGE "gcov instrumentation on every host target" OFF)
+# The controller as FMI 2.0/3.0 FMUs (fmu/README.md); built when the FMI headers of the
+# pinned fmpy are in the venv.
+option(CABSUSP_FMU "controller FMUs (host build)" ON)
 if(NOT CMAKE_CROSSCOMPILING)
   if(CABSUSP_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
@@ -52,6 +55,9 @@ else()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hil/CMakeLists.txt)
     add_subdirectory(hil)
+  endif()
+  if(CABSUSP_FMU)
+    add_subdirectory(fmu)
   endif()
   add_subdirectory(tests)
 endif()
