@@ -8,6 +8,8 @@
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
 #   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
+#   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
+#                     qemu-ppc-static (ctl_ppc.cmake)
 #
 # The Cortex-M4 tree is built separately (its own toolchain); these tests read it from
 # CABSUSP_M4_BUILD_DIR and fail, not skip, if it is not there.
@@ -70,7 +72,9 @@ function(cabsusp_add_ctl_bitexact_test name)
       ${CMAKE_CURRENT_BINARY_DIR}/ctl_bitexact/${name}
       ${B_ARGS})
   set_tests_properties(ctl_bitexact_${name} PROPERTIES LABELS "gates;qemu")
+  cabsusp_add_ctl_ppc_test(${name} INPUT ${B_INPUT} ARGS ${B_ARGS})
 endfunction()
+include(${CMAKE_CURRENT_SOURCE_DIR}/ctl_ppc.cmake)
 
 # The cases: the golden vectors of tools/ctl, both input kinds, every mode.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ctl_cases.cmake)
