@@ -190,6 +190,19 @@ fmu_status_t fmu_check_token(const char *fn, const char *token, fmu_log_fn log, 
     return st;
 }
 
+#if defined(FMU_NO_RESOURCE_CHECK)
+/* A target without a file system (fmu/README.md): the instantiation token alone. */
+fmu_status_t fmu_check_resources(const char *fn, const char *location, bool uri,
+                                 fmu_log_fn log, void *env)
+{
+    (void)fn;
+    (void)location;
+    (void)uri;
+    (void)log;
+    (void)env;
+    return FMU_OK;
+}
+#else
 static int fmu_hex(char ch)
 {
     int v = -1;
@@ -287,6 +300,8 @@ fmu_status_t fmu_check_resources(const char *fn, const char *location, bool uri,
     return st;
 }
 
+#endif /* FMU_NO_RESOURCE_CHECK */
+
 /* Refuse the call unless the instance is in one of the states of mask
  * (bit FMU_STATE_x); the message says what the call needs. */
 static fmu_status_t fmu_need_state(fmu_inst_t *m, const char *fn, uint32_t mask,
@@ -352,7 +367,7 @@ int64_t fmu_var_start(const fmu_var_t *v)
 static void fmu_start_values(fmu_inst_t *m)
 {
     uint32_t ch;
-    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {   /* the table's first rows, HAL_CH_x order */
         m->counts[ch] = (uint16_t)fmu_vars[ch].start;
     }
     cfg_defaults(&m->config);

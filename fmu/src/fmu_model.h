@@ -142,7 +142,8 @@ fmu_status_t fmu_check_token(const char *fn, const char *token, fmu_log_fn log, 
 /* Check the resources folder given by the importer: location is a file URI (FMI 2:
  * file:///dir/ or file:/dir/, %XX escapes) when uri, else a path (FMI 3); it must hold
  * FMU_RESOURCE_FILE with this binary's token. NULL, an unreadable or mismatching file:
- * log why, FMU_ERROR. */
+ * log why, FMU_ERROR. Compiled with FMU_NO_RESOURCE_CHECK (a target without a file
+ * system): always FMU_OK, the instantiation token is then the only check. */
 fmu_status_t fmu_check_resources(const char *fn, const char *location, bool uri,
                                  fmu_log_fn log, void *env);
 
