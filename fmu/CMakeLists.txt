@@ -17,6 +17,13 @@ get_filename_component(CABSUSP_FMI_INCLUDE ${_fmi3_h} DIRECTORY)
 message(STATUS "FMU: FMI headers from ${CABSUSP_FMI_INCLUDE}")
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
+if(CABSUSP_COVERAGE)
+  # The firmware's coverage is measured on cabsusp_fw (tools/coverage-report); the FMU's
+  # second copy of it (compiled as PIC) stays out of the counts.
+  get_directory_property(_opts COMPILE_OPTIONS)
+  list(REMOVE_ITEM _opts --coverage)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${_opts}")
+endif()
 set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(_gen ${CMAKE_CURRENT_BINARY_DIR}/gen)
 
