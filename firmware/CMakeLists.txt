@@ -4,6 +4,8 @@ add_library(cabsusp_fw STATIC
   src/adc_cal.c
   src/biquad.c
   src/leaky_int.c
+  src/vabs_est.c
+  src/freq_gain.c
   src/sigcond.c
   src/skyhook.c
   src/endstop.c

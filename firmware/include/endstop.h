@@ -1,4 +1,21 @@
-/* endstop.h — endstop controller (seed §8.3, Eq. 8.2), one instance per rear damper.
+/* endstop.h — endstop controller (Marcu 2009 §8.3, Eq. 8.2), one instance per rear
+ * damper, and the two additions that make it act in time (docs/CONTROLLER.md):
+ *
+ * Predicted travel: hsac evaluates Eq. 8.2 on d_pred = d + v_rel * lookahead instead
+ * of d. The 15 Hz displacement filter (about 15 ms of group delay at low frequency),
+ * the 5 ms control period and the 8 ms coil lag add up to about 25 ms: at 0.45 m/s
+ * that is 11 mm of travel, so Eq. 8.2 on d alone commands 2 A when the cab is already
+ * on the stop.
+ *
+ * Rattle space: a free-running stroke toward the stop (a rebound after a bump) is
+ * braked by the force that stops the corner's apparent mass m within the space left,
+ * s = x_lim - x (x = d_pred signed toward the motion), net of the air spring's mean
+ * force over that space:
+ *     F = m v^2 / (2 s) - k (x_lim + x) / 2,   I = F / K_F, clipped to [0, I_sat];
+ * s below rattle_min_um commands I_sat. m = 926 kg is the apparent mass of the cab at
+ * one rear corner for a vertical force there, 1/m = 1/M + l_r^2/J_y + w_r^2/J_x with
+ * Marcu's Table 3.2 cab (M 1702 kg, J_y 4600, J_x 4560 kg m^2, l_r 1.4 m, w_r 0.55 m);
+ * k = 33 N/mm the rear air spring; x_lim = 23 mm, 2 mm short of the 25 mm stops.
  *
  * Zone 1 (|d| < zone): off. Zone 2 (|d| >= zone) while moving toward the stop
  * (d * vrel > 0, strictly): I = I_sat * (8750 * d^2 - 2), d in metres, clipped to
@@ -17,16 +34,40 @@
 
 #define ENDSTOP_ZONE_UM_DEFAULT   15000    /* Zone 2 starts at |d| = 15 mm (seed §8.3) */
 #define ENDSTOP_I_SAT_MA_DEFAULT  2000U    /* I_sat = 2 A, the current driver limit    */
+#define ENDSTOP_LOOKAHEAD_MS_DEFAULT       25U     /* filter + period + coil lag      */
+#define ENDSTOP_RATTLE_MASS_KG_DEFAULT     926U    /* apparent mass, one rear corner  */
+#define ENDSTOP_RATTLE_K_N_PER_MM_DEFAULT  33U     /* rear air spring                 */
+#define ENDSTOP_RATTLE_LIMIT_UM_DEFAULT    23000   /* 2 mm short of the 25 mm stops   */
+#define ENDSTOP_RATTLE_MIN_UM_DEFAULT      1000    /* below: I_sat                    */
+/* Input clips of the two additions (beyond them the result is saturated anyway). */
+#define ENDSTOP_VREL_MAX_UMPS     4194304  /* 2^22 um/s: lookahead products < 2^31    */
+#define ENDSTOP_RATTLE_V_MAX_UMPS 1400000  /* 1.4 m/s: m v^2 < 2^32 for m <= 2000 kg  */
+#define ENDSTOP_RATTLE_X_MIN_UM   (-1000000) /* x clipped to [-1 m, x_lim]            */
+#define ENDSTOP_RATTLE_MASS_KG_MAX      2000U
+#define ENDSTOP_RATTLE_K_N_PER_MM_MAX   1000U
+#define ENDSTOP_LOOKAHEAD_MS_MAX        100U
+#define ENDSTOP_RATTLE_LIMIT_MAX_UM     100000
 
 /* zone_um: start of Zone 2, um, compared with |d| (zone_um <= 0: always Zone 2).
- * i_sat_ma: I_sat of Eq. 8.2, mA; the output never exceeds min(i_sat_ma, CS_I_MAX_MA). */
+ * i_sat_ma: I_sat of Eq. 8.2, mA; the output never exceeds min(i_sat_ma, CS_I_MAX_MA).
+ * lookahead_ms (0..ENDSTOP_LOOKAHEAD_MS_MAX, larger is clipped), rattle_mass_kg
+ * (0..ENDSTOP_RATTLE_MASS_KG_MAX; 0 switches the rattle term off), rattle_k_n_per_mm
+ * (0..ENDSTOP_RATTLE_K_N_PER_MM_MAX), rattle_limit_um (0..ENDSTOP_RATTLE_LIMIT_MAX_UM),
+ * rattle_min_um (>= 1): see above; out-of-range values are clipped to these ranges where
+ * they are used. */
 typedef struct {
     int32_t zone_um;
     uint16_t i_sat_ma;
+    uint16_t lookahead_ms;
+    uint16_t rattle_mass_kg;
+    uint16_t rattle_k_n_per_mm;
+    int32_t rattle_limit_um;
+    int32_t rattle_min_um;
 } endstop_cfg_t;
 
 /**
- * @brief  Set the seed's configuration: zone 15000 um, I_sat 2000 mA.
+ * @brief  Set the defaults: Marcu's zone 15000 um and I_sat 2000 mA, and the *_DEFAULT
+ *         values of the two additions.
  * @param[out] cfg  configuration to fill; NULL is ignored.
  */
 void endstop_init(endstop_cfg_t *cfg);
@@ -43,5 +84,34 @@ void endstop_init(endstop_cfg_t *cfg);
  *         above 1 from 18517 um on), so no product can overflow.
  */
 uint16_t endstop_current_ma(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel_umps);
+
+/**
+ * @brief  Predicted travel d + v_rel * lookahead.
+ * @param[in] cfg        configuration; NULL gives d_um unchanged.
+ * @param[in] d_um       relative displacement, um, any int32.
+ * @param[in] vrel_umps  relative velocity, um/s, any int32 (clipped to
+ *                       +-ENDSTOP_VREL_MAX_UMPS).
+ * @return d_um + round(vrel * lookahead_ms / 1000) (half away from zero, exact 32-bit
+ *         arithmetic), saturated to the int32 range.
+ */
+int32_t endstop_predict_um(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel_umps);
+
+/**
+ * @brief  Rattle-space current: brake a stroke toward the stop within the space left.
+ * @param[in] cfg          configuration; NULL or rattle_mass_kg == 0 gives 0.
+ * @param[in] dpred_um     predicted travel (endstop_predict_um), um, any int32.
+ * @param[in] vrel_umps    relative velocity, um/s, any int32; 0 gives 0 (no motion);
+ *                         |v| clipped to ENDSTOP_RATTLE_V_MAX_UMPS.
+ * @param[in] k_f_n_per_a  damper force per ampere, N/A; 0 gives I_sat.
+ * @return mA, 0..min(i_sat_ma, CS_I_MAX_MA). Arithmetic: x = sign(v) dpred clipped to
+ *         [ENDSTOP_RATTLE_X_MIN_UM, x_lim]; v^2 in (mm/s)^2 from the exact um/s square
+ *         times round(2^40 / 10^6) >> 40 (truncated, 4e-7 relative); m v^2 / (2 s) and
+ *         k (x_lim + x) / 2000 in N, each rounded half away from zero (32-bit
+ *         divisions); F clipped to [0, 2e6 N]; I = F * 1000 / K_F rounded half up. Error
+ *         vs the real-valued formula on the clipped inputs: within 3 N of force plus the
+ *         final 0.5 mA, i.e. 3000 / K_F + 0.5 mA (3 mA at K_F = 1200 N/A).
+ */
+uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32_t dpred_um,
+                                   int32_t vrel_umps, uint16_t k_f_n_per_a);
 
 #endif /* ENDSTOP_H */

@@ -219,6 +219,9 @@ int64_t fx_div_round_s64(int64_t num, int64_t den);
 /* Unsigned division rounded half up; den == 0 gives UINT64_MAX (0 / 0 = 0). */
 uint64_t fx_div_round_u64(uint64_t num, uint64_t den);
 
+/* floor(sqrt(x)) for any uint32 x, exact (bit-by-bit, 16 iterations, no division). */
+uint32_t fx_isqrt_u32(uint32_t x);
+
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.
  * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.
  * n == 0 gives 0. The interpolated step is rounded half away from zero to the nearest

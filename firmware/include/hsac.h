@@ -1,13 +1,21 @@
 /* hsac.h — one side's controller: the modes off / on / sa / nj and the Hierarchical
- * SemiActive Controller (DESIGN.md §4), composed from skyhook, endstop and schedule.
+ * SemiActive Controller of Marcu (2009) ch. 8, composed from skyhook, endstop, schedule,
+ * freq_gain. Why each level departs from Marcu where it does: docs/CONTROLLER.md.
  *
  * hsac mode, three levels:
- *   1. endstop (top):  I_es from seed Eq. 8.2 in Zone 2 when moving toward the stop;
- *   2. schedule (mid): b_sky = b_sky,nominal * m_mean * m_peak;
- *   3. no-jerk (base): I_nj with that b_sky and the configured V_o;
- *   I = max(I_nj, I_es), so entering Zone 2 never lowers the current.
- * The schedule runs in every mode, so its 5 s window is warm when the mode changes
- * to hsac. In the other modes the b_sky in use is the configured nominal value.
+ *   1. endstop (top): on the predicted travel d_pred = d + v_rel * 25 ms
+ *      (endstop_predict_um), I_es = max(Eq. 8.2 in Zone 2 toward the stop, the
+ *      rattle-space current that brakes the stroke within the space left);
+ *   2. schedule (mid): Marcu's Tables 8.3 and 8.4 give m = m_mean * m_peak, slewed
+ *      (sched_slew_q16: up within ~0.6 s, down over ~5 s), and applied in proportion
+ *      to how near the stop the cab is predicted to be: m_app = 1 + (m - 1) * w,
+ *      w = 0 for |d_pred| <= HSAC_NEAR_UM rising linearly to 1 at the endstop zone
+ *      (15 mm); b_sky = b_sky,nominal * m_app * f, with f the frequency factor
+ *      (freq_gain.h, 0.2..1, 1 at the cab's 3.5 Hz resonance);
+ *   3. no-jerk (base): I_nj with that b_sky and V_o / max(f, 1/4);
+ *   I = max(I_nj, I_es), so the endstop level never lowers the current.
+ * The schedule, the slew and the frequency factor run in every mode, so they are warm
+ * when the mode changes to hsac. In the other modes the b_sky in use is the nominal one.
  */
 #ifndef HSAC_H
 #define HSAC_H
@@ -17,23 +25,32 @@
 #include "cs_types.h"
 #include "config.h"
 #include "endstop.h"
+#include "freq_gain.h"
 #include "schedule.h"
+
+/* The schedule starts to act at this |d_pred| and acts fully at the endstop zone. */
+#define HSAC_NEAR_UM  12000
 
 typedef struct {
     sched_state_t sched;      /* gain schedule: 5 s window and 1 s peak memory */
-    endstop_cfg_t endstop;    /* endstop zone and saturation current           */
+    endstop_cfg_t endstop;    /* endstop zone, saturation, lookahead, rattle   */
+    freq_gain_t fgain;        /* frequency factor of the skyhook gain          */
+    int32_t m_q16;            /* slewed schedule multiplier, Q16, 1.0 .. 60.0  */
 } hsac_side_t;
 
 typedef struct {
     uint16_t current_ma;      /* commanded current, mA, 0..CS_I_MAX_MA          */
-    uint32_t bsky_nspm;       /* b_sky in use, N*s/m (scheduled in hsac mode)   */
-    int32_t m_mean_q16;       /* moving-mean multiplier, Q16                    */
-    int32_t m_peak_q16;       /* peak-counter multiplier, Q16                   */
+    uint32_t bsky_nspm;       /* b_sky in use, N*s/m (hsac: scheduled, scaled)  */
+    int32_t m_mean_q16;       /* moving-mean multiplier, Q16 (Table 8.3)        */
+    int32_t m_peak_q16;       /* peak-counter multiplier, Q16 (Table 8.4)       */
+    int32_t m_q16;            /* slewed product of both, Q16                    */
+    int32_t f_q16;            /* frequency factor, Q16                          */
     uint8_t peak_count;       /* peaks remembered in the last second            */
     bool endstop_active;      /* hsac: the endstop level set the current        */
 } hsac_out_t;
 
-/* Zero the schedule's window and peak memory, load the endstop defaults. */
+/* Zero the schedule's window and peak memory, the frequency factor's means, the slewed
+ * multiplier to 1.0; load the endstop defaults. NULL: nothing. */
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
@@ -42,10 +59,15 @@ void hsac_reset(hsac_side_t *side);
 
 /* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative
  * velocity (um/s, positive = extension), vabs_umps absolute cab velocity above the
- * damper (um/s), any int32 each. cfg must be valid (cfg_validate() == CS_OK); an
+ * damper (um/s), acc_umps2 the measured cab acceleration there (um/s^2, for the
+ * frequency factor), any int32 each. cfg must be valid (cfg_validate() == CS_OK); an
  * invalid mode gives 0 mA. Output current saturated to [0, CS_I_MAX_MA].
+ * hsac arithmetic: w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
+ * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w >> 16); b_sky =
+ * round(nominal * m_app * f / 2^32) half up, saturated to uint32; V_o = round(V_o *
+ * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS (32-bit division).
  * NULL side, cfg or out: nothing is written. */
 void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
-               int32_t vrel_umps, int32_t vabs_umps, hsac_out_t *out);
+               int32_t vrel_umps, int32_t vabs_umps, int32_t acc_umps2, hsac_out_t *out);
 
 #endif /* HSAC_H */

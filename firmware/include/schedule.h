@@ -106,4 +106,23 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um);
  */
 int32_t sched_peak_multiplier_q16(uint32_t peaks);
 
+/* Slew limits of the applied multiplier (hsac): it may rise by 1/2^SCHED_RISE_SHIFT_INV
+ * of itself per step and fall by 1/2^SCHED_FALL_SHIFT_INV: e-folding in about 0.64 s
+ * up and 5.1 s down, so b_sky follows a turn or a load within a second but does not
+ * pump with each stroke of an ordinary road (docs/CONTROLLER.md). */
+#define SCHED_RISE_SHIFT_INV   7U      /* 1/128 per step */
+#define SCHED_FALL_SHIFT_INV   10U     /* 1/1024 per step */
+#define SCHED_M_MAX_Q16        (60 * 65536)   /* 20 * 3, the tables' largest product */
+
+/**
+ * @brief  Move the applied multiplier toward the tables' product m_mean * m_peak,
+ *         within the slew limits above.
+ * @param[in,out] m_q16       applied multiplier, Q16; NULL returns 1.0. A value out of
+ *                            [1.0, SCHED_M_MAX_Q16] (a corrupted state) is clipped first.
+ * @param[in]     target_q16  m_mean * m_peak, Q16, clipped to [1.0, SCHED_M_MAX_Q16].
+ * @return the new *m_q16: m + min(target - m, floor(m / 128)) when rising, m -
+ *         min(m - target, floor(m / 1024)) when falling (exact integers).
+ */
+int32_t sched_slew_q16(int32_t *m_q16, int32_t target_q16);
+
 #endif /* SCHEDULE_H */

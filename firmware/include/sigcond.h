@@ -19,8 +19,9 @@
  *      40 Hz is 5.7 ms, and the skyhook switching needs the velocities on time; 40 Hz is
  *      still -16.5 dB at the 100 Hz Nyquist frequency of the 200 Hz control rate and
  *      -30 dB at 193 Hz, which folds onto 7 Hz);
- *   4. on the acceleration channels: leaky integration 1/(s + w_c) of the filtered
- *      acceleration to the absolute velocity above each damper (leaky_int, 1 kHz).
+ *   4. on the acceleration channels: the absolute velocity above each damper from the
+ *      filtered acceleration (vabs_est: (s + w_a)/(s + w_c)^2, which undoes the sensor's
+ *      0.5 Hz AC coupling; 1 kHz).
  * Every fifth sample (samples 5, 10, 15, ... counted from 1 after init/reset) the chain
  * is decimated to 200 Hz: the outputs of that sample are published (no averaging: the
  * low-passes are the anti-alias filters).
@@ -29,8 +30,8 @@
  * value is 0 (mid-scale, 0 V from the sensor): the first outputs carry the low-pass's
  * start-up transient (time constant 1/(zeta w_n) = 15 ms at 15 Hz, 5.6 ms at 40 Hz:
  * about 70 ms and 26 ms to settle to 1 %).
- * Cost: O(1) per sample: 6 biquads, 2 integrators, no division except the 6 count
- * conversions (one 64-bit division each).
+ * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators), no
+ * division except the 6 count conversions (one 64-bit division each).
  */
 #ifndef SIGCOND_H
 #define SIGCOND_H
@@ -40,7 +41,7 @@
 #include "hal.h"
 #include "cs_types.h"
 #include "biquad.h"
-#include "leaky_int.h"
+#include "vabs_est.h"
 
 /* Samples per control step: 1 kHz -> 200 Hz. */
 #define SIGCOND_DECIMATION  5U
@@ -56,6 +57,8 @@ typedef struct {
     int32_t d_um[2];           /* relative displacement, um, filtered                 */
     int32_t vrel_umps[2];      /* relative velocity across the damper, um/s, filtered */
     int32_t vabs_umps[2];      /* absolute velocity of the cab above the damper, um/s */
+    int32_t acc_umps2[2];      /* cab acceleration above the damper, um/s^2, filtered
+                                  (AC coupled by the sensor)                         */
     uint8_t rail_fault_mask;   /* bit HAL_CH_x set if that channel had a rail fault
                                   in the last SIGCOND_DECIMATION samples              */
     uint8_t overrange_mask;    /* bit HAL_CH_ACC_x set if that accelerometer was over
@@ -66,7 +69,7 @@ typedef struct {
 /* Instance: the whole chain's state. */
 typedef struct {
     biquad_t lp[HAL_ADC_CHANNELS];          /* low-pass per channel, index HAL_CH_x    */
-    leaky_int_t vabs[CS_NUM_SIDES];         /* integrator per side                     */
+    vabs_est_t vabs[CS_NUM_SIDES];          /* velocity estimator per side             */
     int32_t last_good[HAL_ADC_CHANNELS];    /* last non-rail sample, engineering units */
     uint8_t rail_run[CS_NUM_SIDES];         /* consecutive rail samples per accelerometer,
                                                saturating at 255                       */

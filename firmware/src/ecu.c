@@ -53,7 +53,7 @@ void ecu_init(ecu_t *ecu, const hal_port_t *port)
 {
     if ((ecu != NULL) && (port != NULL)) {
         static const hal_diag_t no_diag = { 0U };
-        static const sigcond_out_t no_signal = { { 0, 0 }, { 0, 0 }, { 0, 0 }, 0U, 0U };
+        static const sigcond_out_t no_signal = { { 0, 0 }, { 0, 0 }, { 0, 0 }, { 0, 0 }, 0U, 0U };
         uint32_t ch;
         uint32_t side;
         ecu->port = port;
@@ -131,7 +131,8 @@ void ecu_control_step(ecu_t *ecu)
                 vabs_umps = 0;
             }
             hsac_step(&ecu->ctrl[side], &ecu->config, ecu->sig_out.d_um[side],
-                      ecu->sig_out.vrel_umps[side], vabs_umps, &out);
+                      ecu->sig_out.vrel_umps[side], vabs_umps, ecu->sig_out.acc_umps2[side],
+                      &out);
             current_ma = failsafe_step(&ecu->failsafe[side], fault_bits, out.current_ma,
                                        ecu->config.fallback_ma);
             ecu->port->driver_write_ma(ecu->port->ctx, side, current_ma);

@@ -16,6 +16,21 @@
  * Below it, ENDSTOP_EQ82_A * d_um^2 < 3.5e12 and the products stay below 2^57. */
 #define ENDSTOP_D_SAT_UM      20000U
 
+/* round(2^40 / 10^6): (um/s)^2 -> (mm/s)^2 by a multiply and a shift. */
+#define ENDSTOP_UM2_TO_MM2_Q40   1099512U
+#define ENDSTOP_F_MAX_N          2000000U   /* force clip of the rattle term, N */
+
+static uint16_t endstop_i_sat(const endstop_cfg_t *cfg)
+{
+    return (cfg->i_sat_ma > (uint16_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : cfg->i_sat_ma;
+}
+
+/* num / den rounded half up, den > 0, num + den / 2 < 2^32. */
+static uint32_t endstop_div_round_u32(uint32_t num, uint32_t den)
+{
+    return (num + (den / 2U)) / den;
+}
+
 /* d * vrel > 0, strictly, without the product. */
 static bool endstop_toward_stop(int32_t d_um, int32_t vrel_umps)
 {
@@ -27,6 +42,11 @@ void endstop_init(endstop_cfg_t *cfg)
     if (cfg != NULL) {
         cfg->zone_um = ENDSTOP_ZONE_UM_DEFAULT;
         cfg->i_sat_ma = (uint16_t)ENDSTOP_I_SAT_MA_DEFAULT;
+        cfg->lookahead_ms = (uint16_t)ENDSTOP_LOOKAHEAD_MS_DEFAULT;
+        cfg->rattle_mass_kg = (uint16_t)ENDSTOP_RATTLE_MASS_KG_DEFAULT;
+        cfg->rattle_k_n_per_mm = (uint16_t)ENDSTOP_RATTLE_K_N_PER_MM_DEFAULT;
+        cfg->rattle_limit_um = ENDSTOP_RATTLE_LIMIT_UM_DEFAULT;
+        cfg->rattle_min_um = ENDSTOP_RATTLE_MIN_UM_DEFAULT;
     }
 }
 
@@ -35,10 +55,7 @@ uint16_t endstop_current_ma(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel
     uint16_t r = 0U;
     if (cfg != NULL) {
         uint32_t a_um = fx_abs_u32(d_um);
-        uint16_t i_sat = cfg->i_sat_ma;
-        if (i_sat > (uint16_t)CS_I_MAX_MA) {
-            i_sat = (uint16_t)CS_I_MAX_MA;
-        }
+        const uint16_t i_sat = endstop_i_sat(cfg);
         if (((int64_t)a_um >= (int64_t)cfg->zone_um) && endstop_toward_stop(d_um, vrel_umps)) {
             if (a_um >= ENDSTOP_D_SAT_UM) {
                 r = i_sat;
@@ -51,6 +68,62 @@ uint16_t endstop_current_ma(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel
                 r = (uint16_t)fx_div_round_s64((int64_t)i_sat * poly,
                                                (int64_t)ENDSTOP_UM2_PER_M2);
             }
+        }
+    }
+    return r;
+}
+
+int32_t endstop_predict_um(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel_umps)
+{
+    int32_t r = d_um;
+    if (cfg != NULL) {
+        const int32_t v = fx_clamp_s32(vrel_umps, -ENDSTOP_VREL_MAX_UMPS, ENDSTOP_VREL_MAX_UMPS);
+        const int32_t t_ms = (int32_t)((cfg->lookahead_ms > (uint16_t)ENDSTOP_LOOKAHEAD_MS_MAX)
+                                       ? (uint16_t)ENDSTOP_LOOKAHEAD_MS_MAX : cfg->lookahead_ms);
+        /* |v * t| <= 2^22 * 100 < 2^29: exact; the 500 rounds half away from zero. */
+        const int32_t vt = v * t_ms;
+        const int32_t travel_um = (vt >= 0) ? ((vt + 500) / 1000) : -((500 - vt) / 1000);
+        r = fx_add_s32(d_um, travel_um);
+    }
+    return r;
+}
+
+uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32_t dpred_um,
+                                   int32_t vrel_umps, uint16_t k_f_n_per_a)
+{
+    uint16_t r = 0U;
+    if ((cfg != NULL) && (cfg->rattle_mass_kg != 0U) && (vrel_umps != 0)) {
+        const uint16_t i_sat = endstop_i_sat(cfg);
+        const int32_t x_lim = fx_clamp_s32(cfg->rattle_limit_um, 0, ENDSTOP_RATTLE_LIMIT_MAX_UM);
+        const int32_t s_min = fx_max_s32(cfg->rattle_min_um, 1);
+        /* x: the predicted travel measured toward the stop the cab moves to. */
+        const int32_t x_raw = (vrel_umps > 0) ? dpred_um : fx_sub_s32(0, dpred_um);
+        const int32_t x = fx_clamp_s32(x_raw, ENDSTOP_RATTLE_X_MIN_UM, x_lim);
+        const int32_t s_um = x_lim - x;          /* 0 .. x_lim + 1 m */
+        if ((s_um < s_min) || (k_f_n_per_a == 0U)) {
+            r = i_sat;
+        } else {
+            const uint32_t m_kg = (cfg->rattle_mass_kg > (uint16_t)ENDSTOP_RATTLE_MASS_KG_MAX)
+                                  ? ENDSTOP_RATTLE_MASS_KG_MAX : (uint32_t)cfg->rattle_mass_kg;
+            const uint32_t k = (cfg->rattle_k_n_per_mm > (uint16_t)ENDSTOP_RATTLE_K_N_PER_MM_MAX)
+                               ? ENDSTOP_RATTLE_K_N_PER_MM_MAX : (uint32_t)cfg->rattle_k_n_per_mm;
+            const uint32_t v_umps = fx_abs_u32(vrel_umps);
+            const uint64_t v = (v_umps > (uint32_t)ENDSTOP_RATTLE_V_MAX_UMPS)
+                               ? (uint64_t)ENDSTOP_RATTLE_V_MAX_UMPS : (uint64_t)v_umps;
+            /* v^2 < 2^41, times 2^20.1 < 2^62; v_mm2 <= 1.96e6. */
+            const uint32_t v_mm2 = (uint32_t)(((v * v) * (uint64_t)ENDSTOP_UM2_TO_MM2_Q40) >> 40U);
+            /* m v^2 <= 2000 * 1.96e6 = 3.92e9; 2 s <= 2.2e6: the rounded quotient's sum
+             * stays below 2^32. */
+            const uint32_t mv2 = m_kg * v_mm2;
+            const uint32_t f_kin_n = endstop_div_round_u32(mv2, 2U * (uint32_t)s_um);
+            /* x_lim + x in [-1e6, 2e5] um, times k <= 1000: |ks| <= 1e9 < 2^31. */
+            const int32_t spring_um = x_lim + x;
+            const int32_t ks = (int32_t)k * spring_um;
+            const int32_t f_spr_n = (ks >= 0) ? ((ks + 1000) / 2000) : -((1000 - ks) / 2000);
+            const int64_t f_net = (int64_t)f_kin_n - (int64_t)f_spr_n;
+            const uint32_t f_n = (uint32_t)fx_clamp_s64(f_net, 0, (int64_t)ENDSTOP_F_MAX_N);
+            const uint32_t i_ma = endstop_div_round_u32(f_n * 1000U, (uint32_t)k_f_n_per_a);
+            r = (i_ma > (uint32_t)i_sat) ? i_sat : (uint16_t)i_ma;
         }
     }
     return r;

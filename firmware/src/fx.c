@@ -1,5 +1,6 @@
 /* fx.c — the saturating fixed-point helpers that are not inline in fx.h: the divisions
- * and the table interpolation (see fx.h for formats and rounding). */
+ * the integer square root and the table interpolation (see fx.h for formats and
+ * rounding). */
 #include "fx.h"
 
 uint64_t fx_div_round_u64(uint64_t num, uint64_t den)
@@ -62,4 +63,25 @@ int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, i
         }
     }
     return r;
+}
+
+uint32_t fx_isqrt_u32(uint32_t x)
+{
+    uint32_t rem = x;
+    uint32_t root = 0U;
+    uint32_t bit = (uint32_t)1U << 30U;
+    /* Digit by digit in base 4: bit walks the even powers of two from 2^30 down. */
+    while (bit > rem) {
+        bit >>= 2U;
+    }
+    while (bit != 0U) {
+        if (rem >= (root + bit)) {
+            rem -= root + bit;
+            root = (root >> 1U) + bit;
+        } else {
+            root >>= 1U;
+        }
+        bit >>= 2U;
+    }
+    return root;
 }

@@ -4,11 +4,15 @@
 #include "skyhook.h"
 #include "fx.h"
 
+#define HSAC_Q16_ONE  65536
+
 void hsac_init(hsac_side_t *side)
 {
     if (side != NULL) {
         sched_init(&side->sched);
         endstop_init(&side->endstop);
+        freq_gain_init(&side->fgain);
+        side->m_q16 = HSAC_Q16_ONE;
     }
 }
 
@@ -17,16 +21,64 @@ void hsac_reset(hsac_side_t *side)
     hsac_init(side);
 }
 
+/* Weight of the schedule, Q16: 0 up to HSAC_NEAR_UM, 1.0 from the endstop zone on. */
+static int32_t hsac_near_weight_q16(int32_t dpred_um, int32_t zone_um)
+{
+    const uint32_t a = fx_abs_u32(dpred_um);
+    int32_t w = 0;
+    if ((zone_um <= HSAC_NEAR_UM) || (a >= (uint32_t)zone_um)) {
+        w = (a > (uint32_t)HSAC_NEAR_UM) ? HSAC_Q16_ONE : 0;
+    } else if (a > (uint32_t)HSAC_NEAR_UM) {
+        /* (a - near) < zone - near < 2^31 / 2^16 for a zone below 32 m: no overflow. */
+        const uint32_t span = (uint32_t)zone_um - (uint32_t)HSAC_NEAR_UM;
+        const uint32_t w_u = ((a - (uint32_t)HSAC_NEAR_UM) << 16U) / span;
+        w = (int32_t)w_u;
+    } else {
+        w = 0;
+    }
+    return w;
+}
+
+/* round(nominal * m_q16 * f_q16 / 2^32), half up, saturated to uint32. */
+static uint32_t hsac_bsky(uint32_t nominal_nspm, int32_t m_q16, int32_t f_q16)
+{
+    const uint64_t m = (m_q16 > 0) ? (uint64_t)m_q16 : 0U;
+    const uint64_t f = (f_q16 > 0) ? (uint64_t)f_q16 : 0U;
+    const uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)nominal_nspm, m), f);
+    const uint64_t r = fx_rshift_round_u64(p, 32U);
+    return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
+}
+
+/* round(V_o * 2^16 / max(f, 1/4)), half up, at most CFG_VO_MAX_MMPS. */
+static uint16_t hsac_vo(uint16_t vo_mmps, int32_t f_q16)
+{
+    const uint32_t f = (uint32_t)fx_max_s32(f_q16, FREQ_GAIN_VO_F_MIN_Q16);
+    /* vo * 2^16 <= 10000 * 2^16 < 2^30; f >= 2^14. */
+    const uint32_t vo = ((((uint32_t)vo_mmps) << 16U) + (f / 2U)) / f;
+    return (vo > CFG_VO_MAX_MMPS) ? (uint16_t)CFG_VO_MAX_MMPS : (uint16_t)vo;
+}
+
 void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
-               int32_t vrel_umps, int32_t vabs_umps, hsac_out_t *out)
+               int32_t vrel_umps, int32_t vabs_umps, int32_t acc_umps2, hsac_out_t *out)
 {
     if ((side != NULL) && (cfg != NULL) && (out != NULL)) {
         sched_out_t sched;
         uint16_t i_ma = 0U;
         uint32_t bsky_nspm = cfg->bsky_nspm;
         bool endstop_active = false;
+        int32_t m_q16;
+        int32_t f_q16;
 
         sched_step(&side->sched, d_um, cfg->bsky_nspm, &sched);
+        {
+            /* Both multipliers are >= 1.0 (0 if corrupted negative): the Q16 product of
+             * m_mean <= 20 and m_peak <= 3 is < 2^38, its >> 16 < 2^22. */
+            const uint64_t mm = (sched.m_mean_q16 > 0) ? (uint64_t)sched.m_mean_q16 : 0U;
+            const uint64_t mp = (sched.m_peak_q16 > 0) ? (uint64_t)sched.m_peak_q16 : 0U;
+            const uint64_t target = (mm * mp) >> 16U;
+            m_q16 = sched_slew_q16(&side->m_q16, (int32_t)target);
+        }
+        f_q16 = freq_gain_step(&side->fgain, vabs_umps, acc_umps2);
 
         switch (cfg->mode) {
         case CS_MODE_OFF:
@@ -44,12 +96,21 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             break;
         case CS_MODE_HSAC:
         {
+            const int32_t dpred_um = endstop_predict_um(&side->endstop, d_um, vrel_umps);
+            const int32_t w_q16 = hsac_near_weight_q16(dpred_um, side->endstop.zone_um);
+            /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16: < 2^38. */
+            const int32_t excess_q16 = m_q16 - HSAC_Q16_ONE;
+            const uint64_t excess = (uint64_t)(uint32_t)excess_q16;
+            const uint64_t scaled = (excess * (uint64_t)(uint32_t)w_q16) >> 16U;
+            const int32_t m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
             uint16_t i_nj_ma;
             uint16_t i_es_ma;
-            bsky_nspm = sched.bsky_nspm;
-            i_nj_ma = skyhook_nj_current_ma(bsky_nspm, cfg->vo_mmps, cfg->k_f_n_per_a,
-                                            vabs_umps, vrel_umps);
-            i_es_ma = endstop_current_ma(&side->endstop, d_um, vrel_umps);
+            bsky_nspm = hsac_bsky(cfg->bsky_nspm, m_app_q16, f_q16);
+            i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
+                                            cfg->k_f_n_per_a, vabs_umps, vrel_umps);
+            i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
+                                 endstop_rattle_current_ma(&side->endstop, dpred_um, vrel_umps,
+                                                           cfg->k_f_n_per_a));
             endstop_active = (i_es_ma > i_nj_ma);
             i_ma = fx_max_u16(i_nj_ma, i_es_ma);
             break;
@@ -63,6 +124,8 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
         out->bsky_nspm = bsky_nspm;
         out->m_mean_q16 = sched.m_mean_q16;
         out->m_peak_q16 = sched.m_peak_q16;
+        out->m_q16 = m_q16;
+        out->f_q16 = f_q16;
         out->peak_count = sched.peak_count;
         out->endstop_active = endstop_active;
     }

@@ -193,3 +193,25 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
         out->bsky_nspm = sched_bsky(bsky_nominal_nspm, m_mean, m_peak);
     }
 }
+
+int32_t sched_slew_q16(int32_t *m_q16, int32_t target_q16)
+{
+    int32_t r = SCHED_Q16_ONE;
+    if (m_q16 != NULL) {
+        const int32_t m = fx_clamp_s32(*m_q16, SCHED_Q16_ONE, SCHED_M_MAX_Q16);
+        const int32_t t = fx_clamp_s32(target_q16, SCHED_Q16_ONE, SCHED_M_MAX_Q16);
+        /* m >= 65536: both steps are at least 64; m + rise <= 2^22: no overflow. */
+        const uint32_t m_u = (uint32_t)m;
+        const uint32_t rise_u = m_u >> SCHED_RISE_SHIFT_INV;
+        const uint32_t fall_u = m_u >> SCHED_FALL_SHIFT_INV;
+        const int32_t rise = (int32_t)rise_u;
+        const int32_t fall = (int32_t)fall_u;
+        if (t > m) {
+            r = m + fx_min_s32(t - m, rise);
+        } else {
+            r = m - fx_min_s32(m - t, fall);
+        }
+        *m_q16 = r;
+    }
+    return r;
+}

@@ -26,7 +26,7 @@ static void sigcond_clear(sigcond_t *s)
         s->last_good[ch] = 0;
     }
     for (side = 0U; side < CS_NUM_SIDES; side++) {
-        leaky_int_reset(&s->vabs[side]);
+        vabs_est_init(&s->vabs[side]);
         s->rail_run[side] = 0U;
     }
     s->fault_mask = 0U;
@@ -76,7 +76,7 @@ static bool sigcond_accel_overrange(sigcond_t *s, uint32_t side, uint16_t counts
 void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side)
 {
     if ((s != NULL) && (side < CS_NUM_SIDES)) {
-        leaky_int_reset(&s->vabs[side]);
+        vabs_est_reset(&s->vabs[side]);
     }
 }
 
@@ -120,8 +120,8 @@ bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigco
             }
             filt[ch] = biquad_process(&s->lp[ch], x);
         }
-        vabs_l = leaky_int_process(&s->vabs[CS_SIDE_L], filt[HAL_CH_ACC_L]);
-        vabs_r = leaky_int_process(&s->vabs[CS_SIDE_R], filt[HAL_CH_ACC_R]);
+        vabs_l = vabs_est_process(&s->vabs[CS_SIDE_L], filt[HAL_CH_ACC_L]);
+        vabs_r = vabs_est_process(&s->vabs[CS_SIDE_R], filt[HAL_CH_ACC_R]);
 
         /* phase counts the samples since the last output; a value out of 0..4 (a
          * corrupted state) publishes at once and restarts the count. */
@@ -132,6 +132,8 @@ bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigco
             out->vrel_umps[CS_SIDE_R] = filt[HAL_CH_VREL_R];
             out->vabs_umps[CS_SIDE_L] = vabs_l;
             out->vabs_umps[CS_SIDE_R] = vabs_r;
+            out->acc_umps2[CS_SIDE_L] = filt[HAL_CH_ACC_L];
+            out->acc_umps2[CS_SIDE_R] = filt[HAL_CH_ACC_R];
             out->rail_fault_mask = s->fault_mask;
             out->overrange_mask = s->overrange_mask;
             s->fault_mask = 0U;

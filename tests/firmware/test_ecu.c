@@ -171,13 +171,14 @@ static void test_configuration(void **state)
     assert_int_equal(sp.diag.mode, CS_MODE_ON);
 }
 
-/* Skyhook from ADC counts: a steady acceleration integrates (leaky, w_c = 2*pi*0.3)
- * to v_abs = a / w_c; with v_rel of the same sign I = b_sky * v_abs / K_F. Bound: 1 %
- * (filter and integrator settle to within 0.1 % after 10 s) + 2 mA. */
+/* Skyhook from ADC counts: a steady acceleration (the scripted HAL has no AC coupling)
+ * gives the velocity estimator's DC gain, v_abs = a w_a / w_c^2 (vabs_est.h: w_a = 2 pi
+ * 0.5, w_c = 2 pi 0.2); with v_rel of the same sign I = b_sky * v_abs / K_F. Bound: 1 %
+ * (the double pole at 0.8 s settles to 5e-5 after 10 s) + 2 mA. */
 static void test_chain_skyhook(void **state)
 {
     (void)state;
-    const double wc = 2.0 * M_PI * 0.3;
+    const double wc = (2.0 * M_PI * 0.2) * (2.0 * M_PI * 0.2) / (2.0 * M_PI * 0.5);
     configure_mode(CS_MODE_SA, 2000U);
     set_physical(0.005, 0.1, 0.05 * 9.80665);
     run_samples(10000);
@@ -194,20 +195,24 @@ static void test_chain_skyhook(void **state)
     assert_int_equal(sp.current_ma[1], 0);
 }
 
-/* Endstop from ADC counts: d = 18 mm moving outward, no cab motion: only Eq. 8.2. */
+/* Endstop from ADC counts: d = 18 mm moving outward at 20 mm/s, no cab motion: Eq. 8.2
+ * on the predicted travel d + v_rel * 25 ms (the rattle term: 926 * 0.02^2 / (2 *
+ * 0.0045) = 41 N, less than the spring's 716 N, gives nothing). */
 static void test_chain_endstop(void **state)
 {
     (void)state;
     configure_mode(CS_MODE_HSAC, 50000U);
-    set_physical(0.018, 0.1, 0.0);
+    set_physical(0.018, 0.02, 0.0);
     run_samples(1000);
-    double d = sensor_v_of_counts(sp.counts[HAL_CH_LLV]) * CS_CAL_DISP_UM_PER_V * 1e-6;
+    double d = sensor_v_of_counts(sp.counts[HAL_CH_LLV]) * CS_CAL_DISP_UM_PER_V * 1e-6
+               + sensor_v_of_counts(sp.counts[HAL_CH_VREL_L]) * CS_CAL_VREL_UMPS_PER_V * 1e-6
+                 * 0.025;
     double want_ma = 2000.0 * (8750.0 * d * d - 2.0);
     assert_true(want_ma > 1500.0 && want_ma < 2000.0);
     assert_true(fabs(sp.current_ma[0] - want_ma) <= 3.0);
     assert_true(sp.diag.endstop_active[0]);
     /* moving back toward ride height: the endstop lets go */
-    set_physical(0.018, -0.1, 0.0);
+    set_physical(0.018, -0.02, 0.0);
     run_samples(100);
     assert_int_equal(sp.current_ma[0], 0);
     assert_false(sp.diag.endstop_active[0]);

@@ -14,6 +14,7 @@
 #include <setjmp.h>
 #include <stdio.h>
 #include <math.h>
+#include <stdlib.h>
 #include <cmocka.h>
 
 #include "cs_types.h"
@@ -210,6 +211,128 @@ static void test_eq82_approximates_eq81(void **state)
     assert_true(max_diff < 500.0);
 }
 
+/* ---- predicted travel and rattle space: double-precision references ------------- */
+
+static double ref_predict_um(double t_ms, int32_t d, int32_t v)
+{
+    double vc = fmin(fmax((double)v, -4194304.0), 4194304.0);
+    double p = (double)d + vc * fmin(t_ms, 100.0) * 1e-3;
+    return fmin(fmax(p, -2147483648.0), 2147483647.0);
+}
+
+/* F = m v^2 / (2 s) - k (x_lim + x) / 2, x = sign(v) dpred clipped to [-1 m, x_lim],
+ * s = x_lim - x; s < s_min gives I_sat; I = F / K_F clipped to [0, I_sat]. SI units. */
+static double ref_rattle_ma(const endstop_cfg_t *c, int32_t dpred, int32_t v, double kf)
+{
+    const double isat = fmin((double)c->i_sat_ma, 2000.0);
+    const double xlim = (double)c->rattle_limit_um * 1e-6;
+    double x, s, vm, f;
+    if ((c->rattle_mass_kg == 0U) || (v == 0)) {
+        return 0.0;
+    }
+    x = ((v > 0) ? (double)dpred : -(double)dpred) * 1e-6;
+    x = fmin(fmax(x, -1.0), xlim);
+    s = xlim - x;
+    if ((s < (double)c->rattle_min_um * 1e-6) || (kf == 0.0)) {
+        return isat;
+    }
+    vm = fmin(fabs((double)v) * 1e-6, 1.4);
+    f = (double)c->rattle_mass_kg * vm * vm / (2.0 * s)
+        - (double)c->rattle_k_n_per_mm * 1e3 * (xlim + x) / 2.0;
+    return fmin(fmax(f, 0.0) / kf * 1000.0, isat);
+}
+
+static void test_predict_vs_reference(void **state)
+{
+    static const int32_t ds[] = { 0, 1, -1, 12000, -12000, 30000, INT32_MAX, INT32_MIN };
+    static const int32_t vs[] = { 0, 1, -1, 20, -20, 19, 450000, -450000, 4194304, INT32_MIN,
+                                  INT32_MAX };
+    static const uint16_t ts[] = { 0U, 1U, 25U, 100U, 101U, 65535U };
+    endstop_cfg_t cfg;
+    (void)state;
+    endstop_init(&cfg);
+    assert_int_equal(cfg.lookahead_ms, 25U);
+    for (size_t k = 0U; k < sizeof ts / sizeof ts[0]; k++) {
+        cfg.lookahead_ms = ts[k];
+        for (size_t i = 0U; i < sizeof ds / sizeof ds[0]; i++) {
+            for (size_t j = 0U; j < sizeof vs / sizeof vs[0]; j++) {
+                const double ref = ref_predict_um((double)ts[k], ds[i], vs[j]);
+                const int32_t got = endstop_predict_um(&cfg, ds[i], vs[j]);
+                /* round half away from zero of the travel: within 0.5 um. */
+                assert_true(fabs((double)got - ref) <= 0.5 + 1e-9);
+            }
+        }
+    }
+    /* The issue this solves (55 mph bump): 15 mm crossed at 0.45 m/s is 26.25 mm in 25 ms. */
+    cfg.lookahead_ms = 25U;
+    assert_int_equal(endstop_predict_um(&cfg, 15000, 450000), 26250);
+    assert_int_equal(endstop_predict_um(NULL, 15000, 450000), 15000);
+}
+
+static void test_rattle_vs_reference(void **state)
+{
+    endstop_cfg_t cfg;
+    uint64_t lcg = 0x5851F42D4C957F2DULL;
+    double worst = 0.0;
+    int active = 0;
+    (void)state;
+    endstop_init(&cfg);
+    for (int n = 0; n < 300000; n++) {
+        int32_t d, v;
+        uint16_t kf;
+        double ref, got;
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        d = (int32_t)((lcg >> 33) % 70001U) - 35000;
+        v = (int32_t)((lcg >> 13) % 3000001U) - 1500000;
+        kf = (uint16_t)(((n % 3) == 0) ? 1200U : (100U + (uint16_t)((lcg >> 50) % 4000U)));
+        if ((n % 1000) == 0) {          /* vary the configuration too */
+            cfg.rattle_mass_kg = (uint16_t)(300U + (uint16_t)((lcg >> 20) % 1700U));
+            cfg.rattle_k_n_per_mm = (uint16_t)((lcg >> 40) % 200U);
+        }
+        ref = ref_rattle_ma(&cfg, d, v, (double)kf);
+        got = (double)endstop_rattle_current_ma(&cfg, d, v, kf);
+        worst = fmax(worst, fabs(got - ref));
+        assert_true(fabs(got - ref) <= 3000.0 / (double)kf + 0.5);
+        if ((ref > 0.0) && (ref < 1999.0)) {
+            active++;
+        }
+    }
+    print_message("  rattle: worst |fixed - double| %.3f mA, %d cases strictly inside\n",
+                  worst, active);
+    assert_true(active > 10000);
+}
+
+static void test_rattle_physics(void **state)
+{
+    endstop_cfg_t cfg;
+    (void)state;
+    endstop_init(&cfg);
+    /* A free rebound of 0.45 m/s at d_pred = 10 mm toward +23 mm: 926 * 0.2025 / 0.026
+     * = 7212 N, less the spring's 33000 * 0.033 / 2 = 544.5 N: 6667.5 N > 2 A * 1200. */
+    assert_int_equal(endstop_rattle_current_ma(&cfg, 10000, 450000, 1200U), 2000U);
+    /* Slow and far from the limit: the spring alone stops it, no current. */
+    assert_int_equal(endstop_rattle_current_ma(&cfg, 0, 50000, 1200U), 0U);
+    /* At 0.2 m/s: toward +23 mm, 926 * 0.04 / 0.026 - 544.5 = 880 N (733 mA); toward the
+     * other limit, 33 mm away, 926 * 0.04 / 0.066 - 214.5 = 347 N (289 mA). */
+    assert_true(abs((int)endstop_rattle_current_ma(&cfg, 10000, 200000, 1200U) - 733) <= 3);
+    assert_true(abs((int)endstop_rattle_current_ma(&cfg, 10000, -200000, 1200U) - 289) <= 3);
+    /* Within rattle_min of the limit, or beyond it: I_sat. */
+    assert_int_equal(endstop_rattle_current_ma(&cfg, 22500, 1, 1200U), 2000U);
+    assert_int_equal(endstop_rattle_current_ma(&cfg, -40000, -1, 1200U), 2000U);
+    /* No motion, no mass, no configuration: nothing. */
+    assert_int_equal(endstop_rattle_current_ma(&cfg, 22500, 0, 1200U), 0U);
+    assert_int_equal(endstop_rattle_current_ma(NULL, 22500, 1, 1200U), 0U);
+    cfg.rattle_mass_kg = 0U;
+    assert_int_equal(endstop_rattle_current_ma(&cfg, 22500, 1, 1200U), 0U);
+    /* Extreme inputs stay in range. */
+    endstop_init(&cfg);
+    cfg.i_sat_ma = 5000U;
+    cfg.rattle_limit_um = INT32_MAX;
+    cfg.rattle_min_um = INT32_MIN;
+    assert_true(endstop_rattle_current_ma(&cfg, INT32_MIN, INT32_MIN, 1U) <= CS_I_MAX_MA);
+    assert_true(endstop_rattle_current_ma(&cfg, INT32_MAX, INT32_MAX, 65535U) <= CS_I_MAX_MA);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -220,6 +343,9 @@ int main(void)
         cmocka_unit_test(test_saturation),
         cmocka_unit_test(test_integer_extremes),
         cmocka_unit_test(test_eq82_approximates_eq81),
+        cmocka_unit_test(test_predict_vs_reference),
+        cmocka_unit_test(test_rattle_vs_reference),
+        cmocka_unit_test(test_rattle_physics),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

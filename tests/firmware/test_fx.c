@@ -237,6 +237,31 @@ static void test_interp(void **state)
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 0U, 123), 0);
 }
 
+/* floor(sqrt(x)) by its definition: r^2 <= x < (r + 1)^2, in 64-bit arithmetic. */
+static void check_isqrt(uint32_t x)
+{
+    const uint64_t r = fx_isqrt_u32(x);
+    assert_true(r * r <= (uint64_t)x);
+    assert_true((r + 1U) * (r + 1U) > (uint64_t)x);
+}
+
+static void test_isqrt(void **state)
+{
+    (void)state;
+    uint64_t lcg = 0x243F6A8885A308D3ULL;
+    for (uint32_t x = 0U; x < (1U << 20U); x++) {
+        check_isqrt(x);
+    }
+    for (int i = 0; i < 200000; i++) {
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        check_isqrt((uint32_t)(lcg >> 32));
+    }
+    check_isqrt(UINT32_MAX);
+    check_isqrt(0xFFFE0001U);          /* 65535^2 */
+    check_isqrt(0xFFFE0000U);
+    assert_int_equal(fx_isqrt_u32(UINT32_MAX), 65535U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -247,6 +272,7 @@ int main(void)
         cmocka_unit_test(test_mul_shift),
         cmocka_unit_test(test_min_max),
         cmocka_unit_test(test_interp),
+        cmocka_unit_test(test_isqrt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

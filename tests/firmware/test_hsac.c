@@ -1,9 +1,12 @@
 /* test_hsac.c — one side's controller (hsac.c) against a double-precision model of
- * DESIGN.md §4 written here: skyhook, no-jerk skyhook (tanh), endstop Eq. 8.2, the
- * 5 s moving means, the 1 s peak counter, Tables 8.3/8.4, I = max(I_nj, I_es).
+ * hsac.h written here: skyhook, no-jerk skyhook (tanh), Marcu's 5 s moving means, 1 s
+ * peak counter and Tables 8.3/8.4, the slewed multiplier, the frequency factor, the
+ * predicted travel, Eq. 8.2 and the rattle-space current, I = max(I_nj, I_es).
  * Bounds (the modules' own, carried through): current exact in off/on, within 0.5 mA in
- * sa, 1 mA in nj, 1.1 mA in hsac (nj's 1 mA plus the b_sky rounding at most 2000 mA *
- * 2e-5); b_sky within 1 N*s/m + 1e-5 of its value. */
+ * sa, 1 mA in nj; in hsac 3 mA (the rattle term's 3000/K_F + 0.5) plus, relative,
+ * 2.5e-3 of the current (b_sky's, below) and
+ * 0.6 mm/s of V_o over V_o (its rounding); b_sky within 1 N*s/m + 2e-3 of its value
+ * (the frequency factor's 7e-4 and the slewed multiplier's 1e-3). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -55,8 +58,8 @@ static double ref_t84(double peaks)
     return ref_interp(x, y, 5, peaks);
 }
 
-/* Returns b_sky for step with displacement d_m, nominal in N*s/m. */
-static double ref_sched_step(ref_sched_t *r, double d_m, double nominal)
+/* Returns m_mean * m_peak for the step with displacement d_m. */
+static double ref_sched_step(ref_sched_t *r, double d_m)
 {
     r->d_m[r->head] = d_m;
     r->head = (r->head + 1) % WINDOW;
@@ -77,7 +80,7 @@ static double ref_sched_step(ref_sched_t *r, double d_m, double nominal)
         }
     }
     r->step++;
-    return nominal * m_mean * ref_t84(count);
+    return m_mean * ref_t84(count);
 }
 
 static double ref_clip_a(double i_a)
@@ -103,9 +106,51 @@ static double ref_es_a(double d, double vrel)
     return ref_clip_a(2.0 * (8750.0 * d * d - 2.0));
 }
 
+/* Rattle space (endstop.h): m v^2 / (2 s) - k (x_lim + x) / 2 over K_F, SI units. */
+static double ref_rattle_a(double dp, double vrel)
+{
+    const double m = 926.0, k = 33000.0, xlim = 0.023, smin = 0.001;
+    double x, sp, v;
+    if (vrel == 0.0) {
+        return 0.0;
+    }
+    x = fmin(fmax((vrel > 0.0) ? dp : -dp, -1.0), xlim);
+    sp = xlim - x;
+    if (sp < smin) {
+        return 2.0;
+    }
+    v = fmin(fabs(vrel), 1.4);
+    return ref_clip_a((m * v * v / (2.0 * sp) - k * (xlim + x) / 2.0) / 1200.0);
+}
+
+/* Frequency factor (freq_gain.h) and slewed multiplier (schedule.h), in double. */
+typedef struct { double ms_v, ms_a, m; } ref_hsac_t;
+
+static double ref_freq(ref_hsac_t *r, double vabs_umps, double acc_umps2)
+{
+    const double alpha = 1.0 / 1024.0, w_ref = 2.0 * M_PI * 3.5;
+    /* The clips of freq_gain.h: |v| <= 2^22 um/s, |a| <= 2^24 um/s^2. */
+    const double a = fmin(fmax(acc_umps2, -16777216.0), 16777216.0);
+    vabs_umps = fmin(fmax(vabs_umps, -4194304.0), 4194304.0);
+    r->ms_v += alpha * (vabs_umps * vabs_umps - r->ms_v);
+    r->ms_a += alpha * (a * a - r->ms_a);
+    return (r->ms_v > 0.0) ? fmin(fmax(sqrt(r->ms_a / r->ms_v) / w_ref, 0.2), 1.0) : 1.0;
+}
+
+/* The slew's steps are floor(m / 128) and floor(m / 1024) in Q16 (schedule.h). */
+static double ref_slew(ref_hsac_t *r, double target)
+{
+    const double rise = floor(r->m * 65536.0 / 128.0) / 65536.0;
+    const double fall = floor(r->m * 65536.0 / 1024.0) / 65536.0;
+    target = fmin(fmax(target, 1.0), 60.0);
+    r->m = (target > r->m) ? r->m + fmin(target - r->m, rise) : r->m - fmin(r->m - target, fall);
+    return r->m;
+}
+
 /* A road-like trajectory: two sines, a slow lean and bursts that reach the endstop
- * zone; velocities consistent with d and a cab velocity out of phase with it. */
-static void trajectory(long k, double *d, double *vrel, double *vabs)
+ * zone; velocities consistent with d and a cab velocity out of phase with it, with a
+ * 1.2 Hz part (the cab on the road) so that the frequency factor moves between its clips. */
+static void trajectory(long k, double *d, double *vrel, double *vabs, double *acc)
 {
     double t = k / 200.0;
     double lean = 0.006 * sin(2 * M_PI * 0.05 * t);
@@ -113,13 +158,17 @@ static void trajectory(long k, double *d, double *vrel, double *vabs)
     double w1 = 2 * M_PI * 3.7, w2 = 2 * M_PI * 1.3;
     *d = lean + burst * sin(w1 * t) + 0.003 * sin(w2 * t);
     *vrel = burst * w1 * cos(w1 * t) + 0.003 * w2 * cos(w2 * t);
-    *vabs = 0.5 * burst * w1 * cos(w1 * t - 1.0) + 0.02 * sin(2 * M_PI * 0.4 * t);
+    *vabs = 0.5 * burst * w1 * cos(w1 * t - 1.0) + 0.02 * sin(2 * M_PI * 0.4 * t)
+            + 0.1 * sin(2 * M_PI * 1.2 * t);
+    *acc = -0.5 * burst * w1 * w1 * sin(w1 * t - 1.0) + 0.02 * 2 * M_PI * 0.4 * cos(2 * M_PI * 0.4 * t)
+           + 0.1 * 2 * M_PI * 1.2 * cos(2 * M_PI * 1.2 * t);
 }
 
 static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
 {
     static hsac_side_t side;
     static ref_sched_t ref;
+    ref_hsac_t rh = { 0.0, 0.0, 1.0 };
     cs_config_t cfg;
     cfg_defaults(&cfg);
     cfg.mode = mode;
@@ -127,38 +176,52 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     cfg.vo_mmps = vo;
     hsac_init(&side);
     memset(&ref, 0, sizeof ref);
-    int endstop_steps = 0;
+    int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0;
     for (long k = 0; k < 6000; k++) {
-        double d, vrel, vabs;
-        trajectory(k, &d, &vrel, &vabs);
+        double d, vrel, vabs, acc;
+        trajectory(k, &d, &vrel, &vabs, &acc);
         int32_t d_um = (int32_t)lround(d * 1e6);
         int32_t vrel_umps = (int32_t)lround(vrel * 1e6);
         int32_t vabs_umps = (int32_t)lround(vabs * 1e6);
+        int32_t acc_umps2 = (int32_t)lround(acc * 1e6);
         double dq = d_um * 1e-6, vq = vrel_umps * 1e-6, aq = vabs_umps * 1e-6;
-        double bsky_sched = ref_sched_step(&ref, dq, bsky);
-        double want_a, want_bsky = bsky, tol_ma = 1.1;
+        double m = ref_slew(&rh, ref_sched_step(&ref, dq));
+        double f = ref_freq(&rh, (double)vabs_umps, (double)acc_umps2);
+        double want_a, want_bsky = bsky, tol_ma = 1.1, i_es = 0.0, i_nj = 0.0;
         switch (mode) {
         case CS_MODE_OFF: want_a = 0.0; tol_ma = 0.0; break;
         case CS_MODE_ON: want_a = cfg.on_current_ma / 1000.0; tol_ma = 0.0; break;
         case CS_MODE_SA: want_a = ref_sa_a(bsky, 1200.0, aq, vq); tol_ma = 0.5 + 1e-9; break;
         case CS_MODE_NJ: want_a = ref_nj_a(bsky, vo * 1e-3, 1200.0, aq, vq); tol_ma = 1.0; break;
         default:
-            want_bsky = bsky_sched;
-            want_a = fmax(ref_nj_a(bsky_sched, vo * 1e-3, 1200.0, aq, vq), ref_es_a(dq, vq));
+        {
+            const double dp = dq + vq * 0.025;
+            const double w = fmin(fmax((fabs(dp) - 0.012) / 0.003, 0.0), 1.0);
+            const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
+            want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
+            i_nj = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
+            i_es = fmax(ref_es_a(dp, vq), ref_rattle_a(dp, vq));
+            want_a = fmax(i_nj, i_es);
+            tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
+            scheduled_steps += ((w > 0.0) && (m > 1.05)) ? 1 : 0;
+            scaled_steps += ((f > 0.25) && (f < 0.95)) ? 1 : 0;
             break;
         }
+        }
         hsac_out_t out;
-        hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, &out);
+        hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, acc_umps2, &out);
         if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
-            fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 1e-5) {
+            fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 2e-3) {
             fail_msg("mode %d step %ld: got %u mA b_sky %u, want %.2f mA b_sky %.1f", mode, k,
                      out.current_ma, out.bsky_nspm, want_a * 1000.0, want_bsky);
         }
+        if (fabs(out.f_q16 / 65536.0 - f) > 7e-4 * f + 3.0 / 65536.0) {
+            fail_msg("step %ld: f %.6f, model %.6f", k, out.f_q16 / 65536.0, f);
+        }
+        assert_true(fabs(out.m_q16 / 65536.0 - m) <= 1e-3 * m);
         if (mode == CS_MODE_HSAC) {
-            double i_es = ref_es_a(dq, vq);
-            double i_nj = ref_nj_a(bsky_sched, vo * 1e-3, 1200.0, aq, vq);
             /* the flag follows the level that set the current, away from ties */
-            if (fabs(i_es - i_nj) > 0.003) {
+            if (fabs(i_es - i_nj) > 0.01) {
                 assert_int_equal(out.endstop_active, i_es > i_nj);
             }
             endstop_steps += out.endstop_active ? 1 : 0;
@@ -167,7 +230,12 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         }
     }
     if (mode == CS_MODE_HSAC) {
-        assert_true(endstop_steps > 0);   /* the trajectory does reach Zone 2 */
+        /* the trajectory exercises every level */
+        print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d steps of 6000\n",
+                      endstop_steps, scheduled_steps, scaled_steps);
+        assert_true(endstop_steps > 0);
+        assert_true(scheduled_steps > 100);
+        assert_true(scaled_steps > 1000);
     }
 }
 
@@ -181,7 +249,32 @@ static void test_nj_vo1000(void **s) { (void)s; run_mode(CS_MODE_NJ, 90000U, 100
 static void test_hsac(void **s) { (void)s; run_mode(CS_MODE_HSAC, 50000U, 100U); }
 static void test_hsac_low_gain(void **s) { (void)s; run_mode(CS_MODE_HSAC, 5000U, 100U); }
 
-/* Entering Zone 2 never drops the current: max() over the two levels. */
+/* The endstop level acts on the predicted travel d + v_rel * 25 ms: at d = 9.5 mm
+ * moving out at 0.3 m/s (d_pred = 17 mm) it commands 2 A (the rattle term: 926 * 0.09 /
+ * (2 * 0.006) - 33000 * 0.040 / 2 = 6285 N); Eq. 8.2 on d alone would give nothing. */
+static void test_acts_on_predicted_travel(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 9500, 300000, 0, 0, &out);
+    assert_int_equal(out.current_ma, 2000U);
+    assert_true(out.endstop_active);
+    /* Moving back toward the centre at 0.1 m/s (d_pred = 7 mm, 30 mm from the other
+     * limit: 926 * 0.01 / 0.06 = 154 N < the spring's 264 N): no endstop current. */
+    hsac_step(&side, &cfg, 9500, -100000, 0, 0, &out);
+    assert_int_equal(out.current_ma, 0U);
+    assert_false(out.endstop_active);
+}
+
+/* Entering Zone 2 never drops the current: max() over the two levels. At d_pred = 17 mm
+ * moving slowly (0.04 m/s: d = 16 mm) Eq. 8.2 gives 2 * (8750 * 0.017^2 - 2) = 1.0575 A
+ * and the rattle term nothing (926 * 0.0016 / 0.012 = 123 N < the spring's 660 N): with
+ * a slow cab the endstop level sets the current, with a fast one no-jerk does, and the
+ * other level never pulls it down. */
 static void test_entering_zone2_never_drops_current(void **state)
 {
     (void)state;
@@ -189,22 +282,47 @@ static void test_entering_zone2_never_drops_current(void **state)
     cs_config_t cfg;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    hsac_out_t before, after;
-    /* moving toward the stop at +0.3 m/s with the cab moving up: nj is active */
-    hsac_step(&side, &cfg, 14998, 300000, 20000, &before);
-    hsac_step(&side, &cfg, 15000, 300000, 20000, &after);
-    assert_true(before.current_ma > 0);
-    assert_true(after.current_ma >= before.current_ma);
-    /* At 17 mm Eq. 8.2 gives 2 * (8750 * 0.017^2 - 2) = 1.0575 A: with a slow cab the
-     * endstop level sets the current, with a fast one no-jerk does, and the other level
-     * never pulls it down. */
     hsac_out_t slow, fast;
-    hsac_step(&side, &cfg, 17000, 300000, 10000, &slow);   /* nj: 50000*0.01/1200 ~ 0.4 A */
-    hsac_step(&side, &cfg, 17000, 300000, 60000, &fast);   /* nj: ~2 A (saturated) */
+    /* An acceleration of 0.5 g with these velocities reads as a fast motion: f = 1. */
+    hsac_step(&side, &cfg, 16000, 40000, 10000, 5000000, &slow);    /* nj ~ 0.16 A */
+    hsac_step(&side, &cfg, 16000, 40000, 200000, 5000000, &fast);   /* nj: 8.3 A * 0.38 */
     assert_true(slow.endstop_active);
     assert_true(fabs(slow.current_ma - 1057.5) <= 1.0);
     assert_false(fast.endstop_active);
     assert_true(fast.current_ma >= 1058);
+}
+
+/* The schedule acts only near the stops: with a standing offset of 7 mm for 5 s
+ * (Table 8.3: m_mean = 5 + 15 * 0.5 / 6.5) the slewed multiplier has risen, but b_sky
+ * at |d_pred| <= 12 mm is the nominal one times f; at 15 mm and beyond it is m times
+ * that; in between, linear. */
+static void test_schedule_acts_near_the_stops(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    double m, f;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    for (int k = 0; k < 1000; k++) {
+        hsac_step(&side, &cfg, 7000, 0, 0, 0, &out);
+    }
+    m = out.m_q16 / 65536.0;
+    assert_true(fabs(out.m_mean_q16 / 65536.0 - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-4);
+    assert_true(fabs(m - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-3);   /* risen within 5 s */
+    hsac_step(&side, &cfg, 7000, 0, 0, 0, &out);
+    f = out.f_q16 / 65536.0;
+    assert_true(fabs(out.bsky_nspm - 50000.0 * f) <= 1.0);
+    hsac_step(&side, &cfg, 15000, 0, 0, 0, &out);
+    m = out.m_q16 / 65536.0;
+    f = out.f_q16 / 65536.0;
+    assert_true(fabs(out.bsky_nspm - 50000.0 * m * f) <= 1.0 + 50000.0 * m * f * 1e-4);
+    hsac_step(&side, &cfg, 13500, 0, 0, 0, &out);
+    m = out.m_q16 / 65536.0;
+    f = out.f_q16 / 65536.0;
+    assert_true(fabs(out.bsky_nspm - 50000.0 * (1.0 + (m - 1.0) * 0.5) * f)
+                <= 1.0 + 50000.0 * m * f * 1e-4);
 }
 
 static void test_null_and_bad_mode(void **state)
@@ -215,12 +333,12 @@ static void test_null_and_bad_mode(void **state)
     hsac_out_t out = { 0 };
     cfg_defaults(&cfg);
     hsac_init(&side);
-    hsac_step(NULL, &cfg, 0, 0, 0, &out);
-    hsac_step(&side, NULL, 0, 0, 0, &out);
-    hsac_step(&side, &cfg, 0, 0, 0, NULL);
+    hsac_step(NULL, &cfg, 0, 0, 0, 0, &out);
+    hsac_step(&side, NULL, 0, 0, 0, 0, &out);
+    hsac_step(&side, &cfg, 0, 0, 0, 0, NULL);
     cfg.mode = (cs_mode_t)9;
     out.current_ma = 77U;
-    hsac_step(&side, &cfg, 16000, 100000, 100000, &out);
+    hsac_step(&side, &cfg, 16000, 100000, 100000, 0, &out);
     assert_int_equal(out.current_ma, 0);
     hsac_init(NULL);
     hsac_reset(NULL);
@@ -238,6 +356,8 @@ int main(void)
         cmocka_unit_test(test_nj_vo1000),
         cmocka_unit_test(test_hsac),
         cmocka_unit_test(test_hsac_low_gain),
+        cmocka_unit_test(test_acts_on_predicted_travel),
+        cmocka_unit_test(test_schedule_acts_near_the_stops),
         cmocka_unit_test(test_entering_zone2_never_drops_current),
         cmocka_unit_test(test_null_and_bad_mode),
     };

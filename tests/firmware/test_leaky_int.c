@@ -1,5 +1,5 @@
 /* test_leaky_int.c — leaky_int.c against a double-precision reference of the exact
- * zero-order-hold discretisation of 1/(s + w_c), w_c = 2 pi * 0.3 rad/s, T = 1 ms:
+ * zero-order-hold discretisation of 1/(s + w_c), w_c = 2 pi * 0.2 rad/s, T = 1 ms:
  *     v[n+1] = p v[n] + (1 - p)/w_c a[n],  p = exp(-w_c T),
  * with the real coefficients computed here from LEAKY_INT_FC_MHZ and LEAKY_INT_FS_HZ,
  * and against the continuous-time step response a/w_c (1 - exp(-w_c t)) (which the ZOH
@@ -105,7 +105,7 @@ static void test_decay_time_constant(void **state)
 {
     (void)state;
     /* Charge to the 1 g steady state, then remove the input: v must fall to v0/e after
-     * 1/w_c = 530.5 ms, i.e. between samples 530 and 531, and follow exp(-w_c t). */
+     * 1/w_c = 795.8 ms, i.e. between samples 795 and 796, and follow exp(-w_c t). */
     leaky_int_t li;
     ref_li_t ref;
     int32_t v0 = 0;
@@ -128,7 +128,7 @@ static void test_decay_time_constant(void **state)
     }
     print_message("  v0 = %d um/s, below v0/e after %d samples (1/w_c = %.1f ms)\n",
                   (int)v0, n_e, 1e3 / wc());
-    assert_true((n_e == 530) || (n_e == 531));
+    assert_true((n_e == 795) || (n_e == 796));
 }
 
 static void test_vs_reference_signals(void **state)

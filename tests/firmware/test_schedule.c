@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <math.h>
+#include <stdlib.h>
 #include <cmocka.h>
 
 #include "schedule.h"
@@ -486,6 +487,50 @@ static void test_null_and_reset(void **state)
     }
 }
 
+/* The slew (schedule.h) against its definition in real numbers: a rise of at most m/128
+ * per step (e-fold in 128 steps = 0.64 s), a fall of at most m/1024 (5.12 s), never past
+ * the target; the Q16 floors make each step at most 1 LSB shorter (compounded: the
+ * shortfall grows at most 3 LSB per step on the way to 3x). */
+static void test_slew(void **state)
+{
+    (void)state;
+    int32_t m = 65536;
+    double ref = 1.0;
+    int k;
+    /* Up from 1 to 3: ln 3 * 128 = 140.6 steps of the continuous law, a few more here. */
+    for (k = 0; k < 400; k++) {
+        const int32_t prev = m;
+        (void)sched_slew_q16(&m, 3 * 65536);
+        assert_true((m - prev) <= (prev / 128) && m <= 3 * 65536);
+        ref = fmin(3.0, ref * (1.0 + 1.0 / 128.0));
+        assert_true(fabs(m / 65536.0 - ref) <= 3.0 * (double)(k + 1) / 65536.0);
+        if (m == 3 * 65536) {
+            break;
+        }
+    }
+    print_message("  1 -> 3 in %d steps (ln 3 / ln(1 + 1/128) = %.1f)\n", k + 1,
+                  log(3.0) / log(1.0 + 1.0 / 128.0));
+    assert_true(abs(k + 1 - (int)ceil(log(3.0) / log(1.0 + 1.0 / 128.0))) <= 2);
+    /* Down from 3 to 1 takes about 1024 * ln 3 = 1125 steps. */
+    for (k = 0; k < 3000; k++) {
+        const int32_t prev = m;
+        (void)sched_slew_q16(&m, 65536);
+        assert_true((prev - m) <= (prev / 1024) && m >= 65536);
+        if (m == 65536) {
+            break;
+        }
+    }
+    print_message("  3 -> 1 in %d steps (ln 3 / -ln(1 - 1/1024) = %.1f)\n", k + 1,
+                  log(3.0) / -log(1.0 - 1.0 / 1024.0));
+    assert_true(abs(k + 1 - (int)ceil(log(3.0) / -log(1.0 - 1.0 / 1024.0))) <= 5);
+    /* Clips: a corrupted state and out-of-range targets stay within [1, 60]. */
+    m = -5;
+    assert_int_equal(sched_slew_q16(&m, INT32_MIN), 65536);
+    m = INT32_MAX;
+    assert_int_equal(sched_slew_q16(&m, INT32_MAX), SCHED_M_MAX_Q16);
+    assert_int_equal(sched_slew_q16(NULL, 5 * 65536), 65536);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -498,6 +543,7 @@ int main(void)
         cmocka_unit_test(test_mean_table_ends_and_breakpoints),
         cmocka_unit_test(test_peak_table_ends_and_breakpoints),
         cmocka_unit_test(test_bsky_product),
+        cmocka_unit_test(test_slew),
         cmocka_unit_test(test_saturation_huge_inputs),
         cmocka_unit_test(test_corrupted_state_stays_in_bounds),
         cmocka_unit_test(test_null_and_reset),

@@ -3,7 +3,8 @@
  *   counts -> V_s = 4 (counts * 5 V / 65536 - 2.5 V) -> V_s * sensitivity (unrounded)
  *   -> Butterworth biquad with the exact design coefficients (15 Hz on the
  *   displacements, 40 Hz on relative velocity and acceleration) -> every 5th sample;
- *   filtered acceleration -> exact-ZOH leaky integrator 1/(s + w_c);
+ *   filtered acceleration -> the velocity estimator's cascade of two exact-ZOH leaky
+ *   integrators 1/(s + w_c) and its zero: v = y1 + (w_a - w_c) y2 (vabs_est.h);
  *   a rail sample (cs_sensor_cal.h limits) on a displacement or relative-velocity channel
  *   replaced by the channel's last good value (a fault); on an accelerometer used as read
  *   for the first SIGCOND_OVERRANGE_MAX_SAMPLES of a run (an over-range), held and a
@@ -12,8 +13,8 @@
  *   d, v_rel: 0.5 LSB input rounding * 1.0906 (sum |h| of either low-pass: the same
  *             impulse response shape, scaled in time) + 1 LSB of the
  *             biquad = 1.55 -> 2 LSB (um, um/s);
- *   v_abs:    1.55 um/s^2 at the integrator input * 1/w_c (0.53 s) + 1 um/s of the
- *             integrator = 1.83 -> 2 um/s. */
+ *   v_abs:    1.55 um/s^2 at the estimator input * its DC gain w_a / w_c^2 (1.99 s)
+ *             + 5 um/s of the estimator (vabs_est.h) = 8.1 -> 9 um/s. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -30,7 +31,7 @@
 #define PI 3.14159265358979323846
 
 #define TOL_EU     2.0
-#define TOL_VABS   2.0
+#define TOL_VABS   9.0
 #define NCH        HAL_ADC_CHANNELS
 #define FS         ((double)BIQUAD_LP15_FS_HZ)
 
@@ -38,7 +39,7 @@
 typedef struct { double b0, b1, b2, a1, a2, x1, x2, y1, y2; } ref_bq_t;
 typedef struct {
     ref_bq_t lp[NCH];
-    double p, g, v[2];          /* leaky integrators */
+    double p, g, k, y1[2], y2[2];  /* velocity estimators: two leaky integrators each */
     double last_good[NCH];
     unsigned run[NCH];          /* consecutive rail samples */
     unsigned phase;
@@ -71,6 +72,7 @@ static void ref_init(ref_chain_t *r)
     }
     r->p = exp(-wc / (double)LEAKY_INT_FS_HZ);
     r->g = (1.0 - r->p) / wc;
+    r->k = 2.0 * PI * (double)CS_CAL_ACC_HIGHPASS_MHZ * 1e-3 - wc;
 }
 
 static double ref_bq(ref_bq_t *f, double x)
@@ -108,16 +110,19 @@ static bool ref_sample(ref_chain_t *r, const uint16_t counts[NCH], ref_out_t *o)
         }
         y[ch] = ref_bq(&r->lp[ch], x);
     }
-    r->v[0] = r->p * r->v[0] + r->g * y[HAL_CH_ACC_L];
-    r->v[1] = r->p * r->v[1] + r->g * y[HAL_CH_ACC_R];
+    for (unsigned side = 0; side < 2; side++) {
+        const unsigned ch = (side == 0U) ? HAL_CH_ACC_L : HAL_CH_ACC_R;
+        r->y1[side] = r->p * r->y1[side] + r->g * y[ch];
+        r->y2[side] = r->p * r->y2[side] + r->g * r->y1[side];
+    }
     r->phase++;
     if (r->phase == 5U) {
         o->d[0] = y[HAL_CH_LLV];
         o->d[1] = y[HAL_CH_RLV];
         o->vrel[0] = y[HAL_CH_VREL_L];
         o->vrel[1] = y[HAL_CH_VREL_R];
-        o->vabs[0] = r->v[0];
-        o->vabs[1] = r->v[1];
+        o->vabs[0] = r->y1[0] + r->k * r->y2[0];
+        o->vabs[1] = r->y1[1] + r->k * r->y2[1];
         o->mask = r->mask;
         o->ovr = r->ovr;
         r->mask = 0U;

@@ -22,9 +22,9 @@ expect() {  # expect NAME WANT_STATUS WANT_STDERR_PATTERN WANT_STDOUT_ROWS -- AR
     echo "ok   $name"
   fi
 }
-H="d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps\n"
+H="d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2\n"
 A="llv,rlv,vrel_l,vrel_r,acc_l,acc_r\n"
-input="$H""1,2,3,4,5,6\n"
+input="$H""1,2,3,4,5,6,7,8\n"
 expect good 0 '(none)' 1 -- --mode sa
 expect unknown-option 2 'unknown option' -1 -- --frobnicate 1
 expect bad-mode 2 '--mode: expected off, on, sa, nj or hsac' -1 -- --mode skyhook
@@ -39,33 +39,33 @@ expect bsky-twice 2 '--bsky: given twice' -1 -- --bsky 50000 --mode sa --bsky 60
 expect input-twice 2 '--input: given twice' -1 -- --input law --input law
 expect vo-twice 2 '--vo: given twice' -1 -- --vo 10 --vo 10
 expect on-ma-twice 2 '--on-ma: given twice' -1 -- --on-ma 100 --on-ma 200
-input="1,2,3,4,5,6\n"
+input="1,2,3,4,5,6,7,8\n"
 expect no-header 2 'line 1: expected header' 0 --
-input="\0357\0273\0277$H""1,2,3,4,5,6\n"
+input="\0357\0273\0277$H""1,2,3,4,5,6,7,8\n"
 expect bom 2 'line 1: a UTF-8 byte-order mark' 0 --
-input="$H""1,2,3,4,5,6\n1,2,3\0000,5,6\n7,8,9,10,11,12\n"
+input="$H""1,2,3,4,5,6,7,8\n1,2,3\0000,5,6,7,8\n7,8,9,10,11,12,13,14\n"
 expect nul 2 'line 3: NUL byte' 1 --
 input=""
 expect empty 2 'line 1: empty input' 0 --
-input="$H""1,2,3,4,5,6\n1,2,3,4,5\n7,8,9,10,11,12\n"
-expect short-row 2 'line 3: field 6: wrong number of fields' 1 --
-input="$H""1,2,3,4,5,6\n1,2,3,4,5,6,7\n"
-expect long-row 2 'line 3: field 7: wrong number of fields' 1 --
-input="$H""1,2,3,4,5,6\n1,2,x,4,5,6\n"
+input="$H""1,2,3,4,5,6,7,8\n1,2,3,4,5,6,7\n7,8,9,10,11,12,13,14\n"
+expect short-row 2 'line 3: field 8: wrong number of fields' 1 --
+input="$H""1,2,3,4,5,6,7,8\n1,2,3,4,5,6,7,8,9\n"
+expect long-row 2 'line 3: field 9: wrong number of fields' 1 --
+input="$H""1,2,3,4,5,6,7,8\n1,2,x,4,5,6,7,8\n"
 expect not-integer 2 'line 3: field 3: not an integer' 1 --
-input="$H""1,2,3,4,5,6\n1,2,,4,5,6\n"
+input="$H""1,2,3,4,5,6,7,8\n1,2,,4,5,6,7,8\n"
 expect empty-field 2 'line 3: field 3: not an integer' 1 --
-input="$H""1,2,3,4,5,6\n1,2,3,4,5,2147483648\n"
-expect int32-overflow 2 'line 3: field 6: out of range' 1 --
-input="$H""1,2,3,4,5,6\r\n\n\n"
+input="$H""1,2,3,4,5,6,7,8\n1,2,3,4,5,6,7,2147483648\n"
+expect int32-overflow 2 'line 3: field 8: out of range' 1 --
+input="$H""1,2,3,4,5,6,7,8\r\n\n\n"
 expect crlf-and-blank-at-end 0 '(none)' 1 --
-input="$H""1,2,3,4,5,6\n\n1,2,3,4,5,6\n"
+input="$H""1,2,3,4,5,6,7,8\n\n1,2,3,4,5,6,7,8\n"
 expect blank-in-the-middle 2 'line 3: empty row' 1 --
 input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,65536\n"
 expect adc-range 2 'line 3: field 6: out of range' 0 -- --input adc
 input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32768\n-1,0,0,0,0,0\n"
 expect adc-negative-after-a-step 2 'line 7: field 1: out of range' 1 -- --input adc
-input="$H""$(printf '%0300d' 1),2,3,4,5,6\n"
+input="$H""$(printf '%0300d' 1),2,3,4,5,6,7,8\n"
 expect line-too-long 2 'line 2: longer than' 0 --
 rm -f out.$$ err.$$
 echo "$fails failed"

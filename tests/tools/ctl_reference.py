@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""cabsusp-ctl --input law against a double-precision model of DESIGN.md §4, written
-here independently of the firmware: each output row (i_L_mA,i_R_mA,bsky_L,bsky_R) must
-match within the modules' stated bounds (off/on exact, sa 0.5 mA, nj 1 mA, hsac 1.1 mA)
-and b_sky within 1 N*s/m + 1e-5 relative. Checks the CLI's wiring (columns, sides,
-options) as much as the laws.
+"""cabsusp-ctl --input law against a double-precision model of the controller
+(firmware/include/hsac.h, docs/CONTROLLER.md), written here independently of the
+firmware: each output row (i_L_mA,i_R_mA,bsky_L,bsky_R) must match within the modules'
+stated bounds (off/on exact, sa 0.5 mA, nj 1 mA; hsac 3 mA + 2.5e-3 of the current +
+0.6 mm/s of V_o over V_o) and b_sky within 1 N*s/m + 1e-5 relative (hsac 2e-3). Checks
+the CLI's wiring (columns, sides, options) as much as the laws.
 
 usage: ctl_reference.py CTL VECTORS_CSV MODE BSKY VO
 """
@@ -26,7 +27,11 @@ def interp(xs, ys, v):
 T83 = ([-13, -6.5, -1.3, 1.3, 6.5, 13], [20, 5, 1, 1, 5, 20])
 T84 = ([0, 1, 2, 3, 10], [1, 1.5, 2, 2.3, 3])
 KF = 1200.0
-TOL_MA = {"off": 0.0, "on": 0.0, "sa": 0.5 + 1e-9, "nj": 1.0, "hsac": 1.1}
+TOL_MA = {"off": 0.0, "on": 0.0, "sa": 0.5 + 1e-9, "nj": 1.0}
+W_REF = 2 * math.pi * 3.5          # frequency factor's reference, rad/s
+LOOKAHEAD_S = 0.025                # endstop prediction
+NEAR_M, ZONE_M = 0.012, 0.015      # the schedule acts from 12 mm, fully at 15 mm
+RATTLE = dict(m=926.0, k=33000.0, xlim=0.023, smin=0.001)
 
 
 class Side:
@@ -35,8 +40,33 @@ class Side:
         self.k = 0
         self.prev_abs = 0.0
         self.edges = []
+        self.m = 1.0
+        self.ms_v = 0.0
+        self.ms_a = 0.0
 
-    def bsky(self, d_um, nominal):
+    def freq(self, vabs_umps, acc_umps2):
+        """Frequency factor: sqrt(<a^2>/<v^2>) / w_ref over 2^10-step means, in [0.2, 1]."""
+        v = min(max(vabs_umps, -4194304.0), 4194304.0)
+        a = min(max(acc_umps2, -16777216.0), 16777216.0)
+        self.ms_v += (v * v - self.ms_v) / 1024.0
+        self.ms_a += (a * a - self.ms_a) / 1024.0
+        if self.ms_v <= 0.0:
+            return 1.0
+        return min(max(math.sqrt(self.ms_a / self.ms_v) / W_REF, 0.2), 1.0)
+
+    def slew(self, target):
+        """The slewed multiplier: steps floor(m / 128) up, floor(m / 1024) down (Q16)."""
+        target = min(max(target, 1.0), 60.0)
+        rise = math.floor(self.m * 65536 / 128) / 65536
+        fall = math.floor(self.m * 65536 / 1024) / 65536
+        if target > self.m:
+            self.m += min(target - self.m, rise)
+        else:
+            self.m -= min(self.m - target, fall)
+        return self.m
+
+    def bsky(self, d_um):
+        """Marcu's Tables 8.3 x 8.4: the multiplier m_mean * m_peak."""
         d = d_um * 1e-6
         self.window[self.k % 1000] = d
         pos = sum(max(x, 0.0) for x in self.window) / 1000
@@ -47,11 +77,27 @@ class Side:
         self.prev_abs = abs(d)
         self.edges = [e for e in self.edges if self.k - e < 200]
         self.k += 1
-        return nominal * m_mean * interp(*T84, len(self.edges))
+        return m_mean * interp(*T84, len(self.edges))
 
 
 def clip(i):
     return min(max(i, 0.0), 2.0)
+
+
+def rattle(dp, vrel):
+    """Rattle-space current, A: m v^2 / (2 s) - k (x_lim + x) / 2 over K_F."""
+    if vrel == 0.0:
+        return 0.0
+    x = min(max(dp if vrel > 0 else -dp, -1.0), RATTLE["xlim"])
+    s = RATTLE["xlim"] - x
+    if s < RATTLE["smin"]:
+        return 2.0
+    v = min(abs(vrel), 1.4)
+    return clip((RATTLE["m"] * v * v / (2 * s) - RATTLE["k"] * (RATTLE["xlim"] + x) / 2) / KF)
+
+
+def eq82(d, vrel):
+    return clip(2.0 * (8750 * d * d - 2.0)) if abs(d) >= 0.015 and d * vrel > 0 else 0.0
 
 
 def current(mode, bsky, vo, d, vrel, vabs):
@@ -65,8 +111,7 @@ def current(mode, bsky, vo, d, vrel, vabs):
     nj = clip(bsky * abs(vabs) * math.tanh(abs(vrel) / vo) / KF) if on else 0.0
     if mode == "nj":
         return nj
-    es = clip(2.0 * (8750 * d * d - 2.0)) if abs(d) >= 0.015 and d * vrel > 0 else 0.0
-    return max(nj, es)
+    return max(nj, eq82(d, vrel))
 
 
 def main():
@@ -91,11 +136,23 @@ def main():
         v = [x * 1e-6 for x in v_int]
         g = [int(x) for x in got.split(",")]
         for s in (0, 1):
-            d, vrel, vabs = v[3 * s:3 * s + 3]
-            sched = sides[s].bsky(v_int[3 * s], bsky)
-            b = sched if mode == "hsac" else bsky
-            want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
-            if abs(g[s] - want_ma) > TOL_MA[mode] or abs(g[2 + s] - b) > 1.0 + 1e-5 * b:
+            d, vrel, vabs, _ = v[4 * s:4 * s + 4]
+            m = sides[s].slew(sides[s].bsky(v_int[4 * s]))
+            f = sides[s].freq(v_int[4 * s + 2], v_int[4 * s + 3])
+            b, tol_b = bsky, 1.0 + 1e-5 * bsky
+            if mode == "hsac":
+                dp = d + vrel * LOOKAHEAD_S
+                w = min(max((abs(dp) - NEAR_M) / (ZONE_M - NEAR_M), 0.0), 1.0)
+                vo_eff = min(vo_mps / max(f, 0.25), 10.0)
+                b = bsky * (1.0 + (m - 1.0) * w) * f
+                tol_b = 1.0 + 2e-3 * b
+                want_ma = 1000 * max(current("nj", b, vo_eff, d, vrel, vabs),
+                                     eq82(dp, vrel), rattle(dp, vrel))
+                tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
+            else:
+                want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
+                tol = TOL_MA[mode]
+            if abs(g[s] - want_ma) > tol or abs(g[2 + s] - b) > tol_b:
                 bad += 1
                 if bad <= 5:
                     print(f"input line {n} side {'LR'[s]}: got {g[s]} mA b_sky {g[2 + s]}, "

@@ -36,12 +36,13 @@ def counts(v_sensor):
 def main():
     out = sys.argv[1] if len(sys.argv) > 1 else "."
     with open(f"{out}/law_road.csv", "w", newline="\n") as f:
-        f.write("d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps\n")
+        f.write("d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,"
+                "d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2\n")
         for k in range(3000):
             row = []
             for side in (0, 1):
-                d, vrel, vabs, _ = corner(k / 200.0, side)
-                row += [round(d * 1e6), round(vrel * 1e6), round(vabs * 1e6)]
+                d, vrel, vabs, acc = corner(k / 200.0, side)
+                row += [round(d * 1e6), round(vrel * 1e6), round(vabs * 1e6), round(acc * 1e6)]
             f.write(",".join(map(str, row)) + "\n")
     with open(f"{out}/adc_road.csv", "w", newline="\n") as f:
         f.write("llv,rlv,vrel_l,vrel_r,acc_l,acc_r\n")

@@ -3,7 +3,8 @@
  * against a reference. Built for the host and for the Cortex-M4 (qemu, semihosting);
  * both builds must print the same bytes for the same input.
  *
- *   --input law   rows d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps
+ *   --input law   rows d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,
+ *                      d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2
  *                 (one per control step; the controller of each side, no sensor chain)
  *   --input adc   rows llv,rlv,vrel_l,vrel_r,acc_l,acc_r in ADC counts (one per 1 kHz
  *                 sample; the whole ECU task through the scripted HAL port)
@@ -25,7 +26,7 @@
 #define CTL_LINE_MAX   256U
 
 static const char ctl_law_header[] =
-    "d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps";
+    "d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2";
 static const char ctl_adc_header[] = "llv,rlv,vrel_l,vrel_r,acc_l,acc_r";
 static const char ctl_out_header[] = "i_L_mA,i_R_mA,bsky_L,bsky_R";
 static const char *const ctl_mode_names[CS_NUM_MODES] = { "off", "on", "sa", "nj", "hsac" };
@@ -37,7 +38,8 @@ static void ctl_usage(FILE *f)
     fputs("usage: cabsusp-ctl [--input law|adc] [--mode off|on|sa|nj|hsac] [--bsky NSPM]\n"
           "                   [--vo MMPS] [--on-ma MA] < input.csv > output.csv\n"
           "  --input law  (default) one row per 200 Hz step:\n"
-          "               d_L_um,vrel_L_umps,vabs_L_umps,d_R_um,vrel_R_umps,vabs_R_umps\n"
+          "               d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,\n"
+          "               d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2\n"
           "  --input adc  one row per 1 kHz sample, ADC counts 0..65535:\n"
           "               llv,rlv,vrel_l,vrel_r,acc_l,acc_r\n"
           "  --mode       controller (default hsac)\n"
@@ -157,10 +159,10 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
             fprintf(stderr, "line %lu: empty row\n", blank_line_no);
             status = CTL_EXIT_USAGE;
         } else {
-            int64_t v[6];
+            int64_t v[8];
             csv_row_result_t r;
             if (input == CTL_INPUT_LAW) {
-                r = csv_row_parse(line, 6U, INT32_MIN, INT32_MAX, v);
+                r = csv_row_parse(line, 8U, INT32_MIN, INT32_MAX, v);
             } else {
                 r = csv_row_parse(line, 6U, 0, 65535, v);
             }
@@ -172,9 +174,9 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                 hsac_out_t out_l;
                 hsac_out_t out_r;
                 hsac_step(&sides[CS_SIDE_L], cfg, (int32_t)v[0], (int32_t)v[1], (int32_t)v[2],
-                          &out_l);
-                hsac_step(&sides[CS_SIDE_R], cfg, (int32_t)v[3], (int32_t)v[4], (int32_t)v[5],
-                          &out_r);
+                          (int32_t)v[3], &out_l);
+                hsac_step(&sides[CS_SIDE_R], cfg, (int32_t)v[4], (int32_t)v[5], (int32_t)v[6],
+                          (int32_t)v[7], &out_r);
                 ctl_print_row(out_l.current_ma, out_r.current_ma, out_l.bsky_nspm,
                               out_r.bsky_nspm);
             } else {

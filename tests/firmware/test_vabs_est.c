@@ -1,0 +1,152 @@
+/* test_vabs_est.c — vabs_est.c against a double-precision model of the same cascade
+ * (two exact-ZOH leaky integrators 1/(s + w_c) and the zero (w_a - w_c)), and its
+ * purpose against the continuous-time transfer function: behind an AC coupling
+ * s/(s + w_a) (simulated here by its own bilinear discretisation), the estimate of a
+ * sinusoidal cab velocity has the gain and phase of s^2/(s + w_c)^2 (vabs_est.h).
+ * Error bound vs the double model: 5 um/s sample by sample (vabs_est.h). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include "vabs_est.h"
+#include "cs_sensor_cal.h"
+
+#define PI 3.14159265358979323846
+#define FS 1000.0
+#define TOL_UMPS 5.0
+
+static double wc(void) { return 2.0 * PI * (double)LEAKY_INT_FC_MHZ * 1e-3; }
+static double wa(void) { return 2.0 * PI * (double)CS_CAL_ACC_HIGHPASS_MHZ * 1e-3; }
+
+typedef struct { double p, g, k, y1, y2; } ref_est_t;
+
+static void ref_init(ref_est_t *r)
+{
+    r->p = exp(-wc() / FS);
+    r->g = (1.0 - r->p) / wc();
+    r->k = wa() - wc();
+    r->y1 = 0.0;
+    r->y2 = 0.0;
+}
+
+static double ref_process(ref_est_t *r, double a)
+{
+    r->y1 = r->p * r->y1 + r->g * a;
+    r->y2 = r->p * r->y2 + r->g * r->y1;
+    return r->y1 + r->k * r->y2;
+}
+
+static void test_zero_constant_is_the_formula(void **state)
+{
+    (void)state;
+    assert_true(VABS_EST_K_Q24 == llround(ldexp(wa() - wc(), (int)VABS_EST_K_FRAC_BITS)));
+}
+
+static void test_vs_double_model(void **state)
+{
+    (void)state;
+    vabs_est_t est;
+    ref_est_t ref;
+    double worst = 0.0;
+    double peak = 0.0;
+    uint64_t lcg = 0x9E3779B97F4A7C15ULL;
+    vabs_est_init(&est);
+    ref_init(&ref);
+    for (int n = 0; n < 60000; n++) {
+        const double t = (double)n / FS;
+        int32_t a;
+        double r;
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        /* 1 g at 0.7 Hz, 0.3 g at 6 Hz, a 0.2 g step at 20 s, noise of +-0.05 g. */
+        a = (int32_t)llround(9.8e6 * sin(2.0 * PI * 0.7 * t) + 2.9e6 * sin(2.0 * PI * 6.0 * t)
+                             + ((t > 20.0) ? 2.0e6 : 0.0)
+                             + ((double)(lcg >> 40) / 16777216.0 - 0.5) * 1.0e6);
+        r = ref_process(&ref, (double)a);
+        worst = fmax(worst, fabs((double)vabs_est_process(&est, a) - r));
+        peak = fmax(peak, fabs(r));
+    }
+    print_message("  worst |fixed - double| = %.2f um/s (peak %.0f um/s)\n", worst, peak);
+    assert_true(worst <= TOL_UMPS);
+    assert_true(peak > 2.0e6);   /* the path was exercised at full scale */
+}
+
+/* A cab velocity v = V sin(w t) measured through the AC coupling: after the transient
+ * the estimate is |H| V sin(w t + phase(H)), H = (jw)^2 / (jw + w_c)^2. */
+static void check_sine(double f_hz)
+{
+    const double w = 2.0 * PI * f_hz;
+    const double v_amp = 0.1e6;                     /* 0.1 m/s, in um/s */
+    const double kb = 2.0 * FS;                     /* bilinear s -> kb (1 - z^-1)/(1 + z^-1) */
+    const double hp_b = kb / (kb + wa());
+    const double hp_a = (wa() - kb) / (kb + wa());
+    double hp_x1 = 0.0, hp_y1 = 0.0;
+    double sum_ss = 0.0, sum_sc = 0.0, n_fit = 0.0;
+    double complex_re, complex_im, gain, phase, want_gain, want_phase;
+    vabs_est_t est;
+    vabs_est_init(&est);
+    for (int n = 0; n < 40000; n++) {
+        const double t = (double)n / FS;
+        const double a = v_amp * w * cos(w * t);    /* true acceleration, um/s^2 */
+        const double am = hp_b * (a - hp_x1) - hp_a * hp_y1;
+        int32_t v;
+        hp_x1 = a;
+        hp_y1 = am;
+        v = vabs_est_process(&est, (int32_t)llround(am));
+        if (t >= 20.0) {                            /* 25 time constants of 1/w_c */
+            /* Fit v = c1 sin(w t') + c2 cos(w t') at the sample's end, t' = t + 1 ms. */
+            const double tp = t + 1.0 / FS;
+            sum_ss += (double)v * sin(w * tp);
+            sum_sc += (double)v * cos(w * tp);
+            n_fit += 1.0;
+        }
+    }
+    complex_re = 2.0 * sum_ss / n_fit;              /* in-phase with the true velocity */
+    complex_im = 2.0 * sum_sc / n_fit;
+    gain = sqrt(complex_re * complex_re + complex_im * complex_im) / v_amp;
+    phase = atan2(complex_im, complex_re);
+    want_gain = 1.0 / (1.0 + (wc() / w) * (wc() / w));
+    want_phase = 2.0 * atan(wc() / w);
+    print_message("  %.1f Hz: gain %.4f (want %.4f), lead %.2f deg (want %.2f)\n", f_hz, gain,
+                  want_gain, phase * 180.0 / PI, want_phase * 180.0 / PI);
+    /* The discretisations (ZOH integrators, bilinear high-pass, 1 ms) shift the phase by
+     * about w T / 2 and the gain by less than 0.5 %. */
+    assert_true(fabs(gain - want_gain) <= 0.005);
+    assert_true(fabs(phase - want_phase) <= 0.5 * w / FS + 0.2 * PI / 180.0);
+}
+
+static void test_undoes_the_ac_coupling(void **state)
+{
+    (void)state;
+    check_sine(0.5);
+    check_sine(1.5);
+    check_sine(3.5);
+}
+
+static void test_reset_and_null(void **state)
+{
+    (void)state;
+    vabs_est_t est;
+    vabs_est_init(&est);
+    for (int n = 0; n < 1000; n++) {
+        (void)vabs_est_process(&est, 1000000);
+    }
+    assert_true(vabs_est_process(&est, 0) != 0);
+    vabs_est_reset(&est);
+    assert_int_equal(vabs_est_process(&est, 0), 0);
+    assert_int_equal(vabs_est_process(NULL, 1000000), 0);
+    vabs_est_init(NULL);
+    vabs_est_reset(NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_zero_constant_is_the_formula),
+        cmocka_unit_test(test_vs_double_model),
+        cmocka_unit_test(test_undoes_the_ac_coupling),
+        cmocka_unit_test(test_reset_and_null),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
