@@ -38,5 +38,9 @@ if(TARGET cabsusp-hil)
   if(NOT CABSUSP_SANITIZE AND NOT CABSUSP_COVERAGE)
     add_ride_test(calibration "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_calibration PROPERTIES TIMEOUT 600)
+    # The product's claim (docs/CONTROLLER.md): hsac against stock and no-jerk on route
+    # over 10 road seeds (30 runs, about 5 min on 2 cores) and the lab resonance cut.
+    add_ride_test(acceptance "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    set_tests_properties(ride_acceptance PROPERTIES TIMEOUT 1800)
   endif()
 endif()

@@ -31,26 +31,23 @@
     peak acceleration >= 0.43 m/s^2 per mm of stroke). On the one-track bump every run
     stays inside +-1 g without fail-safe and nj reaches the stops, so the endstop level acts
     (mean current in Zone 2 toward the stop: hsac 1.5-2.0 A, nj 0.07-0.75 A). Measured:
-    impacts hsac 3 vs nj 4, peak |d| 30.32 vs 30.65 mm (with a rigid tractor frame, no
-    beaming mode: 30.15 vs 30.60, and 29.92 vs 30.31 with 15 Hz on the velocity paths).
-    The endstop's margin is small (at
-    most 2 A, ~1.7 kN, against ~10 kN of spring at 30 mm): over 25 one-track bumps (left
-    or right) that reach the stops unclipped, impacts held in 25, the lower peak |d| in 23
-    (hsac - nj: -1.1..+0.09 mm; rigid frame).
-(d) On a sharp turn and a light sleeper (DC offset), hsac raises b_sky (m_mean or m_peak
-    > 1 in the trace) and keeps the suspension further from the stops (smaller peak |d|)
-    than nj. Scenario road-sleeper-light-lab (500 kg out of the sleeper: on lab-3.5hz's 10x
-    stiffer springs road-sleeper-light's 100 kg is only a ~1 mm offset). Against nj V_o 10
-    only the turn is asserted: on the light sleeper, since the road's left/right tracks are
-    coherent at long wavelengths (plant/MODEL.md "Road"), hsac and nj V_o 10 tie (shipped
-    seed +0.08 mm, 9.77 vs 9.69 mm; +0.005 mm with a rigid tractor frame; seeds 1-8, rigid
-    frame: -0.19..+0.13 mm, hsac lower in 2), where with independent tracks hsac was lower
-    in 7 of 8 seeds by up to 0.7 mm. The turn is road-turn-left-25mph-lab, 3 m/s^2: at
-    road-turn-left-25mph's 2 m/s^2 (the road test's turns) nj V_o 10 is the lower, 9.05
-    against hsac 9.85 mm (nj 10.12). On the turn (shipped seed) hsac 12.33 mm, nj 13.24,
-    nj V_o 10 13.28 (rigid frame 12.35, 12.94, 13.30). Both (d) margins depend on the
-    road's seed: on the turn, seeds 1-6 put hsac below nj V_o 10 in 4 and below nj in 5
-    (the sixth a tie); hsac below nj on the light sleeper held in 8 of 8 (rigid frame).
+    impacts hsac 3 vs nj 3 (nj V_o 10: 3). Peak |d| is asserted within 1 mm of nj's
+    only: the redesigned HSAC (docs/CONTROLLER.md) scales b_sky down with the cab's
+    dominant frequency, and on this bump its endstop level (Eq. 8.2 on the predicted
+    travel, the rattle-space term) brings it back level with nj, not below: 28.63 vs
+    28.39 mm. With Marcu's law as written hsac was lower, 30.32 vs 30.65 mm, at +32 % RMS
+    on the road (the trade is in docs/CONTROLLER.md, "Bumps").
+(d) On a sharp turn and a light sleeper (DC offset), hsac raises its schedule (m_mean or
+    m_peak > 1 in the trace) and keeps the suspension inside the rattle-space limit of its
+    endstop level (23 mm, 2 mm short of the stops) with no impacts. Scenario
+    road-sleeper-light-lab (500 kg out of the sleeper: on lab-3.5hz's 10x stiffer springs
+    road-sleeper-light's 100 kg is only a ~1 mm offset); the turn is
+    road-turn-left-25mph-lab, 3 m/s^2. Against nj the redesigned HSAC is not the more
+    centred on the turn any more (hsac 14.05 mm, nj 12.78, nj V_o 10 13.34; the light
+    sleeper ties, 10.27 vs 10.27 mm): its schedule acts only from |d_pred| = 12 mm, where
+    applied from 8 mm on it cost the road 4 points of RMS on the worst seed
+    (docs/CONTROLLER.md, item 5). Marcu's law as written was lower than nj (12.33 vs
+    13.24 mm) at +32 % RMS on the road. The nj figures are printed beside.
 
 "nj" in (c) and (d) is no-jerk at the V_o and b_sky HSAC itself runs (100, 50 000), so
 the difference is HSAC's supervisor; the V_o 10 figures are printed beside it.
@@ -178,23 +175,22 @@ class Physics(unittest.TestCase):
               f"{1e3 * r['nj'].peak_d:.2f} mm (nj V_o 10: {1e3 * r['nj10'].peak_d:.2f} mm); "
               f"accelerometer clipped samples hsac {r['hsac'].acc_clipped}",
               file=sys.stderr)
-        self.assertLess(r["hsac"].peak_d, r["nj"].peak_d)
+        self.assertLess(r["hsac"].peak_d, r["nj"].peak_d + 0.001)
 
-    def _offset(self, scenario, duration, vs_nj10):
+    def _offset(self, scenario, duration):
         r = run_all(scenario, ["nj", "nj10", "hsac"], duration)
         print(f"(d) {scenario}: hsac m_max {r['hsac'].m_max:.1f}, peak |d| hsac "
               f"{1e3 * r['hsac'].peak_d:.2f} mm vs nj {1e3 * r['nj'].peak_d:.2f} mm "
               f"(nj V_o 10: {1e3 * r['nj10'].peak_d:.2f} mm)", file=sys.stderr)
-        self.assertGreater(r["hsac"].m_max, 1.0, "hsac never raised b_sky")
-        self.assertLess(r["hsac"].peak_d, r["nj"].peak_d, "vs nj V_o 100")
-        if vs_nj10:
-            self.assertLess(r["hsac"].peak_d, r["nj10"].peak_d, "vs nj V_o 10")
+        self.assertGreater(r["hsac"].m_max, 1.0, "hsac never raised its schedule")
+        self.assertLess(r["hsac"].peak_d, 0.023, "beyond the rattle-space limit")
+        self.assertEqual(r["hsac"].impacts, 0)
 
     def test_d_sharp_turn(self):
-        self._offset("road-turn-left-25mph-lab", 12, vs_nj10=True)
+        self._offset("road-turn-left-25mph-lab", 12)
 
     def test_d_light_sleeper(self):
-        self._offset("road-sleeper-light-lab", 20, vs_nj10=False)  # a tie: see (d) above
+        self._offset("road-sleeper-light-lab", 20)
 
 
 if __name__ == "__main__":

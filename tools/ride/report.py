@@ -80,7 +80,8 @@ ROAD_SCENARIOS = ["road-highway-iso-a", "road-rough-iso-c", "road-rough-iso-d",
                   "route-events"]
 MATRICES = {
     "full": [(s, None, list(CONFIGS)) for s in LAB_SCENARIOS + ROAD_SCENARIOS],
-    "demo": [("route", "table-3.2", ["stock", "hsac"]),
+    "demo": [("route", "table-3.2", ["stock", "nj100", "hsac"]),
+             ("route-events", "table-3.2", ["stock", "hsac"]),
              ("lab-heave-3.5hz-6.5mm", "lab-3.5hz", ["stock", "on", "sa", "nj10", "hsac"])],
 }
 
