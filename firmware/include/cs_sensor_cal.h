@@ -34,7 +34,7 @@
 #define CS_CAL_RAIL_LOW_COUNTS        CS_CAL_RAIL_MARGIN_COUNTS
 #define CS_CAL_RAIL_HIGH_COUNTS       (CS_CAL_ADC_MAX_COUNTS - CS_CAL_RAIL_MARGIN_COUNTS)
 
-/* Accelerometer AC coupling (modelled by the plant; the firmware cannot undo it). */
+/* Accelerometer AC coupling (modelled by the plant; vabs_est.h compensates its pole). */
 /* MISRA Ref 2.5.1 [design constant] */
 #define CS_CAL_ACC_HIGHPASS_MHZ       500       /* 0.5 Hz lower limit */
 

@@ -3,9 +3,10 @@
  *
  * Predicted travel: hsac evaluates Eq. 8.2 on d_pred = d + v_rel * lookahead instead
  * of d. The 15 Hz displacement filter (about 15 ms of group delay at low frequency),
- * the 5 ms control period and the 8 ms coil lag add up to about 25 ms: at 0.45 m/s
- * that is 11 mm of travel, so Eq. 8.2 on d alone commands 2 A when the cab is already
- * on the stop.
+ * half the 5 ms control period (the mean age of a held command) and the 8 ms coil lag
+ * add up to about 25 ms: at 0.45 m/s that is 11 mm of travel, as the 55 mph bump trace
+ * lost (11-13 mm), so Eq. 8.2 on d alone commands 2 A when the cab is already on the
+ * stop.
  *
  * Rattle space: a free-running stroke toward the stop (a rebound after a bump) is
  * braked by the force that stops the corner's apparent mass m within the space left,
@@ -14,7 +15,8 @@
  *     F = m v^2 / (2 s) - k (x_lim + x) / 2,   I = F / K_F, clipped to [0, I_sat];
  * s below rattle_min_um commands I_sat. m = 926 kg is the apparent mass of the cab at
  * one rear corner for a vertical force there, 1/m = 1/M + l_r^2/J_y + w_r^2/J_x with
- * Marcu's Table 3.2 cab (M 1702 kg, J_y 4600, J_x 4560 kg m^2, l_r 1.4 m, w_r 0.55 m);
+ * M 1702 kg, J_y 4600, J_x 4560 kg m^2 from Marcu's Table 3.2 and the plant's assumed
+ * geometry l_r 1.4 m, w_r 0.55 m (plant/params/table-3.2.toml);
  * k = 33 N/mm the rear air spring; x_lim = 23 mm, 2 mm short of the 25 mm stops.
  *
  * Zone 1 (|d| < zone): off. Zone 2 (|d| >= zone) while moving toward the stop
@@ -47,14 +49,15 @@
 #define ENDSTOP_RATTLE_K_N_PER_MM_MAX   1000U
 #define ENDSTOP_LOOKAHEAD_MS_MAX        100U
 #define ENDSTOP_RATTLE_LIMIT_MAX_UM     100000
+#define ENDSTOP_RATTLE_MIN_UM_MIN       1000   /* the error bound below needs s >= 1 mm */
 
 /* zone_um: start of Zone 2, um, compared with |d| (zone_um <= 0: always Zone 2).
  * i_sat_ma: I_sat of Eq. 8.2, mA; the output never exceeds min(i_sat_ma, CS_I_MAX_MA).
  * lookahead_ms (0..ENDSTOP_LOOKAHEAD_MS_MAX, larger is clipped), rattle_mass_kg
  * (0..ENDSTOP_RATTLE_MASS_KG_MAX; 0 switches the rattle term off), rattle_k_n_per_mm
  * (0..ENDSTOP_RATTLE_K_N_PER_MM_MAX), rattle_limit_um (0..ENDSTOP_RATTLE_LIMIT_MAX_UM),
- * rattle_min_um (>= 1): see above; out-of-range values are clipped to these ranges where
- * they are used. */
+ * rattle_min_um (>= ENDSTOP_RATTLE_MIN_UM_MIN): see above; out-of-range values are
+ * clipped to these ranges where they are used. */
 typedef struct {
     int32_t zone_um;
     uint16_t i_sat_ma;

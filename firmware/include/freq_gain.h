@@ -18,8 +18,9 @@
  * Formats:
  *   v     input, um/s, int32, clipped to +-FREQ_GAIN_V_MAX_UMPS (2^22 um/s = 4.2 m/s).
  *   a     input, um/s^2, int32, clipped to +-FREQ_GAIN_A_MAX_UMPS2 (2^24, 1.7 g).
- *   <v^2> um^2/s^2, <a^2> um^2/s^4: int64, < 2^48 each; update
- *         m += (x^2 - m) / 2^10 rounded half away from zero.
+ *   <v^2> um^2/s^2 in [0, 2^44], <a^2> um^2/s^4 in [0, 2^48]: int64 (a corrupted
+ *         state is clipped to these first); update m += (x^2 - m) / 2^10 rounded half
+ *         away from zero.
  *   f     Q16 (65536 = 1.0), FREQ_GAIN_F_MIN_Q16 .. 65536.
  * Evaluation of f without a 64-bit division: with W = w_ref^2 in Q8 (FREQ_GAIN_W2_Q8),
  * f = 1 if 256 <a^2> >= W <v^2> (this includes <v^2> = 0, e.g. right after init: no
@@ -45,6 +46,8 @@
 #define FREQ_GAIN_V_MAX_UMPS       4194304      /* 2^22 um/s                           */
 #define FREQ_GAIN_A_MAX_UMPS2      16777216     /* 2^24 um/s^2 (1.7 g)                 */
 #define FREQ_GAIN_ONE_Q16          65536
+#define FREQ_GAIN_MS_V_MAX         17592186044416LL   /* 2^44 = (2^22)^2 */
+#define FREQ_GAIN_MS_A_MAX         281474976710656LL  /* 2^48 = (2^24)^2 */
 
 typedef struct {
     int64_t ms_v;          /* <v^2>, um^2/s^2                               */

@@ -28,8 +28,10 @@
 #include "freq_gain.h"
 #include "schedule.h"
 
-/* The schedule starts to act at this |d_pred| and acts fully at the endstop zone. */
-#define HSAC_NEAR_UM  12000
+/* The schedule starts to act at this |d_pred| and acts fully at the endstop zone (a
+ * ramp of at most HSAC_RAMP_MAX_UM: a zone beyond near + 65 mm is taken as there). */
+#define HSAC_NEAR_UM      12000
+#define HSAC_RAMP_MAX_UM  65535
 
 typedef struct {
     sched_state_t sched;      /* gain schedule: 5 s window and 1 s peak memory */
@@ -56,6 +58,11 @@ void hsac_init(hsac_side_t *side);
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
  * after a fault). */
 void hsac_reset(hsac_side_t *side);
+
+/* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
+ * velocity restarts from rest after a fault: the means were built from held samples.
+ * NULL: nothing. */
+void hsac_restart_velocity(hsac_side_t *side);
 
 /* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative
  * velocity (um/s, positive = extension), vabs_umps absolute cab velocity above the

@@ -128,6 +128,7 @@ void ecu_control_step(ecu_t *ecu)
                  * the skyhook level gives 0 until it has seen real motion, the endstop
                  * level works from d at once. */
                 sigcond_reset_side_velocity(&ecu->sig, side);
+                hsac_restart_velocity(&ecu->ctrl[side]);
                 vabs_umps = 0;
             }
             hsac_step(&ecu->ctrl[side], &ecu->config, ecu->sig_out.d_um[side],

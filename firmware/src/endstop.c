@@ -95,7 +95,7 @@ uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32_t dpred_um,
     if ((cfg != NULL) && (cfg->rattle_mass_kg != 0U) && (vrel_umps != 0)) {
         const uint16_t i_sat = endstop_i_sat(cfg);
         const int32_t x_lim = fx_clamp_s32(cfg->rattle_limit_um, 0, ENDSTOP_RATTLE_LIMIT_MAX_UM);
-        const int32_t s_min = fx_max_s32(cfg->rattle_min_um, 1);
+        const int32_t s_min = fx_max_s32(cfg->rattle_min_um, ENDSTOP_RATTLE_MIN_UM_MIN);
         /* x: the predicted travel measured toward the stop the cab moves to. */
         const int32_t x_raw = (vrel_umps > 0) ? dpred_um : fx_sub_s32(0, dpred_um);
         const int32_t x = fx_clamp_s32(x_raw, ENDSTOP_RATTLE_X_MIN_UM, x_lim);

@@ -51,8 +51,9 @@ int32_t freq_gain_step(freq_gain_t *s, int32_t vabs_umps, int32_t acc_umps2)
         /* num = 256 <a^2> < 2^56; den = W <v^2> < 2^17 * 2^44 = 2^61. */
         uint64_t num;
         uint64_t den;
-        s->ms_v = freq_gain_mean(s->ms_v, v);
-        s->ms_a = freq_gain_mean(s->ms_a, a);
+        /* A corrupted state is clipped first to the range the means can reach. */
+        s->ms_v = freq_gain_mean(fx_clamp_s64(s->ms_v, 0, FREQ_GAIN_MS_V_MAX), v);
+        s->ms_a = freq_gain_mean(fx_clamp_s64(s->ms_a, 0, FREQ_GAIN_MS_A_MAX), a);
         num = (uint64_t)s->ms_a << 8U;
         den = (uint64_t)s->ms_v * (uint64_t)FREQ_GAIN_W2_Q8;
         if (num >= den) {

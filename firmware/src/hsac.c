@@ -21,16 +21,28 @@ void hsac_reset(hsac_side_t *side)
     hsac_init(side);
 }
 
-/* Weight of the schedule, Q16: 0 up to HSAC_NEAR_UM, 1.0 from the endstop zone on. */
+void hsac_restart_velocity(hsac_side_t *side)
+{
+    if (side != NULL) {
+        freq_gain_init(&side->fgain);
+    }
+}
+
+/* Weight of the schedule, Q16: 0 up to HSAC_NEAR_UM, 1.0 from the endstop zone on (a
+ * zone at or below HSAC_NEAR_UM: a step at the zone). The ramp's end is clipped to
+ * HSAC_NEAR_UM + HSAC_RAMP_MAX_UM so that (a - near) << 16 fits 32 bits. */
 static int32_t hsac_near_weight_q16(int32_t dpred_um, int32_t zone_um)
 {
     const uint32_t a = fx_abs_u32(dpred_um);
+    const int32_t end_um = fx_min_s32(zone_um, HSAC_NEAR_UM + HSAC_RAMP_MAX_UM);
     int32_t w = 0;
-    if ((zone_um <= HSAC_NEAR_UM) || (a >= (uint32_t)zone_um)) {
-        w = (a > (uint32_t)HSAC_NEAR_UM) ? HSAC_Q16_ONE : 0;
+    if (end_um <= HSAC_NEAR_UM) {
+        w = ((int64_t)a >= (int64_t)zone_um) ? HSAC_Q16_ONE : 0;
+    } else if (a >= (uint32_t)end_um) {
+        w = HSAC_Q16_ONE;
     } else if (a > (uint32_t)HSAC_NEAR_UM) {
-        /* (a - near) < zone - near < 2^31 / 2^16 for a zone below 32 m: no overflow. */
-        const uint32_t span = (uint32_t)zone_um - (uint32_t)HSAC_NEAR_UM;
+        /* a - near < span <= HSAC_RAMP_MAX_UM < 2^16: the shift stays below 2^32. */
+        const uint32_t span = (uint32_t)end_um - (uint32_t)HSAC_NEAR_UM;
         const uint32_t w_u = ((a - (uint32_t)HSAC_NEAR_UM) << 16U) / span;
         w = (int32_t)w_u;
     } else {

@@ -197,7 +197,7 @@ static void test_chain_skyhook(void **state)
 
 /* Endstop from ADC counts: d = 18 mm moving outward at 20 mm/s, no cab motion: Eq. 8.2
  * on the predicted travel d + v_rel * 25 ms (the rattle term: 926 * 0.02^2 / (2 *
- * 0.0045) = 41 N, less than the spring's 716 N, gives nothing). */
+ * 0.0045) = 41 N, less than the spring's 685 N, gives nothing). */
 static void test_chain_endstop(void **state)
 {
     (void)state;

@@ -221,24 +221,26 @@ static double ref_predict_um(double t_ms, int32_t d, int32_t v)
 }
 
 /* F = m v^2 / (2 s) - k (x_lim + x) / 2, x = sign(v) dpred clipped to [-1 m, x_lim],
- * s = x_lim - x; s < s_min gives I_sat; I = F / K_F clipped to [0, I_sat]. SI units. */
+ * s = x_lim - x; s < s_min gives I_sat; I = F / K_F clipped to [0, I_sat]. SI units.
+ * The configuration's clips (endstop.h): x_lim to [0, 100 mm], s_min at least 1 mm. */
 static double ref_rattle_ma(const endstop_cfg_t *c, int32_t dpred, int32_t v, double kf)
 {
     const double isat = fmin((double)c->i_sat_ma, 2000.0);
-    const double xlim = (double)c->rattle_limit_um * 1e-6;
-    double x, s, vm, f;
+    /* Lengths in whole um, as the header defines them (the s < s_min test is exact). */
+    const double xlim_um = fmin(fmax((double)c->rattle_limit_um, 0.0), 100000.0);
+    const double smin_um = fmax((double)c->rattle_min_um, 1000.0);
+    double x_um, s_um, vm, f;
     if ((c->rattle_mass_kg == 0U) || (v == 0)) {
         return 0.0;
     }
-    x = ((v > 0) ? (double)dpred : -(double)dpred) * 1e-6;
-    x = fmin(fmax(x, -1.0), xlim);
-    s = xlim - x;
-    if ((s < (double)c->rattle_min_um * 1e-6) || (kf == 0.0)) {
+    x_um = fmin(fmax((v > 0) ? (double)dpred : -(double)dpred, -1e6), xlim_um);
+    s_um = xlim_um - x_um;
+    if ((s_um < smin_um) || (kf == 0.0)) {
         return isat;
     }
     vm = fmin(fabs((double)v) * 1e-6, 1.4);
-    f = (double)c->rattle_mass_kg * vm * vm / (2.0 * s)
-        - (double)c->rattle_k_n_per_mm * 1e3 * (xlim + x) / 2.0;
+    f = (double)c->rattle_mass_kg * vm * vm / (2.0 * s_um * 1e-6)
+        - (double)c->rattle_k_n_per_mm * 1e3 * (xlim_um + x_um) * 1e-6 / 2.0;
     return fmin(fmax(f, 0.0) / kf * 1000.0, isat);
 }
 
@@ -285,14 +287,20 @@ static void test_rattle_vs_reference(void **state)
         d = (int32_t)((lcg >> 33) % 70001U) - 35000;
         v = (int32_t)((lcg >> 13) % 3000001U) - 1500000;
         kf = (uint16_t)(((n % 3) == 0) ? 1200U : (100U + (uint16_t)((lcg >> 50) % 4000U)));
-        if ((n % 1000) == 0) {          /* vary the configuration too */
+        if ((n % 1000) == 0) {          /* vary the configuration too, clips included */
             cfg.rattle_mass_kg = (uint16_t)(300U + (uint16_t)((lcg >> 20) % 1700U));
             cfg.rattle_k_n_per_mm = (uint16_t)((lcg >> 40) % 200U);
+            cfg.rattle_min_um = (int32_t)((lcg >> 30) % 4000U) - 500;
+            cfg.rattle_limit_um = (int32_t)((lcg >> 45) % 40000U) + 5000;
         }
         ref = ref_rattle_ma(&cfg, d, v, (double)kf);
         got = (double)endstop_rattle_current_ma(&cfg, d, v, kf);
         worst = fmax(worst, fabs(got - ref));
-        assert_true(fabs(got - ref) <= 3000.0 / (double)kf + 0.5);
+        if (fabs(got - ref) > 3000.0 / (double)kf + 0.5) {
+            fail_msg("d %d v %d kf %u m %u k %u min %d lim %d: got %.0f ref %.3f", d, v, kf,
+                     cfg.rattle_mass_kg, cfg.rattle_k_n_per_mm, cfg.rattle_min_um,
+                     cfg.rattle_limit_um, got, ref);
+        }
         if ((ref > 0.0) && (ref < 1999.0)) {
             active++;
         }

@@ -119,6 +119,15 @@ static void test_rest_extremes_and_null(void **state)
     }
     assert_int_equal(freq_gain_step(&fg, 3000000, 0), FREQ_GAIN_F_MIN_Q16);
     assert_int_equal(freq_gain_step(NULL, 1000, 1000), FREQ_GAIN_ONE_Q16);
+    /* A corrupted state is clipped, never overflows: f stays in range. */
+    fg.ms_v = INT64_MIN;
+    fg.ms_a = INT64_MAX;
+    {
+        const int32_t f = freq_gain_step(&fg, INT32_MAX, INT32_MIN);
+        assert_true((f >= FREQ_GAIN_F_MIN_Q16) && (f <= FREQ_GAIN_ONE_Q16));
+        assert_true((fg.ms_v >= 0) && (fg.ms_v <= FREQ_GAIN_MS_V_MAX));
+        assert_true((fg.ms_a >= 0) && (fg.ms_a <= FREQ_GAIN_MS_A_MAX));
+    }
     freq_gain_init(NULL);
 }
 

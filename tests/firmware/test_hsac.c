@@ -325,6 +325,33 @@ static void test_schedule_acts_near_the_stops(void **state)
                 <= 1.0 + 50000.0 * m * f * 1e-4);
 }
 
+/* The weight's clips: a zone far out (100 mm) ramps over at most 65.5 mm and is 1.0
+ * beyond it; a zone at or below 12 mm is a step at the zone. With no motion f = 1 and
+ * the slewed multiplier 1.0 + its first rise from the 7 mm offset of the window. */
+static void test_schedule_weight_clips(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    for (int k = 0; k < 1000; k++) {
+        hsac_step(&side, &cfg, 7000, 0, 0, 0, &out);
+    }
+    side.endstop.zone_um = 100000;
+    hsac_step(&side, &cfg, 90000, 0, 0, 0, &out);      /* beyond 12 + 65.5 mm: w = 1 */
+    assert_true(fabs(out.bsky_nspm - 50000.0 * out.m_q16 / 65536.0) <= 1.0);
+    hsac_step(&side, &cfg, 44768, 0, 0, 0, &out);      /* half way: (44768 - 12000) / 65535 */
+    assert_true(fabs(out.bsky_nspm - 50000.0 * (1.0 + (out.m_q16 / 65536.0 - 1.0) * 0.5))
+                <= 1.0 + 50000.0 * out.m_q16 / 65536.0 * 1e-4);
+    side.endstop.zone_um = 5000;
+    hsac_step(&side, &cfg, 6000, 0, 0, 0, &out);       /* past a low zone: w = 1 */
+    assert_true(fabs(out.bsky_nspm - 50000.0 * out.m_q16 / 65536.0) <= 1.0);
+    hsac_step(&side, &cfg, 4000, 0, 0, 0, &out);       /* before it: w = 0 */
+    assert_int_equal(out.bsky_nspm, 50000U);
+}
+
 static void test_null_and_bad_mode(void **state)
 {
     (void)state;
@@ -359,6 +386,7 @@ int main(void)
         cmocka_unit_test(test_acts_on_predicted_travel),
         cmocka_unit_test(test_schedule_acts_near_the_stops),
         cmocka_unit_test(test_entering_zone2_never_drops_current),
+        cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_null_and_bad_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -26,18 +26,22 @@ SEEDS = "1-10"
 RMS = "accel.a_{}_mps2.rms_mps2"
 AW = "accel.a_{}_mps2.wrms_mps2"
 IMPACTS = "dampers.{}.bump_impacts"
+# The lab cut's floor: the product's requirement, below Marcu's 40-50 % (measured: sa
+# 41.6 %, nj V_o 10 41.5 %, hsac 38.0 %; hsac gives up some of it for the road, where its
+# frequency factor lowers the gain)
+LAB_CUT_MIN = 0.37
 
 
 def ride_report(*args, timeout):
-    out = tempfile.mkdtemp(prefix="ride_acceptance_")
-    p = subprocess.run([sys.executable, TOOL, *args, "--jobs", "2", "--quiet", "--out", out],
-                       capture_output=True, text=True, timeout=timeout,
-                       env={**os.environ, "CABSUSP_HIL": HIL})
-    if p.returncode != 0:
-        raise AssertionError(f"ride-report {' '.join(args)}: exit {p.returncode}: "
-                             f"{p.stderr[-2000:]}")
-    with open(os.path.join(out, "summary.csv")) as f:
-        return list(csv.DictReader(f))
+    with tempfile.TemporaryDirectory(prefix="ride_acceptance_") as out:
+        p = subprocess.run([sys.executable, TOOL, *args, "--jobs", "2", "--quiet", "--out", out],
+                           capture_output=True, text=True, timeout=timeout,
+                           env={**os.environ, "CABSUSP_HIL": HIL})
+        if p.returncode != 0:
+            raise AssertionError(f"ride-report {' '.join(args)}: exit {p.returncode}: "
+                                 f"{p.stderr[-2000:]}")
+        with open(os.path.join(out, "summary.csv")) as f:
+            return list(csv.DictReader(f))
 
 
 @unittest.skipUnless(HIL and os.access(HIL, os.X_OK), "CABSUSP_HIL not set")
@@ -95,7 +99,7 @@ class Acceptance(unittest.TestCase):
             cut = 1.0 - by[c] / by["on"]
             print(f"lab 3.5 Hz: {c} {100 * cut:.1f} % below MR on (Marcu ch. 6: 40-50 %)",
                   file=sys.stderr)
-            self.assertGreaterEqual(cut, 0.37, c)
+            self.assertGreaterEqual(cut, LAB_CUT_MIN, c)
 
 
 if __name__ == "__main__":

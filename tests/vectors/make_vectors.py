@@ -3,7 +3,8 @@
 
   law_road.csv  law-level rows at 200 Hz: a road-like motion of both rear corners
                 (two sines, a slow lean, bursts reaching the endstop zone, opposite
-                phase left/right), 3000 steps = 15 s, so the 5 s window wraps.
+                phase left/right; the cab's velocity and acceleration with a 1.2 Hz part),
+                3000 steps = 15 s, so the 5 s window wraps.
   adc_road.csv  ADC-count rows at 1 kHz for the same kind of motion through the
                 sensor chain of DESIGN.md §3, 10000 samples = 10 s, with one rail
                 fault burst on the left displacement channel.
@@ -23,8 +24,9 @@ def corner(t, side):
     w1, w2 = 2 * math.pi * 3.7, 2 * math.pi * 1.3
     d = lean + sign * burst * math.sin(w1 * t) + 0.003 * math.sin(w2 * t)
     vrel = sign * burst * w1 * math.cos(w1 * t) + 0.003 * w2 * math.cos(w2 * t)
-    acc = -0.4 * burst * w1 * w1 * math.sin(w1 * t - 1.0) * sign
-    vabs = 0.4 * burst * w1 * math.cos(w1 * t - 1.0) * sign
+    w3 = 2 * math.pi * 1.2   # the cab on the road, so HSAC's frequency factor moves
+    acc = (-0.4 * burst * w1 * w1 * math.sin(w1 * t - 1.0) + 0.1 * w3 * math.cos(w3 * t)) * sign
+    vabs = (0.4 * burst * w1 * math.cos(w1 * t - 1.0) + 0.1 * math.sin(w3 * t)) * sign
     return d, vrel, vabs, acc
 
 
