@@ -3,7 +3,9 @@
 # cabsusp-ecu --bus vcan0 runs and can-utils' canplayer plays sensors.log into vcan0;
 # then SIGTERM stops the ECU (it prints its statistics) and candump.
 # Writes dump.log (candump -L) and ecu.txt (cabsusp-ecu's stdout+stderr).
-candump -L vcan0 > dump.log &
+# A large receive buffer (root in the guest may force it): under TCG on a loaded host
+# candump can fall behind canplayer for a moment and the kernel would drop frames.
+candump -r 8388608 -L vcan0 > dump.log &
 cpid=$!
 cabsusp-ecu --bus vcan0 > ecu.txt 2>&1 &
 epid=$!
