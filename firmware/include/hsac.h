@@ -5,7 +5,10 @@
  * hsac mode, three levels:
  *   1. endstop (top): on the predicted travel d_pred = d + v_rel * 25 ms
  *      (endstop_predict_um), I_es = max(Eq. 8.2 in Zone 2 toward the stop, the
- *      rattle-space current that brakes the stroke within the space left);
+ *      rattle-space current that brakes the stroke within the space left); the rattle
+ *      term sees the stroke's velocity predicted 50 ms ahead, v_pred = v + 10 (v[k] -
+ *      v[k-1]), where the stroke keeps its direction and speeds up (it is braked before
+ *      the coil's lag lets it run: docs/CONTROLLER.md);
  *   2. schedule (mid): Marcu's Tables 8.3 and 8.4 give m = m_mean * m_peak, slewed
  *      (sched_slew_q16: up within ~0.6 s, down over ~5 s), and applied in proportion
  *      to how near the stop the cab is predicted to be: m_app = 1 + (m - 1) * w,
@@ -28,6 +31,9 @@
 #include "freq_gain.h"
 #include "schedule.h"
 
+/* The rattle term's velocity prediction: HSAC_VPRED_STEPS control steps (50 ms). */
+#define HSAC_VPRED_STEPS  10
+
 /* The schedule starts to act at this |d_pred| and acts fully at the endstop zone (a
  * ramp of at most HSAC_RAMP_MAX_UM: a zone beyond near + 65 mm is taken as there). */
 #define HSAC_NEAR_UM      12000
@@ -38,6 +44,8 @@ typedef struct {
     endstop_cfg_t endstop;    /* endstop zone, saturation, lookahead, rattle   */
     freq_gain_t fgain;        /* frequency factor of the skyhook gain          */
     int32_t m_q16;            /* slewed schedule multiplier, Q16, 1.0 .. 60.0  */
+    int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
+    bool vrel_prev_valid;     /* false until one step after init/reset          */
 } hsac_side_t;
 
 typedef struct {
@@ -69,7 +77,9 @@ void hsac_restart_velocity(hsac_side_t *side);
  * damper (um/s), acc_umps2 the measured cab acceleration there (um/s^2, for the
  * frequency factor), any int32 each. cfg must be valid (cfg_validate() == CS_OK); an
  * invalid mode gives 0 mA. Output current saturated to [0, CS_I_MAX_MA].
- * hsac arithmetic: w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
+ * hsac arithmetic: v_pred = v + HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, clipped to
+ * +-ENDSTOP_VREL_MAX_UMPS, used only if v and v_prev have the same sign and v_pred is
+ * further from 0 than v (and not on the first step after init/reset); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
  * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w >> 16); b_sky =
  * round(nominal * m_app * f / 2^32) half up, saturated to uint32; V_o = round(V_o *
  * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS (32-bit division).

@@ -13,6 +13,8 @@ void hsac_init(hsac_side_t *side)
         endstop_init(&side->endstop);
         freq_gain_init(&side->fgain);
         side->m_q16 = HSAC_Q16_ONE;
+        side->vrel_prev_umps = 0;
+        side->vrel_prev_valid = false;
     }
 }
 
@@ -49,6 +51,29 @@ static int32_t hsac_near_weight_q16(int32_t dpred_um, int32_t zone_um)
         w = 0;
     }
     return w;
+}
+
+/* The stroke's velocity HSAC_VPRED_STEPS steps ahead, where that is faster in the
+ * direction of motion; else v itself (see hsac.h). */
+static int32_t hsac_vrel_pred_umps(const hsac_side_t *side, int32_t vrel_umps)
+{
+    int32_t r = vrel_umps;
+    if (side->vrel_prev_valid) {
+        /* |dv| < 2^32, times 10 < 2^36: exact in 64 bits. */
+        const int64_t dv = (int64_t)vrel_umps - (int64_t)side->vrel_prev_umps;
+        const int64_t vp = (int64_t)vrel_umps + (dv * (int64_t)HSAC_VPRED_STEPS);
+        /* Only a stroke that keeps its direction and speeds up: a reversal (at a stop,
+         * or a sensor step) is not extrapolated. */
+        const bool faster = ((vrel_umps > 0) && (side->vrel_prev_umps > 0)
+                             && (vp > (int64_t)vrel_umps))
+                            || ((vrel_umps < 0) && (side->vrel_prev_umps < 0)
+                                && (vp < (int64_t)vrel_umps));
+        if (faster) {
+            r = (int32_t)fx_clamp_s64(vp, -(int64_t)ENDSTOP_VREL_MAX_UMPS,
+                                      (int64_t)ENDSTOP_VREL_MAX_UMPS);
+        }
+    }
+    return r;
 }
 
 /* round(nominal * m_q16 * f_q16 / 2^32), half up, saturated to uint32. */
@@ -109,6 +134,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
         case CS_MODE_HSAC:
         {
             const int32_t dpred_um = endstop_predict_um(&side->endstop, d_um, vrel_umps);
+            const int32_t vpred_umps = hsac_vrel_pred_umps(side, vrel_umps);
             const int32_t w_q16 = hsac_near_weight_q16(dpred_um, side->endstop.zone_um);
             /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16: < 2^38. */
             const int32_t excess_q16 = m_q16 - HSAC_Q16_ONE;
@@ -121,7 +147,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
             i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
-                                 endstop_rattle_current_ma(&side->endstop, dpred_um, vrel_umps,
+                                 endstop_rattle_current_ma(&side->endstop, dpred_um, vpred_umps,
                                                            cfg->k_f_n_per_a));
             endstop_active = (i_es_ma > i_nj_ma);
             i_ma = fx_max_u16(i_nj_ma, i_es_ma);
@@ -132,6 +158,8 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             break;
         }
 
+        side->vrel_prev_umps = vrel_umps;
+        side->vrel_prev_valid = true;
         out->current_ma = (i_ma > (uint16_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : i_ma;
         out->bsky_nspm = bsky_nspm;
         out->m_mean_q16 = sched.m_mean_q16;

@@ -1,7 +1,8 @@
 /* test_hsac.c — one side's controller (hsac.c) against a double-precision model of
  * hsac.h written here: skyhook, no-jerk skyhook (tanh), Marcu's 5 s moving means, 1 s
  * peak counter and Tables 8.3/8.4, the slewed multiplier, the frequency factor, the
- * predicted travel, Eq. 8.2 and the rattle-space current, I = max(I_nj, I_es).
+ * predicted travel, Eq. 8.2 and the rattle-space current on the predicted stroke
+ * velocity, I = max(I_nj, I_es).
  * Bounds (the modules' own, carried through): current exact in off/on, within 0.5 mA in
  * sa, 1 mA in nj; in hsac 3 mA (the rattle term's 3000/K_F + 0.5) plus, relative,
  * 2.5e-3 of the current (b_sky's, below) and
@@ -176,7 +177,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     cfg.vo_mmps = vo;
     hsac_init(&side);
     memset(&ref, 0, sizeof ref);
-    int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0;
+    int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
+    double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
         trajectory(k, &d, &vrel, &vabs, &acc);
@@ -200,7 +202,13 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
             want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
             i_nj = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
-            i_es = fmax(ref_es_a(dp, vq), ref_rattle_a(dp, vq));
+            /* the stroke 50 ms ahead where it speeds up (hsac.h), not on the first step */
+            const double vp = vq + 10.0 * (vq - v_prev);
+            const double vr = ((k > 0) && (((vq > 0.0) && (v_prev > 0.0) && (vp > vq))
+                                           || ((vq < 0.0) && (v_prev < 0.0) && (vp < vq))))
+                              ? fmin(fmax(vp, -4.194304), 4.194304) : vq;
+            i_es = fmax(ref_es_a(dp, vq), ref_rattle_a(dp, vr));
+            predicted_steps += (ref_rattle_a(dp, vr) > ref_rattle_a(dp, vq) + 0.01) ? 1 : 0;
             want_a = fmax(i_nj, i_es);
             tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
             scheduled_steps += ((w > 0.0) && (m > 1.05)) ? 1 : 0;
@@ -209,6 +217,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         }
         }
         hsac_out_t out;
+        v_prev = vq;
         hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, acc_umps2, &out);
         if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
             fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 2e-3) {
@@ -231,8 +240,10 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     }
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
-        print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d steps of 6000\n",
-                      endstop_steps, scheduled_steps, scaled_steps);
+        print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
+                      " %d steps of 6000\n", endstop_steps, scheduled_steps, scaled_steps,
+                      predicted_steps);
+        assert_true(predicted_steps > 50);
         assert_true(endstop_steps > 0);
         assert_true(scheduled_steps > 100);
         assert_true(scaled_steps > 1000);
@@ -328,6 +339,33 @@ static void test_schedule_acts_near_the_stops(void **state)
 /* The weight's clips: a zone far out (100 mm) ramps over at most 65.5 mm and is 1.0
  * beyond it; a zone at or below 12 mm is a step at the zone. With no motion f = 1 and
  * the slewed multiplier 1.0 + its first rise from the 7 mm offset of the window. */
+/* The rattle term on the predicted stroke velocity: at d = 0 moving out at 0.1 m/s after
+ * 0.05 m/s one step before, v_pred = 0.1 + 10 * 0.05 = 0.6 m/s: 926 * 0.36 / (2 * 0.0205)
+ * - 33000 * 0.0255 / 2 = 7710 N, 2 A; on today's 0.1 m/s it would be 226 - 421 N, none.
+ * A stroke slowing down or reversing is not extrapolated; the first step after init has
+ * no history. */
+static void test_rattle_on_predicted_velocity(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* first step: v itself */
+    assert_int_equal(out.current_ma, 0U);
+    hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);       /* slowing down: v itself */
+    assert_int_equal(out.current_ma, 0U);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* speeding up: 0.6 m/s */
+    assert_int_equal(out.current_ma, 2000U);
+    assert_true(out.endstop_active);
+    hsac_step(&side, &cfg, 0, -50000, 0, 0, &out);      /* reversing: v itself */
+    assert_int_equal(out.current_ma, 0U);
+    hsac_reset(&side);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* history forgotten */
+    assert_int_equal(out.current_ma, 0U);
+}
+
 static void test_schedule_weight_clips(void **state)
 {
     (void)state;
@@ -386,6 +424,7 @@ int main(void)
         cmocka_unit_test(test_acts_on_predicted_travel),
         cmocka_unit_test(test_schedule_acts_near_the_stops),
         cmocka_unit_test(test_entering_zone2_never_drops_current),
+        cmocka_unit_test(test_rattle_on_predicted_velocity),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_null_and_bad_mode),
     };

@@ -48,7 +48,7 @@
     centred on the turn any more (hsac 14.05 mm, nj 12.78, nj V_o 10 13.34; the light
     sleeper ties, 10.27 vs 10.27 mm): its schedule acts only from |d_pred| = 12 mm, where
     applied from 8 mm on it cost the road 4 points of RMS on the worst seed
-    (docs/CONTROLLER.md, item 5). Marcu's law as written was lower than nj (12.33 vs
+    (docs/CONTROLLER.md, change 6). Marcu's law as written was lower than nj (12.33 vs
     13.24 mm) at +32 % RMS on the road. The nj figures are printed beside.
 
 "nj" in (c) and (d) is no-jerk at the V_o and b_sky HSAC itself runs (100, 50 000), so

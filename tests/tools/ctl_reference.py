@@ -43,6 +43,17 @@ class Side:
         self.m = 1.0
         self.ms_v = 0.0
         self.ms_a = 0.0
+        self.v_prev = None
+
+    def vpred(self, vrel):
+        """The stroke's velocity 50 ms ahead where it speeds up (hsac.h), else vrel."""
+        prev, self.v_prev = self.v_prev, vrel
+        if prev is None:
+            return vrel
+        vp = vrel + 10 * (vrel - prev)
+        if (vrel > 0 and prev > 0 and vp > vrel) or (vrel < 0 and prev < 0 and vp < vrel):
+            return min(max(vp, -4.194304), 4.194304)
+        return vrel
 
     def freq(self, vabs_umps, acc_umps2):
         """Frequency factor: sqrt(<a^2>/<v^2>) / w_ref over 2^10-step means, in [0.2, 1]."""
@@ -139,6 +150,7 @@ def main():
             d, vrel, vabs, _ = v[4 * s:4 * s + 4]
             m = sides[s].slew(sides[s].bsky(v_int[4 * s]))
             f = sides[s].freq(v_int[4 * s + 2], v_int[4 * s + 3])
+            vr = sides[s].vpred(vrel)
             b, tol_b = bsky, 1.0 + 1e-5 * bsky
             if mode == "hsac":
                 dp = d + vrel * LOOKAHEAD_S
@@ -147,7 +159,7 @@ def main():
                 b = bsky * (1.0 + (m - 1.0) * w) * f
                 tol_b = 1.0 + 2e-3 * b
                 want_ma = 1000 * max(current("nj", b, vo_eff, d, vrel, vabs),
-                                     eq82(dp, vrel), rattle(dp, vrel))
+                                     eq82(dp, vrel), rattle(dp, vr))
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
             else:
                 want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
