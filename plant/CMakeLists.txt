@@ -1,4 +1,4 @@
-# plant/ — the cab and its suspension (C++17, Eigen, SUNDIALS CVODE, toml++). Knows nothing
+# plant/ — the cab and its suspension (C++17, Eigen, SUNDIALS CVODE and ARKODE, toml++). Knows nothing
 # of CAN. Library cabsusp_plant (used by the tests and the HIL node) and program cabsusp-plant.
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -6,13 +6,13 @@ find_package(tomlplusplus REQUIRED)
 
 # SUNDIALS 6.x (Debian 12: 6.4.1). Its CMake package if it is there, else the libraries.
 find_package(SUNDIALS 6 QUIET)
-if(SUNDIALS_FOUND AND TARGET SUNDIALS::cvode_shared)
-  set(CABSUSP_SUNDIALS_LIBS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+if(SUNDIALS_FOUND AND TARGET SUNDIALS::cvode_shared AND TARGET SUNDIALS::arkode_shared)
+  set(CABSUSP_SUNDIALS_LIBS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared
       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 else()
   find_path(CABSUSP_CVODE_INCLUDE_DIR cvode/cvode.h REQUIRED)
   set(CABSUSP_SUNDIALS_LIBS)
-  foreach(lib sundials_cvode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
+  foreach(lib sundials_cvode sundials_arkode sundials_nvecserial sundials_sunmatrixdense sundials_sunlinsoldense)
     find_library(CABSUSP_LIB_${lib} ${lib} REQUIRED)
     list(APPEND CABSUSP_SUNDIALS_LIBS ${CABSUSP_LIB_${lib}})
   endforeach()

@@ -43,12 +43,10 @@ const char* status_name(unsigned s) {
   return s < sizeof names / sizeof names[0] ? names[s] : "?";
 }
 
-// Q16 multiplier to its wire resolution, 0.1, as "x.y" (the ECU rounds the same way).
-std::string mult_text(std::int32_t q16) {
+// Q16 multiplier to its wire resolution, 0.1 (the ECU rounds the same way).
+double mult_tenths(std::int32_t q16) {
   const long long tenths = (static_cast<long long>(q16) * 10 + 32768) / 65536;
-  char b[32];
-  std::snprintf(b, sizeof b, "%lld.%lld", tenths / 10, tenths % 10);
-  return b;
+  return static_cast<double>(tenths) / 10.0;
 }
 
 struct timespec mono_now() {
@@ -75,9 +73,9 @@ long long diff_ns(const struct timespec& a, const struct timespec& b) {  // a - 
 
 }  // namespace
 
-const std::vector<std::string> kTraceColumns = {"i_cmd_L_mA", "i_cmd_R_mA", "m_mean_L",
-                                                "m_mean_R",   "m_peak_L",   "m_peak_R",
-                                                "diag_L",     "diag_R"};
+const std::vector<cp::TraceColumn> kTraceColumns = {{"i_cmd_L_mA", 0}, {"i_cmd_R_mA", 0}, {"m_mean_L", 1},
+                                                   {"m_mean_R", 1},   {"m_peak_L", 1},   {"m_peak_R", 1},
+                                                   {"diag_L", 0},     {"diag_R", 0}};
 
 std::optional<Controller> controller_from_name(const std::string& name) {
   for (Controller c : {Controller::stock, Controller::off, Controller::on, Controller::sa,
@@ -193,11 +191,18 @@ double checked_duration(const PlantNodeConfig& cfg) {
 cp::DamperKind damper_of(const PlantNodeConfig& cfg) {
   return cfg.controller == Controller::stock ? cp::DamperKind::stock : cp::DamperKind::mr;
 }
+
+// The simulation of a run: its inputs tabulated up to the run's end only.
+std::unique_ptr<cp::Simulation> make_simulation(const PlantNodeConfig& cfg, double duration_s) {
+  cp::SimulationOptions so = cfg.simulation;
+  so.duration_s = duration_s;
+  return std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg),
+                                          Eigen::Vector2d(0.0, 0.0), so);
+}
 }  // namespace
 
 void check_plant_node_config(const PlantNodeConfig& cfg) {
-  checked_duration(cfg);
-  const cp::Simulation sim(cfg.params, cfg.scenario, damper_of(cfg));
+  (void)make_simulation(cfg, checked_duration(cfg));
   if (!cfg.out_dir.empty()) cp::check_output_dir(cfg.out_dir);
 }
 
@@ -232,18 +237,19 @@ struct PlantNode::Impl {
   Impl(Transport& b, PlantNodeConfig c) : bus(b), cfg(std::move(c)) {
     cs_rx_init(&stats.rx, CS_RX_SUB_PLANT);
     cs_tx_init(&tx);
-    n_samples = std::lround(checked_duration(cfg) / 1e-3);
+    const double duration_s = checked_duration(cfg);
+    n_samples = std::lround(duration_s / 1e-3);
     applied_status.m_mean_q16[0] = applied_status.m_mean_q16[1] = CS_FR_Q16_ONE;
     applied_status.m_peak_q16[0] = applied_status.m_peak_q16[1] = CS_FR_Q16_ONE;
     // The model first (a sleeper the cab cannot carry is refused here), then the files:
     // nothing is created or written before everything that can be checked is.
-    sim = std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg));
+    sim = make_simulation(cfg, duration_s);
     if (!cfg.out_dir.empty()) cp::make_output_dir(cfg.out_dir);
     // Both files buffered, written out together at every control period (sync_files), so
     // they always end at the same sample.
     if (!cfg.bus_log_path.empty()) log = std::make_unique<cp::OutputFile>(cfg.bus_log_path, 0);
     if (!cfg.trace_path.empty()) {
-      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, kTraceColumns, 0);
+      trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, cfg.trace_format, kTraceColumns, 0);
     }
   }
 
@@ -353,10 +359,16 @@ struct PlantNode::Impl {
 
   void trace_row() {
     if (!trace) return;
-    trace->row(*sim, {std::to_string(applied_cmd.current_ma[0]), std::to_string(applied_cmd.current_ma[1]),
-                      mult_text(applied_status.m_mean_q16[0]), mult_text(applied_status.m_mean_q16[1]),
-                      mult_text(applied_status.m_peak_q16[0]), mult_text(applied_status.m_peak_q16[1]),
-                      std::to_string(applied_status.diag[0]), std::to_string(applied_status.diag[1])});
+    const double extra[] = {static_cast<double>(applied_cmd.current_ma[0]),
+                            static_cast<double>(applied_cmd.current_ma[1]),
+                            mult_tenths(applied_status.m_mean_q16[0]),
+                            mult_tenths(applied_status.m_mean_q16[1]),
+                            mult_tenths(applied_status.m_peak_q16[0]),
+                            mult_tenths(applied_status.m_peak_q16[1]),
+                            static_cast<double>(applied_status.diag[0]),
+                            static_cast<double>(applied_status.diag[1])};
+    static_assert(sizeof extra / sizeof extra[0] == 8, "one value per kTraceColumns entry");
+    trace->row(*sim, extra);
   }
 
   void send_sample(long k, long long stamp_us) {
@@ -547,6 +559,11 @@ const char* const kHilCliOptions =
     "                         files, renamed when the run succeeds (a failed or stopped run\n"
     "                         leaves the files there before as they were); DIR is created\n"
     "                         if missing, its parent must exist\n"
+    "  --trace-format F       csv (default: DIR/trace.csv) or npy (DIR/trace.npy: NumPy\n"
+    "                         .npy, one float64 field per column, the same names)\n"
+    "  --integrator I         cvode (default; CVODE BDF, the reference) or erk (the fast\n"
+    "                         path: explicit Runge-Kutta, fixed 1 ms step; plant/MODEL.md)\n"
+    "  --rtol X               CVODE's relative tolerance (1e-8), with --integrator cvode\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
     "  --check                check the options and files (the model built, --duration\n"
     "                         against the scenario, --out's parent), run nothing, write\n"
@@ -597,7 +614,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
                                              "--bus", "--duration", "--road-seed", "--out",
-                                             "--timeout-ms"};
+                                             "--timeout-ms", "--trace-format", "--integrator", "--rtol"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
     }
@@ -641,7 +658,25 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       cli.out_dir = v;
     } else if (o == "--timeout-ms") {
       cli.node.answer_timeout = std::chrono::milliseconds(integer_value(o, v, 1, 3600000));
+    } else if (o == "--trace-format") {
+      if (v != "csv" && v != "npy") throw HilUsage("option --trace-format: must be csv or npy, got '" + v + "'");
+      cli.node.trace_format = v == "npy" ? cp::TraceFormat::npy : cp::TraceFormat::csv;
+    } else if (o == "--integrator") {
+      const auto integ = cp::integrator_from_name(v);
+      if (!integ) throw HilUsage("option --integrator: must be erk or cvode, got '" + v + "'");
+      cli.node.simulation.integrator = *integ;
+    } else if (o == "--rtol") {
+      char* end = nullptr;
+      const double r = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(r >= 1e-13 && r <= 1e-3)) {
+        throw HilUsage("option --rtol: not a number in [1e-13, 1e-3]: '" + v + "'");
+      }
+      cli.node.simulation.rtol = r;
     }
+  }
+  if (std::find(seen.begin(), seen.end(), "--rtol") != seen.end() &&
+      cli.node.simulation.integrator != cp::Integrator::cvode) {
+    throw HilUsage("option --rtol: only with --integrator cvode (erk runs a fixed step)");
   }
   if (!have_scenario) throw HilUsage("--scenario is required");
   // Values the chosen controller never uses would be silently ignored: refused instead.
@@ -675,7 +710,8 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     }
     cli.node.out_dir = cli.out_dir;
     cli.node.bus_log_path = cli.out_dir + "/bus.log";
-    cli.node.trace_path = cli.out_dir + "/trace.csv";
+    cli.node.trace_path =
+        cli.out_dir + (cli.node.trace_format == cp::TraceFormat::npy ? "/trace.npy" : "/trace.csv");
   }
   return cli;
 }

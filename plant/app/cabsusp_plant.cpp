@@ -44,8 +44,8 @@ extern "C" void on_signal(int sig) { g_stop = sig; }
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
-    "                         [--current-a X] [--duration S] [--road-seed N] --out TRACE.csv\n"
-    "                         [--rtol X]\n"
+    "                         [--current-a X] [--duration S] [--road-seed N]\n"
+    "                         [--integrator cvode|erk] [--rtol X] --out TRACE.csv|TRACE.npy\n"
     "       cabsusp-plant road --scenario NAME|FILE [--road-seed N] --out ROAD.csv\n"
     "       cabsusp-plant hil --bus IFACE --scenario NAME|FILE [--params P] [--realtime] ...\n"
     "                         (the plant as a CAN node; see cabsusp-plant hil --help)\n"
@@ -58,11 +58,12 @@ const char* kUsage =
     "       anti-roll bar:\n"
     "       stiffness=roll springs_n_m_per_rad=<sum k y^2> bar_n_m_per_rad=<k_bar>\n"
     "       total_n_m_per_rad=<sum>\n"
-    "run    simulate a scenario from static equilibrium; write a 1 kHz trace (CSV) with\n"
+    "run    simulate a scenario from static equilibrium; write a 1 kHz trace (CSV, or\n"
+    "       NumPy .npy when TRACE ends in .npy: one float64 field per column) with\n"
     "       t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,\n"
     "       adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r and extra columns;\n"
-    "       print the bump-stop impact count, peak bump-stop force, run time and CVODE's\n"
-    "       work (steps, right-hand-side and Jacobian evaluations, restarts).\n"
+    "       print the bump-stop impact count, peak bump-stop force, run time and the\n"
+    "       integrator's work (steps, right-hand-side and Jacobian evaluations, restarts).\n"
     "road   write a road scenario's wheel-track profiles (ISO 8608 components and bumps,\n"
     "       no crown) at the 25 mm nodes the run tabulates, from behind the last axle at\n"
     "       t = 0 to the farthest point the scenario reaches (CSV):\n"
@@ -74,8 +75,11 @@ const char* kUsage =
     "MR current, 0..i_max A (default 0 A), only with --damper mr. --duration: simulated\n"
     "seconds, up to the scenario's (default: the scenario's). --road-seed N: another\n"
     "realisation of the same road, every ISO 8608 component reseeded from its file seed\n"
-    "and N (0 = the file's seeds; an error for a scenario without one). --rtol: CVODE\n"
-    "relative tolerance (default 1e-8).\n"
+    "and N (0 = the file's seeds; an error for a scenario without one). --integrator:\n"
+    "cvode (default: CVODE BDF, the reference) or erk (the fast path: ARKODE's explicit\n"
+    "fourth-order Runge-Kutta at a fixed 1 ms step; plant/MODEL.md \"Integration\" gives\n"
+    "its accuracy against cvode). --rtol: CVODE's relative tolerance (default 1e-8), only\n"
+    "with cvode.\n"
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
@@ -106,7 +110,7 @@ Args parse(int argc, char** argv) {
       : a.command == "road" ? std::vector<std::string>{"--scenario", "--road-seed", "--out"}
                             : std::vector<std::string>{"--params", "--scenario", "--damper",
                                                        "--current-a", "--duration", "--road-seed",
-                                                       "--out", "--rtol"};
+                                                       "--out", "--integrator", "--rtol"};
   for (int i = 2; i < argc; ++i) {
     const std::string o = argv[i];
     if (o == "--help" || o == "-h") {
@@ -194,6 +198,14 @@ int cmd_run(const Args& a) {
   if (!a.opt.count("--out")) throw Usage("run: --out is required");
   const cp::Scenario sc = scenario_option(a);
   cp::SimulationOptions so;
+  if (a.opt.count("--integrator")) {
+    const auto i = cp::integrator_from_name(a.opt.at("--integrator"));
+    if (!i) throw Usage("option --integrator: must be erk or cvode, got '" + a.opt.at("--integrator") + "'");
+    so.integrator = *i;
+  }
+  if (a.opt.count("--rtol") && so.integrator != cp::Integrator::cvode) {
+    throw Usage("option --rtol: only with --integrator cvode (erk runs a fixed step)");
+  }
   so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
   const double duration_s =
       number_option(a, "--duration", so.sample_s, std::numeric_limits<double>::max(), sc.duration_s);
@@ -205,13 +217,14 @@ int cmd_run(const Args& a) {
   }
 
   // Everything that can be checked is checked before the first byte is written: the model
-  // (a sleeper the cab cannot carry), CVODE's set-up, then the output file.
+  // (a sleeper the cab cannot carry), the integrator's set-up, then the output file.
   const auto wall0 = std::chrono::steady_clock::now();
+  so.duration_s = duration_s;
   cp::Simulation sim(s.params, sc, s.damper, {s.current_a, s.current_a}, so);
   const std::string out_path = a.opt.at("--out");
   std::unique_ptr<cp::TraceWriter> trace;
   try {
-    trace = std::make_unique<cp::TraceWriter>(out_path);
+    trace = std::make_unique<cp::TraceWriter>(out_path, cp::trace_format_of(out_path));
   } catch (const cp::InputError& e) {
     throw Usage(std::string("option --out: ") + e.what());
   }
@@ -257,9 +270,9 @@ int cmd_run(const Args& a) {
               cl[1], cl[2], cl[3], cl[4], cl[5]);
   const cp::SolverStats cv = sim.solver_stats();
   std::printf("sim_s=%.3f wall_s=%.3f sim_per_wall=%.1f solver_steps=%ld rhs_evals=%ld "
-              "jac_evals=%ld restarts=%ld\n",
+              "jac_evals=%ld restarts=%ld integrator=%s trace=%s\n",
               sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, cv.steps, cv.rhs_evals, cv.jac_evals,
-              sim.restarts());
+              sim.restarts(), cp::integrator_name(so.integrator), cp::trace_format_name(trace->format()));
   if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
     std::fprintf(stderr, "cabsusp-plant: stdout: %s (the summary is lost; %s is written)\n",
                  std::strerror(errno), out_path.c_str());

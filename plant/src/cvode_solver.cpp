@@ -5,6 +5,8 @@
 #include <sstream>
 #include <utility>
 
+#include <arkode/arkode_butcher.h>
+#include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <sundials/sundials_config.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -46,10 +48,36 @@ std::string flag_name(int flag) {
   }
 }
 
+// ARKODE's flags where they differ from CVODE's (the common ones have the same values).
+std::string ark_flag_name(int flag) {
+  switch (flag) {
+    case ARK_SUCCESS: return "ARK_SUCCESS";
+    case ARK_TSTOP_RETURN: return "ARK_TSTOP_RETURN";
+    case ARK_ROOT_RETURN: return "ARK_ROOT_RETURN";
+    case ARK_TOO_MUCH_WORK: return "ARK_TOO_MUCH_WORK";
+    case ARK_TOO_MUCH_ACC: return "ARK_TOO_MUCH_ACC";
+    case ARK_ERR_FAILURE: return "ARK_ERR_FAILURE";
+    case ARK_RHSFUNC_FAIL: return "ARK_RHSFUNC_FAIL";
+    case ARK_FIRST_RHSFUNC_ERR: return "ARK_FIRST_RHSFUNC_ERR";
+    case ARK_REPTD_RHSFUNC_ERR: return "ARK_REPTD_RHSFUNC_ERR";
+    case ARK_UNREC_RHSFUNC_ERR: return "ARK_UNREC_RHSFUNC_ERR";
+    case ARK_RTFUNC_FAIL: return "ARK_RTFUNC_FAIL";
+    case ARK_MEM_FAIL: return "ARK_MEM_FAIL";
+    case ARK_MEM_NULL: return "ARK_MEM_NULL";
+    case ARK_ILL_INPUT: return "ARK_ILL_INPUT";
+    case ARK_NO_MALLOC: return "ARK_NO_MALLOC";
+    case ARK_TOO_CLOSE: return "ARK_TOO_CLOSE";
+    case ARK_VECTOROP_ERR: return "ARK_VECTOROP_ERR";
+    default: return "flag " + std::to_string(flag);
+  }
+}
+
 std::string describe(const std::string& call, int flag, double t_s, const std::string& detail) {
   std::ostringstream os;
   os.precision(9);
-  os << call << " failed: flag " << flag << " (" << flag_name(flag) << ") at t=" << t_s << " s";
+  const bool ark = call.rfind("ERKStep", 0) == 0 || call.rfind("ARKode", 0) == 0;
+  os << call << " failed: flag " << flag << " (" << (ark ? ark_flag_name(flag) : flag_name(flag))
+     << ") at t=" << t_s << " s";
   if (!detail.empty()) os << ": " << detail;
   return os.str();
 }
@@ -118,6 +146,10 @@ void CvodeSolver::VectorDeleter::operator()(N_Vector v) const noexcept { N_VDest
 void CvodeSolver::MatrixDeleter::operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
 void CvodeSolver::SolverDeleter::operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
 void CvodeSolver::MemoryDeleter::operator()(void* mem) const noexcept { CVodeFree(&mem); }
+void CvodeSolver::ErkDeleter::operator()(void* mem) const noexcept { ERKStepFree(&mem); }
+void CvodeSolver::TableDeleter::operator()(void* table) const noexcept {
+  ARKodeButcherTable_Free(static_cast<ARKodeButcherTable>(table));
+}
 
 void CvodeSolver::check(int flag, const char* call) {
   if (flag >= 0) return;
@@ -137,7 +169,8 @@ void CvodeSolver::check(int flag, const char* call) {
 
 CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn jac,
                          int num_roots, RootFn roots, const Options& options)
-    : n_(x0.size()),
+    : method_(options.method),
+      n_(x0.size()),
       num_roots_(num_roots),
       rhs_(std::move(rhs)),
       jac_(std::move(jac)),
@@ -146,7 +179,8 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
       atol_(options.atol),
       t_(t0) {
   if (n_ <= 0 || atol_.size() != n_ || !(atol_.array() > 0.0).all() || !(options.rtol > 0.0) ||
-      !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_)) {
+      !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_) || !(options.fixed_step_s >= 0.0) ||
+      (options.fixed_step_s > 0.0 && method_ != Method::erk)) {
     throw CvodeError("CvodeSolver", CV_ILL_INPUT, t0,
                      "bad problem definition (size, tolerances, initial state or callbacks)");
   }
@@ -165,6 +199,16 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
   nv_atol_.reset(N_VMake_Serial(n, atol_.data(), ctx));
   if (!nv_y_ || !nv_atol_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
 
+  if (method_ == Method::erk) {
+    create_erk(t0, options);
+  } else {
+    create_cvode(t0, options);
+  }
+}
+
+void CvodeSolver::create_cvode(double t0, const Options& options) {
+  SUNContext ctx = ctx_.get();
+  const auto n = static_cast<sunindextype>(n_);
   mem_.reset(CVodeCreate(CV_BDF, ctx));
   if (!mem_) throw CvodeError("CVodeCreate", CV_MEM_FAIL, t0, "");
   void* mem = mem_.get();
@@ -185,55 +229,106 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
   if (num_roots_ > 0) check(CVodeRootInit(mem, num_roots_, &CvodeCallbacks::roots), "CVodeRootInit");
 }
 
+void CvodeSolver::create_erk(double t0, const Options& options) {
+  erk_.reset(ERKStepCreate(&CvodeCallbacks::rhs, t0, nv_y_.get(), ctx_.get()));
+  if (!erk_) throw CvodeError("ERKStepCreate", ARK_MEM_FAIL, t0, "");
+  void* mem = erk_.get();
+#if SUNDIALS_VERSION_MAJOR < 7
+  check(ERKStepSetErrHandlerFn(mem, &CvodeCallbacks::error, this), "ERKStepSetErrHandlerFn");
+#endif
+  check(ERKStepSetUserData(mem, this), "ERKStepSetUserData");
+  check(ERKStepSVtolerances(mem, options.rtol, nv_atol_.get()), "ERKStepSVtolerances");
+  check(ERKStepSetMaxNumSteps(mem, options.max_steps), "ERKStepSetMaxNumSteps");
+  if (options.fixed_step_s > 0.0) {
+    // The classical fourth-order Runge-Kutta tableau; no embedded method (no error control).
+    sunrealtype c[4] = {0.0, 0.5, 0.5, 1.0};
+    sunrealtype a[16] = {0.0, 0.0, 0.0, 0.0,
+                         0.5, 0.0, 0.0, 0.0,
+                         0.0, 0.5, 0.0, 0.0,
+                         0.0, 0.0, 1.0, 0.0};
+    sunrealtype b[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
+    table_.reset(ARKodeButcherTable_Create(4, 4, 0, c, a, b, nullptr));
+    if (!table_) throw CvodeError("ARKodeButcherTable_Create", ARK_MEM_FAIL, t0, "");
+    check(ERKStepSetTable(mem, static_cast<ARKodeButcherTable>(table_.get())), "ERKStepSetTable");
+    check(ERKStepSetFixedStep(mem, options.fixed_step_s), "ERKStepSetFixedStep");
+  }
+  if (num_roots_ > 0) {
+    check(ERKStepRootInit(mem, num_roots_, &CvodeCallbacks::roots), "ERKStepRootInit");
+    check(ERKStepSetNoInactiveRootWarn(mem), "ERKStepSetNoInactiveRootWarn");
+  }
+}
+
 CvodeSolver::~CvodeSolver() = default;
 
 CvodeSolver::Stop CvodeSolver::advance(double tout) {
-  if (!(tout > t_)) throw CvodeError("CVode", CV_ILL_INPUT, t_, "tout not after t");
-  check(CVodeSetStopTime(mem_.get(), tout), "CVodeSetStopTime");
+  if (!(tout > t_)) throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_, "tout not after t");
   sunrealtype tret = t_;
   last_message_.clear();
-  const int flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
+  int flag = 0;
+  const char* call = "CVode";
+  if (method_ == Method::erk) {
+    call = "ERKStepEvolve";
+    check(ERKStepSetStopTime(erk_.get(), tout), "ERKStepSetStopTime");
+    flag = ERKStepEvolve(erk_.get(), tout, nv_y_.get(), &tret, ARK_NORMAL);
+  } else {
+    check(CVodeSetStopTime(mem_.get(), tout), "CVodeSetStopTime");
+    flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
+  }
   t_ = tret;
-  check(flag, "CVode");
-  if (!y_.allFinite()) throw CvodeError("CVode", flag, t_, "non-finite state after the step");
-  if (flag == CV_ROOT_RETURN) return Stop::root;
-  t_ = tout;  // CV_TSTOP_RETURN: tret == tout exactly
+  check(flag, call);
+  if (!y_.allFinite()) throw CvodeError(call, flag, t_, "non-finite state after the step");
+  if (flag == CV_ROOT_RETURN) return Stop::root;  // = ARK_ROOT_RETURN
+  t_ = tout;  // CV_TSTOP_RETURN / ARK_TSTOP_RETURN: tret == tout
   return Stop::reached;
 }
 
 void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
+  const char* call = method_ == Method::erk ? "ERKStepReset" : "CVodeReInit";
   if (x.size() != n_ || !x.allFinite()) {
-    throw CvodeError("CVodeReInit", CV_ILL_INPUT, t, "bad state");
+    throw CvodeError(call, CV_ILL_INPUT, t, "bad state");
   }
   y_ = x;  // same storage the N_Vector wraps
   t_ = t;
-  check(CVodeReInit(mem_.get(), t, nv_y_.get()), "CVodeReInit");
+  if (method_ == Method::erk) {
+    check(ERKStepReset(erk_.get(), t, nv_y_.get()), call);
+  } else {
+    check(CVodeReInit(mem_.get(), t, nv_y_.get()), call);
+  }
 }
 
 std::vector<int> CvodeSolver::roots_found() const {
   std::vector<int> found(static_cast<std::size_t>(num_roots_), 0);
   if (num_roots_ > 0) {
-    const int flag = CVodeGetRootInfo(mem_.get(), found.data());
-    if (flag < 0) throw CvodeError("CVodeGetRootInfo", flag, t_, "");
+    const int flag = method_ == Method::erk ? ERKStepGetRootInfo(erk_.get(), found.data())
+                                            : CVodeGetRootInfo(mem_.get(), found.data());
+    if (flag < 0) throw CvodeError(method_ == Method::erk ? "ERKStepGetRootInfo" : "CVodeGetRootInfo", flag, t_, "");
   }
   return found;
 }
 
 long CvodeSolver::num_steps() const {
   long v = 0;
-  CVodeGetNumSteps(mem_.get(), &v);
+  if (method_ == Method::erk) {
+    ERKStepGetNumSteps(erk_.get(), &v);
+  } else {
+    CVodeGetNumSteps(mem_.get(), &v);
+  }
   return v;
 }
 
 long CvodeSolver::num_rhs_evals() const {
   long v = 0;
-  CVodeGetNumRhsEvals(mem_.get(), &v);
+  if (method_ == Method::erk) {
+    ERKStepGetNumRhsEvals(erk_.get(), &v);
+  } else {
+    CVodeGetNumRhsEvals(mem_.get(), &v);
+  }
   return v;
 }
 
 long CvodeSolver::num_jac_evals() const {
   long v = 0;
-  CVodeGetNumJacEvals(mem_.get(), &v);
+  if (method_ == Method::bdf) CVodeGetNumJacEvals(mem_.get(), &v);
   return v;
 }
 

@@ -2,6 +2,7 @@
 #include "cabsusp/plant/output_file.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -59,6 +60,14 @@ void OutputFile::flush() {
     fail(std::string("write error: ") + std::strerror(errno));
   }
   buffer_.clear();
+}
+
+void OutputFile::overwrite(std::size_t offset, const char* data, std::size_t n) {
+  if (!fp_) fail("write after commit");
+  const ssize_t w = ::pwrite(::fileno(fp_.get()), data, n, static_cast<off_t>(offset));
+  if (w < 0 || static_cast<std::size_t>(w) != n) {
+    fail(std::string("write error: ") + (w < 0 ? std::strerror(errno) : "short write"));
+  }
 }
 
 void OutputFile::commit() {

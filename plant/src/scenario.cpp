@@ -186,10 +186,10 @@ double road_end_m(const RoadScenario& rd, double duration_s) {
   return SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(duration_s + 0.01) + 1.0;
 }
 
-RoadProfile make_road_profile(const Scenario& s) {
+RoadProfile make_road_profile(const Scenario& s, double end_s) {
   const RoadScenario& rd = s.road;
   return RoadProfile(rd.iso, rd.bumps, rd.crown, -(rd.tractor.axle_offset_m(2) + 1.0),
-                     road_end_m(rd, s.duration_s));
+                     road_end_m(rd, end_s < 0.0 ? s.duration_s : end_s));
 }
 
 Scenario load_scenario(const std::string& path) {
@@ -289,7 +289,8 @@ void reseed_road(Scenario& s, std::uint64_t road_seed) {
   for (IsoRoad& iso : s.road.iso) iso.seed = splitmix64(iso.seed ^ mix);
 }
 
-ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
+ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
+    : s_(s), end_s_(end_s < 0.0 ? s.duration_s : std::min(end_s, s.duration_s)) {
   if (s_.kind == Scenario::Kind::random) {
     const auto n = static_cast<Eigen::Index>(
         std::floor((s_.f_max_hz - s_.f_min_hz) / s_.resolution_hz + 1e-9)) + 1;
@@ -322,8 +323,8 @@ ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
   if (s_.kind == Scenario::Kind::road) {
     const RoadScenario& rd = s_.road;
     speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
-    road_ = std::make_shared<const RoadProfile>(make_road_profile(s_));
-    frame_ = FrameMotion(rd.tractor, s_.duration_s, kRoadStep_s,
+    road_ = std::make_shared<const RoadProfile>(make_road_profile(s_, end_s_));
+    frame_ = FrameMotion(rd.tractor, end_s_, kRoadStep_s,
                          [this](double t) { return tractor_input(t); });
     speed_.breakpoints(b);
     for (const Trapezoid& tz : rd.turns) tz.breakpoints(b);
@@ -338,7 +339,7 @@ ScenarioInputs::ScenarioInputs(const Scenario& s) : s_(s) {
   s_.braking_mps2.breakpoints(b);
   std::sort(b.begin(), b.end());
   for (double t : b) {
-    if (t >= 0.0 && t <= s_.duration_s && (breakpoints_.empty() || t > breakpoints_.back() + 1e-12)) {
+    if (t >= 0.0 && t <= end_s_ && (breakpoints_.empty() || t > breakpoints_.back() + 1e-12)) {
       breakpoints_.push_back(t);
     }
   }

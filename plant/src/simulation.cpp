@@ -9,10 +9,18 @@
 
 namespace cabsusp::plant {
 
+std::optional<Integrator> integrator_from_name(const std::string& name) {
+  if (name == "cvode") return Integrator::cvode;
+  if (name == "erk") return Integrator::erk;
+  return std::nullopt;
+}
+
+const char* integrator_name(Integrator i) { return i == Integrator::erk ? "erk" : "cvode"; }
+
 Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
                        const Eigen::Vector2d& initial_current_a, const SimulationOptions& options)
     : model_(p, damper, s.leveling, s.sleeper),
-      inputs_(s),
+      inputs_(s, options.duration_s),
       options_(options),
       sensors_(options.sample_s, s.noise_rms_mv, s.noise_seed),
       current_cmd_(initial_current_a) {
@@ -24,12 +32,17 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
   CvodeSolver::Options so;
   so.rtol = options_.rtol;
   so.atol = options_.rtol * atol;
+  if (options_.integrator == Integrator::erk) {
+    if (options_.erk_substeps < 1) throw InputError("SimulationOptions: erk_substeps must be at least 1");
+    so.method = CvodeSolver::Method::erk;
+    so.fixed_step_s = options_.sample_s / options_.erk_substeps;
+  }
 
   auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
     model_.rhs(x, inputs_at(t), xdot);
   };
   CvodeSolver::JacFn jac;
-  if (options_.analytic_jacobian) {
+  if (options_.analytic_jacobian && options_.integrator == Integrator::cvode) {
     jac = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::MatRef j) {
       model_.jacobian(x, inputs_at(t), j);
     };
@@ -61,6 +74,8 @@ void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
   if (!current_a.allFinite()) throw RunError("set_current_command: non-finite current");
   if (current_a != current_cmd_) {
     current_cmd_ = current_a;
+    // Both restart: cvode's history spans the kink; erk would start its next step from the
+    // derivative it cached at the sample under the old command.
     reinit_pending_ = true;
   }
 }
@@ -93,12 +108,14 @@ void Simulation::reinit(double t) {
 void Simulation::step() {
   const double h = options_.sample_s;
   const double target = static_cast<double>(sample_.index + 1) * h;
-  // A scenario is defined up to its duration_s (a road scenario's tables end there): no
-  // step goes past it (half a sample of slack for a duration off the 1 ms grid).
-  const double end_s = inputs_.scenario().duration_s;
+  // A run is defined up to its end (a road scenario's tables end there): no step goes past
+  // it (half a sample of slack for a duration off the 1 ms grid).
+  const double end_s = inputs_.end_s();
   if (target > end_s + 0.5 * h + 1e-9) {
+    const double dur = inputs_.scenario().duration_s;
     throw RunError("Simulation: a step to t=" + std::to_string(target) + " s is past the end of scenario " +
-                   inputs_.scenario().name + " (duration_s = " + std::to_string(end_s) + " s)");
+                   inputs_.scenario().name + " (duration_s = " + std::to_string(dur) + " s" +
+                   (end_s < dur ? ", run to " + std::to_string(end_s) + " s" : std::string()) + ")");
   }
   if (reinit_pending_) {
     reinit(solver_->t());
@@ -125,12 +142,14 @@ void Simulation::step() {
         const auto si = static_cast<std::size_t>(s);
         if (found[2 * si] > 0 || found[2 * si + 1] < 0) ++bump_.impacts[si];
       }
-      reinit(solver_->t());  // the force law has a kink at contact
+      // The force law has a kink at contact: cvode restarts there; erk's next step starts
+      // there anyway.
+      if (options_.integrator == Integrator::cvode) reinit(solver_->t());
       continue;
     }
     if (at_breakpoint) {
       ++next_breakpoint_;
-      reinit(solver_->t());
+      if (options_.integrator == Integrator::cvode) reinit(solver_->t());
     }
   }
   sample_.index += 1;

@@ -1,64 +1,182 @@
-// trace.cpp — the plant's CSV trace (trace.hpp).
+// trace.cpp — the plant's trace, CSV or .npy (trace.hpp).
 #include "cabsusp/plant/trace.hpp"
 
-#include <cstdio>
+#include <charconv>
+#include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "cabsusp/plant/errors.hpp"
 
 namespace cabsusp::plant {
 
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the .npy fields are written as '<f8'");
+
 namespace {
-constexpr const char* kPlantHeader =
-    "t_s,d_L_m,d_R_m,vrel_L_mps,vrel_R_mps,a_L_mps2,a_R_mps2,i_L_A,i_R_A,"
-    "adc_llv,adc_rlv,adc_vrel_l,adc_vrel_r,adc_acc_l,adc_acc_r,"
-    "u_L_mps,u_R_mps,zdot_mps,rollrate_radps,pitchrate_radps,f_bump_L_N,f_bump_R_N,"
-    "f_damper_L_N,f_damper_R_N,dP_N,a_bpost_x_mps2,a_bpost_y_mps2,a_bpost_z_mps2";
-}  // namespace
+constexpr const char* kPlantNames[TraceWriter::kPlantColumns] = {
+    "t_s",          "d_L_m",          "d_R_m",          "vrel_L_mps",     "vrel_R_mps",
+    "a_L_mps2",     "a_R_mps2",       "i_L_A",          "i_R_A",          "adc_llv",
+    "adc_rlv",      "adc_vrel_l",     "adc_vrel_r",     "adc_acc_l",      "adc_acc_r",
+    "u_L_mps",      "u_R_mps",        "zdot_mps",       "rollrate_radps", "pitchrate_radps",
+    "f_bump_L_N",   "f_bump_R_N",     "f_damper_L_N",   "f_damper_R_N",   "dP_N",
+    "a_bpost_x_mps2", "a_bpost_y_mps2", "a_bpost_z_mps2"};
+constexpr int kFirstCount = 9;   // adc_llv .. adc_acc_r: integers
+constexpr int kCounts = 6;
+constexpr std::size_t kNpyPreamble = 10;  // magic (6), version (2), header length (2)
+constexpr int kRowDigits = 19;            // room for any row count in the npy header
 
-TraceWriter::TraceWriter(const std::string& path, std::vector<std::string> extra_columns,
-                         std::size_t auto_flush_bytes)
-    : n_extra_(extra_columns.size()), out_(path, auto_flush_bytes) {
-  std::string header = kPlantHeader;
-  for (const std::string& c : extra_columns) header += "," + c;
-  header += '\n';
-  out_.write(header);
-}
-
-void TraceWriter::row(const Simulation& sim, const std::vector<std::string>& extra) {
-  if (extra.size() != n_extra_) {
-    throw std::invalid_argument("TraceWriter::row: " + std::to_string(extra.size()) +
-                                " extra values for " + std::to_string(n_extra_) + " columns");
-  }
+// The plant values of one sample, in column order.
+void plant_values(const Simulation& sim, double* v) {
   const PlantSample& p = sim.sample();
   const ModelOutputs& o = p.phys;
-  const auto& c = p.adc.counts;
-  char line[1024];
-  const int n = std::snprintf(
-      line, sizeof line,
-      "%.3f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%u,%u,%u,%u,%u,%u,"
-      "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g",
-      p.t_s, o.d_m[0], o.d_m[1], o.vrel_mps[0], o.vrel_mps[1], o.acc_mps2[0], o.acc_mps2[1],
-      o.current_a[0], o.current_a[1], unsigned{c[0]}, unsigned{c[1]}, unsigned{c[2]},
-      unsigned{c[3]}, unsigned{c[4]}, unsigned{c[5]}, p.frame_velocity_mps[0],
-      p.frame_velocity_mps[1], o.rdot[0], o.rdot[1], o.rdot[2], o.bump_force_n[0],
-      o.bump_force_n[1], o.damper_force_n[0], o.damper_force_n[1], sim.state()[Model::DP],
-      o.bpost_acc_mps2[0], o.bpost_acc_mps2[1], o.bpost_acc_mps2[2]);
-  if (n < 0 || static_cast<std::size_t>(n) >= sizeof line) {
-    throw RunError(out_.partial_path() + ": row too long at t=" + std::to_string(p.t_s) + " s");
-  }
-  text_.assign(line, static_cast<std::size_t>(n));
-  for (const std::string& v : extra) {
-    text_ += ',';
-    text_ += v;
-  }
-  text_ += '\n';
-  out_.write(text_);  // one whole row: the file never ends inside one
-  ++rows_;
+  // The time as its CSV text ("%.3f") reads back: the nearest double to k/1000.
+  v[0] = static_cast<double>(std::llround(p.t_s * 1000.0)) / 1000.0;
+  v[1] = o.d_m[0];
+  v[2] = o.d_m[1];
+  v[3] = o.vrel_mps[0];
+  v[4] = o.vrel_mps[1];
+  v[5] = o.acc_mps2[0];
+  v[6] = o.acc_mps2[1];
+  v[7] = o.current_a[0];
+  v[8] = o.current_a[1];
+  for (int c = 0; c < kCounts; ++c) v[kFirstCount + c] = p.adc.counts[static_cast<std::size_t>(c)];
+  v[15] = p.frame_velocity_mps[0];
+  v[16] = p.frame_velocity_mps[1];
+  v[17] = o.rdot[0];
+  v[18] = o.rdot[1];
+  v[19] = o.rdot[2];
+  v[20] = o.bump_force_n[0];
+  v[21] = o.bump_force_n[1];
+  v[22] = o.damper_force_n[0];
+  v[23] = o.damper_force_n[1];
+  v[24] = sim.state()[Model::DP];
+  v[25] = o.bpost_acc_mps2[0];
+  v[26] = o.bpost_acc_mps2[1];
+  v[27] = o.bpost_acc_mps2[2];
+}
+}  // namespace
+
+TraceFormat trace_format_of(const std::string& path) {
+  const std::string ext = ".npy";
+  return path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0
+             ? TraceFormat::npy
+             : TraceFormat::csv;
 }
 
-void TraceWriter::flush() { out_.flush(); }
+const char* trace_format_name(TraceFormat f) { return f == TraceFormat::npy ? "npy" : "csv"; }
 
-void TraceWriter::commit() { out_.commit(); }
+TraceWriter::TraceWriter(const std::string& path, TraceFormat format,
+                         std::vector<TraceColumn> extra_columns, std::size_t auto_flush_bytes)
+    : format_(format),
+      extra_(std::move(extra_columns)),
+      auto_flush_bytes_(auto_flush_bytes),
+      out_(path, 0) {
+  names_.assign(std::begin(kPlantNames), std::end(kPlantNames));
+  for (const TraceColumn& c : extra_) {
+    if (c.decimals < 0 || c.decimals > 9) throw std::invalid_argument("TraceColumn " + c.name + ": decimals");
+    names_.push_back(c.name);
+  }
+  values_.resize(names_.size());
+  line_.resize(64 * (names_.size() + 1));  // %.9g is at most 15 characters, "%.3f" of t 24
+  if (format_ == TraceFormat::npy) {
+    out_.write(npy_header(0));
+  } else {
+    std::string header;
+    for (const std::string& n : names_) header += (header.empty() ? "" : ",") + n;
+    header += '\n';
+    out_.write(header);
+  }
+}
+
+TraceWriter::~TraceWriter() {
+  if (out_.committed()) return;
+  try {
+    flush();
+  } catch (const std::exception&) {
+    // Reported by the caller's own flush() if it made one; a destructor only tries.
+  }
+}
+
+std::string TraceWriter::npy_header(long rows) const {
+  // NumPy format 1.0: the dict, padded with spaces and ended by '\n' so the data starts on a
+  // multiple of 64 bytes; the row count has room for kRowDigits digits, so its rewrite never
+  // moves the data.
+  std::string dict = "{'descr': [";
+  for (std::size_t i = 0; i < names_.size(); ++i) dict += (i ? ", ('" : "('") + names_[i] + "', '<f8')";
+  dict += "], 'fortran_order': False, 'shape': (" + std::to_string(rows) + ",), }";
+  const std::size_t longest = dict.size() - std::to_string(rows).size() + kRowDigits + 1;  // + '\n'
+  const std::size_t total = (kNpyPreamble + longest + 63) / 64 * 64;
+  const std::size_t header_len = total - kNpyPreamble;
+  if (header_len > 65535) throw std::invalid_argument("TraceWriter: too many columns for a .npy 1.0 header");
+  dict.append(header_len - 1 - dict.size(), ' ');
+  dict += '\n';
+  std::string h("\x93NUMPY\x01\x00", 8);
+  h += static_cast<char>(header_len & 0xFF);
+  h += static_cast<char>(header_len >> 8);
+  return h + dict;
+}
+
+void TraceWriter::row(const Simulation& sim, const double* extra) {
+  if (!extra_.empty() && extra == nullptr) {
+    throw std::invalid_argument("TraceWriter::row: no values for " + std::to_string(extra_.size()) +
+                                " extra columns");
+  }
+  if (format_ == TraceFormat::npy) {
+    row_npy(sim, extra);
+  } else {
+    row_csv(sim, extra);
+  }
+  ++rows_;
+  if (auto_flush_bytes_ != 0 && out_.buffered() >= auto_flush_bytes_) flush();
+}
+
+void TraceWriter::row_npy(const Simulation& sim, const double* extra) {
+  double* v = values_.data();
+  plant_values(sim, v);
+  if (!extra_.empty()) std::memcpy(v + kPlantColumns, extra, extra_.size() * sizeof(double));
+  out_.write(reinterpret_cast<const char*>(v), values_.size() * sizeof(double));
+}
+
+void TraceWriter::row_csv(const Simulation& sim, const double* extra) {
+  double* v = values_.data();
+  plant_values(sim, v);
+  char* p = line_.data();
+  char* const end = p + line_.size();
+  auto put = [&](std::to_chars_result r) {
+    if (r.ec != std::errc() || r.ptr == end) {
+      throw RunError(out_.partial_path() + ": row too long at t=" + std::to_string(v[0]) + " s");
+    }
+    p = r.ptr;
+  };
+  put(std::to_chars(p, end, sim.sample().t_s, std::chars_format::fixed, 3));
+  for (int c = 1; c < kPlantColumns; ++c) {
+    *p++ = ',';
+    if (c >= kFirstCount && c < kFirstCount + kCounts) {
+      put(std::to_chars(p, end, static_cast<unsigned>(v[c])));
+    } else {
+      put(std::to_chars(p, end, v[c], std::chars_format::general, 9));
+    }
+  }
+  for (std::size_t i = 0; i < extra_.size(); ++i) {
+    *p++ = ',';
+    put(std::to_chars(p, end, extra[i], std::chars_format::fixed, extra_[i].decimals));
+  }
+  *p++ = '\n';
+  out_.write(line_.data(), static_cast<std::size_t>(p - line_.data()));  // one whole row
+}
+
+void TraceWriter::flush() {
+  out_.flush();
+  if (format_ == TraceFormat::npy && rows_out_ != rows_) {
+    const std::string h = npy_header(rows_);
+    out_.overwrite(0, h.data(), h.size());
+  }
+  rows_out_ = rows_;
+}
+
+void TraceWriter::commit() {
+  flush();
+  out_.commit();
+}
 
 }  // namespace cabsusp::plant

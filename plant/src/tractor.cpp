@@ -159,12 +159,6 @@ Eigen::MatrixXd TractorModel::a() const {
   return a;
 }
 
-Eigen::VectorXd TractorModel::accel(const Eigen::Ref<const Eigen::VectorXd>& x,
-                                    const TractorInput& in) const {
-  const Eigen::Vector2d w(in.lateral_mps2, in.braking_mps2);
-  return m_inv_ * (-k_ * x.head(kDof) - c_ * x.tail(kDof) + ku_ * in.z_m + cu_ * in.zdot_mps + fw_ * w);
-}
-
 Eigen::RowVectorXd TractorModel::point_row(double x_m, double y_m) const {
   Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(kDof);
   r[0] = 1.0;
@@ -190,9 +184,18 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   aug.block(dof, n + mu, dof, TractorModel::kWheels) = minv * model.input_damping();
   aug.block(n, n + mu, mu, mu).setIdentity();
   const Eigen::MatrixXd e = (aug * h_).exp();
-  const Eigen::MatrixXd exx = e.topLeftCorner(n, n);
-  const Eigen::MatrixXd exu = e.block(0, n, n, mu);
-  const Eigen::MatrixXd exs = e.block(0, n + mu, n, mu);
+  // Fixed-size copies for the loop (no allocation per step): x_{j+1} = Exx x_j + Exu U_j + Exs S_j.
+  using MatX = Eigen::Matrix<double, n, n>;
+  using MatU = Eigen::Matrix<double, n, mu>;
+  using MatQ = Eigen::Matrix<double, dof, dof>;
+  using MatW = Eigen::Matrix<double, dof, TractorModel::kWheels>;
+  const MatX exx = e.topLeftCorner(n, n);
+  const MatU exu = e.block(0, n, n, mu);
+  const MatU exs = e.block(0, n + mu, n, mu);
+  // qdd = M^-1 (-K q - C qd + Ku u + Cu udot + Fw w), for the mount accelerations.
+  const MatQ mk = minv * model.stiffness(), mc = minv * model.damping();
+  const MatW mku = minv * model.input_stiffness(), mcu = minv * model.input_damping();
+  const Eigen::Matrix<double, dof, 2> mfw = minv * model.accel_forcing();
 
   const long count = static_cast<long>(std::floor(duration_s / h_ + 1e-9)) + 2;
   q_.resize(4, count);
@@ -210,15 +213,19 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
     u << in.z_m, in.lateral_mps2, in.braking_mps2;
     return u;
   };
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);  // static equilibrium on the undisturbed road
+  Eigen::Matrix<double, n, 1> x = Eigen::Matrix<double, n, 1>::Zero();  // static equilibrium
   TractorInput in = input(0.0);
   Eigen::Matrix<double, mu, 1> u = pack(in);
   for (long j = 0; j < count; ++j) {
-    q_.col(j) << x.head<3>(), x[TractorModel::kBeaming];
-    const Eigen::VectorXd qdd = model.accel(x, in);
-    v_.col(j) = rows * x.tail(dof);
+    const auto qpos = x.head<dof>();
+    const auto qvel = x.tail<dof>();
+    q_.col(j) << qpos.head<3>(), qpos[TractorModel::kBeaming];
+    const Eigen::Matrix<double, dof, 1> qdd =
+        -mk * qpos - mc * qvel + mku * in.z_m + mcu * in.zdot_mps +
+        mfw * Eigen::Vector2d(in.lateral_mps2, in.braking_mps2);
+    v_.col(j) = rows * qvel;
     a_.col(j) = rows * qdd;
-    z_.col(j) = rows * x.head(dof);
+    z_.col(j) = rows * qpos;
     if (j + 1 == count) break;
     const TractorInput next = input(static_cast<double>(j + 1) * h_);
     const Eigen::Matrix<double, mu, 1> un = pack(next);

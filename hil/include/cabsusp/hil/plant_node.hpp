@@ -41,6 +41,8 @@
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/simulation.hpp"
+#include "cabsusp/plant/trace.hpp"
 #include "cs_frames.h"
 
 namespace cabsusp::hil {
@@ -53,11 +55,12 @@ const char* controller_name(Controller c);
 std::uint8_t controller_mode(Controller c);
 
 // The columns the HIL adds to the plant trace.
-extern const std::vector<std::string> kTraceColumns;
+extern const std::vector<plant::TraceColumn> kTraceColumns;
 
 struct PlantNodeConfig {
   plant::Params params;
   plant::Scenario scenario;
+  plant::SimulationOptions simulation;  // integrator (its duration_s is the run's, set here)
   Controller controller = Controller::hsac;
   std::uint32_t bsky_nspm = 50000;      // CFG_DEFAULT_BSKY_NSPM; multiple of 250
   std::uint16_t vo_mmps = 100;          // CFG_DEFAULT_VO_MMPS
@@ -68,7 +71,8 @@ struct PlantNodeConfig {
   std::string log_ifname = "vcan0";     // interface named in a lockstep bus.log
   std::string out_dir;                  // created (last level only) once all else is checked
   std::string bus_log_path;             // empty: no bus.log
-  std::string trace_path;               // empty: no trace.csv
+  std::string trace_path;               // empty: no trace
+  plant::TraceFormat trace_format = plant::TraceFormat::csv;
 };
 
 struct PlantNodeStats {
@@ -129,6 +133,7 @@ class PlantNode {
 // Options: --scenario NAME|FILE (required), --params NAME|FILE (table-3.2),
 // --controller stock|off|on|sa|nj|hsac (hsac), --bsky N (50000, N*s/m, step 250),
 // --vo V (100, mm/s), --bus inproc|IFNAME, --realtime, --duration S, --out DIR,
+// --trace-format csv|npy (csv), --integrator cvode|erk (cvode), --rtol X (cvode only),
 // --timeout-ms N (2000), --check. A bad option or value throws HilUsage naming it; an unreadable or
 // invalid parameter/scenario file throws plant::InputError ("FILE:KEY: what").
 class HilUsage : public std::runtime_error {

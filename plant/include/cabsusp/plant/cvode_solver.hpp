@@ -1,14 +1,21 @@
 // cvode_solver.hpp — the one owner of SUNDIALS in the plant.
 //
-// CvodeSolver owns the SUNContext, the CVODE memory, the dense matrix and linear solver and
-// the N_Vectors (which wrap the solver's own Eigen storage, no copies). The constructor
-// creates everything, the destructor frees it; no copies, no moves (CVODE keeps a pointer to
-// this object as user data). Method: BDF, Newton iteration with a dense direct solver and the
-// caller's analytic Jacobian (or CVODE's difference quotient if none is given).
+// CvodeSolver owns the SUNContext, the integrator's memory (CVODE or ARKODE ERKStep), for
+// CVODE the dense matrix and linear solver, and the N_Vectors (which wrap the solver's own
+// Eigen storage, no copies). The constructor creates everything, the destructor frees it; no
+// copies, no moves (SUNDIALS keeps a pointer to this object as user data). Methods:
+//   bdf  CVODE: BDF, Newton iteration with a dense direct solver and the caller's analytic
+//        Jacobian (or CVODE's difference quotient if none is given); adaptive order and step.
+//   erk  ARKODE ERKStep, explicit Runge-Kutta: with fixed_step_s > 0 the classical
+//        four-stage fourth-order method (Kutta 1901) at that step, no error control (the
+//        caller's step is known to resolve the problem); with 0, ERKStep's default adaptive
+//        fourth-order embedded pair (Zonneveld 5-3-4) under rtol/atol. Same root finding.
 //
 // advance(tout) sets tout as the stop time, so the solver never steps past it: the state is
 // exactly at tout on return (not interpolated), or at a root of the root functions.
-// reinit() restarts the method (order 1, fresh history) after an input discontinuity.
+// reinit() restarts the method (bdf: order 1, fresh history; erk: the step size estimate)
+// after an input discontinuity. A one-step method carries no history across a step's end,
+// so erk needs no restart where an input jumps exactly at the end of a step.
 //
 // Every negative flag becomes a CvodeError naming the call, the flag and the simulated time.
 // Exceptions thrown by the callbacks are caught at the C boundary and rethrown from the call
@@ -45,7 +52,11 @@ class CvodeSolver {
   // g(t, x), one value per root function
   using RootFn = std::function<void(double t, ConstVecRef x, VecRef g)>;
 
+  enum class Method { bdf, erk };
+
   struct Options {
+    Method method = Method::bdf;
+    double fixed_step_s = 0.0;  // erk: > 0 fixed step, 0 adaptive
     double rtol = 1e-8;
     Eigen::VectorXd atol;  // one per state (required, all > 0)
     long max_steps = 100000;  // per advance() call
@@ -73,6 +84,7 @@ class CvodeSolver {
   long num_steps() const;
   long num_rhs_evals() const;
   long num_jac_evals() const;
+  Method method() const noexcept { return method_; }
 
  private:
   void check(int flag, const char* call);
@@ -84,7 +96,13 @@ class CvodeSolver {
   struct MatrixDeleter { void operator()(SUNMatrix m) const noexcept; };
   struct SolverDeleter { void operator()(SUNLinearSolver s) const noexcept; };
   struct MemoryDeleter { void operator()(void* mem) const noexcept; };
+  struct ErkDeleter { void operator()(void* mem) const noexcept; };
+  struct TableDeleter { void operator()(void* table) const noexcept; };
 
+  void create_cvode(double t0, const Options& options);
+  void create_erk(double t0, const Options& options);
+
+  Method method_;
   Eigen::Index n_;
   int num_roots_;
   RhsFn rhs_;
@@ -102,7 +120,9 @@ class CvodeSolver {
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_atol_;
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> mat_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls_;
-  std::unique_ptr<void, MemoryDeleter> mem_;
+  std::unique_ptr<void, MemoryDeleter> mem_;  // CVODE
+  std::unique_ptr<void, TableDeleter> table_;  // erk, fixed step: its Butcher table
+  std::unique_ptr<void, ErkDeleter> erk_;      // ARKODE ERKStep
 };
 
 }  // namespace cabsusp::plant

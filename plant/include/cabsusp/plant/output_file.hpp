@@ -36,6 +36,10 @@ class OutputFile {
   void write(const std::string& s) { write(s.data(), s.size()); }
   // Hand the buffered bytes to the kernel. RunError on failure.
   void flush();
+  // Replace n bytes already handed to the kernel at offset (a header that records what
+  // follows it, e.g. a row count); the file's end stays where it was. RunError on failure.
+  void overwrite(std::size_t offset, const char* data, std::size_t n);
+  std::size_t buffered() const { return buffer_.size(); }
   // Flush, close and rename PATH.partial to PATH. RunError on failure (the partial file
   // then stays). Idempotent.
   void commit();

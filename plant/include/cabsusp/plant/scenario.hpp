@@ -113,14 +113,20 @@ std::optional<std::uint64_t> parse_road_seed(const std::string& text);
 // file's duration_s, so a shorter run (--duration) drives over the same road.
 double road_end_m(const RoadScenario& rd, double duration_s);
 // The road under a road scenario, tabulated from behind the last axle at t = 0 to
-// road_end_m(s.road, s.duration_s).
-RoadProfile make_road_profile(const Scenario& s);
+// road_end_m(s.road, end_s) (end_s < 0: s.duration_s).
+RoadProfile make_road_profile(const Scenario& s, double end_s = -1.0);
 
-// Frame-input and disturbance time functions for one scenario. Deterministic: the same
-// scenario (and seed) gives bit-identical values on every run.
+// Frame-input and disturbance time functions for one scenario, on [0, end_s()]. Deterministic:
+// the same scenario (and seed) gives bit-identical values on every run, and a run shorter
+// than the scenario (end_s < duration_s) the same values as the whole scenario up to its end.
+// What is tabulated (a road scenario's road profile and tractor frame motion) covers only
+// [0, end_s()], so the set-up cost follows the run's duration; the ISO 8608 components
+// themselves are generated from the file (their extent set by the loader), whatever end_s.
 class ScenarioInputs {
  public:
-  explicit ScenarioInputs(const Scenario& s);
+  // end_s < 0: the scenario's duration_s; else min(end_s, duration_s).
+  explicit ScenarioInputs(const Scenario& s, double end_s = -1.0);
+  double end_s() const { return end_s_; }
   // Vertical velocity of the left/right frame input points, m/s.
   Eigen::Vector2d frame_velocity(double t) const;
   // Their displacement from the start, m.
@@ -138,13 +144,14 @@ class ScenarioInputs {
   TractorInput tractor_input(double t) const;
   const FrameMotion& frame_motion() const { return frame_; }
   const RoadProfile* road_profile() const { return road_.get(); }
-  // Times where an input or its first derivative jumps, sorted, within [0, duration].
+  // Times where an input or its first derivative jumps, sorted, within [0, end_s()].
   const std::vector<double>& breakpoints() const { return breakpoints_; }
   const Scenario& scenario() const { return s_; }
 
  private:
   void random_grid(long j) const;  // v1_, a1_ at grid point j (phasors advanced or re-anchored)
   Scenario s_;
+  double end_s_;
   // random: component angular frequencies, amplitudes and phases (left, right)
   Eigen::VectorXd omega_, amp_, phase_l_, phase_r_;
   Eigen::VectorXd wa_, w2a_;       // omega amp, omega^2 amp

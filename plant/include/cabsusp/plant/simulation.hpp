@@ -2,8 +2,15 @@
 //
 // Starts at static equilibrium (leveling settled if enabled, damper currents settled at the
 // initial command). step() integrates exactly to the next sample; it also stops at every
-// scenario breakpoint and after every current-command change and restarts CVODE there, and
-// it stops at bump-stop contact (CVODE root finding) to count the impact and restart.
+// scenario breakpoint and at bump-stop contact (root finding, to count the impact).
+// Integrators (SimulationOptions::integrator; plant/README.md "Integrators"):
+//   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint,
+//          contact and current-command change (its multistep history spans the kink there).
+//   erk    ARKODE ERKStep, the classical fourth-order Runge-Kutta method at a fixed step of
+//          one sample divided by erk_substeps: a one-step method, so a kink at a step's end
+//          (a breakpoint, a contact: every step ends at one) needs no restart. A command
+//          change does: ERKStep reuses the derivative at the end of a step as the first stage
+//          of the next one, and that derivative saw the old command.
 #ifndef CABSUSP_PLANT_SIMULATION_HPP
 #define CABSUSP_PLANT_SIMULATION_HPP
 
@@ -11,6 +18,8 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "cabsusp/plant/cvode_solver.hpp"
 #include "cabsusp/plant/model.hpp"
@@ -20,12 +29,22 @@
 
 namespace cabsusp::plant {
 
+enum class Integrator { cvode, erk };
+std::optional<Integrator> integrator_from_name(const std::string& name);  // "cvode", "erk"
+const char* integrator_name(Integrator i);
+
 struct SimulationOptions {
   double sample_s = 1e-3;
+  Integrator integrator = Integrator::cvode;
+  // cvode: relative tolerance. Absolute tolerances are rtol times these scales (velocity
+  // 1 m/s on the inertias, deflection 1 mm, preload 1 N, current 1 A), so atol stays well
+  // below resolution.
   double rtol = 1e-8;
-  // Absolute tolerances are rtol times these scales (velocity 1 m/s on the inertias,
-  // deflection 1 mm, preload 1 N, current 1 A), so atol stays well below resolution.
-  bool analytic_jacobian = true;
+  bool analytic_jacobian = true;  // cvode
+  int erk_substeps = 1;           // erk: fixed steps per sample
+  // The run's end, s (< 0: the scenario's duration_s; else at most that): the inputs are
+  // tabulated up to it (ScenarioInputs), and step() goes no further.
+  double duration_s = -1.0;
 };
 
 struct PlantSample {
@@ -41,7 +60,8 @@ struct BumpStopStats {
   std::array<double, 2> peak_force_n{0.0, 0.0};
 };
 
-// CVODE's work since the start, summed over every restart (CVodeReInit zeroes its counters).
+// The integrator's work since the start, summed over every restart (a restart zeroes its
+// counters); Jacobian evaluations are CVODE's (0 for erk).
 struct SolverStats {
   long steps = 0;
   long rhs_evals = 0;
@@ -54,12 +74,13 @@ class Simulation {
              const Eigen::Vector2d& initial_current_a = {0.0, 0.0},
              const SimulationOptions& options = {});
 
-  // New current command (A); applies from the present time (CVODE restarts here).
+  // New current command (A); applies from the present time (cvode restarts here).
   void set_current_command(const Eigen::Vector2d& current_a);
-  // Advance one sample period and compute the sample there. RunError past the scenario's
-  // duration_s (its inputs end there; a program checks its --duration against it first).
+  // Advance one sample period and compute the sample there. RunError past the run's end
+  // (SimulationOptions::duration_s; the inputs end there; a program checks its --duration
+  // against the scenario first).
   void step();
-  // Replace the state at the present time (tests, HIL resets); CVODE restarts from it.
+  // Replace the state at the present time (tests, HIL resets); the integrator restarts from it.
   void set_state(const Eigen::VectorXd& x);
 
   const PlantSample& sample() const { return sample_; }
@@ -67,6 +88,7 @@ class Simulation {
   const Eigen::VectorXd& state() const { return solver_->x(); }
   const Model& model() const { return model_; }
   const ScenarioInputs& inputs() const { return inputs_; }
+  const SimulationOptions& options() const { return options_; }
   const BumpStopStats& bump_stops() const { return bump_; }
   const std::array<long, kNumChannels>& clipped_samples() const { return clipped_; }
   SolverStats solver_stats() const;
@@ -88,7 +110,7 @@ class Simulation {
   bool reinit_pending_ = false;
   BumpStopStats bump_;
   std::array<long, kNumChannels> clipped_{};
-  SolverStats before_reinit_;  // CVODE's counters at the restarts so far, summed
+  SolverStats before_reinit_;  // the integrator's counters at the restarts so far, summed
   long restarts_ = 0;
 };
 

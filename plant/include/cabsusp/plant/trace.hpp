@@ -1,17 +1,27 @@
-// trace.hpp — the plant's 1 kHz CSV trace: one header, one row per sample, columns defined
-// here once (cabsusp-plant run and the HIL plant node write the same plant columns).
+// trace.hpp — the plant's 1 kHz trace: columns defined here once (cabsusp-plant run and the
+// HIL plant node write the same plant columns), as CSV or as a binary NumPy .npy file.
 //
 // Plant columns, in order:
 //   t_s, d_L_m, d_R_m, vrel_L_mps, vrel_R_mps, a_L_mps2, a_R_mps2, i_L_A, i_R_A,
 //   adc_llv, adc_rlv, adc_vrel_l, adc_vrel_r, adc_acc_l, adc_acc_r,
 //   u_L_mps, u_R_mps, zdot_mps, rollrate_radps, pitchrate_radps, f_bump_L_N, f_bump_R_N,
 //   f_damper_L_N, f_damper_R_N, dP_N, a_bpost_x_mps2, a_bpost_y_mps2, a_bpost_z_mps2
-// t_s "%.3f", counts "%u", every other value "%.9g". A user of the writer may append its own
-// columns (names given at construction, values already formatted, one per name per row).
+// A user of the writer may append its own columns (TraceColumn: a name and the number of
+// decimals its CSV text has), one value per column per row.
+//
+// CSV: one header line of the names, one line per sample; t_s "%.3f", counts "%u", every
+// other plant value "%.9g", an appended column fixed with its decimals (all through
+// std::to_chars, the same text as printf's).
+// NPY (NumPy format 1.0): a structured array of shape (rows,), one little-endian float64
+// field per column, named as in the CSV header, so np.load(F)["d_L_m"] is a column. Values
+// are the doubles themselves (t_s is k/1000 exactly as the CSV text reads back; counts and
+// appended columns are the numbers the CSV shows). The header's row count is rewritten after
+// every write of rows, so the file is a valid .npy of the rows written so far at any time.
+//
 // The trace goes to PATH.partial and replaces PATH only on commit() (output_file.hpp): a
 // run that fails or is stopped leaves an existing PATH as it was. Rows are buffered and
-// written whole (64 kB at a time, or at each flush()), so the partial file, even of a
-// process killed without warning, ends with a complete row.
+// written whole (auto_flush_bytes at a time, or at each flush()), so the partial file, even
+// of a process killed without warning, ends with a complete row.
 #ifndef CABSUSP_PLANT_TRACE_HPP
 #define CABSUSP_PLANT_TRACE_HPP
 
@@ -23,19 +33,31 @@
 
 namespace cabsusp::plant {
 
+enum class TraceFormat { csv, npy };
+// npy for a path ending in ".npy", csv for anything else.
+TraceFormat trace_format_of(const std::string& path);
+const char* trace_format_name(TraceFormat f);
+
+struct TraceColumn {
+  std::string name;
+  int decimals = 0;  // CSV: fixed-point text with this many decimals (0: an integer)
+};
+
 class TraceWriter {
  public:
+  static constexpr int kPlantColumns = 28;
   // Opens PATH.partial and buffers the header. InputError "PATH: what" if PATH cannot be
-  // written (a directory, a missing directory, no permission). auto_flush_bytes: see
-  // OutputFile (0: rows go out only at flush()).
-  explicit TraceWriter(const std::string& path, std::vector<std::string> extra_columns = {},
+  // written (a directory, a missing directory, no permission). auto_flush_bytes: rows go out
+  // once that many bytes are buffered (0: only at flush()).
+  explicit TraceWriter(const std::string& path, TraceFormat format = TraceFormat::csv,
+                       std::vector<TraceColumn> extra_columns = {},
                        std::size_t auto_flush_bytes = std::size_t{1} << 16);
+  ~TraceWriter();  // not committed: what is buffered goes out (PATH.partial stays)
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
 
-  // One row: the present sample of sim, then extra (exactly one value per extra column;
-  // std::invalid_argument otherwise).
-  void row(const Simulation& sim, const std::vector<std::string>& extra = {});
+  // One row: the present sample of sim, then extra[0 .. number of extra columns).
+  void row(const Simulation& sim, const double* extra = nullptr);
   // Write out the buffered rows; RunError "PATH.partial: write error: why" if that fails.
   void flush();
   // Flush and rename PATH.partial to PATH (the run succeeded); RunError on failure.
@@ -43,13 +65,23 @@ class TraceWriter {
 
   const std::string& path() const { return out_.path(); }
   const std::string& partial_path() const { return out_.partial_path(); }
+  TraceFormat format() const { return format_; }
   long rows() const { return rows_; }
 
  private:
-  std::size_t n_extra_;
+  std::string npy_header(long rows) const;
+  void row_csv(const Simulation& sim, const double* extra);
+  void row_npy(const Simulation& sim, const double* extra);
+
+  TraceFormat format_;
+  std::vector<TraceColumn> extra_;
+  std::vector<std::string> names_;  // every column, in order
+  std::size_t auto_flush_bytes_;
   OutputFile out_;
-  std::string text_;  // the row being formatted (its capacity kept from row to row)
+  std::vector<double> values_;  // one row's values
+  std::vector<char> line_;      // one CSV row's text
   long rows_ = 0;
+  long rows_out_ = 0;   // rows handed to out_ (npy: the count in the file's header)
 };
 
 }  // namespace cabsusp::plant

@@ -10,7 +10,7 @@
 // One-way coupling: the cab does not load the frame dynamically.
 //
 // FrameMotion integrates it exactly (matrix exponential, first-order hold on the inputs) on
-// the 1 ms grid of a scenario, once, and interpolates the cab-mount frame velocities with a
+// the 1 ms grid of a run (up to its duration, not the scenario's), once, and interpolates the cab-mount frame velocities with a
 // cubic Hermite (C1) for CVODE.
 #ifndef CABSUSP_PLANT_TRACTOR_HPP
 #define CABSUSP_PLANT_TRACTOR_HPP
@@ -99,8 +99,6 @@ class TractorModel {
   const Eigen::MatrixXd& accel_forcing() const { return fw_; }    // kDof x 2
   // First-order form xdot = A x + B0 [u; w] + B1 udot.
   Eigen::MatrixXd a() const;
-  // qdd for state x and input in.
-  Eigen::VectorXd accel(const Eigen::Ref<const Eigen::VectorXd>& x, const TractorInput& in) const;
   // Vertical velocity/acceleration of frame point (x, y): row over qdot (or qdd); the point
   // moves by z + y phi - x theta + shape(x) q_b.
   Eigen::RowVectorXd point_row(double x_m, double y_m) const;
