@@ -563,7 +563,7 @@ const char* const kHilCliOptions =
     "                         .npy, one float64 field per column, the same names)\n"
     "  --integrator I         cvode (default; CVODE BDF, the reference) or erk (the fast\n"
     "                         path: explicit Runge-Kutta, fixed 1 ms step; plant/MODEL.md)\n"
-    "  --rtol X               CVODE's relative tolerance (1e-8), with --integrator cvode\n"
+    "  --rtol X               the integrator's relative tolerance (1e-8 cvode, 1e-6 erk)\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
     "  --check                check the options and files (the model built, --duration\n"
     "                         against the scenario, --out's parent), run nothing, write\n"
@@ -593,6 +593,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   HilCli cli;
   std::string scenario, params = "table-3.2";
   bool have_scenario = false;
+  double rtol = -1.0;  // --rtol: applied to the chosen integrator once all options are read
   double duration = -1.0;
   std::optional<std::uint64_t> road_seed;
   std::vector<std::string> seen;
@@ -671,12 +672,12 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       if (v.empty() || *end != '\0' || !(r >= 1e-13 && r <= 1e-3)) {
         throw HilUsage("option --rtol: not a number in [1e-13, 1e-3]: '" + v + "'");
       }
-      cli.node.simulation.rtol = r;
+      rtol = r;
     }
   }
-  if (std::find(seen.begin(), seen.end(), "--rtol") != seen.end() &&
-      cli.node.simulation.integrator != cp::Integrator::cvode) {
-    throw HilUsage("option --rtol: only with --integrator cvode (erk runs a fixed step)");
+  if (rtol > 0.0) {
+    (cli.node.simulation.integrator == cp::Integrator::erk ? cli.node.simulation.erk_rtol
+                                                           : cli.node.simulation.rtol) = rtol;
   }
   if (!have_scenario) throw HilUsage("--scenario is required");
   // Values the chosen controller never uses would be silently ignored: refused instead.

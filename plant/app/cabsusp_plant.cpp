@@ -77,9 +77,9 @@ const char* kUsage =
     "realisation of the same road, every ISO 8608 component reseeded from its file seed\n"
     "and N (0 = the file's seeds; an error for a scenario without one). --integrator:\n"
     "cvode (default: CVODE BDF, the reference) or erk (the fast path: ARKODE's explicit\n"
-    "fourth-order Runge-Kutta at a fixed 1 ms step; plant/MODEL.md \"Integration\" gives\n"
-    "its accuracy against cvode). --rtol: CVODE's relative tolerance (default 1e-8), only\n"
-    "with cvode.\n"
+    "adaptive fourth-order Runge-Kutta; plant/MODEL.md \"Integration\" gives its accuracy\n"
+    "against cvode). --rtol: the integrator's relative tolerance (default 1e-8 cvode,\n"
+    "1e-6 erk).\n"
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
@@ -203,10 +203,8 @@ int cmd_run(const Args& a) {
     if (!i) throw Usage("option --integrator: must be erk or cvode, got '" + a.opt.at("--integrator") + "'");
     so.integrator = *i;
   }
-  if (a.opt.count("--rtol") && so.integrator != cp::Integrator::cvode) {
-    throw Usage("option --rtol: only with --integrator cvode (erk runs a fixed step)");
-  }
-  so.rtol = number_option(a, "--rtol", 1e-13, 1e-3, so.rtol);
+  double& rtol = so.integrator == cp::Integrator::erk ? so.erk_rtol : so.rtol;
+  rtol = number_option(a, "--rtol", 1e-13, 1e-3, rtol);
   const double duration_s =
       number_option(a, "--duration", so.sample_s, std::numeric_limits<double>::max(), sc.duration_s);
   if (duration_s > sc.duration_s) {

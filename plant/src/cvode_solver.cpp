@@ -5,7 +5,6 @@
 #include <sstream>
 #include <utility>
 
-#include <arkode/arkode_butcher.h>
 #include <arkode/arkode_erkstep.h>
 #include <cvode/cvode.h>
 #include <sundials/sundials_config.h>
@@ -147,9 +146,6 @@ void CvodeSolver::MatrixDeleter::operator()(SUNMatrix m) const noexcept { SUNMat
 void CvodeSolver::SolverDeleter::operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
 void CvodeSolver::MemoryDeleter::operator()(void* mem) const noexcept { CVodeFree(&mem); }
 void CvodeSolver::ErkDeleter::operator()(void* mem) const noexcept { ERKStepFree(&mem); }
-void CvodeSolver::TableDeleter::operator()(void* table) const noexcept {
-  ARKodeButcherTable_Free(static_cast<ARKodeButcherTable>(table));
-}
 
 void CvodeSolver::check(int flag, const char* call) {
   if (flag >= 0) return;
@@ -179,8 +175,7 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
       atol_(options.atol),
       t_(t0) {
   if (n_ <= 0 || atol_.size() != n_ || !(atol_.array() > 0.0).all() || !(options.rtol > 0.0) ||
-      !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_) || !(options.fixed_step_s >= 0.0) ||
-      (options.fixed_step_s > 0.0 && method_ != Method::erk)) {
+      !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_)) {
     throw CvodeError("CvodeSolver", CV_ILL_INPUT, t0,
                      "bad problem definition (size, tolerances, initial state or callbacks)");
   }
@@ -239,19 +234,6 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
   check(ERKStepSetUserData(mem, this), "ERKStepSetUserData");
   check(ERKStepSVtolerances(mem, options.rtol, nv_atol_.get()), "ERKStepSVtolerances");
   check(ERKStepSetMaxNumSteps(mem, options.max_steps), "ERKStepSetMaxNumSteps");
-  if (options.fixed_step_s > 0.0) {
-    // The classical fourth-order Runge-Kutta tableau; no embedded method (no error control).
-    sunrealtype c[4] = {0.0, 0.5, 0.5, 1.0};
-    sunrealtype a[16] = {0.0, 0.0, 0.0, 0.0,
-                         0.5, 0.0, 0.0, 0.0,
-                         0.0, 0.5, 0.0, 0.0,
-                         0.0, 0.0, 1.0, 0.0};
-    sunrealtype b[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};
-    table_.reset(ARKodeButcherTable_Create(4, 4, 0, c, a, b, nullptr));
-    if (!table_) throw CvodeError("ARKodeButcherTable_Create", ARK_MEM_FAIL, t0, "");
-    check(ERKStepSetTable(mem, static_cast<ARKodeButcherTable>(table_.get())), "ERKStepSetTable");
-    check(ERKStepSetFixedStep(mem, options.fixed_step_s), "ERKStepSetFixedStep");
-  }
   if (num_roots_ > 0) {
     check(ERKStepRootInit(mem, num_roots_, &CvodeCallbacks::roots), "ERKStepRootInit");
     check(ERKStepSetNoInactiveRootWarn(mem), "ERKStepSetNoInactiveRootWarn");

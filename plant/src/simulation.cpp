@@ -30,13 +30,10 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
   const Eigen::Matrix3d& m = model_.mass_matrix();
   atol << m(0, 0), m(1, 1), m(2, 2), 1e-3, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0;
   CvodeSolver::Options so;
-  so.rtol = options_.rtol;
-  so.atol = options_.rtol * atol;
-  if (options_.integrator == Integrator::erk) {
-    if (options_.erk_substeps < 1) throw InputError("SimulationOptions: erk_substeps must be at least 1");
-    so.method = CvodeSolver::Method::erk;
-    so.fixed_step_s = options_.sample_s / options_.erk_substeps;
-  }
+  const bool erk = options_.integrator == Integrator::erk;
+  so.method = erk ? CvodeSolver::Method::erk : CvodeSolver::Method::bdf;
+  so.rtol = erk ? options_.erk_rtol : options_.rtol;
+  so.atol = so.rtol * atol;
 
   auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
     model_.rhs(x, inputs_at(t), xdot);

@@ -6,10 +6,8 @@
 // copies, no moves (SUNDIALS keeps a pointer to this object as user data). Methods:
 //   bdf  CVODE: BDF, Newton iteration with a dense direct solver and the caller's analytic
 //        Jacobian (or CVODE's difference quotient if none is given); adaptive order and step.
-//   erk  ARKODE ERKStep, explicit Runge-Kutta: with fixed_step_s > 0 the classical
-//        four-stage fourth-order method (Kutta 1901) at that step, no error control (the
-//        caller's step is known to resolve the problem); with 0, ERKStep's default adaptive
-//        fourth-order embedded pair (Zonneveld 5-3-4) under rtol/atol. Same root finding.
+//   erk  ARKODE ERKStep, explicit Runge-Kutta: ERKStep's default fourth-order method, the
+//        Zonneveld 5-3-4 embedded pair, adaptive step under rtol/atol. Same root finding.
 //
 // advance(tout) sets tout as the stop time, so the solver never steps past it: the state is
 // exactly at tout on return (not interpolated), or at a root of the root functions.
@@ -56,7 +54,6 @@ class CvodeSolver {
 
   struct Options {
     Method method = Method::bdf;
-    double fixed_step_s = 0.0;  // erk: > 0 fixed step, 0 adaptive
     double rtol = 1e-8;
     Eigen::VectorXd atol;  // one per state (required, all > 0)
     long max_steps = 100000;  // per advance() call
@@ -97,7 +94,6 @@ class CvodeSolver {
   struct SolverDeleter { void operator()(SUNLinearSolver s) const noexcept; };
   struct MemoryDeleter { void operator()(void* mem) const noexcept; };
   struct ErkDeleter { void operator()(void* mem) const noexcept; };
-  struct TableDeleter { void operator()(void* table) const noexcept; };
 
   void create_cvode(double t0, const Options& options);
   void create_erk(double t0, const Options& options);
@@ -121,7 +117,6 @@ class CvodeSolver {
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> mat_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls_;
   std::unique_ptr<void, MemoryDeleter> mem_;  // CVODE
-  std::unique_ptr<void, TableDeleter> table_;  // erk, fixed step: its Butcher table
   std::unique_ptr<void, ErkDeleter> erk_;      // ARKODE ERKStep
 };
 

@@ -6,11 +6,11 @@
 // Integrators (SimulationOptions::integrator; plant/README.md "Integrators"):
 //   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint,
 //          contact and current-command change (its multistep history spans the kink there).
-//   erk    ARKODE ERKStep, the classical fourth-order Runge-Kutta method at a fixed step of
-//          one sample divided by erk_substeps: a one-step method, so a kink at a step's end
-//          (a breakpoint, a contact: every step ends at one) needs no restart. A command
-//          change does: ERKStep reuses the derivative at the end of a step as the first stage
-//          of the next one, and that derivative saw the old command.
+//   erk    ARKODE ERKStep, explicit adaptive Runge-Kutta (fourth order, embedded third-order
+//          error estimate) at erk_rtol (the fast path): a one-step method, so a kink at a
+//          step's end (a breakpoint, a contact) needs no restart. A command change does:
+//          ERKStep reuses the derivative at the end of a step as the first stage of the next,
+//          and that derivative saw the old command.
 #ifndef CABSUSP_PLANT_SIMULATION_HPP
 #define CABSUSP_PLANT_SIMULATION_HPP
 
@@ -36,12 +36,13 @@ const char* integrator_name(Integrator i);
 struct SimulationOptions {
   double sample_s = 1e-3;
   Integrator integrator = Integrator::cvode;
-  // cvode: relative tolerance. Absolute tolerances are rtol times these scales (velocity
-  // 1 m/s on the inertias, deflection 1 mm, preload 1 N, current 1 A), so atol stays well
-  // below resolution.
+  // Relative tolerance, cvode's and erk's. Absolute tolerances are the relative one times
+  // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N, current
+  // 1 A), so atol stays well below resolution. erk's default is the loosest that keeps its
+  // traces within a tenth of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration").
   double rtol = 1e-8;
+  double erk_rtol = 1e-6;
   bool analytic_jacobian = true;  // cvode
-  int erk_substeps = 1;           // erk: fixed steps per sample
   // The run's end, s (< 0: the scenario's duration_s; else at most that): the inputs are
   // tabulated up to it (ScenarioInputs), and step() goes no further.
   double duration_s = -1.0;
