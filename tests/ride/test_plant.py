@@ -71,5 +71,30 @@ class PlantTraces(unittest.TestCase):
         self.assertLess(abs(left["wrms_mps2"] / right["wrms_mps2"] - 1), 0.02)
 
 
+    def test_npy_trace_holds_the_csv_values(self):
+        """--out F.npy (by extension): numpy reads the same columns, and values the CSV shows
+        to its 9 significant digits (t_s to its 3 decimals, counts exactly)."""
+        import numpy as np
+        csv_path = os.path.join(self.tmp.name, "bump.csv")
+        npy_path = os.path.join(self.tmp.name, "bump.npy")
+        s_csv = run_plant("bump-rear-left", ["mr", "--current-a", "0.5"], csv_path)
+        s_npy = run_plant("bump-rear-left", ["mr", "--current-a", "0.5"], npy_path)
+        self.assertIn("trace=npy", s_npy)
+        with open(csv_path) as f:
+            header = f.readline().strip().split(",")
+        ref = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+        arr = np.load(npy_path)
+        self.assertEqual(list(arr.dtype.names), header)
+        self.assertEqual(arr.shape, (ref.shape[0],))
+        for j, name in enumerate(header):
+            self.assertEqual(arr.dtype[name], np.dtype("<f8"), name)
+            np.testing.assert_allclose(arr[name], ref[:, j], rtol=6e-9, atol=1e-300, err_msg=name)
+        np.testing.assert_array_equal(arr["t_s"], np.arange(ref.shape[0]) / 1000.0)
+        self.assertEqual(metrics.flatten(metrics.run_metrics(npy_path))["dampers.L.bump_impacts"],
+                         metrics.flatten(metrics.run_metrics(csv_path))["dampers.L.bump_impacts"])
+        self.assertEqual(re.sub(r"wall_s=\S+ sim_per_wall=\S+|trace=\w+", "", s_csv),
+                         re.sub(r"wall_s=\S+ sim_per_wall=\S+|trace=\w+", "", s_npy))
+
+
 if __name__ == "__main__":
     unittest.main()

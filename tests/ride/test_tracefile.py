@@ -77,6 +77,15 @@ def write(path, cols):
                              for n, v in zip(names, row)) + "\n")
 
 
+def write_npy(path, cols, dtype="<f8"):
+    """The columns as a .npy structured array (numpy's own writer), one field per column."""
+    names = list(cols)
+    arr = np.zeros(len(cols[names[0]]), dtype=[(n, dtype) for n in names])
+    for n in names:
+        arr[n] = cols[n]
+    np.save(path, arr)
+
+
 def write_text(path, text):
     with open(path, "w") as f:
         f.write(text)
@@ -303,6 +312,71 @@ class BadFiles(unittest.TestCase):
         tr = tracefile.read_trace(self.path)
         self.assertEqual(tr.n_samples, 6)
         self.assertAlmostEqual(tr.fs_hz, FS, places=6)
+
+
+class Npy(unittest.TestCase):
+    """A .npy trace (by extension) gives the same columns and metrics as the CSV."""
+
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.path = os.path.join(self.tmp.name, "trace.npy")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def assertTraceError(self, text):
+        with self.assertRaises(TraceError) as cm:
+            tracefile.read_trace(self.path)
+        msg = str(cm.exception)
+        self.assertTrue(msg.startswith(self.path + ": "), msg)
+        self.assertIn(text, msg)
+
+    def test_same_metrics_as_csv(self):
+        c = synthetic()
+        write_npy(self.path, c)
+        csv_path = os.path.join(self.tmp.name, "trace.csv")
+        write(csv_path, c)
+        tr = tracefile.read_trace(self.path)
+        self.assertEqual(tr.names, tuple(COLUMNS))
+        self.assertEqual(tr.n_samples, N)
+        self.assertAlmostEqual(tr.fs_hz, FS, places=6)
+        np.testing.assert_array_equal(tr["a_L_mps2"], c["a_L_mps2"])  # the doubles themselves
+        m_npy = metrics.flatten(metrics.run_metrics(self.path))
+        m_csv = metrics.flatten(metrics.run_metrics(csv_path))
+        self.assertEqual(sorted(m_npy), sorted(m_csv))
+        for k, v in m_csv.items():  # the CSV has 9 significant digits
+            if k == "file":
+                continue
+            if isinstance(v, float):
+                self.assertAlmostEqual(m_npy[k], v, delta=1e-6 * max(1.0, abs(v)), msg=k)
+            else:
+                self.assertEqual(m_npy[k], v, k)
+
+    def test_integer_fields_read(self):
+        c = {k: v[:10] for k, v in synthetic().items()}
+        write_npy(self.path, c, dtype="<f4")
+        self.assertEqual(tracefile.read_trace(self.path).n_samples, 10)
+
+    def test_bad_files(self):
+        c = {k: v[:10] for k, v in synthetic().items()}
+        write_npy(self.path, {k: v for k, v in c.items() if k != "t_s"})
+        self.assertTraceError("missing column t_s")
+        np.save(self.path, np.zeros((10, 3)))
+        self.assertTraceError("not a trace")
+        bad = dict(c)
+        bad["d_L_m"] = c["d_L_m"].copy()
+        bad["d_L_m"][7] = np.inf
+        write_npy(self.path, bad)
+        self.assertTraceError("row 7: column d_L_m: not finite")
+        bad = dict(c)
+        bad["t_s"] = c["t_s"].copy()
+        bad["t_s"][4] = bad["t_s"][3]
+        write_npy(self.path, bad)
+        self.assertTraceError("row 4: column t_s: time does not increase")
+        write_npy(self.path, {k: v[:0] for k, v in c.items()})
+        self.assertTraceError("no rows")
+        write_text(self.path, "t_s\n0\n")
+        self.assertTraceError("cannot read as .npy")
 
 
 class Cli(unittest.TestCase):

@@ -148,7 +148,7 @@ def run_dir(out, scenario, params, config):
 def hil_command(hil, scenario, params, config, out_dir, bus, duration):
     controller, bsky, vo, _ = CONFIGS[config]
     cmd = [hil, "run", "--scenario", _scenario_path(scenario), "--params", params,
-           "--controller", controller, "--bus", bus, "--out", out_dir]
+           "--controller", controller, "--bus", bus, "--out", out_dir, "--trace-format", "npy"]
     if bsky is not None:
         cmd += ["--bsky", str(bsky)]
     if vo is not None:
@@ -219,7 +219,7 @@ def one_run(job):
     if p.returncode != 0:
         return res
     try:
-        tr = read_trace(os.path.join(rdir, "trace.csv"))
+        tr = read_trace(os.path.join(rdir, "trace.npy"))
         res["metrics"] = metrics.flatten(metrics.run_metrics(tr))
         res["metrics"].update(extra_metrics(tr))
         np.savez_compressed(os.path.join(rdir, "plot.npz"), **plot_data(tr, scenario))
@@ -227,7 +227,7 @@ def one_run(job):
         res["returncode"] = -1
         res["stderr"] = f"{p.stderr}\nride-report: metrics: {e}"
     if not keep:
-        for f in ("trace.csv", "bus.log"):
+        for f in ("trace.npy", "bus.log"):
             try:
                 os.remove(os.path.join(rdir, f))
             except FileNotFoundError:
@@ -605,7 +605,7 @@ def parse_args(argv):
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
                     help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
     ap.add_argument("--keep-traces", action="store_true",
-                    help="keep every run's trace.csv and bus.log under OUT/runs/")
+                    help="keep every run's trace.npy and bus.log under OUT/runs/")
     ap.add_argument("--quiet", action="store_true", help="no headline on stdout")
 
     return ap.parse_args(argv)

@@ -1,11 +1,14 @@
-"""Trace CSV files: read, validate, and hand out columns by name.
+"""Trace files (CSV or NumPy .npy): read, validate, and hand out columns by name.
 
-Format (what `cabsusp-plant run --out` writes): one header line of comma-separated
+CSV (what `cabsusp-plant run --out F.csv` writes): one header line of comma-separated
 column names, then one line per sample of comma-separated numbers, all the same width.
-Column `t_s` (time, s) is required and must increase with a uniform step (within 1 %);
-every cell must be a finite number. Lines starting with '#' before the header and blank
-lines are skipped. Errors are `TraceError`s whose text is `FILE: what` or
-`FILE:LINE: what` (LINE counts from 1, the header included), naming the column.
+Lines starting with '#' before the header and blank lines are skipped.
+NPY (`--out F.npy`, `cabsusp-hil run --trace-format npy`; a path ending in .npy): a
+one-dimensional structured array, one numeric field per column, named as in the CSV.
+Either way column `t_s` (time, s) is required and must increase with a uniform step
+(within 1 %); every value must be a finite number. Errors are `TraceError`s whose text is
+`FILE: what` or `FILE:LINE: what` (CSV: LINE counts from 1, the header included; NPY:
+`FILE: row N: what`, N from 0), naming the column.
 """
 
 import math
@@ -112,13 +115,45 @@ def _data_line_numbers(lines, header_line):
             if lines[n - 1].strip() and not lines[n - 1].lstrip().startswith("#")]
 
 
+def _read_npy(path, required):
+    """(names, data, row labels) of the .npy trace at `path`; TraceError if unusable."""
+    try:
+        arr = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, EOFError) as e:
+        raise TraceError(path, f"cannot read as .npy: {getattr(e, 'strerror', None) or e}") from None
+    names = arr.dtype.names
+    if not names or arr.ndim != 1:
+        raise TraceError(path, f"not a trace: a one-dimensional array of named fields expected, "
+                               f"got dtype {arr.dtype} shape {arr.shape}")
+    for name in (TIME_COLUMN,) + tuple(required):
+        if name not in names:
+            raise TraceError(path, f"missing column {name}")
+    for name in names:
+        if arr.dtype[name].kind not in "fiu" or arr.dtype[name].shape:
+            raise TraceError(path, f"column {name}: not a number field ({arr.dtype[name]})")
+    if arr.size == 0:
+        raise TraceError(path, "no rows")
+    data = np.empty((arr.size, len(names)))
+    for i, name in enumerate(names):
+        data[:, i] = arr[name]
+    bad = ~np.isfinite(data)
+    if bad.any():
+        row, col = (int(v[0]) for v in np.nonzero(bad))
+        raise TraceError(path, f"row {row}: column {names[col]}: not finite: {data[row, col]!r}")
+    return tuple(names), data, None
+
+
 def read_trace(path, required=()):
-    """Read and validate the trace CSV at `path`; TraceError if unusable.
+    """Read and validate the trace at `path` (.npy by extension, else CSV); TraceError if
+    unusable.
 
     `required`: column names that must be present besides t_s (checked in order, the
     first missing one is named). Returns a Trace with fs_hz = 1 / (mean time step).
     """
     path = os.fspath(path)
+    if path.endswith(".npy"):
+        names, data, numbers = _read_npy(path, required)
+        return _checked_time(path, names, data, numbers)
     try:
         with open(path, encoding="utf-8") as f:
             text = f.read()
@@ -143,18 +178,29 @@ def read_trace(path, required=()):
     if not np.all(np.isfinite(data)):
         _locate_bad_cell(path, lines, header_line, names)
 
+    return _checked_time(path, names, data, numbers)
+
+
+def _checked_time(path, names, data, numbers):
+    """The Trace, once t_s increases at a uniform step. numbers: each data row's CSV line
+    number (errors name it), or None for a .npy file (errors name the row)."""
+    def where(k):
+        return (numbers[k], "") if numbers is not None else (None, f"row {k}: ")
+
     t = data[:, names.index(TIME_COLUMN)]
     if t.size < 2:
         raise TraceError(path, "fewer than 2 samples: no sample rate")
     steps = np.diff(t)
     if np.any(steps <= 0.0):
         k = int(np.argmax(steps <= 0.0))
-        raise TraceError(path, f"column {TIME_COLUMN}: time does not increase "
-                               f"({t[k]:g} then {t[k + 1]:g})", numbers[k + 1])
+        line, row = where(k + 1)
+        raise TraceError(path, f"{row}column {TIME_COLUMN}: time does not increase "
+                               f"({t[k]:g} then {t[k + 1]:g})", line)
     dt = (t[-1] - t[0]) / (t.size - 1)
     dev = np.abs(steps - dt)
     if np.any(dev > STEP_TOLERANCE * dt):
         k = int(np.argmax(dev))
-        raise TraceError(path, f"column {TIME_COLUMN}: non-uniform sampling (step "
-                               f"{steps[k]:g} s, mean {dt:g} s)", numbers[k + 1])
+        line, row = where(k + 1)
+        raise TraceError(path, f"{row}column {TIME_COLUMN}: non-uniform sampling (step "
+                               f"{steps[k]:g} s, mean {dt:g} s)", line)
     return Trace(path=path, names=names, data=data, fs_hz=1.0 / dt)
