@@ -26,3 +26,14 @@ add_test(NAME plant_road_coherence
 set_tests_properties(plant_road_coherence PROPERTIES
                      ENVIRONMENT "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>;PYTHONDONTWRITEBYTECODE=1"
                      LABELS plant TIMEOUT 300)
+
+# The fast path (--integrator erk) against CVODE at rtol 1e-10 on every scenario family:
+# plant traces and ride metrics, closed-loop metrics (plant/MODEL.md "Integration").
+if(TARGET cabsusp-hil)
+  add_test(NAME plant_integrator_accuracy
+           COMMAND ${CABSUSP_VENV}/bin/python -B -m unittest -v test_integrator_accuracy
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(plant_integrator_accuracy PROPERTIES
+                       ENVIRONMENT "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>;CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>;PYTHONDONTWRITEBYTECODE=1"
+                       LABELS plant TIMEOUT 600)
+endif()
