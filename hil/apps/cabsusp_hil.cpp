@@ -1,5 +1,7 @@
 // cabsusp-hil — the closed loop in one process: the firmware (EcuNode) and the plant
-// (PlantNode) on one bus, in-process or SocketCAN, each node on its own endpoint and thread.
+// (PlantNode) on one bus, in-process or SocketCAN, each node on its own endpoint; each on
+// its own thread, except lockstep in-process, where the plant's thread runs the ECU
+// whenever it waits for its answer.
 // Exit status: 0 ok, 1 the run failed (or was interrupted), 2 bad usage or bad input.
 #include <pthread.h>
 #include <signal.h>
@@ -7,6 +9,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -134,14 +137,29 @@ int cmd_run(int argc, char** argv) {
 
   std::atomic<bool> ecu_stop{false};
   std::exception_ptr ecu_error;
-  std::thread ecu_thread([&] {
-    try {
-      ecu.run(ecu_stop);
-    } catch (...) {
-      ecu_error = std::current_exception();
-      g_stop.store(true);  // the plant stops too (and times out at worst)
-    }
-  });
+  std::thread ecu_thread;
+  if (inproc && !cli.node.realtime) {
+    // Lockstep in-process: the ECU runs on the plant's thread whenever the plant waits
+    // for it (the same frames in the same order, no handoff between threads per sample).
+    plant.drive_peer([&] {
+      if (ecu_error) return;
+      try {
+        ecu.poll(std::chrono::nanoseconds::zero());
+      } catch (...) {
+        ecu_error = std::current_exception();
+        g_stop.store(true);  // the plant stops at once
+      }
+    });
+  } else {
+    ecu_thread = std::thread([&] {
+      try {
+        ecu.run(ecu_stop);
+      } catch (...) {
+        ecu_error = std::current_exception();
+        g_stop.store(true);  // the plant stops too (and times out at worst)
+      }
+    });
+  }
   ch::PlantNodeResult r;
   std::exception_ptr plant_error;
   try {
@@ -150,7 +168,7 @@ int cmd_run(int argc, char** argv) {
     plant_error = std::current_exception();
   }
   ecu_stop.store(true);
-  ecu_thread.join();
+  if (ecu_thread.joinable()) ecu_thread.join();
   const bool ok = r.status == ch::PlantNodeResult::Status::ok && !plant_error && !ecu_error;
   if (ok) {
     try {

@@ -215,6 +215,7 @@ struct PlantNode::Impl {
   std::unique_ptr<cp::Simulation> sim;
   cs_tx_t tx{};
   long n_samples = 0;                  // last sample index (rows 0..n_samples)
+  std::function<void()> peer;          // lockstep: the ECU run on this thread (drive_peer)
 
   // Received state.
   std::optional<cs_damper_cmd_t> newest_cmd;    // newest accepted DAMPER_CMD
@@ -245,8 +246,9 @@ struct PlantNode::Impl {
     // nothing is created or written before everything that can be checked is.
     sim = make_simulation(cfg, duration_s);
     if (!cfg.out_dir.empty()) cp::make_output_dir(cfg.out_dir);
-    // Both files buffered, written out together at every control period (sync_files), so
-    // they always end at the same sample.
+    // Both files buffered, written out together (sync_files: at a control period in real
+    // time, once 64 kB gathered in lockstep, at the end), so they always end at the same
+    // sample.
     if (!cfg.bus_log_path.empty()) log = std::make_unique<cp::OutputFile>(cfg.bus_log_path, 0);
     if (!cfg.trace_path.empty()) {
       trace = std::make_unique<cp::TraceWriter>(cfg.trace_path, cfg.trace_format, kTraceColumns, 0);
@@ -281,6 +283,13 @@ struct PlantNode::Impl {
     const int n = cs_candump_format(line, sizeof line, &rec);
     if (n < 0) throw cp::RunError(log->partial_path() + ": frame not formattable as a candump line");
     log->write(line, static_cast<std::size_t>(n));
+  }
+
+  // Lockstep: the files go out together once either has gathered this much.
+  static constexpr std::size_t kLockstepFlushBytes = std::size_t{1} << 16;
+  bool files_full() const {
+    return (log && log->buffered() >= kLockstepFlushBytes) ||
+           (trace && trace->buffered() >= kLockstepFlushBytes);
   }
 
   // Both files out to the same sample (the log first: the trace never runs ahead of it).
@@ -337,7 +346,16 @@ struct PlantNode::Impl {
       const auto left = deadline - steady::now();
       if (left <= std::chrono::nanoseconds::zero()) return false;
       const auto slice = std::min<std::chrono::nanoseconds>(left, std::chrono::milliseconds(20));
-      if (auto f = bus.receive_timed(slice)) handle(f->frame, f->t_us);
+      std::optional<Transport::Received> f;
+      if (peer) {  // the ECU on this thread: run it once nothing is queued for the plant
+        f = bus.receive_timed(std::chrono::nanoseconds::zero());
+        if (!f) {
+          peer();
+          f = bus.receive_timed(std::chrono::nanoseconds::zero());
+        }
+      }
+      if (!f) f = bus.receive_timed(slice);
+      if (f) handle(f->frame, f->t_us);
     }
     return true;
   }
@@ -452,7 +470,7 @@ struct PlantNode::Impl {
         }
       }
       trace_row();
-      if (k % kDecimation == kDecimation - 1) sync_files();
+      if (k % kDecimation == kDecimation - 1 && files_full()) sync_files();
       if (k >= n_samples) break;
       sim->step();
     }
@@ -721,6 +739,10 @@ PlantNode::PlantNode(Transport& bus, PlantNodeConfig cfg)
     : impl_(std::make_unique<Impl>(bus, std::move(cfg))) {}
 PlantNode::~PlantNode() = default;
 
+void PlantNode::drive_peer(std::function<void()> poll_peer) {
+  if (impl_->cfg.realtime) throw std::invalid_argument("PlantNode::drive_peer: lockstep only");
+  impl_->peer = std::move(poll_peer);
+}
 PlantNodeResult PlantNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
 void PlantNode::commit() { impl_->commit(); }
 std::string PlantNode::partial_files() const {

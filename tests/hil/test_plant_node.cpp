@@ -6,12 +6,15 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
+#include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/simulation.hpp"
@@ -362,6 +365,43 @@ static void hil_plant_node_stop(void** state) {
   assert_int_equal(static_cast<int>(r.status), static_cast<int>(ch::PlantNodeResult::Status::interrupted));
 }
 
+// The real ECU node over an InprocBus, lockstep: on its own thread (EcuNode::run) and
+// driven from the plant's thread (PlantNode::drive_peer) give byte-identical bus.log and
+// traces (CSV and .npy), with every control step answered.
+static void hil_plant_node_ecu_in_one_thread(void** state) {
+  (void)state;
+  for (cp::TraceFormat fmt : {cp::TraceFormat::csv, cp::TraceFormat::npy}) {
+    const std::string ext = fmt == cp::TraceFormat::npy ? ".npy" : ".csv";
+    for (const char* mode : {"threaded", "one_thread"}) {
+      ch::InprocBus bus;
+      std::unique_ptr<ch::Transport> ecu_ep = bus.endpoint(), plant_ep = bus.endpoint();
+      ch::EcuNode ecu(*ecu_ep, ch::EcuNode::Clock::lockstep);
+      ch::PlantNodeConfig cfg = config(std::string(mode) + ext, ch::Controller::hsac, 2.0);
+      cfg.trace_path = (g_dir / (std::string(mode) + ext)).string();
+      cfg.trace_format = fmt;
+      ch::PlantNode node(*plant_ep, cfg);
+      std::atomic<bool> stop{false}, ecu_stop{false};
+      std::thread t;
+      if (std::string(mode) == "one_thread") {
+        node.drive_peer([&] { ecu.poll(std::chrono::nanoseconds::zero()); });
+      } else {
+        t = std::thread([&] { ecu.run(ecu_stop); });
+      }
+      const auto r = node.run(stop);
+      ecu_stop.store(true);
+      if (t.joinable()) t.join();
+      assert_int_equal(static_cast<int>(r.status), 0);
+      assert_int_equal(node.stats().commands, 400);  // every fifth of 2000 samples
+      assert_int_equal(node.stats().timeouts, 0);
+      node.commit();
+    }
+    const std::string log1 = slurp(g_dir / ("threaded" + ext + ".log"));
+    assert_true(log1.size() > 100000);
+    assert_true(log1 == slurp(g_dir / ("one_thread" + ext + ".log")));
+    assert_true(slurp(g_dir / ("threaded" + ext)) == slurp(g_dir / ("one_thread" + ext)));
+  }
+}
+
 int main(void) {
   g_dir = fs::temp_directory_path() / ("hil_plant_node_" + std::to_string(::getpid()));
   fs::create_directories(g_dir);
@@ -373,6 +413,7 @@ int main(void) {
       cmocka_unit_test(hil_plant_node_timeout_fails),
       cmocka_unit_test(hil_plant_node_refused_and_rejected),
       cmocka_unit_test(hil_plant_node_stop),
+      cmocka_unit_test(hil_plant_node_ecu_in_one_thread),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
   std::error_code ec;

@@ -31,6 +31,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -112,9 +113,17 @@ class PlantNode {
   PlantNode(const PlantNode&) = delete;
   PlantNode& operator=(const PlantNode&) = delete;
 
+  // Lockstep only: poll_peer() runs the ECU on the plant's thread (both nodes in one
+  // thread: no handoff through the bus's condition variables at every sample). It is
+  // called whenever the plant waits for an answer and finds none queued; it should handle
+  // every frame queued for the ECU and return (EcuNode::poll with a zero timeout). The
+  // frames and their order on the bus are the same as with the ECU on its own thread.
+  void drive_peer(std::function<void()> poll_peer);
   // Configure the ECU, then run the scenario to its end, until stop is set, or until a
-  // failure. The .partial files are complete (whole lines, both up to the same sample:
-  // they are written out together every control period) when it returns.
+  // failure. The .partial files are complete (whole lines, both up to the same sample)
+  // when it returns: in real time they are written out together every control period; in
+  // lockstep at the control period where 64 kB of either have gathered, and at the end
+  // (a stop signal ends the run there too).
   PlantNodeResult run(const std::atomic<bool>& stop);
   // The run succeeded: rename the .partial files to bus.log and trace.csv. RunError on
   // failure. Not called, the files there before are left as they were.

@@ -67,6 +67,7 @@ class TraceWriter {
   const std::string& partial_path() const { return out_.partial_path(); }
   TraceFormat format() const { return format_; }
   long rows() const { return rows_; }
+  std::size_t buffered() const { return out_.buffered(); }  // bytes not yet written out
 
  private:
   std::string npy_header(long rows) const;
