@@ -193,6 +193,9 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
   nv_y_.reset(N_VMake_Serial(n, y_.data(), ctx));  // wraps y_'s storage, no copy
   nv_atol_.reset(N_VMake_Serial(n, atol_.data(), ctx));
   if (!nv_y_ || !nv_atol_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
+  // The fused vector operations (one loop for a linear combination of the stages, instead
+  // of a chain of pairwise sums); the integrator's vectors are clones of this one.
+  check(N_VEnableFusedOps_Serial(nv_y_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
 
   if (method_ == Method::erk) {
     create_erk(t0, options);
