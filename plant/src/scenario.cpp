@@ -2,6 +2,7 @@
 #include "cabsusp/plant/scenario.hpp"
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -446,7 +447,19 @@ Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
       // 1 ms grid and interpolated by a cubic Hermite in between: C1, and within ~(w h)^4/384
       // (2e-7 relative at 15 Hz) of the exact sum, at a fraction of the cost per RHS call.
       const long j = static_cast<long>(std::floor(t / kHermiteStep_s));
-      if (!cache_valid_ || j != cache_index_) {
+      if (prev_valid_ && j == prev_index_ && cache_valid_ && j != cache_index_) {
+        std::swap(prev_index_, cache_index_);
+        std::swap(pv0_, v0_);
+        std::swap(pv1_, v1_);
+        std::swap(pa0_, a0_);
+        std::swap(pa1_, a1_);
+      } else if (!cache_valid_ || j != cache_index_) {
+        prev_valid_ = cache_valid_;
+        prev_index_ = cache_index_;
+        pv0_ = v0_;
+        pv1_ = v1_;
+        pa0_ = a0_;
+        pa1_ = a1_;
         if (cache_valid_ && j == cache_index_ + 1) {
           v0_ = v1_;
           a0_ = a1_;

@@ -164,6 +164,11 @@ class ScenarioInputs {
   mutable bool cache_valid_ = false;
   mutable long cache_index_ = 0;
   mutable Eigen::Vector2d v0_, v1_, a0_, a1_;
+  // The interval before the present one (an explicit Runge-Kutta step ends a rounding
+  // error short of the grid point it stops at: its last stage falls back into it).
+  mutable bool prev_valid_ = false;
+  mutable long prev_index_ = 0;
+  mutable Eigen::Vector2d pv0_, pv1_, pa0_, pa1_;
   std::vector<double> breakpoints_;
   // road
   SpeedProfile speed_;
