@@ -139,6 +139,42 @@ static void run_duration_and_solver_statistics(void** state) {
   assert_true(contains(longer.err, "--duration: 21 s is past the end of scenario lab-heave-3.5hz"));
 }
 
+// --integrator erk: ERKStep's work (one step per sample at least, an explicit method takes
+// several RHS evaluations per step and no Jacobian) and the trace format in the summary;
+// --out F.npy writes a .npy file (NumPy's magic, version 1.0, a header naming t_s and the
+// row count); a bad --integrator or --rtol out of range exits 2 naming the option.
+static void run_integrator_and_npy(void** state) {
+  (void)state;
+  const fs::path npy = g_dir / "short.npy";
+  const Result r = run("run --scenario lab-heave-3.5hz --duration 2 --integrator erk --out '" +
+                       npy.string() + "'");
+  print_message("%s", r.out.c_str());
+  assert_int_equal(r.status, 0);
+  std::smatch m;
+  const std::regex re("solver_steps=([0-9]+) rhs_evals=([0-9]+) jac_evals=0 restarts=0 "
+                      "integrator=erk trace=npy");
+  assert_true(std::regex_search(r.out, m, re));
+  const long steps = std::stol(m[1]), rhs = std::stol(m[2]);
+  assert_true(steps >= 2000);
+  assert_true(rhs >= 3 * steps);
+  const std::string data = slurp(npy);
+  assert_true(data.compare(0, 8, std::string("\x93NUMPY\x01\x00", 8)) == 0);
+  const std::size_t header_len = static_cast<unsigned char>(data[8]) + 256u * static_cast<unsigned char>(data[9]);
+  assert_int_equal((10 + header_len) % 64, 0);
+  const std::string header = data.substr(10, header_len);
+  assert_true(contains(header, "('t_s', '<f8')"));
+  assert_true(contains(header, "'shape': (2001,)"));
+  assert_int_equal(data.size(), 10 + header_len + 2001 * 28 * 8);  // 28 float64 columns
+  const Result bad = run("run --scenario lab-heave-3.5hz --duration 2 --integrator rk4 --out '" +
+                         npy.string() + "'");
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "option --integrator: must be erk or cvode, got 'rk4'"));
+  const Result tol = run("run --scenario lab-heave-3.5hz --duration 2 --integrator erk --rtol 1 --out '" +
+                         npy.string() + "'");
+  assert_int_equal(tol.status, 2);
+  assert_true(contains(tol.err, "--rtol"));
+}
+
 // road: the header, one row per 25 mm node from behind the last axle (s < 0, flat) to the
 // scenario's farthest point, and the same bytes on a second run; exit 2 on bad usage, a
 // non-road scenario or an unwritable --out.
@@ -297,6 +333,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test(modes_prints_one_line_per_mode),
       cmocka_unit_test(run_writes_the_trace),
       cmocka_unit_test(run_duration_and_solver_statistics),
+      cmocka_unit_test(run_integrator_and_npy),
       cmocka_unit_test(road_writes_the_profile),
       cmocka_unit_test(road_seed_reseeds_the_iso_components),
       cmocka_unit_test(bad_usage_and_bad_input_exit_2_naming_it),
