@@ -678,7 +678,9 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--timeout-ms") {
       cli.node.answer_timeout = std::chrono::milliseconds(integer_value(o, v, 1, 3600000));
     } else if (o == "--trace-format") {
-      if (v != "csv" && v != "npy") throw HilUsage("option --trace-format: must be csv or npy, got '" + v + "'");
+      if (v != "csv" && v != "npy") {
+        throw HilUsage("option --trace-format: must be csv or npy, got '" + v + "'");
+      }
       cli.node.trace_format = v == "npy" ? cp::TraceFormat::npy : cp::TraceFormat::csv;
     } else if (o == "--integrator") {
       const auto integ = cp::integrator_from_name(v);

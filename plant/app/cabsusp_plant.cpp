@@ -200,7 +200,9 @@ int cmd_run(const Args& a) {
   cp::SimulationOptions so;
   if (a.opt.count("--integrator")) {
     const auto i = cp::integrator_from_name(a.opt.at("--integrator"));
-    if (!i) throw Usage("option --integrator: must be erk or cvode, got '" + a.opt.at("--integrator") + "'");
+    if (!i) {
+      throw Usage("option --integrator: must be erk or cvode, got '" + a.opt.at("--integrator") + "'");
+    }
     so.integrator = *i;
   }
   double& rtol = so.integrator == cp::Integrator::erk ? so.erk_rtol : so.rtol;

@@ -246,7 +246,10 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
 CvodeSolver::~CvodeSolver() = default;
 
 CvodeSolver::Stop CvodeSolver::advance(double tout) {
-  if (!(tout > t_)) throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_, "tout not after t");
+  if (!(tout > t_)) {
+    throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_,
+                     "tout not after t");
+  }
   sunrealtype tret = t_;
   last_message_.clear();
   int flag = 0;
@@ -286,7 +289,10 @@ std::vector<int> CvodeSolver::roots_found() const {
   if (num_roots_ > 0) {
     const int flag = method_ == Method::erk ? ERKStepGetRootInfo(erk_.get(), found.data())
                                             : CVodeGetRootInfo(mem_.get(), found.data());
-    if (flag < 0) throw CvodeError(method_ == Method::erk ? "ERKStepGetRootInfo" : "CVodeGetRootInfo", flag, t_, "");
+    if (flag < 0) {
+      throw CvodeError(method_ == Method::erk ? "ERKStepGetRootInfo" : "CVodeGetRootInfo", flag,
+                       t_, "");
+    }
   }
   return found;
 }

@@ -73,11 +73,14 @@ TraceWriter::TraceWriter(const std::string& path, TraceFormat format,
       out_(path, 0) {
   names_.assign(std::begin(kPlantNames), std::end(kPlantNames));
   for (const TraceColumn& c : extra_) {
-    if (c.decimals < 0 || c.decimals > 9) throw std::invalid_argument("TraceColumn " + c.name + ": decimals");
+    if (c.decimals < 0 || c.decimals > 9) {
+      throw std::invalid_argument("TraceColumn " + c.name + ": decimals must be 0..9");
+    }
     names_.push_back(c.name);
   }
   values_.resize(names_.size());
-  line_.resize(64 * (names_.size() + 1));  // %.9g is at most 15 characters, "%.3f" of t 24
+  // %.9g takes at most 16 characters; a longer text (a huge fixed-point extra) is refused.
+  line_.resize(64 * (names_.size() + 1));
   if (format_ == TraceFormat::npy) {
     out_.write(npy_header(0));
   } else {
@@ -107,7 +110,9 @@ std::string TraceWriter::npy_header(long rows) const {
   const std::size_t longest = dict.size() - std::to_string(rows).size() + kRowDigits + 1;  // + '\n'
   const std::size_t total = (kNpyPreamble + longest + 63) / 64 * 64;
   const std::size_t header_len = total - kNpyPreamble;
-  if (header_len > 65535) throw std::invalid_argument("TraceWriter: too many columns for a .npy 1.0 header");
+  if (header_len > 65535) {
+    throw std::invalid_argument("TraceWriter: too many columns for a .npy 1.0 header");
+  }
   dict.append(header_len - 1 - dict.size(), ' ');
   dict += '\n';
   std::string h("\x93NUMPY\x01\x00", 8);

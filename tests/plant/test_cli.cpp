@@ -159,7 +159,8 @@ static void run_integrator_and_npy(void** state) {
   assert_true(rhs >= 3 * steps);
   const std::string data = slurp(npy);
   assert_true(data.compare(0, 8, std::string("\x93NUMPY\x01\x00", 8)) == 0);
-  const std::size_t header_len = static_cast<unsigned char>(data[8]) + 256u * static_cast<unsigned char>(data[9]);
+  const std::size_t header_len =
+      static_cast<unsigned char>(data[8]) + 256u * static_cast<unsigned char>(data[9]);
   assert_int_equal((10 + header_len) % 64, 0);
   const std::string header = data.substr(10, header_len);
   assert_true(contains(header, "('t_s', '<f8')"));

@@ -10,8 +10,8 @@
 // One-way coupling: the cab does not load the frame dynamically.
 //
 // FrameMotion integrates it exactly (matrix exponential, first-order hold on the inputs) on
-// the 1 ms grid of a run (up to its duration, not the scenario's), once, and interpolates the cab-mount frame velocities with a
-// cubic Hermite (C1) for CVODE.
+// the 1 ms grid of a run (up to its duration, not the scenario's), once, and interpolates
+// the cab-mount frame velocities with a cubic Hermite (C1) for the integrator.
 #ifndef CABSUSP_PLANT_TRACTOR_HPP
 #define CABSUSP_PLANT_TRACTOR_HPP
 
