@@ -278,7 +278,12 @@ void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
   y_ = x;  // same storage the N_Vector wraps
   t_ = t;
   if (method_ == Method::erk) {
+    // The step size carries over: a reset would otherwise estimate a first step afresh
+    // (several RHS evaluations, then small steps growing back), at every command change.
+    sunrealtype h = 0.0;
+    check(ERKStepGetCurrentStep(erk_.get(), &h), "ERKStepGetCurrentStep");
     check(ERKStepReset(erk_.get(), t, nv_y_.get()), call);
+    if (h > 0.0) check(ERKStepSetInitStep(erk_.get(), h), "ERKStepSetInitStep");
   } else {
     check(CVodeReInit(mem_.get(), t, nv_y_.get()), call);
   }

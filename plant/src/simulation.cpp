@@ -79,7 +79,7 @@ void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
 
 void Simulation::set_state(const Eigen::VectorXd& x) {
   if (x.size() != Model::kNumStates || !x.allFinite()) throw RunError("set_state: bad state vector");
-  before_reinit_ = solver_stats();
+  keep_counts();
   solver_->reinit(solver_->t(), x);
   ++restarts_;
   reinit_pending_ = false;
@@ -96,8 +96,13 @@ SolverStats Simulation::solver_stats() const {
   return s;
 }
 
+void Simulation::keep_counts() {
+  // CVodeReInit zeroes CVODE's counters; ERKStepReset keeps ERKStep's.
+  if (options_.integrator == Integrator::cvode) before_reinit_ = solver_stats();
+}
+
 void Simulation::reinit(double t) {
-  before_reinit_ = solver_stats();
+  keep_counts();
   solver_->reinit(t, solver_->x());
   ++restarts_;
 }

@@ -75,11 +75,43 @@ static void current_lag_time_constant(void** state) {
   ASSERT_NEAR(sim.sample().phys.current_a[0], p.mr.i_max_a, 1e-6);
 }
 
+// The same lag with --integrator erk: a command change restarts ERKStep (else its first
+// stage reuses the derivative that saw the old command: 1/6 of the rise missing at the first
+// sample, 0.018 A here). And its counters are not summed twice over the restarts (ERKStep
+// keeps them): one to three steps per sample, at most eight RHS evaluations per step.
+static void current_lag_erk(void** state) {
+  (void)state;
+  const cp::Params p = plant_test::params("table-3.2");
+  cp::SimulationOptions o;
+  o.integrator = cp::Integrator::erk;
+  cp::Simulation sim(p, plant_test::still(1.0, false), cp::DamperKind::mr, {0.0, 0.0}, o);
+  for (int k = 0; k < 100; ++k) sim.step();
+  double t0 = sim.t(), i0 = 0.0, cmd = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    if (k % 5 == 0) {  // a new command every control period, as the ECU sends them
+      i0 = i0 == 0.0 && k == 0 ? 0.0 : cmd + (i0 - cmd) * std::exp(-(sim.t() - t0) / 0.008);
+      t0 = sim.t();
+      cmd = 0.2 + 0.15 * (k / 5 % 7);
+      sim.set_current_command({cmd, cmd});
+    }
+    sim.step();
+    const double want = cmd + (i0 - cmd) * std::exp(-(sim.t() - t0) / 0.008);
+    ASSERT_NEAR(sim.sample().phys.current_a[0], want, 1e-5);
+  }
+  assert_int_equal(sim.restarts(), 40);
+  const cp::SolverStats st = sim.solver_stats();
+  print_message("erk: %ld steps, %ld RHS over 300 samples, %ld restarts\n", st.steps, st.rhs_evals,
+                sim.restarts());
+  assert_true(st.steps >= 300 && st.steps <= 900);
+  assert_true(st.rhs_evals <= 8 * st.steps);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(force_table_matches_design),
       cmocka_unit_test(plant_damper_force_opposes_relative_velocity),
       cmocka_unit_test(current_lag_time_constant),
+      cmocka_unit_test(current_lag_erk),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -111,7 +111,8 @@ class Simulation {
   bool reinit_pending_ = false;
   BumpStopStats bump_;
   std::array<long, kNumChannels> clipped_{};
-  SolverStats before_reinit_;  // the integrator's counters at the restarts so far, summed
+  void keep_counts();          // before a restart: the counters it would zero
+  SolverStats before_reinit_;  // cvode's counters at the restarts so far, summed
   long restarts_ = 0;
 };
 
