@@ -59,8 +59,9 @@ typedef struct {
     bool endstop_active;      /* hsac: the endstop level set the current        */
 } hsac_out_t;
 
-/* Zero the schedule's window and peak memory, the frequency factor's means, the slewed
- * multiplier to 1.0; load the endstop defaults. NULL: nothing. */
+/* Zero the schedule's window and peak memory, the frequency factor's means and the
+ * velocity history, the slewed multiplier to 1.0; load the endstop defaults. NULL:
+ * nothing. */
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
@@ -77,9 +78,10 @@ void hsac_restart_velocity(hsac_side_t *side);
  * damper (um/s), acc_umps2 the measured cab acceleration there (um/s^2, for the
  * frequency factor), any int32 each. cfg must be valid (cfg_validate() == CS_OK); an
  * invalid mode gives 0 mA. Output current saturated to [0, CS_I_MAX_MA].
- * hsac arithmetic: v_pred = v + HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, clipped to
- * +-ENDSTOP_VREL_MAX_UMPS, used only if v and v_prev have the same sign and v_pred is
- * further from 0 than v (and not on the first step after init/reset); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
+ * hsac arithmetic: v_pred = v + HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, used only if
+ * v and v_prev have the same sign and v_pred is further from 0 than v (and not on the
+ * first step after init/reset), then clipped to +-ENDSTOP_VREL_MAX_UMPS (the rattle term
+ * clips |v| at 1.4 m/s anyway); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
  * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w >> 16); b_sky =
  * round(nominal * m_app * f / 2^32) half up, saturated to uint32; V_o = round(V_o *
  * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS (32-bit division).

@@ -336,9 +336,6 @@ static void test_schedule_acts_near_the_stops(void **state)
                 <= 1.0 + 50000.0 * m * f * 1e-4);
 }
 
-/* The weight's clips: a zone far out (100 mm) ramps over at most 65.5 mm and is 1.0
- * beyond it; a zone at or below 12 mm is a step at the zone. With no motion f = 1 and
- * the slewed multiplier 1.0 + its first rise from the 7 mm offset of the window. */
 /* The rattle term on the predicted stroke velocity: at d = 0 moving out at 0.1 m/s after
  * 0.05 m/s one step before, v_pred = 0.1 + 10 * 0.05 = 0.6 m/s: 926 * 0.36 / (2 * 0.0205)
  * - 33000 * 0.0255 / 2 = 7710 N, 2 A; on today's 0.1 m/s it would be 226 - 421 N, none.
@@ -366,6 +363,9 @@ static void test_rattle_on_predicted_velocity(void **state)
     assert_int_equal(out.current_ma, 0U);
 }
 
+/* The weight's clips: a zone far out (100 mm) ramps over at most 65.5 mm and is 1.0
+ * beyond it; a zone at or below 12 mm is a step at the zone. With no motion f = 1 and
+ * the slewed multiplier 1.0 + its first rise from the 7 mm offset of the window. */
 static void test_schedule_weight_clips(void **state)
 {
     (void)state;
@@ -388,6 +388,27 @@ static void test_schedule_weight_clips(void **state)
     assert_true(fabs(out.bsky_nspm - 50000.0 * out.m_q16 / 65536.0) <= 1.0);
     hsac_step(&side, &cfg, 4000, 0, 0, 0, &out);       /* before it: w = 0 */
     assert_int_equal(out.bsky_nspm, 50000U);
+}
+
+/* Extreme inputs: every int32 velocity jump (the 64-bit prediction, its clip) keeps the
+ * current in range. */
+static void test_extreme_velocity_steps(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    static const int32_t vs[] = { INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX };
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    for (size_t i = 0U; i < sizeof vs / sizeof vs[0]; i++) {
+        for (size_t j = 0U; j < sizeof vs / sizeof vs[0]; j++) {
+            hsac_step(&side, &cfg, vs[i], vs[i], vs[j], vs[j], &out);
+            assert_true(out.current_ma <= CS_I_MAX_MA);
+            hsac_step(&side, &cfg, vs[j], vs[j], vs[i], vs[i], &out);
+            assert_true(out.current_ma <= CS_I_MAX_MA);
+        }
+    }
 }
 
 static void test_null_and_bad_mode(void **state)
@@ -426,6 +447,7 @@ int main(void)
         cmocka_unit_test(test_entering_zone2_never_drops_current),
         cmocka_unit_test(test_rattle_on_predicted_velocity),
         cmocka_unit_test(test_schedule_weight_clips),
+        cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -41,8 +41,9 @@ REL = 0.005
 
 # Every family: lab sines (heave, roll), random, rear bumps, turn, braking, sleeper load,
 # still; on the road: ISO 8608 classes A and D, bump, turn, braking, crown, sleeper; and
-# the route (its first 30 s: highway, crown, the 55 mph bump, class C). Durations cut to
-# what shows each family's behaviour.
+# the route (its first 30 s: the calibrated roughness, class A then the slow-down; no
+# bump-stop contact, which road-bump-55mph has). Durations cut to what shows each family's
+# behaviour.
 PLANT_CASES = [("lab-heave-3.5hz", 10), ("lab-roll-7hz", 10), ("random-15hz", 10),
                ("bump-rear-left", 5), ("bump-rear", 5), ("turn-left", 10), ("braking", 8),
                ("sleeper-heavy", 10), ("still", 5), ("road-highway-iso-a", 10),
