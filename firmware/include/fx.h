@@ -212,6 +212,17 @@ static inline uint16_t fx_max_u16(uint16_t a, uint16_t b)
     return (a > b) ? a : b;
 }
 
+/* num / den rounded half up, 32 bits (no 64-bit division). The caller guarantees den > 0
+ * and num + den / 2 < 2^32. */
+static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
+{
+    return (num + (den / 2U)) / den;
+}
+
+/* round(x * a * b / 2^32), half up, for two Q16 factors a and b (a negative one counts as
+ * 0), saturated to uint32: the products exact in 64 bits or saturated, never wrapped. */
+uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
+
 /* num / den rounded half away from zero. den == 0 saturates toward the sign of num
  * (0 / 0 = 0). INT64_MIN / -1 saturates to INT64_MAX. */
 int64_t fx_div_round_s64(int64_t num, int64_t den);

@@ -25,12 +25,6 @@ static uint16_t endstop_i_sat(const endstop_cfg_t *cfg)
     return (cfg->i_sat_ma > (uint16_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : cfg->i_sat_ma;
 }
 
-/* num / den rounded half up, den > 0, num + den / 2 < 2^32. */
-static uint32_t endstop_div_round_u32(uint32_t num, uint32_t den)
-{
-    return (num + (den / 2U)) / den;
-}
-
 /* d * vrel > 0, strictly, without the product. */
 static bool endstop_toward_stop(int32_t d_um, int32_t vrel_umps)
 {
@@ -115,14 +109,14 @@ uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32_t dpred_um,
             /* m v^2 <= 2000 * 1.96e6 = 3.92e9; 2 s <= 2.2e6: the rounded quotient's sum
              * stays below 2^32. */
             const uint32_t mv2 = m_kg * v_mm2;
-            const uint32_t f_kin_n = endstop_div_round_u32(mv2, 2U * (uint32_t)s_um);
+            const uint32_t f_kin_n = fx_div_round_u32(mv2, 2U * (uint32_t)s_um);
             /* x_lim + x in [-1e6, 2e5] um, times k <= 1000: |ks| <= 1e9 < 2^31. */
             const int32_t spring_um = x_lim + x;
             const int32_t ks = (int32_t)k * spring_um;
             const int32_t f_spr_n = (ks >= 0) ? ((ks + 1000) / 2000) : -((1000 - ks) / 2000);
             const int64_t f_net = (int64_t)f_kin_n - (int64_t)f_spr_n;
             const uint32_t f_n = (uint32_t)fx_clamp_s64(f_net, 0, (int64_t)ENDSTOP_F_MAX_N);
-            const uint32_t i_ma = endstop_div_round_u32(f_n * 1000U, (uint32_t)k_f_n_per_a);
+            const uint32_t i_ma = fx_div_round_u32(f_n * 1000U, (uint32_t)k_f_n_per_a);
             r = (i_ma > (uint32_t)i_sat) ? i_sat : (uint16_t)i_ma;
         }
     }

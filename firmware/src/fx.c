@@ -1,6 +1,6 @@
-/* fx.c — the saturating fixed-point helpers that are not inline in fx.h: the divisions
- * the integer square root and the table interpolation (see fx.h for formats and
- * rounding). */
+/* fx.c — the saturating fixed-point helpers that are not inline in fx.h: the divisions,
+ * the two-factor Q16 product, the integer square root and the table interpolation (see
+ * fx.h for formats and rounding). */
 #include "fx.h"
 
 uint64_t fx_div_round_u64(uint64_t num, uint64_t den)
@@ -38,6 +38,15 @@ int64_t fx_div_round_s64(int64_t num, int64_t den)
         }
     }
     return r;
+}
+
+uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16)
+{
+    const uint64_t a = (a_q16 > 0) ? (uint64_t)a_q16 : 0U;
+    const uint64_t b = (b_q16 > 0) ? (uint64_t)b_q16 : 0U;
+    const uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)x, a), b);
+    const uint64_t r = fx_rshift_round_u64(p, 32U);
+    return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
 }
 
 int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, int32_t x)

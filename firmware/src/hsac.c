@@ -76,22 +76,12 @@ static int32_t hsac_vrel_pred_umps(const hsac_side_t *side, int32_t vrel_umps)
     return r;
 }
 
-/* round(nominal * m_q16 * f_q16 / 2^32), half up, saturated to uint32. */
-static uint32_t hsac_bsky(uint32_t nominal_nspm, int32_t m_q16, int32_t f_q16)
-{
-    const uint64_t m = (m_q16 > 0) ? (uint64_t)m_q16 : 0U;
-    const uint64_t f = (f_q16 > 0) ? (uint64_t)f_q16 : 0U;
-    const uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)nominal_nspm, m), f);
-    const uint64_t r = fx_rshift_round_u64(p, 32U);
-    return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
-}
-
 /* round(V_o * 2^16 / max(f, 1/4)), half up, at most CFG_VO_MAX_MMPS. */
 static uint16_t hsac_vo(uint16_t vo_mmps, int32_t f_q16)
 {
     const uint32_t f = (uint32_t)fx_max_s32(f_q16, FREQ_GAIN_VO_F_MIN_Q16);
     /* vo * 2^16 <= 10000 * 2^16 < 2^30; f >= 2^14. */
-    const uint32_t vo = ((((uint32_t)vo_mmps) << 16U) + (f / 2U)) / f;
+    const uint32_t vo = fx_div_round_u32(((uint32_t)vo_mmps) << 16U, f);
     return (vo > CFG_VO_MAX_MMPS) ? (uint16_t)CFG_VO_MAX_MMPS : (uint16_t)vo;
 }
 
@@ -143,7 +133,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             const int32_t m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
             uint16_t i_nj_ma;
             uint16_t i_es_ma;
-            bsky_nspm = hsac_bsky(cfg->bsky_nspm, m_app_q16, f_q16);
+            bsky_nspm = fx_mul2_q16_sat_u32(cfg->bsky_nspm, m_app_q16, f_q16);
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
             i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),

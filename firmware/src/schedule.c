@@ -11,7 +11,6 @@
 #define SCHED_PEAK_N         5U
 #define SCHED_PEAK_LAST      10U    /* last breakpoint of Table 8.4, peaks */
 #define SCHED_SUM_PER_UM     1000   /* window sum (um) per um of mean: the window length */
-#define SCHED_Q32_SHIFT      32U    /* Q16 * Q16 -> integer */
 #define SCHED_BITS_PER_BYTE  8U
 
 static int32_t sched_pos_part(int32_t x)
@@ -156,16 +155,6 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
 }
 
 /* round(nominal * a_q16 * b_q16 / 2^32), half up, saturated to uint32. */
-static uint32_t sched_bsky(uint32_t nominal_nspm, int32_t a_q16, int32_t b_q16)
-{
-    /* Both multipliers are >= 1.0 by construction; a negative one would mean 0. */
-    uint64_t a = (a_q16 > 0) ? (uint64_t)a_q16 : 0U;
-    uint64_t b = (b_q16 > 0) ? (uint64_t)b_q16 : 0U;
-    uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)nominal_nspm, a), b);
-    uint64_t r = fx_rshift_round_u64(p, SCHED_Q32_SHIFT);
-    return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
-}
-
 void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sched_out_t *out)
 {
     int32_t ma_pos = 0;
@@ -190,7 +179,7 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
         out->peak_count = count;
         out->m_mean_q16 = m_mean;
         out->m_peak_q16 = m_peak;
-        out->bsky_nspm = sched_bsky(bsky_nominal_nspm, m_mean, m_peak);
+        out->bsky_nspm = fx_mul2_q16_sat_u32(bsky_nominal_nspm, m_mean, m_peak);
     }
 }
 

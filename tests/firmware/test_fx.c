@@ -237,6 +237,44 @@ static void test_interp(void **state)
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 0U, 123), 0);
 }
 
+/* The two-factor Q16 product and the 32-bit rounding division against exact integer
+ * references: the product split at bit 16 so that no intermediate overflows 64 bits
+ * (cases that would saturate are checked by the fixed points at the end). */
+static void test_mul2_q16_and_div_round_u32(void **state)
+{
+    (void)state;
+    uint64_t lcg = 0x853C49E6748FEA9BULL;
+    for (int i = 0; i < 200000; i++) {
+        uint32_t x, num, den;
+        int32_t a, b;
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        x = (uint32_t)(lcg >> 32) & 0x000FFFFFU;            /* < 2^20 */
+        a = (int32_t)((lcg >> 12) & 0x3FFFFFU) - 0x80000;    /* -8 .. 56 in Q16 */
+        b = (int32_t)((lcg >> 40) & 0x3FFFFFU) - 0x80000;
+        {
+            /* x * a * b < 2^20 * 2^22 * 2^22 = 2^64: split exactly through the >> 32 */
+            const uint64_t ua = (a > 0) ? (uint64_t)a : 0U;
+            const uint64_t ub = (b > 0) ? (uint64_t)b : 0U;
+            const uint64_t xa = (uint64_t)x * ua;                       /* < 2^42 */
+            const uint64_t hi = (xa >> 16) * ub;                        /* < 2^48 */
+            const uint64_t lo = (xa & 0xFFFFU) * ub;                    /* < 2^38 */
+            /* (hi * 2^16 + lo) / 2^32 = (hi + lo / 2^16) / 2^16, rounded half up */
+            const uint64_t want = ((hi << 16) + lo + (1ULL << 31)) >> 32;
+            if ((hi >> 47) == 0U) {                                     /* no overflow */
+                const uint64_t w = (want > UINT32_MAX) ? UINT32_MAX : want;
+                assert_true(fx_mul2_q16_sat_u32(x, a, b) == (uint32_t)w);
+            }
+        }
+        num = (uint32_t)(lcg >> 33);                                    /* < 2^31 */
+        den = 1U + (uint32_t)((lcg >> 7) % 2000000U);
+        assert_true(fx_div_round_u32(num, den)
+                    == (uint32_t)(((uint64_t)num * 2U + den) / (2U * (uint64_t)den)));
+    }
+    assert_int_equal(fx_mul2_q16_sat_u32(UINT32_MAX, 60 * 65536, 3 * 65536), UINT32_MAX);
+    assert_int_equal(fx_mul2_q16_sat_u32(50000U, 65536, 65536), 50000U);
+    assert_int_equal(fx_mul2_q16_sat_u32(50000U, -1, 65536), 0U);
+}
+
 /* floor(sqrt(x)) by its definition: r^2 <= x < (r + 1)^2, in 64-bit arithmetic. */
 static void check_isqrt(uint32_t x)
 {
@@ -273,6 +311,7 @@ int main(void)
         cmocka_unit_test(test_min_max),
         cmocka_unit_test(test_interp),
         cmocka_unit_test(test_isqrt),
+        cmocka_unit_test(test_mul2_q16_and_div_round_u32),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
