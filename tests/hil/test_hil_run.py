@@ -19,7 +19,8 @@ Cases (one ctest each, hil_run_<case>):
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
-  realtime       --realtime over inproc, 2 s: exit 0 in about 2 s of wall time, wall-clock
+  realtime       --realtime over inproc, 2 s: exit 0 in no less than 2 s of wall time (more on
+                 a loaded host only with deadline misses reported), wall-clock
                  timestamps in order, config first, DAMPER_CMDs answer samples sent, the
                  trace whole (2001 rows); deadline misses are reported, not asserted (shared host)
 """
@@ -307,12 +308,18 @@ def case_realtime(args):
     r = run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--realtime",
                 "--duration", "2")
     wall = time.time() - t0
-    check(1.9 < wall < 10.0, f"a 2 s real-time run took {wall:.2f} s")
+    # Paced to the wall clock: never faster than real time. A loaded host (a coverage build
+    # beside a long test) may be slower; then the summary must say so, with deadline misses.
+    check(wall > 1.9, f"a 2 s real-time run took {wall:.2f} s: not paced")
     check(" realtime " in r.stdout and "rtt_median_us=" in r.stdout, "summary line")
+    fig = dict(re.findall(r"(\w+)=([0-9.]+)", r.stdout))
+    wall_s, misses = float(fig["wall_s"]), int(fig["deadline_misses"])
+    check(1.9 < wall_s <= wall, f"reported wall_s={wall_s} against {wall:.2f} s measured")
+    check(wall_s < 2.5 or misses > 0, f"{wall_s} s for 2 s of real time, no deadline miss reported")
     log = read_log(os.path.join(out, "bus.log"))
     check(log[0][1] == 0x200 and log[1][1] == 0x201, "the ECU_CONFIG/ACK exchange is not first")
     check(all(b[0] >= a[0] for a, b in zip(log, log[1:])), "wall-clock timestamps go back")
-    check(log[0][0] > 1.6e9 and log[-1][0] - log[0][0] < 10.0, "not wall-clock timestamps")
+    check(log[0][0] > 1.6e9 and log[-1][0] - log[0][0] <= wall, "not wall-clock timestamps")
     seqs = [d[6] for _, cid, d in log if cid == 0x110]
     check(len(seqs) == 2001 and seqs[:300] == list(range(256)) + list(range(44)), "samples")
     # Each DAMPER_CMD answers the latest sample sent with its 8-bit SEQ: unwrapped against

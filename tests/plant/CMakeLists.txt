@@ -29,7 +29,9 @@ set_tests_properties(plant_road_coherence PROPERTIES
 
 # The fast path (--integrator erk) against CVODE at rtol 1e-10 on every scenario family:
 # plant traces and ride metrics, closed-loop metrics (plant/MODEL.md "Integration").
-if(TARGET cabsusp-hil)
+# A sweep of long runs: plain tree only (under gcov it took 460 s and checks no new code;
+# test_cli and test_mr_damper exercise the ERKStep path in every build).
+if(TARGET cabsusp-hil AND NOT CABSUSP_SANITIZE AND NOT CABSUSP_COVERAGE)
   add_test(NAME plant_integrator_accuracy
            COMMAND ${CABSUSP_VENV}/bin/python -B -m unittest -v test_integrator_accuracy
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
