@@ -42,5 +42,9 @@ if(TARGET cabsusp-hil)
     # over 10 road seeds (30 runs, about 5 min on 2 cores) and the lab resonance cut.
     add_ride_test(acceptance "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_acceptance PROPERTIES TIMEOUT 1800)
+    # The bump events (docs/CONTROLLER.md "Bumps"): ten bumps and route-events, stock and
+    # hsac, about two minutes on 2 cores.
+    add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    set_tests_properties(ride_bumps PROPERTIES TIMEOUT 900)
   endif()
 endif()
