@@ -11,7 +11,7 @@
 #                                              (call graph with frames) beside every object,
 #                                              read by tools/size-report
 # Optimisation: -O2 (RelWithDebInfo, the project's default build type). -O2 because the
-# figure of merit of this firmware is instructions per 1 kHz tick (DESIGN.md §8) and flash
+# figure of merit of this firmware is instructions per 1 kHz tick (docs/design.md §9) and flash
 # is plentiful (tools/size-report shows the margin). -DCMAKE_BUILD_TYPE=MinSizeRel gives
 # -Os; the results must not change with it (integer code, no optimisation-dependent
 # behaviour; the ctl_bitexact_* tests compare against the host build).

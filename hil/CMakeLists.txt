@@ -27,7 +27,7 @@ target_include_directories(cabsusp_plant_node PUBLIC include)
 target_link_libraries(cabsusp_plant_node PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump)
 target_compile_options(cabsusp_plant_node PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
 
-# ---- Transports, the ECU node and its programs (issue 4) ----------------------------
+# ---- Transports, the ECU node and its programs ----------------------------------------
 # cabsusp_hil_transport: InprocBus, SocketCAN, FaultyTransport (include/cabsusp/hil/).
 # cabsusp_hil_ecu_node:  EcuNode, the firmware behind hal/host on a Transport.
 set(CABSUSP_HIL_CXX_WARNINGS -Wall -Wextra -Werror)

@@ -1,4 +1,4 @@
-/* adc_cal.h — ADC counts to sensor volts and engineering units (DESIGN.md §3).
+/* adc_cal.h — ADC counts to sensor volts and engineering units (docs/design.md §4).
  *
  * Input of every function: one left-justified 16-bit ADC word, counts 0..65535 for
  * 0..5 V (V_adc = counts * 5 V / 65536). The conditioning box maps the bipolar sensor

@@ -2,7 +2,7 @@
  * Regenerate: python3 tools/gen/gen_biquad.py --out firmware/include/biquad_coeffs.h
  * (the ctest test fw_biquad_coeffs_fresh fails when this file is out of date).
  *
- * Sensor-chain anti-alias low-passes (DESIGN.md §3): 2nd-order Butterworth,
+ * Sensor-chain anti-alias low-passes (docs/design.md §4): 2nd-order Butterworth,
  * fs = 1000 Hz, Q = 1/sqrt(2), bilinear transform prewarped at fc.
  * H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2). Stored for biquad.c as
  * b0, b1, b2 and d1 = a1 + 2, d2 = a2 - 1, all Q32 (value * 2^32, the format of

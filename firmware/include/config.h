@@ -10,7 +10,7 @@
 #include <stdint.h>
 #include "cs_types.h"
 
-/* Accepted ranges (assumed; the seed uses b_sky 50 000 and 90 000, V_o 10/100/1000). */
+/* Accepted ranges (assumed; Marcu 2009 §7.4 uses b_sky 50 000, 90 000, V_o 10/100/1000). */
 #define CFG_BSKY_MIN_NSPM     1000U      /* N*s/m */
 #define CFG_BSKY_MAX_NSPM     1000000U   /* N*s/m */
 #define CFG_VO_MIN_MMPS       1U         /* mm/s  */
@@ -18,7 +18,7 @@
 #define CFG_KF_MIN_N_PER_A    100U       /* N/A   */
 #define CFG_KF_MAX_N_PER_A    20000U     /* N/A   */
 
-/* Defaults (DESIGN.md §4). */
+/* Defaults (docs/design.md §5.6). */
 #define CFG_DEFAULT_MODE          CS_MODE_HSAC
 #define CFG_DEFAULT_BSKY_NSPM     50000U
 #define CFG_DEFAULT_VO_MMPS       100U

@@ -4,9 +4,9 @@
  * plant model (to turn physical values into the counts the ECU reads), so no number
  * is typed twice. Integers only: the firmware has no floating point.
  *
- * Chain (DESIGN.md §3): sensor output V_s in [-10, +10] V -> conditioning box
+ * Chain (docs/design.md §4): sensor output V_s in [-10, +10] V -> conditioning box
  * V_adc = V_s / 4 + 2.5 V -> 16-bit left-justified ADC, 0..65535 counts = 0..5 V.
- * Calibrations are assumed values (the seed gives none); change them here only.
+ * Calibrations are assumed values (Marcu 2009 gives none); change them here only.
  */
 #ifndef CS_SENSOR_CAL_H
 #define CS_SENSOR_CAL_H

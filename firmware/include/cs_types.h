@@ -22,10 +22,10 @@ typedef enum {
 #define CS_SIDE_R      1U
 #define CS_NUM_SIDES   2U
 
-/* Current driver limit (seed §8.3: "the limitation of the current generator"). */
+/* Current driver limit (Marcu 2009 §8.3: "the limitation of the current generator"). */
 #define CS_I_MAX_MA    2000U
 
-/* Controller modes (DESIGN.md §4). Values are the wire values of ECU_CONFIG. */
+/* Controller modes (docs/design.md §5.2). Values are the wire values of ECU_CONFIG. */
 typedef enum {
     CS_MODE_OFF = 0,      /* 0 A: MR damper's off state                     */
     CS_MODE_ON = 1,       /* constant current (default 1 A, stock-like)     */

@@ -22,7 +22,7 @@
  * Zone 1 (|d| < zone): off. Zone 2 (|d| >= zone) while moving toward the stop
  * (d * vrel > 0, strictly): I = I_sat * (8750 * d^2 - 2), d in metres, clipped to
  * [0, I_sat] and never above CS_I_MAX_MA. Moving away from the stop, or vrel == 0: off.
- * Eq. 8.2 is the seed's polynomial fit of the exponential Eq. 8.1; the polynomial is a
+ * Eq. 8.2 is Marcu's polynomial fit of the exponential Eq. 8.1; the polynomial is a
  * function of d alone (it does not move with zone_um): it is 0 up to |d| = 15.119 mm and
  * reaches I_sat at |d| = 18.516 mm.
  *
@@ -34,7 +34,7 @@
 
 #include <stdint.h>
 
-#define ENDSTOP_ZONE_UM_DEFAULT   15000    /* Zone 2 starts at |d| = 15 mm (seed §8.3) */
+#define ENDSTOP_ZONE_UM_DEFAULT   15000    /* Zone 2 at |d| >= 15 mm (Marcu 2009 §8.3) */
 #define ENDSTOP_I_SAT_MA_DEFAULT  2000U    /* I_sat = 2 A, the current driver limit    */
 #define ENDSTOP_LOOKAHEAD_MS_DEFAULT       25U     /* filter + period + coil lag      */
 #define ENDSTOP_RATTLE_MASS_KG_DEFAULT     926U    /* apparent mass, one rear corner  */

@@ -1,4 +1,4 @@
-/* failsafe.h — per-side fail-safe supervisor (DESIGN.md §4).
+/* failsafe.h — per-side fail-safe supervisor (docs/design.md §5.7).
  *
  * A control step with any fault on the side's inputs (rail counts, stale or missing
  * conversions) puts the side on the fallback current at once and raises the matching

@@ -1,4 +1,5 @@
-/* schedule.h — the b_sky gain schedule of HSAC (DESIGN.md §4, seed §8.4), one per side.
+/* schedule.h — the b_sky gain schedule of HSAC (docs/design.md §5.4, Marcu 2009 §8.4),
+ * one per side.
  *
  * At control step k (200 Hz), with d the relative displacement across the damper:
  *   MA+ = sum(max(d_j, 0)) / 1000 and MA- = sum(min(d_j, 0)) / 1000, j = k-999 .. k
@@ -24,7 +25,7 @@
 
 #define SCHED_WINDOW_STEPS       1000U   /* 5 s at 200 Hz */
 #define SCHED_PEAK_MEMORY_STEPS  200U    /* 1 s at 200 Hz */
-#define SCHED_PEAK_THRESHOLD_UM  10000   /* |d| above 10 mm is a peak (seed §8.4.2) */
+#define SCHED_PEAK_THRESHOLD_UM  10000   /* |d| above 10 mm is a peak (Marcu §8.4.2) */
 #define SCHED_D_LIMIT_UM         1000000 /* window samples saturate to +-this (1 m) */
 #define SCHED_PEAK_BITMAP_BYTES  ((SCHED_PEAK_MEMORY_STEPS + 7U) / 8U)
 
@@ -69,7 +70,7 @@ void sched_reset(sched_state_t *s);
  * @param[in]     d_um               relative displacement, um, any int32. The window
  *                                   stores round(clip(d, +-65534) / 2) (half away from
  *                                   zero); the edge test uses d_um itself.
- * @param[in]     bsky_nominal_nspm  nominal b_sky, N*s/m (seed: 50000), any uint32.
+ * @param[in]     bsky_nominal_nspm  nominal b_sky, N*s/m (Marcu 2009: 50000), any uint32.
  * @param[out]    out                results; NULL: the state still advances.
  * Formats and rounding:
  *   ma_pos_um / ma_neg_um = (window sum in 2 um) * 2 / 1000, rounded half away from zero:

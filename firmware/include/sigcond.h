@@ -1,5 +1,5 @@
 /* sigcond.h — the ECU's signal-conditioning chain for the six ADC channels
- * (DESIGN.md §3), run at 1 kHz, output at 200 Hz.
+ * (docs/design.md §4), run at 1 kHz, output at 200 Hz.
  *
  * Per channel, per 1 kHz sample:
  *   1. rail check (adc_cal_is_rail): on the displacement and relative-velocity channels a
@@ -15,8 +15,8 @@
  *   2. counts -> engineering units (adc_cal: um, um/s, um/s^2; exact, rounded);
  *   3. 2nd-order Butterworth low-pass (biquad, error < 1 LSB): 15 Hz on the two
  *      relative displacements, 40 Hz on the relative velocities and accelerations (a
- *      departure from DESIGN.md §3's 15 Hz everywhere: 15 Hz is 16 ms of delay at 7 Hz,
- *      40 Hz is 5.7 ms, and the skyhook switching needs the velocities on time; 40 Hz is
+ *      departure from Marcu's 15 Hz everywhere, docs/design.md §10.1: 15 Hz is 16 ms
+ *      of delay at 7 Hz, 40 Hz is 5.7 ms, and the skyhook switching needs the velocities on time; 40 Hz is
  *      still -16.5 dB at the 100 Hz Nyquist frequency of the 200 Hz control rate and
  *      -30 dB at 193 Hz, which folds onto 7 Hz);
  *   4. on the acceleration channels: the absolute velocity above each damper from the

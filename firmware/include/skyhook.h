@@ -1,5 +1,6 @@
 /* skyhook.h — skyhook ("sa") and no-jerk skyhook ("nj") force laws with force-to-current
- * conversion (DESIGN.md §4, seed ch. 5). Stateless: every call depends on its arguments only.
+ * conversion (docs/design.md §5.2-5.3; Marcu 2009 §2.4, ch. 5). Stateless: every call
+ * depends on its arguments only.
  *
  * Sign convention: z up; vrel = cab velocity minus frame velocity (positive = extension);
  * vabs = absolute cab velocity above the damper. A semiactive damper can only dissipate, so
@@ -34,7 +35,7 @@ uint16_t skyhook_tanh_q15(uint32_t x_q16);
 /**
  * @brief  Skyhook ("sa") damper current.
  * @param[in] bsky_nspm     skyhook gain b_sky, N*s/m, any uint32.
- * @param[in] k_f_n_per_a   damper force-to-current gain K_F, N/A (DESIGN.md default 1200).
+ * @param[in] k_f_n_per_a   damper force-to-current gain K_F, N/A (docs/design.md §5.3: 1200).
  * @param[in] vabs_umps     absolute cab velocity, um/s, any int32 (INT32_MIN included).
  * @param[in] vrel_umps     relative velocity across the damper, um/s, any int32.
  * @return current I in mA: F = b_sky * |vabs| when vabs * vrel > 0 (strictly), else 0;
@@ -49,7 +50,7 @@ uint16_t skyhook_sa_current_ma(uint32_t bsky_nspm, uint16_t k_f_n_per_a, int32_t
 /**
  * @brief  No-jerk skyhook ("nj") damper current.
  * @param[in] bsky_nspm     skyhook gain b_sky, N*s/m, any uint32.
- * @param[in] vo_mmps       shaping velocity V_o, mm/s (seed values 10, 100, 1000);
+ * @param[in] vo_mmps       shaping velocity V_o, mm/s (Marcu's values 10, 100, 1000);
  *                          0 means tanh(|vrel| / V_o) = 1 for every nonzero vrel.
  * @param[in] k_f_n_per_a   damper force-to-current gain K_F, N/A.
  * @param[in] vabs_umps     absolute cab velocity, um/s, any int32.

@@ -1,4 +1,4 @@
-/* endstop.c — endstop controller, seed Eq. 8.2 (see endstop.h for formats). */
+/* endstop.c — endstop controller, Marcu (2009) Eq. 8.2 (see endstop.h for formats). */
 #include "endstop.h"
 
 #include <stddef.h>
@@ -7,10 +7,10 @@
 #include "cs_types.h"
 #include "fx.h"
 
-/* Seed Eq. 8.2: I = I_sat * (ENDSTOP_EQ82_A * d^2 - ENDSTOP_EQ82_B), d in metres.
+/* Marcu (2009) Eq. 8.2: I = I_sat * (ENDSTOP_EQ82_A * d^2 - ENDSTOP_EQ82_B), d in metres.
  * With d in um: I = I_sat * (ENDSTOP_EQ82_A * d_um^2 - ENDSTOP_EQ82_B * 10^12) / 10^12. */
-#define ENDSTOP_EQ82_A        8750    /* 1/m^2, seed Eq. 8.2 */
-#define ENDSTOP_EQ82_B        2       /* dimensionless, seed Eq. 8.2 */
+#define ENDSTOP_EQ82_A        8750    /* 1/m^2, Marcu Eq. 8.2 */
+#define ENDSTOP_EQ82_B        2       /* dimensionless, Marcu Eq. 8.2 */
 #define ENDSTOP_UM2_PER_M2    ((int64_t)1000000 * (int64_t)1000000) /* (10^6 um/m)^2 */
 /* From this |d| on the polynomial is above 1 (it crosses 1 at 18516.4 um): saturated.
  * Below it, ENDSTOP_EQ82_A * d_um^2 < 3.5e12 and the products stay below 2^57. */

@@ -67,7 +67,7 @@ void sched_reset(sched_state_t *s)
  * 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9 < 2^31. */
 static int32_t sched_mean_lookup_q16(int32_t sum_um)
 {
-    /* Table 8.3 (seed): mean relative displacement [um] * 1000 -> b_sky mean multiplier. */
+    /* Table 8.3 (Marcu 2009): mean relative displacement [um] * 1000 -> b_sky mean multiplier. */
     static const int32_t mean_x_sum[SCHED_MEAN_N] = {
         -13000 * SCHED_SUM_PER_UM, -6500 * SCHED_SUM_PER_UM, -1300 * SCHED_SUM_PER_UM,
         1300 * SCHED_SUM_PER_UM, 6500 * SCHED_SUM_PER_UM, 13000 * SCHED_SUM_PER_UM
@@ -90,7 +90,7 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um)
 /* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16. */
 static int32_t sched_peak_lookup_q16(uint32_t peaks)
 {
-    /* Table 8.4 (seed): number of peaks -> b_sky peak multiplier (Q16).
+    /* Table 8.4 (Marcu 2009): number of peaks -> b_sky peak multiplier (Q16).
      * 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
     static const int32_t peak_x[SCHED_PEAK_N] = { 0, 1, 2, 3, (int32_t)SCHED_PEAK_LAST };
     static const int32_t peak_y_q16[SCHED_PEAK_N] = {

@@ -1,4 +1,5 @@
-/* hal_host.h — the host HAL port: the ECU task behind CAN frames (HIL, issue 4).
+/* hal_host.h — the host HAL port: the ECU task behind CAN frames (the HIL,
+ * hil/transport/README.md).
  *
  * ADC samples come from SENSOR_A / SENSOR_B frames (hil/cabsusp.dbc), current-driver
  * writes and diagnostics go out as DAMPER_CMD and ECU_STATUS, ECU_CONFIG requests are

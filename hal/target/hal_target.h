@@ -21,7 +21,7 @@
 #define CABSUSP_CORE_CLOCK_HZ 16000000UL
 #endif
 
-#define TGT_TICK_HZ 1000UL                         /* ECU sample rate, DESIGN.md §3 */
+#define TGT_TICK_HZ 1000UL                         /* ECU sample rate, docs/design.md §2.2 */
 #define TGT_SYSTICK_RELOAD ((CABSUSP_CORE_CLOCK_HZ / TGT_TICK_HZ) - 1UL)
 
 /* Full scale of the current driver: DAC code 4095 commands 2000 mA (assumed, linear

@@ -1,7 +1,7 @@
 /* main.c — the Cortex-M4 reference image: one ECU on the example MCU.
  *
  * This file owns the one ecu_t of the firmware and the port's board state (statics: the
- * only place outside a caller-owned struct where state lives, DESIGN.md §1).
+ * only place outside a caller-owned struct where state lives, docs/design.md §2.1).
  *
  * Scheduling: the whole ECU task runs in the SysTick handler at 1 kHz — ecu_tick() does
  * the sample step every tick and the 200 Hz control step on every fifth. Why not split
@@ -10,7 +10,7 @@
  * control step consumes), so splitting them across two contexts would need critical
  * sections inside the firmware, which knows nothing of interrupts. One context gives no
  * data races by construction and a fixed sample-to-command latency. The price is that the
- * longest tick (a control step) must finish within 1 ms; DESIGN.md §8 budgets a small
+ * longest tick (a control step) must finish within 1 ms; docs/design.md §9 budgets a small
  * fraction of that, and tgt_tick_end() counts any tick that overran into the next.
  * The background loop only sleeps (WFI).
  */

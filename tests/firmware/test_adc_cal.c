@@ -59,7 +59,7 @@ static void test_sensor_uv_all_counts(void **state)
 static void test_sensor_uv_anchors(void **state)
 {
     (void)state;
-    /* The conditioning box of DESIGN.md §3: mid-scale is 0 V, 0 counts is -10 V, one
+    /* The conditioning box of docs/design.md §4: mid-scale is 0 V, 0 counts is -10 V, one
      * count is 20 V / 65536 = 305.17578125 uV. */
     assert_int_equal(adc_cal_counts_to_sensor_uv(32768U), 0);
     assert_int_equal(adc_cal_counts_to_sensor_uv(0U), -10000000);
@@ -97,7 +97,7 @@ static void test_um_all_counts(void **state)
 {
     (void)state;
     check_eu_all_counts(adc_cal_counts_to_um, CS_CAL_DISP_UM_PER_V);
-    /* DESIGN.md §3: 5 mm/V over +-10 V is +-50 mm. */
+    /* docs/design.md §4: 5 mm/V over +-10 V is +-50 mm. */
     assert_int_equal(adc_cal_counts_to_um(0U), -50000);
     assert_int_equal(adc_cal_counts_to_um(32768U), 0);
     assert_int_equal(adc_cal_counts_to_um(65535U), 49998);   /* 49998.47 */
@@ -158,7 +158,7 @@ static void test_rail_all_counts(void **state)
         assert_int_equal(adc_cal_is_rail((uint16_t)c), expect);
         n_rail += expect ? 1U : 0U;
     }
-    /* DESIGN.md §3: within 0.5 % of either rail (0.005 * 65535 = 327.7 counts). */
+    /* docs/design.md §4: within 0.5 % of either rail (0.005 * 65535 = 327.7 counts). */
     assert_int_equal(CS_CAL_RAIL_LOW_COUNTS, (int)floor(0.005 * 65535.0));
     assert_true(adc_cal_is_rail(0U));
     assert_true(adc_cal_is_rail(327U));

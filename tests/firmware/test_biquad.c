@@ -8,7 +8,7 @@
  * with second-order error feedback, h_E the impulse response of (1 - z^-1)^2 / A(z)) +
  * max|x| * sum |h_Q - h| (the Q32 coefficients against the exact ones), computed in
  * double from the design; about 0.77 LSB (15 Hz) and 0.67 LSB (40 Hz) at full scale,
- * i.e. within 1 LSB, tighter than the 2 LSB of DESIGN.md §2. */
+ * i.e. within 1 LSB, tighter than the 2 LSB of docs/design.md §3. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>

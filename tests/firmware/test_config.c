@@ -1,5 +1,5 @@
 /* test_config.c — run-time configuration: defaults, every range edge, refusal leaves
- * the running set unchanged. The limits are DESIGN.md's, restated here. */
+ * the running set unchanged. The limits are docs/design.md §5.6's, restated here. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -14,8 +14,8 @@ static void test_defaults_match_design(void **state)
     cs_config_t c;
     cfg_defaults(&c);
     assert_int_equal(c.mode, CS_MODE_HSAC);
-    assert_int_equal(c.bsky_nspm, 50000);     /* seed §8.4.3 nominal */
-    assert_int_equal(c.vo_mmps, 100);         /* seed §8.4: V_o = 100 */
+    assert_int_equal(c.bsky_nspm, 50000);     /* Marcu 2009 §8.4.3 nominal */
+    assert_int_equal(c.vo_mmps, 100);         /* Marcu 2009 ch. 8: V_o = 100 */
     assert_int_equal(c.on_current_ma, 1000);  /* "on" = 1 A */
     assert_int_equal(c.fallback_ma, 1000);    /* fail-safe 1 A */
     assert_int_equal(c.k_f_n_per_a, 1200);    /* K_F assumed 1200 N/A */

@@ -1,7 +1,7 @@
 /* test_ecu.c — the ECU task through the scripted HAL port: timing (a control step on
  * every fifth sample), driver writes, the fail-safe per side for rail and stale
  * channels, run-time configuration, and the whole chain from ADC counts to current
- * against a double-precision model of the sensor chain and the laws (DESIGN.md §3-4). */
+ * against a double-precision model of the sensor chain and the laws (docs/design.md §4-5). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>

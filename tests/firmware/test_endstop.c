@@ -1,10 +1,10 @@
-/* test_endstop.c — endstop.c against a double-precision reference of seed Eq. 8.2.
+/* test_endstop.c — endstop.c against a double-precision reference of Marcu (2009) Eq. 8.2.
  *
  * Reference (written here): Zone 2 = |d| >= zone and d * v_rel > 0 (strictly);
  *   I = I_sat * clip(8750 * d^2 - 2, 0, 1), d in metres, I_sat = min(i_sat, 2000) mA.
  * Bound asserted: |I - I_ref| <= 0.5 mA (the firmware is exact up to its final rounding),
  * i.e. within 1 mA.
- * Also compares Eq. 8.2 (as the firmware computes it) with the seed's exponential Eq. 8.1
+ * Also compares Eq. 8.2 (as the firmware computes it) with Marcu's exponential Eq. 8.1
  *   I = 2 (exp((d - 0.015)/0.005) + exp((-0.015 - d)/0.005) - 1) A, clipped to [0, 2] A,
  * over Zone 2 up to saturation, and reports the largest difference.
  */
@@ -183,7 +183,7 @@ static void test_integer_extremes(void **state)
     assert_int_equal(endstop_current_ma(&cfg, INT32_MAX, INT32_MIN), 0);
 }
 
-/* Eq. 8.2 approximates Eq. 8.1 (seed: "yields a similar response", Figure 8.3). Over
+/* Eq. 8.2 approximates Eq. 8.1 (Marcu 2009 §8.3: "yields a similar response", Figure 8.3). Over
  * Zone 2 from 15 mm to the saturation of both curves (18.52 mm), in 1 um steps. */
 static void test_eq82_approximates_eq81(void **state)
 {

@@ -1,10 +1,10 @@
-/* test_schedule.c — schedule.c against a plain reference of DESIGN.md §4.
+/* test_schedule.c — schedule.c against a plain reference of docs/design.md §5.4.
  *
  * Reference (written here): the whole input history in an array; at step k the window is
  * j = k-999 .. k (j < 0 counts as a zero sample), each sample as given (clipped to +-1 m,
  * beyond any real input), MA = round(sum / 1000) half away from zero; edges from the raw history (|d_k| > 10000 and |d_{k-1}| <= 10000,
  * |d_{-1}| = 0), count = edges at j = k-199 .. k; multipliers by double-precision linear
- * interpolation of the seed's tables (2.3 exact); b_sky = nominal * m_mean * m_peak.
+ * interpolation of Marcu's Tables 8.3/8.4 (2.3 exact); b_sky = nominal * m_mean * m_peak.
  * Bounds asserted:
  *   MA+, MA-, peak count: exact (MA within 0.5 um of the exact mean, by rounding).
  *   m_mean: 0.5 LSB Q16;  m_peak: 0.7 LSB Q16 (2.3 is stored rounded).
@@ -124,7 +124,7 @@ static void ref_eval(const ref_t *r, double nominal, ref_out_t *o)
     o->ma_pos_exact = ep / 1000.0;
     o->ma_neg_exact = en / 1000.0;
     /* the multiplier is taken at the exact mean, not at the rounded ma_pos / ma_neg
-     * (DESIGN.md: MA is the window mean itself) */
+     * (docs/design.md §5.4: MA is the window mean itself) */
     o->m_mean = fmax(ref_mean_mult(sp / 1000.0), ref_mean_mult(sn / 1000.0));
     o->m_peak = ref_peak_mult((double)o->count);
     o->bsky = nominal * o->m_mean * o->m_peak;

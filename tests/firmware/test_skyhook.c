@@ -213,7 +213,7 @@ static void test_gate_zero_crossings(void **state)
     assert_int_equal(skyhook_nj_current_ma(0U, 100U, 0U, -5, -5), 0);
 }
 
-/* ---- DESIGN.md defaults, K_F = 1200 -------------------------------------------------- */
+/* ---- docs/design.md §5.6 defaults, K_F = 1200 ----------------------------------------- */
 
 static void test_design_defaults_kf1200(void **state)
 {
@@ -300,7 +300,7 @@ static void test_random_unclipped(void **state)
 }
 
 /* Dense sweep of v_rel through both table-segment boundaries and the 1/128 chord edge,
- * at the DESIGN.md values, with an unclipped gain. */
+ * at the docs/design.md §5.6 values, with an unclipped gain. */
 static void test_nj_dense_vrel_sweep(void **state)
 {
     int32_t v;

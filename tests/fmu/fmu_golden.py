@@ -25,7 +25,7 @@ import fmpy.simulation
 from fmpy import read_model_description, simulate_fmu
 
 STEP_S = 0.001
-TICKS_PER_CONTROL = 5       # 1 kHz sample, 200 Hz control (README.md)
+TICKS_PER_CONTROL = 5       # 1 kHz sample, 200 Hz control (docs/design.md §2.2)
 CHANNELS = ["llv_counts", "rlv_counts", "vrel_l_counts", "vrel_r_counts",
             "acc_l_counts", "acc_r_counts"]
 OUTPUTS = ["current_L_ma", "current_R_ma", "diag_L_bsky_nspm", "diag_R_bsky_nspm"]

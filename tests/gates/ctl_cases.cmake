@@ -1,6 +1,6 @@
 # ctl_cases.cmake — the host-vs-Cortex-M4 bit-exactness cases of cabsusp-ctl (included by
 # tests/gates/CMakeLists.txt). Inputs: the golden vectors in tests/vectors (both input
-# kinds), every mode and the seed's parameter sets, and the error paths (a malformed row
+# kinds), every mode and Marcu's (2009) parameter sets, and the error paths (a malformed row
 # and a bad option: same rows printed, same message, same exit status 2).
 if(NOT TARGET cabsusp-ctl)
   message(STATUS "ctl_bitexact_*: not registered, no cabsusp-ctl target in this build")

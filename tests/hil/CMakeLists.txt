@@ -32,7 +32,7 @@ add_test(NAME hil_log2asc
                  ${CMAKE_CURRENT_BINARY_DIR}/log2asc)
 include(${CMAKE_CURRENT_SOURCE_DIR}/plant_node.cmake)
 
-# ---- Transports, host HAL port, ECU node, cabsusp-ecu / cabsusp-replay (issue 4) ----
+# ---- Transports, host HAL port, ECU node, cabsusp-ecu / cabsusp-replay ------------
 add_cmocka_test(hil_transport_inproc SOURCES test_transport_inproc.cpp
                 LIBS cabsusp_hil_transport)
 add_cmocka_test(hil_transport_socketcan SOURCES test_transport_socketcan.cpp

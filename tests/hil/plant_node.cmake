@@ -1,4 +1,4 @@
-# tests/hil/plant_node.cmake — the plant node and the closed-loop programs (issue 4).
+# tests/hil/plant_node.cmake — the plant node and the closed-loop programs (hil/README.md).
 add_cmocka_test(hil_plant_node SOURCES test_plant_node.cpp LIBS cabsusp_plant_node cabsusp_hil_ecu_node
                 LABELS hil)
 target_include_directories(hil_plant_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/plant)

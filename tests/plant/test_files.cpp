@@ -1,5 +1,5 @@
 // test_files.cpp — parameter and scenario files (plant/src/params.cpp, scenario.cpp):
-// the shipped files load with the seed's values; every kind of bad file is refused with
+// the shipped files load with Marcu's (2009) values; every kind of bad file is refused with
 // the file and the key named.
 #include <filesystem>
 #include <fstream>

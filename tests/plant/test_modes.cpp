@@ -88,7 +88,7 @@ static void modes_match_hand_matrices_for_the_three_sets(void** state) {
   }
 }
 
-// The MR damper linearised at v = 0: c_eq = F_y(I)/v0 + c(I) (DESIGN.md §6 numbers typed here),
+// The MR damper linearised at v = 0: c_eq = F_y(I)/v0 + c(I) (docs/design.md §7 numbers typed here),
 // plus the two current-lag modes at 1/(2 pi tau).
 static void mr_modes_use_the_linearised_damper(void** state) {
   (void)state;
@@ -133,7 +133,7 @@ static void roll_mode_matches_one_dof_oscillator(void** state) {
   }
 }
 
-// Names and the data-set facts DESIGN.md §6 states; roll at 1.5 Hz with the front anti-roll
+// Names and the data-set facts docs/design.md §7 states; roll at 1.5 Hz with the front anti-roll
 // bar (the value plant/MODEL.md chose it for, clear of the tractor frame's roll at 1.02 Hz;
 // 0.44 Hz on the springs alone).
 static void mode_names_and_data_set_facts(void** state) {

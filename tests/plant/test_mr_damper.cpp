@@ -1,4 +1,4 @@
-// test_mr_damper.cpp — the MR damper law (DESIGN.md §6, numbers typed here from the design)
+// test_mr_damper.cpp — the MR damper law (docs/design.md §7, numbers typed here from the design)
 // and its first-order current lag through the whole plant.
 #include "cabsusp/plant/model.hpp"
 #include "cabsusp/plant/simulation.hpp"
@@ -22,7 +22,7 @@ static void force_table_matches_design(void** state) {
       ASSERT_NEAR(cp::mr_force_n(p.mr, -v, i), -f, 1e-9 * (1.0 + std::fabs(f)));  // odd in v
     }
   }
-  // "about 100 N at 0 A and about 1200 N at 1 A" (seed ch. 6) at 0.2 m/s.
+  // "about 100 N at 0 A and about 1200 N at 1 A" (Marcu 2009 ch. 6) at 0.2 m/s.
   ASSERT_REL(cp::mr_force_n(p.mr, 0.2, 0.0), 100.0, 0.05);
   ASSERT_REL(cp::mr_force_n(p.mr, 0.2, 1.0), 1200.0, 0.05);
   // Monotone in current at fixed velocity.

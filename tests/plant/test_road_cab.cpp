@@ -79,7 +79,7 @@ static void crowned_road_leans_right_by_the_static_roll(void** state) {
   print_message("crowned road, last 5 s mean: d_L %.3f mm, d_R %.3f mm; d_L - d_R %.3f mm, static %.3f mm\n",
                 dl * 1e3, dr * 1e3, (dl - dr) * 1e3, want * 1e3);
   assert_true(dl > 0.0);  // left above ride height
-  assert_true(dr < 0.0);  // right below (seed Table 8.1 row 3)
+  assert_true(dr < 0.0);  // right below (Marcu 2009 Table 8.1 row 3)
   ASSERT_REL(dl - dr, want, 0.10);
 }
 

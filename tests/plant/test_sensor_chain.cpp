@@ -1,5 +1,5 @@
 // test_sensor_chain.cpp — plant/src/sensor_chain.cpp: physical value -> ADC counts.
-// Reference: DESIGN.md §3 chain written out here; the sensitivities come from
+// Reference: docs/design.md §4 chain written out here; the sensitivities come from
 // cs_sensor_cal.h (the single source) and are checked against the design numbers once.
 #include <array>
 #include <complex>
@@ -23,7 +23,7 @@ static std::array<double, 6> zeros() { return {0, 0, 0, 0, 0, 0}; }
 
 static void calibration_header_matches_design(void** state) {
   (void)state;
-  // DESIGN.md §3: 5 mm/V, 0.1 (m/s)/V, 10 V/g; +-10 V; 0.5 Hz; 16-bit over 5 V.
+  // docs/design.md §4: 5 mm/V, 0.1 (m/s)/V, 10 V/g; +-10 V; 0.5 Hz; 16-bit over 5 V.
   ASSERT_NEAR(SensorChain::units_per_volt(cp::LLV), 0.005, 1e-15);
   ASSERT_NEAR(SensorChain::units_per_volt(cp::VREL_R), 0.1, 1e-15);
   ASSERT_NEAR(SensorChain::units_per_volt(cp::ACC_L), 9.80665 / 10.0, 1e-12);

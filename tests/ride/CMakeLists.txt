@@ -1,4 +1,4 @@
-# Ride metrics (tools/ride/, issue 5): the ISO 2631-1 weightings against the standard's
+# Ride metrics (tools/ride/): the ISO 2631-1 weightings against the standard's
 # Table 3, the evaluation values against closed forms, trace files, the ride-metrics
 # CLI, (with the plant built) real plant traces, and (with the HIL built) the ride
 # report and the closed-loop physics. Python unittest in the pinned venv.
@@ -25,7 +25,7 @@ add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibrati
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()
-# The closed loop (issue 5): the ride-report tool's contract and the physics claims on
+# The closed loop: the ride-report tool's contract and the physics claims on
 # lab-3.5hz (test_physics.py says which hold with the model and which do not).
 if(TARGET cabsusp-hil)
   add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")

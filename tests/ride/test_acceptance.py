@@ -3,7 +3,7 @@ on the calibrated `route` (plant/MODEL.md "Route calibration"; table-3.2) over r
 1-10, through `tools/ride-report --road-seeds` (two runs at a time), HSAC beats the stock
 damper in rear-cab RMS acceleration and in a_w (ISO 2631-1 Wk) on both sides, beats no-jerk
 V_o 100 (HSAC's own base law at Marcu's gain) on the L/R mean of both, and has no more
-bump-stop impacts than stock: asserted on the median over the seeds and on the worst seed.
+bump-stop impacts than stock: asserted on the median over the road seeds and on the worst seed.
 On the lab cab (lab-3.5hz) at its 3.5 Hz resonance sa, no-jerk V_o 10 and HSAC cut the
 rear-cab RMS acceleration of MR on (1 A, "resembles the stock damper", Marcu 2009 ch. 6) by
 at least 37 % (Marcu: 40-50 %). Every figure is computed here from summary.csv (the

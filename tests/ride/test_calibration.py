@@ -2,7 +2,7 @@
 calibration"): the stock damper on `route` (table-3.2) over road seeds 1-10, through
 `tools/ride-report --calibration` (closed loop, two runs at a time), against Marcu (2009)
 Table 7.6 (rear-cab RMS acceleration 0.50 / 0.44 m/s^2, L/R) and Table 7.7 (RMS relative
-displacement 0.25 / 0.36 cm). Criteria on the median over the seeds: the L/R mean of each
+displacement 0.25 / 0.36 cm). Criteria on the median over the road seeds: the L/R mean of each
 within 15 %, each side within 35 %. The medians are computed here from summary.csv (every
 run's metrics), not taken from the tool's table; the tool's verdicts must agree. Prints the
 tool's table. Registered in the plain build only (a sanitizer or coverage build is several

@@ -14,7 +14,7 @@ Golden values and tolerances (no value here comes from the code under test):
   per-segment mean removal costs at most 2/(pi L)^2 for L periods per segment), and
   sigma^2 for white noise, whose one-sided level is 2 sigma^2/fs. The noise estimate
   has a relative standard deviation of about sqrt(2/N) (0.6 % for N = 60 000); the
-  tolerance is 3 % (5 sigma), the seed fixed.
+  tolerance is 3 % (5 sigma), the random seed fixed.
 """
 
 import math

@@ -1,4 +1,4 @@
-"""tests/ride/test_physics.py — the physics issue 5 asks the closed loop to show
+"""tests/ride/test_physics.py — the physics the closed loop must show
 (lab-3.5hz parameters, `cabsusp-hil run`, in-process bus, short runs).
 
 (a) At the first vertical mode (lab sine at 3.5 Hz; `cabsusp-plant modes --params
@@ -9,9 +9,9 @@
 (b) Well above resonance (7 Hz) controlled and uncontrolled (MR on vs sa/nj/hsac) stay
     within 20 % of each other. Measured on lab-heave-7hz (1 mm): sa -6.2 %, nj V_o 10
     -1.0 %, hsac -4.4 % against MR on (6 s runs; before the velocity estimator of
-    firmware/include/vabs_est.h: -9.9, -3.9, -7.6 %) (the seed's lab compares with "the uncontrolled cab",
+    firmware/include/vabs_est.h: -9.9, -3.9, -7.6 %) (Marcu's lab, ch. 6, compares with "the uncontrolled cab",
     its passive settings MR off and MR on; it gives no amplitude). It holds since the two
-    velocity paths are filtered at 40 Hz instead of DESIGN.md §3's 15 Hz (firmware/include/
+    velocity paths are filtered at 40 Hz instead of Marcu's 15 Hz (docs/design.md §10.1, firmware/include/
     sigcond.h). With 15 Hz on every channel it failed, sa +18 %, nj V_o 10 +26 %, hsac +26 %:
     the laws acted on velocities ~16 ms old at 7 Hz (40 deg of the 15 Hz Butterworth, plus
     the 5 ms control period; the current lags 8 ms more) and the damper carried current in
@@ -137,7 +137,7 @@ class Physics(unittest.TestCase):
         for cfg in ("sa", "nj10"):
             cut = 100 * (1 - r[cfg].rms / r["on"].rms)
             print(f"(a) {cfg}: rear-cab RMS {r[cfg].rms:.3f} vs MR on {r['on'].rms:.3f} "
-                  f"m/s2: {cut:.1f} % lower (seed ch. 6: 40-50 %)", file=sys.stderr)
+                  f"m/s2: {cut:.1f} % lower (Marcu 2009 ch. 6: 40-50 %)", file=sys.stderr)
             self.assertLess(r[cfg].rms, r["on"].rms, cfg)
 
     def test_b_above_resonance_within_20_percent(self):

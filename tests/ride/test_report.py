@@ -1,10 +1,10 @@
 """tests/ride/test_report.py — the tools/ride-report contract: bad usage exits 2 naming
 the scenario or configuration; a tiny matrix (two configurations, 0.5 s) writes
 summary.csv (one row per run, every metric), README.md (tables, stock first, bold best,
-the seed's figure and the ratio) and one PNG per scenario; bad input (a bad scenario file,
+Marcu's (2009) figure and the ratio) and one PNG per scenario; bad input (a bad scenario file,
 --duration past its end) exits 2 before any run; a run that fails exits 1, names it and
 leaves the report already in OUT as it was; --road-seeds runs each scenario with ISO 8608
-components once per seed (a note for the others), summary.csv names the seed, the report
+components once per seed (a note for the others), summary.csv names the road seed, the report
 gives the median and the worst; a malformed seed list exits 2; --calibration writes its
 table. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 """
@@ -83,7 +83,7 @@ class Runs(unittest.TestCase):
         self.assertIn("| stock |", text)
         self.assertLess(text.index("| stock |"), text.index("| on |"))
         self.assertIn("**", text)
-        self.assertIn("40–50 %", text)                  # the seed's figure beside ours
+        self.assertIn("40–50 %", text)                  # Marcu's figure beside ours
         self.assertTrue(os.path.exists(os.path.join(out, "lab-heave-3.5hz__lab-3.5hz.png")))
         self.assertFalse(os.path.exists(os.path.join(out, "partial")))  # published
 

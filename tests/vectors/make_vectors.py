@@ -6,7 +6,7 @@
                 phase left/right; the cab's velocity and acceleration with a 1.2 Hz part),
                 3000 steps = 15 s, so the 5 s window wraps.
   adc_road.csv  ADC-count rows at 1 kHz for the same kind of motion through the
-                sensor chain of DESIGN.md §3, 10000 samples = 10 s, with one rail
+                sensor chain of docs/design.md §4, 10000 samples = 10 s, with one rail
                 fault burst on the left displacement channel.
 
 usage: make_vectors.py OUT_DIR

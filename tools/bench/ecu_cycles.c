@@ -9,7 +9,7 @@
  * SysTick handler's work). The tick figures are thus measured, not summed, and their mean
  * must agree with the two steps' (tests/gates/ecu_cycles_test.sh).
  * Under `-icount shift=0` one instruction is 1 ns of virtual time and SysTick counts the
- * 25 MHz processor clock, so one count is 40 instructions (DESIGN.md §8): each per-step
+ * 25 MHz processor clock, so one count is 40 instructions (docs/design.md §9): each per-step
  * figure is known to one count, the mean over all steps far better. Two timed loops of
  * known instruction counts must show exactly that; otherwise (no icount: the readings
  * follow the host's clock) the program refuses to report.

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """gen_biquad.py — generate firmware/include/biquad_coeffs.h from the design values.
 
-The sensor chain's anti-alias low-passes (DESIGN.md §3, and our departure from it, see
-FILTERS): 2nd-order Butterworth at fs = 1000 Hz, Q = 1/sqrt(2), bilinear transform with
-the cut-off prewarped (K = tan(pi fc / fs)), so |H| = 1/sqrt(2) exactly at fc:
+The sensor chain's anti-alias low-passes (docs/design.md §4, and our departure from
+Marcu's 15 Hz, docs/design.md §10.1 and FILTERS): 2nd-order Butterworth at fs = 1000 Hz,
+Q = 1/sqrt(2), bilinear transform with the cut-off prewarped (K = tan(pi fc / fs)), so
+|H| = 1/sqrt(2) exactly at fc:
 
     H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)
     n  = 1 / (1 + K/Q + K^2)
@@ -27,12 +28,12 @@ import argparse
 import math
 import sys
 
-FS_HZ = 1000        # sample rate of the ADC, DESIGN.md §3
+FS_HZ = 1000        # sample rate of the ADC, docs/design.md §4
 
-# (macro prefix, cut-off in Hz, which channels). DESIGN.md §3 puts 15 Hz on every channel;
+# (macro prefix, cut-off in Hz, which channels). Marcu (2009) §4.3.2 puts 15 Hz on every channel;
 # the two velocity paths (relative velocity, and the acceleration the absolute velocity
 # is integrated from) get 40 Hz instead: 15 Hz is 16 ms of delay at 7 Hz, enough to put
-# the skyhook switching in the wrong quadrant half the time there (README, Assumptions).
+# the skyhook switching in the wrong quadrant half the time there (docs/design.md §10.1).
 FILTERS = (("BIQUAD_LP15", 15, "relative displacement"),
            ("BIQUAD_LP40", 40, "relative velocity and acceleration"))
 
@@ -95,7 +96,7 @@ def render():
         " * Regenerate: python3 tools/gen/gen_biquad.py --out firmware/include/biquad_coeffs.h",
         " * (the ctest test fw_biquad_coeffs_fresh fails when this file is out of date).",
         " *",
-        " * Sensor-chain anti-alias low-passes (DESIGN.md §3): 2nd-order Butterworth,",
+        " * Sensor-chain anti-alias low-passes (docs/design.md §4): 2nd-order Butterworth,",
         " * fs = %d Hz, Q = 1/sqrt(2), bilinear transform prewarped at fc." % FS_HZ,
         " * H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2). Stored for biquad.c as",
         " * b0, b1, b2 and d1 = a1 + 2, d2 = a2 - 1, all Q%d (value * 2^%d, the format of" % (COEF_FRAC_BITS, COEF_FRAC_BITS),

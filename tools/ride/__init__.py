@@ -1,4 +1,4 @@
-"""cabsusp ride metrics (DESIGN.md §7, issue 5): ISO 2631-1 weightings and evaluation
+"""cabsusp ride metrics (docs/design.md §8): ISO 2631-1 weightings and evaluation
 values, Welch PSD, and the per-run metrics of a trace CSV. See tools/ride/README.md.
 
     from ride import iso2631, metrics, tracefile

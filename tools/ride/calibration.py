@@ -3,7 +3,7 @@ calibration"): the stock damper on `route` over road seeds against the stock row
 Marcu (2009) Table 7.6 (rear-cab RMS acceleration) and Table 7.7 (RMS relative
 displacement), per side and as the L/R mean, with the ratio ours/measured and the verdict
 against the tolerances in seed_figures.toml [calibration] (L/R mean 15 %, each side 35 %,
-on the median over the seeds). Peaks are listed beside the measured ones for their order
+on the median over the road seeds). Peaks are listed beside the measured ones for their order
 of magnitude, without a verdict.
 
 Per seed the L/R mean is (L + R)/2 of that run; its row gives the median, min and max of
@@ -68,7 +68,7 @@ def table(results, figures):
 
 def peak_rows(results, figures):
     """Peaks beside the measured ones (order of magnitude only): per side the measured
-    peak+ / peak−, ours median and the extreme over the seeds."""
+    peak+ / peak−, ours median and the extreme over the road seeds."""
     cal = figures["calibration"]
     runs = [r for r in results if r["scenario"] == cal["scenario"]
             and r["params"] == cal["params"] and r["config"] == cal["config"]]

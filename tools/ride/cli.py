@@ -83,7 +83,7 @@ def to_markdown(m):
 
 def main(argv=None, prog="ride-metrics"):
     parser = argparse.ArgumentParser(
-        prog=prog, description="Ride metrics (ISO 2631-1, seed Tables 7.5-7.7) of a "
+        prog=prog, description="Ride metrics (ISO 2631-1, Marcu 2009 Tables 7.5-7.7) of a "
                                "cabsusp trace CSV.",
         epilog="Exit status: 0 ok, 1 the output could not be written (a closed pipe), 2 bad "
                "usage or bad input (FILE:LINE: what).")

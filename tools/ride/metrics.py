@@ -1,5 +1,5 @@
 """Ride metrics: plain statistics, ISO 2631-1:1997 evaluation values, Welch PSD, and
-the per-run metrics of a cabsusp trace (DESIGN.md §7, the seed's Tables 7.5-7.7).
+the per-run metrics of a cabsusp trace (docs/design.md §8, Marcu's (2009) Tables 7.5-7.7).
 
 Signal functions take a 1-D array and, where time matters, its sample rate fs_hz;
 units follow the input (m/s^2 in, m/s^2 out; VDV in m/s^1.75). Clauses refer to
@@ -28,12 +28,12 @@ def rms(x):
 
 
 def peak_pos(x):
-    """Largest value (the seed's 'Peak+')."""
+    """Largest value (Marcu's 'Peak+')."""
     return float(np.max(x))
 
 
 def peak_neg(x):
-    """Smallest value (the seed's 'Peak-'; negative for a signal that goes below 0)."""
+    """Smallest value (Marcu's 'Peak-'; negative for a signal that goes below 0)."""
     return float(np.min(x))
 
 
@@ -210,7 +210,7 @@ def psd_peak_hz(f_hz, psd, f_lo_hz=0.5, f_hi_hz=30.0):
 
 # --- events ----------------------------------------------------------------------------
 
-ENDSTOP_ZONE_M = 0.015   # DESIGN.md / seed Eq. 8.2: Zone 2 starts 15 mm from ride height
+ENDSTOP_ZONE_M = 0.015   # Marcu (2009) §8.3, docs/design.md §5.4: Zone 2 from 15 mm
 I_SAT_A = 1.995          # a damper current at or above this counts as saturated (2 A max)
 
 
@@ -284,7 +284,7 @@ def check_columns(trace):
 
 
 def accel_metrics(x, fs_hz, weighting):
-    """The seed's RMS/peak+/peak- plus the ISO 2631-1 values and the PSD peak."""
+    """Marcu's RMS/peak+/peak- plus the ISO 2631-1 values and the PSD peak."""
     out = {"rms_mps2": rms(x), "peak_pos_mps2": peak_pos(x), "peak_neg_mps2": peak_neg(x)}
     out.update(iso2631_values(x, fs_hz, weighting))
     f, p = welch_psd(x, fs_hz)

@@ -1,6 +1,6 @@
-"""The ride report (issue 5, DESIGN.md §7): scenarios x controller configurations through
+"""The ride report (docs/design.md §8): scenarios x controller configurations through
 the closed loop (`cabsusp-hil run`), the per-run metrics of tools/ride (run_metrics), and
-OUT/summary.csv, OUT/README.md (tables like the seed's Tables 7.5-7.7, the seed's own
+OUT/summary.csv, OUT/README.md (tables like Marcu's (2009) Tables 7.5-7.7, Marcu's own
 figure beside ours) and one PNG per scenario (rear-cab acceleration, time and Welch PSD).
 
     tools/ride-report [--matrix full|demo] [--scenarios A,B] [--controllers C,D]
@@ -10,7 +10,7 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
 
 --road-seeds LIST (1-10, 1,2,5) runs each scenario with ISO 8608 components once per
 `--road-seed` (the others once, with a note); summary.csv has a road_seed column, the
-report the median and the worst over the seeds (tools/ride/seeds.py). --calibration runs
+report the median and the worst over the road seeds (tools/ride/seeds.py). --calibration runs
 stock on route (table-3.2) over road seeds 1-10 (or --road-seeds) and prints the table
 against Marcu (2009) Tables 7.6/7.7, also OUT/calibration.md and .csv
 (tools/ride/calibration.py). A malformed seed list exits 2.
@@ -68,7 +68,7 @@ CONFIGS = {
 KINDS = {kind: [n for n, c in CONFIGS.items() if c[0] == kind]
          for kind in {c[0] for c in CONFIGS.values()}}
 
-# DESIGN.md §7: the lab sines and random on the lab cab, the road on the default cab
+# docs/design.md §8: the lab sines and random on the lab cab, the road on the default cab
 LAB_SCENARIOS = [f"lab-{p}-{f}hz" for p in ("heave", "roll") for f in ("3", "3.5", "4", "4.5", "7")]
 LAB_SCENARIOS.insert(2, "lab-heave-3.5hz-6.5mm")
 LAB_SCENARIOS.append("random-15hz")
@@ -359,7 +359,7 @@ def load_seed():
 
 
 def seed_lines(scen, rows, seed):
-    """The seed's figure for this experiment and ours beside it, with the ratio."""
+    """Marcu's figure for this experiment and ours beside it, with the ratio."""
     by = {r["config"]: r["metrics"] for r in rows}
     out = []
     lr = seed["lab_resonance"]

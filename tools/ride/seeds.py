@@ -2,9 +2,9 @@
 
 `cabsusp-hil run --road-seed N` reseeds every ISO 8608 component of a road scenario (N = 0
 keeps the file's seeds): another realisation of the same road spectrum. A result that
-holds over several seeds was not tuned on one road. This module parses the seed list of
+holds over several seeds was not tuned on one road. This module parses the road-seed list of
 `--road-seeds`, tells which scenarios have anything to reseed, and aggregates the runs of
-one (scenario, params, configuration) over the seeds: the median and the worst.
+one (scenario, params, configuration) over the road seeds: the median and the worst.
 """
 
 import math

@@ -1,6 +1,6 @@
 // plant_node.hpp — the plant (plant/, CAN-free) as a node on a CAN bus.
 //
-// Lockstep (default, DESIGN.md §5): for sample k (t = k ms) the node sends SENSOR_A then
+// Lockstep (default, docs/design.md §6): for sample k (t = k ms) the node sends SENSOR_A then
 // SENSOR_B with SEQ = k mod 256; after each control tick (k mod 5 == 4) it waits for the
 // DAMPER_CMD answering SEQ k and then the ECU_STATUS of that step. The command answering
 // sample k applies from the next tick, t_{k+1} (Simulation::set_current_command there, mA -> A),
@@ -48,7 +48,7 @@
 
 namespace cabsusp::hil {
 
-// The controller configurations of a run (DESIGN.md §7). stock: passive plant, ECU mode off.
+// The controller configurations of a run (docs/design.md §8). stock: passive plant, ECU mode off.
 enum class Controller { stock, off, on, sa, nj, hsac };
 std::optional<Controller> controller_from_name(const std::string& name);
 const char* controller_name(Controller c);

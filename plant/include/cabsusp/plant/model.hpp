@@ -20,7 +20,7 @@ namespace cabsusp::plant {
 
 enum class DamperKind { stock, mr };
 
-// Force the MR damper law gives (DESIGN.md §6), positive for extension (v > 0): the force on
+// Force the MR damper law gives (docs/design.md §7), positive for extension (v > 0): the force on
 // the cab is minus this.  F = (fy0 + fy1 tanh(k I)) tanh(v/v0) + (c0 + c1 I) v.
 double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a);
 // dF/dv and dF/dI of mr_force_n.

@@ -98,7 +98,7 @@ struct Scenario {
 Scenario load_scenario(const std::string& path);
 
 // Road-seed sweeps: a new realisation of the same road. Road seed 0 keeps the file's
-// seeds; road seed n > 0 replaces the seed of every ISO 8608 component by
+// seeds; road seed n > 0 replaces the random seed of every ISO 8608 component by
 // splitmix64(file seed XOR splitmix64(n)) (Steele, Lea & Flood 2014), so every component
 // still gets its own stream and the same (file, n) always gives the same road. Throws
 // InputError naming the file when the scenario has no ISO 8608 component (a seed would

@@ -1,4 +1,4 @@
-// sensor_chain.hpp — physical values to the ADC counts the ECU reads (DESIGN.md §3).
+// sensor_chain.hpp — physical values to the ADC counts the ECU reads (docs/design.md §4).
 //
 // Per sample (1 kHz), channel order everywhere: llv, rlv, vrel_l, vrel_r, acc_l, acc_r.
 //   sensor output  V_s = value / sensitivity               (cs_sensor_cal.h)
