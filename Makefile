@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Front end for the CMake builds. `make check` is the README's test command and CI's.
 #   make deps    install missing Debian packages and the pinned Python venv
 #   make build   configure and build the Cortex-M4 tree (build/m4) and the host tree (build/host)

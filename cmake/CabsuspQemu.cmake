@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # CabsuspQemu.cmake — semihosted Cortex-M4 test programs for qemu (mps2-an386).
 #
 # cabsusp_add_qemu_executable(<target> SOURCES <src>... [LIBS <lib>...])

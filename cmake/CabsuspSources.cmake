@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cabsusp_target_sources_abs(<target> <out-var>)
 #   The sources of <target> as absolute paths, for builds that compile the same files
 #   outside that target (the FMU's position-independent copy of the firmware, the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # add_cmocka_test(<name> SOURCES <src>... [LIBS <lib>...] [ARGS <arg>...] [LABELS <label>...])
 # Builds one cmocka test executable and registers it with CTest under <name>.
 find_package(PkgConfig REQUIRED)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # arm-none-eabi.cmake — CMake toolchain file for the Cortex-M4 build (no FPU, soft float ABI).
 #
 #   cmake -S . -B build/m4 -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The controller library: pure C99, no float, no malloc. One source per module.
 add_library(cabsusp_fw STATIC
   src/fx.c

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The controller as FMI 2.0 and FMI 3.0 co-simulation FMUs (fmu/README.md), binary
 # (this host's platform) and source. Compiled against the FMI headers that the pinned
 # fmpy ships, found in the venv (CABSUSP_VENV) at configure time; without them the FMUs

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """gen_diag_fields.py — hal_diag_t's fields as an X-macro list, for the FMU outputs.
 
 Reads the struct hal_diag_t from hal.h at build time, so a field added to the firmware's

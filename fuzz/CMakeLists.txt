@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # fuzz/ — libFuzzer targets for every input that crosses a trust boundary (fuzz/README.md).
 # Added by the top-level CMakeLists.txt only with -DCABSUSP_FUZZ=ON, in its own tree
 # configured with CC=clang CXX=clang++ (Makefile: `make fuzz-smoke`, `make fuzz`, build/fuzz).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_candump_line.c — cs_candump_parse() on any bytes (hil/candump).
  *
  * The input, up to its first NUL, is copied into a heap buffer of exactly its length

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_common.h — what the C fuzz targets share: the abort-on-violation check and the
  * input as an exact-size, NUL-terminated line (ASan then catches any read past it). */
 #ifndef CABSUSP_FUZZ_COMMON_H

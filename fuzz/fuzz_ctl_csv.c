@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_ctl_csv.c — csv_row_parse() (cabsusp-ctl's CSV reader, tools/ctl) on any bytes.
  *
  * Input: byte 0 = number of fields - 1 (mod 16), byte 1 = range (mod 4: cabsusp-ctl's two,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_ecu_stream.c — the ECU behind the host HAL port (hal/host) on a stream of frames
  * with or without times, driven as hil/node/ecu_node.cpp drives it, with every state kept
  * across frames (receiver counters and windows, CRC, the LOCKSTEP clock and its restarts

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_frame_decoder.c — cs_rx_frame_at() on any id / flags / len / bytes and any frame
  * times (hil/codec).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fuzz_frame_record.h — the 12-byte frame record of the two frame targets
  * (fuzz/README.md, "Input layout"):
  *   [id lo][id hi: bits 0..4 id bits 8..12, bit 5 EFF, bit 6 RTR, bit 7 ERR][len][ctl][8 data]

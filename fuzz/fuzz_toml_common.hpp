@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fuzz_toml_common.hpp — the TOML loader targets' shared part: the input goes to a temp
 // file (one per process, rewritten each run), the loader reads it; InputError is the only
 // allowed failure. Any other exception, or a crash, is a finding (abort).

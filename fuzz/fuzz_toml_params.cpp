@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fuzz_toml_params.cpp — cabsusp::plant::load_params() on any file content (plant/).
 // Contract: a Params whose every value is in the range params.cpp validates (finite,
 // masses and inertias > 0, ...), or InputError; any other exception or a crash: finding.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // fuzz_toml_scenario.cpp — cabsusp::plant::load_scenario() on any file content (plant/).
 // Contract: a Scenario whose values are in the ranges scenario.cpp validates (finite,
 // duration > 0, per kind: frequency, amplitude, rms, f_min < f_max, at most 20000 random

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hal.h is header-only; each port lives in its own folder.
 add_library(cabsusp_hal INTERFACE)
 target_include_directories(cabsusp_hal INTERFACE include)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hil/: the CAN contract. cabsusp.dbc is the source of truth; codec/generated/ is its
 # cantools C codec (committed; tests/hil checks it is fresh), codec/cs_frames.[ch] the
 # hand-written layer (counter, CRC, scaling, receiver), candump/ the log format.

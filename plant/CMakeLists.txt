@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # plant/ — the cab and its suspension (C++17, Eigen, SUNDIALS CVODE and ARKODE, toml++). Knows nothing
 # of CAN. Library cabsusp_plant (used by the tests and the HIL node) and program cabsusp-plant.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* adc_cal.h — ADC counts to sensor volts and engineering units (docs/design.md §4).
  *
  * Input of every function: one left-justified 16-bit ADC word, counts 0..65535 for

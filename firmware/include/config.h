@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* config.h — the run-time configuration of the controller and its validation.
  *
  * A request is checked as a whole; if any field is out of range the request is refused

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_sensor_cal.h — the sensor chain's calibration, the one place it is written.
  *
  * Included by the firmware (to turn ADC counts into engineering units) and by the

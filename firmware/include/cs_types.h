@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_types.h — types shared by every firmware module: status codes, sides, modes. */
 #ifndef CS_TYPES_H
 #define CS_TYPES_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* ecu.h — the ECU task: the whole controller behind hal.h.
  *
  * Timing: ecu_sample_step() at 1 kHz (SysTick), ecu_control_step() at 200 Hz, on every

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* endstop.h — endstop controller (Marcu 2009 §8.3, Eq. 8.2), one instance per rear
  * damper, and the two additions that make it act in time (docs/CONTROLLER.md):
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* failsafe.h — per-side fail-safe supervisor (docs/design.md §5.7).
  *
  * A control step with any fault on the side's inputs (rail counts, stale or missing

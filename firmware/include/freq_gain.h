@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* freq_gain.h — the frequency factor of the skyhook level, run at 200 Hz, one instance
  * per side (a departure from Marcu 2009 §8.5's fixed b_sky; why: docs/CONTROLLER.md).
  *

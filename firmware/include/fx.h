@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fx.h — saturating fixed-point helpers; the only place in firmware/ where arithmetic
  * that can overflow is done. Every other module calls these.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hsac.h — one side's controller: the modes off / on / sa / nj and the Hierarchical
  * SemiActive Controller of Marcu (2009) ch. 8, composed from skyhook, endstop, schedule,
  * freq_gain. Why each level departs from Marcu where it does: docs/CONTROLLER.md.

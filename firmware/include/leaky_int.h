@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* leaky_int.h — leaky integrator 1/(s + w_c), w_c = 2 pi * 0.2 rad/s, run at 1 kHz: the
  * building block of the absolute-velocity estimator (vabs_est.h cascades two of them).
  * One instance per side, CMSIS-DSP style (caller-owned instance; init, reset, process).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* schedule.h — the b_sky gain schedule of HSAC (docs/design.md §5.4, Marcu 2009 §8.4),
  * one per side.
  *

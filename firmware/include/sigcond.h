@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* sigcond.h — the ECU's signal-conditioning chain for the six ADC channels
  * (docs/design.md §4), run at 1 kHz, output at 200 Hz.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* skyhook.h — skyhook ("sa") and no-jerk skyhook ("nj") force laws with force-to-current
  * conversion (docs/design.md §5.2-5.3; Marcu 2009 §2.4, ch. 5). Stateless: every call
  * depends on its arguments only.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* vabs_est.h — absolute velocity of the cab above a damper from its accelerometer, run at
  * 1 kHz, one instance per side.
  *

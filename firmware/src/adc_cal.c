@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* adc_cal.c — ADC counts to sensor volts and engineering units (see adc_cal.h; the
  * per-sample conversion and rail check are inline there). */
 #include "adc_cal.h"

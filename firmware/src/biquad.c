@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* biquad.c — one 2nd-order IIR section in fixed point (see biquad.h). */
 #include <stddef.h>
 #include "biquad.h"

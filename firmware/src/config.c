@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* config.c — run-time configuration and its validation (see config.h). */
 #include <stddef.h>
 #include "config.h"

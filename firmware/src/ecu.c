@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* ecu.c — the ECU task (see ecu.h). */
 #include <stddef.h>
 #include "ecu.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* endstop.c — endstop controller, Marcu (2009) Eq. 8.2 (see endstop.h for formats). */
 #include "endstop.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* failsafe.c — per-side fail-safe supervisor (see failsafe.h). */
 #include <stddef.h>
 #include "failsafe.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* freq_gain.c — the skyhook level's frequency factor (see freq_gain.h for formats). */
 #include <stddef.h>
 #include "freq_gain.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fx.c — the saturating fixed-point helpers that are not inline in fx.h: the divisions,
  * the two-factor Q16 product, the integer square root and the table interpolation (see
  * fx.h for formats and rounding). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hsac.c — one side's controller (see hsac.h). */
 #include <stddef.h>
 #include "hsac.h"

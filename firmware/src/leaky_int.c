@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* leaky_int.c — leaky integrator 1/(s + w_c), exact zero-order hold (see leaky_int.h). */
 #include <stddef.h>
 #include "leaky_int.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* schedule.c — b_sky gain schedule: 5 s moving means, 1 s peak counter, Tables 8.3/8.4
  * (see schedule.h for formats and rounding). */
 #include "schedule.h"

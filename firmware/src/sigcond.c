@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* sigcond.c — the six-channel signal-conditioning chain (see sigcond.h). */
 #include <stddef.h>
 #include "sigcond.h"

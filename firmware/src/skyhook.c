@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* skyhook.c — skyhook and no-jerk skyhook laws (see skyhook.h for formats and bounds). */
 #include "skyhook.h"
 

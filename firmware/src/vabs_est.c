@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* vabs_est.c — absolute-velocity estimator (s + w_a) / (s + w_c)^2 (see vabs_est.h). */
 #include <stddef.h>
 #include "vabs_est.h"

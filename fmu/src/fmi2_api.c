@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fmi2_api.c — the FMI 2.0 co-simulation interface of the controller FMU: each function
  * maps onto fmu_model.h (state machine, checks, messages). Types: Integer for every
  * integer variable (the counts, the parameters, the outputs; diag_control_step is a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fmi3_api.c — the FMI 3.0 co-simulation interface of the controller FMU: each function
  * maps onto fmu_model.h (state machine, checks, messages). Types: each variable has its
  * C type (UInt16 counts, UInt32 b_sky, Int32 multipliers, UInt8, Boolean) and mode is an

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fmu_describe.c — writes the controller FMU's model description from the variable table
  * of fmu_model.c (a build-time host tool: the XML and the binary come from one table and
  * one token, so they cannot disagree).

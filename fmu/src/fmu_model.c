@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fmu_model.c — the controller FMU's model (see fmu_model.h). */
 #include <stdarg.h>
 #include <stdio.h>

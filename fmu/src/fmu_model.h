@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* fmu_model.h — the controller FMU's model, independent of the FMI version: the table of
  * its variables, one instance (rt_ecu_t, the inputs and parameters as set, the FMI state
  * machine) and the check of every call, with the message that says why a call is refused.

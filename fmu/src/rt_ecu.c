@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* rt_ecu.c — the controller as a step function (see rt_ecu.h). */
 #include <stddef.h>
 #include "rt_ecu.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* rt_ecu.h — the controller as a step function for a model environment (an FMU, a Simulink
  * S-function or C-Caller block, a rapid-prototyping ECU's task): the unchanged firmware
  * (ecu.h) behind a hal_port_t whose ADC is the caller's input and whose current driver and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_host.c — the host HAL port over CAN frames (see hal_host.h). */
 #include <stddef.h>
 #include "hal_host.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_host.h — the host HAL port: the ECU task behind CAN frames (the HIL,
  * hil/transport/README.md).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal.h — the hardware boundary of the ECU task: everything the firmware needs from the
  * board, and nothing else. The firmware includes only this header; a port (hal/target/
  * for the bare-metal Cortex-M4, hal/scripted/ for unit tests and cabsusp-ctl, hal/host/ for the HIL over CAN)

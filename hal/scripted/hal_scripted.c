@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_scripted.c — the scripted HAL port (see hal_scripted.h). */
 #include <stddef.h>
 #include "hal_scripted.h"

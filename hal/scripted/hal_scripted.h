@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_scripted.h — a HAL port driven by its caller: the caller sets the ADC counts and
  * which channels are fresh before each tick, the port records every driver write and
  * the last diagnostics. Used by the unit tests and by cabsusp-ctl; no hardware. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hal/target — the bare-metal Cortex-M4 reference port (cross build only).
 #
 # Targets:

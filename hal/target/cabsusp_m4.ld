@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cabsusp_m4.ld — linker script of the flashable Cortex-M4 reference image.
  *
  * Generic MCU (assumed, see README.md): 512 KiB flash at 0x08000000 (aliased at 0x0 at

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cm4_regs.h — register map and the only register accessors of the Cortex-M4 reference port.
  *
  * Every memory-mapped access of hal/target goes through cm4_reg_read() / cm4_reg_write()

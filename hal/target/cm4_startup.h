@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cm4_startup.h — entry points of the Cortex-M4 reference image: the handlers the vector
  * table (startup_cm4.c) names, and main(). */
 #ifndef CM4_STARTUP_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_target.c — hal.h on the example Cortex-M4 MCU (register map: cm4_regs.h, README.md). */
 #include <stdint.h>
 #include <stdbool.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_target.h — the bare-metal Cortex-M4 reference port of hal.h.
  *
  * One tgt_board_t holds the whole state of the port (the caller owns it: main.c). The

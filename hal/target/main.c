@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* main.c — the Cortex-M4 reference image: one ECU on the example MCU.
  *
  * This file owns the one ecu_t of the firmware and the port's board state (statics: the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* startup_cm4.c — vector table and reset code of the Cortex-M4 reference image.
  *
  * No assembly and no pointer arithmetic between linker symbols: cabsusp_m4.ld emits two

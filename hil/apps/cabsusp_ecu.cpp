@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cabsusp-ecu — the firmware (ECU task) behind the host HAL port, on a CAN bus.
 //
 //   cabsusp-ecu --bus vcan0|can0|inproc [--realtime] [--quiet]

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cabsusp-hil — the closed loop in one process: the firmware (EcuNode) and the plant
 // (PlantNode) on one bus, in-process or SocketCAN, each node on its own endpoint; each on
 // its own thread, except lockstep in-process, where the plant's thread runs the ECU

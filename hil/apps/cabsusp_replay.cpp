@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cabsusp-replay — replay a candump log into a bus, or through the firmware (--ecu).
 //
 //   cabsusp-replay --log FILE [--bus IFACE|inproc] [--map FROM=TO]... [--fast]

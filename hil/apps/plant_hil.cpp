@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // plant_hil.cpp — `cabsusp-plant hil`: the plant node alone on a SocketCAN bus, the ECU being
 // elsewhere (cabsusp-ecu, or a real ECU on can0). plant/app/cabsusp_plant.cpp owns the CLI and
 // calls this when hil/ is part of the build (hil/CMakeLists.txt adds this file and the node

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_candump.c — see cs_candump.h. */
 #include "cs_candump.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_candump.h — candump log format (can-utils `candump -l`), writer and reader.
  *
  * One frame per line:   (1700000000.123456) vcan0 123#DEADBEEF

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake -DPYTHON=<venv python> -DSRC=<repo> -DOUT=<temp dir> -P check_fresh.cmake
 # Regenerates the cantools codec from hil/cabsusp.dbc into OUT and compares it byte for
 # byte with the committed hil/codec/generated/. Fails naming the stale file.

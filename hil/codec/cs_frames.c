@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_frames.c — see cs_frames.h. The bit layout is the generated cantools codec's
  * (generated/cabsusp.c, from hil/cabsusp.dbc); this file adds scaling, range checks,
  * the rolling counter, the CRC and the receiver's sequence rules. Integers only. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_frames.h — the cabsusp CAN contract in C: encode, seal and receive every frame of
  * hil/cabsusp.dbc (the source of truth; generated/cabsusp.[ch] is its cantools codec).
  *

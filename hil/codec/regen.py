@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Regenerate the cantools C codec from hil/cabsusp.dbc, reproducibly.
 
 Usage: <venv>/bin/python hil/codec/regen.py [OUTDIR]   (default: hil/codec/generated)
@@ -25,6 +26,10 @@ def main() -> int:
     sys.argv = ["cantools", "generate_c_source", "--no-floating-point-numbers",
                 "--database-name", "cabsusp", "-o", str(out), str(DBC)]
     cantools._main()  # pylint: disable=protected-access
+    # The generated files carry cantools' MIT notice; line 1 says so in SPDX form (gate_spdx).
+    for name in ("cabsusp.c", "cabsusp.h"):
+        path = out / name
+        path.write_bytes(b"/* SPDX-License-Identifier: MIT */\n" + path.read_bytes())
     return 0
 
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ecu_node.cpp — the firmware's ECU task on a bus (ecu_node.hpp).
 #include "cabsusp/hil/ecu_node.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // plant_node.cpp — the plant on a CAN bus (plant_node.hpp).
 #include "cabsusp/hil/plant_node.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // faulty_transport.cpp — the fault-injection decorator (faulty_transport.hpp).
 #include "cabsusp/hil/faulty_transport.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // inproc.cpp — the in-process CAN bus (transport.hpp).
 //
 // One mutex for the bus: a send appends the frame to the queue of every other endpoint

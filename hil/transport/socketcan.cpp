@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // socketcan.cpp — raw CAN socket transport (socketcan.hpp).
 #include "socketcan.hpp"
 

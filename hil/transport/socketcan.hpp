@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // socketcan.hpp — the SocketCAN transport behind open_socketcan() (transport.hpp), with the
 // frame conversions, for the tests and tools that need more than the Transport interface.
 //

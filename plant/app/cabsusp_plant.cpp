@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cabsusp-plant — the plant, open loop: modal analysis, scenario runs and road profiles.
 // Exit status: 0 ok, 1 the run failed, 2 bad usage or bad input (message names FILE:KEY or
 // the option).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cvode_solver.cpp — SUNDIALS CVODE behind one RAII class (see the header).
 #include "cabsusp/plant/cvode_solver.hpp"
 

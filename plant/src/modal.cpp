@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // modal.cpp — see modal.hpp.
 #include "cabsusp/plant/modal.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // model.cpp — equations of plant/MODEL.md. Keep the two in step.
 #include "cabsusp/plant/model.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // output_file.cpp — see output_file.hpp.
 #include "cabsusp/plant/output_file.hpp"
 

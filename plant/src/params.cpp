@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // params.cpp — parameter files (schema and ranges here; values only in plant/params/*.toml).
 #include "cabsusp/plant/params.hpp"
 

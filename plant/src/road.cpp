@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // road.cpp — see road.hpp and plant/MODEL.md "Road".
 #include "cabsusp/plant/road.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // scenario.cpp — scenario files and their input time functions.
 #include "cabsusp/plant/scenario.hpp"
 

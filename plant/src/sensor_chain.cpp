@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sensor_chain.cpp — see sensor_chain.hpp.
 #include "cabsusp/plant/sensor_chain.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // simulation.cpp — see simulation.hpp.
 #include "cabsusp/plant/simulation.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // stop_signals.cpp — see stop_signals.hpp.
 #include "cabsusp/plant/stop_signals.hpp"
 

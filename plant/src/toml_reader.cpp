@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // toml_reader.cpp — see toml_reader.hpp.
 #include "toml_reader.hpp"
 

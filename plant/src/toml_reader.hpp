@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // toml_reader.hpp (internal) — validated, key-by-key access to a TOML file with toml++.
 //
 // Every getter names "FILE:KEY" in its error. finish() rejects every key that no getter

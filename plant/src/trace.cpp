@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // trace.cpp — the plant's trace, CSV or .npy (trace.hpp).
 #include "cabsusp/plant/trace.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // tractor.cpp — see tractor.hpp and plant/MODEL.md "Tractor".
 #include "cabsusp/plant/tractor.hpp"
 

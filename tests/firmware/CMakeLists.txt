@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # One test per firmware module, mirroring firmware/src/ (tests/firmware/test_X.c tests
 # firmware/src/X.c). The references in the tests are double precision, so link libm.
 # add_fw_test(<module> [<extra library>...])

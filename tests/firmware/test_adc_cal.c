@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_adc_cal.c — adc_cal.c against references built from cs_sensor_cal.h in the test:
  * an exact rational reference (numerator and denominator as 128-bit integers, rounded
  * half away from zero) and a double-precision reference of the same formula

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_biquad.c — biquad.c with each generated Butterworth coefficient set (15 Hz and
  * 40 Hz; every test runs once per set, the group named by the set) against
  *   - the analytic Butterworth magnitude |H(f)| = 1 / sqrt(1 + (tan(pi f/fs) / tan(pi fc/fs))^4),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_config.c — run-time configuration: defaults, every range edge, refusal leaves
  * the running set unchanged. The limits are docs/design.md §5.6's, restated here. */
 #include <stdarg.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_ecu.c — the ECU task through the scripted HAL port: timing (a control step on
  * every fifth sample), driver writes, the fail-safe per side for rail and stale
  * channels, run-time configuration, and the whole chain from ADC counts to current

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_endstop.c — endstop.c against a double-precision reference of Marcu (2009) Eq. 8.2.
  *
  * Reference (written here): Zone 2 = |d| >= zone and d * v_rel > 0 (strictly);

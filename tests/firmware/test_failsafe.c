@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_failsafe.c — the per-side fail-safe supervisor against its specification:
  * immediate fallback on any fault, accumulated diagnostics, recovery after exactly
  * 200 fault-free control steps (1 s at 200 Hz), and any fault restarting the count. */

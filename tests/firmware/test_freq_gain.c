@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_freq_gain.c — freq_gain.c against a double-precision model of its definition
  * (exponential means of v^2 and a^2, f = clip(sqrt(<a^2>/<v^2>) / (2 pi 3.5 Hz), 0.2,
  * 1)), and its purpose: on a sine of frequency f0 (v and its derivative a) the factor

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_fx.c — fx.h / fx.c against exact references: 128-bit integer arithmetic for the
  * rounding and saturating helpers, double precision for the table interpolation. */
 #include <stdarg.h>

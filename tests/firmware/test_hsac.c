@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_hsac.c — one side's controller (hsac.c) against a double-precision model of
  * hsac.h written here: skyhook, no-jerk skyhook (tanh), Marcu's 5 s moving means, 1 s
  * peak counter and Tables 8.3/8.4, the slewed multiplier, the frequency factor, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_leaky_int.c — leaky_int.c against a double-precision reference of the exact
  * zero-order-hold discretisation of 1/(s + w_c), w_c = 2 pi * 0.2 rad/s, T = 1 ms:
  *     v[n+1] = p v[n] + (1 - p)/w_c a[n],  p = exp(-w_c T),

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_schedule.c — schedule.c against a plain reference of docs/design.md §5.4.
  *
  * Reference (written here): the whole input history in an array; at step k the window is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_sigcond.c — the whole six-channel chain (sigcond.c) against a double-precision
  * reference of the same chain written here and fed with the same ADC counts:
  *   counts -> V_s = 4 (counts * 5 V / 65536 - 2.5 V) -> V_s * sensitivity (unrounded)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_skyhook.c — skyhook.c against a double-precision reference of the same laws.
  *
  * Reference (written here, not taken from the code under test):

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_vabs_est.c — vabs_est.c against a double-precision model of the same cascade
  * (two exact-ZOH leaky integrators 1/(s + w_c) and the zero (w_a - w_c)), and its
  * purpose against the continuous-time transfer function: behind an AC coupling

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The controller FMUs (fmu/README.md), label fmu:
 #   fmu_badcalls          bad FMI 2/3 calls: error status, a logged reason, no crash
 #                         (also in the ASan/UBSan build)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """fmu_golden.py — the controller FMU under fmpy over the golden ADC vectors must print
 the same bytes as `cabsusp-ctl --input adc` for every mode and parameter set.
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_fmu_badcalls.c — the controller FMU's FMI 2.0 and 3.0 functions called the wrong
  * way: each bad call returns the FMI error status, logs a message that names the
  * function and the reason, and never crashes (this test also runs under ASan/UBSan in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/gates — checks on the Cortex-M4 build and on the sources (host build, ctest).
 #
 #   gate_no_float     the Cortex-M4 image and libcabsusp_fw.a use no soft-float helper;
@@ -10,6 +11,13 @@
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
 #   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
 #                     qemu-ppc-static (ctl_ppc.cmake)
+#
+# Source checks that need no build, label docs (cheap; they run in every tree):
+#   gate_standalone   no reference to a document outside the repository, named
+#                     FILE:LINE (standalone_refs.py lists the forms it looks for)
+#   gate_spdx         every source file carries its SPDX-License-Identifier line
+#                     (spdx_gate.py, docs/design.md §12)
+#   gate_source_selftest  both checkers on a planted tree (test_source_gates.py)
 #
 # The Cortex-M4 tree is built separately (its own toolchain); these tests read it from
 # CABSUSP_M4_BUILD_DIR and fail, not skip, if it is not there.
@@ -80,3 +88,11 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/ctl_ppc.cmake)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ctl_cases.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/ctl_cases.cmake)
 endif()
+
+add_test(NAME gate_standalone
+  COMMAND Python3::Interpreter ${_gates}/standalone_refs.py --root ${CMAKE_SOURCE_DIR})
+add_test(NAME gate_spdx
+  COMMAND Python3::Interpreter ${_gates}/spdx_gate.py --root ${CMAKE_SOURCE_DIR})
+add_test(NAME gate_source_selftest
+  COMMAND Python3::Interpreter ${_gates}/test_source_gates.py)
+set_tests_properties(gate_standalone gate_spdx gate_source_selftest PROPERTIES LABELS docs)

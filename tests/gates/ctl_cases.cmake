@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctl_cases.cmake — the host-vs-Cortex-M4 bit-exactness cases of cabsusp-ctl (included by
 # tests/gates/CMakeLists.txt). Inputs: the golden vectors in tests/vectors (both input
 # kinds), every mode and Marcu's (2009) parameter sets, and the error paths (a malformed row

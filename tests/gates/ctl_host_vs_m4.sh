@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # ctl_host_vs_m4.sh — bit-exactness of cabsusp-ctl: the host build and the Cortex-M4 build
 # (under qemu, tools/qemu-m4-run) on the same input and arguments must print byte-identical
 # stdout, the same stderr and the same exit status. The same check for any other target

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # ctl_ppc.cmake — the big-endian check (included by tests/gates/CMakeLists.txt): cabsusp-ctl
 # built for 32-bit big-endian PowerPC (powerpc-linux-gnu-gcc, static, the class of CPU of
 # a MicroAutoBox II) and run under qemu-ppc-static must print the same bytes as the host

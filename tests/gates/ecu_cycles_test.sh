@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # ecu_cycles_test.sh — gate_ecu_cycles: the Cortex-M4 instruction counter of `make bench`
 # (tools/bench/ecu_cycles.c) measures what it says. Under -icount shift=0 its calibration
 # must find the analytic 40 instructions per SysTick count (1 ns per instruction, 25 MHz

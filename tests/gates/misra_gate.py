@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """misra_gate.py — gate_misra: cppcheck + MISRA C:2012 addon over firmware/ and hal/,
 zero findings except the deviations registered in firmware/MISRA.md.
 

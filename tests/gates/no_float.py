@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """no_float.py — gate_no_float: no floating point in the firmware, in source or in object.
 
     no_float.py --nm arm-none-eabi-nm --elf ELF [--lib LIB.a]... --src DIR...

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* qemu_hello.c — fixture of gate_qemu_runner: proves the semihosted qemu image support
  * (cmake/CabsuspQemu.cmake, hal/target/qemu/mps2_an386.ld, tools/qemu-m4-run).
  * Prints its arguments, echoes stdin line by line with a line count, then exits with the

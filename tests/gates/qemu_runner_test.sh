@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # qemu_runner_test.sh — gate_qemu_runner: the semihosted qemu image support works:
 # qemu-hello.elf (tests/gates/qemu_hello.c, built by the Cortex-M4 tree) sees its .data
 # and .bss initialised, its arguments (commas included), stdin, and its exit status

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # target_smoke.sh — gate_target_smoke: the bare-metal reference port runs.
 # cabsusp-target-mps2.elf is cabsusp-target.elf's code (start-up, vector table, SysTick,
 # ECU task, ADC/DAC layer) linked for qemu's mps2-an386 memory map. qemu runs it for

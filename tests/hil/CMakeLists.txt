@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/hil: the CAN contract (hil/cabsusp.dbc, hil/codec, hil/candump).
 set(HIL_PY "${CABSUSP_VENV}/bin/python")
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* codec_tool.c — test helper: the C side of the cross-checks in test_contract.py and
  * test_log2asc.sh.
  *

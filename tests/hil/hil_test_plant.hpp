@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // hil_test_plant.hpp — a synthetic "plant" for the ECU node tests: SENSOR frames from
 // counts computed from a formula, and the reference: ecu_tick() run directly on the
 // scripted HAL port with the same counts and the same fresh masks (an independent path

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // loop_log.cpp — hil_loop_log: writes candump logs for the replay and VM tests.
 //
 //   hil_loop_log OUT.log N [--iface NAME] [--sensors-only] [--config-at K] [--tamper I]

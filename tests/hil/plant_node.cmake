@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/hil/plant_node.cmake — the plant node and the closed-loop programs (hil/README.md).
 add_cmocka_test(hil_plant_node SOURCES test_plant_node.cpp LIBS cabsusp_plant_node cabsusp_hil_ecu_node
                 LABELS hil)

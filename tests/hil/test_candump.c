@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_candump.c — hil/candump/cs_candump.c: the writer's exact format, the reader's
  * acceptance of can-utils' formats and its FILE:LINE: what rejections, flush per line. */
 #include <stdarg.h>

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """hil_contract_py: the DBC, cantools, python-can and the C codec agree.
 
   1. cantools loads hil/cabsusp.dbc; every message is classic CAN, 11-bit, DLC 8, every

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_cs_frames.c — hil/codec/cs_frames.c: CRC, encode/decode of every message over its
  * ranges, every receiver rejection (counted once, nothing else changed), random input. */
 #include <stdarg.h>

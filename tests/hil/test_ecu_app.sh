@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_ecu_node_app: the cabsusp-ecu program. --help exits 0; bad usage exits 2; a bus that
 # cannot be opened (here: no CAN in the kernel, or no such interface) exits 1 naming it;
 # --bus inproc runs (with its note) until SIGTERM / SIGINT, then exits 0 after printing its

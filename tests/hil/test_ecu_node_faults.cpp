@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_ecu_node_faults.cpp — fault injection through FaultyTransport between the test
 // plant and the lockstep EcuNode (the plant's sends are faulted).
 // One 3600-sample run with, in turn: a SENSOR_B dropped, two SENSOR_A corrupted (CRC), a

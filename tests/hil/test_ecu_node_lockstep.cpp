@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_ecu_node_lockstep.cpp — hil/node/ecu_node.cpp, lockstep, over an InprocBus.
 // A test plant sends synthetic SENSOR frames; after every fifth sample a DAMPER_CMD with
 // that sample's SEQ, then an ECU_STATUS, must come back, byte-identical to what the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_ecu_node_realtime.cpp — hil/node/ecu_node.cpp on its own 1 kHz clock.
 // A plant thread sends 600 samples paced with absolute-time sleeps, then goes silent for
 // 150 ms; the node (run() on its thread) ticks on its clock: it sends a DAMPER_CMD every

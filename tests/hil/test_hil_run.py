@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """hil_run_*: cabsusp-hil run (both nodes in one process) and cabsusp-plant hil, end to end.
 
 usage: test_hil_run.py CASE --hil EXE --plant EXE [--replay EXE] --dbc DBC --workdir DIR

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_host_port.c — hal/host/hal_host.c: the host HAL port over CAN frames.
  * Sample assembly (a complete sample only when both frames of one SEQ arrived; a half
  * closed by a newer SEQ; SEQ gaps as ticks without fresh data; late halves), the fresh

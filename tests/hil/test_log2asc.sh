@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_log2asc: can-utils' log2asc (usage: log2asc -I <infile> -O <outfile> <can-interfaces>)
 # converts a candump log written by the C writer: exit status 0, one ASC event per frame,
 # IDs, DLCs and data bytes as in the log, 29-bit IDs marked 'x', remote 'r', error frames;

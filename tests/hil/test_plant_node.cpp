@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_plant_node.cpp — hil/node/plant_node.cpp against a scripted ECU on a fake bus.
 // The fake bus answers synchronously (no threads): ECU_CONFIG -> ECU_CONFIG_ACK, the SENSOR_B of
 // every fifth sample -> DAMPER_CMD (SEQ of that sample, currents a function of the SEQ) and

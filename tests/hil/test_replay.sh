@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # cabsusp-replay tests (no CAN needed: '--bus inproc' and '--map IF=inproc' replay into an
 # in-process bus with no listener).
 # usage: test_replay.sh malformed|fast|ecu REPLAY LOOP_LOG WORKDIR

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_transport_faulty.cpp — hil/transport/faulty_transport.cpp: the fault plan.
 // Per ID and per frame index: drop, corrupt (a bit flipped: the receiver sees a CRC
 // error; sealed: a valid frame with another value), delay (released after N later frames;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_transport_inproc.cpp — hil/transport/inproc.cpp: the in-process bus.
 // Delivery to every other endpoint (never back to the sender), one global send order seen
 // identically by every receiver with several sender threads, receive timeouts (0 = poll,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_transport_socketcan.cpp — hil/transport/socketcan.cpp without a CAN kernel.
 // The conversions struct can_frame <-> cs_can_frame_t (standard, extended, remote and error
 // frames, DLC clipping), and the transport's send/receive logic over a SOCK_SEQPACKET

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_vm_canplayer_ecu: can-utils' canplayer plays a recorded log of SENSOR frames (N samples,
 # 1 ms apart, written by hil_loop_log --sensors-only) into vcan0 inside tools/vcanvm while
 # cabsusp-ecu --bus vcan0 answers; candump -L vcan0 captures the bus. On the host:

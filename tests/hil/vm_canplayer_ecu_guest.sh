@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_vm_canplayer_ecu's command inside tools/vcanvm: candump -L logs vcan0 while
 # cabsusp-ecu --bus vcan0 runs and can-utils' canplayer plays sensors.log into vcan0;
 # then SIGTERM stops the ECU (it prints its statistics) and candump.

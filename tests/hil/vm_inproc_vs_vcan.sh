@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_vm_inproc_vs_vcan: the same lockstep run over inproc on the host and over vcan0 in the
 # vcanvm guest gives a byte-identical bus.log and an identical trace.csv, twice in the guest:
 #   hil    cabsusp-hil run --bus vcan0 (both nodes in one process, two SocketCAN sockets)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // vm_socketcan_guest.cpp — hil_vm_socketcan's program, run where SocketCAN exists
 // (tools/vcanvm's VM, or a host with vcan): the SocketCAN transport on vcan0/vcan1.
 //   1. 2000 frames (11-bit with DLC 0..8, 29-bit, remote) from one transport to another on

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # hil_vm_socketcan's command inside tools/vcanvm: vcan0's transmit queue cut to vcan's
 # default of 10 frames for the burst (VM only: natively it would change the host's vcan0).
 set -e

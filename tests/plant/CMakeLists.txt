@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/plant — cmocka tests of plant/ (C++), one executable per source module or concern.
 # cs_sensor_cal.h is included directly by the sensor-chain test (the single calibration source).
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // plant_test.hpp — shared bits of the plant tests (cmocka from C++).
 #ifndef CABSUSP_TESTS_PLANT_TEST_HPP
 #define CABSUSP_TESTS_PLANT_TEST_HPP

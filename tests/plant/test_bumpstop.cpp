@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_bumpstop.cpp — bump stops: the force law, impact counting (CVODE root finding) and
 // the peak force, against the 1 kHz trace read back here.
 #include "cabsusp/plant/model.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_cli.cpp — the cabsusp-plant program: output formats and exit statuses.
 // argv[1] is the path of the cabsusp-plant binary.
 #include <filesystem>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_freqresp.cpp — steady heave sine through the plant vs the linear transfer function
 // built here by hand: (K + j w C - w^2 M) r = sum_rear a_i (k_i + j w c_i) U,
 // d_RL = a_RL^T r - U, a_RL = -w^2 a_RL^T r. K includes the front anti-roll bar, k_bar on

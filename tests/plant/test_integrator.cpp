@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_integrator.cpp — plant/src/cvode_solver.cpp and the model's Jacobian; the whole
 // plant against the closed-form solution of a single decoupled mode.
 #include <algorithm>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/plant/test_integrator_accuracy.py — the fast path (--integrator erk) against the
 reference (--integrator cvode --rtol 1e-10) on every scenario family, plant alone (stock
 and MR at 1 A) and in the closed loop (hsac). plant/MODEL.md "Integration" states the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_modes.cpp — plant/src/modal.cpp against M, K, C matrices built here by hand.
 #include <Eigen/Eigenvalues>
 #include <complex>

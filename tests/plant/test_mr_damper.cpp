@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_mr_damper.cpp — the MR damper law (docs/design.md §7, numbers typed here from the design)
 // and its first-order current lag through the whole plant.
 #include "cabsusp/plant/model.hpp"

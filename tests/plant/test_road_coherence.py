@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/plant/test_road_coherence.py — left/right coherence of the ISO 8608 road tracks.
 
 plant/src/road.cpp generates the right track per spectral line as rho(n) (left line) +

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_road_files.cpp — road scenario files and the tractor parameter file (scenario.cpp,
 // tractor.cpp): every shipped road-*.toml, route.toml and route-events.toml loads and builds
 // its inputs (route: roughness only; route-events: the events); bad

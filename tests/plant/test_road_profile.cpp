@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_road_profile.cpp — plant/src/road.cpp: ISO 8608 class values, the isotropic
 // left/right correlation against the integral of the isotropic 2-D spectrum, the generator's
 // lines (Gd exactly, the transform length, rho per line), the tabulated profile (the sum of

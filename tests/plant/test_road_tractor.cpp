@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_road_tractor.cpp — plant/src/tractor.cpp: the frame's beaming mode shape against the
 // free-free beam solved here; the tractor's matrices, modes and frame motion (frame heave,
 // cab-mount velocities with and without the beaming mode) against a hand-built linear model

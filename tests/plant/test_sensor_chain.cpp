@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_sensor_chain.cpp — plant/src/sensor_chain.cpp: physical value -> ADC counts.
 // Reference: docs/design.md §4 chain written out here; the sensitivities come from
 // cs_sensor_cal.h (the single source) and are checked against the design numbers once.

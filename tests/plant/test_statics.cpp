@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_statics.cpp — static equilibrium and energy conservation of plant/src/model.cpp.
 #include <algorithm>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // test_toml_reader.cpp — the limits the TOML reader (plant/src/toml_reader.cpp) checks
 // before toml++ parses a file: file size, line length, key depth (table headers, dotted
 // keys, inline tables), key count and nesting. Each absurd file is refused with FILE:LINE

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/reliability — what every program does with bad input, one ctest per class of
 # defect (README "Bad input"): absurd TOML files, a duration past the scenario's end,
 # output kept when a run fails, comparing nothing, a SEQ wrap over a gap, timestamps,

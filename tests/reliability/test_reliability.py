@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """reliability_*: what the programs do with bad input, one case per class of defect.
 
 usage: test_reliability.py CASE --plant EXE --hil EXE --ecu EXE --replay EXE --ctl EXE

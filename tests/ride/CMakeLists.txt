@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Ride metrics (tools/ride/): the ISO 2631-1 weightings against the standard's
 # Table 3, the evaluation values against closed forms, trace files, the ride-metrics
 # CLI, (with the plant built) real plant traces, and (with the HIL built) the ride

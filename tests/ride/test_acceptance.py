@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_acceptance.py — the product's claim, closed loop (docs/CONTROLLER.md):
 on the calibrated `route` (plant/MODEL.md "Route calibration"; table-3.2) over road seeds
 1-10, through `tools/ride-report --road-seeds` (two runs at a time), HSAC beats the stock

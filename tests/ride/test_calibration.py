@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_calibration.py — the model's calibration (plant/MODEL.md "Route
 calibration"): the stock damper on `route` (table-3.2) over road seeds 1-10, through
 `tools/ride-report --calibration` (closed loop, two runs at a time), against Marcu (2009)

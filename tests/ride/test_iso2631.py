@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_iso2631.py — tools/ride/iso2631.py against ISO 2631-1:1997.
 
 Golden values: Table 3 of ISO 2631-1:1997 (weighting factors x 1000 at the nominal

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_metrics.py — tools/ride/metrics.py signal functions against closed forms.
 
 Golden values and tolerances (no value here comes from the code under test):

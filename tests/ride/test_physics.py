@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_physics.py — the physics the closed loop must show
 (lab-3.5hz parameters, `cabsusp-hil run`, in-process bus, short runs).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_plant.py — ride metrics on real plant traces (cabsusp-plant run).
 
 The plant prints its own bump-stop summary (impacts and peak force per side, counted in

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_report.py — the tools/ride-report contract: bad usage exits 2 naming
 the scenario or configuration; a tiny matrix (two configurations, 0.5 s) writes
 summary.csv (one row per run, every metric), README.md (tables, stock first, bold best,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_seeds.py — tools/ride/seeds.py and calibration.py without a run: the
 --road-seeds list parser (ranges, lists, every malformed form refused naming the item), the
 aggregation over seeds (median, worst by the metric's direction, min/max) against values

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_tracefile.py — tools/ride/tracefile.py and metrics.run_metrics on a
 synthetic trace whose answers are counted by hand, and on bad files.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cabsusp-ctl: its command-line contract, its law output against an independent
 # double-precision model, and the committed golden-vector inputs being current.
 find_program(PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)

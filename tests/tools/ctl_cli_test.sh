@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # cabsusp-ctl's command-line contract: bad options and malformed rows exit 2 with a
 # message naming the option or "line N:", and the rows before a bad one stay printed.
 set -u

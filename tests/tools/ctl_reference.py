@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """cabsusp-ctl --input law against a double-precision model of the controller
 (firmware/include/hsac.h, docs/CONTROLLER.md), written here independently of the
 firmware: each output row (i_L_mA,i_R_mA,bsky_L,bsky_R) must match within the modules'

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # SocketCAN proof tests. They run through tools/vcanvm: in a qemu VM booting Debian's stock
 # kernel where the host kernel has no CAN (this machine), natively where it has vcan
 # (--native-ok). They are not skipped: a missing qemu or kernel is a test failure.

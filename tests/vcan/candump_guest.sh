@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # Runs where SocketCAN exists (tools/vcanvm's VM or a vcan-capable host), in vcanvm's
 # working directory: candump logs vcan0 and vcan1 while cangen sends N frames on each.
 # Writes dump.log (candump -L) and sent.log (cangen -v, bytes dot-separated); the host

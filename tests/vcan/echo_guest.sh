@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # vcan_vm_echo's command: 1000 frames on vcan0 and vcan1 with flow control; in the VM also a
 # burst of 1000 on vcan1 with its transmit queue cut back to vcan's default of 10 frames (not
 # done natively: it would change the host's vcan1). On the one-CPU VM vcan transmits

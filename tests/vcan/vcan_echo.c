@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /*
  * vcan_echo: proof that SocketCAN works where it runs (natively or in tools/vcanvm).
  *

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # vcan_vm_candump: can-utils inside tools/vcanvm. cangen sends N frames on vcan0 and vcan1,
 # candump -L logs them; both logs come back to the host with --out, and the host checks
 # that the candump log has exactly the frames cangen sent, in order, in candump log format

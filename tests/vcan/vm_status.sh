@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # vcan_vm_status: tools/vcanvm reports what happened inside the VM through its exit status:
 # the command's own status (0, 1 from `false`, 7, 127 for a missing command), 124 on timeout,
 # 125 on a setup failure (a missing --file, detected before booting; an interface the init

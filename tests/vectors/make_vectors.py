@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the golden-vector inputs of cabsusp-ctl (committed beside this script):
 
   law_road.csv  law-level rows at 200 Hz: a road-like motion of both rear corners

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tools/bench — ecu-cycles.elf: Cortex-M4 instructions per ECU step under qemu -icount
 # (tools/bench/ecu_cycles.c; tools/bench/run runs it for `make bench`). Cross build only.
 cabsusp_add_qemu_executable(ecu-cycles SOURCES ecu_cycles.c

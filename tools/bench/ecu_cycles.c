@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* ecu-cycles — Cortex-M4 instructions per ECU step, counted under qemu (mps2-an386).
  *
  *   QEMU_M4_ICOUNT=1 tools/qemu-m4-run ecu-cycles.elf < tests/vectors/adc_road.csv

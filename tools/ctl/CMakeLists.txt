@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cabsusp-ctl: the golden-vector runner, for the host and for the Cortex-M4 (qemu).
 # cabsusp_csv_row: its strict CSV row reader, shared with tools/bench (ecu-cycles).
 add_library(cabsusp_csv_row STATIC csv_row.c)

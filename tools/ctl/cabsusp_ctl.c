@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cabsusp-ctl — the golden-vector runner: runs the firmware on a CSV from stdin and
  * prints one CSV row per 200 Hz control step, so anyone can check the controller
  * against a reference. Built for the host and for the Cortex-M4 (qemu, semihosting);

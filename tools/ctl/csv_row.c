@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* csv_row.c — strict CSV row parsing (see csv_row.h). */
 #include <string.h>
 #include "csv_row.h"

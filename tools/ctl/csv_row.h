@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* csv_row.h — strict parsing of one CSV row of integers (cabsusp-ctl's input).
  * Integer fields only, comma separated, no spaces, an optional trailing CR. */
 #ifndef CSV_ROW_H

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """cabsusp ride metrics (docs/design.md §8): ISO 2631-1 weightings and evaluation
 values, Welch PSD, and the per-run metrics of a trace CSV. See tools/ride/README.md.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The model's calibration table (`tools/ride-report --calibration`, plant/MODEL.md "Route
 calibration"): the stock damper on `route` over road seeds against the stock rows of
 Marcu (2009) Table 7.6 (rear-cab RMS acceleration) and Table 7.7 (RMS relative

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """ride-metrics — the per-run ride metrics of one trace CSV.
 
     tools/ride-metrics TRACE.csv [--json | --markdown]      (default --markdown)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """ISO 2631-1:1997 frequency weightings Wk (vertical) and Wd (horizontal).
 
 Built from the standard's definition (ISO 2631-1:1997 Annex A, Table A.2; the same

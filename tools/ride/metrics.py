@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Ride metrics: plain statistics, ISO 2631-1:1997 evaluation values, Welch PSD, and
 the per-run metrics of a cabsusp trace (docs/design.md §8, Marcu's (2009) Tables 7.5-7.7).
 

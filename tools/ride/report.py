@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The ride report (docs/design.md §8): scenarios x controller configurations through
 the closed loop (`cabsusp-hil run`), the per-run metrics of tools/ride (run_metrics), and
 OUT/summary.csv, OUT/README.md (tables like Marcu's (2009) Tables 7.5-7.7, Marcu's own

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Road-seed sweeps for the ride report (tools/ride/README.md, "Road seeds").
 
 `cabsusp-hil run --road-seed N` reseeds every ISO 8608 component of a road scenario (N = 0

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Trace files (CSV or NumPy .npy): read, validate, and hand out columns by name.
 
 CSV (what `cabsusp-plant run --out F.csv` writes): one header line of comma-separated

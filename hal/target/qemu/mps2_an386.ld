@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* mps2_an386.ld — linker script of the semihosted qemu test images (cabsusp-ctl.elf, ...).
  *
  * Machine: qemu-system-arm -M mps2-an386 -cpu cortex-m4 (Arm MPS2 FPGA image AN386).

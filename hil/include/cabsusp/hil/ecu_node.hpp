@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // ecu_node.hpp — the firmware's ECU task behind the host HAL port (hal/host/), on a bus.
 //
 // The firmware is the same code as on the target: ecu_tick() from firmware/, with a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // faulty_transport.hpp — fault injection on a bus: a Transport decorator that drops,
 // corrupts, delays or duplicates frames, or stops a stream, by a deterministic plan.
 //

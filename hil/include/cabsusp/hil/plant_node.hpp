@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // plant_node.hpp — the plant (plant/, CAN-free) as a node on a CAN bus.
 //
 // Lockstep (default, docs/design.md §6): for sample k (t = k ms) the node sends SENSOR_A then

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // transport.hpp — a CAN bus as the HIL nodes see it: send a frame, receive a frame.
 //
 // Two kinds: SocketCAN (a raw socket on vcan0, vcan1 or a real can0) and an in-process

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cvode_solver.hpp — the one owner of SUNDIALS in the plant.
 //
 // CvodeSolver owns the SUNContext, the integrator's memory (CVODE or ARKODE ERKStep), for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // errors.hpp — the two ways the plant can fail.
 //
 // InputError: a parameter or scenario file (or a command-line value) is wrong. The message

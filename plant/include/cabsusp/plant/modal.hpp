@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // modal.hpp — modes of the plant linearised about static equilibrium.
 //
 // The Jacobian of the model (analytic, the one CVODE uses) at equilibrium with the frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // model.hpp — the cab and its suspension as a first-order ODE (bond graph states).
 //
 // See plant/MODEL.md for the equations; the names here follow it. State vector (10):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // output_file.hpp — an output file that replaces the one at its path only when the run
 // that writes it succeeds.
 //

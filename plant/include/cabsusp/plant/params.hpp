@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // params.hpp — the cab and suspension parameters, loaded from a TOML file.
 //
 // Files live in plant/params/ (table-3.2 default, nominal, lab-3.5hz). Every key carries its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // scenario.hpp — what drives the plant: frame motion under the rear cross beam (and, on the
 // road, at the front mounts), lateral and braking accelerations, the sleeper load, the
 // leveling switch and sensor noise.

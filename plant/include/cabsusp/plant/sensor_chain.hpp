@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // sensor_chain.hpp — physical values to the ADC counts the ECU reads (docs/design.md §4).
 //
 // Per sample (1 kHz), channel order everywhere: llv, rlv, vrel_l, vrel_r, acc_l, acc_r.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // simulation.hpp — the plant advanced in 1 ms samples, with the sensor chain on the output.
 //
 // Starts at static equilibrium (leveling settled if enabled, damper currents settled at the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // stop_signals.hpp — the signals that stop a run cleanly, the same in every program that
 // writes files (cabsusp-plant, cabsusp-hil, cabsusp-ecu).
 //

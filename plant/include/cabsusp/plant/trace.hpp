@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // trace.hpp — the plant's 1 kHz trace: columns defined here once (cabsusp-plant run and the
 // HIL plant node write the same plant columns), as CSV or as a binary NumPy .npy file.
 //

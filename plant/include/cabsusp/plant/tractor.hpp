@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // tractor.hpp — the tractor that carries the cab: frame motion at the cab mounts from the road.
 //
 // Linear 10-DOF model (plant/MODEL.md "Tractor"): the frame a rigid body (heave z, roll phi,
