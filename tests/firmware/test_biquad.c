@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_biquad.c — biquad.c with each generated Butterworth coefficient set (15 Hz and
  * 40 Hz; every test runs once per set, the group named by the set) against
  *   - the analytic Butterworth magnitude |H(f)| = 1 / sqrt(1 + (tan(pi f/fs) / tan(pi fc/fs))^4),
@@ -8,7 +9,7 @@
  * with second-order error feedback, h_E the impulse response of (1 - z^-1)^2 / A(z)) +
  * max|x| * sum |h_Q - h| (the Q32 coefficients against the exact ones), computed in
  * double from the design; about 0.77 LSB (15 Hz) and 0.67 LSB (40 Hz) at full scale,
- * i.e. within 1 LSB, tighter than the 2 LSB of DESIGN.md §2. */
+ * i.e. within 1 LSB, tighter than the 2 LSB of docs/design.md §3. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
