@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_bumps.py — HSAC on the bump events (docs/CONTROLLER.md "Bumps"), closed
 loop on table-3.2 through `tools/ride-report`, against the stock damper.
 
