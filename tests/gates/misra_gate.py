@@ -21,6 +21,7 @@ import fnmatch
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -90,7 +91,11 @@ def main():
     if not files:
         print("misra_gate: no sources under %s" % ", ".join(SCOPE_DIRS), file=sys.stderr)
         return 2
-    os.makedirs(a.work, exist_ok=True)
+    # A fresh analysis every run: cppcheck's build-dir cache is keyed on each .c file, so a
+    # header edited since (a line added above a tagged macro) would be reported at its old
+    # lines, and a tag would no longer match.
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
     cmd = [a.cppcheck, "--addon=misra", "--std=c99", "--language=c",
            "--platform=arm32-wchar_t2",
            "--enable=warning,portability", "--suppress=missingIncludeSystem",
