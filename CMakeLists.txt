@@ -41,6 +41,7 @@ add_subdirectory(hal)
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(hal/target)
+  add_subdirectory(hal/stm32f4)
   add_subdirectory(tools/ctl)
   add_subdirectory(tools/bench)
 else()

@@ -1,0 +1,39 @@
+# hal/stm32f4 — the STM32F405/F407 port (cross build only; README.md).
+#
+# Target: cabsusp-stm32f4  cabsusp-stm32f4.elf, .map, .bin, .hex: the flashable image
+#         (f4_startup.c, hal/target's cabsusp_m4.ld with the F405/F407's 1 MiB flash,
+#         SysTick 1 kHz, ADC1 + DMA2 + TIM2, DAC, IWDG) linked with cabsusp_fw.
+# The host tests (tests/stm32f4) compile f4_hal.c against a fake register file instead
+# of f4_mmio.c.
+set(_ld_src ${PROJECT_SOURCE_DIR}/hal/target/cabsusp_m4.ld)
+file(READ ${_ld_src} _ld)
+string(REPLACE "LENGTH = 512K" "LENGTH = 1024K" _ld_f4 "${_ld}")
+# its symbols (cm4_stack_top, cm4_data_table, ...) become f4_: one name per program
+# for the MISRA check, which reads both ports as one.
+string(REPLACE "cm4_" "f4_" _ld_f4 "${_ld_f4}")
+if(_ld_f4 STREQUAL _ld)
+  message(FATAL_ERROR "hal/stm32f4: cannot derive the STM32F4 linker script")
+endif()
+set(_ld_f4_file ${CMAKE_CURRENT_BINARY_DIR}/cabsusp_stm32f4.ld)
+file(WRITE ${_ld_f4_file}.tmp "${_ld_f4}")
+configure_file(${_ld_f4_file}.tmp ${_ld_f4_file} COPYONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_ld_src})
+
+add_executable(cabsusp-stm32f4 f4_startup.c f4_hal.c f4_mmio.c main.c)
+target_include_directories(cabsusp-stm32f4 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cabsusp-stm32f4 PRIVATE cabsusp_fw cabsusp_hal)
+target_compile_options(cabsusp-stm32f4 PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+target_link_options(cabsusp-stm32f4 PRIVATE
+  -nostartfiles --specs=nano.specs -T${_ld_f4_file}
+  -Wl,-Map=$<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.map
+  -Wl,--print-memory-usage)
+set_target_properties(cabsusp-stm32f4 PROPERTIES SUFFIX .elf LINK_DEPENDS ${_ld_f4_file})
+add_custom_command(TARGET cabsusp-stm32f4 POST_BUILD
+  COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:cabsusp-stm32f4>
+          $<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.bin
+  COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:cabsusp-stm32f4>
+          $<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.hex
+  COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:cabsusp-stm32f4>
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/cabsusp-stm32f4.bin
+             ${CMAKE_CURRENT_BINARY_DIR}/cabsusp-stm32f4.hex
+  VERBATIM)

@@ -1,0 +1,73 @@
+/* f4_hal.h — hal.h on an STM32F405/F407 (board class: STM32F4DISCOVERY, README.md).
+ *
+ * One f4_board_t holds the whole state of the port (the caller owns it: main.c); the
+ * port fills a hal_port_t whose ctx is that board. Scheduling is hal/target's: SysTick at
+ * 1 kHz runs ecu_tick(). The six inputs are converted by ADC1 in one scan per TIM2 update
+ * (1 kHz, half a period before each SysTick, both from the same clock) and moved by DMA2
+ * stream 0 into adc_dma[]; adc_read() takes the last complete scan.
+ */
+#ifndef F4_HAL_H
+#define F4_HAL_H
+
+#include <stdint.h>
+#include "hal.h"
+
+#define F4_HSE_HZ        8000000U    /* STM32F4DISCOVERY crystal X2                    */
+#define F4_HSI_HZ       16000000U    /* internal RC, the clock after reset             */
+#define F4_SYSCLK_PLL_HZ 168000000U  /* HCLK with the PLL; APB1 = /4, APB2 = /2        */
+#define F4_TICK_HZ          1000U    /* ECU sample rate                                */
+
+/* Polls of a ready flag before the clock set-up gives up (each poll is a few cycles at
+ * 16 MHz: about 30 ms, against 2 ms HSE start-up, RM0090 and the datasheet). */
+#define F4_CLOCK_TIMEOUT_POLLS 100000U
+
+/* f4_board_t.clock: which clock the set-up reached. */
+#define F4_CLOCK_HSE_PLL 0U   /* 168 MHz from the 8 MHz crystal                         */
+#define F4_CLOCK_HSI_PLL 1U   /* HSE did not start in time: 168 MHz from the HSI        */
+#define F4_CLOCK_HSI     2U   /* the PLL did not lock or switch in time: 16 MHz HSI     */
+
+/* Full scale of the current driver: DAC code 4095 commands 2000 mA (linear
+ * voltage-to-current driver, 0..VDDA). */
+#define F4_DRIVER_FULL_SCALE_MA 2000U
+#define F4_DAC_CODE_MAX         4095U
+
+/* Independent watchdog: LSI / 8 = 4 kHz nominal, 200 counts = 50 ms (LSI 17..47 kHz:
+ * 34..94 ms). */
+#define F4_IWDG_RELOAD 199U
+
+typedef struct {
+    uint32_t ms;               /* milliseconds since SysTick start (wraps at 2^32)      */
+    uint32_t overruns;         /* ticks whose handler ran past the next tick            */
+    uint32_t adc_overruns;     /* ADC overrun or DMA error: scan lost, DMA restarted    */
+    uint32_t adc_torn;         /* reads that met a scan in flight (all stale that tick) */
+    uint32_t diag_count;       /* diagnostics published (control steps)                 */
+    uint32_t sysclk_hz;        /* core clock reached by the set-up                      */
+    uint32_t clock;            /* F4_CLOCK_*                                            */
+    uint32_t timeouts;         /* ready flags that timed out (clock set-up, IWDG, DMA)  */
+    uint16_t dac_code[2];      /* last DAC code written per side                        */
+    volatile uint16_t adc_dma[HAL_ADC_CHANNELS]; /* DMA2 stream 0 target: one scan     */
+    hal_diag_t last_diag;      /* last diagnostics (ECU_STATUS on bxCAN: not yet)       */
+} f4_board_t;
+
+/* Clocks (PLL with timeouts), pins, DAC at 0 mA, ADC1 + DMA2 + TIM2 (not started),
+ * watchdog started, SysTick priority. board must not be NULL. */
+void f4_board_init(f4_board_t *board);
+
+/* Fill port with the ops of this port and ctx = board. */
+void f4_port_make(hal_port_t *port, f4_board_t *board);
+
+/* Start TIM2 (ADC trigger, half a period ahead) and SysTick (1 kHz) from the clock
+ * f4_board_init() reached. */
+void f4_ticks_start(const f4_board_t *board);
+
+/* SysTick handler prologue: advance the millisecond counter. */
+void f4_tick_begin(f4_board_t *board);
+
+/* SysTick handler epilogue: count an overrun if the next tick is already pending, then
+ * reload the watchdog. */
+void f4_tick_end(f4_board_t *board);
+
+/* Both drivers to 0 mA (the MR damper's off state). Fault handlers; touches no RAM. */
+void f4_drivers_off(void);
+
+#endif /* F4_HAL_H */

@@ -1,0 +1,206 @@
+/* f4_regs.h — STM32F405/F407 registers used by hal/stm32f4, and the register accessors.
+ *
+ * Addresses and bit fields are facts of the silicon (ST RM0090); this header is written
+ * for this port and holds only what the port uses. tests/stm32f4/svd_check.py checks every
+ * F4_ macro against ST's SVD (STM32F41x.svd, pinned pyocd package), by this grammar:
+ *   F4_<P>_BASE         peripheral <P>'s base address
+ *   F4_<P>_<R>          (F4_<P>_BASE + offset): register <R>
+ *   F4_<P>_<R>_<F>      mask of field <F> (all of its bits)
+ *   F4_<P>_<R>_<F>_POS  bit offset of field <F>
+ *   F4_<P>_<R>_<F>_<V>  a value of field <F>, unshifted (must fit its width)
+ * <P>, <R>, <F> are the SVD's names. ARMV7M_ macros are the core's (ARMv7-M Architecture
+ * Reference Manual, B3.2/B3.3), not in the device SVD. F4X_ macros are device facts the
+ * SVD does not break down (it gives SMPR1/2 as one 32-bit field); RM0090 13.13.4.
+ *
+ * All registers are 32-bit, word aligned. Every access goes through f4_reg_read() /
+ * f4_reg_write() (f4_mmio.c on the MCU; a fake register file in the host tests).
+ */
+#ifndef F4_REGS_H
+#define F4_REGS_H
+
+#include <stdint.h>
+
+/* ---- ARMv7-M System Control Space ------------------------------------------------ */
+#define ARMV7M_SYST_CSR         0xE000E010U   /* SysTick control and status          */
+#define ARMV7M_SYST_RVR         0xE000E014U   /* SysTick reload value (24 bits)      */
+#define ARMV7M_SYST_CVR         0xE000E018U   /* SysTick current value               */
+#define ARMV7M_SYST_CSR_ENABLE     0x00000001U
+#define ARMV7M_SYST_CSR_TICKINT    0x00000002U
+#define ARMV7M_SYST_CSR_CLKSOURCE  0x00000004U   /* 1 = processor clock             */
+#define ARMV7M_SYST_RVR_MAX        0x00FFFFFFU
+#define ARMV7M_SCB_ICSR         0xE000ED04U
+#define ARMV7M_SCB_ICSR_PENDSTSET  0x04000000U   /* SysTick exception pending        */
+#define ARMV7M_SCB_SHPR3        0xE000ED20U   /* SysTick priority in 31:24           */
+#define ARMV7M_SCB_SHPR3_SYSTICK_MASK  0xFF000000U
+#define ARMV7M_SCB_SHPR3_SYSTICK_SHIFT 24U
+
+/* ---- RCC: reset and clock control --------------------------------------------------- */
+#define F4_RCC_BASE             0x40023800U
+#define F4_RCC_CR               (F4_RCC_BASE + 0x00U)
+#define F4_RCC_CR_HSEON            0x00010000U
+#define F4_RCC_CR_HSERDY           0x00020000U
+#define F4_RCC_CR_PLLON            0x01000000U
+#define F4_RCC_CR_PLLRDY           0x02000000U
+#define F4_RCC_PLLCFGR          (F4_RCC_BASE + 0x04U)
+#define F4_RCC_PLLCFGR_PLLM_POS    0U
+#define F4_RCC_PLLCFGR_PLLN_POS    6U
+#define F4_RCC_PLLCFGR_PLLP_POS    16U
+#define F4_RCC_PLLCFGR_PLLSRC      0x00400000U   /* 1 = HSE, 0 = HSI                */
+#define F4_RCC_PLLCFGR_PLLQ_POS    24U
+#define F4_RCC_CFGR             (F4_RCC_BASE + 0x08U)
+#define F4_RCC_CFGR_SW             0x00000003U
+#define F4_RCC_CFGR_SW_PLL         2U
+#define F4_RCC_CFGR_SWS            0x0000000CU
+#define F4_RCC_CFGR_SWS_POS        2U
+#define F4_RCC_CFGR_SWS_PLL        2U
+#define F4_RCC_CFGR_PPRE1_POS      10U
+#define F4_RCC_CFGR_PPRE1_DIV4     5U
+#define F4_RCC_CFGR_PPRE2_POS      13U
+#define F4_RCC_CFGR_PPRE2_DIV2     4U
+#define F4_RCC_AHB1ENR          (F4_RCC_BASE + 0x30U)
+#define F4_RCC_AHB1ENR_GPIOAEN     0x00000001U
+#define F4_RCC_AHB1ENR_GPIOBEN     0x00000002U
+#define F4_RCC_AHB1ENR_GPIOCEN     0x00000004U
+#define F4_RCC_AHB1ENR_DMA2EN      0x00400000U
+#define F4_RCC_APB1ENR          (F4_RCC_BASE + 0x40U)
+#define F4_RCC_APB1ENR_TIM2EN      0x00000001U
+#define F4_RCC_APB1ENR_DACEN       0x20000000U
+#define F4_RCC_APB2ENR          (F4_RCC_BASE + 0x44U)
+#define F4_RCC_APB2ENR_ADC1EN      0x00000100U
+
+/* ---- FLASH interface ---------------------------------------------------------------- */
+#define F4_FLASH_BASE           0x40023C00U
+#define F4_FLASH_ACR            (F4_FLASH_BASE + 0x00U)
+#define F4_FLASH_ACR_LATENCY       0x00000007U
+#define F4_FLASH_ACR_LATENCY_5WS   5U     /* 150 < HCLK <= 168 MHz at 2.7..3.6 V    */
+#define F4_FLASH_ACR_PRFTEN        0x00000100U
+#define F4_FLASH_ACR_ICEN          0x00000200U
+#define F4_FLASH_ACR_DCEN          0x00000400U
+
+/* ---- GPIO: analog mode (MODER field = 0b11) for the ADC inputs and DAC outputs -------- */
+#define F4_GPIOA_BASE           0x40020000U
+#define F4_GPIOA_MODER          (F4_GPIOA_BASE + 0x00U)
+#define F4_GPIOA_MODER_MODER1      0x0000000CU   /* PA1 ADC1_IN1  LLV               */
+#define F4_GPIOA_MODER_MODER2      0x00000030U   /* PA2 ADC1_IN2  RLV               */
+#define F4_GPIOA_MODER_MODER3      0x000000C0U   /* PA3 ADC1_IN3  VREL_L            */
+#define F4_GPIOA_MODER_MODER4      0x00000300U   /* PA4 DAC_OUT1  left driver       */
+#define F4_GPIOA_MODER_MODER5      0x00000C00U   /* PA5 DAC_OUT2  right driver      */
+#define F4_GPIOB_BASE           0x40020400U
+#define F4_GPIOB_MODER          (F4_GPIOB_BASE + 0x00U)
+#define F4_GPIOB_MODER_MODER0      0x00000003U   /* PB0 ADC1_IN8  VREL_R            */
+#define F4_GPIOB_MODER_MODER1      0x0000000CU   /* PB1 ADC1_IN9  ACC_L             */
+#define F4_GPIOC_BASE           0x40020800U
+#define F4_GPIOC_MODER          (F4_GPIOC_BASE + 0x00U)
+#define F4_GPIOC_MODER_MODER1      0x0000000CU   /* PC1 ADC1_IN11 ACC_R             */
+
+/* ---- ADC1 and the ADC common block ---------------------------------------------------- */
+#define F4_ADC1_BASE            0x40012000U
+#define F4_ADC1_SR              (F4_ADC1_BASE + 0x00U)   /* rc_w0 flags              */
+#define F4_ADC1_SR_OVR             0x00000020U
+#define F4_ADC1_CR1             (F4_ADC1_BASE + 0x04U)
+#define F4_ADC1_CR1_SCAN           0x00000100U
+#define F4_ADC1_CR2             (F4_ADC1_BASE + 0x08U)
+#define F4_ADC1_CR2_ADON           0x00000001U
+#define F4_ADC1_CR2_DMA            0x00000100U
+#define F4_ADC1_CR2_DDS            0x00000200U   /* DMA requests after the last one  */
+#define F4_ADC1_CR2_ALIGN          0x00000800U   /* 1 = left: 12 bits in 15:4        */
+#define F4_ADC1_CR2_EXTSEL_POS     24U
+#define F4_ADC1_CR2_EXTSEL_TIM2_TRGO 6U
+#define F4_ADC1_CR2_EXTEN_POS      28U
+#define F4_ADC1_CR2_EXTEN_RISING   1U
+#define F4_ADC1_SMPR1           (F4_ADC1_BASE + 0x0CU)   /* channels 10..18          */
+#define F4_ADC1_SMPR2           (F4_ADC1_BASE + 0x10U)   /* channels 0..9            */
+#define F4_ADC1_SQR1            (F4_ADC1_BASE + 0x2CU)
+#define F4_ADC1_SQR1_L_POS         20U                   /* conversions - 1          */
+#define F4_ADC1_SQR3            (F4_ADC1_BASE + 0x34U)   /* SQ1..SQ6, 5 bits each    */
+#define F4_ADC1_SQR3_SQ1_POS       0U
+#define F4_ADC1_SQR3_SQ2_POS       5U
+#define F4_ADC1_SQR3_SQ3_POS       10U
+#define F4_ADC1_SQR3_SQ4_POS       15U
+#define F4_ADC1_SQR3_SQ5_POS       20U
+#define F4_ADC1_SQR3_SQ6_POS       25U
+#define F4_ADC1_DR              (F4_ADC1_BASE + 0x4CU)
+#define F4X_ADC_SMP_BITS           3U     /* sample-time field per channel in SMPRx */
+#define F4X_ADC_SMP_84_CYCLES      4U     /* 0b100                                   */
+#define F4_C_ADC_BASE           0x40012300U
+#define F4_C_ADC_CCR            (F4_C_ADC_BASE + 0x04U)
+#define F4_C_ADC_CCR_ADCPRE_POS    16U
+#define F4_C_ADC_CCR_ADCPRE_DIV4   1U
+
+/* ---- DMA2 stream 0 (ADC1 is DMA2 stream 0 channel 0; CHSEL = 0) ------------------------ */
+#define F4_DMA2_BASE            0x40026400U
+#define F4_DMA2_LISR            (F4_DMA2_BASE + 0x00U)
+#define F4_DMA2_LISR_FEIF0         0x00000001U
+#define F4_DMA2_LISR_DMEIF0        0x00000004U
+#define F4_DMA2_LISR_TEIF0         0x00000008U
+#define F4_DMA2_LISR_TCIF0         0x00000020U
+#define F4_DMA2_LIFCR           (F4_DMA2_BASE + 0x08U)
+#define F4_DMA2_LIFCR_CFEIF0       0x00000001U
+#define F4_DMA2_LIFCR_CDMEIF0      0x00000004U
+#define F4_DMA2_LIFCR_CTEIF0       0x00000008U
+#define F4_DMA2_LIFCR_CHTIF0       0x00000010U
+#define F4_DMA2_LIFCR_CTCIF0       0x00000020U
+#define F4_DMA2_S0CR            (F4_DMA2_BASE + 0x10U)
+#define F4_DMA2_S0CR_EN            0x00000001U
+#define F4_DMA2_S0CR_CIRC          0x00000100U
+#define F4_DMA2_S0CR_MINC          0x00000400U
+#define F4_DMA2_S0CR_PSIZE_POS     11U
+#define F4_DMA2_S0CR_PSIZE_16BIT   1U
+#define F4_DMA2_S0CR_MSIZE_POS     13U
+#define F4_DMA2_S0CR_MSIZE_16BIT   1U
+#define F4_DMA2_S0CR_PL_POS        16U
+#define F4_DMA2_S0CR_PL_HIGH       2U
+#define F4_DMA2_S0NDTR          (F4_DMA2_BASE + 0x14U)
+#define F4_DMA2_S0PAR           (F4_DMA2_BASE + 0x18U)
+#define F4_DMA2_S0M0AR          (F4_DMA2_BASE + 0x1CU)
+
+/* ---- TIM2: the 1 kHz ADC trigger (TRGO on update) --------------------------------------- */
+#define F4_TIM2_BASE            0x40000000U
+#define F4_TIM2_CR1             (F4_TIM2_BASE + 0x00U)
+#define F4_TIM2_CR1_CEN            0x00000001U
+#define F4_TIM2_CR2             (F4_TIM2_BASE + 0x04U)
+#define F4_TIM2_CR2_MMS_POS        4U
+#define F4_TIM2_CR2_MMS_UPDATE     2U
+#define F4_TIM2_EGR             (F4_TIM2_BASE + 0x14U)
+#define F4_TIM2_EGR_UG             0x00000001U
+#define F4_TIM2_CNT             (F4_TIM2_BASE + 0x24U)
+#define F4_TIM2_PSC             (F4_TIM2_BASE + 0x28U)
+#define F4_TIM2_ARR             (F4_TIM2_BASE + 0x2CU)
+
+/* ---- DAC: the two current-driver setpoints ---------------------------------------------- */
+#define F4_DAC_BASE             0x40007400U
+#define F4_DAC_CR               (F4_DAC_BASE + 0x00U)
+#define F4_DAC_CR_EN1              0x00000001U
+#define F4_DAC_CR_EN2              0x00010000U
+#define F4_DAC_DHR12R1          (F4_DAC_BASE + 0x08U)
+#define F4_DAC_DHR12R1_DACC1DHR    0x00000FFFU
+#define F4_DAC_DHR12R2          (F4_DAC_BASE + 0x14U)
+#define F4_DAC_DHR12R2_DACC2DHR    0x00000FFFU
+
+/* ---- IWDG: independent watchdog (LSI, about 32 kHz) ------------------------------------- */
+#define F4_IWDG_BASE            0x40003000U
+#define F4_IWDG_KR              (F4_IWDG_BASE + 0x00U)
+#define F4_IWDG_KR_KEY_START       0xCCCCU
+#define F4_IWDG_KR_KEY_UNLOCK      0x5555U
+#define F4_IWDG_KR_KEY_RELOAD      0xAAAAU
+#define F4_IWDG_PR              (F4_IWDG_BASE + 0x04U)
+#define F4_IWDG_PR_PR_DIV8         1U
+#define F4_IWDG_RLR             (F4_IWDG_BASE + 0x08U)
+#define F4_IWDG_RLR_RL             0x00000FFFU
+#define F4_IWDG_SR              (F4_IWDG_BASE + 0x0CU)
+#define F4_IWDG_SR_PVU             0x00000001U
+#define F4_IWDG_SR_RVU             0x00000002U
+
+/* Read a 32-bit register. addr: one of the addresses above. */
+uint32_t f4_reg_read(uint32_t addr);
+
+/* Write a 32-bit register. addr: one of the addresses above. */
+void f4_reg_write(uint32_t addr, uint32_t value);
+
+/* The bus address of a RAM buffer, for a DMA address register. */
+uint32_t f4_ram_addr(const volatile uint16_t *buf);
+
+/* Sleep until the next interrupt (WFI; returns at once on the host). */
+void f4_wait_for_interrupt(void);
+
+#endif /* F4_REGS_H */

@@ -1,0 +1,35 @@
+/* main.c — the STM32F405/F407 image: one ECU on the board of README.md.
+ *
+ * Owns the one ecu_t and the port's board state (statics, as in hal/target/main.c, whose
+ * scheduling this image keeps: the whole ECU task in the 1 kHz SysTick handler, the
+ * background loop only sleeps).
+ */
+#include <stdint.h>
+#include "hal.h"
+#include "ecu.h"
+#include "f4_hal.h"
+#include "f4_regs.h"
+#include "f4_startup.h"
+
+static ecu_t s_f4_ecu;
+static f4_board_t s_f4_board;
+
+void f4_main(void)
+{
+    static hal_port_t port;     /* must outlive ecu_init(): the ECU keeps a pointer */
+
+    f4_board_init(&s_f4_board);
+    f4_port_make(&port, &s_f4_board);
+    ecu_init(&s_f4_ecu, &port);
+    f4_ticks_start(&s_f4_board);
+    for (;;) {
+        f4_wait_for_interrupt();
+    }
+}
+
+void f4_systick_handler(void)
+{
+    f4_tick_begin(&s_f4_board);
+    ecu_tick(&s_f4_ecu);
+    f4_tick_end(&s_f4_board);
+}

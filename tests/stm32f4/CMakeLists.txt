@@ -1,0 +1,24 @@
+# tests/stm32f4 — the STM32F405/F407 port (hal/stm32f4) on the host.
+#   hal_stm32f4_regs  register-level tests of f4_hal.c behind a fake register file
+#                     (compiled with the firmware warning set)
+#   hal_stm32f4_svd   every F4_ macro of f4_regs.h against ST's SVD from the pinned pyocd
+#                     (tools/deps/requirements.txt) in the venv; fails if it is missing
+set(_f4 ${PROJECT_SOURCE_DIR}/hal/stm32f4)
+add_cmocka_test(hal_stm32f4_regs SOURCES test_f4_hal.c ${_f4}/f4_hal.c LIBS cabsusp_hal m
+  LABELS hal)
+target_include_directories(hal_stm32f4_regs PRIVATE ${_f4})
+set_source_files_properties(${_f4}/f4_hal.c PROPERTIES
+  COMPILE_OPTIONS "${CABSUSP_EMBEDDED_WARNINGS}")
+
+if(NOT DEFINED CABSUSP_VENV)
+  set(CABSUSP_VENV ${PROJECT_SOURCE_DIR}/build/venv)
+endif()
+file(GLOB _svd_zip "${CABSUSP_VENV}/lib/python3*/site-packages/pyocd/debug/svd/svd_data.zip")
+if(NOT _svd_zip)
+  set(_svd_zip "${CABSUSP_VENV}/lib/python3/site-packages/pyocd/debug/svd/svd_data.zip")
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME hal_stm32f4_svd
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/svd_check.py
+    --header ${_f4}/f4_regs.h --svd-zip ${_svd_zip} --svd STM32F41x.svd)
+set_tests_properties(hal_stm32f4_svd PROPERTIES LABELS hal)

@@ -1,0 +1,468 @@
+/* test_f4_hal.c — hal/stm32f4/f4_hal.c at register level, behind a fake register file
+ * (this file implements f4_reg_read/f4_reg_write/f4_ram_addr in place of f4_mmio.c).
+ * The fake models only what the port polls: RCC ready flags that follow their enables
+ * (or never come, as on qemu, whose RCC reads 0), SWS following SW, and the rest as plain
+ * memory. Expected values come from RM0090's formulas and bit positions written out here
+ * (PLL output, TIM2 rate, IWDG timeout, DAC code), not from the port's constants. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <math.h>
+#include <cmocka.h>
+#include "f4_hal.h"
+#include "f4_regs.h"
+
+#define NREGS 128U
+#define NLOG  1024U
+
+typedef struct { uint32_t addr; uint32_t value; } reg_t;
+
+static reg_t regs[NREGS];
+static uint32_t nregs;
+static reg_t wlog[NLOG];
+static uint32_t nlog;
+static uint32_t rcc_cr_reads;
+static int hse_starts, pll_locks, sw_follows;
+static f4_board_t board;
+static hal_port_t port;
+
+#define DMA_BUF_BUS_ADDR 0x20000100U
+
+static uint32_t *slot(uint32_t addr)
+{
+    uint32_t i;
+    for (i = 0U; i < nregs; i++) {
+        if (regs[i].addr == addr) {
+            return &regs[i].value;
+        }
+    }
+    assert_true(nregs < NREGS);
+    regs[nregs].addr = addr;
+    regs[nregs].value = 0U;
+    return &regs[nregs++].value;
+}
+
+uint32_t f4_reg_read(uint32_t addr)
+{
+    uint32_t v = *slot(addr);
+    if (addr == 0x40023800U) {                 /* RCC_CR: RDY bits follow ON bits */
+        rcc_cr_reads++;
+        v &= ~((1U << 17) | (1U << 25));
+        if (hse_starts && (v & (1U << 16))) { v |= 1U << 17; }
+        if (pll_locks && (v & (1U << 24))) { v |= 1U << 25; }
+    } else if (addr == 0x40023808U) {          /* RCC_CFGR: SWS (3:2) follows SW (1:0) */
+        v &= ~0xCU;
+        if (sw_follows) { v |= (v & 3U) << 2; }
+    }
+    return v;
+}
+
+void f4_reg_write(uint32_t addr, uint32_t value)
+{
+    *slot(addr) = value;
+    if (nlog < NLOG) {
+        wlog[nlog].addr = addr;
+        wlog[nlog].value = value;
+    }
+    nlog++;
+}
+
+uint32_t f4_ram_addr(const volatile uint16_t *buf)
+{
+    return (buf == &board.adc_dma[0]) ? DMA_BUF_BUS_ADDR : 0xDEADBEEFU;
+}
+
+void f4_wait_for_interrupt(void) {}
+
+static void poke(uint32_t addr, uint32_t v) { *slot(addr) = v; }
+static uint32_t peek(uint32_t addr) { return *slot(addr); }
+
+/* Index of the first logged write to addr with (value & mask) == want, or -1. */
+static int first_write(uint32_t addr, uint32_t mask, uint32_t want, int from)
+{
+    uint32_t i;
+    for (i = (uint32_t)from; i < nlog && i < NLOG; i++) {
+        if (wlog[i].addr == addr && (wlog[i].value & mask) == want) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+/* Index of the first logged write into [lo, hi]. */
+static int first_write_in(uint32_t lo, uint32_t hi)
+{
+    uint32_t i;
+    for (i = 0U; i < nlog && i < NLOG; i++) {
+        if (wlog[i].addr >= lo && wlog[i].addr <= hi) {
+            return (int)i;
+        }
+    }
+    return -1;
+}
+
+static void reset_fake(int hse, int pll, int sw)
+{
+    nregs = 0U;
+    nlog = 0U;
+    rcc_cr_reads = 0U;
+    hse_starts = hse;
+    pll_locks = pll;
+    sw_follows = sw;
+}
+
+static int setup_board(void **state)
+{
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    f4_port_make(&port, &board);
+    nlog = 0U;
+    return 0;
+}
+
+/* ---- clocks --------------------------------------------------------------------- */
+
+static double pll_out_hz(uint32_t pllcfgr, double hse_hz, double hsi_hz)
+{
+    double src = ((pllcfgr >> 22) & 1U) ? hse_hz : hsi_hz;
+    uint32_t m = pllcfgr & 0x3FU, n = (pllcfgr >> 6) & 0x1FFU, p = (pllcfgr >> 16) & 3U;
+    return src / m * n / (2.0 * (p + 1U));
+}
+
+static void test_clock_hse_pll(void **state)
+{
+    uint32_t pll;
+    int acr, sw;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    pll = peek(0x40023804U);
+    assert_int_equal(board.clock, F4_CLOCK_HSE_PLL);
+    assert_int_equal(board.timeouts, 0);
+    assert_true(fabs(pll_out_hz(pll, 8e6, 16e6) - 168e6) < 1.0);
+    assert_int_equal(board.sysclk_hz, 168000000U);
+    /* VCO input 1..2 MHz, VCO 100..432 MHz, 48 MHz clock = VCO / Q (RM0090 6.3.2) */
+    assert_true(8e6 / (pll & 0x3FU) >= 1e6 && 8e6 / (pll & 0x3FU) <= 2e6);
+    assert_true(fabs(8e6 / (pll & 0x3FU) * ((pll >> 6) & 0x1FFU) / ((pll >> 24) & 0xFU) - 48e6) < 1.0);
+    /* 5 wait states (RM0090 table 10, 168 MHz at 2.7..3.6 V) before the switch to PLL */
+    acr = first_write(0x40023C00U, 7U, 5U, 0);
+    sw = first_write(0x40023808U, 3U, 2U, 0);
+    assert_true(acr >= 0 && sw > acr);
+    /* APB1 = HCLK / 4 (42 MHz <= 42), APB2 = HCLK / 2 (84 MHz <= 84) */
+    assert_int_equal((peek(0x40023808U) >> 10) & 7U, 5U);
+    assert_int_equal((peek(0x40023808U) >> 13) & 7U, 4U);
+}
+
+static void test_clock_hse_timeout_runs_pll_from_hsi(void **state)
+{
+    uint32_t pll;
+    (void)state;
+    reset_fake(0, 1, 1);
+    f4_board_init(&board);
+    pll = peek(0x40023804U);
+    assert_int_equal(board.clock, F4_CLOCK_HSI_PLL);
+    assert_int_equal(board.timeouts, 1);
+    assert_int_equal((pll >> 22) & 1U, 0U);                 /* PLLSRC = HSI */
+    assert_true(fabs(pll_out_hz(pll, 8e6, 16e6) - 168e6) < 1.0);
+    assert_int_equal(peek(0x40023800U) & (1U << 16), 0U);   /* HSEON dropped */
+    /* the wait is bounded: HSE polls + PLL polls */
+    assert_true(rcc_cr_reads <= F4_CLOCK_TIMEOUT_POLLS + 20U);
+}
+
+static void test_clock_all_timeouts_stay_on_hsi(void **state)
+{
+    (void)state;
+    reset_fake(0, 0, 0);                    /* qemu: RCC reads 0, nothing ever ready */
+    f4_board_init(&board);
+    assert_int_equal(board.clock, F4_CLOCK_HSI);
+    assert_int_equal(board.sysclk_hz, 16000000U);
+    assert_int_equal(board.timeouts, 2);
+    assert_true(rcc_cr_reads <= 2U * F4_CLOCK_TIMEOUT_POLLS + 20U);
+    assert_int_equal(first_write(0x40023808U, 3U, 2U, 0), -1);   /* never switched */
+    /* TIM2 counts at 1 MHz from the 16 MHz HSI, SysTick reloads every 1 ms */
+    assert_int_equal(16e6 / (peek(0x40000028U) + 1U), 1e6);
+    f4_ticks_start(&board);
+    assert_int_equal(peek(0xE000E014U) + 1U, 16000U);
+}
+
+static void test_clock_switch_timeout(void **state)
+{
+    (void)state;
+    reset_fake(1, 1, 0);
+    f4_board_init(&board);
+    assert_int_equal(board.clock, F4_CLOCK_HSI);
+    assert_int_equal(board.sysclk_hz, 16000000U);
+    assert_int_equal(board.timeouts, 1);
+    assert_int_equal(peek(0x40023808U), 0U);                 /* buses back undivided */
+}
+
+static void test_peripheral_clock_before_registers(void **state)
+{
+    static const struct { uint32_t en_reg, en_bit, lo, hi; } p[] = {
+        { 0x40023830U, 1U << 0,  0x40020000U, 0x400203FFU },   /* GPIOA */
+        { 0x40023830U, 1U << 1,  0x40020400U, 0x400207FFU },   /* GPIOB */
+        { 0x40023830U, 1U << 2,  0x40020800U, 0x40020BFFU },   /* GPIOC */
+        { 0x40023830U, 1U << 22, 0x40026400U, 0x400267FFU },   /* DMA2  */
+        { 0x40023840U, 1U << 0,  0x40000000U, 0x400003FFU },   /* TIM2  */
+        { 0x40023840U, 1U << 29, 0x40007400U, 0x400077FFU },   /* DAC   */
+        { 0x40023844U, 1U << 8,  0x40012000U, 0x400123FFU },   /* ADC1 + common */
+    };
+    uint32_t i;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    for (i = 0U; i < sizeof p / sizeof p[0]; i++) {
+        int en = first_write(p[i].en_reg, p[i].en_bit, p[i].en_bit, 0);
+        int use = first_write_in(p[i].lo, p[i].hi);
+        assert_true(en >= 0);
+        assert_true(use > en);
+    }
+}
+
+static void test_ticks_start_phase(void **state)
+{
+    (void)state;
+    nlog = 0U;
+    f4_ticks_start(&board);
+    /* TIM2: 84 MHz / (PSC + 1) / (ARR + 1) = 1 kHz, started half a period ahead */
+    assert_true(fabs(84e6 / (peek(0x40000028U) + 1U) / (peek(0x4000002CU) + 1U) - 1000.0) < 1e-9);
+    assert_int_equal(peek(0x40000024U), (peek(0x4000002CU) + 1U) / 2U);
+    assert_int_equal(peek(0x40000004U) & 0x70U, 2U << 4);       /* TRGO = update */
+    assert_int_equal(peek(0xE000E014U) + 1U, 168000U);          /* 168 MHz / 1 kHz */
+    assert_int_equal(peek(0xE000E010U) & 7U, 7U);
+    assert_true(first_write(0x40000000U, 1U, 1U, 0) < first_write(0xE000E010U, 1U, 1U, 0));
+}
+
+/* ---- ADC + DMA -------------------------------------------------------------------- */
+
+static void test_adc_config(void **state)
+{
+    uint32_t sqr3, cr2, cr;
+    static const uint32_t in[6] = { 1U, 2U, 3U, 8U, 9U, 11U };
+    uint32_t i;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    sqr3 = peek(0x40012034U);
+    for (i = 0U; i < 6U; i++) {
+        assert_int_equal((sqr3 >> (5U * i)) & 0x1FU, in[i]);
+    }
+    assert_int_equal((peek(0x4001202CU) >> 20) & 0xFU, 5U);      /* 6 conversions */
+    cr2 = peek(0x40012008U);
+    assert_int_equal(cr2 & 1U, 1U);                              /* ADON */
+    assert_int_equal((cr2 >> 8) & 3U, 3U);                       /* DMA, DDS */
+    assert_int_equal((cr2 >> 11) & 1U, 1U);                      /* left aligned */
+    assert_int_equal((cr2 >> 24) & 0xFU, 6U);                    /* TIM2_TRGO */
+    assert_int_equal((cr2 >> 28) & 3U, 1U);                      /* rising edge */
+    assert_int_equal(peek(0x40012004U) & (1U << 8), 1U << 8);    /* SCAN */
+    cr = peek(0x40026410U);
+    assert_int_equal(cr & 1U, 1U);                               /* stream enabled */
+    assert_int_equal((cr >> 25) & 7U, 0U);                       /* channel 0 = ADC1 */
+    assert_int_equal((cr >> 6) & 3U, 0U);                        /* peripheral to memory */
+    assert_int_equal((cr >> 8) & 1U, 1U);                        /* circular */
+    assert_int_equal((cr >> 10) & 1U, 1U);                       /* memory increment */
+    assert_int_equal((cr >> 11) & 0xFU, 5U);                     /* 16-bit both sides */
+    assert_int_equal(peek(0x40026414U), 6U);
+    assert_int_equal(peek(0x40026418U), 0x4001204CU);            /* ADC1_DR */
+    assert_int_equal(peek(0x4002641CU), DMA_BUF_BUS_ADDR);
+    /* 84-cycle sample time (0b100) on every scanned channel */
+    for (i = 0U; i < 6U; i++) {
+        uint32_t smpr = (in[i] < 10U) ? peek(0x40012010U) : peek(0x4001200CU);
+        assert_int_equal((smpr >> (3U * (in[i] % 10U))) & 7U, 4U);
+    }
+}
+
+static void scan_done(uint16_t base)
+{
+    uint32_t ch;
+    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+        board.adc_dma[ch] = (uint16_t)(base + (ch << 4));
+    }
+    poke(0x40026400U, peek(0x40026400U) | (1U << 5));    /* TCIF0 */
+    poke(0x40026414U, 6U);                                /* NDTR back at 6 */
+}
+
+static void test_adc_fresh_then_stale(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 0 };
+    uint32_t ch;
+    (void)state;
+    scan_done(0x1230U);
+    assert_int_equal(port.adc_read(port.ctx, c), HAL_ADC_ALL_FRESH);
+    for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+        assert_int_equal(c[ch], 0x1230U + (ch << 4));
+    }
+    assert_true(first_write(0x40026408U, 1U << 5, 1U << 5, 0) >= 0);   /* CTCIF0 */
+    poke(0x40026400U, 0U);            /* the fake's LIFCR does not clear: do it here */
+    board.adc_dma[0] = 0x9990U;       /* a DMA write in a scan that has not completed */
+    assert_int_equal(port.adc_read(port.ctx, c), 0U);
+    assert_int_equal(c[0], 0x1230U);  /* stale: previous count kept */
+    assert_int_equal(board.adc_overruns, 0U);
+}
+
+static void test_adc_torn_scan_is_stale(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 7U, 7U, 7U, 7U, 7U, 7U };
+    (void)state;
+    scan_done(0x4000U);
+    poke(0x40026414U, 3U);            /* next scan in flight: 3 transfers to go */
+    assert_int_equal(port.adc_read(port.ctx, c), 0U);
+    assert_int_equal(c[0], 7U);
+    assert_int_equal(c[5], 7U);
+    assert_int_equal(board.adc_torn, 1U);
+    assert_int_equal(first_write(0x40026408U, 1U << 5, 1U << 5, 0), -1);  /* TC kept */
+    poke(0x40026414U, 6U);            /* the scan completed: next tick reads it */
+    assert_int_equal(port.adc_read(port.ctx, c), HAL_ADC_ALL_FRESH);
+}
+
+static void check_rearmed(void)
+{
+    int dis = first_write(0x40026410U, 1U, 0U, 0);
+    int en = first_write(0x40026410U, 1U, 1U, 0);
+    int ndtr = first_write(0x40026414U, 0xFFFFU, 6U, 0);
+    int ovr = first_write(0x40012000U, 1U << 5, 0U, 0);          /* rc_w0: 0 clears */
+    assert_true(dis >= 0 && ndtr > dis && en > ndtr);
+    assert_true(ovr >= 0);
+    assert_int_equal(peek(0x4002641CU), DMA_BUF_BUS_ADDR);
+    assert_int_equal(peek(0x40012008U) & (1U << 8), 1U << 8);    /* DMA requests on */
+}
+
+static void test_adc_overrun_rearms(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 5U, 5U, 5U, 5U, 5U, 5U };
+    (void)state;
+    scan_done(0x2000U);
+    poke(0x40012000U, 1U << 5);        /* ADC1 OVR */
+    assert_int_equal(port.adc_read(port.ctx, c), 0U);
+    assert_int_equal(c[2], 5U);
+    assert_int_equal(board.adc_overruns, 1U);
+    check_rearmed();
+}
+
+static void test_adc_dma_error_rearms(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 0 };
+    (void)state;
+    scan_done(0x2000U);
+    poke(0x40026400U, (1U << 3) | (1U << 5));   /* TEIF0 with TCIF0 */
+    assert_int_equal(port.adc_read(port.ctx, c), 0U);
+    assert_int_equal(board.adc_overruns, 1U);
+    check_rearmed();
+}
+
+/* ---- drivers, watchdog, fault ----------------------------------------------------- */
+
+static uint32_t code_ref(uint32_t ma)
+{
+    double m = (ma > 2000U) ? 2000.0 : (double)ma;
+    return (uint32_t)floor(m * 4095.0 / 2000.0 + 0.5);
+}
+
+static void test_driver_codes(void **state)
+{
+    static const uint16_t ma[] = { 0U, 1U, 1000U, 1999U, 2000U, 2001U, 65535U };
+    uint32_t i;
+    (void)state;
+    for (i = 0U; i < sizeof ma / sizeof ma[0]; i++) {
+        port.driver_write_ma(port.ctx, 0U, ma[i]);
+        port.driver_write_ma(port.ctx, 1U, (uint16_t)(2000U - (ma[i] > 2000U ? 2000U : ma[i])));
+        assert_int_equal(peek(0x40007408U), code_ref(ma[i]));
+        assert_int_equal(peek(0x40007414U), code_ref(2000U - (ma[i] > 2000U ? 2000U : ma[i])));
+        assert_int_equal(board.dac_code[0], code_ref(ma[i]));
+    }
+    assert_int_equal(code_ref(1000U), 2048U);
+    nlog = 0U;
+    port.driver_write_ma(port.ctx, 2U, 1500U);        /* no such side: nothing written */
+    assert_int_equal(nlog, 0U);
+}
+
+static void test_dac_zero_before_enable(void **state)
+{
+    int z1, z2, en;
+    (void)state;
+    reset_fake(1, 1, 1);
+    poke(0x40007408U, 4095U);                            /* garbage from before */
+    poke(0x40007414U, 4095U);
+    f4_board_init(&board);
+    z1 = first_write(0x40007408U, 0xFFFU, 0U, 0);
+    z2 = first_write(0x40007414U, 0xFFFU, 0U, 0);
+    en = first_write(0x40007400U, (1U << 0) | (1U << 16), (1U << 0) | (1U << 16), 0);
+    assert_true(z1 >= 0 && z2 >= 0 && en > z1 && en > z2);
+}
+
+static void test_watchdog_start_and_kick(void **state)
+{
+    int start, unlock, pr, rlr, reload;
+    double timeout_s;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    start = first_write(0x40003000U, 0xFFFFU, 0xCCCCU, 0);
+    unlock = first_write(0x40003000U, 0xFFFFU, 0x5555U, 0);
+    pr = first_write_in(0x40003004U, 0x40003004U);
+    rlr = first_write_in(0x40003008U, 0x40003008U);
+    reload = first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0);
+    assert_true(start >= 0 && unlock > start && pr > unlock && rlr > unlock && reload > rlr);
+    /* timeout = 4 * 2^PR * (RL + 1) / f_LSI, RM0090 21.3.3; 32 kHz nominal */
+    timeout_s = 4.0 * (double)(1U << peek(0x40003004U)) * (peek(0x40003008U) + 1U) / 32000.0;
+    assert_true(timeout_s >= 0.020 && timeout_s <= 0.100);       /* >> 1 ms tick */
+    assert_true(timeout_s * 17000.0 / 32000.0 > 0.005);          /* slowest-LSI margin */
+    nlog = 0U;
+    f4_tick_begin(&board);
+    f4_tick_end(&board);
+    assert_int_equal(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0), 0);
+    assert_int_equal(board.ms, 1U);
+    assert_int_equal(board.overruns, 0U);
+    poke(0xE000ED04U, 1U << 26);                                 /* next tick pending */
+    f4_tick_end(&board);
+    assert_int_equal(board.overruns, 1U);
+    assert_int_equal(port.tick_ms(port.ctx), 1U);
+}
+
+static void test_fault_outputs_zero(void **state)
+{
+    (void)state;
+    port.driver_write_ma(port.ctx, 0U, 1500U);
+    port.driver_write_ma(port.ctx, 1U, 2000U);
+    assert_int_not_equal(peek(0x40007408U), 0U);
+    nlog = 0U;
+    f4_drivers_off();                  /* what f4_fault_handler() does first */
+    assert_int_equal(peek(0x40007408U), 0U);
+    assert_int_equal(peek(0x40007414U), 0U);
+    assert_int_equal(nlog, 2U);        /* only the two data registers: no RAM, no clock */
+}
+
+static void test_diag_publish(void **state)
+{
+    hal_diag_t d = { 0 };
+    (void)state;
+    d.control_step = 41U;
+    port.diag_publish(port.ctx, &d);
+    assert_int_equal(board.diag_count, 1U);
+    assert_int_equal(board.last_diag.control_step, 41U);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_clock_hse_pll),
+        cmocka_unit_test(test_clock_hse_timeout_runs_pll_from_hsi),
+        cmocka_unit_test(test_clock_all_timeouts_stay_on_hsi),
+        cmocka_unit_test(test_clock_switch_timeout),
+        cmocka_unit_test(test_peripheral_clock_before_registers),
+        cmocka_unit_test_setup(test_ticks_start_phase, setup_board),
+        cmocka_unit_test(test_adc_config),
+        cmocka_unit_test_setup(test_adc_fresh_then_stale, setup_board),
+        cmocka_unit_test_setup(test_adc_torn_scan_is_stale, setup_board),
+        cmocka_unit_test_setup(test_adc_overrun_rearms, setup_board),
+        cmocka_unit_test_setup(test_adc_dma_error_rearms, setup_board),
+        cmocka_unit_test_setup(test_driver_codes, setup_board),
+        cmocka_unit_test(test_dac_zero_before_enable),
+        cmocka_unit_test(test_watchdog_start_and_kick),
+        cmocka_unit_test_setup(test_fault_outputs_zero, setup_board),
+        cmocka_unit_test_setup(test_diag_publish, setup_board),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
