@@ -7,6 +7,7 @@
 #   make demo    the main job (see README): closed-loop ride demo, report/ (< 2 min)
 #   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
+#   make flash   build the STM32F4 image and write it through an ST-Link (hal/stm32f4/README.md)
 #   make bench   deps + build, then tools/bench/run: instruction counts, sizes, plant and
 #                closed-loop speed, the VM run and the full ride matrix into BENCHMARKS.md
 #                (~16 min on 2 quiet cores; tools/bench/README.md)
@@ -22,7 +23,7 @@ VENV    := $(BUILD)/venv
 JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
-.PHONY: all deps build host m4 check test sanitize coverage demo report size bench clean
+.PHONY: all deps build host m4 check test sanitize coverage demo report size bench clean flash
 .PHONY: fuzz-build fuzz-smoke fuzz
 
 all: build
@@ -84,6 +85,10 @@ report: deps
 size: deps
 	$(MAKE) m4
 	tools/size-report $(M4)
+
+flash: $(M4)/build.ninja
+	cmake --build $(M4) -j $(JOBS) --target cabsusp-stm32f4
+	hal/stm32f4/flash $(M4)/hal/stm32f4/cabsusp-stm32f4.elf
 
 bench: deps
 	$(MAKE) build

@@ -1,6 +1,7 @@
 # tests/stm32f4 — the STM32F405/F407 port (hal/stm32f4) on the host.
 #   hal_stm32f4_regs  register-level tests of f4_hal.c behind a fake register file
 #                     (compiled with the firmware warning set)
+#   hal_stm32f4_boot  the image boots under qemu-system-arm -M netduinoplus2
 #   hal_stm32f4_svd   every F4_ macro of f4_regs.h against ST's SVD from the pinned pyocd
 #                     (tools/deps/requirements.txt) in the venv; fails if it is missing
 set(_f4 ${PROJECT_SOURCE_DIR}/hal/stm32f4)
@@ -22,3 +23,10 @@ add_test(NAME hal_stm32f4_svd
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/svd_check.py
     --header ${_f4}/f4_regs.h --svd-zip ${_svd_zip} --svd STM32F41x.svd)
 set_tests_properties(hal_stm32f4_svd PROPERTIES LABELS hal)
+
+# hal_stm32f4_boot: the cross-built image boots on qemu's netduinoplus2 (boot_smoke.sh);
+# CABSUSP_M4_BUILD_DIR, the qemu and nm programs come from tests/gates.
+add_test(NAME hal_stm32f4_boot
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/boot_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM}
+    ${CABSUSP_ARM_NM} ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4.elf)
+set_tests_properties(hal_stm32f4_boot PROPERTIES LABELS "hal;qemu")

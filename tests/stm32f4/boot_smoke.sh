@@ -1,0 +1,45 @@
+#!/bin/sh
+# boot_smoke.sh — hal_stm32f4_boot: the STM32F4 image boots on qemu's netduinoplus2
+# (an STM32F405: the same core, flash and SRAM map and SysTick; qemu 7.2 leaves RCC, ADC
+# and DMA, DAC, GPIO and IWDG unimplemented, reading 0). qemu runs the unmodified
+# cabsusp-stm32f4.elf for about 2 s (-icount: virtual time from the instruction count);
+# its monitor then reads main.c's s_f4_board (ms, overruns, adc_overruns, adc_torn,
+# diag_count, sysclk_hz, clock, timeouts, dac_code[2]) and checks:
+#   - the clock set-up timed out cleanly: HSE and PLL ready flags never came (timeouts = 2),
+#     the core stays on the 16 MHz HSI (clock = 2, sysclk_hz = 16000000) and boot went on
+#   - SysTick ran the ECU, one control step per five ticks: ms >= 200, |diag - ms/5| <= 1
+#   - no DMA scan ever completed, so every input is stale and the fail-safe put both
+#     sides on the 1 A fallback: dac_code = 2048 each (1000 mA through driver_write_ma)
+# qemu's SysTick counts its own 168 MHz clock, not the 16 MHz the port set up, so the
+# tick rate here is not the board's (a board proves 1 kHz; README.md).
+#   boot_smoke.sh QEMU_SYSTEM_ARM NM ELF
+set -u
+qemu=$1; nm=$2; elf=$3
+if [ ! -f "$elf" ]; then
+    echo "$elf: not built (build the Cortex-M4 tree first, or set CABSUSP_M4_BUILD_DIR)"
+    exit 2
+fi
+addr=$("$nm" "$elf" | awk '$3 == "s_f4_board" { print $1 }')
+if [ -z "$addr" ]; then echo "no s_f4_board in $elf"; exit 2; fi
+out=$( (sleep 2; echo "xp /9wx 0x$addr"; sleep 0.3; echo quit) |
+       timeout 30 "$qemu" -M netduinoplus2 -nographic -serial none \
+           -monitor stdio -icount shift=0,sleep=off -kernel "$elf" 2>&1 | tr -d '\r' |
+       grep -a -o '[0-9a-f]\{16\}: \(0x[0-9a-f]\{8\} *\)*' | sed 's/^[0-9a-f]*://' | tr '\n' ' ')
+set -- $out
+if [ $# -lt 9 ]; then echo "no monitor output from qemu (got: $out)"; exit 1; fi
+ms=$(($1)); overruns=$(($2)); adcovr=$(($3)); torn=$(($4)); diag=$(($5))
+hz=$(($6)); clock=$(($7)); timeouts=$(($8)); dac=$(($9))
+dac_l=$((dac & 0xFFFF)); dac_r=$((dac >> 16))
+echo "ms=$ms overruns=$overruns adc_overruns=$adcovr adc_torn=$torn diag_count=$diag" \
+     "sysclk_hz=$hz clock=$clock timeouts=$timeouts dac_code=$dac_l,$dac_r"
+fail=0
+[ "$timeouts" = 2 ] && [ "$clock" = 2 ] && [ "$hz" = 16000000 ] ||
+    { echo "clock set-up: want HSE and PLL timed out, HSI 16 MHz"; fail=1; }
+[ "$ms" -ge 200 ] || { echo "SysTick: only $ms ticks"; fail=1; }
+d=$((diag - ms / 5))
+[ "$d" -ge -1 ] && [ "$d" -le 1 ] || { echo "control steps $diag for $ms ticks, want ms/5"; fail=1; }
+[ "$overruns" = 0 ] || { echo "$overruns ticks overran"; fail=1; }
+[ "$dac_l" = 2048 ] && [ "$dac_r" = 2048 ] ||
+    { echo "DAC codes $dac_l,$dac_r, want 2048 (1 A fail-safe on stale inputs)"; fail=1; }
+[ $fail = 0 ] && echo "stm32f4 image on netduinoplus2: boot, clock timeouts, SysTick, 200 Hz control, fail-safe: ok"
+exit $fail
