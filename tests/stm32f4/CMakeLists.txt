@@ -2,6 +2,7 @@
 #   hal_stm32f4_regs  register-level tests of f4_hal.c behind a fake register file
 #                     (compiled with the firmware warning set)
 #   hal_stm32f4_boot  the image boots under qemu-system-arm -M netduinoplus2
+#   hal_stm32f4_flash hal/stm32f4/flash (make flash) with stand-in openocd programs
 #   hal_stm32f4_svd   every F4_ macro of f4_regs.h against ST's SVD from the pinned pyocd
 #                     (tools/deps/requirements.txt) in the venv; fails if it is missing
 set(_f4 ${PROJECT_SOURCE_DIR}/hal/stm32f4)
@@ -30,3 +31,8 @@ add_test(NAME hal_stm32f4_boot
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/boot_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM}
     ${CABSUSP_ARM_NM} ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4.elf)
 set_tests_properties(hal_stm32f4_boot PROPERTIES LABELS "hal;qemu")
+
+# hal_stm32f4_flash: `make flash`'s script against stand-in openocd programs.
+add_test(NAME hal_stm32f4_flash
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/flash_test.sh ${_f4}/flash)
+set_tests_properties(hal_stm32f4_flash PROPERTIES LABELS hal)
