@@ -11,6 +11,7 @@ static void f4_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma);
 static uint32_t f4_tick_ms(void *ctx);
 static void f4_diag_publish(void *ctx, const hal_diag_t *diag);
 static bool f4_wait_set(uint32_t addr, uint32_t mask, uint32_t want);
+static void f4_clock_switch(f4_board_t *board, uint32_t src);
 static void f4_clock_init(f4_board_t *board);
 static void f4_adc_dma_arm(f4_board_t *board);
 static uint16_t f4_ma_to_dac(uint16_t current_ma);
@@ -60,13 +61,36 @@ static bool f4_wait_set(uint32_t addr, uint32_t mask, uint32_t want)
     return ok;
 }
 
+/* Buses divided, SYSCLK to the PLL; on a switch timeout back to the HSI with undivided
+ * buses (the extra flash wait states are safe there). src: PLLSRC of the PLL. */
+static void f4_clock_switch(f4_board_t *board, uint32_t src)
+{
+    uint32_t v;
+
+    f4_reg_write(F4_RCC_CFGR, ((uint32_t)F4_RCC_CFGR_PPRE1_DIV4 << F4_RCC_CFGR_PPRE1_POS) |
+                              ((uint32_t)F4_RCC_CFGR_PPRE2_DIV2 << F4_RCC_CFGR_PPRE2_POS));
+    v = f4_reg_read(F4_RCC_CFGR) & ~F4_RCC_CFGR_SW;
+    f4_reg_write(F4_RCC_CFGR, v | F4_RCC_CFGR_SW_PLL);
+    if (!f4_wait_set(F4_RCC_CFGR, F4_RCC_CFGR_SWS,
+                     (uint32_t)F4_RCC_CFGR_SWS_PLL << F4_RCC_CFGR_SWS_POS)) {
+        board->timeouts++;
+        f4_reg_write(F4_RCC_CFGR, 0U);
+    } else if (src != 0U) {
+        board->clock = F4_CLOCK_HSE_PLL;
+        board->sysclk_hz = F4_SYSCLK_PLL_HZ;
+    } else {
+        board->clock = F4_CLOCK_HSI_PLL;
+        board->sysclk_hz = F4_SYSCLK_PLL_HZ;
+    }
+}
+
 /* HSE -> PLL -> 168 MHz; on an HSE timeout the PLL runs from the HSI; on a PLL timeout
- * the core stays on the 16 MHz HSI. Flash wait states go up before the switch. */
+ * (or on the flash not taking 5 wait states) the core stays on the 16 MHz HSI. Flash wait
+ * states go up before the switch. */
 static void f4_clock_init(f4_board_t *board)
 {
     uint32_t m = F4_PLL_M_HSE;
     uint32_t src = F4_RCC_PLLCFGR_PLLSRC;
-    uint32_t v;
 
     board->clock = F4_CLOCK_HSI;
     board->sysclk_hz = F4_HSI_HZ;
@@ -89,21 +113,12 @@ static void f4_clock_init(f4_board_t *board)
         f4_reg_write(F4_FLASH_ACR, F4_FLASH_ACR_PRFTEN | F4_FLASH_ACR_ICEN |
                                    F4_FLASH_ACR_DCEN |
                                    (F4_FLASH_ACR_LATENCY_5WS & F4_FLASH_ACR_LATENCY));
-        f4_reg_write(F4_RCC_CFGR, ((uint32_t)F4_RCC_CFGR_PPRE1_DIV4 << F4_RCC_CFGR_PPRE1_POS) |
-                                  ((uint32_t)F4_RCC_CFGR_PPRE2_DIV2 << F4_RCC_CFGR_PPRE2_POS));
-        v = f4_reg_read(F4_RCC_CFGR) & ~F4_RCC_CFGR_SW;
-        f4_reg_write(F4_RCC_CFGR, v | F4_RCC_CFGR_SW_PLL);
-        if (!f4_wait_set(F4_RCC_CFGR, F4_RCC_CFGR_SWS,
-                         (uint32_t)F4_RCC_CFGR_SWS_PLL << F4_RCC_CFGR_SWS_POS)) {
-            /* Still on the HSI: buses back undivided; the extra wait states are safe. */
+        /* The new wait states must be in effect before HCLK rises (RM0090 3.5.1). */
+        if (!f4_wait_set(F4_FLASH_ACR, F4_FLASH_ACR_LATENCY, F4_FLASH_ACR_LATENCY_5WS)) {
             board->timeouts++;
-            f4_reg_write(F4_RCC_CFGR, 0U);
-        } else if (src != 0U) {
-            board->clock = F4_CLOCK_HSE_PLL;
-            board->sysclk_hz = F4_SYSCLK_PLL_HZ;
+            f4_reg_write(F4_RCC_CR, f4_reg_read(F4_RCC_CR) & ~F4_RCC_CR_PLLON);
         } else {
-            board->clock = F4_CLOCK_HSI_PLL;
-            board->sysclk_hz = F4_SYSCLK_PLL_HZ;
+            f4_clock_switch(board, src);
         }
     }
 }
@@ -156,17 +171,31 @@ void f4_board_init(f4_board_t *board)
                                  F4_RCC_APB1ENR_DACEN);
     f4_reg_write(F4_RCC_APB2ENR, f4_reg_read(F4_RCC_APB2ENR) | F4_RCC_APB2ENR_ADC1EN);
 
-    /* DAC at 0 mA before it is enabled: the drivers never see anything else first. */
-    f4_reg_write(F4_DAC_DHR12R1, 0U);
-    f4_reg_write(F4_DAC_DHR12R2, 0U);
-    f4_reg_write(F4_DAC_CR, F4_DAC_CR_EN1 | F4_DAC_CR_EN2);
-
+    /* Analog mode on the ADC inputs and the DAC outputs before the DAC is enabled
+     * (RM0090 14.2: PA4/PA5 analog first, to avoid parasitic consumption). */
     f4_reg_write(F4_GPIOA_MODER, f4_reg_read(F4_GPIOA_MODER) | F4_GPIOA_MODER_MODER1 |
                                  F4_GPIOA_MODER_MODER2 | F4_GPIOA_MODER_MODER3 |
                                  F4_GPIOA_MODER_MODER4 | F4_GPIOA_MODER_MODER5);
     f4_reg_write(F4_GPIOB_MODER, f4_reg_read(F4_GPIOB_MODER) | F4_GPIOB_MODER_MODER0 |
                                  F4_GPIOB_MODER_MODER1);
     f4_reg_write(F4_GPIOC_MODER, f4_reg_read(F4_GPIOC_MODER) | F4_GPIOC_MODER_MODER1);
+
+    /* DAC at 0 mA before it is enabled: the drivers never see anything else first. Output
+     * buffers off: with them on the output spans only about 0.2 V .. VDDA - 0.2 V (code 0
+     * would command ~133 mA); off, it spans 0 .. VDDA into a high-impedance input
+     * (README.md). */
+    f4_reg_write(F4_DAC_DHR12R1, 0U);
+    f4_reg_write(F4_DAC_DHR12R2, 0U);
+    f4_reg_write(F4_DAC_CR, F4_DAC_CR_EN1 | F4_DAC_CR_BOFF1 | F4_DAC_CR_EN2 | F4_DAC_CR_BOFF2);
+
+    /* TIM2 (APB1 timer clock = 2 x PCLK1 = HCLK / 2 with the PLL, HCLK without): 1 MHz
+     * count, 1 ms period, TRGO on update. Started by f4_ticks_start(). Set up before the
+     * ADC is on: the UG write raises TRGO, which must not start a scan. */
+    v = (board->clock == F4_CLOCK_HSI) ? board->sysclk_hz : (board->sysclk_hz / 2U);
+    f4_reg_write(F4_TIM2_PSC, (v / 1000000U) - 1U);
+    f4_reg_write(F4_TIM2_ARR, (1000000U / F4_TICK_HZ) - 1U);
+    f4_reg_write(F4_TIM2_CR2, F4_TIM2_CR2_MMS_UPDATE << F4_TIM2_CR2_MMS_POS);
+    f4_reg_write(F4_TIM2_EGR, F4_TIM2_EGR_UG);      /* load PSC now */
 
     /* ADC1: 21 MHz (APB2 / 4), 12 bits left-aligned, scan of six channels at 84 cycles
      * each (4.6 us per channel), one scan per TIM2 TRGO. */
@@ -188,14 +217,6 @@ void f4_board_init(f4_board_t *board)
                                ((uint32_t)F4_ADC_IN_ACC_L << F4_ADC1_SQR3_SQ5_POS) |
                                ((uint32_t)F4_ADC_IN_ACC_R << F4_ADC1_SQR3_SQ6_POS));
     f4_adc_dma_arm(board);
-
-    /* TIM2 (APB1 timer clock = 2 x PCLK1 = HCLK / 2 with the PLL, HCLK without): 1 MHz
-     * count, 1 ms period, TRGO on update. Started by f4_ticks_start(). */
-    v = (board->clock == F4_CLOCK_HSI) ? board->sysclk_hz : (board->sysclk_hz / 2U);
-    f4_reg_write(F4_TIM2_PSC, (v / 1000000U) - 1U);
-    f4_reg_write(F4_TIM2_ARR, (1000000U / F4_TICK_HZ) - 1U);
-    f4_reg_write(F4_TIM2_CR2, F4_TIM2_CR2_MMS_UPDATE << F4_TIM2_CR2_MMS_POS);
-    f4_reg_write(F4_TIM2_EGR, F4_TIM2_EGR_UG);      /* load PSC now */
 
     /* Watchdog: started first (the key also starts the LSI), then configured. */
     f4_reg_write(F4_IWDG_KR, F4_IWDG_KR_KEY_START);

@@ -17,8 +17,9 @@
 #define F4_SYSCLK_PLL_HZ 168000000U  /* HCLK with the PLL; APB1 = /4, APB2 = /2        */
 #define F4_TICK_HZ          1000U    /* ECU sample rate                                */
 
-/* Polls of a ready flag before the clock set-up gives up (each poll is a few cycles at
- * 16 MHz: about 30 ms, against 2 ms HSE start-up, RM0090 and the datasheet). */
+/* Polls of a ready flag before the set-up gives up: about 9 instructions per poll, so
+ * about 94 ms at 16 MHz per flag (HSE and PLL both timing out: about 190 ms), against the
+ * HSE's 2 ms start-up (datasheet). */
 #define F4_CLOCK_TIMEOUT_POLLS 100000U
 
 /* f4_board_t.clock: which clock the set-up reached. */
@@ -35,6 +36,8 @@
  * 34..94 ms). */
 #define F4_IWDG_RELOAD 199U
 
+/* The first nine words (ms .. dac_code) are read by address in the boot test
+ * (tests/stm32f4/boot_smoke.sh) in this order; test_f4_hal.c checks their offsets. */
 typedef struct {
     uint32_t ms;               /* milliseconds since SysTick start (wraps at 2^32)      */
     uint32_t overruns;         /* ticks whose handler ran past the next tick            */

@@ -171,7 +171,9 @@
 #define F4_DAC_BASE             0x40007400U
 #define F4_DAC_CR               (F4_DAC_BASE + 0x00U)
 #define F4_DAC_CR_EN1              0x00000001U
+#define F4_DAC_CR_BOFF1            0x00000002U   /* 1 = output buffer off            */
 #define F4_DAC_CR_EN2              0x00010000U
+#define F4_DAC_CR_BOFF2            0x00020000U
 #define F4_DAC_DHR12R1          (F4_DAC_BASE + 0x08U)
 #define F4_DAC_DHR12R1_DACC1DHR    0x00000FFFU
 #define F4_DAC_DHR12R2          (F4_DAC_BASE + 0x14U)

@@ -1,7 +1,8 @@
 /* test_f4_hal.c — hal/stm32f4/f4_hal.c at register level, behind a fake register file
  * (this file implements f4_reg_read/f4_reg_write/f4_ram_addr in place of f4_mmio.c).
  * The fake models only what the port polls: RCC ready flags that follow their enables
- * (or never come, as on qemu, whose RCC reads 0), SWS following SW, and the rest as plain
+ * (or never come, as on qemu, whose RCC reads 0), SWS following SW, on request a flash
+ * that keeps LATENCY at 0 and a DMA stream that will not disable, and the rest as plain
  * memory. Expected values come from RM0090's formulas and bit positions written out here
  * (PLL output, TIM2 rate, IWDG timeout, DAC code), not from the port's constants. */
 #include <stdarg.h>
@@ -23,7 +24,8 @@ static uint32_t nregs;
 static reg_t wlog[NLOG];
 static uint32_t nlog;
 static uint32_t rcc_cr_reads;
-static int hse_starts, pll_locks, sw_follows;
+static int hse_starts, pll_locks, sw_follows, acr_sticks, dma_en_sticks;
+static int acr_read_at;   /* write-log index at the first FLASH_ACR read, or -1 */
 static f4_board_t board;
 static hal_port_t port;
 
@@ -54,6 +56,11 @@ uint32_t f4_reg_read(uint32_t addr)
     } else if (addr == 0x40023808U) {          /* RCC_CFGR: SWS (3:2) follows SW (1:0) */
         v &= ~0xCU;
         if (sw_follows) { v |= (v & 3U) << 2; }
+    } else if (addr == 0x40023C00U) {          /* FLASH_ACR */
+        if (acr_read_at < 0) { acr_read_at = (int)nlog; }
+        if (acr_sticks) { v &= ~7U; }
+    } else if (addr == 0x40026410U && dma_en_sticks) {   /* DMA2_S0CR: EN stays 1 */
+        v |= 1U;
     }
     return v;
 }
@@ -110,6 +117,9 @@ static void reset_fake(int hse, int pll, int sw)
     hse_starts = hse;
     pll_locks = pll;
     sw_follows = sw;
+    acr_sticks = 0;
+    dma_en_sticks = 0;
+    acr_read_at = -1;
 }
 
 static int setup_board(void **state)
@@ -150,6 +160,8 @@ static void test_clock_hse_pll(void **state)
     acr = first_write(0x40023C00U, 7U, 5U, 0);
     sw = first_write(0x40023808U, 3U, 2U, 0);
     assert_true(acr >= 0 && sw > acr);
+    /* ... and read back before the switch (RM0090 3.5.1) */
+    assert_true(acr_read_at > acr && acr_read_at <= sw);
     /* APB1 = HCLK / 4 (42 MHz <= 42), APB2 = HCLK / 2 (84 MHz <= 84) */
     assert_int_equal((peek(0x40023808U) >> 10) & 7U, 5U);
     assert_int_equal((peek(0x40023808U) >> 13) & 7U, 4U);
@@ -196,6 +208,19 @@ static void test_clock_switch_timeout(void **state)
     assert_int_equal(board.sysclk_hz, 16000000U);
     assert_int_equal(board.timeouts, 1);
     assert_int_equal(peek(0x40023808U), 0U);                 /* buses back undivided */
+}
+
+static void test_clock_flash_latency_timeout_stays_on_hsi(void **state)
+{
+    (void)state;
+    reset_fake(1, 1, 1);
+    acr_sticks = 1;                          /* LATENCY never reads back 5 */
+    f4_board_init(&board);
+    assert_int_equal(board.clock, F4_CLOCK_HSI);
+    assert_int_equal(board.sysclk_hz, 16000000U);
+    assert_int_equal(board.timeouts, 1);
+    assert_int_equal(first_write(0x40023808U, 3U, 2U, 0), -1);   /* never switched */
+    assert_int_equal(peek(0x40023800U) & (1U << 24), 0U);        /* PLLON dropped */
 }
 
 static void test_peripheral_clock_before_registers(void **state)
@@ -317,14 +342,21 @@ static void test_adc_torn_scan_is_stale(void **state)
     assert_int_equal(port.adc_read(port.ctx, c), HAL_ADC_ALL_FRESH);
 }
 
+/* RM0090 13.8.1: re-initialise the DMA (address, NDTR, enable), then clear OVR, then
+ * restart the ADC's DMA requests: the DMA bit cleared and set again. */
 static void check_rearmed(void)
 {
     int dis = first_write(0x40026410U, 1U, 0U, 0);
-    int en = first_write(0x40026410U, 1U, 1U, 0);
     int ndtr = first_write(0x40026414U, 0xFFFFU, 6U, 0);
+    int en = first_write(0x40026410U, 1U, 1U, 0);
+    int dma_off = first_write(0x40012008U, 1U << 8, 0U, 0);
     int ovr = first_write(0x40012000U, 1U << 5, 0U, 0);          /* rc_w0: 0 clears */
+    int dma_on;
     assert_true(dis >= 0 && ndtr > dis && en > ndtr);
-    assert_true(ovr >= 0);
+    assert_true(ovr > en);
+    assert_true(dma_off > en);
+    dma_on = first_write(0x40012008U, 1U << 8, 1U << 8, (ovr > dma_off) ? ovr : dma_off);
+    assert_true(dma_on > ovr && dma_on > dma_off);
     assert_int_equal(peek(0x4002641CU), DMA_BUF_BUS_ADDR);
     assert_int_equal(peek(0x40012008U) & (1U << 8), 1U << 8);    /* DMA requests on */
 }
@@ -350,6 +382,48 @@ static void test_adc_dma_error_rearms(void **state)
     assert_int_equal(port.adc_read(port.ctx, c), 0U);
     assert_int_equal(board.adc_overruns, 1U);
     check_rearmed();
+}
+
+static void test_adc_dma_disable_timeout(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 0 };
+    (void)state;
+    reset_fake(1, 1, 1);
+    dma_en_sticks = 1;                       /* the stream never reports EN = 0 */
+    f4_board_init(&board);
+    assert_int_equal(board.timeouts, 1);
+    assert_int_equal(board.clock, F4_CLOCK_HSE_PLL);   /* the rest of the set-up went on */
+    poke(0x40012000U, 1U << 5);              /* overrun: the re-arm times out too */
+    assert_int_equal(port.adc_read(port.ctx, c), 0U);
+    assert_int_equal(board.timeouts, 2);
+    assert_int_equal(board.adc_overruns, 1U);
+}
+
+static void test_null_arguments(void **state)
+{
+    uint16_t c[HAL_ADC_CHANNELS] = { 3U, 3U, 3U, 3U, 3U, 3U };
+    hal_diag_t d = { 0 };
+    hal_port_t p = { 0 };
+    (void)state;
+    f4_port_make(NULL, &board);              /* no port: nothing to fill, no crash */
+    f4_port_make(&p, NULL);
+    scan_done(0x1000U);
+    assert_int_equal(port.adc_read(NULL, c), 0U);
+    assert_int_equal(port.adc_read(port.ctx, NULL), 0U);
+    assert_int_equal(c[0], 3U);
+    assert_int_equal(p.tick_ms(p.ctx), 0U);
+    p.diag_publish(p.ctx, &d);
+    port.diag_publish(port.ctx, NULL);
+    assert_int_equal(board.diag_count, 0U);
+    p.driver_write_ma(p.ctx, 0U, 2000U);     /* no board: the DAC is still written */
+    assert_int_equal(peek(0x40007408U), 4095U);
+    assert_int_equal(board.dac_code[0], 0U);
+    nlog = 0U;
+    f4_tick_begin(NULL);
+    poke(0xE000ED04U, 1U << 26);
+    f4_tick_end(NULL);                       /* no board to count in; watchdog still kicked */
+    assert_int_equal(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0), 0);
+    assert_int_equal(board.overruns, 0U);
 }
 
 /* ---- drivers, watchdog, fault ----------------------------------------------------- */
@@ -392,6 +466,44 @@ static void test_dac_zero_before_enable(void **state)
     assert_true(z1 >= 0 && z2 >= 0 && en > z1 && en > z2);
 }
 
+/* Output buffers off (BOFF1 bit 1, BOFF2 bit 17, RM0090 14.5.1): the buffered output does
+ * not reach 0 V, so code 0 would not command 0 mA. */
+static void test_dac_buffers_off(void **state)
+{
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    assert_int_equal(peek(0x40007400U) & ((1U << 1) | (1U << 17)), (1U << 1) | (1U << 17));
+    assert_int_equal(peek(0x40007400U) & ((1U << 0) | (1U << 16)), (1U << 0) | (1U << 16));
+    assert_true(first_write(0x40007400U, 1U << 1, 1U << 1, 0) ==
+                first_write(0x40007400U, 1U, 1U, 0));      /* never enabled buffered */
+}
+
+/* PA4/PA5 analog (MODER 0b11) before the DAC is enabled (RM0090 14.2). */
+static void test_dac_pins_analog_before_enable(void **state)
+{
+    int moder, en;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    moder = first_write(0x40020000U, 0xF00U, 0xF00U, 0);
+    en = first_write(0x40007400U, 1U, 1U, 0);
+    assert_true(moder >= 0 && en > moder);
+}
+
+/* TIM2's UG write (an update event: TRGO) comes before the ADC is switched on, so it
+ * cannot start a scan. */
+static void test_tim2_update_before_adc_on(void **state)
+{
+    int ug, adon;
+    (void)state;
+    reset_fake(1, 1, 1);
+    f4_board_init(&board);
+    ug = first_write(0x40000014U, 1U, 1U, 0);
+    adon = first_write(0x40012008U, 1U, 1U, 0);
+    assert_true(ug >= 0 && adon > ug);
+}
+
 static void test_watchdog_start_and_kick(void **state)
 {
     int start, unlock, pr, rlr, reload;
@@ -408,7 +520,11 @@ static void test_watchdog_start_and_kick(void **state)
     /* timeout = 4 * 2^PR * (RL + 1) / f_LSI, RM0090 21.3.3; 32 kHz nominal */
     timeout_s = 4.0 * (double)(1U << peek(0x40003004U)) * (peek(0x40003008U) + 1U) / 32000.0;
     assert_true(timeout_s >= 0.020 && timeout_s <= 0.100);       /* >> 1 ms tick */
-    assert_true(timeout_s * 17000.0 / 32000.0 > 0.005);          /* slowest-LSI margin */
+    /* over the LSI's 17..47 kHz (datasheet): the shortest timeout is at the fastest LSI
+     * and stays >= 20 ms; the longest, at the slowest, stays within the README's 100 ms
+     * fault reaction */
+    assert_true(timeout_s * 32000.0 / 47000.0 >= 0.020);
+    assert_true(timeout_s * 32000.0 / 17000.0 <= 0.100);
     nlog = 0U;
     f4_tick_begin(&board);
     f4_tick_end(&board);
@@ -419,6 +535,18 @@ static void test_watchdog_start_and_kick(void **state)
     f4_tick_end(&board);
     assert_int_equal(board.overruns, 1U);
     assert_int_equal(port.tick_ms(port.ctx), 1U);
+}
+
+static void test_watchdog_update_timeout(void **state)
+{
+    (void)state;
+    reset_fake(1, 1, 1);
+    poke(0x4000300CU, 3U);                   /* PVU, RVU never clear */
+    f4_board_init(&board);
+    assert_int_equal(board.timeouts, 1);
+    /* bounded: the reload key still comes after the RLR write */
+    assert_true(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0) >
+                first_write_in(0x40003008U, 0x40003008U));
 }
 
 static void test_fault_outputs_zero(void **state)
@@ -432,6 +560,22 @@ static void test_fault_outputs_zero(void **state)
     assert_int_equal(peek(0x40007408U), 0U);
     assert_int_equal(peek(0x40007414U), 0U);
     assert_int_equal(nlog, 2U);        /* only the two data registers: no RAM, no clock */
+}
+
+/* boot_smoke.sh reads the first nine words of f4_board_t in this order (f4_hal.h). */
+static void test_board_layout(void **state)
+{
+    (void)state;
+    assert_int_equal(offsetof(f4_board_t, ms), 0U);
+    assert_int_equal(offsetof(f4_board_t, overruns), 4U);
+    assert_int_equal(offsetof(f4_board_t, adc_overruns), 8U);
+    assert_int_equal(offsetof(f4_board_t, adc_torn), 12U);
+    assert_int_equal(offsetof(f4_board_t, diag_count), 16U);
+    assert_int_equal(offsetof(f4_board_t, sysclk_hz), 20U);
+    assert_int_equal(offsetof(f4_board_t, clock), 24U);
+    assert_int_equal(offsetof(f4_board_t, timeouts), 28U);
+    assert_int_equal(offsetof(f4_board_t, dac_code), 32U);
+    assert_int_equal(sizeof board.dac_code, 4U);
 }
 
 static void test_diag_publish(void **state)
@@ -451,6 +595,7 @@ int main(void)
         cmocka_unit_test(test_clock_hse_timeout_runs_pll_from_hsi),
         cmocka_unit_test(test_clock_all_timeouts_stay_on_hsi),
         cmocka_unit_test(test_clock_switch_timeout),
+        cmocka_unit_test(test_clock_flash_latency_timeout_stays_on_hsi),
         cmocka_unit_test(test_peripheral_clock_before_registers),
         cmocka_unit_test_setup(test_ticks_start_phase, setup_board),
         cmocka_unit_test(test_adc_config),
@@ -458,10 +603,17 @@ int main(void)
         cmocka_unit_test_setup(test_adc_torn_scan_is_stale, setup_board),
         cmocka_unit_test_setup(test_adc_overrun_rearms, setup_board),
         cmocka_unit_test_setup(test_adc_dma_error_rearms, setup_board),
+        cmocka_unit_test(test_adc_dma_disable_timeout),
+        cmocka_unit_test_setup(test_null_arguments, setup_board),
         cmocka_unit_test_setup(test_driver_codes, setup_board),
         cmocka_unit_test(test_dac_zero_before_enable),
+        cmocka_unit_test(test_dac_buffers_off),
+        cmocka_unit_test(test_dac_pins_analog_before_enable),
+        cmocka_unit_test(test_tim2_update_before_adc_on),
         cmocka_unit_test(test_watchdog_start_and_kick),
+        cmocka_unit_test(test_watchdog_update_timeout),
         cmocka_unit_test_setup(test_fault_outputs_zero, setup_board),
+        cmocka_unit_test(test_board_layout),
         cmocka_unit_test_setup(test_diag_publish, setup_board),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
