@@ -9,7 +9,13 @@ Grammar of the header (documented at its top): F4_<P>_BASE, F4_<P>_<R> =
 F4_<P>_<R>_<F>_<V> = a field value (fits the width). <P>, <R>, <F> are SVD names, matched
 longest first; a field the SVD splits into one-bit fields F0, F1, ... (PLLM0..PLLM5) is
 their union. Every F4_ macro must be one of these and agree, or the check names it.
-Exit status: 0 all agree, 1 a macro differs or is unknown, 2 bad usage / missing file.
+
+The SVD has no enumeratedValues, so it can only say that a value macro fits its field's
+width; what the value means comes from RM0090 (RM0090_VALUES below, each cited to its
+section): every value macro of the header must be in that table with the same value, and
+every entry of the table must be in the header.
+Exit status: 0 all agree, 1 a macro differs or is unknown, 2 bad usage / missing file
+(the SVD comes from the pyocd package in build/venv: run make deps).
 """
 import argparse
 import re
@@ -20,6 +26,29 @@ import zipfile
 DEFINE = re.compile(r"^\s*#define\s+(F4_[A-Z0-9_]+)\s+(.+?)\s*(/\*.*)?$")
 NUM = re.compile(r"^(0[xX][0-9a-fA-F]+|[0-9]+)[uU]?$")
 REGEXPR = re.compile(r"^\((F4_[A-Z0-9_]+_BASE)\s*\+\s*(0[xX][0-9a-fA-F]+|[0-9]+)[uU]?\)$")
+
+
+# Field values by RM0090 (Rev 19), written out from the reference manual's register
+# descriptions, independent of f4_regs.h.
+RM0090_VALUES = {
+    "F4_RCC_CFGR_SW_PLL": (0b10, "6.3.3 RCC_CFGR SW: 10 = PLL selected as system clock"),
+    "F4_RCC_CFGR_SWS_PLL": (0b10, "6.3.3 RCC_CFGR SWS: 10 = PLL used as system clock"),
+    "F4_RCC_CFGR_PPRE1_DIV4": (0b101, "6.3.3 RCC_CFGR PPRE1: 101 = AHB clock divided by 4"),
+    "F4_RCC_CFGR_PPRE2_DIV2": (0b100, "6.3.3 RCC_CFGR PPRE2: 100 = AHB clock divided by 2"),
+    "F4_FLASH_ACR_LATENCY_5WS": (5, "3.9.1 FLASH_ACR LATENCY: 101 = five wait states "
+                                    "(table 10, 150 < HCLK <= 168 MHz at 2.7..3.6 V)"),
+    "F4_ADC1_CR2_EXTSEL_TIM2_TRGO": (0b0110, "13.13.3 ADC_CR2 EXTSEL: 0110 = Timer 2 TRGO"),
+    "F4_ADC1_CR2_EXTEN_RISING": (0b01, "13.13.3 ADC_CR2 EXTEN: 01 = rising edge"),
+    "F4_C_ADC_CCR_ADCPRE_DIV4": (0b01, "13.13.16 ADC_CCR ADCPRE: 01 = PCLK2 divided by 4"),
+    "F4_DMA2_S0CR_PSIZE_16BIT": (0b01, "10.5.5 DMA_SxCR PSIZE: 01 = half-word"),
+    "F4_DMA2_S0CR_MSIZE_16BIT": (0b01, "10.5.5 DMA_SxCR MSIZE: 01 = half-word"),
+    "F4_DMA2_S0CR_PL_HIGH": (0b10, "10.5.5 DMA_SxCR PL: 10 = high"),
+    "F4_TIM2_CR2_MMS_UPDATE": (0b010, "18.4.2 TIMx_CR2 MMS: 010 = update event as TRGO"),
+    "F4_IWDG_KR_KEY_START": (0xCCCC, "21.4.1 IWDG_KR: 0xCCCC starts the watchdog"),
+    "F4_IWDG_KR_KEY_UNLOCK": (0x5555, "21.4.1 IWDG_KR: 0x5555 enables access to PR, RLR"),
+    "F4_IWDG_KR_KEY_RELOAD": (0xAAAA, "21.4.1 IWDG_KR: 0xAAAA reloads the counter"),
+    "F4_IWDG_PR_PR_DIV8": (0b001, "21.4.2 IWDG_PR PR: 001 = divider /8"),
+}
 
 
 def num(text):
@@ -111,8 +140,13 @@ def check(macro, expr, svd, macros):
         return None if value == mask else "mask 0x%08X, SVD %s = 0x%08X" % (value, where, mask)
     if what == "POS":
         return None if value == off else "position %d, SVD %s" % (value, where)
-    return None if value < (1 << width) else \
-        "value %d does not fit %d bits of SVD %s" % (value, width, where)
+    if value >= (1 << width):
+        return "value %d does not fit %d bits of SVD %s" % (value, width, where)
+    if macro not in RM0090_VALUES:
+        return "value macro not in svd_check.py's RM0090_VALUES table (add it, cited)"
+    want, cite = RM0090_VALUES[macro]
+    return None if value == want else \
+        "value %d, RM0090 %s (= %d)" % (value, cite, want)
 
 
 def main():
@@ -125,7 +159,8 @@ def main():
         svd = load_svd(a.svd_zip, a.svd)
         lines = open(a.header, encoding="utf-8").read().splitlines()
     except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError) as exc:
-        print("svd_check: %s" % exc, file=sys.stderr)
+        print("svd_check: %s (the SVD comes from the pinned pyocd in build/venv: "
+              "run make deps)" % exc, file=sys.stderr)
         return 2
     macros, bad = {}, []
     for n, line in enumerate(lines, 1):
@@ -139,6 +174,8 @@ def main():
         why = check(macro, expr, svd, macros)
         if why:
             bad.append("%s:%d: %s: %s" % (a.header, n, macro, why))
+    for macro in sorted(set(RM0090_VALUES) - set(macros)):
+        bad.append("%s: %s: in RM0090_VALUES but not in the header" % (a.header, macro))
     print("svd_check: %d F4_ macros of %s against %s: %d differ" %
           (len(macros), a.header, a.svd, len(bad)))
     for b in bad:
