@@ -8,11 +8,15 @@
 set(_ld_src ${PROJECT_SOURCE_DIR}/hal/target/cabsusp_m4.ld)
 file(READ ${_ld_src} _ld)
 string(REPLACE "LENGTH = 512K" "LENGTH = 1024K" _ld_f4 "${_ld}")
+if(_ld_f4 STREQUAL _ld)
+  message(FATAL_ERROR "hal/stm32f4: ${_ld_src} has no \"LENGTH = 512K\" (the flash length) to set to 1024K")
+endif()
 # its symbols (cm4_stack_top, cm4_data_table, ...) become f4_: one name per program
 # for the MISRA check, which reads both ports as one.
-string(REPLACE "cm4_" "f4_" _ld_f4 "${_ld_f4}")
-if(_ld_f4 STREQUAL _ld)
-  message(FATAL_ERROR "hal/stm32f4: cannot derive the STM32F4 linker script")
+set(_ld_len "${_ld_f4}")
+string(REPLACE "cm4_" "f4_" _ld_f4 "${_ld_len}")
+if(_ld_f4 STREQUAL _ld_len)
+  message(FATAL_ERROR "hal/stm32f4: ${_ld_src} has no cm4_ symbols to rename f4_")
 endif()
 set(_ld_f4_file ${CMAKE_CURRENT_BINARY_DIR}/cabsusp_stm32f4.ld)
 file(WRITE ${_ld_f4_file}.tmp "${_ld_f4}")

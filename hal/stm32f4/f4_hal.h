@@ -17,9 +17,9 @@
 #define F4_SYSCLK_PLL_HZ 168000000U  /* HCLK with the PLL; APB1 = /4, APB2 = /2        */
 #define F4_TICK_HZ          1000U    /* ECU sample rate                                */
 
-/* Polls of a ready flag before the set-up gives up: about 9 instructions per poll, so
- * about 94 ms at 16 MHz per flag (HSE and PLL both timing out: about 190 ms), against the
- * HSE's 2 ms start-up (datasheet). */
+/* Polls of a ready flag before the set-up gives up: 9 instructions per poll (about 15
+ * cycles), so about 94 ms at 16 MHz per flag (HSE and PLL both timing out: about
+ * 190 ms), against the HSE's 2 ms start-up (datasheet). */
 #define F4_CLOCK_TIMEOUT_POLLS 100000U
 
 /* f4_board_t.clock: which clock the set-up reached. */

@@ -1,10 +1,12 @@
 #!/bin/sh
 # boot_smoke.sh — hal_stm32f4_boot: the STM32F4 image boots on qemu's netduinoplus2
-# (an STM32F405: the same core, flash and SRAM map and SysTick; qemu 7.2 leaves RCC, ADC
-# and DMA, DAC, GPIO and IWDG unimplemented, reading 0). qemu runs the unmodified
+# (an STM32F405: the same core, flash and SRAM map and SysTick; qemu 7.2 models ADC1
+# (stm32f2xx-adc at 0x40012000) and TIM2 but not DMA, so no scan ever reaches adc_dma[],
+# and leaves RCC, DAC, GPIO and IWDG unimplemented, reading 0). qemu runs the unmodified
 # cabsusp-stm32f4.elf for about 2 s (-icount: virtual time from the instruction count);
-# its monitor then reads main.c's s_f4_board (ms, overruns, adc_overruns, adc_torn,
-# diag_count, sysclk_hz, clock, timeouts, dac_code[2]) and checks:
+# its monitor then reads the first nine words of main.c's s_f4_board in f4_board_t's
+# field order (checked by test_board_layout in test_f4_hal.c): ms, overruns,
+# adc_overruns, adc_torn, diag_count, sysclk_hz, clock, timeouts, dac_code[2]; and checks:
 #   - the clock set-up timed out cleanly: HSE and PLL ready flags never came (timeouts = 2),
 #     the core stays on the 16 MHz HSI (clock = 2, sysclk_hz = 16000000) and boot went on
 #   - SysTick ran the ECU, one control step per five ticks: ms >= 200, |diag - ms/5| <= 1

@@ -13,7 +13,7 @@ chmod +x "$t/ok" "$t/noprobe"
 fail=0
 OPENOCD=$t/ok sh "$flash" "$t/img.elf" > "$t/out" 2>&1; rc=$?
 [ $rc = 0 ] || { echo "flashed: exit $rc, want 0"; fail=1; }
-grep -q -- "-f interface/stlink.cfg -f target/stm32f4x.cfg -c program $t/img.elf verify reset exit" "$t/args" ||
+grep -q -- "-f interface/stlink.cfg -f target/stm32f4x.cfg -c program {$t/img.elf} verify reset exit" "$t/args" ||
     { echo "openocd arguments: $(cat "$t/args")"; fail=1; }
 OPENOCD=$t/noprobe sh "$flash" "$t/img.elf" > "$t/out" 2>&1; rc=$?
 [ $rc = 1 ] && grep -q "no ST-Link probe found" "$t/out" ||
