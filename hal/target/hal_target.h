@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* hal_target.h — the bare-metal Cortex-M4 reference port of hal.h.
  *
  * One tgt_board_t holds the whole state of the port (the caller owns it: main.c). The
@@ -21,7 +22,7 @@
 #define CABSUSP_CORE_CLOCK_HZ 16000000UL
 #endif
 
-#define TGT_TICK_HZ 1000UL                         /* ECU sample rate, DESIGN.md §3 */
+#define TGT_TICK_HZ 1000UL                         /* ECU sample rate, docs/design.md §2.2 */
 #define TGT_SYSTICK_RELOAD ((CABSUSP_CORE_CLOCK_HZ / TGT_TICK_HZ) - 1UL)
 
 /* Full scale of the current driver: DAC code 4095 commands 2000 mA (assumed, linear
