@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hal/stm32f4 — the STM32F405/F407 port (cross build only; README.md).
 #
 # Target: cabsusp-stm32f4  cabsusp-stm32f4.elf, .map, .bin, .hex: the flashable image

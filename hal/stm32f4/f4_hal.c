@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_hal.c — hal.h on an STM32F405/F407 (registers: f4_regs.h; board: README.md). */
 #include <stdint.h>
 #include <stdbool.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_hal.h — hal.h on an STM32F405/F407 (board class: STM32F4DISCOVERY, README.md).
  *
  * One f4_board_t holds the whole state of the port (the caller owns it: main.c); the

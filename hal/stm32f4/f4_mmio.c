@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_mmio.c — the register accessors of hal/stm32f4 on the MCU: the only code of the port
  * that turns an integer into a pointer or back (MISRA C:2012 Rule 11.4, firmware/MISRA.md).
  * The host tests link a fake register file in place of this file. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_regs.h — STM32F405/F407 registers used by hal/stm32f4, and the register accessors.
  *
  * Addresses and bit fields are facts of the silicon (ST RM0090); this header is written

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_startup.c — vector table and reset code of the STM32F405/F407 image.
  *
  * The layout of hal/target/startup_cm4.c (no assembly; .data/.bss from the two word

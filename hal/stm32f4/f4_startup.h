@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* f4_startup.h — entry points of the STM32F405/F407 image: the handlers the vector table
  * (f4_startup.c) names, and f4_main(). */
 #ifndef F4_STARTUP_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* main.c — the STM32F405/F407 image: one ECU on the board of README.md.
  *
  * Owns the one ecu_t and the port's board state (statics, as in hal/target/main.c, whose

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # tests/stm32f4 — the STM32F405/F407 port (hal/stm32f4) on the host.
 #   hal_stm32f4_regs  register-level tests of f4_hal.c behind a fake register file
 #                     (compiled with the firmware warning set)

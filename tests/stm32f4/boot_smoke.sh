@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # boot_smoke.sh — hal_stm32f4_boot: the STM32F4 image boots on qemu's netduinoplus2
 # (an STM32F405: the same core, flash and SRAM map and SysTick; qemu 7.2 models ADC1
 # (stm32f2xx-adc at 0x40012000) and TIM2 but not DMA, so no scan ever reaches adc_dma[],

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # flash_test.sh — hal_stm32f4_flash: hal/stm32f4/flash against stand-in openocd programs
 # (no probe on a test machine): the openocd command line it runs, exit 1 with a clear
 # message when openocd finds no ST-Link, exit 2 without openocd or without an image.

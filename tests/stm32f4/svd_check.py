@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """svd_check.py — hal_stm32f4_svd: every F4_ macro of hal/stm32f4/f4_regs.h agrees with
 ST's SVD of the device, read at test time from the svd_data.zip of the pinned pyocd.
 

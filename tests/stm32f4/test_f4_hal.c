@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* test_f4_hal.c — hal/stm32f4/f4_hal.c at register level, behind a fake register file
  * (this file implements f4_reg_read/f4_reg_write/f4_ram_addr in place of f4_mmio.c).
  * The fake models only what the port polls: RCC ready flags that follow their enables
