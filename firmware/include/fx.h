@@ -196,6 +196,14 @@ static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
     return r;
 }
 
+/* Leading zero bits of x, for x > 0 (x == 0: undefined, never passed): the compiler's
+ * builtin, one CLZ instruction on the Cortex-M4 (gcc and clang, the hosts' compilers,
+ * both provide it). */
+static inline uint32_t fx_clz_u32(uint32_t x)
+{
+    return (uint32_t)__builtin_clz(x);
+}
+
 /* Smaller / larger of two values. */
 static inline int32_t fx_min_s32(int32_t a, int32_t b)
 {
@@ -223,20 +231,27 @@ static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
  * 0), saturated to uint32: the products exact in 64 bits or saturated, never wrapped. */
 uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
 
-/* num / den rounded half away from zero. den == 0 saturates toward the sign of num
- * (0 / 0 = 0). INT64_MIN / -1 saturates to INT64_MAX. */
-int64_t fx_div_round_s64(int64_t num, int64_t den);
+/* num / den and num % den (into *rem) for any uint64 num and uint32 den > 0, exact, with
+ * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): the high word
+ * by den, then the remainder and the low word by long division in two base-2^16 digits
+ * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
+ * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may not be NULL. */
+uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem);
 
-/* Unsigned division rounded half up; den == 0 gives UINT64_MAX (0 / 0 = 0). */
-uint64_t fx_div_round_u64(uint64_t num, uint64_t den);
+/* num / den rounded half up, exact, for any uint64 num and uint32 den > 0 (by
+ * fx_divmod_u64_u32: no 64-bit division); den == 0 gives UINT64_MAX (0 / 0 = 0). */
+uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den);
 
-/* floor(sqrt(x)) for any uint32 x, exact (bit-by-bit, 16 iterations, no division). */
+/* floor(sqrt(x)) for any uint32 x, exact: Newton's iteration y <- (y + x / y) / 2 in
+ * integers from 2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor
+ * and stops when it would rise (a 32-bit division per step, about 5 steps). */
 uint32_t fx_isqrt_u32(uint32_t x);
 
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.
  * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.
  * n == 0 gives 0. The interpolated step is rounded half away from zero to the nearest
- * Q16 LSB (exact 64-bit arithmetic for |y| < 2^31 and x spans < 2^31). */
+ * Q16 LSB, exact for any int32 table: |dy| * dx < 2^32 * 2^32 in 64 bits, divided by the
+ * span (< 2^32) with fx_div_round_u64_u32 (no 64-bit division). */
 int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, int32_t x);
 
 #endif /* FX_H */

@@ -65,7 +65,7 @@ typedef struct {
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
- * after a fault). */
+ * after a fault). O(1): the schedule's window is marked empty, not cleared (sched_reset). */
 void hsac_reset(hsac_side_t *side);
 
 /* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute

@@ -34,6 +34,8 @@ typedef struct {
     int32_t sum_pos_um;                     /* sum of max(ring, 0), exact              */
     int32_t sum_neg_um;                     /* sum of min(ring, 0), exact              */
     uint16_t head;                          /* ring slot of the next (oldest) sample   */
+    uint16_t fill;                          /* steps since init/reset, at most the window:
+                                               a slot not written since then reads 0 */
     uint8_t edge_bits[SCHED_PEAK_BITMAP_BYTES]; /* bit p: edge at the step stored at p */
     uint8_t edge_pos;                       /* bitmap slot of the next step            */
     uint8_t edge_count;                     /* set bits in edge_bits, 0..200           */
@@ -57,7 +59,9 @@ typedef struct {
 void sched_init(sched_state_t *s);
 
 /**
- * @brief  Same effect as sched_init (CMSIS-style reset).
+ * @brief  Same effect as sched_init (CMSIS-style reset), in O(1): the window and the
+ *         peak memory are not cleared but marked empty (the fill count), so a slot not
+ *         written since the reset counts as 0.
  * @param[out] s  state; NULL is ignored.
  */
 void sched_reset(sched_state_t *s);

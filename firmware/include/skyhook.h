@@ -5,8 +5,9 @@
  * vabs = absolute cab velocity above the damper. A semiactive damper can only dissipate, so
  * both laws command a force only when vabs * vrel > 0 (strictly: 0 when either is 0).
  *
- * Cost: constant time, no loops. sa: one 64-bit division; nj: at most three (tanh
- * argument, first-chord remainder, force to current). No state, no RAM.
+ * Cost: constant time, no loops. sa: one division of a 64-bit value by a 32-bit one; nj:
+ * at most three (tanh argument, first-chord remainder, force to current), each by
+ * fx_divmod_u64_u32 (32-bit divisions only, no 64-bit division helper). No state, no RAM.
  * Flash: one 449-entry uint32 table (1796 bytes) for tanh.
  */
 #ifndef SKYHOOK_H
@@ -40,7 +41,8 @@ uint16_t skyhook_tanh_q15(uint32_t x_q16);
  * @return current I in mA: F = b_sky * |vabs| when vabs * vrel > 0 (strictly), else 0;
  *         I = F / K_F, rounded half up to the mA, saturated to [0, CS_I_MAX_MA].
  *         k_f_n_per_a == 0 returns CS_I_MAX_MA when F > 0 and 0 when F == 0.
- * Arithmetic: b_sky * |vabs| is exact in 64 bits (< 2^63); one rounded 64-bit division.
+ * Arithmetic: b_sky * |vabs| is exact in 64 bits (< 2^63); one rounded division by
+ * 1000 K_F (< 2^32).
  * Error: the result is the exact F / K_F rounded half up (0.5 mA at most), then clipped.
  */
 uint16_t skyhook_sa_current_ma(uint32_t bsky_nspm, uint16_t k_f_n_per_a, int32_t vabs_umps,

@@ -11,7 +11,14 @@
  * With d in um: I = I_sat * (ENDSTOP_EQ82_A * d_um^2 - ENDSTOP_EQ82_B * 10^12) / 10^12. */
 #define ENDSTOP_EQ82_A        8750    /* 1/m^2, seed Eq. 8.2 */
 #define ENDSTOP_EQ82_B        2       /* dimensionless, seed Eq. 8.2 */
-#define ENDSTOP_UM2_PER_M2    ((int64_t)1000000 * (int64_t)1000000) /* (10^6 um/m)^2 */
+/* Evaluated over 10^12 / 250 = 4e9 (fits 32 bits), where A / 250 and B stay exact. */
+#define ENDSTOP_EQ82_R        250
+#define ENDSTOP_EQ82_A_R      35            /* ENDSTOP_EQ82_A / ENDSTOP_EQ82_R */
+#define ENDSTOP_EQ82_DEN      4000000000U   /* (10^6 um/m)^2 / ENDSTOP_EQ82_R */
+#if ((ENDSTOP_EQ82_A_R * ENDSTOP_EQ82_R) != ENDSTOP_EQ82_A) || \
+    ((ENDSTOP_EQ82_DEN * ENDSTOP_EQ82_R) != (1000000 * 1000000))
+#error "ENDSTOP_EQ82_A_R and ENDSTOP_EQ82_DEN must be Eq. 8.2's A and 10^12 over ENDSTOP_EQ82_R"
+#endif
 /* From this |d| on the polynomial is above 1 (it crosses 1 at 18516.4 um): saturated.
  * Below it, ENDSTOP_EQ82_A * d_um^2 < 3.5e12 and the products stay below 2^57. */
 #define ENDSTOP_D_SAT_UM      20000U
@@ -54,13 +61,15 @@ uint16_t endstop_current_ma(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel
             if (a_um >= ENDSTOP_D_SAT_UM) {
                 r = i_sat;
             } else {
-                /* poly * 10^12 = 8750 * d_um^2 - 2 * 10^12, in (-2e12, 1.5e12). */
-                int64_t poly = ((int64_t)ENDSTOP_EQ82_A * (int64_t)a_um * (int64_t)a_um)
-                               - ((int64_t)ENDSTOP_EQ82_B * (int64_t)ENDSTOP_UM2_PER_M2);
-                poly = fx_clamp_s64(poly, 0, (int64_t)ENDSTOP_UM2_PER_M2);
-                /* i_sat * poly <= 2000 * 10^12 < 2^61; result in 0..i_sat. */
-                r = (uint16_t)fx_div_round_s64((int64_t)i_sat * poly,
-                                               (int64_t)ENDSTOP_UM2_PER_M2);
+                /* poly * 4e9 = 35 * d_um^2 - 8e9 (Eq. 8.2 times 10^12 / 250), in
+                 * (-8e9, 6e9); the 32-bit denominator 4e9 needs no 64-bit division. */
+                int64_t poly = ((int64_t)ENDSTOP_EQ82_A_R * (int64_t)a_um * (int64_t)a_um)
+                               - ((int64_t)ENDSTOP_EQ82_B * (int64_t)ENDSTOP_EQ82_DEN);
+                poly = fx_clamp_s64(poly, 0, (int64_t)ENDSTOP_EQ82_DEN);
+                /* i_sat * poly <= 2000 * 4e9 < 2^43, >= 0; result in 0..i_sat, rounded
+                 * half up (= half away from zero). */
+                r = (uint16_t)fx_div_round_u64_u32((uint64_t)i_sat * (uint64_t)poly,
+                                                   ENDSTOP_EQ82_DEN);
             }
         }
     }

@@ -23,21 +23,18 @@ static int64_t freq_gain_mean(int64_t m, int32_t x)
     return m + fx_rshift_round_s64(sq - m, FREQ_GAIN_TAU_SHIFT);
 }
 
-/* Position of the highest set bit plus one (0 for 0), by halving: 6 steps. */
+/* Position of the highest set bit plus one (0 for 0): a CLZ of the non-zero word. */
 static uint32_t freq_gain_bits(uint64_t x)
 {
-    static const uint32_t widths[6] = { 32U, 16U, 8U, 4U, 2U, 1U };
+    const uint32_t hi = (uint32_t)(x >> 32U);
+    const uint32_t lo = (uint32_t)x;
     uint32_t n = 0U;
-    uint64_t r = x;
-    if (x != 0U) {
-        n = 1U;
-    }
-    uint32_t i;
-    for (i = 0U; i < 6U; i++) {
-        if ((r >> widths[i]) != 0U) {
-            r >>= widths[i];
-            n += widths[i];
-        }
+    if (hi != 0U) {
+        n = 64U - fx_clz_u32(hi);
+    } else if (lo != 0U) {
+        n = 32U - fx_clz_u32(lo);
+    } else {
+        /* 0: no bit set */
     }
     return n;
 }

@@ -3,39 +3,64 @@
  * fx.h for formats and rounding). */
 #include "fx.h"
 
-uint64_t fx_div_round_u64(uint64_t num, uint64_t den)
+#define FX_DIGIT_BITS  16U
+#define FX_DIGIT_BASE  0x10000U
+#define FX_DIGIT_MASK  0xFFFFU
+
+/* One base-2^16 digit of (u * 2^16 + digit) / d for a normalised d (top bit set) and
+ * u < d: the estimate u / d_hi is at most two too large (d_hi >= 2^15) and is lowered
+ * while it overshoots the next digit's test; *u becomes the partial remainder (< d). */
+static uint32_t fx_div_digit(uint32_t *u, uint32_t digit, uint32_t d)
+{
+    const uint32_t d_hi = d >> FX_DIGIT_BITS;
+    const uint32_t d_lo = d & FX_DIGIT_MASK;
+    uint32_t q = *u / d_hi;
+    uint32_t r = *u - (q * d_hi);
+    /* q * d_lo < 2^32 once q < 2^16; r << 16 < 2^32 while r < 2^16. */
+    while ((r < FX_DIGIT_BASE) &&
+           ((q >= FX_DIGIT_BASE) || ((q * d_lo) > ((r << FX_DIGIT_BITS) | digit)))) {
+        q -= 1U;
+        r += d_hi;
+    }
+    /* The true remainder is below d < 2^32, so the wrapped 32-bit difference is exact. */
+    *u = ((*u << FX_DIGIT_BITS) | digit) - (q * d);
+    return q;
+}
+
+uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem)
+{
+    uint64_t q = UINT64_MAX;
+    *rem = 0U;
+    if (den != 0U) {
+        const uint32_t hi = (uint32_t)(num >> 32U);
+        const uint32_t lo = (uint32_t)num;
+        const uint32_t q_hi = hi / den;
+        const uint32_t r_hi = hi - (q_hi * den);
+        /* (r_hi * 2^32 + lo) / den with r_hi < den: quotient < 2^32. Normalise den so
+         * that its top bit is set (the remainder scales with it). */
+        const uint32_t s = fx_clz_u32(den);
+        const uint32_t d = den << s;
+        uint32_t u = (s == 0U) ? r_hi : ((r_hi << s) | (lo >> (32U - s)));
+        const uint32_t lo_n = lo << s;
+        const uint32_t q1 = fx_div_digit(&u, lo_n >> FX_DIGIT_BITS, d);
+        const uint32_t q0 = fx_div_digit(&u, lo_n & FX_DIGIT_MASK, d);
+        *rem = u >> s;
+        const uint32_t q_lo = (q1 << FX_DIGIT_BITS) | q0;
+        q = ((uint64_t)q_hi << 32U) | (uint64_t)q_lo;
+    }
+    return q;
+}
+
+uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den)
 {
     uint64_t r;
     if (den == 0U) {
         r = (num == 0U) ? 0U : UINT64_MAX;
     } else {
-        uint64_t q = num / den;
-        uint64_t rem = num - (q * den);
+        uint32_t rem;
+        const uint64_t q = fx_divmod_u64_u32(num, den, &rem);
         /* round half up: rem >= den - rem, written without overflow */
         r = q + ((rem >= (den - rem)) ? 1U : 0U);
-    }
-    return r;
-}
-
-int64_t fx_div_round_s64(int64_t num, int64_t den)
-{
-    int64_t r;
-    if (den == 0) {
-        if (num > 0) {
-            r = INT64_MAX;
-        } else if (num < 0) {
-            r = FX_INT64_MIN;
-        } else {
-            r = 0;
-        }
-    } else {
-        const uint64_t int64_min_mag = (uint64_t)INT64_MAX + 1U;
-        uint64_t mag = fx_div_round_u64(fx_abs_u64(num), fx_abs_u64(den));
-        if ((num < 0) != (den < 0)) {
-            r = (mag >= int64_min_mag) ? FX_INT64_MIN : -(int64_t)mag;
-        } else {
-            r = (mag > (uint64_t)INT64_MAX) ? INT64_MAX : (int64_t)mag;
-        }
     }
     return r;
 }
@@ -65,10 +90,15 @@ int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, i
             i++;
         }
         {
-            int64_t dx = (int64_t)x - (int64_t)x_bp[i - 1U];
-            int64_t span = (int64_t)x_bp[i] - (int64_t)x_bp[i - 1U];
-            int64_t dy = (int64_t)y_q16[i] - (int64_t)y_q16[i - 1U];
-            r = fx_sat_s32((int64_t)y_q16[i - 1U] + fx_div_round_s64(dy * dx, span));
+            /* 0 < dx < span < 2^32, |dy| < 2^32: |dy| * dx < 2^64; the step rounded on
+             * its magnitude (half away from zero) is at most |dy|. */
+            const uint32_t dx = (uint32_t)x - (uint32_t)x_bp[i - 1U];
+            const uint32_t span = (uint32_t)x_bp[i] - (uint32_t)x_bp[i - 1U];
+            const int64_t dy = (int64_t)y_q16[i] - (int64_t)y_q16[i - 1U];
+            const uint64_t mag = (dy == 0) ? 0U
+                                 : fx_div_round_u64_u32(fx_abs_u64(dy) * (uint64_t)dx, span);
+            const int64_t step = (dy < 0) ? -(int64_t)mag : (int64_t)mag;
+            r = fx_sat_s32((int64_t)y_q16[i - 1U] + step);
         }
     }
     return r;
@@ -76,21 +106,18 @@ int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, i
 
 uint32_t fx_isqrt_u32(uint32_t x)
 {
-    uint32_t rem = x;
-    uint32_t root = 0U;
-    uint32_t bit = (uint32_t)1U << 30U;
-    /* Digit by digit in base 4: bit walks the even powers of two from 2^30 down. */
-    while (bit > rem) {
-        bit >>= 2U;
-    }
-    while (bit != 0U) {
-        if (rem >= (root + bit)) {
-            rem -= root + bit;
-            root = (root >> 1U) + bit;
-        } else {
-            root >>= 1U;
+    uint32_t y = 0U;
+    if (x != 0U) {
+        /* x < 2^bits: 2^ceil(bits / 2) >= sqrt(x), at most 2^16; x / y <= sqrt(x) keeps
+         * y + x / y below 2^17. */
+        const uint32_t bits = 32U - fx_clz_u32(x);
+        uint32_t z;
+        y = (uint32_t)1U << ((bits + 1U) / 2U);
+        z = (y + (x / y)) >> 1U;
+        while (z < y) {
+            y = z;
+            z = (y + (x / y)) >> 1U;
         }
-        bit >>= 2U;
     }
-    return root;
+    return y;
 }

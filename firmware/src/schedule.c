@@ -7,8 +7,7 @@
 #include "fx.h"
 
 #define SCHED_Q16_ONE        65536
-#define SCHED_MEAN_N         6U
-#define SCHED_PEAK_N         5U
+#define SCHED_MEAN_N         3U    /* the positive half of Table 8.3 */
 #define SCHED_PEAK_LAST      10U    /* last breakpoint of Table 8.4, peaks */
 #define SCHED_SUM_PER_UM     1000   /* window sum (um) per um of mean: the window length */
 #define SCHED_BITS_PER_BYTE  8U
@@ -23,25 +22,22 @@ static int32_t sched_neg_part(int32_t x)
     return (x < 0) ? x : 0;
 }
 
-/* Window sum (um) -> mean in um: sum / 1000, rounded half away from zero. */
+/* Window sum (um) -> mean in um: sum / 1000, rounded half away from zero on the
+ * magnitude (|sum| <= 1e9: the 32-bit sum with the half cannot overflow). */
 static int32_t sched_mean_um(int32_t sum_um)
 {
-    return fx_sat_s32(fx_div_round_s64((int64_t)sum_um, (int64_t)SCHED_WINDOW_STEPS));
+    const uint32_t mag = (fx_abs_u32(sum_um) + (SCHED_WINDOW_STEPS / 2U)) / SCHED_WINDOW_STEPS;
+    return (sum_um < 0) ? -(int32_t)mag : (int32_t)mag;
 }
 
-/* Empty window, peak memory and previous |d|. s is not NULL. */
+/* Empty window and peak memory (fill 0: no slot holds a sample), previous |d| 0.
+ * s is not NULL. */
 static void sched_clear(sched_state_t *s)
 {
-    uint32_t i;
-    for (i = 0U; i < SCHED_WINDOW_STEPS; i++) {
-        s->ring_um[i] = 0;
-    }
-    for (i = 0U; i < SCHED_PEAK_BITMAP_BYTES; i++) {
-        s->edge_bits[i] = 0U;
-    }
     s->sum_pos_um = 0;
     s->sum_neg_um = 0;
     s->head = 0U;
+    s->fill = 0U;
     s->edge_pos = 0U;
     s->edge_count = 0U;
     s->prev_above = 0U;
@@ -50,6 +46,14 @@ static void sched_clear(sched_state_t *s)
 void sched_init(sched_state_t *s)
 {
     if (s != NULL) {
+        uint32_t i;
+        /* Defined contents (the fill count already makes them unread until written). */
+        for (i = 0U; i < SCHED_WINDOW_STEPS; i++) {
+            s->ring_um[i] = 0;
+        }
+        for (i = 0U; i < SCHED_PEAK_BITMAP_BYTES; i++) {
+            s->edge_bits[i] = 0U;
+        }
         sched_clear(s);
     }
 }
@@ -64,19 +68,23 @@ void sched_reset(sched_state_t *s)
 /* Table 8.3 with the mean given as the window sum (um): mean_um = sum / 1000, so the
  * breakpoints are the table's (um) times 1000. Interpolating on the exact sum keeps the
  * multiplier exact to its Q16 rounding (a mean rounded to 1 um first would cost up to
- * 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9 < 2^31. */
-static int32_t sched_mean_lookup_q16(int32_t sum_um)
+ * 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9 < 2^31.
+ * The table is symmetric, so it is looked up at |sum| in its positive half: the same
+ * value at every negative sum, as no interpolated step is a rounding tie there (the
+ * slopes are 6144/40625 and 2048/40625 Q16 LSB per um: a tie would need an even
+ * multiple of 40625 to be odd). */
+static int32_t sched_mean_lookup_q16(uint32_t sum_mag_um)
 {
-    /* Table 8.3 (seed): mean relative displacement [um] * 1000 -> b_sky mean multiplier. */
+    /* Table 8.3 (seed): |mean relative displacement| [um] * 1000 -> b_sky mean multiplier. */
     static const int32_t mean_x_sum[SCHED_MEAN_N] = {
-        -13000 * SCHED_SUM_PER_UM, -6500 * SCHED_SUM_PER_UM, -1300 * SCHED_SUM_PER_UM,
         1300 * SCHED_SUM_PER_UM, 6500 * SCHED_SUM_PER_UM, 13000 * SCHED_SUM_PER_UM
     };
     static const int32_t mean_y_q16[SCHED_MEAN_N] = {
-        20 * SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, SCHED_Q16_ONE,
         SCHED_Q16_ONE, 5 * SCHED_Q16_ONE, 20 * SCHED_Q16_ONE
     };
-    return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, sum_um);
+    /* Flat beyond 13 mm: a magnitude beyond int32 (only |INT32_MIN|) reads as the end. */
+    const int32_t x = (sum_mag_um > (uint32_t)INT32_MAX) ? INT32_MAX : (int32_t)sum_mag_um;
+    return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, x);
 }
 
 int32_t sched_mean_multiplier_q16(int32_t mean_um)
@@ -84,21 +92,30 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um)
     /* Beyond +-13 mm the table is flat, so clamping before the scaling changes nothing;
      * +-1e6 um * 1000 fits int32. */
     int32_t mean_clip_um = fx_clamp_s32(mean_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
-    return sched_mean_lookup_q16(mean_clip_um * SCHED_SUM_PER_UM);
+    return sched_mean_lookup_q16(fx_abs_u32(mean_clip_um * SCHED_SUM_PER_UM));
 }
 
-/* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16. */
+/* Table 8.4 (seed): number of peaks -> b_sky peak multiplier (Q16), breakpoints 0, 1, 2,
+ * 3, 10. 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
+#define SCHED_PEAK_Y3_Q16    150733
+#define SCHED_PEAK_Y10_Q16   (3 * SCHED_Q16_ONE)
+/* The segment from 3 to 10 peaks at integer k (3 < k < 10), rounded half up (the rise is
+ * positive) as fx_interp_q16 does: a constant expression, so the table is exact. */
+#define SCHED_PEAK_SEG_Q16(k) (SCHED_PEAK_Y3_Q16 + \
+    ((((SCHED_PEAK_Y10_Q16 - SCHED_PEAK_Y3_Q16) * 2 * ((k) - 3)) + 7) / 14))
+
+/* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16: the count is an
+ * integer, so the table holds the interpolated value of every count 0..10. */
 static int32_t sched_peak_lookup_q16(uint32_t peaks)
 {
-    /* Table 8.4 (seed): number of peaks -> b_sky peak multiplier (Q16).
-     * 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
-    static const int32_t peak_x[SCHED_PEAK_N] = { 0, 1, 2, 3, (int32_t)SCHED_PEAK_LAST };
-    static const int32_t peak_y_q16[SCHED_PEAK_N] = {
-        SCHED_Q16_ONE, 98304, 2 * SCHED_Q16_ONE, 150733, 3 * SCHED_Q16_ONE
+    static const int32_t peak_y_q16[SCHED_PEAK_LAST + 1U] = {
+        SCHED_Q16_ONE, 98304, 2 * SCHED_Q16_ONE, SCHED_PEAK_Y3_Q16,
+        SCHED_PEAK_SEG_Q16(4), SCHED_PEAK_SEG_Q16(5), SCHED_PEAK_SEG_Q16(6),
+        SCHED_PEAK_SEG_Q16(7), SCHED_PEAK_SEG_Q16(8), SCHED_PEAK_SEG_Q16(9),
+        SCHED_PEAK_Y10_Q16
     };
-    /* Clamp first (the table is flat beyond its last breakpoint), so the int32 cast is exact. */
-    uint32_t p = (peaks > SCHED_PEAK_LAST) ? SCHED_PEAK_LAST : peaks;
-    return fx_interp_q16(peak_x, peak_y_q16, SCHED_PEAK_N, (int32_t)p);
+    /* Flat beyond the last breakpoint. */
+    return peak_y_q16[(peaks > SCHED_PEAK_LAST) ? SCHED_PEAK_LAST : peaks];
 }
 
 int32_t sched_peak_multiplier_q16(uint32_t peaks)
@@ -112,7 +129,8 @@ static void sched_window_push(sched_state_t *s, int32_t d_um)
     int32_t in_um = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
     /* A corrupted index restarts the ring rather than write outside it. */
     uint32_t head = ((uint32_t)s->head < SCHED_WINDOW_STEPS) ? (uint32_t)s->head : 0U;
-    int32_t out_um = s->ring_um[head];
+    /* Slots not written since init/reset (head walks from 0 with fill) hold 0. */
+    int32_t out_um = ((uint32_t)s->fill >= SCHED_WINDOW_STEPS) ? s->ring_um[head] : 0;
     uint32_t next = head + 1U;
     /* Both sums stay within +-1000 * 1e6 < 2^31: no overflow. */
     s->sum_pos_um = (s->sum_pos_um - sched_pos_part(out_um)) + sched_pos_part(in_um);
@@ -122,6 +140,9 @@ static void sched_window_push(sched_state_t *s, int32_t d_um)
         next = 0U;
     }
     s->head = (uint16_t)next;
+    if ((uint32_t)s->fill < SCHED_WINDOW_STEPS) {
+        s->fill = (uint16_t)((uint32_t)s->fill + 1U);
+    }
 }
 
 /* Record whether step k has a rising edge; drop the edge of step k-200. */
@@ -136,8 +157,11 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
     uint8_t mask = (uint8_t)(1U << bit);
     uint32_t next = pos + 1U;
     uint32_t count = (uint32_t)s->edge_count;
-    /* The slot still holds the edge flag of step k - 200, which expires now. */
-    if (((s->edge_bits[byte] & mask) != 0U) && (count > 0U)) {
+    /* The slot still holds the edge flag of step k - 200, which expires now (none in
+     * the first 200 steps after init/reset: fill counts them, as edge_pos started at 0;
+     * sched_peak_push runs before sched_window_push advances fill). */
+    if (((uint32_t)s->fill >= SCHED_PEAK_MEMORY_STEPS) && ((s->edge_bits[byte] & mask) != 0U)
+        && (count > 0U)) {
         count -= 1U;
     }
     if (edge != 0U) {
@@ -161,8 +185,8 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
     int32_t ma_neg = 0;
     uint8_t count = 0U;
     if (s != NULL) {
-        sched_window_push(s, d_um);
         sched_peak_push(s, d_um);
+        sched_window_push(s, d_um);
         ma_pos = sched_mean_um(s->sum_pos_um);
         ma_neg = sched_mean_um(s->sum_neg_um);
         count = s->edge_count;
@@ -170,8 +194,10 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
     if (out != NULL) {
         int32_t m_mean = SCHED_Q16_ONE;   /* NULL state: neutral */
         if (s != NULL) {
-            m_mean = fx_max_s32(sched_mean_lookup_q16(s->sum_pos_um),
-                                sched_mean_lookup_q16(s->sum_neg_um));
+            /* The table grows with |MA|: the larger magnitude looks up the max. */
+            const uint32_t pos_mag = fx_abs_u32(s->sum_pos_um);
+            const uint32_t neg_mag = fx_abs_u32(s->sum_neg_um);
+            m_mean = sched_mean_lookup_q16((pos_mag > neg_mag) ? pos_mag : neg_mag);
         }
         int32_t m_peak = sched_peak_lookup_q16((uint32_t)count);
         out->ma_pos_um = ma_pos;

@@ -170,8 +170,9 @@ static uint16_t skyhook_force_to_ma(uint64_t f_un, uint16_t k_f_n_per_a)
     if (k_f_n_per_a == 0U) {
         r = (f_un > 0U) ? (uint16_t)CS_I_MAX_MA : (uint16_t)0U;
     } else {
-        uint64_t den = (uint64_t)k_f_n_per_a * (uint64_t)SKYHOOK_UN_PER_MA_PER_KF;
-        uint64_t i_ma = fx_div_round_u64(f_un, den);
+        /* <= 65535 * 1000 < 2^32. */
+        uint32_t den = (uint32_t)k_f_n_per_a * SKYHOOK_UN_PER_MA_PER_KF;
+        uint64_t i_ma = fx_div_round_u64_u32(f_un, den);
         r = (i_ma > (uint64_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : (uint16_t)i_ma;
     }
     return r;
@@ -183,16 +184,16 @@ static uint64_t skyhook_force_first_chord(uint64_t p_un, uint32_t a_umps, uint32
 {
     uint64_t r;
     uint64_t y = fx_mul_sat_u64(p_un, (uint64_t)a_umps);
-    uint64_t q = y / (uint64_t)den_umps;
+    uint32_t rem;
+    uint64_t q = fx_divmod_u64_u32(y, den_umps, &rem);
     if ((y == UINT64_MAX) || (q >= SKYHOOK_CHORD_Q_LIMIT)) {
         /* p * a >= 2^64 - 1 gives F >= 2^38 uN; q >= 2^40 gives F >= 2^40 uN (T[1] ~ 2^23):
          * both saturate the current for every K_F. */
         r = UINT64_MAX;
     } else {
-        uint64_t rem = y - (q * (uint64_t)den_umps);
         uint64_t t1 = (uint64_t)SKYHOOK_TANH_Q30[1];
         /* q * t1 < 2^63; rem * t1 < 2^26 * 2^23; their sum cannot overflow. */
-        uint64_t w = (q * t1) + fx_div_round_u64(rem * t1, (uint64_t)den_umps);
+        uint64_t w = (q * t1) + fx_div_round_u64_u32((uint64_t)rem * t1, den_umps);
         r = fx_rshift_round_u64(w, SKYHOOK_CHORD_SHIFT);
     }
     return r;
@@ -241,7 +242,8 @@ uint16_t skyhook_nj_current_ma(uint32_t bsky_nspm, uint16_t vo_mmps, uint16_t k_
                     f_un = skyhook_force_first_chord(p_un, a_umps, den_umps);
                 } else {
                     /* a < 8 * den < 2^29, so a * 2^32 < 2^61. */
-                    uint64_t x_q32 = ((uint64_t)a_umps << 32U) / (uint64_t)den_umps;
+                    uint32_t rem;
+                    uint64_t x_q32 = fx_divmod_u64_u32((uint64_t)a_umps << 32U, den_umps, &rem);
                     uint64_t t = (uint64_t)skyhook_tanh_q30(x_q32);
                     uint64_t mask = (((uint64_t)1U) << SKYHOOK_Q30_SHIFT) - 1U;
                     /* p < 2^63: (p >> 30) * t <= 2^63 and the low part adds <= 2^30. */

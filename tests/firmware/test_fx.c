@@ -128,36 +128,52 @@ static void test_rshift_round(void **state)
     assert_int_equal(fx_rshift_round_s64(-5, 2), -1);
 }
 
-static void test_div_round(void **state)
+/* Exact reference: the compiler's 64-bit division and remainder. */
+static void check_divmod(uint64_t n, uint32_t d)
+{
+    uint32_t rem = 12345U;
+    const uint64_t q = fx_divmod_u64_u32(n, d, &rem);
+    assert_true(q == n / d);
+    assert_true(rem == (uint32_t)(n % d));
+    /* half up: (2n + d) / 2d, in 128 bits */
+    assert_true((i128)fx_div_round_u64_u32(n, d) == ((2 * (i128)n + d) / (2 * (i128)d)));
+}
+
+static void test_divmod_u64_u32(void **state)
 {
     (void)state;
+    static const uint32_t edge_den[] = {
+        1U, 2U, 3U, 7U, 1000U, 0x7FFFU, 0x8000U, 0xFFFFU, 0x10000U, 0x10001U, 0x7FFFFFFFU,
+        0x80000000U, 0x80000001U, 0xFFFFFFFEU, 0xFFFFFFFFU, 4000000000U, 65535000U, 6500000U
+    };
     for (size_t i = 0; i < N_EDGE; i++) {
-        for (size_t j = 0; j < N_EDGE; j++) {
-            int64_t n = edge_s64[i];
-            int64_t d = edge_s64[j];
-            i128 ref;
-            if (d == 0) {
-                ref = (n > 0) ? INT64_MAX : ((n < 0) ? INT64_MIN : 0);
-            } else {
-                ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
-            }
-            assert_true((i128)fx_div_round_s64(n, d) == ref);
+        for (size_t j = 0; j < sizeof edge_den / sizeof edge_den[0]; j++) {
+            const uint64_t n = (uint64_t)edge_s64[i];
+            const uint32_t d = edge_den[j];
+            check_divmod(n, d);
+            check_divmod(n + d, d);
+            check_divmod(n - 1U, d);
+            /* remainders d - 1 and d / 2 (the rounding edges) */
+            check_divmod(((n / d) * d) + (d - 1U), d);
+            check_divmod(((n / d) * d) + (d / 2U), d);
         }
     }
-    for (int k = 0; k < 20000; k++) {
-        int64_t n = (int64_t)lcg_next() >> (lcg_next() % 63U);
-        int64_t d = (int64_t)lcg_next() >> (lcg_next() % 63U);
-        if (d != 0) {
-            i128 ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
-            assert_true((i128)fx_div_round_s64(n, d) == ref);
-            uint64_t un = (uint64_t)n;
-            uint64_t ud = (uint64_t)d;
-            assert_true((i128)fx_div_round_u64(un, ud) == ((2 * (i128)un + ud) / (2 * (i128)ud)));
+    for (int k = 0; k < 200000; k++) {
+        const uint64_t n = lcg_next() >> (lcg_next() % 64U);
+        const uint32_t d = (uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        if (d != 0U) {
+            check_divmod(n, d);
         }
     }
-    assert_true(fx_div_round_u64(5U, 0U) == UINT64_MAX);
-    assert_true(fx_div_round_u64(0U, 0U) == 0U);
-    assert_true(fx_div_round_u64(UINT64_MAX, 2U) == ((uint64_t)1 << 63));
+    {
+        uint32_t rem = 7U;
+        assert_true(fx_divmod_u64_u32(5U, 0U, &rem) == UINT64_MAX);
+        assert_int_equal(rem, 0U);
+    }
+    assert_true(fx_div_round_u64_u32(5U, 0U) == UINT64_MAX);
+    assert_true(fx_div_round_u64_u32(0U, 0U) == 0U);
+    assert_true(fx_div_round_u64_u32(UINT64_MAX, 2U) == ((uint64_t)1 << 63));
+    assert_true(fx_div_round_u64_u32(UINT64_MAX, 1U) == UINT64_MAX);
 }
 
 static void test_mul_shift(void **state)
@@ -230,6 +246,22 @@ static void test_interp(void **state)
         /* exact Q16 breakpoints: the result is within half an LSB (+ rounding) */
         assert_true(fabs(fx_interp_q16(x_bp, y_q16, 6U, x) / 65536.0 - ref) <= 0.5 / 65536.0 + 1e-12);
     }
+    /* The widest table: spans and steps near 2^32, against the exact rational rounded
+     * half away from zero (128-bit reference). */
+    {
+        const int32_t wx[3] = { INT32_MIN, 0, INT32_MAX };
+        const int32_t wy[3] = { INT32_MAX, INT32_MIN, INT32_MAX };
+        for (int k = 0; k < 20000; k++) {
+            const int32_t x = (int32_t)(uint32_t)(lcg_next() >> 32U);
+            const int seg = (x >= 0) ? 1 : 0;
+            const i128 step = ref_div_round(((i128)wy[seg + 1] - wy[seg]) * ((i128)x - wx[seg]),
+                                            (i128)wx[seg + 1] - wx[seg]);
+            const i128 want = ref_sat((i128)wy[seg] + step, INT32_MIN, INT32_MAX);
+            if ((x != wx[0]) && (x != wx[1]) && (x != wx[2])) {
+                assert_true((i128)fx_interp_q16(wx, wy, 3U, x) == want);
+            }
+        }
+    }
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MIN), y_q16[0]);
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MAX), y_q16[5]);
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, -6500), y_q16[1]);
@@ -294,6 +326,12 @@ static void test_isqrt(void **state)
         lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
         check_isqrt((uint32_t)(lcg >> 32));
     }
+    /* every perfect square and its neighbours (where a Newton step could stop short) */
+    for (uint32_t k = 1U; k <= 65535U; k++) {
+        check_isqrt(k * k);
+        check_isqrt(k * k - 1U);
+        check_isqrt(k * k + 1U);
+    }
     check_isqrt(UINT32_MAX);
     check_isqrt(0xFFFE0001U);          /* 65535^2 */
     check_isqrt(0xFFFE0000U);
@@ -306,7 +344,7 @@ int main(void)
         cmocka_unit_test(test_sat_and_clamp),
         cmocka_unit_test(test_add_sub_abs),
         cmocka_unit_test(test_rshift_round),
-        cmocka_unit_test(test_div_round),
+        cmocka_unit_test(test_divmod_u64_u32),
         cmocka_unit_test(test_mul_shift),
         cmocka_unit_test(test_min_max),
         cmocka_unit_test(test_interp),

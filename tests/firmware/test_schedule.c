@@ -476,14 +476,29 @@ static void test_null_and_reset(void **state)
     }
     step(20000, 50000U);
     assert_int_equal(last.ma_pos_um, 220);
-    /* reset gives the same behaviour as a fresh init */
+    /* reset gives the same behaviour as a fresh init, also after more than a window of
+     * history (the O(1) reset leaves the old samples and edge bits in place): for longer
+     * than the window and the peak memory, so every stale slot comes round. */
+    for (k = 0; k < 1500; k++) {
+        sched_step(&st, (k % 3 == 0) ? 25000 : ((k % 3 == 1) ? -40000 : 5000), 50000U, NULL);
+    }
     sched_reset(&st);
     sched_init(&fresh);
-    for (k = 0; k < 300; k++) {
+    for (k = 0; k < 2300; k++) {
         int32_t d = (k % 7 == 0) ? 15000 : -3000;
         sched_step(&st, d, 50000U, &o1);
         sched_step(&fresh, d, 50000U, &o2);
         assert_memory_equal(&o1, &o2, sizeof o1);
+    }
+    /* and agree with the model from an empty window */
+    for (k = 0; k < 1500; k++) {
+        sched_step(&st, 30000, 50000U, NULL);
+    }
+    sched_reset(&st);
+    ref.n = 0;
+    for (k = 0; k < 1300; k++) {
+        int32_t d = (k % 5 == 0) ? 12000 : -2000;
+        step(d, 50000U);
     }
 }
 
