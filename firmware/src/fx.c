@@ -10,7 +10,7 @@
 /* One base-2^16 digit of (u * 2^16 + digit) / d for a normalised d (top bit set) and
  * u < d: the estimate u / d_hi is at most two too large (d_hi >= 2^15) and is lowered
  * while it overshoots the next digit's test; *u becomes the partial remainder (< d). */
-static uint32_t fx_div_digit(uint32_t *u, uint32_t digit, uint32_t d)
+static inline uint32_t fx_div_digit(uint32_t *u, uint32_t digit, uint32_t d)
 {
     const uint32_t d_hi = d >> FX_DIGIT_BITS;
     const uint32_t d_lo = d & FX_DIGIT_MASK;
