@@ -430,6 +430,40 @@ static void test_null_and_bad_mode(void **state)
     hsac_reset(NULL);
 }
 
+/* hsac_reset (O(1): the schedule's window is marked empty, not cleared) leaves a side
+ * that behaves exactly like a freshly initialised one, also after more than a window of
+ * history: every output field equal for longer than the 5 s window and the 1 s peak
+ * memory, so every slot written before the reset comes round. */
+static void test_reset_equals_init_after_history(void **state)
+{
+    (void)state;
+    static hsac_side_t used;
+    static hsac_side_t fresh;
+    cs_config_t cfg;
+    hsac_out_t o1;
+    hsac_out_t o2;
+    int k;
+    cfg_defaults(&cfg);
+    hsac_init(&used);
+    for (k = 0; k < 1500; k++) {
+        /* a stroke into the endstop zone every 50 steps, a lean of 8 mm otherwise */
+        const int32_t d = ((k % 50) < 10) ? 17000 : 8000;
+        const int32_t v = ((k % 50) < 5) ? 400000 : -100000;
+        hsac_step(&used, &cfg, d, v, v / 2, ((k % 2) == 0) ? 3000000 : -3000000, &o1);
+    }
+    hsac_reset(&used);
+    hsac_init(&fresh);
+    for (k = 0; k < 1300; k++) {
+        const int32_t d = ((k % 37) < 4) ? -16000 : 3000;
+        const int32_t v = ((k % 37) < 2) ? -300000 : 50000;
+        memset(&o1, 0, sizeof o1);
+        memset(&o2, 0, sizeof o2);
+        hsac_step(&used, &cfg, d, v, v / 3, -2 * v, &o1);
+        hsac_step(&fresh, &cfg, d, v, v / 3, -2 * v, &o2);
+        assert_memory_equal(&o1, &o2, sizeof o1);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -449,6 +483,7 @@ int main(void)
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),
+        cmocka_unit_test(test_reset_equals_init_after_history),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
