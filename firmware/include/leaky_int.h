@@ -27,7 +27,9 @@
 #ifndef LEAKY_INT_H
 #define LEAKY_INT_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include "fx.h"
 
 /* Design values, as integers: corner 0.2 Hz (w_c = 2 pi * 0.2 rad/s) at 1 kHz. */
 #define LEAKY_INT_FC_MHZ           200U
@@ -57,7 +59,26 @@ void leaky_int_init(leaky_int_t *s);
 void leaky_int_reset(leaky_int_t *s);
 
 /* One sample: a in um/s^2 (held over the coming 1 ms), returns v[n+1] in um/s, rounded
- * half away from zero. NULL s: returns 0. */
-int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2);
+ * half away from zero. NULL s: returns 0. Inline: it runs four times per 1 kHz sample
+ * (vabs_est), where a call costs a fair part of its own arithmetic. */
+static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
+{
+    int32_t v = 0;
+    if (s != NULL) {
+        const int32_t a = fx_clamp_s32(acc_umps2, -LEAKY_INT_IN_MAX, LEAKY_INT_IN_MAX);
+        const int64_t v0 = fx_clamp_s64(s->v_q14, -LEAKY_INT_STATE_MAX, LEAKY_INT_STATE_MAX);
+        /* u = a / w_c, Q14: |a * kinv| < 2^24 * 2^31 = 2^55; |u| < 2^37.7. */
+        const int64_t u = fx_rshift_round_s64((int64_t)a * (int64_t)LEAKY_INT_KINV_Q31,
+                                              LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS);
+        /* |u - v0| < 2^37.7 + 2^38 < 2^38.9; times eps (< 2^23.4) < 2^62.3: no overflow. */
+        const int64_t step = fx_rshift_round_s64((u - v0) * (int64_t)LEAKY_INT_EPS_Q33,
+                                                 LEAKY_INT_EPS_FRAC_BITS);
+        /* |step| <= |u - v0| * eps < 2^30: the sum cannot overflow. */
+        const int64_t v1 = fx_clamp_s64(v0 + step, -LEAKY_INT_STATE_MAX, LEAKY_INT_STATE_MAX);
+        s->v_q14 = v1;
+        v = fx_sat_s32(fx_rshift_round_s64(v1, LEAKY_INT_STATE_FRAC_BITS));
+    }
+    return v;
+}
 
 #endif /* LEAKY_INT_H */

@@ -83,18 +83,26 @@ bool ecu_sample_step(ecu_t *ecu)
 {
     bool control_due = false;
     if ((ecu != NULL) && (ecu->port != NULL)) {
+        const uint32_t all_fresh = (1UL << HAL_ADC_CHANNELS) - 1UL;
         uint8_t fresh = ecu->port->adc_read(ecu->port->ctx, ecu->counts);
         uint32_t ch;
-        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            if (((uint32_t)fresh & (1UL << ch)) != 0U) {
+        if (((uint32_t)fresh & all_fresh) == all_fresh) {
+            /* The usual sample: every counter restarts, so none can be stale. */
+            for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
                 ecu->stale_ms[ch] = 0U;
-            } else if (ecu->stale_ms[ch] < UINT16_MAX) {
-                ecu->stale_ms[ch]++;
-            } else {
-                /* saturated: stays stale */
             }
-            if (ecu->stale_ms[ch] >= FAILSAFE_STALE_SAMPLES) {
-                ecu->stale_mask = (uint8_t)(ecu->stale_mask | (1U << ch));
+        } else {
+            for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+                if (((uint32_t)fresh & (1UL << ch)) != 0U) {
+                    ecu->stale_ms[ch] = 0U;
+                } else if (ecu->stale_ms[ch] < UINT16_MAX) {
+                    ecu->stale_ms[ch]++;
+                } else {
+                    /* saturated: stays stale */
+                }
+                if (ecu->stale_ms[ch] >= FAILSAFE_STALE_SAMPLES) {
+                    ecu->stale_mask = (uint8_t)(ecu->stale_mask | (1U << ch));
+                }
             }
         }
         control_due = sigcond_sample(&ecu->sig, ecu->counts, &ecu->sig_out);
