@@ -18,13 +18,16 @@ static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t st
     };
     uint16_t bits = 0U;
     uint32_t k;
-    for (k = 0U; k < 3U; k++) {
-        uint32_t ch_bit = 1UL << side_channels[side][k];
-        if (((uint32_t)rail_mask & ch_bit) != 0U) {
-            bits = (uint16_t)(bits | rail_bits[k]);
-        }
-        if (((uint32_t)stale_mask & ch_bit) != 0U) {
-            bits = (uint16_t)(bits | stale_bits[k]);
+    /* No fault on any channel (the usual period): no bits, no walk. */
+    if (((uint32_t)rail_mask | (uint32_t)stale_mask) != 0U) {
+        for (k = 0U; k < 3U; k++) {
+            uint32_t ch_bit = 1UL << side_channels[side][k];
+            if (((uint32_t)rail_mask & ch_bit) != 0U) {
+                bits = (uint16_t)(bits | rail_bits[k]);
+            }
+            if (((uint32_t)stale_mask & ch_bit) != 0U) {
+                bits = (uint16_t)(bits | stale_bits[k]);
+            }
         }
     }
     return bits;
