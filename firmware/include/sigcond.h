@@ -30,8 +30,8 @@
  * value is 0 (mid-scale, 0 V from the sensor): the first outputs carry the low-pass's
  * start-up transient (time constant 1/(zeta w_n) = 15 ms at 15 Hz, 5.6 ms at 40 Hz:
  * about 70 ms and 26 ms to settle to 1 %).
- * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators), no
- * division except the 6 count conversions (one 64-bit division each).
+ * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators), 6 count
+ * conversions (a multiply and a rounding shift each), no division.
  */
 #ifndef SIGCOND_H
 #define SIGCOND_H
