@@ -69,8 +69,12 @@ uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16)
 {
     const uint64_t a = (a_q16 > 0) ? (uint64_t)a_q16 : 0U;
     const uint64_t b = (b_q16 > 0) ? (uint64_t)b_q16 : 0U;
-    const uint64_t p = fx_mul_sat_u64(fx_mul_sat_u64((uint64_t)x, a), b);
-    const uint64_t r = fx_rshift_round_u64(p, 32U);
+    /* x * a < 2^63 exactly; with p = hi * 2^32 + lo, (p * b + 2^31) / 2^32 is
+     * hi * b + (lo * b + 2^31) / 2^32 (floors), each term below 2^63: no overflow. */
+    const uint64_t p = (uint64_t)x * a;
+    const uint64_t hi = p >> 32U;
+    const uint64_t lo = p & 0xFFFFFFFFU;
+    const uint64_t r = (hi * b) + (((lo * b) + ((uint64_t)1U << 31U)) >> 32U);
     return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
 }
 

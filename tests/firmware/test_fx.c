@@ -276,6 +276,19 @@ static void test_mul2_q16_and_div_round_u32(void **state)
 {
     (void)state;
     uint64_t lcg = 0x853C49E6748FEA9BULL;
+    /* Every operand range, saturation included, against 128-bit arithmetic. */
+    for (int i = 0; i < 200000; i++) {
+        const uint32_t x = (uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const int32_t a = (int32_t)(uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const int32_t b = (int32_t)(uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const unsigned __int128 ua = (a > 0) ? (unsigned __int128)a : 0U;
+        const unsigned __int128 ub = (b > 0) ? (unsigned __int128)b : 0U;
+        const unsigned __int128 p = (unsigned __int128)x * ua * ub;
+        const unsigned __int128 want = (p + ((unsigned __int128)1 << 31)) >> 32;
+        assert_true(fx_mul2_q16_sat_u32(x, a, b) == ((want > UINT32_MAX) ? UINT32_MAX : (uint32_t)want));
+    }
+    assert_true(fx_mul2_q16_sat_u32(UINT32_MAX, INT32_MAX, INT32_MAX) == UINT32_MAX);
+    assert_true(fx_mul2_q16_sat_u32(UINT32_MAX, INT32_MIN, INT32_MAX) == 0U);
     for (int i = 0; i < 200000; i++) {
         uint32_t x, num, den;
         int32_t a, b;
