@@ -201,6 +201,7 @@ static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
  * both provide it). */
 static inline uint32_t fx_clz_u32(uint32_t x)
 {
+    /* MISRA Ref 1.2.1 [compiler builtin] */
     return (uint32_t)__builtin_clz(x);
 }
 
