@@ -26,9 +26,8 @@
  * function of d alone (it does not move with zone_um): it is 0 up to |d| = 15.119 mm and
  * reaches I_sat at |d| = 18.516 mm.
  *
- * Cost: constant, no loops, one division by a 32-bit constant (fx_div_round_u64_u32, no
- * 64-bit division). No state; the
- * configuration is caller-owned and read only.
+ * Cost: constant, no loops, one division by the constant 4e9 (fx_div_round_u64_u32: no
+ * 64-bit division). No state; the configuration is caller-owned and read only.
  */
 #ifndef ENDSTOP_H
 #define ENDSTOP_H

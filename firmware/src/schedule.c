@@ -71,8 +71,8 @@ void sched_reset(sched_state_t *s)
  * 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9 < 2^31.
  * The table is symmetric, so it is looked up at |sum| in its positive half: the same
  * value at every negative sum, as no interpolated step is a rounding tie there (the
- * slopes are 6144/40625 and 2048/40625 Q16 LSB per um: a tie would need an even
- * multiple of 40625 to be odd). */
+ * slopes are 6144/40625 and 2048/40625 Q16 LSB per um: a tie at dx would need the even
+ * 2 * 6144 * dx or 2 * 2048 * dx to be an odd multiple of the odd 40625). */
 static int32_t sched_mean_lookup_q16(uint32_t sum_mag_um)
 {
     /* Table 8.3 (seed): |mean relative displacement| [um] * 1000 -> b_sky mean multiplier. */
