@@ -33,16 +33,22 @@ static inline int32_t fx_sat_s32(int64_t x)
     return r;
 }
 
-/* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). */
+/* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). The usual case, x inside,
+ * is one unsigned compare: x - lo <= hi - lo in two's complement (C99 6.3.1.3 defines
+ * the conversions; an x below lo wraps to an offset above every width). */
 static inline int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi)
 {
+    const uint64_t off = (uint64_t)x - (uint64_t)lo;
+    const uint64_t width = (uint64_t)hi - (uint64_t)lo;
     int64_t r = x;
-    if ((lo > hi) || (x < lo)) {
+    if (lo > hi) {
         r = lo;
-    } else if (x > hi) {
-        r = hi;
-    } else {
+    } else if (off <= width) {
         /* inside [lo, hi]: unchanged */
+    } else if (x < lo) {
+        r = lo;
+    } else {
+        r = hi;
     }
     return r;
 }

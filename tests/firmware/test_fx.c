@@ -47,6 +47,26 @@ static void test_sat_and_clamp(void **state)
         assert_true((i128)fx_sat_s32(x) == ref_sat(x, INT32_MIN, INT32_MAX));
         assert_true((i128)fx_clamp_s64(x, -5, 9) == ref_sat(x, -5, 9));
     }
+    /* every pair of edge bounds (lo > hi gives lo), and random ones, at every edge x */
+    for (size_t i = 0; i < N_EDGE; i++) {
+        for (size_t j = 0; j < N_EDGE; j++) {
+            for (size_t k = 0; k < N_EDGE; k++) {
+                const int64_t x = edge_s64[i];
+                const int64_t lo = edge_s64[j];
+                const int64_t hi = edge_s64[k];
+                const i128 want = (lo > hi) ? (i128)lo : ref_sat(x, lo, hi);
+                assert_true((i128)fx_clamp_s64(x, lo, hi) == want);
+            }
+        }
+    }
+    for (int k = 0; k < 200000; k++) {
+        const int64_t x = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t a = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t b = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t lo = (a < b) ? a : b;
+        const int64_t hi = (a < b) ? b : a;
+        assert_true((i128)fx_clamp_s64(x, lo, hi) == ref_sat(x, lo, hi));
+    }
     assert_int_equal(fx_clamp_s32(5, 9, -5), 9);          /* lo > hi: lo */
     assert_int_equal(fx_clamp_s32(-100, -5, 9), -5);
     assert_int_equal(fx_clamp_s32(100, -5, 9), 9);
