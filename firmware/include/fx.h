@@ -145,15 +145,14 @@ static inline uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift)
 static inline int64_t fx_rshift_round_s64(int64_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 62U) ? 62U : shift;
-    const uint64_t mag = fx_rshift_round_u64(fx_abs_u64(x), s);
-    int64_t r;
-    /* s >= 1 keeps mag <= 2^62 + 1; s == 0 returns x unchanged. */
-    if (s == 0U) {
-        r = x;
-    } else if (x < 0) {
-        r = -(int64_t)mag;
-    } else {
-        r = (int64_t)mag;
+    int64_t r = x;
+    /* s == 0 returns x unchanged. For s >= 1: |x| <= 2^63 and the half <= 2^61, so the
+     * sum fits a uint64 and the rounded magnitude is at most 2^62 + 1. */
+    if (s != 0U) {
+        const uint32_t half_bit = s - 1U;
+        const uint64_t half = (uint64_t)1U << half_bit;
+        const uint64_t mag = (fx_abs_u64(x) + half) >> s;
+        r = (x < 0) ? -(int64_t)mag : (int64_t)mag;
     }
     return r;
 }
