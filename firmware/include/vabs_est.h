@@ -27,7 +27,9 @@
 #ifndef VABS_EST_H
 #define VABS_EST_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include "fx.h"
 #include "leaky_int.h"
 
 #define VABS_EST_K_FRAC_BITS  24U
@@ -56,8 +58,20 @@ void vabs_est_reset(vabs_est_t *s);
  * @param[in]     acc_umps2 measured (AC-coupled, low-passed) acceleration, um/s^2, any
  *                          int32 (saturated to +-LEAKY_INT_IN_MAX).
  * @return absolute velocity estimate, um/s, saturated to the int32 range (in practice
- *         within +-2^25: |y1| <= 2^24, |1.885 y2| < 2^24.9).
+ *         within +-2^25: |y1| <= 2^24, |1.885 y2| < 2^24.9). Inline: two run per 1 kHz
+ *         sample (sigcond).
  */
-int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2);
+static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
+{
+    int32_t v = 0;
+    if (s != NULL) {
+        const int32_t y1_umps = leaky_int_process(&s->li1, acc_umps2);
+        const int32_t y2_um = leaky_int_process(&s->li2, y1_umps);
+        /* |y2| <= 2^24, K < 2^25: the product < 2^49, exact in 64 bits. */
+        const int32_t zero_umps = fx_mul_shift_s32(y2_um, VABS_EST_K_Q24, VABS_EST_K_FRAC_BITS);
+        v = fx_add_s32(y1_umps, zero_umps);
+    }
+    return v;
+}
 
 #endif /* VABS_EST_H */
