@@ -1,4 +1,5 @@
-/* endstop.c — endstop controller, seed Eq. 8.2 (see endstop.h for formats). */
+/* SPDX-License-Identifier: Apache-2.0 */
+/* endstop.c — endstop controller, Marcu (2009) Eq. 8.2 (see endstop.h for formats). */
 #include "endstop.h"
 
 #include <stddef.h>
@@ -7,10 +8,10 @@
 #include "cs_types.h"
 #include "fx.h"
 
-/* Seed Eq. 8.2: I = I_sat * (ENDSTOP_EQ82_A * d^2 - ENDSTOP_EQ82_B), d in metres.
+/* Marcu (2009) Eq. 8.2: I = I_sat * (ENDSTOP_EQ82_A * d^2 - ENDSTOP_EQ82_B), d in metres.
  * With d in um: I = I_sat * (ENDSTOP_EQ82_A * d_um^2 - ENDSTOP_EQ82_B * 10^12) / 10^12. */
-#define ENDSTOP_EQ82_A        8750    /* 1/m^2, seed Eq. 8.2 */
-#define ENDSTOP_EQ82_B        2       /* dimensionless, seed Eq. 8.2 */
+#define ENDSTOP_EQ82_A        8750    /* 1/m^2, Marcu Eq. 8.2 */
+#define ENDSTOP_EQ82_B        2       /* dimensionless, Marcu Eq. 8.2 */
 /* Evaluated over 10^12 / 250 = 4e9 (fits 32 bits), where A / 250 and B stay exact. */
 #define ENDSTOP_EQ82_R        250
 #define ENDSTOP_EQ82_A_R      35            /* ENDSTOP_EQ82_A / ENDSTOP_EQ82_R */

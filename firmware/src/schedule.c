@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* schedule.c — b_sky gain schedule: 5 s moving means, 1 s peak counter, Tables 8.3/8.4
  * (see schedule.h for formats and rounding). */
 #include "schedule.h"
@@ -75,7 +76,7 @@ void sched_reset(sched_state_t *s)
  * 2 * 6144 * dx or 2 * 2048 * dx to be an odd multiple of the odd 40625). */
 static int32_t sched_mean_lookup_q16(uint32_t sum_mag_um)
 {
-    /* Table 8.3 (seed): |mean relative displacement| [um] * 1000 -> b_sky mean multiplier. */
+    /* Marcu (2009), Table 8.3: |mean relative displacement| [um] * 1000 -> b_sky mean multiplier. */
     static const int32_t mean_x_sum[SCHED_MEAN_N] = {
         1300 * SCHED_SUM_PER_UM, 6500 * SCHED_SUM_PER_UM, 13000 * SCHED_SUM_PER_UM
     };
@@ -95,7 +96,7 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um)
     return sched_mean_lookup_q16(fx_abs_u32(mean_clip_um * SCHED_SUM_PER_UM));
 }
 
-/* Table 8.4 (seed): number of peaks -> b_sky peak multiplier (Q16), breakpoints 0, 1, 2,
+/* Marcu (2009), Table 8.4: number of peaks -> b_sky peak multiplier (Q16), breakpoints 0, 1, 2,
  * 3, 10. 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
 #define SCHED_PEAK_Y3_Q16    150733
 #define SCHED_PEAK_Y10_Q16   (3 * SCHED_Q16_ONE)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """no_ldiv_reach.py — gate_no_ldiv: no 64-bit division is reachable from the ECU task.
 
     no_ldiv_reach.py --objdump arm-none-eabi-objdump --elf ELF [--root ecu_tick]

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: Apache-2.0
 # gate_no_ldiv_detects: no_ldiv_reach.py fails on tests/gates/data/ldiv_reach.dis, a
 # disassembly in which ecu_tick reaches a 64-bit division directly (through a tail call)
 # and through a HAL port operation, and names both paths and nothing else.
