@@ -202,13 +202,13 @@ static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
     return r;
 }
 
-/* Leading zero bits of x, for x > 0 (x == 0: undefined, never passed): the compiler's
- * builtin, one CLZ instruction on the Cortex-M4 (gcc and clang, the hosts' compilers,
- * both provide it). */
+/* Leading zero bits of x, 0..32 (x == 0 gives 32): the compiler's builtin, which is
+ * undefined at 0, behind a guard; gcc folds the guard into the one CLZ instruction on the
+ * Cortex-M4 (whose CLZ gives 32 at 0). gcc and clang, the hosts' compilers, both provide it. */
 static inline uint32_t fx_clz_u32(uint32_t x)
 {
     /* MISRA Ref 1.2.1 [compiler builtin] */
-    return (uint32_t)__builtin_clz(x);
+    return (x == 0U) ? 32U : (uint32_t)__builtin_clz(x);
 }
 
 /* Smaller / larger of two values. */
@@ -242,7 +242,8 @@ uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
  * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): the high word
  * by den, then the remainder and the low word by long division in two base-2^16 digits
  * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
- * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may not be NULL. */
+ * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may be NULL (the remainder
+ * is then not stored). */
 uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem);
 
 /* num / den rounded half up, exact, for any uint64 num and uint32 den > 0 (by
@@ -251,7 +252,8 @@ uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den);
 
 /* floor(sqrt(x)) for any uint32 x, exact: Newton's iteration y <- (y + x / y) / 2 in
  * integers from 2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor
- * and stops when it would rise (a 32-bit division per step, about 5 steps). */
+ * and stops when it would rise: one 32-bit division per step, at most 6 divisions (measured
+ * over every uint32 x; the worst is x = 16785408). */
 uint32_t fx_isqrt_u32(uint32_t x);
 
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.

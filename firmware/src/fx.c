@@ -4,6 +4,8 @@
  * fx.h for formats and rounding). */
 #include "fx.h"
 
+#include <stddef.h>
+
 #define FX_DIGIT_BITS  16U
 #define FX_DIGIT_BASE  0x10000U
 #define FX_DIGIT_MASK  0xFFFFU
@@ -31,7 +33,7 @@ static inline uint32_t fx_div_digit(uint32_t *u, uint32_t digit, uint32_t d)
 uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem)
 {
     uint64_t q = UINT64_MAX;
-    *rem = 0U;
+    uint32_t r = 0U;
     if (den != 0U) {
         const uint32_t hi = (uint32_t)(num >> 32U);
         const uint32_t lo = (uint32_t)num;
@@ -45,9 +47,12 @@ uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem)
         const uint32_t lo_n = lo << s;
         const uint32_t q1 = fx_div_digit(&u, lo_n >> FX_DIGIT_BITS, d);
         const uint32_t q0 = fx_div_digit(&u, lo_n & FX_DIGIT_MASK, d);
-        *rem = u >> s;
+        r = u >> s;
         const uint32_t q_lo = (q1 << FX_DIGIT_BITS) | q0;
         q = ((uint64_t)q_hi << 32U) | (uint64_t)q_lo;
+    }
+    if (rem != NULL) {
+        *rem = r;
     }
     return q;
 }
@@ -95,7 +100,7 @@ int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, i
             i++;
         }
         {
-            /* 0 < dx < span < 2^32, |dy| < 2^32: |dy| * dx < 2^64; the step rounded on
+            /* 0 <= dx < span < 2^32, |dy| < 2^32: |dy| * dx < 2^64; the step rounded on
              * its magnitude (half away from zero) is at most |dy|. */
             const uint32_t dx = (uint32_t)x - (uint32_t)x_bp[i - 1U];
             const uint32_t span = (uint32_t)x_bp[i] - (uint32_t)x_bp[i - 1U];

@@ -160,6 +160,29 @@ static void check_divmod(uint64_t n, uint32_t d)
     assert_true((i128)fx_div_round_u64_u32(n, d) == ((2 * (i128)n + d) / (2 * (i128)d)));
 }
 
+/* How far the digit estimate of fx_divmod_u64_u32's method (the partial remainder's top
+ * 32 bits over the normalised divisor's top 16) overshoots the true base-2^16 digit, the
+ * larger of the two digits, from 128-bit arithmetic. Knuth's bound is 2: a case with 2
+ * takes the second correction. */
+static uint32_t ref_digit_overshoot(uint64_t n, uint32_t den)
+{
+    uint32_t s = 0U;
+    while (((den << s) & 0x80000000U) == 0U) {
+        s++;
+    }
+    const unsigned __int128 d = (unsigned __int128)(den << s);
+    const unsigned __int128 d_hi = d >> 16;
+    const unsigned __int128 top = (unsigned __int128)((n >> 32) % den);
+    const unsigned __int128 num = ((top << 32) | (n & 0xFFFFFFFFU)) << s;   /* < d * 2^32 */
+    const unsigned __int128 u1 = num >> 32;
+    const unsigned __int128 q1 = (num >> 16) / d;
+    const unsigned __int128 u2 = (num >> 16) - (q1 * d);
+    const unsigned __int128 q0 = ((u2 << 16) | (num & 0xFFFFU)) / d;
+    const unsigned __int128 o1 = (u1 / d_hi) - q1;
+    const unsigned __int128 o0 = (u2 / d_hi) - q0;
+    return (uint32_t)((o1 > o0) ? o1 : o0);
+}
+
 static void test_divmod_u64_u32(void **state)
 {
     (void)state;
@@ -185,6 +208,48 @@ static void test_divmod_u64_u32(void **state)
         if (d != 0U) {
             check_divmod(n, d);
         }
+    }
+    {
+        /* The two-correction path: normalised divisors with the smallest top half (0x8000)
+         * and a large low half, and the word edges; partial remainders at d - 1, d_hi and
+         * its neighbours, numerators near 2^64 - 1. */
+        static const uint32_t corr_den[] = {
+            0x8000FFFFU, 0x8000FFFEU, 0x8000C000U, 0x80008000U, 0x80000001U, 0x80000000U,
+            0xFFFFFFFFU, 0x4000FFFFU, 0x00008000U, 0x0000FFFFU, 0x00010000U, 0x00018001U
+        };
+        uint32_t two_corrections = 0U;
+        for (size_t j = 0; j < sizeof corr_den / sizeof corr_den[0]; j++) {
+            const uint32_t d = corr_den[j];
+            const uint32_t d_hi16 = 0x8000U;
+            const uint64_t r_tab[] = { 0U, 1U, d - 1U, d / 2U, d_hi16, d_hi16 - 1U, d_hi16 + 1U,
+                                       (uint64_t)d_hi16 << 16U, d - d_hi16 };
+            for (uint64_t k = 0U; k < 64U; k++) {
+                check_divmod(UINT64_MAX - k, d);
+                two_corrections += (ref_digit_overshoot(UINT64_MAX - k, d) == 2U) ? 1U : 0U;
+            }
+            for (uint64_t qa = 0U; qa < 512U; qa++) {
+                /* quotients whose low word is near the digit edges */
+                const uint64_t q_tab[] = { 0xFFFFFFFFU - qa, 0xFFFF0000U + qa, 0x7FFF8000U + qa,
+                                           (qa << 23U) | 0x7FFFU, 0xFFFFFFFFFFFFFFFFU / d - qa };
+                for (size_t a = 0; a < sizeof q_tab / sizeof q_tab[0]; a++) {
+                    for (size_t b = 0; b < sizeof r_tab / sizeof r_tab[0]; b++) {
+                        const uint64_t r = r_tab[b] % d;
+                        if (q_tab[a] <= ((UINT64_MAX - r) / d)) {
+                            const uint64_t n = (q_tab[a] * d) + r;
+                            check_divmod(n, d);
+                            two_corrections += (ref_digit_overshoot(n, d) == 2U) ? 1U : 0U;
+                        }
+                    }
+                }
+            }
+        }
+        print_message("divmod: %u targeted cases take the second correction\n", two_corrections);
+        assert_true(two_corrections > 0U);
+    }
+    {
+        /* rem may be NULL: the same quotient, nothing stored */
+        assert_true(fx_divmod_u64_u32(UINT64_MAX, 0x8000FFFFU, NULL) == UINT64_MAX / 0x8000FFFFU);
+        assert_true(fx_divmod_u64_u32(5U, 0U, NULL) == UINT64_MAX);
     }
     {
         uint32_t rem = 7U;
