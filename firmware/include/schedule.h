@@ -71,7 +71,9 @@ void sched_reset(sched_state_t *s);
 /**
  * @brief  One 200 Hz step of the schedule.
  * @param[in,out] s                  state; NULL: *out gets the neutral result (MA 0,
- *                                   no peaks, multipliers 1.0, b_sky = nominal).
+ *                                   no peaks, multipliers 1.0, b_sky = nominal). A
+ *                                   ring or bitmap index out of range (a corrupted
+ *                                   state) resets it (as sched_reset) before the step.
  * @param[in]     d_um               relative displacement, um, any int32. The window
  *                                   stores round(clip(d, +-65534) / 2) (half away from
  *                                   zero); the edge test uses d_um itself.

@@ -97,13 +97,9 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um)
 }
 
 /* Marcu (2009), Table 8.4: number of peaks -> b_sky peak multiplier (Q16), breakpoints 0, 1, 2,
- * 3, 10. 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
+ * 3, 10 (1.0, 1.5, 2.0, 2.3, 3.0). 1.5 = 98304; 2.3 = 150732.8, stored rounded as 150733. */
 #define SCHED_PEAK_Y3_Q16    150733
 #define SCHED_PEAK_Y10_Q16   (3 * SCHED_Q16_ONE)
-/* The segment from 3 to 10 peaks at integer k (3 < k < 10), rounded half up (the rise is
- * positive) as fx_interp_q16 does: a constant expression, so the table is exact. */
-#define SCHED_PEAK_SEG_Q16(k) (SCHED_PEAK_Y3_Q16 + \
-    ((((SCHED_PEAK_Y10_Q16 - SCHED_PEAK_Y3_Q16) * 2 * ((k) - 3)) + 7) / 14))
 
 /* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16: the count is an
  * integer, so the table holds the interpolated value of every count 0..10. */
@@ -111,8 +107,9 @@ static int32_t sched_peak_lookup_q16(uint32_t peaks)
 {
     static const int32_t peak_y_q16[SCHED_PEAK_LAST + 1U] = {
         SCHED_Q16_ONE, 98304, 2 * SCHED_Q16_ONE, SCHED_PEAK_Y3_Q16,
-        SCHED_PEAK_SEG_Q16(4), SCHED_PEAK_SEG_Q16(5), SCHED_PEAK_SEG_Q16(6),
-        SCHED_PEAK_SEG_Q16(7), SCHED_PEAK_SEG_Q16(8), SCHED_PEAK_SEG_Q16(9),
+        /* 4..9 peaks on the segment from 3 to 10: 150733 + round((196608 - 150733)
+         * * (k - 3) / 7), half up as fx_interp_q16 rounds a rising step. */
+        157287, 163840, 170394, 176947, 183501, 190054,
         SCHED_PEAK_Y10_Q16
     };
     /* Flat beyond the last breakpoint. */
@@ -124,12 +121,23 @@ int32_t sched_peak_multiplier_q16(uint32_t peaks)
     return sched_peak_lookup_q16(peaks);
 }
 
+/* A corrupted ring or bitmap index restarts the whole schedule (sched_clear) rather than
+ * touch memory outside them: both indices walk from 0 in step with fill, and the sums
+ * then match the (empty) window again. */
+static void sched_check_indices(sched_state_t *s)
+{
+    if (((uint32_t)s->head >= SCHED_WINDOW_STEPS) ||
+        ((uint32_t)s->edge_pos >= SCHED_PEAK_MEMORY_STEPS)) {
+        sched_clear(s);
+    }
+}
+
 /* Push d into the window and update the two running sums. */
 static void sched_window_push(sched_state_t *s, int32_t d_um)
 {
     int32_t in_um = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
-    /* A corrupted index restarts the ring rather than write outside it. */
-    uint32_t head = ((uint32_t)s->head < SCHED_WINDOW_STEPS) ? (uint32_t)s->head : 0U;
+    /* sched_step has checked the index (sched_check_indices). */
+    uint32_t head = (uint32_t)s->head;
     /* Slots not written since init/reset (head walks from 0 with fill) hold 0. */
     int32_t out_um = ((uint32_t)s->fill >= SCHED_WINDOW_STEPS) ? s->ring_um[head] : 0;
     uint32_t next = head + 1U;
@@ -151,8 +159,8 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
 {
     uint8_t above = (fx_abs_u32(d_um) > (uint32_t)SCHED_PEAK_THRESHOLD_UM) ? 1U : 0U;
     uint8_t edge = ((above != 0U) && (s->prev_above == 0U)) ? 1U : 0U;
-    /* A corrupted index restarts the bitmap position rather than touch outside it. */
-    uint32_t pos = ((uint32_t)s->edge_pos < SCHED_PEAK_MEMORY_STEPS) ? (uint32_t)s->edge_pos : 0U;
+    /* sched_step has checked the index (sched_check_indices). */
+    uint32_t pos = (uint32_t)s->edge_pos;
     uint32_t byte = pos / SCHED_BITS_PER_BYTE;
     uint32_t bit = pos % SCHED_BITS_PER_BYTE;
     uint8_t mask = (uint8_t)(1U << bit);
@@ -186,6 +194,7 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
     int32_t ma_neg = 0;
     uint8_t count = 0U;
     if (s != NULL) {
+        sched_check_indices(s);
         sched_peak_push(s, d_um);
         sched_window_push(s, d_um);
         ma_pos = sched_mean_um(s->sum_pos_um);

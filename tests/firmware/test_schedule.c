@@ -434,15 +434,41 @@ static void test_corrupted_state_stays_in_bounds(void **state)
 {
     int k;
     (void)state;
+    /* A ring index out of range restarts the schedule: fill and both sums as well, so
+     * the mean is that of the one new sample. */
     sched_init(&st);
+    st.fill = SCHED_WINDOW_STEPS;
+    st.sum_pos_um = 123456789;
+    st.sum_neg_um = -987654321;
     st.head = 60000U;
-    st.edge_pos = 250U;
-    st.edge_count = 0U;
-    st.edge_bits[0] = 0xFFU;      /* an edge bit set with a count of 0: no wrap below 0 */
     sched_step(&st, 20000, 50000U, &last);
     assert_int_equal(st.head, 1);
     assert_int_equal(st.edge_pos, 1);
-    assert_true(last.peak_count <= 200U);
+    assert_int_equal(st.fill, 1);
+    assert_int_equal(st.sum_pos_um, 20000);
+    assert_int_equal(st.sum_neg_um, 0);
+    assert_int_equal(last.ma_pos_um, 20);      /* 20000 um / 1000 steps */
+    assert_int_equal(last.ma_neg_um, 0);
+    assert_int_equal(last.peak_count, 1);      /* the sample's own rising edge */
+    /* The same for a bitmap index out of range. */
+    st.fill = SCHED_WINDOW_STEPS;
+    st.sum_neg_um = -5;
+    st.edge_pos = 250U;
+    sched_step(&st, -20000, 50000U, &last);
+    assert_int_equal(st.head, 1);
+    assert_int_equal(st.edge_pos, 1);
+    assert_int_equal(st.fill, 1);
+    assert_int_equal(st.sum_pos_um, 0);
+    assert_int_equal(st.sum_neg_um, -20000);
+    assert_int_equal(last.peak_count, 1);
+    /* A full window (the stale-bit branch is live) with an edge bit set but a count of
+     * 0: the expiring edge must not wrap the count below 0 (to 200 after the clamp). */
+    sched_init(&st);
+    st.fill = SCHED_WINDOW_STEPS;
+    st.edge_count = 0U;
+    st.edge_bits[0] = 0xFFU;
+    sched_step(&st, 0, 50000U, &last);
+    assert_int_equal(last.peak_count, 0);
     st.edge_count = 255U;          /* above the 200 the bitmap can hold */
     for (k = 0; k < 10; k++) {
         sched_step(&st, (k % 2 == 0) ? 0 : 20000, 50000U, &last);
