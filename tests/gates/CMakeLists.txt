@@ -8,9 +8,10 @@
 #   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
 #   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
-#   gate_no_ldiv      no 64-bit division helper (__aeabi_uldivmod/__aeabi_ldivmod) is
-#                     reachable from ecu_tick in the Cortex-M4 image (call-graph walk over
-#                     its disassembly, tests/gates/no_ldiv_reach.py); gate_no_ldiv_detects:
+#   gate_no_ldiv      no 64-bit division helper (__aeabi_uldivmod/__aeabi_ldivmod, libgcc's
+#                     __udivdi3 ..., or a veneer of one) is reachable from SysTick_Handler
+#                     (through ecu_tick) in the Cortex-M4 image (call-graph walk over its
+#                     disassembly, tests/gates/no_ldiv_reach.py); gate_no_ldiv_detects:
 #                     the walk finds and names such paths in a fixture disassembly
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
 #   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
@@ -63,14 +64,13 @@ add_test(NAME gate_ecu_cycles
     ${CABSUSP_M4_BUILD_DIR}/tools/bench/ecu-cycles.elf
     ${CMAKE_SOURCE_DIR}/tests/vectors/adc_road.csv)
 
-# The HAL port's operations of the target image: ecu_tick calls them through pointers.
+# From the tick interrupt through ecu_tick; its calls through the HAL port's pointers go
+# to every function whose address the image stores (found by the script).
 add_test(NAME gate_no_ldiv
   COMMAND Python3::Interpreter ${_gates}/no_ldiv_reach.py
     --objdump ${CABSUSP_ARM_OBJDUMP}
     --elf ${CABSUSP_M4_BUILD_DIR}/hal/target/cabsusp-target.elf
-    --root ecu_tick
-    --indirect tgt_adc_read --indirect tgt_driver_write_ma
-    --indirect tgt_tick_ms --indirect tgt_diag_publish)
+    --root SysTick_Handler --via ecu_tick)
 
 add_test(NAME gate_no_ldiv_detects
   COMMAND sh ${_gates}/no_ldiv_selftest.sh $<TARGET_FILE:Python3::Interpreter> ${_gates})
