@@ -75,14 +75,13 @@ void sched_reset(sched_state_t *s);
  *                                   ring or bitmap index out of range (a corrupted
  *                                   state) resets it (as sched_reset) before the step.
  * @param[in]     d_um               relative displacement, um, any int32. The window
- *                                   stores round(clip(d, +-65534) / 2) (half away from
- *                                   zero); the edge test uses d_um itself.
+ *                                   stores clip(d, +-SCHED_D_LIMIT_UM) exactly; the
+ *                                   edge test uses d_um itself.
  * @param[in]     bsky_nominal_nspm  nominal b_sky, N*s/m (Marcu 2009: 50000), any uint32.
  * @param[out]    out                results; NULL: the state still advances.
  * Formats and rounding:
- *   ma_pos_um / ma_neg_um = (window sum in 2 um) * 2 / 1000, rounded half away from zero:
- *   exact for the stored samples; within 1.5 um of the mean of the unquantised d (each
- *   sample is off by at most 1 um, plus the final 0.5 um) for |d| <= 65534 um.
+ *   ma_pos_um / ma_neg_um = (window sum, um) / 1000, rounded half away from zero: within
+ *   0.5 um of the mean of the stored samples (of d itself for |d| <= SCHED_D_LIMIT_UM).
  *   m_mean_q16 = max(T8.3(MA+), T8.3(MA-)) evaluated on the exact window sums (not on
  *   the rounded ma_*_um), so it is within 0.5 Q16 LSB of the table at the exact mean of
  *   the stored samples.
