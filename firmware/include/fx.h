@@ -34,16 +34,22 @@ static inline int32_t fx_sat_s32(int64_t x)
     return r;
 }
 
-/* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). */
+/* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). The usual case, x inside,
+ * is one unsigned compare: x - lo <= hi - lo in two's complement (C99 6.3.1.3 defines
+ * the conversions; an x below lo wraps to an offset above every width). */
 static inline int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi)
 {
+    const uint64_t off = (uint64_t)x - (uint64_t)lo;
+    const uint64_t width = (uint64_t)hi - (uint64_t)lo;
     int64_t r = x;
-    if ((lo > hi) || (x < lo)) {
+    if (lo > hi) {
         r = lo;
-    } else if (x > hi) {
-        r = hi;
-    } else {
+    } else if (off <= width) {
         /* inside [lo, hi]: unchanged */
+    } else if (x < lo) {
+        r = lo;
+    } else {
+        r = hi;
     }
     return r;
 }
@@ -140,15 +146,14 @@ static inline uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift)
 static inline int64_t fx_rshift_round_s64(int64_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 62U) ? 62U : shift;
-    const uint64_t mag = fx_rshift_round_u64(fx_abs_u64(x), s);
-    int64_t r;
-    /* s >= 1 keeps mag <= 2^62 + 1; s == 0 returns x unchanged. */
-    if (s == 0U) {
-        r = x;
-    } else if (x < 0) {
-        r = -(int64_t)mag;
-    } else {
-        r = (int64_t)mag;
+    int64_t r = x;
+    /* s == 0 returns x unchanged. For s >= 1: |x| <= 2^63 and the half <= 2^61, so the
+     * sum fits a uint64 and the rounded magnitude is at most 2^62 + 1. */
+    if (s != 0U) {
+        const uint32_t half_bit = s - 1U;
+        const uint64_t half = (uint64_t)1U << half_bit;
+        const uint64_t mag = (fx_abs_u64(x) + half) >> s;
+        r = (x < 0) ? -(int64_t)mag : (int64_t)mag;
     }
     return r;
 }
@@ -197,6 +202,15 @@ static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
     return r;
 }
 
+/* Leading zero bits of x, 0..32 (x == 0 gives 32): the compiler's builtin, which is
+ * undefined at 0, behind a guard; gcc folds the guard into the one CLZ instruction on the
+ * Cortex-M4 (whose CLZ gives 32 at 0). gcc and clang, the hosts' compilers, both provide it. */
+static inline uint32_t fx_clz_u32(uint32_t x)
+{
+    /* MISRA Ref 1.2.1 [compiler builtin] */
+    return (x == 0U) ? 32U : (uint32_t)__builtin_clz(x);
+}
+
 /* Smaller / larger of two values. */
 static inline int32_t fx_min_s32(int32_t a, int32_t b)
 {
@@ -224,20 +238,29 @@ static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
  * 0), saturated to uint32: the products exact in 64 bits or saturated, never wrapped. */
 uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
 
-/* num / den rounded half away from zero. den == 0 saturates toward the sign of num
- * (0 / 0 = 0). INT64_MIN / -1 saturates to INT64_MAX. */
-int64_t fx_div_round_s64(int64_t num, int64_t den);
+/* num / den and num % den (into *rem) for any uint64 num and uint32 den > 0, exact, with
+ * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): the high word
+ * by den, then the remainder and the low word by long division in two base-2^16 digits
+ * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
+ * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may be NULL (the remainder
+ * is then not stored). */
+uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem);
 
-/* Unsigned division rounded half up; den == 0 gives UINT64_MAX (0 / 0 = 0). */
-uint64_t fx_div_round_u64(uint64_t num, uint64_t den);
+/* num / den rounded half up, exact, for any uint64 num and uint32 den > 0 (by
+ * fx_divmod_u64_u32: no 64-bit division); den == 0 gives UINT64_MAX (0 / 0 = 0). */
+uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den);
 
-/* floor(sqrt(x)) for any uint32 x, exact (bit-by-bit, 16 iterations, no division). */
+/* floor(sqrt(x)) for any uint32 x, exact: Newton's iteration y <- (y + x / y) / 2 in
+ * integers from 2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor
+ * and stops when it would rise: one 32-bit division per step, at most 6 divisions (measured
+ * over every uint32 x; the worst is x = 16785408). */
 uint32_t fx_isqrt_u32(uint32_t x);
 
 /* Linear interpolation in a breakpoint table, clamped beyond both ends.
  * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.
  * n == 0 gives 0. The interpolated step is rounded half away from zero to the nearest
- * Q16 LSB (exact 64-bit arithmetic for |y| < 2^31 and x spans < 2^31). */
+ * Q16 LSB, exact for any int32 table: |dy| * dx < 2^32 * 2^32 in 64 bits, divided by the
+ * span (< 2^32) with fx_div_round_u64_u32 (no 64-bit division). */
 int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, int32_t x);
 
 #endif /* FX_H */

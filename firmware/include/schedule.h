@@ -36,6 +36,8 @@ typedef struct {
     int32_t sum_pos_um;                     /* sum of max(ring, 0), exact              */
     int32_t sum_neg_um;                     /* sum of min(ring, 0), exact              */
     uint16_t head;                          /* ring slot of the next (oldest) sample   */
+    uint16_t fill;                          /* steps since init/reset, at most the window:
+                                               a slot not written since then reads 0 */
     uint8_t edge_bits[SCHED_PEAK_BITMAP_BYTES]; /* bit p: edge at the step stored at p */
     uint8_t edge_pos;                       /* bitmap slot of the next step            */
     uint8_t edge_count;                     /* set bits in edge_bits, 0..200           */
@@ -59,7 +61,9 @@ typedef struct {
 void sched_init(sched_state_t *s);
 
 /**
- * @brief  Same effect as sched_init (CMSIS-style reset).
+ * @brief  Same effect as sched_init (CMSIS-style reset), in O(1): the window and the
+ *         peak memory are not cleared but marked empty (the fill count), so a slot not
+ *         written since the reset counts as 0.
  * @param[out] s  state; NULL is ignored.
  */
 void sched_reset(sched_state_t *s);
@@ -67,16 +71,17 @@ void sched_reset(sched_state_t *s);
 /**
  * @brief  One 200 Hz step of the schedule.
  * @param[in,out] s                  state; NULL: *out gets the neutral result (MA 0,
- *                                   no peaks, multipliers 1.0, b_sky = nominal).
+ *                                   no peaks, multipliers 1.0, b_sky = nominal). A
+ *                                   ring or bitmap index out of range (a corrupted
+ *                                   state) resets it (as sched_reset) before the step.
  * @param[in]     d_um               relative displacement, um, any int32. The window
- *                                   stores round(clip(d, +-65534) / 2) (half away from
- *                                   zero); the edge test uses d_um itself.
+ *                                   stores clip(d, +-SCHED_D_LIMIT_UM) exactly; the
+ *                                   edge test uses d_um itself.
  * @param[in]     bsky_nominal_nspm  nominal b_sky, N*s/m (Marcu 2009: 50000), any uint32.
  * @param[out]    out                results; NULL: the state still advances.
  * Formats and rounding:
- *   ma_pos_um / ma_neg_um = (window sum in 2 um) * 2 / 1000, rounded half away from zero:
- *   exact for the stored samples; within 1.5 um of the mean of the unquantised d (each
- *   sample is off by at most 1 um, plus the final 0.5 um) for |d| <= 65534 um.
+ *   ma_pos_um / ma_neg_um = (window sum, um) / 1000, rounded half away from zero: within
+ *   0.5 um of the mean of the stored samples (of d itself for |d| <= SCHED_D_LIMIT_UM).
  *   m_mean_q16 = max(T8.3(MA+), T8.3(MA-)) evaluated on the exact window sums (not on
  *   the rounded ma_*_um), so it is within 0.5 Q16 LSB of the table at the exact mean of
  *   the stored samples.

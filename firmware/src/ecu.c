@@ -19,13 +19,16 @@ static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t st
     };
     uint16_t bits = 0U;
     uint32_t k;
-    for (k = 0U; k < 3U; k++) {
-        uint32_t ch_bit = 1UL << side_channels[side][k];
-        if (((uint32_t)rail_mask & ch_bit) != 0U) {
-            bits = (uint16_t)(bits | rail_bits[k]);
-        }
-        if (((uint32_t)stale_mask & ch_bit) != 0U) {
-            bits = (uint16_t)(bits | stale_bits[k]);
+    /* No fault on any channel (the usual period): no bits, no walk. */
+    if (((uint32_t)rail_mask | (uint32_t)stale_mask) != 0U) {
+        for (k = 0U; k < 3U; k++) {
+            uint32_t ch_bit = 1UL << side_channels[side][k];
+            if (((uint32_t)rail_mask & ch_bit) != 0U) {
+                bits = (uint16_t)(bits | rail_bits[k]);
+            }
+            if (((uint32_t)stale_mask & ch_bit) != 0U) {
+                bits = (uint16_t)(bits | stale_bits[k]);
+            }
         }
     }
     return bits;
@@ -84,18 +87,26 @@ bool ecu_sample_step(ecu_t *ecu)
 {
     bool control_due = false;
     if ((ecu != NULL) && (ecu->port != NULL)) {
+        const uint32_t all_fresh = (1UL << HAL_ADC_CHANNELS) - 1UL;
         uint8_t fresh = ecu->port->adc_read(ecu->port->ctx, ecu->counts);
         uint32_t ch;
-        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            if (((uint32_t)fresh & (1UL << ch)) != 0U) {
+        if (((uint32_t)fresh & all_fresh) == all_fresh) {
+            /* The usual sample: every counter restarts, so none can be stale. */
+            for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
                 ecu->stale_ms[ch] = 0U;
-            } else if (ecu->stale_ms[ch] < UINT16_MAX) {
-                ecu->stale_ms[ch]++;
-            } else {
-                /* saturated: stays stale */
             }
-            if (ecu->stale_ms[ch] >= FAILSAFE_STALE_SAMPLES) {
-                ecu->stale_mask = (uint8_t)(ecu->stale_mask | (1U << ch));
+        } else {
+            for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
+                if (((uint32_t)fresh & (1UL << ch)) != 0U) {
+                    ecu->stale_ms[ch] = 0U;
+                } else if (ecu->stale_ms[ch] < UINT16_MAX) {
+                    ecu->stale_ms[ch]++;
+                } else {
+                    /* saturated: stays stale */
+                }
+                if (ecu->stale_ms[ch] >= FAILSAFE_STALE_SAMPLES) {
+                    ecu->stale_mask = (uint8_t)(ecu->stale_mask | (1U << ch));
+                }
             }
         }
         control_due = sigcond_sample(&ecu->sig, ecu->counts, &ecu->sig_out);

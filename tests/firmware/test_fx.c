@@ -48,6 +48,26 @@ static void test_sat_and_clamp(void **state)
         assert_true((i128)fx_sat_s32(x) == ref_sat(x, INT32_MIN, INT32_MAX));
         assert_true((i128)fx_clamp_s64(x, -5, 9) == ref_sat(x, -5, 9));
     }
+    /* every pair of edge bounds (lo > hi gives lo), and random ones, at every edge x */
+    for (size_t i = 0; i < N_EDGE; i++) {
+        for (size_t j = 0; j < N_EDGE; j++) {
+            for (size_t k = 0; k < N_EDGE; k++) {
+                const int64_t x = edge_s64[i];
+                const int64_t lo = edge_s64[j];
+                const int64_t hi = edge_s64[k];
+                const i128 want = (lo > hi) ? (i128)lo : ref_sat(x, lo, hi);
+                assert_true((i128)fx_clamp_s64(x, lo, hi) == want);
+            }
+        }
+    }
+    for (int k = 0; k < 200000; k++) {
+        const int64_t x = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t a = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t b = (int64_t)lcg_next() >> (lcg_next() % 64U);
+        const int64_t lo = (a < b) ? a : b;
+        const int64_t hi = (a < b) ? b : a;
+        assert_true((i128)fx_clamp_s64(x, lo, hi) == ref_sat(x, lo, hi));
+    }
     assert_int_equal(fx_clamp_s32(5, 9, -5), 9);          /* lo > hi: lo */
     assert_int_equal(fx_clamp_s32(-100, -5, 9), -5);
     assert_int_equal(fx_clamp_s32(100, -5, 9), 9);
@@ -129,36 +149,117 @@ static void test_rshift_round(void **state)
     assert_int_equal(fx_rshift_round_s64(-5, 2), -1);
 }
 
-static void test_div_round(void **state)
+/* Exact reference: the compiler's 64-bit division and remainder. */
+static void check_divmod(uint64_t n, uint32_t d)
+{
+    uint32_t rem = 12345U;
+    const uint64_t q = fx_divmod_u64_u32(n, d, &rem);
+    assert_true(q == n / d);
+    assert_true(rem == (uint32_t)(n % d));
+    /* half up: (2n + d) / 2d, in 128 bits */
+    assert_true((i128)fx_div_round_u64_u32(n, d) == ((2 * (i128)n + d) / (2 * (i128)d)));
+}
+
+/* How far the digit estimate of fx_divmod_u64_u32's method (the partial remainder's top
+ * 32 bits over the normalised divisor's top 16) overshoots the true base-2^16 digit, the
+ * larger of the two digits, from 128-bit arithmetic. Knuth's bound is 2: a case with 2
+ * takes the second correction. */
+static uint32_t ref_digit_overshoot(uint64_t n, uint32_t den)
+{
+    uint32_t s = 0U;
+    while (((den << s) & 0x80000000U) == 0U) {
+        s++;
+    }
+    const unsigned __int128 d = (unsigned __int128)(den << s);
+    const unsigned __int128 d_hi = d >> 16;
+    const unsigned __int128 top = (unsigned __int128)((n >> 32) % den);
+    const unsigned __int128 num = ((top << 32) | (n & 0xFFFFFFFFU)) << s;   /* < d * 2^32 */
+    const unsigned __int128 u1 = num >> 32;
+    const unsigned __int128 q1 = (num >> 16) / d;
+    const unsigned __int128 u2 = (num >> 16) - (q1 * d);
+    const unsigned __int128 q0 = ((u2 << 16) | (num & 0xFFFFU)) / d;
+    const unsigned __int128 o1 = (u1 / d_hi) - q1;
+    const unsigned __int128 o0 = (u2 / d_hi) - q0;
+    return (uint32_t)((o1 > o0) ? o1 : o0);
+}
+
+static void test_divmod_u64_u32(void **state)
 {
     (void)state;
+    static const uint32_t edge_den[] = {
+        1U, 2U, 3U, 7U, 1000U, 0x7FFFU, 0x8000U, 0xFFFFU, 0x10000U, 0x10001U, 0x7FFFFFFFU,
+        0x80000000U, 0x80000001U, 0xFFFFFFFEU, 0xFFFFFFFFU, 4000000000U, 65535000U, 6500000U
+    };
     for (size_t i = 0; i < N_EDGE; i++) {
-        for (size_t j = 0; j < N_EDGE; j++) {
-            int64_t n = edge_s64[i];
-            int64_t d = edge_s64[j];
-            i128 ref;
-            if (d == 0) {
-                ref = (n > 0) ? INT64_MAX : ((n < 0) ? INT64_MIN : 0);
-            } else {
-                ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
+        for (size_t j = 0; j < sizeof edge_den / sizeof edge_den[0]; j++) {
+            const uint64_t n = (uint64_t)edge_s64[i];
+            const uint32_t d = edge_den[j];
+            check_divmod(n, d);
+            check_divmod(n + d, d);
+            check_divmod(n - 1U, d);
+            /* remainders d - 1 and d / 2 (the rounding edges) */
+            check_divmod(((n / d) * d) + (d - 1U), d);
+            check_divmod(((n / d) * d) + (d / 2U), d);
+        }
+    }
+    for (int k = 0; k < 200000; k++) {
+        const uint64_t n = lcg_next() >> (lcg_next() % 64U);
+        const uint32_t d = (uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        if (d != 0U) {
+            check_divmod(n, d);
+        }
+    }
+    {
+        /* The two-correction path: normalised divisors with the smallest top half (0x8000)
+         * and a large low half, and the word edges; partial remainders at d - 1, d_hi and
+         * its neighbours, numerators near 2^64 - 1. */
+        static const uint32_t corr_den[] = {
+            0x8000FFFFU, 0x8000FFFEU, 0x8000C000U, 0x80008000U, 0x80000001U, 0x80000000U,
+            0xFFFFFFFFU, 0x4000FFFFU, 0x00008000U, 0x0000FFFFU, 0x00010000U, 0x00018001U
+        };
+        uint32_t two_corrections = 0U;
+        for (size_t j = 0; j < sizeof corr_den / sizeof corr_den[0]; j++) {
+            const uint32_t d = corr_den[j];
+            const uint32_t d_hi16 = 0x8000U;
+            const uint64_t r_tab[] = { 0U, 1U, d - 1U, d / 2U, d_hi16, d_hi16 - 1U, d_hi16 + 1U,
+                                       (uint64_t)d_hi16 << 16U, d - d_hi16 };
+            for (uint64_t k = 0U; k < 64U; k++) {
+                check_divmod(UINT64_MAX - k, d);
+                two_corrections += (ref_digit_overshoot(UINT64_MAX - k, d) == 2U) ? 1U : 0U;
             }
-            assert_true((i128)fx_div_round_s64(n, d) == ref);
+            for (uint64_t qa = 0U; qa < 512U; qa++) {
+                /* quotients whose low word is near the digit edges */
+                const uint64_t q_tab[] = { 0xFFFFFFFFU - qa, 0xFFFF0000U + qa, 0x7FFF8000U + qa,
+                                           (qa << 23U) | 0x7FFFU, 0xFFFFFFFFFFFFFFFFU / d - qa };
+                for (size_t a = 0; a < sizeof q_tab / sizeof q_tab[0]; a++) {
+                    for (size_t b = 0; b < sizeof r_tab / sizeof r_tab[0]; b++) {
+                        const uint64_t r = r_tab[b] % d;
+                        if (q_tab[a] <= ((UINT64_MAX - r) / d)) {
+                            const uint64_t n = (q_tab[a] * d) + r;
+                            check_divmod(n, d);
+                            two_corrections += (ref_digit_overshoot(n, d) == 2U) ? 1U : 0U;
+                        }
+                    }
+                }
+            }
         }
+        print_message("divmod: %u targeted cases take the second correction\n", two_corrections);
+        assert_true(two_corrections > 0U);
     }
-    for (int k = 0; k < 20000; k++) {
-        int64_t n = (int64_t)lcg_next() >> (lcg_next() % 63U);
-        int64_t d = (int64_t)lcg_next() >> (lcg_next() % 63U);
-        if (d != 0) {
-            i128 ref = ref_sat(ref_div_round(n, d), INT64_MIN, INT64_MAX);
-            assert_true((i128)fx_div_round_s64(n, d) == ref);
-            uint64_t un = (uint64_t)n;
-            uint64_t ud = (uint64_t)d;
-            assert_true((i128)fx_div_round_u64(un, ud) == ((2 * (i128)un + ud) / (2 * (i128)ud)));
-        }
+    {
+        /* rem may be NULL: the same quotient, nothing stored */
+        assert_true(fx_divmod_u64_u32(UINT64_MAX, 0x8000FFFFU, NULL) == UINT64_MAX / 0x8000FFFFU);
+        assert_true(fx_divmod_u64_u32(5U, 0U, NULL) == UINT64_MAX);
     }
-    assert_true(fx_div_round_u64(5U, 0U) == UINT64_MAX);
-    assert_true(fx_div_round_u64(0U, 0U) == 0U);
-    assert_true(fx_div_round_u64(UINT64_MAX, 2U) == ((uint64_t)1 << 63));
+    {
+        uint32_t rem = 7U;
+        assert_true(fx_divmod_u64_u32(5U, 0U, &rem) == UINT64_MAX);
+        assert_int_equal(rem, 0U);
+    }
+    assert_true(fx_div_round_u64_u32(5U, 0U) == UINT64_MAX);
+    assert_true(fx_div_round_u64_u32(0U, 0U) == 0U);
+    assert_true(fx_div_round_u64_u32(UINT64_MAX, 2U) == ((uint64_t)1 << 63));
+    assert_true(fx_div_round_u64_u32(UINT64_MAX, 1U) == UINT64_MAX);
 }
 
 static void test_mul_shift(void **state)
@@ -231,6 +332,22 @@ static void test_interp(void **state)
         /* exact Q16 breakpoints: the result is within half an LSB (+ rounding) */
         assert_true(fabs(fx_interp_q16(x_bp, y_q16, 6U, x) / 65536.0 - ref) <= 0.5 / 65536.0 + 1e-12);
     }
+    /* The widest table: spans and steps near 2^32, against the exact rational rounded
+     * half away from zero (128-bit reference). */
+    {
+        const int32_t wx[3] = { INT32_MIN, 0, INT32_MAX };
+        const int32_t wy[3] = { INT32_MAX, INT32_MIN, INT32_MAX };
+        for (int k = 0; k < 20000; k++) {
+            const int32_t x = (int32_t)(uint32_t)(lcg_next() >> 32U);
+            const int seg = (x >= 0) ? 1 : 0;
+            const i128 step = ref_div_round(((i128)wy[seg + 1] - wy[seg]) * ((i128)x - wx[seg]),
+                                            (i128)wx[seg + 1] - wx[seg]);
+            const i128 want = ref_sat((i128)wy[seg] + step, INT32_MIN, INT32_MAX);
+            if ((x != wx[0]) && (x != wx[1]) && (x != wx[2])) {
+                assert_true((i128)fx_interp_q16(wx, wy, 3U, x) == want);
+            }
+        }
+    }
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MIN), y_q16[0]);
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, INT32_MAX), y_q16[5]);
     assert_int_equal(fx_interp_q16(x_bp, y_q16, 6U, -6500), y_q16[1]);
@@ -245,6 +362,19 @@ static void test_mul2_q16_and_div_round_u32(void **state)
 {
     (void)state;
     uint64_t lcg = 0x853C49E6748FEA9BULL;
+    /* Every operand range, saturation included, against 128-bit arithmetic. */
+    for (int i = 0; i < 200000; i++) {
+        const uint32_t x = (uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const int32_t a = (int32_t)(uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const int32_t b = (int32_t)(uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
+        const unsigned __int128 ua = (a > 0) ? (unsigned __int128)a : 0U;
+        const unsigned __int128 ub = (b > 0) ? (unsigned __int128)b : 0U;
+        const unsigned __int128 p = (unsigned __int128)x * ua * ub;
+        const unsigned __int128 want = (p + ((unsigned __int128)1 << 31)) >> 32;
+        assert_true(fx_mul2_q16_sat_u32(x, a, b) == ((want > UINT32_MAX) ? UINT32_MAX : (uint32_t)want));
+    }
+    assert_true(fx_mul2_q16_sat_u32(UINT32_MAX, INT32_MAX, INT32_MAX) == UINT32_MAX);
+    assert_true(fx_mul2_q16_sat_u32(UINT32_MAX, INT32_MIN, INT32_MAX) == 0U);
     for (int i = 0; i < 200000; i++) {
         uint32_t x, num, den;
         int32_t a, b;
@@ -295,6 +425,12 @@ static void test_isqrt(void **state)
         lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
         check_isqrt((uint32_t)(lcg >> 32));
     }
+    /* every perfect square and its neighbours (where a Newton step could stop short) */
+    for (uint32_t k = 1U; k <= 65535U; k++) {
+        check_isqrt(k * k);
+        check_isqrt(k * k - 1U);
+        check_isqrt(k * k + 1U);
+    }
     check_isqrt(UINT32_MAX);
     check_isqrt(0xFFFE0001U);          /* 65535^2 */
     check_isqrt(0xFFFE0000U);
@@ -307,7 +443,7 @@ int main(void)
         cmocka_unit_test(test_sat_and_clamp),
         cmocka_unit_test(test_add_sub_abs),
         cmocka_unit_test(test_rshift_round),
-        cmocka_unit_test(test_div_round),
+        cmocka_unit_test(test_divmod_u64_u32),
         cmocka_unit_test(test_mul_shift),
         cmocka_unit_test(test_min_max),
         cmocka_unit_test(test_interp),

@@ -8,6 +8,11 @@
 #   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
 #   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
+#   gate_no_ldiv      no 64-bit division helper (__aeabi_uldivmod/__aeabi_ldivmod, libgcc's
+#                     __udivdi3 ..., or a veneer of one) is reachable from SysTick_Handler
+#                     (through ecu_tick) in the Cortex-M4 image (call-graph walk over its
+#                     disassembly, tests/gates/no_ldiv_reach.py); gate_no_ldiv_detects:
+#                     the walk finds and names such paths in a fixture disassembly
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
 #   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
 #                     qemu-ppc-static (ctl_ppc.cmake)
@@ -25,6 +30,7 @@ set(CABSUSP_M4_BUILD_DIR ${CMAKE_SOURCE_DIR}/build/m4 CACHE PATH
     "Cortex-M4 build tree (cmake/arm-none-eabi.cmake) that the gates inspect")
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 find_program(CABSUSP_ARM_NM arm-none-eabi-nm REQUIRED)
+find_program(CABSUSP_ARM_OBJDUMP arm-none-eabi-objdump REQUIRED)
 find_program(CABSUSP_CPPCHECK cppcheck REQUIRED)
 find_program(CABSUSP_QEMU_SYSTEM_ARM qemu-system-arm REQUIRED)
 
@@ -58,8 +64,19 @@ add_test(NAME gate_ecu_cycles
     ${CABSUSP_M4_BUILD_DIR}/tools/bench/ecu-cycles.elf
     ${CMAKE_SOURCE_DIR}/tests/vectors/adc_road.csv)
 
+# From the tick interrupt through ecu_tick; its calls through the HAL port's pointers go
+# to every function whose address the image stores (found by the script).
+add_test(NAME gate_no_ldiv
+  COMMAND Python3::Interpreter ${_gates}/no_ldiv_reach.py
+    --objdump ${CABSUSP_ARM_OBJDUMP}
+    --elf ${CABSUSP_M4_BUILD_DIR}/hal/target/cabsusp-target.elf
+    --root SysTick_Handler --via ecu_tick)
+
+add_test(NAME gate_no_ldiv_detects
+  COMMAND sh ${_gates}/no_ldiv_selftest.sh $<TARGET_FILE:Python3::Interpreter> ${_gates})
+
 set_tests_properties(gate_no_float gate_misra gate_qemu_runner gate_target_smoke
-  PROPERTIES LABELS gates)
+  gate_no_ldiv gate_no_ldiv_detects PROPERTIES LABELS gates)
 set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
 
 # cabsusp_add_ctl_bitexact_test(<name> INPUT <csv> [ARGS <arg>...])
