@@ -5,7 +5,7 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
 
     tools/ride-report [--matrix full|demo] [--scenarios A,B] [--controllers C,D]
                       [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
-                      [--keep-traces] [--road-seeds LIST]
+                      [--keep-traces] [--road-seeds LIST] [--scheduler ADDR]
     tools/ride-report --calibration [--road-seeds LIST] [--out DIR] [--jobs N]
 
 --road-seeds LIST (1-10, 1,2,5) runs each scenario with ISO 8608 components once per
@@ -14,6 +14,10 @@ report the median and the worst over the seeds (tools/ride/seeds.py). --calibrat
 stock on route (table-3.2) over road seeds 1-10 (or --road-seeds) and prints the table
 against Marcu (2009) Tables 7.6/7.7, also OUT/calibration.md and .csv
 (tools/ride/calibration.py). A malformed seed list exits 2.
+
+The runs go to the run engine (tools/ride/engine.py, dask.distributed): a LocalCluster of
+--jobs workers by default, or an existing cluster with --scheduler tcp://HOST:PORT or
+--scheduler-file FILE; a run that fails is tried once more (tools/ride/README.md "Sweeps").
 
 Every scenario and parameter set is checked first (`cabsusp-hil run --check`: the files,
 the model, --duration against each scenario's duration_s): bad input exits 2 before
@@ -41,8 +45,7 @@ import tomllib
 
 import numpy as np
 
-from . import calibration, metrics, seeds
-from .tracefile import read_trace
+from . import calibration, engine, metrics, seeds
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -158,10 +161,11 @@ def run_dir(out, scenario, params, config, seed=None):
                         f"{scenario_name(scenario)}__{scenario_name(params)}__{config}{tail}")
 
 
-def hil_command(hil, scenario, params, config, out_dir, bus, duration, seed=None):
+def hil_command(hil, scenario, params, config, bus, duration, seed=None):
+    """cabsusp-hil run ... of one run, without --out (the engine's scratch directory)."""
     controller, bsky, vo, _ = CONFIGS[config]
     cmd = [hil, "run", "--scenario", _scenario_path(scenario), "--params", params,
-           "--controller", controller, "--bus", bus, "--out", out_dir, "--trace-format", "npy"]
+           "--controller", controller, "--bus", bus]
     if seed is not None:
         cmd += ["--road-seed", str(seed)]
     if bsky is not None:
@@ -220,34 +224,18 @@ def plot_data(tr, scenario):
     return d
 
 
-def one_run(job):
-    """Worker: run the loop, compute the metrics, keep the plot data. Returns a dict."""
-    hil, scenario, params, config, out, bus, duration, keep, seed = job
+def run_post(tr, scenario):
+    """Engine post-processing on the worker: the metrics and the figure's data."""
+    m = metrics.flatten(metrics.run_metrics(tr))
+    m.update(extra_metrics(tr))
+    return {"metrics": m, "plot": plot_data(tr, scenario)}
+
+
+def run_task(hil, scenario, params, config, out, bus, duration, keep, seed):
+    """(key, cmd, timeout_s, keep_dir, post, post_arg) for engine.Engine.run."""
     rdir = run_dir(out, scenario, params, config, seed)
-    os.makedirs(rdir, exist_ok=True)
-    cmd = hil_command(hil, scenario, params, config, rdir, bus, duration, seed)
-    t0 = time.monotonic()
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    res = {"scenario": scenario_name(scenario), "params": scenario_name(params),
-           "config": config, "road_seed": seed, "cmd": cmd, "wall_s": time.monotonic() - t0,
-           "returncode": p.returncode, "stderr": p.stderr, "summary": p.stdout.strip()}
-    if p.returncode != 0:
-        return res
-    try:
-        tr = read_trace(os.path.join(rdir, "trace.npy"))
-        res["metrics"] = metrics.flatten(metrics.run_metrics(tr))
-        res["metrics"].update(extra_metrics(tr))
-        np.savez_compressed(os.path.join(rdir, "plot.npz"), **plot_data(tr, scenario))
-    except Exception as e:  # a trace the metrics cannot read is a failed run
-        res["returncode"] = -1
-        res["stderr"] = f"{p.stderr}\nride-report: metrics: {e}"
-    if not keep:
-        for f in ("trace.npy", "bus.log"):
-            try:
-                os.remove(os.path.join(rdir, f))
-            except FileNotFoundError:
-                pass
-    return res
+    cmd = hil_command(hil, scenario, params, config, bus, duration, seed)
+    return (os.path.basename(rdir), cmd, None, rdir if keep else None, run_post, scenario)
 
 
 # --- the report -----------------------------------------------------------------------
@@ -448,17 +436,16 @@ def seed_lines(scen, rows, seed):
 
 
 def plot_scenario(job):
-    """One figure per scenario: rear-cab acceleration L/R, time traces and PSDs."""
+    """One figure per scenario: rear-cab acceleration L/R, time traces and PSDs. job:
+    (scenario, params, road seed, [(config, plot_data)]); returns (file name, PNG bytes)
+    (an engine task: the figure is drawn where the cluster has room, written here)."""
+    import io
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    out, scen, params, configs, seed = job
+    scen, params, seed, curves = job
     fig, ax = plt.subplots(2, 2, figsize=(12, 7))
-    for c in configs:
-        path = os.path.join(run_dir(out, scen, params, c, seed), "plot.npz")
-        if not os.path.exists(path):
-            continue
-        d = np.load(path)
+    for c, d in curves:
         style = dict(lw=1.6, color="k") if c == "stock" else dict(lw=0.9)
         for j, name in enumerate(("a_L_mps2", "a_R_mps2")):
             ax[0, j].plot(d["t"], d[name], label=c, **style)
@@ -482,9 +469,10 @@ def plot_scenario(job):
                  "(Welch, 4.096 s Hann)")
     fig.tight_layout()
     name = f"{scen}__{params}.png"
-    fig.savefig(os.path.join(out, name), dpi=80)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=80)
     plt.close(fig)
-    return name
+    return name, buf.getvalue()
 
 
 def csv_rows(results):
@@ -663,7 +651,9 @@ def parse_args(argv):
                     "table-3.2 for the road")
     ap.add_argument("--out", default="report", help="output folder (default report; created "
                     "if missing, its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="workers of the LocalCluster (default: one per core)")
+    engine.add_arguments(ap)
     ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
     ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
                     "kernel has it (runs one at a time: one bus), or auto")
@@ -690,15 +680,6 @@ class Stopped(Exception):
 
 def _stop(signum, _frame):
     raise Stopped(signal.Signals(signum).name)
-
-
-def _worker_init():
-    # Ctrl-C reaches the whole process group: the cabsusp-hil runs stop on it (exit 1) and
-    # their workers just report that; the main process decides.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    for sig in STOP_SIGNALS:
-        if sig != signal.SIGINT:
-            signal.signal(sig, signal.SIG_DFL)
 
 
 # Every signal that would end ride-report: it stops, leaves OUT as it was and says where
@@ -808,10 +789,14 @@ def main(argv=None):
         if hil is None:
             raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
         check_runs(hil, runs, a.duration, a.jobs)
+        jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
+        eng = engine.Engine(jobs, a.scheduler, a.scheduler_file).start()
+    except engine.EngineError as e:
+        print(f"ride-report: {e}", file=sys.stderr)
+        return 2
     except UsageError as e:
         print(f"ride-report: {e}", file=sys.stderr)
         return 2
-    jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
     per_seed = [None]
     if seed_list:
         fixed = sorted({scenario_name(s) for s, _, _ in runs
@@ -831,37 +816,47 @@ def main(argv=None):
     os.makedirs(staging)
     previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
     t0 = time.monotonic()
-    work = [(hil, s, p, c, staging, bus, a.duration, a.keep_traces, sd)
-            for s, p, c, sd in runs]
+    work = [(s, p, c, sd) for s, p, c, sd in runs]
+    tasks = [run_task(hil, s, p, c, staging, bus, a.duration, a.keep_traces, sd)
+             for s, p, c, sd in work]
+    index = {t[0]: i for i, t in enumerate(tasks)}
     results, failed = {}, []
     try:
-        with cf.ProcessPoolExecutor(max_workers=jobs, initializer=_worker_init) as ex:
-            try:
-                futs = {ex.submit(one_run, w): i for i, w in enumerate(work)}
-                for fut in cf.as_completed(futs):
-                    r = fut.result()
-                    results[futs[fut]] = r
-                    if r["returncode"] != 0:
-                        failed.append(r)
-                    seed_tag = "" if r["road_seed"] is None else f"/seed {r['road_seed']}"
-                    progress(len(results), len(work), len(failed), t0,
-                             f"{r['scenario']}/{r['params']}/{r['config']}{seed_tag}"
-                             + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
-                ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
-                groups = {}
-                for r in ok:   # the figure: the first seed's runs
-                    g = groups.setdefault((r["scenario"], r["params"]),
-                                          {"seed": r["road_seed"], "configs": []})
-                    if r["road_seed"] == g["seed"]:
-                        g["configs"].append(r["config"])
-                figures = {}
-                pj = [(staging, s, p, g["configs"], g["seed"]) for (s, p), g in groups.items()]
-                for (s, p, _), name in zip([(j[1], j[2], 0) for j in pj],
-                                           ex.map(plot_scenario, pj)):
-                    figures[(s, p)] = name
-            except Stopped:
-                ex.shutdown(wait=True, cancel_futures=True)
-                raise
+        with eng:
+            for key, res in eng.run(tasks):
+                s, p, c, sd = work[index[key]]
+                r = {"scenario": scenario_name(s), "params": scenario_name(p), "config": c,
+                     "road_seed": sd, "cmd": res["cmd"], "wall_s": res["wall_s"],
+                     "returncode": res["returncode"], "stderr": res["stderr"],
+                     "summary": res["summary"]}
+                rdir = run_dir(staging, s, p, c, sd)
+                os.makedirs(rdir, exist_ok=True)   # also for a failed run: it ran
+                if res["returncode"] == 0:
+                    r["metrics"] = res["data"]["metrics"]
+                    r["plot"] = res["data"]["plot"]
+                    np.savez_compressed(os.path.join(rdir, "plot.npz"), **r["plot"])
+                results[index[key]] = r
+                if r["returncode"] != 0:
+                    failed.append(r)
+                seed_tag = "" if sd is None else f"/seed {sd}"
+                progress(len(results), len(work), len(failed), t0,
+                         f"{r['scenario']}/{r['params']}/{c}{seed_tag}"
+                         + (" FAILED" if r["returncode"] else f" {r['wall_s']:.1f} s"))
+            ok = [results[i] for i in range(len(work)) if results[i]["returncode"] == 0]
+            groups = {}
+            for r in ok:   # the figure: the first seed's runs
+                g = groups.setdefault((r["scenario"], r["params"]),
+                                      {"seed": r["road_seed"], "curves": []})
+                if r["road_seed"] == g["seed"]:
+                    g["curves"].append((r["config"], r.pop("plot")))
+                else:
+                    r.pop("plot")
+            figures = {}
+            pj = [(s, p, g["seed"], g["curves"]) for (s, p), g in groups.items()]
+            for (s, p, _, _), (name, png) in zip(pj, eng.map(plot_scenario, pj)):
+                with open(os.path.join(staging, name), "wb") as f:
+                    f.write(png)
+                figures[(s, p)] = name
         wall = time.monotonic() - t0
         desc = ("--calibration" if cal else f"matrix {a.matrix}") + (
             f", --duration {a.duration:g} s" if a.duration else "") + (

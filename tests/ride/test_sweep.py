@@ -1,0 +1,292 @@
+"""tests/ride/test_sweep.py — tools/ride-sweep on the run engine (a LocalCluster of 2
+workers, runs of 0.5-2 s simulated): the keys a sweep file expands to; every metric in
+results.csv equal to that of the same run made alone (`cabsusp-hil run` and
+tools/ride/metrics on its trace); the summary's median/percentiles against numpy on the
+results; resume (half the rows deleted and a row cut short: every key once, the finished
+rows untouched); a worker process killed mid-sweep (every key once, all ok); a failing
+run recorded with its error after one retry and run again by the next invocation; bad
+sweep files exit 2 naming FILE:KEY before anything runs. Needs CABSUSP_HIL (set by the
+ctest registration); skipped without it.
+"""
+
+import contextlib
+import csv
+import io
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import numpy as np
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+TOOL = os.path.join(ROOT, "tools", "ride-sweep")
+HIL = os.environ.get("CABSUSP_HIL")
+SCEN = os.path.join(ROOT, "plant", "scenarios")
+
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+from ride import metrics, sweep  # noqa: E402
+from ride.tracefile import read_trace  # noqa: E402
+
+SWEEP = """\
+[run]
+duration_s = 1.0
+[axes]
+scenarios = ["lab-heave-3.5hz", "route"]
+controllers = ["stock", "hsac"]
+bsky_nspm = [50000, 90000]
+road_seeds = [1, 2]
+"""
+# what that file means, written out here: lab-heave-3.5hz has no ISO 8608 road (one run
+# per configuration), route one per road seed; stock takes no b_sky
+KEYS = (["lab-heave-3.5hz__lab-3.5hz__" + c + "__dur1" for c in
+         ("stock", "hsac_bsky50000_vo100", "hsac_bsky90000_vo100")]
+        + [f"route__table-3.2__{c}__seed{s}__dur1" for c in
+           ("stock", "hsac_bsky50000_vo100", "hsac_bsky90000_vo100") for s in (1, 2)])
+
+
+def run_sweep(path, out, *extra, hil=None, timeout=240):
+    env = dict(os.environ, CABSUSP_HIL=hil or HIL, TMPDIR=os.path.dirname(out))
+    return subprocess.run([sys.executable, TOOL, path, "--out", out, "--jobs", "2", *extra],
+                          capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def rows_of(out):
+    with open(os.path.join(out, "results.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def single_run(tmp, scenario, params, controller, bsky=None, vo=None, seed=None,
+               duration="1"):
+    """The run made alone, as a user would, and its metrics."""
+    d = tempfile.mkdtemp(dir=tmp)
+    cmd = [HIL, "run", "--scenario", os.path.join(SCEN, scenario + ".toml"), "--params",
+           params, "--controller", controller, "--duration", duration, "--out", d,
+           "--trace-format", "npy"]
+    if bsky:
+        cmd += ["--bsky", str(bsky), "--vo", str(vo)]
+    if seed is not None:
+        cmd += ["--road-seed", str(seed)]
+    subprocess.run(cmd, check=True, capture_output=True)
+    tr = read_trace(os.path.join(d, "trace.npy"))
+    m = metrics.flatten(metrics.run_metrics(tr))
+    m["impacts"] = m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"]
+    m["displacement.peak_abs_m"] = float(np.max(np.abs(np.concatenate((tr["d_L_m"],
+                                                                        tr["d_R_m"])))))
+    return m
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class Sweep(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ride-sweep-test-")
+        cls.file = os.path.join(cls.tmp, "sweep.toml")
+        with open(cls.file, "w") as f:
+            f.write(SWEEP)
+        cls.out = os.path.join(cls.tmp, "out")
+        cls.p = run_sweep(cls.file, cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_every_key_once_and_ok(self):
+        self.assertEqual(self.p.returncode, 0, self.p.stderr)
+        rows = rows_of(self.out)
+        self.assertEqual(sorted(r["key"] for r in rows), sorted(KEYS))
+        self.assertTrue(all(r["status"] == "ok" and r["attempts"] == "1" for r in rows))
+        self.assertIn("9/9 runs", self.p.stderr)
+        self.assertIn("ETA", self.p.stderr)
+
+    def test_metrics_equal_single_runs(self):
+        rows = {r["key"]: r for r in rows_of(self.out)}
+        for key, args in (
+                (KEYS[0], ("lab-heave-3.5hz", "lab-3.5hz", "stock")),
+                (KEYS[2], ("lab-heave-3.5hz", "lab-3.5hz", "hsac", 90000, 100)),
+                ("route__table-3.2__hsac_bsky90000_vo100__seed2__dur1",
+                 ("route", "table-3.2", "hsac", 90000, 100, 2)),
+                ("route__table-3.2__stock__seed1__dur1", ("route", "table-3.2", "stock",
+                                                          None, None, 1))):
+            alone = single_run(self.tmp, *args)
+            for m in sweep.METRICS:
+                self.assertEqual(float(rows[key][m]), float(alone[m]), f"{key} {m}")
+        seeds = {k: rows[k]["accel.a_L_mps2.rms_mps2"] for k in KEYS[3:5]}
+        self.assertNotEqual(*seeds.values(), "the two road seeds gave the same road")
+
+    def test_summary_against_numpy(self):
+        rows = [r for r in rows_of(self.out) if r["scenario"] == "route"]
+        with open(os.path.join(self.out, "summary.csv"), newline="") as f:
+            summ = {(r["scenario"], r["config"], r["metric"]): r for r in csv.DictReader(f)}
+        m = "accel.a_L_mps2.wrms_mps2"
+        by = {}
+        for r in rows:
+            by.setdefault(r["config"], {})[r["road_seed"]] = float(r[m])
+        for cfg, vals in by.items():
+            s = summ[("route", cfg, m)]
+            v = np.array(list(vals.values()))
+            self.assertEqual(int(s["n"]), 2)
+            for col, ref in (("median", np.median(v)), ("p5", np.percentile(v, 5)),
+                             ("p95", np.percentile(v, 95)), ("worst", v.max())):
+                self.assertAlmostEqual(float(s[col]), ref, delta=1e-5 * abs(ref), msg=col)
+            imp = np.array([100 * (by["stock"][sd] - vals[sd]) / by["stock"][sd]
+                            for sd in vals])
+            s = summ[("route", cfg, "improvement_pct." + m)]
+            self.assertAlmostEqual(float(s["worst"]), imp.min(), delta=1e-4)
+            self.assertAlmostEqual(float(s["median"]), np.median(imp), delta=1e-4)
+        self.assertTrue(os.path.getsize(os.path.join(self.out, "boxplot.png")) > 1000)
+
+    def test_resume_runs_only_the_missing_keys(self):
+        out = os.path.join(self.tmp, "resume")
+        shutil.copytree(self.out, out)
+        path = os.path.join(out, "results.csv")
+        with open(path) as f:
+            lines = f.read().splitlines(keepends=True)
+        kept = lines[:5]                      # the header and 4 finished runs
+        cut = lines[5][: len(lines[5]) // 2]  # a row a crash cut in the middle
+        with open(path, "w") as f:
+            f.writelines(kept + [cut])
+        p = run_sweep(self.file, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("5 now, 4 resumed", p.stdout)
+        rows = rows_of(out)
+        self.assertEqual(sorted(r["key"] for r in rows), sorted(KEYS))
+        with open(path) as f:
+            again = f.read().splitlines(keepends=True)
+        self.assertEqual(again[:5], kept, "a finished run was rerun or rewritten")
+        p = run_sweep(self.file, out)   # all done: nothing runs
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("0 now, 9 resumed", p.stdout)
+        self.assertEqual(len(rows_of(out)), 9)
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class Robustness(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="ride-sweep-test-")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def write(self, text):
+        path = os.path.join(self.tmp, "sweep.toml")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_worker_killed_mid_sweep(self):
+        import psutil   # a dependency of distributed
+        path = self.write('[run]\nduration_s = 2.0\n[axes]\nscenarios = ["route"]\n'
+                          'controllers = ["stock", "hsac"]\nroad_seeds = "1-5"\n')
+        out = os.path.join(self.tmp, "out")
+        env = dict(os.environ, CABSUSP_HIL=HIL, TMPDIR=self.tmp)
+        proc = subprocess.Popen([sys.executable, TOOL, path, "--out", out, "--jobs", "2"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                env=env)
+        try:
+            killed = None
+            deadline = time.monotonic() + 120
+            while killed is None and time.monotonic() < deadline and proc.poll() is None:
+                time.sleep(0.2)
+                res = os.path.join(out, "results.csv")
+                if not os.path.exists(res) or len(rows_of(out)) < 1:
+                    continue
+                # a LocalCluster worker: a spawned child of the sweep running a cabsusp-hil
+                for child in psutil.Process(proc.pid).children():
+                    try:
+                        busy = any("cabsusp-hil" in " ".join(g.cmdline())
+                                   for g in child.children())
+                        if "spawn_main" in " ".join(child.cmdline()) and busy:
+                            killed = child.pid
+                            os.kill(killed, signal.SIGKILL)
+                            break
+                    except psutil.NoSuchProcess:
+                        continue
+            stdout, stderr = proc.communicate(timeout=180)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+        self.assertIsNotNone(killed, "no busy worker was found to kill")
+        self.assertEqual(proc.returncode, 0, stderr)
+        keys = [r["key"] for r in rows_of(out)]
+        self.assertEqual(len(keys), 10)
+        self.assertEqual(len(set(keys)), 10)
+        self.assertTrue(all(r["status"] == "ok" for r in rows_of(out)))
+
+    def test_failed_run_recorded_retried_and_rerun(self):
+        path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
+                          'controllers = ["stock"]\n')
+        log = os.path.join(self.tmp, "calls")
+        fake = os.path.join(self.tmp, "fake-hil")
+        with open(fake, "w") as f:   # checks pass, every run fails
+            f.write(f'#!/bin/sh\nfor a; do [ "$a" = --check ] && exec "{HIL}" "$@"; done\n'
+                    f'echo run >> "{log}"\necho "cabsusp-hil: run failed: injected" >&2\n'
+                    'exit 1\n')
+        os.chmod(fake, 0o755)
+        out = os.path.join(self.tmp, "out")
+        p = run_sweep(path, out, hil=fake)
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("FAILED", p.stderr)
+        with open(log) as f:
+            self.assertEqual(f.read().count("run"), 2, "not tried exactly twice")
+        (row,) = rows_of(out)
+        self.assertEqual((row["status"], row["attempts"]), ("failed", "2"))
+        self.assertIn("injected", row["error"])
+        self.assertFalse(os.path.exists(os.path.join(out, "summary.csv")))
+        p = run_sweep(path, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        (row,) = rows_of(out)
+        self.assertEqual((row["status"], row["attempts"]), ("ok", "1"))
+
+
+class BadInput(unittest.TestCase):
+    """Refused on load, before a cluster or a run: exit 2, FILE:KEY on stderr."""
+
+    def check(self, text, *expect):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.toml")
+            with open(path, "w") as f:
+                f.write(text)
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                rc = sweep.main([path, "--out", os.path.join(d, "out")])
+            self.assertEqual(rc, 2, err.getvalue())
+            for e in expect:
+                self.assertIn(e.replace("FILE", path), err.getvalue())
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+    def test_bad_files(self):
+        ok = '[axes]\nscenarios = ["lab-heave-3.5hz"]\ncontrollers = ["stock"]\n'
+        self.check('[axes\n', "FILE: not TOML", "line 1")
+        self.check(ok + "speed_mps = [10]\n", "FILE:axes.speed_mps: unknown axis")
+        self.check(ok + "[sweep]\n", "FILE:sweep: unknown key")
+        self.check(ok + "[run]\nduraton_s = 1\n", "FILE:run.duraton_s: unknown key")
+        self.check(ok + "[run]\nduration_s = -1\n", "FILE:run.duration_s:")
+        self.check(ok.replace("lab-heave-3.5hz", "no-such-road"),
+                   "FILE:axes.scenarios: unknown scenario 'no-such-road'")
+        self.check(ok.replace('"stock"', '"skyhook"'), "FILE:axes.controllers: unknown")
+        self.check(ok + "bsky_nspm = [50001]\n", "FILE:axes.bsky_nspm: 50001")
+        self.check(ok + "vo_mmps = [100, 100]\n", "FILE:axes.vo_mmps: a value is given twice")
+        self.check(ok + 'road_seeds = "3-1"\n', "FILE:axes.road_seeds:", "reversed")
+        self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
+        self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
+
+    @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+    def test_duration_past_the_end_and_the_cli(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 40\n[axes]\nscenarios = ["road-bump-35mph"]\n'
+                        'controllers = ["stock"]\n')
+            p = run_sweep(path, os.path.join(d, "out"))
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(f"{path}:run.duration_s: scenario road-bump-35mph", p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,184 @@
+"""The run engine of tools/ride-report and tools/ride-sweep: closed-loop runs as
+dask.distributed tasks (tools/ride/README.md "Sweeps").
+
+By default a LocalCluster of one single-threaded worker process per core; with
+`scheduler` (tcp://HOST:PORT) or `scheduler_file` the same tasks go to an existing
+cluster (e.g. one started by dask-jobqueue). A task runs `cabsusp-hil run` in a scratch
+directory of its worker, reads the trace there, applies a post-processing function
+(module level, so that it pickles by reference) and returns its result, not the trace;
+with `keep_dir` the trace and the bus log are moved there (a path the worker can write:
+the client's own on a LocalCluster, a shared filesystem on a cluster). The scratch
+directory is removed in every case.
+
+A run that fails (non-zero exit, timeout, unreadable trace, or its worker lost more often
+than the scheduler allows) comes back as a result with `returncode` != 0 and `error`; the
+engine submits it again up to `retries` times and reports the last attempt. A worker that
+dies mid-task costs nothing finished: results live on the client, and the scheduler
+reruns the lost task on another worker.
+"""
+
+import logging
+import os
+import shutil
+import socket
+import subprocess
+import tempfile
+import time
+
+from .tracefile import read_trace
+
+TRACE_FILES = ("trace.npy", "bus.log")
+
+
+class EngineError(Exception):
+    """The cluster could not be reached or started (a usage error for the tools)."""
+
+
+def execute(cmd, timeout_s, keep_dir, post, post_arg):
+    """Worker side: cmd (cabsusp-hil run ..., without --out/--trace-format) in a scratch
+    directory; returns {"returncode", "error", "stderr", "summary", "wall_s", "cmd",
+    "worker", "data": post(trace, post_arg)}."""
+    scratch = tempfile.mkdtemp(prefix="cabsusp-run-")
+    full = list(cmd) + ["--out", scratch, "--trace-format", "npy"]
+    res = {"cmd": full, "worker": f"{socket.gethostname()}:{os.getpid()}", "error": "",
+           "stderr": "", "summary": ""}
+    t0 = time.monotonic()
+    try:
+        try:
+            p = subprocess.run(full, capture_output=True, text=True, timeout=timeout_s)
+            res.update(returncode=p.returncode, stderr=p.stderr, summary=p.stdout.strip())
+            if p.returncode != 0:
+                last = [l for l in p.stderr.splitlines() if l.strip()]
+                res["error"] = f"exit {p.returncode}: {last[-1] if last else 'no message'}"
+        except subprocess.TimeoutExpired as e:   # the child is killed by subprocess.run
+            res.update(returncode=-1, error=f"timeout after {timeout_s:g} s",
+                       stderr=(e.stderr or b"").decode(errors="replace")
+                       if isinstance(e.stderr, bytes) else (e.stderr or ""))
+        res["wall_s"] = time.monotonic() - t0
+        if res["returncode"] == 0:
+            try:
+                res["data"] = post(read_trace(os.path.join(scratch, "trace.npy")), post_arg)
+            except Exception as e:  # a trace the metrics cannot read is a failed run
+                res["returncode"] = -1
+                res["error"] = f"metrics: {e}"
+                res["stderr"] += f"\nmetrics: {e}"
+        if keep_dir:
+            os.makedirs(keep_dir, exist_ok=True)
+            for f in TRACE_FILES:
+                src = os.path.join(scratch, f)
+                if os.path.exists(src):
+                    shutil.move(src, os.path.join(keep_dir, f))
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    return res
+
+
+def _lost(key, exc):
+    """The result of a task the cluster could not finish (e.g. KilledWorker)."""
+    return {"returncode": -2, "error": f"task lost: {type(exc).__name__}: {exc}",
+            "stderr": f"{type(exc).__name__}: {exc}", "summary": "", "wall_s": 0.0,
+            "cmd": [], "worker": ""}
+
+
+def add_arguments(ap):
+    """The engine's options on a tool's argparse parser."""
+    ap.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="run on this existing dask.distributed scheduler instead of a "
+                    "LocalCluster (its workers need this checkout at the same path and "
+                    "the built cabsusp-hil; tools/ride/README.md \"Sweeps\")")
+    ap.add_argument("--scheduler-file", metavar="FILE",
+                    help="the same, the scheduler named by a scheduler file "
+                    "(dask scheduler --scheduler-file FILE)")
+
+
+class Engine:
+    """with Engine(...) as eng: for key, res in eng.run(tasks): ...
+
+    workers: LocalCluster size (default os.cpu_count()); scheduler / scheduler_file: an
+    existing cluster instead (workers is then ignored)."""
+
+    def __init__(self, workers=None, scheduler=None, scheduler_file=None):
+        if scheduler and scheduler_file:
+            raise EngineError("--scheduler and --scheduler-file: give one")
+        if scheduler_file and not os.path.isfile(scheduler_file):
+            raise EngineError(f"--scheduler-file {scheduler_file}: no such file")
+        self.workers = workers or os.cpu_count() or 1
+        self.scheduler = scheduler
+        self.scheduler_file = scheduler_file
+        self.cluster = None
+        self.client = None
+
+    def __enter__(self):
+        return self if self.client is not None else self.start()
+
+    def start(self):
+        from dask.distributed import Client, LocalCluster
+        try:
+            if self.scheduler or self.scheduler_file:
+                self.client = Client(address=self.scheduler,
+                                     scheduler_file=self.scheduler_file, timeout="20s")
+            else:
+                # one process per run at a time: cabsusp-hil is the work, the worker only
+                # waits for it and computes the metrics
+                self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
+                                            processes=True, dashboard_address=None,
+                                            silence_logs=logging.ERROR)
+                self.client = Client(self.cluster)
+        except (OSError, TimeoutError, ValueError, RuntimeError) as e:
+            self.close()
+            where = self.scheduler or self.scheduler_file or "LocalCluster"
+            raise EngineError(f"cannot reach the cluster ({where}): {e}") from None
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        for thing in (self.client, self.cluster):
+            if thing is not None:
+                try:
+                    thing.close()
+                except Exception:  # closing after a signal: nothing more to save
+                    pass
+        self.client = self.cluster = None
+
+    def describe(self):
+        n = len(self.client.scheduler_info().get("workers", {}))
+        where = self.scheduler or self.scheduler_file or "LocalCluster"
+        return f"{where}, {n} workers"
+
+    def run(self, tasks, retries=1):
+        """tasks: [(key, cmd, timeout_s, keep_dir, post, post_arg)] with unique keys.
+        Yields (key, result) as runs finish, result["attempts"] the number of tries."""
+        from dask.distributed import as_completed
+        pending = {}
+
+        def submit(task, attempt):
+            key, cmd, timeout_s, keep_dir, post, post_arg = task
+            fut = self.client.submit(execute, cmd, timeout_s, keep_dir, post, post_arg,
+                                     key=f"run-{key}-try{attempt}-{id(self):x}", pure=False)
+            pending[fut.key] = (task, attempt)
+            return fut
+
+        ac = as_completed([submit(t, 1) for t in tasks])
+        for fut in ac:
+            task, attempt = pending.pop(fut.key)
+            try:
+                res = fut.result()
+            except Exception as e:   # the scheduler gave the task up (KilledWorker, ...)
+                res = _lost(task[0], e)
+            fut.release()
+            res["attempts"] = attempt
+            if res["returncode"] != 0 and attempt <= retries:
+                ac.add(submit(task, attempt + 1))
+                continue
+            yield task[0], res
+
+    def map(self, fn, items):
+        """fn(item) for every item on the cluster, in order (figures and the like)."""
+        futs = self.client.map(fn, items, pure=False)
+        try:
+            return self.client.gather(futs)
+        finally:
+            for f in futs:
+                f.release()

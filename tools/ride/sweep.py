@@ -1,0 +1,503 @@
+"""ride-sweep — a sweep file (TOML) of axes expanded to closed-loop runs on the run engine
+(dask.distributed), results written as they come, resumable, and a summary per
+configuration. See tools/ride/README.md ("Sweeps").
+
+    tools/ride-sweep SWEEP.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
+                     --scheduler-file F] [--keep-traces] [--build DIR] [--quiet]
+
+The sweep file:
+
+    [run]                            # optional
+    duration_s = 2.0                 # --duration of every run (default: the scenario's)
+    timeout_s = 600                  # per run (default 3600): past it the run fails
+    [axes]
+    scenarios = ["road-bump-35mph", "route"]   # names in plant/scenarios or paths
+    params = ["table-3.2"]           # optional: lab-3.5hz for lab-*/random-*, else table-3.2
+    controllers = ["stock", "hsac"]  # ride-report configurations or kinds (sa, nj, ...)
+    road_seeds = "1-10"              # optional, or [1, 2, 5]: once per seed where the
+                                     # scenario has ISO 8608 components, else once
+    bsky_nspm = [50000, 90000]       # optional: b_sky of sa, nj and hsac (cabsusp-hil --bsky)
+    vo_mmps = [10, 100]              # optional: V_o of nj and hsac (cabsusp-hil --vo)
+
+Each run has a stable key, SCENARIO__PARAMS__CONFIG[__seedN][__durS] with CONFIG the
+controller and the b_sky/V_o it runs with (stock, sa_bsky50000, hsac_bsky50000_vo100).
+DIR/results.csv gets one row per key as each run ends (flushed): status ok or failed
+(after one retry; with the error), the run's settings, its wall time and worker, and the
+headline metrics at full precision. A re-run of the same sweep skips every key already
+ok there and runs the rest (failed ones again): stop it (Ctrl-C) or lose it at any point
+and no finished run is lost. When every key is in, DIR/summary.csv has per scenario,
+params and configuration the median, 5th and 95th percentile and the worst over the road
+seeds of each headline metric and of its improvement over stock on the same road
+(percent; needs stock among the controllers), and DIR/boxplot.png the spread per
+configuration.
+
+Exit status: 0 every run ok; 1 a run failed (recorded; re-run to retry it) or a signal
+stopped the sweep (the finished runs are in DIR/results.csv); 2 bad usage or bad input
+(a malformed sweep file, an unknown key or axis value, named FILE:KEY), nothing run.
+"""
+
+import argparse
+import csv
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+import tomllib
+
+import numpy as np
+
+from . import engine, metrics, seeds
+from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, STOP_SIGNALS, Stopped, _exists,
+                     UsageError, _scenario_path, _stop, default_params, expand_configs, extra_metrics,
+                     find_hil, scenario_name)
+
+# The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
+METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
+           "accel.a_L_mps2.wrms_mps2", "accel.a_R_mps2.wrms_mps2",
+           "accel.a_L_mps2.vdv_mps175", "accel.a_R_mps2.vdv_mps175",
+           "bpost_total.av_mps2", "displacement.peak_abs_m", "impacts",
+           "dampers.L.endstop_time_s", "dampers.R.endstop_time_s",
+           "dampers.L.current_mean_a", "dampers.R.current_mean_a"]
+# those whose improvement over stock on the same road is summarised: 100 (stock - x) / stock
+IMPROVED = METRICS[:8]
+HEAD = ["key", "status", "attempts", "error", "scenario", "params", "config", "controller",
+        "bsky_nspm", "vo_mmps", "road_seed", "duration_s", "wall_s", "worker"] + METRICS
+AXES = {"scenarios", "params", "controllers", "road_seeds", "bsky_nspm", "vo_mmps"}
+RUN_KEYS = {"duration_s", "timeout_s"}
+DEFAULT_TIMEOUT_S = 3600.0
+BSKY_RANGE = (1000, 1000000, 250)   # cabsusp-hil run --help: --bsky
+VO_RANGE = (1, 10000)               # --vo
+
+
+class SweepError(Exception):
+    """Bad input: the message names FILE:KEY."""
+
+
+def run_post(tr, _arg):
+    """Engine post-processing on the worker: the headline metrics."""
+    m = metrics.flatten(metrics.run_metrics(tr))
+    m.update(extra_metrics(tr))
+    m["impacts"] = m["dampers.L.bump_impacts"] + m["dampers.R.bump_impacts"]
+    return {k: m[k] for k in METRICS}
+
+
+def _list(doc, key, where, kind):
+    v = doc.get(key)
+    if v is None:
+        return None
+    if not isinstance(v, list) or not v:
+        raise SweepError(f"{where}.{key}: a non-empty list")
+    for x in v:
+        if not isinstance(x, kind) or isinstance(x, bool):
+            raise SweepError(f"{where}.{key}: {x!r} is not a {kind.__name__}")
+    if len(set(v)) != len(v):
+        raise SweepError(f"{where}.{key}: a value is given twice")
+    return v
+
+
+def config_id(controller, bsky, vo):
+    return controller + (f"_bsky{bsky}" if bsky is not None else "") + (
+        f"_vo{vo}" if vo is not None else "")
+
+
+def load(path):
+    """The sweep file -> {"duration_s", "timeout_s", "runs": [run dict]} in a stable
+    order (scenario, params, configuration, seed). SweepError naming FILE:KEY."""
+    try:
+        with open(path, "rb") as f:
+            doc = tomllib.load(f)
+    except OSError as e:
+        raise SweepError(f"{path}: cannot read: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise SweepError(f"{path}: not TOML: {e}") from None
+    p = path
+    for k in doc:
+        if k not in ("run", "axes"):
+            raise SweepError(f"{p}:{k}: unknown key (run, axes)")
+    run = doc.get("run", {})
+    axes = doc.get("axes")
+    if not isinstance(run, dict):
+        raise SweepError(f"{p}:run: a table")
+    if not isinstance(axes, dict):
+        raise SweepError(f"{p}:axes: missing table (at least axes.scenarios, "
+                         "axes.controllers)")
+    for k in run:
+        if k not in RUN_KEYS:
+            raise SweepError(f"{p}:run.{k}: unknown key ({', '.join(sorted(RUN_KEYS))})")
+    for k in axes:
+        if k not in AXES:
+            raise SweepError(f"{p}:axes.{k}: unknown axis ({', '.join(sorted(AXES))}; "
+                             "cabsusp-hil takes no other override)")
+    out = {}
+    for k, dflt in (("duration_s", None), ("timeout_s", DEFAULT_TIMEOUT_S)):
+        v = run.get(k, dflt)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))
+                              or not math.isfinite(v) or v <= 0):
+            raise SweepError(f"{p}:run.{k}: a number of seconds > 0")
+        out[k] = None if v is None else float(v)
+    try:
+        scen = _list(axes, "scenarios", "axes", str)
+        ctl = _list(axes, "controllers", "axes", str)
+        params = _list(axes, "params", "axes", str)
+        bsky = _list(axes, "bsky_nspm", "axes", int)
+        vo = _list(axes, "vo_mmps", "axes", int)
+    except SweepError as e:
+        raise SweepError(f"{p}:{e}") from None
+    for name, v in (("scenarios", scen), ("controllers", ctl)):
+        if v is None:
+            raise SweepError(f"{p}:axes.{name}: missing")
+    for s in scen:
+        if not _exists(s, SCENARIO_DIR):
+            raise SweepError(f"{p}:axes.scenarios: unknown scenario {s!r} (no {s} and no "
+                             f"plant/scenarios/{s}.toml)")
+    for pp in params or []:
+        if not _exists(pp, PARAMS_DIR):
+            raise SweepError(f"{p}:axes.params: unknown params {pp!r} (no "
+                             f"plant/params/{pp}.toml)")
+    try:
+        names = expand_configs(ctl)
+    except UsageError as e:
+        raise SweepError(f"{p}:axes.controllers: {e}") from None
+    lo, hi, step = BSKY_RANGE
+    for b in bsky or []:
+        if not lo <= b <= hi or b % step:
+            raise SweepError(f"{p}:axes.bsky_nspm: {b} is not in {lo}..{hi} in steps of "
+                             f"{step} N*s/m")
+    for v in vo or []:
+        if not VO_RANGE[0] <= v <= VO_RANGE[1]:
+            raise SweepError(f"{p}:axes.vo_mmps: {v} is not in {VO_RANGE[0]}..{VO_RANGE[1]}"
+                             " mm/s")
+    sd = axes.get("road_seeds")
+    seed_list = None
+    if sd is not None:
+        try:
+            if isinstance(sd, str):
+                seed_list = seeds.parse_seed_list(sd)
+            elif isinstance(sd, list) and all(isinstance(x, int) and not isinstance(x, bool)
+                                              for x in sd):
+                seed_list = seeds.parse_seed_list(",".join(str(x) for x in sd))
+            else:
+                raise seeds.SeedListError("a list of integers or a string like \"1-10\"")
+        except seeds.SeedListError as e:
+            raise SweepError(f"{p}:axes.road_seeds: {e}") from None
+    configs = []   # (controller, bsky, vo), each once, in the order of the axis
+    for n in names:
+        c, b0, v0, _ = CONFIGS[n]
+        for b in (bsky or [b0]) if b0 is not None else [None]:
+            for v in (vo or [v0]) if v0 is not None else [None]:
+                if (c, b, v) not in configs:
+                    configs.append((c, b, v))
+    runs = []
+    for s in scen:
+        reseed = seed_list and seeds.has_iso_components(_scenario_path(s))
+        for pp in params or [default_params(scenario_name(s))]:
+            for c, b, v in configs:
+                for seed in (seed_list if reseed else [None]):
+                    key = "__".join([scenario_name(s), scenario_name(pp), config_id(c, b, v)]
+                                    + ([f"seed{seed}"] if seed is not None else [])
+                                    + ([f"dur{out['duration_s']:g}"]
+                                       if out["duration_s"] else []))
+                    runs.append({"key": key, "scenario": s, "params": pp, "controller": c,
+                                 "bsky_nspm": b, "vo_mmps": v, "road_seed": seed,
+                                 "config": config_id(c, b, v)})
+    out["runs"] = runs
+    out["fixed"] = sorted({scenario_name(s) for s in scen
+                           if seed_list and not seeds.has_iso_components(_scenario_path(s))})
+    return out
+
+
+def hil_command(hil, run, duration_s):
+    cmd = [hil, "run", "--scenario", _scenario_path(run["scenario"]), "--params",
+           run["params"], "--controller", run["controller"], "--bus", "inproc"]
+    if run["road_seed"] is not None:
+        cmd += ["--road-seed", str(run["road_seed"])]
+    if run["bsky_nspm"] is not None:
+        cmd += ["--bsky", str(run["bsky_nspm"])]
+    if run["vo_mmps"] is not None:
+        cmd += ["--vo", str(run["vo_mmps"])]
+    if duration_s is not None:
+        cmd += ["--duration", f"{duration_s:g}"]
+    return cmd
+
+
+def check(hil, path, sweep):
+    """cabsusp-hil run --check once per scenario and params: FILE:KEY on a refusal."""
+    for s, pp in dict.fromkeys((r["scenario"], r["params"]) for r in sweep["runs"]):
+        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp]
+        if sweep["duration_s"] is not None:
+            cmd += ["--duration", f"{sweep['duration_s']:g}"]
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            first = next((l for l in r.stderr.splitlines() if l.strip()), "")
+            key = "run.duration_s" if "past the end" in first else "axes.scenarios"
+            raise SweepError(f"{path}:{key}: scenario {scenario_name(s)} on params {pp}: "
+                             f"{first.removeprefix('cabsusp-hil: ')}")
+
+
+# --- the results table ------------------------------------------------------------------
+
+def _cell(v):
+    if v is None:
+        return ""
+    return repr(float(v)) if isinstance(v, float) else str(v)
+
+
+def read_results(path):
+    """DIR/results.csv -> {key: row dict}, the last row of each key; rows cut short by a
+    crash are dropped. SweepError if the header is not this tool's."""
+    rows = {}
+    if not os.path.exists(path):
+        return rows
+    with open(path, newline="") as f:
+        text = f.read()
+    if not text.endswith("\n"):      # a row cut short by a crash: its last value may be too
+        text = text[:text.rfind("\n") + 1]
+    r = csv.reader(text.splitlines(keepends=True))
+    head = next(r, None)
+    if head is None:
+        return rows
+    if head != HEAD:
+        raise SweepError(f"{path}: not a results table of this ride-sweep (another "
+                         "header); move it away or use another --out")
+    for line in r:
+        if len(line) == len(HEAD) and line[1] in ("ok", "failed"):
+            rows[line[0]] = dict(zip(HEAD, line))
+    return rows
+
+
+class Results:
+    """The table on disk: opened by compacting what is there (one row per key, the ok
+    ones and the failed ones of keys not in this sweep), then one flushed row per run."""
+
+    def __init__(self, path, keys):
+        self.path = path
+        old = read_results(path)
+        self.done = {k: r for k, r in old.items() if r["status"] == "ok"}
+        keep = [r for k, r in old.items() if r["status"] == "ok" or k not in keys]
+        tmp = path + ".tmp"
+        with open(tmp, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(HEAD)
+            w.writerows([r[h] for h in HEAD] for r in keep)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+        self.f = open(path, "a", newline="")
+        self.w = csv.writer(self.f)
+
+    def add(self, row):
+        # a signal waits until the row is whole on disk
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            self.w.writerow([_cell(row.get(h)) for h in HEAD])
+            self.f.flush()
+            os.fsync(self.f.fileno())
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+    def close(self):
+        self.f.close()
+
+
+# --- the summary --------------------------------------------------------------------------
+
+def _num(text):
+    try:
+        v = float(text)
+    except ValueError:
+        return None
+    return v if math.isfinite(v) else None
+
+
+def summarize(rows):
+    """Rows (results.csv dicts, all ok) -> summary rows: per scenario, params, config and
+    metric (and improvement.METRIC over stock), n, median, p5, p95, worst."""
+    stock = {(r["scenario"], r["params"], r["road_seed"]): r for r in rows
+             if r["controller"] == "stock"}
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["scenario"], r["params"], r["config"]), []).append(r)
+    out = []
+    for (scen, params, config), rs in groups.items():
+        series = {m: [_num(r[m]) for r in rs] for m in METRICS}
+        for m in IMPROVED:
+            vals = []
+            for r in rs:
+                s = stock.get((r["scenario"], r["params"], r["road_seed"]))
+                x, b = _num(r[m]), _num(s[m]) if s else None
+                vals.append(100.0 * (b - x) / b if x is not None and b else None)
+            series["improvement_pct." + m] = vals
+        for name, vals in series.items():
+            v = np.array([x for x in vals if x is not None])
+            if not v.size:
+                continue
+            worst = float(v.min() if name.startswith("improvement") else v.max())
+            out.append({"scenario": scen, "params": params, "config": config,
+                        "metric": name, "n": int(v.size),
+                        "median": float(np.median(v)), "p5": float(np.percentile(v, 5)),
+                        "p95": float(np.percentile(v, 95)), "worst": worst})
+    return out
+
+
+def write_summary(out, rows):
+    summ = summarize(rows)
+    head = ["scenario", "params", "config", "metric", "n", "median", "p5", "p95", "worst"]
+    with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(head)
+        for s in summ:
+            w.writerow([s[h] if isinstance(s[h], (str, int)) else f"{s[h]:.6g}" for h in head])
+    boxplot(os.path.join(out, "boxplot.png"), rows)
+    return summ
+
+
+def boxplot(path, rows):
+    """Per scenario/params: a_w L (Wk) of each configuration over its runs, and its
+    improvement over stock."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    m = "accel.a_L_mps2.wrms_mps2"
+    groups = {}
+    for r in rows:
+        groups.setdefault((r["scenario"], r["params"]), {}).setdefault(
+            r["config"], []).append(_num(r[m]))
+    fig, ax = plt.subplots(len(groups), 1, figsize=(max(6, 1.2 * max(
+        len(g) for g in groups.values()) + 2), 3.2 * len(groups)), squeeze=False)
+    for a, ((scen, params), g) in zip(ax[:, 0], groups.items()):
+        names = list(g)
+        a.boxplot([[x for x in g[n] if x is not None] for n in names], whis=(5, 95))
+        a.set_xticks(range(1, len(names) + 1), names, rotation=20, fontsize=8)
+        a.set_ylabel("a_w L (Wk) m/s²")
+        a.set_title(f"{scen} on {params} (whiskers 5-95 %)", fontsize=9)
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+# --- the command ----------------------------------------------------------------------------
+
+def progress(done, total, failed, skipped, t0, n_new, last, quiet):
+    if quiet:
+        return
+    el = time.monotonic() - t0
+    rate = n_new / el if el > 0 and n_new else 0.0
+    eta = f"{(total - done) / rate:.0f} s" if rate else "?"
+    line = (f"ride-sweep: {done}/{total} runs ({skipped} resumed), {failed} failed, "
+            f"{rate:.2f} runs/s, ETA {eta} — {last}")
+    if sys.stderr.isatty():
+        sys.stderr.write("\r\033[K" + line + ("\n" if done == total else ""))
+    else:
+        sys.stderr.write(line + "\n")
+    sys.stderr.flush()
+
+
+def parse_args(argv):
+    paras = __doc__.split("\n\n")
+    ap = argparse.ArgumentParser(prog="ride-sweep", description=paras[0],
+                                 epilog="\n\n".join(paras[1:]),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep", metavar="SWEEP.toml")
+    ap.add_argument("--out", required=True, help="output folder: results.csv, summary.csv, "
+                    "boxplot.png (created if missing; its parent must exist)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="workers of the LocalCluster (default: one per core)")
+    engine.add_arguments(ap)
+    ap.add_argument("--keep-traces", action="store_true",
+                    help="keep each run's trace.npy and bus.log in OUT/runs/KEY/")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
+                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    return ap.parse_args(argv)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        a = parse_args(argv)
+    except SystemExit as e:
+        return 0 if not e.code else 2
+    try:
+        sweep = load(a.sweep)
+        if a.jobs < 1:
+            raise SweepError("--jobs must be at least 1")
+        out = a.out
+        if os.path.exists(out) and not os.path.isdir(out):
+            raise SweepError(f"--out {out}: exists and is not a directory")
+        if not os.path.isdir(os.path.dirname(os.path.abspath(out))):
+            raise SweepError(f"--out {out}: its parent directory does not exist")
+        hil = find_hil(a.build)
+        if hil is None:
+            raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+        check(hil, a.sweep, sweep)
+        os.makedirs(out, exist_ok=True)
+        runs = sweep["runs"]
+        keys = {r["key"] for r in runs}
+        table = Results(os.path.join(out, "results.csv"), keys)
+    except (SweepError, engine.EngineError) as e:
+        print(f"ride-sweep: {e}", file=sys.stderr)
+        return 2
+    for name in sweep["fixed"]:
+        print(f"ride-sweep: note: {name} has no ISO 8608 component: one run on its file's "
+              "road, not one per road seed", file=sys.stderr)
+    todo = [r for r in runs if r["key"] not in table.done]
+    skipped = len(runs) - len(todo)
+    by_key = {r["key"]: r for r in runs}
+    tasks = [(r["key"], hil_command(hil, r, sweep["duration_s"]), sweep["timeout_s"],
+              os.path.join(out, "runs", r["key"]) if a.keep_traces else None, run_post, None)
+             for r in todo]
+    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+    t0 = time.monotonic()
+    failed, n_new = [], 0
+    try:
+        with engine.Engine(a.jobs, a.scheduler, a.scheduler_file) as eng:
+            t0 = time.monotonic()   # the rate and the ETA: of the runs, not the start-up
+            progress(skipped, len(runs), 0, skipped, t0, 0,
+                     f"{len(todo)} to run on {eng.describe()}", a.quiet)
+            for key, res in eng.run(tasks, retries=1):
+                r = dict(by_key[key])
+                r.update(status="ok" if res["returncode"] == 0 else "failed",
+                         attempts=res["attempts"], error=res["error"],
+                         scenario=scenario_name(r["scenario"]),
+                         params=scenario_name(r["params"]),
+                         duration_s=sweep["duration_s"], wall_s=round(res["wall_s"], 3),
+                         worker=res["worker"])
+                if res["returncode"] == 0:
+                    r.update(res["data"])
+                else:
+                    failed.append(r)
+                table.add(r)
+                n_new += 1
+                progress(skipped + n_new, len(runs), len(failed), skipped, t0, n_new,
+                         key + (f" FAILED: {res['error']}" if res["returncode"] else ""),
+                         a.quiet)
+    except Stopped as e:
+        print(f"\nride-sweep: stopped by {e}: {n_new} runs done now, {skipped + n_new - len(failed)}"
+              f" of {len(runs)} ok in {table.path}; run it again to go on", file=sys.stderr)
+        return 1
+    except engine.EngineError as e:
+        print(f"ride-sweep: {e}", file=sys.stderr)
+        return 2
+    finally:
+        table.close()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    wall = time.monotonic() - t0
+    for r in failed:
+        print(f"ride-sweep: run FAILED: {r['key']} (after {r['attempts']} tries): "
+              f"{r['error']}", file=sys.stderr)
+    if failed:
+        print(f"ride-sweep: {len(failed)} of {len(runs)} runs failed (in {table.path}); "
+              "no summary; run it again to retry them", file=sys.stderr)
+        return 1
+    done = read_results(table.path)
+    write_summary(out, [done[r["key"]] for r in runs])
+    if not a.quiet:
+        rate = f", {n_new / wall:.2f} runs/s" if n_new and wall > 0 else ""
+        print(f"ride-sweep: {len(runs)} runs ({n_new} now, {skipped} resumed) in "
+              f"{wall:.1f} s{rate} -> {out}/results.csv, {out}/summary.csv, "
+              f"{out}/boxplot.png")
+    return 0
