@@ -22,6 +22,7 @@ add_ride_test(iso2631)
 add_ride_test(metrics)
 add_ride_test(tracefile)
 add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibration table
+add_ride_test(tune)    # ride-tune's Optuna search on a synthetic objective, its bad input
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()

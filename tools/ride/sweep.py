@@ -102,9 +102,10 @@ def config_id(controller, bsky, vo):
         f"_vo{vo}" if vo is not None else "")
 
 
-def load(path):
-    """The sweep file -> {"duration_s", "timeout_s", "runs": [run dict]} in a stable
-    order (scenario, params, configuration, seed). SweepError naming FILE:KEY."""
+def load(path, tables=()):
+    """The sweep file -> {"duration_s", "timeout_s", "runs": [run dict], "doc": the TOML}
+    in a stable order (scenario, params, configuration, seed); `tables`: other top-level
+    tables a caller reads itself (ride-tune's [search]). SweepError naming FILE:KEY."""
     try:
         with open(path, "rb") as f:
             doc = tomllib.load(f)
@@ -114,8 +115,8 @@ def load(path):
         raise SweepError(f"{path}: not TOML: {e}") from None
     p = path
     for k in doc:
-        if k not in ("run", "axes"):
-            raise SweepError(f"{p}:{k}: unknown key (run, axes)")
+        if k not in ("run", "axes", *tables):
+            raise SweepError(f"{p}:{k}: unknown key ({', '.join(('run', 'axes', *tables))})")
     run = doc.get("run", {})
     axes = doc.get("axes")
     if not isinstance(run, dict):
@@ -203,6 +204,7 @@ def load(path):
                                  "bsky_nspm": b, "vo_mmps": v, "road_seed": seed,
                                  "config": config_id(c, b, v)})
     out["runs"] = runs
+    out["doc"] = doc
     out["fixed"] = sorted({scenario_name(s) for s in scen
                            if seed_list and not seeds.has_iso_components(_scenario_path(s))})
     return out

@@ -1,0 +1,253 @@
+"""ride-tune — b_sky (nominal) and V_o searched with Optuna (TPE) against an objective
+over a seed sweep; each batch of trials runs as one set of tasks on the run engine
+(dask.distributed). See tools/ride/README.md ("Tuning").
+
+    tools/ride-tune TUNE.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
+                    --scheduler-file F] [--build DIR] [--quiet]
+
+TUNE.toml: [run] and [axes] as in a ride-sweep file (the runs every trial makes: its
+scenarios, params and road seeds, and one controller, sa, nj or hsac; no bsky_nspm or
+vo_mmps axis: those are searched), and
+
+    [search]
+    trials = 40                   # trials in all
+    batch = 4                     # trials run at once (default: 2)
+    bsky_nspm = [20000, 150000]   # the range of b_sky, N*s/m, in steps of 250
+    vo_mmps = [10, 1000]          # the range of V_o, mm/s, on a log scale (nj, hsac)
+    impact_penalty_mps2 = 0.05    # added per bump-stop impact (default 0.05)
+    sampler_seed = 1              # TPE's seed (default 1): the same file, the same trials
+
+The objective of a trial, minimised: the median over its runs of max(a_w L, a_w R)
+(Wk, m/s²) + impact_penalty_mps2 x the run's bump-stop impacts (L+R). A trial with a
+failed run (after its retry) is a failed trial. DIR/trials.csv gets one row per trial as
+its batch ends (flushed): trial, the parameters, objective, median a_w, median impacts,
+runs, failed. The best trial is printed with its cabsusp-hil options.
+
+Exit status: 0 done; 1 every trial failed or a signal stopped the search (the trials
+done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
+"""
+
+import argparse
+import csv
+import math
+import os
+import signal
+import sys
+import time
+
+import numpy as np
+
+from . import engine, sweep
+from .report import STOP_SIGNALS, Stopped, _stop, find_hil, ROOT
+
+SEARCH_KEYS = {"trials", "batch", "bsky_nspm", "vo_mmps", "impact_penalty_mps2",
+               "sampler_seed"}
+TAKES = {"sa": ("bsky_nspm",), "nj": ("bsky_nspm", "vo_mmps"),
+         "hsac": ("bsky_nspm", "vo_mmps")}
+HEAD = ["trial", "bsky_nspm", "vo_mmps", "objective", "median_aw_mps2", "median_impacts",
+        "runs", "failed"]
+
+
+def search(space, evaluate, trials, batch, seed, on_trial=None):
+    """Optuna TPE over space {name: (low, high, step, log)} (integers), asking `batch`
+    trials at a time; evaluate([params]) -> [{"objective": value or None (failed), ...}];
+    on_trial(number, params, outcome) after each. Returns the study."""
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(direction="minimize",
+                                sampler=optuna.samplers.TPESampler(seed=seed))
+    done = 0
+    while done < trials:
+        asked = [study.ask() for _ in range(min(batch, trials - done))]
+        params = [{n: t.suggest_int(n, lo, hi, step=st, log=lg)
+                   for n, (lo, hi, st, lg) in space.items()} for t in asked]
+        for t, p, out in zip(asked, params, evaluate(params)):
+            v = out["objective"]
+            if v is None or not math.isfinite(v):
+                study.tell(t, state=optuna.trial.TrialState.FAIL)
+            else:
+                study.tell(t, v)
+            if on_trial:
+                on_trial(t.number, p, out)
+        done += len(asked)
+    return study
+
+
+def objective(rows, penalty):
+    """The runs' metric dicts -> {objective, median_aw_mps2, median_impacts}."""
+    aw = [max(r["accel.a_L_mps2.wrms_mps2"], r["accel.a_R_mps2.wrms_mps2"]) for r in rows]
+    imp = [r["impacts"] for r in rows]
+    obj = [a + penalty * i for a, i in zip(aw, imp)]
+    return {"objective": float(np.median(obj)), "median_aw_mps2": float(np.median(aw)),
+            "median_impacts": float(np.median(imp))}
+
+
+def _range(search_doc, key, lo, hi, step, path):
+    v = search_doc[key]
+    if (not isinstance(v, list) or len(v) != 2
+            or not all(isinstance(x, int) and not isinstance(x, bool) for x in v)):
+        raise sweep.SweepError(f"{path}:search.{key}: a range [low, high] of integers")
+    a, b = v
+    if not (lo <= a < b <= hi) or a % step or b % step:
+        raise sweep.SweepError(f"{path}:search.{key}: [{a}, {b}] is not low < high in "
+                               f"{lo}..{hi}" + (f" in steps of {step}" if step > 1 else ""))
+    return a, b
+
+
+def load(path):
+    """The tune file -> (the seed sweep of sweep.load, the search settings)."""
+    sw = sweep.load(path, tables=("search",))
+    doc = sw["doc"]
+    axes = doc["axes"]
+    for k in ("bsky_nspm", "vo_mmps"):
+        if k in axes:
+            raise sweep.SweepError(f"{path}:axes.{k}: searched by ride-tune ([search].{k}), "
+                                   "not an axis here")
+    ctl = {r["controller"] for r in sw["runs"]}
+    if len(ctl) != 1 or next(iter(ctl)) not in TAKES:
+        raise sweep.SweepError(f"{path}:axes.controllers: one controller of sa, nj, hsac "
+                               f"(got {', '.join(sorted(ctl))})")
+    controller = next(iter(ctl))
+    s = doc.get("search")
+    if not isinstance(s, dict):
+        raise sweep.SweepError(f"{path}:search: missing table")
+    for k in s:
+        if k not in SEARCH_KEYS:
+            raise sweep.SweepError(f"{path}:search.{k}: unknown key "
+                                   f"({', '.join(sorted(SEARCH_KEYS))})")
+    out = {"controller": controller, "space": {}}
+    for k, dflt, lo in (("trials", None, 1), ("batch", 2, 1), ("sampler_seed", 1, 0)):
+        v = s.get(k, dflt)
+        if v is None:
+            raise sweep.SweepError(f"{path}:search.{k}: missing")
+        if not isinstance(v, int) or isinstance(v, bool) or v < lo:
+            raise sweep.SweepError(f"{path}:search.{k}: an integer >= {lo}")
+        out[k] = v
+    pen = s.get("impact_penalty_mps2", 0.05)
+    if isinstance(pen, bool) or not isinstance(pen, (int, float)) or not (
+            math.isfinite(pen) and pen >= 0):
+        raise sweep.SweepError(f"{path}:search.impact_penalty_mps2: a number >= 0")
+    out["penalty"] = float(pen)
+    for k in s:
+        if k in ("bsky_nspm", "vo_mmps") and k not in TAKES[controller]:
+            raise sweep.SweepError(f"{path}:search.{k}: {controller} takes no "
+                                   f"{'V_o' if k == 'vo_mmps' else 'b_sky'}")
+    if "bsky_nspm" in s:
+        lo, hi, st = sweep.BSKY_RANGE
+        out["space"]["bsky_nspm"] = (*_range(s, "bsky_nspm", lo, hi, st, path), st, False)
+    if "vo_mmps" in s:
+        out["space"]["vo_mmps"] = (*_range(s, "vo_mmps", *sweep.VO_RANGE, 1, path), 1, True)
+    if not out["space"]:
+        raise sweep.SweepError(f"{path}:search: give bsky_nspm and/or vo_mmps to search")
+    return sw, out
+
+
+def make_evaluate(eng, hil, sw, cfg):
+    """evaluate([params]) on the engine: every run of the seed sweep per trial, in one
+    batch of tasks."""
+    counter = [0]
+
+    def evaluate(params):
+        tasks, owner = [], {}
+        for i, p in enumerate(params):
+            counter[0] += 1
+            for r in sw["runs"]:
+                run = dict(r, **p)
+                key = f"b{counter[0]}-{i}__{r['key']}"
+                owner[key] = i
+                tasks.append((key, sweep.hil_command(hil, run, sw["duration_s"]),
+                              sw["timeout_s"], None, sweep.run_post, None))
+        got = [[] for _ in params]
+        failed = [0] * len(params)
+        for key, res in eng.run(tasks, retries=1):
+            if res["returncode"] == 0:
+                got[owner[key]].append(res["data"])
+            else:
+                failed[owner[key]] += 1
+        return [dict(objective(g, cfg["penalty"]) if g and not nf else {"objective": None},
+                     runs=len(g) + nf, failed=nf) for g, nf in zip(got, failed)]
+
+    return evaluate
+
+
+def parse_args(argv):
+    paras = __doc__.split("\n\n")
+    ap = argparse.ArgumentParser(prog="ride-tune", description=paras[0],
+                                 epilog="\n\n".join(paras[1:]),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("tune", metavar="TUNE.toml")
+    ap.add_argument("--out", required=True, help="output folder: trials.csv (created if "
+                    "missing; its parent must exist)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="workers of the LocalCluster (default: one per core)")
+    engine.add_arguments(ap)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
+                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--quiet", action="store_true", help="no line per trial")
+    return ap.parse_args(argv)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        a = parse_args(argv)
+    except SystemExit as e:
+        return 0 if not e.code else 2
+    try:
+        sw, cfg = load(a.tune)
+        if a.jobs < 1:
+            raise sweep.SweepError("--jobs must be at least 1")
+        if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
+            raise sweep.SweepError(f"--out {a.out}: its parent directory does not exist")
+        hil = find_hil(a.build)
+        if hil is None:
+            raise sweep.SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+        sweep.check(hil, a.tune, sw)
+    except sweep.SweepError as e:
+        print(f"ride-tune: {e}", file=sys.stderr)
+        return 2
+    os.makedirs(a.out, exist_ok=True)
+    path = os.path.join(a.out, "trials.csv")
+    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+    t0 = time.monotonic()
+    f = open(path, "w", newline="")
+    w = csv.writer(f)
+    w.writerow(HEAD)
+    try:
+        with engine.Engine(a.jobs, a.scheduler, a.scheduler_file) as eng:
+            def on_trial(number, p, out):
+                row = dict(out, trial=number, **p)
+                w.writerow(["" if row.get(h) is None else
+                            repr(row[h]) if isinstance(row[h], float) else row[h]
+                            for h in HEAD])
+                f.flush()
+                if not a.quiet:
+                    v = out["objective"]
+                    print(f"ride-tune: trial {number}: {p} -> "
+                          + ("FAILED" if v is None else f"{v:.4f}")
+                          + f" ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
+
+            study = search(cfg["space"], make_evaluate(eng, hil, sw, cfg), cfg["trials"],
+                           cfg["batch"],
+                           cfg["sampler_seed"], on_trial)
+    except Stopped as e:
+        print(f"\nride-tune: stopped by {e}: the trials done are in {path}", file=sys.stderr)
+        return 1
+    except engine.EngineError as e:
+        print(f"ride-tune: {e}", file=sys.stderr)
+        return 2
+    finally:
+        f.close()
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    try:
+        best = study.best_trial
+    except ValueError:
+        print(f"ride-tune: every trial failed ({path})", file=sys.stderr)
+        return 1
+    opts = " ".join(f"--{'bsky' if k == 'bsky_nspm' else 'vo'} {v}"
+                    for k, v in best.params.items())
+    print(f"ride-tune: best of {cfg['trials']} trials: trial {best.number}, objective "
+          f"{best.value:.4f} -> cabsusp-hil run --controller {cfg['controller']} {opts} "
+          f"({time.monotonic() - t0:.0f} s, {path})")
+    return 0
