@@ -1,9 +1,10 @@
 """tests/ride/test_sweep.py — tools/ride-sweep on the run engine (a LocalCluster of 2
 workers, runs of 0.5-2 s simulated): the keys a sweep file expands to; every metric in
 results.csv equal to that of the same run made alone (`cabsusp-hil run` and
-tools/ride/metrics on its trace); the summary's median/percentiles against numpy on the
+tools/ride/metrics on its trace) and to that of the trace kept by --keep-traces; the summary's median/percentiles against numpy on the
 results; resume (half the rows deleted and a row cut short: every key once, the finished
-rows untouched); a worker process killed mid-sweep (every key once, all ok); a failing
+rows untouched); Ctrl-C mid-sweep (exit 1, no finished row lost, the re-run completes
+it); a worker process killed mid-sweep (every key once, all ok); a failing
 run recorded with its error after one retry and run again by the next invocation; bad
 sweep files exit 2 naming FILE:KEY before anything runs. Needs CABSUSP_HIL (set by the
 ctest registration); skipped without it.
@@ -89,7 +90,7 @@ class Sweep(unittest.TestCase):
         with open(cls.file, "w") as f:
             f.write(SWEEP)
         cls.out = os.path.join(cls.tmp, "out")
-        cls.p = run_sweep(cls.file, cls.out)
+        cls.p = run_sweep(cls.file, cls.out, "--keep-traces")
 
     @classmethod
     def tearDownClass(cls):
@@ -117,6 +118,15 @@ class Sweep(unittest.TestCase):
                 self.assertEqual(float(rows[key][m]), float(alone[m]), f"{key} {m}")
         seeds = {k: rows[k]["accel.a_L_mps2.rms_mps2"] for k in KEYS[3:5]}
         self.assertNotEqual(*seeds.values(), "the two road seeds gave the same road")
+
+    def test_kept_traces_are_the_runs(self):
+        rows = {r["key"]: r for r in rows_of(self.out)}
+        for key in KEYS:
+            d = os.path.join(self.out, "runs", key)
+            self.assertTrue(os.path.isfile(os.path.join(d, "bus.log")), key)
+            m = metrics.flatten(metrics.run_metrics(read_trace(os.path.join(d, "trace.npy"))))
+            self.assertEqual(float(rows[key]["accel.a_R_mps2.vdv_mps175"]),
+                             m["accel.a_R_mps2.vdv_mps175"], key)
 
     def test_summary_against_numpy(self):
         rows = [r for r in rows_of(self.out) if r["scenario"] == "route"]
@@ -216,6 +226,44 @@ class Robustness(unittest.TestCase):
         self.assertEqual(len(keys), 10)
         self.assertEqual(len(set(keys)), 10)
         self.assertTrue(all(r["status"] == "ok" for r in rows_of(out)))
+
+    def test_ctrl_c_then_resume(self):
+        path = self.write('[run]\nduration_s = 1.0\n[axes]\nscenarios = ["route"]\n'
+                          'controllers = ["stock", "hsac"]\nroad_seeds = "1-12"\n')
+        out = os.path.join(self.tmp, "out")
+        res = os.path.join(out, "results.csv")
+        env = dict(os.environ, CABSUSP_HIL=HIL, TMPDIR=self.tmp)
+        proc = subprocess.Popen([sys.executable, TOOL, path, "--out", out, "--jobs", "2"],
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                env=env, start_new_session=True)
+        try:
+            deadline = time.monotonic() + 120
+            while time.monotonic() < deadline and proc.poll() is None and not (
+                    os.path.exists(res) and len(rows_of(out)) >= 3):
+                time.sleep(0.1)
+            os.killpg(proc.pid, signal.SIGINT)   # as Ctrl-C: the whole process group
+            _, stderr = proc.communicate(timeout=60)
+        finally:
+            if proc.poll() is None:
+                proc.kill()
+        self.assertEqual(proc.returncode, 1, stderr)
+        self.assertIn("stopped by SIGINT", stderr)
+        self.assertNotIn("Traceback", stderr)
+        # the finished runs (a run the signal itself stopped may be there as failed: it
+        # is run again)
+        with open(res) as f:
+            before = [l for l in f.read().splitlines(keepends=True)[1:] if ",ok," in l]
+        n = len(before)
+        self.assertTrue(3 <= n < 24, n)
+        p = run_sweep(path, out)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn(f"{24 - n} now, {n} resumed", p.stdout)
+        with open(res) as f:
+            after = f.read().splitlines(keepends=True)
+        self.assertEqual(after[1:n + 1], before, "a finished run was rerun or rewritten")
+        keys = [r["key"] for r in rows_of(out)]
+        self.assertEqual(len(keys), 24)
+        self.assertEqual(len(set(keys)), 24)
 
     def test_failed_run_recorded_retried_and_rerun(self):
         path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'

@@ -20,9 +20,11 @@ reruns the lost task on another worker.
 import logging
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import tempfile
+import threading
 import time
 
 from .tracefile import read_trace
@@ -73,6 +75,13 @@ def execute(cmd, timeout_s, keep_dir, post, post_arg):
     return res
 
 
+def dask_setup(worker):
+    """Preload of the LocalCluster's workers: Ctrl-C reaches the whole process group; the
+    client decides (it stops and closes the cluster), its workers do not die on it."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _lost(key, exc):
     """The result of a task the cluster could not finish (e.g. KilledWorker)."""
     return {"returncode": -2, "error": f"task lost: {type(exc).__name__}: {exc}",
@@ -121,8 +130,9 @@ class Engine:
                 # one process per run at a time: cabsusp-hil is the work, the worker only
                 # waits for it and computes the metrics
                 self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1,
-                                            processes=True, dashboard_address=None,
-                                            silence_logs=logging.ERROR)
+                                            processes=True, dashboard_address=":0",
+                                            silence_logs=logging.ERROR,
+                                            preload=["ride.engine"])
                 self.client = Client(self.cluster)
         except (OSError, TimeoutError, ValueError, RuntimeError) as e:
             self.close()

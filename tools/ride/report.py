@@ -235,7 +235,8 @@ def run_task(hil, scenario, params, config, out, bus, duration, keep, seed):
     """(key, cmd, timeout_s, keep_dir, post, post_arg) for engine.Engine.run."""
     rdir = run_dir(out, scenario, params, config, seed)
     cmd = hil_command(hil, scenario, params, config, bus, duration, seed)
-    return (os.path.basename(rdir), cmd, None, rdir if keep else None, run_post, scenario)
+    return (os.path.basename(rdir), cmd, None, os.path.abspath(rdir) if keep else None,
+            run_post, scenario)
 
 
 # --- the report -----------------------------------------------------------------------

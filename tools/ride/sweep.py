@@ -37,6 +37,7 @@ stopped the sweep (the finished runs are in DIR/results.csv); 2 bad usage or bad
 """
 
 import argparse
+import contextlib
 import csv
 import math
 import os
@@ -449,17 +450,20 @@ def main(argv=None):
     skipped = len(runs) - len(todo)
     by_key = {r["key"]: r for r in runs}
     tasks = [(r["key"], hil_command(hil, r, sweep["duration_s"]), sweep["timeout_s"],
-              os.path.join(out, "runs", r["key"]) if a.keep_traces else None, run_post, None)
+              os.path.abspath(os.path.join(out, "runs", r["key"])) if a.keep_traces else None,
+              run_post, None)
              for r in todo]
     previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
     t0 = time.monotonic()
     failed, n_new = [], 0
     try:
-        with engine.Engine(a.jobs, a.scheduler, a.scheduler_file) as eng:
+        with (engine.Engine(a.jobs, a.scheduler, a.scheduler_file) if todo
+              else contextlib.nullcontext()) as eng:   # all done: no cluster to start
             t0 = time.monotonic()   # the rate and the ETA: of the runs, not the start-up
-            progress(skipped, len(runs), 0, skipped, t0, 0,
-                     f"{len(todo)} to run on {eng.describe()}", a.quiet)
-            for key, res in eng.run(tasks, retries=1):
+            if todo:
+                progress(skipped, len(runs), 0, skipped, t0, 0,
+                         f"{len(todo)} to run on {eng.describe()}", a.quiet)
+            for key, res in eng.run(tasks, retries=1) if todo else []:
                 r = dict(by_key[key])
                 r.update(status="ok" if res["returncode"] == 0 else "failed",
                          attempts=res["attempts"], error=res["error"],
