@@ -675,8 +675,9 @@ def parse_args(argv):
     return ap.parse_args(argv)
 
 
-class Stopped(Exception):
-    """A signal asked ride-report to stop."""
+class Stopped(BaseException):
+    """A signal asked ride-report to stop (a BaseException, as KeyboardInterrupt: library
+    code that catches Exception, e.g. around a Dask future, must not swallow it)."""
 
 
 def _stop(signum, _frame):
