@@ -1,13 +1,13 @@
 """tests/ride/test_sweep.py — tools/ride-sweep on the run engine (a LocalCluster of 2
 workers, runs of 0.5-2 s simulated): the keys a sweep file expands to; every metric in
 results.csv equal to that of the same run made alone (`cabsusp-hil run` and
-tools/ride/metrics on its trace) and to that of the trace kept by --keep-traces; the summary's median/percentiles against numpy on the
-results; resume (half the rows deleted and a row cut short: every key once, the finished
-rows untouched); Ctrl-C mid-sweep (exit 1, no finished row lost, the re-run completes
-it); a worker process killed mid-sweep (every key once, all ok); a failing
-run recorded with its error after one retry and run again by the next invocation; bad
-sweep files exit 2 naming FILE:KEY before anything runs. Needs CABSUSP_HIL (set by the
-ctest registration); skipped without it.
+tools/ride/metrics on its trace) and to that of the trace kept by --keep-traces; the
+summary's median/percentiles against numpy on the results; resume (half the rows deleted
+and a row cut short: every key once, the finished rows untouched); Ctrl-C mid-sweep (exit
+1, no finished row lost, the re-run completes it); a worker process killed mid-sweep
+(every key once, all ok); a failing run recorded with its error after one retry and run
+again by the next invocation; bad sweep files exit 2 naming FILE:KEY before anything
+runs. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 """
 
 import contextlib

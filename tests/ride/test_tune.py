@@ -1,6 +1,6 @@
 """tests/ride/test_tune.py — tools/ride-tune's search (Optuna TPE in batches) on a
 synthetic objective whose optimum is known analytically (a bowl in b_sky and log V_o,
-minimum at b_sky 62 500 N*s/m, V_o 200 mm/s); the objective of a seed sweep (median of
+minimum at b_sky 62 500 N*s/m, V_o 200 mm/s); the objective of a road-seed sweep (median of
 max(a_w L, a_w R) + penalty x impacts) against hand-worked values; bad tune files exit 2
 naming FILE:KEY before anything runs. No closed-loop run (the engine under it is
 tests/ride/test_sweep.py's).

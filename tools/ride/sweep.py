@@ -50,9 +50,9 @@ import tomllib
 import numpy as np
 
 from . import engine, metrics, seeds
-from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, STOP_SIGNALS, Stopped, _exists,
-                     UsageError, _scenario_path, _stop, default_params, expand_configs, extra_metrics,
-                     find_hil, scenario_name)
+from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, STOP_SIGNALS, Stopped,
+                     UsageError, _exists, _scenario_path, _stop, default_params,
+                     expand_configs, extra_metrics, find_hil, scenario_name)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
 METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
@@ -481,8 +481,9 @@ def main(argv=None):
                          key + (f" FAILED: {res['error']}" if res["returncode"] else ""),
                          a.quiet)
     except Stopped as e:
-        print(f"\nride-sweep: stopped by {e}: {n_new} runs done now, {skipped + n_new - len(failed)}"
-              f" of {len(runs)} ok in {table.path}; run it again to go on", file=sys.stderr)
+        ok = skipped + n_new - len(failed)
+        print(f"\nride-sweep: stopped by {e}: {n_new} runs done now, {ok} of {len(runs)} ok "
+              f"in {table.path}; run it again to go on", file=sys.stderr)
         return 1
     except engine.EngineError as e:
         print(f"ride-sweep: {e}", file=sys.stderr)

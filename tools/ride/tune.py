@@ -1,5 +1,5 @@
 """ride-tune — b_sky (nominal) and V_o searched with Optuna (TPE) against an objective
-over a seed sweep; each batch of trials runs as one set of tasks on the run engine
+over a road-seed sweep; each batch of trials runs as one set of tasks on the run engine
 (dask.distributed). See tools/ride/README.md ("Tuning").
 
     tools/ride-tune TUNE.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
@@ -95,7 +95,7 @@ def _range(search_doc, key, lo, hi, step, path):
 
 
 def load(path):
-    """The tune file -> (the seed sweep of sweep.load, the search settings)."""
+    """The tune file -> (the road-seed sweep of sweep.load, the search settings)."""
     sw = sweep.load(path, tables=("search",))
     doc = sw["doc"]
     axes = doc["axes"]
@@ -143,7 +143,7 @@ def load(path):
 
 
 def make_evaluate(eng, hil, sw, cfg):
-    """evaluate([params]) on the engine: every run of the seed sweep per trial, in one
+    """evaluate([params]) on the engine: every run of the road-seed sweep per trial, in one
     batch of tasks."""
     counter = [0]
 
