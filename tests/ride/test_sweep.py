@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_sweep.py — tools/ride-sweep on the run engine (a LocalCluster of 2
 workers, runs of 0.5-2 s simulated): the keys a sweep file expands to; every metric in
 results.csv equal to that of the same run made alone (`cabsusp-hil run` and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_tune.py — tools/ride-tune's search (Optuna TPE in batches) on a
 synthetic objective whose optimum is known analytically (a bowl in b_sky and log V_o,
 minimum at b_sky 62 500 N*s/m, V_o 200 mm/s); the objective of a road-seed sweep (median of

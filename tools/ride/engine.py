@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The run engine of tools/ride-report and tools/ride-sweep: closed-loop runs as
 dask.distributed tasks (tools/ride/README.md "Sweeps").
 

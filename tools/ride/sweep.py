@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """ride-sweep — a sweep file (TOML) of axes expanded to closed-loop runs on the run engine
 (dask.distributed), results written as they come, resumable, and a summary per
 configuration. See tools/ride/README.md ("Sweeps").

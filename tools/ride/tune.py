@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """ride-tune — b_sky (nominal) and V_o searched with Optuna (TPE) against an objective
 over a road-seed sweep; each batch of trials runs as one set of tasks on the run engine
 (dask.distributed). See tools/ride/README.md ("Tuning").
