@@ -399,22 +399,46 @@ def progress(done, total, failed, skipped, t0, n_new, last, quiet):
     sys.stderr.flush()
 
 
-def parse_args(argv):
-    paras = __doc__.split("\n\n")
-    ap = argparse.ArgumentParser(prog="ride-sweep", description=paras[0],
+def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
+    """The options ride-sweep and ride-tune share (the file, --out, the engine's, --build,
+    --quiet); the --help text from the module docstring."""
+    paras = doc.split("\n\n")
+    ap = argparse.ArgumentParser(prog=prog, description=paras[0],
                                  epilog="\n\n".join(paras[1:]),
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("sweep", metavar="SWEEP.toml")
-    ap.add_argument("--out", required=True, help="output folder: results.csv, summary.csv, "
-                    "boxplot.png (created if missing; its parent must exist)")
+    ap.add_argument("file", metavar=file_metavar)
+    ap.add_argument("--out", required=True, help=f"output folder: {out_help} (created if "
+                    "missing; its parent must exist)")
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
-    ap.add_argument("--keep-traces", action="store_true",
-                    help="keep each run's trace.npy and bus.log in OUT/runs/KEY/")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
                     help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
-    ap.add_argument("--quiet", action="store_true", help="no progress lines")
+    ap.add_argument("--quiet", action="store_true", help=quiet_help)
+    return ap
+
+
+def tool_setup(a, sw):
+    """What both tools check before anything runs: --jobs, --out, the cabsusp-hil binary
+    and its --check of every scenario. Returns the binary; SweepError otherwise."""
+    if a.jobs < 1:
+        raise SweepError("--jobs must be at least 1")
+    if os.path.exists(a.out) and not os.path.isdir(a.out):
+        raise SweepError(f"--out {a.out}: exists and is not a directory")
+    if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
+        raise SweepError(f"--out {a.out}: its parent directory does not exist")
+    hil = find_hil(a.build)
+    if hil is None:
+        raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+    check(hil, a.file, sw)
+    return hil
+
+
+def parse_args(argv):
+    ap = tool_parser("ride-sweep", __doc__, "SWEEP.toml",
+                     "results.csv, summary.csv, boxplot.png", "no progress lines")
+    ap.add_argument("--keep-traces", action="store_true",
+                    help="keep each run's trace.npy and bus.log in OUT/runs/KEY/")
     return ap.parse_args(argv)
 
 
@@ -425,18 +449,9 @@ def main(argv=None):
     except SystemExit as e:
         return 0 if not e.code else 2
     try:
-        sweep = load(a.sweep)
-        if a.jobs < 1:
-            raise SweepError("--jobs must be at least 1")
+        sweep = load(a.file)
+        hil = tool_setup(a, sweep)
         out = a.out
-        if os.path.exists(out) and not os.path.isdir(out):
-            raise SweepError(f"--out {out}: exists and is not a directory")
-        if not os.path.isdir(os.path.dirname(os.path.abspath(out))):
-            raise SweepError(f"--out {out}: its parent directory does not exist")
-        hil = find_hil(a.build)
-        if hil is None:
-            raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
-        check(hil, a.sweep, sweep)
         os.makedirs(out, exist_ok=True)
         runs = sweep["runs"]
         keys = {r["key"] for r in runs}

@@ -28,7 +28,6 @@ Exit status: 0 done; 1 every trial failed or a signal stopped the search (the tr
 done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
 """
 
-import argparse
 import csv
 import math
 import os
@@ -39,7 +38,7 @@ import time
 import numpy as np
 
 from . import engine, sweep
-from .report import STOP_SIGNALS, Stopped, _stop, find_hil, ROOT
+from .report import STOP_SIGNALS, Stopped, _stop
 
 SEARCH_KEYS = {"trials", "batch", "bsky_nspm", "vo_mmps", "impact_penalty_mps2",
                "sampler_seed"}
@@ -172,20 +171,8 @@ def make_evaluate(eng, hil, sw, cfg):
 
 
 def parse_args(argv):
-    paras = __doc__.split("\n\n")
-    ap = argparse.ArgumentParser(prog="ride-tune", description=paras[0],
-                                 epilog="\n\n".join(paras[1:]),
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("tune", metavar="TUNE.toml")
-    ap.add_argument("--out", required=True, help="output folder: trials.csv (created if "
-                    "missing; its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                    help="workers of the LocalCluster (default: one per core)")
-    engine.add_arguments(ap)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
-                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
-    ap.add_argument("--quiet", action="store_true", help="no line per trial")
-    return ap.parse_args(argv)
+    return sweep.tool_parser("ride-tune", __doc__, "TUNE.toml", "trials.csv",
+                             "no line per trial").parse_args(argv)
 
 
 def main(argv=None):
@@ -195,15 +182,8 @@ def main(argv=None):
     except SystemExit as e:
         return 0 if not e.code else 2
     try:
-        sw, cfg = load(a.tune)
-        if a.jobs < 1:
-            raise sweep.SweepError("--jobs must be at least 1")
-        if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
-            raise sweep.SweepError(f"--out {a.out}: its parent directory does not exist")
-        hil = find_hil(a.build)
-        if hil is None:
-            raise sweep.SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
-        sweep.check(hil, a.tune, sw)
+        sw, cfg = load(a.file)
+        hil = sweep.tool_setup(a, sw)
     except sweep.SweepError as e:
         print(f"ride-tune: {e}", file=sys.stderr)
         return 2
