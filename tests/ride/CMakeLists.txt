@@ -23,6 +23,7 @@ add_ride_test(iso2631)
 add_ride_test(metrics)
 add_ride_test(tracefile)
 add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibration table
+add_ride_test(tune)    # ride-tune's Optuna search on a synthetic objective, its bad input
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()
@@ -33,6 +34,10 @@ if(TARGET cabsusp-hil)
   # 70-140 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib)
   set_tests_properties(ride_report PROPERTIES TIMEOUT 300)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  # tools/ride-sweep on a LocalCluster of 2 workers: results equal to single runs,
+  # resume, a worker killed mid-sweep, retry, bad sweep files (about 1-2 min on 2 cores)
+  add_ride_test(sweep "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  set_tests_properties(ride_sweep PROPERTIES TIMEOUT 400)
   # The model's calibration (plant/MODEL.md "Route calibration"): stock on route over 10
   # road seeds, two runs at a time (about 1-2 min on 2 cores). Plain build only: under the
   # sanitizers or gcov the same physics runs several times slower and checks no new code.
