@@ -34,10 +34,6 @@ if(TARGET cabsusp-hil)
   # 70-140 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib)
   set_tests_properties(ride_report PROPERTIES TIMEOUT 300)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
-  # tools/ride-sweep on a LocalCluster of 2 workers: results equal to single runs,
-  # resume, a worker killed mid-sweep, retry, bad sweep files (about 1-2 min on 2 cores)
-  add_ride_test(sweep "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
-  set_tests_properties(ride_sweep PROPERTIES TIMEOUT 400)
   # The model's calibration (plant/MODEL.md "Route calibration"): stock on route over 10
   # road seeds, two runs at a time (about 1-2 min on 2 cores). Plain build only: under the
   # sanitizers or gcov the same physics runs several times slower and checks no new code.
@@ -52,5 +48,10 @@ if(TARGET cabsusp-hil)
     # hsac, about two minutes on 2 cores.
     add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_bumps PROPERTIES TIMEOUT 900)
+    # tools/ride-sweep on a LocalCluster of 2 workers: results equal to single runs,
+    # resume, a worker killed mid-sweep, retry, bad sweep files (about 1-2 min on 2 cores;
+    # Python orchestration of the same binary: nothing an instrumented build adds)
+    add_ride_test(sweep "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    set_tests_properties(ride_sweep PROPERTIES TIMEOUT 400)
   endif()
 endif()
