@@ -3,10 +3,12 @@ the scenario or configuration; a tiny matrix (two configurations, 0.5 s) writes
 summary.csv (one row per run, every metric), README.md (tables, stock first, bold best,
 the seed's figure and the ratio) and one PNG per scenario; bad input (a bad scenario file,
 --duration past its end) exits 2 before any run; a run that fails exits 1, names it and
-leaves the report already in OUT as it was; --road-seeds runs each scenario with ISO 8608
-components once per seed (a note for the others), summary.csv names the seed, the report
-gives the median and the worst; a malformed seed list exits 2; --calibration writes its
-table. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
+leaves the report already in OUT as it was, naming its road seed if it has one;
+--keep-traces keeps each run's trace.npy and bus.log under OUT/runs (else they are deleted);
+--road-seeds runs each scenario with ISO 8608 components once per seed (a note for the
+others), summary.csv names the seed, the report gives the median and the worst; a
+malformed seed list exits 2; --calibration writes its table. Needs CABSUSP_HIL (set by
+the ctest registration); skipped without it.
 """
 
 import csv
@@ -134,6 +136,42 @@ class Runs(unittest.TestCase):
         self.assertAlmostEqual(float(rows[0]["ratio"]), sum(a_l) / 2 / 0.50, places=5)
         self.assertTrue(os.path.exists(os.path.join(out, "calibration.md")))
 
+    def test_failed_run_names_its_road_seed(self):
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        p = self.run_report(out, "--scenarios", "road-turn-left-25mph", "--controllers", "stock",
+                            "--road-seeds", "3", "--duration", "0.5", hil=self.failing_hil(out))
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertIn("FAILED: road-turn-left-25mph --params table-3.2 config stock road seed 3 ",
+                      p.stderr)
+
+    def test_keep_traces(self):
+        # A run's trace.npy and bus.log stay under OUT/runs with --keep-traces; without it
+        # they are deleted once the metrics and the plot data are taken from them.
+        for keep in (False, True):
+            with self.subTest(keep=keep):
+                out = tempfile.mkdtemp(prefix="ride_report_")
+                p = self.run_report(out, "--scenarios", "lab-heave-3.5hz", "--controllers",
+                                    "stock", "--duration", "0.5",
+                                    *(["--keep-traces"] if keep else []))
+                self.assertEqual(p.returncode, 0, p.stderr)
+                rdir = os.path.join(out, "runs", "lab-heave-3.5hz__lab-3.5hz__stock")
+                self.assertTrue(os.path.exists(os.path.join(rdir, "plot.npz")))
+                for name in ("trace.npy", "bus.log"):
+                    path = os.path.join(rdir, name)
+                    self.assertEqual(os.path.exists(path), keep, name)
+                    if keep:
+                        self.assertGreater(os.path.getsize(path), 0, name)
+
+    def failing_hil(self, out):
+        # A cabsusp-hil whose checks pass and whose runs fail (as a run failing after
+        # start-up would).
+        fake = os.path.join(out, "fake-hil")
+        with open(fake, "w") as f:
+            f.write(f'#!/bin/sh\nfor a; do [ "$a" = --check ] && exec "{HIL}" "$@"; done\n'
+                    'echo "cabsusp-hil: run failed: injected" >&2\nexit 1\n')
+        os.chmod(fake, 0o755)
+        return fake
+
     def run_report(self, out, *args, hil=None):
         return subprocess.run([sys.executable, TOOL, *args, "--out", out, "--quiet"],
                               capture_output=True, text=True, timeout=120,
@@ -169,15 +207,8 @@ class Runs(unittest.TestCase):
 
     def test_failed_run_is_named_and_the_old_report_kept(self):
         out = self.old_report()
-        # A cabsusp-hil whose checks pass and whose runs fail (as a run failing after
-        # start-up would).
-        fake = os.path.join(out, "fake-hil")
-        with open(fake, "w") as f:
-            f.write(f'#!/bin/sh\nfor a; do [ "$a" = --check ] && exec "{HIL}" "$@"; done\n'
-                    'echo "cabsusp-hil: run failed: injected" >&2\nexit 1\n')
-        os.chmod(fake, 0o755)
         p = self.run_report(out, "--scenarios", "lab-heave-3.5hz", "--controllers", "stock",
-                            "--duration", "0.5", hil=fake)
+                            "--duration", "0.5", hil=self.failing_hil(out))
         self.assertEqual(p.returncode, 1, p.stderr)
         self.assertIn("FAILED: lab-heave-3.5hz", p.stderr)
         self.assertIn("injected", p.stderr)

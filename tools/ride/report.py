@@ -892,9 +892,10 @@ def main(argv=None):
             return 1
     for r in failed:
         tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
+        seed = "" if r["road_seed"] is None else f" road seed {r['road_seed']}"
         print(f"ride-report: run FAILED: {r['scenario']} --params {r['params']} "
-              f"config {r['config']} (exit {r['returncode']}): {' '.join(r['cmd'])}\n{tail}",
-              file=sys.stderr)
+              f"config {r['config']}{seed} (exit {r['returncode']}): {' '.join(r['cmd'])}\n"
+              f"{tail}", file=sys.stderr)
     if failed:
         print(f"ride-report: {len(failed)} of {len(work)} runs failed: {out} is left as it "
               f"was; the report of the {len(ok)} that ran is in {staging}", file=sys.stderr)
