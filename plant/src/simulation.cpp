@@ -25,36 +25,52 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
       sensors_(options.sample_s, s.noise_rms_mv, s.noise_seed),
       current_cmd_(initial_current_a) {
   const Model::Vec x0 = model_.equilibrium(current_cmd_);
+  coil_i0_a_ = x0.tail<2>();
+  state_ = x0;
 
-  Eigen::VectorXd atol(Model::kNumStates);
+  constexpr int n = Model::kNumIntegrated;
+  Eigen::VectorXd atol(n);
   const Eigen::Matrix3d& m = model_.mass_matrix();
-  atol << m(0, 0), m(1, 1), m(2, 2), 1e-3, 1e-3, 1e-3, 1e-3, 1.0, 1.0, 1.0;
+  atol << m(0, 0), m(1, 1), m(2, 2), 1e-3, 1e-3, 1e-3, 1e-3, 1.0;
   CvodeSolver::Options so;
   const bool erk = options_.integrator == Integrator::erk;
   so.method = erk ? CvodeSolver::Method::erk : CvodeSolver::Method::bdf;
   so.rtol = erk ? options_.erk_rtol : options_.rtol;
   so.atol = so.rtol * atol;
 
+  // The integrated states with the currents of the closed form at t: the currents depend
+  // on t alone, so the Jacobian is the integrated states' block of the model's.
   auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
-    model_.rhs(x, inputs_at(t), xdot);
+    Model::Vec xdot_full;
+    model_.rhs(full_state(t, x), inputs_at(t), xdot_full);
+    xdot = xdot_full.head<n>();
   };
   CvodeSolver::JacFn jac;
   if (options_.analytic_jacobian && options_.integrator == Integrator::cvode) {
     jac = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::MatRef j) {
-      model_.jacobian(x, inputs_at(t), j);
+      Model::Mat jac_full;
+      model_.jacobian(full_state(t, x), inputs_at(t), jac_full);
+      j = jac_full.topLeftCorner<n, n>();
     };
   }
   auto roots = [this](double, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef g) {
     model_.roots(x, g);
   };
-  solver_ = std::make_unique<CvodeSolver>(0.0, Eigen::VectorXd(x0), rhs, jac, Model::kNumRoots,
-                                          roots, so);
+  solver_ = std::make_unique<CvodeSolver>(0.0, Eigen::VectorXd(x0.head<n>()), rhs, jac,
+                                          Model::kNumRoots, roots, so);
   while (next_breakpoint_ < inputs_.breakpoints().size() &&
          inputs_.breakpoints()[next_breakpoint_] <= 1e-12) {
     ++next_breakpoint_;
   }
   sample_.index = 0;
   take_sample();
+}
+
+Model::Vec Simulation::full_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Model::Vec full;
+  full.head<Model::kNumIntegrated>() = x;
+  full.tail<2>() = model_.coil_current(coil_i0_a_, current_cmd_, t - coil_t0_s_);
+  return full;
 }
 
 ModelInputs Simulation::inputs_at(double t) const {
@@ -70,22 +86,25 @@ ModelInputs Simulation::inputs_at(double t) const {
 void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
   if (!current_a.allFinite()) throw RunError("set_current_command: non-finite current");
   if (current_a != current_cmd_) {
+    // The current is continuous, so is every derivative the integrator sees: no restart.
+    const double t = solver_->t();
+    coil_i0_a_ = model_.coil_current(coil_i0_a_, current_cmd_, t - coil_t0_s_);
+    coil_t0_s_ = t;
     current_cmd_ = current_a;
-    // Both restart: cvode's history spans the kink; erk would start its next step from the
-    // derivative it cached at the sample under the old command.
-    reinit_pending_ = true;
   }
 }
 
 void Simulation::set_state(const Eigen::VectorXd& x) {
   if (x.size() != Model::kNumStates || !x.allFinite()) throw RunError("set_state: bad state vector");
   keep_counts();
-  solver_->reinit(solver_->t(), x);
+  solver_->reinit(solver_->t(), x.head<Model::kNumIntegrated>());
   ++restarts_;
-  reinit_pending_ = false;
+  coil_i0_a_ = x.tail<2>();
+  coil_t0_s_ = solver_->t();
+  state_ = x;
   // The sample at the present time is recomputed (the sensor filters are not advanced again).
   const ModelInputs u = inputs_at(sample_.t_s);
-  sample_.phys = model_.outputs(solver_->x(), u);
+  sample_.phys = model_.outputs(state_, u);
 }
 
 SolverStats Simulation::solver_stats() const {
@@ -118,10 +137,6 @@ void Simulation::step() {
     throw RunError("Simulation: a step to t=" + std::to_string(target) + " s is past the end of scenario " +
                    inputs_.scenario().name + " (duration_s = " + std::to_string(dur) + " s" +
                    (end_s < dur ? ", run to " + std::to_string(end_s) + " s" : std::string()) + ")");
-  }
-  if (reinit_pending_) {
-    reinit(solver_->t());
-    reinit_pending_ = false;
   }
   const auto& bps = inputs_.breakpoints();
   while (solver_->t() < target) {
@@ -163,7 +178,8 @@ void Simulation::take_sample() {
   sample_.t_s = t;
   const ModelInputs u = inputs_at(t);
   sample_.frame_velocity_mps = u.frame_velocity_mps;
-  sample_.phys = model_.outputs(solver_->x(), u);
+  state_ = full_state(t, solver_->x());
+  sample_.phys = model_.outputs(state_, u);
   const ModelOutputs& o = sample_.phys;
   bool finite = o.acc_mps2.allFinite() && o.vrel_mps.allFinite() && o.d_m.allFinite();
   if (!finite) {

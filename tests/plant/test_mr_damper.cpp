@@ -69,16 +69,17 @@ static void current_lag_time_constant(void** state) {
       ASSERT_REL(tau, 0.008, 1e-3);
     }
   }
+  assert_int_equal(sim.restarts(), 0);  // a command change restarts nothing, cvode included
   // The driver limit: a 3 A command settles at i_max = 2 A.
   sim.set_current_command({3.0, 3.0});
   for (int k = 0; k < 200; ++k) sim.step();
   ASSERT_NEAR(sim.sample().phys.current_a[0], p.mr.i_max_a, 1e-6);
 }
 
-// The same lag with --integrator erk: a command change restarts ERKStep (else its first
-// stage reuses the derivative that saw the old command: 1/6 of the rise missing at the first
-// sample, 0.018 A here). And its counters are not summed twice over the restarts (ERKStep
-// keeps them): one to three steps per sample, at most eight RHS evaluations per step.
+// The same lag with --integrator erk and a new command every control period: each command's
+// exponential from the current it found, and no restart for any of them (the lag is solved in
+// closed form, so the derivatives ERKStep carries across a sample stay valid). One to three
+// steps per sample, at most eight RHS evaluations per step.
 static void current_lag_erk(void** state) {
   (void)state;
   const cp::Params p = plant_test::params("table-3.2");
@@ -98,7 +99,7 @@ static void current_lag_erk(void** state) {
     const double want = cmd + (i0 - cmd) * std::exp(-(sim.t() - t0) / 0.008);
     ASSERT_NEAR(sim.sample().phys.current_a[0], want, 1e-5);
   }
-  assert_int_equal(sim.restarts(), 40);
+  assert_int_equal(sim.restarts(), 0);
   const cp::SolverStats st = sim.solver_stats();
   print_message("erk: %ld steps, %ld RHS over 300 samples, %ld restarts\n", st.steps, st.rhs_evals,
                 sim.restarts());

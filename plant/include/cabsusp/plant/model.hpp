@@ -63,6 +63,9 @@ class Model {
   enum Index : int {
     P_Z = 0, P_X = 1, P_Y = 2, Q_FL = 3, Q_FR = 4, Q_RL = 5, Q_RR = 6, DP = 7, I_L = 8, I_R = 9
   };
+  // The states before I_L: the ones a simulation integrates (the currents it has in closed
+  // form, coil_current()).
+  static constexpr int kNumIntegrated = I_L;
   using Vec = Eigen::Matrix<double, kNumStates, 1>;
   using Mat = Eigen::Matrix<double, kNumStates, kNumStates>;
 
@@ -77,6 +80,12 @@ class Model {
   // Static equilibrium with the frame still, no lateral/braking acceleration, the currents
   // settled at current_a, and (if leveling is on) the leveling settled: rear centre d = 0.
   Vec equilibrium(const Eigen::Vector2d& current_a = {0.0, 0.0}) const;
+
+  // The currents' equation solved exactly: i(t0 + dt) for i(t0) = i0 and the command cmd
+  // held since t0 (clamped to [0, i_max] as in rhs()):
+  // cmd + (i0 - cmd) exp(-dt / tau).
+  Eigen::Vector2d coil_current(const Eigen::Vector2d& i0_a, const Eigen::Vector2d& cmd_a,
+                               double dt_s) const;
 
   // Bump-stop root functions: [d_L - gap, d_L + gap, d_R - gap, d_R + gap].
   static constexpr int kNumRoots = 4;

@@ -3,14 +3,15 @@
 // Starts at static equilibrium (leveling settled if enabled, damper currents settled at the
 // initial command). step() integrates exactly to the next sample; it also stops at every
 // scenario breakpoint and at bump-stop contact (root finding, to count the impact).
+// The damper currents are not integrated: their first-order lag is solved exactly between
+// commands (Model::coil_current), so a command change leaves every integrated derivative
+// continuous and restarts nothing.
 // Integrators (SimulationOptions::integrator; plant/README.md "Integrators"):
-//   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint,
-//          contact and current-command change (its multistep history spans the kink there).
+//   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint
+//          and contact (its multistep history spans the kink there).
 //   erk    ARKODE ERKStep, explicit adaptive Runge-Kutta (fourth order, embedded third-order
 //          error estimate) at erk_rtol (the fast path): a one-step method, so a kink at a
-//          step's end (a breakpoint, a contact) needs no restart. A command change does:
-//          ERKStep reuses the derivative at the end of a step as the first stage of the next,
-//          and that derivative saw the old command.
+//          step's end (a breakpoint, a contact) needs no restart.
 #ifndef CABSUSP_PLANT_SIMULATION_HPP
 #define CABSUSP_PLANT_SIMULATION_HPP
 
@@ -75,7 +76,7 @@ class Simulation {
              const Eigen::Vector2d& initial_current_a = {0.0, 0.0},
              const SimulationOptions& options = {});
 
-  // New current command (A); applies from the present time (cvode restarts here).
+  // New current command (A); applies from the present time.
   void set_current_command(const Eigen::Vector2d& current_a);
   // Advance one sample period and compute the sample there. RunError past the run's end
   // (SimulationOptions::duration_s; the inputs end there; a program checks its --duration
@@ -86,7 +87,8 @@ class Simulation {
 
   const PlantSample& sample() const { return sample_; }
   double t() const { return sample_.t_s; }
-  const Eigen::VectorXd& state() const { return solver_->x(); }
+  // The model's state (Model::Index, currents included) at the present sample.
+  const Eigen::VectorXd& state() const { return state_; }
   const Model& model() const { return model_; }
   const ScenarioInputs& inputs() const { return inputs_; }
   const SimulationOptions& options() const { return options_; }
@@ -97,6 +99,8 @@ class Simulation {
 
  private:
   ModelInputs inputs_at(double t) const;
+  // The model's state at t from the integrated states x and the currents' closed form.
+  Model::Vec full_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   void reinit(double t);
   void take_sample();
 
@@ -105,10 +109,12 @@ class Simulation {
   SimulationOptions options_;
   SensorChain sensors_;
   Eigen::Vector2d current_cmd_;
+  Eigen::Vector2d coil_i0_a_{0.0, 0.0};  // the currents at coil_t0_s_, when current_cmd_ came
+  double coil_t0_s_ = 0.0;
   std::unique_ptr<CvodeSolver> solver_;
+  Eigen::VectorXd state_;  // state() at the sample
   PlantSample sample_;
   std::size_t next_breakpoint_ = 0;
-  bool reinit_pending_ = false;
   BumpStopStats bump_;
   std::array<long, kNumChannels> clipped_{};
   void keep_counts();          // before a restart: the counters it would zero
