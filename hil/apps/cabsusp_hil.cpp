@@ -31,7 +31,8 @@ namespace {
 const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
     "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S]\n"
-    "                       [--road-seed N] --out DIR\n"
+    "                       [--road-seed N] [--trace-format csv|npy] [--integrator cvode|erk]\n"
+    "                       [--rtol X] [--timeout-ms N] --out DIR\n"
     "       cabsusp-hil run --check ...   (validate the options and files only)\n"
     "       cabsusp-hil --help\n"
     "\n"

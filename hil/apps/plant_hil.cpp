@@ -27,7 +27,8 @@ namespace ch = cabsusp::hil;
 const char* const kUsage =
     "usage: cabsusp-plant hil --bus vcan0 --scenario S [--params P] [--realtime]\n"
     "                         [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
-    "                         [--duration S] [--out DIR]\n"
+    "                         [--duration S] [--trace-format csv|npy] [--integrator cvode|erk]\n"
+    "                         [--rtol X] [--timeout-ms N] [--out DIR]\n"
     "\n"
     "The plant as a node on a SocketCAN bus: configures the ECU there (ECU_CONFIG/ACK), then\n"
     "sends SENSOR_A/B at 1 kHz and applies the DAMPER_CMDs, lockstep (waiting for each\n"

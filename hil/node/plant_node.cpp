@@ -580,7 +580,7 @@ const char* const kHilCliOptions =
     "  --trace-format F       csv (default: DIR/trace.csv) or npy (DIR/trace.npy: NumPy\n"
     "                         .npy, one float64 field per column, the same names)\n"
     "  --integrator I         cvode (default; CVODE BDF, the reference) or erk (the fast\n"
-    "                         path: explicit Runge-Kutta, fixed 1 ms step; plant/MODEL.md)\n"
+    "                         path: explicit adaptive Runge-Kutta; plant/MODEL.md)\n"
     "  --rtol X               the integrator's relative tolerance (1e-8 cvode, 1e-6 erk)\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
     "  --check                check the options and files (the model built, --duration\n"
