@@ -196,6 +196,9 @@ cp::DamperKind damper_of(const PlantNodeConfig& cfg) {
 std::unique_ptr<cp::Simulation> make_simulation(const PlantNodeConfig& cfg, double duration_s) {
   cp::SimulationOptions so = cfg.simulation;
   so.duration_s = duration_s;
+  // Where a command can apply (erk stops there exactly): the tick after a control step in
+  // lockstep, any tick in real time (the newest command that arrived).
+  so.command_period_s = (cfg.realtime ? 1 : kDecimation) * so.sample_s;
   return std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg),
                                           Eigen::Vector2d(0.0, 0.0), so);
 }
@@ -581,7 +584,7 @@ const char* const kHilCliOptions =
     "                         .npy, one float64 field per column, the same names)\n"
     "  --integrator I         cvode (default; CVODE BDF, the reference) or erk (the fast\n"
     "                         path: explicit adaptive Runge-Kutta; plant/MODEL.md)\n"
-    "  --rtol X               the integrator's relative tolerance (1e-8 cvode, 1e-6 erk)\n"
+    "  --rtol X               the integrator's relative tolerance (1e-8 cvode, 3e-7 erk)\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
     "  --check                check the options and files (the model built, --duration\n"
     "                         against the scenario, --out's parent), run nothing, write\n"

@@ -79,7 +79,7 @@ const char* kUsage =
     "cvode (default: CVODE BDF, the reference) or erk (the fast path: ARKODE's explicit\n"
     "adaptive fourth-order Runge-Kutta; plant/MODEL.md \"Integration\" gives its accuracy\n"
     "against cvode). --rtol: the integrator's relative tolerance (default 1e-8 cvode,\n"
-    "1e-6 erk).\n"
+    "3e-7 erk).\n"
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"

@@ -245,10 +245,10 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
 
 CvodeSolver::~CvodeSolver() = default;
 
-CvodeSolver::Stop CvodeSolver::advance(double tout) {
-  if (!(tout > t_)) {
+CvodeSolver::Stop CvodeSolver::advance(double tout, double tstop) {
+  if (!(tout > t_) || !(tstop >= tout)) {
     throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_,
-                     "tout not after t");
+                     "tout not after t, or tstop before tout");
   }
   sunrealtype tret = t_;
   last_message_.clear();
@@ -256,18 +256,29 @@ CvodeSolver::Stop CvodeSolver::advance(double tout) {
   const char* call = "CVode";
   if (method_ == Method::erk) {
     call = "ERKStepEvolve";
-    check(ERKStepSetStopTime(erk_.get(), tout), "ERKStepSetStopTime");
+    check(ERKStepSetStopTime(erk_.get(), tstop), "ERKStepSetStopTime");
     flag = ERKStepEvolve(erk_.get(), tout, nv_y_.get(), &tret, ARK_NORMAL);
   } else {
-    check(CVodeSetStopTime(mem_.get(), tout), "CVodeSetStopTime");
+    check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
     flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
   }
   t_ = tret;
   check(flag, call);
   if (!y_.allFinite()) throw CvodeError(call, flag, t_, "non-finite state after the step");
   if (flag == CV_ROOT_RETURN) return Stop::root;  // = ARK_ROOT_RETURN
-  t_ = tout;  // CV_TSTOP_RETURN / ARK_TSTOP_RETURN: tret == tout
+  t_ = tout;  // CV_TSTOP_RETURN: tret == tout; CV_SUCCESS: interpolated at tout
   return Stop::reached;
+}
+
+double CvodeSolver::integrator_t() const {
+  sunrealtype t = t_;
+  const int flag = method_ == Method::erk ? ERKStepGetCurrentTime(erk_.get(), &t)
+                                          : CVodeGetCurrentTime(mem_.get(), &t);
+  if (flag < 0) {
+    throw CvodeError(method_ == Method::erk ? "ERKStepGetCurrentTime" : "CVodeGetCurrentTime",
+                     flag, t_, "");
+  }
+  return t;
 }
 
 void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {

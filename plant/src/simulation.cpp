@@ -86,8 +86,10 @@ ModelInputs Simulation::inputs_at(double t) const {
 void Simulation::set_current_command(const Eigen::Vector2d& current_a) {
   if (!current_a.allFinite()) throw RunError("set_current_command: non-finite current");
   if (current_a != current_cmd_) {
-    // The current is continuous, so is every derivative the integrator sees: no restart.
+    // The current is continuous, so is every derivative the integrator sees: no restart,
+    // unless erk has stepped past the present under the old command (off its command grid).
     const double t = solver_->t();
+    if (solver_->integrator_t() > t) reinit(t);
     coil_i0_a_ = model_.coil_current(coil_i0_a_, current_cmd_, t - coil_t0_s_);
     coil_t0_s_ = t;
     current_cmd_ = current_a;
@@ -150,7 +152,9 @@ void Simulation::step() {
       ++next_breakpoint_;
       continue;
     }
-    const CvodeSolver::Stop r = solver_->advance(stop);
+    const CvodeSolver::Stop r = options_.integrator == Integrator::erk
+                                    ? solver_->advance(stop, free_stop(stop))
+                                    : solver_->advance(stop);
     if (r == CvodeSolver::Stop::root) {
       const std::vector<int> found = solver_->roots_found();
       // [d_L - gap, d_L + gap, d_R - gap, d_R + gap]: rising through +gap or falling
@@ -171,6 +175,22 @@ void Simulation::step() {
   }
   sample_.index += 1;
   take_sample();
+}
+
+double Simulation::free_stop(double tout) const {
+  // The next breakpoint, command time or the run's end, whichever comes first (all >= tout).
+  const double h = options_.sample_s;
+  double stop = std::max(inputs_.end_s(), tout);
+  const auto& bps = inputs_.breakpoints();
+  if (next_breakpoint_ < bps.size()) stop = std::min(stop, std::max(bps[next_breakpoint_], tout));
+  if (options_.command_period_s > 0.0) {
+    // On the samples' own grid (k h, the times step() stops at): the first command sample
+    // after the present one.
+    const long every = std::max(1L, std::lround(options_.command_period_s / h));
+    const long next = (sample_.index / every + 1) * every;
+    stop = std::min(stop, std::max(static_cast<double>(next) * h, tout));
+  }
+  return stop;
 }
 
 void Simulation::take_sample() {

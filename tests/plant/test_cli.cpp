@@ -139,8 +139,9 @@ static void run_duration_and_solver_statistics(void** state) {
   assert_true(contains(longer.err, "--duration: 21 s is past the end of scenario lab-heave-3.5hz"));
 }
 
-// --integrator erk: ERKStep's work (one step per sample at least, an explicit method takes
-// several RHS evaluations per step and no Jacobian) and the trace format in the summary;
+// --integrator erk: ERKStep's work (fewer steps than samples: with the command held it steps
+// across samples and interpolates them; an explicit method takes several RHS evaluations per
+// step and no Jacobian) and the trace format in the summary;
 // --out F.npy writes a .npy file (NumPy's magic, version 1.0, a header naming t_s and the
 // row count); a bad --integrator or --rtol out of range exits 2 naming the option.
 static void run_integrator_and_npy(void** state) {
@@ -155,7 +156,7 @@ static void run_integrator_and_npy(void** state) {
                       "integrator=erk trace=npy");
   assert_true(std::regex_search(r.out, m, re));
   const long steps = std::stol(m[1]), rhs = std::stol(m[2]);
-  assert_true(steps >= 2000);
+  assert_true(steps > 0 && steps < 2000);
   assert_true(rhs >= 3 * steps);
   const std::string data = slurp(npy);
   assert_true(data.compare(0, 8, std::string("\x93NUMPY\x01\x00", 8)) == 0);

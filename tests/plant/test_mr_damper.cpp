@@ -76,15 +76,18 @@ static void current_lag_time_constant(void** state) {
   ASSERT_NEAR(sim.sample().phys.current_a[0], p.mr.i_max_a, 1e-6);
 }
 
-// The same lag with --integrator erk and a new command every control period: each command's
-// exponential from the current it found, and no restart for any of them (the lag is solved in
-// closed form, so the derivatives ERKStep carries across a sample stay valid). One to three
-// steps per sample, at most eight RHS evaluations per step.
+// The same lag with --integrator erk and a new command every control period (the command
+// grid erk stops on, SimulationOptions::command_period_s): each command's exponential from
+// the current it found, and no restart for any of them (the lag is solved in closed form, so
+// the derivatives ERKStep carries across a sample stay valid). At most three steps per
+// sample, at most eight RHS evaluations per step. A command off that grid comes after erk
+// has stepped past it: erk restarts there, once, and the current is still exact.
 static void current_lag_erk(void** state) {
   (void)state;
   const cp::Params p = plant_test::params("table-3.2");
   cp::SimulationOptions o;
   o.integrator = cp::Integrator::erk;
+  o.command_period_s = 0.005;
   cp::Simulation sim(p, plant_test::still(1.0, false), cp::DamperKind::mr, {0.0, 0.0}, o);
   for (int k = 0; k < 100; ++k) sim.step();
   double t0 = sim.t(), i0 = 0.0, cmd = 0.0;
@@ -103,8 +106,19 @@ static void current_lag_erk(void** state) {
   const cp::SolverStats st = sim.solver_stats();
   print_message("erk: %ld steps, %ld RHS over 300 samples, %ld restarts\n", st.steps, st.rhs_evals,
                 sim.restarts());
-  assert_true(st.steps >= 300 && st.steps <= 900);
+  assert_true(st.steps >= 40 && st.steps <= 900);  // at least one per command period
   assert_true(st.rhs_evals <= 8 * st.steps);
+  for (int k = 0; k < 2; ++k) sim.step();  // sample 302: off the 5 ms grid
+  i0 = cmd + (i0 - cmd) * std::exp(-(sim.t() - t0) / 0.008);
+  t0 = sim.t();
+  cmd = 1.5;
+  sim.set_current_command({cmd, cmd});
+  for (int k = 0; k < 20; ++k) {
+    sim.step();
+    ASSERT_NEAR(sim.sample().phys.current_a[0], cmd + (i0 - cmd) * std::exp(-(sim.t() - t0) / 0.008),
+                1e-5);
+  }
+  assert_int_equal(sim.restarts(), 1);
 }
 
 int main(void) {

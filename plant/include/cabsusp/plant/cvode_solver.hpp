@@ -11,6 +11,8 @@
 //
 // advance(tout) sets tout as the stop time, so the solver never steps past it: the state is
 // exactly at tout on return (not interpolated), or at a root of the root functions.
+// advance(tout, tstop) lets it step past tout up to tstop (never past: an input kink or the
+// end of the inputs there) and returns the state at tout from its dense output.
 // reinit() restarts the method (bdf: order 1, fresh history; erk: the step size estimate)
 // after an input discontinuity. A one-step method carries no history across a step's end,
 // so erk needs no restart where an input jumps exactly at the end of a step.
@@ -70,7 +72,12 @@ class CvodeSolver {
   CvodeSolver& operator=(CvodeSolver&&) = delete;
 
   // Integrate to tout (> t()); returns at tout exactly, or earlier at a root.
-  Stop advance(double tout);
+  Stop advance(double tout) { return advance(tout, tout); }
+  // The same, stepping freely up to tstop (>= tout, and not behind integrator_t()): the state
+  // at tout is interpolated if a step went past it.
+  Stop advance(double tout, double tstop);
+  // Where the integrator's last step ended (>= t(); > t() after a step past tout).
+  double integrator_t() const;
   // Restart at (t, x) with fresh history.
   void reinit(double t, const Eigen::VectorXd& x);
   // After Stop::root: per root function 0, +1 (g rising) or -1 (g falling).

@@ -11,7 +11,11 @@
 //          and contact (its multistep history spans the kink there).
 //   erk    ARKODE ERKStep, explicit adaptive Runge-Kutta (fourth order, embedded third-order
 //          error estimate) at erk_rtol (the fast path): a one-step method, so a kink at a
-//          step's end (a breakpoint, a contact) needs no restart.
+//          step's end (a breakpoint, a contact) needs no restart. It does not stop at every
+//          sample: it steps as its error control allows, up to the next breakpoint, the next
+//          command time (SimulationOptions::command_period_s) or the run's end, and the
+//          samples between are its dense output. A command at another time restarts it
+//          there (it has already integrated past it under the old command).
 #ifndef CABSUSP_PLANT_SIMULATION_HPP
 #define CABSUSP_PLANT_SIMULATION_HPP
 
@@ -38,12 +42,16 @@ struct SimulationOptions {
   double sample_s = 1e-3;
   Integrator integrator = Integrator::cvode;
   // Relative tolerance, cvode's and erk's. Absolute tolerances are the relative one times
-  // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N, current
-  // 1 A), so atol stays well below resolution. erk's default is the loosest that keeps its
-  // traces within a tenth of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration").
+  // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N), so atol
+  // stays well below resolution. erk's default keeps its traces, dense output included,
+  // within a quarter of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration"; at
+  // 1e-6 the interpolated samples reached half a count with the MR damper).
   double rtol = 1e-8;
-  double erk_rtol = 1e-6;
+  double erk_rtol = 3e-7;
   bool analytic_jacobian = true;  // cvode
+  // erk: current commands come at multiples of this (the ECU's control period; 0: only the
+  // initial one), where the integrator stops exactly; between them it steps freely.
+  double command_period_s = 0.0;
   // The run's end, s (< 0: the scenario's duration_s; else at most that): the inputs are
   // tabulated up to it (ScenarioInputs), and step() goes no further.
   double duration_s = -1.0;
@@ -103,6 +111,7 @@ class Simulation {
   Model::Vec full_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   void reinit(double t);
   void take_sample();
+  double free_stop(double target) const;  // erk: how far the integrator may step
 
   Model model_;
   ScenarioInputs inputs_;
