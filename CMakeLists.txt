@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
 project(cabsusp VERSION 0.1.0 LANGUAGES C)
 
@@ -41,6 +42,7 @@ add_subdirectory(hal)
 
 if(CMAKE_CROSSCOMPILING)
   add_subdirectory(hal/target)
+  add_subdirectory(hal/stm32f4)
   add_subdirectory(tools/ctl)
   add_subdirectory(tools/bench)
 else()

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # arm-none-eabi.cmake — CMake toolchain file for the Cortex-M4 build (no FPU, soft float ABI).
 #
 #   cmake -S . -B build/m4 -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/arm-none-eabi.cmake
@@ -11,7 +12,7 @@
 #                                              (call graph with frames) beside every object,
 #                                              read by tools/size-report
 # Optimisation: -O2 (RelWithDebInfo, the project's default build type). -O2 because the
-# figure of merit of this firmware is instructions per 1 kHz tick (DESIGN.md §8) and flash
+# figure of merit of this firmware is instructions per 1 kHz tick (docs/design.md §9) and flash
 # is plentiful (tools/size-report shows the margin). -DCMAKE_BUILD_TYPE=MinSizeRel gives
 # -Os; the results must not change with it (integer code, no optimisation-dependent
 # behaviour; the ctl_bitexact_* tests compare against the host build).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # hil/: the CAN contract. cabsusp.dbc is the source of truth; codec/generated/ is its
 # cantools C codec (committed; tests/hil checks it is fresh), codec/cs_frames.[ch] the
 # hand-written layer (counter, CRC, scaling, receiver), candump/ the log format.
@@ -27,7 +28,7 @@ target_include_directories(cabsusp_plant_node PUBLIC include)
 target_link_libraries(cabsusp_plant_node PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump)
 target_compile_options(cabsusp_plant_node PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
 
-# ---- Transports, the ECU node and its programs (issue 4) ----------------------------
+# ---- Transports, the ECU node and its programs ----------------------------------------
 # cabsusp_hil_transport: InprocBus, SocketCAN, FaultyTransport (include/cabsusp/hil/).
 # cabsusp_hil_ecu_node:  EcuNode, the firmware behind hal/host on a Transport.
 set(CABSUSP_HIL_CXX_WARNINGS -Wall -Wextra -Werror)

@@ -1,8 +1,10 @@
+# SPDX-License-Identifier: Apache-2.0
 add_subdirectory(firmware)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plant/CMakeLists.txt)
   add_subdirectory(plant)
 endif()
 add_subdirectory(gates)
+add_subdirectory(stm32f4)
 add_subdirectory(tools)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vcan/CMakeLists.txt)
   add_subdirectory(vcan)

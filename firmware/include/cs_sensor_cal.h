@@ -1,12 +1,13 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* cs_sensor_cal.h — the sensor chain's calibration, the one place it is written.
  *
  * Included by the firmware (to turn ADC counts into engineering units) and by the
  * plant model (to turn physical values into the counts the ECU reads), so no number
  * is typed twice. Integers only: the firmware has no floating point.
  *
- * Chain (DESIGN.md §3): sensor output V_s in [-10, +10] V -> conditioning box
+ * Chain (docs/design.md §4): sensor output V_s in [-10, +10] V -> conditioning box
  * V_adc = V_s / 4 + 2.5 V -> 16-bit left-justified ADC, 0..65535 counts = 0..5 V.
- * Calibrations are assumed values (the seed gives none); change them here only.
+ * Calibrations are assumed values (Marcu 2009 gives none); change them here only.
  */
 #ifndef CS_SENSOR_CAL_H
 #define CS_SENSOR_CAL_H

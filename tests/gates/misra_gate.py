@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """misra_gate.py — gate_misra: cppcheck + MISRA C:2012 addon over firmware/ and hal/,
 zero findings except the deviations registered in firmware/MISRA.md.
 
@@ -20,6 +21,7 @@ import fnmatch
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -89,7 +91,11 @@ def main():
     if not files:
         print("misra_gate: no sources under %s" % ", ".join(SCOPE_DIRS), file=sys.stderr)
         return 2
-    os.makedirs(a.work, exist_ok=True)
+    # A fresh analysis every run: cppcheck's build-dir cache is keyed on each .c file, so a
+    # header edited since (a line added above a tagged macro) would be reported at its old
+    # lines, and a tag would no longer match.
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
     cmd = [a.cppcheck, "--addon=misra", "--std=c99", "--language=c",
            "--platform=arm32-wchar_t2",
            "--enable=warning,portability", "--suppress=missingIncludeSystem",

@@ -1,4 +1,5 @@
-# Ride metrics (tools/ride/, issue 5): the ISO 2631-1 weightings against the standard's
+# SPDX-License-Identifier: Apache-2.0
+# Ride metrics (tools/ride/): the ISO 2631-1 weightings against the standard's
 # Table 3, the evaluation values against closed forms, trace files, the ride-metrics
 # CLI, (with the plant built) real plant traces, and (with the HIL built) the ride
 # report and the closed-loop physics. Python unittest in the pinned venv.
@@ -25,7 +26,7 @@ add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibrati
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()
-# The closed loop (issue 5): the ride-report tool's contract and the physics claims on
+# The closed loop: the ride-report tool's contract and the physics claims on
 # lab-3.5hz (test_physics.py says which hold with the model and which do not).
 if(TARGET cabsusp-hil)
   add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
@@ -42,5 +43,9 @@ if(TARGET cabsusp-hil)
     # over 10 road seeds (30 runs, about 5 min on 2 cores) and the lab resonance cut.
     add_ride_test(acceptance "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_acceptance PROPERTIES TIMEOUT 1800)
+    # The bump events (docs/CONTROLLER.md "Bumps"): ten bumps and route-events, stock and
+    # hsac, about two minutes on 2 cores.
+    add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    set_tests_properties(ride_bumps PROPERTIES TIMEOUT 900)
   endif()
 endif()
