@@ -291,7 +291,8 @@ void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
   t_ = t;
   if (method_ == Method::erk) {
     // The step size carries over: a reset would otherwise estimate a first step afresh
-    // (several RHS evaluations, then small steps growing back), at every command change.
+    // (several RHS evaluations, then small steps growing back) at every restart, i.e. at
+    // every command off the command grid.
     sunrealtype h = 0.0;
     check(ERKStepGetCurrentStep(erk_.get(), &h), "ERKStepGetCurrentStep");
     check(ERKStepReset(erk_.get(), t, nv_y_.get()), call);

@@ -139,10 +139,10 @@ void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u
   }
 }
 
-Eigen::Vector2d Model::coil_current(const Eigen::Vector2d& i0, const Eigen::Vector2d& cmd,
-                                    double dt) const {
-  const Eigen::Vector2d c = cmd.cwiseMax(0.0).cwiseMin(p_.mr.i_max_a);
-  return c + (i0 - c) * std::exp(-dt / p_.mr.tau_current_s);
+Eigen::Vector2d Model::coil_current(const Eigen::Vector2d& i0_a, const Eigen::Vector2d& cmd_a,
+                                    double dt_s) const {
+  const Eigen::Vector2d c = cmd_a.cwiseMax(0.0).cwiseMin(p_.mr.i_max_a);
+  return c + (i0_a - c) * std::exp(-dt_s / p_.mr.tau_current_s);
 }
 
 void Model::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,

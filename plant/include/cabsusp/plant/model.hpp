@@ -67,6 +67,8 @@ class Model {
   // The states before I_L: the ones a simulation integrates (the currents it has in closed
   // form, coil_current()).
   static constexpr int kNumIntegrated = I_L;
+  static_assert(I_R == kNumStates - 1 && I_L == I_R - 1,
+                "the currents must be the last two states (a simulation integrates the head)");
   using Vec = Eigen::Matrix<double, kNumStates, 1>;
   using Mat = Eigen::Matrix<double, kNumStates, kNumStates>;
 
