@@ -25,6 +25,14 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
       options_(options),
       sensors_(options.sample_s, s.noise_rms_mv, s.noise_seed),
       current_cmd_(initial_current_a) {
+  // erk stops on the command grid in whole samples (free_stop), so it must be one.
+  const double cps = options_.command_period_s;
+  const double per_sample = cps / options_.sample_s;
+  if (!std::isfinite(cps) || cps < 0.0 ||
+      (cps > 0.0 && (per_sample < 0.5 || std::fabs(per_sample - std::round(per_sample)) > 1e-9 * per_sample))) {
+    throw RunError("SimulationOptions::command_period_s: " + std::to_string(cps) +
+                   " s is not 0 or a whole multiple of sample_s (" + std::to_string(options_.sample_s) + " s)");
+  }
   const Model::Vec x0 = model_.equilibrium(current_cmd_);
   coil_i0_a_ = x0.tail<2>();
   state_ = x0;
@@ -178,18 +186,18 @@ void Simulation::step() {
   take_sample();
 }
 
-double Simulation::free_stop(double tout) const {
-  // The next breakpoint, command time or the run's end, whichever comes first (all >= tout).
+double Simulation::free_stop(double tout_s) const {
+  // The next breakpoint, command time or the run's end, whichever comes first (all >= tout_s).
   const double h = options_.sample_s;
-  double stop = std::max(inputs_.end_s(), tout);
+  double stop = std::max(inputs_.end_s(), tout_s);
   const auto& bps = inputs_.breakpoints();
-  if (next_breakpoint_ < bps.size()) stop = std::min(stop, std::max(bps[next_breakpoint_], tout));
+  if (next_breakpoint_ < bps.size()) stop = std::min(stop, std::max(bps[next_breakpoint_], tout_s));
   if (options_.command_period_s > 0.0) {
     // On the samples' own grid (k h, the times step() stops at): the first command sample
-    // after the present one.
-    const long every = std::max(1L, std::lround(options_.command_period_s / h));
+    // after the present one (a whole number of samples, checked in the constructor).
+    const long every = std::lround(options_.command_period_s / h);
     const long next = (sample_.index / every + 1) * every;
-    stop = std::min(stop, std::max(static_cast<double>(next) * h, tout));
+    stop = std::min(stop, std::max(static_cast<double>(next) * h, tout_s));
   }
   return stop;
 }

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // test_mr_damper.cpp — the MR damper law (docs/design.md §7, numbers typed here from the design)
 // and its first-order current lag through the whole plant.
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <vector>
+
 #include "cabsusp/plant/model.hpp"
 #include "cabsusp/plant/simulation.hpp"
 
@@ -122,12 +127,122 @@ static void current_lag_erk(void** state) {
   assert_int_equal(sim.restarts(), 1);
 }
 
+// erk's samples against cvode's at rtol 1e-10 on a bump that drives the MR dampers hard and
+// into the stops, with the current command changing every control period: on erk's 5 ms
+// command grid (no restart), off it (erk has stepped past the command under the old one
+// and must restart there) and with no grid at all (command_period_s = 0, every command a
+// restart). At every sample, both corners: deflection, relative velocity and acceleration
+// within half an ADC count, and the same bump-stop impacts. One count is 5 V / 2^16 at the
+// converter, x4 the conditioning divider, through the sensor's scale (plant/MODEL.md
+// "Sensor chain": 5 mm/V, 0.1 (m/s)/V, 0.980665 (m/s2)/V): 1.53 um, 30.5 um/s,
+// 2.99e-4 m/s2.
+struct MrRun {
+  std::vector<cp::PlantSample> samples;
+  std::array<long, 2> impacts{0, 0};
+  long restarts = 0;
+};
+
+static MrRun run_bump(const cp::Params& p, const cp::Scenario& s, cp::Integrator in,
+                      double command_period_s, long phase, double duration_s) {
+  cp::SimulationOptions o;
+  o.integrator = in;
+  o.rtol = 1e-10;  // cvode's; erk keeps its default erk_rtol
+  o.command_period_s = command_period_s;
+  o.duration_s = duration_s;
+  cp::Simulation sim(p, s, cp::DamperKind::mr, {1.0, 1.0}, o);
+  MrRun r;
+  const long n = std::lround(duration_s / o.sample_s);
+  for (long k = 0; k < n; ++k) {
+    if (k > 0 && k % 5 == phase) {  // the sample before step() is at t = k ms
+      const double left_a = 0.1 + 0.3 * static_cast<double>((k / 5) % 7);  // 0.1 .. 1.9 A
+      sim.set_current_command({left_a, 2.0 - left_a});
+    }
+    sim.step();
+    r.samples.push_back(sim.sample());
+  }
+  r.impacts = sim.bump_stops().impacts;
+  r.restarts = sim.restarts();
+  return r;
+}
+
+static void erk_matches_cvode_with_commands(void** state) {
+  (void)state;
+  const cp::Params p = plant_test::params("table-3.2");
+  const cp::Scenario s = cp::load_scenario(cp::resolve_data_file("bump-rear-left", "scenarios"));
+  const double count_v = 5.0 / 65536.0 * 4.0;  // sensor volts per ADC count
+  const double count_d_m = 5e-3 * count_v, count_v_mps = 0.1 * count_v,
+               count_a_mps2 = 0.980665 * count_v;
+  const double duration_s = 2.0;  // the bump at 0.5 s, the stops, the ring-down
+  struct Case {
+    const char* name;
+    double command_period_s;
+    long phase;  // commands at samples k with k % 5 == phase
+    bool restarts;
+  };
+  for (const Case& c : {Case{"on the 5 ms grid", 0.005, 0, false},
+                        Case{"off the 5 ms grid", 0.005, 2, true},
+                        Case{"no grid (command_period_s = 0)", 0.0, 0, true}}) {
+    const MrRun ref = run_bump(p, s, cp::Integrator::cvode, c.command_period_s, c.phase, duration_s);
+    const MrRun erk = run_bump(p, s, cp::Integrator::erk, c.command_period_s, c.phase, duration_s);
+    double worst_d = 0.0, worst_v = 0.0, worst_a = 0.0;
+    for (std::size_t k = 0; k < ref.samples.size(); ++k) {
+      const cp::ModelOutputs& a = erk.samples[k].phys;
+      const cp::ModelOutputs& b = ref.samples[k].phys;
+      worst_d = std::max(worst_d, (a.d_m - b.d_m).cwiseAbs().maxCoeff() / count_d_m);
+      worst_v = std::max(worst_v, (a.vrel_mps - b.vrel_mps).cwiseAbs().maxCoeff() / count_v_mps);
+      worst_a = std::max(worst_a, (a.acc_mps2 - b.acc_mps2).cwiseAbs().maxCoeff() / count_a_mps2);
+    }
+    print_message("%s: worst %.3f count deflection, %.3f velocity, %.3f acceleration; "
+                  "impacts erk %ld/%ld cvode %ld/%ld; erk restarts %ld\n",
+                  c.name, worst_d, worst_v, worst_a, erk.impacts[0], erk.impacts[1], ref.impacts[0],
+                  ref.impacts[1], erk.restarts);
+    assert_true(worst_d <= 0.5);
+    assert_true(worst_v <= 0.5);
+    assert_true(worst_a <= 0.5);
+    assert_true(ref.impacts[0] + ref.impacts[1] > 0);  // the case reaches the stops
+    assert_true(erk.impacts == ref.impacts);
+    // Off the grid every command is a restart of erk (each one differs from the last).
+    if (c.restarts) {
+      assert_true(erk.restarts > 0);
+    } else {
+      assert_int_equal(erk.restarts, 0);
+    }
+  }
+}
+
+static void command_period_is_checked(void** state) {
+  (void)state;
+  const cp::Params p = plant_test::params("table-3.2");
+  for (double bad : {-0.005, 0.0025, 0.0004, std::nan(""), HUGE_VAL}) {
+    cp::SimulationOptions o;
+    o.integrator = cp::Integrator::erk;
+    o.command_period_s = bad;
+    try {
+      cp::Simulation sim(p, plant_test::still(1.0, false), cp::DamperKind::mr, {0.0, 0.0}, o);
+      print_error("no error for command_period_s = %g\n", bad);
+      fail();
+    } catch (const cp::RunError& e) {
+      print_message("  %s\n", e.what());
+      assert_non_null(std::strstr(e.what(), "SimulationOptions::command_period_s: "));
+    }
+  }
+  for (double good : {0.0, 0.001, 0.005, 0.02}) {
+    cp::SimulationOptions o;
+    o.integrator = cp::Integrator::erk;
+    o.command_period_s = good;
+    cp::Simulation sim(p, plant_test::still(1.0, false), cp::DamperKind::mr, {0.0, 0.0}, o);
+    sim.step();
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(force_table_matches_design),
       cmocka_unit_test(plant_damper_force_opposes_relative_velocity),
       cmocka_unit_test(current_lag_time_constant),
       cmocka_unit_test(current_lag_erk),
+      cmocka_unit_test(erk_matches_cvode_with_commands),
+      cmocka_unit_test(command_period_is_checked),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

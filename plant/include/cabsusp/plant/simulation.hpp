@@ -2,8 +2,9 @@
 // simulation.hpp — the plant advanced in 1 ms samples, with the sensor chain on the output.
 //
 // Starts at static equilibrium (leveling settled if enabled, damper currents settled at the
-// initial command). step() integrates exactly to the next sample; it also stops at every
-// scenario breakpoint and at bump-stop contact (root finding, to count the impact).
+// initial command). step() advances to the next sample: cvode integrates exactly to it, erk
+// interpolates it from its step (dense output, below). Both stop exactly at every scenario
+// breakpoint and find bump-stop contact (root finding, to count the impact).
 // The damper currents are not integrated: their first-order lag is solved exactly between
 // commands (Model::coil_current), so a command change leaves every integrated derivative
 // continuous and restarts nothing.
@@ -52,6 +53,7 @@ struct SimulationOptions {
   bool analytic_jacobian = true;  // cvode
   // erk: current commands come at multiples of this (the ECU's control period; 0: only the
   // initial one), where the integrator stops exactly; between them it steps freely.
+  // 0 or a whole multiple of sample_s (the constructor throws RunError otherwise).
   double command_period_s = 0.0;
   // The run's end, s (< 0: the scenario's duration_s; else at most that): the inputs are
   // tabulated up to it (ScenarioInputs), and step() goes no further.
@@ -112,7 +114,7 @@ class Simulation {
   Model::Vec full_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   void reinit(double t);
   void take_sample();
-  double free_stop(double target) const;  // erk: how far the integrator may step
+  double free_stop(double tout_s) const;  // erk: how far the integrator may step
 
   Model model_;
   ScenarioInputs inputs_;
