@@ -198,8 +198,13 @@ std::unique_ptr<cp::Simulation> make_simulation(const PlantNodeConfig& cfg, doub
   cp::SimulationOptions so = cfg.simulation;
   so.duration_s = duration_s;
   // Where a command can apply (erk stops there exactly): the tick after a control step in
-  // lockstep, any tick in real time (the newest command that arrived).
-  so.command_period_s = (cfg.realtime ? 1 : kDecimation) * so.sample_s;
+  // lockstep, any tick in real time (the newest command that arrived). The stock plant
+  // takes no command: none, so erk steps as cabsusp-plant run --damper stock does.
+  if (cfg.controller == Controller::stock) {
+    so.command_period_s = 0.0;
+  } else {
+    so.command_period_s = (cfg.realtime ? 1 : kDecimation) * so.sample_s;
+  }
   return std::make_unique<cp::Simulation>(cfg.params, cfg.scenario, damper_of(cfg),
                                           Eigen::Vector2d(0.0, 0.0), so);
 }
