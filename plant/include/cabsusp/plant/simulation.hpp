@@ -2,16 +2,22 @@
 // simulation.hpp — the plant advanced in 1 ms samples, with the sensor chain on the output.
 //
 // Starts at static equilibrium (leveling settled if enabled, damper currents settled at the
-// initial command). step() integrates exactly to the next sample; it also stops at every
-// scenario breakpoint and at bump-stop contact (root finding, to count the impact).
+// initial command). step() advances to the next sample: cvode integrates exactly to it, erk
+// interpolates it from its step (dense output, below). Both stop exactly at every scenario
+// breakpoint and find bump-stop contact (root finding, to count the impact).
+// The damper currents are not integrated: their first-order lag is solved exactly between
+// commands (Model::coil_current), so a command change leaves every integrated derivative
+// continuous and restarts nothing.
 // Integrators (SimulationOptions::integrator; plant/README.md "Integrators"):
-//   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint,
-//          contact and current-command change (its multistep history spans the kink there).
+//   cvode  CVODE BDF at rtol (the reference, the default): restarted at every breakpoint
+//          and contact (its multistep history spans the kink there).
 //   erk    ARKODE ERKStep, explicit adaptive Runge-Kutta (fourth order, embedded third-order
 //          error estimate) at erk_rtol (the fast path): a one-step method, so a kink at a
-//          step's end (a breakpoint, a contact) needs no restart. A command change does:
-//          ERKStep reuses the derivative at the end of a step as the first stage of the next,
-//          and that derivative saw the old command.
+//          step's end (a breakpoint, a contact) needs no restart. It does not stop at every
+//          sample: it steps as its error control allows, up to the next breakpoint, the next
+//          command time (SimulationOptions::command_period_s) or the run's end, and the
+//          samples between are its dense output. A command at another time restarts it
+//          there (it has already integrated past it under the old command).
 #ifndef CABSUSP_PLANT_SIMULATION_HPP
 #define CABSUSP_PLANT_SIMULATION_HPP
 
@@ -38,12 +44,17 @@ struct SimulationOptions {
   double sample_s = 1e-3;
   Integrator integrator = Integrator::cvode;
   // Relative tolerance, cvode's and erk's. Absolute tolerances are the relative one times
-  // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N, current
-  // 1 A), so atol stays well below resolution. erk's default is the loosest that keeps its
-  // traces within a tenth of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration").
+  // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N), so atol
+  // stays well below resolution. erk's default keeps its traces, dense output included,
+  // within a quarter of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration"; at
+  // 1e-6 the interpolated samples reached half a count with the MR damper).
   double rtol = 1e-8;
-  double erk_rtol = 1e-6;
+  double erk_rtol = 3e-7;
   bool analytic_jacobian = true;  // cvode
+  // erk: current commands come at multiples of this (the ECU's control period; 0: only the
+  // initial one), where the integrator stops exactly; between them it steps freely.
+  // 0 or a whole multiple of sample_s (the constructor throws RunError otherwise).
+  double command_period_s = 0.0;
   // The run's end, s (< 0: the scenario's duration_s; else at most that): the inputs are
   // tabulated up to it (ScenarioInputs), and step() goes no further.
   double duration_s = -1.0;
@@ -76,7 +87,7 @@ class Simulation {
              const Eigen::Vector2d& initial_current_a = {0.0, 0.0},
              const SimulationOptions& options = {});
 
-  // New current command (A); applies from the present time (cvode restarts here).
+  // New current command (A); applies from the present time.
   void set_current_command(const Eigen::Vector2d& current_a);
   // Advance one sample period and compute the sample there. RunError past the run's end
   // (SimulationOptions::duration_s; the inputs end there; a program checks its --duration
@@ -87,7 +98,8 @@ class Simulation {
 
   const PlantSample& sample() const { return sample_; }
   double t() const { return sample_.t_s; }
-  const Eigen::VectorXd& state() const { return solver_->x(); }
+  // The model's state (Model::Index, currents included) at the present sample.
+  const Eigen::VectorXd& state() const { return state_; }
   const Model& model() const { return model_; }
   const ScenarioInputs& inputs() const { return inputs_; }
   const SimulationOptions& options() const { return options_; }
@@ -98,18 +110,23 @@ class Simulation {
 
  private:
   ModelInputs inputs_at(double t) const;
+  // The model's state at t from the integrated states x and the currents' closed form.
+  Model::Vec full_state(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   void reinit(double t);
   void take_sample();
+  double free_stop(double tout_s) const;  // erk: how far the integrator may step
 
   Model model_;
   ScenarioInputs inputs_;
   SimulationOptions options_;
   SensorChain sensors_;
   Eigen::Vector2d current_cmd_;
+  Eigen::Vector2d coil_i0_a_{0.0, 0.0};  // the currents at coil_t0_s_, when current_cmd_ came
+  double coil_t0_s_ = 0.0;
   std::unique_ptr<CvodeSolver> solver_;
+  Eigen::VectorXd state_;  // state() at the sample
   PlantSample sample_;
   std::size_t next_breakpoint_ = 0;
-  bool reinit_pending_ = false;
   BumpStopStats bump_;
   std::array<long, kNumChannels> clipped_{};
   void keep_counts();          // before a restart: the counters it would zero
