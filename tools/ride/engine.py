@@ -9,7 +9,9 @@ directory of its worker, reads the trace there, applies a post-processing functi
 (module level, so that it pickles by reference) and returns its result, not the trace;
 with `keep_dir` the trace and the bus log are moved there (a path the worker can write:
 the client's own on a LocalCluster, a shared filesystem on a cluster). The scratch
-directory is removed in every case.
+directory is removed when the task ends; it lies in the worker's local directory, which
+dask removes when a worker is torn down mid-task, and cabsusp-hil gets SIGKILL when its
+worker dies (Linux: PR_SET_PDEATHSIG), so a lost worker leaves neither behind.
 
 A run that fails (non-zero exit, timeout, unreadable trace, or its worker lost more often
 than the scheduler allows) comes back as a result with `returncode` != 0 and `error`; the
@@ -18,12 +20,15 @@ dies mid-task costs nothing finished: results live on the client, and the schedu
 reruns the lost task on another worker.
 """
 
+import ctypes
+import ctypes.util
 import logging
 import os
 import shutil
 import signal
 import socket
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -37,18 +42,43 @@ class EngineError(Exception):
     """The cluster could not be reached or started (a usage error for the tools)."""
 
 
+PR_SET_PDEATHSIG = 1   # linux/prctl.h
+
+
+def _die_with_parent():
+    """preexec_fn of cabsusp-hil: SIGKILL when the worker that started it dies (Linux); a
+    no-op where prctl is missing."""
+    try:
+        libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def _scratch_parent():
+    """The worker's local directory (dask purges it when the worker is torn down), or the
+    system's temporary directory outside a worker."""
+    try:
+        from distributed import get_worker
+        return get_worker().local_directory
+    except (ImportError, ValueError):
+        return None
+
+
 def execute(cmd, timeout_s, keep_dir, post, post_arg):
     """Worker side: cmd (cabsusp-hil run ..., without --out/--trace-format) in a scratch
     directory; returns {"returncode", "error", "stderr", "summary", "wall_s", "cmd",
     "worker", "data": post(trace, post_arg)}."""
-    scratch = tempfile.mkdtemp(prefix="cabsusp-run-")
+    scratch = tempfile.mkdtemp(prefix="cabsusp-run-", dir=_scratch_parent())
     full = list(cmd) + ["--out", scratch, "--trace-format", "npy"]
     res = {"cmd": full, "worker": f"{socket.gethostname()}:{os.getpid()}", "error": "",
            "stderr": "", "summary": ""}
     t0 = time.monotonic()
     try:
         try:
-            p = subprocess.run(full, capture_output=True, text=True, timeout=timeout_s)
+            p = subprocess.run(full, capture_output=True, text=True, timeout=timeout_s,
+                               preexec_fn=_die_with_parent if sys.platform == "linux"
+                               else None)
             res.update(returncode=p.returncode, stderr=p.stderr, summary=p.stdout.strip())
             if p.returncode != 0:
                 last = [l for l in p.stderr.splitlines() if l.strip()]
