@@ -50,6 +50,14 @@ class Usage(unittest.TestCase):
                 self.assertIn("--road-seeds", p.stderr)
                 self.assertIn(what, p.stderr)
 
+    def test_two_scenarios_of_one_name(self):
+        # "route" and a path to route.toml would be one run key and one run folder
+        path = os.path.join(ROOT, "plant", "scenarios", "route.toml")
+        p = report("--scenarios", f"route,{path}", "--controllers", "stock", "--out",
+                   tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("share the run route__table-3.2__stock", p.stderr)
+
     def test_calibration_takes_no_matrix(self):
         p = report("--calibration", "--scenarios", "road-bump-35mph", "--out", tempfile.mkdtemp())
         self.assertEqual(p.returncode, 2, p.stderr)

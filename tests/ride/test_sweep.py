@@ -323,6 +323,13 @@ class BadInput(unittest.TestCase):
         self.check(ok + 'road_seeds = "3-1"\n', "FILE:axes.road_seeds:", "reversed")
         self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
         self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
+        # one name, two files: they would share the runs' key
+        route = os.path.join(ROOT, "plant", "scenarios", "route.toml")
+        self.check(f'[axes]\nscenarios = ["route", "{route}"]\ncontrollers = ["stock"]\n',
+                   "FILE:axes.scenarios:", "both named 'route'")
+        params = os.path.join(ROOT, "plant", "params", "table-3.2.toml")
+        self.check(ok + f'params = ["table-3.2", "{params}"]\n',
+                   "FILE:axes.params:", "both named 'table-3.2'")
 
     @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
     def test_duration_past_the_end_and_the_cli(self):

@@ -153,6 +153,15 @@ def build_matrix(matrix, scenarios=None, controllers=None, params=None):
                 raise UsageError(f"unknown params {pp!r} (no plant/params/{pp}.toml)")
             for c in (cfg or cs):
                 runs.append((s, pp, c))
+    seen = {}
+    for s, pp, c in runs:   # the names are the run's key and its folder
+        k = (scenario_name(s), scenario_name(pp), c)
+        if k in seen:
+            raise UsageError(f"scenario {s!r} on params {pp!r} and scenario "
+                             f"{seen[k][0]!r} on params {seen[k][1]!r} share the run "
+                             f"{k[0]}__{k[1]}__{c}: give each scenario and params once, "
+                             "under names of their own")
+        seen[k] = (s, pp)
     return runs
 
 

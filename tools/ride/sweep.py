@@ -192,6 +192,14 @@ def load(path, tables=()):
             for v in (vo or [v0]) if v0 is not None else [None]:
                 if (c, b, v) not in configs:
                     configs.append((c, b, v))
+    for name, vals in (("scenarios", scen), ("params", params or [])):
+        seen = {}
+        for v in vals:   # the name is the run's key: two files of one name would share it
+            if scenario_name(v) in seen:
+                raise SweepError(f"{p}:axes.{name}: {seen[scenario_name(v)]!r} and {v!r} "
+                                 f"are both named {scenario_name(v)!r} (the runs' key); "
+                                 "rename one")
+            seen[scenario_name(v)] = v
     runs = []
     for s in scen:
         reseed = seed_list and seeds.has_iso_components(_scenario_path(s))
