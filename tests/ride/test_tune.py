@@ -99,6 +99,23 @@ class BadInput(unittest.TestCase):
         self.check(ok.replace("[search]", "[serch]"), "FILE:serch: unknown key")
         self.check(ok + "impact_penalty_mps2 = -1\n", "FILE:search.impact_penalty_mps2:")
 
+    def test_existing_trials_are_kept(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ok.toml")
+            with open(path, "w") as f:
+                f.write(self.OK)
+            trials = os.path.join(d, "out", "trials.csv")
+            os.makedirs(os.path.dirname(trials))
+            with open(trials, "w") as f:
+                f.write("an earlier search\n")
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                rc = tune.main([path, "--out", os.path.join(d, "out")])
+            self.assertEqual(rc, 2, err.getvalue())
+            self.assertIn(f"{trials}: exists", err.getvalue())
+            with open(trials) as f:
+                self.assertEqual(f.read(), "an earlier search\n")
+
 
 if __name__ == "__main__":
     unittest.main()

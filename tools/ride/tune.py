@@ -21,8 +21,9 @@ vo_mmps axis: those are searched), and
 The objective of a trial, minimised: the median over its runs of max(a_w L, a_w R)
 (Wk, m/s²) + impact_penalty_mps2 x the run's bump-stop impacts (L+R). A trial with a
 failed run (after its retry) is a failed trial. DIR/trials.csv gets one row per trial as
-its batch ends (flushed): trial, the parameters, objective, median a_w, median impacts,
-runs, failed. The best trial is printed with its cabsusp-hil options.
+its batch ends (flushed to disk): trial, the parameters, objective, median a_w, median
+impacts, runs, failed; an existing DIR/trials.csv is refused, not overwritten. The best
+trial is printed with its cabsusp-hil options.
 
 Exit status: 0 done; 1 every trial failed or a signal stopped the search (the trials
 done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
@@ -183,25 +184,38 @@ def main(argv=None):
         return 0 if not e.code else 2
     try:
         sw, cfg = load(a.file)
+        path = os.path.join(a.out, "trials.csv")
+        if os.path.exists(path):   # the trials of an earlier search are data: never lost
+            raise sweep.SweepError(f"{path}: exists (an earlier search's trials); move it "
+                                   "away or use another --out")
         hil = sweep.tool_setup(a, sw)
     except sweep.SweepError as e:
         print(f"ride-tune: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
-    path = os.path.join(a.out, "trials.csv")
     previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
     t0 = time.monotonic()
-    f = open(path, "w", newline="")
+    f = open(path, "x", newline="")
     w = csv.writer(f)
-    w.writerow(HEAD)
+
+    def write(cells):
+        # a signal waits until the row is whole on disk
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            w.writerow(cells)
+            f.flush()
+            os.fsync(f.fileno())
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+    write(HEAD)
     try:
         with engine.Engine(a.jobs, a.scheduler, a.scheduler_file) as eng:
             def on_trial(number, p, out):
                 row = dict(out, trial=number, **p)
-                w.writerow(["" if row.get(h) is None else
-                            repr(row[h]) if isinstance(row[h], float) else row[h]
-                            for h in HEAD])
-                f.flush()
+                write(["" if row.get(h) is None else
+                       repr(row[h]) if isinstance(row[h], float) else row[h]
+                       for h in HEAD])
                 if not a.quiet:
                     v = out["objective"]
                     print(f"ride-tune: trial {number}: {p} -> "
