@@ -32,6 +32,7 @@ import sys
 import tempfile
 import threading
 import time
+import uuid
 
 from .tracefile import read_trace
 
@@ -169,6 +170,9 @@ class Engine:
             self.close()
             where = self.scheduler or self.scheduler_file or "LocalCluster"
             raise EngineError(f"cannot reach the cluster ({where}): {e}") from None
+        except BaseException:   # a signal mid-start: no half-started cluster left behind
+            self.close()
+            raise
         return self
 
     def __exit__(self, *exc):
@@ -193,11 +197,12 @@ class Engine:
         Yields (key, result) as runs finish, result["attempts"] the number of tries."""
         from dask.distributed import as_completed
         pending = {}
+        batch = uuid.uuid4().hex   # keys unique on a scheduler other clients share too
 
         def submit(task, attempt):
             key, cmd, timeout_s, keep_dir, post, post_arg = task
             fut = self.client.submit(execute, cmd, timeout_s, keep_dir, post, post_arg,
-                                     key=f"run-{key}-try{attempt}-{id(self):x}", pure=False)
+                                     key=f"run-{key}-try{attempt}-{batch}", pure=False)
             pending[fut.key] = (task, attempt)
             return fut
 
