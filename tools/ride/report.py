@@ -769,6 +769,7 @@ def main(argv=None):
         return 0 if not e.code else 2
     split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
     cal = load_seed()["calibration"] if a.calibration else None
+    previous = {}
     try:
         if cal:
             mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
@@ -802,38 +803,42 @@ def main(argv=None):
             raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
         check_runs(hil, runs, a.duration, a.jobs)
         jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
+        # the handlers first: a signal while the cluster starts closes what it started
+        previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
         eng = engine.Engine(jobs, a.scheduler, a.scheduler_file).start()
-    except engine.EngineError as e:
+    except (engine.EngineError, UsageError, Stopped) as e:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        if isinstance(e, Stopped):
+            print(f"\nride-report: stopped by {e} before any run: {a.out} is left as it was",
+                  file=sys.stderr)
+            return 1
         print(f"ride-report: {e}", file=sys.stderr)
         return 2
-    except UsageError as e:
-        print(f"ride-report: {e}", file=sys.stderr)
-        return 2
-    per_seed = [None]
-    if seed_list:
-        fixed = sorted({scenario_name(s) for s, _, _ in runs
-                        if not seeds.has_iso_components(_scenario_path(s))})
-        for name in fixed:
-            print(f"ride-report: note: {name} has no ISO 8608 component: one run on its "
-                  "file's road, not one per road seed", file=sys.stderr)
-        per_seed = seed_list
-    runs = [(s, p, c, sd) for s, p, c in runs
-            for sd in (per_seed if seeds.has_iso_components(_scenario_path(s)) else [None])]
-    out = a.out
-    os.makedirs(out, exist_ok=True)
-    # The new report is written in OUT/partial and takes the place of the old one only
-    # when every run succeeded: a failed or stopped report leaves OUT as it was.
-    staging = os.path.join(out, "partial")
-    shutil.rmtree(staging, ignore_errors=True)
-    os.makedirs(staging)
-    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
-    t0 = time.monotonic()
-    work = [(s, p, c, sd) for s, p, c, sd in runs]
-    tasks = [run_task(hil, s, p, c, staging, bus, a.duration, a.keep_traces, sd)
-             for s, p, c, sd in work]
-    index = {t[0]: i for i, t in enumerate(tasks)}
     results, failed = {}, []
+    staging = os.path.join(a.out, "partial")
     try:
+        per_seed = [None]
+        if seed_list:
+            fixed = sorted({scenario_name(s) for s, _, _ in runs
+                            if not seeds.has_iso_components(_scenario_path(s))})
+            for name in fixed:
+                print(f"ride-report: note: {name} has no ISO 8608 component: one run on its "
+                      "file's road, not one per road seed", file=sys.stderr)
+            per_seed = seed_list
+        runs = [(s, p, c, sd) for s, p, c in runs
+                for sd in (per_seed if seeds.has_iso_components(_scenario_path(s)) else [None])]
+        out = a.out
+        os.makedirs(out, exist_ok=True)
+        # The new report is written in OUT/partial and takes the place of the old one only
+        # when every run succeeded: a failed or stopped report leaves OUT as it was.
+        shutil.rmtree(staging, ignore_errors=True)
+        os.makedirs(staging)
+        t0 = time.monotonic()
+        work = [(s, p, c, sd) for s, p, c, sd in runs]
+        tasks = [run_task(hil, s, p, c, staging, bus, a.duration, a.keep_traces, sd)
+                 for s, p, c, sd in work]
+        index = {t[0]: i for i, t in enumerate(tasks)}
         with eng:
             for key, res in eng.run(tasks):
                 s, p, c, sd = work[index[key]]
@@ -879,10 +884,11 @@ def main(argv=None):
         if not failed:
             publish(staging, out)
     except Stopped as e:
-        print(f"\nride-report: stopped by {e}: {out} is left as it was; the {len(results)} "
+        print(f"\nride-report: stopped by {e}: {a.out} is left as it was; the {len(results)} "
               f"runs done so far are in {staging}/runs", file=sys.stderr)
         return 1
     finally:
+        eng.close()   # a no-op after `with eng`; a signal before it: the cluster too
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     where = out if not failed else staging
