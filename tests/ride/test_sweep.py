@@ -262,9 +262,12 @@ class Robustness(unittest.TestCase):
         with open(res) as f:
             after = f.read().splitlines(keepends=True)
         self.assertEqual(after[1:n + 1], before, "a finished run was rerun or rewritten")
-        keys = [r["key"] for r in rows_of(out)]
-        self.assertEqual(len(keys), 24)
-        self.assertEqual(len(set(keys)), 24)
+        # a run the signal stopped keeps its failed row, its rerun's row comes after it
+        rows = rows_of(out)
+        last = {r["key"]: r for r in rows}
+        self.assertEqual(len(last), 24)
+        self.assertTrue(all(r["status"] == "ok" for r in last.values()))
+        self.assertEqual(len(rows), 24 + sum(r["status"] == "failed" for r in rows))
 
     def test_failed_run_recorded_retried_and_rerun(self):
         path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
@@ -288,8 +291,14 @@ class Robustness(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(out, "summary.csv")))
         p = run_sweep(path, out)
         self.assertEqual(p.returncode, 0, p.stderr)
-        (row,) = rows_of(out)
+        # the failed row stays on record, the rerun's row (the one that counts) after it
+        first, row = rows_of(out)
+        self.assertEqual((first["status"], first["key"]), ("failed", row["key"]))
         self.assertEqual((row["status"], row["attempts"]), ("ok", "1"))
+        p = run_sweep(path, out)   # all ok: the compaction leaves the last row of the key
+        self.assertEqual(p.returncode, 0, p.stderr)
+        (row,) = rows_of(out)
+        self.assertEqual(row["status"], "ok")
 
 
 class BadInput(unittest.TestCase):

@@ -280,14 +280,16 @@ def read_results(path):
 
 
 class Results:
-    """The table on disk: opened by compacting what is there (one row per key, the ok
-    ones and the failed ones of keys not in this sweep), then one flushed row per run."""
+    """The table on disk: opened by compacting what is there to the last row of each key
+    (a failed one too: the error stays on record until its rerun's row follows it), then
+    one flushed row per run."""
 
-    def __init__(self, path, keys):
+    def __init__(self, path):
         self.path = path
         old = read_results(path)
         self.done = {k: r for k, r in old.items() if r["status"] == "ok"}
-        keep = [r for k, r in old.items() if r["status"] == "ok" or k not in keys]
+        # the ok rows first, as they were: a resumed table starts with its finished runs
+        keep = list(self.done.values()) + [r for r in old.values() if r["status"] != "ok"]
         tmp = path + ".tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -462,8 +464,7 @@ def main(argv=None):
         out = a.out
         os.makedirs(out, exist_ok=True)
         runs = sweep["runs"]
-        keys = {r["key"] for r in runs}
-        table = Results(os.path.join(out, "results.csv"), keys)
+        table = Results(os.path.join(out, "results.csv"))
     except (SweepError, engine.EngineError) as e:
         print(f"ride-sweep: {e}", file=sys.stderr)
         return 2
