@@ -13,6 +13,7 @@ runs. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 
 import contextlib
 import csv
+import errno
 import io
 import os
 import shutil
@@ -22,6 +23,7 @@ import sys
 import tempfile
 import time
 import unittest
+import unittest.mock
 
 import numpy as np
 
@@ -299,6 +301,29 @@ class Robustness(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         (row,) = rows_of(out)
         self.assertEqual(row["status"], "ok")
+
+    def test_unwritable_results_exit_1_rows_kept(self):
+        path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
+                          'controllers = ["stock", "off"]\n')
+        out = os.path.join(self.tmp, "out")
+        add, calls = sweep.Results.add, []
+
+        def full_after_one(table, row):   # the disk fills up after the first row
+            calls.append(row["key"])
+            if len(calls) > 1:
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            add(table, row)
+
+        err = io.StringIO()
+        with unittest.mock.patch.object(sweep.Results, "add", full_after_one), \
+                unittest.mock.patch.dict(os.environ, CABSUSP_HIL=HIL), \
+                contextlib.redirect_stderr(err):
+            rc = sweep.main([path, "--out", out, "--jobs", "1", "--quiet"])
+        self.assertEqual(rc, 1, err.getvalue())
+        self.assertIn(os.path.join(out, "results.csv") + ": cannot write the row of "
+                      + calls[1], err.getvalue())
+        self.assertIn(os.strerror(errno.ENOSPC), err.getvalue())
+        self.assertEqual([r["key"] for r in rows_of(out)], calls[:1])
 
 
 class BadInput(unittest.TestCase):

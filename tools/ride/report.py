@@ -851,7 +851,14 @@ def main(argv=None):
                 if res["returncode"] == 0:
                     r["metrics"] = res["data"]["metrics"]
                     r["plot"] = res["data"]["plot"]
-                    np.savez_compressed(os.path.join(rdir, "plot.npz"), **r["plot"])
+                    npz = os.path.join(rdir, "plot.npz")
+                    try:
+                        np.savez_compressed(npz, **r["plot"])
+                    except OSError as e:   # e.g. a full disk: what is written stays
+                        print(f"\nride-report: {npz}: cannot write: {e.strerror}; {a.out} "
+                              f"is left as it was; the {len(results)} runs done so far are "
+                              f"in {staging}/runs", file=sys.stderr)
+                        return 1
                 results[index[key]] = r
                 if r["returncode"] != 0:
                     failed.append(r)

@@ -32,8 +32,9 @@ seeds of each headline metric and of its improvement over stock on the same road
 (percent; needs stock among the controllers), and DIR/boxplot.png the spread per
 configuration.
 
-Exit status: 0 every run ok; 1 a run failed (recorded; re-run to retry it) or a signal
-stopped the sweep (the finished runs are in DIR/results.csv); 2 bad usage or bad input
+Exit status: 0 every run ok; 1 a run failed (recorded; re-run to retry it), a signal
+stopped the sweep or DIR/results.csv could not be written (the finished runs written are
+there); 2 bad usage or bad input
 (a malformed sweep file, an unknown key or axis value, named FILE:KEY), nothing run.
 """
 
@@ -312,7 +313,10 @@ class Results:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
     def close(self):
-        self.f.close()
+        try:
+            self.f.close()
+        except OSError:   # after a failed write only: every whole row is on disk
+            pass
 
 
 # --- the summary --------------------------------------------------------------------------
@@ -500,7 +504,13 @@ def main(argv=None):
                     r.update(res["data"])
                 else:
                     failed.append(r)
-                table.add(r)
+                try:
+                    table.add(r)
+                except OSError as e:   # e.g. a full disk: what is on disk stays
+                    print(f"\nride-sweep: {table.path}: cannot write the row of {key}: "
+                          f"{e.strerror}; the {n_new} rows written now and the ones before "
+                          "are kept; run it again to go on", file=sys.stderr)
+                    return 1
                 n_new += 1
                 progress(skipped + n_new, len(runs), len(failed), skipped, t0, n_new,
                          key + (f" FAILED: {res['error']}" if res["returncode"] else ""),
