@@ -191,6 +191,26 @@ class Robustness(unittest.TestCase):
             f.write(text)
         return path
 
+    def assert_nothing_left(self):
+        """No scratch directory outside dask's worker directories (dask purges those of
+        a dead worker) and no cabsusp-hil of this test alive once the tool has exited."""
+        import psutil   # a dependency of distributed
+        left = [os.path.join(d, n) for d, dirs, _ in os.walk(self.tmp)
+                if "dask-scratch-space" not in os.path.relpath(d, self.tmp).split(os.sep)
+                for n in dirs if n.startswith("cabsusp-run-")]
+        self.assertEqual(left, [])
+        deadline = time.monotonic() + 5   # a SIGKILL on the worker's death: asynchronous
+        while True:
+            alive = []
+            for p in psutil.process_iter(["cmdline"]):
+                cmd = " ".join(p.info["cmdline"] or [])
+                if "cabsusp-hil" in cmd and self.tmp in cmd:
+                    alive.append(p.pid)
+            if not alive or time.monotonic() > deadline:
+                break
+            time.sleep(0.2)
+        self.assertEqual(alive, [], "cabsusp-hil processes outlived the tool")
+
     def test_worker_killed_mid_sweep(self):
         import psutil   # a dependency of distributed
         path = self.write('[run]\nduration_s = 2.0\n[axes]\nscenarios = ["route"]\n'
@@ -225,6 +245,7 @@ class Robustness(unittest.TestCase):
                 proc.kill()
         self.assertIsNotNone(killed, "no busy worker was found to kill")
         self.assertEqual(proc.returncode, 0, stderr)
+        self.assert_nothing_left()
         keys = [r["key"] for r in rows_of(out)]
         self.assertEqual(len(keys), 10)
         self.assertEqual(len(set(keys)), 10)
@@ -252,6 +273,7 @@ class Robustness(unittest.TestCase):
         self.assertEqual(proc.returncode, 1, stderr)
         self.assertIn("stopped by SIGINT", stderr)
         self.assertNotIn("Traceback", stderr)
+        self.assert_nothing_left()
         # the finished runs (a run the signal itself stopped may be there as failed: it
         # is run again)
         with open(res) as f:
