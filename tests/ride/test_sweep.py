@@ -13,6 +13,7 @@ runs. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 
 import contextlib
 import csv
+import errno
 import io
 import os
 import shutil
@@ -22,6 +23,7 @@ import sys
 import tempfile
 import time
 import unittest
+import unittest.mock
 
 import numpy as np
 
@@ -189,6 +191,26 @@ class Robustness(unittest.TestCase):
             f.write(text)
         return path
 
+    def assert_nothing_left(self):
+        """No scratch directory outside dask's worker directories (dask purges those of
+        a dead worker) and no cabsusp-hil of this test alive once the tool has exited."""
+        import psutil   # a dependency of distributed
+        left = [os.path.join(d, n) for d, dirs, _ in os.walk(self.tmp)
+                if "dask-scratch-space" not in os.path.relpath(d, self.tmp).split(os.sep)
+                for n in dirs if n.startswith("cabsusp-run-")]
+        self.assertEqual(left, [])
+        deadline = time.monotonic() + 5   # a SIGKILL on the worker's death: asynchronous
+        while True:
+            alive = []
+            for p in psutil.process_iter(["cmdline"]):
+                cmd = " ".join(p.info["cmdline"] or [])
+                if "cabsusp-hil" in cmd and self.tmp in cmd:
+                    alive.append(p.pid)
+            if not alive or time.monotonic() > deadline:
+                break
+            time.sleep(0.2)
+        self.assertEqual(alive, [], "cabsusp-hil processes outlived the tool")
+
     def test_worker_killed_mid_sweep(self):
         import psutil   # a dependency of distributed
         path = self.write('[run]\nduration_s = 2.0\n[axes]\nscenarios = ["route"]\n'
@@ -223,6 +245,7 @@ class Robustness(unittest.TestCase):
                 proc.kill()
         self.assertIsNotNone(killed, "no busy worker was found to kill")
         self.assertEqual(proc.returncode, 0, stderr)
+        self.assert_nothing_left()
         keys = [r["key"] for r in rows_of(out)]
         self.assertEqual(len(keys), 10)
         self.assertEqual(len(set(keys)), 10)
@@ -250,6 +273,7 @@ class Robustness(unittest.TestCase):
         self.assertEqual(proc.returncode, 1, stderr)
         self.assertIn("stopped by SIGINT", stderr)
         self.assertNotIn("Traceback", stderr)
+        self.assert_nothing_left()
         # the finished runs (a run the signal itself stopped may be there as failed: it
         # is run again)
         with open(res) as f:
@@ -262,9 +286,12 @@ class Robustness(unittest.TestCase):
         with open(res) as f:
             after = f.read().splitlines(keepends=True)
         self.assertEqual(after[1:n + 1], before, "a finished run was rerun or rewritten")
-        keys = [r["key"] for r in rows_of(out)]
-        self.assertEqual(len(keys), 24)
-        self.assertEqual(len(set(keys)), 24)
+        # a run the signal stopped keeps its failed row, its rerun's row comes after it
+        rows = rows_of(out)
+        last = {r["key"]: r for r in rows}
+        self.assertEqual(len(last), 24)
+        self.assertTrue(all(r["status"] == "ok" for r in last.values()))
+        self.assertEqual(len(rows), 24 + sum(r["status"] == "failed" for r in rows))
 
     def test_failed_run_recorded_retried_and_rerun(self):
         path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
@@ -288,8 +315,37 @@ class Robustness(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(out, "summary.csv")))
         p = run_sweep(path, out)
         self.assertEqual(p.returncode, 0, p.stderr)
-        (row,) = rows_of(out)
+        # the failed row stays on record, the rerun's row (the one that counts) after it
+        first, row = rows_of(out)
+        self.assertEqual((first["status"], first["key"]), ("failed", row["key"]))
         self.assertEqual((row["status"], row["attempts"]), ("ok", "1"))
+        p = run_sweep(path, out)   # all ok: the compaction leaves the last row of the key
+        self.assertEqual(p.returncode, 0, p.stderr)
+        (row,) = rows_of(out)
+        self.assertEqual(row["status"], "ok")
+
+    def test_unwritable_results_exit_1_rows_kept(self):
+        path = self.write('[run]\nduration_s = 0.5\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
+                          'controllers = ["stock", "off"]\n')
+        out = os.path.join(self.tmp, "out")
+        add, calls = sweep.Results.add, []
+
+        def full_after_one(table, row):   # the disk fills up after the first row
+            calls.append(row["key"])
+            if len(calls) > 1:
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            add(table, row)
+
+        err = io.StringIO()
+        with unittest.mock.patch.object(sweep.Results, "add", full_after_one), \
+                unittest.mock.patch.dict(os.environ, CABSUSP_HIL=HIL), \
+                contextlib.redirect_stderr(err):
+            rc = sweep.main([path, "--out", out, "--jobs", "1", "--quiet"])
+        self.assertEqual(rc, 1, err.getvalue())
+        self.assertIn(os.path.join(out, "results.csv") + ": cannot write the row of "
+                      + calls[1], err.getvalue())
+        self.assertIn(os.strerror(errno.ENOSPC), err.getvalue())
+        self.assertEqual([r["key"] for r in rows_of(out)], calls[:1])
 
 
 class BadInput(unittest.TestCase):
@@ -323,6 +379,13 @@ class BadInput(unittest.TestCase):
         self.check(ok + 'road_seeds = "3-1"\n', "FILE:axes.road_seeds:", "reversed")
         self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
         self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
+        # one name, two files: they would share the runs' key
+        route = os.path.join(ROOT, "plant", "scenarios", "route.toml")
+        self.check(f'[axes]\nscenarios = ["route", "{route}"]\ncontrollers = ["stock"]\n',
+                   "FILE:axes.scenarios:", "both named 'route'")
+        params = os.path.join(ROOT, "plant", "params", "table-3.2.toml")
+        self.check(ok + f'params = ["table-3.2", "{params}"]\n',
+                   "FILE:axes.params:", "both named 'table-3.2'")
 
     @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
     def test_duration_past_the_end_and_the_cli(self):

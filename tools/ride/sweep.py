@@ -32,8 +32,9 @@ seeds of each headline metric and of its improvement over stock on the same road
 (percent; needs stock among the controllers), and DIR/boxplot.png the spread per
 configuration.
 
-Exit status: 0 every run ok; 1 a run failed (recorded; re-run to retry it) or a signal
-stopped the sweep (the finished runs are in DIR/results.csv); 2 bad usage or bad input
+Exit status: 0 every run ok; 1 a run failed (recorded; re-run to retry it), a signal
+stopped the sweep or DIR/results.csv could not be written (the finished runs written are
+there); 2 bad usage or bad input
 (a malformed sweep file, an unknown key or axis value, named FILE:KEY), nothing run.
 """
 
@@ -192,6 +193,14 @@ def load(path, tables=()):
             for v in (vo or [v0]) if v0 is not None else [None]:
                 if (c, b, v) not in configs:
                     configs.append((c, b, v))
+    for name, vals in (("scenarios", scen), ("params", params or [])):
+        seen = {}
+        for v in vals:   # the name is the run's key: two files of one name would share it
+            if scenario_name(v) in seen:
+                raise SweepError(f"{p}:axes.{name}: {seen[scenario_name(v)]!r} and {v!r} "
+                                 f"are both named {scenario_name(v)!r} (the runs' key); "
+                                 "rename one")
+            seen[scenario_name(v)] = v
     runs = []
     for s in scen:
         reseed = seed_list and seeds.has_iso_components(_scenario_path(s))
@@ -272,14 +281,16 @@ def read_results(path):
 
 
 class Results:
-    """The table on disk: opened by compacting what is there (one row per key, the ok
-    ones and the failed ones of keys not in this sweep), then one flushed row per run."""
+    """The table on disk: opened by compacting what is there to the last row of each key
+    (a failed one too: the error stays on record until its rerun's row follows it), then
+    one flushed row per run."""
 
-    def __init__(self, path, keys):
+    def __init__(self, path):
         self.path = path
         old = read_results(path)
         self.done = {k: r for k, r in old.items() if r["status"] == "ok"}
-        keep = [r for k, r in old.items() if r["status"] == "ok" or k not in keys]
+        # the ok rows first, as they were: a resumed table starts with its finished runs
+        keep = list(self.done.values()) + [r for r in old.values() if r["status"] != "ok"]
         tmp = path + ".tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -302,7 +313,10 @@ class Results:
             signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
     def close(self):
-        self.f.close()
+        try:
+            self.f.close()
+        except OSError:   # after a failed write only: every whole row is on disk
+            pass
 
 
 # --- the summary --------------------------------------------------------------------------
@@ -454,8 +468,7 @@ def main(argv=None):
         out = a.out
         os.makedirs(out, exist_ok=True)
         runs = sweep["runs"]
-        keys = {r["key"] for r in runs}
-        table = Results(os.path.join(out, "results.csv"), keys)
+        table = Results(os.path.join(out, "results.csv"))
     except (SweepError, engine.EngineError) as e:
         print(f"ride-sweep: {e}", file=sys.stderr)
         return 2
@@ -491,7 +504,13 @@ def main(argv=None):
                     r.update(res["data"])
                 else:
                     failed.append(r)
-                table.add(r)
+                try:
+                    table.add(r)
+                except OSError as e:   # e.g. a full disk: what is on disk stays
+                    print(f"\nride-sweep: {table.path}: cannot write the row of {key}: "
+                          f"{e.strerror}; the {n_new} rows written now and the ones before "
+                          "are kept; run it again to go on", file=sys.stderr)
+                    return 1
                 n_new += 1
                 progress(skipped + n_new, len(runs), len(failed), skipped, t0, n_new,
                          key + (f" FAILED: {res['error']}" if res["returncode"] else ""),
