@@ -91,15 +91,20 @@ def main():
     if not files:
         print("misra_gate: no sources under %s" % ", ".join(SCOPE_DIRS), file=sys.stderr)
         return 2
-    # A fresh analysis every run: cppcheck's build-dir cache is keyed on each .c file, so a
-    # header edited since (a line added above a tagged macro) would be reported at its old
-    # lines, and a tag would no longer match.
-    shutil.rmtree(a.work, ignore_errors=True)
-    os.makedirs(a.work)
+    # A fresh analysis every run, in a folder of its own under WORK_DIR (deleted first):
+    # cppcheck's build-dir cache can keep a header's findings at their old lines after an
+    # edit that only moves lines, and a tag would no longer match.
+    cache = os.path.join(os.path.abspath(a.work), "cppcheck-build")
+    try:
+        shutil.rmtree(cache, ignore_errors=True)
+        os.makedirs(cache)
+    except OSError as exc:
+        print("misra_gate: cannot make %s: %s" % (cache, exc), file=sys.stderr)
+        return 2
     cmd = [a.cppcheck, "--addon=misra", "--std=c99", "--language=c",
            "--platform=arm32-wchar_t2",
            "--enable=warning,portability", "--suppress=missingIncludeSystem",
-           "--cppcheck-build-dir=" + os.path.abspath(a.work), "--xml", "--xml-version=2",
+           "--cppcheck-build-dir=" + cache, "--xml", "--xml-version=2",
            "-q", "-j", str(max(1, min(8, os.cpu_count() or 1)))]
     cmd += ["-I" + d for d in incdirs] + files
     proc = subprocess.run(cmd, cwd=root, capture_output=True, text=True)

@@ -20,8 +20,8 @@ Cases (one ctest each, hil_run_<case>):
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
-  realtime       --realtime over inproc, 2 s: exit 0 in no less than 2 s of wall time (more on
-                 a loaded host only with deadline misses reported), wall-clock
+  realtime       --realtime over inproc, 2 s: exit 0, the 2001 samples spanning at least 2 s of
+                 wall clock (a last sample over 50 ms late only with deadline misses counted), wall-clock
                  timestamps in order, config first, DAMPER_CMDs answer samples sent, the
                  trace whole (2001 rows); deadline misses are reported, not asserted (shared host)
 """
@@ -305,22 +305,29 @@ def case_replay_ecu(args):
 
 def case_realtime(args):
     out = os.path.join(args.workdir, "rt")
-    t0 = time.time()
+    t0 = time.monotonic()
     r = run_hil(args, out, "--scenario", "random-15hz", "--controller", "hsac", "--realtime",
                 "--duration", "2")
-    wall = time.time() - t0
-    # Paced to the wall clock: never faster than real time. A loaded host (a coverage build
-    # beside a long test) may be slower; then the summary must say so, with deadline misses.
-    check(wall > 1.9, f"a 2 s real-time run took {wall:.2f} s: not paced")
+    wall = time.monotonic() - t0
     check(" realtime " in r.stdout and "rtt_median_us=" in r.stdout, "summary line")
-    fig = dict(re.findall(r"(\w+)=([0-9.]+)", r.stdout))
-    wall_s, misses = float(fig["wall_s"]), int(fig["deadline_misses"])
-    check(1.9 < wall_s <= wall, f"reported wall_s={wall_s} against {wall:.2f} s measured")
-    check(wall_s < 2.5 or misses > 0, f"{wall_s} s for 2 s of real time, no deadline miss reported")
+    # The summary prints a count only when it is not 0 (ecu_deadline_misses is another one).
+    m = re.search(r"(?<![\w.])deadline_misses=(\d+)", r.stdout)
+    misses = int(m[1]) if m else 0
+    wall_s = float(re.search(r"(?<![\w.])wall_s=([0-9.]+)", r.stdout)[1])
+    check(1.99 <= wall_s <= wall, f"reported wall_s={wall_s} against {wall:.3f} s measured")
     log = read_log(os.path.join(out, "bus.log"))
     check(log[0][1] == 0x200 and log[1][1] == 0x201, "the ECU_CONFIG/ACK exchange is not first")
     check(all(b[0] >= a[0] for a, b in zip(log, log[1:])), "wall-clock timestamps go back")
-    check(log[0][0] > 1.6e9 and log[-1][0] - log[0][0] <= wall, "not wall-clock timestamps")
+    # Paced to the wall clock: sample k is due k ms after the start and never goes out
+    # before, so the run lasts at least 2 s and its 2001 samples span about 2 s (less only
+    # by a late first sample). A loaded host (a coverage build beside a long test) may send
+    # the last ones late; then the summary must count deadline misses.
+    stamps = [t for t, cid, _ in log if cid == 0x110]
+    span = stamps[-1] - stamps[0]
+    check(log[0][0] > 1.6e9 and 1.9 <= span <= wall,
+          f"samples span {span:.4f} s in a {wall:.3f} s run: not paced to the wall clock")
+    check(span <= 2.05 or misses > 0,
+          f"the last sample {1e3 * (span - 2.0):.0f} ms late, no deadline miss reported")
     seqs = [d[6] for _, cid, d in log if cid == 0x110]
     check(len(seqs) == 2001 and seqs[:300] == list(range(256)) + list(range(44)), "samples")
     # Each DAMPER_CMD answers the latest sample sent with its 8-bit SEQ: unwrapped against

@@ -22,6 +22,7 @@ import re
 import subprocess
 import sys
 import tempfile
+import tomllib
 import unittest
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
@@ -38,7 +39,7 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both"), ("road-bump-35mph", 0.075, 
 def ride_report(scenarios, out):
     p = subprocess.run([sys.executable, TOOL, "--scenarios", ",".join(scenarios), "--params",
                         "table-3.2", "--controllers", "stock,hsac", "--jobs", "2", "--quiet",
-                        "--out", out], capture_output=True, text=True, timeout=900,
+                        "--out", out], capture_output=True, text=True, timeout=840,
                        env={**os.environ, "CABSUSP_HIL": HIL})
     if p.returncode != 0:
         raise AssertionError(f"ride-report: exit {p.returncode}: {p.stderr[-2000:]}")
@@ -55,6 +56,10 @@ def variant(base, height_m, length_m, tracks, folder):
                        ("length_m", f"{length_m}"), ("tracks", f'"{tracks}"')):
         text, n = re.subn(rf"(?m)^{key} = .*$", f"{key} = {value}", text)
         assert n == 1, f"{base}.toml: {key} {n} times"
+    got = tomllib.loads(text)
+    bumps = got["road"]["bump"]
+    assert got["name"] == name and len(bumps) == 1 and (bumps[0]["height_m"],
+           bumps[0]["length_m"], bumps[0]["tracks"]) == (height_m, length_m, tracks), name
     path = os.path.join(folder, name + ".toml")
     with open(path, "w") as f:
         f.write(text)
