@@ -700,6 +700,28 @@ STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, si
                 signal.SIGUSR1, signal.SIGUSR2, signal.SIGALRM)
 
 
+def catch_stop_signals():
+    """Every STOP_SIGNALS raises Stopped from now on; returns the handlers it replaced."""
+    return {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+
+
+def restore_signals(previous):
+    """Put back the handlers catch_stop_signals() replaced."""
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
+
+
+def write_row_whole(f, writer, cells):
+    """One CSV row on disk (flushed and synced) before a stop signal may act."""
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    try:
+        writer.writerow(cells)
+        f.flush()
+        os.fsync(f.fileno())
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
 def check_runs(hil, runs, duration, jobs):
     """Everything cabsusp-hil can check before a run (files, the model, --duration against
     each scenario), once per scenario and parameter set, before anything is written.
@@ -804,11 +826,10 @@ def main(argv=None):
         check_runs(hil, runs, a.duration, a.jobs)
         jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
         # the handlers first: a signal while the cluster starts closes what it started
-        previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+        previous = catch_stop_signals()
         eng = engine.Engine(jobs, a.scheduler, a.scheduler_file).start()
     except (engine.EngineError, UsageError, Stopped) as e:
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        restore_signals(previous)
         if isinstance(e, Stopped):
             print(f"\nride-report: stopped by {e} before any run: {a.out} is left as it was",
                   file=sys.stderr)
@@ -896,8 +917,7 @@ def main(argv=None):
         return 1
     finally:
         eng.close()   # a no-op after `with eng`; a signal before it: the cluster too
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        restore_signals(previous)
     where = out if not failed else staging
     if not a.quiet:
         try:

@@ -43,7 +43,6 @@ import contextlib
 import csv
 import math
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -52,9 +51,10 @@ import tomllib
 import numpy as np
 
 from . import engine, metrics, seeds
-from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, STOP_SIGNALS, Stopped,
-                     UsageError, _exists, _scenario_path, _stop, default_params,
-                     expand_configs, extra_metrics, find_hil, scenario_name)
+from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, Stopped, UsageError, _exists,
+                     _scenario_path, catch_stop_signals, default_params, expand_configs,
+                     extra_metrics, find_hil, restore_signals, scenario_name,
+                     write_row_whole)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
 METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
@@ -303,14 +303,7 @@ class Results:
         self.w = csv.writer(self.f)
 
     def add(self, row):
-        # a signal waits until the row is whole on disk
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
-        try:
-            self.w.writerow([_cell(row.get(h)) for h in HEAD])
-            self.f.flush()
-            os.fsync(self.f.fileno())
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        write_row_whole(self.f, self.w, [_cell(row.get(h)) for h in HEAD])
 
     def close(self):
         try:
@@ -482,7 +475,7 @@ def main(argv=None):
               os.path.abspath(os.path.join(out, "runs", r["key"])) if a.keep_traces else None,
               run_post, None)
              for r in todo]
-    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+    previous = catch_stop_signals()
     t0 = time.monotonic()
     failed, n_new = [], 0
     try:
@@ -525,8 +518,7 @@ def main(argv=None):
         return 2
     finally:
         table.close()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        restore_signals(previous)
     wall = time.monotonic() - t0
     for r in failed:
         print(f"ride-sweep: run FAILED: {r['key']} (after {r['attempts']} tries): "

@@ -32,14 +32,13 @@ done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
 import csv
 import math
 import os
-import signal
 import sys
 import time
 
 import numpy as np
 
 from . import engine, sweep
-from .report import STOP_SIGNALS, Stopped, _stop
+from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
 
 SEARCH_KEYS = {"trials", "batch", "bsky_nspm", "vo_mmps", "impact_penalty_mps2",
                "sampler_seed"}
@@ -193,20 +192,13 @@ def main(argv=None):
         print(f"ride-tune: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
-    previous = {sig: signal.signal(sig, _stop) for sig in STOP_SIGNALS}
+    previous = catch_stop_signals()
     t0 = time.monotonic()
     f = open(path, "x", newline="")
     w = csv.writer(f)
 
     def write(cells):
-        # a signal waits until the row is whole on disk
-        old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
-        try:
-            w.writerow(cells)
-            f.flush()
-            os.fsync(f.fileno())
-        finally:
-            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        write_row_whole(f, w, cells)
 
     write(HEAD)
     try:
@@ -233,8 +225,7 @@ def main(argv=None):
         return 2
     finally:
         f.close()
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
+        restore_signals(previous)
     try:
         best = study.best_trial
     except ValueError:
