@@ -15,19 +15,10 @@
 #   target_smoke.sh QEMU_SYSTEM_ARM NM ELF
 set -u
 qemu=$1; nm=$2; elf=$3
-if [ ! -f "$elf" ]; then
-    echo "$elf: not built (build the Cortex-M4 tree first, or set CABSUSP_M4_BUILD_DIR)"
-    exit 2
-fi
-addr=$("$nm" "$elf" | awk '$3 == "s_board" { print $1 }')
-if [ -z "$addr" ]; then echo "no s_board in $elf"; exit 2; fi
-# xp prints "<address>: w0 w1 w2 w3" lines; keep the words of the lines of s_board.
-out=$( (sleep 2; echo "xp /5wx 0x$addr"; sleep 0.3; echo quit) |
-       timeout 30 "$qemu" -M mps2-an386 -cpu cortex-m4 -nographic -serial none \
-           -monitor stdio -icount shift=0,sleep=off -kernel "$elf" 2>&1 | tr -d '\r' |
-       grep -a -o '[0-9a-f]\{16\}: \(0x[0-9a-f]\{8\} *\)*' | sed 's/^[0-9a-f]*://' | tr '\n' ' ')
+out=$(sh "$(dirname "$0")/qemu_peek.sh" "$qemu" "$nm" "$elf" s_board 5 -M mps2-an386 -cpu cortex-m4)
+rc=$?
+if [ $rc != 0 ]; then echo "$out"; exit $rc; fi
 set -- $out
-if [ $# -lt 5 ]; then echo "no monitor output from qemu (got: $out)"; exit 1; fi
 set -- addr "$@"
 ms=$(($2)); overruns=$(($3)); adcovf=$(($4)); diag=$(($5)); dac=$(($6))
 dac_l=$((dac & 0xFFFF)); dac_r=$((dac >> 16))

@@ -18,18 +18,10 @@
 #   boot_smoke.sh QEMU_SYSTEM_ARM NM ELF
 set -u
 qemu=$1; nm=$2; elf=$3
-if [ ! -f "$elf" ]; then
-    echo "$elf: not built (build the Cortex-M4 tree first, or set CABSUSP_M4_BUILD_DIR)"
-    exit 2
-fi
-addr=$("$nm" "$elf" | awk '$3 == "s_f4_board" { print $1 }')
-if [ -z "$addr" ]; then echo "no s_f4_board in $elf"; exit 2; fi
-out=$( (sleep 2; echo "xp /9wx 0x$addr"; sleep 0.3; echo quit) |
-       timeout 30 "$qemu" -M netduinoplus2 -nographic -serial none \
-           -monitor stdio -icount shift=0,sleep=off -kernel "$elf" 2>&1 | tr -d '\r' |
-       grep -a -o '[0-9a-f]\{16\}: \(0x[0-9a-f]\{8\} *\)*' | sed 's/^[0-9a-f]*://' | tr '\n' ' ')
+out=$(sh "$(dirname "$0")/../gates/qemu_peek.sh" "$qemu" "$nm" "$elf" s_f4_board 9 -M netduinoplus2)
+rc=$?
+if [ $rc != 0 ]; then echo "$out"; exit $rc; fi
 set -- $out
-if [ $# -lt 9 ]; then echo "no monitor output from qemu (got: $out)"; exit 1; fi
 ms=$(($1)); overruns=$(($2)); adcovr=$(($3)); torn=$(($4)); diag=$(($5))
 hz=$(($6)); clock=$(($7)); timeouts=$(($8)); dac=$(($9))
 dac_l=$((dac & 0xFFFF)); dac_r=$((dac >> 16))
