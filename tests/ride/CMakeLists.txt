@@ -23,7 +23,16 @@ add_ride_test(iso2631)
 add_ride_test(metrics)
 add_ride_test(tracefile)
 add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibration table
-add_ride_test(tune)    # ride-tune's Optuna search on a synthetic objective, its bad input
+# ride-tune's Optuna search on a synthetic objective, the Pareto front, the ECU_CONFIG
+# frame, its bad input; with the HIL built a tiny search end to end and the frame fed to
+# the firmware (cabsusp-replay --ecu)
+if(TARGET cabsusp-hil AND TARGET cabsusp-replay)
+  add_ride_test(tune "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>"
+                "CABSUSP_REPLAY=$<TARGET_FILE:cabsusp-replay>")
+  set_tests_properties(ride_tune PROPERTIES TIMEOUT 300)
+else()
+  add_ride_test(tune)
+endif()
 if(TARGET cabsusp-plant)
   add_ride_test(plant "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
 endif()

@@ -3,21 +3,34 @@
 synthetic objective whose optimum is known analytically (a bowl in b_sky and log V_o,
 minimum at b_sky 62 500 N*s/m, V_o 200 mm/s); the objective of a road-seed sweep (median of
 max(a_w L, a_w R) + penalty x impacts) against hand-worked values; bad tune files exit 2
-naming FILE:KEY before anything runs. No closed-loop run (the engine under it is
-tests/ride/test_sweep.py's).
+naming FILE:KEY before anything runs. The Pareto front (a_w against impacts) against a
+brute-force O(n^2) dominance check and a front known by construction; the best
+configuration's ECU_CONFIG frame decoded with cantools from hil/cabsusp.dbc, its CRC by a
+CRC-8 SAE J1850 written here from the polynomial (and the published check value), and,
+with CABSUSP_REPLAY, fed to the firmware's codec by cabsusp-replay --ecu. With
+CABSUSP_HIL: a tiny search end to end (trials.csv, pareto.csv/png, best.txt).
 """
 
 import contextlib
+import csv
 import io
 import math
 import os
+import re
+import subprocess
 import sys
 import tempfile
 import unittest
 
+import numpy as np
+
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
                                 "tools"))
-from ride import tune  # noqa: E402
+from ride import ecu_config, tune  # noqa: E402
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+HIL = os.environ.get("CABSUSP_HIL")
+REPLAY = os.environ.get("CABSUSP_REPLAY")
 
 B_OPT, V_OPT = 62500, 200
 
@@ -65,6 +78,214 @@ class Search(unittest.TestCase):
         self.assertAlmostEqual(o["objective"], 0.8)
         self.assertAlmostEqual(o["median_aw_mps2"], 0.6)
         self.assertEqual(o["median_impacts"], 1)
+
+
+def dominated_brute(points):
+    """Indices not dominated by any other point (both coordinates minimised), O(n^2)."""
+    return {i for i, (x, y) in enumerate(points)
+            if not any(a <= x and b <= y and (a < x or b < y) for a, b in points)}
+
+
+def row(trial, aw, imp, failed=0):
+    return {"trial": str(trial), "bsky_nspm": "50000", "vo_mmps": "100",
+            "objective": "" if failed else repr(aw + 0.05 * imp),
+            "median_aw_mps2": "" if failed else repr(aw),
+            "median_impacts": "" if failed else repr(imp), "runs": "2",
+            "failed": str(failed)}
+
+
+class Pareto(unittest.TestCase):
+    def test_front_against_brute_force(self):
+        rng = np.random.default_rng(7)
+        for n in (1, 2, 5, 40, 200):
+            # impacts are counts (medians: halves), a_w on a coarse grid: many ties
+            pts = [(float(rng.integers(0, 12)) / 10, float(rng.integers(0, 9)) / 2)
+                   for _ in range(n)]
+            front = tune.pareto_front(pts)
+            self.assertEqual(set(front), dominated_brute(pts), pts)
+            self.assertEqual(len(front), len(set(front)))
+            xs = [pts[i][0] for i in front]
+            self.assertEqual(xs, sorted(xs))
+
+    def test_known_front(self):
+        # a front y = 12 / x on x = 1..6, every other point strictly above it
+        front = [(float(x), 12.0 / x) for x in range(1, 7)]
+        above = [(x + 0.5, 12.0 / x) for x in range(1, 6)] + [(3.0, 5.0), (6.0, 3.0)]
+        pts = above[:3] + front + above[3:]
+        got = tune.pareto_front(pts)
+        self.assertEqual([pts[i] for i in got], front)
+
+    def test_files(self):
+        rows = [row(0, 0.50, 0), row(1, 0.40, 1), row(2, 0.45, 1), row(3, 0.30, 3),
+                row(4, 0.1, 0, failed=1), row(5, 0.40, 1), row(6, 0.60, 0)]
+        with tempfile.TemporaryDirectory() as d:
+            tune.write_pareto(d, rows)
+            with open(os.path.join(d, "pareto.csv"), newline="") as f:
+                got = list(csv.DictReader(f))
+            ok = [r for r in rows if r["failed"] == "0"]
+            ref = dominated_brute([(float(r["median_aw_mps2"]), float(r["median_impacts"]))
+                                   for r in ok])
+            self.assertEqual(sorted(r["trial"] for r in got),
+                             sorted(ok[i]["trial"] for i in ref))
+            self.assertEqual(sorted(r["trial"] for r in got), ["0", "1", "3", "5"])
+            with open(os.path.join(d, "pareto.png"), "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+
+def crc8_sae_j1850(data):
+    """Written from the definition: the message (MSB first, init 0xFF in the register)
+    divided bit by bit by x^8 + x^4 + x^3 + x^2 + 1, the remainder inverted."""
+    reg = 0xFF
+    for byte in data:
+        for k in range(7, -1, -1):
+            top = (reg >> 7) ^ ((byte >> k) & 1)
+            reg = (reg << 1) & 0xFF
+            if top:
+                reg ^= 0x1D
+    return reg ^ 0xFF
+
+
+def defines(text):
+    return {m.group(1): m.group(2) for m in
+            re.finditer(r"^#define\s+(\w+)\s+(\S+)", text, re.M)}
+
+
+class EcuConfig(unittest.TestCase):
+    def test_crc_reference(self):
+        self.assertEqual(crc8_sae_j1850(b"123456789"), 0x4B)   # the published check value
+        # hil/README.md's SENSOR_A example: 110#0080FF7F34122AB6
+        self.assertEqual(crc8_sae_j1850(bytes.fromhex("1001" "0080FF7F34122A")), 0xB6)
+        rng = np.random.default_rng(3)
+        for _ in range(200):
+            data = bytes(rng.integers(0, 256, int(rng.integers(0, 12))).tolist())
+            self.assertEqual(ecu_config.crc8_j1850(data), crc8_sae_j1850(data))
+
+    def check_frame(self, controller, params):
+        import cantools
+        d = ecu_config.describe(controller, params)
+        m = re.fullmatch(r"can0 200#([0-9A-F]{16})", d["cansend"])
+        self.assertIsNotNone(m, d["cansend"])
+        self.assertEqual(d["candump"], "(0.000000) " + d["cansend"])
+        data = bytes.fromhex(m.group(1))
+        self.assertEqual(data[7], crc8_sae_j1850(bytes([0x00, 0x02]) + data[:7]))
+        db = cantools.database.load_file(os.path.join(ROOT, "hil", "cabsusp.dbc"))
+        sig = db.decode_message(0x200, data, decode_choices=False)
+        with open(os.path.join(ROOT, "firmware", "include", "config.h")) as f:
+            cfgh = defines(f.read())
+        self.assertEqual(sig["MODE"], {"sa": 2, "nj": 3, "hsac": 4}[controller])
+        self.assertEqual(sig["BSKY"], params["bsky_nspm"])
+        self.assertEqual(sig["VO"], params.get("vo_mmps",
+                                               int(cfgh["CFG_DEFAULT_VO_MMPS"].rstrip("U"))))
+        self.assertEqual(sig["ON_CURRENT"], int(cfgh["CFG_DEFAULT_ON_MA"].rstrip("U")))
+        self.assertEqual(sig["FALLBACK"], int(cfgh["CFG_DEFAULT_FALLBACK_MA"].rstrip("U")))
+        self.assertEqual((sig["COUNTER"], sig["REQ_ID"]), (0, 1))
+        self.assertEqual(data[0] & 0x38, 0, "reserved bits 3..5")
+        h = defines(d["header"])
+        self.assertEqual(h["CFG_DEFAULT_MODE"], "CS_MODE_" + controller.upper())
+        self.assertEqual(h["CFG_DEFAULT_BSKY_NSPM"], f"{params['bsky_nspm']}U")
+        # every name of the snippet is a define of the firmware's headers
+        with open(os.path.join(ROOT, "firmware", "include", "endstop.h")) as f:
+            names = set(cfgh) | set(defines(f.read()))
+        self.assertLessEqual(set(h), names)
+        return d, data
+
+    def test_frames(self):
+        self.check_frame("hsac", {"bsky_nspm": 62500, "vo_mmps": 200})
+        self.check_frame("nj", {"bsky_nspm": 1000000, "vo_mmps": 10000})
+        d, _ = self.check_frame("sa", {"bsky_nspm": 1000})
+        self.assertEqual(d["hil"], "--controller sa --bsky 1000")
+
+    @unittest.skipUnless(REPLAY, "CABSUSP_REPLAY not set (needs the built cabsusp-replay)")
+    def test_the_firmware_applies_it(self):
+        d, _ = self.check_frame("hsac", {"bsky_nspm": 87500, "vo_mmps": 350})
+        bad = d["candump"][:-2] + "%02X" % (int(d["candump"][-2:], 16) ^ 0x01)
+        for line, accepted, crc in ((d["candump"], 1, 0), (bad, 0, 1)):
+            with tempfile.NamedTemporaryFile("w", suffix=".log") as f:
+                f.write(line + "\n")
+                f.flush()
+                p = subprocess.run([REPLAY, "--log", f.name, "--ecu"], capture_output=True,
+                                   text=True, timeout=30)
+            # nothing to compare (no DAMPER_CMD in the log): exit 2, the counts printed
+            self.assertIn(f"ECU_CONFIG  accepted {accepted} ", p.stdout)
+            self.assertRegex(p.stdout, rf"ECU_CONFIG .*rejected: dlc 0 crc {crc} range 0")
+            self.assertIn(f"ECU_CONFIG: {accepted} applied, 0 refused", p.stdout)
+
+
+TINY = """\
+[run]
+duration_s = 0.5
+[axes]
+scenarios = ["lab-heave-3.5hz"]
+controllers = ["hsac"]
+[search]
+trials = 4
+batch = 2
+bsky_nspm = [20000, 150000]
+vo_mmps = [10, 1000]
+"""
+
+
+def run_tune(path, out, timeout=240):
+    env = dict(os.environ, CABSUSP_HIL=HIL, TMPDIR=os.path.dirname(out))
+    return subprocess.run([sys.executable, os.path.join(ROOT, "tools", "ride-tune"), path,
+                           "--out", out, "--jobs", "2"], capture_output=True, text=True,
+                          timeout=timeout, env=env)
+
+
+def trials_of(out):
+    with open(os.path.join(out, "trials.csv"), newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class EndToEnd(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ride-tune-test-")
+        cls.file = os.path.join(cls.tmp, "tune.toml")
+        with open(cls.file, "w") as f:
+            f.write(TINY)
+        cls.out = os.path.join(cls.tmp, "out")
+        cls.p = run_tune(cls.file, cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        import shutil
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_outputs(self):
+        self.assertEqual(self.p.returncode, 0, self.p.stderr)
+        rows = trials_of(self.out)
+        self.assertEqual([r["trial"] for r in rows], ["0", "1", "2", "3"])
+        self.assertTrue(all(r["failed"] == "0" and r["objective"] for r in rows))
+        with open(os.path.join(self.out, "pareto.csv"), newline="") as f:
+            front = [r["trial"] for r in csv.DictReader(f)]
+        pts = [(float(r["median_aw_mps2"]), float(r["median_impacts"])) for r in rows]
+        self.assertEqual(sorted(front), sorted(rows[i]["trial"] for i in dominated_brute(pts)))
+        self.assertTrue(os.path.getsize(os.path.join(self.out, "pareto.png")) > 0)
+
+    def test_best(self):
+        import cantools
+        rows = trials_of(self.out)
+        best = min(rows, key=lambda r: float(r["objective"]))
+        with open(os.path.join(self.out, "best.txt")) as f:
+            text = f.read()
+        self.assertIn(text, self.p.stdout)
+        self.assertIn(f"trial {best['trial']},", text)
+        self.assertIn(f"cabsusp-hil run --controller hsac --bsky {best['bsky_nspm']} "
+                      f"--vo {best['vo_mmps']}\n", text)
+        m = re.search(r"^cansend can0 200#([0-9A-F]{16})$", text, re.M)
+        self.assertIsNotNone(m, text)
+        self.assertIn(f"\n(0.000000) can0 200#{m.group(1)}\n", text)
+        data = bytes.fromhex(m.group(1))
+        sig = cantools.database.load_file(os.path.join(ROOT, "hil", "cabsusp.dbc")) \
+            .decode_message(0x200, data, decode_choices=False)
+        self.assertEqual((sig["MODE"], sig["BSKY"], sig["VO"]),
+                         (4, int(best["bsky_nspm"]), int(best["vo_mmps"])))
+        self.assertEqual(data[7], crc8_sae_j1850(bytes([0x00, 0x02]) + data[:7]))
+        h = defines(text)
+        self.assertEqual(h["CFG_DEFAULT_BSKY_NSPM"], best["bsky_nspm"] + "U")
+        self.assertEqual(h["CFG_DEFAULT_VO_MMPS"], best["vo_mmps"] + "U")
 
 
 class BadInput(unittest.TestCase):

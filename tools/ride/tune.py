@@ -22,8 +22,16 @@ The objective of a trial, minimised: the median over its runs of max(a_w L, a_w 
 (Wk, m/s²) + impact_penalty_mps2 x the run's bump-stop impacts (L+R). A trial with a
 failed run (after its retry) is a failed trial. DIR/trials.csv gets one row per trial as
 its batch ends (flushed to disk): trial, the parameters, objective, median a_w, median
-impacts, runs, failed; an existing DIR/trials.csv is refused, not overwritten. The best
-trial is printed with its cabsusp-hil options.
+impacts, runs, failed; an existing DIR/trials.csv is refused, not overwritten. At the
+end DIR/pareto.csv has the trials no other trial beats on both median a_w and median
+impacts (the Pareto front, both minimised; failed trials left out) and DIR/pareto.png
+every trial with the front drawn. The best trial is printed, and written to
+DIR/best.txt, three ways: the cabsusp-hil run options; the ECU_CONFIG request that sets
+it on an ECU (hil/cabsusp.dbc: the trial's mode, b_sky and V_o, the currents at the
+firmware defaults of firmware/include/config.h, COUNTER 0, REQ_ID 1, the CRC-8 SAE J1850
+of the contract) as `cansend can0 200#...` and as a candump -l line (cabsusp-replay
+--ecu takes it); and the firmware's default #defines (config.h, endstop.h) that build
+it in.
 
 Exit status: 0 done; 1 every trial failed or a signal stopped the search (the trials
 done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
@@ -37,7 +45,7 @@ import time
 
 import numpy as np
 
-from . import engine, sweep
+from . import ecu_config, engine, sweep
 from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
 
 SEARCH_KEYS = {"trials", "batch", "bsky_nspm", "vo_mmps", "impact_penalty_mps2",
@@ -80,6 +88,75 @@ def objective(rows, penalty):
     obj = [a + penalty * i for a, i in zip(aw, imp)]
     return {"objective": float(np.median(obj)), "median_aw_mps2": float(np.median(aw)),
             "median_impacts": float(np.median(imp))}
+
+
+def pareto_front(points):
+    """Indices of the non-dominated points of [(x, y)], both minimised, in order of x: no
+    other point is <= in both and < in one. Equal points are all kept (neither dominates
+    the other). O(n log n): sorted by x, a group of equal x keeps its smallest y if that
+    is below every y of a smaller x."""
+    order = sorted(range(len(points)), key=lambda i: points[i])
+    front, best_y, k = [], math.inf, 0
+    while k < len(order):
+        x = points[order[k]][0]
+        group = []
+        while k < len(order) and points[order[k]][0] == x:
+            group.append(order[k])
+            k += 1
+        y = points[group[0]][1]          # the group's smallest y (sorted by (x, y))
+        if y < best_y:
+            front += [i for i in group if points[i][1] == y]
+            best_y = y
+    return front
+
+
+def read_trials(path):
+    """DIR/trials.csv -> [row dict]; a row cut short by a crash is dropped."""
+    with open(path, newline="") as f:
+        text = f.read()
+    if not text.endswith("\n"):
+        text = text[:text.rfind("\n") + 1]
+    r = csv.reader(text.splitlines(keepends=True))
+    head = next(r, None)
+    if head != HEAD:
+        raise sweep.SweepError(f"{path}: not a trials table of this ride-tune (another "
+                               "header); move it away or use another --out")
+    return [dict(zip(HEAD, line)) for line in r if len(line) == len(HEAD)]
+
+
+def write_pareto(out, rows):
+    """OUT/pareto.csv (the trials not dominated on median a_w and median impacts, both
+    minimised; failed trials left out) and OUT/pareto.png (every trial, the front)."""
+    done = [r for r in rows if r["objective"] != ""]
+    pts = [(float(r["median_aw_mps2"]), float(r["median_impacts"])) for r in done]
+    front = [done[i] for i in pareto_front(pts)]
+    with open(os.path.join(out, "pareto.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(HEAD)
+        w.writerows([r[h] for h in HEAD] for r in front)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    if pts:
+        ax.scatter([p[0] for p in pts], [p[1] for p in pts], s=14, c="0.6",
+                   label=f"trials ({len(pts)})")
+        fx = [float(r["median_aw_mps2"]) for r in front]
+        fy = [float(r["median_impacts"]) for r in front]
+        ax.step(fx, fy, where="post", color="C3", lw=1.2)
+        ax.scatter(fx, fy, s=28, color="C3", zorder=3, label=f"Pareto front ({len(front)})")
+        for r, x, y in zip(front, fx, fy):
+            ax.annotate(r["trial"], (x, y), textcoords="offset points", xytext=(3, 3),
+                        fontsize=7)
+        ax.legend(fontsize=8)
+    ax.set_xlabel("median max(a_w L, a_w R) (Wk), m/s²")
+    ax.set_ylabel("median bump-stop impacts (L+R)")
+    ax.set_title("ride-tune: a_w against impacts", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pareto.png"), dpi=80)
+    plt.close(fig)
+    return front
 
 
 def _range(search_doc, key, lo, hi, step, path):
@@ -226,14 +303,38 @@ def main(argv=None):
     finally:
         f.close()
         restore_signals(previous)
+    rows = read_trials(path)
+    front = write_pareto(a.out, rows)
     try:
         best = study.best_trial
     except ValueError:
         print(f"ride-tune: every trial failed ({path})", file=sys.stderr)
         return 1
-    opts = " ".join(f"--{'bsky' if k == 'bsky_nspm' else 'vo'} {v}"
-                    for k, v in best.params.items())
-    print(f"ride-tune: best of {cfg['trials']} trials: trial {best.number}, objective "
-          f"{best.value:.4f} -> cabsusp-hil run --controller {cfg['controller']} {opts} "
-          f"({time.monotonic() - t0:.0f} s, {path})")
+    row = next(r for r in rows if r["trial"] == str(best.number))
+    text = best_text(cfg, len(rows), best.number, best.value, best.params, row)
+    with open(os.path.join(a.out, "best.txt"), "w") as f:
+        f.write(text)
+    print(text, end="")
+    print(f"ride-tune: {len(rows)} trials in {time.monotonic() - t0:.0f} s -> {path}, "
+          f"{a.out}/pareto.csv ({len(front)} on the front), {a.out}/pareto.png, "
+          f"{a.out}/best.txt")
     return 0
+
+
+def best_text(cfg, n_trials, number, value, params, row):
+    """The best trial as cabsusp-hil options, as the ECU_CONFIG request (cansend and
+    candump -l) and as the firmware's default #defines (best.txt)."""
+    d = ecu_config.describe(cfg["controller"], params)
+    c = d["config"]
+    return (f"# ride-tune: best of {n_trials} trials: "
+            f"trial {number}, objective {value:.6g} (median a_w {float(row['median_aw_mps2']):.6g}"
+            f" m/s², median impacts {row['median_impacts']})\n"
+            f"# cabsusp-hil run options\n"
+            f"cabsusp-hil run {d['hil']}\n"
+            f"# ECU_CONFIG request (hil/cabsusp.dbc: MODE {c['mode']}, BSKY {c['bsky_nspm']}, "
+            f"VO {c['vo_mmps']}, ON_CURRENT {c['on_current_ma']}, FALLBACK {c['fallback_ma']}"
+            f", COUNTER 0, REQ_ID 1, CRC-8 SAE J1850), as cansend and as a candump -l line\n"
+            f"cansend {d['cansend']}\n"
+            f"{d['candump']}\n"
+            f"# firmware defaults (build time: K_F and the endstop zone are not on CAN)\n"
+            f"{d['header']}\n")
