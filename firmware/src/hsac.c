@@ -7,10 +7,10 @@
 
 #define HSAC_Q16_ONE  65536
 
-/* Everything but the schedule: endstop defaults, means, multiplier 1.0, no history. */
+/* Everything but the schedule and the endstop configuration: means, multiplier 1.0, no
+ * history. */
 static void hsac_clear(hsac_side_t *side)
 {
-    endstop_init(&side->endstop);
     freq_gain_init(&side->fgain);
     side->m_q16 = HSAC_Q16_ONE;
     side->vrel_prev_umps = 0;
@@ -21,6 +21,7 @@ void hsac_init(hsac_side_t *side)
 {
     if (side != NULL) {
         sched_init(&side->sched);
+        endstop_init(&side->endstop);
         hsac_clear(side);
     }
 }
@@ -28,7 +29,8 @@ void hsac_init(hsac_side_t *side)
 void hsac_reset(hsac_side_t *side)
 {
     if (side != NULL) {
-        /* The same state as hsac_init, with the window emptied in O(1) (sched_reset). */
+        /* The same state as hsac_init, with the window emptied in O(1) (sched_reset);
+         * the endstop configuration is the caller's setting, not history: kept. */
         sched_reset(&side->sched);
         hsac_clear(side);
     }

@@ -31,6 +31,7 @@ namespace {
 
 const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
+    "                       [--kf N] [--endstop-zone-mm Z]\n"
     "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S]\n"
     "                       [--road-seed N] [--trace-format csv|npy] [--integrator cvode|erk]\n"
     "                       [--rtol X] [--timeout-ms N] --out DIR\n"
@@ -135,6 +136,7 @@ int cmd_run(int argc, char** argv) {
     return 1;
   }
   ch::EcuNode ecu(*ecu_ep, cli.node.realtime ? ch::EcuNode::Clock::realtime : ch::EcuNode::Clock::lockstep);
+  ecu.apply_build(cli.ecu);  // in range: checked by parse_hil_cli
   ch::PlantNode plant(*plant_ep, cli.node);  // InputError (nothing written yet): exit 2 (in main)
 
   std::atomic<bool> ecu_stop{false};

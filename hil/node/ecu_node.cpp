@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <ctime>
 #include <exception>
+#include <stdexcept>
+#include <string>
 
 extern "C" {
 #include "ecu.h"
@@ -211,6 +213,29 @@ void EcuNode::run(const std::atomic<bool>& stop) {
                         : std::chrono::nanoseconds(kPeriodNs);
   while (!stop.load()) {
     poll(step);
+  }
+}
+
+void EcuNode::apply_build(const EcuBuild& build) {
+  ecu_t& e = impl_->ecu;
+  if (build.kf_n_per_a) {
+    cs_config_t c = e.config;
+    c.k_f_n_per_a = *build.kf_n_per_a;
+    if (cfg_validate(&c) != CS_OK) {
+      throw std::invalid_argument("K_F " + std::to_string(*build.kf_n_per_a) + " N/A is outside " +
+                                  std::to_string(CFG_KF_MIN_N_PER_A) + ".." +
+                                  std::to_string(CFG_KF_MAX_N_PER_A) + " N/A (config.h)");
+    }
+    e.config = c;
+  }
+  if (build.endstop_zone_um) {
+    const std::int32_t z = *build.endstop_zone_um;
+    if (z < kEndstopZoneMin_um || z > kEndstopZoneMax_um) {
+      throw std::invalid_argument("endstop zone " + std::to_string(z) + " um is outside " +
+                                  std::to_string(kEndstopZoneMin_um) + ".." +
+                                  std::to_string(kEndstopZoneMax_um) + " um");
+    }
+    for (hsac_side_t& side : e.ctrl) side.endstop.zone_um = z;
   }
 }
 

@@ -575,6 +575,13 @@ const char* const kHilCliOptions =
     "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000);\n"
     "                         sa, nj and hsac only\n"
     "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100); nj and hsac only\n"
+    "  --kf N                 the ECU's K_F, damper force per ampere, N/A, 100..20000\n"
+    "                         (1200); sa, nj and hsac only. A build-time setting of the\n"
+    "                         firmware (CFG_DEFAULT_KF_N_PER_A): not on CAN, the ECU node\n"
+    "                         in this process runs as a firmware built with it\n"
+    "  --endstop-zone-mm Z    the ECU's endstop zone (Zone 2 from |d| >= Z), mm, 1..24 in\n"
+    "                         steps of 0.001 (15); hsac only. Build time as --kf\n"
+    "                         (ENDSTOP_ZONE_UM_DEFAULT)\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
@@ -641,7 +648,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       continue;
     }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
-                                             "--bus", "--duration", "--road-seed", "--out",
+                                             "--kf", "--endstop-zone-mm", "--bus", "--duration", "--road-seed", "--out",
                                              "--timeout-ms", "--trace-format", "--integrator", "--rtol"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
@@ -663,6 +670,18 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       cli.node.bsky_nspm = static_cast<std::uint32_t>(b);
     } else if (o == "--vo") {
       cli.node.vo_mmps = static_cast<std::uint16_t>(integer_value(o, v, CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS));
+    } else if (o == "--kf") {
+      cli.ecu.kf_n_per_a = static_cast<std::uint16_t>(integer_value(o, v, CFG_KF_MIN_N_PER_A, CFG_KF_MAX_N_PER_A));
+    } else if (o == "--endstop-zone-mm") {
+      char* end = nullptr;
+      const double mm = std::strtod(v.c_str(), &end);
+      const double um = mm * 1000.0;
+      if (v.empty() || *end != '\0' || !std::isfinite(mm) || um < kEndstopZoneMin_um ||
+          um > kEndstopZoneMax_um || std::fabs(um - std::round(um)) > 1e-6) {
+        throw HilUsage("option --endstop-zone-mm: not a number of mm in [" + fmt_s(kEndstopZoneMin_um / 1000.0) +
+                       ", " + fmt_s(kEndstopZoneMax_um / 1000.0) + "] in steps of 0.001: '" + v + "'");
+      }
+      cli.ecu.endstop_zone_um = static_cast<std::int32_t>(std::lround(um));
     } else if (o == "--bus") {
       if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX || v.find_first_of(" \t/") != std::string::npos) {
         throw HilUsage("option --bus: bad interface name '" + v + "' (1..15 characters, no blanks)");
@@ -722,6 +741,14 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   if (have_vo && !uses_vo) {
     throw HilUsage(std::string("option --vo: --controller ") + controller_name(c) +
                    " has no no-jerk V_o (only nj and hsac)");
+  }
+  if (cli.ecu.kf_n_per_a && !uses_bsky) {
+    throw HilUsage(std::string("option --kf: --controller ") + controller_name(c) +
+                   " does not use K_F (only sa, nj and hsac)");
+  }
+  if (cli.ecu.endstop_zone_um && c != Controller::hsac) {
+    throw HilUsage(std::string("option --endstop-zone-mm: --controller ") + controller_name(c) +
+                   " has no endstop level (only hsac)");
   }
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
   cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));

@@ -465,10 +465,32 @@ static void test_reset_equals_init_after_history(void **state)
     }
 }
 
+/* hsac_reset forgets the history but keeps the endstop configuration set after init
+ * (the caller's setting: a zone of 17 mm stays 17 mm after a fault recovery); hsac_init
+ * sets the defaults again. */
+static void test_reset_keeps_endstop_config(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    hsac_init(&side);
+    side.endstop.zone_um = 17000;
+    side.endstop.lookahead_ms = 0U;
+    side.endstop.rattle_mass_kg = 0U;
+    hsac_reset(&side);
+    assert_int_equal(side.endstop.zone_um, 17000);
+    assert_int_equal(side.endstop.lookahead_ms, 0U);
+    assert_int_equal(side.endstop.rattle_mass_kg, 0U);
+    hsac_init(&side);
+    assert_int_equal(side.endstop.zone_um, ENDSTOP_ZONE_UM_DEFAULT);
+    assert_int_equal(side.endstop.lookahead_ms, ENDSTOP_LOOKAHEAD_MS_DEFAULT);
+    assert_int_equal(side.endstop.rattle_mass_kg, ENDSTOP_RATTLE_MASS_KG_DEFAULT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_off),
+        cmocka_unit_test(test_reset_keeps_endstop_config),
         cmocka_unit_test(test_on),
         cmocka_unit_test(test_sa),
         cmocka_unit_test(test_sa_90k),

@@ -20,6 +20,11 @@ Cases (one ctest each, hil_run_<case>):
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
+  build          --kf and --endstop-zone-mm (the ECU's build-time K_F and endstop zone):
+                 their default values give the run without them byte for byte; another
+                 K_F or zone (8 mm: the 35 mph bump reaches 12 mm) changes the run (hsac);
+                 --kf 2400 halves the first skyhook command of a sa run (I = F / K_F on
+                 the same motion)
   realtime       --realtime over inproc, 2 s: exit 0, the 2001 samples spanning at least 2 s of
                  wall clock (a last sample over 50 ms late only with deadline misses counted), wall-clock
                  timestamps in order, config first, DAMPER_CMDs answer samples sent, the
@@ -272,6 +277,17 @@ def case_usage(args):
     expect2([h, "run", "--scenario", "still", "--bogus", "1", "--out", out], "--bogus")
     expect2([h, "run", "--scenario", "still", "--bsky", "50001", "--out", out], "--bsky")
     expect2([h, "run", "--scenario", "still", "--vo", "0", "--out", out], "--vo")
+    expect2([h, "run", "--scenario", "still", "--kf", "99", "--out", out], "option --kf: 99 is outside [100, 20000]")
+    expect2([h, "run", "--scenario", "still", "--kf", "20001", "--out", out], "[100, 20000]")
+    expect2([h, "run", "--scenario", "still", "--kf", "1e3", "--out", out], "--kf: not an integer")
+    expect2([h, "run", "--scenario", "still", "--controller", "stock", "--kf", "1200", "--out", out],
+            "--kf: --controller stock")
+    for z in ("0.999", "24.001", "15.0005", "x", "nan"):
+        expect2([h, "run", "--scenario", "still", "--endstop-zone-mm", z, "--out", out],
+                "option --endstop-zone-mm: not a number of mm in [1, 24] in steps of 0.001")
+    expect2([h, "run", "--scenario", "still", "--controller", "nj", "--endstop-zone-mm", "15",
+             "--out", out], "--endstop-zone-mm: --controller nj")
+    expect2([args.plant, "hil", "--scenario", "still", "--bus", "vcan0", "--kf", "1200"], "--kf")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
     expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
             "--road-seed")
@@ -289,6 +305,36 @@ def case_usage(args):
         r = subprocess.run(argv, capture_output=True, text=True, check=False)
         check(r.returncode == 0 and what in r.stdout, f"{argv[1:]}: exit {r.returncode}")
     print("ok: bad usage and input exit 2 naming it; --help exits 0")
+
+
+def case_build(args):
+    def run(name, *extra, controller="hsac", scenario="road-bump-35mph", duration="3"):
+        d = os.path.join(args.workdir, name)
+        run_hil(args, d, "--scenario", scenario, "--controller", controller, "--duration",
+                duration, *extra)
+        with open(os.path.join(d, "trace.csv"), "rb") as f:
+            return f.read()
+    base = run("default")
+    check(run("kf1200", "--kf", "1200") == base, "--kf 1200 (the default) changed the run")
+    check(run("zone15", "--endstop-zone-mm", "15.000") == base,
+          "--endstop-zone-mm 15 (the default) changed the run")
+    for name, extra in (("kf1600", ("--kf", "1600")), ("zone8", ("--endstop-zone-mm", "8"))):
+        check(run(name, *extra) != base, f"{' '.join(extra)} did not change the run")
+    # sa on the 3.5 Hz sine: the same motion up to the first command applied, so the first
+    # non-zero command with K_F 2400 is the one with K_F 1200 halved (each rounded to 1 mA)
+    first = {}
+    for kf in ("1200", "2400"):
+        d = os.path.join(args.workdir, "sa" + kf)
+        run_hil(args, d, "--scenario", "lab-heave-3.5hz", "--params", "lab-3.5hz",
+                "--controller", "sa", "--duration", "0.5", "--kf", kf)
+        header, rows = read_trace(os.path.join(d, "trace.csv"))
+        col = header.index("i_cmd_L_mA")
+        first[kf] = next((float(r[col]), float(r[0])) for r in rows if float(r[col]) > 0)
+    (i1, t1), (i2, t2) = first["1200"], first["2400"]
+    check(t1 == t2 and abs(i2 - i1 / 2) <= 1.0 and 0 < i1 < 2000,
+          f"first sa command: {i1} mA at {t1} s with K_F 1200, {i2} mA at {t2} s with 2400")
+    print(f"ok: --kf/--endstop-zone-mm at their defaults identical; other values change the "
+          f"run; first sa command {i1:.0f} mA -> {i2:.0f} mA with K_F doubled")
 
 
 def case_replay_ecu(args):

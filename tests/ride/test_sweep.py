@@ -348,6 +348,42 @@ class Robustness(unittest.TestCase):
         self.assertEqual([r["key"] for r in rows_of(out)], calls[:1])
 
 
+class Keys(unittest.TestCase):
+    """The K_F and endstop-zone axes: which controllers take them, the keys, the options."""
+
+    def test_new_axes(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 1\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
+                        'controllers = ["stock", "sa", "hsac"]\nkf_n_per_a = [1000, 1400]\n'
+                        'endstop_zone_mm = [14, 15.5]\n')
+            sw = sweep.load(path)
+        pre = "lab-heave-3.5hz__lab-3.5hz__"
+        # stock takes neither; sa K_F only; hsac both (K_F outer, the zone inner)
+        want = ["stock", "sa_bsky50000_kf1000", "sa_bsky50000_kf1400"] + [
+            f"hsac_bsky50000_vo100_kf{k}_zone{z}" for k in (1000, 1400) for z in ("14", "15.5")]
+        self.assertEqual([r["key"] for r in sw["runs"]], [pre + c + "__dur1" for c in want])
+        by = {r["config"]: r for r in sw["runs"]}
+        cmd = sweep.hil_command("H", by["hsac_bsky50000_vo100_kf1400_zone15.5"], 1.0)
+        self.assertEqual(cmd[cmd.index("--kf") + 1], "1400")
+        self.assertEqual(cmd[cmd.index("--endstop-zone-mm") + 1], "15.5")
+        cmd = sweep.hil_command("H", by["sa_bsky50000_kf1000"], 1.0)
+        self.assertNotIn("--endstop-zone-mm", cmd)
+        self.assertEqual(cmd[cmd.index("--kf") + 1], "1000")
+        self.assertFalse({"--kf", "--endstop-zone-mm"} & set(
+            sweep.hil_command("H", by["stock"], 1.0)))
+        # the same file again: the same keys (a resumed sweep finds its rows)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 1\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
+                        'controllers = ["stock", "sa", "hsac"]\nkf_n_per_a = [1000, 1400]\n'
+                        'endstop_zone_mm = [14.0, 15.50]\n')
+            self.assertEqual([r["key"] for r in sweep.load(path)["runs"]],
+                             [r["key"] for r in sw["runs"]])
+
+
 class BadInput(unittest.TestCase):
     """Refused on load, before a cluster or a run: exit 2, FILE:KEY on stderr."""
 
@@ -377,6 +413,12 @@ class BadInput(unittest.TestCase):
         self.check(ok + "bsky_nspm = [50001]\n", "FILE:axes.bsky_nspm: 50001")
         self.check(ok + "vo_mmps = [100, 100]\n", "FILE:axes.vo_mmps: a value is given twice")
         self.check(ok + 'road_seeds = "3-1"\n', "FILE:axes.road_seeds:", "reversed")
+        self.check(ok + "kf_n_per_a = [99]\n", "FILE:axes.kf_n_per_a: 99 is not in 100..20000")
+        self.check(ok + "kf_n_per_a = [1200.5]\n", "FILE:axes.kf_n_per_a: 1200.5 is not a")
+        self.check(ok + "endstop_zone_mm = [24.5]\n",
+                   "FILE:axes.endstop_zone_mm: 24.5 is not in 1..24 mm")
+        self.check(ok + "endstop_zone_mm = [15.0001]\n", "steps of 0.001")
+        self.check(ok + "endstop_zone_mm = [15, 15.0]\n", "a value is given twice")
         self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
         self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
         # one name, two files: they would share the runs' key

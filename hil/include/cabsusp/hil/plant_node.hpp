@@ -40,6 +40,7 @@
 #include <string>
 #include <vector>
 
+#include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
@@ -153,6 +154,7 @@ class HilUsage : public std::runtime_error {
 
 struct HilCli {
   PlantNodeConfig node;
+  EcuBuild ecu;                          // --kf, --endstop-zone-mm: the ECU node's build
   std::string bus = "inproc";
   std::string out_dir;                   // empty: no files
   bool help = false;
