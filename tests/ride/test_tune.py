@@ -69,6 +69,28 @@ class Search(unittest.TestCase):
                              "vo_mmps": (10, 1000, 1, True)}, evaluate, 20, 5, 3)
         self.assertGreaterEqual(abs(study.best_trial.params["bsky_nspm"] - B_OPT), 20000)
 
+    def test_integer_and_mm_axes(self):
+        # K_F an integer, the zone in mm on a 0.1 mm grid: every value asked is one the
+        # options take; a bowl at K_F 1300, zone 14.2 mm is found
+        seen = []
+
+        def evaluate(params):
+            seen.extend(params)
+            return [{"objective": ((p["kf_n_per_a"] - 1300) / 200) ** 2
+                     + (p["endstop_zone_mm"] - 14.2) ** 2} for p in params]
+
+        study = tune.search({"kf_n_per_a": (900, 1500, 1, False),
+                             "endstop_zone_mm": (13.0, 17.0, 0.1, False)}, evaluate, 40, 4, 2)
+        for p in seen:
+            self.assertIsInstance(p["kf_n_per_a"], int)
+            self.assertTrue(900 <= p["kf_n_per_a"] <= 1500)
+            z = p["endstop_zone_mm"]
+            self.assertTrue(13.0 <= z <= 17.0 and abs(z * 10 - round(z * 10)) < 1e-9, z)
+            self.assertEqual(z, round(z, 3))
+        b = study.best_trial.params
+        self.assertLess(abs(b["kf_n_per_a"] - 1300), 120, b)
+        self.assertLess(abs(b["endstop_zone_mm"] - 14.2), 0.7, b)
+
     def test_objective(self):
         rows = [{"accel.a_L_mps2.wrms_mps2": 0.5, "accel.a_R_mps2.wrms_mps2": 0.6, "impacts": 2},
                 {"accel.a_L_mps2.wrms_mps2": 0.4, "accel.a_R_mps2.wrms_mps2": 0.3, "impacts": 0},
@@ -87,7 +109,8 @@ def dominated_brute(points):
 
 
 def row(trial, aw, imp, failed=0):
-    return {"trial": str(trial), "bsky_nspm": "50000", "vo_mmps": "100",
+    return {"trial": str(trial), "bsky_nspm": "50000", "vo_mmps": "100", "kf_n_per_a": "",
+            "endstop_zone_mm": "",
             "objective": "" if failed else repr(aw + 0.05 * imp),
             "median_aw_mps2": "" if failed else repr(aw),
             "median_impacts": "" if failed else repr(imp), "runs": "2",
@@ -222,6 +245,8 @@ trials = 4
 batch = 2
 bsky_nspm = [20000, 150000]
 vo_mmps = [10, 1000]
+kf_n_per_a = [900, 1500]
+endstop_zone_mm = [13, 17]
 """
 
 
@@ -273,7 +298,8 @@ class EndToEnd(unittest.TestCase):
         self.assertIn(text, self.p.stdout)
         self.assertIn(f"trial {best['trial']},", text)
         self.assertIn(f"cabsusp-hil run --controller hsac --bsky {best['bsky_nspm']} "
-                      f"--vo {best['vo_mmps']}\n", text)
+                      f"--vo {best['vo_mmps']} --kf {best['kf_n_per_a']} --endstop-zone-mm "
+                      f"{float(best['endstop_zone_mm']):g}\n", text)
         m = re.search(r"^cansend can0 200#([0-9A-F]{16})$", text, re.M)
         self.assertIsNotNone(m, text)
         self.assertIn(f"\n(0.000000) can0 200#{m.group(1)}\n", text)
@@ -286,6 +312,73 @@ class EndToEnd(unittest.TestCase):
         h = defines(text)
         self.assertEqual(h["CFG_DEFAULT_BSKY_NSPM"], best["bsky_nspm"] + "U")
         self.assertEqual(h["CFG_DEFAULT_VO_MMPS"], best["vo_mmps"] + "U")
+        self.assertEqual(h["CFG_DEFAULT_KF_N_PER_A"], best["kf_n_per_a"] + "U")
+        self.assertEqual(int(h["ENDSTOP_ZONE_UM_DEFAULT"]),
+                         round(float(best["endstop_zone_mm"]) * 1000))
+        for r in rows:   # every trial's values are the options' (an integer; 0.1 mm steps)
+            self.assertTrue(900 <= int(r["kf_n_per_a"]) <= 1500)
+            z = float(r["endstop_zone_mm"])
+            self.assertTrue(13 <= z <= 17 and abs(z * 10 - round(z * 10)) < 1e-9, z)
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class Resume(unittest.TestCase):
+    """A search continued from its trials.csv: the trials there told to Optuna, not run."""
+
+    def test_resume(self):
+        import shutil
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "tune.toml")
+            with open(path, "w") as f:
+                f.write(TINY)
+            out = os.path.join(tmp, "out")
+            p = run_tune(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            with open(os.path.join(out, "trials.csv")) as f:
+                lines = f.read().splitlines(keepends=True)
+            self.assertEqual(len(lines), 5)
+            # a crash mid-row: the 4th trial's row cut short, so it is run anew
+            with open(os.path.join(out, "trials.csv"), "w") as f:
+                f.write("".join(lines[:4]) + lines[4][:9])
+            with open(path, "w") as f:
+                f.write(TINY.replace("trials = 4", "trials = 6"))
+            p = run_tune(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("3 trials of", p.stderr)
+            with open(os.path.join(out, "trials.csv")) as f:
+                again = f.read().splitlines(keepends=True)
+            self.assertEqual(again[:4], lines[:4])      # the whole rows, as they were
+            self.assertEqual([r["trial"] for r in trials_of(out)], [str(i) for i in range(6)])
+            ran = re.findall(r"ride-tune: trial (\d+):", p.stderr)
+            self.assertEqual(ran, ["3", "4", "5"])      # none of 0..2 run again
+            rows = trials_of(out)
+            best = min(rows, key=lambda r: float(r["objective"]))
+            self.assertIn(f"best of 6 trials: trial {best['trial']},", p.stdout)
+            # all done: nothing runs, the same best
+            snap = os.path.join(tmp, "snap")
+            shutil.copytree(out, snap)
+            p = run_tune(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertEqual(re.findall(r"ride-tune: trial (\d+):", p.stderr), [])
+            with open(os.path.join(out, "trials.csv")) as a, \
+                    open(os.path.join(snap, "trials.csv")) as b:
+                self.assertEqual(a.read(), b.read())
+            self.assertIn(f"best of 6 trials: trial {best['trial']},", p.stdout)
+            # a table of another search is refused, kept as it is
+            with open(path, "w") as f:   # every recorded V_o is below this range
+                f.write(TINY.replace("vo_mmps = [10, 1000]", "vo_mmps = [2000, 3000]"))
+            p = run_tune(path, out)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("trials.csv:2: vo_mmps", p.stderr)
+            self.assertIn("is off this search's range [2000, 3000]", p.stderr)
+            with open(path, "w") as f:
+                f.write(TINY.replace("vo_mmps = [10, 1000]\n", ""))
+            p = run_tune(path, out)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn("trials.csv:2: vo_mmps searched", p.stderr)
+            with open(os.path.join(out, "trials.csv")) as a, \
+                    open(os.path.join(snap, "trials.csv")) as b:
+                self.assertEqual(a.read(), b.read())
 
 
 class BadInput(unittest.TestCase):
@@ -319,8 +412,19 @@ class BadInput(unittest.TestCase):
         self.check(ok.replace("trials = 4", "trails = 4"), "FILE:search.trails: unknown key")
         self.check(ok.replace("[search]", "[serch]"), "FILE:serch: unknown key")
         self.check(ok + "impact_penalty_mps2 = -1\n", "FILE:search.impact_penalty_mps2:")
+        self.check(ok.replace("[search]", "kf_n_per_a = [1000]\n[search]"),
+                   "FILE:axes.kf_n_per_a: searched by ride-tune")
+        self.check(ok.replace('"hsac"', '"nj"') + "endstop_zone_mm = [13, 17]\n",
+                   "FILE:search.endstop_zone_mm: nj takes no endstop level")
+        self.check(ok + "endstop_zone_mm = [13, 24.5]\n", "FILE:search.endstop_zone_mm:",
+                   "in 1..24 mm in steps of 0.1")
+        self.check(ok + "endstop_zone_mm = [13.05, 17]\n", "steps of 0.1")
+        self.check(ok + "kf_n_per_a = [50, 1500]\n", "FILE:search.kf_n_per_a: [50, 1500]")
+        self.check(ok.replace("bsky_nspm = [20000, 90000]\n", ""),
+                   "FILE:search: give at least one of bsky_nspm, vo_mmps, kf_n_per_a, "
+                   "endstop_zone_mm")
 
-    def test_existing_trials_are_kept(self):
+    def test_a_foreign_table_is_kept(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "ok.toml")
             with open(path, "w") as f:
@@ -333,7 +437,7 @@ class BadInput(unittest.TestCase):
             with contextlib.redirect_stderr(err):
                 rc = tune.main([path, "--out", os.path.join(d, "out")])
             self.assertEqual(rc, 2, err.getvalue())
-            self.assertIn(f"{trials}: exists", err.getvalue())
+            self.assertIn(f"{trials}: not a trials table of this ride-tune", err.getvalue())
             with open(trials) as f:
                 self.assertEqual(f.read(), "an earlier search\n")
 

@@ -1,20 +1,22 @@
 # SPDX-License-Identifier: Apache-2.0
-"""ride-tune — b_sky (nominal) and V_o searched with Optuna (TPE) against an objective
-over a road-seed sweep; each batch of trials runs as one set of tasks on the run engine
-(dask.distributed). See tools/ride/README.md ("Tuning").
+"""ride-tune — b_sky (nominal), V_o, K_F and the endstop zone searched with Optuna (TPE)
+against an objective over a road-seed sweep; each batch of trials runs as one set of
+tasks on the run engine (dask.distributed). See tools/ride/README.md ("Tuning").
 
     tools/ride-tune TUNE.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
                     --scheduler-file F] [--build DIR] [--quiet]
 
 TUNE.toml: [run] and [axes] as in a ride-sweep file (the runs every trial makes: its
-scenarios, params and road seeds, and one controller, sa, nj or hsac; no bsky_nspm or
-vo_mmps axis: those are searched), and
+scenarios, params and road seeds, and one controller, sa, nj or hsac; no axis of a
+searched quantity), and at least one range to search:
 
     [search]
     trials = 40                   # trials in all
     batch = 4                     # trials run at once (default: 2)
     bsky_nspm = [20000, 150000]   # the range of b_sky, N*s/m, in steps of 250
     vo_mmps = [10, 1000]          # the range of V_o, mm/s, on a log scale (nj, hsac)
+    kf_n_per_a = [900, 1500]      # the range of the ECU's K_F, N/A (cabsusp-hil --kf)
+    endstop_zone_mm = [13, 17]    # the endstop zone, mm, in steps of 0.1 (hsac)
     impact_penalty_mps2 = 0.05    # added per bump-stop impact (default 0.05)
     sampler_seed = 1              # TPE's seed (default 1): the same file, the same trials
 
@@ -22,7 +24,11 @@ The objective of a trial, minimised: the median over its runs of max(a_w L, a_w 
 (Wk, m/s²) + impact_penalty_mps2 x the run's bump-stop impacts (L+R). A trial with a
 failed run (after its retry) is a failed trial. DIR/trials.csv gets one row per trial as
 its batch ends (flushed to disk): trial, the parameters, objective, median a_w, median
-impacts, runs, failed; an existing DIR/trials.csv is refused, not overwritten. At the
+impacts, runs, failed. Run again with the same --out, the search goes on from
+DIR/trials.csv: its whole rows are told to the sampler as they are (no trial is run
+again; a row cut short by a crash is dropped, its trial run anew) and the trials up to
+`trials` are appended; a table of another search (other quantities, a value off the
+ranges) is refused, never overwritten. At the
 end DIR/pareto.csv has the trials no other trial beats on both median a_w and median
 impacts (the Pareto front, both minimised; failed trials left out) and DIR/pareto.png
 every trial with the front drawn. The best trial is printed, and written to
@@ -37,6 +43,7 @@ Exit status: 0 done; 1 every trial failed or a signal stopped the search (the tr
 done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
 """
 
+import contextlib
 import csv
 import math
 import os
@@ -48,27 +55,47 @@ import numpy as np
 from . import ecu_config, engine, sweep
 from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
 
-SEARCH_KEYS = {"trials", "batch", "bsky_nspm", "vo_mmps", "impact_penalty_mps2",
-               "sampler_seed"}
-TAKES = {"sa": ("bsky_nspm",), "nj": ("bsky_nspm", "vo_mmps"),
-         "hsac": ("bsky_nspm", "vo_mmps")}
-HEAD = ["trial", "bsky_nspm", "vo_mmps", "objective", "median_aw_mps2", "median_impacts",
-        "runs", "failed"]
+SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm")
+SEARCH_KEYS = {"trials", "batch", "impact_penalty_mps2", "sampler_seed", *SEARCHED}
+TAKES = {"sa": ("bsky_nspm", "kf_n_per_a"), "nj": ("bsky_nspm", "vo_mmps", "kf_n_per_a"),
+         "hsac": SEARCHED}
+WHAT = {"bsky_nspm": "b_sky", "vo_mmps": "V_o", "kf_n_per_a": "K_F",
+        "endstop_zone_mm": "endstop level"}
+ZONE_STEP_MM = 0.1   # the endstop zone is searched in steps of 0.1 mm
+HEAD = ["trial", *SEARCHED, "objective", "median_aw_mps2", "median_impacts", "runs",
+        "failed"]
 
 
-def search(space, evaluate, trials, batch, seed, on_trial=None):
-    """Optuna TPE over space {name: (low, high, step, log)} (integers), asking `batch`
-    trials at a time; evaluate([params]) -> [{"objective": value or None (failed), ...}];
-    on_trial(number, params, outcome) after each. Returns the study."""
+def distributions(space):
+    """space {name: (low, high, step, log)} -> Optuna distributions: integers, or floats
+    where the step is a float (a value rounded to 0.001, the option's resolution)."""
+    import optuna.distributions as od
+    return {n: od.FloatDistribution(lo, hi, step=st) if isinstance(st, float)
+            else od.IntDistribution(lo, hi, step=st, log=lg)
+            for n, (lo, hi, st, lg) in space.items()}
+
+
+def search(space, evaluate, trials, batch, seed, on_trial=None, previous=()):
+    """Optuna TPE over space {name: (low, high, step, log)}, asking `batch` trials at a
+    time; evaluate([params]) -> [{"objective": value or None (failed), ...}];
+    on_trial(number, params, outcome) after each. `previous`: [(params, value or None)]
+    of an earlier search, told to the study first (not run again; they count towards
+    `trials`). Returns the study."""
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize",
                                 sampler=optuna.samplers.TPESampler(seed=seed))
-    done = 0
+    dists = distributions(space)
+    for p, v in previous:
+        study.add_trial(optuna.trial.create_trial(
+            params=p, distributions=dists, value=v,
+            state=optuna.trial.TrialState.COMPLETE if v is not None
+            else optuna.trial.TrialState.FAIL))
+    done = len(previous)
     while done < trials:
-        asked = [study.ask() for _ in range(min(batch, trials - done))]
-        params = [{n: t.suggest_int(n, lo, hi, step=st, log=lg)
-                   for n, (lo, hi, st, lg) in space.items()} for t in asked]
+        asked = [study.ask(dists) for _ in range(min(batch, trials - done))]
+        params = [{n: round(v, 3) if isinstance(v, float) else v for n, v in t.params.items()}
+                  for t in asked]
         for t, p, out in zip(asked, params, evaluate(params)):
             v = out["objective"]
             if v is None or not math.isfinite(v):
@@ -124,6 +151,42 @@ def read_trials(path):
     return [dict(zip(HEAD, line)) for line in r if len(line) == len(HEAD)]
 
 
+def resume_rows(path, cfg):
+    """The whole rows of an earlier search's trials.csv, checked against this search: the
+    trials numbered 0, 1, ... in order, each with a value of every searched quantity in
+    its range (and none of another). SweepError naming FILE:LINE otherwise."""
+    rows = read_trials(path)
+    space = cfg["space"]
+    for n, r in enumerate(rows):
+        where = f"{path}:{n + 2}"
+        if r["trial"] != str(n):
+            raise sweep.SweepError(f"{where}: trial {r['trial']!r}, expected {n} (the trials "
+                                   "of one search, in order); move the file away or use "
+                                   "another --out")
+        for k in SEARCHED:
+            if (r[k] != "") != (k in space):
+                raise sweep.SweepError(
+                    f"{where}: {k} {'missing' if k in space else 'searched'}: a search "
+                    f"of other quantities than {', '.join(space)}; use another --out")
+        try:
+            p = params_of(r, space)
+            if r["objective"] != "":
+                float(r["objective"])
+        except ValueError:
+            raise sweep.SweepError(f"{where}: not a number") from None
+        for k, (lo, hi, st, _) in space.items():
+            if not lo <= p[k] <= hi or abs((p[k] - lo) / st - round((p[k] - lo) / st)) > 1e-6:
+                raise sweep.SweepError(f"{where}: {k} {p[k]} is off this search's range "
+                                       f"[{lo}, {hi}] in steps of {st}; use another --out")
+    return rows
+
+
+def params_of(row, space):
+    """A trials.csv row's searched values, typed as the space's (int, or mm as float)."""
+    return {n: float(row[n]) if isinstance(st, float) else int(row[n])
+            for n, (_, _, st, _) in space.items()}
+
+
 def write_pareto(out, rows):
     """OUT/pareto.csv (the trials not dominated on median a_w and median impacts, both
     minimised; failed trials left out) and OUT/pareto.png (every trial, the front)."""
@@ -171,12 +234,26 @@ def _range(search_doc, key, lo, hi, step, path):
     return a, b
 
 
+def _zone_range(search_doc, path):
+    v = search_doc["endstop_zone_mm"]
+    lo, hi = sweep.ZONE_RANGE_MM
+    if (not isinstance(v, list) or len(v) != 2
+            or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                       and math.isfinite(x) for x in v)):
+        raise sweep.SweepError(f"{path}:search.endstop_zone_mm: a range [low, high] of mm")
+    a, b = (float(x) for x in v)
+    if not (lo <= a < b <= hi) or any(abs(x * 10 - round(x * 10)) > 1e-9 for x in (a, b)):
+        raise sweep.SweepError(f"{path}:search.endstop_zone_mm: [{v[0]}, {v[1]}] is not low "
+                               f"< high in {lo}..{hi} mm in steps of {ZONE_STEP_MM}")
+    return a, b
+
+
 def load(path):
     """The tune file -> (the road-seed sweep of sweep.load, the search settings)."""
     sw = sweep.load(path, tables=("search",))
     doc = sw["doc"]
     axes = doc["axes"]
-    for k in ("bsky_nspm", "vo_mmps"):
+    for k in SEARCHED:
         if k in axes:
             raise sweep.SweepError(f"{path}:axes.{k}: searched by ride-tune ([search].{k}), "
                                    "not an axis here")
@@ -206,16 +283,21 @@ def load(path):
         raise sweep.SweepError(f"{path}:search.impact_penalty_mps2: a number >= 0")
     out["penalty"] = float(pen)
     for k in s:
-        if k in ("bsky_nspm", "vo_mmps") and k not in TAKES[controller]:
-            raise sweep.SweepError(f"{path}:search.{k}: {controller} takes no "
-                                   f"{'V_o' if k == 'vo_mmps' else 'b_sky'}")
+        if k in SEARCHED and k not in TAKES[controller]:
+            raise sweep.SweepError(f"{path}:search.{k}: {controller} takes no {WHAT[k]}")
     if "bsky_nspm" in s:
         lo, hi, st = sweep.BSKY_RANGE
         out["space"]["bsky_nspm"] = (*_range(s, "bsky_nspm", lo, hi, st, path), st, False)
     if "vo_mmps" in s:
         out["space"]["vo_mmps"] = (*_range(s, "vo_mmps", *sweep.VO_RANGE, 1, path), 1, True)
+    if "kf_n_per_a" in s:
+        out["space"]["kf_n_per_a"] = (*_range(s, "kf_n_per_a", *sweep.KF_RANGE, 1, path), 1,
+                                      False)
+    if "endstop_zone_mm" in s:
+        out["space"]["endstop_zone_mm"] = (*_zone_range(s, path), ZONE_STEP_MM, False)
     if not out["space"]:
-        raise sweep.SweepError(f"{path}:search: give bsky_nspm and/or vo_mmps to search")
+        raise sweep.SweepError(f"{path}:search: give at least one of "
+                               f"{', '.join(TAKES[controller])} to search")
     return sw, out
 
 
@@ -261,9 +343,7 @@ def main(argv=None):
     try:
         sw, cfg = load(a.file)
         path = os.path.join(a.out, "trials.csv")
-        if os.path.exists(path):   # the trials of an earlier search are data: never lost
-            raise sweep.SweepError(f"{path}: exists (an earlier search's trials); move it "
-                                   "away or use another --out")
+        earlier = resume_rows(path, cfg) if os.path.exists(path) else None
         hil = sweep.tool_setup(a, sw)
     except sweep.SweepError as e:
         print(f"ride-tune: {e}", file=sys.stderr)
@@ -271,20 +351,30 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     previous = catch_stop_signals()
     t0 = time.monotonic()
-    f = open(path, "x", newline="")
+    # an earlier search's table, compacted to its whole rows, and continued
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(HEAD)
+        w.writerows([r[h] for h in HEAD] for r in earlier or [])
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+    told = [(params_of(r, cfg["space"]), float(r["objective"]) if r["objective"] else None)
+            for r in earlier or []]
+    if earlier and not a.quiet:
+        print(f"ride-tune: {len(told)} trials of {path} told to the search, not run again; "
+              f"{max(0, cfg['trials'] - len(told))} to run", file=sys.stderr)
+    f = open(path, "a", newline="")
     w = csv.writer(f)
-
-    def write(cells):
-        write_row_whole(f, w, cells)
-
-    write(HEAD)
     try:
-        with engine.Engine(a.jobs, a.scheduler, a.scheduler_file) as eng:
+        with (engine.Engine(a.jobs, a.scheduler, a.scheduler_file)
+              if len(told) < cfg["trials"] else contextlib.nullcontext()) as eng:
             def on_trial(number, p, out):
                 row = dict(out, trial=number, **p)
-                write(["" if row.get(h) is None else
-                       repr(row[h]) if isinstance(row[h], float) else row[h]
-                       for h in HEAD])
+                write_row_whole(f, w, ["" if row.get(h) is None else
+                                       repr(row[h]) if isinstance(row[h], float) else row[h]
+                                       for h in HEAD])
                 if not a.quiet:
                     v = out["objective"]
                     print(f"ride-tune: trial {number}: {p} -> "
@@ -292,10 +382,10 @@ def main(argv=None):
                           + f" ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
 
             study = search(cfg["space"], make_evaluate(eng, hil, sw, cfg), cfg["trials"],
-                           cfg["batch"],
-                           cfg["sampler_seed"], on_trial)
+                           cfg["batch"], cfg["sampler_seed"], on_trial, told)
     except Stopped as e:
-        print(f"\nride-tune: stopped by {e}: the trials done are in {path}", file=sys.stderr)
+        print(f"\nride-tune: stopped by {e}: the trials done are in {path}; run it again "
+              "to go on", file=sys.stderr)
         return 1
     except engine.EngineError as e:
         print(f"ride-tune: {e}", file=sys.stderr)
@@ -311,7 +401,8 @@ def main(argv=None):
         print(f"ride-tune: every trial failed ({path})", file=sys.stderr)
         return 1
     row = next(r for r in rows if r["trial"] == str(best.number))
-    text = best_text(cfg, len(rows), best.number, best.value, best.params, row)
+    text = best_text(cfg, len(rows), best.number, best.value, params_of(row, cfg["space"]),
+                     row)
     with open(os.path.join(a.out, "best.txt"), "w") as f:
         f.write(text)
     print(text, end="")
