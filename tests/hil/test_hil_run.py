@@ -277,11 +277,12 @@ def case_usage(args):
     expect2([h, "run", "--scenario", "still", "--bogus", "1", "--out", out], "--bogus")
     expect2([h, "run", "--scenario", "still", "--bsky", "50001", "--out", out], "--bsky")
     expect2([h, "run", "--scenario", "still", "--vo", "0", "--out", out], "--vo")
-    expect2([h, "run", "--scenario", "still", "--kf", "99", "--out", out], "option --kf: 99 is outside [100, 20000]")
+    expect2([h, "run", "--scenario", "still", "--kf", "99", "--out", out],
+            "option --kf: 99 is outside [100, 20000]")
     expect2([h, "run", "--scenario", "still", "--kf", "20001", "--out", out], "[100, 20000]")
     expect2([h, "run", "--scenario", "still", "--kf", "1e3", "--out", out], "--kf: not an integer")
-    expect2([h, "run", "--scenario", "still", "--controller", "stock", "--kf", "1200", "--out", out],
-            "--kf: --controller stock")
+    expect2([h, "run", "--scenario", "still", "--controller", "stock", "--kf", "1200",
+             "--out", out], "--kf: --controller stock")
     for z in ("0.999", "24.001", "15.0005", "x", "nan"):
         expect2([h, "run", "--scenario", "still", "--endstop-zone-mm", z, "--out", out],
                 "option --endstop-zone-mm: not a number of mm in [1, 24] in steps of 0.001")

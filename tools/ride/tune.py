@@ -28,19 +28,20 @@ impacts, runs, failed. Run again with the same --out, the search goes on from
 DIR/trials.csv: its whole rows are told to the sampler as they are (no trial is run
 again; a row cut short by a crash is dropped, its trial run anew) and the trials up to
 `trials` are appended; a table of another search (other quantities, a value off the
-ranges) is refused, never overwritten. At the
-end DIR/pareto.csv has the trials no other trial beats on both median a_w and median
-impacts (the Pareto front, both minimised; failed trials left out) and DIR/pareto.png
-every trial with the front drawn. The best trial is printed, and written to
-DIR/best.txt, three ways: the cabsusp-hil run options; the ECU_CONFIG request that sets
-it on an ECU (hil/cabsusp.dbc: the trial's mode, b_sky and V_o, the currents at the
-firmware defaults of firmware/include/config.h, COUNTER 0, REQ_ID 1, the CRC-8 SAE J1850
-of the contract) as `cansend can0 200#...` and as a candump -l line (cabsusp-replay
---ecu takes it); and the firmware's default #defines (config.h, endstop.h) that build
-it in.
+ranges) is refused, never overwritten. At the end DIR/pareto.csv has the trials no other
+trial beats on both median a_w and median impacts (the Pareto front, both minimised;
+failed trials left out) and DIR/pareto.png every trial with the front drawn. The best
+trial is printed, and written to DIR/best.txt, three ways: the cabsusp-hil run options;
+the ECU_CONFIG request that sets it on an ECU (hil/cabsusp.dbc: the trial's mode, b_sky
+and V_o, the currents at the firmware defaults of firmware/include/config.h, COUNTER 0,
+REQ_ID 1, the CRC-8 SAE J1850 of the contract) as `cansend can0 200#...` and as a
+candump -l line (cabsusp-replay --ecu takes it); and the firmware's default #defines
+(config.h, endstop.h) that build it in, K_F and the endstop zone included (ECU_CONFIG
+carries neither).
 
 Exit status: 0 done; 1 every trial failed or a signal stopped the search (the trials
-done are in DIR/trials.csv); 2 bad usage or bad input (FILE:KEY), nothing run.
+done are in DIR/trials.csv: run it again to go on); 2 bad usage or bad input (FILE:KEY,
+FILE:LINE), nothing run.
 """
 
 import contextlib
@@ -351,23 +352,25 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     previous = catch_stop_signals()
     t0 = time.monotonic()
-    # an earlier search's table, compacted to its whole rows, and continued
-    tmp = path + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(HEAD)
-        w.writerows([r[h] for h in HEAD] for r in earlier or [])
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
     told = [(params_of(r, cfg["space"]), float(r["objective"]) if r["objective"] else None)
             for r in earlier or []]
     if earlier and not a.quiet:
         print(f"ride-tune: {len(told)} trials of {path} told to the search, not run again; "
               f"{max(0, cfg['trials'] - len(told))} to run", file=sys.stderr)
-    f = open(path, "a", newline="")
-    w = csv.writer(f)
+    f = None
     try:
+        # an earlier search's table, compacted to its whole rows (replaced at once), and
+        # continued
+        tmp = path + ".tmp"
+        with open(tmp, "w", newline="") as t:
+            tw = csv.writer(t)
+            tw.writerow(HEAD)
+            tw.writerows([r[h] for h in HEAD] for r in earlier or [])
+            t.flush()
+            os.fsync(t.fileno())
+        os.replace(tmp, path)
+        f = open(path, "a", newline="")
+        w = csv.writer(f)
         with (engine.Engine(a.jobs, a.scheduler, a.scheduler_file)
               if len(told) < cfg["trials"] else contextlib.nullcontext()) as eng:
             def on_trial(number, p, out):
@@ -391,7 +394,8 @@ def main(argv=None):
         print(f"ride-tune: {e}", file=sys.stderr)
         return 2
     finally:
-        f.close()
+        if f is not None:
+            f.close()
         restore_signals(previous)
     rows = read_trials(path)
     front = write_pareto(a.out, rows)
