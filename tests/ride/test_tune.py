@@ -6,8 +6,9 @@ max(a_w L, a_w R) + penalty x impacts) against hand-worked values; bad tune file
 naming FILE:KEY before anything runs. The Pareto front (a_w against impacts) against a
 brute-force O(n^2) dominance check and a front known by construction; the best
 configuration's ECU_CONFIG frame decoded with cantools from hil/cabsusp.dbc, its CRC by a
-CRC-8 SAE J1850 written here from the polynomial (and the published check value), and,
-with CABSUSP_REPLAY, fed to the firmware's codec by cabsusp-replay --ecu. With
+CRC-8 SAE J1850 written here from the polynomial (and the published check value), with
+CABSUSP_CODEC_TOOL byte for byte against the C codec's encoder (hil_codec_tool), and,
+with CABSUSP_REPLAY, fed to the firmware by cabsusp-replay --ecu. With
 CABSUSP_HIL: a tiny search end to end (trials.csv, pareto.csv/png, best.txt).
 """
 
@@ -31,6 +32,7 @@ from ride import ecu_config, tune  # noqa: E402
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 HIL = os.environ.get("CABSUSP_HIL")
 REPLAY = os.environ.get("CABSUSP_REPLAY")
+CODEC_TOOL = os.environ.get("CABSUSP_CODEC_TOOL")   # tests/hil/codec_tool.c
 
 B_OPT, V_OPT = 62500, 200
 
@@ -217,6 +219,23 @@ class EcuConfig(unittest.TestCase):
         self.check_frame("nj", {"bsky_nspm": 1000000, "vo_mmps": 10000})
         d, _ = self.check_frame("sa", {"bsky_nspm": 1000})
         self.assertEqual(d["hil"], "--controller sa --bsky 1000")
+
+    @unittest.skipUnless(CODEC_TOOL, "CABSUSP_CODEC_TOOL not set (needs hil_codec_tool)")
+    def test_the_c_codec_encodes_the_same_bytes(self):
+        for controller, params in (("hsac", {"bsky_nspm": 87500, "vo_mmps": 350}),
+                                   ("nj", {"bsky_nspm": 1000000, "vo_mmps": 1}),
+                                   ("sa", {"bsky_nspm": 1000})):
+            d, data = self.check_frame(controller, params)
+            c = d["config"]
+            line = (f"ECU_CONFIG 1 {ecu_config.MODES[controller]} {c['bsky_nspm']} "
+                    f"{c['vo_mmps']} {c['on_current_ma']} {c['fallback_ma']}\n")
+            with tempfile.TemporaryDirectory() as tmp:
+                log = os.path.join(tmp, "c.log")
+                subprocess.run([CODEC_TOOL, "encode", log], input=line, text=True,
+                               check=True, timeout=30)
+                with open(log) as f:
+                    frame = f.read().split()[2]
+            self.assertEqual(frame, "200#" + data.hex().upper(), line)
 
     @unittest.skipUnless(REPLAY, "CABSUSP_REPLAY not set (needs the built cabsusp-replay)")
     def test_the_firmware_applies_it(self):
