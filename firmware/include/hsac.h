@@ -40,10 +40,18 @@
 #define HSAC_NEAR_UM      12000
 #define HSAC_RAMP_MAX_UM  65535
 
+/* Scale of the schedule's excess over 1.0, Q16: m_app = 1 + s * (m - 1) * w. 1.0 applies
+ * Marcu's Tables 8.3/8.4 as they are, 0 switches the schedule off, 2.0 doubles its
+ * excess. A build-time setting (sched_scale_q16 of hsac_side_t, set by hsac_init);
+ * values above HSAC_SCHED_SCALE_MAX_Q16 are taken as that. */
+#define HSAC_SCHED_SCALE_Q16_DEFAULT  65536U   /* 1.0 */
+#define HSAC_SCHED_SCALE_MAX_Q16      262144U  /* 4.0 */
+
 typedef struct {
     sched_state_t sched;      /* gain schedule: 5 s window and 1 s peak memory */
     endstop_cfg_t endstop;    /* endstop zone, saturation, lookahead, rattle   */
     freq_gain_t fgain;        /* frequency factor of the skyhook gain          */
+    uint32_t sched_scale_q16; /* scale of the schedule's excess, Q16, 0 .. 4.0 */
     int32_t m_q16;            /* slewed schedule multiplier, Q16, 1.0 .. 60.0  */
     int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
     bool vrel_prev_valid;     /* false until one step after init/reset          */
@@ -61,13 +69,13 @@ typedef struct {
 } hsac_out_t;
 
 /* Zero the schedule's window and peak memory, the frequency factor's means and the
- * velocity history, the slewed multiplier to 1.0; load the endstop defaults. NULL:
- * nothing. */
+ * velocity history, the slewed multiplier to 1.0; load the endstop defaults and the
+ * schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT. NULL: nothing. */
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
- * after a fault), but keep side->endstop (a configuration: a zone set after init stays
- * set). O(1): the schedule's window is marked empty, not cleared (sched_reset). */
+ * after a fault), but keep side->endstop and side->sched_scale_q16 (configuration: a
+ * zone or scale set after init stays set). O(1): the schedule's window is marked empty, not cleared (sched_reset). */
 void hsac_reset(hsac_side_t *side);
 
 /* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
@@ -84,7 +92,9 @@ void hsac_restart_velocity(hsac_side_t *side);
  * v and v_prev have the same sign and v_pred is further from 0 than v (and not on the
  * first step after init/reset), then clipped to +-ENDSTOP_VREL_MAX_UMPS (the rattle term
  * clips |v| at 1.4 m/s anyway); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
- * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w >> 16); b_sky =
+ * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w * s >> 32), s =
+ * min(sched_scale_q16, HSAC_SCHED_SCALE_MAX_Q16), truncated (exact 64-bit product < 2^56);
+ * b_sky =
  * round(nominal * m_app * f / 2^32) half up, saturated to uint32; V_o = round(V_o *
  * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS (32-bit division).
  * NULL side, cfg or out: nothing is written. */

@@ -7,8 +7,8 @@
 
 #define HSAC_Q16_ONE  65536
 
-/* Everything but the schedule and the endstop configuration: means, multiplier 1.0, no
- * history. */
+/* Everything but the schedule and the configuration (endstop, schedule scale): means,
+ * multiplier 1.0, no history. */
 static void hsac_clear(hsac_side_t *side)
 {
     freq_gain_init(&side->fgain);
@@ -22,6 +22,7 @@ void hsac_init(hsac_side_t *side)
     if (side != NULL) {
         sched_init(&side->sched);
         endstop_init(&side->endstop);
+        side->sched_scale_q16 = HSAC_SCHED_SCALE_Q16_DEFAULT;
         hsac_clear(side);
     }
 }
@@ -30,7 +31,8 @@ void hsac_reset(hsac_side_t *side)
 {
     if (side != NULL) {
         /* The same state as hsac_init, with the window emptied in O(1) (sched_reset);
-         * the endstop configuration is the caller's setting, not history: kept. */
+         * the endstop configuration and the schedule scale are the caller's settings,
+         * not history: kept. */
         sched_reset(&side->sched);
         hsac_clear(side);
     }
@@ -139,10 +141,14 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             const int32_t dpred_um = endstop_predict_um(&side->endstop, d_um, vrel_umps);
             const int32_t vpred_umps = hsac_vrel_pred_umps(side, vrel_umps);
             const int32_t w_q16 = hsac_near_weight_q16(dpred_um, side->endstop.zone_um);
-            /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16: < 2^38. */
+            /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16, s <= 2^18:
+             * the product < 2^56, the result < 2^24. */
             const int32_t excess_q16 = m_q16 - HSAC_Q16_ONE;
             const uint64_t excess = (uint64_t)(uint32_t)excess_q16;
-            const uint64_t scaled = (excess * (uint64_t)(uint32_t)w_q16) >> 16U;
+            const uint64_t scale = (side->sched_scale_q16 > HSAC_SCHED_SCALE_MAX_Q16)
+                                   ? (uint64_t)HSAC_SCHED_SCALE_MAX_Q16
+                                   : (uint64_t)side->sched_scale_q16;
+            const uint64_t scaled = (excess * (uint64_t)(uint32_t)w_q16 * scale) >> 32U;
             const int32_t m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
             uint16_t i_nj_ma;
             uint16_t i_es_ma;

@@ -31,7 +31,7 @@ namespace {
 
 const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
-    "                       [--kf N] [--endstop-zone-mm Z]\n"
+    "                       [--kf N] [--endstop-zone-mm Z] [--schedule-scale X]\n"
     "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S]\n"
     "                       [--road-seed N] [--trace-format csv|npy] [--integrator cvode|erk]\n"
     "                       [--rtol X] [--timeout-ms N] --out DIR\n"

@@ -60,9 +60,9 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
       std::fputs(ch::kHilCliOptions, stdout);
       return 0;
     }
-    if (cli.ecu.kf_n_per_a || cli.ecu.endstop_zone_um) {
-      throw ch::HilUsage("options --kf and --endstop-zone-mm: settings of the ECU node, which "
-                         "runs elsewhere (cabsusp-hil run has both nodes)");
+    if (cli.ecu.kf_n_per_a || cli.ecu.endstop_zone_um || cli.ecu.sched_scale_q16) {
+      throw ch::HilUsage("options --kf, --endstop-zone-mm and --schedule-scale: settings of "
+                         "the ECU node, which runs elsewhere (cabsusp-hil run has both nodes)");
     }
     if (cli.bus == "inproc") {
       throw ch::HilUsage("option --bus: inproc needs both nodes in one process (cabsusp-hil run); "

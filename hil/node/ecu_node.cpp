@@ -15,6 +15,8 @@ extern "C" {
 
 namespace cabsusp::hil {
 
+static_assert(kSchedScaleMax_q16 == HSAC_SCHED_SCALE_MAX_Q16, "ecu_node.hpp and hsac.h disagree");
+
 namespace {
 constexpr long kPeriodNs = 1000000L;          // 1 kHz
 constexpr std::uint64_t kMaxCatchUp = 50;     // ticks run at once before a resync
@@ -236,6 +238,13 @@ void EcuNode::apply_build(const EcuBuild& build) {
                                   std::to_string(kEndstopZoneMax_um) + " um");
     }
     for (hsac_side_t& side : e.ctrl) side.endstop.zone_um = z;
+  }
+  if (build.sched_scale_q16) {
+    if (*build.sched_scale_q16 > kSchedScaleMax_q16) {
+      throw std::invalid_argument("schedule scale " + std::to_string(*build.sched_scale_q16) +
+                                  "/65536 is above " + std::to_string(kSchedScaleMax_q16) + "/65536");
+    }
+    for (hsac_side_t& side : e.ctrl) side.sched_scale_q16 = *build.sched_scale_q16;
   }
 }
 

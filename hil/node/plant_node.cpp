@@ -582,6 +582,10 @@ const char* const kHilCliOptions =
     "  --endstop-zone-mm Z    the ECU's endstop zone (Zone 2 from |d| >= Z), mm, 1..24 in\n"
     "                         steps of 0.001 (15); hsac only. Build time as --kf\n"
     "                         (ENDSTOP_ZONE_UM_DEFAULT)\n"
+    "  --schedule-scale X     the ECU's scale of the b_sky schedule's excess over 1.0\n"
+    "                         (Tables 8.3/8.4: 1 + X (m - 1)), 0..4, taken to the nearest\n"
+    "                         1/65536 (1); hsac only. Build time as --kf\n"
+    "                         (HSAC_SCHED_SCALE_Q16_DEFAULT, Q16)\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
@@ -648,7 +652,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       continue;
     }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
-                                             "--kf", "--endstop-zone-mm", "--bus", "--duration", "--road-seed", "--out",
+                                             "--kf", "--endstop-zone-mm", "--schedule-scale", "--bus", "--duration", "--road-seed", "--out",
                                              "--timeout-ms", "--trace-format", "--integrator", "--rtol"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
@@ -682,6 +686,14 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
                        ", " + fmt_s(kEndstopZoneMax_um / 1000.0) + "] in steps of 0.001: '" + v + "'");
       }
       cli.ecu.endstop_zone_um = static_cast<std::int32_t>(std::lround(um));
+    } else if (o == "--schedule-scale") {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      const double max = kSchedScaleMax_q16 / 65536.0;
+      if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0 || x > max) {
+        throw HilUsage("option --schedule-scale: not a number in [0, " + fmt_s(max) + "]: '" + v + "'");
+      }
+      cli.ecu.sched_scale_q16 = static_cast<std::uint32_t>(std::lround(x * 65536.0));
     } else if (o == "--bus") {
       if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX || v.find_first_of(" \t/") != std::string::npos) {
         throw HilUsage("option --bus: bad interface name '" + v + "' (1..15 characters, no blanks)");
@@ -745,6 +757,10 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
   if (cli.ecu.kf_n_per_a && !uses_bsky) {
     throw HilUsage(std::string("option --kf: --controller ") + controller_name(c) +
                    " does not use K_F (only sa, nj and hsac)");
+  }
+  if (cli.ecu.sched_scale_q16 && c != Controller::hsac) {
+    throw HilUsage(std::string("option --schedule-scale: --controller ") + controller_name(c) +
+                   " has no b_sky schedule (only hsac)");
   }
   if (cli.ecu.endstop_zone_um && c != Controller::hsac) {
     throw HilUsage(std::string("option --endstop-zone-mm: --controller ") + controller_name(c) +

@@ -486,11 +486,55 @@ static void test_reset_keeps_endstop_config(void **state)
     assert_int_equal(side.endstop.rattle_mass_kg, ENDSTOP_RATTLE_MASS_KG_DEFAULT);
 }
 
+/* The schedule scale: three sides on the same inputs, scale 0, 1.0 and 2.5; past the
+ * zone (w = 1) b_sky is nominal * (1 + s (m - 1)) * f against a double-precision model
+ * of the same m and f (the scale does not change m or f: the same in all three); a scale
+ * above the maximum is taken as 4.0; hsac_reset keeps the scale, hsac_init restores 1.0. */
+static void test_schedule_scale(void **state)
+{
+    (void)state;
+    static hsac_side_t sides[4];
+    static const uint32_t scale_q16[4] = { 0U, 65536U, 163840U, 0xFFFFFFFFU };
+    static const double scale[4] = { 0.0, 1.0, 2.5, 4.0 };
+    cs_config_t cfg;
+    hsac_out_t out[4];
+    int k;
+    size_t i;
+    cfg_defaults(&cfg);
+    for (i = 0U; i < 4U; i++) {
+        hsac_init(&sides[i]);
+        sides[i].sched_scale_q16 = scale_q16[i];
+    }
+    for (k = 0; k < 1000; k++) {                       /* MA+ of 7 mm: m_mean > 1 */
+        for (i = 0U; i < 4U; i++) {
+            hsac_step(&sides[i], &cfg, 7000, 0, 0, 0, &out[i]);
+        }
+    }
+    for (i = 0U; i < 4U; i++) {
+        hsac_step(&sides[i], &cfg, 16000, 0, 0, 0, &out[i]);   /* past the zone: w = 1 */
+    }
+    assert_true(out[0].m_q16 > 65536 + 6554);           /* a schedule to scale: m > 1.1 */
+    for (i = 0U; i < 4U; i++) {
+        const double m = out[i].m_q16 / 65536.0;
+        const double f = out[i].f_q16 / 65536.0;
+        const double ref = 50000.0 * (1.0 + scale[i] * (m - 1.0)) * f;
+        assert_int_equal(out[i].m_q16, out[0].m_q16);
+        assert_int_equal(out[i].f_q16, out[0].f_q16);
+        assert_true(fabs((double)out[i].bsky_nspm - ref) <= 2.0 + ref * 2e-5);
+    }
+    assert_int_equal(out[0].bsky_nspm, (uint32_t)(50000.0 * out[0].f_q16 / 65536.0 + 0.5));
+    hsac_reset(&sides[2]);
+    assert_int_equal(sides[2].sched_scale_q16, 163840U);
+    hsac_init(&sides[2]);
+    assert_int_equal(sides[2].sched_scale_q16, HSAC_SCHED_SCALE_Q16_DEFAULT);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_off),
         cmocka_unit_test(test_reset_keeps_endstop_config),
+        cmocka_unit_test(test_schedule_scale),
         cmocka_unit_test(test_on),
         cmocka_unit_test(test_sa),
         cmocka_unit_test(test_sa_90k),

@@ -20,7 +20,8 @@ Cases (one ctest each, hil_run_<case>):
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
-  build          --kf and --endstop-zone-mm (the ECU's build-time K_F and endstop zone):
+  build          --kf, --endstop-zone-mm, --schedule-scale (the ECU's build-time K_F,
+                 endstop zone and schedule scale; the scale on the 55 mph bump):
                  their default values give the run without them byte for byte; another
                  K_F or zone (8 mm: the 35 mph bump reaches 12 mm) changes the run (hsac);
                  --kf 2400 halves the first skyhook command of a sa run (I = F / K_F on
@@ -288,6 +289,11 @@ def case_usage(args):
                 "option --endstop-zone-mm: not a number of mm in [1, 24] in steps of 0.001")
     expect2([h, "run", "--scenario", "still", "--controller", "nj", "--endstop-zone-mm", "15",
              "--out", out], "--endstop-zone-mm: --controller nj")
+    for x in ("-0.1", "4.01", "x", "inf"):
+        expect2([h, "run", "--scenario", "still", "--schedule-scale", x, "--out", out],
+                "option --schedule-scale: not a number in [0, 4]")
+    expect2([h, "run", "--scenario", "still", "--controller", "sa", "--schedule-scale", "1",
+             "--out", out], "--schedule-scale: --controller sa")
     expect2([args.plant, "hil", "--scenario", "still", "--bus", "vcan0", "--kf", "1200"], "--kf")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
     expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
@@ -321,6 +327,13 @@ def case_build(args):
           "--endstop-zone-mm 15 (the default) changed the run")
     for name, extra in (("kf1600", ("--kf", "1600")), ("zone8", ("--endstop-zone-mm", "8"))):
         check(run(name, *extra) != base, f"{' '.join(extra)} did not change the run")
+    # the schedule acts near the stops: the 55 mph bump
+    big = run("sched-default", scenario="road-bump-55mph", duration="4")
+    check(run("sched1", "--schedule-scale", "1", scenario="road-bump-55mph", duration="4")
+          == big, "--schedule-scale 1 (the default) changed the run")
+    for x in ("0", "4"):
+        check(run("sched" + x, "--schedule-scale", x, scenario="road-bump-55mph",
+                  duration="4") != big, f"--schedule-scale {x} did not change the run")
     # sa on the 3.5 Hz sine: the same motion up to the first command applied, so the first
     # non-zero command with K_F 2400 is the one with K_F 1200 halved (each rounded to 1 mA)
     first = {}

@@ -349,7 +349,8 @@ class Robustness(unittest.TestCase):
 
 
 class Keys(unittest.TestCase):
-    """The K_F and endstop-zone axes: which controllers take them, the keys, the options."""
+    """The K_F, endstop-zone and schedule-scale axes: which controllers take them, the keys,
+    the options."""
 
     def test_new_axes(self):
         with tempfile.TemporaryDirectory() as d:
@@ -357,21 +358,23 @@ class Keys(unittest.TestCase):
             with open(path, "w") as f:
                 f.write('[run]\nduration_s = 1\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
                         'controllers = ["stock", "sa", "hsac"]\nkf_n_per_a = [1000, 1400]\n'
-                        'endstop_zone_mm = [14, 15.5]\n')
+                        'endstop_zone_mm = [14, 15.5]\nschedule_scale = [0, 1.25]\n')
             sw = sweep.load(path)
         pre = "lab-heave-3.5hz__lab-3.5hz__"
-        # stock takes neither; sa K_F only; hsac both (K_F outer, the zone inner)
+        # stock takes none; sa K_F only; hsac all three (K_F outer, the scale inner)
         want = ["stock", "sa_bsky50000_kf1000", "sa_bsky50000_kf1400"] + [
-            f"hsac_bsky50000_vo100_kf{k}_zone{z}" for k in (1000, 1400) for z in ("14", "15.5")]
+            f"hsac_bsky50000_vo100_kf{k}_zone{z}_sched{x}" for k in (1000, 1400)
+            for z in ("14", "15.5") for x in ("0", "1.25")]
         self.assertEqual([r["key"] for r in sw["runs"]], [pre + c + "__dur1" for c in want])
         by = {r["config"]: r for r in sw["runs"]}
-        cmd = sweep.hil_command("H", by["hsac_bsky50000_vo100_kf1400_zone15.5"], 1.0)
+        cmd = sweep.hil_command("H", by["hsac_bsky50000_vo100_kf1400_zone15.5_sched1.25"], 1.0)
         self.assertEqual(cmd[cmd.index("--kf") + 1], "1400")
         self.assertEqual(cmd[cmd.index("--endstop-zone-mm") + 1], "15.5")
+        self.assertEqual(cmd[cmd.index("--schedule-scale") + 1], "1.25")
         cmd = sweep.hil_command("H", by["sa_bsky50000_kf1000"], 1.0)
-        self.assertNotIn("--endstop-zone-mm", cmd)
+        self.assertFalse({"--endstop-zone-mm", "--schedule-scale"} & set(cmd))
         self.assertEqual(cmd[cmd.index("--kf") + 1], "1000")
-        self.assertFalse({"--kf", "--endstop-zone-mm"} & set(
+        self.assertFalse({"--kf", "--endstop-zone-mm", "--schedule-scale"} & set(
             sweep.hil_command("H", by["stock"], 1.0)))
         # the same file again: the same keys (a resumed sweep finds its rows)
         with tempfile.TemporaryDirectory() as d:
@@ -379,7 +382,7 @@ class Keys(unittest.TestCase):
             with open(path, "w") as f:
                 f.write('[run]\nduration_s = 1\n[axes]\nscenarios = ["lab-heave-3.5hz"]\n'
                         'controllers = ["stock", "sa", "hsac"]\nkf_n_per_a = [1000, 1400]\n'
-                        'endstop_zone_mm = [14.0, 15.50]\n')
+                        'endstop_zone_mm = [14.0, 15.50]\nschedule_scale = [0.0, 1.250]\n')
             self.assertEqual([r["key"] for r in sweep.load(path)["runs"]],
                              [r["key"] for r in sw["runs"]])
 
@@ -419,6 +422,8 @@ class BadInput(unittest.TestCase):
                    "FILE:axes.endstop_zone_mm: 24.5 is not in 1..24 mm")
         self.check(ok + "endstop_zone_mm = [15.0001]\n", "steps of 0.001")
         self.check(ok + "endstop_zone_mm = [15, 15.0]\n", "a value is given twice")
+        self.check(ok + "schedule_scale = [4.5]\n",
+                   "FILE:axes.schedule_scale: 4.5 is not in 0..4 in steps of 0.001")
         self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
         self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
         # one name, two files: they would share the runs' key

@@ -112,7 +112,7 @@ def dominated_brute(points):
 
 def row(trial, aw, imp, failed=0):
     return {"trial": str(trial), "bsky_nspm": "50000", "vo_mmps": "100", "kf_n_per_a": "",
-            "endstop_zone_mm": "",
+            "endstop_zone_mm": "", "schedule_scale": "",
             "objective": "" if failed else repr(aw + 0.05 * imp),
             "median_aw_mps2": "" if failed else repr(aw),
             "median_impacts": "" if failed else repr(imp), "runs": "2",
@@ -209,9 +209,12 @@ class EcuConfig(unittest.TestCase):
         self.assertEqual(h["CFG_DEFAULT_MODE"], "CS_MODE_" + controller.upper())
         self.assertEqual(h["CFG_DEFAULT_BSKY_NSPM"], f"{params['bsky_nspm']}U")
         # every name of the snippet is a define of the firmware's headers
-        with open(os.path.join(ROOT, "firmware", "include", "endstop.h")) as f:
-            names = set(cfgh) | set(defines(f.read()))
+        names = set(cfgh)
+        for hdr in ("endstop.h", "hsac.h"):
+            with open(os.path.join(ROOT, "firmware", "include", hdr)) as f:
+                names |= set(defines(f.read()))
         self.assertLessEqual(set(h), names)
+        self.assertIn("HSAC_SCHED_SCALE_Q16_DEFAULT", h)
         return d, data
 
     def test_frames(self):
@@ -219,6 +222,14 @@ class EcuConfig(unittest.TestCase):
         self.check_frame("nj", {"bsky_nspm": 1000000, "vo_mmps": 10000})
         d, _ = self.check_frame("sa", {"bsky_nspm": 1000})
         self.assertEqual(d["hil"], "--controller sa --bsky 1000")
+        d, _ = self.check_frame("hsac", {"bsky_nspm": 50000, "vo_mmps": 100, "kf_n_per_a": 1300,
+                                         "endstop_zone_mm": 14.3, "schedule_scale": 1.35})
+        self.assertEqual(d["hil"], "--controller hsac --bsky 50000 --vo 100 --kf 1300 "
+                         "--endstop-zone-mm 14.3 --schedule-scale 1.35")
+        h = defines(d["header"])
+        self.assertEqual((h["CFG_DEFAULT_KF_N_PER_A"], h["ENDSTOP_ZONE_UM_DEFAULT"],
+                          h["HSAC_SCHED_SCALE_Q16_DEFAULT"]),
+                         ("1300U", "14300", f"{round(1.35 * 65536)}U"))
 
     @unittest.skipUnless(CODEC_TOOL, "CABSUSP_CODEC_TOOL not set (needs hil_codec_tool)")
     def test_the_c_codec_encodes_the_same_bytes(self):
@@ -266,6 +277,7 @@ bsky_nspm = [20000, 150000]
 vo_mmps = [10, 1000]
 kf_n_per_a = [900, 1500]
 endstop_zone_mm = [13, 17]
+schedule_scale = [0.5, 2]
 """
 
 
@@ -318,7 +330,8 @@ class EndToEnd(unittest.TestCase):
         self.assertIn(f"trial {best['trial']},", text)
         self.assertIn(f"cabsusp-hil run --controller hsac --bsky {best['bsky_nspm']} "
                       f"--vo {best['vo_mmps']} --kf {best['kf_n_per_a']} --endstop-zone-mm "
-                      f"{float(best['endstop_zone_mm']):g}\n", text)
+                      f"{float(best['endstop_zone_mm']):g} --schedule-scale "
+                      f"{float(best['schedule_scale']):g}\n", text)
         m = re.search(r"^cansend can0 200#([0-9A-F]{16})$", text, re.M)
         self.assertIsNotNone(m, text)
         self.assertIn(f"\n(0.000000) can0 200#{m.group(1)}\n", text)
@@ -334,10 +347,14 @@ class EndToEnd(unittest.TestCase):
         self.assertEqual(h["CFG_DEFAULT_KF_N_PER_A"], best["kf_n_per_a"] + "U")
         self.assertEqual(int(h["ENDSTOP_ZONE_UM_DEFAULT"]),
                          round(float(best["endstop_zone_mm"]) * 1000))
+        self.assertEqual(h["HSAC_SCHED_SCALE_Q16_DEFAULT"],
+                         f"{round(float(best['schedule_scale']) * 65536)}U")
         for r in rows:   # every trial's values are the options' (an integer; 0.1 mm steps)
             self.assertTrue(900 <= int(r["kf_n_per_a"]) <= 1500)
             z = float(r["endstop_zone_mm"])
             self.assertTrue(13 <= z <= 17 and abs(z * 10 - round(z * 10)) < 1e-9, z)
+            x = float(r["schedule_scale"])
+            self.assertTrue(0.5 <= x <= 2 and abs(x * 20 - round(x * 20)) < 1e-9, x)
 
 
 @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
@@ -441,7 +458,11 @@ class BadInput(unittest.TestCase):
         self.check(ok + "kf_n_per_a = [50, 1500]\n", "FILE:search.kf_n_per_a: [50, 1500]")
         self.check(ok.replace("bsky_nspm = [20000, 90000]\n", ""),
                    "FILE:search: give at least one of bsky_nspm, vo_mmps, kf_n_per_a, "
-                   "endstop_zone_mm")
+                   "endstop_zone_mm, schedule_scale")
+        self.check(ok + "schedule_scale = [0.5, 2.02]\n", "FILE:search.schedule_scale:",
+                   "in 0..4 in steps of 0.05")
+        self.check(ok.replace('"hsac"', '"sa"') + "schedule_scale = [0.5, 2]\n",
+                   "FILE:search.schedule_scale: sa takes no b_sky schedule")
 
     def test_a_foreign_table_is_kept(self):
         with tempfile.TemporaryDirectory() as d:

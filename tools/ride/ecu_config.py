@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """A controller configuration as the ECU takes it: the ECU_CONFIG request (hil/cabsusp.dbc,
 encoded with cantools, the end-to-end CRC of hil/README.md "End-to-end protection") and
-the firmware's build-time defaults (firmware/include/config.h, endstop.h) as a header
-snippet. The defaults are read from those headers, not repeated here.
+the firmware's build-time defaults (firmware/include/config.h, endstop.h, hsac.h) as a
+header snippet. The defaults are read from those headers, not repeated here.
 """
 
 import os
@@ -11,8 +11,8 @@ import re
 from .report import ROOT
 
 DBC = os.path.join(ROOT, "hil", "cabsusp.dbc")
-HEADERS = {"config.h": os.path.join(ROOT, "firmware", "include", "config.h"),
-           "endstop.h": os.path.join(ROOT, "firmware", "include", "endstop.h")}
+HEADERS = {h: os.path.join(ROOT, "firmware", "include", h)
+           for h in ("config.h", "endstop.h", "hsac.h")}
 MODES = {"off": 0, "on": 1, "sa": 2, "nj": 3, "hsac": 4}   # cs_mode_t (cs_types.h)
 # (header, define, the configuration key it holds)
 DEFINES = [("config.h", "CFG_DEFAULT_MODE", "mode"),
@@ -21,7 +21,8 @@ DEFINES = [("config.h", "CFG_DEFAULT_MODE", "mode"),
            ("config.h", "CFG_DEFAULT_ON_MA", "on_current_ma"),
            ("config.h", "CFG_DEFAULT_FALLBACK_MA", "fallback_ma"),
            ("config.h", "CFG_DEFAULT_KF_N_PER_A", "kf_n_per_a"),
-           ("endstop.h", "ENDSTOP_ZONE_UM_DEFAULT", "endstop_zone_um")]
+           ("endstop.h", "ENDSTOP_ZONE_UM_DEFAULT", "endstop_zone_um"),
+           ("hsac.h", "HSAC_SCHED_SCALE_Q16_DEFAULT", "sched_scale_q16")]
 
 
 def firmware_defaults():
@@ -73,16 +74,18 @@ def number(v):
 
 
 def describe(controller, params, iface="can0"):
-    """The best trial (controller and {bsky_nspm, vo_mmps, kf_n_per_a, endstop_zone_mm},
-    each optional) three ways: {"hil": cabsusp-hil options, "cansend": ..., "candump": a
+    """The best trial (controller and {bsky_nspm, vo_mmps, kf_n_per_a, endstop_zone_mm,
+    schedule_scale}, each optional) three ways: {"hil": cabsusp-hil options, "cansend": ..., "candump": a
     candump -l line, "header": the #defines}. What is not given is the firmware default."""
     d = firmware_defaults()
     cfg = dict(d, mode=controller)
     cfg.update({k: params[k] for k in ("bsky_nspm", "vo_mmps", "kf_n_per_a") if k in params})
     if "endstop_zone_mm" in params:
         cfg["endstop_zone_um"] = round(params["endstop_zone_mm"] * 1000)
+    if "schedule_scale" in params:   # Q16, to the nearest 1/65536 as cabsusp-hil takes it
+        cfg["sched_scale_q16"] = round(params["schedule_scale"] * 65536)
     opts = {"bsky_nspm": "--bsky", "vo_mmps": "--vo", "kf_n_per_a": "--kf",
-            "endstop_zone_mm": "--endstop-zone-mm"}
+            "endstop_zone_mm": "--endstop-zone-mm", "schedule_scale": "--schedule-scale"}
     hil = " ".join([f"--controller {controller}"] + [f"{o} {number(params[k])}"
                                                      for k, o in opts.items() if k in params])
     can_id, data = encode_request(cfg)

@@ -21,10 +21,12 @@ The sweep file:
     vo_mmps = [10, 100]              # optional: V_o of nj and hsac (cabsusp-hil --vo)
     kf_n_per_a = [1000, 1400]        # optional: the ECU's K_F, sa, nj, hsac (--kf)
     endstop_zone_mm = [14, 15.5]     # optional: the endstop zone of hsac (--endstop-zone-mm)
+    schedule_scale = [0.5, 1.5]      # optional: hsac's schedule scale (--schedule-scale)
 
 Each run has a stable key, SCENARIO__PARAMS__CONFIG[__seedN][__durS] with CONFIG the
 controller and the b_sky/V_o it runs with (stock, sa_bsky50000, hsac_bsky50000_vo100),
-then _kfN and _zoneMM where those axes are given (hsac_bsky50000_vo100_kf1400_zone15.5).
+then _kfN, _zoneMM and _schedX where those axes are given
+(hsac_bsky50000_vo100_kf1400_zone15.5_sched1.5).
 DIR/results.csv gets one row per key as each run ends (flushed): status ok or failed
 (after one retry; with the error), the run's settings, its wall time and worker, and the
 headline metrics at full precision. A re-run of the same sweep skips every key already
@@ -69,16 +71,17 @@ METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
 # those whose improvement over stock on the same road is summarised: 100 (stock - x) / stock
 IMPROVED = METRICS[:8]
 HEAD = ["key", "status", "attempts", "error", "scenario", "params", "config", "controller",
-        "bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "road_seed", "duration_s",
-        "wall_s", "worker"] + METRICS
+        "bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale", "road_seed",
+        "duration_s", "wall_s", "worker"] + METRICS
 AXES = {"scenarios", "params", "controllers", "road_seeds", "bsky_nspm", "vo_mmps",
-        "kf_n_per_a", "endstop_zone_mm"}
+        "kf_n_per_a", "endstop_zone_mm", "schedule_scale"}
 RUN_KEYS = {"duration_s", "timeout_s"}
 DEFAULT_TIMEOUT_S = 3600.0
 BSKY_RANGE = (1000, 1000000, 250)   # cabsusp-hil run --help: --bsky
 VO_RANGE = (1, 10000)               # --vo
 KF_RANGE = (100, 20000)             # --kf, N/A (config.h CFG_KF_MIN/MAX_N_PER_A)
 ZONE_RANGE_MM = (1, 24)             # --endstop-zone-mm, in steps of 0.001 mm
+SCALE_RANGE = (0, 4)                # --schedule-scale (hsac.h HSAC_SCHED_SCALE_MAX_Q16)
 
 
 class SweepError(Exception):
@@ -108,33 +111,33 @@ def _list(doc, key, where, kind):
 
 
 def mm_text(v):
-    """A length in mm as the key and the option spell it: 15, 15.5, 14.125."""
+    """A number to 0.001 as the key and the option spell it: 15, 15.5, 14.125."""
     return f"{float(v):.3f}".rstrip("0").rstrip(".")
 
 
-def config_id(controller, bsky, vo, kf=None, zone=None):
+def config_id(controller, bsky, vo, kf=None, zone=None, scale=None):
     return controller + (f"_bsky{bsky}" if bsky is not None else "") + (
         f"_vo{vo}" if vo is not None else "") + (f"_kf{kf}" if kf is not None else "") + (
-        f"_zone{mm_text(zone)}" if zone is not None else "")
+        f"_zone{mm_text(zone)}" if zone is not None else "") + (
+        f"_sched{mm_text(scale)}" if scale is not None else "")
 
 
-def zone_list(axes, where):
-    """axes.endstop_zone_mm -> [float] (mm, 0.001 mm steps in ZONE_RANGE_MM) or None."""
-    v = axes.get("endstop_zone_mm")
+def number_list(axes, key, where, lo, hi, unit):
+    """axes.KEY -> [float] in lo..hi in steps of 0.001 (the keys' resolution) or None."""
+    v = axes.get(key)
     if v is None:
         return None
-    lo, hi = ZONE_RANGE_MM
     if not isinstance(v, list) or not v:
-        raise SweepError(f"{where}.endstop_zone_mm: a non-empty list")
+        raise SweepError(f"{where}.{key}: a non-empty list")
     out = []
     for x in v:
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not (
                 math.isfinite(x) and lo <= x <= hi and abs(x * 1000 - round(x * 1000)) < 1e-6):
-            raise SweepError(f"{where}.endstop_zone_mm: {x!r} is not in {lo}..{hi} mm in "
-                             "steps of 0.001")
+            raise SweepError(f"{where}.{key}: {x!r} is not in {lo}..{hi}{unit} in steps of "
+                             "0.001")
         out.append(float(x))
     if len(set(out)) != len(out):
-        raise SweepError(f"{where}.endstop_zone_mm: a value is given twice")
+        raise SweepError(f"{where}.{key}: a value is given twice")
     return out
 
 
@@ -181,7 +184,8 @@ def load(path, tables=()):
         bsky = _list(axes, "bsky_nspm", "axes", int)
         vo = _list(axes, "vo_mmps", "axes", int)
         kf = _list(axes, "kf_n_per_a", "axes", int)
-        zone = zone_list(axes, "axes")
+        zone = number_list(axes, "endstop_zone_mm", "axes", *ZONE_RANGE_MM, " mm")
+        scale = number_list(axes, "schedule_scale", "axes", *SCALE_RANGE, "")
     except SweepError as e:
         raise SweepError(f"{p}:{e}") from None
     for name, v in (("scenarios", scen), ("controllers", ctl)):
@@ -225,16 +229,19 @@ def load(path, tables=()):
                 raise seeds.SeedListError("a list of integers or a string like \"1-10\"")
         except seeds.SeedListError as e:
             raise SweepError(f"{p}:axes.road_seeds: {e}") from None
-    configs = []   # (controller, bsky, vo, kf, zone), each once, in the order of the axis
+    configs = []   # (controller, bsky, vo, kf, zone, scale), each once, in axis order
     for n in names:
         c, b0, v0, _ = CONFIGS[n]
-        # K_F: every controller with a skyhook gain; the endstop zone: hsac's only
+        # K_F: every controller with a skyhook gain; the endstop zone and the schedule
+        # scale: hsac's only
+        hs = c == "hsac"
         for b in (bsky or [b0]) if b0 is not None else [None]:
             for v in (vo or [v0]) if v0 is not None else [None]:
                 for k in (kf or [None]) if b0 is not None else [None]:
-                    for z in (zone or [None]) if c == "hsac" else [None]:
-                        if (c, b, v, k, z) not in configs:
-                            configs.append((c, b, v, k, z))
+                    for z in (zone or [None]) if hs else [None]:
+                        for x in (scale or [None]) if hs else [None]:
+                            if (c, b, v, k, z, x) not in configs:
+                                configs.append((c, b, v, k, z, x))
     for name, vals in (("scenarios", scen), ("params", params or [])):
         seen = {}
         for v in vals:   # the name is the run's key: two files of one name would share it
@@ -247,17 +254,17 @@ def load(path, tables=()):
     for s in scen:
         reseed = seed_list and seeds.has_iso_components(_scenario_path(s))
         for pp in params or [default_params(scenario_name(s))]:
-            for c, b, v, k, z in configs:
+            for c, b, v, k, z, x in configs:
                 for seed in (seed_list if reseed else [None]):
                     key = "__".join([scenario_name(s), scenario_name(pp),
-                                     config_id(c, b, v, k, z)]
+                                     config_id(c, b, v, k, z, x)]
                                     + ([f"seed{seed}"] if seed is not None else [])
                                     + ([f"dur{out['duration_s']:g}"]
                                        if out["duration_s"] else []))
                     runs.append({"key": key, "scenario": s, "params": pp, "controller": c,
                                  "bsky_nspm": b, "vo_mmps": v, "kf_n_per_a": k,
-                                 "endstop_zone_mm": z, "road_seed": seed,
-                                 "config": config_id(c, b, v, k, z)})
+                                 "endstop_zone_mm": z, "schedule_scale": x,
+                                 "road_seed": seed, "config": config_id(c, b, v, k, z, x)})
     out["runs"] = runs
     out["doc"] = doc
     out["fixed"] = sorted({scenario_name(s) for s in scen
@@ -278,6 +285,8 @@ def hil_command(hil, run, duration_s):
         cmd += ["--kf", str(run["kf_n_per_a"])]
     if run.get("endstop_zone_mm") is not None:
         cmd += ["--endstop-zone-mm", mm_text(run["endstop_zone_mm"])]
+    if run.get("schedule_scale") is not None:
+        cmd += ["--schedule-scale", mm_text(run["schedule_scale"])]
     if duration_s is not None:
         cmd += ["--duration", f"{duration_s:g}"]
     return cmd

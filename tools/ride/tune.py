@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-"""ride-tune — b_sky (nominal), V_o, K_F and the endstop zone searched with Optuna (TPE)
-against an objective over a road-seed sweep; each batch of trials runs as one set of
+"""ride-tune — b_sky (nominal), V_o, K_F, the endstop zone and the schedule scale
+searched with Optuna (TPE) against an objective over a road-seed sweep; each batch of trials runs as one set of
 tasks on the run engine (dask.distributed). See tools/ride/README.md ("Tuning").
 
     tools/ride-tune TUNE.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
@@ -17,6 +17,7 @@ searched quantity), and at least one range to search:
     vo_mmps = [10, 1000]          # the range of V_o, mm/s, on a log scale (nj, hsac)
     kf_n_per_a = [900, 1500]      # the range of the ECU's K_F, N/A (cabsusp-hil --kf)
     endstop_zone_mm = [13, 17]    # the endstop zone, mm, in steps of 0.1 (hsac)
+    schedule_scale = [0.5, 2]     # the b_sky schedule's scale, in steps of 0.05 (hsac)
     impact_penalty_mps2 = 0.05    # added per bump-stop impact (default 0.05)
     sampler_seed = 1              # TPE's seed (default 1): the same file, the same trials
 
@@ -36,8 +37,8 @@ the ECU_CONFIG request that sets it on an ECU (hil/cabsusp.dbc: the trial's mode
 and V_o, the currents at the firmware defaults of firmware/include/config.h, COUNTER 0,
 REQ_ID 1, the CRC-8 SAE J1850 of the contract) as `cansend can0 200#...` and as a
 candump -l line (cabsusp-replay --ecu takes it); and the firmware's default #defines
-(config.h, endstop.h) that build it in, K_F and the endstop zone included (ECU_CONFIG
-carries neither).
+(config.h, endstop.h, hsac.h) that build it in, K_F, the endstop zone and the schedule
+scale included (ECU_CONFIG carries none of them).
 
 Exit status: 0 done; 1 every trial failed or a signal stopped the search (the trials
 done are in DIR/trials.csv: run it again to go on); 2 bad usage or bad input (FILE:KEY,
@@ -56,13 +57,14 @@ import numpy as np
 from . import ecu_config, engine, sweep
 from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
 
-SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm")
+SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale")
 SEARCH_KEYS = {"trials", "batch", "impact_penalty_mps2", "sampler_seed", *SEARCHED}
 TAKES = {"sa": ("bsky_nspm", "kf_n_per_a"), "nj": ("bsky_nspm", "vo_mmps", "kf_n_per_a"),
          "hsac": SEARCHED}
 WHAT = {"bsky_nspm": "b_sky", "vo_mmps": "V_o", "kf_n_per_a": "K_F",
-        "endstop_zone_mm": "endstop level"}
+        "endstop_zone_mm": "endstop level", "schedule_scale": "b_sky schedule"}
 ZONE_STEP_MM = 0.1   # the endstop zone is searched in steps of 0.1 mm
+SCALE_STEP = 0.05    # the schedule scale in steps of 0.05
 HEAD = ["trial", *SEARCHED, "objective", "median_aw_mps2", "median_impacts", "runs",
         "failed"]
 
@@ -235,17 +237,16 @@ def _range(search_doc, key, lo, hi, step, path):
     return a, b
 
 
-def _zone_range(search_doc, path):
-    v = search_doc["endstop_zone_mm"]
-    lo, hi = sweep.ZONE_RANGE_MM
+def _float_range(search_doc, key, lo, hi, step, unit, path):
+    v = search_doc[key]
     if (not isinstance(v, list) or len(v) != 2
             or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                        and math.isfinite(x) for x in v)):
-        raise sweep.SweepError(f"{path}:search.endstop_zone_mm: a range [low, high] of mm")
+        raise sweep.SweepError(f"{path}:search.{key}: a range [low, high] of numbers")
     a, b = (float(x) for x in v)
-    if not (lo <= a < b <= hi) or any(abs(x * 10 - round(x * 10)) > 1e-9 for x in (a, b)):
-        raise sweep.SweepError(f"{path}:search.endstop_zone_mm: [{v[0]}, {v[1]}] is not low "
-                               f"< high in {lo}..{hi} mm in steps of {ZONE_STEP_MM}")
+    if not (lo <= a < b <= hi) or any(abs(x / step - round(x / step)) > 1e-9 for x in (a, b)):
+        raise sweep.SweepError(f"{path}:search.{key}: [{v[0]}, {v[1]}] is not low < high in "
+                               f"{lo}..{hi}{unit} in steps of {step}")
     return a, b
 
 
@@ -295,7 +296,13 @@ def load(path):
         out["space"]["kf_n_per_a"] = (*_range(s, "kf_n_per_a", *sweep.KF_RANGE, 1, path), 1,
                                       False)
     if "endstop_zone_mm" in s:
-        out["space"]["endstop_zone_mm"] = (*_zone_range(s, path), ZONE_STEP_MM, False)
+        out["space"]["endstop_zone_mm"] = (
+            *_float_range(s, "endstop_zone_mm", *sweep.ZONE_RANGE_MM, ZONE_STEP_MM, " mm",
+                          path), ZONE_STEP_MM, False)
+    if "schedule_scale" in s:
+        out["space"]["schedule_scale"] = (
+            *_float_range(s, "schedule_scale", *sweep.SCALE_RANGE, SCALE_STEP, "", path),
+            SCALE_STEP, False)
     if not out["space"]:
         raise sweep.SweepError(f"{path}:search: give at least one of "
                                f"{', '.join(TAKES[controller])} to search")
@@ -431,5 +438,6 @@ def best_text(cfg, n_trials, number, value, params, row):
             f", COUNTER 0, REQ_ID 1, CRC-8 SAE J1850), as cansend and as a candump -l line\n"
             f"cansend {d['cansend']}\n"
             f"{d['candump']}\n"
-            f"# firmware defaults (build time: K_F and the endstop zone are not on CAN)\n"
+            f"# firmware defaults (build time: K_F, the endstop zone and the schedule "
+            f"scale are not on CAN)\n"
             f"{d['header']}\n")

@@ -67,18 +67,22 @@ struct EcuNodeStats {
   std::uint8_t last_config_req_id = 0;   // its REQ_ID
 };
 
-// Settings a firmware takes at build time, not over CAN (ECU_CONFIG has no K_F and no
-// endstop zone): a node with them runs as a firmware built with those defaults
-// (CFG_DEFAULT_KF_N_PER_A in config.h, ENDSTOP_ZONE_UM_DEFAULT in endstop.h). Unset:
-// the firmware's own default.
+// Settings a firmware takes at build time, not over CAN (ECU_CONFIG has no K_F, no
+// endstop zone and no schedule scale): a node with them runs as a firmware built with
+// those defaults (CFG_DEFAULT_KF_N_PER_A in config.h, ENDSTOP_ZONE_UM_DEFAULT in
+// endstop.h, HSAC_SCHED_SCALE_Q16_DEFAULT in hsac.h). Unset: the firmware's default.
 struct EcuBuild {
   std::optional<std::uint16_t> kf_n_per_a;      // K_F, N/A, CFG_KF_MIN..MAX_N_PER_A
   std::optional<std::int32_t> endstop_zone_um;  // start of the endstop's Zone 2, um,
                                                 // kEndstopZoneMin_um..kEndstopZoneMax_um
+  std::optional<std::uint32_t> sched_scale_q16; // hsac's schedule scale, Q16,
+                                                // 0..kSchedScaleMax_q16 (4.0)
 };
 // The zone's accepted range: a zone at the 25 mm bump stops would never act.
 constexpr std::int32_t kEndstopZoneMin_um = 1000;
 constexpr std::int32_t kEndstopZoneMax_um = 24000;
+// HSAC_SCHED_SCALE_MAX_Q16 of hsac.h (4.0; ecu_node.cpp checks that they agree).
+constexpr std::uint32_t kSchedScaleMax_q16 = 262144;
 
 class EcuNode {
  public:
@@ -100,7 +104,8 @@ class EcuNode {
   // none); the answers go out on the bus as usual.
   void deliver(const cs_can_frame_t& frame, std::int64_t t_us);
   // The build-time settings, before the first frame (after ecu_init: the running K_F,
-  // both sides' endstop zone; kept across ECU_CONFIG requests and fault recoveries).
+  // both sides' endstop zone and schedule scale; kept across ECU_CONFIG requests and
+  // fault recoveries).
   // std::invalid_argument naming the value and its range if one is out of range.
   void apply_build(const EcuBuild& build);
   // Up to date after every poll(); read it from the thread that polls, or after run().
