@@ -75,7 +75,8 @@ void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
  * after a fault), but keep side->endstop and side->sched_scale_q16 (configuration: a
- * zone or scale set after init stays set). O(1): the schedule's window is marked empty, not cleared (sched_reset). */
+ * zone or scale set after init stays set). O(1): the schedule's window is marked empty,
+ * not cleared (sched_reset). */
 void hsac_reset(hsac_side_t *side);
 
 /* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute

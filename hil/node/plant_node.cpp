@@ -652,8 +652,9 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       continue;
     }
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
-                                             "--kf", "--endstop-zone-mm", "--schedule-scale", "--bus", "--duration", "--road-seed", "--out",
-                                             "--timeout-ms", "--trace-format", "--integrator", "--rtol"};
+                                             "--kf", "--endstop-zone-mm", "--schedule-scale", "--bus",
+                                             "--duration", "--road-seed", "--out", "--timeout-ms",
+                                             "--trace-format", "--integrator", "--rtol"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
     }
@@ -675,15 +676,17 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--vo") {
       cli.node.vo_mmps = static_cast<std::uint16_t>(integer_value(o, v, CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS));
     } else if (o == "--kf") {
-      cli.ecu.kf_n_per_a = static_cast<std::uint16_t>(integer_value(o, v, CFG_KF_MIN_N_PER_A, CFG_KF_MAX_N_PER_A));
+      cli.ecu.kf_n_per_a =
+          static_cast<std::uint16_t>(integer_value(o, v, CFG_KF_MIN_N_PER_A, CFG_KF_MAX_N_PER_A));
     } else if (o == "--endstop-zone-mm") {
       char* end = nullptr;
       const double mm = std::strtod(v.c_str(), &end);
       const double um = mm * 1000.0;
       if (v.empty() || *end != '\0' || !std::isfinite(mm) || um < kEndstopZoneMin_um ||
           um > kEndstopZoneMax_um || std::fabs(um - std::round(um)) > 1e-6) {
-        throw HilUsage("option --endstop-zone-mm: not a number of mm in [" + fmt_s(kEndstopZoneMin_um / 1000.0) +
-                       ", " + fmt_s(kEndstopZoneMax_um / 1000.0) + "] in steps of 0.001: '" + v + "'");
+        throw HilUsage("option --endstop-zone-mm: not a number of mm in [" +
+                       fmt_s(kEndstopZoneMin_um / 1000.0) + ", " + fmt_s(kEndstopZoneMax_um / 1000.0) +
+                       "] in steps of 0.001: '" + v + "'");
       }
       cli.ecu.endstop_zone_um = static_cast<std::int32_t>(std::lround(um));
     } else if (o == "--schedule-scale") {
