@@ -37,6 +37,7 @@
 #ifndef FREQ_GAIN_H
 #define FREQ_GAIN_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
 #define FREQ_GAIN_TAU_SHIFT        10U          /* mean over 2^10 steps = 5.12 s       */
@@ -49,6 +50,8 @@
 #define FREQ_GAIN_ONE_Q16          65536
 #define FREQ_GAIN_MS_V_MAX         17592186044416LL   /* 2^44 = (2^22)^2 */
 #define FREQ_GAIN_MS_A_MAX         281474976710656LL  /* 2^48 = (2^24)^2 */
+/* <v^2> of (5 mm/s)^2: below it the means hold no motion to read a frequency from. */
+#define FREQ_GAIN_EVIDENCE_MS_V    25000000LL
 
 typedef struct {
     int64_t ms_v;          /* <v^2>, um^2/s^2                               */
@@ -69,5 +72,12 @@ void freq_gain_init(freq_gain_t *s);
  * @return f, Q16, FREQ_GAIN_F_MIN_Q16 .. FREQ_GAIN_ONE_Q16.
  */
 int32_t freq_gain_step(freq_gain_t *s, int32_t vabs_umps, int32_t acc_umps2);
+
+/**
+ * @brief  Whether the means hold motion: <v^2> >= FREQ_GAIN_EVIDENCE_MS_V.
+ * @param[in] s  state; NULL gives false.
+ * @return false right after init (f = 1 there only because nothing is known).
+ */
+bool freq_gain_evident(const freq_gain_t *s);
 
 #endif /* FREQ_GAIN_H */

@@ -227,6 +227,11 @@ static inline uint16_t fx_max_u16(uint16_t a, uint16_t b)
     return (a > b) ? a : b;
 }
 
+static inline uint16_t fx_min_u16(uint16_t a, uint16_t b)
+{
+    return (a < b) ? a : b;
+}
+
 /* num / den rounded half up, 32 bits (no 64-bit division). The caller guarantees den > 0
  * and num + den / 2 < 2^32. */
 static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)

@@ -17,6 +17,9 @@
  *      (15 mm); b_sky = b_sky,nominal * m_app * f, with f the frequency factor
  *      (freq_gain.h, 0.2..1, 1 at the cab's 3.5 Hz resonance);
  *   3. no-jerk (base): I_nj with that b_sky and V_o / max(f, 1/4);
+ *   the passive-force ceiling (ceiling.h) caps I_nj, and the rattle-space current while
+ *   |d_pred| < CEILING_RATTLE_INNER_UM, at the current of a passive damper c_ref |v_rel|
+ *   (lifted at the cab's resonance); Eq. 8.2 is never capped;
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
  * The schedule, the slew and the frequency factor run in every mode, so they are warm
  * when the mode changes to hsac. In the other modes the b_sky in use is the nominal one.
@@ -28,6 +31,7 @@
 #include <stdint.h>
 #include "cs_types.h"
 #include "config.h"
+#include "ceiling.h"
 #include "endstop.h"
 #include "freq_gain.h"
 #include "schedule.h"
@@ -55,6 +59,7 @@ typedef struct {
     int32_t m_q16;            /* slewed schedule multiplier, Q16, 1.0 .. 60.0  */
     int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
     bool vrel_prev_valid;     /* false until one step after init/reset          */
+    ceiling_t ceiling;        /* passive-force ceiling (c_ref kept by reset)    */
 } hsac_side_t;
 
 typedef struct {

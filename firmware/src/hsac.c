@@ -15,6 +15,7 @@ static void hsac_clear(hsac_side_t *side)
     side->m_q16 = HSAC_Q16_ONE;
     side->vrel_prev_umps = 0;
     side->vrel_prev_valid = false;
+    ceiling_restart(&side->ceiling);
 }
 
 void hsac_init(hsac_side_t *side)
@@ -22,6 +23,7 @@ void hsac_init(hsac_side_t *side)
     if (side != NULL) {
         sched_init(&side->sched);
         endstop_init(&side->endstop);
+        ceiling_init(&side->ceiling);
         side->sched_scale_q16 = HSAC_SCHED_SCALE_Q16_DEFAULT;
         hsac_clear(side);
     }
@@ -31,8 +33,8 @@ void hsac_reset(hsac_side_t *side)
 {
     if (side != NULL) {
         /* The same state as hsac_init, with the window emptied in O(1) (sched_reset);
-         * the endstop configuration and the schedule scale are the caller's settings,
-         * not history: kept. */
+         * the endstop configuration, the schedule scale and the ceiling's c_ref are the
+         * caller's settings, not history: kept. */
         sched_reset(&side->sched);
         hsac_clear(side);
     }
@@ -121,6 +123,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             m_q16 = sched_slew_q16(&side->m_q16, (int32_t)target);
         }
         f_q16 = freq_gain_step(&side->fgain, vabs_umps, acc_umps2);
+        ceiling_update(&side->ceiling, f_q16, freq_gain_evident(&side->fgain));
 
         switch (cfg->mode) {
         case CS_MODE_OFF:
@@ -150,14 +153,22 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                                    : (uint64_t)side->sched_scale_q16;
             const uint64_t scaled = (excess * (uint64_t)(uint32_t)w_q16 * scale) >> 32U;
             const int32_t m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
+            const uint16_t i_cap_ma = ceiling_current_ma(&side->ceiling, vrel_umps,
+                                                         cfg->k_f_n_per_a);
             uint16_t i_nj_ma;
+            uint16_t i_rattle_ma;
             uint16_t i_es_ma;
             bsky_nspm = fx_mul2_q16_sat_u32(cfg->bsky_nspm, m_app_q16, f_q16);
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
+            i_nj_ma = fx_min_u16(i_nj_ma, i_cap_ma);
+            i_rattle_ma = endstop_rattle_current_ma(&side->endstop, dpred_um, vpred_umps,
+                                                    cfg->k_f_n_per_a);
+            if (fx_abs_u32(dpred_um) < (uint32_t)CEILING_RATTLE_INNER_UM) {
+                i_rattle_ma = fx_min_u16(i_rattle_ma, i_cap_ma);
+            }
             i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
-                                 endstop_rattle_current_ma(&side->endstop, dpred_um, vpred_umps,
-                                                           cfg->k_f_n_per_a));
+                                 i_rattle_ma);
             endstop_active = (i_es_ma > i_nj_ma);
             i_ma = fx_max_u16(i_nj_ma, i_es_ma);
             break;

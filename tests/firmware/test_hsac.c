@@ -126,7 +126,7 @@ static double ref_rattle_a(double dp, double vrel)
 }
 
 /* Frequency factor (freq_gain.h) and slewed multiplier (schedule.h), in double. */
-typedef struct { double ms_v, ms_a, m; } ref_hsac_t;
+typedef struct { double ms_v, ms_a, m, f_slow; } ref_hsac_t;
 
 static double ref_freq(ref_hsac_t *r, double vabs_umps, double acc_umps2)
 {
@@ -137,6 +137,18 @@ static double ref_freq(ref_hsac_t *r, double vabs_umps, double acc_umps2)
     r->ms_v += alpha * (vabs_umps * vabs_umps - r->ms_v);
     r->ms_a += alpha * (a * a - r->ms_a);
     return (r->ms_v > 0.0) ? fmin(fmax(sqrt(r->ms_a / r->ms_v) / w_ref, 0.2), 1.0) : 1.0;
+}
+
+/* The passive-force ceiling (ceiling.h): f_slow, a mean over 64 steps of f (of 0.2 while
+ * the velocity mean is below (5 mm/s)^2), lifts the cap 5800 |v| / K_F from f_slow 0.7 to
+ * 0.9. Returns the cap, A; *w the lift. */
+static double ref_ceiling_a(ref_hsac_t *r, double f, double vrel_mps, double *w)
+{
+    const double f_e = (r->ms_v >= 25e6) ? f : 0.2;
+    const double cap = fmin(5800.0 * fabs(vrel_mps) / 1200.0, 2.0);
+    r->f_slow += (f_e - r->f_slow) / 64.0;
+    *w = fmin(fmax((r->f_slow - 0.7) / 0.2, 0.0), 1.0);
+    return cap + (2.0 - cap) * *w;
 }
 
 /* The slew's steps are floor(m / 128) and floor(m / 1024) in Q16 (schedule.h). */
@@ -170,7 +182,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
 {
     static hsac_side_t side;
     static ref_sched_t ref;
-    ref_hsac_t rh = { 0.0, 0.0, 1.0 };
+    ref_hsac_t rh = { 0.0, 0.0, 1.0, 1.0 };
     cs_config_t cfg;
     cfg_defaults(&cfg);
     cfg.mode = mode;
@@ -179,6 +191,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     hsac_init(&side);
     memset(&ref, 0, sizeof ref);
     int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
+    int capped_steps = 0, lifted_steps = 0, ramp_steps = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -190,6 +203,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         double dq = d_um * 1e-6, vq = vrel_umps * 1e-6, aq = vabs_umps * 1e-6;
         double m = ref_slew(&rh, ref_sched_step(&ref, dq));
         double f = ref_freq(&rh, (double)vabs_umps, (double)acc_umps2);
+        double w_ceil = 0.0;
+        const double cap_a = ref_ceiling_a(&rh, f, vq, &w_ceil);
         double want_a, want_bsky = bsky, tol_ma = 1.1, i_es = 0.0, i_nj = 0.0;
         switch (mode) {
         case CS_MODE_OFF: want_a = 0.0; tol_ma = 0.0; break;
@@ -202,16 +217,29 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const double w = fmin(fmax((fabs(dp) - 0.012) / 0.003, 0.0), 1.0);
             const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
             want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
-            i_nj = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
+            const double i_nj_free = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
+            i_nj = fmin(i_nj_free, cap_a);
             /* the stroke 50 ms ahead where it speeds up (hsac.h), not on the first step */
             const double vp = vq + 10.0 * (vq - v_prev);
             const double vr = ((k > 0) && (((vq > 0.0) && (v_prev > 0.0) && (vp > vq))
                                            || ((vq < 0.0) && (v_prev < 0.0) && (vp < vq))))
                               ? fmin(fmax(vp, -4.194304), 4.194304) : vq;
-            i_es = fmax(ref_es_a(dp, vq), ref_rattle_a(dp, vr));
+            const double i_rattle = (fabs(dp) < 0.008) ? fmin(ref_rattle_a(dp, vr), cap_a)
+                                                       : ref_rattle_a(dp, vr);
+            i_es = fmax(ref_es_a(dp, vq), i_rattle);
             predicted_steps += (ref_rattle_a(dp, vr) > ref_rattle_a(dp, vq) + 0.01) ? 1 : 0;
             want_a = fmax(i_nj, i_es);
             tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
+            /* The ceiling's own bounds (ceiling.h): the cap within 5800 / 2400 + 0.5 mA, and
+             * near or inside the ramp its lift off by f_slow's 2e-3 (the truncated mean)
+             * plus f's 7e-4 + 3 LSB, over the ramp's 0.2: 0.0135 of the lift's range. */
+            tol_ma += 2.9 + 0.5;
+            if ((rh.f_slow > 0.7 - 2.7e-3) && (rh.f_slow < 0.9 + 2.7e-3)) {
+                tol_ma += 0.0135 * (2000.0 - fmin(5800.0 * fabs(vq) / 1.2, 2000.0));
+                ramp_steps++;
+            }
+            capped_steps += (i_nj_free > cap_a + 0.01) ? 1 : 0;
+            lifted_steps += (w_ceil >= 1.0) ? 1 : 0;   /* the first steps: f_slow from 1.0 */
             scheduled_steps += ((w > 0.0) && (m > 1.05)) ? 1 : 0;
             scaled_steps += ((f > 0.25) && (f < 0.95)) ? 1 : 0;
             break;
@@ -242,8 +270,11 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
-                      " %d steps of 6000\n", endstop_steps, scheduled_steps, scaled_steps,
-                      predicted_steps);
+                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d steps of 6000\n",
+                      endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
+                      capped_steps, lifted_steps, ramp_steps);
+        assert_true(capped_steps > 100);
+        assert_true(ramp_steps > 100);
         assert_true(predicted_steps > 50);
         assert_true(endstop_steps > 0);
         assert_true(scheduled_steps > 100);
@@ -529,6 +560,75 @@ static void test_schedule_scale(void **state)
     assert_int_equal(sides[2].sched_scale_q16, HSAC_SCHED_SCALE_Q16_DEFAULT);
 }
 
+/* Drive a side with the cab's motion at freq_hz (vabs 0.1 m/s amplitude, its derivative as
+ * the acceleration) for n steps at d = 0 and no stroke, so only the means move. */
+static void drive(hsac_side_t *side, const cs_config_t *cfg, double freq_hz, int n)
+{
+    hsac_out_t out;
+    for (int k = 0; k < n; k++) {
+        const double w = 2.0 * M_PI * freq_hz, t = k / 200.0;
+        hsac_step(side, cfg, 0, 0, (int32_t)lround(1e5 * sin(w * t)),
+                  (int32_t)lround(1e5 * w * cos(w * t)), &out);
+    }
+}
+
+/* The ceiling on the road: after 5 s of a 1.2 Hz cab (f = 1.2 / 3.5, f_slow below 0.7) a
+ * stroke at 0.05 m/s with the cab moving the same way at 0.3 m/s: the no-jerk level asks
+ * 50000 * f * 0.3 * tanh(0.05 / (0.1 / f)) / 1200 = 0.82 A, the ceiling allows
+ * 5800 * 0.05 / 1200 = 242 mA. At the 3.5 Hz resonance (f = 1, f_slow above 0.9) the
+ * same stroke gets the whole no-jerk current: 50000 * 0.3 * tanh(0.5) / 1200 = 5.8 A, 2 A. */
+static void test_ceiling_road_and_resonance(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    drive(&side, &cfg, 1.2, 1000);
+    assert_true(side.ceiling.f_slow_q15 < CEILING_F_LO_Q15);
+    hsac_step(&side, &cfg, 0, 50000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 242U);
+    hsac_init(&side);
+    drive(&side, &cfg, 3.5, 1000);
+    assert_true(side.ceiling.f_slow_q15 > CEILING_F_HI_Q15);
+    hsac_step(&side, &cfg, 0, 50000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 2000U);
+}
+
+/* Under the ceiling (a cab at rest: no evidence, f_slow falls to 0.2) the rattle term is
+ * capped inside 8 mm of predicted travel and free beyond; Eq. 8.2 never is. The strokes of
+ * test_rattle_on_predicted_velocity and test_acts_on_predicted_travel: at d = 0, 0.1 m/s
+ * speeding up (d_pred 2.5 mm) 5800 * 0.1 / 1200 = 483 mA instead of 2 A; at d = 9.5 mm,
+ * 0.3 m/s (d_pred 17 mm) still 2 A; in Zone 2 moving slowly (d = 18 mm, 0.01 m/s) Eq. 8.2's
+ * 2 * (8750 * 0.01825^2 - 2) = 1.8288 A, far above the cap's 48 mA. */
+static void test_ceiling_spares_the_endstop(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    for (int k = 0; k < 1000; k++) {
+        hsac_step(&side, &cfg, 0, 0, 0, 0, &out);
+    }
+    assert_true(side.ceiling.f_slow_q15 < 6553U + 64U);   /* F_MIN within the lag */
+    hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);
+    assert_int_equal(out.current_ma, 483U);
+    assert_true(out.endstop_active);
+    hsac_step(&side, &cfg, 9500, 300000, 0, 0, &out);
+    assert_int_equal(out.current_ma, 2000U);
+    hsac_step(&side, &cfg, 18000, 10000, 0, 0, &out);
+    assert_true(fabs(out.current_ma - 1828.8) <= 1.0);
+    /* a reset forgets f_slow: lifted again, the first stroke gets the full rattle term */
+    hsac_reset(&side);
+    hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);
+    assert_int_equal(out.current_ma, 2000U);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -547,6 +647,8 @@ int main(void)
         cmocka_unit_test(test_schedule_acts_near_the_stops),
         cmocka_unit_test(test_entering_zone2_never_drops_current),
         cmocka_unit_test(test_rattle_on_predicted_velocity),
+        cmocka_unit_test(test_ceiling_road_and_resonance),
+        cmocka_unit_test(test_ceiling_spares_the_endstop),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),

@@ -33,6 +33,10 @@ W_REF = 2 * math.pi * 3.5          # frequency factor's reference, rad/s
 LOOKAHEAD_S = 0.025                # endstop prediction
 NEAR_M, ZONE_M = 0.012, 0.015      # the schedule acts from 12 mm, fully at 15 mm
 RATTLE = dict(m=926.0, k=33000.0, xlim=0.023, smin=0.001)
+# Passive-force ceiling (ceiling.h): c_ref |v| / K_F, lifted from f_slow 0.7 to 0.9; the
+# rattle term capped inside 8 mm of predicted travel; f_slow a mean over 64 steps of f, of
+# 0.2 while <v^2> < (5 mm/s)^2, from 1.0.
+C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
 
 
 class Side:
@@ -45,6 +49,7 @@ class Side:
         self.ms_v = 0.0
         self.ms_a = 0.0
         self.v_prev = None
+        self.f_slow = 1.0
 
     def vpred(self, vrel):
         """The stroke's velocity 50 ms ahead where it speeds up (hsac.h), else vrel."""
@@ -65,6 +70,13 @@ class Side:
         if self.ms_v <= 0.0:
             return 1.0
         return min(max(math.sqrt(self.ms_a / self.ms_v) / W_REF, 0.2), 1.0)
+
+    def ceiling(self, f, vrel):
+        """The ceiling's current (A) after this step's f (call after freq)."""
+        self.f_slow += ((f if self.ms_v >= 25e6 else 0.2) - self.f_slow) / 64.0
+        w = min(max((self.f_slow - CEIL_LO) / (CEIL_HI - CEIL_LO), 0.0), 1.0)
+        cap = min(C_REF * abs(vrel) / KF, 2.0)
+        return cap + (2.0 - cap) * w
 
     def slew(self, target):
         """The slewed multiplier: steps floor(m / 128) up, floor(m / 1024) down (Q16)."""
@@ -152,6 +164,7 @@ def main():
             m = sides[s].slew(sides[s].bsky(v_int[4 * s]))
             f = sides[s].freq(v_int[4 * s + 2], v_int[4 * s + 3])
             vr = sides[s].vpred(vrel)
+            cap = sides[s].ceiling(f, vrel)
             b, tol_b = bsky, 1.0 + 1e-5 * bsky
             if mode == "hsac":
                 dp = d + vrel * LOOKAHEAD_S
@@ -159,9 +172,17 @@ def main():
                 vo_eff = min(vo_mps / max(f, 0.25), 10.0)
                 b = bsky * (1.0 + (m - 1.0) * w) * f
                 tol_b = 1.0 + 2e-3 * b
-                want_ma = 1000 * max(current("nj", b, vo_eff, d, vrel, vabs),
-                                     eq82(dp, vrel), rattle(dp, vr))
+                i_rattle = rattle(dp, vr)
+                if abs(dp) < CEIL_INNER_M:
+                    i_rattle = min(i_rattle, cap)
+                want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap),
+                                     eq82(dp, vrel), i_rattle)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
+                # the ceiling's bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA
+                # plus 1 for its truncations; near its ramp, f_slow's 2.7e-3 over the 0.2
+                tol += C_REF / (2 * KF) + 1.5
+                if CEIL_LO - 2.7e-3 < sides[s].f_slow < CEIL_HI + 2.7e-3:
+                    tol += 0.0135 * (2000 - min(1000 * C_REF * abs(vrel) / KF, 2000))
             else:
                 want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
                 tol = TOL_MA[mode]

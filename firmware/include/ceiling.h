@@ -1,0 +1,87 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* ceiling.h — the passive-force ceiling of hsac, run at 200 Hz, one instance per side (a
+ * departure from Marcu 2009 ch. 8; why, with the traces: docs/CONTROLLER.md, change 7).
+ *
+ * On the road the skyhook level and the rattle term ask the MR damper for forces the stock
+ * damper never makes at the same stroke velocity: the MR damper's yield force (about 1.5 kN
+ * at 2 A, from the first mm/s) is pushed into the cab at low v_rel, and the frame's 7-8 Hz
+ * beaming comes through it. The ceiling caps those two currents at the current whose force
+ * matches a reference passive damper, F = c_ref |v_rel|:
+ *     I_cap = c_ref |v_rel| / K_F          (c_ref = 5800 N*s/m, the stock rear damper)
+ * except where the cab sits at its resonance, which only a full-authority skyhook damps
+ * (Marcu's lab case, ch. 6): there the ceiling is lifted. The evidence is the frequency
+ * factor f (freq_gain.h), slowed so that the short burst of high frequencies a bump
+ * brings does not lift it:
+ *     f_e    = f if the means hold motion (freq_gain_evident), else F_MIN (a cab at rest,
+ *              e.g. on a smooth road before a bump, is no evidence of resonance);
+ *     f_slow = f_slow + (f_e - f_slow) / 64      (a mean over 0.32 s)
+ *     w      = clip((f_slow - 0.7) / 0.2, 0, 1)  (road: f 0.4-0.55; lab resonance: 1)
+ *     cap    = I_cap + (I_max - I_cap) * w.
+ * f_slow starts at 1.0 (lifted: full authority until the first evidence), so a reset never
+ * removes damping the cab may need.
+ *
+ * Formats:
+ *   c_ref_nspm  N*s/m, uint16 (0: no ceiling, the cap is CS_I_MAX_MA).
+ *   f_slow_q15  Q15 (32768 = 1.0), kept in [FREQ_GAIN_F_MIN, 1.0]: the step's quotient is
+ *               a C division (truncated toward zero), so f_slow stops within 63 LSB
+ *               (2e-3) of a constant f_e; f is taken in Q16 and halved (truncated).
+ *   w           Q16, (f_slow - lo) * 2^16 / (hi - lo) truncated (a 32-bit division).
+ *   I_cap       mA: |v| clipped to 2^22 um/s, rounded to mm/s (half up), times c_ref,
+ *               over K_F rounded half up (32-bit divisions only). Error vs c_ref |v| /
+ *               K_F: at most c_ref / (2 K_F) + 0.5 mA (2.9 mA at the defaults), before the
+ *               clip to CS_I_MAX_MA. cap = I_cap + ((I_max - I_cap) * w >> 16), truncated.
+ * Cost: two 32-bit divisions for the cap, one for the weight; no 64-bit arithmetic.
+ */
+#ifndef CEILING_H
+#define CEILING_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#define CEILING_C_REF_NSPM_DEFAULT  5800U   /* stock rear damper (table-3.2: 5972 L, 5630 R) */
+#define CEILING_SLOW_DIV            64      /* f_slow: a mean over 64 steps = 0.32 s          */
+#define CEILING_F_LO_Q15            22938   /* 0.7: below, the ceiling holds fully            */
+#define CEILING_F_HI_Q15            29491   /* 0.9: above, it is lifted                       */
+#define CEILING_ONE_Q15             32768
+#define CEILING_V_MAX_UMPS          4194304 /* |v| clip: c_ref * v_mm stays below 2^32        */
+/* hsac caps the rattle term only while the predicted travel is inside this (beyond it the
+ * stroke may need more than a passive damper to stay off the stop: docs/CONTROLLER.md). */
+#define CEILING_RATTLE_INNER_UM     8000
+
+typedef struct {
+    uint16_t c_ref_nspm;   /* reference passive damping, N*s/m (configuration)  */
+    uint16_t f_slow_q15;   /* slowed frequency factor, Q15 (state)             */
+} ceiling_t;
+
+/**
+ * @brief  c_ref = CEILING_C_REF_NSPM_DEFAULT, f_slow = 1.0 (lifted).
+ * @param[out] c  state; NULL is ignored.
+ */
+void ceiling_init(ceiling_t *c);
+
+/**
+ * @brief  Forget the history: f_slow = 1.0 (lifted); c_ref (configuration) is kept.
+ * @param[in,out] c  state; NULL is ignored.
+ */
+void ceiling_restart(ceiling_t *c);
+
+/**
+ * @brief  One 200 Hz step of the slowed frequency factor.
+ * @param[in,out] c        state; NULL is ignored. A corrupted f_slow is clipped first.
+ * @param[in]     f_q16    frequency factor, Q16 (freq_gain_step), clipped to
+ *                         [FREQ_GAIN_F_MIN_Q16, 65536].
+ * @param[in]     evident  false: the means hold no motion, f_e = F_MIN.
+ */
+void ceiling_update(ceiling_t *c, int32_t f_q16, bool evident);
+
+/**
+ * @brief  The ceiling's current for this stroke velocity.
+ * @param[in] c            state; NULL gives CS_I_MAX_MA (no ceiling).
+ * @param[in] vrel_umps    relative velocity, um/s, any int32 (|v| clipped to 2^22).
+ * @param[in] k_f_n_per_a  damper force per ampere, N/A; 0 gives CS_I_MAX_MA.
+ * @return mA, 0..CS_I_MAX_MA: I_cap + (CS_I_MAX_MA - I_cap) * w (formats above);
+ *         CS_I_MAX_MA when c_ref_nspm is 0.
+ */
+uint16_t ceiling_current_ma(const ceiling_t *c, int32_t vrel_umps, uint16_t k_f_n_per_a);
+
+#endif /* CEILING_H */

@@ -1,0 +1,152 @@
+/* SPDX-License-Identifier: Apache-2.0 */
+/* test_ceiling.c — the passive-force ceiling (ceiling.c) against a double-precision model
+ * of ceiling.h written here:
+ *   cap = min(c_ref |v| / K_F, 2 A) + (2 A - that) * clip((f_slow - 0.7) / 0.2, 0, 1),
+ *   f_slow += (f_e - f_slow) / 64, f_e = f if evident else 0.2.
+ * Bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA, plus 1 mA for the weight's
+ * and the lift's truncations; f_slow within 65 Q15 LSB (the truncated step's lag, 64 LSB,
+ * and f's halving, 1 LSB, through the mean). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <math.h>
+#include <stdlib.h>
+#include "ceiling.h"
+#include "cs_types.h"
+#include "freq_gain.h"
+
+static double ref_cap_ma(double c_ref, double v_umps, double k_f, double f_slow)
+{
+    const double v = fmin(fabs(v_umps), 4194304.0);
+    const double cap = fmin(c_ref * v / (1000.0 * k_f), 2000.0);
+    const double w = fmin(fmax((f_slow - 0.7) / 0.2, 0.0), 1.0);
+    return cap + (2000.0 - cap) * w;
+}
+
+static void test_init_and_restart(void **state)
+{
+    (void)state;
+    ceiling_t c;
+    ceiling_init(&c);
+    assert_int_equal(c.c_ref_nspm, CEILING_C_REF_NSPM_DEFAULT);
+    assert_int_equal(c.f_slow_q15, 32768);
+    c.c_ref_nspm = 1234U;
+    c.f_slow_q15 = 7000U;
+    ceiling_restart(&c);
+    assert_int_equal(c.c_ref_nspm, 1234U);     /* configuration kept */
+    assert_int_equal(c.f_slow_q15, 32768);     /* history forgotten: lifted */
+    ceiling_init(NULL);
+    ceiling_restart(NULL);
+    ceiling_update(NULL, 65536, true);
+    assert_int_equal(ceiling_current_ma(NULL, 100000, 1200U), CS_I_MAX_MA);
+}
+
+/* Every velocity class (0, small, the mm/s rounding edge, large, the clip, INT32_MIN/MAX)
+ * times K_F, c_ref and f_slow across the ramp and its clips. */
+static void test_cap_against_model(void **state)
+{
+    (void)state;
+    static const int32_t vs[] = { 0, 1, 499, 500, 501, -1500, 12345, -50000, 206897, 413793,
+                                  -999999, 3000000, 4194304, 4194305, INT32_MAX, INT32_MIN };
+    static const uint16_t kfs[] = { 100U, 1200U, 20000U };
+    static const uint16_t crefs[] = { 1U, 5800U, 65535U };
+    static const uint16_t fs[] = { 6553U, 20000U, 22938U, 22939U, 24000U, 26214U, 29490U,
+                                   29491U, 32768U };
+    unsigned n = 0U;
+    for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
+        for (size_t k = 0; k < sizeof kfs / sizeof kfs[0]; k++) {
+            for (size_t r = 0; r < sizeof crefs / sizeof crefs[0]; r++) {
+                for (size_t j = 0; j < sizeof fs / sizeof fs[0]; j++) {
+                    const ceiling_t c = { crefs[r], fs[j] };
+                    const uint16_t got = ceiling_current_ma(&c, vs[i], kfs[k]);
+                    const double want = ref_cap_ma(crefs[r], (double)vs[i], kfs[k],
+                                                   fs[j] / 32768.0);
+                    const double tol = crefs[r] / (2.0 * kfs[k]) + 1.5;
+                    assert_true(got <= CS_I_MAX_MA);
+                    if (fabs(got - want) > tol) {
+                        fail_msg("v %d K_F %u c_ref %u f_slow %u: %u mA, model %.2f",
+                                 (int)vs[i], kfs[k], crefs[r], fs[j], got, want);
+                    }
+                    n++;
+                }
+            }
+        }
+    }
+    assert_int_equal(n, 16U * 3U * 3U * 9U);
+}
+
+/* The ceiling's defaults: 0.1 m/s is 5800 * 0.1 / 1200 = 483 mA while the cab reads the
+ * road (f_slow <= 0.7), 2 A at resonance (f_slow >= 0.9), half way between at 0.8. */
+static void test_defaults_road_and_resonance(void **state)
+{
+    (void)state;
+    ceiling_t c;
+    ceiling_init(&c);
+    c.f_slow_q15 = 16384U;                                         /* 0.5 */
+    assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), 483U);
+    assert_int_equal(ceiling_current_ma(&c, -100000, 1200U), 483U);
+    c.f_slow_q15 = 32768U;
+    assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), 2000U);
+    c.f_slow_q15 = 26214U;                                         /* 0.8 */
+    assert_true(abs((int)ceiling_current_ma(&c, 100000, 1200U) - 1242) <= 1);
+    c.c_ref_nspm = 0U;                                             /* switched off */
+    c.f_slow_q15 = 16384U;
+    assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), CS_I_MAX_MA);
+    c.c_ref_nspm = 5800U;
+    assert_int_equal(ceiling_current_ma(&c, 100000, 0U), CS_I_MAX_MA);
+}
+
+/* f_slow follows f as a mean over 64 steps, and F_MIN when the means hold no motion;
+ * a corrupted state is clipped first. A pseudo-random sequence of f and evidence. */
+static void test_slow_mean_against_model(void **state)
+{
+    (void)state;
+    ceiling_t c;
+    double ref = 1.0;
+    uint32_t x = 12345U;
+    ceiling_init(&c);
+    for (int k = 0; k < 20000; k++) {
+        x = x * 1103515245U + 12345U;
+        /* each f for three steps; the evidence off one stretch of 700 in three */
+        const int32_t f_q16 = 13107 + (int32_t)((x >> 8) % 52430U);
+        const bool evident = ((k / 700) % 3) != 2;
+        for (int h = 0; h < 3; h++) {
+            ceiling_update(&c, f_q16, evident);
+            ref += ((evident ? f_q16 / 65536.0 : 0.2) - ref) / 64.0;
+            if (fabs(c.f_slow_q15 / 32768.0 - ref) > 65.0 / 32768.0) {
+                fail_msg("step %d: f_slow %.6f, model %.6f", k, c.f_slow_q15 / 32768.0, ref);
+            }
+            assert_true(c.f_slow_q15 >= 6553U && c.f_slow_q15 <= 32768U);
+        }
+    }
+    /* f beyond its clips is taken at them */
+    for (int k = 0; k < 2000; k++) {
+        ceiling_update(&c, INT32_MAX, true);
+    }
+    assert_true(c.f_slow_q15 >= 32768U - 64U && c.f_slow_q15 <= 32768U);
+    for (int k = 0; k < 2000; k++) {
+        ceiling_update(&c, INT32_MIN, true);
+    }
+    assert_true(c.f_slow_q15 >= 6553U && c.f_slow_q15 <= 6553U + 64U);
+    c.f_slow_q15 = 65535U;                         /* corrupted: clipped to 1.0 first */
+    ceiling_update(&c, 65536, true);
+    assert_int_equal(c.f_slow_q15, 32768U);
+    c.f_slow_q15 = 0U;                             /* corrupted: clipped to F_MIN first */
+    ceiling_update(&c, 13107, true);
+    assert_int_equal(c.f_slow_q15, 6553U);
+    c.f_slow_q15 = 0U;
+    assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), 483U);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_init_and_restart),
+        cmocka_unit_test(test_cap_against_model),
+        cmocka_unit_test(test_defaults_road_and_resonance),
+        cmocka_unit_test(test_slow_mean_against_model),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
