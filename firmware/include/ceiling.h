@@ -17,8 +17,13 @@
  *     f_slow = f_slow + (f_e - f_slow) / 64      (a mean over 0.32 s)
  *     w      = clip((f_slow - 0.7) / 0.2, 0, 1)  (road: f 0.4-0.55; lab resonance: 1)
  *     cap    = I_cap + (I_max - I_cap) * w.
- * f_slow starts at 1.0 (lifted: full authority until the first evidence), so a reset never
- * removes damping the cab may need.
+ * f_slow starts at 1.0 after init and reset (lifted); without evidence it falls toward
+ * F_MIN: below 0.9 after 9 steps (45 ms), the ceiling fully held after 30 (150 ms). After
+ * hsac_restart_velocity the means are empty, so the ceiling holds until they show motion
+ * again. Eq. 8.2 and the rattle term beyond CEILING_RATTLE_INNER_UM are never capped.
+ * The cap on the rattle term is a step at that bound (a stroke at 0.2 m/s: the cap's
+ * 967 mA inside, the rattle term's 2 A outside); hsac lifts the skyhook cap with the
+ * schedule's weight (12 to 15 mm of predicted travel).
  *
  * Formats:
  *   c_ref_nspm  N*s/m, uint16 (0: no ceiling, the cap is CS_I_MAX_MA).
@@ -38,7 +43,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#define CEILING_C_REF_NSPM_DEFAULT  5800U   /* stock rear damper (table-3.2: 5972 L, 5630 R) */
+#define CEILING_C_REF_NSPM_DEFAULT  5800U   /* stock rear damper, Marcu (2009) Table 3.2 */
 #define CEILING_SLOW_DIV            64      /* f_slow: a mean over 64 steps = 0.32 s          */
 #define CEILING_F_LO_Q15            22938   /* 0.7: below, the ceiling holds fully            */
 #define CEILING_F_HI_Q15            29491   /* 0.9: above, it is lifted                       */

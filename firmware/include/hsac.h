@@ -19,9 +19,11 @@
  *   3. no-jerk (base): I_nj with that b_sky and V_o / max(f, 1/4);
  *   the passive-force ceiling (ceiling.h) caps I_nj, and the rattle-space current while
  *   |d_pred| < CEILING_RATTLE_INNER_UM, at the current of a passive damper c_ref |v_rel|
- *   (lifted at the cab's resonance); Eq. 8.2 is never capped;
+ *   (lifted at the cab's resonance; on I_nj also lifted by the schedule's weight w near
+ *   the stops: cap + (I_max - cap) * w, truncated); Eq. 8.2 is never capped;
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
- * The schedule, the slew and the frequency factor run in every mode, so they are warm
+ * The schedule, the slew, the frequency factor and the ceiling's slowed factor run in
+ * every mode, so they are warm
  * when the mode changes to hsac. In the other modes the b_sky in use is the nominal one.
  */
 #ifndef HSAC_H
@@ -74,18 +76,20 @@ typedef struct {
 } hsac_out_t;
 
 /* Zero the schedule's window and peak memory, the frequency factor's means and the
- * velocity history, the slewed multiplier to 1.0; load the endstop defaults and the
- * schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT. NULL: nothing. */
+ * velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load the
+ * endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the ceiling's
+ * CEILING_C_REF_NSPM_DEFAULT. NULL: nothing. */
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back
- * after a fault), but keep side->endstop and side->sched_scale_q16 (configuration: a
- * zone or scale set after init stays set). O(1): the schedule's window is marked empty,
+ * after a fault), but keep side->endstop, side->sched_scale_q16 and
+ * side->ceiling.c_ref_nspm (configuration: a value set after init stays set). O(1): the schedule's window is marked empty,
  * not cleared (sched_reset). */
 void hsac_reset(hsac_side_t *side);
 
 /* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
  * velocity restarts from rest after a fault: the means were built from held samples.
+ * The ceiling then has no evidence (f_e = F_MIN) and holds until the means refill.
  * NULL: nothing. */
 void hsac_restart_velocity(hsac_side_t *side);
 

@@ -45,7 +45,7 @@ uint16_t ceiling_current_ma(const ceiling_t *c, int32_t vrel_umps, uint16_t k_f_
         const uint32_t v_umps = fx_abs_u32(vrel_umps);
         const uint32_t v_clip = (v_umps > (uint32_t)CEILING_V_MAX_UMPS)
                                 ? (uint32_t)CEILING_V_MAX_UMPS : v_umps;
-        /* v_mm <= 4195, times c_ref <= 65535: < 2^28; plus K_F / 2 < 2^14. */
+        /* v_mm <= 4194, times c_ref <= 65535: < 2^29; plus K_F / 2 < 2^15. */
         const uint32_t v_mmps = fx_div_round_u32(v_clip, 1000U);
         const uint32_t i_cap = fx_div_round_u32((uint32_t)c->c_ref_nspm * v_mmps,
                                                 (uint32_t)k_f_n_per_a);

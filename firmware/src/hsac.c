@@ -161,7 +161,15 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             bsky_nspm = fx_mul2_q16_sat_u32(cfg->bsky_nspm, m_app_q16, f_q16);
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
-            i_nj_ma = fx_min_u16(i_nj_ma, i_cap_ma);
+            /* Near the stops the schedule's weight lifts the ceiling on the skyhook level
+             * too: there the travel, not the ride, is what the current is for. (2000 -
+             * cap) * w <= 2000 * 2^16 < 2^27. */
+            {
+                const uint32_t lift = (((uint32_t)CS_I_MAX_MA - (uint32_t)i_cap_ma)
+                                       * (uint32_t)w_q16) >> 16U;
+                const uint32_t cap_nj = (uint32_t)i_cap_ma + lift;
+                i_nj_ma = fx_min_u16(i_nj_ma, (uint16_t)cap_nj);
+            }
             i_rattle_ma = endstop_rattle_current_ma(&side->endstop, dpred_um, vpred_umps,
                                                     cfg->k_f_n_per_a);
             if (fx_abs_u32(dpred_um) < (uint32_t)CEILING_RATTLE_INNER_UM) {

@@ -4,7 +4,7 @@
  *   cap = min(c_ref |v| / K_F, 2 A) + (2 A - that) * clip((f_slow - 0.7) / 0.2, 0, 1),
  *   f_slow += (f_e - f_slow) / 64, f_e = f if evident else 0.2.
  * Bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA, plus 1 mA for the weight's
- * and the lift's truncations; f_slow within 65 Q15 LSB (the truncated step's lag, 64 LSB,
+ * and the lift's truncations and 0.15 mA for the Q15 constants of 0.7 and 0.2; f_slow within 65 Q15 LSB (the truncated step's lag, 64 LSB,
  * and f's halving, 1 LSB, through the mean). */
 #include <stdarg.h>
 #include <stddef.h>
@@ -54,7 +54,6 @@ static void test_cap_against_model(void **state)
     static const uint16_t crefs[] = { 1U, 5800U, 65535U };
     static const uint16_t fs[] = { 6553U, 20000U, 22938U, 22939U, 24000U, 26214U, 29490U,
                                    29491U, 32768U };
-    unsigned n = 0U;
     for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
         for (size_t k = 0; k < sizeof kfs / sizeof kfs[0]; k++) {
             for (size_t r = 0; r < sizeof crefs / sizeof crefs[0]; r++) {
@@ -63,18 +62,17 @@ static void test_cap_against_model(void **state)
                     const uint16_t got = ceiling_current_ma(&c, vs[i], kfs[k]);
                     const double want = ref_cap_ma(crefs[r], (double)vs[i], kfs[k],
                                                    fs[j] / 32768.0);
-                    const double tol = crefs[r] / (2.0 * kfs[k]) + 1.5;
+                    /* + 0.15: the Q15 constants 22938 and 6553 against 0.7 and 0.2 */
+                    const double tol = crefs[r] / (2.0 * kfs[k]) + 1.65;
                     assert_true(got <= CS_I_MAX_MA);
                     if (fabs(got - want) > tol) {
                         fail_msg("v %d K_F %u c_ref %u f_slow %u: %u mA, model %.2f",
                                  (int)vs[i], kfs[k], crefs[r], fs[j], got, want);
                     }
-                    n++;
                 }
             }
         }
     }
-    assert_int_equal(n, 16U * 3U * 3U * 9U);
 }
 
 /* The ceiling's defaults: 0.1 m/s is 5800 * 0.1 / 1200 = 483 mA while the cab reads the
@@ -91,6 +89,14 @@ static void test_defaults_road_and_resonance(void **state)
     assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), 2000U);
     c.f_slow_q15 = 26214U;                                         /* 0.8 */
     assert_true(abs((int)ceiling_current_ma(&c, 100000, 1200U) - 1242) <= 1);
+    /* The roundings by hand (w = 0): 1500 um/s is 2 mm/s (half up), times 1000 over 1200
+     * is 1.667, 2 mA; 1499 um/s is 1 mm/s, 0.833, 1 mA. */
+    c.c_ref_nspm = 1000U;
+    c.f_slow_q15 = 16384U;
+    assert_int_equal(ceiling_current_ma(&c, 1500, 1200U), 2U);
+    assert_int_equal(ceiling_current_ma(&c, 1499, 1200U), 1U);
+    assert_int_equal(ceiling_current_ma(&c, 1500, 2000U), 1U);   /* 2 * 1000 / 2000 = 1.0 */
+    assert_int_equal(ceiling_current_ma(&c, 2500, 2000U), 2U);   /* 3 mm/s: 1.5, half up */
     c.c_ref_nspm = 0U;                                             /* switched off */
     c.f_slow_q15 = 16384U;
     assert_int_equal(ceiling_current_ma(&c, 100000, 1200U), CS_I_MAX_MA);

@@ -132,6 +132,27 @@ static void test_rest_extremes_and_null(void **state)
     freq_gain_init(NULL);
 }
 
+/* Evidence: <v^2> of at least (5 mm/s)^2 = 25e6 um^2/s^2, the boundary included; none
+ * right after init or for NULL. One step of v adds v^2 / 1024 (rounded) to the mean. */
+static void test_evidence(void **state)
+{
+    (void)state;
+    freq_gain_t s;
+    freq_gain_init(&s);
+    assert_false(freq_gain_evident(&s));
+    assert_false(freq_gain_evident(NULL));
+    s.ms_v = 24999999;
+    assert_false(freq_gain_evident(&s));
+    s.ms_v = 25000000;
+    assert_true(freq_gain_evident(&s));
+    freq_gain_init(&s);
+    (void)freq_gain_step(&s, 160000, 0);     /* 160 mm/s: 2.56e10 / 1024 = 25e6 */
+    assert_true(freq_gain_evident(&s));
+    freq_gain_init(&s);
+    (void)freq_gain_step(&s, 159990, 0);     /* just below */
+    assert_false(freq_gain_evident(&s));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -139,6 +160,7 @@ int main(void)
         cmocka_unit_test(test_vs_double_model),
         cmocka_unit_test(test_reads_the_frequency_of_a_sine),
         cmocka_unit_test(test_rest_extremes_and_null),
+        cmocka_unit_test(test_evidence),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

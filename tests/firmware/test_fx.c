@@ -304,6 +304,9 @@ static void test_min_max(void **state)
     assert_int_equal(fx_max_s32(INT32_MIN, INT32_MAX), INT32_MAX);
     assert_int_equal(fx_max_u16(7U, 65535U), 65535U);
     assert_int_equal(fx_max_u16(7U, 3U), 7U);
+    assert_int_equal(fx_min_u16(7U, 65535U), 7U);
+    assert_int_equal(fx_min_u16(7U, 3U), 3U);
+    assert_int_equal(fx_min_u16(0U, 0U), 0U);
 }
 
 static void test_interp(void **state)

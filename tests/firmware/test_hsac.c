@@ -218,7 +218,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
             want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
             const double i_nj_free = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
-            i_nj = fmin(i_nj_free, cap_a);
+            const double cap_nj = cap_a + (2.0 - cap_a) * w;   /* lifted near the stops */
+            i_nj = fmin(i_nj_free, cap_nj);
             /* the stroke 50 ms ahead where it speeds up (hsac.h), not on the first step */
             const double vp = vq + 10.0 * (vq - v_prev);
             const double vr = ((k > 0) && (((vq > 0.0) && (v_prev > 0.0) && (vp > vq))
@@ -233,12 +234,12 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             /* The ceiling's own bounds (ceiling.h): the cap within 5800 / 2400 + 0.5 mA, and
              * near or inside the ramp its lift off by f_slow's 2e-3 (the truncated mean)
              * plus f's 7e-4 + 3 LSB, over the ramp's 0.2: 0.0135 of the lift's range. */
-            tol_ma += 2.9 + 0.5;
+            tol_ma += 5800.0 / 2400.0 + 1.65;
             if ((rh.f_slow > 0.7 - 2.7e-3) && (rh.f_slow < 0.9 + 2.7e-3)) {
                 tol_ma += 0.0135 * (2000.0 - fmin(5800.0 * fabs(vq) / 1.2, 2000.0));
                 ramp_steps++;
             }
-            capped_steps += (i_nj_free > cap_a + 0.01) ? 1 : 0;
+            capped_steps += (i_nj_free > cap_nj + 0.01) ? 1 : 0;
             lifted_steps += (w_ceil >= 1.0) ? 1 : 0;   /* the first steps: f_slow from 1.0 */
             scheduled_steps += ((w > 0.0) && (m > 1.05)) ? 1 : 0;
             scaled_steps += ((f > 0.25) && (f < 0.95)) ? 1 : 0;
@@ -273,7 +274,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
                       " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d steps of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
                       capped_steps, lifted_steps, ramp_steps);
-        assert_true(capped_steps > 100);
+        assert_true(capped_steps > 20);
         assert_true(ramp_steps > 100);
         assert_true(predicted_steps > 50);
         assert_true(endstop_steps > 0);
@@ -574,7 +575,7 @@ static void drive(hsac_side_t *side, const cs_config_t *cfg, double freq_hz, int
 
 /* The ceiling on the road: after 5 s of a 1.2 Hz cab (f = 1.2 / 3.5, f_slow below 0.7) a
  * stroke at 0.05 m/s with the cab moving the same way at 0.3 m/s: the no-jerk level asks
- * 50000 * f * 0.3 * tanh(0.05 / (0.1 / f)) / 1200 = 0.82 A, the ceiling allows
+ * 50000 * f * 0.3 * tanh(0.05 / (0.1 / f)) / 1200 = 0.73 A, the ceiling allows
  * 5800 * 0.05 / 1200 = 242 mA. At the 3.5 Hz resonance (f = 1, f_slow above 0.9) the
  * same stroke gets the whole no-jerk current: 50000 * 0.3 * tanh(0.5) / 1200 = 5.8 A, 2 A. */
 static void test_ceiling_road_and_resonance(void **state)
@@ -601,7 +602,7 @@ static void test_ceiling_road_and_resonance(void **state)
  * test_rattle_on_predicted_velocity and test_acts_on_predicted_travel: at d = 0, 0.1 m/s
  * speeding up (d_pred 2.5 mm) 5800 * 0.1 / 1200 = 483 mA instead of 2 A; at d = 9.5 mm,
  * 0.3 m/s (d_pred 17 mm) still 2 A; in Zone 2 moving slowly (d = 18 mm, 0.01 m/s) Eq. 8.2's
- * 2 * (8750 * 0.01825^2 - 2) = 1.8288 A, far above the cap's 48 mA. */
+ * 2 * (8750 * 0.01825^2 - 2) = 1.8286 A, far above the cap's 48 mA. */
 static void test_ceiling_spares_the_endstop(void **state)
 {
     (void)state;
@@ -621,12 +622,50 @@ static void test_ceiling_spares_the_endstop(void **state)
     hsac_step(&side, &cfg, 9500, 300000, 0, 0, &out);
     assert_int_equal(out.current_ma, 2000U);
     hsac_step(&side, &cfg, 18000, 10000, 0, 0, &out);
-    assert_true(fabs(out.current_ma - 1828.8) <= 1.0);
+    assert_true(fabs(out.current_ma - 1828.6) <= 1.0);
     /* a reset forgets f_slow: lifted again, the first stroke gets the full rattle term */
     hsac_reset(&side);
     hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
     hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);
     assert_int_equal(out.current_ma, 2000U);
+}
+
+/* c_ref is configuration: kept by hsac_reset, reloaded by hsac_init. The ceiling runs in
+ * every mode, so after 5 s of no-jerk on a 1.2 Hz cab the first hsac step is capped
+ * (242 mA, as in test_ceiling_road_and_resonance). The 8 mm bound of the rattle cap, both
+ * ways: under the ceiling a stroke at 0.2 m/s with d_pred 7.999 mm is capped at 967 mA,
+ * at 8.000 mm it gets the rattle term (2 A). */
+static void test_ceiling_config_modes_and_bound(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    cfg_defaults(&cfg);
+    hsac_init(&side);
+    side.ceiling.c_ref_nspm = 1234U;
+    hsac_reset(&side);
+    assert_int_equal(side.ceiling.c_ref_nspm, 1234U);
+    hsac_init(&side);
+    assert_int_equal(side.ceiling.c_ref_nspm, CEILING_C_REF_NSPM_DEFAULT);
+    cfg.mode = CS_MODE_NJ;
+    drive(&side, &cfg, 1.2, 1000);
+    cfg.mode = CS_MODE_HSAC;
+    hsac_step(&side, &cfg, 0, 50000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 242U);
+    for (int sign = 1; sign >= -1; sign -= 2) {
+        /* d_pred = d + 0.2 m/s * 25 ms = d + 5 mm; the stroke keeps speeding up */
+        hsac_init(&side);
+        for (int k = 0; k < 1000; k++) {
+            hsac_step(&side, &cfg, 0, 0, 0, 0, &out);
+        }
+        hsac_step(&side, &cfg, sign * 2999, sign * 150000, 0, 0, &out);
+        hsac_step(&side, &cfg, sign * 2999, sign * 200000, 0, 0, &out);
+        assert_int_equal(out.current_ma, 967U);
+        hsac_step(&side, &cfg, sign * 3000, sign * 150000, 0, 0, &out);
+        hsac_step(&side, &cfg, sign * 3000, sign * 200000, 0, 0, &out);
+        assert_int_equal(out.current_ma, 2000U);
+    }
 }
 
 int main(void)
@@ -649,6 +688,7 @@ int main(void)
         cmocka_unit_test(test_rattle_on_predicted_velocity),
         cmocka_unit_test(test_ceiling_road_and_resonance),
         cmocka_unit_test(test_ceiling_spares_the_endstop),
+        cmocka_unit_test(test_ceiling_config_modes_and_bound),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),

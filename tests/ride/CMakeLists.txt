@@ -55,8 +55,9 @@ if(TARGET cabsusp-hil)
     add_ride_test(acceptance "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_acceptance PROPERTIES TIMEOUT 1800)
     # The bump events (docs/CONTROLLER.md "Bumps"): ten bumps and route-events, stock and
-    # hsac, about two minutes on 2 cores.
-    add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+    # hsac, and the open-loop plant at 11 fixed currents per bump, about a minute on 2 cores.
+    add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>"
+                  "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
     set_tests_properties(ride_bumps PROPERTIES TIMEOUT 900)
     # tools/ride-sweep on a LocalCluster of 2 workers: results equal to single runs,
     # resume, a worker killed mid-sweep, retry, bad sweep files (about 1-2 min on 2 cores;

@@ -1,21 +1,34 @@
 # SPDX-License-Identifier: Apache-2.0
 """tests/ride/test_bumps.py — HSAC on the bump events (docs/CONTROLLER.md "Bumps"), closed
-loop on table-3.2 through `tools/ride-report`, against the stock damper.
+loop on table-3.2 through `tools/ride-report`, against the stock damper, and against the
+same MR damper held at a fixed current (the open-loop plant, `cabsusp-plant run --damper mr
+--current-a I`, I = 0, 0.2, ..., 2 A) as the reference of what the damper can reach.
 
 Scenarios: the shipped bumps (road-bump-35mph and -55mph across both tracks, and under one
 track, left and right), bumps of other sizes written here from them (heights, lengths and
 tracks nobody tuned on), and route-events.
 
-Asserted: on every bump, hsac has no more bump-stop impacts than stock; on route-events, no
-more than stock, fewer where stock has any, and hsac never enters fail-safe (an
-accelerometer over-range is held and flagged, not taken for a sensor fault). Printed beside
-them, not asserted: hsac's peak |d| and peak rear-cab acceleration against stock's
-(docs/CONTROLLER.md "Bumps" says where they miss the 10 % aim and why).
+Per bump, asserted:
+  impacts  hsac has no more bump-stop impacts than stock;
+  travel   hsac's peak |d| is within 10 % of stock's; where the MR damper at 2 A from the
+           first sample (the ideal bound: its largest force at every velocity over the whole
+           event) cannot reach that, because its force at 2 A falls below the stock damper's
+           above about 0.33 m/s, no worse than that bound's;
+  peak a   hsac's peak rear-cab acceleration is within 10 % of stock's where some fixed MR
+           current meets the impact and travel criteria with it; where none does, no worse
+           than the lowest peak of the fixed currents that meet them.
+SHORT lists the criteria hsac misses today (docs/CONTROLLER.md says by how much and why):
+they are printed, not asserted, and the test fails if one of them starts to hold, so the
+list cannot go stale.
+route-events: hsac has no more impacts than stock, fewer where stock has any, and never
+enters fail-safe (an accelerometer over-range is held and flagged, not taken for a sensor
+fault).
 
-Every figure comes from the metrics of each run (tools/ride). Plain build only (physics,
-about two minutes on 2 cores). Needs CABSUSP_HIL.
+Every figure comes from the metrics of each run (tools/ride; the plant's from its trace).
+Plain build only (physics, about a minute on 2 cores). Needs CABSUSP_HIL and CABSUSP_PLANT.
 """
 
+import concurrent.futures
 import csv
 import os
 import re
@@ -25,15 +38,22 @@ import tempfile
 import tomllib
 import unittest
 
+import numpy as np
+
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 TOOL = os.path.join(ROOT, "tools", "ride-report")
 SCEN_DIR = os.path.join(ROOT, "plant", "scenarios")
 HIL = os.environ.get("CABSUSP_HIL")
+PLANT = os.environ.get("CABSUSP_PLANT")
 SHIPPED = ["road-bump-35mph", "road-bump-55mph", "road-bump-35mph-left",
            "road-bump-35mph-right", "road-bump-55mph-left", "road-bump-55mph-right"]
 # Other sizes: (shipped scenario, height m, length m, tracks).
 VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both"), ("road-bump-35mph", 0.075, 4.0, "right"),
             ("road-bump-55mph", 0.080, 4.0, "both"), ("road-bump-55mph", 0.120, 8.0, "left")]
+CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
+MARGIN = 1.10
+# Criteria hsac misses today: (bump, "travel" | "peak a").
+SHORT = {("road-bump-35mph-h75-l4-right", "travel"), ("road-bump-55mph-h120-l8-left", "peak a")}
 
 
 def ride_report(scenarios, out):
@@ -74,7 +94,27 @@ def figures(row):
     return imp, f("displacement.peak_abs_m"), peak_a
 
 
-@unittest.skipUnless(HIL and os.access(HIL, os.X_OK), "CABSUSP_HIL not set")
+def fixed_current(scenario, current_a, folder):
+    """(impacts, peak |d| m, peak |a| m/s^2) of the plant with the MR damper held at current_a."""
+    if not os.path.isabs(scenario):
+        scenario = os.path.join(SCEN_DIR, scenario + ".toml")
+    out = os.path.join(folder, f"{os.path.basename(scenario).removesuffix('.toml')}"
+                               f"-{current_a:.1f}A.npy")
+    p = subprocess.run([PLANT, "run", "--params", "table-3.2", "--scenario", scenario,
+                        "--damper", "mr", "--current-a", f"{current_a}", "--out", out],
+                       capture_output=True, text=True, timeout=300)
+    if p.returncode != 0:
+        raise AssertionError(f"cabsusp-plant {scenario} {current_a} A: {p.stderr}")
+    imp = int(re.search(r"bump_stop_impacts=(\d+)", p.stdout).group(1))
+    tr = np.load(out)
+    os.remove(out)
+    peak_d = max(np.max(np.abs(tr["d_L_m"])), np.max(np.abs(tr["d_R_m"])))
+    peak_a = max(np.max(np.abs(tr["a_L_mps2"])), np.max(np.abs(tr["a_R_mps2"])))
+    return imp, float(peak_d), float(peak_a)
+
+
+@unittest.skipUnless(HIL and os.access(HIL, os.X_OK) and PLANT and os.access(PLANT, os.X_OK),
+                     "CABSUSP_HIL or CABSUSP_PLANT not set")
 class Bumps(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -85,6 +125,9 @@ class Bumps(unittest.TestCase):
         cls.loop = {(r["scenario"], r["config"]): figures(r) for r in rows}
         cls.events_hsac = next(r for r in rows
                                if (r["scenario"], r["config"]) == ("route-events", "hsac"))
+        jobs = [(s, i) for s in cls.bumps for i in CURRENTS_A]
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            cls.fixed = dict(zip(jobs, pool.map(lambda j: fixed_current(*j, d), jobs)))
 
     @classmethod
     def tearDownClass(cls):
@@ -103,6 +146,47 @@ class Bumps(unittest.TestCase):
                   file=sys.stderr)
             with self.subTest(self.name(s)):
                 self.assertLessEqual(hsac[0], stock[0], f"{self.name(s)}: impacts")
+
+    def travel_bound(self, s):
+        """(bound m, why): 10 % over stock's peak |d|, or the ideal 2 A bound if beyond."""
+        d_stock, d_2a = self.loop[(self.name(s), "stock")][1], self.fixed[(s, 2.0)][1]
+        if d_2a <= MARGIN * d_stock:
+            return MARGIN * d_stock, "1.1 x stock"
+        return d_2a, f"2 A from the first sample: {1e3 * d_2a:.1f} mm > 1.1 x stock"
+
+    def accel_bound(self, s):
+        """(bound m/s^2, why): 10 % over stock's peak a where a fixed current meets it with
+        the impact and travel criteria, else the lowest peak of those that meet them."""
+        stock = self.loop[(self.name(s), "stock")]
+        bound_d, _ = self.travel_bound(s)
+        ok = [self.fixed[(s, i)][2] for i in CURRENTS_A
+              if self.fixed[(s, i)][0] <= stock[0] and self.fixed[(s, i)][1] <= bound_d]
+        best = min(ok, default=float("inf"))
+        if best <= MARGIN * stock[2]:
+            return MARGIN * stock[2], "1.1 x stock: a fixed current reaches it"
+        return best, (f"no fixed current reaches 1.1 x stock; the best that keeps impacts "
+                      f"and travel: {best:.2f}")
+
+    def check(self, s, what, got, bound, why, unit):
+        key = (self.name(s), what)
+        print(f"{self.name(s)}: {what} hsac {got:.2f} {unit}, bound {bound:.2f} ({why})"
+              f"{'  [short, known]' if key in SHORT else ''}", file=sys.stderr)
+        with self.subTest(self.name(s), criterion=what):
+            if key in SHORT:
+                self.assertGreater(got, bound, f"{key} holds now: take it off SHORT")
+            else:
+                self.assertLessEqual(got, bound, f"{self.name(s)}: {what} ({why})")
+
+    def test_bumps_peak_travel(self):
+        for s in self.bumps:
+            bound, why = self.travel_bound(s)
+            self.check(s, "travel", 1e3 * self.loop[(self.name(s), "hsac")][1], 1e3 * bound,
+                       why, "mm")
+
+    def test_bumps_peak_acceleration(self):
+        for s in self.bumps:
+            bound, why = self.accel_bound(s)
+            self.check(s, "peak a", self.loop[(self.name(s), "hsac")][2], bound, why, "m/s^2")
 
     def test_route_events(self):
         hsac, stock = self.loop[("route-events", "hsac")], self.loop[("route-events", "stock")]

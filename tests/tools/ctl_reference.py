@@ -4,7 +4,8 @@
 (firmware/include/hsac.h, docs/CONTROLLER.md), written here independently of the
 firmware: each output row (i_L_mA,i_R_mA,bsky_L,bsky_R) must match within the modules'
 stated bounds (off/on exact, sa 0.5 mA, nj 1 mA; hsac 3 mA + 2.5e-3 of the current +
-0.6 mm/s of V_o over V_o) and b_sky within 1 N*s/m + 1e-5 relative (hsac 2e-3). Checks
+0.6 mm/s of V_o over V_o, plus the ceiling's c_ref / (2 K_F) + 1.65 mA and, near its
+ramp, 0.0135 of its lift) and b_sky within 1 N*s/m + 1e-5 relative (hsac 2e-3). Checks
 the CLI's wiring (columns, sides, options) as much as the laws.
 
 usage: ctl_reference.py CTL VECTORS_CSV MODE BSKY VO
@@ -175,12 +176,13 @@ def main():
                 i_rattle = rattle(dp, vr)
                 if abs(dp) < CEIL_INNER_M:
                     i_rattle = min(i_rattle, cap)
-                want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap),
+                cap_nj = cap + (2.0 - cap) * w      # lifted near the stops, as the schedule
+                want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj),
                                      eq82(dp, vrel), i_rattle)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
                 # the ceiling's bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA
                 # plus 1 for its truncations; near its ramp, f_slow's 2.7e-3 over the 0.2
-                tol += C_REF / (2 * KF) + 1.5
+                tol += C_REF / (2 * KF) + 1.65
                 if CEIL_LO - 2.7e-3 < sides[s].f_slow < CEIL_HI + 2.7e-3:
                     tol += 0.0135 * (2000 - min(1000 * C_REF * abs(vrel) / KF, 2000))
             else:
