@@ -52,10 +52,11 @@ class Search(unittest.TestCase):
             return out
 
         space = {"bsky_nspm": (20000, 150000, 250, False), "vo_mmps": (10, 1000, 1, True)}
-        study = tune.search(space, evaluate, trials=60, batch=4, seed=1)
+        study, number = tune.search(space, evaluate, trials=60, batch=4, seed=1)
         self.assertEqual(calls, [4] * 15)           # 60 trials, 4 at a time
         best = study.best_trial
         self.assertEqual(best.value, min(seen))
+        self.assertEqual(seen[number], min(seen))
         self.assertLess(abs(best.params["bsky_nspm"] - B_OPT), 10000, best.params)
         self.assertLess(abs(math.log10(best.params["vo_mmps"] / V_OPT)), 0.15, best.params)
         self.assertEqual(best.params["bsky_nspm"] % 250, 0)
@@ -67,8 +68,8 @@ class Search(unittest.TestCase):
             return [{"objective": None if abs(p["bsky_nspm"] - B_OPT) < 20000 else bowl(p)}
                     for p in params]
 
-        study = tune.search({"bsky_nspm": (20000, 150000, 250, False),
-                             "vo_mmps": (10, 1000, 1, True)}, evaluate, 20, 5, 3)
+        study, _ = tune.search({"bsky_nspm": (20000, 150000, 250, False),
+                                "vo_mmps": (10, 1000, 1, True)}, evaluate, 20, 5, 3)
         self.assertGreaterEqual(abs(study.best_trial.params["bsky_nspm"] - B_OPT), 20000)
 
     def test_integer_and_mm_axes(self):
@@ -81,8 +82,9 @@ class Search(unittest.TestCase):
             return [{"objective": ((p["kf_n_per_a"] - 1300) / 200) ** 2
                      + (p["endstop_zone_mm"] - 14.2) ** 2} for p in params]
 
-        study = tune.search({"kf_n_per_a": (900, 1500, 1, False),
-                             "endstop_zone_mm": (13.0, 17.0, 0.1, False)}, evaluate, 40, 4, 2)
+        study, _ = tune.search({"kf_n_per_a": (900, 1500, 1, False),
+                                "endstop_zone_mm": (13.0, 17.0, 0.1, False)}, evaluate, 40,
+                               4, 2)
         for p in seen:
             self.assertIsInstance(p["kf_n_per_a"], int)
             self.assertTrue(900 <= p["kf_n_per_a"] <= 1500)
@@ -92,6 +94,74 @@ class Search(unittest.TestCase):
         b = study.best_trial.params
         self.assertLess(abs(b["kf_n_per_a"] - 1300), 120, b)
         self.assertLess(abs(b["endstop_zone_mm"] - 14.2), 0.7, b)
+
+    def test_resumed_trials_are_new(self):
+        # a search of 3 trials (all in TPE's random startup phase) told to a new one of
+        # the same seed: none of the new trials is an earlier one again
+        space = {"bsky_nspm": (20000, 150000, 250, False), "vo_mmps": (10, 1000, 1, True)}
+        first, again = [], []
+
+        def record(into):
+            def evaluate(params):
+                into.extend(params)
+                return [{"objective": bowl(p)} for p in params]
+            return evaluate
+
+        tune.search(space, record(first), trials=3, batch=3, seed=1)
+        numbers = []
+        tune.search(space, record(again), trials=9, batch=3, seed=1,
+                    on_trial=lambda n, p, o: numbers.append(n),
+                    previous=[(p, bowl(p)) for p in first])
+        self.assertEqual(len(again), 6)
+        self.assertEqual(numbers, list(range(3, 9)))
+        key = [tuple(sorted(p.items())) for p in first + again]
+        self.assertEqual(len(set(key)), 9, first + again)
+        self.assertNotEqual(tune.resumed_seed(1, 3), 1)
+        self.assertEqual(tune.resumed_seed(1, 0), 1)
+
+    def test_a_point_tried_is_not_asked_again(self):
+        # 4 points in all, 4 trials: each asked once (a repeat is asked again)
+        seen = []
+
+        def evaluate(params):
+            seen.extend(params)
+            return [{"objective": float(p["kf_n_per_a"])} for p in params]
+
+        _, best = tune.search({"kf_n_per_a": (1000, 1003, 1, False)}, evaluate, 4, 2, 5)
+        self.assertEqual(sorted(p["kf_n_per_a"] for p in seen), [1000, 1001, 1002, 1003])
+        self.assertEqual(seen[best]["kf_n_per_a"], 1000)
+
+    def test_non_finite_objectives_fail(self):
+        # a NaN or infinite objective is a failed trial, told and resumed as one
+        space = {"bsky_nspm": (20000, 150000, 250, False)}
+        seen = []
+
+        def evaluate(params):
+            seen.extend(params)
+            return [{"objective": [math.nan, math.inf, 2.0, 1.0][len(seen) - len(params) + i]}
+                    for i, p in enumerate(params)]
+
+        study, best = tune.search(space, evaluate, 4, 2, 1)
+        self.assertEqual(best, 3)
+        self.assertEqual(study.best_trial.value, 1.0)
+        _, best = tune.search(space, lambda ps: [{"objective": 5.0} for _ in ps], 5, 1, 1,
+                              previous=[({"bsky_nspm": 50000}, math.nan),
+                                        ({"bsky_nspm": 60000}, math.inf),
+                                        ({"bsky_nspm": 70000}, None),
+                                        ({"bsky_nspm": 80000}, 3.0)])
+        self.assertEqual(best, 3)
+        ok = {"accel.a_L_mps2.wrms_mps2": 0.5, "accel.a_R_mps2.wrms_mps2": 0.6, "impacts": 2}
+        for bad in (math.nan, math.inf):
+            o = tune.outcome([ok, dict(ok, **{"accel.a_R_mps2.wrms_mps2": bad})] * 2
+                             + [dict(ok, impacts=bad)] * 3, 0, 0.1)
+            self.assertIsNone(o["objective"])
+            self.assertEqual(o["failed"], 1)
+            self.assertIn("not finite", o["error"])
+        o = tune.outcome([ok], 2, 0.1)
+        self.assertEqual((o["objective"], o["runs"], o["failed"]), (None, 3, 2))
+        o = tune.outcome([ok], 0, 0.1)
+        self.assertAlmostEqual(o["objective"], 0.8)
+        self.assertEqual((o["failed"], o["error"]), (0, ""))
 
     def test_objective(self):
         rows = [{"accel.a_L_mps2.wrms_mps2": 0.5, "accel.a_R_mps2.wrms_mps2": 0.6, "impacts": 2},
@@ -116,7 +186,7 @@ def row(trial, aw, imp, failed=0):
             "objective": "" if failed else repr(aw + 0.05 * imp),
             "median_aw_mps2": "" if failed else repr(aw),
             "median_impacts": "" if failed else repr(imp), "runs": "2",
-            "failed": str(failed)}
+            "failed": str(failed), "error": "1 of 2 runs failed" if failed else ""}
 
 
 class Pareto(unittest.TestCase):
@@ -139,6 +209,21 @@ class Pareto(unittest.TestCase):
         pts = above[:3] + front + above[3:]
         got = tune.pareto_front(pts)
         self.assertEqual([pts[i] for i in got], front)
+
+    def test_non_finite_points_are_not_on_the_front(self):
+        pts = [(0.5, 1.0), (math.nan, 0.0), (0.1, math.inf), (0.4, 2.0), (-math.inf, 0.0),
+               (0.3, math.nan)]
+        self.assertEqual(tune.pareto_front(pts), [3, 0])
+
+    def test_files_with_non_finite_rows(self):
+        # rows of a table written before non-finite objectives were failed trials
+        nan = dict(row(1, 0.2, 0), objective="nan", median_aw_mps2="nan")
+        inf = dict(row(2, 0.2, 0), objective="inf", median_impacts="inf")
+        with tempfile.TemporaryDirectory() as d:
+            front = tune.write_pareto(d, [row(0, 0.5, 1), nan, inf, row(3, 0.6, 0)])
+            self.assertEqual([r["trial"] for r in front], ["0", "3"])
+            with open(os.path.join(d, "pareto.csv"), newline="") as f:
+                self.assertEqual([r["trial"] for r in csv.DictReader(f)], ["0", "3"])
 
     def test_files(self):
         rows = [row(0, 0.50, 0), row(1, 0.40, 1), row(2, 0.45, 1), row(3, 0.30, 3),
@@ -176,6 +261,15 @@ def defines(text):
 
 
 class EcuConfig(unittest.TestCase):
+    def test_halves_round_away_from_zero(self):
+        # as std::lround (cabsusp-hil's parser): 2.5 -> 3 and 4.5 -> 5, where round()
+        # would give 2 and 4
+        for x, want in ((2.5, 3), (4.5, 5), (-2.5, -3), (2.4999, 2), (3.5, 4), (0.0, 0)):
+            self.assertEqual(ecu_config.round_half_away(x), want, x)
+        d = ecu_config.describe("hsac", {"schedule_scale": 2.5 / 65536})
+        self.assertEqual(d["config"]["sched_scale_q16"], 3)
+        self.assertEqual(defines(d["header"])["HSAC_SCHED_SCALE_Q16_DEFAULT"], "3U")
+
     def test_crc_reference(self):
         self.assertEqual(crc8_sae_j1850(b"123456789"), 0x4B)   # the published check value
         # hil/README.md's SENSOR_A example: 110#0080FF7F34122AB6
@@ -388,6 +482,12 @@ class Resume(unittest.TestCase):
             ran = re.findall(r"ride-tune: trial (\d+):", p.stderr)
             self.assertEqual(ran, ["3", "4", "5"])      # none of 0..2 run again
             rows = trials_of(out)
+            searched = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm",
+                        "schedule_scale")
+            earlier = {tuple(r[k] for k in searched) for r in rows[:3]}
+            for r in rows[3:]:   # the resumed sampler is not the first one replayed
+                self.assertNotIn(tuple(r[k] for k in searched), earlier, rows)
+            self.assertTrue(os.path.exists(os.path.join(out, "search.json")))
             best = min(rows, key=lambda r: float(r["objective"]))
             self.assertIn(f"best of 6 trials: trial {best['trial']},", p.stdout)
             # all done: nothing runs, the same best
@@ -463,6 +563,53 @@ class BadInput(unittest.TestCase):
                    "in 0..4 in steps of 0.05")
         self.check(ok.replace('"hsac"', '"sa"') + "schedule_scale = [0.5, 2]\n",
                    "FILE:search.schedule_scale: sa takes no b_sky schedule")
+
+    def test_a_table_of_another_search_is_refused(self):
+        # DIR/search.json of the search that wrote trials.csv against this file: the key
+        # that differs named, exit 2, both files kept
+        ok = self.OK
+        for other, key in ((ok.replace('"hsac"', '"nj"'), "axes.controllers"),
+                           (ok.replace("[axes]", '[run]\nduration_s = 3\n[axes]'),
+                            "run.duration_s"),
+                           (ok.replace("lab-heave-3.5hz", "lab-heave-3hz"), "axes.scenarios"),
+                           (ok + "impact_penalty_mps2 = 0.2\n", "impact_penalty_mps2"),
+                           (ok + "sampler_seed = 7\n", "sampler_seed"),
+                           (ok.replace("[20000, 90000]", "[20000, 100000]"),
+                            "search.bsky_nspm")):
+            with tempfile.TemporaryDirectory() as d:
+                here, there = os.path.join(d, "here.toml"), os.path.join(d, "there.toml")
+                for p, text in ((here, ok), (there, other)):
+                    with open(p, "w") as f:
+                        f.write(text)
+                out = os.path.join(d, "out")
+                os.makedirs(out)
+                tune.write_record(os.path.join(out, "search.json"),
+                                  tune.search_record(*tune.load(there)))
+                with open(os.path.join(out, "trials.csv"), "w") as f:
+                    f.write(",".join(tune.HEAD) + "\n")
+                with open(os.path.join(out, "search.json")) as f:
+                    before = f.read()
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err):
+                    rc = tune.main([here, "--out", out])
+                self.assertEqual(rc, 2, err.getvalue())
+                self.assertIn(f"{out}/search.json:{key}: ", err.getvalue())
+                self.assertIn("another search", err.getvalue())
+                with open(os.path.join(out, "search.json")) as f:
+                    self.assertEqual(f.read(), before)
+                with open(os.path.join(out, "trials.csv")) as f:
+                    self.assertEqual(f.read(), ",".join(tune.HEAD) + "\n")
+                # trials and batch are no part of it: the same search made longer
+                sw, cfg = tune.load(here)
+                cfg2 = dict(cfg, trials=99, batch=7)
+                self.assertEqual(tune.search_record(sw, cfg), tune.search_record(sw, cfg2))
+                # no record beside a table: refused too
+                os.remove(os.path.join(out, "search.json"))
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err):
+                    rc = tune.main([here, "--out", out])
+                self.assertEqual(rc, 2, err.getvalue())
+                self.assertIn(f"{out}/search.json: missing", err.getvalue())
 
     def test_a_foreign_table_is_kept(self):
         with tempfile.TemporaryDirectory() as d:

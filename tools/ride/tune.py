@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-"""ride-tune — b_sky (nominal), V_o, K_F, the endstop zone and the schedule scale
-searched with Optuna (TPE) against an objective over a road-seed sweep; each batch of trials runs as one set of
-tasks on the run engine (dask.distributed). See tools/ride/README.md ("Tuning").
+"""ride-tune — b_sky (nominal), V_o, K_F, the endstop zone and the schedule scale searched
+with Optuna (TPE) against an objective over a road-seed sweep; each batch of trials runs as
+one set of tasks on the run engine (dask.distributed). See tools/ride/README.md ("Tuning").
 
     tools/ride-tune TUNE.toml --out DIR [--jobs N | --scheduler tcp://HOST:PORT |
                     --scheduler-file F] [--build DIR] [--quiet]
@@ -23,13 +23,17 @@ searched quantity), and at least one range to search:
 
 The objective of a trial, minimised: the median over its runs of max(a_w L, a_w R)
 (Wk, m/s²) + impact_penalty_mps2 x the run's bump-stop impacts (L+R). A trial with a
-failed run (after its retry) is a failed trial. DIR/trials.csv gets one row per trial as
-its batch ends (flushed to disk): trial, the parameters, objective, median a_w, median
-impacts, runs, failed. Run again with the same --out, the search goes on from
-DIR/trials.csv: its whole rows are told to the sampler as they are (no trial is run
-again; a row cut short by a crash is dropped, its trial run anew) and the trials up to
-`trials` are appended; a table of another search (other quantities, a value off the
-ranges) is refused, never overwritten. At the end DIR/pareto.csv has the trials no other
+failed run (after its retry) or a non-finite objective is a failed trial. DIR/trials.csv
+gets one row per trial as its batch ends (flushed to disk): trial, the parameters,
+objective, median a_w, median impacts, runs, failed (runs failed, or 1 for a non-finite
+objective), error (why a trial failed). DIR/search.json records the search (its [run],
+[axes], controller, penalty, sampler seed and ranges). Run again with the same --out,
+the search goes on from DIR/trials.csv: its whole rows are told to the sampler as they
+are (no trial is run again; a row cut short by a crash is dropped, its trial run anew),
+the sampler is reseeded from (sampler_seed, the trials told) so that the new trials are
+not the earlier ones again, and the trials up to `trials` are appended; a table of another
+search (DIR/search.json differing, other quantities, a value off the ranges) is refused,
+naming what differs, never overwritten. At the end DIR/pareto.csv has the trials no other
 trial beats on both median a_w and median impacts (the Pareto front, both minimised;
 failed trials left out) and DIR/pareto.png every trial with the front drawn. The best
 trial is printed, and written to DIR/best.txt, three ways: the cabsusp-hil run options;
@@ -47,6 +51,7 @@ FILE:LINE), nothing run.
 
 import contextlib
 import csv
+import json
 import math
 import os
 import sys
@@ -66,7 +71,9 @@ WHAT = {"bsky_nspm": "b_sky", "vo_mmps": "V_o", "kf_n_per_a": "K_F",
 ZONE_STEP_MM = 0.1   # the endstop zone is searched in steps of 0.1 mm
 SCALE_STEP = 0.05    # the schedule scale in steps of 0.05
 HEAD = ["trial", *SEARCHED, "objective", "median_aw_mps2", "median_impacts", "runs",
-        "failed"]
+        "failed", "error"]
+SEARCH_JSON = "search.json"
+REDRAWS = 100        # asks for a point not tried yet before a repeat is accepted
 
 
 def distributions(space):
@@ -78,37 +85,65 @@ def distributions(space):
             for n, (lo, hi, st, lg) in space.items()}
 
 
+def resumed_seed(seed, n_told):
+    """The sampler's seed for a search that goes on after n_told trials: the startup trials
+    of TPE come from its own generator, which a fresh sampler of the same seed would replay
+    (the trials told again), so it is seeded from both."""
+    if not n_told:
+        return seed
+    return int(np.random.SeedSequence([seed, n_told]).generate_state(1)[0])
+
+
 def search(space, evaluate, trials, batch, seed, on_trial=None, previous=()):
     """Optuna TPE over space {name: (low, high, step, log)}, asking `batch` trials at a
     time; evaluate([params]) -> [{"objective": value or None (failed), ...}];
-    on_trial(number, params, outcome) after each. `previous`: [(params, value or None)]
-    of an earlier search, told to the study first (not run again; they count towards
-    `trials`). Returns the study."""
+    on_trial(number, params, outcome) after each, numbered 0, 1, ... (the earlier trials
+    first). `previous`: [(params, value or None)] of an earlier search, told to the study
+    first (not run again; they count towards `trials`; the sampler seeded by
+    resumed_seed). A point asked that was tried already (the grid is discrete) is asked
+    again, up to REDRAWS times. Returns the study and the best trial's number (None if
+    every trial failed)."""
     import optuna
     optuna.logging.set_verbosity(optuna.logging.WARNING)
-    study = optuna.create_study(direction="minimize",
-                                sampler=optuna.samplers.TPESampler(seed=seed))
+    study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(
+        seed=resumed_seed(seed, len(previous))))
     dists = distributions(space)
-    for p, v in previous:
+    tried, best = set(), (math.inf, None)
+    for n, (p, v) in enumerate(previous):
+        ok = v is not None and math.isfinite(v)
         study.add_trial(optuna.trial.create_trial(
-            params=p, distributions=dists, value=v,
-            state=optuna.trial.TrialState.COMPLETE if v is not None
-            else optuna.trial.TrialState.FAIL))
+            params=p, distributions=dists, value=v if ok else None,
+            state=optuna.trial.TrialState.COMPLETE if ok else optuna.trial.TrialState.FAIL))
+        tried.add(tuple(sorted(p.items())))
+        if ok and v < best[0]:
+            best = (v, n)
     done = len(previous)
+
+    def ask():
+        for _ in range(REDRAWS):
+            t = study.ask(dists)
+            p = {n: round(v, 3) if isinstance(v, float) else v for n, v in t.params.items()}
+            if tuple(sorted(p.items())) not in tried:
+                break
+            # a repeat: dropped as failed (TPE models complete trials only), asked again
+            study.tell(t, state=optuna.trial.TrialState.FAIL)
+        tried.add(tuple(sorted(p.items())))
+        return t, p
+
     while done < trials:
-        asked = [study.ask(dists) for _ in range(min(batch, trials - done))]
-        params = [{n: round(v, 3) if isinstance(v, float) else v for n, v in t.params.items()}
-                  for t in asked]
-        for t, p, out in zip(asked, params, evaluate(params)):
+        asked = [ask() for _ in range(min(batch, trials - done))]
+        for k, ((t, p), out) in enumerate(zip(asked, evaluate([p for _, p in asked]))):
             v = out["objective"]
             if v is None or not math.isfinite(v):
                 study.tell(t, state=optuna.trial.TrialState.FAIL)
             else:
                 study.tell(t, v)
+                if v < best[0]:
+                    best = (v, done + k)
             if on_trial:
-                on_trial(t.number, p, out)
+                on_trial(done + k, p, out)
         done += len(asked)
-    return study
+    return study, best[1]
 
 
 def objective(rows, penalty):
@@ -120,12 +155,30 @@ def objective(rows, penalty):
             "median_impacts": float(np.median(imp))}
 
 
+def outcome(rows, n_failed, penalty):
+    """A trial's runs (the metric dicts of those that ran, the number that failed) -> its
+    trials.csv fields: the objective's, or a failed trial (objective None, error why) for a
+    failed run or a non-finite objective (a metric NaN or infinite)."""
+    runs = len(rows) + n_failed
+    if n_failed:
+        return {"objective": None, "runs": runs, "failed": n_failed,
+                "error": f"{n_failed} of {runs} runs failed"}
+    o = objective(rows, penalty)
+    bad = [k for k, v in o.items() if not math.isfinite(v)]
+    if bad:
+        return {"objective": None, "runs": runs, "failed": 1,
+                "error": "not finite: " + ", ".join(f"{k} {o[k]!r}" for k in bad)}
+    return dict(o, runs=runs, failed=0, error="")
+
+
 def pareto_front(points):
     """Indices of the non-dominated points of [(x, y)], both minimised, in order of x: no
     other point is <= in both and < in one. Equal points are all kept (neither dominates
-    the other). O(n log n): sorted by x, a group of equal x keeps its smallest y if that
-    is below every y of a smaller x."""
-    order = sorted(range(len(points)), key=lambda i: points[i])
+    the other). A point with a coordinate NaN or infinite is no point of the front (it
+    neither dominates nor is ordered). O(n log n): sorted by x, a group of equal x keeps
+    its smallest y if that is below every y of a smaller x."""
+    order = sorted((i for i, (x, y) in enumerate(points)
+                    if math.isfinite(x) and math.isfinite(y)), key=lambda i: points[i])
     front, best_y, k = [], math.inf, 0
     while k < len(order):
         x = points[order[k]][0]
@@ -184,16 +237,76 @@ def resume_rows(path, cfg):
     return rows
 
 
+def search_record(sw, cfg):
+    """What makes two searches the same (DIR/search.json): the runs of a trial ([run],
+    [axes], the controller), the objective's penalty, the sampler's seed and the ranges
+    searched; not trials or batch (a search may be made longer, its batches other)."""
+    doc = sw["doc"]
+    return {"run": doc.get("run", {}), "axes": doc.get("axes", {}),
+            "controller": cfg["controller"], "impact_penalty_mps2": cfg["penalty"],
+            "sampler_seed": cfg["sampler_seed"],
+            "search": {k: list(v[:2]) for k, v in cfg["space"].items()}}
+
+
+def _flat(d, pre=""):
+    """{"a": {"b": 1}} -> {"a.b": 1}: a key per value, to name the one that differs."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):     # an empty table: no key (as one not given)
+            out.update(_flat(v, f"{pre}{k}."))
+        else:
+            out[f"{pre}{k}"] = v
+    return out
+
+
+def check_record(path, record):
+    """DIR/search.json against this search's record (as JSON: a TOML value the same way):
+    SweepError naming PATH:KEY of the first that differs, or if it is missing or bad."""
+    try:
+        with open(path) as f:
+            old = json.load(f)
+    except FileNotFoundError:
+        raise sweep.SweepError(f"{path}: missing: the trials.csv beside it cannot be checked "
+                               "to be of this search; use another --out") from None
+    except (OSError, ValueError) as e:
+        raise sweep.SweepError(f"{path}: not a search record ({e}); use another --out") \
+            from None
+    new = json.loads(json.dumps(record, default=str))
+    a, b = _flat(old) if isinstance(old, dict) else {}, _flat(new)
+    for k in sorted(set(a) | set(b)):
+        if a.get(k) != b.get(k):
+            raise sweep.SweepError(
+                f"{path}:{k}: {json.dumps(a.get(k))} there, {json.dumps(b.get(k))} in this "
+                "file: trials.csv is of another search; use another --out")
+
+
+def write_record(path, record):
+    """DIR/search.json, replaced at once."""
+    with open(path + ".tmp", "w") as f:
+        json.dump(record, f, indent=1, sort_keys=True, default=str)
+        f.write("\n")
+    os.replace(path + ".tmp", path)
+
+
 def params_of(row, space):
     """A trials.csv row's searched values, typed as the space's (int, or mm as float)."""
     return {n: float(row[n]) if isinstance(st, float) else int(row[n])
             for n, (_, _, st, _) in space.items()}
 
 
+def finite(text):
+    """A trials.csv field: a finite number (not empty, NaN or infinite)?"""
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
+
+
 def write_pareto(out, rows):
     """OUT/pareto.csv (the trials not dominated on median a_w and median impacts, both
     minimised; failed trials left out) and OUT/pareto.png (every trial, the front)."""
-    done = [r for r in rows if r["objective"] != ""]
+    done = [r for r in rows if finite(r["objective"]) and finite(r["median_aw_mps2"])
+            and finite(r["median_impacts"])]
     pts = [(float(r["median_aw_mps2"]), float(r["median_impacts"])) for r in done]
     front = [done[i] for i in pareto_front(pts)]
     with open(os.path.join(out, "pareto.csv"), "w", newline="") as f:
@@ -331,8 +444,7 @@ def make_evaluate(eng, hil, sw, cfg):
                 got[owner[key]].append(res["data"])
             else:
                 failed[owner[key]] += 1
-        return [dict(objective(g, cfg["penalty"]) if g and not nf else {"objective": None},
-                     runs=len(g) + nf, failed=nf) for g, nf in zip(got, failed)]
+        return [outcome(g, nf, cfg["penalty"]) for g, nf in zip(got, failed)]
 
     return evaluate
 
@@ -351,16 +463,23 @@ def main(argv=None):
     try:
         sw, cfg = load(a.file)
         path = os.path.join(a.out, "trials.csv")
-        earlier = resume_rows(path, cfg) if os.path.exists(path) else None
+        record = search_record(sw, cfg)
+        if os.path.exists(path):
+            earlier = resume_rows(path, cfg)
+            check_record(os.path.join(a.out, SEARCH_JSON), record)
+        else:
+            earlier = None
         hil = sweep.tool_setup(a, sw)
     except sweep.SweepError as e:
         print(f"ride-tune: {e}", file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
+    if earlier is None:
+        write_record(os.path.join(a.out, SEARCH_JSON), record)
     previous = catch_stop_signals()
     t0 = time.monotonic()
-    told = [(params_of(r, cfg["space"]), float(r["objective"]) if r["objective"] else None)
-            for r in earlier or []]
+    told = [(params_of(r, cfg["space"]), float(r["objective"]) if finite(r["objective"])
+             else None) for r in earlier or []]
     if earlier and not a.quiet:
         print(f"ride-tune: {len(told)} trials of {path} told to the search, not run again; "
               f"{max(0, cfg['trials'] - len(told))} to run", file=sys.stderr)
@@ -388,11 +507,11 @@ def main(argv=None):
                 if not a.quiet:
                     v = out["objective"]
                     print(f"ride-tune: trial {number}: {p} -> "
-                          + ("FAILED" if v is None else f"{v:.4f}")
+                          + (f"FAILED ({out['error']})" if v is None else f"{v:.4f}")
                           + f" ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
 
-            study = search(cfg["space"], make_evaluate(eng, hil, sw, cfg), cfg["trials"],
-                           cfg["batch"], cfg["sampler_seed"], on_trial, told)
+            _, best = search(cfg["space"], make_evaluate(eng, hil, sw, cfg), cfg["trials"],
+                             cfg["batch"], cfg["sampler_seed"], on_trial, told)
     except Stopped as e:
         print(f"\nride-tune: stopped by {e}: the trials done are in {path}; run it again "
               "to go on", file=sys.stderr)
@@ -406,14 +525,12 @@ def main(argv=None):
         restore_signals(previous)
     rows = read_trials(path)
     front = write_pareto(a.out, rows)
-    try:
-        best = study.best_trial
-    except ValueError:
+    if best is None:
         print(f"ride-tune: every trial failed ({path})", file=sys.stderr)
         return 1
-    row = next(r for r in rows if r["trial"] == str(best.number))
-    text = best_text(cfg, len(rows), best.number, best.value, params_of(row, cfg["space"]),
-                     row)
+    row = next(r for r in rows if r["trial"] == str(best))
+    text = best_text(cfg, len(rows), best, float(row["objective"]),
+                     params_of(row, cfg["space"]), row)
     with open(os.path.join(a.out, "best.txt"), "w") as f:
         f.write(text)
     print(text, end="")
