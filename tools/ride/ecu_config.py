@@ -5,6 +5,7 @@ the firmware's build-time defaults (firmware/include/config.h, endstop.h, hsac.h
 header snippet. The defaults are read from those headers, not repeated here.
 """
 
+import math
 import os
 import re
 
@@ -73,6 +74,12 @@ def number(v):
     return str(v) if isinstance(v, int) else f"{v:.3f}".rstrip("0").rstrip(".")
 
 
+def round_half_away(x):
+    """x to the nearest integer, halves away from zero: std::lround's rounding, as
+    cabsusp-hil takes the option (Python's round() takes halves to even)."""
+    return int(math.copysign(math.floor(abs(x) + 0.5), x))
+
+
 def describe(controller, params, iface="can0"):
     """The best trial (controller and {bsky_nspm, vo_mmps, kf_n_per_a, endstop_zone_mm,
     schedule_scale}, each optional) three ways: {"hil": cabsusp-hil options, "cansend": ..., "candump": a
@@ -81,9 +88,9 @@ def describe(controller, params, iface="can0"):
     cfg = dict(d, mode=controller)
     cfg.update({k: params[k] for k in ("bsky_nspm", "vo_mmps", "kf_n_per_a") if k in params})
     if "endstop_zone_mm" in params:
-        cfg["endstop_zone_um"] = round(params["endstop_zone_mm"] * 1000)
+        cfg["endstop_zone_um"] = round_half_away(params["endstop_zone_mm"] * 1000)
     if "schedule_scale" in params:   # Q16, to the nearest 1/65536 as cabsusp-hil takes it
-        cfg["sched_scale_q16"] = round(params["schedule_scale"] * 65536)
+        cfg["sched_scale_q16"] = round_half_away(params["schedule_scale"] * 65536)
     opts = {"bsky_nspm": "--bsky", "vo_mmps": "--vo", "kf_n_per_a": "--kf",
             "endstop_zone_mm": "--endstop-zone-mm", "schedule_scale": "--schedule-scale"}
     hil = " ".join([f"--controller {controller}"] + [f"{o} {number(params[k])}"

@@ -110,16 +110,17 @@ def _list(doc, key, where, kind):
     return v
 
 
-def mm_text(v):
-    """A number to 0.001 as the key and the option spell it: 15, 15.5, 14.125."""
+def milli_text(v):
+    """A number to 0.001 (mm, or the dimensionless schedule scale) as the key and the
+    option spell it: 15, 15.5, 14.125."""
     return f"{float(v):.3f}".rstrip("0").rstrip(".")
 
 
 def config_id(controller, bsky, vo, kf=None, zone=None, scale=None):
     return controller + (f"_bsky{bsky}" if bsky is not None else "") + (
         f"_vo{vo}" if vo is not None else "") + (f"_kf{kf}" if kf is not None else "") + (
-        f"_zone{mm_text(zone)}" if zone is not None else "") + (
-        f"_sched{mm_text(scale)}" if scale is not None else "")
+        f"_zone{milli_text(zone)}" if zone is not None else "") + (
+        f"_sched{milli_text(scale)}" if scale is not None else "")
 
 
 def number_list(axes, key, where, lo, hi, unit):
@@ -284,9 +285,9 @@ def hil_command(hil, run, duration_s):
     if run.get("kf_n_per_a") is not None:
         cmd += ["--kf", str(run["kf_n_per_a"])]
     if run.get("endstop_zone_mm") is not None:
-        cmd += ["--endstop-zone-mm", mm_text(run["endstop_zone_mm"])]
+        cmd += ["--endstop-zone-mm", milli_text(run["endstop_zone_mm"])]
     if run.get("schedule_scale") is not None:
-        cmd += ["--schedule-scale", mm_text(run["schedule_scale"])]
+        cmd += ["--schedule-scale", milli_text(run["schedule_scale"])]
     if duration_s is not None:
         cmd += ["--duration", f"{duration_s:g}"]
     return cmd
