@@ -22,10 +22,18 @@ target_include_directories(cabsusp_candump PUBLIC candump)
 target_link_libraries(cabsusp_candump PUBLIC cabsusp_codec)
 target_compile_options(cabsusp_candump PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 
+# ---- The ECU's build options on a command line (hil/node/ecu_build.cpp): shared by the
+# plant node's parser (cabsusp-hil run), cabsusp-ecu and cabsusp-replay --ecu.
+add_library(cabsusp_hil_ecu_build STATIC node/ecu_build.cpp)
+target_include_directories(cabsusp_hil_ecu_build PUBLIC include)
+target_link_libraries(cabsusp_hil_ecu_build PUBLIC cabsusp_codec)
+target_compile_options(cabsusp_hil_ecu_build PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
+
 # ---- The plant node (hil/node/plant_node.cpp): the CAN-free plant library on a Transport.
 add_library(cabsusp_plant_node STATIC node/plant_node.cpp)
 target_include_directories(cabsusp_plant_node PUBLIC include)
-target_link_libraries(cabsusp_plant_node PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump)
+target_link_libraries(cabsusp_plant_node
+  PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump cabsusp_hil_ecu_build)
 target_compile_options(cabsusp_plant_node PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
 
 # ---- Transports, the ECU node and its programs ----------------------------------------
@@ -43,7 +51,7 @@ target_compile_options(cabsusp_hil_transport PRIVATE ${CABSUSP_HIL_CXX_WARNINGS}
 
 add_library(cabsusp_hil_ecu_node STATIC node/ecu_node.cpp)
 target_link_libraries(cabsusp_hil_ecu_node
-  PUBLIC cabsusp_hil_transport cabsusp_hal_host cabsusp_fw)
+  PUBLIC cabsusp_hil_transport cabsusp_hal_host cabsusp_fw cabsusp_hil_ecu_build)
 target_compile_options(cabsusp_hil_ecu_node PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
 
 add_executable(cabsusp-ecu apps/cabsusp_ecu.cpp)

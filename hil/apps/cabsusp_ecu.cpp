@@ -2,7 +2,10 @@
 // cabsusp-ecu — the firmware (ECU task) behind the host HAL port, on a CAN bus.
 //
 //   cabsusp-ecu --bus vcan0|can0|inproc [--realtime] [--quiet]
+//               [--kf N] [--endstop-zone-mm Z] [--schedule-scale X]
 //
+// --kf, --endstop-zone-mm, --schedule-scale: the build-time settings (not on CAN) the
+// firmware runs with, as cabsusp-hil run takes them (ecu_node.hpp parse_ecu_build_option).
 // Lockstep (default): one ecu_tick() per sample received (SENSOR_A + SENSOR_B of one SEQ),
 // DAMPER_CMD + ECU_STATUS on every fifth. --realtime: ticks on its own 1 kHz clock.
 // SIGINT/SIGTERM stop it cleanly; on exit it prints its statistics on stdout.
@@ -12,6 +15,7 @@
 #include <cerrno>
 #include <cstring>
 #include <set>
+#include <stdexcept>
 #include <string>
 
 #include "cabsusp/hil/ecu_node.hpp"
@@ -31,6 +35,7 @@ extern "C" void on_signal(int sig) {
 void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: cabsusp-ecu --bus IFACE|inproc [--realtime] [--quiet]\n"
+               "                   [--kf N] [--endstop-zone-mm Z] [--schedule-scale X]\n"
                "  The cabsusp firmware behind the host HAL port, on a CAN bus.\n"
                "  --bus IFACE   SocketCAN interface (vcan0, can0, ...); 'inproc' is accepted\n"
                "                for symmetry with cabsusp-hil, but an in-process bus is only\n"
@@ -42,11 +47,13 @@ void usage(std::FILE* out) {
                "  as well as by the 8-bit SEQ, so samples lost in any number (256 as well as\n"
                "  5) make the inputs stale and the sides go to their fail-safe current.\n"
                "  --quiet       no statistics on exit\n"
+               "%s"
                "  A signal that would end it (SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, ...) stops\n"
                "  the node; it prints its statistics and exits 0.\n"
                "  Exit status: 0 stopped by a signal after a clean run; 1 a bus failure (or the\n"
                "  statistics could not be printed); 2 bad usage (an unknown option, one given\n"
-               "  twice, a bad interface name).\n");
+               "  twice, a bad interface name or build value).\n",
+               cabsusp::hil::kEcuBuildOptionsHelp);
 }
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -62,6 +69,7 @@ int main(int argc, char** argv) {
   std::string bus_name;
   bool realtime = false;
   bool quiet = false;
+  cabsusp::hil::EcuBuild build;
   std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -69,7 +77,8 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     }
-    if ((a == "--bus" || a == "--realtime" || a == "--quiet") && !seen.insert(a).second) {
+    const bool build_option = cabsusp::hil::is_ecu_build_option(a);
+    if ((a == "--bus" || a == "--realtime" || a == "--quiet" || build_option) && !seen.insert(a).second) {
       std::fprintf(stderr, "cabsusp-ecu: option %s given twice\n", a.c_str());
       usage(stderr);
       return 2;
@@ -79,6 +88,14 @@ int main(int argc, char** argv) {
       if (bus_name.empty() || bus_name.size() >= 16 || bus_name.find_first_of(" \t/") != std::string::npos) {
         std::fprintf(stderr, "cabsusp-ecu: --bus: bad interface name '%s' (1..15 characters, no blanks)\n",
                      bus_name.c_str());
+        usage(stderr);
+        return 2;
+      }
+    } else if (build_option && i + 1 < argc) {
+      try {
+        cabsusp::hil::parse_ecu_build_option(a, argv[++i], build);
+      } catch (const std::invalid_argument& e) {
+        std::fprintf(stderr, "cabsusp-ecu: %s\n", e.what());
         usage(stderr);
         return 2;
       }
@@ -126,9 +143,12 @@ int main(int argc, char** argv) {
   // the frames' arrival times as well as by the SEQ (ecu_node.hpp "Frame times").
   EcuNode node(*bus, realtime ? EcuNode::Clock::realtime : EcuNode::Clock::lockstep,
                EcuNode::FrameTime::arrival);
+  node.apply_build(build);  // in range: checked by parse_ecu_build_option
   if (!quiet) {
-    std::fprintf(stderr, "cabsusp-ecu: on %s, %s\n", bus->name().c_str(),
-                 realtime ? "real time (1 kHz)" : "lockstep");
+    const std::string b = cabsusp::hil::ecu_build_options(build);
+    std::fprintf(stderr, "cabsusp-ecu: on %s, %s%s%s\n", bus->name().c_str(),
+                 realtime ? "real time (1 kHz)" : "lockstep", b.empty() ? "" : ", built with ",
+                 b.c_str());
   }
   try {
     node.run(g_stop);

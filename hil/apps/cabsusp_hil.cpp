@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <time.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -54,6 +55,25 @@ const char* const kUsage =
     "     written.\n"
     "\n"
     "options:\n";
+
+// The summary's ecu_build=: "default", or the build options given, one token
+// ("kf:1400,schedule-scale:1.5" for --kf 1400 --schedule-scale 1.5), which a replay of
+// the bus.log through the firmware (cabsusp-replay --ecu) needs too.
+std::string build_field(const ch::EcuBuild& build) {
+  std::string opts = ch::ecu_build_options(build);
+  if (opts.empty()) return "default";
+  std::string out;
+  std::size_t i = 0;
+  bool name = true;
+  while (i < opts.size()) {
+    const std::size_t sp = std::min(opts.find(' ', i), opts.size());
+    const std::string tok = opts.substr(i, sp - i);
+    out += name ? (out.empty() ? "" : ",") + tok.substr(2) + ":" : tok;
+    name = !name;
+    i = sp + 1;
+  }
+  return out;
+}
 
 struct Usage : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -187,13 +207,13 @@ int cmd_run(int argc, char** argv) {
   const double rtf = s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0;
   std::printf("cabsusp-hil: %s controller=%s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f "
               "bump_stop_impacts=%ld %s ecu_rejected=%u ecu_deadline_misses=%llu "
-              "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
+              "rtt_median_us=%.1f rtt_p99_us=%.1f ecu_build=%s\n",
               ok && !plant_error ? "ok" : "FAILED",
               ch::controller_name(cli.node.controller), cli.bus.c_str(),
               cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s, rtf, s.bump_impacts,
               s.fault_report().c_str(), cs_rx_rejected_total(&es.rx),
               static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
-              ch::percentile(s.rtt_us, 99.0));
+              ch::percentile(s.rtt_us, 99.0), build_field(cli.ecu).c_str());
   const bool printed = std::fflush(stdout) == 0 && !std::ferror(stdout);
   const std::string kept = "; " + plant.partial_files() + " hold the run up to there (" +
                            cli.node.bus_log_path + " and " + cli.node.trace_path + " left as they were)";

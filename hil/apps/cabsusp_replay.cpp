@@ -2,7 +2,8 @@
 // cabsusp-replay — replay a candump log into a bus, or through the firmware (--ecu).
 //
 //   cabsusp-replay --log FILE [--bus IFACE|inproc] [--map FROM=TO]... [--fast]
-//                  [--only ID,...] [--max-gap S] [--ecu] [--quiet]
+//                  [--only ID,...] [--max-gap S] [--ecu [--kf N] [--endstop-zone-mm Z]
+//                  [--schedule-scale X]] [--quiet]
 //
 // Replay: every classic frame goes to the interface named on its line (renamed by --map),
 // or to --bus when given, at its original time relative to the previous frame, or back to
@@ -18,6 +19,8 @@
 // 8-bit SEQ can tell is still a gap: hal/host/hal_host.h), to the firmware (EcuNode,
 // lockstep), and every DAMPER_CMD it produces is compared with the recorded DAMPER_CMD of
 // the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps).
+// --kf/--endstop-zone-mm/--schedule-scale: the firmware's build-time settings, as the run
+// that made the log had them (cabsusp-hil run's summary: ecu_build=...; not on CAN).
 // Each difference is printed, then what the firmware made of the log (frames read,
 // accepted, rejected by reason, skipped by kind, configurations refused) and the summary.
 // FD, XL and raw-DLC frames are skipped and counted in both modes (classic CAN only).
@@ -57,7 +60,8 @@ constexpr std::size_t kWindow = 64;    // --ecu: commands matched within this ma
 void usage(std::FILE* out) {
   std::fprintf(out,
                "usage: cabsusp-replay --log FILE [--bus IFACE|inproc] [--map FROM=TO]...\n"
-               "                      [--fast] [--only ID,...] [--max-gap S] [--ecu] [--quiet]\n"
+               "                      [--fast] [--only ID,...] [--max-gap S] [--quiet]\n"
+               "                      [--ecu [--kf N] [--endstop-zone-mm Z] [--schedule-scale X]]\n"
                "  Replay a candump log (candump -l / -L format: '(SECONDS.UUUUUU) IFACE ID#DATA')\n"
                "  into a CAN bus with the original inter-frame timing, or as fast as possible.\n"
                "  Classic CAN only: CAN FD, CAN XL and raw-DLC frames are skipped and counted.\n"
@@ -78,10 +82,13 @@ void usage(std::FILE* out) {
                "                 the comparison (not with --bus, --map or --fast)\n"
                "  --quiet        print only warnings, differences and errors (--ecu: and the\n"
                "                 counts and the summary)\n"
+               "  With --ecu only:\n"
+               "%s"
                "  Exit status: 0 ok / identical; 1 bus failure / differences; 2 bad usage or\n"
                "  bad input (FILE:LINE: what), a log with nothing to replay, or, with --ecu,\n"
                "  one where nothing could be compared (no recorded DAMPER_CMD answered by the\n"
-               "  firmware: an empty or foreign log is not a pass).\n");
+               "  firmware: an empty or foreign log is not a pass).\n",
+               cabsusp::hil::kEcuBuildOptionsHelp);
 }
 
 bool parse_ids(const std::string& s, std::set<std::uint32_t>& ids) {
@@ -319,11 +326,13 @@ void print_counts(const char* name, const cs_rx_counts_t& c) {
 }
 
 // The counts and the summary are printed whatever --quiet says.
-int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_t>* only) {
+int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_t>* only,
+            const cabsusp::hil::EcuBuild& build) {
   InprocBus bus;
   std::unique_ptr<Transport> ecu_end = bus.endpoint();
   std::unique_ptr<Transport> out = bus.endpoint();
   EcuNode node(*ecu_end);
+  node.apply_build(build);  // in range: checked by parse_ecu_build_option
   Matcher match;
   unsigned long fed = 0, recorded = 0, unreadable = 0, filtered = 0;
   std::map<std::string, unsigned long> not_fed;  // by what they are
@@ -416,6 +425,15 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
                  : s.samples == 0 ? "no SENSOR sample accepted"
                                   : "no recorded DAMPER_CMD answers a sample the firmware ticked");
     return 2;
+  }
+  if (!same) {
+    const std::string b = cabsusp::hil::ecu_build_options(build);
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: the firmware here was built with %s; a log of a run "
+                 "with other build settings differs by them (cabsusp-hil run's summary line "
+                 "names its ecu_build=...: give the same --kf, --endstop-zone-mm, "
+                 "--schedule-scale)\n",
+                 name.c_str(), b.empty() ? "the defaults" : b.c_str());
   }
   return same ? 0 : 1;
 }
@@ -548,6 +566,7 @@ int main(int argc, char** argv) {
   ReplayOptions o;
   std::set<std::uint32_t> only;
   bool ecu = false, have_only = false;
+  cabsusp::hil::EcuBuild build;
   double max_gap_s = kDefaultMaxGap_s;
   std::set<std::string> seen;
   for (int i = 1; i < argc; ++i) {
@@ -556,7 +575,9 @@ int main(int argc, char** argv) {
       usage(stdout);
       return 0;
     }
-    const bool takes_value = a == "--log" || a == "--bus" || a == "--map" || a == "--only" || a == "--max-gap";
+    const bool build_option = cabsusp::hil::is_ecu_build_option(a);
+    const bool takes_value =
+        a == "--log" || a == "--bus" || a == "--map" || a == "--only" || a == "--max-gap" || build_option;
     const bool flag = a == "--fast" || a == "--ecu" || a == "--quiet";
     if (!takes_value && !flag) return bad_usage("bad argument '" + a + "'");
     if (a != "--map" && !seen.insert(a).second) return bad_usage("option " + a + " given twice");
@@ -588,6 +609,12 @@ int main(int argc, char** argv) {
       if (v.empty() || *end != '\0' || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
         return bad_usage("--max-gap: a number of seconds in (0, 86400], got '" + v + "'");
       }
+    } else if (build_option) {
+      try {
+        cabsusp::hil::parse_ecu_build_option(a, v, build);
+      } catch (const std::invalid_argument& e) {
+        return bad_usage(e.what());
+      }
     } else if (a == "--fast") {
       o.fast = true;
     } else if (a == "--ecu") {
@@ -599,6 +626,10 @@ int main(int argc, char** argv) {
   if (log.empty()) return bad_usage("--log FILE is required");
   if (ecu && (!o.bus_name.empty() || !o.map.empty() || o.fast)) {
     return bad_usage("--ecu feeds the firmware in-process: no --bus, --map or --fast");
+  }
+  if (!ecu && (build.kf_n_per_a || build.endstop_zone_um || build.sched_scale_q16)) {
+    return bad_usage("--kf, --endstop-zone-mm and --schedule-scale are the firmware's build: only "
+                     "with --ecu (a replay into a bus runs no firmware)");
   }
   if (!o.bus_name.empty() && !o.map.empty()) {
     return bad_usage("--map has no effect with --bus (every frame goes to --bus)");
@@ -627,7 +658,7 @@ int main(int argc, char** argv) {
   int status;
   if (ecu) {
     LogReader reader(fp, log, max_gap_s, true);
-    status = run_ecu(reader, log, o.only);
+    status = run_ecu(reader, log, o.only, build);
   } else {
     status = run_replay(fp, log, max_gap_s, o);
   }

@@ -62,7 +62,8 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
     }
     if (cli.ecu.kf_n_per_a || cli.ecu.endstop_zone_um || cli.ecu.sched_scale_q16) {
       throw ch::HilUsage("options --kf, --endstop-zone-mm and --schedule-scale: settings of "
-                         "the ECU node, which runs elsewhere (cabsusp-hil run has both nodes)");
+                         "the ECU node, which runs elsewhere: give them to cabsusp-ecu (or use "
+                         "cabsusp-hil run, which has both nodes)");
     }
     if (cli.bus == "inproc") {
       throw ch::HilUsage("option --bus: inproc needs both nodes in one process (cabsusp-hil run); "

@@ -675,28 +675,12 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       cli.node.bsky_nspm = static_cast<std::uint32_t>(b);
     } else if (o == "--vo") {
       cli.node.vo_mmps = static_cast<std::uint16_t>(integer_value(o, v, CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS));
-    } else if (o == "--kf") {
-      cli.ecu.kf_n_per_a =
-          static_cast<std::uint16_t>(integer_value(o, v, CFG_KF_MIN_N_PER_A, CFG_KF_MAX_N_PER_A));
-    } else if (o == "--endstop-zone-mm") {
-      char* end = nullptr;
-      const double mm = std::strtod(v.c_str(), &end);
-      const double um = mm * 1000.0;
-      if (v.empty() || *end != '\0' || !std::isfinite(mm) || um < kEndstopZoneMin_um ||
-          um > kEndstopZoneMax_um || std::fabs(um - std::round(um)) > 1e-6) {
-        throw HilUsage("option --endstop-zone-mm: not a number of mm in [" +
-                       fmt_s(kEndstopZoneMin_um / 1000.0) + ", " + fmt_s(kEndstopZoneMax_um / 1000.0) +
-                       "] in steps of 0.001: '" + v + "'");
+    } else if (is_ecu_build_option(o)) {
+      try {
+        parse_ecu_build_option(o, v, cli.ecu);
+      } catch (const std::invalid_argument& e) {
+        throw HilUsage(e.what());
       }
-      cli.ecu.endstop_zone_um = static_cast<std::int32_t>(std::lround(um));
-    } else if (o == "--schedule-scale") {
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      const double max = kSchedScaleMax_q16 / 65536.0;
-      if (v.empty() || *end != '\0' || !std::isfinite(x) || x < 0.0 || x > max) {
-        throw HilUsage("option --schedule-scale: not a number in [0, " + fmt_s(max) + "]: '" + v + "'");
-      }
-      cli.ecu.sched_scale_q16 = static_cast<std::uint32_t>(std::lround(x * 65536.0));
     } else if (o == "--bus") {
       if (v.empty() || v.size() >= CS_CANDUMP_IFNAME_MAX || v.find_first_of(" \t/") != std::string::npos) {
         throw HilUsage("option --bus: bad interface name '" + v + "' (1..15 characters, no blanks)");

@@ -18,7 +18,8 @@ Cases (one ctest each, hil_run_<case>):
                  signal; the bus.log and trace.csv of an earlier run in the same DIR untouched;
                  bus.log.partial and trace.csv.partial parseable up to there (every line whole)
                  and ending at the same sample
-  usage          bad usage or input: exit 2 naming the option or file; --help: exit 0
+  usage          bad usage or input: exit 2 naming the option or file (the build options
+                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help: exit 0
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
   build          --kf, --endstop-zone-mm, --schedule-scale (the ECU's build-time K_F,
                  endstop zone and schedule scale; the scale on the 55 mph bump):
@@ -284,17 +285,33 @@ def case_usage(args):
     expect2([h, "run", "--scenario", "still", "--kf", "1e3", "--out", out], "--kf: not an integer")
     expect2([h, "run", "--scenario", "still", "--controller", "stock", "--kf", "1200",
              "--out", out], "--kf: --controller stock")
-    for z in ("0.999", "24.001", "15.0005", "x", "nan"):
+    # plain decimals only: what strtod would also take (blanks, a sign, hex, an exponent)
+    # is refused, as the integer options refuse it
+    for z in ("0.999", "24.001", "15.0005", "x", "nan", " 15", "15 ", "+15", "0xF", "1.5e1",
+              "15.", ".5", ""):
         expect2([h, "run", "--scenario", "still", "--endstop-zone-mm", z, "--out", out],
                 "option --endstop-zone-mm: not a number of mm in [1, 24] in steps of 0.001")
     expect2([h, "run", "--scenario", "still", "--controller", "nj", "--endstop-zone-mm", "15",
              "--out", out], "--endstop-zone-mm: --controller nj")
-    for x in ("-0.1", "4.01", "x", "inf"):
+    for x in ("-0.1", "4.01", "x", "inf", " 1.5", "+1", "0x1", "1e0", "-0", "1."):
         expect2([h, "run", "--scenario", "still", "--schedule-scale", x, "--out", out],
                 "option --schedule-scale: not a number in [0, 4]")
     expect2([h, "run", "--scenario", "still", "--controller", "sa", "--schedule-scale", "1",
              "--out", out], "--schedule-scale: --controller sa")
-    expect2([args.plant, "hil", "--scenario", "still", "--bus", "vcan0", "--kf", "1200"], "--kf")
+    for opt, v in (("--kf", "1200"), ("--endstop-zone-mm", "15"), ("--schedule-scale", "1")):
+        expect2([args.plant, "hil", "--scenario", "still", "--bus", "vcan0", opt, v],
+                "cabsusp-plant hil: options --kf, --endstop-zone-mm and --schedule-scale: "
+                "settings of the ECU node, which runs elsewhere: give them to cabsusp-ecu")
+    # cabsusp-ecu and cabsusp-replay --ecu take them through the same parser
+    for prog in ([args.ecu, "--bus", "vcan0"], [args.replay, "--log", out, "--ecu"]):
+        expect2(prog + ["--schedule-scale", "0xF"],
+                "option --schedule-scale: not a number in [0, 4]: '0xF'")
+        expect2(prog + ["--endstop-zone-mm", " 15"],
+                "option --endstop-zone-mm: not a number of mm in [1, 24] in steps of 0.001")
+        expect2(prog + ["--kf", "99"], "option --kf: 99 is outside [100, 20000]")
+        expect2(prog + ["--kf", "1200", "--kf", "1300"], "option --kf given twice")
+    expect2([args.replay, "--log", out, "--kf", "1400"],
+            "--kf, --endstop-zone-mm and --schedule-scale are the firmware's build: only with --ecu")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
     expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
             "--road-seed")
@@ -347,8 +364,8 @@ def case_build(args):
     (i1, t1), (i2, t2) = first["1200"], first["2400"]
     check(t1 == t2 and abs(i2 - i1 / 2) <= 1.0 and 0 < i1 < 2000,
           f"first sa command: {i1} mA at {t1} s with K_F 1200, {i2} mA at {t2} s with 2400")
-    print(f"ok: --kf/--endstop-zone-mm at their defaults identical; other values change the "
-          f"run; first sa command {i1:.0f} mA -> {i2:.0f} mA with K_F doubled")
+    print(f"ok: --kf/--endstop-zone-mm/--schedule-scale at their defaults identical; other "
+          f"values change the run; first sa command {i1:.0f} mA -> {i2:.0f} mA with K_F doubled")
 
 
 def case_replay_ecu(args):
@@ -418,6 +435,7 @@ def main():
     ap.add_argument("--hil", required=True)
     ap.add_argument("--plant", required=True)
     ap.add_argument("--replay")
+    ap.add_argument("--ecu")
     ap.add_argument("--dbc", required=True)
     ap.add_argument("--workdir", required=True)
     args = ap.parse_args()

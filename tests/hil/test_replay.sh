@@ -105,13 +105,32 @@ hilrun)
         "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
             --params "$plant/params/table-3.2.toml" --controller "$c" --duration 3 \
             --out "run_$c" > run.txt || fail "cabsusp-hil run --controller $c: $(cat run.txt)"
+        grep -q ' ecu_build=default$' run.txt || fail "summary without ecu_build=default: $(cat run.txt)"
         "$replay" --log "run_$c/bus.log" --ecu > out.txt; rc=$?
         cat out.txt
         [ "$rc" -eq 0 ] || fail "--ecu on cabsusp-hil's bus.log ($c): exit $rc"
         grep -q ' 600 DAMPER_CMD produced, 600 recorded (0 unreadable): 600 compared, 0 differ.*identical' out.txt ||
             fail "--ecu summary ($c)"
     done
-    echo "OK: cabsusp-replay --ecu reproduces every DAMPER_CMD of cabsusp-hil run (hsac, nj)"
+    # a run with build settings: its summary names them; replayed with the same options
+    # identical, without them (the default build) the commands differ and a hint says why
+    "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
+        --params "$plant/params/table-3.2.toml" --controller hsac --duration 3 --kf 1400 \
+        --schedule-scale 1.5 --out run_kf > run.txt || fail "cabsusp-hil run --kf 1400: $(cat run.txt)"
+    grep -q ' ecu_build=kf:1400,schedule-scale:1.5$' run.txt || fail "summary ecu_build: $(cat run.txt)"
+    "$replay" --log run_kf/bus.log --ecu --kf 1400 --schedule-scale 1.5 > out.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q ' 600 compared, 0 differ.*identical' out.txt ||
+        fail "--ecu --kf 1400 --schedule-scale 1.5: exit $rc: $(tail -1 out.txt)"
+    "$replay" --log run_kf/bus.log --ecu > out.txt 2> err.txt; rc=$?
+    [ "$rc" -eq 1 ] && grep -q ' 600 compared, [1-9][0-9]* differ.*DIFFERENT' out.txt ||
+        fail "--ecu without the build: exit $rc, want 1 with differences: $(tail -1 out.txt)"
+    grep -q 'built with the defaults.*ecu_build=.*--kf, --endstop-zone-mm, --schedule-scale' err.txt ||
+        fail "no hint at the build settings: $(cat err.txt)"
+    "$replay" --log run_kf/bus.log --ecu --schedule-scale 1.5 > out.txt 2> err.txt; rc=$?
+    [ "$rc" -eq 1 ] && grep -q 'built with --schedule-scale 1.5;' err.txt ||
+        fail "--ecu --schedule-scale 1.5 without --kf: exit $rc: $(cat err.txt)"
+    echo "OK: cabsusp-replay --ecu reproduces every DAMPER_CMD of cabsusp-hil run (hsac, nj;"
+    echo "    hsac with --kf 1400 --schedule-scale 1.5 given the same options, not without)"
     ;;
 *) echo "usage: test_replay.sh malformed|fast|ecu|hilrun REPLAY LOOP_LOG|HIL WORKDIR [PLANT]"; exit 2 ;;
 esac

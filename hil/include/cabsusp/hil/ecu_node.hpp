@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "cabsusp/hil/transport.hpp"
 #include "cs_frames.h"
@@ -83,6 +84,19 @@ constexpr std::int32_t kEndstopZoneMin_um = 1000;
 constexpr std::int32_t kEndstopZoneMax_um = 24000;
 // HSAC_SCHED_SCALE_MAX_Q16 of hsac.h (4.0; ecu_node.cpp checks that they agree).
 constexpr std::uint32_t kSchedScaleMax_q16 = 262144;
+
+// The build settings on a command line, one parser for cabsusp-hil run, cabsusp-ecu and
+// cabsusp-replay --ecu (a log replayed through the firmware needs the build that made it):
+// --kf N (an integer, N/A), --endstop-zone-mm Z (mm, to 0.001) and --schedule-scale X
+// (to the nearest 1/65536, halves away from zero). Z and X are plain decimals (digits,
+// an optional fraction): no sign, blank, exponent or hex.
+bool is_ecu_build_option(const std::string& opt);
+// OPT's VALUE into build; std::invalid_argument "option OPT: what is wrong" otherwise.
+void parse_ecu_build_option(const std::string& opt, const std::string& value, EcuBuild& build);
+// The options that give build ("--kf 1400 --schedule-scale 1.5"; "" for none set).
+std::string ecu_build_options(const EcuBuild& build);
+// --help text of the three options for a program where every controller takes them.
+extern const char* const kEcuBuildOptionsHelp;
 
 class EcuNode {
  public:

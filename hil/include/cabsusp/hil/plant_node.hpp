@@ -143,7 +143,8 @@ class PlantNode {
 // ---- Command line shared by `cabsusp-hil run` and `cabsusp-plant hil` ----------------------
 // Options: --scenario NAME|FILE (required), --params NAME|FILE (table-3.2),
 // --controller stock|off|on|sa|nj|hsac (hsac), --bsky N (50000, N*s/m, step 250),
-// --vo V (100, mm/s), --bus inproc|IFNAME, --realtime, --duration S, --out DIR,
+// --vo V (100, mm/s), --kf N, --endstop-zone-mm Z, --schedule-scale X (the ECU node's
+// build: parse_ecu_build_option), --bus inproc|IFNAME, --realtime, --duration S, --out DIR,
 // --trace-format csv|npy (csv), --integrator cvode|erk (cvode), --rtol X (cvode only),
 // --timeout-ms N (2000), --check. A bad option or value throws HilUsage naming it; an unreadable or
 // invalid parameter/scenario file throws plant::InputError ("FILE:KEY: what").
@@ -154,7 +155,8 @@ class HilUsage : public std::runtime_error {
 
 struct HilCli {
   PlantNodeConfig node;
-  EcuBuild ecu;                          // --kf, --endstop-zone-mm: the ECU node's build
+  EcuBuild ecu;                          // --kf, --endstop-zone-mm, --schedule-scale: the
+                                         // ECU node's build
   std::string bus = "inproc";
   std::string out_dir;                   // empty: no files
   bool help = false;
