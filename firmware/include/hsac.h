@@ -12,7 +12,8 @@
  *      the coil's lag lets it run: docs/CONTROLLER.md);
  *   2. schedule (mid): Marcu's Tables 8.3 and 8.4 give m = m_mean * m_peak, slewed
  *      (sched_slew_q16: up within ~0.6 s, down over ~5 s), and applied in proportion
- *      to how near the stop the cab is predicted to be: m_app = 1 + (m - 1) * w,
+ *      to how near the stop the cab is predicted to be, scaled by the build's schedule
+ *      scale s (HSAC_SCHED_SCALE_Q16_DEFAULT, 1.0): m_app = 1 + s (m - 1) w,
  *      w = 0 for |d_pred| <= HSAC_NEAR_UM rising linearly to 1 at the endstop zone
  *      (15 mm); b_sky = b_sky,nominal * m_app * f, with f the frequency factor
  *      (freq_gain.h, 0.2..1, 1 at the cab's 3.5 Hz resonance);

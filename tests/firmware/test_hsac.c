@@ -486,10 +486,12 @@ static void test_reset_keeps_endstop_config(void **state)
     assert_int_equal(side.endstop.rattle_mass_kg, ENDSTOP_RATTLE_MASS_KG_DEFAULT);
 }
 
-/* The schedule scale: three sides on the same inputs, scale 0, 1.0 and 2.5; past the
- * zone (w = 1) b_sky is nominal * (1 + s (m - 1)) * f against a double-precision model
- * of the same m and f (the scale does not change m or f: the same in all three); a scale
- * above the maximum is taken as 4.0; hsac_reset keeps the scale, hsac_init restores 1.0. */
+/* The schedule scale: four sides on the same inputs, scale 0, 1.0, 2.5 and above the
+ * maximum; past the zone (w = 1) and inside the ramp (w = 0.5) b_sky is nominal *
+ * (1 + s (m - 1) w) * f against a double-precision model of the same m and f (the scale
+ * does not change m or f: the same in all); m near 60 with s = 4.0 (the product's 2^56
+ * bound) as well; a scale above the maximum is taken as 4.0; hsac_reset keeps the
+ * scale, hsac_init restores 1.0. */
 static void test_schedule_scale(void **state)
 {
     (void)state;
@@ -523,6 +525,36 @@ static void test_schedule_scale(void **state)
         assert_true(fabs((double)out[i].bsky_nspm - ref) <= 2.0 + ref * 2e-5);
     }
     assert_int_equal(out[0].bsky_nspm, (uint32_t)(50000.0 * out[0].f_q16 / 65536.0 + 0.5));
+    /* inside the ramp: d = 13.5 mm, half way from HSAC_NEAR_UM (12 mm) to the 15 mm zone,
+     * w = 0.5 exactly; the model 50000 (1 + s (m - 1) w) f with the side's m and f */
+    for (i = 0U; i < 4U; i++) {
+        hsac_step(&sides[i], &cfg, 13500, 0, 0, 0, &out[i]);
+    }
+    assert_true(out[0].m_q16 > 65536 + 6554);
+    for (i = 0U; i < 4U; i++) {
+        const double m = out[i].m_q16 / 65536.0;
+        const double f = out[i].f_q16 / 65536.0;
+        const double ref = 50000.0 * (1.0 + scale[i] * (m - 1.0) * 0.5) * f;
+        assert_int_equal(out[i].m_q16, out[0].m_q16);
+        assert_true(fabs((double)out[i].bsky_nspm - ref) <= 2.0 + ref * 2e-5);
+    }
+    /* the largest product: m at the tables' 60 (the slewed state set there, one step
+     * down-slewed from it), w = 1, s = 4.0 (and above it, taken as 4.0): (m - 1) w s
+     * near 59 * 2^16 * 2^16 * 2^18 < 2^56, b_sky = 50000 (1 + 4 (m - 1)) f, no wrap */
+    for (i = 2U; i < 4U; i++) {
+        sides[i].sched_scale_q16 = (i == 2U) ? HSAC_SCHED_SCALE_MAX_Q16 : 0xFFFFFFFFU;
+        sides[i].m_q16 = SCHED_M_MAX_Q16;
+        hsac_step(&sides[i], &cfg, 16000, 0, 0, 0, &out[i]);
+        {
+            const double m = out[i].m_q16 / 65536.0;
+            const double f = out[i].f_q16 / 65536.0;
+            const double ref = 50000.0 * (1.0 + 4.0 * (m - 1.0)) * f;
+            assert_true(m > 59.5);
+            assert_true(fabs((double)out[i].bsky_nspm - ref) <= 2.0 + ref * 2e-5);
+        }
+    }
+    assert_int_equal(out[2].bsky_nspm, out[3].bsky_nspm);
+    sides[2].sched_scale_q16 = 163840U;
     hsac_reset(&sides[2]);
     assert_int_equal(sides[2].sched_scale_q16, 163840U);
     hsac_init(&sides[2]);
