@@ -71,15 +71,16 @@ void parse_ecu_build_option(const std::string& opt, const std::string& v, EcuBui
     if (!ok || um < kEndstopZoneMin_um || um > kEndstopZoneMax_um || std::fabs(um - std::round(um)) > 1e-6) {
       throw std::invalid_argument("option --endstop-zone-mm: not a number of mm in [" +
                                   number_text(kEndstopZoneMin_um / 1000.0) + ", " +
-                                  number_text(kEndstopZoneMax_um / 1000.0) + "] in steps of 0.001: '" + v + "'");
+                                  number_text(kEndstopZoneMax_um / 1000.0) + "] in steps of 0.001: '" + v +
+                                  "'");
     }
     build.endstop_zone_um = static_cast<std::int32_t>(std::lround(um));
   } else if (opt == "--schedule-scale") {
     double x = 0.0;
     const double max = kSchedScaleMax_q16 / 65536.0;
     if (!plain_decimal(v, x) || x > max) {
-      throw std::invalid_argument("option --schedule-scale: not a number in [0, " + number_text(max) + "]: '" +
-                                  v + "'");
+      throw std::invalid_argument("option --schedule-scale: not a number in [0, " + number_text(max) +
+                                  "]: '" + v + "'");
     }
     build.sched_scale_q16 = static_cast<std::uint32_t>(std::lround(x * 65536.0));
   } else {

@@ -311,7 +311,8 @@ def case_usage(args):
         expect2(prog + ["--kf", "99"], "option --kf: 99 is outside [100, 20000]")
         expect2(prog + ["--kf", "1200", "--kf", "1300"], "option --kf given twice")
     expect2([args.replay, "--log", out, "--kf", "1400"],
-            "--kf, --endstop-zone-mm and --schedule-scale are the firmware's build: only with --ecu")
+            "--kf, --endstop-zone-mm and --schedule-scale are the firmware's build: only with "
+            "--ecu")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
     expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
             "--road-seed")

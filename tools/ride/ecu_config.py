@@ -82,8 +82,9 @@ def round_half_away(x):
 
 def describe(controller, params, iface="can0"):
     """The best trial (controller and {bsky_nspm, vo_mmps, kf_n_per_a, endstop_zone_mm,
-    schedule_scale}, each optional) three ways: {"hil": cabsusp-hil options, "cansend": ..., "candump": a
-    candump -l line, "header": the #defines}. What is not given is the firmware default."""
+    schedule_scale}, each optional) three ways: {"hil": cabsusp-hil options, "cansend":
+    ..., "candump": a candump -l line, "header": the #defines}. What is not given is the
+    firmware default."""
     d = firmware_defaults()
     cfg = dict(d, mode=controller)
     cfg.update({k: params[k] for k in ("bsky_nspm", "vo_mmps", "kf_n_per_a") if k in params})
