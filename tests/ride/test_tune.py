@@ -131,6 +131,20 @@ class Search(unittest.TestCase):
         self.assertEqual(sorted(p["kf_n_per_a"] for p in seen), [1000, 1001, 1002, 1003])
         self.assertEqual(seen[best]["kf_n_per_a"], 1000)
 
+    def test_an_exhausted_grid_repeats(self):
+        # 2 points, 4 trials: after both, a repeat is run (REDRAWS asks), not an error
+        seen = []
+
+        def evaluate(params):
+            seen.extend(params)
+            return [{"objective": float(p["kf_n_per_a"])} for p in params]
+
+        numbers = []
+        tune.search({"kf_n_per_a": (1000, 1001, 1, False)}, evaluate, 4, 1, 5,
+                    on_trial=lambda n, p, o: numbers.append(n))
+        self.assertEqual(numbers, [0, 1, 2, 3])
+        self.assertEqual(sorted({p["kf_n_per_a"] for p in seen}), [1000, 1001])
+
     def test_non_finite_objectives_fail(self):
         # a NaN or infinite objective is a failed trial, told and resumed as one
         space = {"bsky_nspm": (20000, 150000, 250, False)}

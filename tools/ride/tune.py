@@ -120,15 +120,15 @@ def search(space, evaluate, trials, batch, seed, on_trial=None, previous=()):
     done = len(previous)
 
     def ask():
-        for _ in range(REDRAWS):
+        for attempt in range(REDRAWS):
             t = study.ask(dists)
             p = {n: round(v, 3) if isinstance(v, float) else v for n, v in t.params.items()}
-            if tuple(sorted(p.items())) not in tried:
-                break
+            key = tuple(sorted(p.items()))
+            if key not in tried or attempt == REDRAWS - 1:   # the last: a repeat is run
+                tried.add(key)
+                return t, p
             # a repeat: dropped as failed (TPE models complete trials only), asked again
             study.tell(t, state=optuna.trial.TrialState.FAIL)
-        tried.add(tuple(sorted(p.items())))
-        return t, p
 
     while done < trials:
         asked = [ask() for _ in range(min(batch, trials - done))]
