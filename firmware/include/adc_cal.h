@@ -9,7 +9,7 @@
  *
  * Exactness: every result is the exact rational value rounded half away from zero to
  * the nearest integer of the output unit (integer arithmetic only, 64-bit intermediates,
- * no overflow for any input). One count is 305.17578125 uV of sensor voltage, i.e.
+ * no overflow for any input; sensitivities beyond +-ADC_CAL_EU_PER_V_MAX saturate). One count is 305.17578125 uV of sensor voltage, i.e.
  * 1.526 um, 30.52 um/s, 299.3 um/s^2 with the calibration of cs_sensor_cal.h.
  * Arithmetic: V_s * 2^16 in volts is the integer counts * 20 - 655360 (the conversion
  * requires the full scale and the offset, times the divider, to be whole volts; the build
@@ -17,7 +17,7 @@
  * one shift of 16: the same rational as counts -> mV -> unit, without its division by
  * 65 536 000. tests/firmware/test_adc_cal.c checks all 65536 counts against the exact
  * rational for the three sensitivities and the extreme ones.
- * Cost: constant, one 32x32 -> 64-bit multiply and one rounding shift, no division.
+ * Cost: constant, one 32x32 -> 64-bit multiply-accumulate, no division, no branch.
  * adc_cal_counts_to_eu and adc_cal_is_rail, called per channel on every 1 kHz sample,
  * are static inline here (a call would cost as much as the conversion).
  */
@@ -54,14 +54,38 @@ static inline int32_t adc_cal_sensor_v_x65536(uint16_t counts)
  * zero. Range: -10000000 (counts 0) .. +9999695 (counts 65535); 0 at counts 32768. */
 int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 
-/* V_s (volts, exact) * eu_per_v, rounded half away from zero, saturated to int32.
- * eu_per_v: any int32, the sensitivity of the channel in output units per volt.
- * Exact for every input: |V_s * 2^16 in V| <= 655360 < 2^20, so the product fits 64 bits. */
+/* Sensitivity range adc_cal_counts_to_eu takes, output units per volt: [-2^26, 2^26 - 1]
+ * (one SSAT; the sensors of cs_sensor_cal.h are below 2^20). */
+#define ADC_CAL_EU_PER_V_MIN  (-67108864)
+#define ADC_CAL_EU_PER_V_MAX  67108863
+
+/* The conversion below shifts V_s * 2^16 (in V) left by 11: it needs |V_s| < 16 V. */
+#if (ADC_CAL_OFFSET_V > 15) || ((ADC_CAL_SPAN_V - ADC_CAL_OFFSET_V) > 15)
+#error "cs_sensor_cal.h: the sensor voltage range exceeds +-15 V"
+#endif
+#if (CS_CAL_ADC_COUNTS_LOG2 != 16)
+#error "adc_cal_counts_to_eu is written for a 16-bit ADC word"
+#endif
+
+/* V_s (volts, exact) * eu_per_v, rounded half away from zero. eu_per_v: the sensitivity
+ * of the channel in output units per volt, saturated to [ADC_CAL_EU_PER_V_MIN,
+ * ADC_CAL_EU_PER_V_MAX]; |result| <= 15 V * 2^26 < 2^30, no output saturation.
+ * Exact for every input (error 0 against the rational V_s * eu_per_v, ties away from
+ * zero; tests/firmware/test_adc_cal.c checks every count).
+ * Arithmetic: P = (V_s 2^16 * 2^11) * (eu_per_v * 2^5) = V_s * eu_per_v * 2^32, one
+ * 32 x 32 -> 64-bit multiply (|V_s 2^27| < 2^31, |eu_per_v 2^5| < 2^31); the result is
+ * the high word of P + 2^31 (floor), or of P + 2^31 - 1 when P < 0, which moves only an
+ * exact negative tie (P is a multiple of 2^16) away from zero. One SSAT, one SMLAL, no
+ * branch. */
 static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
 {
-    /* eu = (V * 2^16) * eu_per_v / 2^16; |product| < 2^20 * 2^31 = 2^51. */
-    const int64_t eu_x65536 = (int64_t)adc_cal_sensor_v_x65536(counts) * (int64_t)eu_per_v;
-    return fx_sat_s32(fx_rshift_round_s64(eu_x65536, (uint32_t)CS_CAL_ADC_COUNTS_LOG2));
+    const int32_t k = fx_clamp_s32(eu_per_v, ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX);
+    const int32_t v_x2p27 = adc_cal_sensor_v_x65536(counts) * 2048;
+    const int32_t k_x32 = k * 32;
+    /* The product's sign is the sign bit of v XOR k (when either is 0 there is no tie). */
+    const uint32_t negative = ((uint32_t)v_x2p27 ^ (uint32_t)k_x32) >> 31U;
+    const int64_t bias = (int64_t)(((uint64_t)1U << 31U) - (uint64_t)negative);
+    return (int32_t)fx_floor_shift_s64(((int64_t)v_x2p27 * (int64_t)k_x32) + bias, 32U);
 }
 
 /* Relative displacement (LVDT), um: V_s * CS_CAL_DISP_UM_PER_V. Range -50000..+49998. */

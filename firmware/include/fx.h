@@ -172,6 +172,51 @@ static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
     return r;
 }
 
+/* floor(x / 2^shift), shift in 0..63 (larger: 63), exact for every int64 x. The building
+ * block of the hot paths' round-half-up, floor((x + 2^(shift-1)) / 2^shift): the same
+ * 0.5 LSB bound as half away from zero without its sign branches (the two differ only on
+ * an exact tie of a negative value). Done on x + 2^63 as unsigned (C99 6.3.1.3), so no
+ * >> touches a signed operand; both terms of the difference are below 2^63. One ASR pair
+ * on the Cortex-M4 for a constant shift. */
+static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 63U) ? 63U : shift;
+    const uint64_t offset = (uint64_t)1U << 63U;
+    int64_t r = x;
+    if (s != 0U) {
+        const uint64_t q = ((uint64_t)x + offset) >> s;   /* floor((x + 2^63) / 2^s) */
+        r = (int64_t)q - (int64_t)(offset >> s);
+    }
+    return r;
+}
+
+/* 32-bit counterpart: floor(x / 2^shift), shift in 0..31 (larger: 31), exact for every
+ * int32 x (one ASR on the Cortex-M4 for a constant shift). */
+static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 31U) ? 31U : shift;
+    const uint32_t offset = (uint32_t)1U << 31U;
+    int32_t r = x;
+    if (s != 0U) {
+        const uint32_t q = ((uint32_t)x + offset) >> s;   /* floor((x + 2^31) / 2^s) */
+        r = (int32_t)q - (int32_t)(offset >> s);
+    }
+    return r;
+}
+
+/* x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in 1..63 (others: 63):
+ * the identity inside that range. For a state word that a module keeps in a narrower
+ * range than its type: a corrupted word is brought into the format instead of being
+ * checked (one SBFX on the high word of an int64 on the Cortex-M4). */
+static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
+{
+    const uint32_t b = ((bits == 0U) || (bits > 63U)) ? 63U : bits;
+    const uint64_t sign = (uint64_t)1U << (b - 1U);
+    const uint64_t mask = (sign << 1U) - 1U;
+    const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(b-1) mod 2^b */
+    return (int64_t)offset - (int64_t)sign;
+}
+
 /* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is
  * exact in 64 bits for any int32 a, b. */
 static inline int32_t fx_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)

@@ -17,13 +17,22 @@
  *   a   input, um/s^2 (or um/s), int32; saturated to [-LEAKY_INT_IN_MAX, +LEAKY_INT_IN_MAX].
  *   v   output, um/s (or um), int32 in [-2^24, +2^24]: v[n+1], the value at the end of the
  *       sample period over which a[n] was held.
- *   state v in Q14 (LEAKY_INT_STATE_FRAC_BITS), int64, saturated to +-LEAKY_INT_STATE_MAX.
- * Rounding: a / w_c rounded half away from zero to Q14, the update rounded half away from
- * zero to Q14, the output rounded half away from zero to 1 um/s. All products < 2^63.
+ *   state v in Q14 (LEAKY_INT_STATE_FRAC_BITS), int64 in the int39 range
+ *       [-2^38, 2^38 - 1] (LEAKY_INT_STATE_BITS, just under +-2^24 um/s). A stored word is
+ *       read modulo 2^39 into that range: every word this module writes is in range and
+ *       reads back unchanged; a corrupted one is brought into the format, so no stored
+ *       value can overflow the arithmetic.
+ * Arithmetic, one sample (each rounding half up, floor(x + 1/2), fx_floor_shift_s64):
+ *     u  = a * KINV / 2^17, rounded        Q14, |a * KINV| < 2^24 * 2^31 = 2^55, |u| < 2^37.7
+ *     v1 = v0 + eps * (u - v0), rounded    |u - v0| < 2^38.9, times EPS < 2^62.3: exact
+ *     v  = v1 / 2^14, rounded              |v| <= 2^24
+ * v0 + eps (u - v0) lies between the integers v0 and u (0 < eps < 1), so its nearest
+ * integer v1 does too: the state stays in the int39 range without a clamp.
  * Error vs the real-valued recursion on the same input: within 1 um/s (0.5 output
  * rounding, < 0.02 state rounding through the gain 1/eps = 796, < 0.2 from the
  * quantisation of eps at full scale, 4e-10 relative from that of 1/w_c).
- * Cost: 2 multiplies 64x32 bit, no division, O(1).
+ * Cost: one 32x32 and one 64x32 -> 64-bit multiply, no division, no branch, O(1); about
+ * 25 Cortex-M4 instructions.
  */
 #ifndef LEAKY_INT_H
 #define LEAKY_INT_H
@@ -45,12 +54,12 @@
 /* Input saturation, um/s^2 (2^24 - 1, 1.7 g; the sensor reads at most 1 g). */
 #define LEAKY_INT_IN_MAX           16777215
 
-/* State: Q14, saturated to 2^38 - 1 (just under 2^24 um/s). */
+/* State: Q14 in the int39 range, [-2^38, 2^38 - 1] (just under +-2^24 um/s). */
 #define LEAKY_INT_STATE_FRAC_BITS  14U
-#define LEAKY_INT_STATE_MAX        274877906943LL
+#define LEAKY_INT_STATE_BITS       39U
 
 typedef struct {
-    int64_t v_q14;     /* v[n], um/s, Q14 */
+    int64_t v_q14;     /* v[n], um/s, Q14, int39 range */
 } leaky_int_t;
 
 /* Clear the state (v = 0). NULL: nothing. */
@@ -66,18 +75,20 @@ static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
 {
     int32_t v = 0;
     if (s != NULL) {
+        const int64_t half_kinv = (int64_t)((uint64_t)1U << (LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS - 1U));
+        const int64_t half_eps = (int64_t)((uint64_t)1U << (LEAKY_INT_EPS_FRAC_BITS - 1U));
+        const int64_t half_out = (int64_t)((uint64_t)1U << (LEAKY_INT_STATE_FRAC_BITS - 1U));
         const int32_t a = fx_clamp_s32(acc_umps2, -LEAKY_INT_IN_MAX, LEAKY_INT_IN_MAX);
-        const int64_t v0 = fx_clamp_s64(s->v_q14, -LEAKY_INT_STATE_MAX, LEAKY_INT_STATE_MAX);
-        /* u = a / w_c, Q14: |a * kinv| < 2^24 * 2^31 = 2^55; |u| < 2^37.7. */
-        const int64_t u = fx_rshift_round_s64((int64_t)a * (int64_t)LEAKY_INT_KINV_Q31,
-                                              LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS);
-        /* |u - v0| < 2^37.7 + 2^38 < 2^38.9; times eps (< 2^23.4) < 2^62.3: no overflow. */
-        const int64_t step = fx_rshift_round_s64((u - v0) * (int64_t)LEAKY_INT_EPS_Q33,
-                                                 LEAKY_INT_EPS_FRAC_BITS);
-        /* |step| <= |u - v0| * eps < 2^30: the sum cannot overflow. */
-        const int64_t v1 = fx_clamp_s64(v0 + step, -LEAKY_INT_STATE_MAX, LEAKY_INT_STATE_MAX);
+        const int64_t v0 = fx_wrap_s64(s->v_q14, LEAKY_INT_STATE_BITS);
+        /* u = a / w_c, Q14 (ranges above: no term can overflow). */
+        const int64_t u = fx_floor_shift_s64(((int64_t)a * (int64_t)LEAKY_INT_KINV_Q31) + half_kinv,
+                                             LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS);
+        const int64_t step = fx_floor_shift_s64(((u - v0) * (int64_t)LEAKY_INT_EPS_Q33) + half_eps,
+                                                LEAKY_INT_EPS_FRAC_BITS);
+        /* Between v0 and u: in the int39 range, and |v1 / 2^14| <= 2^24 fits an int32. */
+        const int64_t v1 = v0 + step;
         s->v_q14 = v1;
-        v = fx_sat_s32(fx_rshift_round_s64(v1, LEAKY_INT_STATE_FRAC_BITS));
+        v = (int32_t)fx_floor_shift_s64(v1 + half_out, LEAKY_INT_STATE_FRAC_BITS);
     }
     return v;
 }

@@ -113,7 +113,8 @@ int32_t biquad_process(biquad_t *f, int32_t x)
         f->x1_q4 = x0;
         f->y2_q4 = y1;
         f->y1_q4 = y0;
-        y = fx_rshift_round_s32(y0, BIQUAD_STATE_FRAC_BITS);
+        /* Rounded half up: |y0| < 2^28, the sum cannot overflow. */
+        y = fx_floor_shift_s32(y0 + (in_one / 2), BIQUAD_STATE_FRAC_BITS);
     }
     return y;
 }

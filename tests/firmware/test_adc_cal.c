@@ -124,11 +124,13 @@ static void test_umps2_all_counts(void **state)
 
 /* Any sensitivity: every count against the exact rational (the divisor 1000 * 2^16 of
  * the reference is not a power of two, so this checks the shift arithmetic's rounding of
- * every tie and every saturation), for the extremes and for random sensitivities. */
+ * every tie), for the extremes and for random sensitivities; a sensitivity beyond
+ * [ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX] counts as the nearer limit. */
 static void test_eu_extreme_sensitivities(void **state)
 {
     (void)state;
     static const int32_t ks[] = { INT32_MAX, INT32_MIN, INT32_MIN + 1, 0, 1, -1, 999999, -7,
+                                  ADC_CAL_EU_PER_V_MAX, ADC_CAL_EU_PER_V_MIN, -ADC_CAL_EU_PER_V_MAX,
                                   3, 5, 1000, 65536, -980665, 3276800, 214748364, -214748365 };
     uint32_t lcg = 12345U;
     for (size_t i = 0; i < sizeof ks / sizeof ks[0] + 16U; i++) {
@@ -140,14 +142,19 @@ static void test_eu_extreme_sensitivities(void **state)
             k = (int32_t)lcg;
         }
         for (unsigned c = 0; c <= 65535U; c++) {
-            i128 exact = ref_sat32(ref_div_round(ref_sensor_num(c) * k, ref_sensor_den));
+            const i128 k_sat = (k > ADC_CAL_EU_PER_V_MAX) ? ADC_CAL_EU_PER_V_MAX
+                               : ((k < ADC_CAL_EU_PER_V_MIN) ? ADC_CAL_EU_PER_V_MIN : k);
+            i128 exact = ref_sat32(ref_div_round(ref_sensor_num(c) * k_sat, ref_sensor_den));
             assert_int_equal(adc_cal_counts_to_eu((uint16_t)c, k), (int32_t)exact);
         }
     }
-    /* Saturation, not wrap: -10 V * INT32_MAX/V and -10 V * INT32_MIN/V. */
-    assert_int_equal(adc_cal_counts_to_eu(0U, INT32_MAX), INT32_MIN);
-    assert_int_equal(adc_cal_counts_to_eu(0U, INT32_MIN), INT32_MAX);
-    assert_int_equal(adc_cal_counts_to_eu(65535U, INT32_MAX), INT32_MAX);
+    /* Saturation of the sensitivity, not wrap: -10 V * INT32_MAX/V and -10 V * INT32_MIN/V
+     * are -10 V * (2^26 - 1)/V and -10 V * -2^26/V. */
+    assert_int_equal(adc_cal_counts_to_eu(0U, INT32_MAX), -671088630);
+    assert_int_equal(adc_cal_counts_to_eu(0U, INT32_MIN), 671088640);
+    assert_int_equal(adc_cal_counts_to_eu(0U, ADC_CAL_EU_PER_V_MIN - 1), 671088640);
+    assert_int_equal(adc_cal_counts_to_eu(0U, ADC_CAL_EU_PER_V_MAX + 1), -671088630);
+    assert_int_equal(adc_cal_counts_to_eu(65535U, INT32_MAX), 671068150);   /* 671068150.0003 */
 }
 
 static void test_rail_all_counts(void **state)

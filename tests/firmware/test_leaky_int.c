@@ -186,13 +186,29 @@ static void test_extremes(void **state)
             assert_true(fabs((double)v) <= ref.g * (double)LEAKY_INT_IN_MAX + TOL_UMPS);
         }
     }
-    /* A corrupted state saturates to just under 2^24 um/s and decays from there. */
-    li.v_q14 = INT64_MAX;
-    v = leaky_int_process(&li, 0);
-    assert_true((v <= (1 << 24)) && (v > (1 << 24) - 40000));
-    li.v_q14 = INT64_MIN;
-    v = leaky_int_process(&li, INT32_MIN);
-    assert_true((v >= -(1 << 24)) && (v < -(1 << 24) + 40000));
+    /* A corrupted state word is read modulo 2^39 into the int39 state range: it gives
+     * what that in-range state gives. The largest in-range state, just under 2^24 um/s,
+     * decays from there. */
+    {
+        static const int64_t words[] = { INT64_MAX, INT64_MIN, ((int64_t)0x5A << 39) + (((int64_t)1 << 38) - 1),
+                                         -((int64_t)3 << 39) - ((int64_t)1 << 38), ((int64_t)1 << 38) };
+        for (size_t i = 0; i < sizeof words / sizeof words[0]; i++) {
+            const uint64_t low = (uint64_t)words[i] & ((UINT64_C(1) << 39) - 1U);
+            const int64_t in_range = (low >= (UINT64_C(1) << 38)) ? (int64_t)low - ((int64_t)1 << 39)
+                                                                   : (int64_t)low;
+            leaky_int_t bad, good;
+            bad.v_q14 = words[i];
+            good.v_q14 = in_range;
+            assert_int_equal(leaky_int_process(&bad, 12345), leaky_int_process(&good, 12345));
+            assert_true(bad.v_q14 == good.v_q14);
+        }
+        li.v_q14 = ((int64_t)1 << 38) - 1;
+        v = leaky_int_process(&li, 0);
+        assert_true((v <= (1 << 24)) && (v > (1 << 24) - 40000));
+        li.v_q14 = -((int64_t)1 << 38);
+        v = leaky_int_process(&li, INT32_MIN);
+        assert_true((v >= -(1 << 24)) && (v < -(1 << 24) + 40000));
+    }
     /* Arbitrary states and inputs: bounded output (sanitiser build traps overflow). */
     for (int k = 0; k < 100000; k++) {
         li.v_q14 = (int64_t)(((uint64_t)(uint32_t)lcg_range(INT32_MIN, INT32_MAX) << 32)
