@@ -14,7 +14,8 @@
  * input unit per second: um/s per um/s^2, or um per um/s).
  *
  * Formats:
- *   a   input, um/s^2 (or um/s), int32; saturated to [-LEAKY_INT_IN_MAX, +LEAKY_INT_IN_MAX].
+ *   a   input, um/s^2 (or um/s), int32; saturated to [LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX]
+ *       = [-2^24, 2^24 - 1] (one SSAT).
  *   v   output, um/s (or um), int32 in [-2^24, +2^24]: v[n+1], the value at the end of the
  *       sample period over which a[n] was held.
  *   state v in Q14 (LEAKY_INT_STATE_FRAC_BITS), int64 in the int39 range
@@ -23,7 +24,7 @@
  *       reads back unchanged; a corrupted one is brought into the format, so no stored
  *       value can overflow the arithmetic.
  * Arithmetic, one sample (each rounding half up, floor(x + 1/2), fx_floor_shift_s64):
- *     u  = a * KINV / 2^17, rounded        Q14, |a * KINV| < 2^24 * 2^31 = 2^55, |u| < 2^37.7
+ *     u  = a * KINV / 2^17, rounded        Q14, |a * KINV| <= 2^24 * 2^31 = 2^55, |u| < 2^37.7
  *     v1 = v0 + eps * (u - v0), rounded    |u - v0| < 2^38.9, times EPS < 2^62.3: exact
  *     v  = v1 / 2^14, rounded              |v| <= 2^24
  * v0 + eps (u - v0) lies between the integers v0 and u (0 < eps < 1), so its nearest
@@ -51,7 +52,8 @@
 #define LEAKY_INT_KINV_FRAC_BITS   31U
 #define LEAKY_INT_KINV_Q31         1708913189
 
-/* Input saturation, um/s^2 (2^24 - 1, 1.7 g; the sensor reads at most 1 g). */
+/* Input saturation, um/s^2 (+-2^24, 1.7 g; the sensor reads at most 1 g). */
+#define LEAKY_INT_IN_MIN           (-16777216)
 #define LEAKY_INT_IN_MAX           16777215
 
 /* State: Q14 in the int39 range, [-2^38, 2^38 - 1] (just under +-2^24 um/s). */
@@ -78,7 +80,7 @@ static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
         const int64_t half_kinv = (int64_t)((uint64_t)1U << (LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS - 1U));
         const int64_t half_eps = (int64_t)((uint64_t)1U << (LEAKY_INT_EPS_FRAC_BITS - 1U));
         const int64_t half_out = (int64_t)((uint64_t)1U << (LEAKY_INT_STATE_FRAC_BITS - 1U));
-        const int32_t a = fx_clamp_s32(acc_umps2, -LEAKY_INT_IN_MAX, LEAKY_INT_IN_MAX);
+        const int32_t a = fx_clamp_s32(acc_umps2, LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX);
         const int64_t v0 = fx_wrap_s64(s->v_q14, LEAKY_INT_STATE_BITS);
         /* u = a / w_c, Q14 (ranges above: no term can overflow). */
         const int64_t u = fx_floor_shift_s64(((int64_t)a * (int64_t)LEAKY_INT_KINV_Q31) + half_kinv,

@@ -17,9 +17,10 @@
  * Realisation: partial fractions, two cascaded leaky integrators L(s) = 1/(s + w_c):
  *     y1 = L * a,  y2 = L * y1,  v = y1 + (w_a - w_c) * y2.
  *   VABS_EST_K_Q24 = (w_a - w_c) * 2^24, rounded = 31624307 (1.88495559 1/s).
- * Formats: a in um/s^2, int32 (saturated by leaky_int to +-LEAKY_INT_IN_MAX); y1 in um/s,
- * y2 in um (each the leaky integrator's rounded output); v in um/s, int32, saturated.
- * Rounding: (w_a - w_c) * y2 rounded half away from zero to 1 um/s.
+ * Formats: a in um/s^2, int32 (saturated by leaky_int to [LEAKY_INT_IN_MIN,
+ * LEAKY_INT_IN_MAX]); y1 in um/s, y2 in um (each the leaky integrator's rounded output,
+ * |.| <= 2^24); v in um/s, int32: |y1| + |K y2| <= 2^24 + 2^25, no saturation needed.
+ * Rounding: (w_a - w_c) * y2 rounded half up to 1 um/s (|y2 * K| < 2^49, exact).
  * Error vs the real-valued cascade on the same input: within 1 um/s from y1, plus
  * 1.885 * (error of y2 <= 0.8 um from y1's rounding through L's DC gain 0.796 s,
  * + 1 um of its own rounding) + 0.5: within 5 um/s.
@@ -57,9 +58,9 @@ void vabs_est_reset(vabs_est_t *s);
  * @brief  One 1 kHz sample.
  * @param[in,out] s         state; NULL returns 0.
  * @param[in]     acc_umps2 measured (AC-coupled, low-passed) acceleration, um/s^2, any
- *                          int32 (saturated to +-LEAKY_INT_IN_MAX).
- * @return absolute velocity estimate, um/s, saturated to the int32 range (in practice
- *         within +-2^25: |y1| <= 2^24, |1.885 y2| < 2^24.9). Inline: two run per 1 kHz
+ *                          int32 (saturated to [LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX]).
+ * @return absolute velocity estimate, um/s, within +-2^25.1 (|y1| <= 2^24,
+ *         |1.885 y2| < 2^24.9; no saturation needed). Inline: two run per 1 kHz
  *         sample (sigcond).
  */
 static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
@@ -68,9 +69,11 @@ static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
     if (s != NULL) {
         const int32_t y1_umps = leaky_int_process(&s->li1, acc_umps2);
         const int32_t y2_um = leaky_int_process(&s->li2, y1_umps);
-        /* |y2| <= 2^24, K < 2^25: the product < 2^49, exact in 64 bits. */
-        const int32_t zero_umps = fx_mul_shift_s32(y2_um, VABS_EST_K_Q24, VABS_EST_K_FRAC_BITS);
-        v = fx_add_s32(y1_umps, zero_umps);
+        /* |y2| <= 2^24, K < 2^25: the product < 2^49, exact in 64 bits; the sum < 2^26. */
+        const int64_t half = (int64_t)((uint64_t)1U << (VABS_EST_K_FRAC_BITS - 1U));
+        const int32_t zero_umps = (int32_t)fx_floor_shift_s64(((int64_t)y2_um * VABS_EST_K_Q24) + half,
+                                                              VABS_EST_K_FRAC_BITS);
+        v = y1_umps + zero_umps;
     }
     return v;
 }

@@ -81,46 +81,64 @@ void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side)
     }
 }
 
+/* One displacement or relative-velocity channel: a rail sample is a fault and is
+ * replaced by the last good value; returns the filtered value. Inline with a constant
+ * channel and sensitivity at each call (sigcond_sample), so the conversion's saturation
+ * of the sensitivity folds away. */
+static inline int32_t sigcond_channel(sigcond_t *s, uint32_t ch, uint16_t counts, int32_t eu_per_v)
+{
+    const uint8_t bit = (uint8_t)(1U << ch);
+    int32_t x = s->last_good[ch];
+    if (adc_cal_is_rail(counts)) {
+        s->fault_mask = (uint8_t)(s->fault_mask | bit);
+    } else {
+        x = adc_cal_counts_to_eu(counts, eu_per_v);
+        s->last_good[ch] = x;
+    }
+    return biquad_process(&s->lp[ch], x);
+}
+
+/* One accelerometer channel (side 0 left, 1 right): a rail sample is an over-range, used
+ * as read, until the run is longer than SIGCOND_OVERRANGE_MAX_SAMPLES; then a fault, and
+ * the last non-rail value is held. Returns the filtered value. */
+static inline int32_t sigcond_accel(sigcond_t *s, uint32_t ch, uint16_t counts, int32_t eu_per_v)
+{
+    const uint32_t side = ch - HAL_CH_ACC_L;
+    const uint8_t bit = (uint8_t)(1U << ch);
+    int32_t x = s->last_good[ch];
+    if (!adc_cal_is_rail(counts)) {
+        x = adc_cal_counts_to_eu(counts, eu_per_v);
+        s->last_good[ch] = x;
+    }
+    if (sigcond_accel_overrange(s, side, counts)) {
+        x = adc_cal_counts_to_eu(counts, eu_per_v);
+        s->overrange_mask = (uint8_t)(s->overrange_mask | bit);
+    } else if (adc_cal_is_rail(counts)) {
+        s->fault_mask = (uint8_t)(s->fault_mask | bit);
+    } else {
+        /* in range */
+    }
+    return biquad_process(&s->lp[ch], x);
+}
+
 bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigcond_out_t *out)
 {
-    /* Sensitivity of each channel, engineering units per volt, index HAL_CH_x. */
-    static const int32_t eu_per_v[HAL_ADC_CHANNELS] = {
-        (int32_t)CS_CAL_DISP_UM_PER_V,      /* HAL_CH_LLV    */
-        (int32_t)CS_CAL_DISP_UM_PER_V,      /* HAL_CH_RLV    */
-        (int32_t)CS_CAL_VREL_UMPS_PER_V,    /* HAL_CH_VREL_L */
-        (int32_t)CS_CAL_VREL_UMPS_PER_V,    /* HAL_CH_VREL_R */
-        (int32_t)CS_CAL_ACC_UMPS2_PER_V,    /* HAL_CH_ACC_L  */
-        (int32_t)CS_CAL_ACC_UMPS2_PER_V     /* HAL_CH_ACC_R  */
-    };
     bool due = false;
     if ((s != NULL) && (counts != NULL) && (out != NULL)) {
+        /* One call per channel, index HAL_CH_x, each with its sensitivity (units per volt). */
         int32_t filt[HAL_ADC_CHANNELS];
         int32_t vabs_l;
         int32_t vabs_r;
-        uint32_t ch;
-        for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-            const uint8_t bit = (uint8_t)(1U << ch);
-            int32_t x = s->last_good[ch];
-            if (!adc_cal_is_rail(counts[ch])) {
-                x = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
-                s->last_good[ch] = x;
-            }
-            if ((ch == HAL_CH_ACC_L) || (ch == HAL_CH_ACC_R)) {
-                if (sigcond_accel_overrange(s, ch - HAL_CH_ACC_L, counts[ch])) {
-                    x = adc_cal_counts_to_eu(counts[ch], eu_per_v[ch]);
-                    s->overrange_mask = (uint8_t)(s->overrange_mask | bit);
-                } else if (adc_cal_is_rail(counts[ch])) {
-                    s->fault_mask = (uint8_t)(s->fault_mask | bit);
-                } else {
-                    /* in range */
-                }
-            } else if (adc_cal_is_rail(counts[ch])) {
-                s->fault_mask = (uint8_t)(s->fault_mask | bit);
-            } else {
-                /* in range */
-            }
-            filt[ch] = biquad_process(&s->lp[ch], x);
-        }
+        filt[HAL_CH_LLV] = sigcond_channel(s, HAL_CH_LLV, counts[HAL_CH_LLV], (int32_t)CS_CAL_DISP_UM_PER_V);
+        filt[HAL_CH_RLV] = sigcond_channel(s, HAL_CH_RLV, counts[HAL_CH_RLV], (int32_t)CS_CAL_DISP_UM_PER_V);
+        filt[HAL_CH_VREL_L] = sigcond_channel(s, HAL_CH_VREL_L, counts[HAL_CH_VREL_L],
+                                              (int32_t)CS_CAL_VREL_UMPS_PER_V);
+        filt[HAL_CH_VREL_R] = sigcond_channel(s, HAL_CH_VREL_R, counts[HAL_CH_VREL_R],
+                                              (int32_t)CS_CAL_VREL_UMPS_PER_V);
+        filt[HAL_CH_ACC_L] = sigcond_accel(s, HAL_CH_ACC_L, counts[HAL_CH_ACC_L],
+                                           (int32_t)CS_CAL_ACC_UMPS2_PER_V);
+        filt[HAL_CH_ACC_R] = sigcond_accel(s, HAL_CH_ACC_R, counts[HAL_CH_ACC_R],
+                                           (int32_t)CS_CAL_ACC_UMPS2_PER_V);
         vabs_l = vabs_est_process(&s->vabs[CS_SIDE_L], filt[HAL_CH_ACC_L]);
         vabs_r = vabs_est_process(&s->vabs[CS_SIDE_R], filt[HAL_CH_ACC_R]);
 

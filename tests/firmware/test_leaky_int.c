@@ -162,7 +162,8 @@ static void test_extremes(void **state)
     (void)state;
     leaky_int_t li;
     int32_t v = 0;
-    /* INT32_MAX / INT32_MIN inputs saturate to +-LEAKY_INT_IN_MAX: same as that input. */
+    /* INT32_MAX / INT32_MIN inputs saturate to LEAKY_INT_IN_MAX / LEAKY_INT_IN_MIN: same as
+     * that input. */
     leaky_int_init(&li);
     for (int n = 0; n < 21000; n++) {
         v = leaky_int_process(&li, INT32_MAX);
@@ -172,18 +173,18 @@ static void test_extremes(void **state)
     for (int n = 0; n < 21000; n++) {
         v = leaky_int_process(&li, INT32_MIN);
     }
-    assert_true(fabs((double)v + (double)LEAKY_INT_IN_MAX / wc()) <= TOL_UMPS);
+    assert_true(fabs((double)v - (double)LEAKY_INT_IN_MIN / wc()) <= TOL_UMPS);
     /* Alternating extremes: never beyond one sample's worth, (1 - p)/w_c * 2^24 =
-     * 16.8 mm/s, and the linear response to +-LEAKY_INT_IN_MAX; no wrap. */
+     * 16.8 mm/s, and the linear response to LEAKY_INT_IN_MAX / LEAKY_INT_IN_MIN; no wrap. */
     {
         ref_li_t ref;
         ref_init(&ref);
         leaky_int_reset(&li);
         for (int n = 0; n < 5000; n++) {
-            double r = ref_process(&ref, (n % 2) ? (double)LEAKY_INT_IN_MAX : -(double)LEAKY_INT_IN_MAX);
+            double r = ref_process(&ref, (n % 2) ? (double)LEAKY_INT_IN_MAX : (double)LEAKY_INT_IN_MIN);
             v = leaky_int_process(&li, (n % 2) ? INT32_MAX : INT32_MIN);
             assert_true(fabs((double)v - r) <= TOL_UMPS);
-            assert_true(fabs((double)v) <= ref.g * (double)LEAKY_INT_IN_MAX + TOL_UMPS);
+            assert_true(fabs((double)v) <= ref.g * -(double)LEAKY_INT_IN_MIN + TOL_UMPS);
         }
     }
     /* A corrupted state word is read modulo 2^39 into the int39 state range: it gives
