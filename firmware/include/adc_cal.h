@@ -84,7 +84,8 @@ static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
     const int32_t k_x32 = k * 32;
     /* The product's sign is the sign bit of v XOR k (when either is 0 there is no tie). */
     const uint32_t negative = ((uint32_t)v_x2p27 ^ (uint32_t)k_x32) >> 31U;
-    const int64_t bias = (int64_t)(((uint64_t)1U << 31U) - (uint64_t)negative);
+    const uint64_t bias_u = ((uint64_t)1U << 31U) - (uint64_t)negative;
+    const int64_t bias = (int64_t)bias_u;
     return (int32_t)fx_floor_shift_s64(((int64_t)v_x2p27 * (int64_t)k_x32) + bias, 32U);
 }
 

@@ -185,7 +185,8 @@ static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
     int64_t r = x;
     if (s != 0U) {
         const uint64_t q = ((uint64_t)x + offset) >> s;   /* floor((x + 2^63) / 2^s) */
-        r = (int64_t)q - (int64_t)(offset >> s);
+        const uint64_t offset_q = offset >> s;
+        r = (int64_t)q - (int64_t)offset_q;
     }
     return r;
 }
@@ -199,7 +200,8 @@ static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
     int32_t r = x;
     if (s != 0U) {
         const uint32_t q = ((uint32_t)x + offset) >> s;   /* floor((x + 2^31) / 2^s) */
-        r = (int32_t)q - (int32_t)(offset >> s);
+        const uint32_t offset_q = offset >> s;
+        r = (int32_t)q - (int32_t)offset_q;
     }
     return r;
 }
@@ -211,7 +213,8 @@ static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
 static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
 {
     const uint32_t b = ((bits == 0U) || (bits > 63U)) ? 63U : bits;
-    const uint64_t sign = (uint64_t)1U << (b - 1U);
+    const uint32_t top = b - 1U;
+    const uint64_t sign = (uint64_t)1U << top;
     const uint64_t mask = (sign << 1U) - 1U;
     const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(b-1) mod 2^b */
     return (int64_t)offset - (int64_t)sign;

@@ -77,9 +77,13 @@ static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
 {
     int32_t v = 0;
     if (s != NULL) {
-        const int64_t half_kinv = (int64_t)((uint64_t)1U << (LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS - 1U));
-        const int64_t half_eps = (int64_t)((uint64_t)1U << (LEAKY_INT_EPS_FRAC_BITS - 1U));
-        const int64_t half_out = (int64_t)((uint64_t)1U << (LEAKY_INT_STATE_FRAC_BITS - 1U));
+        /* The rounding halves, 2^(shift - 1) of each shift below. */
+        const uint64_t half_kinv_u = (uint64_t)1U << (LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS - 1U);
+        const uint64_t half_eps_u = (uint64_t)1U << (LEAKY_INT_EPS_FRAC_BITS - 1U);
+        const uint64_t half_out_u = (uint64_t)1U << (LEAKY_INT_STATE_FRAC_BITS - 1U);
+        const int64_t half_kinv = (int64_t)half_kinv_u;
+        const int64_t half_eps = (int64_t)half_eps_u;
+        const int64_t half_out = (int64_t)half_out_u;
         const int32_t a = fx_clamp_s32(acc_umps2, LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX);
         const int64_t v0 = fx_wrap_s64(s->v_q14, LEAKY_INT_STATE_BITS);
         /* u = a / w_c, Q14 (ranges above: no term can overflow). */

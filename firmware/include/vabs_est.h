@@ -70,7 +70,8 @@ static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
         const int32_t y1_umps = leaky_int_process(&s->li1, acc_umps2);
         const int32_t y2_um = leaky_int_process(&s->li2, y1_umps);
         /* |y2| <= 2^24, K < 2^25: the product < 2^49, exact in 64 bits; the sum < 2^26. */
-        const int64_t half = (int64_t)((uint64_t)1U << (VABS_EST_K_FRAC_BITS - 1U));
+        const uint64_t half_u = (uint64_t)1U << (VABS_EST_K_FRAC_BITS - 1U);
+        const int64_t half = (int64_t)half_u;
         const int32_t zero_umps = (int32_t)fx_floor_shift_s64(((int64_t)y2_um * VABS_EST_K_Q24) + half,
                                                               VABS_EST_K_FRAC_BITS);
         v = y1_umps + zero_umps;
