@@ -55,7 +55,7 @@ static inline int32_t adc_cal_sensor_v_x65536(uint16_t counts)
 int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 
 /* Sensitivity range adc_cal_counts_to_eu takes, output units per volt: [-2^26, 2^26 - 1]
- * (one SSAT; the sensors of cs_sensor_cal.h are below 2^20). */
+ * (the sensors of cs_sensor_cal.h are below 2^20). */
 #define ADC_CAL_EU_PER_V_MIN  (-67108864)
 #define ADC_CAL_EU_PER_V_MAX  67108863
 
@@ -75,8 +75,8 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
  * Arithmetic: P = (V_s 2^16 * 2^11) * (eu_per_v * 2^5) = V_s * eu_per_v * 2^32, one
  * 32 x 32 -> 64-bit multiply (|V_s 2^27| < 2^31, |eu_per_v 2^5| < 2^31); the result is
  * the high word of P + 2^31 (floor), or of P + 2^31 - 1 when P < 0, which moves only an
- * exact negative tie (P is a multiple of 2^16) away from zero. One SSAT, one SMLAL, no
- * branch. */
+ * exact negative tie (P is a multiple of 2^16) away from zero. One saturation (folded
+ * away for a constant sensitivity), one SMLAL, no branch. */
 static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
 {
     const int32_t k = fx_clamp_s32(eu_per_v, ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX);

@@ -15,7 +15,7 @@
  *
  * Formats:
  *   a   input, um/s^2 (or um/s), int32; saturated to [LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX]
- *       = [-2^24, 2^24 - 1] (one SSAT).
+ *       = [-2^24, 2^24 - 1].
  *   v   output, um/s (or um), int32 in [-2^24, +2^24]: v[n+1], the value at the end of the
  *       sample period over which a[n] was held.
  *   state v in Q14 (LEAKY_INT_STATE_FRAC_BITS), int64 in the int39 range
@@ -33,7 +33,7 @@
  * rounding, < 0.02 state rounding through the gain 1/eps = 796, < 0.2 from the
  * quantisation of eps at full scale, 4e-10 relative from that of 1/w_c).
  * Cost: one 32x32 and one 64x32 -> 64-bit multiply, no division, no branch, O(1); about
- * 25 Cortex-M4 instructions.
+ * 40 Cortex-M4 instructions inline (tools/bench's per-step counts).
  */
 #ifndef LEAKY_INT_H
 #define LEAKY_INT_H
@@ -71,7 +71,7 @@ void leaky_int_init(leaky_int_t *s);
 void leaky_int_reset(leaky_int_t *s);
 
 /* One sample: a in um/s^2 (held over the coming 1 ms), returns v[n+1] in um/s, rounded
- * half away from zero. NULL s: returns 0. Inline: it runs four times per 1 kHz sample
+ * half up. NULL s: returns 0. Inline: it runs four times per 1 kHz sample
  * (vabs_est), where a call costs a fair part of its own arithmetic. */
 static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
 {

@@ -31,8 +31,10 @@
  * value is 0 (mid-scale, 0 V from the sensor): the first outputs carry the low-pass's
  * start-up transient (time constant 1/(zeta w_n) = 15 ms at 15 Hz, 5.6 ms at 40 Hz:
  * about 70 ms and 26 ms to settle to 1 %).
- * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators), 6 count
- * conversions (a multiply and a rounding shift each), no division.
+ * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators, inline),
+ * 6 count conversions (one multiply-accumulate each, inline with the channel's constant
+ * sensitivity: one call per channel, no channel loop), no division. About 600
+ * Cortex-M4 instructions per sample with the HAL read (tools/bench).
  */
 #ifndef SIGCOND_H
 #define SIGCOND_H

@@ -183,6 +183,61 @@ static uint32_t ref_digit_overshoot(uint64_t n, uint32_t den)
     return (uint32_t)((o1 > o0) ? o1 : o0);
 }
 
+/* floor(x / 2^s) by the exact reference: the truncating quotient, one less when a
+ * negative x leaves a remainder. */
+static i128 ref_floor_shift(i128 x, uint32_t s)
+{
+    const i128 d = (i128)1 << s;
+    i128 q = x / d;
+    if (((x % d) != 0) && (x < 0)) {
+        q -= 1;
+    }
+    return q;
+}
+
+/* x modulo 2^b into [-2^(b-1), 2^(b-1) - 1]. */
+static i128 ref_wrap(i128 x, uint32_t b)
+{
+    const i128 m = (i128)1 << b;
+    i128 r = x % m;
+    if (r < 0) {
+        r += m;
+    }
+    return (r >= (m / 2)) ? (r - m) : r;
+}
+
+static void test_floor_shift_and_wrap(void **state)
+{
+    (void)state;
+    for (uint32_t s = 0; s <= 70; s++) {
+        const uint32_t es = (s > 63U) ? 63U : s;
+        const uint32_t es32 = (s > 31U) ? 31U : s;
+        const uint32_t eb = ((s == 0U) || (s > 63U)) ? 63U : s;
+        for (size_t i = 0; i < N_EDGE; i++) {
+            const int64_t x = edge_s64[i];
+            assert_true((i128)fx_floor_shift_s64(x, s) == ref_floor_shift(x, es));
+            assert_true((i128)fx_wrap_s64(x, s) == ref_wrap(x, eb));
+        }
+        for (int k = 0; k < 2000; k++) {
+            const int64_t x = (int64_t)lcg_next();
+            const int32_t x32 = (int32_t)(uint32_t)lcg_next();
+            assert_true((i128)fx_floor_shift_s64(x, s) == ref_floor_shift(x, es));
+            assert_true((i128)fx_floor_shift_s32(x32, s) == ref_floor_shift(x32, es32));
+            assert_true((i128)fx_wrap_s64(x, s) == ref_wrap(x, eb));
+        }
+        assert_true((i128)fx_floor_shift_s32(INT32_MIN, s) == ref_floor_shift(INT32_MIN, es32));
+        assert_true((i128)fx_floor_shift_s32(INT32_MAX, s) == ref_floor_shift(INT32_MAX, es32));
+        assert_true((i128)fx_floor_shift_s32(-1, s) == ref_floor_shift(-1, es32));
+    }
+    /* floor, not truncation: -1/2 -> -1, -3/4 -> -1, and half up once the half is added */
+    assert_true(fx_floor_shift_s64(-1, 1) == -1);
+    assert_int_equal(fx_floor_shift_s32(-3, 2), -1);
+    assert_int_equal(fx_floor_shift_s32(-24 + 8, 4), -1);   /* -1.5 + 0.5 -> -1 */
+    /* in range: unchanged; one past the top: the bottom */
+    assert_true(fx_wrap_s64(((int64_t)1 << 38) - 1, 39U) == ((int64_t)1 << 38) - 1);
+    assert_true(fx_wrap_s64((int64_t)1 << 38, 39U) == -((int64_t)1 << 38));
+}
+
 static void test_divmod_u64_u32(void **state)
 {
     (void)state;
@@ -443,6 +498,7 @@ int main(void)
         cmocka_unit_test(test_sat_and_clamp),
         cmocka_unit_test(test_add_sub_abs),
         cmocka_unit_test(test_rshift_round),
+        cmocka_unit_test(test_floor_shift_and_wrap),
         cmocka_unit_test(test_divmod_u64_u32),
         cmocka_unit_test(test_mul_shift),
         cmocka_unit_test(test_min_max),
