@@ -290,7 +290,8 @@ static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
 uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
 
 /* num / den and num % den (into *rem) for any uint64 num and uint32 den > 0, exact, with
- * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): the high word
+ * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): a dividend
+ * below 2^32 by one 32-bit division; a larger one the high word
  * by den, then the remainder and the low word by long division in two base-2^16 digits
  * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
  * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may be NULL (the remainder

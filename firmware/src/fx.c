@@ -34,7 +34,15 @@ uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem)
 {
     uint64_t q = UINT64_MAX;
     uint32_t r = 0U;
-    if (den != 0U) {
+    if (den == 0U) {
+        /* q = UINT64_MAX, r = 0 */
+    } else if (num <= (uint64_t)UINT32_MAX) {
+        /* A 32-bit dividend (the usual case on the control path): one 32-bit division. */
+        const uint32_t n32 = (uint32_t)num;
+        const uint32_t q32 = n32 / den;
+        r = n32 - (q32 * den);
+        q = (uint64_t)q32;
+    } else {
         const uint32_t hi = (uint32_t)(num >> 32U);
         const uint32_t lo = (uint32_t)num;
         const uint32_t q_hi = hi / den;

@@ -257,6 +257,12 @@ static void test_divmod_u64_u32(void **state)
             check_divmod(((n / d) * d) + (d / 2U), d);
         }
     }
+    /* The 32-bit dividend path and its edge: every den against 2^32 - 1 and 2^32. */
+    for (size_t j = 0; j < sizeof edge_den / sizeof edge_den[0]; j++) {
+        check_divmod(UINT32_MAX, edge_den[j]);
+        check_divmod((uint64_t)UINT32_MAX + 1U, edge_den[j]);
+        check_divmod((uint64_t)UINT32_MAX - edge_den[j], edge_den[j]);
+    }
     for (int k = 0; k < 200000; k++) {
         const uint64_t n = lcg_next() >> (lcg_next() % 64U);
         const uint32_t d = (uint32_t)(lcg_next() >> 32U) >> (lcg_next() % 32U);
