@@ -35,8 +35,8 @@
  *                                          feedback: the requantisation error is shaped
  *                                          by (1 - z^-1)^2 / A(z), two zeros at DC, so
  *                                          it has no DC part and no bias)
- *     y   = y0 / 2^4, rounded half up, floor(y0 / 2^4 + 1/2) (the only rounding at
- *           the output; no sign branch).
+ *     y   = y0 / 2^4, rounded half away from zero (the only rounding at the output),
+ *           as floor((y0 + 8 - [y0 < 0]) / 16): no sign branch.
  * floor(acc / 2^32) and e0 are the high and low words of acc: no shift, no rounding
  * step inside the loop. Saturate, never wrap, for any coefficients and any input.
  *
@@ -110,7 +110,7 @@ void biquad_init(biquad_t *f, const biquad_coeffs_t *c);
 /* Clear the state (inputs and outputs of the past are 0); coefficients kept. NULL: nothing. */
 void biquad_reset(biquad_t *f);
 
-/* One sample: x in units, returns y in the same units (rounded half up,
+/* One sample: x in units, returns y in the same units (rounded half away from zero,
  * in [-2^24, +2^24]). NULL f: returns 0. */
 int32_t biquad_process(biquad_t *f, int32_t x);
 

@@ -3,9 +3,9 @@
  * that can overflow is done. Every other module calls these.
  *
  * Conventions: saturate, never wrap; 64-bit intermediates; rounding is half away from
- * zero (symmetric, so a negated input gives the negated result), except on the 1 kHz
- * sample path (biquad, leaky_int, vabs_est), which rounds half up through
- * fx_floor_shift_s64/_s32 (same 0.5 LSB bound, no sign branch; each module's header says
+ * zero (symmetric, so a negated input gives the negated result), except in the 1 kHz
+ * velocity estimator (leaky_int, vabs_est), which rounds half up through
+ * fx_floor_shift_s64 (same 0.5 LSB bound, no sign branch; each module's header says
  * which); right shifts of negative values are done on magnitudes or on the value offset
  * by 2^63 (2^31) as unsigned, never with >> on a signed operand.
  * Q-format names: _q15 = value * 2^15, _q16 = value * 2^16, _q30 = value * 2^30.

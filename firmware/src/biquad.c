@@ -113,8 +113,12 @@ int32_t biquad_process(biquad_t *f, int32_t x)
         f->x1_q4 = x0;
         f->y2_q4 = y1;
         f->y1_q4 = y0;
-        /* Rounded half up: |y0| < 2^28, the sum cannot overflow. */
-        y = fx_floor_shift_s32(y0 + (in_one / 2), BIQUAD_STATE_FRAC_BITS);
+        /* Rounded half away from zero without a branch: floor((y0 + 8 - neg) / 16), where
+         * neg = 1 for y0 < 0 moves only an exact negative tie down (|y0| < 2^28: no
+         * overflow). */
+        const uint32_t sign_bit = (uint32_t)y0 >> 31U;
+        const int32_t neg = (int32_t)sign_bit;
+        y = fx_floor_shift_s32((y0 + (in_one / 2)) - neg, BIQUAD_STATE_FRAC_BITS);
     }
     return y;
 }

@@ -416,6 +416,25 @@ static void test_arbitrary_coeffs_and_state(void **state)
 
 /* A stored word outside the state format is read as its low 29 bits (biquad.h): a
  * filter whose words differ by multiples of 2^29 gives the same outputs. */
+/* The output is the new state word y0 (Q4) rounded half away from zero to units, on
+ * every sample, ties included (one in 16 samples of a random signal): checked against
+ * the rounding done here in double precision on the stored y0. */
+static void test_output_rounds_state_half_away(void **state)
+{
+    (void)state;
+    biquad_t f;
+    int ties = 0;
+    fx_init(&f);
+    for (int n = 0; n < 20000; n++) {
+        const int32_t x = lcg_range(-CHAIN_MAX, CHAIN_MAX);
+        const int32_t y = biquad_process(&f, x);
+        const double y0 = (double)f.y1_q4 / 16.0;
+        assert_true((double)y == round_half_away(y0));
+        ties += ((f.y1_q4 % 16) == 8) || ((f.y1_q4 % 16) == -8);
+    }
+    assert_true(ties > 500);
+}
+
 static void test_state_words_read_in_format(void **state)
 {
     (void)state;
@@ -502,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_vs_double_reference),
         cmocka_unit_test(test_extreme_inputs),
         cmocka_unit_test(test_arbitrary_coeffs_and_state),
+        cmocka_unit_test(test_output_rounds_state_half_away),
         cmocka_unit_test(test_state_words_read_in_format),
         cmocka_unit_test(test_zero_input_returns_to_zero),
         cmocka_unit_test(test_reset_and_null),
