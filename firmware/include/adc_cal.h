@@ -9,7 +9,10 @@
  *
  * Exactness: every result is the exact rational value rounded half away from zero to
  * the nearest integer of the output unit (integer arithmetic only, 64-bit intermediates,
- * no overflow for any input; sensitivities beyond +-ADC_CAL_EU_PER_V_MAX saturate). One count is 305.17578125 uV of sensor voltage, i.e.
+ * no overflow for any input) for a sensitivity in [ADC_CAL_EU_PER_V_MIN,
+ * ADC_CAL_EU_PER_V_MAX]; outside, the sensitivity is clamped to that range (the build
+ * checks that every sensitivity of cs_sensor_cal.h lies in it). One count is
+ * 305.17578125 uV of sensor voltage, i.e.
  * 1.526 um, 30.52 um/s, 299.3 um/s^2 with the calibration of cs_sensor_cal.h.
  * Arithmetic: V_s * 2^16 in volts is the integer counts * 20 - 655360 (the conversion
  * requires the full scale and the offset, times the divider, to be whole volts; the build
@@ -58,6 +61,17 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
  * (the sensors of cs_sensor_cal.h are below 2^20). */
 #define ADC_CAL_EU_PER_V_MIN  (-67108864)
 #define ADC_CAL_EU_PER_V_MAX  67108863
+#if (CS_CAL_DISP_UM_PER_V < ADC_CAL_EU_PER_V_MIN) || (CS_CAL_DISP_UM_PER_V > ADC_CAL_EU_PER_V_MAX)
+#error "cs_sensor_cal.h: CS_CAL_DISP_UM_PER_V outside [ADC_CAL_EU_PER_V_MIN, _MAX]"
+#endif
+#if (CS_CAL_VREL_UMPS_PER_V < ADC_CAL_EU_PER_V_MIN) || \
+    (CS_CAL_VREL_UMPS_PER_V > ADC_CAL_EU_PER_V_MAX)
+#error "cs_sensor_cal.h: CS_CAL_VREL_UMPS_PER_V outside [ADC_CAL_EU_PER_V_MIN, _MAX]"
+#endif
+#if (CS_CAL_ACC_UMPS2_PER_V < ADC_CAL_EU_PER_V_MIN) || \
+    (CS_CAL_ACC_UMPS2_PER_V > ADC_CAL_EU_PER_V_MAX)
+#error "cs_sensor_cal.h: CS_CAL_ACC_UMPS2_PER_V outside [ADC_CAL_EU_PER_V_MIN, _MAX]"
+#endif
 
 /* The conversion below shifts V_s * 2^16 (in V) left by 11: it needs |V_s| < 16 V. */
 #if (ADC_CAL_OFFSET_V > 15) || ((ADC_CAL_SPAN_V - ADC_CAL_OFFSET_V) > 15)
@@ -70,8 +84,9 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 /* V_s (volts, exact) * eu_per_v, rounded half away from zero. eu_per_v: the sensitivity
  * of the channel in output units per volt, saturated to [ADC_CAL_EU_PER_V_MIN,
  * ADC_CAL_EU_PER_V_MAX]; |result| <= 15 V * 2^26 < 2^30, no output saturation.
- * Exact for every input (error 0 against the rational V_s * eu_per_v, ties away from
- * zero; tests/firmware/test_adc_cal.c checks every count).
+ * Exact for eu_per_v in [ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX] and every count
+ * (error 0 against the rational V_s * eu_per_v, ties away from zero;
+ * tests/firmware/test_adc_cal.c checks every count); outside, the sensitivity is clamped.
  * Arithmetic: P = (V_s 2^16 * 2^11) * (eu_per_v * 2^5) = V_s * eu_per_v * 2^32, one
  * 32 x 32 -> 64-bit multiply (|V_s 2^27| < 2^31, |eu_per_v 2^5| < 2^31); the result is
  * the high word of P + 2^31 (floor), or of P + 2^31 - 1 when P < 0, which moves only an
