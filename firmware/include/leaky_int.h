@@ -24,16 +24,20 @@
  *       reads back unchanged; a corrupted one is brought into the format, so no stored
  *       value can overflow the arithmetic.
  * Arithmetic, one sample (each rounding half up, floor(x + 1/2), fx_floor_shift_s64):
- *     u  = a * KINV / 2^17, rounded        Q14, |a * KINV| <= 2^24 * 2^31 = 2^55, |u| < 2^37.7
- *     v1 = v0 + eps * (u - v0), rounded    |u - v0| < 2^38.9, times EPS < 2^62.3: exact
- *     v  = v1 / 2^14, rounded              |v| <= 2^24
+ *     u  = a * KINV / 2^17, rounded      Q14, |a * KINV| <= 2^24 * 2^31 = 2^55, |u| < 2^37.7
+ *     v1 = v0 + eps * (u - v0), rounded  |u - v0| < 2^38.9, times EPS < 2^62.3: exact
+ *     v  = v1 / 2^14, rounded            |v| <= 2^24
  * v0 + eps (u - v0) lies between the integers v0 and u (0 < eps < 1), so its nearest
- * integer v1 does too: the state stays in the int39 range without a clamp.
+ * integer v1 does too: the state stays in the int39 range without a clamp. The proof needs
+ * 0 < LEAKY_INT_EPS_Q33 < 2^24, 0 < LEAKY_INT_KINV_Q31 < 2^31 and the input limits
+ * within [-2^24, 2^24 - 1]; the build fails otherwise (at 1 kHz that is LEAKY_INT_FC_MHZ
+ * in 160..311).
  * Error vs the real-valued recursion on the same input: within 1 um/s (0.5 output
- * rounding, < 0.02 state rounding through the gain 1/eps = 796, < 0.2 from the
+ * rounding, < 0.025 state rounding through the gain 1/eps = 796, < 0.2 from the
  * quantisation of eps at full scale, 4e-10 relative from that of 1/w_c).
  * Cost: one 32x32 and one 64x32 -> 64-bit multiply, no division, no branch, O(1); about
- * 40 Cortex-M4 instructions inline (tools/bench's per-step counts).
+ * 30 Cortex-M4 instructions (counted in the arm-none-eabi-gcc -O2 -mcpu=cortex-m4 listing
+ * of one call: 28 besides the NULL test, the register saves and the return).
  */
 #ifndef LEAKY_INT_H
 #define LEAKY_INT_H
@@ -60,6 +64,22 @@
 #define LEAKY_INT_STATE_FRAC_BITS  14U
 #define LEAKY_INT_STATE_BITS       39U
 
+/* The int39 state proof above: a changed corner, rate or limit must keep these. */
+#if (LEAKY_INT_EPS_Q33 <= 0) || (LEAKY_INT_EPS_Q33 >= 16777216)
+#error "leaky_int.h: LEAKY_INT_EPS_Q33 must lie in 1..2^24 - 1 (int39 state proof)"
+#endif
+#if (LEAKY_INT_KINV_Q31 <= 0) || (LEAKY_INT_KINV_Q31 > 2147483647)
+#error "leaky_int.h: LEAKY_INT_KINV_Q31 must lie in 1..2^31 - 1 (1/w_c below 1 s)"
+#endif
+#if (LEAKY_INT_IN_MIN < -16777216) || (LEAKY_INT_IN_MAX > 16777215) || \
+    (LEAKY_INT_IN_MIN > LEAKY_INT_IN_MAX)
+#error "leaky_int.h: the input limits must lie in [-2^24, 2^24 - 1] (int39 state proof)"
+#endif
+#if (LEAKY_INT_EPS_FRAC_BITS != 33U) || (LEAKY_INT_KINV_FRAC_BITS != 31U) || \
+    (LEAKY_INT_STATE_FRAC_BITS != 14U) || (LEAKY_INT_STATE_BITS != 39U)
+#error "leaky_int.h: the range proof is written for EPS Q33, KINV Q31 and an int39 Q14 state"
+#endif
+
 typedef struct {
     int64_t v_q14;     /* v[n], um/s, Q14, int39 range */
 } leaky_int_t;
@@ -78,7 +98,9 @@ static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
     int32_t v = 0;
     if (s != NULL) {
         /* The rounding halves, 2^(shift - 1) of each shift below. */
-        const uint64_t half_kinv_u = (uint64_t)1U << (LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS - 1U);
+        const uint32_t kinv_shift = LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS;
+        const uint32_t half_kinv_bit = kinv_shift - 1U;
+        const uint64_t half_kinv_u = (uint64_t)1U << half_kinv_bit;
         const uint64_t half_eps_u = (uint64_t)1U << (LEAKY_INT_EPS_FRAC_BITS - 1U);
         const uint64_t half_out_u = (uint64_t)1U << (LEAKY_INT_STATE_FRAC_BITS - 1U);
         const int64_t half_kinv = (int64_t)half_kinv_u;
@@ -87,10 +109,10 @@ static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
         const int32_t a = fx_clamp_s32(acc_umps2, LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX);
         const int64_t v0 = fx_wrap_s64(s->v_q14, LEAKY_INT_STATE_BITS);
         /* u = a / w_c, Q14 (ranges above: no term can overflow). */
-        const int64_t u = fx_floor_shift_s64(((int64_t)a * (int64_t)LEAKY_INT_KINV_Q31) + half_kinv,
-                                             LEAKY_INT_KINV_FRAC_BITS - LEAKY_INT_STATE_FRAC_BITS);
-        const int64_t step = fx_floor_shift_s64(((u - v0) * (int64_t)LEAKY_INT_EPS_Q33) + half_eps,
-                                                LEAKY_INT_EPS_FRAC_BITS);
+        const int64_t a_kinv = (int64_t)a * (int64_t)LEAKY_INT_KINV_Q31;
+        const int64_t u = fx_floor_shift_s64(a_kinv + half_kinv, kinv_shift);
+        const int64_t du_eps = (u - v0) * (int64_t)LEAKY_INT_EPS_Q33;
+        const int64_t step = fx_floor_shift_s64(du_eps + half_eps, LEAKY_INT_EPS_FRAC_BITS);
         /* Between v0 and u: in the int39 range, and |v1 / 2^14| <= 2^24 fits an int32. */
         const int64_t v1 = v0 + step;
         s->v_q14 = v1;

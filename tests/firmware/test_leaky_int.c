@@ -48,6 +48,125 @@ static int32_t lcg_range(int32_t lo, int32_t hi)
     return (int32_t)((int64_t)lo + (int64_t)((lcg_state >> 11) % span));
 }
 
+/* The state invariant of leaky_int.h: the stored word in the int39 range. */
+static void assert_state_in_format(const leaky_int_t *li)
+{
+    assert_true((li->v_q14 >= -((int64_t)1 << 38)) && (li->v_q14 <= ((int64_t)1 << 38) - 1));
+}
+
+typedef __int128 i128;
+
+/* floor(x / 2^s), exactly, on 128 bits (C rounds the quotient toward zero). */
+static i128 floor_pow2(i128 x, unsigned s)
+{
+    const i128 d = (i128)1 << s;
+    i128 q = x / d;
+    if ((x % d) != 0 && x < 0) {
+        q -= 1;
+    }
+    return q;
+}
+
+/* The recurrence documented in leaky_int.h, in exact 128-bit arithmetic from the stored
+ * word read modulo 2^39 and the saturated input, each rounding half up:
+ *     u = round(a KINV / 2^17), v1 = v0 + round((u - v0) EPS / 2^33), v = round(v1 / 2^14).
+ * *tie_mask gets bit 0/1/2 when u, the step or v is an exact tie. */
+static void ref_exact_step(int64_t word, int32_t a_in, int64_t *v1_out, int32_t *v_out,
+                           unsigned *tie_mask)
+{
+    const i128 m = (i128)1 << 39;
+    i128 v0 = (i128)word % m;
+    i128 a = a_in;
+    if (v0 < 0) {
+        v0 += m;
+    }
+    if (v0 >= m / 2) {
+        v0 -= m;
+    }
+    a = (a < LEAKY_INT_IN_MIN) ? LEAKY_INT_IN_MIN : (a > LEAKY_INT_IN_MAX) ? LEAKY_INT_IN_MAX : a;
+    const i128 ak = a * LEAKY_INT_KINV_Q31;
+    const i128 u = floor_pow2(ak + ((i128)1 << 16), 17);
+    const i128 de = (u - v0) * LEAKY_INT_EPS_Q33;
+    const i128 v1 = v0 + floor_pow2(de + ((i128)1 << 32), 33);
+    const i128 v = floor_pow2(v1 + ((i128)1 << 13), 14);
+    const i128 r17 = ak - floor_pow2(ak, 17) * ((i128)1 << 17);
+    const i128 r33 = de - floor_pow2(de, 33) * ((i128)1 << 33);
+    const i128 r14 = v1 - floor_pow2(v1, 14) * ((i128)1 << 14);
+    *tie_mask = ((r17 == ((i128)1 << 16)) ? 1U : 0U) | ((r33 == ((i128)1 << 32)) ? 2U : 0U)
+                | ((r14 == ((i128)1 << 13)) ? 4U : 0U);
+    *v1_out = (int64_t)v1;
+    *v_out = (int32_t)v;
+}
+
+/* One step from a given word and input: output and new state equal the exact recurrence.
+ * Returns the tie mask of that step. */
+static unsigned check_exact_step(int64_t word, int32_t a)
+{
+    leaky_int_t li;
+    int64_t v1;
+    int32_t v;
+    unsigned ties;
+    ref_exact_step(word, a, &v1, &v, &ties);
+    li.v_q14 = word;
+    assert_int_equal(leaky_int_process(&li, a), v);
+    assert_true(li.v_q14 == v1);
+    assert_state_in_format(&li);
+    return ties;
+}
+
+static int64_t random_state_word(void);
+
+/* u of the recurrence for an input inside the limits. */
+static int64_t ref_u(int32_t a)
+{
+    return (int64_t)floor_pow2(((i128)a * LEAKY_INT_KINV_Q31) + ((i128)1 << 16), 17);
+}
+
+/* The half-up roundings of leaky_int.h, exact ties included: u ties when a * KINV = 2^16
+ * mod 2^17 (KINV odd: a an odd multiple of 2^16), the step when (u - v0) EPS = 2^32 mod
+ * 2^33 (EPS odd: u - v0 an odd multiple of 2^32), the output when v1 = 2^13 mod 2^14. */
+static void test_recurrence_is_exact(void **state)
+{
+    (void)state;
+    unsigned seen = 0U;
+    int u_ties = 0;
+    assert_true((LEAKY_INT_KINV_Q31 % 2) == 1);
+    assert_true((LEAKY_INT_EPS_Q33 % 2) == 1);
+    for (int k = 0; k < 200000; k++) {
+        const int32_t a = (k % 3 == 0) ? lcg_range(INT32_MIN, INT32_MAX)
+                                       : lcg_range(LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX);
+        seen |= check_exact_step(random_state_word(), a);
+    }
+    for (int32_t j = -128; j < 128; j++) {
+        const int32_t a = (2 * j + 1) * 65536;   /* odd multiples of 2^16: u is a tie */
+        const unsigned t = check_exact_step(random_state_word(), a);
+        u_ties += (int)(t & 1U);
+    }
+    assert_int_equal(u_ties, 256);
+    /* u - v0 = +-2^32 (both inside the int39 range): the step is a tie. */
+    for (int k = 0; k < 1000; k++) {
+        const int32_t a = lcg_range(-(1 << 23), 1 << 23);
+        const int64_t u = ref_u(a);
+        assert_true((check_exact_step(u - ((int64_t)1 << 32), a) & 2U) != 0U);
+        assert_true((check_exact_step(u + ((int64_t)1 << 32), a) & 2U) != 0U);
+    }
+    /* v0 = u gives a zero step, v1 = u: scan a for u = 2^13 mod 2^14 (an output tie). */
+    {
+        int out_ties = 0;
+        for (int32_t a = -400000; (a < 400000) && (out_ties < 20); a++) {
+            const int64_t u = ref_u(a);
+            if ((u & 16383) == 8192) {
+                assert_true((check_exact_step(u, a) & 4U) != 0U);
+                out_ties++;
+            }
+        }
+        assert_int_equal(out_ties, 20);
+    }
+    print_message("  random steps hit ties: u %s, step %s, output %s\n",
+                  (seen & 1U) ? "yes" : "no", (seen & 2U) ? "yes" : "no",
+                  (seen & 4U) ? "yes" : "no");
+}
+
 static void test_coefficients_are_the_formula(void **state)
 {
     (void)state;
@@ -210,13 +329,46 @@ static void test_extremes(void **state)
         v = leaky_int_process(&li, INT32_MIN);
         assert_true((v >= -(1 << 24)) && (v < -(1 << 24) + 40000));
     }
-    /* Arbitrary states and inputs: bounded output (sanitiser build traps overflow). */
+    /* The corners of the int39 proof: the extreme state against the opposite extreme
+     * input, for many steps; the state stays in the int39 range after every one. */
+    {
+        static const int64_t v0s[] = { -((int64_t)1 << 38), ((int64_t)1 << 38) - 1 };
+        static const int32_t as[] = { LEAKY_INT_IN_MAX, LEAKY_INT_IN_MIN };
+        for (size_t i = 0; i < 2; i++) {
+            li.v_q14 = v0s[i];
+            for (int n = 0; n < 3000; n++) {
+                v = leaky_int_process(&li, as[i]);
+                assert_true((v >= -(1 << 24)) && (v <= (1 << 24)));
+                assert_state_in_format(&li);
+            }
+        }
+    }
+    /* Arbitrary states and inputs: bounded output, state in format after every step
+     * (sanitiser build traps overflow). */
     for (int k = 0; k < 100000; k++) {
         li.v_q14 = (int64_t)(((uint64_t)(uint32_t)lcg_range(INT32_MIN, INT32_MAX) << 32)
                              | (uint32_t)lcg_range(INT32_MIN, INT32_MAX));
-        v = leaky_int_process(&li, lcg_range(INT32_MIN, INT32_MAX));
-        assert_true((v >= -(1 << 24)) && (v <= (1 << 24)));
+        for (int n = 0; n < 3; n++) {
+            v = leaky_int_process(&li, lcg_range(INT32_MIN, INT32_MAX));
+            assert_true((v >= -(1 << 24)) && (v <= (1 << 24)));
+            assert_state_in_format(&li);
+        }
     }
+}
+
+/* A state word anywhere in the int39 range (edges one time in eight). */
+static int64_t random_state_word(void)
+{
+    const int32_t pick = lcg_range(0, 15);
+    int64_t w;
+    if (pick == 0) {
+        w = -((int64_t)1 << 38);
+    } else if (pick == 1) {
+        w = ((int64_t)1 << 38) - 1;
+    } else {
+        w = ((int64_t)lcg_range(-(1 << 22), (1 << 22) - 1) * 65536) + lcg_range(0, 65535);
+    }
+    return w;
 }
 
 static void test_reset_and_null(void **state)
@@ -243,6 +395,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_coefficients_are_the_formula),
+        cmocka_unit_test(test_recurrence_is_exact),
         cmocka_unit_test(test_step_response),
         cmocka_unit_test(test_dc_gain),
         cmocka_unit_test(test_decay_time_constant),
