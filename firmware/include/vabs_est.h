@@ -59,9 +59,9 @@ void vabs_est_reset(vabs_est_t *s);
  * @param[in,out] s         state; NULL returns 0.
  * @param[in]     acc_umps2 measured (AC-coupled, low-passed) acceleration, um/s^2, any
  *                          int32 (saturated to [LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX]).
- * @return absolute velocity estimate, um/s, within +-2^25.1 (|y1| <= 2^24,
- *         |1.885 y2| < 2^24.9; no saturation needed). Inline: two run per 1 kHz
- *         sample (sigcond).
+ * @return absolute velocity estimate, um/s, |v| < 2^25.6 for any state (|y1| <= 2^24,
+ *         |1.885 y2| < 2^24.92; about 2^25 from reset; no saturation needed).
+ *         Inline: two run per 1 kHz sample (sigcond).
  */
 static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
 {
@@ -72,8 +72,8 @@ static inline int32_t vabs_est_process(vabs_est_t *s, int32_t acc_umps2)
         /* |y2| <= 2^24, K < 2^25: the product < 2^49, exact in 64 bits; the sum < 2^26. */
         const uint64_t half_u = (uint64_t)1U << (VABS_EST_K_FRAC_BITS - 1U);
         const int64_t half = (int64_t)half_u;
-        const int32_t zero_umps = (int32_t)fx_floor_shift_s64(((int64_t)y2_um * VABS_EST_K_Q24) + half,
-                                                              VABS_EST_K_FRAC_BITS);
+        const int64_t y2_k = (int64_t)y2_um * VABS_EST_K_Q24;
+        const int32_t zero_umps = (int32_t)fx_floor_shift_s64(y2_k + half, VABS_EST_K_FRAC_BITS);
         v = y1_umps + zero_umps;
     }
     return v;

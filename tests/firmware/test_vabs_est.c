@@ -117,6 +117,62 @@ static void check_sine(double f_hz)
     assert_true(fabs(phase - want_phase) <= 0.5 * w / FS + 0.2 * PI / 180.0);
 }
 
+static uint64_t lcg_state = 0x9E3779B97F4A7C15ULL;
+static int64_t lcg_range(int64_t lo, int64_t hi)
+{
+    lcg_state = lcg_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    const uint64_t span = (uint64_t)(hi - lo) + 1U;
+    return lo + (int64_t)((lcg_state >> 11) % span);
+}
+
+/* One step from states li1, li2 and input a: the output is y1 + round_half_up(y2 K /
+ * 2^24), y1 and y2 the two integrators' outputs (run here on copies of the states), the
+ * rounding done exactly on 128 bits. Returns 1 when y2 K / 2^24 is an exact tie. */
+static int check_zero_term(int64_t li1_q14, int64_t li2_q14, int32_t a)
+{
+    vabs_est_t est;
+    leaky_int_t c1 = { li1_q14 };
+    leaky_int_t c2 = { li2_q14 };
+    const int32_t y1 = leaky_int_process(&c1, a);
+    const int32_t y2 = leaky_int_process(&c2, y1);
+    const __int128 p = (__int128)y2 * VABS_EST_K_Q24 + ((__int128)1 << 23);
+    const __int128 d = (__int128)1 << 24;
+    const __int128 q = (p / d) - (((p % d) != 0 && p < 0) ? 1 : 0);   /* floor */
+    est.li1.v_q14 = li1_q14;
+    est.li2.v_q14 = li2_q14;
+    const int32_t v = vabs_est_process(&est, a);
+    assert_true((__int128)v == (__int128)y1 + q);
+    assert_true(fabs((double)v) < pow(2.0, 25.6));   /* the header's bound, any state */
+    return ((((__int128)y2 * VABS_EST_K_Q24) % d + d) % d) == (d / 2);
+}
+
+/* The zero term (w_a - w_c) y2 is rounded half up to 1 um/s (vabs_est.h), ties included:
+ * y2 K / 2^24 is a tie exactly when y2 = +-2^23 (K odd), reached here by holding both
+ * integrators at the level whose second output is 2^23 um. */
+static void test_zero_term_rounds_half_up(void **state)
+{
+    (void)state;
+    const int64_t lim = (int64_t)1 << 38;
+    int ties = 0;
+    assert_true((VABS_EST_K_Q24 % 2) == 1);
+    for (int k = 0; k < 200000; k++) {
+        (void)check_zero_term(lcg_range(-lim, lim - 1), lcg_range(-lim, lim - 1),
+                              (int32_t)lcg_range(INT32_MIN, INT32_MAX));
+    }
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+        /* y1 = 2^23 / (w_c 0.7958 s) um/s in li1, fed by a = y1 w_c: y2 stays at 2^23. */
+        const double y1 = 8388608.0 * wc();
+        const int64_t li1 = (int64_t)llround(sgn * y1 * 16384.0);
+        const int64_t li2 = (int64_t)sgn * ((int64_t)8388608 * 16384);
+        const int32_t a = (int32_t)llround(sgn * y1 * wc());
+        for (int64_t d = -64; d <= 64; d++) {
+            ties += check_zero_term(li1, li2 + d, a);
+        }
+    }
+    print_message("  %d exact ties of the zero term\n", ties);
+    assert_true(ties > 100);
+}
+
 static void test_undoes_the_ac_coupling(void **state)
 {
     (void)state;
@@ -147,6 +203,7 @@ int main(void)
         cmocka_unit_test(test_zero_constant_is_the_formula),
         cmocka_unit_test(test_vs_double_model),
         cmocka_unit_test(test_undoes_the_ac_coupling),
+        cmocka_unit_test(test_zero_term_rounds_half_up),
         cmocka_unit_test(test_reset_and_null),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
