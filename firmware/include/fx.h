@@ -2,7 +2,10 @@
 /* fx.h — saturating fixed-point helpers; the only place in firmware/ where arithmetic
  * that can overflow is done. Every other module calls these.
  *
- * Conventions: saturate, never wrap; 64-bit intermediates; rounding is half away from
+ * Conventions: saturate, never wrap (one exception: a filter's stored state word, in
+ * biquad and leaky_int, is read modulo its format by fx_wrap_s32/_s64, so that a
+ * corrupted word cannot overflow the arithmetic; every word they write is in the format
+ * and reads back unchanged); 64-bit intermediates; rounding is half away from
  * zero (symmetric, so a negated input gives the negated result), except in the 1 kHz
  * velocity estimator (leaky_int, vabs_est), which rounds half up through
  * fx_floor_shift_s64 (same 0.5 LSB bound, no sign branch; each module's header says
@@ -179,8 +182,9 @@ static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
  * block of the hot paths' round-half-up, floor((x + 2^(shift-1)) / 2^shift): the same
  * 0.5 LSB bound as half away from zero without its sign branches (the two differ only on
  * an exact tie of a negative value). Done on x + 2^63 as unsigned (C99 6.3.1.3), so no
- * >> touches a signed operand; both terms of the difference are below 2^63. One ASR pair
- * on the Cortex-M4 for a constant shift. */
+ * >> touches a signed operand; both terms of the difference are below 2^63. Five
+ * Cortex-M4 instructions for a constant shift (arm-none-eabi-gcc -O2, shift 14: ADD, two
+ * LSRS, ORR, SUB), fewer where a rounding half is folded into the offset. */
 static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 63U) ? 63U : shift;
@@ -195,7 +199,8 @@ static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
 }
 
 /* 32-bit counterpart: floor(x / 2^shift), shift in 0..31 (larger: 31), exact for every
- * int32 x (one ASR on the Cortex-M4 for a constant shift). */
+ * int32 x (three Cortex-M4 instructions for a constant shift, arm-none-eabi-gcc -O2:
+ * ADD, LSRS, ADD). */
 static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 31U) ? 31U : shift;
@@ -209,18 +214,38 @@ static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
     return r;
 }
 
-/* x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in 1..63 (others: 63):
- * the identity inside that range. For a state word that a module keeps in a narrower
- * range than its type: a corrupted word is brought into the format instead of being
- * checked (one SBFX on the high word of an int64 on the Cortex-M4). */
+/* x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in 1..63: the identity
+ * inside that range. bits 0 or >= 64 return x unchanged (int64 itself is the format, read
+ * modulo 2^64). For a state word that a module keeps in a narrower range than its type
+ * (leaky_int): a corrupted word is brought into the format instead of being checked (the
+ * conventions above). Done on the low bits as unsigned: the difference of two values
+ * below 2^63. One SBFX on the high word of an int64 on the Cortex-M4. */
 static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
 {
-    const uint32_t b = ((bits == 0U) || (bits > 63U)) ? 63U : bits;
-    const uint32_t top = b - 1U;
-    const uint64_t sign = (uint64_t)1U << top;
-    const uint64_t mask = (sign << 1U) - 1U;
-    const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(b-1) mod 2^b */
-    return (int64_t)offset - (int64_t)sign;
+    int64_t r = x;
+    if ((bits != 0U) && (bits < 64U)) {
+        const uint32_t top = bits - 1U;
+        const uint64_t sign = (uint64_t)1U << top;
+        const uint64_t mask = (sign << 1U) - 1U;
+        const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
+        r = (int64_t)offset - (int64_t)sign;
+    }
+    return r;
+}
+
+/* 32-bit counterpart: x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in
+ * 1..31; bits 0 or >= 32 return x unchanged. For the biquad's state words (int29 in an
+ * int32): one SBFX on the Cortex-M4 for a constant width. */
+static inline int32_t fx_wrap_s32(int32_t x, uint32_t bits)
+{
+    int32_t r = x;
+    if ((bits != 0U) && (bits < 32U)) {
+        const uint32_t sign = (uint32_t)1U << (bits - 1U);
+        const uint32_t mask = (sign << 1U) - 1U;
+        const uint32_t offset = ((uint32_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
+        r = (int32_t)offset - (int32_t)sign;
+    }
+    return r;
 }
 
 /* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is

@@ -68,16 +68,6 @@ void biquad_init(biquad_t *f, const biquad_coeffs_t *c)
     }
 }
 
-/* A stored state word read in the int29 state range: its low 29 bits as a two's
- * complement value (identity for every value biquad_process stores). One SBFX. */
-static int32_t biquad_state_word(int32_t v)
-{
-    const uint32_t sign = (uint32_t)1U << (BIQUAD_STATE_BITS - 1U);
-    const uint32_t mask = (sign << 1U) - 1U;
-    const uint32_t offset = ((uint32_t)v & mask) ^ sign;   /* v + 2^28 mod 2^29 */
-    return (int32_t)offset - (int32_t)sign;
-}
-
 int32_t biquad_process(biquad_t *f, int32_t x)
 {
     int32_t y = 0;
@@ -87,10 +77,10 @@ int32_t biquad_process(biquad_t *f, int32_t x)
         /* Every operand of a product is in the int29 range, every coefficient an int32,
          * each error term < 2^32: |acc| < 2^62 (biquad.h). */
         const int32_t x0 = fx_clamp_s32(x, BIQUAD_IN_MIN, BIQUAD_IN_MAX) * in_one;
-        const int32_t x1 = biquad_state_word(f->x1_q4);
-        const int32_t x2 = biquad_state_word(f->x2_q4);
-        const int32_t y1 = biquad_state_word(f->y1_q4);
-        const int32_t y2 = biquad_state_word(f->y2_q4);
+        const int32_t x1 = fx_wrap_s32(f->x1_q4, BIQUAD_STATE_BITS);
+        const int32_t x2 = fx_wrap_s32(f->x2_q4, BIQUAD_STATE_BITS);
+        const int32_t y1 = fx_wrap_s32(f->y1_q4, BIQUAD_STATE_BITS);
+        const int32_t y2 = fx_wrap_s32(f->y2_q4, BIQUAD_STATE_BITS);
         const int64_t acc = ((int64_t)f->b0 * (int64_t)x0)
                             + ((int64_t)f->b1 * (int64_t)x1)
                             + ((int64_t)f->b2 * (int64_t)x2)
