@@ -34,30 +34,31 @@ uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem)
 {
     uint64_t q = UINT64_MAX;
     uint32_t r = 0U;
-    if (den == 0U) {
-        /* q = UINT64_MAX, r = 0 */
-    } else if (num <= (uint64_t)UINT32_MAX) {
-        /* A 32-bit dividend (the usual case on the control path): one 32-bit division. */
-        const uint32_t n32 = (uint32_t)num;
-        const uint32_t q32 = n32 / den;
-        r = n32 - (q32 * den);
-        q = (uint64_t)q32;
-    } else {
-        const uint32_t hi = (uint32_t)(num >> 32U);
-        const uint32_t lo = (uint32_t)num;
-        const uint32_t q_hi = hi / den;
-        const uint32_t r_hi = hi - (q_hi * den);
-        /* (r_hi * 2^32 + lo) / den with r_hi < den: quotient < 2^32. Normalise den so
-         * that its top bit is set (the remainder scales with it). */
-        const uint32_t s = fx_clz_u32(den);
-        const uint32_t d = den << s;
-        uint32_t u = (s == 0U) ? r_hi : ((r_hi << s) | (lo >> (32U - s)));
-        const uint32_t lo_n = lo << s;
-        const uint32_t q1 = fx_div_digit(&u, lo_n >> FX_DIGIT_BITS, d);
-        const uint32_t q0 = fx_div_digit(&u, lo_n & FX_DIGIT_MASK, d);
-        r = u >> s;
-        const uint32_t q_lo = (q1 << FX_DIGIT_BITS) | q0;
-        q = ((uint64_t)q_hi << 32U) | (uint64_t)q_lo;
+    /* den == 0 keeps q = UINT64_MAX, r = 0. */
+    if (den != 0U) {
+        if (num <= (uint64_t)UINT32_MAX) {
+            /* A 32-bit dividend (the usual case on the control path): one 32-bit division. */
+            const uint32_t n32 = (uint32_t)num;
+            const uint32_t q32 = n32 / den;
+            r = n32 - (q32 * den);
+            q = (uint64_t)q32;
+        } else {
+            const uint32_t hi = (uint32_t)(num >> 32U);
+            const uint32_t lo = (uint32_t)num;
+            const uint32_t q_hi = hi / den;
+            const uint32_t r_hi = hi - (q_hi * den);
+            /* (r_hi * 2^32 + lo) / den with r_hi < den: quotient < 2^32. Normalise den so
+             * that its top bit is set (the remainder scales with it). */
+            const uint32_t s = fx_clz_u32(den);
+            const uint32_t d = den << s;
+            uint32_t u = (s == 0U) ? r_hi : ((r_hi << s) | (lo >> (32U - s)));
+            const uint32_t lo_n = lo << s;
+            const uint32_t q1 = fx_div_digit(&u, lo_n >> FX_DIGIT_BITS, d);
+            const uint32_t q0 = fx_div_digit(&u, lo_n & FX_DIGIT_MASK, d);
+            r = u >> s;
+            const uint32_t q_lo = (q1 << FX_DIGIT_BITS) | q0;
+            q = ((uint64_t)q_hi << 32U) | (uint64_t)q_lo;
+        }
     }
     if (rem != NULL) {
         *rem = r;

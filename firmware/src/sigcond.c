@@ -129,8 +129,10 @@ bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigco
         int32_t filt[HAL_ADC_CHANNELS];
         int32_t vabs_l;
         int32_t vabs_r;
-        filt[HAL_CH_LLV] = sigcond_channel(s, HAL_CH_LLV, counts[HAL_CH_LLV], (int32_t)CS_CAL_DISP_UM_PER_V);
-        filt[HAL_CH_RLV] = sigcond_channel(s, HAL_CH_RLV, counts[HAL_CH_RLV], (int32_t)CS_CAL_DISP_UM_PER_V);
+        filt[HAL_CH_LLV] = sigcond_channel(s, HAL_CH_LLV, counts[HAL_CH_LLV],
+                                           (int32_t)CS_CAL_DISP_UM_PER_V);
+        filt[HAL_CH_RLV] = sigcond_channel(s, HAL_CH_RLV, counts[HAL_CH_RLV],
+                                           (int32_t)CS_CAL_DISP_UM_PER_V);
         filt[HAL_CH_VREL_L] = sigcond_channel(s, HAL_CH_VREL_L, counts[HAL_CH_VREL_L],
                                               (int32_t)CS_CAL_VREL_UMPS_PER_V);
         filt[HAL_CH_VREL_R] = sigcond_channel(s, HAL_CH_VREL_R, counts[HAL_CH_VREL_R],

@@ -414,8 +414,6 @@ static void test_arbitrary_coeffs_and_state(void **state)
     }
 }
 
-/* A stored word outside the state format is read as its low 29 bits (biquad.h): a
- * filter whose words differ by multiples of 2^29 gives the same outputs. */
 /* The output is the new state word y0 (Q4) rounded half away from zero to units, on
  * every sample, ties included (one in 16 samples of a random signal): checked against
  * the rounding done here in double precision on the stored y0. */
@@ -435,6 +433,8 @@ static void test_output_rounds_state_half_away(void **state)
     assert_true(ties > 500);
 }
 
+/* A stored word outside the state format is read as its low 29 bits (biquad.h): a
+ * filter whose words differ by multiples of 2^29 gives the same outputs. */
 static void test_state_words_read_in_format(void **state)
 {
     (void)state;
