@@ -33,8 +33,10 @@
  * about 70 ms and 26 ms to settle to 1 %).
  * Cost: O(1) per sample: 6 biquads, 2 velocity estimators (4 leaky integrators, inline),
  * 6 count conversions (one multiply-accumulate each, inline with the channel's constant
- * sensitivity: one call per channel, no channel loop), no division. About 600
- * Cortex-M4 instructions per sample with the HAL read (tools/bench).
+ * sensitivity: one call per channel, no channel loop), no division. Measured: the 1 kHz
+ * sample step (ecu_sample_step, HAL read included) takes median 640, worst 680 Cortex-M4
+ * instructions on tests/vectors/adc_road.csv, to 40 instructions
+ * (tools/bench/run --only m4 --runs 1, which prints the sample step).
  */
 #ifndef SIGCOND_H
 #define SIGCOND_H
