@@ -35,7 +35,8 @@
  *                                          feedback: the requantisation error is shaped
  *                                          by (1 - z^-1)^2 / A(z), two zeros at DC, so
  *                                          it has no DC part and no bias)
- *     y   = y0 / 2^4, rounded half away from zero (the only rounding at the output).
+ *     y   = y0 / 2^4, rounded half away from zero (the only rounding at the output),
+ *           as floor((y0 + 8 - [y0 < 0]) / 16): no sign branch.
  * floor(acc / 2^32) and e0 are the high and low words of acc: no shift, no rounding
  * step inside the loop. Saturate, never wrap, for any coefficients and any input.
  *

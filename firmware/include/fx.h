@@ -2,9 +2,15 @@
 /* fx.h — saturating fixed-point helpers; the only place in firmware/ where arithmetic
  * that can overflow is done. Every other module calls these.
  *
- * Conventions: saturate, never wrap; 64-bit intermediates; rounding is half away from
- * zero (symmetric, so a negated input gives the negated result); right shifts of
- * negative values are done on magnitudes, never with >> on a signed operand.
+ * Conventions: saturate, never wrap (one exception: a filter's stored state word, in
+ * biquad and leaky_int, is read modulo its format by fx_wrap_s32/_s64, so that a
+ * corrupted word cannot overflow the arithmetic; every word they write is in the format
+ * and reads back unchanged); 64-bit intermediates; rounding is half away from
+ * zero (symmetric, so a negated input gives the negated result), except in the 1 kHz
+ * velocity estimator (leaky_int, vabs_est), which rounds half up through
+ * fx_floor_shift_s64 (same 0.5 LSB bound, no sign branch; each module's header says
+ * which); right shifts of negative values are done on magnitudes or on the value offset
+ * by 2^63 (2^31) as unsigned, never with >> on a signed operand.
  * Q-format names: _q15 = value * 2^15, _q16 = value * 2^16, _q30 = value * 2^30.
  */
 #ifndef FX_H
@@ -172,6 +178,76 @@ static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
     return r;
 }
 
+/* floor(x / 2^shift), shift in 0..63 (larger: 63), exact for every int64 x. The building
+ * block of the hot paths' round-half-up, floor((x + 2^(shift-1)) / 2^shift): the same
+ * 0.5 LSB bound as half away from zero without its sign branches (the two differ only on
+ * an exact tie of a negative value). Done on x + 2^63 as unsigned (C99 6.3.1.3), so no
+ * >> touches a signed operand; both terms of the difference are below 2^63. Five
+ * Cortex-M4 instructions for a constant shift (arm-none-eabi-gcc -O2, shift 14: ADD, two
+ * LSRS, ORR, SUB), fewer where a rounding half is folded into the offset. */
+static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 63U) ? 63U : shift;
+    const uint64_t offset = (uint64_t)1U << 63U;
+    int64_t r = x;
+    if (s != 0U) {
+        const uint64_t q = ((uint64_t)x + offset) >> s;   /* floor((x + 2^63) / 2^s) */
+        const uint64_t offset_q = offset >> s;
+        r = (int64_t)q - (int64_t)offset_q;
+    }
+    return r;
+}
+
+/* 32-bit counterpart: floor(x / 2^shift), shift in 0..31 (larger: 31), exact for every
+ * int32 x (three Cortex-M4 instructions for a constant shift, arm-none-eabi-gcc -O2:
+ * ADD, LSRS, ADD). */
+static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
+{
+    const uint32_t s = (shift > 31U) ? 31U : shift;
+    const uint32_t offset = (uint32_t)1U << 31U;
+    int32_t r = x;
+    if (s != 0U) {
+        const uint32_t q = ((uint32_t)x + offset) >> s;   /* floor((x + 2^31) / 2^s) */
+        const uint32_t offset_q = offset >> s;
+        r = (int32_t)q - (int32_t)offset_q;
+    }
+    return r;
+}
+
+/* x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in 1..63: the identity
+ * inside that range. bits 0 or >= 64 return x unchanged (int64 itself is the format, read
+ * modulo 2^64). For a state word that a module keeps in a narrower range than its type
+ * (leaky_int): a corrupted word is brought into the format instead of being checked (the
+ * conventions above). Done on the low bits as unsigned: the difference of two values
+ * below 2^63. One SBFX on the high word of an int64 on the Cortex-M4. */
+static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
+{
+    int64_t r = x;
+    if ((bits != 0U) && (bits < 64U)) {
+        const uint32_t top = bits - 1U;
+        const uint64_t sign = (uint64_t)1U << top;
+        const uint64_t mask = (sign << 1U) - 1U;
+        const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
+        r = (int64_t)offset - (int64_t)sign;
+    }
+    return r;
+}
+
+/* 32-bit counterpart: x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in
+ * 1..31; bits 0 or >= 32 return x unchanged. For the biquad's state words (int29 in an
+ * int32): one SBFX on the Cortex-M4 for a constant width. */
+static inline int32_t fx_wrap_s32(int32_t x, uint32_t bits)
+{
+    int32_t r = x;
+    if ((bits != 0U) && (bits < 32U)) {
+        const uint32_t sign = (uint32_t)1U << (bits - 1U);
+        const uint32_t mask = (sign << 1U) - 1U;
+        const uint32_t offset = ((uint32_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
+        r = (int32_t)offset - (int32_t)sign;
+    }
+    return r;
+}
+
 /* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is
  * exact in 64 bits for any int32 a, b. */
 static inline int32_t fx_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
@@ -244,7 +320,8 @@ static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
 uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
 
 /* num / den and num % den (into *rem) for any uint64 num and uint32 den > 0, exact, with
- * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): the high word
+ * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): a dividend
+ * below 2^32 by one 32-bit division; a larger one the high word
  * by den, then the remainder and the low word by long division in two base-2^16 digits
  * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
  * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may be NULL (the remainder
