@@ -283,6 +283,15 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     }
 }
 
+/* n steps at a standing offset d_um, no motion (the window fills, the means stay empty). */
+static void hold(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um, int n)
+{
+    hsac_out_t out;
+    for (int k = 0; k < n; k++) {
+        hsac_step(side, cfg, d_um, 0, 0, 0, &out);
+    }
+}
+
 static void test_off(void **s) { (void)s; run_mode(CS_MODE_OFF, 50000U, 100U); }
 static void test_on(void **s) { (void)s; run_mode(CS_MODE_ON, 50000U, 100U); }
 static void test_sa(void **s) { (void)s; run_mode(CS_MODE_SA, 50000U, 100U); }
@@ -349,9 +358,7 @@ static void test_schedule_acts_near_the_stops(void **state)
     double m, f;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    for (int k = 0; k < 1000; k++) {
-        hsac_step(&side, &cfg, 7000, 0, 0, 0, &out);
-    }
+    hold(&side, &cfg, 7000, 1000);
     m = out.m_q16 / 65536.0;
     assert_true(fabs(out.m_mean_q16 / 65536.0 - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-4);
     assert_true(fabs(m - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-3);   /* risen within 5 s */
@@ -407,9 +414,7 @@ static void test_schedule_weight_clips(void **state)
     hsac_out_t out;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    for (int k = 0; k < 1000; k++) {
-        hsac_step(&side, &cfg, 7000, 0, 0, 0, &out);
-    }
+    hold(&side, &cfg, 7000, 1000);
     side.endstop.zone_um = 100000;
     hsac_step(&side, &cfg, 90000, 0, 0, 0, &out);      /* beyond 12 + 65.5 mm: w = 1 */
     assert_true(fabs(out.bsky_nspm - 50000.0 * out.m_q16 / 65536.0) <= 1.0);
@@ -643,9 +648,7 @@ static void test_ceiling_spares_the_endstop(void **state)
     hsac_out_t out;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    for (int k = 0; k < 1000; k++) {
-        hsac_step(&side, &cfg, 0, 0, 0, 0, &out);
-    }
+    hold(&side, &cfg, 0, 1000);
     assert_true(side.ceiling.f_slow_q15 < 6553U + 64U);   /* F_MIN within the lag */
     hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
     hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);
@@ -688,9 +691,7 @@ static void test_ceiling_config_modes_and_bound(void **state)
     for (int sign = 1; sign >= -1; sign -= 2) {
         /* d_pred = d + 0.2 m/s * 25 ms = d + 5 mm; the stroke keeps speeding up */
         hsac_init(&side);
-        for (int k = 0; k < 1000; k++) {
-            hsac_step(&side, &cfg, 0, 0, 0, 0, &out);
-        }
+        hold(&side, &cfg, 0, 1000);
         hsac_step(&side, &cfg, sign * 2999, sign * 150000, 0, 0, &out);
         hsac_step(&side, &cfg, sign * 2999, sign * 200000, 0, 0, &out);
         assert_int_equal(out.current_ma, 967U);

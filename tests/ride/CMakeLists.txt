@@ -24,9 +24,11 @@ add_ride_test(metrics)
 add_ride_test(tracefile)
 add_ride_test(seeds)   # the --road-seeds parser, the aggregation, the calibration table
 # ride-tune's Optuna search on a synthetic objective, the Pareto front, the ECU_CONFIG
-# frame, its bad input; with the HIL built a tiny search end to end, the frame against the
-# C codec's encoder and fed to the firmware (cabsusp-replay --ecu)
-if(TARGET cabsusp-hil AND TARGET cabsusp-replay AND TARGET hil_codec_tool)
+# frame, its bad input; with the HIL built (plain tree only: Python orchestration of the
+# same binaries, about a minute) a tiny search end to end, the frame against the C codec's
+# encoder and fed to the firmware (cabsusp-replay --ecu)
+if(TARGET cabsusp-hil AND TARGET cabsusp-replay AND TARGET hil_codec_tool
+   AND NOT CABSUSP_SANITIZE AND NOT CABSUSP_COVERAGE)
   add_ride_test(tune "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>"
                 "CABSUSP_REPLAY=$<TARGET_FILE:cabsusp-replay>"
                 "CABSUSP_CODEC_TOOL=$<TARGET_FILE:hil_codec_tool>")
