@@ -34,7 +34,8 @@ const char* const kUsage =
     "usage: cabsusp-hil run --scenario S [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
     "                       [--kf N] [--endstop-zone-mm Z] [--schedule-scale X]\n"
     "                       [--params P] [--bus inproc|vcan0] [--realtime] [--duration S]\n"
-    "                       [--road-seed N] [--trace-format csv|npy] [--integrator cvode|erk]\n"
+    "                       [--road-seed N] [--speed-mph V] [--sleeper-mass-kg M]\n"
+    "                       [--trace-format csv|npy] [--integrator cvode|erk]\n"
     "                       [--rtol X] [--timeout-ms N] --out DIR\n"
     "       cabsusp-hil run --check ...   (validate the options and files only)\n"
     "       cabsusp-hil --help\n"
@@ -130,10 +131,11 @@ int cmd_run(int argc, char** argv) {
   }
   if (cli.check) {
     ch::check_plant_node_config(cli.node);  // InputError: exit 2 (in main)
-    std::printf("cabsusp-hil: check ok: scenario %s, params %s, controller %s, %.3f s\n",
+    std::printf("cabsusp-hil: check ok: scenario %s, params %s, controller %s, %.3f s%s\n",
                 cli.node.scenario.name.c_str(), cli.node.params.name.c_str(),
                 ch::controller_name(cli.node.controller),
-                cli.node.duration_s >= 0.0 ? cli.node.duration_s : cli.node.scenario.duration_s);
+                cli.node.duration_s >= 0.0 ? cli.node.duration_s : cli.node.scenario.duration_s,
+                ch::scenario_overrides_field(cli.overrides).c_str());
     return 0;
   }
   if (cli.out_dir.empty()) throw Usage("run: --out is required");
@@ -207,13 +209,14 @@ int cmd_run(int argc, char** argv) {
   const double rtf = s.wall_s > 0.0 ? s.sim_s / s.wall_s : 0.0;
   std::printf("cabsusp-hil: %s controller=%s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f "
               "bump_stop_impacts=%ld %s ecu_rejected=%u ecu_deadline_misses=%llu "
-              "rtt_median_us=%.1f rtt_p99_us=%.1f ecu_build=%s\n",
+              "rtt_median_us=%.1f rtt_p99_us=%.1f ecu_build=%s%s\n",
               ok && !plant_error ? "ok" : "FAILED",
               ch::controller_name(cli.node.controller), cli.bus.c_str(),
               cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s, rtf, s.bump_impacts,
               s.fault_report().c_str(), cs_rx_rejected_total(&es.rx),
               static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
-              ch::percentile(s.rtt_us, 99.0), build_field(cli.ecu).c_str());
+              ch::percentile(s.rtt_us, 99.0), build_field(cli.ecu).c_str(),
+              ch::scenario_overrides_field(cli.overrides).c_str());
   const bool printed = std::fflush(stdout) == 0 && !std::ferror(stdout);
   const std::string kept = "; " + plant.partial_files() + " hold the run up to there (" +
                            cli.node.bus_log_path + " and " + cli.node.trace_path + " left as they were)";

@@ -84,11 +84,12 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
     if (r.status == ch::PlantNodeResult::Status::ok) node.commit();
     const ch::PlantNodeStats& s = node.stats();
     std::printf("cabsusp-plant hil: %s bus=%s %s sim_s=%.3f wall_s=%.3f rtf=%.2f bump_stop_impacts=%ld %s "
-                "rtt_median_us=%.1f rtt_p99_us=%.1f\n",
+                "rtt_median_us=%.1f rtt_p99_us=%.1f%s\n",
                 r.status == ch::PlantNodeResult::Status::ok ? "ok" : "FAILED", cli.bus.c_str(),
                 cli.node.realtime ? "realtime" : "lockstep", s.sim_s, s.wall_s,
                 s.wall_s > 0 ? s.sim_s / s.wall_s : 0.0, s.bump_impacts, s.fault_report().c_str(),
-                ch::percentile(s.rtt_us, 50.0), ch::percentile(s.rtt_us, 99.0));
+                ch::percentile(s.rtt_us, 50.0), ch::percentile(s.rtt_us, 99.0),
+                ch::scenario_overrides_field(cli.overrides).c_str());
     if (r.status != ch::PlantNodeResult::Status::ok) {
       const std::string by = g_signal ? " by " + cabsusp::plant::signal_text(g_signal) : "";
       const std::string kept = node.partial_files().empty()

@@ -15,6 +15,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/output_file.hpp"
@@ -586,6 +587,14 @@ const char* const kHilCliOptions =
     "                         (Tables 8.3/8.4: 1 + X (m - 1)), 0..4, taken to the nearest\n"
     "                         1/65536 (1); hsac only. Build time as --kf\n"
     "                         (HSAC_SCHED_SCALE_Q16_DEFAULT, Q16)\n"
+    "  --speed-mph V          the road speed at t = 0 instead of the scenario's [input]\n"
+    "                         speed_mph, 0..90 mph (its speed changes keep their to_mph);\n"
+    "                         road scenarios only\n"
+    "  --sleeper-mass-kg M    the sleeper load instead of the scenario's [sleeper] mass_kg\n"
+    "                         (the mass beyond the params' design load, at the scenario's\n"
+    "                         x_m, y_m, z_m), -500..2000 kg; scenarios with a [sleeper]\n"
+    "                         table only. Either is checked as the file's key would be and\n"
+    "                         named in the summary line (scenario_overrides=)\n"
     "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
@@ -627,6 +636,18 @@ long long integer_value(const std::string& opt, const std::string& v, long long 
 }
 }  // namespace
 
+std::string scenario_overrides_field(const cp::ScenarioOverrides& ov) {
+  std::string out;
+  char buf[64];
+  for (const auto& [name, v] : {std::pair{"speed_mph", ov.speed_mph},
+                                std::pair{"sleeper_mass_kg", ov.sleeper_mass_kg}}) {
+    if (!v) continue;
+    std::snprintf(buf, sizeof buf, "%s%s:%.10g", out.empty() ? "" : ",", name, *v);
+    out += buf;
+  }
+  return out.empty() ? out : " scenario_overrides=" + out;
+}
+
 HilCli parse_hil_cli(int argc, char** argv, int first) {
   HilCli cli;
   std::string scenario, params = "table-3.2";
@@ -654,7 +675,8 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     static const char* const with_value[] = {"--scenario", "--params", "--controller", "--bsky", "--vo",
                                              "--kf", "--endstop-zone-mm", "--schedule-scale", "--bus",
                                              "--duration", "--road-seed", "--out", "--timeout-ms",
-                                             "--trace-format", "--integrator", "--rtol"};
+                                             "--trace-format", "--integrator", "--rtol",
+                                             "--speed-mph", "--sleeper-mass-kg"};
     if (std::find(std::begin(with_value), std::end(with_value), o) == std::end(with_value)) {
       throw HilUsage("unknown option '" + o + "'");
     }
@@ -699,6 +721,13 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
     } else if (o == "--road-seed") {
       road_seed = cp::parse_road_seed(v);
       if (!road_seed) throw HilUsage("option --road-seed: not an integer 0..2^63-1: '" + v + "'");
+    } else if (o == "--speed-mph" || o == "--sleeper-mass-kg") {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(x)) {
+        throw HilUsage("option " + o + ": not a number: '" + v + "'");
+      }
+      (o == "--speed-mph" ? cli.overrides.speed_mph : cli.overrides.sleeper_mass_kg) = x;
     } else if (o == "--out") {
       if (v.empty()) throw HilUsage("option --out: empty directory name");
       cli.out_dir = v;
@@ -754,7 +783,7 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
                    " has no endstop level (only hsac)");
   }
   cli.node.params = cp::load_params(cp::resolve_data_file(params, "params"));
-  cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"));
+  cli.node.scenario = cp::load_scenario(cp::resolve_data_file(scenario, "scenarios"), cli.overrides);
   if (road_seed) cp::reseed_road(cli.node.scenario, *road_seed);
   if (duration > cli.node.scenario.duration_s) {
     throw HilUsage("option --duration: " + fmt_s(duration) + " s is past the end of scenario " +

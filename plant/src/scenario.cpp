@@ -194,7 +194,7 @@ RoadProfile make_road_profile(const Scenario& s, double end_s) {
                      road_end_m(rd, end_s < 0.0 ? s.duration_s : end_s));
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
   TomlReader r(path);
   Scenario s;
   s.source = path;
@@ -202,6 +202,21 @@ Scenario load_scenario(const std::string& path) {
   s.duration_s = r.number("duration_s", Sign::positive, 1.0e-3, 1.0e5);
 
   const std::string kind = r.string("input.kind", {"none", "sine", "random", "bump", "road"});
+  if (overrides.speed_mph) {
+    if (kind != "road") {
+      throw InputError("option --speed-mph: " + path + " is a " + kind +
+                       " scenario (input.kind), not a road one: it has no road speed");
+    }
+    r.override_number("input.speed_mph", *overrides.speed_mph, "--speed-mph");
+  }
+  if (overrides.sleeper_mass_kg) {
+    if (!r.has("sleeper")) {
+      throw InputError("option --sleeper-mass-kg: " + path +
+                       " has no [sleeper] table: the load's placement (x_m, y_m, z_m) is "
+                       "the scenario's, give it there");
+    }
+    r.override_number("sleeper.mass_kg", *overrides.sleeper_mass_kg, "--sleeper-mass-kg");
+  }
   if (kind == "sine") {
     s.kind = Scenario::Kind::sine;
     s.pattern = read_pattern(r, false);

@@ -332,12 +332,27 @@ TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
   }
 }
 
+void TomlReader::override_number(const std::string& key, double v, const std::string& origin) {
+  const std::size_t dot = key.rfind('.');
+  auto* parent = dot == std::string::npos ? &table_ : table_.at_path(key.substr(0, dot)).as_table();
+  if (!parent || !node(key)) fail(key, "missing key (" + origin + " replaces it)");
+  parent->insert_or_assign(key.substr(dot == std::string::npos ? 0 : dot + 1), v);
+  origins_[key] = origin;
+}
+
 void TomlReader::fail(const std::string& key, const std::string& what) const {
+  if (const auto o = origins_.find(key); o != origins_.end()) {
+    throw InputError("option " + o->second + ": " + what + " (it replaces " + path_ + ":" + key + ")");
+  }
   std::string line;
   if (auto n = node(key); n && n.node()) {
     line = " (line " + std::to_string(n.node()->source().begin.line) + ")";
   }
-  throw InputError(path_ + ":" + key + ": " + what + line);
+  // Another key's check may follow from an overridden value (a bump out of reach at a
+  // lower speed): say which.
+  std::string with;
+  for (const auto& [k, o] : origins_) with += (with.empty() ? " (with option " : ", ") + o + " for " + k;
+  throw InputError(path_ + ":" + key + ": " + what + line + (with.empty() ? "" : with + ")"));
 }
 
 toml::node_view<const toml::node> TomlReader::node(const std::string& key) const {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <initializer_list>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -40,6 +41,11 @@ class TomlReader {
   // Throws on the first key nobody read.
   void finish() const;
 
+  // A command-line override (cabsusp-hil run --speed-mph): KEY, a number the file has,
+  // takes the value v before it is read, so it gets the file's checks; every error on KEY
+  // then names `origin` (the option) instead of the file's line.
+  void override_number(const std::string& key, double v, const std::string& origin);
+
   [[noreturn]] void fail(const std::string& key, const std::string& what) const;
   const std::string& path() const { return path_; }
 
@@ -51,6 +57,7 @@ class TomlReader {
   std::string path_;
   toml::table table_;
   std::set<std::string> used_;
+  std::map<std::string, std::string> origins_;  // overridden key -> the option
 };
 
 }  // namespace cabsusp::plant::detail

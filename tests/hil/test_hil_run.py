@@ -27,6 +27,12 @@ Cases (one ctest each, hil_run_<case>):
                  K_F or zone (8 mm: the 35 mph bump reaches 12 mm) changes the run (hsac);
                  --kf 2400 halves the first skyhook command of a sa run (I = F / K_F on
                  the same motion)
+  scenario       --speed-mph, --sleeper-mass-kg: the scenario's own value gives the run
+                 without the option byte for byte (bus.log, trace.csv); another value gives
+                 the run of a copy of the file with that value written in it, and not the
+                 base run; the summary names the override; bad values, a lab scenario
+                 (speed), one without [sleeper] (mass) and a bump out of reach exit 2
+                 naming the option
   realtime       --realtime over inproc, 2 s: exit 0, the 2001 samples spanning at least 2 s of
                  wall clock (a last sample over 50 ms late only with deadline misses counted), wall-clock
                  timestamps in order, config first, DAMPER_CMDs answer samples sent, the
@@ -367,6 +373,78 @@ def case_build(args):
           f"first sa command: {i1} mA at {t1} s with K_F 1200, {i2} mA at {t2} s with 2400")
     print(f"ok: --kf/--endstop-zone-mm/--schedule-scale at their defaults identical; other "
           f"values change the run; first sa command {i1:.0f} mA -> {i2:.0f} mA with K_F doubled")
+
+
+def case_scenario(args):
+    scen_dir = os.path.join(os.path.dirname(args.dbc), "..", "plant", "scenarios")
+
+    def run(name, scenario, *extra, duration):
+        d = os.path.join(args.workdir, name)
+        r = run_hil(args, d, "--scenario", scenario, "--controller", "hsac", "--duration",
+                    duration, *extra)
+        files = []
+        for f in ("bus.log", "trace.csv"):
+            with open(os.path.join(d, f), "rb") as fh:
+                files.append(fh.read())
+        return tuple(files), r.stdout
+
+    def copy_with(name, line, new_line):
+        # the same scenario with the value written in the file: what the option must equal
+        with open(os.path.join(scen_dir, name + ".toml"), encoding="utf-8") as f:
+            text = f.read()
+        check(text.count(line + "\n") == 1, f"{name}.toml: no single line {line!r}")
+        path = os.path.join(args.workdir, f"{name}-copy.toml")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(text.replace(line + "\n", new_line + "\n"))
+        return path
+
+    for scen, opt, line, same, other, dur in (
+            ("road-bump-35mph", "--speed-mph", "speed_mph = 35.0", "35", "40", "3"),
+            ("road-sleeper-heavy", "--sleeper-mass-kg", "mass_kg = 120.0", "120", "0", "1")):
+        base, out = run(scen + "-base", scen, duration=dur)
+        check("scenario_overrides" not in out, f"{scen}: an override in the summary without one")
+        got, out = run(scen + "-same", scen, opt, same, duration=dur)
+        check(got == base, f"{opt} {same} (the file's value) changed the run")
+        field = "scenario_overrides=" + opt[2:].replace("-", "_") + ":" + same
+        check(out.rstrip("\n").endswith(" " + field), f"summary does not end in {field}: {out}")
+        got, _ = run(scen + "-other", scen, opt, other, duration=dur)
+        key = line.split(" = ")[0]
+        ref, _ = run(scen + "-copy", copy_with(scen, line, f"{key} = {float(other)}"), duration=dur)
+        check(got == ref, f"{opt} {other} differs from the file with {key} = {other}")
+        check(got != base, f"{opt} {other} did not change the run")
+
+    def expect2(argv, *what):
+        r = subprocess.run([args.hil, "run"] + argv + ["--out", os.path.join(args.workdir, "u")],
+                           capture_output=True, text=True, check=False)
+        check(r.returncode == 2, f"{argv}: exit {r.returncode}, want 2\n{r.stderr}")
+        for w in what:
+            check(w in r.stderr, f"{argv}: stderr does not name {w!r}:\n{r.stderr}")
+    bump, heavy = ["--scenario", "road-bump-35mph"], ["--scenario", "road-sleeper-heavy"]
+    expect2(bump + ["--speed-mph", "95"], "option --speed-mph: out of range [0, 90], got 95",
+            "(it replaces ", "road-bump-35mph.toml:input.speed_mph)")
+    expect2(bump + ["--speed-mph", "-1"], "option --speed-mph: must be >= 0")
+    for v in ("x", "", "nan", "inf", "40mph"):
+        expect2(bump + ["--speed-mph", v], f"option --speed-mph: not a number: '{v}'")
+    expect2(bump + ["--speed-mph", "0"], "option --speed-mph: the tractor never moves")
+    # 1 mph for 6 s: 2.7 m, the bump is at 20 m
+    expect2(bump + ["--speed-mph", "1"], "road-bump-35mph.toml:road.bump[0].at_m: at 20 m",
+            "(with option --speed-mph for input.speed_mph)")
+    expect2(bump + ["--speed-mph", "30", "--speed-mph", "40"], "option --speed-mph given twice")
+    expect2(["--scenario", "lab-heave-3.5hz", "--params", "lab-3.5hz", "--speed-mph", "30"],
+            "option --speed-mph: ", "lab-heave-3.5hz.toml is a sine scenario (input.kind), "
+            "not a road one")
+    expect2(heavy + ["--sleeper-mass-kg", "2001"],
+            "option --sleeper-mass-kg: out of range [-500, 2000], got 2001",
+            "road-sleeper-heavy.toml:sleeper.mass_kg)")
+    expect2(heavy + ["--sleeper-mass-kg", "1e"], "option --sleeper-mass-kg: not a number: '1e'")
+    expect2(bump + ["--sleeper-mass-kg", "100"], "option --sleeper-mass-kg: ",
+            "road-bump-35mph.toml has no [sleeper] table")
+    r = subprocess.run([args.hil, "run", "--check"] + heavy + ["--speed-mph", "50",
+                        "--sleeper-mass-kg", "80"], capture_output=True, text=True, check=False)
+    check(r.returncode == 0 and r.stdout.rstrip("\n").endswith(
+        "scenario_overrides=speed_mph:50,sleeper_mass_kg:80"), f"--check: {r.stdout}{r.stderr}")
+    print("ok: --speed-mph/--sleeper-mass-kg: the file's value identical, another value the "
+          "run of the file with it; bad values and scenarios refused naming the option")
 
 
 def case_replay_ecu(args):

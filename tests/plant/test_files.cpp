@@ -2,6 +2,7 @@
 // test_files.cpp — parameter and scenario files (plant/src/params.cpp, scenario.cpp):
 // the shipped files load with Marcu's (2009) values; every kind of bad file is refused with
 // the file and the key named.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -158,6 +159,57 @@ static void non_ascii_only_in_comments_and_strings(void** state) {
   expect_error(load_s, file("\"\"\"x\\\r\n   \u00a7\"\"\""), "4:4", "first after a line-ending backslash");
 }
 
+// --speed-mph / --sleeper-mass-kg: the value replaces the key before it is read, so the
+// scenario equals that of the file with the value written in it; errors name the option.
+static void scenario_overrides_replace_the_key(void** state) {
+  (void)state;
+  const std::string bump = cp::resolve_data_file("road-bump-35mph", "scenarios");
+  const std::string heavy = cp::resolve_data_file("road-sleeper-heavy", "scenarios");
+  cp::ScenarioOverrides ov;
+  ov.speed_mph = 35.0;  // the file's
+  assert_true(cp::load_scenario(bump, ov).road.speed_mps == cp::load_scenario(bump).road.speed_mps);
+  ov.speed_mph = 42.5;
+  const cp::Scenario fast = cp::load_scenario(bump, ov);
+  const cp::Scenario file42 = cp::load_scenario(
+      write_temp("s_speed.toml", replace(read(bump), "speed_mph = 35.0", "speed_mph = 42.5")));
+  assert_true(fast.road.speed_mps == file42.road.speed_mps);
+  assert_true(fast.road.speed_mps == 42.5 * 0.44704);  // 1 mph = 0.44704 m/s exactly
+  assert_true(fast.road.bumps.size() == 1 && fast.road.bumps[0].at_m == 20.0);
+  cp::ScenarioOverrides m;
+  m.sleeper_mass_kg = -100.0;
+  const cp::Scenario light = cp::load_scenario(heavy, m);
+  assert_true(light.sleeper.mass_kg == -100.0);  // at the file's place
+  assert_true(light.sleeper.x_m == -0.8 && light.sleeper.y_m == 0.2 && light.sleeper.z_m == 0.3);
+  assert_true(light.road.speed_mps == 45.0 * 0.44704);
+
+  const auto with = [](cp::ScenarioOverrides o) {
+    return [o](const std::string& p) { cp::load_scenario(p, o); };
+  };
+  cp::ScenarioOverrides bad;
+  bad.speed_mph = 90.5;
+  expect_error(with(bad), bump, "input.speed_mph", "option --speed-mph: out of range [0, 90], got 90.5");
+  bad.speed_mph = 1.0;  // 2.7 m in the file's 6 s: the bump at 20 m is out of reach
+  expect_error(with(bad), bump, "road.bump[0].at_m", "(with option --speed-mph for input.speed_mph)");
+  auto no_road = [&](const std::string& p) { cp::load_scenario(p, bad); };
+  try {
+    no_road(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
+    fail();
+  } catch (const cp::InputError& e) {
+    assert_non_null(std::strstr(e.what(), "option --speed-mph: "));
+    assert_non_null(std::strstr(e.what(), "is a sine scenario (input.kind), not a road one"));
+  }
+  cp::ScenarioOverrides kg;
+  kg.sleeper_mass_kg = -501.0;
+  expect_error(with(kg), heavy, "sleeper.mass_kg", "option --sleeper-mass-kg: out of range [-500, 2000]");
+  try {
+    cp::load_scenario(bump, kg);
+    fail();
+  } catch (const cp::InputError& e) {
+    assert_non_null(std::strstr(e.what(), "option --sleeper-mass-kg: "));
+    assert_non_null(std::strstr(e.what(), "has no [sleeper] table"));
+  }
+}
+
 static void bad_scenario_files_name_the_key(void** state) {
   (void)state;
   const std::string sine = read(cp::resolve_data_file("lab-heave-3.5hz", "scenarios"));
@@ -188,6 +240,7 @@ int main(void) {
       cmocka_unit_test(shipped_scenarios_all_load),
       cmocka_unit_test(bad_parameter_files_name_the_key),
       cmocka_unit_test(bad_scenario_files_name_the_key),
+      cmocka_unit_test(scenario_overrides_replace_the_key),
       cmocka_unit_test(non_ascii_only_in_comments_and_strings),
   };
   const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);

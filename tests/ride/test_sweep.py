@@ -8,7 +8,8 @@ and a row cut short: every key once, the finished rows untouched); Ctrl-C mid-sw
 1, no finished row lost, the re-run completes it); a worker process killed mid-sweep
 (every key once, all ok); a failing run recorded with its error after one retry and run
 again by the next invocation; bad sweep files exit 2 naming FILE:KEY before anything
-runs. Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
+runs; the speed_mph and sleeper_mass_kg axes (the keys, the options, the scenarios that
+do not take them; a 2-speed sweep equal to the single runs, summarised per speed). Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
 """
 
 import contextlib
@@ -387,6 +388,133 @@ class Keys(unittest.TestCase):
                              [r["key"] for r in sw["runs"]])
 
 
+class ScenarioAxes(unittest.TestCase):
+    """speed_mph and sleeper_mass_kg: which scenarios take them, the keys, the options; a
+    results table of the version before them resumes."""
+
+    def load(self, text):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.toml")
+            with open(path, "w") as f:
+                f.write(text)
+            return sweep.load(path)
+
+    def test_keys_and_options(self):
+        sw = self.load('[axes]\nscenarios = ["road-bump-35mph", "lab-heave-3.5hz", '
+                       '"road-sleeper-heavy"]\ncontrollers = ["stock"]\n'
+                       'speed_mph = [35, 40.5]\nsleeper_mass_kg = [-100, 0, 120.25]\n')
+        # written out: the bump takes the speed only, the lab neither, the sleeper both
+        want = (["road-bump-35mph__table-3.2__stock__speed35",
+                 "road-bump-35mph__table-3.2__stock__speed40.5",
+                 "lab-heave-3.5hz__lab-3.5hz__stock"]
+                + [f"road-sleeper-heavy__table-3.2__stock__speed{v}__sleeper{m}"
+                   for v in ("35", "40.5") for m in ("-100", "0", "120.25")])
+        self.assertEqual([r["key"] for r in sw["runs"]], want)
+        self.assertEqual(sw["not_taken"], [("road-bump-35mph", "sleeper_mass_kg"),
+                                           ("lab-heave-3.5hz", "speed_mph"),
+                                           ("lab-heave-3.5hz", "sleeper_mass_kg")])
+        by = {r["key"]: r for r in sw["runs"]}
+        cmd = sweep.hil_command("H", by[want[-1]], None)
+        self.assertEqual(cmd[cmd.index("--speed-mph") + 1], "40.5")
+        self.assertEqual(cmd[cmd.index("--sleeper-mass-kg") + 1], "120.25")
+        cmd = sweep.hil_command("H", by[want[0]], None)
+        self.assertEqual(cmd[cmd.index("--speed-mph") + 1], "35")
+        self.assertNotIn("--sleeper-mass-kg", cmd)
+        self.assertFalse({"--speed-mph", "--sleeper-mass-kg"} & set(
+            sweep.hil_command("H", by[want[2]], None)))
+        # 35.0 and 35 are one key
+        again = self.load('[axes]\nscenarios = ["road-bump-35mph"]\ncontrollers = ["stock"]\n'
+                          'speed_mph = [35.0, 40.50]\n')
+        self.assertEqual([r["key"] for r in again["runs"]], want[:2])
+
+    def test_without_the_axes_the_old_keys(self):
+        sw = self.load(SWEEP)
+        self.assertEqual(sorted(r["key"] for r in sw["runs"]), sorted(KEYS))
+        self.assertEqual(sw["not_taken"], [])
+        for r in sw["runs"]:
+            self.assertFalse({"--speed-mph", "--sleeper-mass-kg"}
+                             & set(sweep.hil_command("H", r, 1.0)))
+
+    def test_old_results_table_resumes(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "results.csv")
+            old = sweep.HEAD_BEFORE_SCENARIO_AXES
+            self.assertEqual(len(old), len(sweep.HEAD) - 2)
+            row = {h: "" for h in old} | {"key": "k1", "status": "ok", "scenario": "route"}
+            with open(path, "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(old)
+                w.writerow([row[h] for h in old])
+            t = sweep.Results(path)
+            t.close()
+            self.assertEqual(list(t.done), ["k1"])
+            with open(path, newline="") as f:
+                rows = list(csv.reader(f))
+            self.assertEqual(rows[0], sweep.HEAD)
+            back = dict(zip(sweep.HEAD, rows[1]))
+            self.assertEqual((back["key"], back["scenario"], back["speed_mph"]),
+                             ("k1", "route", ""))
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class SpeedSweep(unittest.TestCase):
+    """A tiny sweep over two speeds of the 35 mph bump (2 s: the bump is met at both)."""
+
+    def test_two_speeds(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "speeds.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 2\n[axes]\nscenarios = ["road-bump-35mph"]\n'
+                        'controllers = ["stock", "hsac"]\nspeed_mph = [30, 40]\n')
+            out = os.path.join(d, "out")
+            p = run_sweep(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            rows = {r["key"]: r for r in rows_of(out)}
+            pre = "road-bump-35mph__table-3.2__"
+            keys = [pre + c + f"__speed{v}__dur2" for c in ("stock", "hsac_bsky50000_vo100")
+                    for v in (30, 40)]
+            self.assertEqual(sorted(rows), sorted(keys))
+            m = "accel.a_L_mps2.wrms_mps2"
+            for key, ctl, v in ((keys[0], "stock", "30"), (keys[3], "hsac", "40")):
+                run = tempfile.mkdtemp(dir=d)
+                r = subprocess.run([HIL, "run", "--scenario", "road-bump-35mph", "--controller",
+                                    ctl, "--speed-mph", v, "--duration", "2", "--out", run,
+                                    "--trace-format", "npy"], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, r.stderr)
+                self.assertIn(f"scenario_overrides=speed_mph:{v}", r.stdout)
+                alone = metrics.flatten(metrics.run_metrics(
+                    read_trace(os.path.join(run, "trace.npy"))))
+                self.assertEqual(float(rows[key][m]), alone[m], key)
+                self.assertEqual(float(rows[key]["speed_mph"]), float(v))
+            self.assertNotEqual(rows[keys[0]][m], rows[keys[1]][m],
+                                "30 and 40 mph gave the same run")
+            with open(os.path.join(out, "summary.csv"), newline="") as f:
+                summ = {(r["speed_mph"], r["config"], r["metric"]): r
+                        for r in csv.DictReader(f)}
+            for i, v in enumerate(("30.0", "40.0")):
+                stock, hsac = float(rows[keys[i]][m]), float(rows[keys[2 + i]][m])
+                self.assertEqual(int(summ[(v, "stock", m)]["n"]), 1)
+                self.assertAlmostEqual(float(summ[(v, "hsac_bsky50000_vo100", m)]["median"]),
+                                       hsac, delta=1e-5 * hsac)
+                # the improvement over stock at the same speed
+                imp = summ[(v, "hsac_bsky50000_vo100", "improvement_pct." + m)]
+                self.assertAlmostEqual(float(imp["median"]), 100 * (stock - hsac) / stock,
+                                       delta=1e-4)
+
+    def test_refused_by_the_check(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.toml")
+            # 1 mph: the bump 20 m ahead is out of reach in the file's 6 s
+            with open(path, "w") as f:
+                f.write('[axes]\nscenarios = ["road-bump-35mph"]\ncontrollers = ["stock"]\n'
+                        'speed_mph = [35, 1]\n')
+            p = run_sweep(path, os.path.join(d, "out"))
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(f"{path}:axes.speed_mph: scenario road-bump-35mph", p.stderr)
+            self.assertIn("road.bump[0].at_m", p.stderr)
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+
 class BadInput(unittest.TestCase):
     """Refused on load, before a cluster or a run: exit 2, FILE:KEY on stderr."""
 
@@ -425,6 +553,12 @@ class BadInput(unittest.TestCase):
         self.check(ok + "schedule_scale = [4.5]\n",
                    "FILE:axes.schedule_scale: 4.5 is not in 0..4 in steps of 0.001")
         self.check(ok + 'params = ["nope"]\n', "FILE:axes.params: unknown params 'nope'")
+        self.check(ok + "speed_mph = [95]\n",
+                   "FILE:axes.speed_mph: 95 is not in 0..90 mph in steps of 0.001")
+        self.check(ok + "speed_mph = [40, 40.0]\n", "FILE:axes.speed_mph: a value is given twice")
+        self.check(ok + 'sleeper_mass_kg = ["heavy"]\n',
+                   "FILE:axes.sleeper_mass_kg: 'heavy' is not in -500..2000 kg")
+        self.check(ok + "sleeper_mass_kg = [-500.5]\n", "FILE:axes.sleeper_mass_kg: -500.5")
         self.check('[axes]\ncontrollers = ["stock"]\n', "FILE:axes.scenarios: missing")
         # one name, two files: they would share the runs' key
         route = os.path.join(ROOT, "plant", "scenarios", "route.toml")

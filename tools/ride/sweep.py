@@ -22,11 +22,15 @@ The sweep file:
     kf_n_per_a = [1000, 1400]        # optional: the ECU's K_F, sa, nj, hsac (--kf)
     endstop_zone_mm = [14, 15.5]     # optional: the endstop zone of hsac (--endstop-zone-mm)
     schedule_scale = [0.5, 1.5]      # optional: hsac's schedule scale (--schedule-scale)
+    speed_mph = [35, 55]             # optional: road scenarios' speed (--speed-mph)
+    sleeper_mass_kg = [0, 120]       # optional: the sleeper load of scenarios with a
+                                     # [sleeper] table (--sleeper-mass-kg)
 
-Each run has a stable key, SCENARIO__PARAMS__CONFIG[__seedN][__durS] with CONFIG the
-controller and the b_sky/V_o it runs with (stock, sa_bsky50000, hsac_bsky50000_vo100),
-then _kfN, _zoneMM and _schedX where those axes are given
-(hsac_bsky50000_vo100_kf1400_zone15.5_sched1.5).
+Each run has a stable key, SCENARIO__PARAMS__CONFIG[__speedV][__sleeperM][__seedN][__durS]
+with CONFIG the controller and the b_sky/V_o it runs with (stock, sa_bsky50000,
+hsac_bsky50000_vo100), then _kfN, _zoneMM and _schedX where those axes are given
+(hsac_bsky50000_vo100_kf1400_zone15.5_sched1.5); __speedV and __sleeperM where the
+scenario takes them (road-bump-35mph__table-3.2__stock__speed55).
 DIR/results.csv gets one row per key as each run ends (flushed): status ok or failed
 (after one retry; with the error), the run's settings, its wall time and worker, and the
 headline metrics at full precision. A re-run of the same sweep skips every key already
@@ -72,9 +76,12 @@ METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
 IMPROVED = METRICS[:8]
 HEAD = ["key", "status", "attempts", "error", "scenario", "params", "config", "controller",
         "bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale", "road_seed",
-        "duration_s", "wall_s", "worker"] + METRICS
+        "speed_mph", "sleeper_mass_kg", "duration_s", "wall_s", "worker"] + METRICS
+# the header before the speed and sleeper axes: such a table is read (and rewritten with
+# the new header, those cells empty) when a sweep resumes
+HEAD_BEFORE_SCENARIO_AXES = [h for h in HEAD if h not in ("speed_mph", "sleeper_mass_kg")]
 AXES = {"scenarios", "params", "controllers", "road_seeds", "bsky_nspm", "vo_mmps",
-        "kf_n_per_a", "endstop_zone_mm", "schedule_scale"}
+        "kf_n_per_a", "endstop_zone_mm", "schedule_scale", "speed_mph", "sleeper_mass_kg"}
 RUN_KEYS = {"duration_s", "timeout_s"}
 DEFAULT_TIMEOUT_S = 3600.0
 BSKY_RANGE = (1000, 1000000, 250)   # cabsusp-hil run --help: --bsky
@@ -82,6 +89,8 @@ VO_RANGE = (1, 10000)               # --vo
 KF_RANGE = (100, 20000)             # --kf, N/A (config.h CFG_KF_MIN/MAX_N_PER_A)
 ZONE_RANGE_MM = (1, 24)             # --endstop-zone-mm, in steps of 0.001 mm
 SCALE_RANGE = (0, 4)                # --schedule-scale (hsac.h HSAC_SCHED_SCALE_MAX_Q16)
+SPEED_RANGE_MPH = (0, 90)           # --speed-mph: the loader's range of input.speed_mph
+SLEEPER_RANGE_KG = (-500, 2000)     # --sleeper-mass-kg: that of sleeper.mass_kg
 
 
 class SweepError(Exception):
@@ -187,6 +196,8 @@ def load(path, tables=()):
         kf = _list(axes, "kf_n_per_a", "axes", int)
         zone = number_list(axes, "endstop_zone_mm", "axes", *ZONE_RANGE_MM, " mm")
         scale = number_list(axes, "schedule_scale", "axes", *SCALE_RANGE, "")
+        speed = number_list(axes, "speed_mph", "axes", *SPEED_RANGE_MPH, " mph")
+        sleeper = number_list(axes, "sleeper_mass_kg", "axes", *SLEEPER_RANGE_KG, " kg")
     except SweepError as e:
         raise SweepError(f"{p}:{e}") from None
     for name, v in (("scenarios", scen), ("controllers", ctl)):
@@ -252,25 +263,63 @@ def load(path, tables=()):
                                  "rename one")
             seen[scenario_name(v)] = v
     runs = []
+    out["not_taken"] = []   # (scenario, axis): run once, on the file's value
     for s in scen:
         reseed = seed_list and seeds.has_iso_components(_scenario_path(s))
+        takes = scenario_takes(_scenario_path(s))
+        sp = speed if speed and takes["speed_mph"] else [None]
+        sl = sleeper if sleeper and takes["sleeper_mass_kg"] else [None]
+        out["not_taken"] += [(scenario_name(s), a) for a, v in (("speed_mph", speed),
+                                                                ("sleeper_mass_kg", sleeper))
+                             if v and not takes[a]]
         for pp in params or [default_params(scenario_name(s))]:
             for c, b, v, k, z, x in configs:
-                for seed in (seed_list if reseed else [None]):
-                    key = "__".join([scenario_name(s), scenario_name(pp),
-                                     config_id(c, b, v, k, z, x)]
-                                    + ([f"seed{seed}"] if seed is not None else [])
-                                    + ([f"dur{out['duration_s']:g}"]
-                                       if out["duration_s"] else []))
-                    runs.append({"key": key, "scenario": s, "params": pp, "controller": c,
-                                 "bsky_nspm": b, "vo_mmps": v, "kf_n_per_a": k,
-                                 "endstop_zone_mm": z, "schedule_scale": x,
-                                 "road_seed": seed, "config": config_id(c, b, v, k, z, x)})
+                for mph in sp:
+                    for kg in sl:
+                        for seed in (seed_list if reseed else [None]):
+                            key = "__".join(
+                                [scenario_name(s), scenario_name(pp),
+                                 config_id(c, b, v, k, z, x)]
+                                + ([f"speed{milli_text(mph)}"] if mph is not None else [])
+                                + ([f"sleeper{milli_text(kg)}"] if kg is not None else [])
+                                + ([f"seed{seed}"] if seed is not None else [])
+                                + ([f"dur{out['duration_s']:g}"]
+                                   if out["duration_s"] else []))
+                            runs.append({"key": key, "scenario": s, "params": pp,
+                                         "controller": c, "bsky_nspm": b, "vo_mmps": v,
+                                         "kf_n_per_a": k, "endstop_zone_mm": z,
+                                         "schedule_scale": x, "road_seed": seed,
+                                         "speed_mph": mph, "sleeper_mass_kg": kg,
+                                         "config": config_id(c, b, v, k, z, x)})
     out["runs"] = runs
     out["doc"] = doc
     out["fixed"] = sorted({scenario_name(s) for s in scen
                            if seed_list and not seeds.has_iso_components(_scenario_path(s))})
     return out
+
+
+def scenario_takes(path):
+    """{"speed_mph": a road scenario, "sleeper_mass_kg": one with a [sleeper] table}: the
+    scenarios cabsusp-hil run --speed-mph / --sleeper-mass-kg take. A file this cannot read
+    takes neither (cabsusp-hil run --check names what is wrong with it)."""
+    try:
+        with open(path, "rb") as f:
+            doc = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError):
+        doc = {}
+    inp = doc.get("input")
+    return {"speed_mph": isinstance(inp, dict) and inp.get("kind") == "road",
+            "sleeper_mass_kg": isinstance(doc.get("sleeper"), dict)}
+
+
+def scenario_options(run):
+    """The cabsusp-hil run options of the run's speed and sleeper axes."""
+    cmd = []
+    if run.get("speed_mph") is not None:
+        cmd += ["--speed-mph", milli_text(run["speed_mph"])]
+    if run.get("sleeper_mass_kg") is not None:
+        cmd += ["--sleeper-mass-kg", milli_text(run["sleeper_mass_kg"])]
+    return cmd
 
 
 def hil_command(hil, run, duration_s):
@@ -288,21 +337,27 @@ def hil_command(hil, run, duration_s):
         cmd += ["--endstop-zone-mm", milli_text(run["endstop_zone_mm"])]
     if run.get("schedule_scale") is not None:
         cmd += ["--schedule-scale", milli_text(run["schedule_scale"])]
+    cmd += scenario_options(run)
     if duration_s is not None:
         cmd += ["--duration", f"{duration_s:g}"]
     return cmd
 
 
 def check(hil, path, sweep):
-    """cabsusp-hil run --check once per scenario and params: FILE:KEY on a refusal."""
-    for s, pp in dict.fromkeys((r["scenario"], r["params"]) for r in sweep["runs"]):
-        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp]
+    """cabsusp-hil run --check once per scenario, params, speed and sleeper mass: FILE:KEY
+    on a refusal."""
+    for s, pp, opts in dict.fromkeys((r["scenario"], r["params"], tuple(scenario_options(r)))
+                                     for r in sweep["runs"]):
+        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp, *opts]
         if sweep["duration_s"] is not None:
             cmd += ["--duration", f"{sweep['duration_s']:g}"]
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             first = next((l for l in r.stderr.splitlines() if l.strip()), "")
-            key = "run.duration_s" if "past the end" in first else "axes.scenarios"
+            key = ("run.duration_s" if "past the end" in first else
+                   "axes.speed_mph" if "--speed-mph" in first else
+                   "axes.sleeper_mass_kg" if "--sleeper-mass-kg" in first else
+                   "axes.scenarios")
             raise SweepError(f"{path}:{key}: scenario {scenario_name(s)} on params {pp}: "
                              f"{first.removeprefix('cabsusp-hil: ')}")
 
@@ -329,12 +384,12 @@ def read_results(path):
     head = next(r, None)
     if head is None:
         return rows
-    if head != HEAD:
+    if head not in (HEAD, HEAD_BEFORE_SCENARIO_AXES):
         raise SweepError(f"{path}: not a results table of this ride-sweep (another "
                          "header); move it away or use another --out")
     for line in r:
-        if len(line) == len(HEAD) and line[1] in ("ok", "failed"):
-            rows[line[0]] = dict(zip(HEAD, line))
+        if len(line) == len(head) and line[1] in ("ok", "failed"):
+            rows[line[0]] = {h: "" for h in HEAD} | dict(zip(head, line))
     return rows
 
 
@@ -380,21 +435,27 @@ def _num(text):
     return v if math.isfinite(v) else None
 
 
+SUMMARY_HEAD = ["scenario", "params", "speed_mph", "sleeper_mass_kg", "config", "metric", "n",
+                "median", "p5", "p95", "worst"]
+
+
 def summarize(rows):
-    """Rows (results.csv dicts, all ok) -> summary rows: per scenario, params, config and
-    metric (and improvement.METRIC over stock), n, median, p5, p95, worst."""
-    stock = {(r["scenario"], r["params"], r["road_seed"]): r for r in rows
-             if r["controller"] == "stock"}
+    """Rows (results.csv dicts, all ok) -> summary rows: per scenario, params, speed,
+    sleeper mass, config and metric (and improvement.METRIC over stock on the same road,
+    speed and load), n, median, p5, p95, worst."""
+    def road(r):
+        return r["scenario"], r["params"], r["speed_mph"], r["sleeper_mass_kg"]
+    stock = {(*road(r), r["road_seed"]): r for r in rows if r["controller"] == "stock"}
     groups = {}
     for r in rows:
-        groups.setdefault((r["scenario"], r["params"], r["config"]), []).append(r)
+        groups.setdefault((*road(r), r["config"]), []).append(r)
     out = []
-    for (scen, params, config), rs in groups.items():
+    for (scen, params, mph, kg, config), rs in groups.items():
         series = {m: [_num(r[m]) for r in rs] for m in METRICS}
         for m in IMPROVED:
             vals = []
             for r in rs:
-                s = stock.get((r["scenario"], r["params"], r["road_seed"]))
+                s = stock.get((*road(r), r["road_seed"]))
                 x, b = _num(r[m]), _num(s[m]) if s else None
                 vals.append(100.0 * (b - x) / b if x is not None and b else None)
             series["improvement_pct." + m] = vals
@@ -403,8 +464,8 @@ def summarize(rows):
             if not v.size:
                 continue
             worst = float(v.min() if name.startswith("improvement") else v.max())
-            out.append({"scenario": scen, "params": params, "config": config,
-                        "metric": name, "n": int(v.size),
+            out.append({"scenario": scen, "params": params, "speed_mph": mph,
+                        "sleeper_mass_kg": kg, "config": config, "metric": name, "n": int(v.size),
                         "median": float(np.median(v)), "p5": float(np.percentile(v, 5)),
                         "p95": float(np.percentile(v, 95)), "worst": worst})
     return out
@@ -412,35 +473,36 @@ def summarize(rows):
 
 def write_summary(out, rows):
     summ = summarize(rows)
-    head = ["scenario", "params", "config", "metric", "n", "median", "p5", "p95", "worst"]
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(head)
+        w.writerow(SUMMARY_HEAD)
         for s in summ:
-            w.writerow([s[h] if isinstance(s[h], (str, int)) else f"{s[h]:.6g}" for h in head])
+            w.writerow([s[h] if isinstance(s[h], (str, int)) else f"{s[h]:.6g}"
+                        for h in SUMMARY_HEAD])
     boxplot(os.path.join(out, "boxplot.png"), rows)
     return summ
 
 
 def boxplot(path, rows):
-    """Per scenario/params: a_w L (Wk) of each configuration over its runs, and its
-    improvement over stock."""
+    """Per scenario/params (and speed, sleeper mass): a_w L (Wk) of each configuration over
+    its runs."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     m = "accel.a_L_mps2.wrms_mps2"
     groups = {}
     for r in rows:
-        groups.setdefault((r["scenario"], r["params"]), {}).setdefault(
-            r["config"], []).append(_num(r[m]))
+        groups.setdefault((r["scenario"], r["params"], r["speed_mph"], r["sleeper_mass_kg"]),
+                          {}).setdefault(r["config"], []).append(_num(r[m]))
     fig, ax = plt.subplots(len(groups), 1, figsize=(max(6, 1.2 * max(
         len(g) for g in groups.values()) + 2), 3.2 * len(groups)), squeeze=False)
-    for a, ((scen, params), g) in zip(ax[:, 0], groups.items()):
+    for a, ((scen, params, mph, kg), g) in zip(ax[:, 0], groups.items()):
         names = list(g)
         a.boxplot([[x for x in g[n] if x is not None] for n in names], whis=(5, 95))
         a.set_xticks(range(1, len(names) + 1), names, rotation=20, fontsize=8)
         a.set_ylabel("a_w L (Wk) m/s²")
-        a.set_title(f"{scen} on {params} (whiskers 5-95 %)", fontsize=9)
+        at = (f" at {mph} mph" if mph else "") + (f", sleeper {kg} kg" if kg else "")
+        a.set_title(f"{scen} on {params}{at} (whiskers 5-95 %)", fontsize=9)
         a.grid(True, alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=80)
@@ -526,6 +588,10 @@ def main(argv=None):
     for name in sweep["fixed"]:
         print(f"ride-sweep: note: {name} has no ISO 8608 component: one run on its file's "
               "road, not one per road seed", file=sys.stderr)
+    for name, axis in sweep["not_taken"]:
+        why = ("is not a road scenario" if axis == "speed_mph" else "has no [sleeper] table")
+        print(f"ride-sweep: note: {name} {why}: one run with its file's value, not one per "
+              f"axes.{axis}", file=sys.stderr)
     todo = [r for r in runs if r["key"] not in table.done]
     skipped = len(runs) - len(todo)
     by_key = {r["key"]: r for r in runs}

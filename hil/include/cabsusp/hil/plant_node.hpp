@@ -157,6 +157,8 @@ struct HilCli {
   PlantNodeConfig node;
   EcuBuild ecu;                          // --kf, --endstop-zone-mm, --schedule-scale: the
                                          // ECU node's build
+  plant::ScenarioOverrides overrides;    // --speed-mph, --sleeper-mass-kg (applied to
+                                         // node.scenario; kept for the summary)
   std::string bus = "inproc";
   std::string out_dir;                   // empty: no files
   bool help = false;
@@ -170,6 +172,9 @@ void check_plant_node_config(const PlantNodeConfig& cfg);
 
 // Parse argv[first..argc).
 HilCli parse_hil_cli(int argc, char** argv, int first);
+// The summary lines' field for --speed-mph/--sleeper-mass-kg:
+// " scenario_overrides=speed_mph:55,sleeper_mass_kg:120"; "" without them (the line as before).
+std::string scenario_overrides_field(const plant::ScenarioOverrides& ov);
 // The options text for --help.
 extern const char* const kHilCliOptions;
 

@@ -96,7 +96,18 @@ struct Scenario {
   std::uint64_t noise_seed = 1;
 };
 
-Scenario load_scenario(const std::string& path);
+// Values that replace a scenario file's own (cabsusp-hil run --speed-mph, --sleeper-mass-kg;
+// sweep axes). Each replaces its key before the key is read, so it is checked as the file's
+// (range, and what depends on it: a bump the tractor no longer reaches at a lower speed);
+// an error names the option. speed_mph: [input] speed_mph, the speed at t = 0 (a road
+// scenario only; [[road.speed_change]] keep their to_mph). sleeper_mass_kg: [sleeper]
+// mass_kg, at the file's placement (a scenario with a [sleeper] table only).
+struct ScenarioOverrides {
+  std::optional<double> speed_mph;
+  std::optional<double> sleeper_mass_kg;
+};
+
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides = {});
 
 // Road-seed sweeps: a new realisation of the same road. Road seed 0 keeps the file's
 // seeds; road seed n > 0 replaces the random seed of every ISO 8608 component by
