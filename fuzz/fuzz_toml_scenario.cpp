@@ -88,6 +88,7 @@ static void validate(const Scenario& s) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  fuzz::run(data, size, cabsusp::plant::load_scenario, validate);
+  // the file alone (no command-line overrides)
+  fuzz::run(data, size, [](const std::string& p) { return cabsusp::plant::load_scenario(p); }, validate);
   return 0;
 }
