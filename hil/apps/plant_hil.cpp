@@ -28,7 +28,8 @@ namespace ch = cabsusp::hil;
 const char* const kUsage =
     "usage: cabsusp-plant hil --bus vcan0 --scenario S [--params P] [--realtime]\n"
     "                         [--controller stock|off|on|sa|nj|hsac] [--bsky N --vo V]\n"
-    "                         [--duration S] [--trace-format csv|npy] [--integrator cvode|erk]\n"
+    "                         [--duration S] [--speed-mph V] [--sleeper-mass-kg M]\n"
+    "                         [--trace-format csv|npy] [--integrator cvode|erk]\n"
     "                         [--rtol X] [--timeout-ms N] [--out DIR]\n"
     "\n"
     "The plant as a node on a SocketCAN bus: configures the ECU there (ECU_CONFIG/ACK), then\n"

@@ -32,10 +32,14 @@ std::string number_text(double x) {
   os << x;
   return os.str();
 }
+}  // namespace
 
-// A plain decimal: digits, then optionally '.' and digits; what strtod alone would also
-// take (a blank, a sign, hex, an exponent, inf/nan) is refused.
-bool plain_decimal(const std::string& v, double& x) {
+bool plain_decimal(const std::string& v, double& x, bool allow_minus) {
+  if (allow_minus && !v.empty() && v[0] == '-') {
+    if (!plain_decimal(v.substr(1), x)) return false;
+    x = -x;
+    return true;
+  }
   const std::size_t dot = v.find('.');
   const std::string whole = v.substr(0, dot);
   const std::string frac = dot == std::string::npos ? "" : v.substr(dot + 1);
@@ -48,7 +52,6 @@ bool plain_decimal(const std::string& v, double& x) {
   x = std::strtod(v.c_str(), nullptr);
   return std::isfinite(x);
 }
-}  // namespace
 
 bool is_ecu_build_option(const std::string& opt) {
   return std::find(std::begin(kBuildOptions), std::end(kBuildOptions), opt) != std::end(kBuildOptions);

@@ -722,10 +722,11 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       road_seed = cp::parse_road_seed(v);
       if (!road_seed) throw HilUsage("option --road-seed: not an integer 0..2^63-1: '" + v + "'");
     } else if (o == "--speed-mph" || o == "--sleeper-mass-kg") {
-      char* end = nullptr;
-      const double x = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(x)) {
-        throw HilUsage("option " + o + ": not a number: '" + v + "'");
+      // As --endstop-zone-mm: a plain decimal, a minus allowed (a lighter sleeper load; a
+      // negative speed gets the key's own sign check).
+      double x = 0.0;
+      if (!plain_decimal(v, x, true)) {
+        throw HilUsage("option " + o + ": not a plain decimal number: '" + v + "'");
       }
       (o == "--speed-mph" ? cli.overrides.speed_mph : cli.overrides.sleeper_mass_kg) = x;
     } else if (o == "--out") {

@@ -60,7 +60,7 @@ void check_reached(TomlReader& r, const std::string& key, double at_m, double tr
     std::ostringstream os;
     os << "at " << at_m << " m, but the tractor covers " << travelled_m
        << " m in the scenario (speed profile and duration_s): it is never reached";
-    r.fail(key, os.str());
+    r.fail(key, os.str(), "input.speed_mph");
   }
 }
 
@@ -216,6 +216,7 @@ Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrid
                        "the scenario's, give it there");
     }
     r.override_number("sleeper.mass_kg", *overrides.sleeper_mass_kg, "--sleeper-mass-kg");
+    s.sleeper_mass_origin = "--sleeper-mass-kg";
   }
   if (kind == "sine") {
     s.kind = Scenario::Kind::sine;

@@ -18,9 +18,27 @@ std::optional<Integrator> integrator_from_name(const std::string& name) {
 
 const char* integrator_name(Integrator i) { return i == Integrator::erk ? "erk" : "cvode"; }
 
+namespace {
+// The model's check of the sleeper load (positive mass and inertia with the params' cab)
+// named as the scenario key or the option that set it.
+Model scenario_model(const Params& p, DamperKind damper, const Scenario& s) {
+  try {
+    return Model(p, damper, s.leveling, s.sleeper);
+  } catch (const InputError& e) {
+    if (s.source.empty()) throw;
+    const std::string with = std::string(e.what()) + " with params " + p.name;
+    if (!s.sleeper_mass_origin.empty()) {
+      throw InputError("option " + s.sleeper_mass_origin + ": " + with + " (it replaces " + s.source +
+                       ":sleeper.mass_kg)");
+    }
+    throw InputError(s.source + ":sleeper.mass_kg: " + with);
+  }
+}
+}  // namespace
+
 Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
                        const Eigen::Vector2d& initial_current_a, const SimulationOptions& options)
-    : model_(p, damper, s.leveling, s.sleeper),
+    : model_(scenario_model(p, damper, s)),
       inputs_(s, options.duration_s),
       options_(options),
       sensors_(options.sample_s, s.noise_rms_mv, s.noise_seed),

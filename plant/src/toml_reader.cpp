@@ -335,12 +335,21 @@ TomlReader::TomlReader(std::string path) : path_(std::move(path)) {
 void TomlReader::override_number(const std::string& key, double v, const std::string& origin) {
   const std::size_t dot = key.rfind('.');
   auto* parent = dot == std::string::npos ? &table_ : table_.at_path(key.substr(0, dot)).as_table();
-  if (!parent || !node(key)) fail(key, "missing key (" + origin + " replaces it)");
+  if (!parent || !node(key)) {
+    fail(key, "missing key (" + origin + " only replaces a value the file gives: give " + key + " there)");
+  }
+  // A wrongly typed file value is the file's error, whatever replaces it.
+  if (auto n = node(key); !n.is_floating_point() && !n.is_integer()) {
+    std::ostringstream os;
+    os << "expected a number, got a " << n.type() << " (before " << origin << " replaces it)";
+    fail(key, os.str());
+  }
   parent->insert_or_assign(key.substr(dot == std::string::npos ? 0 : dot + 1), v);
   origins_[key] = origin;
 }
 
-void TomlReader::fail(const std::string& key, const std::string& what) const {
+void TomlReader::fail(const std::string& key, const std::string& what,
+                      const std::string& depends_on) const {
   if (const auto o = origins_.find(key); o != origins_.end()) {
     throw InputError("option " + o->second + ": " + what + " (it replaces " + path_ + ":" + key + ")");
   }
@@ -348,11 +357,13 @@ void TomlReader::fail(const std::string& key, const std::string& what) const {
   if (auto n = node(key); n && n.node()) {
     line = " (line " + std::to_string(n.node()->source().begin.line) + ")";
   }
-  // Another key's check may follow from an overridden value (a bump out of reach at a
-  // lower speed): say which.
+  // A check that follows from an overridden value (a bump out of reach at a lower speed)
+  // says which option set it; no other check does.
   std::string with;
-  for (const auto& [k, o] : origins_) with += (with.empty() ? " (with option " : ", ") + o + " for " + k;
-  throw InputError(path_ + ":" + key + ": " + what + line + (with.empty() ? "" : with + ")"));
+  if (const auto o = origins_.find(depends_on); !depends_on.empty() && o != origins_.end()) {
+    with = " (with option " + o->second + " for " + depends_on + ")";
+  }
+  throw InputError(path_ + ":" + key + ": " + what + line + with);
 }
 
 toml::node_view<const toml::node> TomlReader::node(const std::string& key) const {

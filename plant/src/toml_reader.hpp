@@ -46,7 +46,11 @@ class TomlReader {
   // then names `origin` (the option) instead of the file's line.
   void override_number(const std::string& key, double v, const std::string& origin);
 
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const;
+  // FILE:KEY: what (line N); "option O: ..." when KEY is overridden. depends_on: the key
+  // whose value this check follows from (input.speed_mph for a place on the road); when
+  // that key is overridden the error ends "(with option O for depends_on)".
+  [[noreturn]] void fail(const std::string& key, const std::string& what,
+                         const std::string& depends_on = {}) const;
   const std::string& path() const { return path_; }
 
  private:

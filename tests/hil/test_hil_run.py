@@ -319,6 +319,15 @@ def case_usage(args):
     expect2([args.replay, "--log", out, "--kf", "1400"],
             "--kf, --endstop-zone-mm and --schedule-scale are the firmware's build: only with "
             "--ecu")
+    # the scenario overrides: plain decimals (a minus for the key's own sign check), as
+    # --endstop-zone-mm; cabsusp-plant hil parses them before it opens any socket
+    for opt, scen in (("--speed-mph", "road-bump-35mph"), ("--sleeper-mass-kg", "road-sleeper-heavy")):
+        for v in (" 35", "35 ", "+35", "0x23", "3.5e1", "35.", ".5", "--5", "nan", "inf", ""):
+            for prog in ([h, "run", "--out", out], [args.plant, "hil", "--bus", "vcan0"]):
+                expect2(prog + ["--scenario", scen, opt, v],
+                        f"option {opt}: not a plain decimal number: '{v}'")
+    expect2([args.plant, "hil", "--bus", "vcan0", "--scenario", "road-bump-35mph",
+             "--speed-mph", "95"], "option --speed-mph: out of range [0, 90], got 95")
     expect2([h, "run", "--scenario", "still", "--duration", "x", "--out", out], "--duration")
     expect2([h, "run", "--scenario", "road-rough-iso-c", "--road-seed", "-1", "--out", out],
             "--road-seed")
@@ -424,7 +433,7 @@ def case_scenario(args):
             "(it replaces ", "road-bump-35mph.toml:input.speed_mph)")
     expect2(bump + ["--speed-mph", "-1"], "option --speed-mph: must be >= 0")
     for v in ("x", "", "nan", "inf", "40mph"):
-        expect2(bump + ["--speed-mph", v], f"option --speed-mph: not a number: '{v}'")
+        expect2(bump + ["--speed-mph", v], f"option --speed-mph: not a plain decimal number: '{v}'")
     expect2(bump + ["--speed-mph", "0"], "option --speed-mph: the tractor never moves")
     # 1 mph for 6 s: 2.7 m, the bump is at 20 m
     expect2(bump + ["--speed-mph", "1"], "road-bump-35mph.toml:road.bump[0].at_m: at 20 m",
@@ -436,9 +445,31 @@ def case_scenario(args):
     expect2(heavy + ["--sleeper-mass-kg", "2001"],
             "option --sleeper-mass-kg: out of range [-500, 2000], got 2001",
             "road-sleeper-heavy.toml:sleeper.mass_kg)")
-    expect2(heavy + ["--sleeper-mass-kg", "1e"], "option --sleeper-mass-kg: not a number: '1e'")
+    expect2(heavy + ["--sleeper-mass-kg", "1e"],
+            "option --sleeper-mass-kg: not a plain decimal number: '1e'")
+    # an error in a key the speed does not touch is the file's alone
+    noisy = os.path.join(args.workdir, "road-bump-noisy.toml")
+    with open(os.path.join(scen_dir, "road-bump-35mph.toml"), encoding="utf-8") as f:
+        text = f.read()
+    with open(noisy, "w", encoding="utf-8") as f:
+        f.write(text + "\n[sensor]\nnoise_rms_mv = -1.0\nnoise_seed = 1\n")
+    r = subprocess.run([args.hil, "run", "--scenario", noisy, "--speed-mph", "40", "--out",
+                        os.path.join(args.workdir, "u")], capture_output=True, text=True, check=False)
+    check(r.returncode == 2 and "road-bump-noisy.toml:sensor.noise_rms_mv: must be >= 0" in r.stderr
+          and "--speed-mph" not in r.stderr, f"unrelated key blamed on the option:\n{r.stderr}")
     expect2(bump + ["--sleeper-mass-kg", "100"], "option --sleeper-mass-kg: ",
             "road-bump-35mph.toml has no [sleeper] table")
+    # the model's check of the load (positive mass and inertia with the params' cab) names
+    # the scenario key, or the option that set it: -500 kg at (3, 1.5, 2) m leaves the
+    # 1702 kg table-3.2 cab a mass matrix with a negative eigenvalue (about -3617 kg m^2)
+    far = copy_with("road-sleeper-heavy", "x_m = -0.8\ny_m = 0.2\nz_m = 0.3",
+                    "x_m = 3.0\ny_m = 1.5\nz_m = 2.0")
+    expect2(["--scenario", far, "--sleeper-mass-kg", "-500"], "option --sleeper-mass-kg: sleeper "
+            "load: -500", "without positive mass or inertia with params table-3.2 (it replaces ",
+            "-copy.toml:sleeper.mass_kg)")
+    farm = copy_with("road-sleeper-heavy", "mass_kg = 120.0\nx_m = -0.8\ny_m = 0.2\nz_m = 0.3",
+                     "mass_kg = -500.0\nx_m = 3.0\ny_m = 1.5\nz_m = 2.0")
+    expect2(["--scenario", farm], "-copy.toml:sleeper.mass_kg: sleeper load: -500")
     r = subprocess.run([args.hil, "run", "--check"] + heavy + ["--speed-mph", "50",
                         "--sleeper-mass-kg", "80"], capture_output=True, text=True, check=False)
     check(r.returncode == 0 and r.stdout.rstrip("\n").endswith(

@@ -198,6 +198,36 @@ static void scenario_overrides_replace_the_key(void** state) {
     assert_non_null(std::strstr(e.what(), "option --speed-mph: "));
     assert_non_null(std::strstr(e.what(), "is a sine scenario (input.kind), not a road one"));
   }
+  // A check that does not follow from the speed is the file's alone.
+  cp::ScenarioOverrides v40;
+  v40.speed_mph = 40.0;
+  const std::string noisy =
+      write_temp("s_noisy.toml", read(bump) + "\n[sensor]\nnoise_rms_mv = -1.0\nnoise_seed = 1\n");
+  try {
+    cp::load_scenario(noisy, v40);
+    fail();
+  } catch (const cp::InputError& e) {
+    print_message("  %s\n", e.what());
+    assert_non_null(std::strstr(e.what(), (noisy + ":sensor.noise_rms_mv: must be >= 0").c_str()));
+    assert_null(std::strstr(e.what(), "--speed-mph"));
+  }
+  // Speed changes keep their to_mph: road-braking (55 mph, then to 15 mph) at 40 mph.
+  const std::string braking = cp::resolve_data_file("road-braking", "scenarios");
+  const cp::Scenario brake40 = cp::load_scenario(braking, v40);
+  assert_true(brake40.road.speed_mps == 40.0 * 0.44704);
+  assert_true(brake40.road.speed_changes.size() == 1);
+  assert_true(brake40.road.speed_changes[0].to_mps == 15.0 * 0.44704);
+  assert_true(brake40.road.speed_changes[0].start_s == 3.0);
+  // The option replaces only a value the file has, and a wrongly typed one stays the file's.
+  cp::ScenarioOverrides m80;
+  m80.sleeper_mass_kg = 80.0;
+  expect_error(with(m80),
+               write_temp("s_nomass.toml", replace(read(heavy), "mass_kg = 120.0\n", "")),
+               "sleeper.mass_kg", "missing key (--sleeper-mass-kg only replaces a value the file gives");
+  const std::string typed = write_temp("s_typed.toml", replace(read(heavy), "mass_kg = 120.0", "mass_kg = \"120\""));
+  expect_error(with(m80), typed, "sleeper.mass_kg", "expected a number, got a string");
+  expect_error(with(m80), typed, "sleeper.mass_kg", "(line ");
+
   cp::ScenarioOverrides kg;
   kg.sleeper_mass_kg = -501.0;
   expect_error(with(kg), heavy, "sleeper.mass_kg", "option --sleeper-mass-kg: out of range [-500, 2000]");

@@ -93,6 +93,10 @@ constexpr std::uint32_t kSchedScaleMax_q16 = 262144;
 bool is_ecu_build_option(const std::string& opt);
 // OPT's VALUE into build; std::invalid_argument "option OPT: what is wrong" otherwise.
 void parse_ecu_build_option(const std::string& opt, const std::string& value, EcuBuild& build);
+// A plain decimal into x: digits, then optionally '.' and digits (and a leading '-' if
+// allow_minus); false for what strtod alone would also take (a blank, '+', hex, an
+// exponent, inf/nan). The command-line numbers of the ECU build and the scenario overrides.
+bool plain_decimal(const std::string& v, double& x, bool allow_minus = false);
 // The options that give build ("--kf 1400 --schedule-scale 1.5"; "" for none set).
 std::string ecu_build_options(const EcuBuild& build);
 // --help text of the three options for a program where every controller takes them.

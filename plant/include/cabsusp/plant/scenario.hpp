@@ -90,6 +90,9 @@ struct Scenario {
   Trapezoid lateral_mps2;  // lateral acceleration, + = toward the left (left turn)
   Trapezoid braking_mps2;  // deceleration, + = braking (nose dives)
   SleeperLoad sleeper;
+  // The option that replaced [sleeper] mass_kg ("--sleeper-mass-kg"; "" = the file's), so
+  // the model's check of the load (Simulation) names it.
+  std::string sleeper_mass_origin;
   bool leveling = true;
 
   double noise_rms_mv = 0.0;  // sensor noise at the sensor output, 0 = off
