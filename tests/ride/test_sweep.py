@@ -422,6 +422,14 @@ class ScenarioAxes(unittest.TestCase):
         self.assertNotIn("--sleeper-mass-kg", cmd)
         self.assertFalse({"--speed-mph", "--sleeper-mass-kg"} & set(
             sweep.hil_command("H", by[want[2]], None)))
+        # -0.0 is 0: key and option "0", not "-0" (number_list: also schedule_scale)
+        zero = self.load('[axes]\nscenarios = ["road-sleeper-heavy"]\ncontrollers = ["hsac"]\n'
+                         'sleeper_mass_kg = [-0.0]\nschedule_scale = [-0.0]\n')
+        (r0,) = zero["runs"]
+        self.assertTrue(r0["key"].endswith("_sched0__sleeper0"), r0["key"])
+        cmd = sweep.hil_command("H", r0, None)
+        self.assertEqual(cmd[cmd.index("--sleeper-mass-kg") + 1], "0")
+        self.assertEqual(cmd[cmd.index("--schedule-scale") + 1], "0")
         # 35.0 and 35 are one key
         again = self.load('[axes]\nscenarios = ["road-bump-35mph"]\ncontrollers = ["stock"]\n'
                           'speed_mph = [35.0, 40.50]\n')
@@ -438,8 +446,17 @@ class ScenarioAxes(unittest.TestCase):
     def test_old_results_table_resumes(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "results.csv")
-            old = sweep.HEAD_BEFORE_SCENARIO_AXES
-            self.assertEqual(len(old), len(sweep.HEAD) - 2)
+            # the header of the version before the axes, written out (frozen): not derived
+            # from the current one
+            old = ["key", "status", "attempts", "error", "scenario", "params", "config",
+                   "controller", "bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm",
+                   "schedule_scale", "road_seed", "duration_s", "wall_s", "worker",
+                   "accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
+                   "accel.a_L_mps2.wrms_mps2", "accel.a_R_mps2.wrms_mps2",
+                   "accel.a_L_mps2.vdv_mps175", "accel.a_R_mps2.vdv_mps175",
+                   "bpost_total.av_mps2", "displacement.peak_abs_m", "impacts",
+                   "dampers.L.endstop_time_s", "dampers.R.endstop_time_s",
+                   "dampers.L.current_mean_a", "dampers.R.current_mean_a"]
             row = {h: "" for h in old} | {"key": "k1", "status": "ok", "scenario": "route"}
             with open(path, "w", newline="") as f:
                 w = csv.writer(f)
@@ -454,6 +471,24 @@ class ScenarioAxes(unittest.TestCase):
             back = dict(zip(sweep.HEAD, rows[1]))
             self.assertEqual((back["key"], back["scenario"], back["speed_mph"]),
                              ("k1", "route", ""))
+
+
+class OverrideErrors(unittest.TestCase):
+    """Which axis a cabsusp-hil --check refusal blames: the option's own error or one that
+    follows from it (hil/README.md), never a substring elsewhere in the line."""
+
+    def test_shapes(self):
+        k = sweep._override_key
+        self.assertEqual(k("cabsusp-hil: option --speed-mph: out of range [0, 90], got 95 "
+                           "(it replaces s.toml:input.speed_mph)"), "axes.speed_mph")
+        self.assertEqual(k("cabsusp-hil: s.toml:road.bump[0].at_m: at 20 m, but ... never "
+                           "reached (line 17) (with option --speed-mph for input.speed_mph)"),
+                         "axes.speed_mph")
+        self.assertEqual(k("cabsusp-hil: option --sleeper-mass-kg: sleeper load: -500 kg ..."),
+                         "axes.sleeper_mass_kg")
+        self.assertIsNone(k("cabsusp-hil: s.toml:sensor.noise_rms_mv: must be >= 0 (wrong "
+                            "sign), got -1 (line 30)"))
+        self.assertIsNone(k("cabsusp-hil: s.toml:name: see --speed-mph (line 2)"))
 
 
 @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
@@ -513,6 +548,54 @@ class SpeedSweep(unittest.TestCase):
             self.assertIn(f"{path}:axes.speed_mph: scenario road-bump-35mph", p.stderr)
             self.assertIn("road.bump[0].at_m", p.stderr)
             self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+    def test_unrelated_key_is_the_scenarios(self):
+        with tempfile.TemporaryDirectory() as d:
+            noisy = os.path.join(d, "road-bump-noisy.toml")
+            with open(os.path.join(ROOT, "plant", "scenarios", "road-bump-35mph.toml")) as f:
+                text = f.read()
+            with open(noisy, "w") as f:
+                f.write(text.replace('name = "road-bump-35mph"', 'name = "road-bump-noisy"')
+                        + "\n[sensor]\nnoise_rms_mv = -1.0\nnoise_seed = 1\n")
+            path = os.path.join(d, "bad.toml")
+            with open(path, "w") as f:
+                f.write(f'[axes]\nscenarios = ["{noisy}"]\ncontrollers = ["stock"]\n'
+                        'speed_mph = [40]\n')
+            p = run_sweep(path, os.path.join(d, "out"))
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(f"{path}:axes.scenarios: scenario road-bump-noisy", p.stderr)
+            self.assertIn("sensor.noise_rms_mv: must be >= 0", p.stderr)
+            self.assertNotIn("axes.speed_mph", p.stderr)
+
+
+@unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class SleeperSweep(unittest.TestCase):
+    """Two sleeper loads (1 s): each controller row against stock at the same load."""
+
+    def test_stock_per_load(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "loads.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 1\n[axes]\nscenarios = ["road-sleeper-heavy"]\n'
+                        'controllers = ["stock", "hsac"]\nsleeper_mass_kg = [0, 400]\n')
+            out = os.path.join(d, "out")
+            p = run_sweep(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            rows = {(r["config"], r["sleeper_mass_kg"]): r for r in rows_of(out)}
+            m = "accel.a_L_mps2.wrms_mps2"
+            with open(os.path.join(out, "summary.csv"), newline="") as f:
+                summ = {(r["sleeper_mass_kg"], r["config"], r["metric"]): r
+                        for r in csv.DictReader(f)}
+            stocks = []
+            for kg in ("0.0", "400.0"):
+                stock = float(rows[("stock", kg)][m])
+                hsac = float(rows[("hsac_bsky50000_vo100", kg)][m])
+                stocks.append(stock)
+                self.assertEqual(int(summ[(kg, "stock", m)]["n"]), 1)
+                imp = summ[(kg, "hsac_bsky50000_vo100", "improvement_pct." + m)]
+                self.assertAlmostEqual(float(imp["median"]), 100 * (stock - hsac) / stock,
+                                       delta=1e-4)
+            self.assertNotEqual(stocks[0], stocks[1], "0 and 400 kg gave the same stock run")
 
 
 class BadInput(unittest.TestCase):

@@ -52,6 +52,7 @@ import contextlib
 import csv
 import math
 import os
+import re
 import subprocess
 import sys
 import time
@@ -145,7 +146,7 @@ def number_list(axes, key, where, lo, hi, unit):
                 math.isfinite(x) and lo <= x <= hi and abs(x * 1000 - round(x * 1000)) < 1e-6):
             raise SweepError(f"{where}.{key}: {x!r} is not in {lo}..{hi}{unit} in steps of "
                              "0.001")
-        out.append(float(x))
+        out.append(float(x) + 0.0)  # + 0.0: -0.0 is 0 (key "0", option "0", not "-0")
     if len(set(out)) != len(out):
         raise SweepError(f"{where}.{key}: a value is given twice")
     return out
@@ -343,6 +344,19 @@ def hil_command(hil, run, duration_s):
     return cmd
 
 
+# cabsusp-hil's errors that come from an override (hil/README.md): on the option's own
+# value "option OPT: ..." and a check that follows from it "FILE:KEY: ... (with option OPT
+# for KEY)"; an error in any other key is the scenario file's.
+_OVERRIDE_ERROR = re.compile(r"^(?:cabsusp-hil: )?option (--speed-mph|--sleeper-mass-kg): |"
+                             r" \(with option (--speed-mph|--sleeper-mass-kg) for [\w.]+\)$")
+
+
+def _override_key(first):
+    """The axis (axes.speed_mph, axes.sleeper_mass_kg) an error line blames, or None."""
+    m = _OVERRIDE_ERROR.search(first)
+    return None if m is None else "axes." + (m[1] or m[2])[2:].replace("-", "_")
+
+
 def check(hil, path, sweep):
     """cabsusp-hil run --check once per scenario, params, speed and sleeper mass: FILE:KEY
     on a refusal."""
@@ -355,9 +369,7 @@ def check(hil, path, sweep):
         if r.returncode != 0:
             first = next((l for l in r.stderr.splitlines() if l.strip()), "")
             key = ("run.duration_s" if "past the end" in first else
-                   "axes.speed_mph" if "--speed-mph" in first else
-                   "axes.sleeper_mass_kg" if "--sleeper-mass-kg" in first else
-                   "axes.scenarios")
+                   _override_key(first) or "axes.scenarios")
             raise SweepError(f"{path}:{key}: scenario {scenario_name(s)} on params {pp}: "
                              f"{first.removeprefix('cabsusp-hil: ')}")
 
