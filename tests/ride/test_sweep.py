@@ -9,7 +9,10 @@ and a row cut short: every key once, the finished rows untouched); Ctrl-C mid-sw
 (every key once, all ok); a failing run recorded with its error after one retry and run
 again by the next invocation; bad sweep files exit 2 naming FILE:KEY before anything
 runs; the speed_mph and sleeper_mass_kg axes (the keys, the options, the scenarios that
-do not take them; a 2-speed sweep equal to the single runs, summarised per speed). Needs CABSUSP_HIL (set by the ctest registration); skipped without it.
+do not take them; a 2-speed sweep equal to the single runs, summarised per speed); the
+same sweep on an existing cluster (a standalone dask scheduler and workers, by
+--scheduler-file and --scheduler) equal to the LocalCluster's. Needs CABSUSP_HIL (set by
+the ctest registration); skipped without it.
 """
 
 import contextlib
@@ -179,6 +182,76 @@ class Sweep(unittest.TestCase):
 
 
 @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+class ExistingCluster(unittest.TestCase):
+    """The same sweep on a cluster the engine did not start: a `dask scheduler` and two
+    `dask worker` processes from the venv, reached through --scheduler-file (as a Slurm
+    launch would hand it over) and through --scheduler tcp://HOST:PORT; every key once, the
+    metrics equal to the LocalCluster sweep's, and the cluster left running."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="ride-sweep-cluster-")
+        cls.file = os.path.join(cls.tmp, "sweep.toml")
+        with open(cls.file, "w") as f:
+            f.write(SWEEP)
+        cls.sched_file = os.path.join(cls.tmp, "scheduler.json")
+        dask = os.path.join(os.path.dirname(sys.executable), "dask")
+        log = open(os.path.join(cls.tmp, "cluster.log"), "w")
+        # as tools/ride/README.md "Sweeps" says: the scheduler (it unpickles the task graph)
+        # and the workers import the ride package from the repository's tools/
+        env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "tools"))
+        cls.procs = [subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", "0",
+                                       "--no-dashboard", "--scheduler-file", cls.sched_file],
+                                      stdout=log, stderr=log, env=env)]
+        deadline = time.monotonic() + 60
+        while not os.path.isfile(cls.sched_file) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        cls.procs += [subprocess.Popen([dask, "worker", "--scheduler-file", cls.sched_file,
+                                        "--nworkers", "1", "--nthreads", "1",
+                                        "--no-dashboard", "--local-directory", cls.tmp],
+                                       stdout=log, stderr=log, env=env) for _ in range(2)]
+        cls.local = os.path.join(cls.tmp, "local")
+        cls.p_local = run_sweep(cls.file, cls.local)
+
+    @classmethod
+    def tearDownClass(cls):
+        for p in cls.procs:
+            p.terminate()
+        for p in cls.procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def check_same_as_local(self, out, p):
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual(self.p_local.returncode, 0, self.p_local.stderr)
+        got = {r["key"]: r for r in rows_of(out)}
+        want = {r["key"]: r for r in rows_of(self.local)}
+        self.assertEqual(sorted(got), sorted(KEYS))
+        for key in KEYS:
+            self.assertEqual(got[key]["status"], "ok", key)
+            for m in sweep.METRICS:
+                self.assertEqual(got[key][m], want[key][m], f"{key} {m}")
+        for proc in self.procs:
+            self.assertIsNone(proc.poll(), "the sweep stopped a cluster it did not start")
+
+    def test_scheduler_file(self):
+        self.assertTrue(os.path.isfile(self.sched_file), "dask scheduler did not start")
+        out = os.path.join(self.tmp, "by-file")
+        self.check_same_as_local(out, run_sweep(self.file, out, "--scheduler-file",
+                                                self.sched_file))
+
+    def test_scheduler_address(self):
+        import json
+        with open(self.sched_file) as f:
+            address = json.load(f)["address"]
+        self.assertTrue(address.startswith("tcp://127.0.0.1:"), address)
+        out = os.path.join(self.tmp, "by-address")
+        self.check_same_as_local(out, run_sweep(self.file, out, "--scheduler", address))
+
+
 class Robustness(unittest.TestCase):
     def setUp(self):
         self.tmp = tempfile.mkdtemp(prefix="ride-sweep-test-")
