@@ -283,12 +283,13 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     }
 }
 
-/* n steps at a standing offset d_um, no motion (the window fills, the means stay empty). */
-static void hold(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um, int n)
+/* n steps at a standing offset d_um, no motion (the window fills, the means stay empty);
+ * *out is the last step's output. */
+static void hold(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um, int n,
+                 hsac_out_t *out)
 {
-    hsac_out_t out;
     for (int k = 0; k < n; k++) {
-        hsac_step(side, cfg, d_um, 0, 0, 0, &out);
+        hsac_step(side, cfg, d_um, 0, 0, 0, out);
     }
 }
 
@@ -358,7 +359,7 @@ static void test_schedule_acts_near_the_stops(void **state)
     double m, f;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    hold(&side, &cfg, 7000, 1000);
+    hold(&side, &cfg, 7000, 1000, &out);
     m = out.m_q16 / 65536.0;
     assert_true(fabs(out.m_mean_q16 / 65536.0 - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-4);
     assert_true(fabs(m - (5.0 + 15.0 * 0.5 / 6.5)) < 1e-3);   /* risen within 5 s */
@@ -414,7 +415,7 @@ static void test_schedule_weight_clips(void **state)
     hsac_out_t out;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    hold(&side, &cfg, 7000, 1000);
+    hold(&side, &cfg, 7000, 1000, &out);
     side.endstop.zone_um = 100000;
     hsac_step(&side, &cfg, 90000, 0, 0, 0, &out);      /* beyond 12 + 65.5 mm: w = 1 */
     assert_true(fabs(out.bsky_nspm - 50000.0 * out.m_q16 / 65536.0) <= 1.0);
@@ -648,7 +649,7 @@ static void test_ceiling_spares_the_endstop(void **state)
     hsac_out_t out;
     cfg_defaults(&cfg);
     hsac_init(&side);
-    hold(&side, &cfg, 0, 1000);
+    hold(&side, &cfg, 0, 1000, &out);
     assert_true(side.ceiling.f_slow_q15 < 6553U + 64U);   /* F_MIN within the lag */
     hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
     hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);
@@ -691,7 +692,7 @@ static void test_ceiling_config_modes_and_bound(void **state)
     for (int sign = 1; sign >= -1; sign -= 2) {
         /* d_pred = d + 0.2 m/s * 25 ms = d + 5 mm; the stroke keeps speeding up */
         hsac_init(&side);
-        hold(&side, &cfg, 0, 1000);
+        hold(&side, &cfg, 0, 1000, &out);
         hsac_step(&side, &cfg, sign * 2999, sign * 150000, 0, 0, &out);
         hsac_step(&side, &cfg, sign * 2999, sign * 200000, 0, 0, &out);
         assert_int_equal(out.current_ma, 967U);
