@@ -48,6 +48,7 @@
 #define CEILING_F_LO_Q15            22938   /* 0.7: below, the ceiling holds fully            */
 #define CEILING_F_HI_Q15            29491   /* 0.9: above, it is lifted                       */
 #define CEILING_ONE_Q15             32768
+#define CEILING_W_ONE_Q16           65536U  /* weight 1.0 of ceiling_lift_ma             */
 #define CEILING_V_MAX_UMPS          4194304 /* |v| clip: c_ref * v_mm stays below 2^32        */
 /* hsac caps the rattle term only while the predicted travel is inside this (beyond it the
  * stroke may need more than a passive damper to stay off the stop: docs/CONTROLLER.md). */
@@ -80,12 +81,32 @@ void ceiling_restart(ceiling_t *c);
 void ceiling_update(ceiling_t *c, int32_t f_q16, bool evident);
 
 /**
+ * @brief  The reference passive damper's current for this stroke velocity, unlifted:
+ *         I_cap = c_ref |v_rel| / K_F (formats above), clipped to CS_I_MAX_MA. hsac uses
+ *         it as the ceiling's base and as the extension floor (hsac.h).
+ * @param[in] c            configuration (c_ref_nspm); NULL gives 0 (no reference).
+ * @param[in] vrel_umps    relative velocity, um/s, any int32 (|v| clipped to 2^22).
+ * @param[in] k_f_n_per_a  damper force per ampere, N/A; 0 gives 0.
+ * @return mA, 0..CS_I_MAX_MA; 0 when c_ref_nspm is 0.
+ */
+uint16_t ceiling_passive_ma(const ceiling_t *c, int32_t vrel_umps, uint16_t k_f_n_per_a);
+
+/**
+ * @brief  A cap lifted toward CS_I_MAX_MA by a weight: cap + ((CS_I_MAX_MA - cap) * w >> 16),
+ *         truncated; w = 0 keeps the cap, w = 1.0 gives CS_I_MAX_MA.
+ * @param[in] cap_ma  the cap, mA (above CS_I_MAX_MA taken as CS_I_MAX_MA).
+ * @param[in] w_q16   the weight, Q16 (above CEILING_W_ONE_Q16 taken as 1.0).
+ * @return mA, cap_ma..CS_I_MAX_MA. 32-bit arithmetic only.
+ */
+uint16_t ceiling_lift_ma(uint16_t cap_ma, uint32_t w_q16);
+
+/**
  * @brief  The ceiling's current for this stroke velocity.
  * @param[in] c            state; NULL gives CS_I_MAX_MA (no ceiling).
  * @param[in] vrel_umps    relative velocity, um/s, any int32 (|v| clipped to 2^22).
  * @param[in] k_f_n_per_a  damper force per ampere, N/A; 0 gives CS_I_MAX_MA.
- * @return mA, 0..CS_I_MAX_MA: I_cap + (CS_I_MAX_MA - I_cap) * w (formats above);
- *         CS_I_MAX_MA when c_ref_nspm is 0.
+ * @return mA, 0..CS_I_MAX_MA: ceiling_lift_ma(ceiling_passive_ma(...), w) (formats
+ *         above); CS_I_MAX_MA when c is NULL, c_ref_nspm is 0 or k_f_n_per_a is 0.
  */
 uint16_t ceiling_current_ma(const ceiling_t *c, int32_t vrel_umps, uint16_t k_f_n_per_a);
 

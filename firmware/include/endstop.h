@@ -33,14 +33,18 @@
 #ifndef ENDSTOP_H
 #define ENDSTOP_H
 
+#include <stdbool.h>
 #include <stdint.h>
 
+/* The bump stops' gap the ECU is built for: the cab's elastomer stops engage at +-25 mm
+ * of travel (plant/params/table-3.2.toml, an assumption of docs/design.md). */
+#define ENDSTOP_STOP_UM           25000
 #define ENDSTOP_ZONE_UM_DEFAULT   15000    /* Zone 2 at |d| >= 15 mm (Marcu 2009 §8.3) */
 #define ENDSTOP_I_SAT_MA_DEFAULT  2000U    /* I_sat = 2 A, the current driver limit    */
 #define ENDSTOP_LOOKAHEAD_MS_DEFAULT       25U     /* filter + period + coil lag      */
 #define ENDSTOP_RATTLE_MASS_KG_DEFAULT     926U    /* apparent mass, one rear corner  */
 #define ENDSTOP_RATTLE_K_N_PER_MM_DEFAULT  33U     /* rear air spring                 */
-#define ENDSTOP_RATTLE_LIMIT_UM_DEFAULT    23000   /* 2 mm short of the 25 mm stops   */
+#define ENDSTOP_RATTLE_LIMIT_UM_DEFAULT    (ENDSTOP_STOP_UM - 2000) /* 2 mm short of them */
 #define ENDSTOP_RATTLE_MIN_UM_DEFAULT      1000    /* below: I_sat                    */
 /* Input clips of the two additions (beyond them the result is saturated anyway). */
 #define ENDSTOP_VREL_MAX_UMPS     4194304  /* 2^22 um/s: lookahead products < 2^31    */
@@ -99,6 +103,16 @@ uint16_t endstop_current_ma(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel
  *         arithmetic), saturated to the int32 range.
  */
 int32_t endstop_predict_um(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel_umps);
+
+/**
+ * @brief  Whether the cab is on a bump stop and still moving into it: |d| >= ENDSTOP_STOP_UM
+ *         and d * vrel > 0 (strictly; vrel == 0 is not moving).
+ * @param[in] d_um       relative displacement, um, any int32 (measured, not predicted).
+ * @param[in] vrel_umps  relative velocity, um/s, any int32.
+ * @return true on the stop toward it. No arithmetic beyond an absolute value (|INT32_MIN|
+ *         taken as 2^31).
+ */
+bool endstop_on_stop(int32_t d_um, int32_t vrel_umps);
 
 /**
  * @brief  Rattle-space current: brake a stroke toward the stop within the space left.

@@ -22,6 +22,11 @@
  *   |d_pred| < CEILING_RATTLE_INNER_UM, at the current of a passive damper c_ref |v_rel|
  *   (lifted at the cab's resonance; on I_nj also lifted by the schedule's weight w near
  *   the stops: cap + (I_max - cap) * w, truncated); Eq. 8.2 is never capped;
+ *   two exceptions at the ends of the travel (docs/CONTROLLER.md, change 8): on the
+ *   stop and still moving into it (endstop_on_stop, on the measured d) I_es = 0, the
+ *   elastomer takes the load; while d_pred >= HSAC_EXT_FLOOR_UM and v_rel > 0 (a
+ *   free-running extension, off the stop) I_es is at least ceiling_passive_ma, the
+ *   stock damper's current;
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
  * The schedule, the slew, the frequency factor and the ceiling's slowed factor run in
  * every mode, so they are warm
@@ -46,6 +51,11 @@
  * ramp of at most HSAC_RAMP_MAX_UM: a zone beyond near + 65 mm is taken as there). */
 #define HSAC_NEAR_UM      12000
 #define HSAC_RAMP_MAX_UM  65535
+
+/* The extension floor: while the predicted travel is at least this far into extension
+ * and the cab still extends, the endstop level commands at least the reference passive
+ * damper's current (ceiling_passive_ma): docs/CONTROLLER.md, change 8. */
+#define HSAC_EXT_FLOOR_UM 10000
 
 /* Scale of the schedule's excess over 1.0, Q16: m_app = 1 + s * (m - 1) * w. 1.0 applies
  * Marcu's Tables 8.3/8.4 as they are, 0 switches the schedule off, 2.0 doubles its

@@ -156,27 +156,34 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             const uint16_t i_cap_ma = ceiling_current_ma(&side->ceiling, vrel_umps,
                                                          cfg->k_f_n_per_a);
             uint16_t i_nj_ma;
-            uint16_t i_rattle_ma;
             uint16_t i_es_ma;
             bsky_nspm = fx_mul2_q16_sat_u32(cfg->bsky_nspm, m_app_q16, f_q16);
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
             /* Near the stops the schedule's weight lifts the ceiling on the skyhook level
-             * too: there the travel, not the ride, is what the current is for. (2000 -
-             * cap) * w <= 2000 * 2^16 < 2^27. */
-            {
-                const uint32_t lift = (((uint32_t)CS_I_MAX_MA - (uint32_t)i_cap_ma)
-                                       * (uint32_t)w_q16) >> 16U;
-                const uint32_t cap_nj = (uint32_t)i_cap_ma + lift;
-                i_nj_ma = fx_min_u16(i_nj_ma, (uint16_t)cap_nj);
+             * too: there the travel, not the ride, is what the current is for. */
+            i_nj_ma = fx_min_u16(i_nj_ma, ceiling_lift_ma(i_cap_ma, (uint32_t)w_q16));
+            if (endstop_on_stop(d_um, vrel_umps)) {
+                /* On the stop the elastomer brakes the cab; the MR damper's yield force,
+                 * which does not fade as the cab comes to rest there, would only add to
+                 * the stop's peak force (docs/CONTROLLER.md, change 8). */
+                i_es_ma = 0U;
+            } else {
+                uint16_t i_rattle_ma = endstop_rattle_current_ma(&side->endstop, dpred_um,
+                                                                 vpred_umps,
+                                                                 cfg->k_f_n_per_a);
+                if (fx_abs_u32(dpred_um) < (uint32_t)CEILING_RATTLE_INNER_UM) {
+                    i_rattle_ma = fx_min_u16(i_rattle_ma, i_cap_ma);
+                }
+                i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
+                                     i_rattle_ma);
+                /* A free-running extension beyond HSAC_EXT_FLOOR_UM is damped at least as
+                 * the stock damper would: the skyhook level asks for nothing there. */
+                if ((dpred_um >= HSAC_EXT_FLOOR_UM) && (vrel_umps > 0)) {
+                    i_es_ma = fx_max_u16(i_es_ma, ceiling_passive_ma(&side->ceiling, vrel_umps,
+                                                                     cfg->k_f_n_per_a));
+                }
             }
-            i_rattle_ma = endstop_rattle_current_ma(&side->endstop, dpred_um, vpred_umps,
-                                                    cfg->k_f_n_per_a);
-            if (fx_abs_u32(dpred_um) < (uint32_t)CEILING_RATTLE_INNER_UM) {
-                i_rattle_ma = fx_min_u16(i_rattle_ma, i_cap_ma);
-            }
-            i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
-                                 i_rattle_ma);
             endstop_active = (i_es_ma > i_nj_ma);
             i_ma = fx_max_u16(i_nj_ma, i_es_ma);
             break;

@@ -75,6 +75,54 @@ static void test_cap_against_model(void **state)
     }
 }
 
+/* The unlifted passive current (hsac's extension floor) against min(c_ref |v| / K_F, 2 A),
+ * whatever f_slow: within c_ref / (2 K_F) + 0.5 mA (ceiling.h); 0 without a reference. */
+static void test_passive_against_model(void **state)
+{
+    (void)state;
+    static const int32_t vs[] = { 0, 1, 499, 500, 501, -1500, 12345, -50000, 100000, 413793,
+                                  -999999, 4194304, 4194305, INT32_MAX, INT32_MIN };
+    static const uint16_t kfs[] = { 100U, 1200U, 20000U };
+    static const uint16_t crefs[] = { 1U, 5800U, 65535U };
+    for (size_t i = 0; i < sizeof vs / sizeof vs[0]; i++) {
+        for (size_t k = 0; k < sizeof kfs / sizeof kfs[0]; k++) {
+            for (size_t r = 0; r < sizeof crefs / sizeof crefs[0]; r++) {
+                const ceiling_t c = { crefs[r], 32768U };   /* f_slow 1.0: not used */
+                const uint16_t got = ceiling_passive_ma(&c, vs[i], kfs[k]);
+                const double want = ref_cap_ma(crefs[r], (double)vs[i], kfs[k], 0.0);
+                if (fabs(got - want) > crefs[r] / (2.0 * kfs[k]) + 0.5) {
+                    fail_msg("v %d K_F %u c_ref %u: %u mA, model %.2f", (int)vs[i], kfs[k],
+                             crefs[r], got, want);
+                }
+            }
+        }
+    }
+    {
+        const ceiling_t none = { 0U, 32768U };
+        ceiling_t c;
+        ceiling_init(&c);
+        assert_int_equal(ceiling_passive_ma(&c, 100000, 1200U), 483U);  /* 5800 * 0.1 / 1200 */
+        assert_int_equal(ceiling_passive_ma(&c, -100000, 1200U), 483U);
+        assert_int_equal(ceiling_passive_ma(NULL, 100000, 1200U), 0U);
+        assert_int_equal(ceiling_passive_ma(&none, 100000, 1200U), 0U);
+        assert_int_equal(ceiling_passive_ma(&c, 100000, 0U), 0U);
+    }
+}
+
+/* The lift: cap + (2000 - cap) * w / 2^16, truncated, its inputs clipped. */
+static void test_lift(void **state)
+{
+    (void)state;
+    assert_int_equal(ceiling_lift_ma(483U, 0U), 483U);
+    assert_int_equal(ceiling_lift_ma(483U, CEILING_W_ONE_Q16), 2000U);
+    assert_int_equal(ceiling_lift_ma(483U, UINT32_MAX), 2000U);
+    assert_int_equal(ceiling_lift_ma(1000U, 32768U), 1500U);
+    assert_int_equal(ceiling_lift_ma(0U, 1U), 0U);          /* 2000 / 65536 truncated */
+    assert_int_equal(ceiling_lift_ma(0U, 33U), 1U);         /* 2000 * 33 / 65536 = 1.007 */
+    assert_int_equal(ceiling_lift_ma(3000U, 0U), 2000U);    /* cap above 2 A taken as 2 A */
+    assert_int_equal(ceiling_lift_ma(UINT16_MAX, 12345U), 2000U);
+}
+
 /* The ceiling's defaults: 0.1 m/s is 5800 * 0.1 / 1200 = 483 mA while the cab reads the
  * road (f_slow <= 0.7), 2 A at resonance (f_slow >= 0.9), half way between at 0.8. */
 static void test_defaults_road_and_resonance(void **state)
@@ -151,6 +199,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_and_restart),
         cmocka_unit_test(test_cap_against_model),
+        cmocka_unit_test(test_passive_against_model),
+        cmocka_unit_test(test_lift),
         cmocka_unit_test(test_defaults_road_and_resonance),
         cmocka_unit_test(test_slow_mean_against_model),
     };

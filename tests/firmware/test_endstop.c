@@ -138,6 +138,27 @@ static void test_direction_gate(void **state)
     assert_int_equal(endstop_current_ma(&cfg, 16500, 5), endstop_current_ma(&cfg, -16500, -5));
 }
 
+/* On the stop: |d| >= 25 mm and moving further into it, strictly; the gap's boundary
+ * both ways, both stops, at rest, moving away, the integer extremes. */
+static void test_on_stop(void **state)
+{
+    (void)state;
+    assert_int_equal(ENDSTOP_STOP_UM, 25000);
+    assert_int_equal(ENDSTOP_RATTLE_LIMIT_UM_DEFAULT, 23000);
+    assert_true(endstop_on_stop(25000, 1));
+    assert_false(endstop_on_stop(24999, 1));
+    assert_true(endstop_on_stop(-25000, -1));
+    assert_false(endstop_on_stop(-24999, -1));
+    assert_false(endstop_on_stop(25000, 0));      /* at rest on the stop */
+    assert_false(endstop_on_stop(-25000, 0));
+    assert_false(endstop_on_stop(30000, -1));     /* leaving the stop */
+    assert_false(endstop_on_stop(-30000, 1));
+    assert_true(endstop_on_stop(INT32_MAX, INT32_MAX));
+    assert_true(endstop_on_stop(INT32_MIN, INT32_MIN));
+    assert_false(endstop_on_stop(INT32_MIN, INT32_MAX));
+    assert_false(endstop_on_stop(0, INT32_MAX));
+}
+
 /* Saturation: the polynomial reaches 1 at d = sqrt(3/8750) = 18.5164 mm. */
 static void test_saturation(void **state)
 {
@@ -349,6 +370,7 @@ int main(void)
         cmocka_unit_test(test_sweep_vs_reference),
         cmocka_unit_test(test_zone_boundary),
         cmocka_unit_test(test_direction_gate),
+        cmocka_unit_test(test_on_stop),
         cmocka_unit_test(test_saturation),
         cmocka_unit_test(test_integer_extremes),
         cmocka_unit_test(test_eq82_approximates_eq81),

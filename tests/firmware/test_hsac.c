@@ -162,19 +162,22 @@ static double ref_slew(ref_hsac_t *r, double target)
 }
 
 /* A road-like trajectory: two sines, a slow lean and bursts that reach the endstop
- * zone; velocities consistent with d and a cab velocity out of phase with it, with a
+ * zone, some of them the stops (25 mm); velocities consistent with d and a cab velocity out of phase with it, with a
  * 1.2 Hz part (the cab on the road) so that the frequency factor moves between its clips. */
 static void trajectory(long k, double *d, double *vrel, double *vabs, double *acc)
 {
     double t = k / 200.0;
     double lean = 0.006 * sin(2 * M_PI * 0.05 * t);
-    double burst = (fmod(t, 7.0) < 1.5) ? 0.012 : 0.004;
+    double burst = (fmod(t, 7.0) < 1.5) ? 0.012 : ((fmod(t, 11.0) > 9.5) ? 0.026 : 0.004);
+    /* the cab's velocity lags the stroke, but leads it in the bursts onto the stops, so
+     * that the skyhook level asks for nothing on some of those steps */
+    double ph = (burst > 0.02) ? -1.0 : 1.0;
     double w1 = 2 * M_PI * 3.7, w2 = 2 * M_PI * 1.3;
     *d = lean + burst * sin(w1 * t) + 0.003 * sin(w2 * t);
     *vrel = burst * w1 * cos(w1 * t) + 0.003 * w2 * cos(w2 * t);
-    *vabs = 0.5 * burst * w1 * cos(w1 * t - 1.0) + 0.02 * sin(2 * M_PI * 0.4 * t)
+    *vabs = 0.5 * burst * w1 * cos(w1 * t - ph) + 0.02 * sin(2 * M_PI * 0.4 * t)
             + 0.1 * sin(2 * M_PI * 1.2 * t);
-    *acc = -0.5 * burst * w1 * w1 * sin(w1 * t - 1.0) + 0.02 * 2 * M_PI * 0.4 * cos(2 * M_PI * 0.4 * t)
+    *acc = -0.5 * burst * w1 * w1 * sin(w1 * t - ph) + 0.02 * 2 * M_PI * 0.4 * cos(2 * M_PI * 0.4 * t)
            + 0.1 * 2 * M_PI * 1.2 * cos(2 * M_PI * 1.2 * t);
 }
 
@@ -191,7 +194,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     hsac_init(&side);
     memset(&ref, 0, sizeof ref);
     int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
-    int capped_steps = 0, lifted_steps = 0, ramp_steps = 0;
+    int capped_steps = 0, lifted_steps = 0, ramp_steps = 0, released_steps = 0;
+    int floored_steps = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -227,7 +231,15 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
                               ? fmin(fmax(vp, -4.194304), 4.194304) : vq;
             const double i_rattle = (fabs(dp) < 0.008) ? fmin(ref_rattle_a(dp, vr), cap_a)
                                                        : ref_rattle_a(dp, vr);
-            i_es = fmax(ref_es_a(dp, vq), i_rattle);
+            /* On the stop and moving into it (measured d): no endstop current; a
+             * free-running extension beyond 10 mm of d_pred: at least the passive current. */
+            const bool on_stop = (fabs(dq) >= 0.025) && (dq * vq > 0.0);
+            const double i_floor = ((dp >= 0.010) && (vq > 0.0))
+                                   ? fmin(5800.0 * vq / 1200.0, 2.0) : 0.0;
+            const double i_es_82 = fmax(ref_es_a(dp, vq), i_rattle);
+            i_es = on_stop ? 0.0 : fmax(i_es_82, i_floor);
+            released_steps += (on_stop && (i_es_82 > i_nj + 0.01)) ? 1 : 0;
+            floored_steps += (!on_stop && (i_floor > fmax(i_es_82, i_nj) + 0.01)) ? 1 : 0;
             predicted_steps += (ref_rattle_a(dp, vr) > ref_rattle_a(dp, vq) + 0.01) ? 1 : 0;
             want_a = fmax(i_nj, i_es);
             tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
@@ -271,9 +283,12 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
-                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d steps of 6000\n",
+                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, released on"
+                      " the stop %d, extension floor %d steps of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
-                      capped_steps, lifted_steps, ramp_steps);
+                      capped_steps, lifted_steps, ramp_steps, released_steps, floored_steps);
+        assert_true(released_steps > 20);
+        assert_true(floored_steps > 20);
         assert_true(capped_steps > 20);
         assert_true(ramp_steps > 100);
         assert_true(predicted_steps > 50);
