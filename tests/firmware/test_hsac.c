@@ -681,6 +681,47 @@ static void test_ceiling_spares_the_endstop(void **state)
     assert_int_equal(out.current_ma, 2000U);
 }
 
+/* The last of n hsac steps at constant inputs (v_pred = v: the stroke does not speed up). */
+static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
+{
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out = { 0 };
+    cfg_defaults(&cfg);
+    cfg.mode = CS_MODE_HSAC;
+    hsac_init(&side);
+    for (int k = 0; k < 3; k++) {
+        hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, 0, &out);
+    }
+    return out.current_ma;
+}
+
+/* The two ends of the travel (hsac.h), worked by hand with the skyhook level at 0 (the cab
+ * moves against the stroke). On the stop and moving into it the endstop level is
+ * released, though Eq. 8.2 alone would saturate; 1 um short of the stop it is not.
+ * Leaving the stop, the rattle term brakes the stroke toward the other one: x = -(26 -
+ * 0.3 * 25) = -18.5 mm, s = 41.5 mm, 926 * 0.3^2 / 0.083 = 1004 N less 33 * 4.5 / 2 = 74 N
+ * of spring, 930 N / 1200 N/A = 775 mA. The extension floor: d_pred = 10 + 2.5 = 12.5 mm,
+ * 5800 * 0.1 / 1200 = 483 mA where the rattle term gives nothing (441 N < 586 N of
+ * spring); not at d_pred 9.9 mm, not in compression. */
+static void test_stop_release_and_extension_floor(void **state)
+{
+    endstop_cfg_t es;
+    (void)state;
+    endstop_init(&es);
+    assert_int_equal(endstop_current_ma(&es, 33500, 300000), 2000U);
+    assert_int_equal(steady_ma(26000, 300000, -100000), 0U);
+    assert_int_equal(steady_ma(-26000, -300000, 100000), 0U);
+    assert_int_equal(steady_ma(25000, 300000, -100000), 0U);
+    assert_int_equal(steady_ma(24999, 300000, -100000), 2000U);
+    assert_int_equal(steady_ma(-24999, -300000, 100000), 2000U);
+    assert_int_equal(steady_ma(26000, -300000, 100000), 775U);
+    assert_int_equal(steady_ma(10000, 100000, -100000), 483U);
+    assert_int_equal(steady_ma(7400, 100000, -100000), 0U);
+    assert_int_equal(steady_ma(-10000, -100000, 100000), 0U);
+    assert_int_equal(steady_ma(-7400, -100000, 100000), 0U);
+}
+
 /* c_ref is configuration: kept by hsac_reset, reloaded by hsac_init. The ceiling runs in
  * every mode, so after 5 s of no-jerk on a 1.2 Hz cab the first hsac step is capped
  * (242 mA, as in test_ceiling_road_and_resonance). The 8 mm bound of the rattle cap, both
@@ -738,6 +779,7 @@ int main(void)
         cmocka_unit_test(test_ceiling_road_and_resonance),
         cmocka_unit_test(test_ceiling_spares_the_endstop),
         cmocka_unit_test(test_ceiling_config_modes_and_bound),
+        cmocka_unit_test(test_stop_release_and_extension_floor),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),

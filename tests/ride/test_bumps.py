@@ -6,10 +6,12 @@ same MR damper held at a fixed current (the open-loop plant, `cabsusp-plant run 
 
 Scenarios: the shipped bumps (road-bump-35mph and -55mph across both tracks, and under one
 track, left and right), bumps of other sizes written here from them (heights, lengths and
-tracks nobody tuned on), and route-events.
+tracks nobody tuned on, three of them at other speeds), and route-events.
 
 Per bump, asserted:
-  impacts  hsac has no more bump-stop impacts than stock;
+  impacts  hsac has no more bump-stop impacts than stock; where every fixed current has
+           more (the stock damper outforces the MR damper's 2 A above about 0.33 m/s), no
+           more than the fewest of them;
   travel   hsac's peak |d| is within 10 % of stock's; where the MR damper at 2 A from the
            first sample (the ideal bound: its largest force at every velocity over the whole
            event) cannot reach that, because its force at 2 A falls below the stock damper's
@@ -47,13 +49,20 @@ HIL = os.environ.get("CABSUSP_HIL")
 PLANT = os.environ.get("CABSUSP_PLANT")
 SHIPPED = ["road-bump-35mph", "road-bump-55mph", "road-bump-35mph-left",
            "road-bump-35mph-right", "road-bump-55mph-left", "road-bump-55mph-right"]
-# Other sizes: (shipped scenario, height m, length m, tracks).
-VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both"), ("road-bump-35mph", 0.075, 4.0, "right"),
-            ("road-bump-55mph", 0.080, 4.0, "both"), ("road-bump-55mph", 0.120, 8.0, "left")]
+# Other sizes and speeds: (shipped scenario, height m, length m, tracks, speed mph or None
+# for the scenario's own).
+VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
+            ("road-bump-35mph", 0.075, 4.0, "right", None),
+            ("road-bump-55mph", 0.080, 4.0, "both", None),
+            ("road-bump-55mph", 0.120, 8.0, "left", None),
+            ("road-bump-55mph", 0.100, 3.0, "both", 40),
+            ("road-bump-55mph", 0.110, 6.0, "right", 45),
+            ("road-bump-55mph", 0.120, 10.0, "left", 65)]
 CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
 MARGIN = 1.10
 # Criteria hsac misses today: (bump, "travel" | "peak a").
-SHORT = {("road-bump-35mph-h75-l4-right", "travel"), ("road-bump-55mph-h120-l8-left", "peak a")}
+SHORT = {("road-bump-55mph-h110-l6-right-at45mph", "peak a"),
+         ("road-bump-55mph-h120-l10-left-at65mph", "peak a")}
 
 
 def ride_report(scenarios, out):
@@ -67,19 +76,25 @@ def ride_report(scenarios, out):
         return list(csv.DictReader(f))
 
 
-def variant(base, height_m, length_m, tracks, folder):
-    """The shipped scenario `base` with its one bump resized and moved to `tracks`."""
+def variant(base, height_m, length_m, tracks, speed_mph, folder):
+    """The shipped scenario `base` with its one bump resized and moved to `tracks`, driven
+    at speed_mph (None: the scenario's own speed)."""
     with open(os.path.join(SCEN_DIR, base + ".toml")) as f:
         text = f.read()
     name = f"{base}-h{round(height_m * 1e3)}-l{length_m:g}-{tracks}"
-    for key, value in (("name", f'"{name}"'), ("height_m", f"{height_m}"),
-                       ("length_m", f"{length_m}"), ("tracks", f'"{tracks}"')):
+    edits = [("name", f'"{name}"'), ("height_m", f"{height_m}"), ("length_m", f"{length_m}"),
+             ("tracks", f'"{tracks}"')]
+    if speed_mph is not None:
+        name = f"{base}-h{round(height_m * 1e3)}-l{length_m:g}-{tracks}-at{speed_mph}mph"
+        edits = [("name", f'"{name}"')] + edits[1:] + [("speed_mph", f"{float(speed_mph)}")]
+    for key, value in edits:
         text, n = re.subn(rf"(?m)^{key} = .*$", f"{key} = {value}", text)
         assert n == 1, f"{base}.toml: {key} {n} times"
     got = tomllib.loads(text)
     bumps = got["road"]["bump"]
     assert got["name"] == name and len(bumps) == 1 and (bumps[0]["height_m"],
            bumps[0]["length_m"], bumps[0]["tracks"]) == (height_m, length_m, tracks), name
+    assert speed_mph is None or got["input"]["speed_mph"] == float(speed_mph), name
     path = os.path.join(folder, name + ".toml")
     with open(path, "w") as f:
         f.write(text)
@@ -144,8 +159,18 @@ class Bumps(unittest.TestCase):
                   f"{1e3 * hsac[1]:.1f} mm ({100 * (hsac[1] / stock[1] - 1):+.1f} % vs stock), "
                   f"peak a {hsac[2]:.2f} m/s^2 ({100 * (hsac[2] / stock[2] - 1):+.1f} %)",
                   file=sys.stderr)
-            with self.subTest(self.name(s)):
-                self.assertLessEqual(hsac[0], stock[0], f"{self.name(s)}: impacts")
+            bound, why = self.impact_bound(s)
+            self.check(s, "impacts", hsac[0], bound, why, "")
+
+    def impact_bound(self, s):
+        """(bound, why): stock's impacts where some fixed current stays within them, else
+        the fewest of any fixed current (the stock damper outforces the MR damper's 2 A
+        above about 0.33 m/s, so it can keep a cab off the stop that no current can)."""
+        stock = self.loop[(self.name(s), "stock")][0]
+        fewest = min(self.fixed[(s, i)][0] for i in CURRENTS_A)
+        if fewest <= stock:
+            return stock, "stock's"
+        return fewest, f"every fixed current has more than stock's {stock}: the fewest"
 
     def travel_bound(self, s):
         """(bound m, why): 10 % over stock's peak |d|, or the ideal 2 A bound if beyond."""
@@ -159,8 +184,9 @@ class Bumps(unittest.TestCase):
         the impact and travel criteria, else the lowest peak of those that meet them."""
         stock = self.loop[(self.name(s), "stock")]
         bound_d, _ = self.travel_bound(s)
+        bound_imp, _ = self.impact_bound(s)
         ok = [self.fixed[(s, i)][2] for i in CURRENTS_A
-              if self.fixed[(s, i)][0] <= stock[0] and self.fixed[(s, i)][1] <= bound_d]
+              if self.fixed[(s, i)][0] <= bound_imp and self.fixed[(s, i)][1] <= bound_d]
         best = min(ok, default=float("inf"))
         if best <= MARGIN * stock[2]:
             return MARGIN * stock[2], "1.1 x stock: a fixed current reaches it"
@@ -169,7 +195,8 @@ class Bumps(unittest.TestCase):
 
     def check(self, s, what, got, bound, why, unit):
         key = (self.name(s), what)
-        print(f"{self.name(s)}: {what} hsac {got:.2f} {unit}, bound {bound:.2f} ({why})"
+        shown = (lambda x: f"{x:.2f} {unit}") if unit else (lambda x: f"{x}")
+        print(f"{self.name(s)}: {what} hsac {shown(got)}, bound {shown(bound)} ({why})"
               f"{'  [short, known]' if key in SHORT else ''}", file=sys.stderr)
         with self.subTest(self.name(s), criterion=what):
             if key in SHORT:

@@ -38,6 +38,9 @@ RATTLE = dict(m=926.0, k=33000.0, xlim=0.023, smin=0.001)
 # rattle term capped inside 8 mm of predicted travel; f_slow a mean over 64 steps of f, of
 # 0.2 while <v^2> < (5 mm/s)^2, from 1.0.
 C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
+# The ends of the travel (hsac.h): no endstop current on the 25 mm stops while moving into
+# them; at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and extending.
+STOP_M, EXT_FLOOR_M = 0.025, 0.010
 
 
 class Side:
@@ -177,8 +180,13 @@ def main():
                 if abs(dp) < CEIL_INNER_M:
                     i_rattle = min(i_rattle, cap)
                 cap_nj = cap + (2.0 - cap) * w      # lifted near the stops, as the schedule
-                want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj),
-                                     eq82(dp, vrel), i_rattle)
+                if abs(d) >= STOP_M and d * vrel > 0:
+                    i_es = 0.0                      # on the stop, moving into it: released
+                else:
+                    i_es = max(eq82(dp, vrel), i_rattle)
+                    if dp >= EXT_FLOOR_M and vrel > 0:   # a free-running extension
+                        i_es = max(i_es, min(C_REF * vrel / KF, 2.0))
+                want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj), i_es)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
                 # the ceiling's bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA
                 # plus 1 for its truncations; near its ramp, f_slow's 2.7e-3 over the 0.2
