@@ -26,7 +26,8 @@
  * schedule's weight (12 to 15 mm of predicted travel).
  *
  * Formats:
- *   c_ref_nspm  N*s/m, uint16 (0: no ceiling, the cap is CS_I_MAX_MA).
+ *   c_ref_nspm  N*s/m, uint16 (0: no ceiling, the cap is CS_I_MAX_MA; and no passive
+ *               reference: ceiling_passive_ma gives 0, so hsac's extension floor is off).
  *   f_slow_q15  Q15 (32768 = 1.0), kept in [FREQ_GAIN_F_MIN, 1.0]: the step's quotient is
  *               a C division (truncated toward zero), so f_slow stops within 63 LSB
  *               (2e-3) of a constant f_e; f is taken in Q16 and halved (truncated).
@@ -48,7 +49,7 @@
 #define CEILING_F_LO_Q15            22938   /* 0.7: below, the ceiling holds fully            */
 #define CEILING_F_HI_Q15            29491   /* 0.9: above, it is lifted                       */
 #define CEILING_ONE_Q15             32768
-#define CEILING_W_ONE_Q16           65536U  /* weight 1.0 of ceiling_lift_ma             */
+#define CEILING_W_ONE_Q16           65536U  /* weight 1.0 of ceiling_lift_ma                */
 #define CEILING_V_MAX_UMPS          4194304 /* |v| clip: c_ref * v_mm stays below 2^32        */
 /* hsac caps the rattle term only while the predicted travel is inside this (beyond it the
  * stroke may need more than a passive damper to stay off the stop: docs/CONTROLLER.md). */
@@ -96,7 +97,7 @@ uint16_t ceiling_passive_ma(const ceiling_t *c, int32_t vrel_umps, uint16_t k_f_
  *         truncated; w = 0 keeps the cap, w = 1.0 gives CS_I_MAX_MA.
  * @param[in] cap_ma  the cap, mA (above CS_I_MAX_MA taken as CS_I_MAX_MA).
  * @param[in] w_q16   the weight, Q16 (above CEILING_W_ONE_Q16 taken as 1.0).
- * @return mA, cap_ma..CS_I_MAX_MA. 32-bit arithmetic only.
+ * @return mA, min(cap_ma, CS_I_MAX_MA)..CS_I_MAX_MA. 32-bit arithmetic only.
  */
 uint16_t ceiling_lift_ma(uint16_t cap_ma, uint32_t w_q16);
 

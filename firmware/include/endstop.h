@@ -37,7 +37,9 @@
 #include <stdint.h>
 
 /* The bump stops' gap the ECU is built for: the cab's elastomer stops engage at +-25 mm
- * of travel (plant/params/table-3.2.toml, an assumption of docs/design.md). */
+ * of travel (plant/params/table-3.2.toml, an assumption of docs/design.md). A build-time
+ * fact of the cab, like the rattle term's defaults below: a cab with other stops needs
+ * this and rattle_limit_um changed together. */
 #define ENDSTOP_STOP_UM           25000
 #define ENDSTOP_ZONE_UM_DEFAULT   15000    /* Zone 2 at |d| >= 15 mm (Marcu 2009 §8.3) */
 #define ENDSTOP_I_SAT_MA_DEFAULT  2000U    /* I_sat = 2 A, the current driver limit    */

@@ -26,7 +26,7 @@
  *   stop and still moving into it (endstop_on_stop, on the measured d) I_es = 0, the
  *   elastomer takes the load; while d_pred >= HSAC_EXT_FLOOR_UM and v_rel > 0 (a
  *   free-running extension, off the stop) I_es is at least ceiling_passive_ma, the
- *   stock damper's current;
+ *   stock damper's current (none with c_ref 0);
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
  * The schedule, the slew, the frequency factor and the ceiling's slowed factor run in
  * every mode, so they are warm

@@ -178,7 +178,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                 i_es_ma = fx_max_u16(endstop_current_ma(&side->endstop, dpred_um, vrel_umps),
                                      i_rattle_ma);
                 /* A free-running extension beyond HSAC_EXT_FLOOR_UM is damped at least as
-                 * the stock damper would: the skyhook level asks for nothing there. */
+                 * the stock damper would: the skyhook level may ask for nothing there. */
                 if ((dpred_um >= HSAC_EXT_FLOOR_UM) && (vrel_umps > 0)) {
                     i_es_ma = fx_max_u16(i_es_ma, ceiling_passive_ma(&side->ceiling, vrel_umps,
                                                                      cfg->k_f_n_per_a));

@@ -15,6 +15,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "hsac.h"
 
@@ -162,8 +163,9 @@ static double ref_slew(ref_hsac_t *r, double target)
 }
 
 /* A road-like trajectory: two sines, a slow lean and bursts that reach the endstop
- * zone, some of them the stops (25 mm); velocities consistent with d and a cab velocity out of phase with it, with a
- * 1.2 Hz part (the cab on the road) so that the frequency factor moves between its clips. */
+ * zone, some of them the stops (25 mm); velocities consistent with d and a cab velocity
+ * out of phase with it, with a 1.2 Hz part (the cab on the road) so that the frequency
+ * factor moves between its clips. */
 static void trajectory(long k, double *d, double *vrel, double *vabs, double *acc)
 {
     double t = k / 200.0;
@@ -233,8 +235,10 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
                                                        : ref_rattle_a(dp, vr);
             /* On the stop and moving into it (measured d): no endstop current; a
              * free-running extension beyond 10 mm of d_pred: at least the passive current. */
-            const bool on_stop = (fabs(dq) >= 0.025) && (dq * vq > 0.0);
-            const double i_floor = ((dp >= 0.010) && (vq > 0.0))
+            const bool on_stop = (abs(d_um) >= 25000) && (dq * vq > 0.0);
+            /* the boundaries in integer um, as the firmware has them (25000e-6 < 0.025) */
+            const long dp_um = d_um + lround(vrel_umps * 0.025);
+            const double i_floor = ((dp_um >= 10000L) && (vq > 0.0))
                                    ? fmin(5800.0 * vq / 1200.0, 2.0) : 0.0;
             const double i_es_82 = fmax(ref_es_a(dp, vq), i_rattle);
             i_es = on_stop ? 0.0 : fmax(i_es_82, i_floor);
@@ -681,8 +685,10 @@ static void test_ceiling_spares_the_endstop(void **state)
     assert_int_equal(out.current_ma, 2000U);
 }
 
-/* The last of n hsac steps at constant inputs (v_pred = v: the stroke does not speed up). */
-static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
+/* The last of 3 hsac steps at constant inputs (v_pred = v: the stroke does not speed up),
+ * with the ceiling's c_ref set to c_ref_nspm. */
+static uint16_t steady_cref_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps,
+                               uint16_t c_ref_nspm)
 {
     static hsac_side_t side;
     cs_config_t cfg;
@@ -690,10 +696,16 @@ static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
     cfg_defaults(&cfg);
     cfg.mode = CS_MODE_HSAC;
     hsac_init(&side);
+    side.ceiling.c_ref_nspm = c_ref_nspm;
     for (int k = 0; k < 3; k++) {
         hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, 0, &out);
     }
     return out.current_ma;
+}
+
+static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
+{
+    return steady_cref_ma(d_um, vrel_umps, vabs_umps, (uint16_t)CEILING_C_REF_NSPM_DEFAULT);
 }
 
 /* The two ends of the travel (hsac.h), worked by hand with the skyhook level at 0 (the cab
@@ -703,7 +715,9 @@ static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
  * 0.3 * 25) = -18.5 mm, s = 41.5 mm, 926 * 0.3^2 / 0.083 = 1004 N less 33 * 4.5 / 2 = 74 N
  * of spring, 930 N / 1200 N/A = 775 mA. The extension floor: d_pred = 10 + 2.5 = 12.5 mm,
  * 5800 * 0.1 / 1200 = 483 mA where the rattle term gives nothing (441 N < 586 N of
- * spring); not at d_pred 9.9 mm, not in compression. */
+ * spring); from d_pred = 10.000 mm exactly (d 7.5 mm: the floor reads the predicted
+ * travel, not the measured one), not at 9.9995 mm (rounded: 7499 + 2500 um), not in
+ * compression; with c_ref 2900 N*s/m half of it, 2900 * 0.1 / 1200 = 242 mA. */
 static void test_stop_release_and_extension_floor(void **state)
 {
     endstop_cfg_t es;
@@ -718,6 +732,9 @@ static void test_stop_release_and_extension_floor(void **state)
     assert_int_equal(steady_ma(26000, -300000, 100000), 775U);
     assert_int_equal(steady_ma(10000, 100000, -100000), 483U);
     assert_int_equal(steady_ma(7400, 100000, -100000), 0U);
+    assert_int_equal(steady_ma(7500, 100000, -100000), 483U);
+    assert_int_equal(steady_ma(7499, 100000, -100000), 0U);
+    assert_int_equal(steady_cref_ma(10000, 100000, -100000, 2900U), 242U);
     assert_int_equal(steady_ma(-10000, -100000, 100000), 0U);
     assert_int_equal(steady_ma(-7400, -100000, 100000), 0U);
 }

@@ -6,7 +6,8 @@ same MR damper held at a fixed current (the open-loop plant, `cabsusp-plant run 
 
 Scenarios: the shipped bumps (road-bump-35mph and -55mph across both tracks, and under one
 track, left and right), bumps of other sizes written here from them (heights, lengths and
-tracks nobody tuned on, three of them at other speeds), and route-events.
+tracks: the first four are the sizes hsac's changes 7 and 8 were designed on; the three at
+other speeds were added after, and nothing was tuned on them), and route-events.
 
 Per bump, asserted:
   impacts  hsac has no more bump-stop impacts than stock; where every fixed current has
@@ -42,6 +43,8 @@ import unittest
 
 import numpy as np
 
+from ride import metrics   # tools/ (PYTHONPATH)
+
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 TOOL = os.path.join(ROOT, "tools", "ride-report")
 SCEN_DIR = os.path.join(ROOT, "plant", "scenarios")
@@ -60,7 +63,8 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
             ("road-bump-55mph", 0.120, 10.0, "left", 65)]
 CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
 MARGIN = 1.10
-# Criteria hsac misses today: (bump, "travel" | "peak a").
+CRITERIA = ("impacts", "travel", "peak a")
+# Criteria hsac misses today: (bump, one of CRITERIA).
 SHORT = {("road-bump-55mph-h110-l6-right-at45mph", "peak a"),
          ("road-bump-55mph-h120-l10-left-at65mph", "peak a")}
 
@@ -81,12 +85,12 @@ def variant(base, height_m, length_m, tracks, speed_mph, folder):
     at speed_mph (None: the scenario's own speed)."""
     with open(os.path.join(SCEN_DIR, base + ".toml")) as f:
         text = f.read()
-    name = f"{base}-h{round(height_m * 1e3)}-l{length_m:g}-{tracks}"
+    name = f"{base}-h{round(height_m * 1e3)}-l{length_m:g}-{tracks}" + (
+        "" if speed_mph is None else f"-at{speed_mph}mph")
     edits = [("name", f'"{name}"'), ("height_m", f"{height_m}"), ("length_m", f"{length_m}"),
              ("tracks", f'"{tracks}"')]
     if speed_mph is not None:
-        name = f"{base}-h{round(height_m * 1e3)}-l{length_m:g}-{tracks}-at{speed_mph}mph"
-        edits = [("name", f'"{name}"')] + edits[1:] + [("speed_mph", f"{float(speed_mph)}")]
+        edits.append(("speed_mph", f"{float(speed_mph)}"))
     for key, value in edits:
         text, n = re.subn(rf"(?m)^{key} = .*$", f"{key} = {value}", text)
         assert n == 1, f"{base}.toml: {key} {n} times"
@@ -120,9 +124,11 @@ def fixed_current(scenario, current_a, folder):
                        capture_output=True, text=True, timeout=300)
     if p.returncode != 0:
         raise AssertionError(f"cabsusp-plant {scenario} {current_a} A: {p.stderr}")
-    imp = int(re.search(r"bump_stop_impacts=(\d+)", p.stdout).group(1))
     tr = np.load(out)
     os.remove(out)
+    # counted as tools/ride counts the closed-loop runs' (rising edges of the sampled force)
+    fs_hz = 1.0 / (tr["t_s"][1] - tr["t_s"][0])
+    imp = sum(metrics.bump_stop(tr[f"f_bump_{s}_N"], fs_hz)["bump_impacts"] for s in "LR")
     peak_d = max(np.max(np.abs(tr["d_L_m"])), np.max(np.abs(tr["d_R_m"])))
     peak_a = max(np.max(np.abs(tr["a_L_mps2"])), np.max(np.abs(tr["a_R_mps2"])))
     return imp, float(peak_d), float(peak_a)
@@ -136,6 +142,10 @@ class Bumps(unittest.TestCase):
         cls.tmp = tempfile.TemporaryDirectory(prefix="ride_bumps_")
         d = cls.tmp.name
         cls.bumps = SHIPPED + [variant(*v, d) for v in VARIANTS]
+        names = [cls.name(b) for b in cls.bumps]
+        assert len(set(names)) == len(names), f"bump names not unique: {names}"
+        for bump, what in SHORT:
+            assert bump in names and what in CRITERIA, f"SHORT: no such bump or criterion: {bump}, {what}"
         rows = ride_report(cls.bumps + ["route-events"], os.path.join(d, "report"))
         cls.loop = {(r["scenario"], r["config"]): figures(r) for r in rows}
         cls.events_hsac = next(r for r in rows
@@ -187,7 +197,9 @@ class Bumps(unittest.TestCase):
         bound_imp, _ = self.impact_bound(s)
         ok = [self.fixed[(s, i)][2] for i in CURRENTS_A
               if self.fixed[(s, i)][0] <= bound_imp and self.fixed[(s, i)][1] <= bound_d]
-        best = min(ok, default=float("inf"))
+        self.assertTrue(ok, f"{self.name(s)}: no fixed current meets the impact and travel "
+                            "bounds: the peak-a bound would be vacuous")
+        best = min(ok)
         if best <= MARGIN * stock[2]:
             return MARGIN * stock[2], "1.1 x stock: a fixed current reaches it"
         return best, (f"no fixed current reaches 1.1 x stock; the best that keeps impacts "

@@ -40,7 +40,11 @@ RATTLE = dict(m=926.0, k=33000.0, xlim=0.023, smin=0.001)
 C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
 # The ends of the travel (hsac.h): no endstop current on the 25 mm stops while moving into
 # them; at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and extending.
-STOP_M, EXT_FLOOR_M = 0.025, 0.010
+STOP_UM, EXT_FLOOR_UM = 25000, 10000
+
+
+def round_half_away(x):
+    return math.floor(x + 0.5) if x >= 0 else -math.floor(-x + 0.5)
 
 
 class Side:
@@ -180,11 +184,15 @@ def main():
                 if abs(dp) < CEIL_INNER_M:
                     i_rattle = min(i_rattle, cap)
                 cap_nj = cap + (2.0 - cap) * w      # lifted near the stops, as the schedule
-                if abs(d) >= STOP_M and d * vrel > 0:
+                # the boundaries in integer um, as the firmware has them (25000e-6 < 0.025);
+                # law_road.csv never reaches the stops (tests/firmware/test_hsac.c does)
+                d_um, v_umps = v_int[4 * s], v_int[4 * s + 1]
+                dp_um = d_um + round_half_away(v_umps * 25 / 1000)
+                if abs(d_um) >= STOP_UM and d * vrel > 0:
                     i_es = 0.0                      # on the stop, moving into it: released
                 else:
                     i_es = max(eq82(dp, vrel), i_rattle)
-                    if dp >= EXT_FLOOR_M and vrel > 0:   # a free-running extension
+                    if dp_um >= EXT_FLOOR_UM and vrel > 0:   # a free-running extension
                         i_es = max(i_es, min(C_REF * vrel / KF, 2.0))
                 want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj), i_es)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
