@@ -15,6 +15,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "hsac.h"
 
@@ -162,19 +163,23 @@ static double ref_slew(ref_hsac_t *r, double target)
 }
 
 /* A road-like trajectory: two sines, a slow lean and bursts that reach the endstop
- * zone; velocities consistent with d and a cab velocity out of phase with it, with a
- * 1.2 Hz part (the cab on the road) so that the frequency factor moves between its clips. */
+ * zone, some of them the stops (25 mm); velocities consistent with d and a cab velocity
+ * out of phase with it, with a 1.2 Hz part (the cab on the road) so that the frequency
+ * factor moves between its clips. */
 static void trajectory(long k, double *d, double *vrel, double *vabs, double *acc)
 {
     double t = k / 200.0;
     double lean = 0.006 * sin(2 * M_PI * 0.05 * t);
-    double burst = (fmod(t, 7.0) < 1.5) ? 0.012 : 0.004;
+    double burst = (fmod(t, 7.0) < 1.5) ? 0.012 : ((fmod(t, 11.0) > 9.5) ? 0.026 : 0.004);
+    /* the cab's velocity lags the stroke, but leads it in the bursts onto the stops, so
+     * that the skyhook level asks for nothing on some of those steps */
+    double ph = (burst > 0.02) ? -1.0 : 1.0;
     double w1 = 2 * M_PI * 3.7, w2 = 2 * M_PI * 1.3;
     *d = lean + burst * sin(w1 * t) + 0.003 * sin(w2 * t);
     *vrel = burst * w1 * cos(w1 * t) + 0.003 * w2 * cos(w2 * t);
-    *vabs = 0.5 * burst * w1 * cos(w1 * t - 1.0) + 0.02 * sin(2 * M_PI * 0.4 * t)
+    *vabs = 0.5 * burst * w1 * cos(w1 * t - ph) + 0.02 * sin(2 * M_PI * 0.4 * t)
             + 0.1 * sin(2 * M_PI * 1.2 * t);
-    *acc = -0.5 * burst * w1 * w1 * sin(w1 * t - 1.0) + 0.02 * 2 * M_PI * 0.4 * cos(2 * M_PI * 0.4 * t)
+    *acc = -0.5 * burst * w1 * w1 * sin(w1 * t - ph) + 0.02 * 2 * M_PI * 0.4 * cos(2 * M_PI * 0.4 * t)
            + 0.1 * 2 * M_PI * 1.2 * cos(2 * M_PI * 1.2 * t);
 }
 
@@ -191,7 +196,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     hsac_init(&side);
     memset(&ref, 0, sizeof ref);
     int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
-    int capped_steps = 0, lifted_steps = 0, ramp_steps = 0;
+    int capped_steps = 0, lifted_steps = 0, ramp_steps = 0, released_steps = 0;
+    int floored_steps = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -227,7 +233,17 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
                               ? fmin(fmax(vp, -4.194304), 4.194304) : vq;
             const double i_rattle = (fabs(dp) < 0.008) ? fmin(ref_rattle_a(dp, vr), cap_a)
                                                        : ref_rattle_a(dp, vr);
-            i_es = fmax(ref_es_a(dp, vq), i_rattle);
+            /* On the stop and moving into it (measured d): no endstop current; a
+             * free-running extension beyond 10 mm of d_pred: at least the passive current. */
+            const bool on_stop = (abs(d_um) >= 25000) && (dq * vq > 0.0);
+            /* the boundaries in integer um, as the firmware has them (25000e-6 < 0.025) */
+            const long dp_um = d_um + lround(vrel_umps * 0.025);
+            const double i_floor = ((dp_um >= 10000L) && (vq > 0.0))
+                                   ? fmin(5800.0 * vq / 1200.0, 2.0) : 0.0;
+            const double i_es_82 = fmax(ref_es_a(dp, vq), i_rattle);
+            i_es = on_stop ? 0.0 : fmax(i_es_82, i_floor);
+            released_steps += (on_stop && (i_es_82 > i_nj + 0.01)) ? 1 : 0;
+            floored_steps += (!on_stop && (i_floor > fmax(i_es_82, i_nj) + 0.01)) ? 1 : 0;
             predicted_steps += (ref_rattle_a(dp, vr) > ref_rattle_a(dp, vq) + 0.01) ? 1 : 0;
             want_a = fmax(i_nj, i_es);
             tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
@@ -271,9 +287,12 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
-                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d steps of 6000\n",
+                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, released on"
+                      " the stop %d, extension floor %d steps of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
-                      capped_steps, lifted_steps, ramp_steps);
+                      capped_steps, lifted_steps, ramp_steps, released_steps, floored_steps);
+        assert_true(released_steps > 20);
+        assert_true(floored_steps > 20);
         assert_true(capped_steps > 20);
         assert_true(ramp_steps > 100);
         assert_true(predicted_steps > 50);
@@ -666,6 +685,60 @@ static void test_ceiling_spares_the_endstop(void **state)
     assert_int_equal(out.current_ma, 2000U);
 }
 
+/* The last of 3 hsac steps at constant inputs (v_pred = v: the stroke does not speed up),
+ * with the ceiling's c_ref set to c_ref_nspm. */
+static uint16_t steady_cref_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps,
+                               uint16_t c_ref_nspm)
+{
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out = { 0 };
+    cfg_defaults(&cfg);
+    cfg.mode = CS_MODE_HSAC;
+    hsac_init(&side);
+    side.ceiling.c_ref_nspm = c_ref_nspm;
+    for (int k = 0; k < 3; k++) {
+        hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, 0, &out);
+    }
+    return out.current_ma;
+}
+
+static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
+{
+    return steady_cref_ma(d_um, vrel_umps, vabs_umps, (uint16_t)CEILING_C_REF_NSPM_DEFAULT);
+}
+
+/* The two ends of the travel (hsac.h), worked by hand with the skyhook level at 0 (the cab
+ * moves against the stroke). On the stop and moving into it the endstop level is
+ * released, though Eq. 8.2 alone would saturate; 1 um short of the stop it is not.
+ * Leaving the stop, the rattle term brakes the stroke toward the other one: x = -(26 -
+ * 0.3 * 25) = -18.5 mm, s = 41.5 mm, 926 * 0.3^2 / 0.083 = 1004 N less 33 * 4.5 / 2 = 74 N
+ * of spring, 930 N / 1200 N/A = 775 mA. The extension floor: d_pred = 10 + 2.5 = 12.5 mm,
+ * 5800 * 0.1 / 1200 = 483 mA where the rattle term gives nothing (441 N < 586 N of
+ * spring); from d_pred = 10.000 mm exactly (d 7.5 mm: the floor reads the predicted
+ * travel, not the measured one), not at 9.9995 mm (rounded: 7499 + 2500 um), not in
+ * compression; with c_ref 2900 N*s/m half of it, 2900 * 0.1 / 1200 = 242 mA. */
+static void test_stop_release_and_extension_floor(void **state)
+{
+    endstop_cfg_t es;
+    (void)state;
+    endstop_init(&es);
+    assert_int_equal(endstop_current_ma(&es, 33500, 300000), 2000U);
+    assert_int_equal(steady_ma(26000, 300000, -100000), 0U);
+    assert_int_equal(steady_ma(-26000, -300000, 100000), 0U);
+    assert_int_equal(steady_ma(25000, 300000, -100000), 0U);
+    assert_int_equal(steady_ma(24999, 300000, -100000), 2000U);
+    assert_int_equal(steady_ma(-24999, -300000, 100000), 2000U);
+    assert_int_equal(steady_ma(26000, -300000, 100000), 775U);
+    assert_int_equal(steady_ma(10000, 100000, -100000), 483U);
+    assert_int_equal(steady_ma(7400, 100000, -100000), 0U);
+    assert_int_equal(steady_ma(7500, 100000, -100000), 483U);
+    assert_int_equal(steady_ma(7499, 100000, -100000), 0U);
+    assert_int_equal(steady_cref_ma(10000, 100000, -100000, 2900U), 242U);
+    assert_int_equal(steady_ma(-10000, -100000, 100000), 0U);
+    assert_int_equal(steady_ma(-7400, -100000, 100000), 0U);
+}
+
 /* c_ref is configuration: kept by hsac_reset, reloaded by hsac_init. The ceiling runs in
  * every mode, so after 5 s of no-jerk on a 1.2 Hz cab the first hsac step is capped
  * (242 mA, as in test_ceiling_road_and_resonance). The 8 mm bound of the rattle cap, both
@@ -723,6 +796,7 @@ int main(void)
         cmocka_unit_test(test_ceiling_road_and_resonance),
         cmocka_unit_test(test_ceiling_spares_the_endstop),
         cmocka_unit_test(test_ceiling_config_modes_and_bound),
+        cmocka_unit_test(test_stop_release_and_extension_floor),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),
