@@ -11,8 +11,8 @@ carry theirs instead. Generated files get the line from their generator
 (tools/gen/gen_biquad.py, hil/codec/regen.py), so regeneration stays byte-identical.
 
 Not checked (DATA): inputs kept byte for byte because a parser reads their every byte —
-the fuzz corpora and regression inputs (fuzz/corpus/, fuzz/regressions/; the TOML corpus
-files are copies of plant/ files, which are checked); CSV, candump logs and the DBC are not
+the fuzz corpora and regression inputs (fuzz/corpus/, fuzz/regressions/; the TOML loaders'
+targets read plant/params and plant/scenarios themselves, which are checked); CSV, candump logs and the DBC are not
 source types (the DBC has no comment syntax outside its CM_ records).
 
 usage: spdx_gate.py [--root DIR]
