@@ -8,9 +8,8 @@ outside it (DESIGN.md, a path into ../shared), "the seed" (an undefined name for
 issue number of a tracker the clone does not have ("issue 4"). Every tracked text file is
 read (tests/gates/repo_files.py); each hit is printed as FILE:LINE: what: the line.
 
-Allowed on purpose (ALLOWED below): text a program prints into the ride report, which
-stays byte-identical; tools/ride/seed_figures.toml says what its "seed" means. "the seeds"
-(random road seeds) and libFuzzer's "seed corpus" are other words and do not match.
+"the seeds" (random road seeds) and libFuzzer's "seed corpus" are other words and do not
+match.
 
 usage: standalone_refs.py [--root DIR]
 exit status: 0 no hit, 1 hits (listed on stdout), 2 bad usage.
@@ -29,16 +28,6 @@ PATTERNS = [
     (re.compile(r"\b[Ii]ssue\s+#?[0-9]+"), "an issue number (say what is meant)"),
 ]
 
-# (file, text on the line, why it stays)
-ALLOWED = [
-    ("tools/ride/report.py", "the seed's run is",
-     "report text; the report stays byte-identical"),
-    ("tools/ride/report.py", "the seed's accelerometers clipped",
-     "report text; the report stays byte-identical"),
-    ("tools/ride/report.py", "The seed gives no figure for this experiment.",
-     "report text; the report stays byte-identical"),
-]
-
 # The checker and its test name the patterns themselves.
 SELF = {"tests/gates/standalone_refs.py", "tests/gates/test_source_gates.py"}
 
@@ -53,7 +42,7 @@ def scan(root):
             continue
         for n, line in enumerate(lines, 1):
             for rx, what in PATTERNS:
-                if rx.search(line) and not any(rel == f and t in line for f, t, _ in ALLOWED):
+                if rx.search(line):
                     hits.append(f"{rel}:{n}: {what}: {line.strip()}")
     return hits
 

@@ -3,7 +3,7 @@
 calibration"): the stock damper on `route` over road seeds against the stock rows of
 Marcu (2009) Table 7.6 (rear-cab RMS acceleration) and Table 7.7 (RMS relative
 displacement), per side and as the L/R mean, with the ratio ours/measured and the verdict
-against the tolerances in seed_figures.toml [calibration] (L/R mean 15 %, each side 35 %,
+against the tolerances in marcu_figures.toml [calibration] (L/R mean 15 %, each side 35 %,
 on the median over the road seeds). Peaks are listed beside the measured ones for their order
 of magnitude, without a verdict.
 
@@ -42,7 +42,7 @@ def _stats(values):
 def table(results, figures):
     """Rows [{quantity, table, side, unit, measured, median, min, max, ratio,
     tolerance_pct, ok}] for L, R and the L/R mean of each quantity. `results`: the
-    calibration runs (one per road seed, metrics flattened); `figures`: seed_figures.toml."""
+    calibration runs (one per road seed, metrics flattened); `figures`: marcu_figures.toml."""
     cal = figures["calibration"]
     runs = [r for r in results if r["scenario"] == cal["scenario"]
             and r["params"] == cal["params"] and r["config"] == cal["config"]]

@@ -43,7 +43,7 @@ def to_markdown(m):
     """The metrics dict as Markdown text."""
     out = [f"# Ride metrics: {m['file']}", "",
            f"{m['n_samples']} samples at {m['fs_hz']:g} Hz, {m['duration_s']:.3f} s. "
-           "Peaks and RMS of the raw signals (seed Tables 7.5-7.7); a_w, crest factor, "
+           "Peaks and RMS of the raw signals (Marcu 2009 Tables 7.5-7.7); a_w, crest factor, "
            "MTVV (1 s, linear) and VDV of the ISO 2631-1 weighted signal.", "",
            "## Acceleration", "",
            "| channel | RMS m/s² | peak+ m/s² | peak− m/s² | weighting | a_w m/s² | crest "

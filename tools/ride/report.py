@@ -52,7 +52,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 SCENARIO_DIR = os.path.join(ROOT, "plant", "scenarios")
 PARAMS_DIR = os.path.join(ROOT, "plant", "params")
-SEED_FIGURES = os.path.join(HERE, "seed_figures.toml")
+MARCU_FIGURES = os.path.join(HERE, "marcu_figures.toml")
 
 # name -> (controller, b_sky N*s/m, V_o mm/s, label); the order is the report's (stock first)
 CONFIGS = {
@@ -271,12 +271,12 @@ def _accel_cols(ch, short):
 
 
 TABLES = [
-    ("Rear-cab vertical acceleration (m/s²; a_w Wk-weighted, VDV m/s^1.75) — seed Table 7.6",
+    ("Rear-cab vertical acceleration (m/s²; a_w Wk-weighted, VDV m/s^1.75) — Marcu (2009) Table 7.6",
      _accel_cols("a_L_mps2", "L") + _accel_cols("a_R_mps2", "R")),
-    ("B-post acceleration (m/s²; a_w: x, y Wd, z Wk) — seed Table 7.5",
+    ("B-post acceleration (m/s²; a_w: x, y Wd, z Wk) — Marcu (2009) Table 7.5",
      [c for ch, s in (("a_bpost_x_mps2", "x"), ("a_bpost_y_mps2", "y"), ("a_bpost_z_mps2", "z"))
       for c in _accel_cols(ch, s) if "VDV" not in c[0]]),
-    ("Relative displacement (mm) — seed Table 7.7",
+    ("Relative displacement (mm) — Marcu (2009) Table 7.7",
      [(f"{s} {h}", f"displacement.d_{s}_m.{k}", 1e3, 2, b)
       for s in ("L", "R") for h, k, b in (("mean", "mean_m", None), ("RMS", "rms_m", "min"),
                                           ("peak+", "peak_pos_m", "min"),
@@ -352,27 +352,27 @@ def clipping_lines(rows):
     return lines
 
 
-def load_seed():
-    with open(SEED_FIGURES, "rb") as f:
+def load_marcu():
+    with open(MARCU_FIGURES, "rb") as f:
         return tomllib.load(f)
 
 
-def seed_lines(scen, rows, seed):
+def marcu_lines(scen, rows, marcu):
     """Marcu's figure for this experiment and ours beside it, with the ratio."""
     by = {r["config"]: r["metrics"] for r in rows}
     out = []
-    lr = seed["lab_resonance"]
+    lr = marcu["lab_resonance"]
     if scen in lr["scenarios"]:
         lo, hi = lr["reduction_pct_low"], lr["reduction_pct_high"]
         mid = 0.5 * (lo + hi)
-        out.append(f"Seed ({lr['source']}): {lr['claim']} — a cut of {lo:g}–{hi:g} % "
+        out.append(f"Marcu (2009) {lr['source']}: {lr['claim']} — a cut of {lo:g}–{hi:g} % "
                    f"against MR on (1 A).")
         base = by.get(lr["baseline"])
         if base is None:
             out.append("- (no MR-on run in this report to compare with)")
         else:
             out.append("")
-            out.append("| config | rear-cab RMS L m/s² | cut vs MR on | seed | ours/seed (vs 45 %) "
+            out.append("| config | rear-cab RMS L m/s² | cut vs MR on | Marcu | ours/Marcu (vs 45 %) "
                        "| peak abs(d) mm, vs MR on |")
             out.append("|---|---:|---:|---:|---:|---:|")
             b = base["accel.a_L_mps2.rms_mps2"]
@@ -386,43 +386,43 @@ def seed_lines(scen, rows, seed):
                 out.append(f"| {c} | {v:.3f} | {cut:.1f} % | {lo:g}–{hi:g} % | "
                            f"{cut / mid:.2f} | {dd:.1f} vs {db:.1f} |")
     for key in ("lab_above", "lab_random"):
-        s = seed[key]
+        s = marcu[key]
         if scen in s["scenarios"]:
-            out.append(f"Seed ({s['source']}): {s['claim']}.")
+            out.append(f"Marcu (2009) {s['source']}: {s['claim']}.")
             if "on" in by:
                 b = by["on"]["accel.a_L_mps2.rms_mps2"]
                 parts = [f"{c} {100 * (by[c]['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
                          for c in ("off", "stock", "sa", "nj10", "nj100", "hsac") if c in by]
                 out.append(f"- Ours, rear-cab RMS L against MR on: {', '.join(parts)}.")
     for key in ("bump_35mph", "bump_55mph", "turns"):
-        s = seed.get(key)
+        s = marcu.get(key)
         if not s or scen not in s["scenarios"]:
             continue
-        out.append(f"Seed ({s['source']}): {s['claim']}.")
+        out.append(f"Marcu (2009) {s['source']}: {s['claim']}.")
         if "peak_abs_d_mm" in s:
             ref = s["peak_abs_d_mm"]
             parts = [f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm "
                      f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})"
                      for c in s["peak_abs_d_configs"] if c in by]
             if parts:
-                out.append(f"- Seed: at most {ref:g} mm of stroke; ours, peak abs(d): "
+                out.append(f"- Marcu (2009): at most {ref:g} mm of stroke; ours, peak abs(d): "
                            + ", ".join(parts) + ".")
         parts = [f"{c} {1e3 * m['displacement.peak_abs_m']:.1f} mm, "
                  f"{m['dampers.L.bump_impacts'] + m['dampers.R.bump_impacts']} impacts"
                  for c, m in by.items()]
         out.append("- Ours, peak abs(d) and bump-stop impacts: " + "; ".join(parts) + ".")
     for key in ("table_7_5", "table_7_6", "table_7_7"):
-        t = seed[key]
+        t = marcu[key]
         if scen not in t["scenarios"]:
             continue
         cm = t["unit"] == "cm"
         out.append("")
-        out.append(f"Seed ({t['source']}) beside ours (ratio ours/seed; the seed's run is "
-                   f"its whole road test, ours the `{scen}` scenario):")
+        out.append(f"Marcu (2009) {t['source']}, beside ours (ratio ours/Marcu; Marcu's run "
+                   f"is the whole road test, ours the `{scen}` scenario):")
         out.append("")
         u = "cm" if cm else "m/s²"
-        out.append(f"| channel | config | RMS ours | seed | ratio | peak+ ours | seed | ratio "
-                   f"| peak− ours | seed | ratio |  ({u})")
+        out.append(f"| channel | config | RMS ours | Marcu | ratio | peak+ ours | Marcu | ratio "
+                   f"| peak− ours | Marcu | ratio |  ({u})")
         out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
         for ch, cfgs in t.items():
             if not isinstance(cfgs, dict):
@@ -579,7 +579,7 @@ def seed_headline(groups, aggs):
 
 
 def write_report(out, results, matrix_desc, wall_s, bus, figures):
-    seed = load_seed()
+    marcu = load_marcu()
     head, rows = csv_rows(results)
     with open(os.path.join(out, "summary.csv"), "w", newline="") as f:
         w = csv.writer(f)
@@ -602,7 +602,7 @@ def write_report(out, results, matrix_desc, wall_s, bus, figures):
                                         if any(r["config"] == n for r in results)) + ".", "",
           "Bold: the best value in the column (smallest RMS, peak, a_w, VDV, impacts, force, "
           "time; peak− closest to zero); means and currents are not ranked. Peaks and RMS "
-          "are of the plant's true signals (the seed's accelerometers clipped at ±1 g; "
+          "are of the plant's true signals (Marcu's accelerometers clipped at ±1 g; "
           "where ours did, it is said below the tables).", "",
           *(["Road seeds: every scenario with ISO 8608 components ran once per seed "
              "(`--road-seed`); the tables give the median over the seeds, the headline also "
@@ -615,11 +615,11 @@ def write_report(out, results, matrix_desc, wall_s, bus, figures):
         fig = figures.get((scen, params))
         if fig:
             md += [f"![{scen}]({fig})", ""]
-        sl = seed_lines(scen, rs, seed)
+        sl = marcu_lines(scen, rs, marcu)
         if sl:
             md += sl + [""]
         else:
-            md += ["The seed gives no figure for this experiment.", ""]
+            md += ["Marcu (2009) gives no figure for this experiment.", ""]
         for title, cols in TABLES:
             md += [f"### {title}", ""] + md_table(rs, cols) + [""]
         cl = clipping_lines(rs)
@@ -790,7 +790,7 @@ def main(argv=None):
     except SystemExit as e:      # argparse: --help 0, bad option 2
         return 0 if not e.code else 2
     split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
-    cal = load_seed()["calibration"] if a.calibration else None
+    cal = load_marcu()["calibration"] if a.calibration else None
     previous = {}
     try:
         if cal:
@@ -908,7 +908,7 @@ def main(argv=None):
             f", road seeds {seeds.format_seed_list(sorted(seed_list))}" if seed_list else "")
         head = write_report(staging, ok, desc, wall, bus, figures) if ok else []
         if cal and ok and not failed:
-            head = calibration.write(staging, ok, load_seed())
+            head = calibration.write(staging, ok, load_marcu())
         if not failed:
             publish(staging, out)
     except Stopped as e:
