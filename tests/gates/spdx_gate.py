@@ -10,10 +10,11 @@ in its own comment syntax, after the shebang if it has one; the files of OTHER_L
 carry theirs instead. Generated files get the line from their generator
 (tools/gen/gen_biquad.py, hil/codec/regen.py), so regeneration stays byte-identical.
 
-Not checked (DATA): inputs kept byte for byte because a parser reads their every byte —
-the fuzz corpora and regression inputs (fuzz/corpus/, fuzz/regressions/; the TOML loaders'
-targets read plant/params and plant/scenarios themselves, which are checked); CSV, candump logs and the DBC are not
-source types (the DBC has no comment syntax outside its CM_ records).
+Not checked (DATA): inputs kept byte for byte because a parser reads their every byte — the
+fuzz corpora and regression inputs (fuzz/corpus/, fuzz/regressions/; the TOML loaders'
+targets read plant/params and plant/scenarios themselves, which are checked); CSV, candump
+logs and the DBC are not source types (the DBC has no comment syntax outside its CM_
+records).
 
 usage: spdx_gate.py [--root DIR]
 exit status: 0 every file has its line, 1 some do not (FILE: what, one per line), 2 bad usage.

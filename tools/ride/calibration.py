@@ -90,7 +90,7 @@ def peak_rows(results, figures):
 def markdown(rows, peaks, figures, seeds_text, n_runs):
     cal = figures["calibration"]
     out = [f"# Calibration: {cal['config']} on `{cal['scenario']}` ({cal['params']}) "
-           f"against {cal['source']}", "",
+           f"against Marcu (2009) {cal['source']}", "",
            f"{n_runs} runs, road seeds {seeds_text} (`cabsusp-hil run --road-seed`). "
            f"Criteria on the median over the seeds: the L/R mean within "
            f"{cal['mean_tolerance_pct']:g} %, each side within {cal['side_tolerance_pct']:g} %. "

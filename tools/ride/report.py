@@ -271,7 +271,8 @@ def _accel_cols(ch, short):
 
 
 TABLES = [
-    ("Rear-cab vertical acceleration (m/s²; a_w Wk-weighted, VDV m/s^1.75) — Marcu (2009) Table 7.6",
+    ("Rear-cab vertical acceleration (m/s²; a_w Wk-weighted, VDV m/s^1.75) — "
+     "Marcu (2009) Table 7.6",
      _accel_cols("a_L_mps2", "L") + _accel_cols("a_R_mps2", "R")),
     ("B-post acceleration (m/s²; a_w: x, y Wd, z Wk) — Marcu (2009) Table 7.5",
      [c for ch, s in (("a_bpost_x_mps2", "x"), ("a_bpost_y_mps2", "y"), ("a_bpost_z_mps2", "z"))
@@ -372,8 +373,8 @@ def marcu_lines(scen, rows, marcu):
             out.append("- (no MR-on run in this report to compare with)")
         else:
             out.append("")
-            out.append("| config | rear-cab RMS L m/s² | cut vs MR on | Marcu | ours/Marcu (vs 45 %) "
-                       "| peak abs(d) mm, vs MR on |")
+            out.append("| config | rear-cab RMS L m/s² | cut vs MR on | Marcu "
+                       "| ours/Marcu (vs 45 %) | peak abs(d) mm, vs MR on |")
             out.append("|---|---:|---:|---:|---:|---:|")
             b = base["accel.a_L_mps2.rms_mps2"]
             for c in lr["controllers"]:
