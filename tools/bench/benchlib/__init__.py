@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-"""benchlib: tools/bench/run's modules (commands, figures, Markdown, the document, the CLI, one per section)."""
+"""benchlib: the modules of tools/bench/run (see tools/bench/README.md, "Modules")."""

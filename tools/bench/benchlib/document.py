@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""The Markdown document (BENCHMARKS.md): its text from the sections measured so far, and its atomic write."""
+"""The Markdown document (BENCHMARKS.md): its text from the sections, and its atomic write."""
 import os
 
 from .sections import SECTION_TITLES

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""The inputs several sections share: parameter set, run length, integrator x trace variants, ADC vectors."""
+"""Inputs several sections share: parameter set, run length, integrator x trace, ADC vectors."""
 
 PARAMS = "table-3.2"
 RUN_SECONDS = 60.0

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Markdown of the document: cells, tables, sections, and other tools' Markdown checked over two runs."""
+"""Markdown: cells, tables, sections, other tools' Markdown checked over two runs."""
 import re
 
 from .command import run_cmd

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Section 1, machine: CPU, cores, memory, kernel, Debian, git HEAD, compilers, qemu, load average."""
+"""Section 1, machine: CPU, cores, memory, kernel, Debian, git HEAD, compilers, load average."""
 import datetime
 import os
 import platform

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Section 5, plant: cabsusp-plant run alone, simulated s per wall s, solver statistics, erk's accuracy."""
+"""Section 5, plant: cabsusp-plant run alone, sim s per wall s, solver counts, erk's accuracy."""
 import os
 import subprocess
 import sys

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Section 9, sweep: runs per second of a 200-run road-seed sweep, LocalCluster against a process pool."""
+"""Section 9, sweep: runs per second of a 200-run sweep, LocalCluster against a process pool."""
 import os
 
 from ..command import ROOT, MeasurementError, key_values, last_line, need_file, number, run_cmd
