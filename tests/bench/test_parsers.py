@@ -61,10 +61,13 @@ class Summaries(unittest.TestCase):
         line = ("cabsusp-hil: ok controller=hsac bus=inproc {} sim_s=60.000 wall_s=2.000 "
                 "rtf=30.00 bump_stop_impacts=0 hsac ecu_rejected=0 ecu_deadline_misses=0 "
                 "rtt_median_us=2.5 rtt_p99_us=4.0 ecu_build=x")
-        r = loop.parse_hil("log\n" + line.format("lockstep") + "\n", "W")
+        first = line.format("lockstep").replace("rtf=30.00", "rtf=11.00")
+        r = loop.parse_hil("log\n" + first + "\n" + line.format("lockstep") + "\n", "W")
         self.assertEqual((r["rtf"], r["rtt_median_us"], r["rtt_p99_us"], r["lockstep"]),
-                         (30.0, 2.5, 4.0, True))
+                         (30.0, 2.5, 4.0, True))   # the last summary line, not the first
         self.assertFalse(loop.parse_hil(line.format("realtime"), "W")["lockstep"])
+        # a word only: not_lockstep is not lockstep
+        self.assertFalse(loop.parse_hil(line.format("not_lockstep"), "W")["lockstep"])
         with self.assertRaisesRegex(MeasurementError, r"no 'cabsusp-hil: ok \.\.\.' summary"):
             loop.parse_hil("cabsusp-hil: FAILED sim_s=1\n", "W")
 
