@@ -29,8 +29,12 @@ target_include_directories(cabsusp_hil_ecu_build PUBLIC include)
 target_link_libraries(cabsusp_hil_ecu_build PUBLIC cabsusp_codec)
 target_compile_options(cabsusp_hil_ecu_build PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
 
-# ---- The plant node (hil/node/plant_node.cpp): the CAN-free plant library on a Transport.
-add_library(cabsusp_plant_node STATIC node/plant_node.cpp)
+# ---- The plant node: the CAN-free plant library on a Transport (hil/node/plant_node.cpp), the
+# controller configurations it runs (controllers.cpp) and its command line (plant_cli.cpp).
+add_library(cabsusp_plant_node STATIC
+  node/controllers.cpp
+  node/plant_node.cpp
+  node/plant_cli.cpp)
 target_include_directories(cabsusp_plant_node PUBLIC include)
 target_link_libraries(cabsusp_plant_node
   PUBLIC cabsusp_plant cabsusp_codec cabsusp_candump cabsusp_hil_ecu_build)

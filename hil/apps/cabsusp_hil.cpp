@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "cabsusp/hil/ecu_node.hpp"
+#include "cabsusp/hil/plant_cli.hpp"
 #include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/errors.hpp"

@@ -14,6 +14,7 @@
 #include <memory>
 #include <string>
 
+#include "cabsusp/hil/plant_cli.hpp"
 #include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/errors.hpp"

@@ -35,12 +35,10 @@
 #include <functional>
 #include <cstdint>
 #include <memory>
-#include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "cabsusp/hil/ecu_node.hpp"
+#include "cabsusp/hil/controllers.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
@@ -50,12 +48,12 @@
 
 namespace cabsusp::hil {
 
-// The controller configurations of a run (docs/design.md §8). stock: passive plant, ECU mode off.
-enum class Controller { stock, off, on, sa, nj, hsac };
-std::optional<Controller> controller_from_name(const std::string& name);
-const char* controller_name(Controller c);
-// The firmware mode (cs_mode_t value) the ECU is configured with for c.
-std::uint8_t controller_mode(Controller c);
+// The node's clock: a sample every kSampleUs µs (1 kHz), a control step every kDecimation-th.
+constexpr long kSampleUs = 1000;
+constexpr long kDecimation = 5;
+// The shortest run: one control period, the first DAMPER_CMD exchanged.
+constexpr double kMinRunDuration_s =
+    static_cast<double>(kDecimation) * static_cast<double>(kSampleUs) * 1e-6;
 
 // The columns the HIL adds to the plant trace.
 extern const std::vector<plant::TraceColumn> kTraceColumns;
@@ -140,43 +138,10 @@ class PlantNode {
   std::unique_ptr<Impl> impl_;
 };
 
-// ---- Command line shared by `cabsusp-hil run` and `cabsusp-plant hil` ----------------------
-// Options: --scenario NAME|FILE (required), --params NAME|FILE (table-3.2),
-// --controller stock|off|on|sa|nj|hsac (hsac), --bsky N (50000, N*s/m, step 250),
-// --vo V (100, mm/s), --kf N, --endstop-zone-mm Z, --schedule-scale X (the ECU node's
-// build: parse_ecu_build_option), --bus inproc|IFNAME, --realtime, --duration S, --out DIR,
-// --trace-format csv|npy (csv), --integrator cvode|erk (cvode), --rtol X (cvode only),
-// --timeout-ms N (2000), --check. A bad option or value throws HilUsage naming it; an unreadable or
-// invalid parameter/scenario file throws plant::InputError ("FILE:KEY: what").
-class HilUsage : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-struct HilCli {
-  PlantNodeConfig node;
-  EcuBuild ecu;                          // --kf, --endstop-zone-mm, --schedule-scale: the
-                                         // ECU node's build
-  plant::ScenarioOverrides overrides;    // --speed-mph, --sleeper-mass-kg (applied to
-                                         // node.scenario; kept for the summary)
-  std::string bus = "inproc";
-  std::string out_dir;                   // empty: no files
-  bool help = false;
-  bool check = false;                    // --check: validate only
-};
-
 // Everything the PlantNode constructor checks before it writes (the ECU request, the
 // duration, the model built from params and scenario, out_dir creatable), without a bus
 // and without creating or writing anything. plant::InputError / RunError as it would.
 void check_plant_node_config(const PlantNodeConfig& cfg);
-
-// Parse argv[first..argc).
-HilCli parse_hil_cli(int argc, char** argv, int first);
-// The summary lines' field for --speed-mph/--sleeper-mass-kg:
-// " scenario_overrides=speed_mph:55,sleeper_mass_kg:120"; "" without them (the line as before).
-std::string scenario_overrides_field(const plant::ScenarioOverrides& ov);
-// The options text for --help.
-extern const char* const kHilCliOptions;
 
 // Median and 99th percentile (nearest rank) of v; 0 for an empty v.
 double percentile(std::vector<double> v, double p);
