@@ -40,8 +40,9 @@ cabsusp_add_fuzzer(fuzz_ctl_csv fuzz_ctl_csv.c ${PROJECT_SOURCE_DIR}/tools/ctl/c
 find_path(CABSUSP_FUZZ_TOMLPP_DIR toml++/toml.h REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 set(PLANT ${PROJECT_SOURCE_DIR}/plant)
-set(CABSUSP_FUZZ_PLANT_SOURCES ${PLANT}/src/params.cpp ${PLANT}/src/scenario.cpp
-    ${PLANT}/src/toml_reader.cpp ${PLANT}/src/tractor.cpp ${PLANT}/src/road.cpp)
+set(CABSUSP_FUZZ_PLANT_SOURCES ${PLANT}/src/params.cpp ${PLANT}/src/scenario_load.cpp
+    ${PLANT}/src/scenario_inputs.cpp ${PLANT}/src/toml_reader.cpp ${PLANT}/src/tractor.cpp
+    ${PLANT}/src/road.cpp)
 foreach(t fuzz_toml_params fuzz_toml_scenario)
   cabsusp_add_fuzzer(${t} ${t}.cpp ${CABSUSP_FUZZ_PLANT_SOURCES})
   target_include_directories(${t} PRIVATE ${PLANT}/include ${PLANT}/src)

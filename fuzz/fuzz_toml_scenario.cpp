@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // fuzz_toml_scenario.cpp — cabsusp::plant::load_scenario() on any file content (plant/).
-// Contract: a Scenario whose values are in the ranges scenario.cpp validates (finite,
+// Contract: a Scenario whose values are in the ranges scenario_load.cpp validates (finite,
 // duration > 0, per kind: frequency, amplitude, rms, f_min < f_max, at most 20000 random
 // components, road at most 600 s, its ISO components' band, tracks and track width, and the
 // road they are generated on no longer than the speed profile can reach in 600 s, ...), or

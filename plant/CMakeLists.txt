@@ -35,7 +35,8 @@ add_library(cabsusp_plant STATIC
   src/output_file.cpp
   src/params.cpp
   src/road.cpp
-  src/scenario.cpp
+  src/scenario_inputs.cpp
+  src/scenario_load.cpp
   src/sensor_chain.cpp
   src/simulation.cpp
   src/toml_reader.cpp

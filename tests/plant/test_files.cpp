@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// test_files.cpp — parameter and scenario files (plant/src/params.cpp, scenario.cpp):
+// test_files.cpp — parameter and scenario files (plant/src/params.cpp, scenario_load.cpp):
 // the shipped files load with Marcu's (2009) values; every kind of bad file is refused with
 // the file and the key named.
 #include <cstring>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// test_road_cab.cpp — the cab on the road (model.cpp, scenario.cpp road inputs through
+// test_road_cab.cpp — the cab on the road (model.cpp, scenario_inputs.cpp road inputs through
 // simulation.cpp): B-post accelerations are the rigid-body kinematics of the state
 // derivatives; the front bushings follow the front frame input; the crowned road gives the
 // static roll offset (right side low); road runs stay finite and start at rest.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// test_road_files.cpp — road scenario files and the tractor parameter file (scenario.cpp,
+// test_road_files.cpp — road scenario files and the tractor parameter file (scenario_load.cpp,
 // tractor.cpp): every shipped road-*.toml, route.toml and route-events.toml loads and builds
 // its inputs (route: roughness only; route-events: the events); bad
 // files are refused naming FILE:KEY (also inside [[arrays of tables]] and the tractor file,

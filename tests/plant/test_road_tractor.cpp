@@ -3,7 +3,7 @@
 // free-free beam solved here; the tractor's matrices, modes and frame motion (frame heave,
 // cab-mount velocities with and without the beaming mode) against a hand-built linear model
 // (equations of motion written out force by force); the wheelbase delay of the road input
-// (scenario.cpp tractor_input).
+// (scenario_inputs.cpp tractor_input).
 #include <Eigen/Eigenvalues>
 #include <complex>
 #include <tuple>

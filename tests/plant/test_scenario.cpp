@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// test_scenario.cpp — plant/src/scenario.cpp input time functions: the random input's rms,
-// band limit, seeding and smooth interpolation; sine and bump pulse shapes; trapezoids.
+// test_scenario.cpp — plant/src/scenario_inputs.cpp input time functions: the random input's
+// rms, band limit, seeding and smooth interpolation; sine and bump pulse shapes; trapezoids.
 #include <complex>
 #include <vector>
 

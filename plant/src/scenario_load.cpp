@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
-// scenario.cpp — scenario files and their input time functions.
+// scenario_load.cpp — scenario files: reading and validating them, and road reseeding (scenario.hpp).
 #include "cabsusp/plant/scenario.hpp"
 
-#include <algorithm>
-#include <utility>
-#include <cmath>
-#include <random>
+#include <cstdint>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/params.hpp"
@@ -18,31 +17,8 @@ using detail::Sign;
 using detail::TomlReader;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
-constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
 constexpr double kMph_mps = 0.44704;     // 1 mph in m/s (exact)
 
-// Uniform [0, 1) from the top 53 bits: the same on every platform (std distributions are not).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-}  // namespace
-
-double Trapezoid::value(double t) const {
-  if (magnitude == 0.0 || t <= start_s) return 0.0;
-  const double t1 = start_s + ramp_s, t2 = t1 + hold_s, t3 = t2 + ramp_s;
-  if (t < t1) return magnitude * (t - start_s) / ramp_s;
-  if (t <= t2) return magnitude;
-  if (t < t3) return magnitude * (t3 - t) / ramp_s;
-  return 0.0;
-}
-
-void Trapezoid::breakpoints(std::vector<double>& out) const {
-  if (magnitude == 0.0) return;
-  const double t1 = start_s + ramp_s, t2 = t1 + hold_s;
-  for (double t : {start_s, t1, t2, t2 + ramp_s}) out.push_back(t);
-}
-
-namespace {
 // An event that starts at or after the end of the scenario can never happen: refused, so
 // a typo (100 s in a 5 s scenario) is not a silent no-op.
 void check_starts_in_time(TomlReader& r, const std::string& key, double start_s, double duration_s) {
@@ -184,16 +160,6 @@ void read_road(TomlReader& r, Scenario& s) {
 }
 }  // namespace
 
-double road_end_m(const RoadScenario& rd, double duration_s) {
-  return SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(duration_s + 0.01) + 1.0;
-}
-
-RoadProfile make_road_profile(const Scenario& s, double end_s) {
-  const RoadScenario& rd = s.road;
-  return RoadProfile(rd.iso, rd.bumps, rd.crown, -(rd.tractor.axle_offset_m(2) + 1.0),
-                     road_end_m(rd, end_s < 0.0 ? s.duration_s : end_s));
-}
-
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
   TomlReader r(path);
   Scenario s;
@@ -305,248 +271,6 @@ void reseed_road(Scenario& s, std::uint64_t road_seed) {
   if (road_seed == 0U) return;
   const std::uint64_t mix = splitmix64(road_seed);
   for (IsoRoad& iso : s.road.iso) iso.seed = splitmix64(iso.seed ^ mix);
-}
-
-ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
-    : s_(s), end_s_(end_s < 0.0 ? s.duration_s : std::min(end_s, s.duration_s)) {
-  if (s_.kind == Scenario::Kind::random) {
-    const auto n = static_cast<Eigen::Index>(
-        std::floor((s_.f_max_hz - s_.f_min_hz) / s_.resolution_hz + 1e-9)) + 1;
-    omega_.resize(n);
-    amp_.resize(n);
-    phase_l_.resize(n);
-    phase_r_.resize(n);
-    std::mt19937_64 rng(s_.seed);
-    double sum_inv_w2 = 0.0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      omega_[k] = 2.0 * kPi * (s_.f_min_hz + static_cast<double>(k) * s_.resolution_hz);
-      sum_inv_w2 += 1.0 / (omega_[k] * omega_[k]);
-    }
-    for (Eigen::Index k = 0; k < n; ++k) phase_l_[k] = 2.0 * kPi * uniform01(rng);
-    for (Eigen::Index k = 0; k < n; ++k) phase_r_[k] = 2.0 * kPi * uniform01(rng);
-    // Flat velocity amplitude V on every line: rms displacement^2 = sum (V/w_k)^2 / 2.
-    const double v_amp = s_.rms_m / std::sqrt(0.5 * sum_inv_w2);
-    for (Eigen::Index k = 0; k < n; ++k) amp_[k] = v_amp / omega_[k];
-    wa_ = omega_.cwiseProduct(amp_);
-    w2a_ = omega_.cwiseProduct(wa_);
-    rot_c_ = (omega_ * kHermiteStep_s).array().cos();
-    rot_s_ = (omega_ * kHermiteStep_s).array().sin();
-    pc_l_.resize(n);
-    ps_l_.resize(n);
-    pc_r_.resize(n);
-    ps_r_.resize(n);
-  }
-
-  std::vector<double> b{0.0};
-  if (s_.kind == Scenario::Kind::road) {
-    const RoadScenario& rd = s_.road;
-    speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
-    road_ = std::make_shared<const RoadProfile>(make_road_profile(s_, end_s_));
-    frame_ = FrameMotion(rd.tractor, end_s_, kRoadStep_s,
-                         [this](double t) { return tractor_input(t); });
-    speed_.breakpoints(b);
-    for (const Trapezoid& tz : rd.turns) tz.breakpoints(b);
-  }
-  if (s_.kind == Scenario::Kind::bump) {
-    for (double t0 : {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s}) {
-      b.push_back(t0);
-      b.push_back(t0 + s_.bump_length_s);
-    }
-  }
-  s_.lateral_mps2.breakpoints(b);
-  s_.braking_mps2.breakpoints(b);
-  std::sort(b.begin(), b.end());
-  for (double t : b) {
-    if (t >= 0.0 && t <= end_s_ && (breakpoints_.empty() || t > breakpoints_.back() + 1e-12)) {
-      breakpoints_.push_back(t);
-    }
-  }
-}
-
-void ScenarioInputs::random_grid(long j) const {
-  // Phasors at t_j = j h: advanced from t_(j-1) by one rotation when stepping forward (the
-  // usual case), recomputed exactly every 1024 points and on any jump, so rounding drift
-  // stays at the 1e-13 level.
-  const double t = static_cast<double>(j) * kHermiteStep_s;
-  const bool independent = s_.pattern == Scenario::Pattern::independent;
-  if (grid_valid_ && j == grid_j_ + 1 && (j % 1024) != 0) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      const double c = pc_l_[k], sn = ps_l_[k];
-      pc_l_[k] = c * rot_c_[k] - sn * rot_s_[k];
-      ps_l_[k] = sn * rot_c_[k] + c * rot_s_[k];
-      if (independent) {
-        const double cr = pc_r_[k], sr = ps_r_[k];
-        pc_r_[k] = cr * rot_c_[k] - sr * rot_s_[k];
-        ps_r_[k] = sr * rot_c_[k] + cr * rot_s_[k];
-      }
-    }
-  } else if (!grid_valid_ || j != grid_j_) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      pc_l_[k] = std::cos(omega_[k] * t + phase_l_[k]);
-      ps_l_[k] = std::sin(omega_[k] * t + phase_l_[k]);
-      if (independent) {
-        pc_r_[k] = std::cos(omega_[k] * t + phase_r_[k]);
-        ps_r_[k] = std::sin(omega_[k] * t + phase_r_[k]);
-      }
-    }
-  }
-  grid_j_ = j;
-  grid_valid_ = true;
-  v1_[0] = wa_.dot(pc_l_);
-  a1_[0] = -w2a_.dot(ps_l_);
-  if (independent) {
-    v1_[1] = wa_.dot(pc_r_);
-    a1_[1] = -w2a_.dot(ps_r_);
-  } else {
-    const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
-    v1_[1] = sign * v1_[0];
-    a1_[1] = sign * a1_[0];
-  }
-}
-
-double ScenarioInputs::lateral_mps2(double t) const {
-  double a = s_.lateral_mps2.value(t);
-  if (road_) {
-    const RoadScenario& rd = s_.road;
-    for (const Trapezoid& tz : rd.turns) a += tz.value(t);
-    // Crown: gravity's component along the tilted y axis, g sin(slope) ~ g slope toward the
-    // low side, acts like a lateral acceleration toward the high side (evaluated at the
-    // frame CG, x_steer behind the steer axle).
-    a += kRoadGravity_mps2 * rd.crown.cross_slope *
-         rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
-  }
-  return a;
-}
-
-double ScenarioInputs::braking_mps2(double t) const {
-  double a = s_.braking_mps2.value(t);
-  if (road_) a -= speed_.accel_mps2(t);
-  return a;
-}
-
-TractorInput ScenarioInputs::tractor_input(double t) const {
-  TractorInput in;
-  if (!road_) return in;
-  const RoadScenario& rd = s_.road;
-  const double s = speed_.distance_m(t), v = speed_.speed_mps(t);
-  for (int a = 0; a < 3; ++a) {
-    const double sa = s - rd.tractor.axle_offset_m(a);  // wheelbase delay: same road, later
-    const double yt = rd.tractor.axles[static_cast<std::size_t>(a)].tire_half_track_m;
-    const Eigen::Vector2d z = road_->height_m(sa), dz = road_->slope(sa);
-    in.z_m[2 * a] = z[0] + road_->crown_height_m(sa, yt);
-    in.z_m[2 * a + 1] = z[1] + road_->crown_height_m(sa, -yt);
-    in.zdot_mps[2 * a] = v * (dz[0] + road_->crown_slope(sa, yt));
-    in.zdot_mps[2 * a + 1] = v * (dz[1] + road_->crown_slope(sa, -yt));
-  }
-  in.lateral_mps2 = lateral_mps2(t);
-  in.braking_mps2 = braking_mps2(t);
-  return in;
-}
-
-Eigen::Vector2d ScenarioInputs::front_frame_velocity(double t) const {
-  if (s_.kind != Scenario::Kind::road) return {0.0, 0.0};
-  return frame_.velocity_mps(t).tail<2>();
-}
-
-Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
-  switch (s_.kind) {
-    case Scenario::Kind::none:
-      return {0.0, 0.0};
-    case Scenario::Kind::road:
-      return frame_.velocity_mps(t).head<2>();
-    case Scenario::Kind::sine: {
-      const double w = 2.0 * kPi * s_.frequency_hz;
-      const double v = s_.amplitude_m * w * std::cos(w * t);
-      return {v, s_.pattern == Scenario::Pattern::roll ? -v : v};
-    }
-    case Scenario::Kind::random: {
-      // The sum of hundreds of sines is evaluated exactly (velocity and its derivative) at the
-      // 1 ms grid and interpolated by a cubic Hermite in between: C1, and within ~(w h)^4/384
-      // (2e-7 relative at 15 Hz) of the exact sum, at a fraction of the cost per RHS call.
-      const long j = static_cast<long>(std::floor(t / kHermiteStep_s));
-      if (prev_valid_ && j == prev_index_ && cache_valid_ && j != cache_index_) {
-        std::swap(prev_index_, cache_index_);
-        std::swap(pv0_, v0_);
-        std::swap(pv1_, v1_);
-        std::swap(pa0_, a0_);
-        std::swap(pa1_, a1_);
-      } else if (!cache_valid_ || j != cache_index_) {
-        prev_valid_ = cache_valid_;
-        prev_index_ = cache_index_;
-        pv0_ = v0_;
-        pv1_ = v1_;
-        pa0_ = a0_;
-        pa1_ = a1_;
-        if (cache_valid_ && j == cache_index_ + 1) {
-          v0_ = v1_;
-          a0_ = a1_;
-        } else {
-          random_grid(j);
-          v0_ = v1_;
-          a0_ = a1_;
-        }
-        random_grid(j + 1);
-        cache_index_ = j;
-        cache_valid_ = true;
-      }
-      const double h = kHermiteStep_s;
-      const double u = (t - static_cast<double>(j) * h) / h;
-      const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
-      const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-      return h00 * v0_ + h10 * h * a0_ + h01 * v1_ + h11 * h * a1_;
-    }
-    case Scenario::Kind::bump: {
-      Eigen::Vector2d v(0.0, 0.0);
-      const double T = s_.bump_length_s;
-      const double h[2] = {s_.bump_height_left_m, s_.bump_height_right_m};
-      const double t0[2] = {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s};
-      for (int i = 0; i < 2; ++i) {
-        if (t > t0[i] && t < t0[i] + T) {
-          v[i] = h[i] * kPi / T * std::sin(2.0 * kPi * (t - t0[i]) / T);
-        }
-      }
-      return v;
-    }
-  }
-  return {0.0, 0.0};
-}
-
-Eigen::Vector2d ScenarioInputs::frame_displacement(double t) const {
-  switch (s_.kind) {
-    case Scenario::Kind::none:
-      return {0.0, 0.0};
-    case Scenario::Kind::road:
-      return frame_.displacement_m(t).head<2>();
-    case Scenario::Kind::sine: {
-      const double z = s_.amplitude_m * std::sin(2.0 * kPi * s_.frequency_hz * t);
-      return {z, s_.pattern == Scenario::Pattern::roll ? -z : z};
-    }
-    case Scenario::Kind::random: {
-      Eigen::Vector2d z(0.0, 0.0);
-      for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-        z[0] += amp_[k] * (std::sin(omega_[k] * t + phase_l_[k]) - std::sin(phase_l_[k]));
-        if (s_.pattern == Scenario::Pattern::independent) {
-          z[1] += amp_[k] * (std::sin(omega_[k] * t + phase_r_[k]) - std::sin(phase_r_[k]));
-        }
-      }
-      if (s_.pattern == Scenario::Pattern::heave) z[1] = z[0];
-      if (s_.pattern == Scenario::Pattern::roll) z[1] = -z[0];
-      return z;
-    }
-    case Scenario::Kind::bump: {
-      Eigen::Vector2d z(0.0, 0.0);
-      const double T = s_.bump_length_s;
-      const double h[2] = {s_.bump_height_left_m, s_.bump_height_right_m};
-      const double t0[2] = {s_.bump_start_s, s_.bump_start_s + s_.bump_right_delay_s};
-      for (int i = 0; i < 2; ++i) {
-        if (t > t0[i] && t < t0[i] + T) {
-          z[i] = 0.5 * h[i] * (1.0 - std::cos(2.0 * kPi * (t - t0[i]) / T));
-        }
-      }
-      return z;
-    }
-  }
-  return {0.0, 0.0};
 }
 
 }  // namespace cabsusp::plant
