@@ -13,6 +13,8 @@ extern "C" {
 #include "hal_host.h"
 }
 
+#include "timespec_ns.hpp"
+
 namespace cabsusp::hil {
 
 static_assert(kSchedScaleMax_q16 == HSAC_SCHED_SCALE_MAX_Q16, "ecu_node.hpp and hsac.h disagree");
@@ -21,18 +23,8 @@ namespace {
 constexpr long kPeriodNs = 1000000L;          // 1 kHz
 constexpr std::uint64_t kMaxCatchUp = 50;     // ticks run at once before a resync
 
-void add_ns(struct timespec& t, long ns) {
-  t.tv_nsec += ns;
-  while (t.tv_nsec >= 1000000000L) {
-    t.tv_nsec -= 1000000000L;
-    ++t.tv_sec;
-  }
-}
 bool not_before(const struct timespec& a, const struct timespec& b) {  // a >= b
   return a.tv_sec > b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec >= b.tv_nsec);
-}
-long long diff_ns(const struct timespec& a, const struct timespec& b) {  // a - b
-  return (static_cast<long long>(a.tv_sec) - b.tv_sec) * 1000000000LL + (a.tv_nsec - b.tv_nsec);
 }
 }  // namespace
 
@@ -136,7 +128,7 @@ struct EcuNode::Impl {
     clock_gettime(CLOCK_MONOTONIC, &now);
     if (!started) {
       next = now;
-      add_ns(next, kPeriodNs);
+      next = add_ns(next, kPeriodNs);
       started = true;
     }
     // Sleep to the next tick (or the end of the timeout, if sooner).
@@ -144,7 +136,7 @@ struct EcuNode::Impl {
       struct timespec until = now;
       const long long to = timeout.count();
       if (to < diff_ns(next, now)) {
-        add_ns(until, static_cast<long>(to < 0 ? 0 : to));
+        until = add_ns(until, to < 0 ? 0 : to);
       } else {
         until = next;
       }
@@ -160,7 +152,7 @@ struct EcuNode::Impl {
     std::uint64_t ran = 0;
     while (not_before(now, next) && ran < kMaxCatchUp) {
       struct timespec late_by = next;
-      add_ns(late_by, kPeriodNs);
+      late_by = add_ns(late_by, kPeriodNs);
       if (not_before(now, late_by)) {
         ++stats.deadline_misses;       // started more than a period after its deadline
       }
@@ -169,13 +161,13 @@ struct EcuNode::Impl {
         ++stats.incomplete_samples;    // real time: a tick without a full sample
       }
       tick();
-      add_ns(next, kPeriodNs);
+      next = add_ns(next, kPeriodNs);
       ++ran;
     }
     if (not_before(now, next)) {       // still behind: resync, count what is skipped
       stats.deadline_misses += static_cast<std::uint64_t>(diff_ns(now, next) / kPeriodNs) + 1U;
       next = now;
-      add_ns(next, kPeriodNs);
+      next = add_ns(next, kPeriodNs);
     }
     update();
     return true;

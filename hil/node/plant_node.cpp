@@ -20,6 +20,7 @@
 #include "cabsusp/plant/trace.hpp"
 #include "config.h"
 #include "cs_candump.h"
+#include "timespec_ns.hpp"
 
 namespace cabsusp::hil {
 
@@ -42,28 +43,6 @@ const char* status_name(unsigned s) {
 double mult_tenths(std::int32_t q16) {
   const long long tenths = (static_cast<long long>(q16) * 10 + 32768) / 65536;
   return static_cast<double>(tenths) / 10.0;
-}
-
-struct timespec mono_now() {
-  struct timespec ts {};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts;
-}
-
-struct timespec add_ns(struct timespec t, long long ns) {
-  long long total = static_cast<long long>(t.tv_nsec) + ns;
-  t.tv_sec += static_cast<time_t>(total / 1000000000LL);
-  total %= 1000000000LL;
-  if (total < 0) {
-    total += 1000000000LL;
-    t.tv_sec -= 1;
-  }
-  t.tv_nsec = static_cast<long>(total);
-  return t;
-}
-
-long long diff_ns(const struct timespec& a, const struct timespec& b) {  // a - b
-  return (static_cast<long long>(a.tv_sec) - b.tv_sec) * 1000000000LL + (a.tv_nsec - b.tv_nsec);
 }
 
 }  // namespace
