@@ -1,0 +1,72 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The kernel modules the guest loads, in load order (dependencies first)."""
+
+import gzip
+import lzma
+import os
+import re
+import subprocess
+
+from .common import SetupError
+
+REQUIRED_MODULES = ["can-dev", "can", "can-raw", "vcan"]
+OPTIONAL_MODULES = ["can-bcm", "can-gw", "can-isotp", "can-j1939", "vxcan"]
+
+
+def read_module(path):
+    with open(path, "rb") as f:
+        data = f.read()
+    if path.endswith(".xz"):
+        return lzma.decompress(data)
+    if path.endswith(".gz"):
+        return gzip.decompress(data)
+    if path.endswith(".zst"):
+        r = subprocess.run(["zstd", "-dc", path], stdout=subprocess.PIPE)
+        if r.returncode != 0:
+            raise SetupError("zstd -dc %s failed (install zstd)" % path)
+        return r.stdout
+    return data
+
+
+def module_order(kmods):
+    """[(required|optional, relative path)] in load order, dependencies first.
+
+    Debian's image package ships no modules.dep (depmod runs at install time), so the
+    dependencies come from each module's .modinfo "depends=" string."""
+    names = {}
+    deps = {}
+    for dp, dns, fns in os.walk(os.path.join(kmods, "kernel")):
+        for fn in fns:
+            if not re.search(r"\.ko(\.(xz|gz|zst))?$", fn):
+                continue
+            rel = os.path.relpath(os.path.join(dp, fn), kmods)
+            data = read_module(os.path.join(kmods, rel))
+            m = re.search(rb"(?:^|\0)name=([^\0]+)\0", data)
+            name = (m.group(1).decode() if m else re.sub(r"\.ko.*$", "", fn)).replace("_", "-")
+            m = re.search(rb"(?:^|\0)depends=([^\0]*)\0", data)
+            names[name] = rel
+            deps[rel] = [d.replace("_", "-") for d in
+                         (m.group(1).decode().split(",") if m and m.group(1) else [])]
+    order = []
+    seen = set()
+
+    def visit(name, kind, chain):
+        if name not in names:
+            raise SetupError("module %s (needed by %s) not in the kernel cache %s"
+                             % (name, " <- ".join(chain) or "vcanvm", kmods))
+        rel = names[name]
+        if rel in seen:
+            return
+        seen.add(rel)
+        for d in deps[rel]:
+            visit(d, kind, [name] + chain)
+        order.append((kind, rel))
+
+    for n in REQUIRED_MODULES:
+        visit(n, "required", [])
+    for n in OPTIONAL_MODULES:
+        try:
+            visit(n, "optional", [])
+        except SetupError:
+            pass
+    return order
