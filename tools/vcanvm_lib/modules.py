@@ -29,7 +29,15 @@ def read_module(path):
 
 
 def module_order(kmods):
-    """[(required|optional, relative path)] in load order, dependencies first.
+    """[(required|optional, relative path)] in load order, dependencies first, of the CAN
+    modules in the kernel cache's modules directory KMODS."""
+    names, deps = scan_modules(kmods)
+    return load_order(names, deps, REQUIRED_MODULES, OPTIONAL_MODULES, kmods)
+
+
+def scan_modules(kmods):
+    """({module name: relative path}, {relative path: [names it depends on]}) of the .ko files
+    under KMODS/kernel; names with "-" for "_", as modprobe treats them.
 
     Debian's image package ships no modules.dep (depmod runs at install time), so the
     dependencies come from each module's .modinfo "depends=" string."""
@@ -47,13 +55,24 @@ def module_order(kmods):
             names[name] = rel
             deps[rel] = [d.replace("_", "-") for d in
                          (m.group(1).decode().split(",") if m and m.group(1) else [])]
+    return names, deps
+
+
+def load_order(names, deps, required, optional, where):
+    """[(required|optional, path)]: each module after its dependencies, each once. A required
+    module that is missing (or needs a missing one) or a dependency cycle is a SetupError
+    naming the chain; an optional one is left out with what it alone needed."""
     order = []
     seen = set()
 
     def visit(name, kind, chain):
         if name not in names:
             raise SetupError("module %s (needed by %s) not in the kernel cache %s"
-                             % (name, " <- ".join(chain) or "vcanvm", kmods))
+                             % (name, " <- ".join(chain) or "vcanvm", where))
+        if name in chain:
+            cycle = list(reversed(chain[:chain.index(name) + 1])) + [name]
+            raise SetupError("module dependency cycle %s in the kernel cache %s"
+                             % (" -> ".join(cycle), where))
         rel = names[name]
         if rel in seen:
             return
@@ -62,9 +81,9 @@ def module_order(kmods):
             visit(d, kind, [name] + chain)
         order.append((kind, rel))
 
-    for n in REQUIRED_MODULES:
+    for n in required:
         visit(n, "required", [])
-    for n in OPTIONAL_MODULES:
+    for n in optional:
         try:
             visit(n, "optional", [])
         except SetupError:
