@@ -18,3 +18,13 @@ endforeach()
 
 add_test(NAME vectors_fresh
          COMMAND sh -c "d=$(mktemp -d) && ${PYTHON3} ${VECTORS}/make_vectors.py $d && cmp $d/law_road.csv ${VECTORS}/law_road.csv && cmp $d/adc_road.csv ${VECTORS}/adc_road.csv; s=$?; rm -rf $d; exit $s")
+
+# tools/vcanvm's parts that need no VM (tools/vcanvm_lib/): the console parser and verdict,
+# the module load order, the cpio writer. Python unittest, standard library only; label
+# tools (not matched by -L vm), a few seconds.
+foreach(part console modules cpio)
+  add_test(NAME vcanvm_${part} COMMAND ${PYTHON3} -B -m unittest -v test_vcanvm_${part}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(vcanvm_${part} PROPERTIES LABELS tools TIMEOUT 60
+    ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools;PYTHONDONTWRITEBYTECODE=1")
+endforeach()
