@@ -22,7 +22,7 @@ GUEST_SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "guest.s
 
 def read_guest_script():
     try:
-        with open(GUEST_SCRIPT) as f:
+        with open(GUEST_SCRIPT, encoding="utf-8") as f:
             return f.read()
     except OSError as e:
         raise SetupError("cannot read the guest init script: %s" % e)
