@@ -5,6 +5,8 @@
 
 #include <stdint.h>
 
+#include "cs_modes.h"
+
 /* Result of a call that can fail. Never a silent clamp of a configuration value:
  * a refused request returns the reason and changes nothing. */
 typedef enum {
@@ -26,15 +28,15 @@ typedef enum {
 /* Current driver limit (Marcu 2009 §8.3: "the limitation of the current generator"). */
 #define CS_I_MAX_MA    2000U
 
-/* Controller modes (docs/design.md §5.2). Values are the wire values of ECU_CONFIG. */
+/* Controller modes (docs/design.md §5.2): one CS_MODE_<NAME> per entry of cs_modes.h, the
+ * list generated from the DBC's MODE table. The values are the wire values of ECU_CONFIG,
+ * 0 .. CS_NUM_MODES - 1 without a gap (tables indexed by mode rely on it). */
+#define CS_MODE_ENUMERATOR(value, enumerator, suffix, name) enumerator = (value),
 typedef enum {
-    CS_MODE_OFF = 0,      /* 0 A: MR damper's off state                     */
-    CS_MODE_ON = 1,       /* constant current (default 1 A, stock-like)     */
-    CS_MODE_SA = 2,       /* skyhook                                        */
-    CS_MODE_NJ = 3,       /* no-jerk skyhook                                */
-    CS_MODE_HSAC = 4      /* hierarchical: endstop > b_sky schedule > nj    */
+    CS_MODE_LIST(CS_MODE_ENUMERATOR)
 } cs_mode_t;
 
-#define CS_NUM_MODES   5U
+#define CS_MODE_ONE(value, enumerator, suffix, name) + 1U
+#define CS_NUM_MODES   (0U CS_MODE_LIST(CS_MODE_ONE))
 
 #endif /* CS_TYPES_H */

@@ -14,7 +14,8 @@
 
 #define FMU_MSG_MAX 512U
 
-const char *const fmu_mode_names[CS_NUM_MODES] = { "off", "on", "sa", "nj", "hsac" };
+#define FMU_MODE_NAME(value, enumerator, suffix, name) name,
+const char *const fmu_mode_names[CS_NUM_MODES] = { CS_MODE_LIST(FMU_MODE_NAME) };
 
 /* A field the generator read with the wrong type fails the build here. */
 #define FMU_DIAG_SIZE_CHECK(name, member, ctype, desc) \

@@ -399,21 +399,11 @@ static bool host_mode_of(uint8_t wire, cs_mode_t *mode)
 {
     bool ok = true;
     switch (wire) {
-    case 0U:
-        *mode = CS_MODE_OFF;
+#define HOST_MODE_CASE(value, enumerator, suffix, name) \
+    case (value):                               \
+        *mode = (enumerator);                   \
         break;
-    case 1U:
-        *mode = CS_MODE_ON;
-        break;
-    case 2U:
-        *mode = CS_MODE_SA;
-        break;
-    case 3U:
-        *mode = CS_MODE_NJ;
-        break;
-    case 4U:
-        *mode = CS_MODE_HSAC;
-        break;
+    CS_MODE_LIST(HOST_MODE_CASE)
     default:
         ok = false;
         break;

@@ -1,19 +1,22 @@
 # SPDX-License-Identifier: Apache-2.0
 # cmake -DPYTHON=<venv python> -DSRC=<repo> -DOUT=<temp dir> -P check_fresh.cmake
-# Regenerates the cantools codec from hil/cabsusp.dbc into OUT and compares it byte for
-# byte with the committed hil/codec/generated/. Fails naming the stale file.
+# Regenerates the files made from hil/cabsusp.dbc (the cantools codec and the mode list)
+# into OUT and compares them byte for byte with the committed hil/codec/generated/ and
+# firmware/include/cs_modes.h. Fails naming the stale file.
 file(REMOVE_RECURSE "${OUT}")
 execute_process(COMMAND "${PYTHON}" "${SRC}/hil/codec/regen.py" "${OUT}"
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "regen.py failed (${rc})")
 endif()
-foreach(f cabsusp.c cabsusp.h)
+foreach(f hil/codec/generated/cabsusp.c hil/codec/generated/cabsusp.h
+          firmware/include/cs_modes.h)
+  get_filename_component(name "${f}" NAME)
   execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files
-                  "${OUT}/${f}" "${SRC}/hil/codec/generated/${f}" RESULT_VARIABLE diff)
+                  "${OUT}/${name}" "${SRC}/${f}" RESULT_VARIABLE diff)
   if(NOT diff EQUAL 0)
-    message(FATAL_ERROR "hil/codec/generated/${f} is stale: run "
+    message(FATAL_ERROR "${f} is stale: run "
                         "${PYTHON} hil/codec/regen.py and commit the result")
   endif()
 endforeach()
-message(STATUS "hil/codec/generated is fresh")
+message(STATUS "hil/codec/generated and firmware/include/cs_modes.h are fresh")

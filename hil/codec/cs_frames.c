@@ -14,7 +14,14 @@
 typedef char cs_fr_assert_bsky_min[(CFG_BSKY_MIN_NSPM % CS_FR_BSKY_LSB_NSPM == 0U) ? 1 : -1];
 typedef char cs_fr_assert_bsky_max[(CFG_BSKY_MAX_NSPM % CS_FR_BSKY_LSB_NSPM == 0U) ? 1 : -1];
 typedef char cs_fr_assert_imax[(CS_I_MAX_MA % CS_FR_CURRENT_CFG_LSB_MA == 0U) ? 1 : -1];
-typedef char cs_fr_assert_modes[(CS_NUM_MODES == 5U) ? 1 : -1];
+/* Each cs_mode_t constant is the codec's value of the name in each MODE table. */
+#define CS_FR_ASSERT_MODE(value, enumerator, suffix, name)                               \
+    typedef char cs_fr_assert_mode_##suffix[                                               \
+        ((CABSUSP_DAMPER_CMD_MODE_##suffix##_CHOICE == (value)) &&                         \
+         (CABSUSP_ECU_CONFIG_MODE_##suffix##_CHOICE == (value)) &&                         \
+         (CABSUSP_ECU_CONFIG_ACK_MODE_##suffix##_CHOICE == (value)) &&                     \
+         ((value) == (uint32_t)(enumerator))) ? 1 : -1];
+CS_MODE_LIST(CS_FR_ASSERT_MODE)
 typedef char cs_fr_assert_len[(CABSUSP_SENSOR_A_LENGTH == CS_FRAME_LEN) ? 1 : -1];
 
 /* Reserved bits per message (bit = 1 must be 0 on the wire), bytes 0..6. */
@@ -307,7 +314,7 @@ cs_fr_status_t cs_enc_ecu_status(cs_tx_t *tx, const cs_ecu_status_t *v, cs_can_f
 static bool cfg_to_raw(uint8_t mode, uint32_t bsky, uint16_t vo, uint16_t on_ma,
                        uint16_t fb_ma, uint16_t *r_bsky, uint8_t *r_on, uint8_t *r_fb)
 {
-    if ((mode > 4U) || (bsky % CS_FR_BSKY_LSB_NSPM != 0U) || (bsky > 0xFFFFU * 250U) ||
+    if ((mode >= CS_NUM_MODES) || (bsky % CS_FR_BSKY_LSB_NSPM != 0U) || (bsky > 0xFFFFU * 250U) ||
         (on_ma % CS_FR_CURRENT_CFG_LSB_MA != 0U) || (on_ma > 255U * 10U) ||
         (fb_ma % CS_FR_CURRENT_CFG_LSB_MA != 0U) || (fb_ma > 255U * 10U)) {
         return false;

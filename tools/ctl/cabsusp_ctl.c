@@ -30,13 +30,28 @@ static const char ctl_law_header[] =
     "d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,d_R_um,vrel_R_umps,vabs_R_umps,acc_R_umps2";
 static const char ctl_adc_header[] = "llv,rlv,vrel_l,vrel_r,acc_l,acc_r";
 static const char ctl_out_header[] = "i_L_mA,i_R_mA,bsky_L,bsky_R";
-static const char *const ctl_mode_names[CS_NUM_MODES] = { "off", "on", "sa", "nj", "hsac" };
+#define CTL_MODE_NAME(value, enumerator, suffix, name) name,
+static const char *const ctl_mode_names[CS_NUM_MODES] = { CS_MODE_LIST(CTL_MODE_NAME) };
 
 typedef enum { CTL_INPUT_LAW, CTL_INPUT_ADC } ctl_input_t;
 
+/* The mode names (cs_modes.h) separated by sep, the last two by last_sep. */
+static void ctl_put_modes(FILE *f, const char *sep, const char *last_sep)
+{
+    uint32_t m;
+    for (m = 0U; m < CS_NUM_MODES; m++) {
+        if (m > 0U) {
+            fputs((m + 1U == CS_NUM_MODES) ? last_sep : sep, f);
+        }
+        fputs(ctl_mode_names[m], f);
+    }
+}
+
 static void ctl_usage(FILE *f)
 {
-    fputs("usage: cabsusp-ctl [--input law|adc] [--mode off|on|sa|nj|hsac] [--bsky NSPM]\n"
+    fputs("usage: cabsusp-ctl [--input law|adc] [--mode ", f);
+    ctl_put_modes(f, "|", "|");
+    fputs("] [--bsky NSPM]\n"
           "                   [--vo MMPS] [--on-ma MA] < input.csv > output.csv\n"
           "  --input law  (default) one row per 200 Hz step:\n"
           "               d_L_um,vrel_L_umps,vabs_L_umps,acc_L_umps2,\n"
@@ -73,6 +88,15 @@ static int ctl_parse_uint(const char *text, unsigned long min, unsigned long max
 static int ctl_bad_option(const char *opt, const char *why)
 {
     fprintf(stderr, "cabsusp-ctl: %s: %s\n", opt, why);
+    ctl_usage(stderr);
+    return CTL_EXIT_USAGE;
+}
+
+static int ctl_bad_mode(const char *opt)
+{
+    fprintf(stderr, "cabsusp-ctl: %s: expected ", opt);
+    ctl_put_modes(stderr, ", ", " or ");
+    fputs("\n", stderr);
     ctl_usage(stderr);
     return CTL_EXIT_USAGE;
 }
@@ -254,7 +278,7 @@ int main(int argc, char **argv)
             if (m < CS_NUM_MODES) {
                 cfg.mode = (cs_mode_t)m;
             } else {
-                status = ctl_bad_option(opt, "expected off, on, sa, nj or hsac");
+                status = ctl_bad_mode(opt);
             }
             i++;
         } else if (strcmp(opt, "--bsky") == 0) {
