@@ -21,6 +21,7 @@ import sys
 from bisect import bisect_right
 from math import isclose
 
+import cantools
 import numpy as np
 import fmpy.simulation
 from fmpy import read_model_description, simulate_fmu
@@ -30,7 +31,10 @@ TICKS_PER_CONTROL = 5       # 1 kHz sample, 200 Hz control (docs/design.md §2.2
 CHANNELS = ["llv_counts", "rlv_counts", "vrel_l_counts", "vrel_r_counts",
             "acc_l_counts", "acc_r_counts"]
 OUTPUTS = ["current_L_ma", "current_R_ma", "diag_L_bsky_nspm", "diag_R_bsky_nspm"]
-MODES = {"off": 0, "on": 1, "sa": 2, "nj": 3, "hsac": 4}
+# The modes' wire values, from the CAN contract (the firmware's list is generated from it).
+DBC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "hil", "cabsusp.dbc")
+MODES = {str(n).lower(): v for v, n in cantools.database.load_file(DBC)
+         .get_message_by_name("ECU_CONFIG").get_signal_by_name("MODE").choices.items()}
 # The cases of the host-vs-Cortex-M4 gate (tests/gates/ctl_cases.cmake), and mode on at
 # another current: (mode, b_sky N*s/m, V_o mm/s, on current mA).
 CASES = [("off", 50000, 100, 1000), ("on", 50000, 100, 1000), ("on", 50000, 100, 1500),

@@ -13,11 +13,16 @@ target_link_libraries(hil_codec_tool PRIVATE cabsusp_candump cabsusp_codec)
 target_compile_definitions(hil_codec_tool PRIVATE _DEFAULT_SOURCE)
 target_compile_options(hil_codec_tool PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 
-# The committed generated codec is what cantools makes of the DBC today.
+# The committed generated files (codec, cs_modes.h) are what regen.py makes of the DBC today.
 add_test(NAME hil_codec_fresh
          COMMAND ${CMAKE_COMMAND} -DPYTHON=${HIL_PY} -DSRC=${PROJECT_SOURCE_DIR}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/codec_fresh
                  -P ${PROJECT_SOURCE_DIR}/hil/codec/check_fresh.cmake)
+
+# The controller-mode list is one list: the DBC's MODE tables, cs_modes.h, tools/ride.
+add_test(NAME hil_mode_list
+         COMMAND ${HIL_PY} -B ${CMAKE_CURRENT_SOURCE_DIR}/mode_list_check.py
+                 --root ${PROJECT_SOURCE_DIR})
 
 # cantools / python-can agree with the C codec, the C receiver accepts cantools' frames.
 add_test(NAME hil_contract_py

@@ -346,7 +346,7 @@ class EcuConfig(unittest.TestCase):
                                    ("sa", {"bsky_nspm": 1000})):
             d, data = self.check_frame(controller, params)
             c = d["config"]
-            line = (f"ECU_CONFIG 1 {ecu_config.MODES[controller]} {c['bsky_nspm']} "
+            line = (f"ECU_CONFIG 1 {ecu_config.modes()[controller]} {c['bsky_nspm']} "
                     f"{c['vo_mmps']} {c['on_current_ma']} {c['fallback_ma']}\n")
             with tempfile.TemporaryDirectory() as tmp:
                 log = os.path.join(tmp, "c.log")

@@ -5,6 +5,7 @@ the firmware's build-time defaults (firmware/include/config.h, endstop.h, hsac.h
 header snippet. The defaults are read from those headers, not repeated here.
 """
 
+import functools
 import math
 import os
 import re
@@ -14,7 +15,6 @@ from .report import ROOT
 DBC = os.path.join(ROOT, "hil", "cabsusp.dbc")
 HEADERS = {h: os.path.join(ROOT, "firmware", "include", h)
            for h in ("config.h", "endstop.h", "hsac.h")}
-MODES = {"off": 0, "on": 1, "sa": 2, "nj": 3, "hsac": 4}   # cs_mode_t (cs_types.h)
 # (header, define, the configuration key it holds)
 DEFINES = [("config.h", "CFG_DEFAULT_MODE", "mode"),
            ("config.h", "CFG_DEFAULT_BSKY_NSPM", "bsky_nspm"),
@@ -27,7 +27,7 @@ DEFINES = [("config.h", "CFG_DEFAULT_MODE", "mode"),
 
 
 def firmware_defaults():
-    """{key: value} of DEFINES from the headers (mode as a name of MODES)."""
+    """{key: value} of DEFINES from the headers (mode as a name of modes())."""
     text = {}
     for h, p in HEADERS.items():
         with open(p) as f:
@@ -40,6 +40,17 @@ def firmware_defaults():
         v = m.group(1)
         out[key] = v.removeprefix("CS_MODE_").lower() if key == "mode" else int(v.rstrip("U"))
     return out
+
+
+@functools.cache
+def modes():
+    """{name: wire value} of the controller modes, in value order: the MODE table of
+    ECU_CONFIG in the DBC, names in lower case (the firmware's cs_mode_t is generated from
+    the same table, firmware/include/cs_modes.h)."""
+    import cantools
+    sig = cantools.database.load_file(DBC).get_message_by_name("ECU_CONFIG") \
+        .get_signal_by_name("MODE")
+    return {str(name).lower(): value for value, name in sorted(sig.choices.items())}
 
 
 def crc8_j1850(data, crc=0xFF):
@@ -61,7 +72,7 @@ def encode_request(cfg, counter=0, req_id=1):
     ECU_CONFIG, CRC sealed. cantools refuses a value outside the DBC's range."""
     import cantools
     msg = cantools.database.load_file(DBC).get_message_by_name("ECU_CONFIG")
-    raw = bytearray(msg.encode({"MODE": MODES[cfg["mode"]], "BSKY": cfg["bsky_nspm"],
+    raw = bytearray(msg.encode({"MODE": modes()[cfg["mode"]], "BSKY": cfg["bsky_nspm"],
                                 "VO": cfg["vo_mmps"], "ON_CURRENT": cfg["on_current_ma"],
                                 "FALLBACK": cfg["fallback_ma"], "COUNTER": counter,
                                 "REQ_ID": req_id, "CRC": 0}, strict=True))

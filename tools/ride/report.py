@@ -68,9 +68,11 @@ CONFIGS = {
     "nj1000-90k": ("nj", 90000, 1000, "no-jerk V_o 1000, b_sky 90 000"),
     "hsac": ("hsac", 50000, 100, "HSAC (no-jerk V_o 100, b_sky 50 000 nominal)"),
 }
-# a controller kind named on --controllers stands for all its configurations
+# a controller kind named on --controllers stands for all its configurations; the kinds
+# are stock and the firmware's modes (ecu_config.modes(), the DBC's MODE table: the ctest
+# hil_mode_list checks that each mode has a configuration here and nothing else does)
 KINDS = {kind: [n for n, c in CONFIGS.items() if c[0] == kind]
-         for kind in {c[0] for c in CONFIGS.values()}}
+         for kind in dict.fromkeys(c[0] for c in CONFIGS.values())}
 
 # docs/design.md §8: the lab sines and random on the lab cab, the road on the default cab
 LAB_SCENARIOS = [f"lab-{p}-{f}hz" for p in ("heave", "roll") for f in ("3", "3.5", "4", "4.5", "7")]
@@ -657,7 +659,7 @@ def parse_args(argv):
     ap.add_argument("--matrix", default="full", help="full (default) or demo")
     ap.add_argument("--scenarios", help="comma list: names in plant/scenarios or paths")
     ap.add_argument("--controllers", help="comma list of configurations: " + ", ".join(CONFIGS)
-                    + " (or a kind: stock, off, on, sa, nj, hsac)")
+                    + " (or a kind: " + ", ".join(KINDS) + ")")
     ap.add_argument("--params", help="comma list; default lab-3.5hz for lab-*/random-*, "
                     "table-3.2 for the road")
     ap.add_argument("--out", default="report", help="output folder (default report; created "
