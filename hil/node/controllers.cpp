@@ -2,40 +2,55 @@
 // controllers.cpp — the controller configurations' names and ECU modes (controllers.hpp).
 #include "cabsusp/hil/controllers.hpp"
 
+#include <cstddef>
+#include <string_view>
+
+#include "cs_modes.h"
 #include "cs_types.h"  // cs_mode_t
 
 namespace cabsusp::hil {
+namespace {
+
+// The modes' names, indexed by wire value (cs_modes.h, from the DBC).
+#define CS_X_NAME(value, enumerator, suffix, name) name,
+constexpr const char* kModeNames[] = {CS_MODE_LIST(CS_X_NAME)};
+#undef CS_X_NAME
+constexpr std::size_t kModes = sizeof kModeNames / sizeof kModeNames[0];
+
+// Controller's mode enumerators are the modes, in value order, with their names: a mode
+// added to, renamed in or moved in the DBC stops the build here.
+static_assert(kModes == CS_NUM_MODES);
+static_assert(static_cast<std::size_t>(Controller::stock) == kModes,
+              "Controller: one enumerator per mode of cs_modes.h, then stock");
+static_assert(static_cast<std::uint8_t>(Controller::off) == CS_MODE_OFF &&
+              std::string_view(kModeNames[CS_MODE_OFF]) == "off");
+static_assert(static_cast<std::uint8_t>(Controller::on) == CS_MODE_ON &&
+              std::string_view(kModeNames[CS_MODE_ON]) == "on");
+static_assert(static_cast<std::uint8_t>(Controller::sa) == CS_MODE_SA &&
+              std::string_view(kModeNames[CS_MODE_SA]) == "sa");
+static_assert(static_cast<std::uint8_t>(Controller::nj) == CS_MODE_NJ &&
+              std::string_view(kModeNames[CS_MODE_NJ]) == "nj");
+static_assert(static_cast<std::uint8_t>(Controller::hsac) == CS_MODE_HSAC &&
+              std::string_view(kModeNames[CS_MODE_HSAC]) == "hsac");
+
+}  // namespace
 
 std::optional<Controller> controller_from_name(const std::string& name) {
-  for (Controller c : {Controller::stock, Controller::off, Controller::on, Controller::sa,
-                       Controller::nj, Controller::hsac}) {
-    if (name == controller_name(c)) return c;
+  if (name == "stock") return Controller::stock;
+  for (std::size_t v = 0; v < kModes; ++v) {
+    if (name == kModeNames[v]) return static_cast<Controller>(v);
   }
   return std::nullopt;
 }
 
 const char* controller_name(Controller c) {
-  switch (c) {
-    case Controller::stock: return "stock";
-    case Controller::off: return "off";
-    case Controller::on: return "on";
-    case Controller::sa: return "sa";
-    case Controller::nj: return "nj";
-    case Controller::hsac: return "hsac";
-  }
-  return "?";
+  const auto v = static_cast<std::size_t>(c);
+  return (v < kModes) ? kModeNames[v] : "stock";
 }
 
 std::uint8_t controller_mode(Controller c) {
-  switch (c) {
-    case Controller::stock:
-    case Controller::off: return CS_MODE_OFF;
-    case Controller::on: return CS_MODE_ON;
-    case Controller::sa: return CS_MODE_SA;
-    case Controller::nj: return CS_MODE_NJ;
-    case Controller::hsac: return CS_MODE_HSAC;
-  }
-  return CS_MODE_OFF;
+  return (c == Controller::stock) ? static_cast<std::uint8_t>(CS_MODE_OFF)
+                                  : static_cast<std::uint8_t>(c);
 }
 
 }  // namespace cabsusp::hil

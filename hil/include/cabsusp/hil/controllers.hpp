@@ -9,8 +9,10 @@
 
 namespace cabsusp::hil {
 
-// The controller configurations of a run (docs/design.md §8). stock: passive plant, ECU mode off.
-enum class Controller { stock, off, on, sa, nj, hsac };
+// The controller configurations of a run (docs/design.md §8): one per firmware mode, with
+// the mode's wire value (the MODE table of hil/cabsusp.dbc, firmware/include/cs_modes.h:
+// controllers.cpp fails to compile if they differ), then stock: passive plant, ECU mode off.
+enum class Controller : std::uint8_t { off = 0, on, sa, nj, hsac, stock };
 std::optional<Controller> controller_from_name(const std::string& name);
 const char* controller_name(Controller c);
 // The firmware mode (cs_mode_t value) the ECU is configured with for c.
