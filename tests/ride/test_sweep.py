@@ -287,8 +287,11 @@ class Robustness(unittest.TestCase):
 
     def test_worker_killed_mid_sweep(self):
         import psutil   # a dependency of distributed
-        path = self.write('[run]\nduration_s = 2.0\n[axes]\nscenarios = ["route"]\n'
-                          'controllers = ["stock", "hsac"]\nroad_seeds = "1-5"\n')
+        # Runs long enough (20 s simulated, about 0.1 s each at today's speed) and polled
+        # often enough that a worker is caught running one: with 2 s runs the sweep could
+        # finish between two looks.
+        path = self.write('[run]\nduration_s = 20.0\n[axes]\nscenarios = ["route"]\n'
+                          'controllers = ["stock", "hsac"]\nroad_seeds = "1-8"\n')
         out = os.path.join(self.tmp, "out")
         env = dict(os.environ, CABSUSP_HIL=HIL, TMPDIR=self.tmp)
         proc = subprocess.Popen([sys.executable, TOOL, path, "--out", out, "--jobs", "2"],
@@ -298,7 +301,7 @@ class Robustness(unittest.TestCase):
             killed = None
             deadline = time.monotonic() + 120
             while killed is None and time.monotonic() < deadline and proc.poll() is None:
-                time.sleep(0.2)
+                time.sleep(0.02)
                 res = os.path.join(out, "results.csv")
                 if not os.path.exists(res) or len(rows_of(out)) < 1:
                     continue
@@ -321,8 +324,8 @@ class Robustness(unittest.TestCase):
         self.assertEqual(proc.returncode, 0, stderr)
         self.assert_nothing_left()
         keys = [r["key"] for r in rows_of(out)]
-        self.assertEqual(len(keys), 10)
-        self.assertEqual(len(set(keys)), 10)
+        self.assertEqual(len(keys), 16)
+        self.assertEqual(len(set(keys)), 16)
         self.assertTrue(all(r["status"] == "ok" for r in rows_of(out)))
 
     def test_ctrl_c_then_resume(self):
