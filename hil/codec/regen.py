@@ -50,6 +50,11 @@ MODES_HEADER = """/* SPDX-License-Identifier: Apache-2.0 */
 """
 
 
+# Mode names that would collide: CS_MODE_LIST, CS_MODE_ONE, CS_MODE_ENUMERATOR are macros,
+# "stock" is the HIL's passive configuration (hil/include/cabsusp/hil/controllers.hpp).
+RESERVED_NAMES = {"LIST", "ONE", "ENUMERATOR", "STOCK"}
+
+
 def fail(what):
     sys.exit(f"regen.py: {DBC}: {what}")
 
@@ -57,16 +62,26 @@ def fail(what):
 def modes_header():
     """cs_modes.h of the DBC's MODE table (ECU_CONFIG), refusing one it cannot render."""
     db = cantools.database.load_file(str(DBC))
-    choices = db.get_message_by_name("ECU_CONFIG").get_signal_by_name("MODE").choices or {}
+    try:
+        msg = db.get_message_by_name("ECU_CONFIG")
+        choices = msg.get_signal_by_name("MODE").choices or {}
+    except KeyError as e:
+        fail(f"no {e} (the MODE signal of ECU_CONFIG holds the list of modes)")
+    where = f"VAL_ {msg.frame_id} MODE"
     choices = sorted(choices.items())
     if [v for v, _ in choices] != list(range(len(choices))) or not choices:
-        fail(f"VAL_ 512 MODE: values must be 0, 1, 2 ... without a gap, got "
+        fail(f"{where}: values must be 0, 1, 2 ... without a gap, got "
              f"{[v for v, _ in choices]}")
+    names = [str(name) for _, name in choices]
+    if len(set(names)) != len(names):
+        fail(f"{where}: a name twice: {names}")
     rows = []
-    for value, name in choices:
-        name = str(name)
+    for value, name in zip(range(len(names)), names):
         if re.fullmatch(r"[A-Z][A-Z0-9_]*", name) is None:
-            fail(f"VAL_ 512 MODE: {value} \"{name}\": not an upper-case C identifier")
+            fail(f"{where}: {value} \"{name}\": not an upper-case C identifier")
+        if name in RESERVED_NAMES:
+            fail(f"{where}: {value} \"{name}\": reserved (CS_MODE_{name} is a macro of "
+                 "cs_modes.h / cs_types.h, or the name is the HIL's stock configuration)")
         rows.append(f'    X({value}U, CS_MODE_{name}, {name}, "{name.lower()}")')
     return MODES_HEADER.format(rows=" \\\n".join(rows))
 
@@ -74,8 +89,8 @@ def modes_header():
 def main() -> int:
     out = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "generated"
     modes_out = out if len(sys.argv) > 1 else ROOT / "firmware" / "include"
+    modes = modes_header()   # checked before anything is written
     out.mkdir(parents=True, exist_ok=True)
-    (modes_out / MODES_H).write_bytes(modes_header().encode())
     time.ctime = lambda *args: "(from hil/cabsusp.dbc by hil/codec/regen.py)"
     sys.argv = ["cantools", "generate_c_source", "--no-floating-point-numbers",
                 "--database-name", "cabsusp", "-o", str(out), str(DBC)]
@@ -84,6 +99,7 @@ def main() -> int:
     for name in ("cabsusp.c", "cabsusp.h"):
         path = out / name
         path.write_bytes(b"/* SPDX-License-Identifier: MIT */\n" + path.read_bytes())
+    (modes_out / MODES_H).write_bytes(modes.encode())
     return 0
 
 

@@ -18,7 +18,8 @@ constexpr const char* kModeNames[] = {CS_MODE_LIST(CS_X_NAME)};
 constexpr std::size_t kModes = sizeof kModeNames / sizeof kModeNames[0];
 
 // Controller's mode enumerators are the modes, in value order, with their names: a mode
-// added to, renamed in or moved in the DBC stops the build here.
+// renamed or moved in the DBC stops the build here, and so does one added to it until
+// Controller has an enumerator for it (give it its check below too).
 static_assert(kModes == CS_NUM_MODES);
 static_assert(static_cast<std::size_t>(Controller::stock) == kModes,
               "Controller: one enumerator per mode of cs_modes.h, then stock");

@@ -83,7 +83,12 @@ def check(root):
         errors.append(f"{hdr}: CS_MODE_LIST {header_list(text)} is not the DBC's {want}")
     sys.path.insert(0, os.path.join(root, "hil", "codec"))
     import regen  # noqa: E402  (the generator: the header is what it makes today)
-    if regen.modes_header() != text:
+    try:
+        fresh = regen.modes_header()
+    except SystemExit as e:   # regen refuses the DBC: say so beside this check's findings
+        errors.append(f"hil/codec/regen.py refuses the DBC: {e}")
+        fresh = text
+    if fresh != text:
         errors.append(f"{hdr}: stale, run hil/codec/regen.py and commit the result")
 
     sys.path.insert(0, os.path.join(root, "tools"))
