@@ -94,7 +94,8 @@ int32_t endstop_predict_um(const endstop_cfg_t *cfg, int32_t d_um, int32_t vrel_
 
 bool endstop_on_stop(int32_t d_um, int32_t vrel_umps)
 {
-    return (fx_abs_u32(d_um) >= (uint32_t)ENDSTOP_STOP_UM) && endstop_toward_stop(d_um, vrel_umps);
+    return (fx_abs_u32(d_um) >= (uint32_t)ENDSTOP_STOP_UM)
+           && endstop_toward_stop(d_um, vrel_umps);
 }
 
 uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32_t dpred_um,
