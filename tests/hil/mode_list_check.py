@@ -9,7 +9,9 @@ The source is the VAL_ table of MODE in hil/cabsusp.dbc. Read here from the DBC'
   - covered exactly by each MODE signal's range [0|N-1], and its bit width holds N-1;
   - what firmware/include/cs_modes.h lists (and that header what regen.py makes today);
   - the names the Python tools use: tools/ride/ecu_config.modes(), and the controller
-    kinds of tools/ride/report.py CONFIGS, which are the modes plus stock.
+    kinds of tools/ride/report.py CONFIGS, which are the modes plus stock;
+  - the controllers the HIL programs' help and errors list, written out there (HELP_TEXTS):
+    stock and the modes, in value order.
 
 usage: mode_list_check.py [--root DIR]
 exit status: 0 one list; 1 a list differs (FILE: what, one per line); 2 bad usage.
@@ -20,6 +22,10 @@ import re
 import sys
 
 MODE_FRAMES = {256: "DAMPER_CMD", 512: "ECU_CONFIG", 513: "ECU_CONFIG_ACK"}
+# Files whose --controller help or error text lists the controllers by hand, and the form:
+# "|" the usage lines, "or" the sentence of the error.
+HELP_TEXTS = [("hil/node/plant_cli.cpp", "|"), ("hil/node/plant_cli.cpp", "or"),
+              ("hil/apps/cabsusp_hil.cpp", "|"), ("hil/apps/plant_hil.cpp", "|")]
 
 
 def dbc_tables(text):
@@ -97,6 +103,13 @@ def check(root):
     got = ecu_config.modes()
     if got != {n: v for v, _, _, n in want}:
         errors.append(f"tools/ride/ecu_config.py: modes() {got} is not the DBC's")
+    for rel, form in HELP_TEXTS:
+        listed = (["stock"] + names)
+        text_form = ("|".join(listed) if form == "|"
+                     else ", ".join(listed[:-1]) + " or " + listed[-1])
+        with open(os.path.join(root, rel)) as f:
+            if text_form not in f.read():
+                errors.append(f"{rel}: the --controller text does not list {text_form!r}")
     kinds = [k for k in report.KINDS if k != "stock"]
     if sorted(kinds) != sorted(names):
         errors.append(f"tools/ride/report.py: CONFIGS kinds {kinds} + stock, the DBC's modes "
