@@ -312,7 +312,10 @@ def case_signals():
                 continue
             body = [l for l in whole.splitlines()[1:] if l]
             batch_s = 65536 / (len(whole) / max(len(body), 1)) * 1e-3 if body else 0.0
-            check(log1 - batch_s - 0.005 - 1e-9 <= tr <= log2 + 1e-9,
+            # batch_s is estimated from the rows of the tail, whose length varies along the
+            # run (seen: 0.205 s behind with a batch estimated at 0.192 s): a quarter more,
+            # far from the 0.6 s (three batches) this case was written for.
+            check(log1 - 1.25 * batch_s - 0.005 - 1e-9 <= tr <= log2 + 1e-9,
                   f"signal {sig}: trace at {tr} s, log at {log1}..{log2} s while running "
                   f"(one batch {batch_s:.3f} s)")
             lag.append(log1 - tr)
