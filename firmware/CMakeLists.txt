@@ -7,6 +7,7 @@ add_library(cabsusp_fw STATIC
   src/leaky_int.c
   src/vabs_est.c
   src/freq_gain.c
+  src/bump_event.c
   src/ceiling.c
   src/sigcond.c
   src/skyhook.c

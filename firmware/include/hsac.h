@@ -26,10 +26,13 @@
  *   stop and still moving into it (endstop_on_stop, on the measured d) I_es = 0, the
  *   elastomer takes the load; while d_pred >= HSAC_EXT_FLOOR_UM and v_rel > 0 (a
  *   free-running extension, off the stop) I_es is at least ceiling_passive_ma, the
- *   stock damper's current (none with c_ref 0);
+ *   stock damper's current (none with c_ref 0); and while a bump event holds
+ *   (bump_event.h: the frame's excursion beyond the rattle space; docs/CONTROLLER.md,
+ *   change 9), off the stop, I_es is at least bump_event_floor_ma of that current
+ *   (1.5 x, rounded down);
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
- * The schedule, the slew, the frequency factor and the ceiling's slowed factor run in
- * every mode, so they are warm
+ * The schedule, the slew, the frequency factor, the ceiling's slowed factor and the bump
+ * event's excursion run in every mode, so they are warm
  * when the mode changes to hsac. In the other modes the b_sky in use is the nominal one.
  */
 #ifndef HSAC_H
@@ -39,6 +42,7 @@
 #include <stdint.h>
 #include "cs_types.h"
 #include "config.h"
+#include "bump_event.h"
 #include "ceiling.h"
 #include "endstop.h"
 #include "freq_gain.h"
@@ -73,6 +77,7 @@ typedef struct {
     int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
     bool vrel_prev_valid;     /* false until one step after init/reset          */
     ceiling_t ceiling;        /* passive-force ceiling (c_ref kept by reset)    */
+    bump_event_t bump;        /* the frame's excursion beyond the rattle space   */
 } hsac_side_t;
 
 typedef struct {
@@ -86,8 +91,8 @@ typedef struct {
     bool endstop_active;      /* hsac: the endstop level set the current        */
 } hsac_out_t;
 
-/* Zero the schedule's window and peak memory, the frequency factor's means and the
- * velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load the
+/* Zero the schedule's window and peak memory, the frequency factor's means, the bump
+ * event and the velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load the
  * endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the ceiling's
  * CEILING_C_REF_NSPM_DEFAULT. NULL: nothing. */
 void hsac_init(hsac_side_t *side);
@@ -98,10 +103,10 @@ void hsac_init(hsac_side_t *side);
  * not cleared (sched_reset). */
 void hsac_reset(hsac_side_t *side);
 
-/* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
- * velocity restarts from rest after a fault: the means were built from held samples.
- * The ceiling then has no evidence (f_e = F_MIN) and holds until the means refill.
- * NULL: nothing. */
+/* Forget the frequency factor's means (f = 1 again) and the bump event's excursion (and
+ * any event), e.g. when the side's absolute velocity restarts from rest after a fault:
+ * both were built from held samples. The ceiling then has no evidence (f_e = F_MIN) and
+ * holds until the means refill. NULL: nothing. */
 void hsac_restart_velocity(hsac_side_t *side);
 
 /* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative

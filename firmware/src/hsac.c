@@ -16,6 +16,7 @@ static void hsac_clear(hsac_side_t *side)
     side->vrel_prev_umps = 0;
     side->vrel_prev_valid = false;
     ceiling_restart(&side->ceiling);
+    bump_event_init(&side->bump);
 }
 
 void hsac_init(hsac_side_t *side)
@@ -44,6 +45,7 @@ void hsac_restart_velocity(hsac_side_t *side)
 {
     if (side != NULL) {
         freq_gain_init(&side->fgain);
+        bump_event_init(&side->bump);   /* z_f integrated the held velocity too */
     }
 }
 
@@ -112,6 +114,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
         bool endstop_active = false;
         int32_t m_q16;
         int32_t f_q16;
+        bool bump;
 
         sched_step(&side->sched, d_um, cfg->bsky_nspm, &sched);
         {
@@ -124,6 +127,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
         }
         f_q16 = freq_gain_step(&side->fgain, vabs_umps, acc_umps2);
         ceiling_update(&side->ceiling, f_q16, freq_gain_evident(&side->fgain));
+        bump = bump_event_step(&side->bump, vabs_umps, vrel_umps);
 
         switch (cfg->mode) {
         case CS_MODE_OFF:
@@ -182,6 +186,12 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                 if ((dpred_um >= HSAC_EXT_FLOOR_UM) && (vrel_umps > 0)) {
                     i_es_ma = fx_max_u16(i_es_ma, ceiling_passive_ma(&side->ceiling, vrel_umps,
                                                                      cfg->k_f_n_per_a));
+                }
+                /* An excursion of the frame beyond the rattle space: the cab follows it
+                 * (bump_event.h; docs/CONTROLLER.md, change 9). */
+                if (bump) {
+                    i_es_ma = fx_max_u16(i_es_ma, bump_event_floor_ma(
+                        ceiling_passive_ma(&side->ceiling, vrel_umps, cfg->k_f_n_per_a)));
                 }
             }
             endstop_active = (i_es_ma > i_nj_ma);

@@ -127,7 +127,7 @@ static double ref_rattle_a(double dp, double vrel)
 }
 
 /* Frequency factor (freq_gain.h) and slewed multiplier (schedule.h), in double. */
-typedef struct { double ms_v, ms_a, m, f_slow; } ref_hsac_t;
+typedef struct { double ms_v, ms_a, m, f_slow, zf; int hold; } ref_hsac_t;
 
 static double ref_freq(ref_hsac_t *r, double vabs_umps, double acc_umps2)
 {
@@ -150,6 +150,27 @@ static double ref_ceiling_a(ref_hsac_t *r, double f, double vrel_mps, double *w)
     r->f_slow += (f_e - r->f_slow) / 64.0;
     *w = fmin(fmax((r->f_slow - 0.7) / 0.2, 0.0), 1.0);
     return cap + (2.0 - cap) * *w;
+}
+
+/* The bump event (bump_event.h): z_f += 5 ms v_f - z_f / 60, v_f = v_abs - v_rel clipped
+ * to 2^22 um/s; an event where |z_f| >= 20 mm with |v_f| >= 0.15 m/s, held 100 steps.
+ * Returns whether it holds this step; *edge where |z_f| is within the firmware's 30 nm of
+ * the threshold on a step fast enough to start one (the firmware may then decide
+ * either way). */
+static bool ref_bump_event(ref_hsac_t *r, double vabs_umps, double vrel_umps, bool *edge)
+{
+    const double vf = fmin(fmax((vabs_umps - vrel_umps) * 1e-6, -4.194304), 4.194304);
+    bool active = false;
+    r->zf += 0.005 * vf - r->zf / 60.0;
+    *edge = (fabs(fabs(r->zf) - 0.020) <= 30e-9) && (fabs(vf) >= 0.15);
+    if ((fabs(r->zf) >= 0.020) && (fabs(vf) >= 0.15)) {
+        r->hold = 100;
+    }
+    if (r->hold > 0) {
+        active = true;
+        r->hold--;
+    }
+    return active;
 }
 
 /* The slew's steps are floor(m / 128) and floor(m / 1024) in Q16 (schedule.h). */
@@ -187,7 +208,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
 {
     static hsac_side_t side;
     static ref_sched_t ref;
-    ref_hsac_t rh = { 0.0, 0.0, 1.0, 1.0 };
+    ref_hsac_t rh = { 0.0, 0.0, 1.0, 1.0, 0.0, 0 };
     cs_config_t cfg;
     cfg_defaults(&cfg);
     cfg.mode = mode;
@@ -197,7 +218,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     memset(&ref, 0, sizeof ref);
     int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
     int capped_steps = 0, lifted_steps = 0, ramp_steps = 0, released_steps = 0;
-    int floored_steps = 0;
+    int floored_steps = 0, event_steps = 0, undecided_steps = 0, undecided_left = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -211,6 +232,9 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         double f = ref_freq(&rh, (double)vabs_umps, (double)acc_umps2);
         double w_ceil = 0.0;
         const double cap_a = ref_ceiling_a(&rh, f, vq, &w_ceil);
+        bool edge;
+        const bool event = ref_bump_event(&rh, (double)vabs_umps, (double)vrel_umps, &edge);
+        undecided_left = edge ? 101 : ((undecided_left > 0) ? undecided_left - 1 : 0);
         double want_a, want_bsky = bsky, tol_ma = 1.1, i_es = 0.0, i_nj = 0.0;
         switch (mode) {
         case CS_MODE_OFF: want_a = 0.0; tol_ma = 0.0; break;
@@ -240,10 +264,16 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const long dp_um = d_um + lround(vrel_umps * 0.025);
             const double i_floor = ((dp_um >= 10000L) && (vq > 0.0))
                                    ? fmin(5800.0 * vq / 1200.0, 2.0) : 0.0;
+            /* a bump event, off the stop: at least 1.5 x the passive current (rounded down) */
+            const double i_event = event ? fmin(floor(1.5 * fmin(5800.0 * fabs(vq) / 1.2,
+                                                                 2000.0)) / 1000.0, 2.0)
+                                         : 0.0;
             const double i_es_82 = fmax(ref_es_a(dp, vq), i_rattle);
-            i_es = on_stop ? 0.0 : fmax(i_es_82, i_floor);
+            i_es = on_stop ? 0.0 : fmax(fmax(i_es_82, i_floor), i_event);
             released_steps += (on_stop && (i_es_82 > i_nj + 0.01)) ? 1 : 0;
             floored_steps += (!on_stop && (i_floor > fmax(i_es_82, i_nj) + 0.01)) ? 1 : 0;
+            event_steps += (!on_stop && (i_event > fmax(fmax(i_es_82, i_floor), i_nj) + 0.01))
+                           ? 1 : 0;
             predicted_steps += (ref_rattle_a(dp, vr) > ref_rattle_a(dp, vq) + 0.01) ? 1 : 0;
             want_a = fmax(i_nj, i_es);
             tol_ma = 3.0 + want_a * 1000.0 * (2.5e-3 + 0.6 / vo_eff);
@@ -251,6 +281,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
              * near or inside the ramp its lift off by f_slow's 2e-3 (the truncated mean)
              * plus f's 7e-4 + 3 LSB, over the ramp's 0.2: 0.0135 of the lift's range. */
             tol_ma += 5800.0 / 2400.0 + 1.65;
+            /* the event's 1.5 x the passive current's bound, and its floor */
+            tol_ma += event ? 1.5 * (5800.0 / 2400.0 + 0.5) + 1.0 : 0.0;
             if ((rh.f_slow > 0.7 - 2.7e-3) && (rh.f_slow < 0.9 + 2.7e-3)) {
                 tol_ma += 0.0135 * (2000.0 - fmin(5800.0 * fabs(vq) / 1.2, 2000.0));
                 ramp_steps++;
@@ -265,7 +297,14 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         hsac_out_t out;
         v_prev = vq;
         hsac_step(&side, &cfg, d_um, vrel_umps, vabs_umps, acc_umps2, &out);
-        if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
+        /* the excursion runs in every mode, within 30 nm of the model (bump_event.h) */
+        if (fabs(side.bump.zf_nm * 1e-9 - rh.zf) > 30e-9) {
+            fail_msg("mode %d step %ld: z_f %d nm, model %.3f nm", mode, k,
+                     (int)side.bump.zf_nm, rh.zf * 1e9);
+        }
+        if (undecided_left > 0) {
+            undecided_steps++;           /* an event decided within the bound of 20 mm */
+        } else if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
             fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 2e-3) {
             fail_msg("mode %d step %ld: got %u mA b_sky %u, want %.2f mA b_sky %.1f", mode, k,
                      out.current_ma, out.bsky_nspm, want_a * 1000.0, want_bsky);
@@ -284,13 +323,17 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             assert_false(out.endstop_active);
         }
     }
+    assert_true(undecided_steps < 300);
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
                       " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, released on"
-                      " the stop %d, extension floor %d steps of 6000\n",
+                      " the stop %d, extension floor %d, bump event %d (undecided %d) steps"
+                      " of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
-                      capped_steps, lifted_steps, ramp_steps, released_steps, floored_steps);
+                      capped_steps, lifted_steps, ramp_steps, released_steps, floored_steps,
+                      event_steps, undecided_steps);
+        assert_true(event_steps > 20);
         assert_true(released_steps > 20);
         assert_true(floored_steps > 20);
         assert_true(capped_steps > 20);
@@ -685,6 +728,47 @@ static void test_ceiling_spares_the_endstop(void **state)
     assert_int_equal(out.current_ma, 2000U);
 }
 
+/* The bump event (hsac.h, bump_event.h), by hand with the skyhook level at 0. The frame
+ * rises at 0.3 m/s under a cab that does not move relative to it (v_abs 0.3, v_rel 0):
+ * 1.5 mm a step, less z_f / 60; the event starts once z_f reaches 20 mm. Then a slow
+ * compression, d = 5 mm, v_rel = -0.1 m/s (v_abs * v_rel < 0: no skyhook current; d_pred
+ * 2.5 mm: no Eq. 8.2, no rattle term, no extension floor) gets 1.5 x 483 mA = 724 mA, where
+ * without the event it gets 0; on the compression stop moving into it (d = -26 mm) the
+ * endstop level is released, event or not; hsac_restart_velocity forgets the event. */
+static void test_bump_event_floor(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    int k = 0;
+    cfg_defaults(&cfg);
+    cfg.mode = CS_MODE_HSAC;
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 0U);                 /* no event yet */
+    hsac_init(&side);
+    while (side.bump.hold_steps == 0U) {
+        hsac_step(&side, &cfg, 0, 0, 300000, 0, &out);
+        assert_int_equal(out.current_ma, 0U);
+        k++;
+        assert_true(k < 40);
+    }
+    assert_true(k >= 14);      /* 1.5 mm a step less the leak: 20 mm after 15 steps */
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 724U);
+    assert_true(out.endstop_active);
+    hsac_step(&side, &cfg, -26000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 0U);                 /* released on the stop */
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 724U);
+    hsac_restart_velocity(&side);
+    assert_int_equal(side.bump.hold_steps, 0U);
+    assert_int_equal(side.bump.zf_nm, 0);
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 0U);
+}
+
 /* The last of 3 hsac steps at constant inputs (v_pred = v: the stroke does not speed up),
  * with the ceiling's c_ref set to c_ref_nspm. */
 static uint16_t steady_cref_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps,
@@ -795,6 +879,7 @@ int main(void)
         cmocka_unit_test(test_rattle_on_predicted_velocity),
         cmocka_unit_test(test_ceiling_road_and_resonance),
         cmocka_unit_test(test_ceiling_spares_the_endstop),
+        cmocka_unit_test(test_bump_event_floor),
         cmocka_unit_test(test_ceiling_config_modes_and_bound),
         cmocka_unit_test(test_stop_release_and_extension_floor),
         cmocka_unit_test(test_schedule_weight_clips),

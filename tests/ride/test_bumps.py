@@ -7,7 +7,9 @@ same MR damper held at a fixed current (the open-loop plant, `cabsusp-plant run 
 Scenarios: the shipped bumps (road-bump-35mph and -55mph across both tracks, and under one
 track, left and right), bumps of other sizes written here from them (heights, lengths and
 tracks: the first four are the sizes hsac's changes 7 and 8 were designed on; the three at
-other speeds were added after, and nothing was tuned on them), and route-events.
+other speeds were added after them, and change 9 was designed on the 65 mph one; the next
+five were written while change 9 was, the last five after it: nothing was tuned on those),
+and route-events.
 
 Per bump, asserted:
   impacts  hsac has no more bump-stop impacts than stock; where every fixed current has
@@ -60,13 +62,27 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
             ("road-bump-55mph", 0.120, 8.0, "left", None),
             ("road-bump-55mph", 0.100, 3.0, "both", 40),
             ("road-bump-55mph", 0.110, 6.0, "right", 45),
-            ("road-bump-55mph", 0.120, 10.0, "left", 65)]
+            ("road-bump-55mph", 0.120, 10.0, "left", 65),
+            # written while change 9 was designed (its 20 mm threshold was chosen inside the
+            # 18-21 mm within which all five hold)
+            ("road-bump-55mph", 0.100, 6.0, "left", 60),
+            ("road-bump-55mph", 0.120, 5.0, "both", 50),
+            ("road-bump-55mph", 0.090, 10.0, "right", 70),
+            ("road-bump-35mph", 0.100, 4.0, "both", 30),
+            ("road-bump-55mph", 0.130, 8.0, "right", 55),
+            # written after change 9 was fixed, run once with it: nothing tuned on them
+            ("road-bump-55mph", 0.110, 7.0, "left", 58),
+            ("road-bump-55mph", 0.100, 5.0, "right", 48),
+            ("road-bump-35mph", 0.080, 3.0, "both", 38),
+            ("road-bump-55mph", 0.140, 9.0, "both", 62),
+            ("road-bump-55mph", 0.120, 12.0, "right", 68)]
 CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
 MARGIN = 1.10
 CRITERIA = ("impacts", "travel", "peak a")
 # Criteria hsac misses today: (bump, one of CRITERIA).
 SHORT = {("road-bump-55mph-h110-l6-right-at45mph", "peak a"),
-         ("road-bump-55mph-h120-l10-left-at65mph", "peak a")}
+         ("road-bump-55mph-h110-l7-left-at58mph", "peak a"),
+         ("road-bump-55mph-h140-l9-both-at62mph", "peak a")}
 
 
 def ride_report(scenarios, out):

@@ -41,6 +41,10 @@ C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
 # The ends of the travel (hsac.h): no endstop current on the 25 mm stops while moving into
 # them; at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and extending.
 STOP_UM, EXT_FLOOR_UM = 25000, 10000
+# The bump event (bump_event.h): z_f += 5 ms v_f - z_f / 60, v_f = v_abs - v_rel; an event
+# where |z_f| >= 20 mm with |v_f| >= 0.15 m/s, held 100 steps; then, off the stop, at least
+# 1.5 x the passive current (rounded down). The firmware's z_f is within 30 nm of this.
+EVENT_Z_M, EVENT_VF_MPS, EVENT_HOLD, EVENT_BAND_M = 0.020, 0.15, 100, 30e-9
 
 
 def round_half_away(x):
@@ -58,6 +62,9 @@ class Side:
         self.ms_a = 0.0
         self.v_prev = None
         self.f_slow = 1.0
+        self.zf = 0.0
+        self.hold = 0
+        self.undecided = 0
 
     def vpred(self, vrel):
         """The stroke's velocity 50 ms ahead where it speeds up (hsac.h), else vrel."""
@@ -85,6 +92,20 @@ class Side:
         w = min(max((self.f_slow - CEIL_LO) / (CEIL_HI - CEIL_LO), 0.0), 1.0)
         cap = min(C_REF * abs(vrel) / KF, 2.0)
         return cap + (2.0 - cap) * w
+
+    def bump_event(self, vabs_umps, vrel_umps):
+        """Whether the bump event holds this step; self.undecided > 0 for the steps an
+        event decided within the firmware's bound of the 20 mm threshold may still hold."""
+        vf = min(max((vabs_umps - vrel_umps) * 1e-6, -4.194304), 4.194304)
+        self.zf += 0.005 * vf - self.zf / 60.0
+        fast = abs(vf) >= EVENT_VF_MPS
+        edge = fast and abs(abs(self.zf) - EVENT_Z_M) <= EVENT_BAND_M
+        self.undecided = EVENT_HOLD + 1 if edge else max(self.undecided - 1, 0)
+        if fast and abs(self.zf) >= EVENT_Z_M:
+            self.hold = EVENT_HOLD
+        active = self.hold > 0
+        self.hold = max(self.hold - 1, 0)
+        return active
 
     def slew(self, target):
         """The slewed multiplier: steps floor(m / 128) up, floor(m / 1024) down (Q16)."""
@@ -163,6 +184,7 @@ def main():
         return 1
     sides = [Side(), Side()]
     bad = 0
+    events = undecided = 0
     for n, (inp, got) in enumerate(zip(rows, out[1:]), start=2):
         v_int = [int(x) for x in inp.split(",")]
         v = [x * 1e-6 for x in v_int]
@@ -173,6 +195,7 @@ def main():
             f = sides[s].freq(v_int[4 * s + 2], v_int[4 * s + 3])
             vr = sides[s].vpred(vrel)
             cap = sides[s].ceiling(f, vrel)
+            event = sides[s].bump_event(v_int[4 * s + 2], v_int[4 * s + 1])
             b, tol_b = bsky, 1.0 + 1e-5 * bsky
             if mode == "hsac":
                 dp = d + vrel * LOOKAHEAD_S
@@ -194,22 +217,32 @@ def main():
                     i_es = max(eq82(dp, vrel), i_rattle)
                     if dp_um >= EXT_FLOOR_UM and vrel > 0:   # a free-running extension
                         i_es = max(i_es, min(C_REF * vrel / KF, 2.0))
+                    if event:                       # the frame's excursion: follow it
+                        i_es = max(i_es, min(math.floor(1.5 * min(1000 * C_REF * abs(vrel)
+                                                                  / KF, 2000.0)), 2000.0) / 1000.0)
+                        events += 1
                 want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj), i_es)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
                 # the ceiling's bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA
                 # plus 1 for its truncations; near its ramp, f_slow's 2.7e-3 over the 0.2
                 tol += C_REF / (2 * KF) + 1.65
+                if event:                           # 1.5 x the passive bound, the floor
+                    tol += 1.5 * (C_REF / (2 * KF) + 0.5) + 1.0
                 if CEIL_LO - 2.7e-3 < sides[s].f_slow < CEIL_HI + 2.7e-3:
                     tol += 0.0135 * (2000 - min(1000 * C_REF * abs(vrel) / KF, 2000))
             else:
                 want_ma = 1000 * current(mode, b, vo_mps, d, vrel, vabs)
                 tol = TOL_MA[mode]
-            if abs(g[s] - want_ma) > tol or abs(g[2 + s] - b) > tol_b:
+            if mode == "hsac" and sides[s].undecided > 0:
+                undecided += 1
+            elif abs(g[s] - want_ma) > tol or abs(g[2 + s] - b) > tol_b:
                 bad += 1
                 if bad <= 5:
                     print(f"input line {n} side {'LR'[s]}: got {g[s]} mA b_sky {g[2 + s]}, "
                           f"want {want_ma:.2f} mA b_sky {b:.1f}")
-    print(f"{mode}: {len(rows)} rows, {bad} outside the bound")
+    print(f"{mode}: {len(rows)} rows, {bad} outside the bound"
+          + (f"; bump event on {events} side-steps, {undecided} undecided" if mode == "hsac"
+             else ""))
     return 1 if bad else 0
 
 
