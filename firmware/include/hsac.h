@@ -77,7 +77,7 @@ typedef struct {
     int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
     bool vrel_prev_valid;     /* false until one step after init/reset          */
     ceiling_t ceiling;        /* passive-force ceiling (c_ref kept by reset)    */
-    bump_event_t bump;        /* the frame's excursion beyond the rattle space   */
+    bump_event_t bump;        /* the frame's excursion beyond the rattle space  */
 } hsac_side_t;
 
 typedef struct {
@@ -92,9 +92,9 @@ typedef struct {
 } hsac_out_t;
 
 /* Zero the schedule's window and peak memory, the frequency factor's means, the bump
- * event and the velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load the
- * endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the ceiling's
- * CEILING_C_REF_NSPM_DEFAULT. NULL: nothing. */
+ * event and the velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to
+ * 1.0; load the endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the
+ * ceiling's CEILING_C_REF_NSPM_DEFAULT. NULL: nothing. */
 void hsac_init(hsac_side_t *side);
 
 /* Same as init: forget the history (the ECU calls it when a side's inputs come back

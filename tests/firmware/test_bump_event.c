@@ -5,8 +5,9 @@
  *   an event starts where |z_f| >= 20 mm and |v_f| >= 0.15 m/s, holds 100 steps from the
  *   last such step; the event's current floor(1.5 p), at most 2 A.
  * Bound (bump_event.h): z_f within 30 nm of the model (0.5 nm of rounding a step through
- * the leak's 1/60). The model's event is asserted wherever its |z_f| is more than 30 nm from
- * the threshold (inside that band the firmware may decide either way). */
+ * the leak's 1/60). The model's event is asserted except for the hold after a step fast
+ * enough to start one whose |z_f| lies within 30 nm of the threshold (there the firmware may
+ * decide either way, and either side's hold may then run on alone). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -23,13 +24,14 @@ typedef struct {
     int hold;
 } ref_t;
 
-/* One step of the model; *edge is set where |z_f| lies within the bound of 20 mm. */
+/* One step of the model; *edge is set where |z_f| lies within the bound of 20 mm on a step
+ * fast enough to start an event. */
 static bool ref_step(ref_t *r, double vabs_mps, double vrel_mps, bool *edge)
 {
     const double vf = fmin(fmax(vabs_mps - vrel_mps, -4.194304), 4.194304);
     bool active = false;
     r->zf_m += 0.005 * vf - r->zf_m / 60.0;
-    *edge = fabs(fabs(r->zf_m) - 0.020) <= 30e-9;
+    *edge = (fabs(fabs(r->zf_m) - 0.020) <= 30e-9) && (fabs(vf) >= 0.15);
     if (fabs(r->zf_m) >= 0.020 && fabs(vf) >= 0.15) {
         r->hold = 100;
     }
@@ -66,7 +68,7 @@ static void test_against_model(void **state)
     uint32_t x = 2024U;
     int events = 0;
     int decided = 0;
-    bool edge_seen = false;
+    int undecided_left = 0;
     double t_bump = 0.0;
     double h_m = 0.0;
     double len_s = 1.0;
@@ -100,14 +102,14 @@ static void test_against_model(void **state)
         if (fabs(ev.zf_nm * 1e-9 - ref.zf_m) > 30e-9) {
             fail_msg("step %d: z_f %d nm, model %.3f nm", k, (int)ev.zf_nm, ref.zf_m * 1e9);
         }
-        edge_seen = edge_seen || edge;
-        if (!edge_seen) {
+        /* after an edge either side's hold may run on alone: its 100 steps are undecided */
+        undecided_left = edge ? (int)BUMP_EVENT_HOLD_STEPS
+                              : ((undecided_left > 0) ? undecided_left - 1 : 0);
+        if (undecided_left == 0) {
             if (got != want) {
                 fail_msg("step %d: event %d, model %d (z_f %.6f m)", k, got, want, ref.zf_m);
             }
             decided++;
-        } else if (ref.hold == 0 && !edge) {
-            edge_seen = false;                            /* the band's event has ended */
         }
         events += got ? 1 : 0;
     }
@@ -150,6 +152,15 @@ static void test_thresholds_and_hold(void **state)
         assert_true(k < 1000);
     }
     assert_true(ev.zf_nm <= -20000000);
+    /* exactly at 20 mm (>=): 19 576 271 - round(326 271.18) + 750 000 = 20 000 000 nm */
+    bump_event_init(&ev);
+    ev.zf_nm = 19576271;
+    assert_true(bump_event_step(&ev, 150000, 0));
+    assert_int_equal(ev.zf_nm, 20000000);
+    ev.zf_nm = 19576270;
+    ev.hold_steps = 0U;
+    assert_false(bump_event_step(&ev, 150000, 0));
+    assert_int_equal(ev.zf_nm, 19999999);
     /* the frame's velocity is v_abs - v_rel: a stroke that carries all of the cab's
      * velocity is no frame motion */
     bump_event_init(&ev);

@@ -302,7 +302,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             fail_msg("mode %d step %ld: z_f %d nm, model %.3f nm", mode, k,
                      (int)side.bump.zf_nm, rh.zf * 1e9);
         }
-        if (undecided_left > 0) {
+        if ((mode == CS_MODE_HSAC) && (undecided_left > 0)) {
             undecided_steps++;           /* an event decided within the bound of 20 mm */
         } else if (fabs(out.current_ma - want_a * 1000.0) > tol_ma ||
             fabs(out.bsky_nspm - want_bsky) > 1.0 + want_bsky * 2e-3) {
@@ -754,7 +754,8 @@ static void test_bump_event_floor(void **state)
         k++;
         assert_true(k < 40);
     }
-    assert_true(k >= 14);      /* 1.5 mm a step less the leak: 20 mm after 15 steps */
+    /* 1.5 mm a step less the leak, z_n = 90 mm (1 - (59/60)^n): 20 mm after 15 steps */
+    assert_int_equal(k, 15);
     hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
     assert_int_equal(out.current_ma, 724U);
     assert_true(out.endstop_active);
