@@ -39,7 +39,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cs_candump_rec_t rec, rec2, untouched;
     char buf[CS_CANDUMP_LINE_MAX + 64U], buf2[CS_CANDUMP_LINE_MAX + 64U];
     const char *err;
-    int len, len2;
+    size_t len = 0U, len2 = 0U;
     line = fuzz_line_dup(data, size);
     memset(&rec, 0x5A, sizeof(rec));
     memcpy(&untouched, &rec, sizeof(rec));
@@ -58,21 +58,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if ((rec.kind == (uint8_t)CS_CANDUMP_FD) || (rec.kind == (uint8_t)CS_CANDUMP_XL)) {
         check(rec.data_len <= (rec.kind == (uint8_t)CS_CANDUMP_FD ? CS_CANDUMP_FD_MAX_LEN
                                                                     : CS_CANDUMP_XL_MAX_LEN));
-        check(cs_candump_format(buf, sizeof(buf), &rec) == -1);
+        check(cs_candump_format(buf, sizeof(buf), &rec, NULL) == CS_CANDUMP_E_RECORD);
         free(line);
         return 0;
     }
     check(rec.kind == (uint8_t)CS_CANDUMP_CC ? rec.raw_dlc == 0U
                                              : (rec.raw_dlc >= 9U && rec.frame.len == 8U));
-    len = cs_candump_format(buf, sizeof(buf), &rec);
-    check(len > 0 && (size_t)len < sizeof(buf) && buf[len - 1] == '\n');
-    check(strlen(buf) == (size_t)len);
+    check(cs_candump_format(buf, sizeof(buf), &rec, &len) == CS_CANDUMP_OK);
+    check(len > 0U && len < sizeof(buf) && buf[len - 1U] == '\n');
+    check(strlen(buf) == len);
     memset(&rec2, 0, sizeof(rec2));
     err = cs_candump_parse(buf, &rec2);
     check(err == NULL);
     same_rec(&rec, &rec2);
-    len2 = cs_candump_format(buf2, sizeof(buf2), &rec2);
-    check(len2 == len && memcmp(buf, buf2, (size_t)len) == 0);
+    check(cs_candump_format(buf2, sizeof(buf2), &rec2, &len2) == CS_CANDUMP_OK);
+    check(len2 == len && memcmp(buf, buf2, len) == 0);
     free(line);
     return 0;
 }

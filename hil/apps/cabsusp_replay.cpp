@@ -126,21 +126,22 @@ class LogReader {
     cs_candump_reader_init(&reader_, fp, name_.c_str());
   }
 
-  // The next classic frame: 1, 0 at the end, -1 for a malformed line (printed), -2 on a
-  // read error (printed). Skipped kinds are counted.
-  int next(cs_candump_rec_t& r) {
+  // The next classic frame: CS_CANDUMP_OK, CS_CANDUMP_END at the end, CS_CANDUMP_E_LINE
+  // for a malformed line (printed), another CS_CANDUMP_E_* on a read error (printed).
+  // Skipped kinds are counted.
+  cs_candump_status_t next(cs_candump_rec_t& r) {
     for (;;) {
       char err[512];
-      const int got = cs_candump_read(&reader_, &r, err, sizeof err);
-      if (got == -1) {
+      const cs_candump_status_t got = cs_candump_read(&reader_, &r, err, sizeof err);
+      if (got == CS_CANDUMP_E_LINE) {
         std::fprintf(stderr, "%s\n", err);
-        return -1;
+        return got;
       }
-      if (got == -2) {
+      if (got == CS_CANDUMP_END) return got;
+      if (got != CS_CANDUMP_OK) {
         std::fprintf(stderr, "%s: read error: %s\n", name_.c_str(), std::strerror(errno));
-        return -2;
+        return got;
       }
-      if (got == 0) return 0;
       ++lines_with_frames_;
       timing(r);
       pending_us_ += wait_us_;  // a skipped frame's gap still belongs to the schedule
@@ -150,7 +151,7 @@ class LogReader {
       }
       wait_us_ = pending_us_;
       pending_us_ = 0;
-      return 1;
+      return CS_CANDUMP_OK;
     }
   }
 
@@ -338,8 +339,8 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
   std::map<std::string, unsigned long> not_fed;  // by what they are
   std::uint64_t refused_before = 0;
   cs_candump_rec_t r;
-  int got;
-  while ((got = log.next(r)) == 1) {
+  cs_candump_status_t got;
+  while ((got = log.next(r)) == CS_CANDUMP_OK) {
     const cs_can_frame_t& f = r.frame;
     if (only != nullptr && only->count(f.id) == 0U) {
       ++filtered;
@@ -383,7 +384,7 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
       ++not_fed[what];
     }
   }
-  if (got != 0) return 2;
+  if (got != CS_CANDUMP_END) return 2;
   match.finish();
   log.print_warning_totals();
   const cabsusp::hil::EcuNodeStats& s = node.stats();
@@ -470,8 +471,8 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
   std::int64_t paced_us = 0;
   LogReader check(fp, name, max_gap_s, true);
   cs_candump_rec_t r;
-  int got;
-  while ((got = check.next(r)) == 1) {
+  cs_candump_status_t got;
+  while ((got = check.next(r)) == CS_CANDUMP_OK) {
     paced_us += check.wait_us();
     if (o.only != nullptr && o.only->count(r.frame.id) == 0U) {
       ++filtered;
@@ -480,7 +481,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
     names.insert(bus_of(o, r.ifname));
     ++n_frames;
   }
-  if (got != 0) return 2;
+  if (got != CS_CANDUMP_END) return 2;
   check.print_warning_totals();
   if (n_frames == 0) {
     std::fprintf(stderr, "cabsusp-replay: %s: nothing to replay (%lu lines, %lu frames: %lu skipped%s%s%s)\n",
@@ -511,7 +512,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
     clock_gettime(CLOCK_MONOTONIC, &t0);
     std::int64_t at_us = 0;  // the schedule: the sum of the (clamped) gaps
     unsigned long sent = 0;
-    while ((got = send.next(r)) == 1) {
+    while ((got = send.next(r)) == CS_CANDUMP_OK) {
       at_us += send.wait_us();
       if (o.only != nullptr && o.only->count(r.frame.id) == 0U) continue;
       if (!o.fast && at_us > 0) {
@@ -528,7 +529,8 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
       buses.at(bus_of(o, r.ifname))->send(r.frame);
       ++sent;
     }
-    if (got != 0) return got == -1 ? 2 : 1;  // the file changed under us
+    // Not the end: the file changed under us.
+    if (got != CS_CANDUMP_END) return got == CS_CANDUMP_E_LINE ? 2 : 1;
     struct timespec t1;
     clock_gettime(CLOCK_MONOTONIC, &t1);
     if (!o.quiet) {

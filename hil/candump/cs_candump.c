@@ -53,47 +53,51 @@ static int put_hex(char *p, uint32_t v, unsigned digits)
     return (int)digits;
 }
 
-int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
+cs_candump_status_t cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec,
+                                      size_t *len)
 {
     char frame[40];
     size_t n = 0U;
     size_t ifl;
     unsigned i;
     const cs_can_frame_t *f;
-    int len;
+    int n_line;
 
-    if ((buf == NULL) || (rec == NULL) || (rec->usec > 999999U) || (rec->sec > CS_CANDUMP_SEC_MAX) ||
+    if ((buf == NULL) || (rec == NULL)) {
+        return CS_CANDUMP_E_NULL;
+    }
+    if ((rec->usec > 999999U) || (rec->sec > CS_CANDUMP_SEC_MAX) ||
         ((rec->dir != '\0') && (rec->dir != 'R') && (rec->dir != 'T'))) {
-        return -1;
+        return CS_CANDUMP_E_RECORD;
     }
     if ((rec->kind != (uint8_t)CS_CANDUMP_CC) &&
         ((rec->kind != (uint8_t)CS_CANDUMP_CC_RAW_DLC) || (rec->frame.len != 8U) ||
          (rec->raw_dlc < 9U) || (rec->raw_dlc > 15U) || ((rec->frame.flags & CS_CAN_FLAG_ERR) != 0U))) {
-        return -1;   /* FD and XL data is not kept: not formattable */
+        return CS_CANDUMP_E_RECORD;   /* FD and XL data is not kept: not formattable */
     }
     f = &rec->frame;
     ifl = bounded_len(rec->ifname, CS_CANDUMP_IFNAME_MAX);
     if ((ifl == 0U) || (ifl >= CS_CANDUMP_IFNAME_MAX) || (f->len > CS_CAN_MAX_LEN)) {
-        return -1;
+        return CS_CANDUMP_E_RECORD;
     }
     for (i = 0U; i < ifl; ++i) {
         if (is_space(rec->ifname[i]) || is_eol(rec->ifname[i]) || (rec->ifname[i] == '#')) {
-            return -1;
+            return CS_CANDUMP_E_RECORD;
         }
     }
     if ((f->flags & CS_CAN_FLAG_ERR) != 0U) {
         if (f->id > CS_CAN_EFF_MASK) {
-            return -1;
+            return CS_CANDUMP_E_RECORD;
         }
         n += (size_t)put_hex(frame, f->id | CS_CANDUMP_ERR_FLAG, 8U);
     } else if ((f->flags & CS_CAN_FLAG_EFF) != 0U) {
         if (f->id > CS_CAN_EFF_MASK) {
-            return -1;
+            return CS_CANDUMP_E_RECORD;
         }
         n += (size_t)put_hex(frame, f->id, 8U);
     } else {
         if (f->id > CS_CAN_SFF_MASK) {
-            return -1;
+            return CS_CANDUMP_E_RECORD;
         }
         n += (size_t)put_hex(frame, f->id, 3U);
     }
@@ -118,31 +122,35 @@ int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
         frame[n++] = rec->dir;
     }
     frame[n] = '\0';
-    len = snprintf(buf, size, "(%" PRIu64 ".%06" PRIu32 ") %s %s\n", rec->sec, rec->usec,
-                   rec->ifname, frame);
-    if ((len < 0) || ((size_t)len >= size)) {
-        return -1;
+    n_line = snprintf(buf, size, "(%" PRIu64 ".%06" PRIu32 ") %s %s\n", rec->sec, rec->usec,
+                      rec->ifname, frame);
+    if ((n_line < 0) || ((size_t)n_line >= size)) {
+        return CS_CANDUMP_E_SPACE;
     }
-    return len;
+    if (len != NULL) {
+        *len = (size_t)n_line;
+    }
+    return CS_CANDUMP_OK;
 }
 
-int cs_candump_write(FILE *fp, const cs_candump_rec_t *rec)
+cs_candump_status_t cs_candump_write(FILE *fp, const cs_candump_rec_t *rec)
 {
     char line[CS_CANDUMP_LINE_MAX];
-    int n;
-    if (fp == NULL) {
-        return -2;
+    size_t n = 0U;
+    cs_candump_status_t st;
+    if ((fp == NULL) || (rec == NULL)) {
+        return CS_CANDUMP_E_NULL;
     }
-    n = cs_candump_format(line, sizeof(line), rec);
-    if (n < 0) {
-        return -1;
+    st = cs_candump_format(line, sizeof(line), rec, &n);
+    if (st != CS_CANDUMP_OK) {
+        return st;
     }
     /* One fwrite of the whole line, then flush: the stdio buffer never holds a partial
      * line across calls, so an interrupted run loses at most the line being written. */
-    if ((fwrite(line, 1U, (size_t)n, fp) != (size_t)n) || (fflush(fp) != 0)) {
-        return -2;
+    if ((fwrite(line, 1U, n, fp) != n) || (fflush(fp) != 0)) {
+        return CS_CANDUMP_E_IO;
     }
-    return 0;
+    return CS_CANDUMP_OK;
 }
 
 /* ---- Reader ------------------------------------------------------------------------- */
@@ -559,11 +567,11 @@ static void set_err(char *err, size_t size, const cs_candump_reader_t *r, const 
     }
 }
 
-int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
-                    size_t err_size)
+cs_candump_status_t cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
+                                    size_t err_size)
 {
     if ((r == NULL) || (r->fp == NULL) || (rec == NULL)) {
-        return -2;
+        return CS_CANDUMP_E_NULL;
     }
     for (;;) {
         size_t len = 0U;
@@ -577,7 +585,7 @@ int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
          * line only, and the next call starts at the next line. */
         c = fgetc(r->fp);
         if (c == EOF) {
-            return ferror(r->fp) ? -2 : 0;
+            return ferror(r->fp) ? CS_CANDUMP_E_IO : CS_CANDUMP_END;
         }
         while ((c != EOF) && (c != '\n')) {
             if (c == '\0') {
@@ -592,17 +600,17 @@ int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
         r->buf[len] = '\0';
         r->line++;
         if ((c == EOF) && ferror(r->fp)) {
-            return -2;
+            return CS_CANDUMP_E_IO;
         }
         if (too_long) {
             set_err(err, err_size, r, "line too long");
-            return -1;
+            return CS_CANDUMP_E_LINE;
         }
         if (has_nul) {
             set_err(err, err_size, r,
                     "NUL byte in line: not a text log (a BLF or other binary log converts with "
                     "python-can: python3 -m can.logconvert IN.blf OUT.log)");
-            return -1;
+            return CS_CANDUMP_E_LINE;
         }
         p = r->buf;
         while (is_space(*p)) {
@@ -614,8 +622,8 @@ int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
         what = cs_candump_parse(r->buf, rec);
         if (what != NULL) {
             set_err(err, err_size, r, what);
-            return -1;
+            return CS_CANDUMP_E_LINE;
         }
-        return 1;
+        return CS_CANDUMP_OK;
     }
 }

@@ -69,32 +69,73 @@ typedef struct {
                                             * without CS_CANDUMP_ERR_FLAG              */
 } cs_candump_rec_t;
 
-/* The timestamp in microseconds (never overflows for a parsed record). */
+/* Result of the writer and the reader, the shape of the codec's cs_fr_status_t and
+ * cs_rx_verdict_t: 0 is success, the outcomes that are no error follow, then one
+ * CS_CANDUMP_E_<reason> per way of failing (hil/README.md "Status codes"). */
+typedef enum {
+    CS_CANDUMP_OK = 0,          /* format/write: the line is made; read: a frame in rec   */
+    CS_CANDUMP_END = 1,         /* read: end of file, no frame                            */
+    CS_CANDUMP_E_NULL = 2,      /* a required pointer was NULL; nothing done              */
+    CS_CANDUMP_E_RECORD = 3,    /* format/write: rec cannot be a line; nothing written    */
+    CS_CANDUMP_E_SPACE = 4,     /* format: the line does not fit in buf                   */
+    CS_CANDUMP_E_LINE = 5,      /* read: a malformed line (err says which and why)        */
+    CS_CANDUMP_E_IO = 6         /* write/read: an I/O error (errno says why)              */
+} cs_candump_status_t;
+
+/**
+ * @brief  The timestamp of a record in microseconds.
+ * @param[in] rec  record; NULL gives 0.
+ * @return sec * 10^6 + usec, us; 0 when sec > CS_CANDUMP_SEC_MAX (so it never overflows
+ *         int64: every parsed record has sec <= CS_CANDUMP_SEC_MAX). Exact, no rounding.
+ */
 int64_t cs_candump_time_us(const cs_candump_rec_t *rec);
 
-/* Name of a kind: "classic", "raw-DLC", "FD", "XL"; "?" outside the enum. */
+/**
+ * @brief  Name of a record kind.
+ * @param[in] kind  a cs_candump_kind_t value, any uint8.
+ * @return "classic", "raw-DLC", "FD", "XL"; "?" outside the enum (a static string).
+ */
 const char *cs_candump_kind_name(uint8_t kind);
 
-/* Format rec as one line with its '\n' into buf (NUL-terminated); " R" / " T" appended
- * when rec->dir is 'R' / 'T'; "_<dlc>" for a raw-DLC frame. Returns the length without the
- * NUL, or -1 if rec is invalid (sec > CS_CANDUMP_SEC_MAX, usec > 999999, interface empty,
- * too long or with white space, ID too big for its format, len > 8, dir not 0/'R'/'T', a
- * raw DLC not 9..15 on 8 bytes, an FD or XL record: their data is not kept) or buf too
- * small. */
-int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec);
+/**
+ * @brief  Format rec as one candump -l line with its '\n' into buf (NUL-terminated);
+ *         " R" / " T" appended when rec->dir is 'R' / 'T'; "_<dlc>" for a raw-DLC frame.
+ * @param[out] buf   line buffer; its contents are unspecified on failure.
+ * @param[in]  size  size of buf, bytes (CS_CANDUMP_LINE_MAX always suffices).
+ * @param[in]  rec   record to format.
+ * @param[out] len   the line's length without the NUL, bytes, on CS_CANDUMP_OK; NULL
+ *                   allowed; untouched on failure.
+ * @return CS_CANDUMP_OK; CS_CANDUMP_E_NULL if buf or rec is NULL; CS_CANDUMP_E_RECORD if
+ *         rec is invalid (sec > CS_CANDUMP_SEC_MAX, usec > 999999, interface empty, too
+ *         long or with white space or '#', ID too big for its format, len > 8, dir not
+ *         0/'R'/'T', a raw DLC not 9..15 on 8 bytes or on an error frame, an FD or XL
+ *         record: their data is not kept); CS_CANDUMP_E_SPACE if the line does not fit.
+ */
+cs_candump_status_t cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec,
+                                      size_t *len);
 
-/* Write one line and fflush it. 0 on success, -1 (nothing written) on an invalid rec,
- * -2 on an I/O error. */
-int cs_candump_write(FILE *fp, const cs_candump_rec_t *rec);
+/**
+ * @brief  Write one line (cs_candump_format) with a single fwrite, then fflush it.
+ * @param[in] fp   stream to write to.
+ * @param[in] rec  record to write.
+ * @return CS_CANDUMP_OK; CS_CANDUMP_E_NULL if fp or rec is NULL; CS_CANDUMP_E_RECORD
+ *         (nothing written) if rec is invalid (see cs_candump_format); CS_CANDUMP_E_IO if
+ *         fwrite or fflush failed.
+ */
+cs_candump_status_t cs_candump_write(FILE *fp, const cs_candump_rec_t *rec);
 
-/* Parse one line (with or without its '\n'). NULL on success (rec filled; check
- * rec->kind), else a static description of what is wrong: the timestamp (with the format
- * expected, or what the line looks like instead: an ASC log, candump's screen output, a
- * byte-order mark, not 6 fractional digits, out of range), "missing interface", "bad
- * interface name", "bad id", "odd number of hex digits", "more than 8 data bytes", "more
- * than 64 data bytes (CAN FD)", "bad CAN FD flags", "bad CAN XL header", "bad remote frame
- * length", "bad raw DLC ...", "trailing junk". rec is untouched on failure. NULL line or
- * rec: "no line". */
+/**
+ * @brief  Parse one line (with or without its '\n').
+ * @param[in]  line  NUL-terminated text.
+ * @param[out] rec   the record on success (check rec->kind); untouched on failure.
+ * @return NULL on success, else a static description of what is wrong: the timestamp
+ *         (with the format expected, or what the line looks like instead: an ASC log,
+ *         candump's screen output, a byte-order mark, not 6 fractional digits, out of
+ *         range), "missing interface", "bad interface name", "bad id", "odd number of hex
+ *         digits", "more than 8 data bytes", "more than 64 data bytes (CAN FD)", "bad CAN
+ *         FD flags", "bad CAN XL header", "bad remote frame length", "bad raw DLC ...",
+ *         "trailing junk"; "no line" for a NULL line or rec.
+ */
 const char *cs_candump_parse(const char *line, cs_candump_rec_t *rec);
 
 typedef struct {
@@ -104,15 +145,29 @@ typedef struct {
     char buf[CS_CANDUMP_READ_MAX + 1U];
 } cs_candump_reader_t;
 
-/* name is kept (not copied) for messages; NULL name prints "-". */
+/**
+ * @brief  Start reading a log at the stream's position (line count 0).
+ * @param[out] r     reader to set up; NULL: nothing.
+ * @param[in]  fp    stream to read (the caller opens and closes it).
+ * @param[in]  name  file name for messages, kept (not copied); NULL prints "-".
+ */
 void cs_candump_reader_init(cs_candump_reader_t *r, FILE *fp, const char *name);
 
-/* Read the next frame, skipping empty lines. Returns 1 with rec filled, 0 at end of
- * file, -1 for a malformed line (err gets "FILE:LINE: what"; the next call goes on with
- * the following line; a line longer than CS_CANDUMP_READ_MAX is one), -2 on a read error
- * (errno says why: EISDIR for a directory) or NULL argument. err may be NULL. */
-int cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
-                    size_t err_size);
+/**
+ * @brief  Read the next frame, skipping empty lines.
+ * @param[in,out] r         reader (cs_candump_reader_init); r->line counts the lines read.
+ * @param[out]    rec       the record on CS_CANDUMP_OK (check rec->kind).
+ * @param[out]    err       on CS_CANDUMP_E_LINE, "FILE:LINE: what" (truncated to
+ *                          err_size); NULL allowed.
+ * @param[in]     err_size  size of err, bytes.
+ * @return CS_CANDUMP_OK with rec filled; CS_CANDUMP_END at end of file;
+ *         CS_CANDUMP_E_LINE for a malformed line (a line longer than CS_CANDUMP_READ_MAX
+ *         or with a NUL byte is one; the next call goes on with the following line);
+ *         CS_CANDUMP_E_IO on a read error (errno says why: EISDIR for a directory);
+ *         CS_CANDUMP_E_NULL if r, r->fp or rec is NULL.
+ */
+cs_candump_status_t cs_candump_read(cs_candump_reader_t *r, cs_candump_rec_t *rec, char *err,
+                                    size_t err_size);
 
 #ifdef __cplusplus
 }

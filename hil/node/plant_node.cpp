@@ -230,9 +230,10 @@ struct PlantNode::Impl {
     rec.dir = 0;
     rec.frame = f;
     char line[CS_CANDUMP_LINE_MAX];
-    const int n = cs_candump_format(line, sizeof line, &rec);
-    if (n < 0) throw cp::RunError(log->partial_path() + ": frame not formattable as a candump line");
-    log->write(line, static_cast<std::size_t>(n));
+    std::size_t n = 0;
+    if (cs_candump_format(line, sizeof line, &rec, &n) != CS_CANDUMP_OK)
+      throw cp::RunError(log->partial_path() + ": frame not formattable as a candump line");
+    log->write(line, n);
   }
 
   // Lockstep: the files go out together once either has gathered this much.

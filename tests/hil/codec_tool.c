@@ -141,7 +141,7 @@ static int cmd_encode(const char *path)
         rec.sec = 1700000000U + (uint64_t)(n / 1000UL);
         rec.usec = (uint32_t)((n % 1000UL) * 1000UL);
         strcpy(rec.ifname, "vcan0");
-        if (cs_candump_write(out, &rec) != 0) {
+        if (cs_candump_write(out, &rec) != CS_CANDUMP_OK) {
             fprintf(stderr, "%s: write failed\n", path);
             fclose(out);
             return 1;
@@ -199,14 +199,14 @@ static int cmd_receive(const char *path)
     cs_candump_rec_t rec;
     cs_rx_t rx;
     char err[256];
-    int r;
+    cs_candump_status_t r;
     if (in == NULL) {
         perror(path);
         return 2;
     }
     cs_candump_reader_init(&rd, in, path);
     cs_rx_init(&rx, CS_RX_SUB_ALL);
-    while ((r = cs_candump_read(&rd, &rec, err, sizeof(err))) == 1) {
+    while ((r = cs_candump_read(&rd, &rec, err, sizeof(err))) == CS_CANDUMP_OK) {
         cs_rx_msg_t m;
         cs_rx_verdict_t v = cs_rx_frame(&rx, &rec.frame, &m);
         printf("%s", cs_rx_verdict_name(v));
@@ -216,11 +216,11 @@ static int cmd_receive(const char *path)
         printf("\n");
     }
     fclose(in);
-    if (r == -1) {
+    if (r == CS_CANDUMP_E_LINE) {
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    return (r == 0) ? 0 : 1;
+    return (r == CS_CANDUMP_END) ? 0 : 1;
 }
 
 static int cmd_frames(const char *path)
@@ -229,13 +229,13 @@ static int cmd_frames(const char *path)
     cs_candump_reader_t rd;
     cs_candump_rec_t rec;
     char err[256];
-    int r;
+    cs_candump_status_t r;
     if (in == NULL) {
         perror(path);
         return 2;
     }
     cs_candump_reader_init(&rd, in, path);
-    while ((r = cs_candump_read(&rd, &rec, err, sizeof(err))) == 1) {
+    while ((r = cs_candump_read(&rd, &rec, err, sizeof(err))) == CS_CANDUMP_OK) {
         unsigned i;
         printf("%" PRIX32 " %u %u ", rec.frame.id, rec.frame.flags, rec.frame.len);
         for (i = 0U; i < rec.frame.len && (rec.frame.flags & CS_CAN_FLAG_RTR) == 0U; ++i) {
@@ -244,11 +244,11 @@ static int cmd_frames(const char *path)
         printf("\n");
     }
     fclose(in);
-    if (r == -1) {
+    if (r == CS_CANDUMP_E_LINE) {
         fprintf(stderr, "%s\n", err);
         return 2;
     }
-    return (r == 0) ? 0 : 1;
+    return (r == CS_CANDUMP_END) ? 0 : 1;
 }
 
 int main(int argc, char **argv)

@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
       r.frame.data[1] = static_cast<std::uint8_t>(cur >> 8);
       cs_frame_seal(&r.frame);
     }
-    if (cs_candump_write(fp, &r) != 0) {
+    if (cs_candump_write(fp, &r) != CS_CANDUMP_OK) {
       std::fprintf(stderr, "hil_loop_log: write failed\n");
       std::exit(1);
     }

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* test_candump.c — hil/candump/cs_candump.c: the writer's exact format, the reader's
  * acceptance of can-utils' formats and its FILE:LINE: what rejections, flush per line. */
+#include <errno.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -33,8 +34,9 @@ static void expect_format(const cs_candump_rec_t *r, const char *want)
 {
     char buf[CS_CANDUMP_LINE_MAX];
     cs_candump_rec_t back;
-    int n = cs_candump_format(buf, sizeof(buf), r);
-    assert_int_equal(n, (int)strlen(want));
+    size_t n = 0U;
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), r, &n), CS_CANDUMP_OK);
+    assert_int_equal(n, strlen(want));
     assert_string_equal(buf, want);
     /* and it parses back to the same record */
     assert_null(cs_candump_parse(buf, &back));
@@ -60,20 +62,20 @@ static void test_writer_format(void **state)
     expect_format(&r, "(9223372036853.999999) vcan0 7FF#00010203FCFDFEFF\n");
     assert_true(cs_candump_time_us(&r) == INT64_MAX - 775808);  /* 9223372036853999999 */
     r.sec = CS_CANDUMP_SEC_MAX + 1U;   /* beyond 64-bit microseconds: refused both ways */
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r.sec = 18446744073709551615ULL;
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     /* a raw DLC (len8_dlc) after 8 bytes, and after R8 */
     r = rec_of(1U, 7U, 0x123U, 0U, 8U, "\x11\x22\x33\x44\x55\x66\x77\x88");
     r.kind = (uint8_t)CS_CANDUMP_CC_RAW_DLC;
     r.raw_dlc = 0xFU;
     expect_format(&r, "(1.000007) vcan0 123#1122334455667788_F\n");
     r.raw_dlc = 8U;
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r.kind = (uint8_t)CS_CANDUMP_FD;   /* FD and XL records have no data to write */
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r.kind = (uint8_t)CS_CANDUMP_XL;
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 1U, 0x1FFFFFFFU, CS_CAN_FLAG_EFF, 2U, "\xAB\xCD");
     expect_format(&r, "(1.000001) vcan0 1FFFFFFF#ABCD\n");
     r = rec_of(1U, 2U, 0x00000123U, CS_CAN_FLAG_EFF, 0U, NULL);
@@ -88,32 +90,41 @@ static void test_writer_format(void **state)
     r.dir = 'T';
     expect_format(&r, "(1.000006) vcan0 123#42 T\n");
     r.dir = 'X';
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r.dir = 0;
     strcpy(r.ifname, "can0123456789ab");   /* 15 characters: the longest */
-    assert_true(cs_candump_format(buf, sizeof(buf), &r) > 0);
+    assert_true(cs_candump_format(buf, sizeof(buf), &r, NULL) == CS_CANDUMP_OK);
 
     /* invalid records are refused */
     r = rec_of(1U, 1000000U, 0x123U, 0U, 0U, NULL);
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 0U, 0x800U, 0U, 0U, NULL);
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 0U, 0x20000000U, CS_CAN_FLAG_EFF, 0U, NULL);
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 0U, 0x123U, 0U, 9U, NULL);
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 0U, 0x123U, 0U, 0U, NULL);
     r.ifname[0] = '\0';
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     strcpy(r.ifname, "vc an");
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     memset(r.ifname, 'x', sizeof(r.ifname));   /* not terminated */
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r), -1);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), &r, NULL), CS_CANDUMP_E_RECORD);
     r = rec_of(1U, 0U, 0x123U, 0U, 0U, NULL);
-    assert_int_equal(cs_candump_format(buf, 10U, &r), -1);   /* buffer too small */
-    assert_int_equal(cs_candump_format(NULL, 10U, &r), -1);
-    assert_int_equal(cs_candump_format(buf, sizeof(buf), NULL), -1);
-    assert_int_equal(cs_candump_write(NULL, &r), -2);
+    assert_int_equal(cs_candump_format(buf, 10U, &r, NULL), CS_CANDUMP_E_SPACE);
+    assert_int_equal(cs_candump_format(buf, 22U, &r, NULL), CS_CANDUMP_E_SPACE); /* no NUL */
+    assert_int_equal(cs_candump_format(buf, 23U, &r, NULL), CS_CANDUMP_OK);  /* 21 + NL + NUL */
+    assert_int_equal(cs_candump_format(NULL, 10U, &r, NULL), CS_CANDUMP_E_NULL);
+    assert_int_equal(cs_candump_format(buf, sizeof(buf), NULL, NULL), CS_CANDUMP_E_NULL);
+    assert_int_equal(cs_candump_write(NULL, &r), CS_CANDUMP_E_NULL);
+    assert_int_equal(cs_candump_write(stdout, NULL), CS_CANDUMP_E_NULL);
+    {   /* a stream that refuses writes: the I/O error is reported, not the record */
+        FILE *ro = fopen("/dev/null", "r");
+        assert_non_null(ro);
+        assert_int_equal(cs_candump_write(ro, &r), CS_CANDUMP_E_IO);
+        fclose(ro);
+    }
 }
 
 static void test_parse_accepts(void **state)
@@ -331,22 +342,22 @@ static void test_reader_file_line(void **state)
     assert_int_equal(fwrite(text, 1U, sizeof(text) - 1U, fp), sizeof(text) - 1U);
     rewind(fp);
     cs_candump_reader_init(&rd, fp, "bus.log");
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_OK);
     assert_int_equal(rec.frame.id, 0x123U);
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_E_LINE);
     assert_string_equal(err, "bus.log:3: odd number of hex digits");
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_OK);
     assert_int_equal(rec.frame.id, 0x7FFU);
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_E_LINE);
     assert_true(strncmp(err, "bus.log:5: NUL byte in line: not a text log", 43U) == 0);
     assert_non_null(strstr(err, "can.logconvert"));
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_E_LINE);
     assert_string_equal(err, "bus.log:6: trailing junk");
-    assert_int_equal(cs_candump_read(&rd, &rec, NULL, 0U), 1);
+    assert_int_equal(cs_candump_read(&rd, &rec, NULL, 0U), CS_CANDUMP_OK);
     assert_int_equal(rec.frame.id, 0x124U);
     assert_int_equal(rd.line, 7UL);
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
-    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_END);
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_END);
     fclose(fp);
 
     /* A CAN XL frame of 2048 bytes (a line of ~6 kB) reads whole; a longer line does not. */
@@ -369,17 +380,23 @@ static void test_reader_file_line(void **state)
         fputs("\n(5.000000) can0 125#01\n", fp);
         rewind(fp);
         cs_candump_reader_init(&rd, fp, "xl.log");
-        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_OK);
         assert_int_equal(rec.kind, CS_CANDUMP_XL);
         assert_int_equal(rec.data_len, 2048U);
-        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), -1);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_E_LINE);
         assert_string_equal(err, "xl.log:2: line too long");
-        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_OK);
         assert_int_equal(rec.frame.id, 0x125U);
         fclose(fp);
         free(longer);
     }
-    assert_int_equal(cs_candump_read(NULL, &rec, err, sizeof(err)), -2);
+    assert_int_equal(cs_candump_read(NULL, &rec, err, sizeof(err)), CS_CANDUMP_E_NULL);
+    fp = fopen("/tmp", "r");   /* a directory opens, but reading it is an I/O error */
+    assert_non_null(fp);
+    cs_candump_reader_init(&rd, fp, "/tmp");
+    assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_E_IO);
+    assert_int_equal(errno, EISDIR);
+    fclose(fp);
     cs_candump_reader_init(NULL, NULL, NULL);
 }
 
@@ -406,16 +423,16 @@ static void test_writer_flushes_each_line(void **state)
     for (i = 0U; i < 200U; ++i) {
         cs_candump_rec_t r = rec_of(1700000000U + i, i * 7U, 0x100U + i, 0U, 8U,
                                     "\x01\x02\x03\x04\x05\x06\x07\x08");
-        assert_int_equal(cs_candump_write(w, &r), 0);
+        assert_int_equal(cs_candump_write(w, &r), CS_CANDUMP_OK);
         clearerr(rdf);
-        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 1);
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_OK);
         assert_int_equal(rec.frame.id, 0x100U + i);
         assert_int_equal(rec.usec, i * 7U);
-        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), 0);   /* no more yet */
+        assert_int_equal(cs_candump_read(&rd, &rec, err, sizeof(err)), CS_CANDUMP_END);   /* no more yet */
     }
     {
         cs_candump_rec_t bad = rec_of(1U, 1000000U, 0x100U, 0U, 0U, NULL);
-        assert_int_equal(cs_candump_write(w, &bad), -1);
+        assert_int_equal(cs_candump_write(w, &bad), CS_CANDUMP_E_RECORD);
     }
     fclose(w);
     fclose(rdf);

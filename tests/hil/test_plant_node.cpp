@@ -128,10 +128,10 @@ std::vector<cs_candump_rec_t> read_log(const std::string& path) {
   std::vector<cs_candump_rec_t> out;
   cs_candump_rec_t rec;
   char err[256];
-  int rc;
-  while ((rc = cs_candump_read(&r, &rec, err, sizeof err)) == 1) out.push_back(rec);
+  cs_candump_status_t rc;
+  while ((rc = cs_candump_read(&r, &rec, err, sizeof err)) == CS_CANDUMP_OK) out.push_back(rec);
   std::fclose(fp);
-  assert_int_equal(rc, 0);
+  assert_int_equal(rc, CS_CANDUMP_END);
   return out;
 }
 
