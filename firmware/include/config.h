@@ -37,13 +37,13 @@ typedef struct {
 } cs_config_t;
 
 /* Fill cfg with the defaults above. NULL: nothing happens. */
-void cfg_defaults(cs_config_t *cfg);
+void config_defaults(cs_config_t *cfg);
 
 /* CS_OK if every field is in range, else the reason of the first field that is not
  * (CS_E_NULL, CS_E_MODE, CS_E_BSKY, CS_E_VO, CS_E_CURRENT, CS_E_KF). */
-cs_status_t cfg_validate(const cs_config_t *cfg);
+cs_status_t config_validate(const cs_config_t *cfg);
 
 /* Validate request; on CS_OK copy it into running, else leave running unchanged. */
-cs_status_t cfg_apply(cs_config_t *running, const cs_config_t *request);
+cs_status_t config_apply(cs_config_t *running, const cs_config_t *request);
 
 #endif /* CONFIG_H */

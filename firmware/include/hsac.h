@@ -107,7 +107,7 @@ void hsac_restart_velocity(hsac_side_t *side);
 /* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative
  * velocity (um/s, positive = extension), vabs_umps absolute cab velocity above the
  * damper (um/s), acc_umps2 the measured cab acceleration there (um/s^2, for the
- * frequency factor), any int32 each. cfg must be valid (cfg_validate() == CS_OK); an
+ * frequency factor), any int32 each. cfg must be valid (config_validate() == CS_OK); an
  * invalid mode gives 0 mA. Output current saturated to [0, CS_I_MAX_MA].
  * hsac arithmetic: v_pred = v + HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, used only if
  * v and v_prev have the same sign and v_pred is further from 0 than v (and not on the

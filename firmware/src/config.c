@@ -3,7 +3,7 @@
 #include <stddef.h>
 #include "config.h"
 
-void cfg_defaults(cs_config_t *cfg)
+void config_defaults(cs_config_t *cfg)
 {
     if (cfg != NULL) {
         cfg->mode = CFG_DEFAULT_MODE;
@@ -16,7 +16,7 @@ void cfg_defaults(cs_config_t *cfg)
 }
 
 /* MISRA Ref 8.7.1 [public API] */
-cs_status_t cfg_validate(const cs_config_t *cfg)
+cs_status_t config_validate(const cs_config_t *cfg)
 {
     cs_status_t st = CS_OK;
     if (cfg == NULL) {
@@ -37,13 +37,13 @@ cs_status_t cfg_validate(const cs_config_t *cfg)
     return st;
 }
 
-cs_status_t cfg_apply(cs_config_t *running, const cs_config_t *request)
+cs_status_t config_apply(cs_config_t *running, const cs_config_t *request)
 {
     cs_status_t st;
     if (running == NULL) {
         st = CS_E_NULL;
     } else {
-        st = cfg_validate(request);
+        st = config_validate(request);
         if (st == CS_OK) {
             *running = *request;
         }

@@ -61,7 +61,7 @@ void ecu_init(ecu_t *ecu, const hal_port_t *port)
         uint32_t ch;
         uint32_t side;
         ecu->port = port;
-        cfg_defaults(&ecu->config);
+        config_defaults(&ecu->config);
         sigcond_init(&ecu->sig);
         ecu->sig_out = no_signal;
         for (side = 0U; side < CS_NUM_SIDES; side++) {
@@ -178,7 +178,7 @@ cs_status_t ecu_configure(ecu_t *ecu, const cs_config_t *request)
 {
     cs_status_t st = CS_E_NULL;
     if (ecu != NULL) {
-        st = cfg_apply(&ecu->config, request);
+        st = config_apply(&ecu->config, request);
     }
     return st;
 }

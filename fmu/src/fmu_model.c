@@ -324,7 +324,7 @@ static fmu_status_t fmu_need_state(fmu_inst_t *m, const char *fn, uint32_t mask,
 #define FMU_IN(s) (1UL << (uint32_t)(s))
 
 /* The one place that reads and writes cs_config_t's fields by name: a field the firmware
- * adds later keeps its cfg_defaults value (the FMU has no variable for it) and passes
+ * adds later keeps its config_defaults value (the FMU has no variable for it) and passes
  * through every copy untouched. */
 static int64_t fmu_cfg_read(const cs_config_t *c, fmu_cfg_field_t field)
 {
@@ -360,7 +360,7 @@ int64_t fmu_var_start(const fmu_var_t *v)
     int64_t start = v->start;
     if (v->source == FMU_SRC_CONFIG) {
         cs_config_t defaults;
-        cfg_defaults(&defaults);
+        config_defaults(&defaults);
         start = fmu_cfg_read(&defaults, (fmu_cfg_field_t)v->index);
     }
     return start;
@@ -372,7 +372,7 @@ static void fmu_start_values(fmu_inst_t *m)
     for (ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {   /* the table's first rows, HAL_CH_x order */
         m->counts[ch] = (uint16_t)fmu_vars[ch].start;
     }
-    cfg_defaults(&m->config);
+    config_defaults(&m->config);
     m->config_pending = true;
 }
 
@@ -632,7 +632,7 @@ fmu_status_t fmu_set(fmu_inst_t *m, const char *fn, uint32_t vr, uint32_t types,
         cs_config_t next = m->config;
         cs_status_t cs;
         fmu_cfg_write(&next, (fmu_cfg_field_t)v->index, value);
-        cs = cfg_validate(&next);
+        cs = config_validate(&next);
         if (cs != CS_OK) {
             st = fmu_fail(m, fn, "%s = %lld: the firmware's cfg_validate refuses it "
                                  "(cs_status_t %d); the value is not taken",

@@ -98,7 +98,7 @@ extern const char *const fmu_mode_names[CS_NUM_MODES];
 uint32_t fmu_var_count(void);
 const fmu_var_t *fmu_var(uint32_t vr);
 
-/* Start value: inputs from the table, parameters from the firmware's cfg_defaults (so a
+/* Start value: inputs from the table, parameters from the firmware's config_defaults (so a
  * changed default moves the model description with it), outputs 0. */
 int64_t fmu_var_start(const fmu_var_t *v);
 

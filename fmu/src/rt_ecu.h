@@ -35,7 +35,7 @@ typedef struct {
     uint32_t diag_count;                    /* control steps run since init            */
 } rt_ecu_t;
 
-/* Initialise the firmware with its default configuration (cfg_defaults) behind the
+/* Initialise the firmware with its default configuration (config_defaults) behind the
  * adapter port: counts at mid-scale (0 V from every sensor), tick 0, currents 0 mA (the
  * firmware's ecu_init writes 0 mA to both sides), diagnostics all zero. NULL: nothing. */
 void rt_ecu_init(rt_ecu_t *rt);

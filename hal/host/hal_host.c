@@ -429,7 +429,7 @@ cs_status_t hal_host_configure(hal_host_t *h, ecu_t *ecu)
             req.on_current_ma = h->cfg_req.on_current_ma;
             req.fallback_ma = h->cfg_req.fallback_ma;
             if (h->cfg_bad) {
-                result = cfg_validate(&req);
+                result = config_validate(&req);
                 if (result == CS_OK) {
                     result = CS_E_MODE;            /* reserved bits of the MODE byte */
                 }

@@ -152,7 +152,7 @@ uint32_t hal_host_ticks_due(const hal_host_t *h);
 /* Apply the pending ECU_CONFIG to ecu: the request as a cs_config_t with K_F kept from
  * the running set, ecu_configure(), then ECU_CONFIG_ACK (REQ_ID echoed, RESULT, the set
  * running afterwards). An out-of-range request is not applied: RESULT is the reason
- * cfg_validate() gives, or CS_E_MODE when only reserved bits (which share the MODE
+ * config_validate() gives, or CS_E_MODE when only reserved bits (which share the MODE
  * byte) were set. Returns the result; CS_E_NULL if nothing was pending. */
 cs_status_t hal_host_configure(hal_host_t *h, ecu_t *ecu);
 

@@ -12,9 +12,9 @@ static void f4_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma);
 static uint32_t f4_tick_ms(void *ctx);
 static void f4_diag_publish(void *ctx, const hal_diag_t *diag);
 static bool f4_wait_set(uint32_t addr, uint32_t mask, uint32_t want);
-static void f4_clock_switch(f4_board_t *board, uint32_t src);
-static void f4_clock_init(f4_board_t *board);
-static void f4_adc_dma_arm(f4_board_t *board);
+static void f4_clock_switch(f4_hal_board_t *board, uint32_t src);
+static void f4_clock_init(f4_hal_board_t *board);
+static void f4_adc_dma_arm(f4_hal_board_t *board);
 static uint16_t f4_ma_to_dac(uint16_t current_ma);
 
 /* PLL: VCO input 1 MHz (M = source / 1 MHz), VCO 336 MHz (N), SYSCLK = VCO / 2 (P code
@@ -64,7 +64,7 @@ static bool f4_wait_set(uint32_t addr, uint32_t mask, uint32_t want)
 
 /* Buses divided, SYSCLK to the PLL; on a switch timeout back to the HSI with undivided
  * buses (the extra flash wait states are safe there). src: PLLSRC of the PLL. */
-static void f4_clock_switch(f4_board_t *board, uint32_t src)
+static void f4_clock_switch(f4_hal_board_t *board, uint32_t src)
 {
     uint32_t v;
 
@@ -88,7 +88,7 @@ static void f4_clock_switch(f4_board_t *board, uint32_t src)
 /* HSE -> PLL -> 168 MHz; on an HSE timeout the PLL runs from the HSI; on a PLL timeout
  * (or on the flash not taking 5 wait states) the core stays on the 16 MHz HSI. Flash wait
  * states go up before the switch. */
-static void f4_clock_init(f4_board_t *board)
+static void f4_clock_init(f4_hal_board_t *board)
 {
     uint32_t m = F4_PLL_M_HSE;
     uint32_t src = F4_RCC_PLLCFGR_PLLSRC;
@@ -126,7 +126,7 @@ static void f4_clock_init(f4_board_t *board)
 
 /* DMA2 stream 0: ADC1_DR -> adc_dma[0..5], circular; the ADC's overrun flag cleared.
  * Also the recovery after an overrun or a DMA error (RM0090 13.8.1). */
-static void f4_adc_dma_arm(f4_board_t *board)
+static void f4_adc_dma_arm(f4_hal_board_t *board)
 {
     f4_reg_write(F4_DMA2_S0CR, F4_DMA_CR_ADC);
     if (!f4_wait_set(F4_DMA2_S0CR, F4_DMA2_S0CR_EN, 0U)) {
@@ -143,7 +143,7 @@ static void f4_adc_dma_arm(f4_board_t *board)
     f4_reg_write(F4_ADC1_CR2, F4_ADC_CR2_RUN);
 }
 
-void f4_board_init(f4_board_t *board)
+void f4_hal_board_init(f4_hal_board_t *board)
 {
     uint32_t ch;
     uint32_t v;
@@ -190,7 +190,7 @@ void f4_board_init(f4_board_t *board)
     f4_reg_write(F4_DAC_CR, F4_DAC_CR_EN1 | F4_DAC_CR_BOFF1 | F4_DAC_CR_EN2 | F4_DAC_CR_BOFF2);
 
     /* TIM2 (APB1 timer clock = 2 x PCLK1 = HCLK / 2 with the PLL, HCLK without): 1 MHz
-     * count, 1 ms period, TRGO on update. Started by f4_ticks_start(). Set up before the
+     * count, 1 ms period, TRGO on update. Started by f4_hal_ticks_start(). Set up before the
      * ADC is on: the UG write raises TRGO, which must not start a scan. */
     v = (board->clock == F4_CLOCK_HSI) ? board->sysclk_hz : (board->sysclk_hz / 2U);
     f4_reg_write(F4_TIM2_PSC, (v / 1000000U) - 1U);
@@ -233,7 +233,7 @@ void f4_board_init(f4_board_t *board)
     f4_reg_write(ARMV7M_SCB_SHPR3, v | ((uint32_t)F4_SYSTICK_PRIO << ARMV7M_SCB_SHPR3_SYSTICK_SHIFT));
 }
 
-void f4_port_make(hal_port_t *port, f4_board_t *board)
+void f4_hal_port_make(hal_port_t *port, f4_hal_board_t *board)
 {
     if (port != NULL) {
         port->adc_read = &f4_adc_read;
@@ -244,7 +244,7 @@ void f4_port_make(hal_port_t *port, f4_board_t *board)
     }
 }
 
-void f4_ticks_start(const f4_board_t *board)
+void f4_hal_ticks_start(const f4_hal_board_t *board)
 {
     uint32_t reload = (board->sysclk_hz / F4_TICK_HZ) - 1U;
 
@@ -258,14 +258,14 @@ void f4_ticks_start(const f4_board_t *board)
                                   ARMV7M_SYST_CSR_ENABLE);
 }
 
-void f4_tick_begin(f4_board_t *board)
+void f4_hal_tick_begin(f4_hal_board_t *board)
 {
     if (board != NULL) {
         board->ms++;
     }
 }
 
-void f4_tick_end(f4_board_t *board)
+void f4_hal_tick_end(f4_hal_board_t *board)
 {
     if ((board != NULL) &&
         ((f4_reg_read(ARMV7M_SCB_ICSR) & ARMV7M_SCB_ICSR_PENDSTSET) != 0U)) {
@@ -274,7 +274,7 @@ void f4_tick_end(f4_board_t *board)
     f4_reg_write(F4_IWDG_KR, F4_IWDG_KR_KEY_RELOAD);
 }
 
-void f4_drivers_off(void)
+void f4_hal_drivers_off(void)
 {
     f4_reg_write(F4_DAC_DHR12R1, 0U);
     f4_reg_write(F4_DAC_DHR12R2, 0U);
@@ -299,7 +299,7 @@ static uint16_t f4_ma_to_dac(uint16_t current_ma)
 static uint8_t f4_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    f4_board_t *board = (f4_board_t *)ctx;
+    f4_hal_board_t *board = (f4_hal_board_t *)ctx;
     uint16_t scan[HAL_ADC_CHANNELS];
     uint32_t ch;
     uint8_t fresh = 0U;
@@ -332,7 +332,7 @@ static uint8_t f4_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 static void f4_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    f4_board_t *board = (f4_board_t *)ctx;
+    f4_hal_board_t *board = (f4_hal_board_t *)ctx;
     uint16_t code = f4_ma_to_dac(current_ma);
 
     if (side == 0U) {
@@ -350,7 +350,7 @@ static void f4_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
 static uint32_t f4_tick_ms(void *ctx)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    const f4_board_t *board = (const f4_board_t *)ctx;
+    const f4_hal_board_t *board = (const f4_hal_board_t *)ctx;
 
     return (board != NULL) ? board->ms : 0U;
 }
@@ -358,7 +358,7 @@ static uint32_t f4_tick_ms(void *ctx)
 static void f4_diag_publish(void *ctx, const hal_diag_t *diag)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    f4_board_t *board = (f4_board_t *)ctx;
+    f4_hal_board_t *board = (f4_hal_board_t *)ctx;
 
     if ((board != NULL) && (diag != NULL)) {
         board->last_diag = *diag;

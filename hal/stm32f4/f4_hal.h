@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* f4_hal.h — hal.h on an STM32F405/F407 (board class: STM32F4DISCOVERY, README.md).
  *
- * One f4_board_t holds the whole state of the port (the caller owns it: main.c); the
+ * One f4_hal_board_t holds the whole state of the port (the caller owns it: main.c); the
  * port fills a hal_port_t whose ctx is that board. Scheduling is hal/target's: SysTick at
  * 1 kHz runs ecu_tick(). The six inputs are converted by ADC1 in one scan per TIM2 update
  * (1 kHz, half a period before each SysTick, both from the same clock) and moved by DMA2
@@ -23,7 +23,7 @@
  * 190 ms), against the HSE's 2 ms start-up (datasheet). */
 #define F4_CLOCK_TIMEOUT_POLLS 100000U
 
-/* f4_board_t.clock: which clock the set-up reached. */
+/* f4_hal_board_t.clock: which clock the set-up reached. */
 #define F4_CLOCK_HSE_PLL 0U   /* 168 MHz from the 8 MHz crystal                         */
 #define F4_CLOCK_HSI_PLL 1U   /* HSE did not start in time: 168 MHz from the HSI        */
 #define F4_CLOCK_HSI     2U   /* the PLL did not lock or switch in time: 16 MHz HSI     */
@@ -51,27 +51,27 @@ typedef struct {
     uint16_t dac_code[2];      /* last DAC code written per side                        */
     volatile uint16_t adc_dma[HAL_ADC_CHANNELS]; /* DMA2 stream 0 target: one scan     */
     hal_diag_t last_diag;      /* last diagnostics (ECU_STATUS on bxCAN: not yet)       */
-} f4_board_t;
+} f4_hal_board_t;
 
 /* Clocks (PLL with timeouts), pins, DAC at 0 mA, ADC1 + DMA2 + TIM2 (not started),
  * watchdog started, SysTick priority. board must not be NULL. */
-void f4_board_init(f4_board_t *board);
+void f4_hal_board_init(f4_hal_board_t *board);
 
 /* Fill port with the ops of this port and ctx = board. */
-void f4_port_make(hal_port_t *port, f4_board_t *board);
+void f4_hal_port_make(hal_port_t *port, f4_hal_board_t *board);
 
 /* Start TIM2 (ADC trigger, half a period ahead) and SysTick (1 kHz) from the clock
- * f4_board_init() reached. */
-void f4_ticks_start(const f4_board_t *board);
+ * f4_hal_board_init() reached. */
+void f4_hal_ticks_start(const f4_hal_board_t *board);
 
 /* SysTick handler prologue: advance the millisecond counter. */
-void f4_tick_begin(f4_board_t *board);
+void f4_hal_tick_begin(f4_hal_board_t *board);
 
 /* SysTick handler epilogue: count an overrun if the next tick is already pending, then
  * reload the watchdog. */
-void f4_tick_end(f4_board_t *board);
+void f4_hal_tick_end(f4_hal_board_t *board);
 
 /* Both drivers to 0 mA (the MR damper's off state). Fault handlers; touches no RAM. */
-void f4_drivers_off(void);
+void f4_hal_drivers_off(void);
 
 #endif /* F4_HAL_H */

@@ -98,7 +98,7 @@ void f4_reset_handler(void)
 
 static void f4_fault_handler(void)
 {
-    f4_drivers_off();
+    f4_hal_drivers_off();
     for (;;) {
         /* the independent watchdog resets from here */
     }

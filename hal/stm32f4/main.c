@@ -13,16 +13,16 @@
 #include "f4_startup.h"
 
 static ecu_t s_f4_ecu;
-static f4_board_t s_f4_board;
+static f4_hal_board_t s_f4_board;
 
 void f4_main(void)
 {
     static hal_port_t port;     /* must outlive ecu_init(): the ECU keeps a pointer */
 
-    f4_board_init(&s_f4_board);
-    f4_port_make(&port, &s_f4_board);
+    f4_hal_board_init(&s_f4_board);
+    f4_hal_port_make(&port, &s_f4_board);
     ecu_init(&s_f4_ecu, &port);
-    f4_ticks_start(&s_f4_board);
+    f4_hal_ticks_start(&s_f4_board);
     for (;;) {
         f4_wait_for_interrupt();
     }
@@ -30,7 +30,7 @@ void f4_main(void)
 
 void f4_systick_handler(void)
 {
-    f4_tick_begin(&s_f4_board);
+    f4_hal_tick_begin(&s_f4_board);
     ecu_tick(&s_f4_ecu);
-    f4_tick_end(&s_f4_board);
+    f4_hal_tick_end(&s_f4_board);
 }

@@ -20,7 +20,7 @@ static uint16_t tgt_ma_to_dac(uint16_t current_ma);
 /* SysTick gets the lowest priority of the example MCU's 4 priority bits: 0xF0. */
 #define TGT_SYSTICK_PRIO 0xF0UL
 
-void tgt_board_init(tgt_board_t *board)
+void hal_target_board_init(hal_target_board_t *board)
 {
     uint32_t v;
 
@@ -52,7 +52,7 @@ void tgt_board_init(tgt_board_t *board)
     cm4_reg_write(CM4_SCB_SHPR3, v | (TGT_SYSTICK_PRIO << CM4_SCB_SHPR3_SYSTICK_SHIFT));
 }
 
-void tgt_port_make(hal_port_t *port, tgt_board_t *board)
+void hal_target_port_make(hal_port_t *port, hal_target_board_t *board)
 {
     if (port != NULL) {
         port->adc_read = &tgt_adc_read;
@@ -63,7 +63,7 @@ void tgt_port_make(hal_port_t *port, tgt_board_t *board)
     }
 }
 
-void tgt_systick_start(void)
+void hal_target_systick_start(void)
 {
     cm4_reg_write(CM4_SYST_RVR, TGT_SYSTICK_RELOAD);
     cm4_reg_write(CM4_SYST_CVR, 0U);
@@ -71,14 +71,14 @@ void tgt_systick_start(void)
                   CM4_SYST_CSR_CLKSOURCE | CM4_SYST_CSR_TICKINT | CM4_SYST_CSR_ENABLE);
 }
 
-void tgt_tick_begin(tgt_board_t *board)
+void hal_target_tick_begin(hal_target_board_t *board)
 {
     if (board != NULL) {
         board->ms++;
     }
 }
 
-void tgt_tick_end(tgt_board_t *board)
+void hal_target_tick_end(hal_target_board_t *board)
 {
     if ((board != NULL) &&
         ((cm4_reg_read(CM4_SCB_ICSR) & CM4_SCB_ICSR_PENDSTSET) != 0U)) {
@@ -86,7 +86,7 @@ void tgt_tick_end(tgt_board_t *board)
     }
 }
 
-void tgt_drivers_off(void)
+void hal_target_drivers_off(void)
 {
     cm4_reg_write(EXM_DAC_DHR1, 0U);
     cm4_reg_write(EXM_DAC_DHR2, 0U);
@@ -110,7 +110,7 @@ static uint16_t tgt_ma_to_dac(uint16_t current_ma)
 static uint8_t tgt_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    tgt_board_t *board = (tgt_board_t *)ctx;
+    hal_target_board_t *board = (hal_target_board_t *)ctx;
     uint32_t sr = cm4_reg_read(EXM_ADC_SR);
     uint32_t fresh = sr & EXM_ADC_SR_EOC_MASK;
     uint32_t ch;
@@ -136,7 +136,7 @@ static uint8_t tgt_adc_read(void *ctx, uint16_t counts[HAL_ADC_CHANNELS])
 static void tgt_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    tgt_board_t *board = (tgt_board_t *)ctx;
+    hal_target_board_t *board = (hal_target_board_t *)ctx;
     uint16_t code = tgt_ma_to_dac(current_ma);
 
     if (side == 0U) {
@@ -154,7 +154,7 @@ static void tgt_driver_write_ma(void *ctx, uint32_t side, uint16_t current_ma)
 static uint32_t tgt_tick_ms(void *ctx)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    const tgt_board_t *board = (const tgt_board_t *)ctx;
+    const hal_target_board_t *board = (const hal_target_board_t *)ctx;
     uint32_t ms = 0U;
 
     if (board != NULL) {
@@ -166,7 +166,7 @@ static uint32_t tgt_tick_ms(void *ctx)
 static void tgt_diag_publish(void *ctx, const hal_diag_t *diag)
 {
     /* MISRA Ref 11.5.1 [HAL context pointer] */
-    tgt_board_t *board = (tgt_board_t *)ctx;
+    hal_target_board_t *board = (hal_target_board_t *)ctx;
 
     if ((board != NULL) && (diag != NULL)) {
         board->last_diag = *diag;

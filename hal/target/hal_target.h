@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* hal_target.h — the bare-metal Cortex-M4 reference port of hal.h.
  *
- * One tgt_board_t holds the whole state of the port (the caller owns it: main.c). The
+ * One hal_target_board_t holds the whole state of the port (the caller owns it: main.c). The
  * port fills a hal_port_t whose ctx is that board; the firmware only ever sees hal.h.
  *
  * Scheduling (main.c): SysTick at 1 kHz from the core clock; the handler advances the
@@ -36,26 +36,26 @@ typedef struct {
     uint32_t diag_count;       /* diagnostics published (control steps)                 */
     uint16_t dac_code[2];      /* last DAC code written per side                        */
     hal_diag_t last_diag;      /* last diagnostics: a real port sends ECU_STATUS on CAN */
-} tgt_board_t;
+} hal_target_board_t;
 
 /* Clocks on, ADC (6 channels, left-justified) on with a first scan started, DAC on at
  * 0 mA on both sides, SysTick priority set. SysTick is not started. */
-void tgt_board_init(tgt_board_t *board);
+void hal_target_board_init(hal_target_board_t *board);
 
 /* Fill port with the ops of this port and ctx = board. */
-void tgt_port_make(hal_port_t *port, tgt_board_t *board);
+void hal_target_port_make(hal_port_t *port, hal_target_board_t *board);
 
 /* Start SysTick: 1 kHz from CABSUSP_CORE_CLOCK_HZ, exception enabled. */
-void tgt_systick_start(void);
+void hal_target_systick_start(void);
 
 /* SysTick handler prologue: advance the millisecond counter. */
-void tgt_tick_begin(tgt_board_t *board);
+void hal_target_tick_begin(hal_target_board_t *board);
 
 /* SysTick handler epilogue: count an overrun if the next tick is already pending. */
-void tgt_tick_end(tgt_board_t *board);
+void hal_target_tick_end(hal_target_board_t *board);
 
 /* Both drivers to 0 mA (the MR damper's off state, as after a loss of power). Used by the
  * fault handlers; touches no RAM. */
-void tgt_drivers_off(void);
+void hal_target_drivers_off(void);
 
 #endif /* HAL_TARGET_H */

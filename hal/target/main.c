@@ -12,7 +12,7 @@
  * sections inside the firmware, which knows nothing of interrupts. One context gives no
  * data races by construction and a fixed sample-to-command latency. The price is that the
  * longest tick (a control step) must finish within 1 ms; docs/design.md §9 budgets a small
- * fraction of that, and tgt_tick_end() counts any tick that overran into the next.
+ * fraction of that, and hal_target_tick_end() counts any tick that overran into the next.
  * The background loop only sleeps (WFI).
  */
 #include <stdint.h>
@@ -23,16 +23,16 @@
 #include "cm4_startup.h"
 
 static ecu_t s_ecu;
-static tgt_board_t s_board;
+static hal_target_board_t s_board;
 
 int main(void)
 {
     static hal_port_t port;     /* must outlive ecu_init(): the ECU keeps a pointer */
 
-    tgt_board_init(&s_board);
-    tgt_port_make(&port, &s_board);
+    hal_target_board_init(&s_board);
+    hal_target_port_make(&port, &s_board);
     ecu_init(&s_ecu, &port);
-    tgt_systick_start();
+    hal_target_systick_start();
     for (;;) {
         cm4_wait_for_interrupt();
     }
@@ -40,7 +40,7 @@ int main(void)
 
 void SysTick_Handler(void)
 {
-    tgt_tick_begin(&s_board);
+    hal_target_tick_begin(&s_board);
     ecu_tick(&s_ecu);
-    tgt_tick_end(&s_board);
+    hal_target_tick_end(&s_board);
 }

@@ -91,7 +91,7 @@ void cm4_reset_handler(void)
 
 static void cm4_fault_handler(void)
 {
-    tgt_drivers_off();
+    hal_target_drivers_off();
     for (;;) {
         /* A watchdog, when the real MCU's port enables one, resets from here. */
     }

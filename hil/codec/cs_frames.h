@@ -307,7 +307,7 @@ void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq);
 /* Validate one frame. CS_RX_OK / CS_RX_OK_GAP: stream state advanced and *out (if not
  * NULL) holds the frame. CS_RX_E_RANGE: nothing in rx changes but out_of_range, and
  * *out holds the values as decoded (CRC-valid but out of range), for reporting only:
- * e.g. the ECU answers a refused ECU_CONFIG with the reason cfg_validate() gives.
+ * e.g. the ECU answers a refused ECU_CONFIG with the reason config_validate() gives.
  * Any other verdict: *out untouched. Never reads beyond data[7]. The same as
  * cs_rx_frame_at() with CS_RX_NO_TIME. */
 cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out);

@@ -215,7 +215,7 @@ void EcuNode::apply_build(const EcuBuild& build) {
   if (build.kf_n_per_a) {
     cs_config_t c = e.config;
     c.k_f_n_per_a = *build.kf_n_per_a;
-    if (cfg_validate(&c) != CS_OK) {
+    if (config_validate(&c) != CS_OK) {
       throw std::invalid_argument("K_F " + std::to_string(*build.kf_n_per_a) + " N/A is outside " +
                                   std::to_string(CFG_KF_MIN_N_PER_A) + ".." +
                                   std::to_string(CFG_KF_MAX_N_PER_A) + " N/A (config.h)");

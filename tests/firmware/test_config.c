@@ -13,15 +13,15 @@ static void test_defaults_match_design(void **state)
 {
     (void)state;
     cs_config_t c;
-    cfg_defaults(&c);
+    config_defaults(&c);
     assert_int_equal(c.mode, CS_MODE_HSAC);
     assert_int_equal(c.bsky_nspm, 50000);     /* Marcu 2009 §8.4.3 nominal */
     assert_int_equal(c.vo_mmps, 100);         /* Marcu 2009 ch. 8: V_o = 100 */
     assert_int_equal(c.on_current_ma, 1000);  /* "on" = 1 A */
     assert_int_equal(c.fallback_ma, 1000);    /* fail-safe 1 A */
     assert_int_equal(c.k_f_n_per_a, 1200);    /* K_F assumed 1200 N/A */
-    assert_int_equal(cfg_validate(&c), CS_OK);
-    cfg_defaults(NULL);                       /* no crash */
+    assert_int_equal(config_validate(&c), CS_OK);
+    config_defaults(NULL);                       /* no crash */
 }
 
 /* Each field at both edges of its range and one step outside. */
@@ -43,7 +43,7 @@ static void test_range_edges(void **state)
                 continue;   /* 0 - 1 is not representable in the field */
             }
             cs_config_t c;
-            cfg_defaults(&c);
+            config_defaults(&c);
             if (f[i].size == 4) {
                 uint32_t v = probes[p];
                 memcpy((char *)&c + f[i].off, &v, 4);
@@ -53,7 +53,7 @@ static void test_range_edges(void **state)
             }
             cs_status_t want = (p < 2) ? CS_OK : f[i].err;
             print_message("%s probe %u\n", f[i].what, probes[p]);
-            assert_int_equal(cfg_validate(&c), want);
+            assert_int_equal(config_validate(&c), want);
         }
     }
 }
@@ -62,14 +62,14 @@ static void test_mode_range(void **state)
 {
     (void)state;
     cs_config_t c;
-    cfg_defaults(&c);
+    config_defaults(&c);
     for (int m = 0; m < 5; m++) {
         c.mode = (cs_mode_t)m;
-        assert_int_equal(cfg_validate(&c), CS_OK);
+        assert_int_equal(config_validate(&c), CS_OK);
     }
     c.mode = (cs_mode_t)5;
-    assert_int_equal(cfg_validate(&c), CS_E_MODE);
-    assert_int_equal(cfg_validate(NULL), CS_E_NULL);
+    assert_int_equal(config_validate(&c), CS_E_MODE);
+    assert_int_equal(config_validate(NULL), CS_E_NULL);
 }
 
 static void test_refused_request_leaves_running_set(void **state)
@@ -78,23 +78,23 @@ static void test_refused_request_leaves_running_set(void **state)
     cs_config_t running;
     cs_config_t before;
     cs_config_t req;
-    cfg_defaults(&running);
+    config_defaults(&running);
     running.mode = CS_MODE_NJ;
     running.bsky_nspm = 90000U;
     before = running;
 
-    cfg_defaults(&req);
+    config_defaults(&req);
     req.mode = CS_MODE_SA;
     req.vo_mmps = 0U;                               /* bad */
-    assert_int_equal(cfg_apply(&running, &req), CS_E_VO);
+    assert_int_equal(config_apply(&running, &req), CS_E_VO);
     assert_memory_equal(&running, &before, sizeof running);
 
-    assert_int_equal(cfg_apply(&running, NULL), CS_E_NULL);
+    assert_int_equal(config_apply(&running, NULL), CS_E_NULL);
     assert_memory_equal(&running, &before, sizeof running);
-    assert_int_equal(cfg_apply(NULL, &req), CS_E_NULL);
+    assert_int_equal(config_apply(NULL, &req), CS_E_NULL);
 
     req.vo_mmps = 10U;                              /* now good */
-    assert_int_equal(cfg_apply(&running, &req), CS_OK);
+    assert_int_equal(config_apply(&running, &req), CS_OK);
     assert_int_equal(running.mode, CS_MODE_SA);
     assert_int_equal(running.vo_mmps, 10);
 }
@@ -103,10 +103,10 @@ static void test_first_bad_field_named(void **state)
 {
     (void)state;
     cs_config_t c;
-    cfg_defaults(&c);
+    config_defaults(&c);
     c.bsky_nspm = 0U;
     c.k_f_n_per_a = 0U;
-    assert_int_equal(cfg_validate(&c), CS_E_BSKY);  /* struct order: bsky first */
+    assert_int_equal(config_validate(&c), CS_E_BSKY);  /* struct order: bsky first */
 }
 
 int main(void)

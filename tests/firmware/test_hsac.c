@@ -189,7 +189,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     static ref_sched_t ref;
     ref_hsac_t rh = { 0.0, 0.0, 1.0, 1.0 };
     cs_config_t cfg;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     cfg.mode = mode;
     cfg.bsky_nspm = bsky;
     cfg.vo_mmps = vo;
@@ -331,7 +331,7 @@ static void test_acts_on_predicted_travel(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hsac_step(&side, &cfg, 9500, 300000, 0, 0, &out);
     assert_int_equal(out.current_ma, 2000U);
@@ -353,7 +353,7 @@ static void test_entering_zone2_never_drops_current(void **state)
     (void)state;
     static hsac_side_t side;
     cs_config_t cfg;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hsac_out_t slow, fast;
     /* An acceleration of 0.5 g with these velocities reads as a fast motion: f = 1. */
@@ -376,7 +376,7 @@ static void test_schedule_acts_near_the_stops(void **state)
     cs_config_t cfg;
     hsac_out_t out;
     double m, f;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hold(&side, &cfg, 7000, 1000, &out);
     m = out.m_q16 / 65536.0;
@@ -407,7 +407,7 @@ static void test_rattle_on_predicted_velocity(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* first step: v itself */
     assert_int_equal(out.current_ma, 0U);
@@ -432,7 +432,7 @@ static void test_schedule_weight_clips(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hold(&side, &cfg, 7000, 1000, &out);
     side.endstop.zone_um = 100000;
@@ -457,7 +457,7 @@ static void test_extreme_velocity_steps(void **state)
     static const int32_t vs[] = { INT32_MIN, INT32_MIN + 1, -1, 0, 1, INT32_MAX - 1, INT32_MAX };
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     for (size_t i = 0U; i < sizeof vs / sizeof vs[0]; i++) {
         for (size_t j = 0U; j < sizeof vs / sizeof vs[0]; j++) {
@@ -475,7 +475,7 @@ static void test_null_and_bad_mode(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out = { 0 };
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hsac_step(NULL, &cfg, 0, 0, 0, 0, &out);
     hsac_step(&side, NULL, 0, 0, 0, 0, &out);
@@ -501,7 +501,7 @@ static void test_reset_equals_init_after_history(void **state)
     hsac_out_t o1;
     hsac_out_t o2;
     int k;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&used);
     for (k = 0; k < 1500; k++) {
         /* a stroke into the endstop zone every 50 steps, a lean of 8 mm otherwise */
@@ -559,7 +559,7 @@ static void test_schedule_scale(void **state)
     hsac_out_t out[4];
     int k;
     size_t i;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     for (i = 0U; i < 4U; i++) {
         hsac_init(&sides[i]);
         sides[i].sched_scale_q16 = scale_q16[i];
@@ -641,7 +641,7 @@ static void test_ceiling_road_and_resonance(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     drive(&side, &cfg, 1.2, 1000);
     assert_true(side.ceiling.f_slow_q15 < CEILING_F_LO_Q15);
@@ -666,7 +666,7 @@ static void test_ceiling_spares_the_endstop(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     hold(&side, &cfg, 0, 1000, &out);
     assert_true(side.ceiling.f_slow_q15 < 6553U + 64U);   /* F_MIN within the lag */
@@ -693,7 +693,7 @@ static uint16_t steady_cref_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_ump
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out = { 0 };
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     cfg.mode = CS_MODE_HSAC;
     hsac_init(&side);
     side.ceiling.c_ref_nspm = c_ref_nspm;
@@ -750,7 +750,7 @@ static void test_ceiling_config_modes_and_bound(void **state)
     static hsac_side_t side;
     cs_config_t cfg;
     hsac_out_t out;
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     hsac_init(&side);
     side.ceiling.c_ref_nspm = 1234U;
     hsac_reset(&side);

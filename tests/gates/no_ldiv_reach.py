@@ -16,7 +16,7 @@ its literal word holds. An indirect branch (blx/bx through a register other than
 `ldr pc, [...]`, `mov pc, rX`, `ldm rX, {..., pc}` and any other write to pc except a
 return: pop, `ldr pc, [sp], #4`, `ldm sp!, {..., pc}`) is taken as a call to every
 address-taken function: a function whose Thumb address (odd) is stored as a word in the
-image outside the vector table (a literal pool in .text, as tgt_port_make's stores of the
+image outside the vector table (a literal pool in .text, as hal_target_port_make's stores of the
 HAL port's operations, or a data section). The vector table is left out: its handlers are
 entered by the hardware, not by a call through a pointer.
 

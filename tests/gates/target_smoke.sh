@@ -5,7 +5,7 @@
 # ECU task, ADC/DAC layer) linked for qemu's mps2-an386 memory map. qemu runs it for
 # about 2 s of wall time (-icount shift=0,sleep=off: virtual time follows the instruction
 # count only, so a loaded host cannot bunch the ticks up); its monitor then reads the
-# port's tgt_board_t (main.c's s_board: ms, overruns, adc_overflows, diag_count, dac_code[2]) and checks:
+# port's hal_target_board_t (main.c's s_board: ms, overruns, adc_overflows, diag_count, dac_code[2]) and checks:
 #   - SysTick ran and the ECU published once per five ticks (control step at 200 Hz):
 #     ms >= 200, |diag_count - ms/5| <= 1       (.data/.bss set up, vectors, SysTick)
 #   - no tick overran and no ADC overflow was seen

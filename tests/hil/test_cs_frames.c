@@ -660,7 +660,7 @@ static void test_reject_each_reason(void **state)
         assert_int_equal(m.msg, CS_MSG_ECU_CONFIG);
         assert_int_equal(m.u.ecu_config.bsky_nspm, 4095U * 250U);
         assert_int_equal(m.u.ecu_config.req_id, cc.req_id);
-        assert_int_equal(cfg_validate(&(cs_config_t){(cs_mode_t)m.u.ecu_config.mode,
+        assert_int_equal(config_validate(&(cs_config_t){(cs_mode_t)m.u.ecu_config.mode,
                                                      m.u.ecu_config.bsky_nspm, 100U, 1000U,
                                                      1000U, 1200U}),
                          CS_E_BSKY);

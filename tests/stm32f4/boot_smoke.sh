@@ -5,7 +5,7 @@
 # (stm32f2xx-adc at 0x40012000) and TIM2 but not DMA, so no scan ever reaches adc_dma[],
 # and leaves RCC, DAC, GPIO and IWDG unimplemented, reading 0). qemu runs the unmodified
 # cabsusp-stm32f4.elf for about 2 s (-icount: virtual time from the instruction count);
-# its monitor then reads the first nine words of main.c's s_f4_board in f4_board_t's
+# its monitor then reads the first nine words of main.c's s_f4_board in f4_hal_board_t's
 # field order (checked by test_board_layout in test_f4_hal.c): ms, overruns,
 # adc_overruns, adc_torn, diag_count, sysclk_hz, clock, timeouts, dac_code[2]; and checks:
 #   - the clock set-up timed out cleanly: HSE and PLL ready flags never came (timeouts = 2),

@@ -27,7 +27,7 @@ static uint32_t nlog;
 static uint32_t rcc_cr_reads;
 static int hse_starts, pll_locks, sw_follows, acr_sticks, dma_en_sticks;
 static int acr_read_at;   /* write-log index at the first FLASH_ACR read, or -1 */
-static f4_board_t board;
+static f4_hal_board_t board;
 static hal_port_t port;
 
 #define DMA_BUF_BUS_ADDR 0x20000100U
@@ -127,8 +127,8 @@ static int setup_board(void **state)
 {
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
-    f4_port_make(&port, &board);
+    f4_hal_board_init(&board);
+    f4_hal_port_make(&port, &board);
     nlog = 0U;
     return 0;
 }
@@ -148,7 +148,7 @@ static void test_clock_hse_pll(void **state)
     int acr, sw;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     pll = peek(0x40023804U);
     assert_int_equal(board.clock, F4_CLOCK_HSE_PLL);
     assert_int_equal(board.timeouts, 0);
@@ -173,7 +173,7 @@ static void test_clock_hse_timeout_runs_pll_from_hsi(void **state)
     uint32_t pll;
     (void)state;
     reset_fake(0, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     pll = peek(0x40023804U);
     assert_int_equal(board.clock, F4_CLOCK_HSI_PLL);
     assert_int_equal(board.timeouts, 1);
@@ -188,7 +188,7 @@ static void test_clock_all_timeouts_stay_on_hsi(void **state)
 {
     (void)state;
     reset_fake(0, 0, 0);                    /* qemu: RCC reads 0, nothing ever ready */
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(board.clock, F4_CLOCK_HSI);
     assert_int_equal(board.sysclk_hz, 16000000U);
     assert_int_equal(board.timeouts, 2);
@@ -196,7 +196,7 @@ static void test_clock_all_timeouts_stay_on_hsi(void **state)
     assert_int_equal(first_write(0x40023808U, 3U, 2U, 0), -1);   /* never switched */
     /* TIM2 counts at 1 MHz from the 16 MHz HSI, SysTick reloads every 1 ms */
     assert_int_equal(16e6 / (peek(0x40000028U) + 1U), 1e6);
-    f4_ticks_start(&board);
+    f4_hal_ticks_start(&board);
     assert_int_equal(peek(0xE000E014U) + 1U, 16000U);
 }
 
@@ -204,7 +204,7 @@ static void test_clock_switch_timeout(void **state)
 {
     (void)state;
     reset_fake(1, 1, 0);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(board.clock, F4_CLOCK_HSI);
     assert_int_equal(board.sysclk_hz, 16000000U);
     assert_int_equal(board.timeouts, 1);
@@ -216,7 +216,7 @@ static void test_clock_flash_latency_timeout_stays_on_hsi(void **state)
     (void)state;
     reset_fake(1, 1, 1);
     acr_sticks = 1;                          /* LATENCY never reads back 5 */
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(board.clock, F4_CLOCK_HSI);
     assert_int_equal(board.sysclk_hz, 16000000U);
     assert_int_equal(board.timeouts, 1);
@@ -238,7 +238,7 @@ static void test_peripheral_clock_before_registers(void **state)
     uint32_t i;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     for (i = 0U; i < sizeof p / sizeof p[0]; i++) {
         int en = first_write(p[i].en_reg, p[i].en_bit, p[i].en_bit, 0);
         int use = first_write_in(p[i].lo, p[i].hi);
@@ -251,7 +251,7 @@ static void test_ticks_start_phase(void **state)
 {
     (void)state;
     nlog = 0U;
-    f4_ticks_start(&board);
+    f4_hal_ticks_start(&board);
     /* TIM2: 84 MHz / (PSC + 1) / (ARR + 1) = 1 kHz, started half a period ahead */
     assert_true(fabs(84e6 / (peek(0x40000028U) + 1U) / (peek(0x4000002CU) + 1U) - 1000.0) < 1e-9);
     assert_int_equal(peek(0x40000024U), (peek(0x4000002CU) + 1U) / 2U);
@@ -270,7 +270,7 @@ static void test_adc_config(void **state)
     uint32_t i;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     sqr3 = peek(0x40012034U);
     for (i = 0U; i < 6U; i++) {
         assert_int_equal((sqr3 >> (5U * i)) & 0x1FU, in[i]);
@@ -391,7 +391,7 @@ static void test_adc_dma_disable_timeout(void **state)
     (void)state;
     reset_fake(1, 1, 1);
     dma_en_sticks = 1;                       /* the stream never reports EN = 0 */
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(board.timeouts, 1);
     assert_int_equal(board.clock, F4_CLOCK_HSE_PLL);   /* the rest of the set-up went on */
     poke(0x40012000U, 1U << 5);              /* overrun: the re-arm times out too */
@@ -406,8 +406,8 @@ static void test_null_arguments(void **state)
     hal_diag_t d = { 0 };
     hal_port_t p = { 0 };
     (void)state;
-    f4_port_make(NULL, &board);              /* no port: nothing to fill, no crash */
-    f4_port_make(&p, NULL);
+    f4_hal_port_make(NULL, &board);              /* no port: nothing to fill, no crash */
+    f4_hal_port_make(&p, NULL);
     scan_done(0x1000U);
     assert_int_equal(port.adc_read(NULL, c), 0U);
     assert_int_equal(port.adc_read(port.ctx, NULL), 0U);
@@ -420,9 +420,9 @@ static void test_null_arguments(void **state)
     assert_int_equal(peek(0x40007408U), 4095U);
     assert_int_equal(board.dac_code[0], 0U);
     nlog = 0U;
-    f4_tick_begin(NULL);
+    f4_hal_tick_begin(NULL);
     poke(0xE000ED04U, 1U << 26);
-    f4_tick_end(NULL);                       /* no board to count in; watchdog still kicked */
+    f4_hal_tick_end(NULL);                       /* no board to count in; watchdog still kicked */
     assert_int_equal(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0), 0);
     assert_int_equal(board.overruns, 0U);
 }
@@ -460,7 +460,7 @@ static void test_dac_zero_before_enable(void **state)
     reset_fake(1, 1, 1);
     poke(0x40007408U, 4095U);                            /* garbage from before */
     poke(0x40007414U, 4095U);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     z1 = first_write(0x40007408U, 0xFFFU, 0U, 0);
     z2 = first_write(0x40007414U, 0xFFFU, 0U, 0);
     en = first_write(0x40007400U, (1U << 0) | (1U << 16), (1U << 0) | (1U << 16), 0);
@@ -473,7 +473,7 @@ static void test_dac_buffers_off(void **state)
 {
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(peek(0x40007400U) & ((1U << 1) | (1U << 17)), (1U << 1) | (1U << 17));
     assert_int_equal(peek(0x40007400U) & ((1U << 0) | (1U << 16)), (1U << 0) | (1U << 16));
     assert_true(first_write(0x40007400U, 1U << 1, 1U << 1, 0) ==
@@ -486,7 +486,7 @@ static void test_dac_pins_analog_before_enable(void **state)
     int moder, en;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     moder = first_write(0x40020000U, 0xF00U, 0xF00U, 0);
     en = first_write(0x40007400U, 1U, 1U, 0);
     assert_true(moder >= 0 && en > moder);
@@ -499,7 +499,7 @@ static void test_tim2_update_before_adc_on(void **state)
     int ug, adon;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     ug = first_write(0x40000014U, 1U, 1U, 0);
     adon = first_write(0x40012008U, 1U, 1U, 0);
     assert_true(ug >= 0 && adon > ug);
@@ -511,7 +511,7 @@ static void test_watchdog_start_and_kick(void **state)
     double timeout_s;
     (void)state;
     reset_fake(1, 1, 1);
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     start = first_write(0x40003000U, 0xFFFFU, 0xCCCCU, 0);
     unlock = first_write(0x40003000U, 0xFFFFU, 0x5555U, 0);
     pr = first_write_in(0x40003004U, 0x40003004U);
@@ -527,13 +527,13 @@ static void test_watchdog_start_and_kick(void **state)
     assert_true(timeout_s * 32000.0 / 47000.0 >= 0.020);
     assert_true(timeout_s * 32000.0 / 17000.0 <= 0.100);
     nlog = 0U;
-    f4_tick_begin(&board);
-    f4_tick_end(&board);
+    f4_hal_tick_begin(&board);
+    f4_hal_tick_end(&board);
     assert_int_equal(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0), 0);
     assert_int_equal(board.ms, 1U);
     assert_int_equal(board.overruns, 0U);
     poke(0xE000ED04U, 1U << 26);                                 /* next tick pending */
-    f4_tick_end(&board);
+    f4_hal_tick_end(&board);
     assert_int_equal(board.overruns, 1U);
     assert_int_equal(port.tick_ms(port.ctx), 1U);
 }
@@ -543,7 +543,7 @@ static void test_watchdog_update_timeout(void **state)
     (void)state;
     reset_fake(1, 1, 1);
     poke(0x4000300CU, 3U);                   /* PVU, RVU never clear */
-    f4_board_init(&board);
+    f4_hal_board_init(&board);
     assert_int_equal(board.timeouts, 1);
     /* bounded: the reload key still comes after the RLR write */
     assert_true(first_write(0x40003000U, 0xFFFFU, 0xAAAAU, 0) >
@@ -557,25 +557,25 @@ static void test_fault_outputs_zero(void **state)
     port.driver_write_ma(port.ctx, 1U, 2000U);
     assert_int_not_equal(peek(0x40007408U), 0U);
     nlog = 0U;
-    f4_drivers_off();                  /* what f4_fault_handler() does first */
+    f4_hal_drivers_off();                  /* what f4_fault_handler() does first */
     assert_int_equal(peek(0x40007408U), 0U);
     assert_int_equal(peek(0x40007414U), 0U);
     assert_int_equal(nlog, 2U);        /* only the two data registers: no RAM, no clock */
 }
 
-/* boot_smoke.sh reads the first nine words of f4_board_t in this order (f4_hal.h). */
+/* boot_smoke.sh reads the first nine words of f4_hal_board_t in this order (f4_hal.h). */
 static void test_board_layout(void **state)
 {
     (void)state;
-    assert_int_equal(offsetof(f4_board_t, ms), 0U);
-    assert_int_equal(offsetof(f4_board_t, overruns), 4U);
-    assert_int_equal(offsetof(f4_board_t, adc_overruns), 8U);
-    assert_int_equal(offsetof(f4_board_t, adc_torn), 12U);
-    assert_int_equal(offsetof(f4_board_t, diag_count), 16U);
-    assert_int_equal(offsetof(f4_board_t, sysclk_hz), 20U);
-    assert_int_equal(offsetof(f4_board_t, clock), 24U);
-    assert_int_equal(offsetof(f4_board_t, timeouts), 28U);
-    assert_int_equal(offsetof(f4_board_t, dac_code), 32U);
+    assert_int_equal(offsetof(f4_hal_board_t, ms), 0U);
+    assert_int_equal(offsetof(f4_hal_board_t, overruns), 4U);
+    assert_int_equal(offsetof(f4_hal_board_t, adc_overruns), 8U);
+    assert_int_equal(offsetof(f4_hal_board_t, adc_torn), 12U);
+    assert_int_equal(offsetof(f4_hal_board_t, diag_count), 16U);
+    assert_int_equal(offsetof(f4_hal_board_t, sysclk_hz), 20U);
+    assert_int_equal(offsetof(f4_hal_board_t, clock), 24U);
+    assert_int_equal(offsetof(f4_hal_board_t, timeouts), 28U);
+    assert_int_equal(offsetof(f4_hal_board_t, dac_code), 32U);
     assert_int_equal(sizeof board.dac_code, 4U);
 }
 

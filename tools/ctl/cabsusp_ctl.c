@@ -238,7 +238,7 @@ int main(int argc, char **argv)
     static const char *const ctl_options[] = { "--input", "--mode", "--bsky", "--vo", "--on-ma" };
     unsigned seen = 0U;   /* bit k: ctl_options[k] given */
 
-    cfg_defaults(&cfg);
+    config_defaults(&cfg);
     for (i = 1; (i < argc) && (status == CTL_EXIT_OK); i++) {
         const char *opt = argv[i];
         const char *val = (i + 1 < argc) ? argv[i + 1] : NULL;
@@ -306,7 +306,7 @@ int main(int argc, char **argv)
             status = ctl_bad_option(opt, "unknown option");
         }
     }
-    if ((status == CTL_EXIT_OK) && (cfg_validate(&cfg) != CS_OK)) {
+    if ((status == CTL_EXIT_OK) && (config_validate(&cfg) != CS_OK)) {
         status = ctl_bad_option("configuration", "refused by cfg_validate");
     }
     if (status == CTL_EXIT_OK) {
