@@ -43,8 +43,12 @@
 #define ADC_CAL_SPAN_V     ((CS_CAL_ADC_FULL_SCALE_MV * CS_CAL_BOX_DIVIDER) / 1000)
 #define ADC_CAL_OFFSET_V   ((CS_CAL_BOX_OFFSET_MV * CS_CAL_BOX_DIVIDER) / 1000)
 
-/* Sensor voltage V_s in volts times 2^16, exact: counts * 20 - 10 * 2^16 with
- * cs_sensor_cal.h; |result| <= 655360 < 2^20. */
+/**
+ * @brief  Sensor voltage V_s in volts times 2^16, exact: counts * 20 - 10 * 2^16 with
+ *         cs_sensor_cal.h (span * counts - offset * 2^16).
+ * @param[in] counts  ADC word, 0..65535.
+ * @return V_s * 2^16 (Q16.16 volts), exact, no rounding; |result| <= 655360 < 2^20.
+ */
 static inline int32_t adc_cal_sensor_v_x65536(uint16_t counts)
 {
     const int32_t span_v = ADC_CAL_SPAN_V;
@@ -53,8 +57,12 @@ static inline int32_t adc_cal_sensor_v_x65536(uint16_t counts)
     return ((int32_t)counts * span_v) - (offset_v * (int32_t)counts_span);
 }
 
-/* Sensor voltage V_s, microvolts: counts * 20e6 / 65536 - 10e6, rounded half away from
- * zero. Range: -10000000 (counts 0) .. +9999695 (counts 65535); 0 at counts 32768. */
+/**
+ * @brief  Sensor voltage V_s in microvolts: counts * 20e6 / 65536 - 10e6.
+ * @param[in] counts  ADC word, 0..65535.
+ * @return uV, rounded half away from zero: -10000000 (counts 0) .. +9999695 (counts 65535);
+ *         0 at counts 32768. No saturation needed (the range is that of the formula).
+ */
 int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 
 /* Sensitivity range adc_cal_counts_to_eu takes, output units per volt: [-2^26, 2^26 - 1]
@@ -81,17 +89,20 @@ int32_t adc_cal_counts_to_sensor_uv(uint16_t counts);
 #error "adc_cal_counts_to_eu is written for a 16-bit ADC word"
 #endif
 
-/* V_s (volts, exact) * eu_per_v, rounded half away from zero. eu_per_v: the sensitivity
- * of the channel in output units per volt, saturated to [ADC_CAL_EU_PER_V_MIN,
- * ADC_CAL_EU_PER_V_MAX]; |result| <= 15 V * 2^26 < 2^30, no output saturation.
- * Exact for eu_per_v in [ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX] and every count
- * (error 0 against the rational V_s * eu_per_v, ties away from zero;
- * tests/firmware/test_adc_cal.c checks every count); outside, the sensitivity is clamped.
- * Arithmetic: P = (V_s 2^16 * 2^11) * (eu_per_v * 2^5) = V_s * eu_per_v * 2^32, one
- * 32 x 32 -> 64-bit multiply (|V_s 2^27| < 2^31, |eu_per_v 2^5| < 2^31); the result is
- * the high word of P + 2^31 (floor), or of P + 2^31 - 1 when P < 0, which moves only an
- * exact negative tie (P is a multiple of 2^16) away from zero. One saturation (folded
- * away for a constant sensitivity), one SMLAL, no branch. */
+/**
+ * @brief  V_s (volts, exact) * eu_per_v in the channel's engineering unit. Arithmetic:
+ *         P = (V_s 2^16 * 2^11) * (eu_per_v * 2^5) = V_s * eu_per_v * 2^32, one
+ *         32 x 32 -> 64-bit multiply (|V_s 2^27| < 2^31, |eu_per_v 2^5| < 2^31); the result
+ *         is the high word of P + 2^31 (floor), or of P + 2^31 - 1 when P < 0, which moves
+ *         only an exact negative tie (P is a multiple of 2^16) away from zero. One
+ *         saturation (folded away for a constant sensitivity), one SMLAL, no branch.
+ * @param[in] counts    ADC word, 0..65535.
+ * @param[in] eu_per_v  sensitivity of the channel, output units per volt (integer);
+ *                      saturated to [ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX].
+ * @return V_s * eu_per_v rounded half away from zero; exact for eu_per_v in range and every
+ *         count (error 0 against the rational value; tests/firmware/test_adc_cal.c checks
+ *         every count); |result| <= 15 V * 2^26 < 2^30, no output saturation.
+ */
 static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
 {
     const int32_t k = fx_clamp_s32(eu_per_v, ADC_CAL_EU_PER_V_MIN, ADC_CAL_EU_PER_V_MAX);
@@ -104,17 +115,32 @@ static inline int32_t adc_cal_counts_to_eu(uint16_t counts, int32_t eu_per_v)
     return (int32_t)fx_floor_shift_s64(((int64_t)v_x2p27 * (int64_t)k_x32) + bias, 32U);
 }
 
-/* Relative displacement (LVDT), um: V_s * CS_CAL_DISP_UM_PER_V. Range -50000..+49998. */
+/**
+ * @brief  Relative displacement (LVDT): V_s * CS_CAL_DISP_UM_PER_V (adc_cal_counts_to_eu).
+ * @param[in] counts  ADC word, 0..65535.
+ * @return um, rounded half away from zero, -50000..+49998.
+ */
 int32_t adc_cal_counts_to_um(uint16_t counts);
 
-/* Relative velocity (VP510), um/s: V_s * CS_CAL_VREL_UMPS_PER_V. Range -1000000..+999969. */
+/**
+ * @brief  Relative velocity (VP510): V_s * CS_CAL_VREL_UMPS_PER_V (adc_cal_counts_to_eu).
+ * @param[in] counts  ADC word, 0..65535.
+ * @return um/s, rounded half away from zero, -1000000..+999969.
+ */
 int32_t adc_cal_counts_to_umps(uint16_t counts);
 
-/* Vertical acceleration, um/s^2: V_s * CS_CAL_ACC_UMPS2_PER_V. Range -9806650..+9806351. */
+/**
+ * @brief  Vertical acceleration: V_s * CS_CAL_ACC_UMPS2_PER_V (adc_cal_counts_to_eu).
+ * @param[in] counts  ADC word, 0..65535.
+ * @return um/s^2, rounded half away from zero, -9806650..+9806351.
+ */
 int32_t adc_cal_counts_to_umps2(uint16_t counts);
 
-/* Rail fault: true when counts <= CS_CAL_RAIL_LOW_COUNTS or counts >= CS_CAL_RAIL_HIGH_COUNTS
- * (within 0.5 % of either rail: sensor clipped, open or shorted). */
+/**
+ * @brief  Rail fault: within 0.5 % of either rail (sensor clipped, open or shorted).
+ * @param[in] counts  ADC word, 0..65535.
+ * @return true when counts <= CS_CAL_RAIL_LOW_COUNTS or counts >= CS_CAL_RAIL_HIGH_COUNTS.
+ */
 static inline bool adc_cal_is_rail(uint16_t counts)
 {
     /* Compared as signed int32: the calibration limits are signed constants. */

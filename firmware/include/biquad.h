@@ -98,20 +98,42 @@ typedef struct {
     uint32_t e2;          /* fraction dropped from y[n-2], 2^-36 units       */
 } biquad_t;
 
-/* The generated 1 kHz Butterworth low-passes (biquad_coeffs.h), for biquad_init:
- * 15 Hz (relative displacement) and 40 Hz (relative velocity, acceleration). NULL:
- * nothing. */
+/**
+ * @brief  The generated 1 kHz Butterworth low-pass at 15 Hz (relative displacement), from
+ *         biquad_coeffs.h, for biquad_init.
+ * @param[out] c  coefficients, Q32 (see above); NULL: nothing.
+ */
 void biquad_coeffs_lp15(biquad_coeffs_t *c);
+/**
+ * @brief  The generated 1 kHz Butterworth low-pass at 40 Hz (relative velocity,
+ *         acceleration), from biquad_coeffs.h, for biquad_init.
+ * @param[out] c  coefficients, Q32 (see above); NULL: nothing.
+ */
 void biquad_coeffs_lp40(biquad_coeffs_t *c);
 
-/* Load the coefficients (any int32 values) and clear the state. NULL f or c: nothing. */
+/**
+ * @brief  Load the coefficients and clear the state.
+ * @param[out] f  instance; NULL: nothing.
+ * @param[in]  c  coefficients b0, b1, b2, d1, d2, Q32, any int32 values (-d1 and -d2 of
+ *                INT32_MIN saturate to INT32_MAX); NULL: nothing.
+ */
 void biquad_init(biquad_t *f, const biquad_coeffs_t *c);
 
-/* Clear the state (inputs and outputs of the past are 0); coefficients kept. NULL: nothing. */
+/**
+ * @brief  Clear the state (inputs and outputs of the past are 0); coefficients kept.
+ * @param[in,out] f  instance; NULL: nothing.
+ */
 void biquad_reset(biquad_t *f);
 
-/* One sample: x in units, returns y in the same units (rounded half away from zero,
- * in [-2^24, +2^24]). NULL f: returns 0. */
+/**
+ * @brief  One sample of the filter (arithmetic, formats and error bound above).
+ * @param[in,out] f  instance; NULL: returns 0.
+ * @param[in]     x  input in the channel's unit, any int32; saturated to
+ *                   [BIQUAD_IN_MIN, BIQUAD_IN_MAX] = [-2^24, 2^24 - 1].
+ * @return y in the same unit, in [-2^24, +2^24]: y0 / 2^4 rounded half away from zero
+ *         (within 1 LSB of the real-valued filter, see above); the state saturates to the
+ *         int29 range, never wraps.
+ */
 int32_t biquad_process(biquad_t *f, int32_t x);
 
 #endif /* BIQUAD_H */

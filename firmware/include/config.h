@@ -36,14 +36,32 @@ typedef struct {
     uint16_t k_f_n_per_a;      /* damper force per ampere K_F, N/A                   */
 } cs_config_t;
 
-/* Fill cfg with the defaults above. NULL: nothing happens. */
+/**
+ * @brief  Fill cfg with the defaults above (CFG_DEFAULT_*).
+ * @param[out] cfg  configuration to fill; NULL: nothing happens.
+ */
 void config_defaults(cs_config_t *cfg);
 
-/* CS_OK if every field is in range, else the reason of the first field that is not
- * (CS_E_NULL, CS_E_MODE, CS_E_BSKY, CS_E_VO, CS_E_CURRENT, CS_E_KF). */
+/**
+ * @brief  Check every field of a configuration against the accepted ranges above (no
+ *         arithmetic, nothing clamped).
+ * @param[in] cfg  configuration to check.
+ * @return CS_OK if every field is in range, else the reason of the first field that is not,
+ *         in struct order: CS_E_NULL (cfg NULL), CS_E_MODE (mode >= CS_NUM_MODES), CS_E_BSKY
+ *         (bsky_nspm outside [CFG_BSKY_MIN_NSPM, CFG_BSKY_MAX_NSPM]), CS_E_VO (vo_mmps
+ *         outside [CFG_VO_MIN_MMPS, CFG_VO_MAX_MMPS]), CS_E_CURRENT (on_current_ma or
+ *         fallback_ma above CS_I_MAX_MA), CS_E_KF (k_f_n_per_a outside [CFG_KF_MIN_N_PER_A,
+ *         CFG_KF_MAX_N_PER_A]).
+ */
 cs_status_t config_validate(const cs_config_t *cfg);
 
-/* Validate request; on CS_OK copy it into running, else leave running unchanged. */
+/**
+ * @brief  Validate request; on CS_OK copy it into running, else leave running unchanged.
+ * @param[in,out] running  the configuration in use.
+ * @param[in]     request  the configuration asked for.
+ * @return CS_E_NULL if running is NULL; else config_validate(request) (CS_E_NULL for a NULL
+ *         request), running changed only on CS_OK.
+ */
 cs_status_t config_apply(cs_config_t *running, const cs_config_t *request);
 
 #endif /* CONFIG_H */

@@ -36,22 +36,42 @@ typedef struct {
     hal_diag_t diag;                        /* last published diagnostics            */
 } ecu_t;
 
-/* Initialise every state, load the default configuration, command 0 mA on both sides
- * until the first control step. port must stay valid; NULL ecu or port: nothing. */
+/**
+ * @brief  Initialise every state, load the default configuration, command 0 mA on both sides
+ *         until the first control step.
+ * @param[out] ecu   ECU state; NULL: nothing.
+ * @param[in]  port  HAL port; kept (must stay valid); NULL: nothing.
+ */
 void ecu_init(ecu_t *ecu, const hal_port_t *port);
 
-/* One 1 kHz sample: read the ADC, track stale channels, run the sensor chain.
- * Returns true when a 200 Hz control step is due (every fifth sample). */
+/**
+ * @brief  One 1 kHz sample: read the ADC, track stale channels, run the sensor chain.
+ * @param[in,out] ecu  ECU state (ecu_init); NULL or without a port: nothing, false.
+ * @return true when a 200 Hz control step is due (every fifth sample), else false.
+ */
 bool ecu_sample_step(ecu_t *ecu);
 
-/* One 200 Hz control step: controller per side, fail-safe, driver writes, diagnostics. */
+/**
+ * @brief  One 200 Hz control step: controller per side, fail-safe, driver writes,
+ *         diagnostics.
+ * @param[in,out] ecu  ECU state (ecu_init); NULL or without a port: nothing.
+ */
 void ecu_control_step(ecu_t *ecu);
 
-/* ecu_sample_step() and, when due, ecu_control_step(). */
+/**
+ * @brief  ecu_sample_step() and, when it says a control step is due, ecu_control_step().
+ * @param[in,out] ecu  ECU state (ecu_init); NULL: nothing.
+ */
 void ecu_tick(ecu_t *ecu);
 
-/* Apply a run-time configuration request (config.h rules): CS_OK and the new set from
- * the next control step, or the reason and the running set unchanged. */
+/**
+ * @brief  Apply a run-time configuration request (config.h rules), used from the next
+ *         control step on.
+ * @param[in,out] ecu      ECU state.
+ * @param[in]     request  the configuration asked for.
+ * @return CS_E_NULL if ecu is NULL; else config_apply()'s result: CS_OK with the new set in
+ *         force, or the reason (config_validate) with the running set unchanged.
+ */
 cs_status_t ecu_configure(ecu_t *ecu, const cs_config_t *request);
 
 #endif /* ECU_H */

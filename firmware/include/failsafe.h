@@ -38,7 +38,10 @@ typedef struct {
     uint16_t diag;          /* FAILSAFE_DIAG_* bits                        */
 } failsafe_t;
 
-/* Start healthy: not active, no diagnostics. NULL: nothing. */
+/**
+ * @brief  Start healthy: not active, no diagnostics.
+ * @param[out] fs  state; NULL: nothing.
+ */
 void failsafe_init(failsafe_t *fs);
 
 /* What failsafe_step(fs, fault_bits, ...) is about to do to a side in fail-safe, so the
@@ -48,11 +51,28 @@ void failsafe_init(failsafe_t *fs);
  * Both bits can be set at once only if FAILSAFE_RECOVERY_STEPS were 1. NULL fs: 0. */
 #define FAILSAFE_EVT_CLEARED   0x01U
 #define FAILSAFE_EVT_HANDOVER  0x02U
+
+/**
+ * @brief  What failsafe_step(fs, fault_bits, ...) is about to do to a side in fail-safe (the
+ *         FAILSAFE_EVT_* bits above), without changing anything.
+ * @param[in] fs          state.
+ * @param[in] fault_bits  the fault bits the next failsafe_step will get.
+ * @return FAILSAFE_EVT_* bits, 0 = nothing of note (not active, or a fault this step); NULL
+ *         fs: 0.
+ */
 uint8_t failsafe_peek(const failsafe_t *fs, uint16_t fault_bits);
 
-/* One control step. fault_bits: this step's FAILSAFE_DIAG_RAIL_* / _STALE_* bits for
- * the side (0 = healthy). Returns the current to command, mA: fallback_ma while
- * active, else controller_ma. NULL fs: fallback_ma. */
+/**
+ * @brief  One control step: a fault enters fail-safe (and restarts the recovery count);
+ *         FAILSAFE_RECOVERY_STEPS fault-free steps in a row leave it.
+ * @param[in,out] fs             state; NULL: returns fallback_ma.
+ * @param[in]     fault_bits     this step's FAILSAFE_DIAG_RAIL_* / _STALE_* bits for the
+ *                               side (0 = healthy).
+ * @param[in]     controller_ma  the controller's current, mA.
+ * @param[in]     fallback_ma    the fail-safe current, mA.
+ * @return mA: fallback_ma while active (this step included), else controller_ma (passed
+ *         through unchanged: no arithmetic).
+ */
 uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16_t controller_ma,
                        uint16_t fallback_ma);
 

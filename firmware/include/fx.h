@@ -26,7 +26,11 @@
  * that each call compiles to the few instructions it needs (no call, no 64-bit helper
  * call where the operands are 32-bit); the rest is in fx.c. */
 
-/* int64 -> int32, saturating to [INT32_MIN, INT32_MAX]. */
+/**
+ * @brief  Narrow an int64 to int32, saturating.
+ * @param[in] x  any int64.
+ * @return x clipped to [INT32_MIN, INT32_MAX]; exact inside.
+ */
 static inline int32_t fx_sat_s32(int64_t x)
 {
     int32_t r;
@@ -40,9 +44,15 @@ static inline int32_t fx_sat_s32(int64_t x)
     return r;
 }
 
-/* int64 -> [lo, hi]; requires lo <= hi (if not, returns lo). The usual case, x inside,
- * is one unsigned compare: x - lo <= hi - lo in two's complement (C99 6.3.1.3 defines
- * the conversions; an x below lo wraps to an offset above every width). */
+/**
+ * @brief  Clip an int64 to [lo, hi]. The usual case, x inside, is one unsigned compare:
+ *         x - lo <= hi - lo in two's complement (C99 6.3.1.3 defines the conversions; an x
+ *         below lo wraps to an offset above every width).
+ * @param[in] x   any int64.
+ * @param[in] lo  lower bound; must be <= hi.
+ * @param[in] hi  upper bound.
+ * @return x clipped to [lo, hi] (exact); lo if lo > hi.
+ */
 static inline int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi)
 {
     const uint64_t off = (uint64_t)x - (uint64_t)lo;
@@ -60,7 +70,13 @@ static inline int64_t fx_clamp_s64(int64_t x, int64_t lo, int64_t hi)
     return r;
 }
 
-/* int32 -> [lo, hi]; requires lo <= hi (if not, returns lo). */
+/**
+ * @brief  Clip an int32 to [lo, hi].
+ * @param[in] x   any int32.
+ * @param[in] lo  lower bound; must be <= hi.
+ * @param[in] hi  upper bound.
+ * @return x clipped to [lo, hi] (exact); lo if lo > hi.
+ */
 static inline int32_t fx_clamp_s32(int32_t x, int32_t lo, int32_t hi)
 {
     int32_t r = x;
@@ -74,18 +90,35 @@ static inline int32_t fx_clamp_s32(int32_t x, int32_t lo, int32_t hi)
     return r;
 }
 
-/* a + b and a - b, saturating to int32. */
+/**
+ * @brief  a + b, saturating to int32.
+ * @param[in] a  any int32.
+ * @param[in] b  any int32.
+ * @return the exact sum (computed in 64 bits) clipped to [INT32_MIN, INT32_MAX].
+ */
 static inline int32_t fx_add_s32(int32_t a, int32_t b)
 {
     return fx_sat_s32((int64_t)a + (int64_t)b);
 }
 
+/**
+ * @brief  a - b, saturating to int32.
+ * @param[in] a  any int32.
+ * @param[in] b  any int32.
+ * @return the exact difference (computed in 64 bits) clipped to [INT32_MIN, INT32_MAX].
+ */
 static inline int32_t fx_sub_s32(int32_t a, int32_t b)
 {
     return fx_sat_s32((int64_t)a - (int64_t)b);
 }
 
-/* a + b, saturating to [INT64_MIN, INT64_MAX] (for 64-bit multiply-accumulate chains). */
+/**
+ * @brief  a + b, saturating to [INT64_MIN, INT64_MAX] (for 64-bit multiply-accumulate chains).
+ * @param[in] a  any int64.
+ * @param[in] b  any int64.
+ * @return the exact sum, or INT64_MAX / INT64_MIN where it would overflow (checked before
+ *         adding: no wrap, no undefined behaviour).
+ */
 static inline int64_t fx_add_s64(int64_t a, int64_t b)
 {
     int64_t r;
@@ -99,7 +132,11 @@ static inline int64_t fx_add_s64(int64_t a, int64_t b)
     return r;
 }
 
-/* |x| as uint32 (exact: |INT32_MIN| = 2^31 fits). */
+/**
+ * @brief  Magnitude of an int32 as uint32.
+ * @param[in] x  any int32.
+ * @return |x|, exact for every input (|INT32_MIN| = 2^31 fits).
+ */
 static inline uint32_t fx_abs_u32(int32_t x)
 {
     uint32_t r;
@@ -112,13 +149,21 @@ static inline uint32_t fx_abs_u32(int32_t x)
     return r;
 }
 
-/* |x| as int32, saturating: |INT32_MIN| -> INT32_MAX. */
+/**
+ * @brief  Magnitude of an int32 as int32, saturating.
+ * @param[in] x  any int32.
+ * @return |x|; |INT32_MIN| saturates to INT32_MAX.
+ */
 static inline int32_t fx_abs_s32(int32_t x)
 {
     return fx_sat_s32((int64_t)fx_abs_u32(x));
 }
 
-/* Magnitude of an int64 as uint64 (exact for every input). */
+/**
+ * @brief  Magnitude of an int64 as uint64.
+ * @param[in] x  any int64.
+ * @return |x|, exact for every input (|INT64_MIN| = 2^63 fits).
+ */
 static inline uint64_t fx_abs_u64(int64_t x)
 {
     uint64_t r;
@@ -131,7 +176,13 @@ static inline uint64_t fx_abs_u64(int64_t x)
     return r;
 }
 
-/* Unsigned x / 2^shift rounded half up; shift in 0..63 (larger: 63). */
+/**
+ * @brief  Unsigned x / 2^shift rounded half up.
+ * @param[in] x      any uint64.
+ * @param[in] shift  0..63 (larger: 63); 0 returns x.
+ * @return (x >> shift) + 1 when the dropped bits are at least half an LSB, else x >> shift;
+ *         exact, no overflow.
+ */
 static inline uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift)
 {
     uint64_t r;
@@ -147,8 +198,13 @@ static inline uint64_t fx_rshift_round_u64(uint64_t x, uint32_t shift)
     return r;
 }
 
-/* x / 2^shift rounded half away from zero; shift in 0..62 (larger: treated as 62).
- * Exact for every int64 input (no overflow: the rounding is done on the magnitude). */
+/**
+ * @brief  x / 2^shift rounded half away from zero.
+ * @param[in] x      any int64.
+ * @param[in] shift  0..62 (larger: treated as 62); 0 returns x.
+ * @return the rounded quotient, exact for every int64 input (the rounding is done on the
+ *         magnitude: |x| + half fits a uint64, the rounded magnitude is at most 2^62 + 1).
+ */
 static inline int64_t fx_rshift_round_s64(int64_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 62U) ? 62U : shift;
@@ -164,9 +220,13 @@ static inline int64_t fx_rshift_round_s64(int64_t x, uint32_t shift)
     return r;
 }
 
-/* 32-bit counterpart: x / 2^shift rounded half away from zero; shift in 0..31 (larger:
- * treated as 31). Exact for every int32 input: the magnitude plus the half fits a uint32
- * and, for shift >= 1, the result (|r| <= 2^30) fits an int32. */
+/**
+ * @brief  32-bit counterpart of fx_rshift_round_s64: x / 2^shift rounded half away from zero.
+ * @param[in] x      any int32.
+ * @param[in] shift  0..31 (larger: treated as 31); 0 returns x.
+ * @return the rounded quotient, exact for every int32 input: the magnitude plus the half
+ *         fits a uint32 and, for shift >= 1, the result (|r| <= 2^30) fits an int32.
+ */
 static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 31U) ? 31U : shift;
@@ -178,13 +238,18 @@ static inline int32_t fx_rshift_round_s32(int32_t x, uint32_t shift)
     return r;
 }
 
-/* floor(x / 2^shift), shift in 0..63 (larger: 63), exact for every int64 x. The building
- * block of the hot paths' round-half-up, floor((x + 2^(shift-1)) / 2^shift): the same
- * 0.5 LSB bound as half away from zero without its sign branches (the two differ only on
- * an exact tie of a negative value). Done on x + 2^63 as unsigned (C99 6.3.1.3), so no
- * >> touches a signed operand; both terms of the difference are below 2^63. Five
- * Cortex-M4 instructions for a constant shift (arm-none-eabi-gcc -O2, shift 14: ADD, two
- * LSRS, ORR, SUB), fewer where a rounding half is folded into the offset. */
+/**
+ * @brief  floor(x / 2^shift). The building block of the hot paths' round-half-up,
+ *         floor((x + 2^(shift-1)) / 2^shift): the same 0.5 LSB bound as half away from zero
+ *         without its sign branches (the two differ only on an exact tie of a negative
+ *         value). Done on x + 2^63 as unsigned (C99 6.3.1.3), so no >> touches a signed
+ *         operand; both terms of the difference are below 2^63. Five Cortex-M4 instructions
+ *         for a constant shift (arm-none-eabi-gcc -O2, shift 14: ADD, two LSRS, ORR, SUB),
+ *         fewer where a rounding half is folded into the offset.
+ * @param[in] x      any int64.
+ * @param[in] shift  0..63 (larger: 63); 0 returns x.
+ * @return floor(x / 2^shift), exact for every int64 x (rounds toward minus infinity).
+ */
 static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 63U) ? 63U : shift;
@@ -198,9 +263,13 @@ static inline int64_t fx_floor_shift_s64(int64_t x, uint32_t shift)
     return r;
 }
 
-/* 32-bit counterpart: floor(x / 2^shift), shift in 0..31 (larger: 31), exact for every
- * int32 x (three Cortex-M4 instructions for a constant shift, arm-none-eabi-gcc -O2:
- * ADD, LSRS, ADD). */
+/**
+ * @brief  32-bit counterpart of fx_floor_shift_s64: floor(x / 2^shift) (three Cortex-M4
+ *         instructions for a constant shift, arm-none-eabi-gcc -O2: ADD, LSRS, ADD).
+ * @param[in] x      any int32.
+ * @param[in] shift  0..31 (larger: 31); 0 returns x.
+ * @return floor(x / 2^shift), exact for every int32 x.
+ */
 static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
 {
     const uint32_t s = (shift > 31U) ? 31U : shift;
@@ -214,12 +283,18 @@ static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
     return r;
 }
 
-/* x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in 1..63: the identity
- * inside that range. bits 0 or >= 64 return x unchanged (int64 itself is the format, read
- * modulo 2^64). For a state word that a module keeps in a narrower range than its type
- * (leaky_int): a corrupted word is brought into the format instead of being checked (the
- * conventions above). Done on the low bits as unsigned: the difference of two values
- * below 2^63. One SBFX on the high word of an int64 on the Cortex-M4. */
+/**
+ * @brief  x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1]: the identity inside that
+ *         range. For a state word that a module keeps in a narrower range than its type
+ *         (leaky_int): a corrupted word is brought into the format instead of being checked
+ *         (the conventions above). Done on the low bits as unsigned: the difference of two
+ *         values below 2^63. One SBFX on the high word of an int64 on the Cortex-M4.
+ * @param[in] x     any int64.
+ * @param[in] bits  width of the format, 1..63; 0 or >= 64 return x unchanged (int64 itself
+ *                  is the format, read modulo 2^64).
+ * @return x mod 2^bits as a signed bits-wide value (wraps by design: the one exception to
+ *         saturation, see the conventions above).
+ */
 static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
 {
     int64_t r = x;
@@ -233,9 +308,14 @@ static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
     return r;
 }
 
-/* 32-bit counterpart: x read modulo 2^bits into [-2^(bits-1), 2^(bits-1) - 1], bits in
- * 1..31; bits 0 or >= 32 return x unchanged. For the biquad's state words (int29 in an
- * int32): one SBFX on the Cortex-M4 for a constant width. */
+/**
+ * @brief  32-bit counterpart of fx_wrap_s64: x read modulo 2^bits into
+ *         [-2^(bits-1), 2^(bits-1) - 1]. For the biquad's state words (int29 in an int32):
+ *         one SBFX on the Cortex-M4 for a constant width.
+ * @param[in] x     any int32.
+ * @param[in] bits  width of the format, 1..31; 0 or >= 32 return x unchanged.
+ * @return x mod 2^bits as a signed bits-wide value (wraps by design, as fx_wrap_s64).
+ */
 static inline int32_t fx_wrap_s32(int32_t x, uint32_t bits)
 {
     int32_t r = x;
@@ -248,16 +328,28 @@ static inline int32_t fx_wrap_s32(int32_t x, uint32_t bits)
     return r;
 }
 
-/* (a * b) / 2^shift rounded half away from zero, saturated to int32. The product is
- * exact in 64 bits for any int32 a, b. */
+/**
+ * @brief  (a * b) / 2^shift rounded half away from zero, saturated to int32.
+ * @param[in] a      any int32 (e.g. a Q15/Q16 value).
+ * @param[in] b      any int32.
+ * @param[in] shift  0..62 (larger: 62), the product's fraction bits to drop.
+ * @return the rounded quotient (fx_rshift_round_s64 of the product, exact in 64 bits for any
+ *         int32 a, b) clipped to [INT32_MIN, INT32_MAX].
+ */
 static inline int32_t fx_mul_shift_s32(int32_t a, int32_t b, uint32_t shift)
 {
     return fx_sat_s32(fx_rshift_round_s64((int64_t)a * (int64_t)b, shift));
 }
 
-/* a * b saturated to uint64 (for unsigned gain chains). No division: the operands are
- * split into 32-bit halves; if both high halves are non-zero the product is >= 2^64,
- * otherwise it is lo*lo + (cross << 32) with one cross term, each checked for carry. */
+/**
+ * @brief  a * b saturated to uint64 (for unsigned gain chains). No division: the operands
+ *         are split into 32-bit halves; if both high halves are non-zero the product is
+ *         >= 2^64, otherwise it is lo*lo + (cross << 32) with one cross term, each checked
+ *         for carry.
+ * @param[in] a  any uint64.
+ * @param[in] b  any uint64.
+ * @return the exact product, or UINT64_MAX when it is >= 2^64.
+ */
 static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
 {
     const uint64_t lo_mask = 0xFFFFFFFFU;
@@ -278,71 +370,126 @@ static inline uint64_t fx_mul_sat_u64(uint64_t a, uint64_t b)
     return r;
 }
 
-/* Leading zero bits of x, 0..32 (x == 0 gives 32): the compiler's builtin, which is
- * undefined at 0, behind a guard; gcc folds the guard into the one CLZ instruction on the
- * Cortex-M4 (whose CLZ gives 32 at 0). gcc and clang, the hosts' compilers, both provide it. */
+/**
+ * @brief  Leading zero bits of x: the compiler's builtin, which is undefined at 0, behind a
+ *         guard; gcc folds the guard into the one CLZ instruction on the Cortex-M4 (whose
+ *         CLZ gives 32 at 0). gcc and clang, the hosts' compilers, both provide it.
+ * @param[in] x  any uint32.
+ * @return 0..32; x == 0 gives 32.
+ */
 static inline uint32_t fx_clz_u32(uint32_t x)
 {
     /* MISRA Ref 1.2.1 [compiler builtin] */
     return (x == 0U) ? 32U : (uint32_t)__builtin_clz(x);
 }
 
-/* Smaller / larger of two values. */
+/**
+ * @brief  Smaller of two values.
+ * @param[in] a  any int32.
+ * @param[in] b  any int32.
+ * @return min(a, b), exact.
+ */
 static inline int32_t fx_min_s32(int32_t a, int32_t b)
 {
     return (a < b) ? a : b;
 }
 
+/**
+ * @brief  Larger of two values.
+ * @param[in] a  any int32.
+ * @param[in] b  any int32.
+ * @return max(a, b), exact.
+ */
 static inline int32_t fx_max_s32(int32_t a, int32_t b)
 {
     return (a > b) ? a : b;
 }
 
+/**
+ * @brief  Larger of two values.
+ * @param[in] a  any uint16.
+ * @param[in] b  any uint16.
+ * @return max(a, b), exact.
+ */
 static inline uint16_t fx_max_u16(uint16_t a, uint16_t b)
 {
     return (a > b) ? a : b;
 }
 
+/**
+ * @brief  Smaller of two values.
+ * @param[in] a  any uint16.
+ * @param[in] b  any uint16.
+ * @return min(a, b), exact.
+ */
 static inline uint16_t fx_min_u16(uint16_t a, uint16_t b)
 {
     return (a < b) ? a : b;
 }
 
-/* num / den rounded half up, 32 bits (no 64-bit division). The caller guarantees den > 0
- * and num + den / 2 < 2^32. */
+/**
+ * @brief  num / den rounded half up, 32 bits (no 64-bit division).
+ * @param[in] num  dividend; the caller guarantees num + den / 2 < 2^32 (not checked).
+ * @param[in] den  divisor; the caller guarantees den > 0 (not checked).
+ * @return (num + floor(den / 2)) / den, truncated: the quotient rounded half up.
+ */
 static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
 {
     return (num + (den / 2U)) / den;
 }
 
-/* round(x * a * b / 2^32), half up, for two Q16 factors a and b (a negative one counts as
- * 0), saturated to uint32: the products exact in 64 bits or saturated, never wrapped. */
+/**
+ * @brief  round(x * a * b / 2^32), half up, for two Q16 factors a and b.
+ * @param[in] x      any uint32 (any unit; the result has the same).
+ * @param[in] a_q16  factor, Q16.16; a negative one counts as 0.
+ * @param[in] b_q16  factor, Q16.16; a negative one counts as 0.
+ * @return the rounded product saturated to uint32: the products exact in 64 bits or
+ *         saturated, never wrapped.
+ */
 uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16);
 
-/* num / den and num % den (into *rem) for any uint64 num and uint32 den > 0, exact, with
- * 32-bit divisions only (the Cortex-M4's UDIV; no 64-bit division helper): a dividend
- * below 2^32 by one 32-bit division; a larger one the high word
- * by den, then the remainder and the low word by long division in two base-2^16 digits
- * of the normalised divisor (each digit estimated from den's top 16 bits and corrected
- * at most twice). den == 0 gives UINT64_MAX and *rem = 0. rem may be NULL (the remainder
- * is then not stored). */
+/**
+ * @brief  num / den and num % den with 32-bit divisions only (the Cortex-M4's UDIV; no
+ *         64-bit division helper): a dividend below 2^32 by one 32-bit division; a larger
+ *         one the high word by den, then the remainder and the low word by long division in
+ *         two base-2^16 digits of the normalised divisor (each digit estimated from den's
+ *         top 16 bits and corrected at most twice).
+ * @param[in]  num  any uint64.
+ * @param[in]  den  divisor; 0 gives UINT64_MAX and *rem = 0.
+ * @param[out] rem  num % den; NULL allowed (the remainder is then not stored).
+ * @return floor(num / den), exact; UINT64_MAX for den == 0.
+ */
 uint64_t fx_divmod_u64_u32(uint64_t num, uint32_t den, uint32_t *rem);
 
-/* num / den rounded half up, exact, for any uint64 num and uint32 den > 0 (by
- * fx_divmod_u64_u32: no 64-bit division); den == 0 gives UINT64_MAX (0 / 0 = 0). */
+/**
+ * @brief  num / den rounded half up, exact (by fx_divmod_u64_u32: no 64-bit division).
+ * @param[in] num  any uint64.
+ * @param[in] den  divisor; 0 gives UINT64_MAX (0 / 0 = 0).
+ * @return the quotient rounded half up; UINT64_MAX for den == 0 (0 for 0 / 0).
+ */
 uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den);
 
-/* floor(sqrt(x)) for any uint32 x, exact: Newton's iteration y <- (y + x / y) / 2 in
- * integers from 2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor
- * and stops when it would rise: one 32-bit division per step, at most 6 divisions (measured
- * over every uint32 x; the worst is x = 16785408). */
+/**
+ * @brief  floor(sqrt(x)): Newton's iteration y <- (y + x / y) / 2 in integers from
+ *         2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor and stops
+ *         when it would rise: one 32-bit division per step, at most 6 divisions (measured
+ *         over every uint32 x; the worst is x = 16785408).
+ * @param[in] x  any uint32.
+ * @return floor(sqrt(x)), exact, 0..65535.
+ */
 uint32_t fx_isqrt_u32(uint32_t x);
 
-/* Linear interpolation in a breakpoint table, clamped beyond both ends.
- * x_bp: n strictly increasing breakpoints (any unit); y_q16: n values, Q16.
- * n == 0 gives 0. The interpolated step is rounded half away from zero to the nearest
- * Q16 LSB, exact for any int32 table: |dy| * dx < 2^32 * 2^32 in 64 bits, divided by the
- * span (< 2^32) with fx_div_round_u64_u32 (no 64-bit division). */
+/**
+ * @brief  Linear interpolation in a breakpoint table, clamped beyond both ends.
+ * @param[in] x_bp   n strictly increasing breakpoints (any unit).
+ * @param[in] y_q16  n values, Q16.16.
+ * @param[in] n      number of breakpoints; 0 gives 0.
+ * @param[in] x      where to evaluate, the unit of x_bp, any int32.
+ * @return Q16.16: y_q16[0] at or below x_bp[0], y_q16[n-1] at or above x_bp[n-1], else the
+ *         interpolated value; the interpolated step is rounded half away from zero to the
+ *         nearest Q16 LSB, exact for any int32 table: |dy| * dx < 2^32 * 2^32 in 64 bits,
+ *         divided by the span (< 2^32) with fx_div_round_u64_u32 (no 64-bit division).
+ */
 int32_t fx_interp_q16(const int32_t x_bp[], const int32_t y_q16[], uint32_t n, int32_t x);
 
 #endif /* FX_H */

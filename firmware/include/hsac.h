@@ -86,39 +86,54 @@ typedef struct {
     bool endstop_active;      /* hsac: the endstop level set the current        */
 } hsac_out_t;
 
-/* Zero the schedule's window and peak memory, the frequency factor's means and the
- * velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load the
- * endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the ceiling's
- * CEILING_C_REF_NSPM_DEFAULT. NULL: nothing. */
+/**
+ * @brief  Zero the schedule's window and peak memory, the frequency factor's means and the
+ *         velocity history, the slewed multiplier to 1.0, the ceiling's f_slow to 1.0; load
+ *         the endstop defaults, the schedule scale HSAC_SCHED_SCALE_Q16_DEFAULT and the
+ *         ceiling's CEILING_C_REF_NSPM_DEFAULT.
+ * @param[out] side  one side's controller state; NULL: nothing.
+ */
 void hsac_init(hsac_side_t *side);
 
-/* Same as init: forget the history (the ECU calls it when a side's inputs come back
- * after a fault), but keep side->endstop, side->sched_scale_q16 and
- * side->ceiling.c_ref_nspm (configuration: a value set after init stays set). O(1): the schedule's window is marked empty,
- * not cleared (sched_reset). */
+/**
+ * @brief  Same as init: forget the history (the ECU calls it when a side's inputs come back
+ *         after a fault), but keep side->endstop, side->sched_scale_q16 and
+ *         side->ceiling.c_ref_nspm (configuration: a value set after init stays set). O(1):
+ *         the schedule's window is marked empty, not cleared (sched_reset).
+ * @param[in,out] side  one side's controller state; NULL: nothing.
+ */
 void hsac_reset(hsac_side_t *side);
 
-/* Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
- * velocity restarts from rest after a fault: the means were built from held samples.
- * The ceiling then has no evidence (f_e = F_MIN) and holds until the means refill.
- * NULL: nothing. */
+/**
+ * @brief  Forget the frequency factor's means (f = 1 again), e.g. when the side's absolute
+ *         velocity restarts from rest after a fault: the means were built from held samples.
+ *         The ceiling then has no evidence (f_e = F_MIN) and holds until the means refill.
+ * @param[in,out] side  one side's controller state; NULL: nothing.
+ */
 void hsac_restart_velocity(hsac_side_t *side);
 
-/* One 200 Hz step. Inputs: d_um relative displacement (um), vrel_umps relative
- * velocity (um/s, positive = extension), vabs_umps absolute cab velocity above the
- * damper (um/s), acc_umps2 the measured cab acceleration there (um/s^2, for the
- * frequency factor), any int32 each. cfg must be valid (config_validate() == CS_OK); an
- * invalid mode gives 0 mA. Output current saturated to [0, CS_I_MAX_MA].
- * hsac arithmetic: v_pred = v + HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, used only if
- * v and v_prev have the same sign and v_pred is further from 0 than v (and not on the
- * first step after init/reset), then clipped to +-ENDSTOP_VREL_MAX_UMPS (the rattle term
- * clips |v| at 1.4 m/s anyway); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone - HSAC_NEAR_UM),
- * truncated (a 32-bit division); m_app = 1 + ((m - 1) * w * s >> 32), s =
- * min(sched_scale_q16, HSAC_SCHED_SCALE_MAX_Q16), truncated (exact 64-bit product < 2^56);
- * b_sky =
- * round(nominal * m_app * f / 2^32) half up, saturated to uint32; V_o = round(V_o *
- * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS (32-bit division).
- * NULL side, cfg or out: nothing is written. */
+/**
+ * @brief  One 200 Hz step of one side's controller. hsac arithmetic: v_pred = v +
+ *         HSAC_VPRED_STEPS * (v - v_prev) in 64 bits, used only if v and v_prev have the
+ *         same sign and v_pred is further from 0 than v (and not on the first step after
+ *         init/reset), then clipped to +-ENDSTOP_VREL_MAX_UMPS (the rattle term clips |v| at
+ *         1.4 m/s anyway); w in Q16 (|d_pred| - HSAC_NEAR_UM) * 2^16 / (zone -
+ *         HSAC_NEAR_UM), truncated (a 32-bit division); m_app = 1 + ((m - 1) * w * s >> 32),
+ *         s = min(sched_scale_q16, HSAC_SCHED_SCALE_MAX_Q16), truncated (exact 64-bit
+ *         product < 2^56); b_sky = round(nominal * m_app * f / 2^32) half up, saturated to
+ *         uint32; V_o = round(V_o * 2^16 / max(f, 1/4)) half up, at most CFG_VO_MAX_MMPS
+ *         (32-bit division).
+ * @param[in,out] side       one side's controller state.
+ * @param[in]     cfg        configuration; must be valid (config_validate() == CS_OK); an
+ *                           invalid mode gives 0 mA.
+ * @param[in]     d_um       relative displacement, um, any int32.
+ * @param[in]     vrel_umps  relative velocity, um/s (positive = extension), any int32.
+ * @param[in]     vabs_umps  absolute cab velocity above the damper, um/s, any int32.
+ * @param[in]     acc_umps2  measured cab acceleration there, um/s^2 (for the frequency
+ *                           factor), any int32.
+ * @param[out]    out        the step's result; current saturated to [0, CS_I_MAX_MA].
+ *                           NULL side, cfg or out: nothing is written.
+ */
 void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                int32_t vrel_umps, int32_t vabs_umps, int32_t acc_umps2, hsac_out_t *out);
 

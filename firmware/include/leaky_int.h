@@ -84,15 +84,29 @@ typedef struct {
     int64_t v_q14;     /* v[n], um/s, Q14, int39 range */
 } leaky_int_t;
 
-/* Clear the state (v = 0). NULL: nothing. */
+/**
+ * @brief  Clear the state (v = 0).
+ * @param[out] s  state; NULL: nothing.
+ */
 void leaky_int_init(leaky_int_t *s);
 
-/* Clear the state (v = 0). NULL: nothing. */
+/**
+ * @brief  Clear the state (v = 0).
+ * @param[out] s  state; NULL: nothing.
+ */
 void leaky_int_reset(leaky_int_t *s);
 
-/* One sample: a in um/s^2 (held over the coming 1 ms), returns v[n+1] in um/s, rounded
- * half up. NULL s: returns 0. Inline: it runs four times per 1 kHz sample
- * (vabs_est), where a call costs a fair part of its own arithmetic. */
+/**
+ * @brief  One sample of the leaky integrator (arithmetic and error above). Inline: it runs
+ *         four times per 1 kHz sample (vabs_est), where a call costs a fair part of its own
+ *         arithmetic.
+ * @param[in,out] s          state (Q14, int39; a corrupted word is read modulo 2^39).
+ * @param[in]     acc_umps2  input a, um/s^2 (or um/s), held over the coming 1 ms, any int32;
+ *                           saturated to [LEAKY_INT_IN_MIN, LEAKY_INT_IN_MAX] = [-2^24,
+ *                           2^24 - 1].
+ * @return v[n+1], um/s (or um), in [-2^24, +2^24], each of the three steps rounded half up
+ *         (fx_floor_shift_s64); NULL s: 0.
+ */
 static inline int32_t leaky_int_process(leaky_int_t *s, int32_t acc_umps2)
 {
     int32_t v = 0;

@@ -83,23 +83,39 @@ typedef struct {
     uint8_t phase;                          /* samples since the last output, 0..4     */
 } sigcond_t;
 
-/* Load the filter coefficients and reset. NULL: nothing. */
+/**
+ * @brief  Load the filter coefficients and reset.
+ * @param[out] s  the chain's state; NULL: nothing.
+ */
 void sigcond_init(sigcond_t *s);
 
-/* Back to the state right after init (filters at rest, last good = 0, phase 0,
- * no faults, no over-range run). NULL: nothing. */
+/**
+ * @brief  Back to the state right after init (filters at rest, last good = 0, phase 0, no
+ *         faults, no over-range run).
+ * @param[in,out] s  the chain's state; NULL: nothing.
+ */
 void sigcond_reset(sigcond_t *s);
 
-/* Restart one side's absolute-velocity integrator from rest (v_abs = 0), e.g. when that
- * side's inputs come back after a fault: what it integrated from held samples is not a
- * velocity. Filters and the other side untouched. NULL s or side >= CS_NUM_SIDES:
- * nothing. */
+/**
+ * @brief  Restart one side's absolute-velocity integrator from rest (v_abs = 0), e.g. when
+ *         that side's inputs come back after a fault: what it integrated from held samples
+ *         is not a velocity. Filters and the other side untouched.
+ * @param[in,out] s     the chain's state; NULL: nothing.
+ * @param[in]     side  CS_SIDE_L or CS_SIDE_R; >= CS_NUM_SIDES: nothing.
+ */
 void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side);
 
-/* One 1 kHz sample. counts: the six left-justified ADC words, index HAL_CH_x.
- * Returns true on every SIGCOND_DECIMATION-th sample and then writes *out; otherwise
- * returns false and leaves *out untouched. NULL s, counts or out: returns false,
- * nothing changes. */
+/**
+ * @brief  One 1 kHz sample through the chain: rail check, calibration, low-pass, absolute
+ *         velocity (steps 1-4 above; formats and rounding of each in adc_cal.h, biquad.h,
+ *         vabs_est.h).
+ * @param[in,out] s       the chain's state.
+ * @param[in]     counts  the six left-justified ADC words, 0..65535, index HAL_CH_x.
+ * @param[out]    out     the 200 Hz output (units in sigcond_out_t), written only when true
+ *                        is returned.
+ * @return true on every SIGCOND_DECIMATION-th sample (then *out is written); otherwise
+ *         false and *out untouched. NULL s, counts or out: false, nothing changes.
+ */
 bool sigcond_sample(sigcond_t *s, const uint16_t counts[HAL_ADC_CHANNELS], sigcond_out_t *out);
 
 #endif /* SIGCOND_H */

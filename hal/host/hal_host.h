@@ -130,30 +130,60 @@ typedef struct {
     uint32_t tx_encode_errors;           /* frames the encoder refused (not sent)    */
 } hal_host_t;
 
-/* Reset everything (counts mid-scale, nothing fresh, rx on CS_RX_SUB_ECU) and fill port
- * with the port's functions, ctx = h. send may be NULL (nothing is sent). NULL h or
- * port: nothing. */
+/**
+ * @brief  Reset everything (counts mid-scale, nothing fresh, rx on CS_RX_SUB_ECU) and fill
+ *         port with the port's functions, ctx = h.
+ * @param[out] h         the port's state; NULL: nothing.
+ * @param[out] port      the HAL port to fill; NULL: nothing.
+ * @param[in]  mode      HAL_HOST_LOCKSTEP or HAL_HOST_REALTIME (the two clocks above).
+ * @param[in]  send      how the port sends a frame (DAMPER_CMD, ECU_STATUS, the ACK); NULL:
+ *                       nothing is sent.
+ * @param[in]  send_ctx  handed to send unchanged.
+ */
 void hal_host_init(hal_host_t *h, hal_port_t *port, hal_host_mode_t mode,
                    hal_host_send_fn send, void *send_ctx);
 
-/* Hand one received frame to the port, with its time t_us (microseconds, any epoch;
- * HAL_HOST_NO_TIME: none): see "Frame times" above. NULL: HAL_HOST_EV_REJECTED, nothing
- * counted. */
+/**
+ * @brief  Hand one received frame to the port, with its time (see "Frame times" above).
+ * @param[in,out] h      the port's state.
+ * @param[in]     frame  the frame as received.
+ * @param[in]     t_us   its time, us, any epoch (only differences count); HAL_HOST_NO_TIME:
+ *                       none.
+ * @return what the frame was (hal_host_event_t): HAL_HOST_EV_HALF, _SAMPLE, _CONFIG,
+ *         _CONFIG_BAD, _LATE_HALF, _IGNORED, or HAL_HOST_EV_REJECTED (refused by the
+ *         receiver and counted in rx; NULL h or frame: HAL_HOST_EV_REJECTED, nothing
+ *         counted).
+ */
 hal_host_event_t hal_host_on_frame_at(hal_host_t *h, const cs_can_frame_t *frame, int64_t t_us);
 
-/* hal_host_on_frame_at() without a time: the SEQ alone numbers the samples. */
+/**
+ * @brief  hal_host_on_frame_at() without a time (HAL_HOST_NO_TIME): the SEQ alone numbers
+ *         the samples.
+ * @param[in,out] h      the port's state.
+ * @param[in]     frame  the frame as received.
+ * @return as hal_host_on_frame_at().
+ */
 hal_host_event_t hal_host_on_frame(hal_host_t *h, const cs_can_frame_t *frame);
 
-/* LOCKSTEP: ecu_tick() calls due now (0 when no sample is ready; after a gap measured by
- * time, its ticks and then the sample's). Each ecu_tick() reads one tick's worth; call
- * until 0 before the next hal_host_on_frame(). REALTIME: 0. */
+/**
+ * @brief  LOCKSTEP: the ecu_tick() calls due now. Each ecu_tick() reads one tick's worth;
+ *         call until 0 before the next hal_host_on_frame().
+ * @param[in] h  the port's state.
+ * @return ticks, 0 when no sample is ready (after a gap measured by time, its ticks and
+ *         then the sample's); REALTIME or NULL h: 0.
+ */
 uint32_t hal_host_ticks_due(const hal_host_t *h);
 
-/* Apply the pending ECU_CONFIG to ecu: the request as a cs_config_t with K_F kept from
- * the running set, ecu_configure(), then ECU_CONFIG_ACK (REQ_ID echoed, RESULT, the set
- * running afterwards). An out-of-range request is not applied: RESULT is the reason
- * config_validate() gives, or CS_E_MODE when only reserved bits (which share the MODE
- * byte) were set. Returns the result; CS_E_NULL if nothing was pending. */
+/**
+ * @brief  Apply the pending ECU_CONFIG to ecu: the request as a cs_config_t with K_F kept
+ *         from the running set, ecu_configure(), then ECU_CONFIG_ACK (REQ_ID echoed, RESULT,
+ *         the set running afterwards). An out-of-range request is not applied.
+ * @param[in,out] h    the port's state.
+ * @param[in,out] ecu  the ECU to configure.
+ * @return the result sent as RESULT: CS_OK, or the reason config_validate() gives, or
+ *         CS_E_MODE when only reserved bits (which share the MODE byte) were set; CS_E_NULL
+ *         if nothing was pending or h or ecu is NULL.
+ */
 cs_status_t hal_host_configure(hal_host_t *h, ecu_t *ecu);
 
 #endif /* HAL_HOST_H */

@@ -18,8 +18,12 @@ typedef struct {
     uint32_t diag_count;                 /* diagnostics published                   */
 } hal_scripted_t;
 
-/* Reset the recorder (counts at mid-scale, all channels fresh) and fill port with its
- * functions, ctx = sp. NULL: nothing. */
+/**
+ * @brief  Reset the recorder (counts at mid-scale, all channels fresh) and fill port with
+ *         its functions, ctx = sp.
+ * @param[out] sp    the recorder; NULL: nothing.
+ * @param[out] port  the HAL port to fill; NULL: nothing.
+ */
 void hal_scripted_init(hal_scripted_t *sp, hal_port_t *port);
 
 #endif /* HAL_SCRIPTED_H */

@@ -53,25 +53,45 @@ typedef struct {
     hal_diag_t last_diag;      /* last diagnostics (ECU_STATUS on bxCAN: not yet)       */
 } f4_hal_board_t;
 
-/* Clocks (PLL with timeouts), pins, DAC at 0 mA, ADC1 + DMA2 + TIM2 (not started),
- * watchdog started, SysTick priority. board must not be NULL. */
+/**
+ * @brief  Clocks (PLL with timeouts), pins, DAC at 0 mA, ADC1 + DMA2 + TIM2 (not started),
+ *         watchdog started, SysTick priority.
+ * @param[out] board  the port's state; must not be NULL (not checked: the one caller is
+ *                    main.c with its static board).
+ */
 void f4_hal_board_init(f4_hal_board_t *board);
 
-/* Fill port with the ops of this port and ctx = board. */
+/**
+ * @brief  Fill port with the ops of this port and ctx = board.
+ * @param[out] port   the HAL port to fill; NULL: nothing.
+ * @param[in]  board  the port's state, stored as ctx (not dereferenced here).
+ */
 void f4_hal_port_make(hal_port_t *port, f4_hal_board_t *board);
 
-/* Start TIM2 (ADC trigger, half a period ahead) and SysTick (1 kHz) from the clock
- * f4_hal_board_init() reached. */
+/**
+ * @brief  Start TIM2 (ADC trigger, half a period ahead) and SysTick (1 kHz) from the clock
+ *         f4_hal_board_init() reached: reload sysclk_hz / F4_TICK_HZ - 1 (truncated).
+ * @param[in] board  the port's state after f4_hal_board_init(); must not be NULL.
+ */
 void f4_hal_ticks_start(const f4_hal_board_t *board);
 
-/* SysTick handler prologue: advance the millisecond counter. */
+/**
+ * @brief  SysTick handler prologue: advance the millisecond counter (wraps at 2^32).
+ * @param[in,out] board  the port's state; NULL: nothing.
+ */
 void f4_hal_tick_begin(f4_hal_board_t *board);
 
-/* SysTick handler epilogue: count an overrun if the next tick is already pending, then
- * reload the watchdog. */
+/**
+ * @brief  SysTick handler epilogue: count an overrun if the next tick is already pending,
+ *         then reload the watchdog.
+ * @param[in,out] board  the port's state; NULL: no overrun counted (the watchdog is
+ *                       reloaded all the same).
+ */
 void f4_hal_tick_end(f4_hal_board_t *board);
 
-/* Both drivers to 0 mA (the MR damper's off state). Fault handlers; touches no RAM. */
+/**
+ * @brief  Both drivers to 0 mA (the MR damper's off state). Fault handlers; touches no RAM.
+ */
 void f4_hal_drivers_off(void);
 
 #endif /* F4_HAL_H */

@@ -194,16 +194,30 @@
 #define F4_IWDG_SR_PVU             0x00000001U
 #define F4_IWDG_SR_RVU             0x00000002U
 
-/* Read a 32-bit register. addr: one of the addresses above. */
+/**
+ * @brief  Read a 32-bit register (f4_mmio.c on the MCU; a fake register file in the tests).
+ * @param[in] addr  one of the addresses above.
+ * @return the register's value.
+ */
 uint32_t f4_reg_read(uint32_t addr);
 
-/* Write a 32-bit register. addr: one of the addresses above. */
+/**
+ * @brief  Write a 32-bit register.
+ * @param[in] addr   one of the addresses above.
+ * @param[in] value  the word to write.
+ */
 void f4_reg_write(uint32_t addr, uint32_t value);
 
-/* The bus address of a RAM buffer, for a DMA address register. */
+/**
+ * @brief  The bus address of a RAM buffer, for a DMA address register.
+ * @param[in] buf  the buffer.
+ * @return its address as a 32-bit bus address.
+ */
 uint32_t f4_ram_addr(const volatile uint16_t *buf);
 
-/* Sleep until the next interrupt (WFI; returns at once on the host). */
+/**
+ * @brief  Sleep until the next interrupt (WFI; returns at once on the host).
+ */
 void f4_wait_for_interrupt(void);
 
 #endif /* F4_REGS_H */

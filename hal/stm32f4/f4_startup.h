@@ -4,14 +4,20 @@
 #ifndef F4_STARTUP_H
 #define F4_STARTUP_H
 
-/* Reset: copy .data from flash, zero .bss, call f4_main(). */
+/**
+ * @brief  Reset: copy .data from flash, zero .bss, call f4_main().
+ */
 void f4_reset_handler(void);
 
-/* 1 kHz tick (main.c). */
+/**
+ * @brief  1 kHz tick (main.c).
+ */
 void f4_systick_handler(void);
 
-/* Board and ECU set-up, then sleep between ticks; never returns (main.c). Not named
- * main: nothing but the reset handler calls it. */
+/**
+ * @brief  Board and ECU set-up, then sleep between ticks; never returns (main.c). Not named
+ *         main: nothing but the reset handler calls it.
+ */
 void f4_main(void);
 
 #endif /* F4_STARTUP_H */

@@ -64,21 +64,31 @@
 #define EXM_DAC_DHR2        (EXM_DAC_BASE + 0x14UL)     /* channel 2 data, 11:0 right aligned */
 #define EXM_DAC_CODE_MAX        4095U
 
-/* Read a 32-bit register. addr: one of the addresses above. */
+/**
+ * @brief  Read a 32-bit register.
+ * @param[in] addr  one of the addresses above.
+ * @return the register's value.
+ */
 static inline uint32_t cm4_reg_read(uint32_t addr)
 {
     /* MISRA Ref 11.4.1 [register access] */
     return *(const volatile uint32_t *)addr;
 }
 
-/* Write a 32-bit register. addr: one of the addresses above. */
+/**
+ * @brief  Write a 32-bit register.
+ * @param[in] addr   one of the addresses above.
+ * @param[in] value  the word to write.
+ */
 static inline void cm4_reg_write(uint32_t addr, uint32_t value)
 {
     /* MISRA Ref 11.4.1 [register access] */
     *(volatile uint32_t *)addr = value;
 }
 
-/* Sleep until the next interrupt (Thumb WFI). */
+/**
+ * @brief  Sleep until the next interrupt (Thumb WFI).
+ */
 static inline void cm4_wait_for_interrupt(void)
 {
     __asm volatile ("wfi");

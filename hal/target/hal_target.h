@@ -38,24 +38,43 @@ typedef struct {
     hal_diag_t last_diag;      /* last diagnostics: a real port sends ECU_STATUS on CAN */
 } hal_target_board_t;
 
-/* Clocks on, ADC (6 channels, left-justified) on with a first scan started, DAC on at
- * 0 mA on both sides, SysTick priority set. SysTick is not started. */
+/**
+ * @brief  Clocks on, ADC (6 channels, left-justified) on with a first scan started, DAC on
+ *         at 0 mA on both sides, SysTick priority set. SysTick is not started.
+ * @param[out] board  the port's state, counters zeroed; NULL: the peripherals are still set
+ *                    up, no state written.
+ */
 void hal_target_board_init(hal_target_board_t *board);
 
-/* Fill port with the ops of this port and ctx = board. */
+/**
+ * @brief  Fill port with the ops of this port and ctx = board.
+ * @param[out] port   the HAL port to fill; NULL: nothing.
+ * @param[in]  board  the port's state, stored as ctx (not dereferenced here).
+ */
 void hal_target_port_make(hal_port_t *port, hal_target_board_t *board);
 
-/* Start SysTick: 1 kHz from CABSUSP_CORE_CLOCK_HZ, exception enabled. */
+/**
+ * @brief  Start SysTick: 1 kHz from CABSUSP_CORE_CLOCK_HZ (reload TGT_SYSTICK_RELOAD),
+ *         exception enabled.
+ */
 void hal_target_systick_start(void);
 
-/* SysTick handler prologue: advance the millisecond counter. */
+/**
+ * @brief  SysTick handler prologue: advance the millisecond counter (wraps at 2^32).
+ * @param[in,out] board  the port's state; NULL: nothing.
+ */
 void hal_target_tick_begin(hal_target_board_t *board);
 
-/* SysTick handler epilogue: count an overrun if the next tick is already pending. */
+/**
+ * @brief  SysTick handler epilogue: count an overrun if the next tick is already pending.
+ * @param[in,out] board  the port's state; NULL: nothing.
+ */
 void hal_target_tick_end(hal_target_board_t *board);
 
-/* Both drivers to 0 mA (the MR damper's off state, as after a loss of power). Used by the
- * fault handlers; touches no RAM. */
+/**
+ * @brief  Both drivers to 0 mA (the MR damper's off state, as after a loss of power). Used
+ *         by the fault handlers; touches no RAM.
+ */
 void hal_target_drivers_off(void);
 
 #endif /* HAL_TARGET_H */

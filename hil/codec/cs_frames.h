@@ -149,26 +149,57 @@ typedef struct {                  /* ECU_CONFIG_ACK, ECU -> tool                
 
 /* ---- CRC and sealing -------------------------------------------------------------- */
 
-/* CRC-8 SAE J1850 of len bytes (poly 0x1D, init 0xFF, xorout 0xFF): "123456789" -> 0x4B.
- * NULL data: the CRC of no bytes (0x00). */
+/**
+ * @brief  CRC-8 SAE J1850 of len bytes (poly 0x1D, init 0xFF, xorout 0xFF, no reflection):
+ *         "123456789" -> 0x4B.
+ * @param[in] data  the bytes; NULL: the CRC of no bytes.
+ * @param[in] len   number of bytes.
+ * @return the CRC, 0x00..0xFF; NULL data: 0x00.
+ */
 uint8_t cs_crc8_j1850(const uint8_t *data, size_t len);
 
-/* The contract CRC of an 8-byte frame: over (id & 0xFF, (id >> 8) & 0xFF, data[0..6]).
- * NULL data: 0x00. */
+/**
+ * @brief  The contract CRC of an 8-byte frame: CRC-8 J1850 over (id & 0xFF, (id >> 8) &
+ *         0xFF, data[0..6]).
+ * @param[in] id    CAN ID (11-bit).
+ * @param[in] data  the frame's 8 data bytes (byte 7 not read).
+ * @return the CRC for byte 7; NULL data: 0x00.
+ */
 uint8_t cs_frame_crc(uint32_t id, const uint8_t data[CS_CAN_MAX_LEN]);
 
-/* Write cs_frame_crc() into data[7] (fault injection and tests re-seal edited frames).
- * NULL: nothing. */
+/**
+ * @brief  Write cs_frame_crc() into data[7] (fault injection and tests re-seal edited
+ *         frames).
+ * @param[in,out] f  the frame; NULL: nothing.
+ */
 void cs_frame_seal(cs_can_frame_t *f);
 
-/* The 4-bit rolling counter of a frame (data[6] & 0x0F). NULL: 0. */
+/**
+ * @brief  The 4-bit rolling counter of a frame.
+ * @param[in] f  the frame.
+ * @return data[6] & 0x0F, 0..15; NULL: 0.
+ */
 uint8_t cs_frame_counter(const cs_can_frame_t *f);
 
-/* The message of an 11-bit data-frame ID; false (and *msg untouched) if none. */
+/**
+ * @brief  The message of an 11-bit data-frame ID.
+ * @param[in]  id   CAN ID.
+ * @param[out] msg  the message, written only when true is returned; NULL allowed.
+ * @return true if id is one of the contract's; false (and *msg untouched) if none.
+ */
 bool cs_msg_of_id(uint32_t id, cs_msg_t *msg);
 
-/* CAN ID and name of a message; 0 / "?" for a value outside cs_msg_t. */
+/**
+ * @brief  CAN ID of a message.
+ * @param[in] msg  a cs_msg_t value.
+ * @return its 11-bit ID (CS_CAN_ID_*); 0 for a value outside cs_msg_t.
+ */
 uint32_t cs_msg_id(cs_msg_t msg);
+/**
+ * @brief  Name of a message, as in the DBC.
+ * @param[in] msg  a cs_msg_t value.
+ * @return a static string ("DAMPER_CMD", ...); "?" for a value outside cs_msg_t.
+ */
 const char *cs_msg_name(cs_msg_t msg);
 
 /* ---- Encoders --------------------------------------------------------------------- */
@@ -179,7 +210,10 @@ typedef struct {
     uint8_t counter[CS_MSG_COUNT];
 } cs_tx_t;
 
-/* Counters start at 0. NULL: nothing. */
+/**
+ * @brief  Counters start at 0.
+ * @param[out] tx  transmit state; NULL: nothing.
+ */
 void cs_tx_init(cs_tx_t *tx);
 
 /* Each encoder checks every field, then fills *out (ID, DLC 8, signals, counter, CRC)
@@ -188,21 +222,91 @@ void cs_tx_init(cs_tx_t *tx);
  * must round into 1.0..20.0 (m_mean) / 1.0..3.0 (m_peak); diag must have no bit outside
  * CS_FR_DIAG_MASK; peaks saturate at 15 (telemetry, stated in the DBC). Configuration
  * values are never rounded: not a multiple of the step is CS_FR_E_RANGE. */
+
+/**
+ * @brief  Encode SENSOR_A (its counter is the low four bits of seq; tx is not used).
+ * @param[in]  v    the values: counts 0..65535, seq 0..255 (every value is in range).
+ * @param[out] out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL if v or out is NULL (out untouched).
+ */
 cs_fr_status_t cs_enc_sensor_a(const cs_sensor_a_t *v, cs_can_frame_t *out);
+/**
+ * @brief  Encode SENSOR_B (its counter is the low four bits of seq; tx is not used).
+ * @param[in]  v    the values: counts 0..65535, seq 0..255 (every value is in range).
+ * @param[out] out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL if v or out is NULL (out untouched).
+ */
 cs_fr_status_t cs_enc_sensor_b(const cs_sensor_b_t *v, cs_can_frame_t *out);
+/**
+ * @brief  Encode DAMPER_CMD and advance its rolling counter.
+ * @param[in,out] tx   transmit state.
+ * @param[in]     v    the values: current_ma 0..2000 mA per side, seq 0..255, mode a
+ *                     cs_mode_t value, the flags.
+ * @param[out]    out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL (a NULL argument) or CS_FR_E_RANGE (a value outside its
+ *         range): *out and *tx untouched.
+ */
 cs_fr_status_t cs_enc_damper_cmd(cs_tx_t *tx, const cs_damper_cmd_t *v, cs_can_frame_t *out);
+/**
+ * @brief  Encode ECU_STATUS and advance its rolling counter. The Q16 multipliers are rounded
+ *         to the nearest 0.1 (ties up); peaks saturate at 15 (telemetry, stated in the DBC).
+ * @param[in,out] tx   transmit state.
+ * @param[in]     v    the values: m_mean_q16 must round into 1.0..20.0, m_peak_q16 into
+ *                     1.0..3.0 (Q16.16); diag no bit outside CS_FR_DIAG_MASK; peaks any.
+ * @param[out]    out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL or CS_FR_E_RANGE: *out and *tx untouched.
+ */
 cs_fr_status_t cs_enc_ecu_status(cs_tx_t *tx, const cs_ecu_status_t *v, cs_can_frame_t *out);
+/**
+ * @brief  Encode ECU_CONFIG and advance its rolling counter. Configuration values are never
+ *         rounded.
+ * @param[in,out] tx   transmit state.
+ * @param[in]     v    the request: req_id 0..15, mode a cs_mode_t value, bsky_nspm
+ *                     1000..1000000 in steps of 250 N*s/m, vo_mmps 1..10000 mm/s,
+ *                     on_current_ma and fallback_ma 0..2000 mA in steps of 10 mA.
+ * @param[out]    out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL, or CS_FR_E_RANGE for a value out of range or not a
+ *         multiple of its step: *out and *tx untouched.
+ */
 cs_fr_status_t cs_enc_ecu_config(cs_tx_t *tx, const cs_ecu_config_t *v, cs_can_frame_t *out);
+/**
+ * @brief  Encode ECU_CONFIG_ACK and advance its rolling counter. Configuration values are
+ *         never rounded.
+ * @param[in,out] tx   transmit state.
+ * @param[in]     v    the answer: req_id 0..15, result a cs_status_t value (0..7), and the
+ *                     running set with the ranges and steps of cs_enc_ecu_config.
+ * @param[out]    out  the sealed frame.
+ * @return CS_FR_OK; CS_FR_E_NULL or CS_FR_E_RANGE: *out and *tx untouched.
+ */
 cs_fr_status_t cs_enc_ecu_config_ack(cs_tx_t *tx, const cs_ecu_config_ack_t *v,
                                      cs_can_frame_t *out);
 
-/* Both SENSOR frames of one sample: counts in HAL_CH_* order. */
+/**
+ * @brief  Both SENSOR frames of one sample (cs_enc_sensor_a and cs_enc_sensor_b).
+ * @param[in]  seq     sample sequence, 0..255.
+ * @param[in]  counts  the six ADC words, 0..65535, in HAL_CH_* order.
+ * @param[out] out_a   the SENSOR_A frame.
+ * @param[out] out_b   the SENSOR_B frame.
+ * @return CS_FR_OK; CS_FR_E_NULL if any pointer is NULL (nothing written).
+ */
 cs_fr_status_t cs_enc_sample(uint8_t seq, const uint16_t counts[HAL_ADC_CHANNELS],
                              cs_can_frame_t *out_a, cs_can_frame_t *out_b);
 
 /* From one control step's hal_diag_t: the ECU_STATUS values (peaks saturated at 15) and
  * the DAMPER_CMD answering sample seq. NULL: nothing. */
+
+/**
+ * @brief  The ECU_STATUS values of one control step's hal_diag_t (peaks saturated at 15).
+ * @param[in]  d    the diagnostics.
+ * @param[out] out  the values; NULL d or out: nothing.
+ */
 void cs_ecu_status_from_diag(const hal_diag_t *d, cs_ecu_status_t *out);
+/**
+ * @brief  The DAMPER_CMD of one control step's hal_diag_t, answering sample seq.
+ * @param[in]  d    the diagnostics.
+ * @param[in]  seq  SEQ of the sample answered, 0..255.
+ * @param[out] out  the values; NULL d or out: nothing.
+ */
 void cs_damper_cmd_from_diag(const hal_diag_t *d, uint8_t seq, cs_damper_cmd_t *out);
 
 /* ---- Receiver --------------------------------------------------------------------- */
@@ -291,25 +395,44 @@ typedef struct {
     } u;
 } cs_rx_msg_t;
 
-/* Clear every state and counter; listen to the messages in subscribed (CS_RX_SUB_*).
- * NULL: nothing. */
+/**
+ * @brief  Clear every state and counter; listen to the messages in subscribed.
+ * @param[out] rx          receiver; NULL: nothing.
+ * @param[in]  subscribed  bit (1 << cs_msg_t) per message (CS_RX_SUB_*).
+ */
 void cs_rx_init(cs_rx_t *rx, uint32_t subscribed);
 
-/* Forget the sequence state of one stream (its next frame is accepted as a first);
- * counters kept. NULL or bad msg: nothing. */
+/**
+ * @brief  Forget the sequence state of one stream (its next frame is accepted as a first);
+ *         counters kept.
+ * @param[in,out] rx   receiver; NULL: nothing.
+ * @param[in]     msg  the stream; outside cs_msg_t: nothing.
+ */
 void cs_rx_reset_stream(cs_rx_t *rx, cs_msg_t msg);
 
-/* DAMPER_CMD only: from now on a command answering a sample older than min_seq (mod 256,
- * half window) is late; e.g. the lockstep plant waiting for the answer to sample s.
- * Other messages or NULL: nothing. */
+/**
+ * @brief  DAMPER_CMD only: from now on a command answering a sample older than min_seq (mod
+ *         256, half window) is late; e.g. the lockstep plant waiting for the answer to
+ *         sample s.
+ * @param[in,out] rx       receiver; NULL: nothing.
+ * @param[in]     msg      CS_MSG_DAMPER_CMD; other messages: nothing.
+ * @param[in]     min_seq  the oldest SEQ still accepted, 0..255.
+ */
 void cs_rx_set_min_seq(cs_rx_t *rx, cs_msg_t msg, uint8_t min_seq);
 
-/* Validate one frame. CS_RX_OK / CS_RX_OK_GAP: stream state advanced and *out (if not
- * NULL) holds the frame. CS_RX_E_RANGE: nothing in rx changes but out_of_range, and
- * *out holds the values as decoded (CRC-valid but out of range), for reporting only:
- * e.g. the ECU answers a refused ECU_CONFIG with the reason config_validate() gives.
- * Any other verdict: *out untouched. Never reads beyond data[7]. The same as
- * cs_rx_frame_at() with CS_RX_NO_TIME. */
+/**
+ * @brief  Validate one frame (checks in the order above). Never reads beyond data[7]. The
+ *         same as cs_rx_frame_at() with CS_RX_NO_TIME.
+ * @param[in,out] rx   receiver: stream state and counters.
+ * @param[in]     f    the frame.
+ * @param[out]    out  the decoded frame on CS_RX_OK / CS_RX_OK_GAP; on CS_RX_E_RANGE the
+ *                     values as decoded (CRC-valid but out of range), for reporting only
+ *                     (e.g. the ECU answers a refused ECU_CONFIG with the reason
+ *                     config_validate() gives); untouched otherwise; NULL allowed.
+ * @return the verdict (cs_rx_verdict_t): CS_RX_OK / CS_RX_OK_GAP (stream state advanced),
+ *         CS_RX_E_RANGE (nothing in rx changes but out_of_range), any other: only its reason
+ *         counter; CS_RX_E_NULL for a NULL rx or f (nothing counted).
+ */
 cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *out);
 
 /* No time known for a frame. */
@@ -318,33 +441,51 @@ cs_rx_verdict_t cs_rx_frame(cs_rx_t *rx, const cs_can_frame_t *f, cs_rx_msg_t *o
  * 200 Hz); ECU_CONFIG and its ACK are on demand: 0. */
 #define CS_RX_SENSOR_PERIOD_US   1000
 #define CS_RX_CONTROL_PERIOD_US  5000
+/**
+ * @brief  Nominal period of a stream.
+ * @param[in] msg  a cs_msg_t value.
+ * @return us: CS_RX_SENSOR_PERIOD_US for SENSOR_A/B, CS_RX_CONTROL_PERIOD_US for DAMPER_CMD
+ *         and ECU_STATUS; 0 for the on-demand ECU_CONFIG and its ACK and outside cs_msg_t.
+ */
 int32_t cs_rx_period_us(cs_msg_t msg);
 
-/* cs_rx_frame() with the frame's time t_us (a log's timestamp, or the receive time on a
- * live bus; any epoch, only differences count; CS_RX_NO_TIME: none). A counter wraps, so
- * the counter alone cannot tell a gap longer than its window (SENSOR: 127 frames, 4-bit:
- * 8) from none at all, or from a late frame: a SENSOR stream silent for 127 ms shows the
- * next frame as "late" for the following 128, one silent for 256 ms as the very next.
- * For a periodic stream whose last accepted frame has a time, an elapsed time of at least
- * half the window (64 ms for SENSOR, 20 ms for 4-bit at 200 Hz) decides how many times
- * the counter went round: the gap is the count of periods that is congruent to the
- * counter's jump and nearest to the elapsed time. A gap longer than the window is then
- * accepted as CS_RX_OK_GAP (gaps, lost and time_gaps counted) however long it was, and
- * the stream goes on from the new counter; an older or repeated frame keeps the counter's
- * verdict. Time going backwards (or unknown) leaves the counter's rules alone. */
+/**
+ * @brief  cs_rx_frame() with the frame's time: a gap longer than the counter's window is
+ *         told from a late frame by the elapsed time (above).
+ * @param[in,out] rx    receiver.
+ * @param[in]     f     the frame.
+ * @param[in]     t_us  its time, us (a log's timestamp, or the receive time on a live bus;
+ *                      any epoch, only differences count; CS_RX_NO_TIME: none).
+ * @param[out]    out   as cs_rx_frame().
+ * @return the verdict, as cs_rx_frame().
+ */
 cs_rx_verdict_t cs_rx_frame_at(cs_rx_t *rx, const cs_can_frame_t *f, int64_t t_us,
                                cs_rx_msg_t *out);
 
-/* The gap, in periods, that elapsed periods e and a counter jump d (mod m) stand for: the
- * value congruent to d mod m nearest to e (a tie goes to the smaller of the two, unless
- * that is an older frame); 0 when that is not after the last frame (a repeat, or an older
- * frame). Saturates near UINT64_MAX. */
+/**
+ * @brief  The gap, in periods, that elapsed periods e and a counter jump d (mod m) stand
+ *         for: the value congruent to d mod m nearest to e (a tie goes to the smaller of the
+ *         two, unless that is an older frame).
+ * @param[in] e  elapsed time in periods (rounded by the caller).
+ * @param[in] d  the counter's jump, 0..m-1.
+ * @param[in] m  the counter's modulus (256 or 16).
+ * @return periods; 0 when that is not after the last frame (a repeat, or an older frame).
+ *         Saturates near UINT64_MAX.
+ */
 uint64_t cs_rx_gap_by_time(uint64_t e, uint32_t d, uint32_t m);
 
-/* Sum of every rejection (all reasons, all streams, unknown ID, bad kind). NULL: 0. */
+/**
+ * @brief  Sum of every rejection (all reasons, all streams, unknown ID, bad kind).
+ * @param[in] rx  receiver.
+ * @return the count, the unsigned sum of the counters (modulo 2^32); NULL: 0.
+ */
 uint32_t cs_rx_rejected_total(const cs_rx_t *rx);
 
-/* Short name of a verdict ("ok", "gap", "crc", ...); "?" outside the enum. */
+/**
+ * @brief  Short name of a verdict ("ok", "gap", "crc", ...).
+ * @param[in] v  a verdict.
+ * @return a static string; "?" outside the enum.
+ */
 const char *cs_rx_verdict_name(cs_rx_verdict_t v);
 
 #ifdef __cplusplus

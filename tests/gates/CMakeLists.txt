@@ -22,7 +22,10 @@
 #                     FILE:LINE (standalone_refs.py lists the forms it looks for)
 #   gate_spdx         every source file carries its SPDX-License-Identifier line
 #                     (spdx_gate.py, docs/design.md §12)
-#   gate_source_selftest  both checkers on a planted tree (test_source_gates.py)
+#   gate_doc_contracts  every public function of the firmware, HAL, codec and candump
+#                     headers has its contract: @brief, @param per parameter, @return
+#                     (doc_contracts.py; FILE:LINE: function: what is missing)
+#   gate_source_selftest  the three checkers on a planted tree (test_source_gates.py)
 #
 # The Cortex-M4 tree is built separately (its own toolchain); these tests read it from
 # CABSUSP_M4_BUILD_DIR and fail, not skip, if it is not there.
@@ -110,6 +113,11 @@ add_test(NAME gate_standalone
   COMMAND Python3::Interpreter ${_gates}/standalone_refs.py --root ${CMAKE_SOURCE_DIR})
 add_test(NAME gate_spdx
   COMMAND Python3::Interpreter ${_gates}/spdx_gate.py --root ${CMAKE_SOURCE_DIR})
+add_test(NAME gate_doc_contracts
+  COMMAND Python3::Interpreter ${_gates}/doc_contracts.py --root ${CMAKE_SOURCE_DIR})
 add_test(NAME gate_source_selftest
   COMMAND Python3::Interpreter ${_gates}/test_source_gates.py)
 set_tests_properties(gate_standalone gate_spdx gate_source_selftest PROPERTIES LABELS docs)
+# A source check like the two above (cheap, no build), and a gate of the firmware's
+# standard: both labels.
+set_tests_properties(gate_doc_contracts PROPERTIES LABELS "gates;docs")

@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
-"""test_source_gates.py — gate_source_selftest: the two source gates on a planted tree.
+"""test_source_gates.py — gate_source_selftest: the source gates on a planted tree.
 
 standalone_refs.py must name FILE:LINE of every reference outside the repository and
 nothing else; spdx_gate.py must name every source file without its SPDX line (or with the
-wrong licence) and skip data files. The tree is a plain folder, so this also runs the
-gates' walk (no git); gate_standalone and gate_spdx run them on the checkout through git.
+wrong licence) and skip data files; doc_contracts.py must name FILE:LINE and the function
+of every public C function whose contract lacks @brief, an @param or @return, and pass
+complete ones. The tree is a plain folder, so this also runs the gates' walk (no git);
+gate_standalone, gate_spdx and gate_doc_contracts run them on the checkout.
 """
 import os
 import subprocess
@@ -83,6 +85,82 @@ class Spdx(unittest.TestCase):
             plant(root, {"x.h": "/* SPDX-License-Identifier: Apache-2.0 */\n"})
             self.assertEqual(run("spdx_gate.py", root)[0], 0)
             self.assertEqual(run("spdx_gate.py", os.path.join(root, "none"))[0], 2)
+
+
+CONTRACTS_H = """/* SPDX-License-Identifier: Apache-2.0 */
+#ifndef A_H
+#define A_H
+#include <stdint.h>
+#ifdef __cplusplus
+extern "C" {
+#endif
+/* Not a function: a typedef, a macro and a struct member. */
+typedef int (*a_fn)(int x);
+#define A_MAX(a, b) ((a) > (b) ? (a) : (b))
+typedef struct { int (*op)(void *ctx); } a_ops_t;
+
+/**
+ * @brief  Complete.
+ * @param[in]  x    a value.
+ * @param[out] out  where it goes.
+ * @return 0.
+ */
+int a_ok(int32_t x, int32_t out[4]);
+
+/**
+ * @brief  No return value to document.
+ * @param[in,out] p  state.
+ */
+void a_void(int *p);
+
+/**
+ * @brief  One parameter left out.
+ * @param[in] x  a value.
+ * @return x.
+ */
+int a_no_param(int x,
+               int y);
+
+/**
+ * @param[in] x  a value.
+ */
+void a_no_brief(int x);
+
+/** @brief No return. @param x a value. */
+static inline int a_no_return(int x) { return x; }
+
+/* A plain comment is no contract. */
+uint16_t a_plain(void);
+#ifdef __cplusplus
+}
+#endif
+#endif
+"""
+
+
+class Contracts(unittest.TestCase):
+    def test_incomplete_contracts_named(self):
+        with tempfile.TemporaryDirectory() as root:
+            plant(root, {"firmware/include/a.h": CONTRACTS_H,
+                         "hal/x/p.h": "/**\n * @brief  Fine.\n */\nvoid p_go(void);\n",
+                         "plant/include/skip.h": "int not_checked(int x);\n"})
+            rc, out = run("doc_contracts.py", root)
+            self.assertEqual(rc, 1)
+            got = sorted(out[:-1])
+            self.assertEqual(got, [
+                "firmware/include/a.h:32: a_no_param(): contract without @param y",
+                "firmware/include/a.h:38: a_no_brief(): contract without @brief",
+                "firmware/include/a.h:41: a_no_return(): contract without @return",
+                "firmware/include/a.h:44: a_plain(): no /** ... */ contract right above it",
+            ])
+            self.assertEqual(out[-1], "doc_contracts: 2 headers, 4 incomplete contracts")
+
+    def test_clean_tree_and_bad_root(self):
+        with tempfile.TemporaryDirectory() as root:
+            plant(root, {"hil/codec/cs_frames.h": "/**\n * @brief  b.\n * @return 1.\n */\n"
+                                                  "int f(void);\n"})
+            self.assertEqual(run("doc_contracts.py", root)[0], 0)
+            self.assertEqual(run("doc_contracts.py", os.path.join(root, "none"))[0], 2)
 
 
 if __name__ == "__main__":
