@@ -25,6 +25,7 @@
 #include "cabsusp/plant/modal.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/scenario_inputs.hpp"
 #include "cabsusp/plant/simulation.hpp"
 #include "cabsusp/plant/stop_signals.hpp"
 #include "cabsusp/plant/trace.hpp"

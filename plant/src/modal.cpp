@@ -9,10 +9,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "plant_math.hpp"
+
 namespace cabsusp::plant {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 const std::array<const char*, 3> kDof = {"heave", "roll", "pitch"};
 
 Mode make_mode(std::complex<double> lambda) {

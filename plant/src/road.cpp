@@ -10,14 +10,12 @@
 
 #include <unsupported/Eigen/FFT>
 
+#include "plant_math.hpp"
+
 namespace cabsusp::plant {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr long kMaxTransform = 1L << 22;  // 105 km of 25 mm nodes; road runs reach 24 km
-
-// Uniform [0, 1) from the top 53 bits: the same on every platform.
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 // Raised-cosine window of an IsoRoad and its derivative.
 void window(const IsoRoad& r, double s, double& w, double& dw) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// scenario_inputs.cpp — a scenario's input time functions (ScenarioInputs, Trapezoid; scenario.hpp).
-#include "cabsusp/plant/scenario.hpp"
+// scenario_inputs.cpp — a scenario's input time functions (ScenarioInputs: scenario_inputs.hpp;
+// Trapezoid: scenario.hpp).
+#include "cabsusp/plant/scenario_inputs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,15 +10,13 @@
 #include <utility>
 #include <vector>
 
+#include "plant_math.hpp"
+
 namespace cabsusp::plant {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
 constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
-
-// Uniform [0, 1) from the top 53 bits: the same on every platform (std distributions are not).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 }  // namespace
 
 double Trapezoid::value(double t) const {
@@ -33,10 +32,6 @@ void Trapezoid::breakpoints(std::vector<double>& out) const {
   if (magnitude == 0.0) return;
   const double t1 = start_s + ramp_s, t2 = t1 + hold_s;
   for (double t : {start_s, t1, t2, t2 + ramp_s}) out.push_back(t);
-}
-
-double road_end_m(const RoadScenario& rd, double duration_s) {
-  return SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(duration_s + 0.01) + 1.0;
 }
 
 RoadProfile make_road_profile(const Scenario& s, double end_s) {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// scenario_load.cpp — scenario files: reading and validating them, and road reseeding (scenario.hpp).
+// scenario_load.cpp — scenario files: reading and validating them, the road they need, and road
+// reseeding (scenario.hpp).
 #include "cabsusp/plant/scenario.hpp"
 
 #include <cstdint>
@@ -250,6 +251,10 @@ std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31U);
 }
 }  // namespace
+
+double road_end_m(const RoadScenario& rd, double duration_s) {
+  return SpeedProfile(rd.speed_mps, rd.speed_changes).distance_m(duration_s + 0.01) + 1.0;
+}
 
 std::optional<std::uint64_t> parse_road_seed(const std::string& text) {
   constexpr std::uint64_t kMax = 9223372036854775807ULL;  // 2^63 - 1, as the files' seeds

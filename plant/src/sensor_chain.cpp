@@ -7,12 +7,9 @@
 
 #include "cabsusp/plant/errors.hpp"
 #include "cs_sensor_cal.h"  // the single source of the calibration (firmware/include)
+#include "plant_math.hpp"
 
 namespace cabsusp::plant {
-
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
 
 double SensorChain::units_per_volt(int channel) {
   switch (channel) {
@@ -54,8 +51,7 @@ SensorChain::SensorChain(double sample_s, double noise_rms_mv, std::uint64_t noi
 
 double SensorChain::gaussian() {
   // Box-Muller on the top 53 bits of mt19937_64: the same numbers on every platform.
-  auto u01 = [this] { return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53; };
-  const double u1 = u01(), u2 = u01();
+  const double u1 = uniform01_open(rng_), u2 = uniform01_open(rng_);
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
 }
 

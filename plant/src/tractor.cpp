@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "cabsusp/plant/errors.hpp"
+#include "plant_math.hpp"
 #include "toml_reader.hpp"
 
 namespace cabsusp::plant {
@@ -87,12 +88,12 @@ double FrameBeaming::shape(double x_m) const {
 }
 
 double FrameBeaming::stiffness_n_per_m() const {
-  const double w = 2.0 * M_PI * frequency_hz;
+  const double w = 2.0 * kPi * frequency_hz;
   return modal_mass_kg * w * w;
 }
 
 double FrameBeaming::damping_n_s_per_m() const {
-  return 2.0 * damping_ratio * modal_mass_kg * 2.0 * M_PI * frequency_hz;
+  return 2.0 * damping_ratio * modal_mass_kg * 2.0 * kPi * frequency_hz;
 }
 
 TractorModel::TractorModel(const TractorParams& p) : p_(p) {

@@ -18,6 +18,7 @@
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/scenario_inputs.hpp"
 
 // clang-format off
 #include <stdarg.h>

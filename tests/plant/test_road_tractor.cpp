@@ -12,6 +12,7 @@
 
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/scenario_inputs.hpp"
 #include "cabsusp/plant/simulation.hpp"
 #include "cabsusp/plant/tractor.hpp"
 

@@ -1,18 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // scenario.hpp — what drives the plant: frame motion under the rear cross beam (and, on the
 // road, at the front mounts), lateral and braking accelerations, the sleeper load, the
-// leveling switch and sensor noise.
+// leveling switch and sensor noise; the Scenario data and its loader (scenario_load.cpp).
 //
 // Scenario files live in plant/scenarios/ and are validated like parameter files
-// ("FILE:KEY: what"). ScenarioInputs turns a Scenario into time functions for the model.
-// Road scenarios (kind = "road") drive a tractor model (tractor.hpp) with a road profile
-// (road.hpp) at a speed profile; its frame motion at the cab mounts is precomputed once.
+// ("FILE:KEY: what"). ScenarioInputs (scenario_inputs.hpp) turns a Scenario into time
+// functions for the model. Road scenarios (kind = "road") drive a tractor model
+// (tractor.hpp) with a road profile (road.hpp) at a speed profile.
 #ifndef CABSUSP_PLANT_SCENARIO_HPP
 #define CABSUSP_PLANT_SCENARIO_HPP
 
-#include <Eigen/Dense>
 #include <cstdint>
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +21,8 @@
 namespace cabsusp::plant {
 
 // Trapezoidal pulse: 0 until start, linear ramp to magnitude over ramp_s, hold for hold_s,
-// linear ramp back to 0 over ramp_s.
+// linear ramp back to 0 over ramp_s. (value and breakpoints: scenario_inputs.cpp, with the
+// other input time functions.)
 struct Trapezoid {
   double magnitude = 0.0;
   double start_s = 0.0;
@@ -127,69 +126,6 @@ std::optional<std::uint64_t> parse_road_seed(const std::string& text);
 // -(their offset + 1 m) behind 0). The loader gives every ISO component this end, from the
 // file's duration_s, so a shorter run (--duration) drives over the same road.
 double road_end_m(const RoadScenario& rd, double duration_s);
-// The road under a road scenario, tabulated from behind the last axle at t = 0 to
-// road_end_m(s.road, end_s) (end_s < 0: s.duration_s).
-RoadProfile make_road_profile(const Scenario& s, double end_s = -1.0);
-
-// Frame-input and disturbance time functions for one scenario, on [0, end_s()]. Deterministic:
-// the same scenario (and seed) gives bit-identical values on every run, and a run shorter
-// than the scenario (end_s < duration_s) the same values as the whole scenario up to its end.
-// What is tabulated (a road scenario's road profile and tractor frame motion) covers only
-// [0, end_s()], so the set-up cost follows the run's duration; the ISO 8608 components
-// themselves are generated from the file (their extent set by the loader), whatever end_s.
-class ScenarioInputs {
- public:
-  // end_s < 0: the scenario's duration_s; else min(end_s, duration_s).
-  explicit ScenarioInputs(const Scenario& s, double end_s = -1.0);
-  double end_s() const { return end_s_; }
-  // Vertical velocity of the left/right frame input points, m/s.
-  Eigen::Vector2d frame_velocity(double t) const;
-  // Their displacement from the start, m.
-  Eigen::Vector2d frame_displacement(double t) const;
-  // Vertical velocity of the frame under the front bushings L/R (road only; else 0), m/s.
-  Eigen::Vector2d front_frame_velocity(double t) const;
-  // Lateral acceleration (+ left): the [lateral] pulse, road turns and the crown's lateral
-  // gravity component g * cross_slope.
-  double lateral_mps2(double t) const;
-  // Deceleration (+ braking): the [braking] pulse and, on the road, -dv/dt of the speed.
-  double braking_mps2(double t) const;
-  // Road only: speed, distance of the steer axle, the tractor's inputs, its frame motion.
-  double speed_mps(double t) const { return speed_.speed_mps(t); }
-  double distance_m(double t) const { return speed_.distance_m(t); }
-  TractorInput tractor_input(double t) const;
-  const FrameMotion& frame_motion() const { return frame_; }
-  const RoadProfile* road_profile() const { return road_.get(); }
-  // Times where an input or its first derivative jumps, sorted, within [0, end_s()].
-  const std::vector<double>& breakpoints() const { return breakpoints_; }
-  const Scenario& scenario() const { return s_; }
-
- private:
-  void random_grid(long j) const;  // v1_, a1_ at grid point j (phasors advanced or re-anchored)
-  Scenario s_;
-  double end_s_;
-  // random: component angular frequencies, amplitudes and phases (left, right)
-  Eigen::VectorXd omega_, amp_, phase_l_, phase_r_;
-  Eigen::VectorXd wa_, w2a_;       // omega amp, omega^2 amp
-  Eigen::VectorXd rot_c_, rot_s_;  // cos, sin of omega h (one grid step)
-  // random: phasors cos/sin(omega t_j + phase) at grid point grid_j_, left and right
-  mutable Eigen::VectorXd pc_l_, ps_l_, pc_r_, ps_r_;
-  mutable bool grid_valid_ = false;
-  mutable long grid_j_ = 0;
-  // random: cubic Hermite cache of velocity over one 1 ms interval [j, j+1]
-  mutable bool cache_valid_ = false;
-  mutable long cache_index_ = 0;
-  mutable Eigen::Vector2d v0_, v1_, a0_, a1_;
-  // The interval before the present one (an explicit Runge-Kutta step ends a rounding
-  // error short of the grid point it stops at: its last stage falls back into it).
-  mutable bool prev_valid_ = false;
-  mutable long prev_index_ = 0;
-  mutable Eigen::Vector2d pv0_, pv1_, pa0_, pa1_;
-  std::vector<double> breakpoints_;
-  // road
-  SpeedProfile speed_;
-  std::shared_ptr<const RoadProfile> road_;  // immutable once built; shared by copies
-  FrameMotion frame_;
-};
 
 }  // namespace cabsusp::plant
 

@@ -32,6 +32,7 @@
 #include "cabsusp/plant/model.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
+#include "cabsusp/plant/scenario_inputs.hpp"
 #include "cabsusp/plant/sensor_chain.hpp"
 
 namespace cabsusp::plant {
