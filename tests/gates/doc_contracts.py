@@ -4,7 +4,9 @@
 
 Headers checked: firmware/include/*.h, hal/include/*.h, the port headers hal/*/*.h,
 hil/codec/cs_frames.h and hil/candump/cs_candump.h. A public function is a prototype or an
-inline definition at file scope (not a typedef, not a macro, not a member of a struct).
+inline definition at file scope (not a typedef, not a macro, not a member of a struct); a
+file-scope declaration this gate cannot read as one (a function returning a function
+pointer, a parenthesised name, a leading __attribute__) is reported, never skipped.
 Its contract is the /** ... */ comment right above it (blank lines allowed between): it
 must have `@brief`, one `@param NAME` (or `@param[in]` / `[out]` / `[in,out]`) per
 parameter, and `@return` unless the function returns void. The units, fixed-point formats,
@@ -158,13 +160,18 @@ def function_of(stmt, offset):
     if not m or m.group(2) in KEYWORDS:
         return []
     ret = " ".join(m.group(1).split())
+    lead = len(stmt) - len(stmt.lstrip())
     if not ret or re.search(r"\(", ret):
-        return []
+        # A file-scope declaration that is no plain prototype: a function returning a
+        # function pointer, a parenthesised name, a leading __attribute__ ... Reported
+        # rather than skipped, so that no function escapes the check unseen.
+        if m.group(2) in ("_Static_assert", "static_assert"):
+            return []
+        return [(offset + lead, None, " ".join(s.split())[:60], None)]
     ret = re.sub(r"\b(extern|static|inline|__inline__|__attribute__)\b", "", ret).strip()
     params = split_params(m.group(3))
     if params == ["void"]:
         params = []
-    lead = len(stmt) - len(stmt.lstrip())
     return [(offset + lead, m.group(2), ret, params)]
 
 
@@ -178,6 +185,11 @@ def check_header(root, rel):
     code, docs = blank_out(text)
     bad = []
     for at, name, ret, params in declarations(code):
+        if name is None:
+            bad.append(f"{rel}:{line_of(text, at)}: '{ret}': a declaration this gate cannot "
+                       "read (write it as a plain prototype; a typedef for a function-pointer "
+                       "type)")
+            continue
         where = f"{rel}:{line_of(text, at)}: {name}()"
         doc = None
         for a, b, body in docs:

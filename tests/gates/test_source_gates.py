@@ -5,9 +5,10 @@
 standalone_refs.py must name FILE:LINE of every reference outside the repository and
 nothing else; spdx_gate.py must name every source file without its SPDX line (or with the
 wrong licence) and skip data files; doc_contracts.py must name FILE:LINE and the function
-of every public C function whose contract lacks @brief, an @param or @return, and pass
-complete ones. The tree is a plain folder, so this also runs the gates' walk (no git);
-gate_standalone, gate_spdx and gate_doc_contracts run them on the checkout.
+of every public C function whose contract lacks @brief, an @param or @return, report a
+declaration it cannot read, and pass complete ones. The tree is a plain folder, so this
+also runs the gates' walk (no git); gate_standalone, gate_spdx and gate_doc_contracts run
+them on the checkout.
 """
 import os
 import subprocess
@@ -131,6 +132,14 @@ static inline int a_no_return(int x) { return x; }
 
 /* A plain comment is no contract. */
 uint16_t a_plain(void);
+
+/**
+ * @brief  Returns a function pointer: not read as a prototype, so reported.
+ * @param[in] which  a value.
+ * @return a function.
+ */
+int (*a_fn_of(int which))(int x);
+_Static_assert(sizeof(int) >= 2, "not a function");
 #ifdef __cplusplus
 }
 #endif
@@ -152,8 +161,11 @@ class Contracts(unittest.TestCase):
                 "firmware/include/a.h:38: a_no_brief(): contract without @brief",
                 "firmware/include/a.h:41: a_no_return(): contract without @return",
                 "firmware/include/a.h:44: a_plain(): no /** ... */ contract right above it",
+                "firmware/include/a.h:51: 'int (*a_fn_of(int which))(int x)': a declaration "
+                "this gate cannot read (write it as a plain prototype; a typedef for a "
+                "function-pointer type)",
             ])
-            self.assertEqual(out[-1], "doc_contracts: 2 headers, 4 incomplete contracts")
+            self.assertEqual(out[-1], "doc_contracts: 2 headers, 5 incomplete contracts")
 
     def test_clean_tree_and_bad_root(self):
         with tempfile.TemporaryDirectory() as root:
