@@ -634,7 +634,7 @@ fmu_status_t fmu_set(fmu_inst_t *m, const char *fn, uint32_t vr, uint32_t types,
         fmu_cfg_write(&next, (fmu_cfg_field_t)v->index, value);
         cs = config_validate(&next);
         if (cs != CS_OK) {
-            st = fmu_fail(m, fn, "%s = %lld: the firmware's cfg_validate refuses it "
+            st = fmu_fail(m, fn, "%s = %lld: the firmware's config_validate refuses it "
                                  "(cs_status_t %d); the value is not taken",
                           v->name, (long long)value, (int)cs);
         } else {

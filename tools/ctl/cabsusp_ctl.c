@@ -307,7 +307,7 @@ int main(int argc, char **argv)
         }
     }
     if ((status == CTL_EXIT_OK) && (config_validate(&cfg) != CS_OK)) {
-        status = ctl_bad_option("configuration", "refused by cfg_validate");
+        status = ctl_bad_option("configuration", "refused by config_validate");
     }
     if (status == CTL_EXIT_OK) {
         status = ctl_run(input, &cfg);
