@@ -11,7 +11,7 @@
  *      v[k-1]), where the stroke keeps its direction and speeds up (it is braked before
  *      the coil's lag lets it run: docs/CONTROLLER.md);
  *   2. schedule (mid): Marcu's Tables 8.3 and 8.4 give m = m_mean * m_peak, slewed
- *      (sched_slew_q16: up within ~0.6 s, down over ~5 s), and applied in proportion
+ *      (schedule_slew_q16: up within ~0.6 s, down over ~5 s), and applied in proportion
  *      to how near the stop the cab is predicted to be, scaled by the build's schedule
  *      scale s (HSAC_SCHED_SCALE_Q16_DEFAULT, 1.0): m_app = 1 + s (m - 1) w,
  *      w = 0 for |d_pred| <= HSAC_NEAR_UM rising linearly to 1 at the endstop zone
@@ -65,7 +65,7 @@
 #define HSAC_SCHED_SCALE_MAX_Q16      262144U  /* 4.0 */
 
 typedef struct {
-    sched_state_t sched;      /* gain schedule: 5 s window and 1 s peak memory */
+    schedule_state_t sched;      /* gain schedule: 5 s window and 1 s peak memory */
     endstop_cfg_t endstop;    /* endstop zone, saturation, lookahead, rattle   */
     freq_gain_t fgain;        /* frequency factor of the skyhook gain          */
     uint32_t sched_scale_q16; /* scale of the schedule's excess, Q16, 0 .. 4.0 */
@@ -99,7 +99,7 @@ void hsac_init(hsac_side_t *side);
  * @brief  Same as init: forget the history (the ECU calls it when a side's inputs come back
  *         after a fault), but keep side->endstop, side->sched_scale_q16 and
  *         side->ceiling.c_ref_nspm (configuration: a value set after init stays set). O(1):
- *         the schedule's window is marked empty, not cleared (sched_reset).
+ *         the schedule's window is marked empty, not cleared (schedule_reset).
  * @param[in,out] side  one side's controller state; NULL: nothing.
  */
 void hsac_reset(hsac_side_t *side);

@@ -30,7 +30,7 @@
 #define SCHED_D_LIMIT_UM         1000000 /* window samples saturate to +-this (1 m) */
 #define SCHED_PEAK_BITMAP_BYTES  ((SCHED_PEAK_MEMORY_STEPS + 7U) / 8U)
 
-/* Caller-owned state; initialise with sched_init. Fields are private to schedule.c. */
+/* Caller-owned state; initialise with schedule_init. Fields are private to schedule.c. */
 typedef struct {
     int32_t ring_um[SCHED_WINDOW_STEPS];    /* d_j, um (saturated to +-SCHED_D_LIMIT_UM) */
     int32_t sum_pos_um;                     /* sum of max(ring, 0), exact              */
@@ -42,7 +42,7 @@ typedef struct {
     uint8_t edge_pos;                       /* bitmap slot of the next step            */
     uint8_t edge_count;                     /* set bits in edge_bits, 0..200           */
     uint8_t prev_above;                     /* 1 if |d_{k-1}| > threshold              */
-} sched_state_t;
+} schedule_state_t;
 
 /* Result of one step; every field is also reported on ECU_STATUS. */
 typedef struct {
@@ -52,28 +52,28 @@ typedef struct {
     int32_t m_mean_q16;     /* mean multiplier, Q16 (65536 = 1.0), 1.0 .. 20.0       */
     int32_t m_peak_q16;     /* peak multiplier, Q16, 1.0 .. 3.0                      */
     uint32_t bsky_nspm;     /* scheduled b_sky, N*s/m                                 */
-} sched_out_t;
+} schedule_out_t;
 
 /**
  * @brief  Empty the window (all zeros), the peak memory and the previous |d| (0).
  * @param[out] s  state; NULL is ignored.
  */
-void sched_init(sched_state_t *s);
+void schedule_init(schedule_state_t *s);
 
 /**
- * @brief  Same effect as sched_init (CMSIS-style reset), in O(1): the window and the
+ * @brief  Same effect as schedule_init (CMSIS-style reset), in O(1): the window and the
  *         peak memory are not cleared but marked empty (the fill count), so a slot not
  *         written since the reset counts as 0.
  * @param[out] s  state; NULL is ignored.
  */
-void sched_reset(sched_state_t *s);
+void schedule_reset(schedule_state_t *s);
 
 /**
  * @brief  One 200 Hz step of the schedule.
  * @param[in,out] s                  state; NULL: *out gets the neutral result (MA 0,
  *                                   no peaks, multipliers 1.0, b_sky = nominal). A
  *                                   ring or bitmap index out of range (a corrupted
- *                                   state) resets it (as sched_reset) before the step.
+ *                                   state) resets it (as schedule_reset) before the step.
  * @param[in]     d_um               relative displacement, um, any int32. The window
  *                                   stores clip(d, +-SCHED_D_LIMIT_UM) exactly; the
  *                                   edge test uses d_um itself.
@@ -85,12 +85,12 @@ void sched_reset(sched_state_t *s);
  *   m_mean_q16 = max(T8.3(MA+), T8.3(MA-)) evaluated on the exact window sums (not on
  *   the rounded ma_*_um), so it is within 0.5 Q16 LSB of the table at the exact mean of
  *   the stored samples.
- *   m_peak_q16 = sched_peak_multiplier_q16(peak_count).
+ *   m_peak_q16 = schedule_peak_multiplier_q16(peak_count).
  *   bsky_nspm = round(nominal * m_mean_q16 * m_peak_q16 / 2^32), half up, saturated to
  *   UINT32_MAX (the product is exact in 64 bits or saturated, never wrapped). Against the
  *   exact multipliers of the tables: relative error <= 1.1e-5 + 0.5 N*s/m.
  */
-void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sched_out_t *out);
+void schedule_step(schedule_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, schedule_out_t *out);
 
 /**
  * @brief  Table 8.3: b_sky multiplier from a moving mean.
@@ -100,7 +100,7 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
  *         The table values are exact in Q16; interpolation rounds to the nearest LSB
  *         (ties away from zero), so the error is <= 0.5 LSB (2^-17).
  */
-int32_t sched_mean_multiplier_q16(int32_t mean_um);
+int32_t schedule_mean_multiplier_q16(int32_t mean_um);
 
 /**
  * @brief  Table 8.4: b_sky multiplier from the number of peaks in the last second.
@@ -111,7 +111,7 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um);
  *         at 3 peaks and <= 0.7 LSB (0.2 LSB of the stored value plus 0.5 LSB of
  *         interpolation rounding) between 3 and 10.
  */
-int32_t sched_peak_multiplier_q16(uint32_t peaks);
+int32_t schedule_peak_multiplier_q16(uint32_t peaks);
 
 /* Slew limits of the applied multiplier (hsac): it may rise by 1/2^SCHED_RISE_SHIFT_INV
  * of itself per step and fall by 1/2^SCHED_FALL_SHIFT_INV: e-folding in about 0.64 s
@@ -130,6 +130,6 @@ int32_t sched_peak_multiplier_q16(uint32_t peaks);
  * @return the new *m_q16: m + min(target - m, floor(m / 128)) when rising, m -
  *         min(m - target, floor(m / 1024)) when falling (exact integers).
  */
-int32_t sched_slew_q16(int32_t *m_q16, int32_t target_q16);
+int32_t schedule_slew_q16(int32_t *m_q16, int32_t target_q16);
 
 #endif /* SCHEDULE_H */

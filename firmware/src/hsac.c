@@ -21,7 +21,7 @@ static void hsac_clear(hsac_side_t *side)
 void hsac_init(hsac_side_t *side)
 {
     if (side != NULL) {
-        sched_init(&side->sched);
+        schedule_init(&side->sched);
         endstop_init(&side->endstop);
         ceiling_init(&side->ceiling);
         side->sched_scale_q16 = HSAC_SCHED_SCALE_Q16_DEFAULT;
@@ -32,10 +32,10 @@ void hsac_init(hsac_side_t *side)
 void hsac_reset(hsac_side_t *side)
 {
     if (side != NULL) {
-        /* The same state as hsac_init, with the window emptied in O(1) (sched_reset);
+        /* The same state as hsac_init, with the window emptied in O(1) (schedule_reset);
          * the endstop configuration, the schedule scale and the ceiling's c_ref are the
          * caller's settings, not history: kept. */
-        sched_reset(&side->sched);
+        schedule_reset(&side->sched);
         hsac_clear(side);
     }
 }
@@ -106,21 +106,21 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                int32_t vrel_umps, int32_t vabs_umps, int32_t acc_umps2, hsac_out_t *out)
 {
     if ((side != NULL) && (cfg != NULL) && (out != NULL)) {
-        sched_out_t sched;
+        schedule_out_t sched;
         uint16_t i_ma = 0U;
         uint32_t bsky_nspm = cfg->bsky_nspm;
         bool endstop_active = false;
         int32_t m_q16;
         int32_t f_q16;
 
-        sched_step(&side->sched, d_um, cfg->bsky_nspm, &sched);
+        schedule_step(&side->sched, d_um, cfg->bsky_nspm, &sched);
         {
             /* Both multipliers are >= 1.0 (0 if corrupted negative): the Q16 product of
              * m_mean <= 20 and m_peak <= 3 is < 2^38, its >> 16 < 2^22. */
             const uint64_t mm = (sched.m_mean_q16 > 0) ? (uint64_t)sched.m_mean_q16 : 0U;
             const uint64_t mp = (sched.m_peak_q16 > 0) ? (uint64_t)sched.m_peak_q16 : 0U;
             const uint64_t target = (mm * mp) >> 16U;
-            m_q16 = sched_slew_q16(&side->m_q16, (int32_t)target);
+            m_q16 = schedule_slew_q16(&side->m_q16, (int32_t)target);
         }
         f_q16 = freq_gain_step(&side->fgain, vabs_umps, acc_umps2);
         ceiling_update(&side->ceiling, f_q16, freq_gain_evident(&side->fgain));

@@ -13,19 +13,19 @@
 #define SCHED_SUM_PER_UM     1000   /* window sum (um) per um of mean: the window length */
 #define SCHED_BITS_PER_BYTE  8U
 
-static int32_t sched_pos_part(int32_t x)
+static int32_t schedule_pos_part(int32_t x)
 {
     return (x > 0) ? x : 0;
 }
 
-static int32_t sched_neg_part(int32_t x)
+static int32_t schedule_neg_part(int32_t x)
 {
     return (x < 0) ? x : 0;
 }
 
 /* Window sum (um) -> mean in um: sum / 1000, rounded half away from zero on the
  * magnitude (|sum| <= 1e9: the 32-bit sum with the half cannot overflow). */
-static int32_t sched_mean_um(int32_t sum_um)
+static int32_t schedule_mean_um(int32_t sum_um)
 {
     const uint32_t mag = (fx_abs_u32(sum_um) + (SCHED_WINDOW_STEPS / 2U)) / SCHED_WINDOW_STEPS;
     return (sum_um < 0) ? -(int32_t)mag : (int32_t)mag;
@@ -33,7 +33,7 @@ static int32_t sched_mean_um(int32_t sum_um)
 
 /* Empty window and peak memory (fill 0: no slot holds a sample), previous |d| 0.
  * s is not NULL. */
-static void sched_clear(sched_state_t *s)
+static void schedule_clear(schedule_state_t *s)
 {
     s->sum_pos_um = 0;
     s->sum_neg_um = 0;
@@ -44,7 +44,7 @@ static void sched_clear(sched_state_t *s)
     s->prev_above = 0U;
 }
 
-void sched_init(sched_state_t *s)
+void schedule_init(schedule_state_t *s)
 {
     if (s != NULL) {
         uint32_t i;
@@ -55,14 +55,14 @@ void sched_init(sched_state_t *s)
         for (i = 0U; i < SCHED_PEAK_BITMAP_BYTES; i++) {
             s->edge_bits[i] = 0U;
         }
-        sched_clear(s);
+        schedule_clear(s);
     }
 }
 
-void sched_reset(sched_state_t *s)
+void schedule_reset(schedule_state_t *s)
 {
     if (s != NULL) {
-        sched_clear(s);
+        schedule_clear(s);
     }
 }
 
@@ -74,7 +74,7 @@ void sched_reset(sched_state_t *s)
  * value at every negative sum, as no interpolated step is a rounding tie there (the
  * slopes are 6144/40625 and 2048/40625 Q16 LSB per um: a tie at dx would need the even
  * 2 * 6144 * dx or 2 * 2048 * dx to be an odd multiple of the odd 40625). */
-static int32_t sched_mean_lookup_q16(uint32_t sum_mag_um)
+static int32_t schedule_mean_lookup_q16(uint32_t sum_mag_um)
 {
     /* Marcu (2009), Table 8.3: |mean relative displacement| [um] * 1000 -> b_sky mean multiplier. */
     static const int32_t mean_x_sum[SCHED_MEAN_N] = {
@@ -88,12 +88,12 @@ static int32_t sched_mean_lookup_q16(uint32_t sum_mag_um)
     return fx_interp_q16(mean_x_sum, mean_y_q16, SCHED_MEAN_N, x);
 }
 
-int32_t sched_mean_multiplier_q16(int32_t mean_um)
+int32_t schedule_mean_multiplier_q16(int32_t mean_um)
 {
     /* Beyond +-13 mm the table is flat, so clamping before the scaling changes nothing;
      * +-1e6 um * 1000 fits int32. */
     int32_t mean_clip_um = fx_clamp_s32(mean_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
-    return sched_mean_lookup_q16(fx_abs_u32(mean_clip_um * SCHED_SUM_PER_UM));
+    return schedule_mean_lookup_q16(fx_abs_u32(mean_clip_um * SCHED_SUM_PER_UM));
 }
 
 /* Marcu (2009), Table 8.4: number of peaks -> b_sky peak multiplier (Q16), breakpoints 0, 1, 2,
@@ -101,9 +101,9 @@ int32_t sched_mean_multiplier_q16(int32_t mean_um)
 #define SCHED_PEAK_Y3_Q16    150733
 #define SCHED_PEAK_Y10_Q16   (3 * SCHED_Q16_ONE)
 
-/* Table 8.4 look-up, shared by sched_step and sched_peak_multiplier_q16: the count is an
+/* Table 8.4 look-up, shared by schedule_step and schedule_peak_multiplier_q16: the count is an
  * integer, so the table holds the interpolated value of every count 0..10. */
-static int32_t sched_peak_lookup_q16(uint32_t peaks)
+static int32_t schedule_peak_lookup_q16(uint32_t peaks)
 {
     static const int32_t peak_y_q16[SCHED_PEAK_LAST + 1U] = {
         SCHED_Q16_ONE, 98304, 2 * SCHED_Q16_ONE, SCHED_PEAK_Y3_Q16,
@@ -116,34 +116,34 @@ static int32_t sched_peak_lookup_q16(uint32_t peaks)
     return peak_y_q16[(peaks > SCHED_PEAK_LAST) ? SCHED_PEAK_LAST : peaks];
 }
 
-int32_t sched_peak_multiplier_q16(uint32_t peaks)
+int32_t schedule_peak_multiplier_q16(uint32_t peaks)
 {
-    return sched_peak_lookup_q16(peaks);
+    return schedule_peak_lookup_q16(peaks);
 }
 
-/* A corrupted ring or bitmap index restarts the whole schedule (sched_clear) rather than
+/* A corrupted ring or bitmap index restarts the whole schedule (schedule_clear) rather than
  * touch memory outside them: both indices walk from 0 in step with fill, and the sums
  * then match the (empty) window again. */
-static void sched_check_indices(sched_state_t *s)
+static void schedule_check_indices(schedule_state_t *s)
 {
     if (((uint32_t)s->head >= SCHED_WINDOW_STEPS) ||
         ((uint32_t)s->edge_pos >= SCHED_PEAK_MEMORY_STEPS)) {
-        sched_clear(s);
+        schedule_clear(s);
     }
 }
 
 /* Push d into the window and update the two running sums. */
-static void sched_window_push(sched_state_t *s, int32_t d_um)
+static void schedule_window_push(schedule_state_t *s, int32_t d_um)
 {
     int32_t in_um = fx_clamp_s32(d_um, -SCHED_D_LIMIT_UM, SCHED_D_LIMIT_UM);
-    /* sched_step has checked the index (sched_check_indices). */
+    /* schedule_step has checked the index (schedule_check_indices). */
     uint32_t head = (uint32_t)s->head;
     /* Slots not written since init/reset (head walks from 0 with fill) hold 0. */
     int32_t out_um = ((uint32_t)s->fill >= SCHED_WINDOW_STEPS) ? s->ring_um[head] : 0;
     uint32_t next = head + 1U;
     /* Both sums stay within +-1000 * 1e6 < 2^31: no overflow. */
-    s->sum_pos_um = (s->sum_pos_um - sched_pos_part(out_um)) + sched_pos_part(in_um);
-    s->sum_neg_um = (s->sum_neg_um - sched_neg_part(out_um)) + sched_neg_part(in_um);
+    s->sum_pos_um = (s->sum_pos_um - schedule_pos_part(out_um)) + schedule_pos_part(in_um);
+    s->sum_neg_um = (s->sum_neg_um - schedule_neg_part(out_um)) + schedule_neg_part(in_um);
     s->ring_um[head] = in_um;
     if (next >= SCHED_WINDOW_STEPS) {
         next = 0U;
@@ -155,11 +155,11 @@ static void sched_window_push(sched_state_t *s, int32_t d_um)
 }
 
 /* Record whether step k has a rising edge; drop the edge of step k-200. */
-static void sched_peak_push(sched_state_t *s, int32_t d_um)
+static void schedule_peak_push(schedule_state_t *s, int32_t d_um)
 {
     uint8_t above = (fx_abs_u32(d_um) > (uint32_t)SCHED_PEAK_THRESHOLD_UM) ? 1U : 0U;
     uint8_t edge = ((above != 0U) && (s->prev_above == 0U)) ? 1U : 0U;
-    /* sched_step has checked the index (sched_check_indices). */
+    /* schedule_step has checked the index (schedule_check_indices). */
     uint32_t pos = (uint32_t)s->edge_pos;
     uint32_t byte = pos / SCHED_BITS_PER_BYTE;
     uint32_t bit = pos % SCHED_BITS_PER_BYTE;
@@ -168,7 +168,7 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
     uint32_t count = (uint32_t)s->edge_count;
     /* The slot still holds the edge flag of step k - 200, which expires now (none in
      * the first 200 steps after init/reset: fill counts them, as edge_pos started at 0;
-     * sched_peak_push runs before sched_window_push advances fill). */
+     * schedule_peak_push runs before schedule_window_push advances fill). */
     if (((uint32_t)s->fill >= SCHED_PEAK_MEMORY_STEPS) && ((s->edge_bits[byte] & mask) != 0U)
         && (count > 0U)) {
         count -= 1U;
@@ -188,17 +188,17 @@ static void sched_peak_push(sched_state_t *s, int32_t d_um)
 }
 
 /* round(nominal * a_q16 * b_q16 / 2^32), half up, saturated to uint32. */
-void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sched_out_t *out)
+void schedule_step(schedule_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, schedule_out_t *out)
 {
     int32_t ma_pos = 0;
     int32_t ma_neg = 0;
     uint8_t count = 0U;
     if (s != NULL) {
-        sched_check_indices(s);
-        sched_peak_push(s, d_um);
-        sched_window_push(s, d_um);
-        ma_pos = sched_mean_um(s->sum_pos_um);
-        ma_neg = sched_mean_um(s->sum_neg_um);
+        schedule_check_indices(s);
+        schedule_peak_push(s, d_um);
+        schedule_window_push(s, d_um);
+        ma_pos = schedule_mean_um(s->sum_pos_um);
+        ma_neg = schedule_mean_um(s->sum_neg_um);
         count = s->edge_count;
     }
     if (out != NULL) {
@@ -207,9 +207,9 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
             /* The table grows with |MA|: the larger magnitude looks up the max. */
             const uint32_t pos_mag = fx_abs_u32(s->sum_pos_um);
             const uint32_t neg_mag = fx_abs_u32(s->sum_neg_um);
-            m_mean = sched_mean_lookup_q16((pos_mag > neg_mag) ? pos_mag : neg_mag);
+            m_mean = schedule_mean_lookup_q16((pos_mag > neg_mag) ? pos_mag : neg_mag);
         }
-        int32_t m_peak = sched_peak_lookup_q16((uint32_t)count);
+        int32_t m_peak = schedule_peak_lookup_q16((uint32_t)count);
         out->ma_pos_um = ma_pos;
         out->ma_neg_um = ma_neg;
         out->peak_count = count;
@@ -219,7 +219,7 @@ void sched_step(sched_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm, sche
     }
 }
 
-int32_t sched_slew_q16(int32_t *m_q16, int32_t target_q16)
+int32_t schedule_slew_q16(int32_t *m_q16, int32_t target_q16)
 {
     int32_t r = SCHED_Q16_ONE;
     if (m_q16 != NULL) {

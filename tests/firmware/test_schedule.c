@@ -133,13 +133,13 @@ static void ref_eval(const ref_t *r, double nominal, ref_out_t *o)
 
 /* ---- harness ---------------------------------------------------------------------------- */
 
-static sched_state_t st;
+static schedule_state_t st;
 static ref_t ref;
-static sched_out_t last;
+static schedule_out_t last;
 
 static void start(void)
 {
-    sched_init(&st);
+    schedule_init(&st);
     ref.n = 0;
 }
 
@@ -152,7 +152,7 @@ static void step(int32_t d, uint32_t nominal)
     ref.d[ref.n++] = d;
     ref_eval(&ref, (double)nominal, &o);
     memset(&last, 0xA5, sizeof last);
-    sched_step(&st, d, nominal, &last);
+    schedule_step(&st, d, nominal, &last);
     if (((double)last.ma_pos_um != o.ma_pos) || ((double)last.ma_neg_um != o.ma_neg)
         || ((int)last.peak_count != o.count)) {
         print_error("step %d d=%d: ma+ %d/%g ma- %d/%g count %u/%d\n", ref.n - 1, d,
@@ -190,10 +190,10 @@ static void check_exact_mean(void)
 static void test_ram_budget(void **state)
 {
     (void)state;
-    assert_int_equal(sizeof(((sched_state_t *)0)->ring_um), 4000);
-    assert_int_equal(sizeof(((sched_state_t *)0)->edge_bits), 25);
-    printf("sizeof(sched_state_t) = %u bytes\n", (unsigned)sizeof(sched_state_t));
-    assert_true(sizeof(sched_state_t) <= 4096U);   /* the window and a few counters */
+    assert_int_equal(sizeof(((schedule_state_t *)0)->ring_um), 4000);
+    assert_int_equal(sizeof(((schedule_state_t *)0)->edge_bits), 25);
+    printf("sizeof(schedule_state_t) = %u bytes\n", (unsigned)sizeof(schedule_state_t));
+    assert_true(sizeof(schedule_state_t) <= 4096U);   /* the window and a few counters */
 }
 
 /* The window starts full of zeros: one sample of 5000 um gives a mean of 5 um, not 5000. */
@@ -338,19 +338,19 @@ static void test_mean_table_ends_and_breakpoints(void **state)
     (void)state;
     for (i = 0U; i < (sizeof xs / sizeof xs[0]); i++) {
         double r = ref_mean_mult((double)xs[i]) * Q16;
-        assert_true(fabs((double)sched_mean_multiplier_q16(xs[i]) - r) <= 0.5 + 1e-9);
+        assert_true(fabs((double)schedule_mean_multiplier_q16(xs[i]) - r) <= 0.5 + 1e-9);
     }
-    assert_int_equal(sched_mean_multiplier_q16(-13000), 20 * 65536);
-    assert_int_equal(sched_mean_multiplier_q16(-6500), 5 * 65536);
-    assert_int_equal(sched_mean_multiplier_q16(-1300), 65536);
-    assert_int_equal(sched_mean_multiplier_q16(1300), 65536);
-    assert_int_equal(sched_mean_multiplier_q16(6500), 5 * 65536);
-    assert_int_equal(sched_mean_multiplier_q16(13000), 20 * 65536);
-    assert_int_equal(sched_mean_multiplier_q16(INT32_MIN), 20 * 65536);
-    assert_int_equal(sched_mean_multiplier_q16(INT32_MAX), 20 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(-13000), 20 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(-6500), 5 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(-1300), 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(1300), 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(6500), 5 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(13000), 20 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(INT32_MIN), 20 * 65536);
+    assert_int_equal(schedule_mean_multiplier_q16(INT32_MAX), 20 * 65536);
     for (x = -20000; x <= 20000; x++) {
         double r = ref_mean_mult((double)x) * Q16;
-        assert_true(fabs((double)sched_mean_multiplier_q16(x) - r) <= 0.5 + 1e-9);
+        assert_true(fabs((double)schedule_mean_multiplier_q16(x) - r) <= 0.5 + 1e-9);
     }
 }
 
@@ -360,16 +360,16 @@ static void test_peak_table_ends_and_breakpoints(void **state)
     (void)state;
     for (p = 0U; p <= 250U; p++) {
         double r = ref_peak_mult((double)p) * Q16;
-        assert_true(fabs((double)sched_peak_multiplier_q16(p) - r) <= 0.7 + 1e-9);
+        assert_true(fabs((double)schedule_peak_multiplier_q16(p) - r) <= 0.7 + 1e-9);
     }
-    assert_int_equal(sched_peak_multiplier_q16(0U), 65536);
-    assert_int_equal(sched_peak_multiplier_q16(1U), 98304);
-    assert_int_equal(sched_peak_multiplier_q16(2U), 131072);
-    assert_int_equal(sched_peak_multiplier_q16(3U), 150733); /* 2.3 * 2^16 = 150732.8 */
-    assert_int_equal(sched_peak_multiplier_q16(10U), 196608);
-    assert_int_equal(sched_peak_multiplier_q16(11U), 196608);
-    assert_int_equal(sched_peak_multiplier_q16(UINT32_MAX), 196608);
-    assert_int_equal(sched_peak_multiplier_q16(0x80000000U), 196608);
+    assert_int_equal(schedule_peak_multiplier_q16(0U), 65536);
+    assert_int_equal(schedule_peak_multiplier_q16(1U), 98304);
+    assert_int_equal(schedule_peak_multiplier_q16(2U), 131072);
+    assert_int_equal(schedule_peak_multiplier_q16(3U), 150733); /* 2.3 * 2^16 = 150732.8 */
+    assert_int_equal(schedule_peak_multiplier_q16(10U), 196608);
+    assert_int_equal(schedule_peak_multiplier_q16(11U), 196608);
+    assert_int_equal(schedule_peak_multiplier_q16(UINT32_MAX), 196608);
+    assert_int_equal(schedule_peak_multiplier_q16(0x80000000U), 196608);
 }
 
 /* b_sky is the product of both multipliers: a 7 mm offset (m_mean 5.19) and 4 peaks
@@ -436,12 +436,12 @@ static void test_corrupted_state_stays_in_bounds(void **state)
     (void)state;
     /* A ring index out of range restarts the schedule: fill and both sums as well, so
      * the mean is that of the one new sample. */
-    sched_init(&st);
+    schedule_init(&st);
     st.fill = SCHED_WINDOW_STEPS;
     st.sum_pos_um = 123456789;
     st.sum_neg_um = -987654321;
     st.head = 60000U;
-    sched_step(&st, 20000, 50000U, &last);
+    schedule_step(&st, 20000, 50000U, &last);
     assert_int_equal(st.head, 1);
     assert_int_equal(st.edge_pos, 1);
     assert_int_equal(st.fill, 1);
@@ -454,7 +454,7 @@ static void test_corrupted_state_stays_in_bounds(void **state)
     st.fill = SCHED_WINDOW_STEPS;
     st.sum_neg_um = -5;
     st.edge_pos = 250U;
-    sched_step(&st, -20000, 50000U, &last);
+    schedule_step(&st, -20000, 50000U, &last);
     assert_int_equal(st.head, 1);
     assert_int_equal(st.edge_pos, 1);
     assert_int_equal(st.fill, 1);
@@ -463,42 +463,42 @@ static void test_corrupted_state_stays_in_bounds(void **state)
     assert_int_equal(last.peak_count, 1);
     /* A full window (the stale-bit branch is live) with an edge bit set but a count of
      * 0: the expiring edge must not wrap the count below 0 (to 200 after the clamp). */
-    sched_init(&st);
+    schedule_init(&st);
     st.fill = SCHED_WINDOW_STEPS;
     st.edge_count = 0U;
     st.edge_bits[0] = 0xFFU;
-    sched_step(&st, 0, 50000U, &last);
+    schedule_step(&st, 0, 50000U, &last);
     assert_int_equal(last.peak_count, 0);
     st.edge_count = 255U;          /* above the 200 the bitmap can hold */
     for (k = 0; k < 10; k++) {
-        sched_step(&st, (k % 2 == 0) ? 0 : 20000, 50000U, &last);
+        schedule_step(&st, (k % 2 == 0) ? 0 : 20000, 50000U, &last);
         assert_true(last.peak_count <= 200U);
     }
 }
 
 static void test_null_and_reset(void **state)
 {
-    sched_out_t o;
-    sched_state_t fresh;
-    sched_out_t o1;
-    sched_out_t o2;
+    schedule_out_t o;
+    schedule_state_t fresh;
+    schedule_out_t o1;
+    schedule_out_t o2;
     int k;
     (void)state;
-    sched_init(NULL);
-    sched_reset(NULL);
+    schedule_init(NULL);
+    schedule_reset(NULL);
     memset(&o, 0x5A, sizeof o);
-    sched_step(NULL, 20000, 50000U, &o);
+    schedule_step(NULL, 20000, 50000U, &o);
     assert_int_equal(o.ma_pos_um, 0);
     assert_int_equal(o.ma_neg_um, 0);
     assert_int_equal(o.peak_count, 0);
     assert_int_equal(o.m_mean_q16, 65536);
     assert_int_equal(o.m_peak_q16, 65536);
     assert_int_equal(o.bsky_nspm, 50000U);
-    sched_step(NULL, 0, 0U, NULL);
+    schedule_step(NULL, 0, 0U, NULL);
     /* NULL out still advances the state */
     start();
     for (k = 0; k < 10; k++) {
-        sched_step(&st, 20000, 50000U, NULL);
+        schedule_step(&st, 20000, 50000U, NULL);
         ref.d[ref.n++] = 20000;
     }
     step(20000, 50000U);
@@ -507,21 +507,21 @@ static void test_null_and_reset(void **state)
      * history (the O(1) reset leaves the old samples and edge bits in place): for longer
      * than the window and the peak memory, so every stale slot comes round. */
     for (k = 0; k < 1500; k++) {
-        sched_step(&st, (k % 3 == 0) ? 25000 : ((k % 3 == 1) ? -40000 : 5000), 50000U, NULL);
+        schedule_step(&st, (k % 3 == 0) ? 25000 : ((k % 3 == 1) ? -40000 : 5000), 50000U, NULL);
     }
-    sched_reset(&st);
-    sched_init(&fresh);
+    schedule_reset(&st);
+    schedule_init(&fresh);
     for (k = 0; k < 2300; k++) {
         int32_t d = (k % 7 == 0) ? 15000 : -3000;
-        sched_step(&st, d, 50000U, &o1);
-        sched_step(&fresh, d, 50000U, &o2);
+        schedule_step(&st, d, 50000U, &o1);
+        schedule_step(&fresh, d, 50000U, &o2);
         assert_memory_equal(&o1, &o2, sizeof o1);
     }
     /* and agree with the model from an empty window */
     for (k = 0; k < 1500; k++) {
-        sched_step(&st, 30000, 50000U, NULL);
+        schedule_step(&st, 30000, 50000U, NULL);
     }
-    sched_reset(&st);
+    schedule_reset(&st);
     ref.n = 0;
     for (k = 0; k < 1300; k++) {
         int32_t d = (k % 5 == 0) ? 12000 : -2000;
@@ -542,7 +542,7 @@ static void test_slew(void **state)
     /* Up from 1 to 3: ln 3 * 128 = 140.6 steps of the continuous law, a few more here. */
     for (k = 0; k < 400; k++) {
         const int32_t prev = m;
-        (void)sched_slew_q16(&m, 3 * 65536);
+        (void)schedule_slew_q16(&m, 3 * 65536);
         assert_true((m - prev) <= (prev / 128) && m <= 3 * 65536);
         ref = fmin(3.0, ref * (1.0 + 1.0 / 128.0));
         assert_true(fabs(m / 65536.0 - ref) <= 3.0 * (double)(k + 1) / 65536.0);
@@ -556,7 +556,7 @@ static void test_slew(void **state)
     /* Down from 3 to 1 takes about 1024 * ln 3 = 1125 steps. */
     for (k = 0; k < 3000; k++) {
         const int32_t prev = m;
-        (void)sched_slew_q16(&m, 65536);
+        (void)schedule_slew_q16(&m, 65536);
         assert_true((prev - m) <= (prev / 1024) && m >= 65536);
         if (m == 65536) {
             break;
@@ -567,10 +567,10 @@ static void test_slew(void **state)
     assert_true(abs(k + 1 - (int)ceil(log(3.0) / -log(1.0 - 1.0 / 1024.0))) <= 5);
     /* Clips: a corrupted state and out-of-range targets stay within [1, 60]. */
     m = -5;
-    assert_int_equal(sched_slew_q16(&m, INT32_MIN), 65536);
+    assert_int_equal(schedule_slew_q16(&m, INT32_MIN), 65536);
     m = INT32_MAX;
-    assert_int_equal(sched_slew_q16(&m, INT32_MAX), SCHED_M_MAX_Q16);
-    assert_int_equal(sched_slew_q16(NULL, 5 * 65536), 65536);
+    assert_int_equal(schedule_slew_q16(&m, INT32_MAX), SCHED_M_MAX_Q16);
+    assert_int_equal(schedule_slew_q16(NULL, 5 * 65536), 65536);
 }
 
 int main(void)
