@@ -15,6 +15,9 @@
  * long waves move the frame by as much, but slowly), and holds BUMP_EVENT_HOLD_STEPS (0.5 s)
  * from the last such step. While it holds, hsac damps the stroke at least at
  * 1.5 x the stock damper's force (bump_event_floor_ma), never on the stop (change 8).
+ * After a fault the ECU restarts v_abs from rest and hsac_restart_velocity clears z_f; until
+ * the estimate has caught up, v_f reads about -v_rel, so a large stroke then may start an
+ * event: at worst 0.5 s of 1.5 x the stock damper's force, a passive ride.
  *
  * Formats:
  *   v_f     um/s, int32: v_abs - v_rel in 64 bits, clipped to +-BUMP_EVENT_VF_MAX_UMPS.
