@@ -188,30 +188,34 @@ void RoadProfile::iso_at(double s, Eigen::Vector2d& z, Eigen::Vector2d& dz) cons
   dz = (d00 * z_.col(j) + d01 * z_.col(j + 1)) / h + d10 * dz_.col(j) + d11 * dz_.col(j + 1);
 }
 
-Eigen::Vector2d RoadProfile::height_m(double s) const {
-  Eigen::Vector2d z, dz;
+void RoadProfile::surface(double s, Eigen::Vector2d& z, Eigen::Vector2d& dz) const {
   iso_at(s, z, dz);
   for (const RoadBump& b : bumps_) {
     if (s > b.at_m && s < b.at_m + b.length_m) {
-      const double v = 0.5 * b.height_m * (1.0 - std::cos(2.0 * kPi * (s - b.at_m) / b.length_m));
-      if (b.left) z[0] += v;
-      if (b.right) z[1] += v;
+      const double arg = 2.0 * kPi * (s - b.at_m) / b.length_m;
+      const double v = 0.5 * b.height_m * (1.0 - std::cos(arg));
+      const double dv = b.height_m * kPi / b.length_m * std::sin(arg);
+      if (b.left) {
+        z[0] += v;
+        dz[0] += dv;
+      }
+      if (b.right) {
+        z[1] += v;
+        dz[1] += dv;
+      }
     }
   }
+}
+
+Eigen::Vector2d RoadProfile::height_m(double s) const {
+  Eigen::Vector2d z, dz;
+  surface(s, z, dz);
   return z;
 }
 
 Eigen::Vector2d RoadProfile::slope(double s) const {
   Eigen::Vector2d z, dz;
-  iso_at(s, z, dz);
-  for (const RoadBump& b : bumps_) {
-    if (s > b.at_m && s < b.at_m + b.length_m) {
-      const double v =
-          b.height_m * kPi / b.length_m * std::sin(2.0 * kPi * (s - b.at_m) / b.length_m);
-      if (b.left) dz[0] += v;
-      if (b.right) dz[1] += v;
-    }
-  }
+  surface(s, z, dz);
   return dz;
 }
 

@@ -170,7 +170,8 @@ TractorInput ScenarioInputs::tractor_input(double t) const {
   for (int a = 0; a < 3; ++a) {
     const double sa = s - rd.tractor.axle_offset_m(a);  // wheelbase delay: same road, later
     const double yt = rd.tractor.axles[static_cast<std::size_t>(a)].tire_half_track_m;
-    const Eigen::Vector2d z = road_->height_m(sa), dz = road_->slope(sa);
+    Eigen::Vector2d z, dz;
+    road_->surface(sa, z, dz);
     in.z_m[2 * a] = z[0] + road_->crown_height_m(sa, yt);
     in.z_m[2 * a + 1] = z[1] + road_->crown_height_m(sa, -yt);
     in.zdot_mps[2 * a] = v * (dz[0] + road_->crown_slope(sa, yt));
@@ -184,6 +185,17 @@ TractorInput ScenarioInputs::tractor_input(double t) const {
 Eigen::Vector2d ScenarioInputs::front_frame_velocity(double t) const {
   if (s_.kind != Scenario::Kind::road) return {0.0, 0.0};
   return frame_.velocity_mps(t).tail<2>();
+}
+
+void ScenarioInputs::frame_velocities(double t, Eigen::Vector2d& rear_mps, Eigen::Vector2d& front_mps) const {
+  if (s_.kind != Scenario::Kind::road) {
+    rear_mps = frame_velocity(t);
+    front_mps.setZero();
+    return;
+  }
+  const FrameMotion::Vec4 v = frame_.velocity_mps(t);  // one interpolation for the four mounts
+  rear_mps = v.head<2>();
+  front_mps = v.tail<2>();
 }
 
 Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {

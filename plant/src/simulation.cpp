@@ -102,8 +102,8 @@ Model::Vec Simulation::full_state(double t, const Eigen::Ref<const Eigen::Vector
 
 ModelInputs Simulation::inputs_at(double t) const {
   ModelInputs u;
-  u.frame_velocity_mps = inputs_.frame_velocity(t);
-  u.front_frame_velocity_mps = inputs_.front_frame_velocity(t);  // 0 unless a road scenario
+  // The front is 0 unless a road scenario.
+  inputs_.frame_velocities(t, u.frame_velocity_mps, u.front_frame_velocity_mps);
   u.lateral_mps2 = inputs_.lateral_mps2(t);
   u.braking_mps2 = inputs_.braking_mps2(t);
   u.current_cmd_a = current_cmd_;

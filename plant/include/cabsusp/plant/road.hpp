@@ -107,6 +107,8 @@ class RoadProfile {
   // Track heights L/R (ISO + bumps; no crown), m, and their slopes dz/ds.
   Eigen::Vector2d height_m(double s_m) const;
   Eigen::Vector2d slope(double s_m) const;
+  // Both at once (one table lookup): what the tractor's input needs at every grid point.
+  void surface(double s_m, Eigen::Vector2d& z_m, Eigen::Vector2d& dz) const;
   // Height of the crowned surface at lateral offset y (left +), m, and its d/ds.
   double crown_height_m(double s_m, double y_m) const;
   double crown_slope(double s_m, double y_m) const;

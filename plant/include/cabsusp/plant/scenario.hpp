@@ -148,6 +148,8 @@ class ScenarioInputs {
   Eigen::Vector2d frame_displacement(double t) const;
   // Vertical velocity of the frame under the front bushings L/R (road only; else 0), m/s.
   Eigen::Vector2d front_frame_velocity(double t) const;
+  // Both of the above at t (the integrator's right-hand side needs them together).
+  void frame_velocities(double t, Eigen::Vector2d& rear_mps, Eigen::Vector2d& front_mps) const;
   // Lateral acceleration (+ left): the [lateral] pulse, road turns and the crown's lateral
   // gravity component g * cross_slope.
   double lateral_mps2(double t) const;
