@@ -229,6 +229,12 @@ void CvodeSolver::create_cvode(double t0, const Options& options) {
 }
 
 void CvodeSolver::create_erk(double t0, const Options& options) {
+  step_y_ = y_;
+  nv_step_.reset(N_VMake_Serial(static_cast<sunindextype>(n_), step_y_.data(), ctx_.get()));
+  if (!nv_step_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
+  root_info_.assign(static_cast<std::size_t>(num_roots_), 0);
+  max_steps_ = options.max_steps;
+  step_t_ = t0;
   erk_.reset(ERKStepCreate(&CvodeCallbacks::rhs, t0, nv_y_.get(), ctx_.get()));
   if (!erk_) throw CvodeError("ERKStepCreate", ARK_MEM_FAIL, t0, "");
   void* mem = erk_.get();
@@ -251,24 +257,60 @@ CvodeSolver::Stop CvodeSolver::advance(double tout, double tstop) {
     throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_,
                      "tout not after t, or tstop before tout");
   }
-  sunrealtype tret = t_;
   last_message_.clear();
-  int flag = 0;
-  const char* call = "CVode";
-  if (method_ == Method::erk) {
-    call = "ERKStepEvolve";
-    check(ERKStepSetStopTime(erk_.get(), tstop), "ERKStepSetStopTime");
-    flag = ERKStepEvolve(erk_.get(), tout, nv_y_.get(), &tret, ARK_NORMAL);
-  } else {
-    check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
-    flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
-  }
+  if (method_ == Method::erk) return advance_erk(tout, tstop);
+  sunrealtype tret = t_;
+  check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+  const int flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
   t_ = tret;
-  check(flag, call);
-  if (!y_.allFinite()) throw CvodeError(call, flag, t_, "non-finite state after the step");
-  if (flag == CV_ROOT_RETURN) return Stop::root;  // = ARK_ROOT_RETURN
+  check(flag, "CVode");
+  if (!y_.allFinite()) throw CvodeError("CVode", flag, t_, "non-finite state after the step");
+  if (flag == CV_ROOT_RETURN) return Stop::root;
   t_ = tout;  // CV_TSTOP_RETURN: tret == tout; CV_SUCCESS: interpolated at tout
   return Stop::reached;
+}
+
+CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
+  // One step per ERKStepEvolve call (ARK_ONE_STEP), the state at tout from ERKStepGetDky
+  // once a step has reached it: the same dense output ARK_NORMAL returns, without its
+  // per-call cost (a root check at tout, i.e. one more interpolation, at every sample).
+  void* mem = erk_.get();
+  check(ERKStepSetStopTime(mem, tstop), "ERKStepSetStopTime");
+  for (long steps = 0;; ++steps) {
+    if (root_pending_ && root_t_ <= tout) {
+      // A root found in the step that ends at or after tout: reported when the samples
+      // before it have been.
+      root_pending_ = false;
+      y_ = root_y_;
+      t_ = root_t_;
+      return Stop::root;
+    }
+    // After a root return, one more call looks for another root in the rest of that step
+    // (ERKStep returns at the step's end without stepping if there is none).
+    if (!root_pending_ && (after_root_ || step_t_ < tout)) {
+      if (steps >= max_steps_) {
+        throw CvodeError("ERKStepEvolve", ARK_TOO_MUCH_WORK, t_,
+                         "more than " + std::to_string(max_steps_) + " steps before tout");
+      }
+      sunrealtype tret = t_;
+      const int flag = ERKStepEvolve(mem, tstop, nv_step_.get(), &tret, ARK_ONE_STEP);
+      check(flag, "ERKStepEvolve");
+      if (!step_y_.allFinite()) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
+      step_t_ = integrator_t();
+      after_root_ = flag == ARK_ROOT_RETURN;
+      if (after_root_) {
+        root_pending_ = true;
+        root_t_ = tret;
+        root_y_ = step_y_;
+        check(ERKStepGetRootInfo(mem, root_info_.data()), "ERKStepGetRootInfo");
+      }
+      continue;
+    }
+    check(ERKStepGetDky(mem, tout, 0, nv_y_.get()), "ERKStepGetDky");
+    if (!y_.allFinite()) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
+    t_ = tout;
+    return Stop::reached;
+  }
 }
 
 double CvodeSolver::integrator_t() const {
@@ -297,12 +339,16 @@ void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
     check(ERKStepGetCurrentStep(erk_.get(), &h), "ERKStepGetCurrentStep");
     check(ERKStepReset(erk_.get(), t, nv_y_.get()), call);
     if (h > 0.0) check(ERKStepSetInitStep(erk_.get(), h), "ERKStepSetInitStep");
+    step_t_ = t;
+    root_pending_ = false;
+    after_root_ = false;
   } else {
     check(CVodeReInit(mem_.get(), t, nv_y_.get()), call);
   }
 }
 
 std::vector<int> CvodeSolver::roots_found() const {
+  if (method_ == Method::erk) return root_info_;  // kept when the root was found
   std::vector<int> found(static_cast<std::size_t>(num_roots_), 0);
   if (num_roots_ > 0) {
     const int flag = method_ == Method::erk ? ERKStepGetRootInfo(erk_.get(), found.data())

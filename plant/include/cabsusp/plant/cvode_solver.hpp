@@ -13,7 +13,9 @@
 // advance(tout) sets tout as the stop time, so the solver never steps past it: the state is
 // exactly at tout on return (not interpolated), or at a root of the root functions.
 // advance(tout, tstop) lets it step past tout up to tstop (never past: an input kink or the
-// end of the inputs there) and returns the state at tout from its dense output.
+// end of the inputs there) and returns the state at tout from its dense output (erk: one
+// ERKStep step per ERKStepEvolve call in ARK_ONE_STEP mode, the samples inside a step from
+// ERKStepGetDky; a root found past tout is held and reported by the call that reaches it).
 // reinit() restarts the method (bdf: order 1, fresh history; erk: the step size estimate)
 // after an input discontinuity. A one-step method carries no history across a step's end,
 // so erk needs no restart where an input jumps exactly at the end of a step.
@@ -105,6 +107,7 @@ class CvodeSolver {
 
   void create_cvode(double t0, const Options& options);
   void create_erk(double t0, const Options& options);
+  Stop advance_erk(double tout, double tstop);
 
   Method method_;
   Eigen::Index n_;
@@ -116,12 +119,23 @@ class CvodeSolver {
   Eigen::VectorXd atol_;
   double t_;
   std::exception_ptr pending_;
+  // erk: the state at the end of the last step (or at a root found in it) and that step's
+  // end; a root found after the tout of the call that found it, reported by a later call.
+  Eigen::VectorXd step_y_;
+  double step_t_ = 0.0;
+  long max_steps_ = 0;
+  bool root_pending_ = false;
+  bool after_root_ = false;
+  double root_t_ = 0.0;
+  Eigen::VectorXd root_y_;
+  std::vector<int> root_info_;
   std::string last_message_;
 
   // Declared in creation order; destroyed in reverse (CVODE memory first, context last).
   std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter> ctx_;
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_y_;
   std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_atol_;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter> nv_step_;  // wraps step_y_
   std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter> mat_;
   std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter> ls_;
   std::unique_ptr<void, MemoryDeleter> mem_;  // CVODE
