@@ -232,6 +232,8 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
   step_y_ = y_;
   nv_step_.reset(N_VMake_Serial(static_cast<sunindextype>(n_), step_y_.data(), ctx_.get()));
   if (!nv_step_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
+  // ERKStep works in the output vector it is given (its stages combine into it).
+  check(N_VEnableFusedOps_Serial(nv_step_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
   root_info_.assign(static_cast<std::size_t>(num_roots_), 0);
   max_steps_ = options.max_steps;
   step_t_ = t0;
