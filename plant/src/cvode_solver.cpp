@@ -94,9 +94,14 @@ struct CvodeCallbacks {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
       Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
-      Eigen::Map<Eigen::VectorXd> xd(N_VGetArrayPointer(ydot), s->n_);
+      double* const d = N_VGetArrayPointer(ydot);
+      Eigen::Map<Eigen::VectorXd> xd(d, s->n_);
       s->rhs_(t, x, xd);
-      return xd.allFinite() ? 0 : 1;  // 1: recoverable, CVODE retries with a smaller step
+      // A plain loop: Eigen's allFinite on a dynamic-size map costs more than the model here.
+      for (Eigen::Index k = 0; k < s->n_; ++k) {
+        if (!std::isfinite(d[k])) return 1;  // 1: recoverable, CVODE retries with a smaller step
+      }
+      return 0;
     } catch (...) {
       s->pending_ = std::current_exception();
       return -1;

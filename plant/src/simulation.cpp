@@ -67,9 +67,16 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
 
   // The integrated states with the currents of the closed form at t: the currents depend
   // on t alone, so the Jacobian is the integrated states' block of the model's.
-  auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
+  // Only the MR damper's force depends on the currents: with the stock damper the closed
+  // form (an exp) is left out of the right-hand side (the currents' own derivatives, the
+  // only other use, are not integrated).
+  const bool mr = model_.damper() == DamperKind::mr;
+  auto rhs = [this, mr](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
+    Model::Vec full;
+    full.head<n>() = x;
+    full.tail<2>() = mr ? model_.coil_current(coil_i0_a_, current_cmd_, t - coil_t0_s_) : coil_i0_a_;
     Model::Vec xdot_full;
-    model_.rhs(full_state(t, x), inputs_at(t), xdot_full);
+    model_.rhs(full, inputs_at(t), xdot_full);
     xdot = xdot_full.head<n>();
   };
   CvodeSolver::JacFn jac;
