@@ -82,6 +82,76 @@ std::string describe(const std::string& call, int flag, double t_s, const std::s
   return os.str();
 }
 
+// Debian's SUNDIALS is built without optimisation: its serial vector kernels keep every
+// loop variable on the stack, ~20 instructions per element, and on an 8-state vector the
+// stage combinations of ERKStep cost more than the model. The hot kernels are compiled here
+// and put in the vectors' operation tables (SUNDIALS' own extension point; clones inherit
+// the table). Each gives the library's result bit for bit: the same operations in the same
+// order (a linear combination z_j = c_0 x_0j, then + c_i x_ij for i = 1, 2, ...; a linear
+// sum a x + b y, or a (x + y) and a (x - y) where the library takes those for a = b and
+// a = -b, a not +-1; the weighted sum of squares in index order). Its other special cases
+// (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x, x + y = y + x.
+void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
+}
+
+void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  const sunrealtype* const yd = NV_DATA_S(y);
+  sunrealtype* const zd = NV_DATA_S(z);
+  const bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
+  if (!unit && a == b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] + yd[j]);
+  } else if (!unit && a == -b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] - yd[j]);
+  } else {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * xd[j] + b * yd[j];
+  }
+}
+
+int linear_combination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) {
+    scale(c[0], x[0], z);
+    return 0;
+  }
+  if (nvec == 2) {
+    linear_sum(c[0], x[0], c[1], x[1], z);
+    return 0;
+  }
+  for (int i = 1; i < nvec; ++i) {
+    // The library combines vector by vector: an output that is a later input reads its
+    // partial sum. Not how ARKODE or CVODE call it; handed on to keep its result anyway.
+    if (x[i] == z) return N_VLinearCombination_Serial(nvec, c, x, z);
+  }
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* const zd = NV_DATA_S(z);
+  const sunrealtype* const x0 = NV_DATA_S(x[0]);
+  for (sunindextype j = 0; j < n; ++j) {
+    sunrealtype acc = c[0] * x0[j];
+    for (int i = 1; i < nvec; ++i) acc += c[i] * NV_DATA_S(x[i])[j];
+    zd[j] = acc;
+  }
+  return 0;
+}
+
+sunrealtype wrms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  const sunrealtype* const wd = NV_DATA_S(w);
+  sunrealtype sum = 0.0;
+  for (sunindextype j = 0; j < n; ++j) {
+    const sunrealtype p = xd[j] * wd[j];
+    sum += p * p;
+  }
+  const sunrealtype mean = sum / static_cast<sunrealtype>(n);
+  return mean <= 0.0 ? 0.0 : std::sqrt(mean);
+}
+
 }  // namespace
 
 CvodeError::CvodeError(std::string call, int flag, double t_s, const std::string& detail)
@@ -153,6 +223,13 @@ void CvodeSolver::SolverDeleter::operator()(SUNLinearSolver s) const noexcept { 
 void CvodeSolver::MemoryDeleter::operator()(void* mem) const noexcept { CVodeFree(&mem); }
 void CvodeSolver::ErkDeleter::operator()(void* mem) const noexcept { ERKStepFree(&mem); }
 
+void CvodeSolver::use_compiled_kernels(N_Vector v) {
+  v->ops->nvscale = &scale;
+  v->ops->nvlinearsum = &linear_sum;
+  v->ops->nvlinearcombination = &linear_combination;
+  v->ops->nvwrmsnorm = &wrms_norm;
+}
+
 void CvodeSolver::check(int flag, const char* call) {
   if (flag >= 0) return;
   std::string detail = last_message_;
@@ -202,6 +279,7 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
   // The fused vector operations (one loop for a linear combination of the stages, instead
   // of a chain of pairwise sums); the integrator's vectors are clones of this one.
   check(N_VEnableFusedOps_Serial(nv_y_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  use_compiled_kernels(nv_y_.get());
 
   if (method_ == Method::erk) {
     create_erk(t0, options);
@@ -239,6 +317,7 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
   if (!nv_step_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
   // ERKStep works in the output vector it is given (its stages combine into it).
   check(N_VEnableFusedOps_Serial(nv_step_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  use_compiled_kernels(nv_step_.get());
   root_info_.assign(static_cast<std::size_t>(num_roots_), 0);
   max_steps_ = options.max_steps;
   step_t_ = t0;

@@ -95,6 +95,7 @@ class CvodeSolver {
 
  private:
   void check(int flag, const char* call);
+  static void use_compiled_kernels(N_Vector v);  // see cvode_solver.cpp
 
   friend struct CvodeCallbacks;
 
