@@ -2,7 +2,6 @@
 /* cs_candump.c — see cs_candump.h. */
 #include "cs_candump.h"
 
-#include <inttypes.h>
 #include <string.h>
 
 static const char k_hex[] = "0123456789ABCDEF";
@@ -53,6 +52,48 @@ static int put_hex(char *p, uint32_t v, unsigned digits)
     return (int)digits;
 }
 
+/* "(SEC.USEC) IFNAME FRAME\n" and a NUL, by hand: snprintf's format parsing cost more than
+ * the rest of a closed-loop run's bus log. Too long for size: -1, nothing promised in buf. */
+static int put_line(char *buf, size_t size, const cs_candump_rec_t *rec, const char *frame,
+                    size_t frame_len, size_t ifl)
+{
+    char sec[20];
+    size_t sec_len = 0U;
+    size_t total;
+    size_t k = 0U;
+    size_t i;
+    uint64_t v = rec->sec;
+    uint32_t us = rec->usec;
+    do {
+        sec[sec_len++] = (char)('0' + (int)(v % 10U));
+        v /= 10U;
+    } while (v != 0U);
+    total = 1U + sec_len + 1U + 6U + 2U + ifl + 1U + frame_len + 1U;  /* "(" s "." us ") " if " " f "\n" */
+    if (total >= size) {
+        return -1;
+    }
+    buf[k++] = '(';
+    while (sec_len > 0U) {
+        buf[k++] = sec[--sec_len];
+    }
+    buf[k++] = '.';
+    for (i = 0U; i < 6U; ++i) {
+        buf[k + 5U - i] = (char)('0' + (int)(us % 10U));
+        us /= 10U;
+    }
+    k += 6U;
+    buf[k++] = ')';
+    buf[k++] = ' ';
+    (void)memcpy(&buf[k], rec->ifname, ifl);
+    k += ifl;
+    buf[k++] = ' ';
+    (void)memcpy(&buf[k], frame, frame_len);
+    k += frame_len;
+    buf[k++] = '\n';
+    buf[k] = '\0';
+    return (int)k;
+}
+
 int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
 {
     char frame[40];
@@ -60,7 +101,6 @@ int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
     size_t ifl;
     unsigned i;
     const cs_can_frame_t *f;
-    int len;
 
     if ((buf == NULL) || (rec == NULL) || (rec->usec > 999999U) || (rec->sec > CS_CANDUMP_SEC_MAX) ||
         ((rec->dir != '\0') && (rec->dir != 'R') && (rec->dir != 'T'))) {
@@ -117,13 +157,7 @@ int cs_candump_format(char *buf, size_t size, const cs_candump_rec_t *rec)
         frame[n++] = ' ';
         frame[n++] = rec->dir;
     }
-    frame[n] = '\0';
-    len = snprintf(buf, size, "(%" PRIu64 ".%06" PRIu32 ") %s %s\n", rec->sec, rec->usec,
-                   rec->ifname, frame);
-    if ((len < 0) || ((size_t)len >= size)) {
-        return -1;
-    }
-    return len;
+    return put_line(buf, size, rec, frame, n, ifl);
 }
 
 int cs_candump_write(FILE *fp, const cs_candump_rec_t *rec)
