@@ -106,6 +106,38 @@ static void test_crc_check_value(void **state)
     assert_int_equal(cs_frame_crc(0x110U, NULL), 0x00);
 }
 
+/* The CRC's definition bit by bit (polynomial 0x1D, MSB first, init and final XOR 0xFF),
+ * the reference for the codec's byte table: every one-byte message (each table entry) and
+ * every two-byte message (each entry reached from every register value). */
+static uint8_t crc8_bitwise(const uint8_t *data, size_t len)
+{
+    uint8_t crc = 0xFFU;
+    size_t i;
+    unsigned bit;
+    for (i = 0U; i < len; ++i) {
+        crc = (uint8_t)(crc ^ data[i]);
+        for (bit = 0U; bit < 8U; ++bit) {
+            crc = ((crc & 0x80U) != 0U) ? (uint8_t)((uint8_t)(crc << 1) ^ 0x1DU) : (uint8_t)(crc << 1);
+        }
+    }
+    return (uint8_t)(crc ^ 0xFFU);
+}
+
+static void test_crc_every_byte(void **state)
+{
+    unsigned a;
+    unsigned b;
+    (void)state;
+    for (a = 0U; a < 256U; ++a) {
+        const uint8_t one[1] = {(uint8_t)a};
+        assert_int_equal(cs_crc8_j1850(one, 1U), crc8_bitwise(one, 1U));
+        for (b = 0U; b < 256U; ++b) {
+            const uint8_t two[2] = {(uint8_t)a, (uint8_t)b};
+            assert_int_equal(cs_crc8_j1850(two, 2U), crc8_bitwise(two, 2U));
+        }
+    }
+}
+
 /* ---- The DBC agrees with config.h / cs_types.h / failsafe.h -------------------------- */
 
 static void test_dbc_matches_firmware(void **state)
@@ -897,6 +929,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_crc_check_value),
+        cmocka_unit_test(test_crc_every_byte),
         cmocka_unit_test(test_dbc_matches_firmware),
         cmocka_unit_test(test_sensor_round_trip),
         cmocka_unit_test(test_damper_cmd_round_trip),
