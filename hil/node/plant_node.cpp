@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -226,7 +227,9 @@ struct PlantNode::Impl {
       rec.usec = static_cast<std::uint32_t>(stamp_us % 1000000);
     }
     const std::string ifn = log_ifname();
-    std::snprintf(rec.ifname, sizeof rec.ifname, "%s", ifn.c_str());
+    // Truncated like snprintf would, without its format parsing (a line per frame); rec is
+    // zeroed, so the name stays NUL-terminated.
+    std::memcpy(rec.ifname, ifn.data(), std::min(ifn.size(), sizeof rec.ifname - 1));
     rec.dir = 0;
     rec.frame = f;
     char line[CS_CANDUMP_LINE_MAX];
