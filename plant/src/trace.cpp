@@ -4,7 +4,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include "cabsusp/plant/errors.hpp"
@@ -55,7 +57,88 @@ void plant_values(const Simulation& sim, double* v) {
   v[26] = o.bpost_acc_mps2[1];
   v[27] = o.bpost_acc_mps2[2];
 }
+// 10^k, k = 0..27: exact in x87 extended precision (5^27 < 2^64).
+constexpr long double kPow10[28] = {1e0L,  1e1L,  1e2L,  1e3L,  1e4L,  1e5L,  1e6L,  1e7L,
+                                    1e8L,  1e9L,  1e10L, 1e11L, 1e12L, 1e13L, 1e14L, 1e15L,
+                                    1e16L, 1e17L, 1e18L, 1e19L, 1e20L, 1e21L, 1e22L, 1e23L,
+                                    1e24L, 1e25L, 1e26L, 1e27L};
+static_assert(std::numeric_limits<long double>::digits >= 64, "format_g9 needs x87 extended precision");
+
+// |v| 10^(8 - x) in extended precision: one rounding, relative error below 2^-64.
+long double scaled(double a, int x) {
+  const int k = 8 - x;
+  return k >= 0 ? static_cast<long double>(a) * kPow10[k] : static_cast<long double>(a) / kPow10[-k];
+}
 }  // namespace
+
+char* format_g9(char* first, char* last, double v) {
+  constexpr int kRoom = 24;  // the longest text, "-1.23456789e-308", and then some
+  const auto slow = [&]() -> char* {
+    const std::to_chars_result r = std::to_chars(first, last, v, std::chars_format::general, 9);
+    return r.ec == std::errc() ? r.ptr : nullptr;
+  };
+  if (!std::isfinite(v) || last - first < kRoom) return slow();
+  char* p = first;
+  if (std::signbit(v)) *p++ = '-';
+  const double a = std::fabs(v);
+  if (a == 0.0) {
+    *p++ = '0';
+    return p;
+  }
+  // x = floor(log10 a): estimated from the binary exponent (never above, at most one below),
+  // then corrected so that the scaled value has nine digits before the point.
+  int e2 = 0;
+  std::frexp(a, &e2);
+  int x = static_cast<int>(std::floor(static_cast<double>(e2 - 1) * 0.30102999566398120));
+  if (x < -19 || x > 16) return slow();
+  long double s = scaled(a, x);
+  if (s >= 1e9L) s = scaled(a, ++x);
+  if (s < 1e8L || s >= 1e9L) return slow();
+  // Round half to even, as printf does; the scaled value is within ~1e-10 of the exact
+  // product, so only a fraction near one half is in doubt: that one goes to std::to_chars.
+  const long double whole = std::floor(s);
+  const long double frac = s - whole;
+  if (std::fabs(frac - 0.5L) < 1e-6L) return slow();
+  auto d = static_cast<std::uint32_t>(whole) + (frac > 0.5L ? 1U : 0U);
+  if (d == 1000000000U) {  // rounded up to the next power of ten
+    d = 100000000U;
+    ++x;
+  }
+  char digits[9];
+  for (int i = 8; i >= 0; --i) {
+    digits[i] = static_cast<char>('0' + d % 10U);
+    d /= 10U;
+  }
+  int n = 9;  // significant digits left once trailing zeros are dropped (%g drops them)
+  while (n > 1 && digits[n - 1] == '0') --n;
+  if (x >= -4 && x < 9) {  // %g: fixed notation for exponents -4 .. precision - 1
+    if (x >= 0) {
+      for (int i = 0; i <= x; ++i) *p++ = digits[i];
+      if (n > x + 1) {
+        *p++ = '.';
+        for (int i = x + 1; i < n; ++i) *p++ = digits[i];
+      }
+    } else {
+      *p++ = '0';
+      *p++ = '.';
+      for (int i = 0; i < -x - 1; ++i) *p++ = '0';
+      for (int i = 0; i < n; ++i) *p++ = digits[i];
+    }
+    return p;
+  }
+  *p++ = digits[0];
+  if (n > 1) {
+    *p++ = '.';
+    for (int i = 1; i < n; ++i) *p++ = digits[i];
+  }
+  *p++ = 'e';
+  *p++ = x < 0 ? '-' : '+';
+  const int ax = x < 0 ? -x : x;
+  if (ax >= 10) *p++ = static_cast<char>('0' + ax / 10);
+  else *p++ = '0';
+  *p++ = static_cast<char>('0' + ax % 10);
+  return p;
+}
 
 TraceFormat trace_format_of(const std::string& path) {
   const std::string ext = ".npy";
@@ -160,7 +243,9 @@ void TraceWriter::row_csv(const Simulation& sim, const double* extra) {
     if (c >= kFirstCount && c < kFirstCount + kCounts) {
       put(std::to_chars(p, end, static_cast<unsigned>(v[c])));
     } else {
-      put(std::to_chars(p, end, v[c], std::chars_format::general, 9));
+      char* const q = format_g9(p, end, v[c]);
+      if (q == nullptr || q == end) put({end, std::errc::value_too_large});
+      p = q;
     }
   }
   for (std::size_t i = 0; i < extra_.size(); ++i) {

@@ -39,6 +39,13 @@ enum class TraceFormat { csv, npy };
 TraceFormat trace_format_of(const std::string& path);
 const char* trace_format_name(TraceFormat f);
 
+// printf's "%.9g" (the C locale) of v into [first, last): the CSV text of a real column.
+// Returns the end of the text, or nullptr if it does not fit (as std::to_chars, whose text
+// it is; this one scales and rounds in extended precision and hands the few values within
+// a rounding error of a half-way point, and exponents beyond +-17, to std::to_chars, which
+// costs several times more per value).
+char* format_g9(char* first, char* last, double v);
+
 struct TraceColumn {
   std::string name;
   int decimals = 0;  // CSV: fixed-point text with this many decimals (0: an integer)
