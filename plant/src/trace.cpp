@@ -87,19 +87,20 @@ char* format_g9(char* first, char* last, double v) {
   }
   // x = floor(log10 a): estimated from the binary exponent (never above, at most one below),
   // then corrected so that the scaled value has nine digits before the point.
-  int e2 = 0;
-  std::frexp(a, &e2);
-  int x = static_cast<int>(std::floor(static_cast<double>(e2 - 1) * 0.30102999566398120));
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>(bits >> 52) - 1023;  // a in [2^e2, 2^(e2+1)); subnormals: far out
+  int x = (e2 * 78913) >> 18;  // floor(e2 log10 2), exact for |e2| < 2^11 (arithmetic shift)
   if (x < -19 || x > 16) return slow();
   long double s = scaled(a, x);
   if (s >= 1e9L) s = scaled(a, ++x);
   if (s < 1e8L || s >= 1e9L) return slow();
   // Round half to even, as printf does; the scaled value is within ~1e-10 of the exact
   // product, so only a fraction near one half is in doubt: that one goes to std::to_chars.
-  const long double whole = std::floor(s);
-  const long double frac = s - whole;
-  if (std::fabs(frac - 0.5L) < 1e-6L) return slow();
-  auto d = static_cast<std::uint32_t>(whole) + (frac > 0.5L ? 1U : 0U);
+  auto d = static_cast<std::uint32_t>(s);  // s > 0: truncation is the floor
+  const long double frac = s - static_cast<long double>(d);
+  if (frac > 0.5L - 1e-6L && frac < 0.5L + 1e-6L) return slow();
+  if (frac > 0.5L) ++d;
   if (d == 1000000000U) {  // rounded up to the next power of ten
     d = 100000000U;
     ++x;
