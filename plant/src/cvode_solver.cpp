@@ -131,10 +131,11 @@ int linear_combination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   sunrealtype* const zd = NV_DATA_S(z);
   const sunrealtype* const x0 = NV_DATA_S(x[0]);
-  for (sunindextype j = 0; j < n; ++j) {
-    sunrealtype acc = c[0] * x0[j];
-    for (int i = 1; i < nvec; ++i) acc += c[i] * NV_DATA_S(x[i])[j];
-    zd[j] = acc;
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const sunrealtype ci = c[i];
+    const sunrealtype* const xi = NV_DATA_S(x[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
   }
   return 0;
 }
