@@ -141,6 +141,38 @@ char* format_g9(char* first, char* last, double v) {
   return p;
 }
 
+char* format_fixed(char* first, char* last, double v, int decimals) {
+  constexpr int kRoom = 40;  // sign, 15 digits before the point, the point, 9 after, and then some
+  const auto slow = [&]() -> char* {
+    const std::to_chars_result r = std::to_chars(first, last, v, std::chars_format::fixed, decimals);
+    return r.ec == std::errc() ? r.ptr : nullptr;
+  };
+  if (!std::isfinite(v) || decimals < 0 || decimals > 9 || last - first < kRoom) return slow();
+  const double a = std::fabs(v);
+  const long double s = static_cast<long double>(a) * kPow10[decimals];
+  // Below 1e15 the product's error (< 2^-64 relative) is under 1e-4: only a fraction that
+  // close to one half is in doubt (printf rounds the exact value, half to even).
+  if (!(s < 1e15L)) return slow();
+  auto whole = static_cast<std::uint64_t>(s);
+  const long double frac = s - static_cast<long double>(whole);
+  if (frac > 0.5L - 1e-4L && frac < 0.5L + 1e-4L) return slow();
+  if (frac > 0.5L) ++whole;
+  char digits[20];
+  int n = 0;
+  do {
+    digits[n++] = static_cast<char>('0' + whole % 10U);
+    whole /= 10U;
+  } while (whole != 0U || n <= decimals);  // at least one digit before the point
+  char* p = first;
+  if (std::signbit(v)) *p++ = '-';  // printf keeps the sign of a value that rounds to zero
+  while (n > decimals) *p++ = digits[--n];
+  if (decimals > 0) {
+    *p++ = '.';
+    while (n > 0) *p++ = digits[--n];
+  }
+  return p;
+}
+
 TraceFormat trace_format_of(const std::string& path) {
   const std::string ext = ".npy";
   return path.size() > ext.size() && path.compare(path.size() - ext.size(), ext.size(), ext) == 0
@@ -238,7 +270,12 @@ void TraceWriter::row_csv(const Simulation& sim, const double* extra) {
     }
     p = r.ptr;
   };
-  put(std::to_chars(p, end, sim.sample().t_s, std::chars_format::fixed, 3));
+  const auto put_fixed = [&](double x, int decimals) {
+    char* const q = format_fixed(p, end, x, decimals);
+    if (q == nullptr || q == end) put({end, std::errc::value_too_large});
+    p = q;
+  };
+  put_fixed(sim.sample().t_s, 3);
   for (int c = 1; c < kPlantColumns; ++c) {
     *p++ = ',';
     if (c >= kFirstCount && c < kFirstCount + kCounts) {
@@ -251,7 +288,7 @@ void TraceWriter::row_csv(const Simulation& sim, const double* extra) {
   }
   for (std::size_t i = 0; i < extra_.size(); ++i) {
     *p++ = ',';
-    put(std::to_chars(p, end, extra[i], std::chars_format::fixed, extra_[i].decimals));
+    put_fixed(extra[i], extra_[i].decimals);
   }
   *p++ = '\n';
   out_.write(line_.data(), static_cast<std::size_t>(p - line_.data()));  // one whole row

@@ -46,6 +46,11 @@ const char* trace_format_name(TraceFormat f);
 // costs several times more per value).
 char* format_g9(char* first, char* last, double v);
 
+// printf's "%.Nf" of v, N = decimals (0 to 9; others go to std::to_chars): the text of t_s
+// and of an appended column. The same scheme: the values within 1e-4 of a half-way point
+// after scaling, and those of 1e15 and more scaled, by std::to_chars.
+char* format_fixed(char* first, char* last, double v, int decimals);
+
 struct TraceColumn {
   std::string name;
   int decimals = 0;  // CSV: fixed-point text with this many decimals (0: an integer)
