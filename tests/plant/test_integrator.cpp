@@ -3,6 +3,7 @@
 // plant against the closed-form solution of a single decoupled mode.
 #include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "cabsusp/plant/cvode_solver.hpp"
 #include "cabsusp/plant/errors.hpp"
@@ -57,6 +58,42 @@ static void solver_finds_roots(void** state) {
   assert_int_equal(s.roots_found()[0], 1);
   assert_true(s.advance(1.0) == CvodeSolver::Stop::reached);
   ASSERT_NEAR(s.x()[0], 1.0, 1e-9);
+}
+
+// erk steps freely past the samples asked for: a root in a step beyond the sample is
+// reported at the call whose sample is past it, and two roots in one step both, in order.
+// x' = 1 from 0, roots x - 0.3 and x - 0.31 (one step of the linear solution covers both).
+static void erk_reports_roots_past_the_sample_in_order(void** state) {
+  (void)state;
+  auto rhs = [](double, CvodeSolver::ConstVecRef, CvodeSolver::VecRef xd) { xd[0] = 1.0; };
+  auto roots = [](double, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef g) {
+    g[0] = x[0] - 0.3;
+    g[1] = x[0] - 0.31;
+  };
+  CvodeSolver::Options o = opts(1, 1e-6, 1e-8);
+  o.method = CvodeSolver::Method::erk;
+  CvodeSolver s(0.0, Eigen::VectorXd::Zero(1), rhs, nullptr, 2, roots, o);
+  std::vector<double> root_t;
+  std::vector<int> root_which;
+  for (int k = 1; k <= 500; ++k) {
+    const double tout = k * 1e-3;
+    for (;;) {
+      const CvodeSolver::Stop r = s.advance(tout, 1.0);
+      if (r == CvodeSolver::Stop::reached) break;
+      root_t.push_back(s.t());
+      const std::vector<int> f = s.roots_found();
+      root_which.push_back(f[0] != 0 ? 0 : 1);
+      assert_true(s.t() <= tout + 1e-12);  // never a root after the sample it comes with
+    }
+    assert_true(s.t() == tout);
+    ASSERT_NEAR(s.x()[0], tout, 1e-9);  // the sample itself, interpolated in the step
+  }
+  assert_int_equal(root_t.size(), 2);
+  ASSERT_NEAR(root_t[0], 0.3, 1e-9);
+  ASSERT_NEAR(root_t[1], 0.31, 1e-9);
+  assert_int_equal(root_which[0], 0);
+  assert_int_equal(root_which[1], 1);
+  assert_true(s.integrator_t() > 0.5);  // it did step past the samples
 }
 
 // A failure is an exception naming the call, the flag and the simulated time.
@@ -173,6 +210,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(solver_stops_exactly_and_is_accurate),
       cmocka_unit_test(solver_finds_roots),
+      cmocka_unit_test(erk_reports_roots_past_the_sample_in_order),
       cmocka_unit_test(solver_failure_names_call_flag_and_time),
       cmocka_unit_test(model_jacobian_matches_finite_differences),
       cmocka_unit_test(plant_matches_closed_form_roll_mode),
