@@ -185,19 +185,18 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   aug.block(dof, n + mu, dof, TractorModel::kWheels) = minv * model.input_damping();
   aug.block(n, n + mu, mu, mu).setIdentity();
   const Eigen::MatrixXd e = (aug * h_).exp();
-  // Per grid point, all with fixed-size matrices and one product each (coefficient-based,
-  // no general matrix-vector kernel; the per-step cost is setup for a long road run):
-  //   x_{j+1} = Exx x_j + G0 U_j + G1 U_{j+1},  G0 = Exu - Exs / h, G1 = Exs / h
-  //   (the first-order hold's slope S_j = (U_{j+1} - U_j) / h folded in), and the mount
-  //   outputs [z; v; a] = C x_j + D [U_j; udot_j], where a = rows M^-1 (-K q - C qd + Ku u +
-  //   Cu udot + Fw w) is folded into the rows too.
+  // Fixed-size copies for the loop (no allocation per step): x_{j+1} = Exx x_j + Exu U_j + Exs S_j.
   using MatX = Eigen::Matrix<double, n, n>;
   using MatU = Eigen::Matrix<double, n, mu>;
-  constexpr int nw = TractorModel::kWheels, nd = mu + nw;  // D's inputs [U; udot]
+  using MatQ = Eigen::Matrix<double, dof, dof>;
+  using MatW = Eigen::Matrix<double, dof, TractorModel::kWheels>;
   const MatX exx = e.topLeftCorner(n, n);
-  const MatU exs_h = e.block(0, n + mu, n, mu) / h_;
-  const MatU g0 = e.block(0, n, n, mu) - exs_h;
-  const MatU& g1 = exs_h;
+  const MatU exu = e.block(0, n, n, mu);
+  const MatU exs = e.block(0, n + mu, n, mu);
+  // qdd = M^-1 (-K q - C qd + Ku u + Cu udot + Fw w), for the mount accelerations.
+  const MatQ mk = minv * model.stiffness(), mc = minv * model.damping();
+  const MatW mku = minv * model.input_stiffness(), mcu = minv * model.input_damping();
+  const Eigen::Matrix<double, dof, 2> mfw = minv * model.accel_forcing();
 
   const long count = static_cast<long>(std::floor(duration_s / h_ + 1e-9)) + 2;
   q_.resize(4, count);
@@ -209,35 +208,30 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
                         p.cab_front_half_width_m, -p.cab_front_half_width_m};
   Eigen::Matrix<double, 4, dof> rows;
   for (int m = 0; m < 4; ++m) rows.row(m) = model.point_row(mx[m], my[m]);
-  Eigen::Matrix<double, 12, n> c = Eigen::Matrix<double, 12, n>::Zero();
-  Eigen::Matrix<double, 12, nd> d = Eigen::Matrix<double, 12, nd>::Zero();
-  c.block<4, dof>(0, 0) = rows;    // z: positions
-  c.block<4, dof>(4, dof) = rows;  // v: velocities
-  const Eigen::Matrix<double, 4, dof> rm = rows * minv;
-  c.block<4, dof>(8, 0) = -rm * model.stiffness();
-  c.block<4, dof>(8, dof) = -rm * model.damping();
-  d.block<4, nw>(8, 0) = rm * model.input_stiffness();
-  d.block<4, 2>(8, nw) = rm * model.accel_forcing();
-  d.block<4, nw>(8, mu) = rm * model.input_damping();
 
   auto pack = [](const TractorInput& in) {
-    Eigen::Matrix<double, nd, 1> u;
-    u << in.z_m, in.lateral_mps2, in.braking_mps2, in.zdot_mps;
+    Eigen::Matrix<double, mu, 1> u;
+    u << in.z_m, in.lateral_mps2, in.braking_mps2;
     return u;
   };
   Eigen::Matrix<double, n, 1> x = Eigen::Matrix<double, n, 1>::Zero();  // static equilibrium
-  Eigen::Matrix<double, nd, 1> u = pack(input(0.0));
+  TractorInput in = input(0.0);
+  Eigen::Matrix<double, mu, 1> u = pack(in);
   for (long j = 0; j < count; ++j) {
-    const Eigen::Matrix<double, 12, 1> out = c.lazyProduct(x) + d.lazyProduct(u);
-    z_.col(j) = out.segment<4>(0);
-    v_.col(j) = out.segment<4>(4);
-    a_.col(j) = out.segment<4>(8);
-    q_.col(j) << x.head<3>(), x[TractorModel::kBeaming];
+    const auto qpos = x.head<dof>();
+    const auto qvel = x.tail<dof>();
+    q_.col(j) << qpos.head<3>(), qpos[TractorModel::kBeaming];
+    const Eigen::Matrix<double, dof, 1> qdd =
+        -mk * qpos - mc * qvel + mku * in.z_m + mcu * in.zdot_mps +
+        mfw * Eigen::Vector2d(in.lateral_mps2, in.braking_mps2);
+    v_.col(j) = rows * qvel;
+    a_.col(j) = rows * qdd;
+    z_.col(j) = rows * qpos;
     if (j + 1 == count) break;
-    const Eigen::Matrix<double, nd, 1> un = pack(input(static_cast<double>(j + 1) * h_));
-    const Eigen::Matrix<double, n, 1> xn =  // lazy products do not guard against aliasing
-        exx.lazyProduct(x) + g0.lazyProduct(u.head<mu>()) + g1.lazyProduct(un.head<mu>());
-    x = xn;
+    const TractorInput next = input(static_cast<double>(j + 1) * h_);
+    const Eigen::Matrix<double, mu, 1> un = pack(next);
+    x = exx * x + exu * u + exs * ((un - u) / h_);
+    in = next;
     u = un;
   }
   if (!q_.allFinite() || !v_.allFinite()) throw RunError("FrameMotion: non-finite tractor state");
