@@ -438,12 +438,8 @@ std::vector<int> CvodeSolver::roots_found() const {
   if (method_ == Method::erk) return root_info_;  // kept when the root was found
   std::vector<int> found(static_cast<std::size_t>(num_roots_), 0);
   if (num_roots_ > 0) {
-    const int flag = method_ == Method::erk ? ERKStepGetRootInfo(erk_.get(), found.data())
-                                            : CVodeGetRootInfo(mem_.get(), found.data());
-    if (flag < 0) {
-      throw CvodeError(method_ == Method::erk ? "ERKStepGetRootInfo" : "CVodeGetRootInfo", flag,
-                       t_, "");
-    }
+    const int flag = CVodeGetRootInfo(mem_.get(), found.data());
+    if (flag < 0) throw CvodeError("CVodeGetRootInfo", flag, t_, "");
   }
   return found;
 }

@@ -12,7 +12,7 @@
 //
 // CSV: one header line of the names, one line per sample; t_s "%.3f", counts "%u", every
 // other plant value "%.9g" (format_g9 below), an appended column fixed with its decimals
-// (std::to_chars); all the same text as printf's.
+// (t_s and those by format_fixed below); all the same text as printf's.
 // NPY (NumPy format 1.0): a structured array of shape (rows,), one little-endian float64
 // field per column, named as in the CSV header, so np.load(F)["d_L_m"] is a column. Values
 // are the doubles themselves (t_s is k/1000 exactly as the CSV text reads back; counts and
