@@ -5,7 +5,7 @@
 set(PLANT_TEST_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../../firmware/include)
 
 foreach(t statics modes integrator freqresp mr_damper sensor_chain scenario files bumpstop
-          road_tractor road_profile road_cab road_files toml_reader trace_format)
+          road_tractor road_profile road_cab road_files toml_reader trace_format vector_kernels)
   add_cmocka_test(plant_${t} SOURCES test_${t}.cpp LIBS cabsusp_plant LABELS plant)
   target_include_directories(plant_${t} PRIVATE ${PLANT_TEST_INCLUDES})
 endforeach()
