@@ -82,6 +82,77 @@ std::string describe(const std::string& call, int flag, double t_s, const std::s
   return os.str();
 }
 
+// Debian's SUNDIALS is built without optimisation: its serial vector kernels keep every
+// loop variable on the stack, ~20 instructions per element, and on an 8-state vector the
+// stage combinations of ERKStep cost more than the model. The hot kernels are compiled here
+// and put in the vectors' operation tables (SUNDIALS' own extension point; clones inherit
+// the table). Each gives the library's result bit for bit: the same operations in the same
+// order (a linear combination z_j = c_0 x_0j, then + c_i x_ij for i = 1, 2, ...; a linear
+// sum a x + b y, or a (x + y) and a (x - y) where the library takes those for a = b and
+// a = -b, a not +-1; the weighted sum of squares in index order). Its other special cases
+// (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x, x + y = y + x.
+void scale(sunrealtype c, N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
+}
+
+void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  const sunrealtype* const yd = NV_DATA_S(y);
+  sunrealtype* const zd = NV_DATA_S(z);
+  const bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
+  if (!unit && a == b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] + yd[j]);
+  } else if (!unit && a == -b) {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * (xd[j] - yd[j]);
+  } else {
+    for (sunindextype j = 0; j < n; ++j) zd[j] = a * xd[j] + b * yd[j];
+  }
+}
+
+int linear_combination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
+  if (nvec < 1) return -1;
+  if (nvec == 1) {
+    scale(c[0], x[0], z);
+    return 0;
+  }
+  if (nvec == 2) {
+    linear_sum(c[0], x[0], c[1], x[1], z);
+    return 0;
+  }
+  for (int i = 1; i < nvec; ++i) {
+    // The library combines vector by vector: an output that is a later input reads its
+    // partial sum. Not how ARKODE or CVODE call it; handed on to keep its result anyway.
+    if (x[i] == z) return N_VLinearCombination_Serial(nvec, c, x, z);
+  }
+  const sunindextype n = NV_LENGTH_S(z);
+  sunrealtype* const zd = NV_DATA_S(z);
+  const sunrealtype* const x0 = NV_DATA_S(x[0]);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
+  for (int i = 1; i < nvec; ++i) {
+    const sunrealtype ci = c[i];
+    const sunrealtype* const xi = NV_DATA_S(x[i]);
+    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
+  }
+  return 0;
+}
+
+sunrealtype wrms_norm(N_Vector x, N_Vector w) {
+  const sunindextype n = NV_LENGTH_S(x);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  const sunrealtype* const wd = NV_DATA_S(w);
+  sunrealtype sum = 0.0;
+  for (sunindextype j = 0; j < n; ++j) {
+    const sunrealtype p = xd[j] * wd[j];
+    sum += p * p;
+  }
+  const sunrealtype mean = sum / static_cast<sunrealtype>(n);
+  return mean <= 0.0 ? 0.0 : std::sqrt(mean);
+}
+
 }  // namespace
 
 CvodeError::CvodeError(std::string call, int flag, double t_s, const std::string& detail)
@@ -94,9 +165,14 @@ struct CvodeCallbacks {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
       Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
-      Eigen::Map<Eigen::VectorXd> xd(N_VGetArrayPointer(ydot), s->n_);
+      double* const d = N_VGetArrayPointer(ydot);
+      Eigen::Map<Eigen::VectorXd> xd(d, s->n_);
       s->rhs_(t, x, xd);
-      return xd.allFinite() ? 0 : 1;  // 1: recoverable, CVODE retries with a smaller step
+      // A plain loop: Eigen's allFinite on a dynamic-size map costs more than the model here.
+      for (Eigen::Index k = 0; k < s->n_; ++k) {
+        if (!std::isfinite(d[k])) return 1;  // 1: recoverable, CVODE retries with a smaller step
+      }
+      return 0;
     } catch (...) {
       s->pending_ = std::current_exception();
       return -1;
@@ -148,6 +224,13 @@ void CvodeSolver::SolverDeleter::operator()(SUNLinearSolver s) const noexcept { 
 void CvodeSolver::MemoryDeleter::operator()(void* mem) const noexcept { CVodeFree(&mem); }
 void CvodeSolver::ErkDeleter::operator()(void* mem) const noexcept { ERKStepFree(&mem); }
 
+void CvodeSolver::use_compiled_kernels(N_Vector v) {
+  v->ops->nvscale = &scale;
+  v->ops->nvlinearsum = &linear_sum;
+  v->ops->nvlinearcombination = &linear_combination;
+  v->ops->nvwrmsnorm = &wrms_norm;
+}
+
 void CvodeSolver::check(int flag, const char* call) {
   if (flag >= 0) return;
   std::string detail = last_message_;
@@ -197,6 +280,7 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
   // The fused vector operations (one loop for a linear combination of the stages, instead
   // of a chain of pairwise sums); the integrator's vectors are clones of this one.
   check(N_VEnableFusedOps_Serial(nv_y_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  use_compiled_kernels(nv_y_.get());
 
   if (method_ == Method::erk) {
     create_erk(t0, options);
@@ -229,6 +313,15 @@ void CvodeSolver::create_cvode(double t0, const Options& options) {
 }
 
 void CvodeSolver::create_erk(double t0, const Options& options) {
+  step_y_ = y_;
+  nv_step_.reset(N_VMake_Serial(static_cast<sunindextype>(n_), step_y_.data(), ctx_.get()));
+  if (!nv_step_) throw CvodeError("N_VMake_Serial", CV_MEM_FAIL, t0, "");
+  // ERKStep works in the output vector it is given (its stages combine into it).
+  check(N_VEnableFusedOps_Serial(nv_step_.get(), SUNTRUE), "N_VEnableFusedOps_Serial");
+  use_compiled_kernels(nv_step_.get());
+  root_info_.assign(static_cast<std::size_t>(num_roots_), 0);
+  max_steps_ = options.max_steps;
+  step_t_ = t0;
   erk_.reset(ERKStepCreate(&CvodeCallbacks::rhs, t0, nv_y_.get(), ctx_.get()));
   if (!erk_) throw CvodeError("ERKStepCreate", ARK_MEM_FAIL, t0, "");
   void* mem = erk_.get();
@@ -251,24 +344,60 @@ CvodeSolver::Stop CvodeSolver::advance(double tout, double tstop) {
     throw CvodeError(method_ == Method::erk ? "ERKStepEvolve" : "CVode", CV_ILL_INPUT, t_,
                      "tout not after t, or tstop before tout");
   }
-  sunrealtype tret = t_;
   last_message_.clear();
-  int flag = 0;
-  const char* call = "CVode";
-  if (method_ == Method::erk) {
-    call = "ERKStepEvolve";
-    check(ERKStepSetStopTime(erk_.get(), tstop), "ERKStepSetStopTime");
-    flag = ERKStepEvolve(erk_.get(), tout, nv_y_.get(), &tret, ARK_NORMAL);
-  } else {
-    check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
-    flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
-  }
+  if (method_ == Method::erk) return advance_erk(tout, tstop);
+  sunrealtype tret = t_;
+  check(CVodeSetStopTime(mem_.get(), tstop), "CVodeSetStopTime");
+  const int flag = CVode(mem_.get(), tout, nv_y_.get(), &tret, CV_NORMAL);
   t_ = tret;
-  check(flag, call);
-  if (!y_.allFinite()) throw CvodeError(call, flag, t_, "non-finite state after the step");
-  if (flag == CV_ROOT_RETURN) return Stop::root;  // = ARK_ROOT_RETURN
+  check(flag, "CVode");
+  if (!y_.allFinite()) throw CvodeError("CVode", flag, t_, "non-finite state after the step");
+  if (flag == CV_ROOT_RETURN) return Stop::root;
   t_ = tout;  // CV_TSTOP_RETURN: tret == tout; CV_SUCCESS: interpolated at tout
   return Stop::reached;
+}
+
+CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
+  // One step per ERKStepEvolve call (ARK_ONE_STEP), the state at tout from ERKStepGetDky
+  // once a step has reached it: the same dense output ARK_NORMAL returns, without its
+  // per-call cost (a root check at tout, i.e. one more interpolation, at every sample).
+  void* mem = erk_.get();
+  check(ERKStepSetStopTime(mem, tstop), "ERKStepSetStopTime");
+  for (long steps = 0;; ++steps) {
+    if (root_pending_ && root_t_ <= tout) {
+      // A root found in the step that ends at or after tout: reported when the samples
+      // before it have been.
+      root_pending_ = false;
+      y_ = root_y_;
+      t_ = root_t_;
+      return Stop::root;
+    }
+    // After a root return, one more call looks for another root in the rest of that step
+    // (ERKStep returns at the step's end without stepping if there is none).
+    if (!root_pending_ && (after_root_ || step_t_ < tout)) {
+      if (steps >= max_steps_) {
+        throw CvodeError("ERKStepEvolve", ARK_TOO_MUCH_WORK, t_,
+                         "more than " + std::to_string(max_steps_) + " steps before tout");
+      }
+      sunrealtype tret = t_;
+      const int flag = ERKStepEvolve(mem, tstop, nv_step_.get(), &tret, ARK_ONE_STEP);
+      check(flag, "ERKStepEvolve");
+      if (!step_y_.allFinite()) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
+      step_t_ = integrator_t();
+      after_root_ = flag == ARK_ROOT_RETURN;
+      if (after_root_) {
+        root_pending_ = true;
+        root_t_ = tret;
+        root_y_ = step_y_;
+        check(ERKStepGetRootInfo(mem, root_info_.data()), "ERKStepGetRootInfo");
+      }
+      continue;
+    }
+    check(ERKStepGetDky(mem, tout, 0, nv_y_.get()), "ERKStepGetDky");
+    if (!y_.allFinite()) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
+    t_ = tout;
+    return Stop::reached;
+  }
 }
 
 double CvodeSolver::integrator_t() const {
@@ -297,20 +426,20 @@ void CvodeSolver::reinit(double t, const Eigen::VectorXd& x) {
     check(ERKStepGetCurrentStep(erk_.get(), &h), "ERKStepGetCurrentStep");
     check(ERKStepReset(erk_.get(), t, nv_y_.get()), call);
     if (h > 0.0) check(ERKStepSetInitStep(erk_.get(), h), "ERKStepSetInitStep");
+    step_t_ = t;
+    root_pending_ = false;
+    after_root_ = false;
   } else {
     check(CVodeReInit(mem_.get(), t, nv_y_.get()), call);
   }
 }
 
 std::vector<int> CvodeSolver::roots_found() const {
+  if (method_ == Method::erk) return root_info_;  // kept when the root was found
   std::vector<int> found(static_cast<std::size_t>(num_roots_), 0);
   if (num_roots_ > 0) {
-    const int flag = method_ == Method::erk ? ERKStepGetRootInfo(erk_.get(), found.data())
-                                            : CVodeGetRootInfo(mem_.get(), found.data());
-    if (flag < 0) {
-      throw CvodeError(method_ == Method::erk ? "ERKStepGetRootInfo" : "CVodeGetRootInfo", flag,
-                       t_, "");
-    }
+    const int flag = CVodeGetRootInfo(mem_.get(), found.data());
+    if (flag < 0) throw CvodeError("CVodeGetRootInfo", flag, t_, "");
   }
   return found;
 }

@@ -67,9 +67,16 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
 
   // The integrated states with the currents of the closed form at t: the currents depend
   // on t alone, so the Jacobian is the integrated states' block of the model's.
-  auto rhs = [this](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
+  // Only the MR damper's force depends on the currents: with the stock damper the closed
+  // form (an exp) is left out of the right-hand side (the currents' own derivatives, the
+  // only other use, are not integrated).
+  const bool mr = model_.damper() == DamperKind::mr;
+  auto rhs = [this, mr](double t, CvodeSolver::ConstVecRef x, CvodeSolver::VecRef xdot) {
+    Model::Vec full;
+    full.head<n>() = x;
+    full.tail<2>() = mr ? model_.coil_current(coil_i0_a_, current_cmd_, t - coil_t0_s_) : coil_i0_a_;
     Model::Vec xdot_full;
-    model_.rhs(full_state(t, x), inputs_at(t), xdot_full);
+    model_.rhs(full, inputs_at(t), xdot_full);
     xdot = xdot_full.head<n>();
   };
   CvodeSolver::JacFn jac;
@@ -102,8 +109,8 @@ Model::Vec Simulation::full_state(double t, const Eigen::Ref<const Eigen::Vector
 
 ModelInputs Simulation::inputs_at(double t) const {
   ModelInputs u;
-  u.frame_velocity_mps = inputs_.frame_velocity(t);
-  u.front_frame_velocity_mps = inputs_.front_frame_velocity(t);  // 0 unless a road scenario
+  // The front is 0 unless a road scenario.
+  inputs_.frame_velocities(t, u.frame_velocity_mps, u.front_frame_velocity_mps);
   u.lateral_mps2 = inputs_.lateral_mps2(t);
   u.braking_mps2 = inputs_.braking_mps2(t);
   u.current_cmd_a = current_cmd_;

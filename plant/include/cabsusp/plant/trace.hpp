@@ -11,8 +11,8 @@
 // decimals its CSV text has), one value per column per row.
 //
 // CSV: one header line of the names, one line per sample; t_s "%.3f", counts "%u", every
-// other plant value "%.9g", an appended column fixed with its decimals (all through
-// std::to_chars, the same text as printf's).
+// other plant value "%.9g" (format_g9 below), an appended column fixed with its decimals
+// (t_s and those by format_fixed below); all the same text as printf's.
 // NPY (NumPy format 1.0): a structured array of shape (rows,), one little-endian float64
 // field per column, named as in the CSV header, so np.load(F)["d_L_m"] is a column. Values
 // are the doubles themselves (t_s is k/1000 exactly as the CSV text reads back; counts and
@@ -38,6 +38,18 @@ enum class TraceFormat { csv, npy };
 // npy for a path ending in ".npy", csv for anything else.
 TraceFormat trace_format_of(const std::string& path);
 const char* trace_format_name(TraceFormat f);
+
+// printf's "%.9g" (the C locale) of v into [first, last): the CSV text of a real column.
+// Returns the end of the text, or nullptr if it does not fit (as std::to_chars, whose text
+// it is; this one scales and rounds in extended precision and hands the few values within
+// a rounding error of a half-way point, and exponents beyond +-17, to std::to_chars, which
+// costs several times more per value).
+char* format_g9(char* first, char* last, double v);
+
+// printf's "%.Nf" of v, N = decimals (0 to 9; others go to std::to_chars): the text of t_s
+// and of an appended column. The same scheme: the values within 1e-4 of a half-way point
+// after scaling, and those of 1e15 and more scaled, by std::to_chars.
+char* format_fixed(char* first, char* last, double v, int decimals);
 
 struct TraceColumn {
   std::string name;
