@@ -117,7 +117,8 @@ static uint8_t crc8_bitwise(const uint8_t *data, size_t len)
     for (i = 0U; i < len; ++i) {
         crc = (uint8_t)(crc ^ data[i]);
         for (bit = 0U; bit < 8U; ++bit) {
-            crc = ((crc & 0x80U) != 0U) ? (uint8_t)((uint8_t)(crc << 1) ^ 0x1DU) : (uint8_t)(crc << 1);
+            const uint32_t shifted = ((uint32_t)crc << 1U) & 0xFFU;
+            crc = (uint8_t)(((crc & 0x80U) != 0U) ? (shifted ^ 0x1DU) : shifted);
         }
     }
     return (uint8_t)(crc ^ 0xFFU);
