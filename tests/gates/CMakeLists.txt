@@ -7,7 +7,9 @@
 #   gate_misra        cppcheck + MISRA C:2012 addon over firmware/, hal/ and can/ (but the
 #                     adopted code of the register, can/generated/), zero findings outside
 #                     the register firmware/MISRA.md (tests/gates/misra_gate.py)
-#   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
+#   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run (mps2-an386)
+#   gate_qemu_runner_stm32f4  the same on netduinoplus2 with qemu-hello-stm32f4.elf (the
+#                     STM32F4 map and start-up: .data copied from flash by f4_startup.c)
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
 #   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
 #   gate_no_ldiv      no 64-bit division helper (__aeabi_uldivmod/__aeabi_ldivmod, libgcc's
@@ -19,6 +21,11 @@
 #                     through ecu_tick and ecu_config_poll (its CAN receive, which links
 #                     one, runs in the background loop: hal/stm32f4/README.md)
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
+#                     (reference image's memory map, qemu mps2-an386)
+#   ctl_bitexact_stm32f4_*  the same cases: host cabsusp-ctl vs cabsusp-ctl-stm32f4.elf, the
+#                     firmware library of the STM32F4 image on its memory map and start-up
+#                     (f4_startup.c, flash 0x08000000, SRAM 0x20000000) under qemu's
+#                     netduinoplus2 (STM32F405): hal/stm32f4/README.md says what this proves
 #   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
 #                     qemu-ppc-static (ctl_ppc.cmake)
 #
@@ -68,6 +75,10 @@ add_test(NAME gate_misra
 add_test(NAME gate_qemu_runner
   COMMAND sh ${_gates}/qemu_runner_test.sh ${CABSUSP_QEMU_M4_RUN}
     ${CABSUSP_M4_BUILD_DIR}/hal/target/qemu-hello.elf)
+add_test(NAME gate_qemu_runner_stm32f4
+  COMMAND sh ${_gates}/qemu_runner_test.sh ${CABSUSP_QEMU_M4_RUN}
+    ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/qemu-hello-stm32f4.elf
+    netduinoplus2 ${CABSUSP_ARM_OBJDUMP})
 
 add_test(NAME gate_target_smoke
   COMMAND sh ${_gates}/target_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM} ${CABSUSP_ARM_NM}
@@ -95,7 +106,8 @@ add_test(NAME gate_no_ldiv_stm32f4
 add_test(NAME gate_no_ldiv_detects
   COMMAND sh ${_gates}/no_ldiv_selftest.sh $<TARGET_FILE:Python3::Interpreter> ${_gates})
 
-set_tests_properties(gate_no_float gate_no_float_stm32f4 gate_misra gate_qemu_runner gate_target_smoke
+set_tests_properties(gate_no_float gate_no_float_stm32f4 gate_misra gate_qemu_runner
+  gate_qemu_runner_stm32f4 gate_target_smoke
   gate_no_ldiv gate_no_ldiv_stm32f4 gate_no_ldiv_detects PROPERTIES LABELS gates)
 set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
 
@@ -103,6 +115,11 @@ set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
 #   Registers ctl_bitexact_<name>: host cabsusp-ctl and the Cortex-M4 cabsusp-ctl.elf
 #   (${CABSUSP_M4_BUILD_DIR}/tools/ctl/cabsusp-ctl.elf under tools/qemu-m4-run) on the same
 #   input and arguments; stdout must be byte-identical, stderr and exit status equal.
+#   And ctl_bitexact_stm32f4_<name>: the same comparison with cabsusp-ctl-stm32f4.elf under
+#   tools/qemu-m4-run --machine netduinoplus2 (QEMU_M4_MACHINE). QEMU_M4_TIMEOUT bounds a
+#   hang: on that map a fault ends in f4_startup.c's handler, which spins for a watchdog
+#   that nothing starts (a run takes under 1 s; the bound is not a speed target).
+#   And ctl_bigendian_<name> (ctl_ppc.cmake).
 function(cabsusp_add_ctl_bitexact_test name)
   cmake_parse_arguments(B "" "INPUT" "ARGS" ${ARGN})
   if(NOT B_INPUT)
@@ -117,6 +134,17 @@ function(cabsusp_add_ctl_bitexact_test name)
       ${CMAKE_CURRENT_BINARY_DIR}/ctl_bitexact/${name}
       ${B_ARGS})
   set_tests_properties(ctl_bitexact_${name} PROPERTIES LABELS "gates;qemu")
+  add_test(NAME ctl_bitexact_stm32f4_${name}
+    COMMAND ${CMAKE_COMMAND} -E env CTL_TARGET=stm32f4 QEMU_M4_MACHINE=netduinoplus2
+      QEMU_M4_TIMEOUT=60
+      sh ${_gates}/ctl_host_vs_m4.sh
+      $<TARGET_FILE:cabsusp-ctl>
+      ${CABSUSP_M4_BUILD_DIR}/tools/ctl/cabsusp-ctl-stm32f4.elf
+      ${CABSUSP_QEMU_M4_RUN}
+      ${B_INPUT}
+      ${CMAKE_CURRENT_BINARY_DIR}/ctl_bitexact_stm32f4/${name}
+      ${B_ARGS})
+  set_tests_properties(ctl_bitexact_stm32f4_${name} PROPERTIES LABELS "gates;qemu")
   cabsusp_add_ctl_ppc_test(${name} INPUT ${B_INPUT} ARGS ${B_ARGS})
 endfunction()
 include(${CMAKE_CURRENT_SOURCE_DIR}/ctl_ppc.cmake)

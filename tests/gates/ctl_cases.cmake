@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # ctl_cases.cmake — the host-vs-Cortex-M4 bit-exactness cases of cabsusp-ctl (included by
-# tests/gates/CMakeLists.txt). Inputs: the golden vectors in tests/vectors (both input
+# tests/gates/CMakeLists.txt; each case runs on the reference image's map, the STM32F4
+# image's and big-endian PowerPC: cabsusp_add_ctl_bitexact_test). Inputs: the golden vectors in tests/vectors (both input
 # kinds), every mode and Marcu's (2009) parameter sets, and the error paths (a malformed row
 # and a bad option: same rows printed, same message, same exit status 2).
 if(NOT TARGET cabsusp-ctl)

@@ -3,8 +3,9 @@
 # ctl_host_vs_m4.sh — bit-exactness of cabsusp-ctl: the host build and the Cortex-M4 build
 # (under qemu, tools/qemu-m4-run) on the same input and arguments must print byte-identical
 # stdout, the same stderr and the same exit status. The same check for any other target
-# build run under an emulator (the big-endian PowerPC build under qemu-ppc-static):
-# CTL_TARGET names it in the messages (default m4).
+# build run under an emulator (the big-endian PowerPC build under qemu-ppc-static; the
+# STM32F4 build, cabsusp-ctl-stm32f4.elf, with QEMU_M4_MACHINE=netduinoplus2 for
+# tools/qemu-m4-run): CTL_TARGET names it in the messages (default m4).
 #
 #   [CTL_TARGET=name] ctl_host_vs_m4.sh HOST_CTL M4_CTL_ELF QEMU_M4_RUN INPUT_CSV WORK_DIR [ARGS...]
 #
