@@ -79,6 +79,8 @@ add_test(NAME gate_qemu_runner_stm32f4
   COMMAND sh ${_gates}/qemu_runner_test.sh ${CABSUSP_QEMU_M4_RUN}
     ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/qemu-hello-stm32f4.elf
     netduinoplus2 ${CABSUSP_ARM_OBJDUMP})
+# a fault on that map spins (f4_startup.c): bound each run (see ctl_bitexact_stm32f4_*)
+set_tests_properties(gate_qemu_runner_stm32f4 PROPERTIES ENVIRONMENT QEMU_M4_TIMEOUT=60)
 
 add_test(NAME gate_target_smoke
   COMMAND sh ${_gates}/target_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM} ${CABSUSP_ARM_NM}
