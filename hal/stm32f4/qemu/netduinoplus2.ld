@@ -14,7 +14,8 @@
  * handler copies .data and zeroes .bss from the two word tables below (the layout of
  * cabsusp_m4.ld, names f4_), then calls f4_main, which here is newlib's rdimon start-up
  * (_mainCRTStartup, rdimon-crt0.o of --specs=rdimon.specs): it asks the host for heap and
- * stack (SYS_HEAPINFO), zeroes .bss again (__bss_start__ .. __bss_end__), opens the
+ * stack (SYS_HEAPINFO) and moves the stack pointer there, zeroes .bss again
+ * (__bss_start__ .. __bss_end__), opens the
  * semihosting stdin/stdout/stderr, takes the command line (SYS_GET_CMDLINE), runs the
  * constructors, calls main(argc, argv) and exit() reports the status to qemu.
  * The image's main.c is not linked (these programs have their own main()); SysTick is
@@ -26,8 +27,13 @@
  */
 INCLUDE cabsusp_stm32f4_memory.ld
 
-/* Stack reserve at the top of SRAM (the link fails if .data + .bss do not leave it);
- * the heap (newlib's _sbrk: from end up to the stack pointer) takes what is between. */
+/* Where main() runs: qemu answers SYS_HEAPINFO with the end of its STM32F405 SRAM model,
+ * which is 192 KiB (0x20000000..0x2002FFFF, not the chip's 128 KiB), as both stack base
+ * and heap limit: under qemu the stack, argv and the top of the heap lie in 0x2002xxxx,
+ * above this map's SRAM (only f4_reset_handler runs on f4_stack_top). Where a host answers
+ * zero, rdimon falls back to __stack below, this map's top; for that case the link keeps a
+ * stack reserve there (it fails if .data + .bss do not leave it) and the heap (newlib's
+ * _sbrk: from end up to the stack pointer) takes what is between. */
 QEMU_STACK_SIZE = 0x4000;
 
 ENTRY(f4_reset_handler)
@@ -92,7 +98,7 @@ SECTIONS
     __end__ = .;
     end = .;
     f4_stack_top = ORIGIN(SRAM) + LENGTH(SRAM);
-    __stack = f4_stack_top;     /* rdimon's stack when SYS_HEAPINFO gives none */
+    __stack = f4_stack_top;     /* rdimon's stack when SYS_HEAPINFO gives none (not qemu) */
     ASSERT(__end__ + QEMU_STACK_SIZE <= f4_stack_top,
            "netduinoplus2.ld: .data + .bss + stack exceed the 128 KiB SRAM")
 }
