@@ -24,4 +24,9 @@ cabsusp_add_ctl_bitexact_test(law_on_1500 INPUT ${_vec}/law_road.csv ARGS --mode
 cabsusp_add_ctl_bitexact_test(law_defaults INPUT ${_vec}/law_road.csv)
 cabsusp_add_ctl_bitexact_test(adc_defaults INPUT ${_vec}/adc_road.csv ARGS --input adc)
 cabsusp_add_ctl_bitexact_test(bad_row INPUT ${CMAKE_CURRENT_SOURCE_DIR}/data/law_bad_row.csv)
+# ... and the host gets as far as its malformed row (ctl_bad_row_test.sh says why).
+add_test(NAME ctl_bad_row_reached
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/ctl_bad_row_test.sh $<TARGET_FILE:cabsusp-ctl>
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/law_bad_row.csv)
+set_tests_properties(ctl_bad_row_reached PROPERTIES LABELS gates)
 cabsusp_add_ctl_bitexact_test(bad_option INPUT ${_vec}/law_road.csv ARGS --mode xx)
