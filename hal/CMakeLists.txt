@@ -18,10 +18,9 @@ target_link_libraries(cabsusp_hal_can PUBLIC cabsusp_hal cabsusp_can)
 target_compile_options(cabsusp_hal_can PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 
 # The host port (HIL over CAN frames, hil/): SENSOR frames and ECU_CONFIG in, DAMPER_CMD /
-# ECU_STATUS / ECU_CONFIG_ACK out; no firmware library (hal.h only). Host build only.
-if(NOT CMAKE_CROSSCOMPILING)
-  add_library(cabsusp_hal_host STATIC host/hal_host.c)
-  target_include_directories(cabsusp_hal_host PUBLIC host)
-  target_link_libraries(cabsusp_hal_host PUBLIC cabsusp_hal cabsusp_hal_can)
-  target_compile_options(cabsusp_hal_host PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
-endif()
+# ECU_STATUS / ECU_CONFIG_ACK out; no firmware library (hal.h only). Host and Cortex-M4
+# builds (the STM32F4's MCU-in-the-loop image runs it: hal/stm32f4/f4_mil.h).
+add_library(cabsusp_hal_host STATIC host/hal_host.c)
+target_include_directories(cabsusp_hal_host PUBLIC host)
+target_link_libraries(cabsusp_hal_host PUBLIC cabsusp_hal cabsusp_hal_can)
+target_compile_options(cabsusp_hal_host PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})

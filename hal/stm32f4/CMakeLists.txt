@@ -5,6 +5,8 @@
 #         (f4_startup.c, hal/target's cabsusp_m4.ld with the F405/F407's 1 MiB flash,
 #         SysTick 1 kHz, ADC1 + DMA2 + TIM2, DAC, IWDG, bxCAN1) linked with cabsusp_fw,
 #         the CAN contract (cabsusp_can) and its ECU mapping (cabsusp_hal_can).
+#         cabsusp-stm32f4-mil  the same with CABSUSP_F4_MIL, f4_mil.c and the host port
+#         (cabsusp_hal_host): MCU-in-the-loop (README.md), its .elf, .map, .bin, .hex.
 # The host tests (tests/stm32f4) compile f4_hal.c against a fake register file instead
 # of f4_mmio.c.
 set(_ld_src ${PROJECT_SOURCE_DIR}/hal/target/cabsusp_m4.ld)
@@ -25,21 +27,33 @@ file(WRITE ${_ld_f4_file}.tmp "${_ld_f4}")
 configure_file(${_ld_f4_file}.tmp ${_ld_f4_file} COPYONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_ld_src})
 
-add_executable(cabsusp-stm32f4 f4_startup.c f4_hal.c f4_can.c f4_mmio.c main.c)
-target_include_directories(cabsusp-stm32f4 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cabsusp-stm32f4 PRIVATE cabsusp_fw cabsusp_hal cabsusp_hal_can cabsusp_can)
-target_compile_options(cabsusp-stm32f4 PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
-target_link_options(cabsusp-stm32f4 PRIVATE
-  -nostartfiles --specs=nano.specs -T${_ld_f4_file}
-  -Wl,-Map=$<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.map
-  -Wl,--print-memory-usage)
-set_target_properties(cabsusp-stm32f4 PROPERTIES SUFFIX .elf LINK_DEPENDS ${_ld_f4_file})
-add_custom_command(TARGET cabsusp-stm32f4 POST_BUILD
-  COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:cabsusp-stm32f4>
-          $<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.bin
-  COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:cabsusp-stm32f4>
-          $<TARGET_FILE_DIR:cabsusp-stm32f4>/cabsusp-stm32f4.hex
-  COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:cabsusp-stm32f4>
-  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/cabsusp-stm32f4.bin
-             ${CMAKE_CURRENT_BINARY_DIR}/cabsusp-stm32f4.hex
-  VERBATIM)
+# One image per call: NAME.elf, .map, .bin, .hex from the port's sources and SOURCES,
+# linked with LIBS too, compiled with DEFINES.
+function(cabsusp_stm32f4_image name)
+  cmake_parse_arguments(I "" "" "SOURCES;LIBS;DEFINES" ${ARGN})
+  add_executable(${name} f4_startup.c f4_hal.c f4_can.c f4_mmio.c main.c ${I_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE cabsusp_fw cabsusp_hal cabsusp_hal_can cabsusp_can ${I_LIBS})
+  target_compile_definitions(${name} PRIVATE ${I_DEFINES})
+  target_compile_options(${name} PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
+  target_link_options(${name} PRIVATE
+    -nostartfiles --specs=nano.specs -T${_ld_f4_file}
+    -Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map
+    -Wl,--print-memory-usage)
+  set_target_properties(${name} PROPERTIES SUFFIX .elf LINK_DEPENDS ${_ld_f4_file})
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_OBJCOPY} -O binary $<TARGET_FILE:${name}>
+            $<TARGET_FILE_DIR:${name}>/${name}.bin
+    COMMAND ${CMAKE_OBJCOPY} -O ihex $<TARGET_FILE:${name}>
+            $<TARGET_FILE_DIR:${name}>/${name}.hex
+    COMMAND ${CMAKE_SIZE} -A $<TARGET_FILE:${name}>
+    BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/${name}.bin
+               ${CMAKE_CURRENT_BINARY_DIR}/${name}.hex
+    VERBATIM)
+endfunction()
+
+cabsusp_stm32f4_image(cabsusp-stm32f4)
+# MCU-in-the-loop (f4_mil.h): samples from SENSOR frames, DAMPER_CMD out, through the
+# host port's frame logic (hal/host).
+cabsusp_stm32f4_image(cabsusp-stm32f4-mil SOURCES f4_mil.c LIBS cabsusp_hal_host
+  DEFINES CABSUSP_F4_MIL)

@@ -180,49 +180,73 @@ bool f4_can_send(f4_can_t *can, const cs_can_frame_t *f)
     return sent;
 }
 
+bool f4_can_rx_overrun(f4_can_t *can)
+{
+    bool ovr = false;
+
+    if ((can != NULL) && (can->state != F4_CAN_OFF) && (can->state != F4_CAN_INIT_TIMEOUT) &&
+        ((f4_reg_read(F4_CAN1_RF0R) & F4_CAN1_RF0R_FOVR0) != 0U)) {
+        can->rx_overruns++;
+        f4_reg_write(F4_CAN1_RF0R, F4_CAN1_RF0R_FOVR0);    /* rc_w1 */
+        ovr = true;
+    }
+    return ovr;
+}
+
+bool f4_can_pending(const f4_can_t *can)
+{
+    return (can != NULL) && (can->state != F4_CAN_OFF) && (can->state != F4_CAN_INIT_TIMEOUT) &&
+           ((f4_reg_read(F4_CAN1_RF0R) & F4_CAN1_RF0R_FMP0) != 0U);
+}
+
+bool f4_can_read(f4_can_t *can, cs_can_frame_t *f)
+{
+    bool got = false;
+
+    if ((f != NULL) && f4_can_pending(can)) {
+        const uint32_t ri = f4_reg_read(F4_CAN1_RI0R);
+        const uint32_t dlc = f4_reg_read(F4_CAN1_RDT0R) & F4_CAN1_RDT0R_DLC;
+        const uint32_t lo = f4_reg_read(F4_CAN1_RDL0R);
+        const uint32_t hi = f4_reg_read(F4_CAN1_RDH0R);
+
+        f4_reg_write(F4_CAN1_RF0R, F4_CAN1_RF0R_RFOM0);    /* release the mailbox */
+        can->rx_frames++;
+        f->flags = 0U;
+        if ((ri & F4_CAN1_RI0R_IDE) != 0U) {
+            f->id = (ri >> F4_CAN1_RI0R_EXID_POS) & CS_CAN_EFF_MASK;
+            f->flags |= (uint8_t)CS_CAN_FLAG_EFF;
+        } else {
+            f->id = (ri >> F4_CAN1_RI0R_STID_POS) & CS_CAN_SFF_MASK;
+        }
+        if ((ri & F4_CAN1_RI0R_RTR) != 0U) {
+            f->flags |= (uint8_t)CS_CAN_FLAG_RTR;
+        }
+        f->len = (uint8_t)dlc;    /* 0..15: > 8 is refused by the receiver */
+        f->data[0] = (uint8_t)(lo & 0xFFU);
+        f->data[1] = (uint8_t)((lo >> 8U) & 0xFFU);
+        f->data[2] = (uint8_t)((lo >> 16U) & 0xFFU);
+        f->data[3] = (uint8_t)((lo >> 24U) & 0xFFU);
+        f->data[4] = (uint8_t)(hi & 0xFFU);
+        f->data[5] = (uint8_t)((hi >> 8U) & 0xFFU);
+        f->data[6] = (uint8_t)((hi >> 16U) & 0xFFU);
+        f->data[7] = (uint8_t)((hi >> 24U) & 0xFFU);
+        got = true;
+    }
+    return got;
+}
+
 void f4_can_receive(f4_can_t *can)
 {
     bool got = false;
     uint32_t n;
+    cs_can_frame_t f;
 
-    if ((can != NULL) && !can->cfg_pending &&
-        (can->state != F4_CAN_OFF) && (can->state != F4_CAN_INIT_TIMEOUT)) {
-        if ((f4_reg_read(F4_CAN1_RF0R) & F4_CAN1_RF0R_FOVR0) != 0U) {
-            can->rx_overruns++;
-            f4_reg_write(F4_CAN1_RF0R, F4_CAN1_RF0R_FOVR0);    /* rc_w1 */
-        }
-        for (n = 0U; (n < F4_CAN_FIFO_DEPTH) && !got &&
-                     ((f4_reg_read(F4_CAN1_RF0R) & F4_CAN1_RF0R_FMP0) != 0U); n++) {
-            const uint32_t ri = f4_reg_read(F4_CAN1_RI0R);
-            const uint32_t dlc = f4_reg_read(F4_CAN1_RDT0R) & F4_CAN1_RDT0R_DLC;
-            const uint32_t lo = f4_reg_read(F4_CAN1_RDL0R);
-            const uint32_t hi = f4_reg_read(F4_CAN1_RDH0R);
-            cs_can_frame_t f;
+    if ((can != NULL) && !can->cfg_pending) {
+        (void)f4_can_rx_overrun(can);
+        for (n = 0U; (n < F4_CAN_FIFO_DEPTH) && !got && f4_can_read(can, &f); n++) {
             cs_rx_msg_t m;
-            cs_rx_verdict_t v;
+            const cs_rx_verdict_t v = cs_rx_frame(&can->rx, &f, &m);
 
-            f4_reg_write(F4_CAN1_RF0R, F4_CAN1_RF0R_RFOM0);    /* release the mailbox */
-            can->rx_frames++;
-            f.flags = 0U;
-            if ((ri & F4_CAN1_RI0R_IDE) != 0U) {
-                f.id = (ri >> F4_CAN1_RI0R_EXID_POS) & CS_CAN_EFF_MASK;
-                f.flags |= (uint8_t)CS_CAN_FLAG_EFF;
-            } else {
-                f.id = (ri >> F4_CAN1_RI0R_STID_POS) & CS_CAN_SFF_MASK;
-            }
-            if ((ri & F4_CAN1_RI0R_RTR) != 0U) {
-                f.flags |= (uint8_t)CS_CAN_FLAG_RTR;
-            }
-            f.len = (uint8_t)dlc;    /* 0..15: > 8 is refused by the receiver */
-            f.data[0] = (uint8_t)(lo & 0xFFU);
-            f.data[1] = (uint8_t)((lo >> 8U) & 0xFFU);
-            f.data[2] = (uint8_t)((lo >> 16U) & 0xFFU);
-            f.data[3] = (uint8_t)((lo >> 24U) & 0xFFU);
-            f.data[4] = (uint8_t)(hi & 0xFFU);
-            f.data[5] = (uint8_t)((hi >> 8U) & 0xFFU);
-            f.data[6] = (uint8_t)((hi >> 16U) & 0xFFU);
-            f.data[7] = (uint8_t)((hi >> 24U) & 0xFFU);
-            v = cs_rx_frame(&can->rx, &f, &m);
             if (((v == CS_RX_OK) || (v == CS_RX_OK_GAP)) && (m.msg == CS_MSG_ECU_CONFIG)) {
                 can->cfg_in = m.u.ecu_config;
                 can->cfg_in_malformed = false;
@@ -241,6 +265,17 @@ void f4_can_receive(f4_can_t *can)
         if (got) {
             can->cfg_pending = true;
         }
+    }
+}
+
+void f4_can_enable_sensors(f4_can_t *can)
+{
+    if ((can != NULL) && (can->state != F4_CAN_OFF) && (can->state != F4_CAN_INIT_TIMEOUT)) {
+        /* Bank 1's registers were written by the set-up and are not touched; FA1R under
+         * FINIT as there (RM0090 32.9.4), reception pauses for these three writes. */
+        f4_reg_write(F4_CAN1_FMR, f4_reg_read(F4_CAN1_FMR) | F4_CAN1_FMR_FINIT);
+        f4_reg_write(F4_CAN1_FA1R, f4_reg_read(F4_CAN1_FA1R) | F4_CAN1_FA1R_FACT1);
+        f4_reg_write(F4_CAN1_FMR, f4_reg_read(F4_CAN1_FMR) & ~F4_CAN1_FMR_FINIT);
     }
 }
 

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: Apache-2.0 */
 /* f4_can.h — bxCAN1 of the STM32F405/F407 for the ECU (README.md "CAN"): 1 Mbit/s on
  * PD0 (RX) / PD1 (TX), one filter bank in identifier-list mode passing ECU_CONFIG to FIFO0
- * (a second bank with SENSOR_A/B is written but left inactive for the MCU-in-the-loop
- * build), transmit into the three mailboxes without waiting.
+ * (a second bank with SENSOR_A/B is written but left inactive; the MCU-in-the-loop build,
+ * f4_mil.h, activates it), transmit into the three mailboxes without waiting.
  * Receive is split in two contexts: the background loop (thread mode) takes frames from
  * FIFO0 and validates them (f4_can_receive()); the SysTick handler takes the one validated
  * request it left (f4_can_take_config()). So the contract receiver cs_rx_frame(), whose
@@ -91,6 +91,38 @@ bool f4_can_send(f4_can_t *can, const cs_can_frame_t *f);
  * @param[in,out] can  the driver state; NULL: nothing.
  */
 void f4_can_receive(f4_can_t *can);
+
+/**
+ * @brief  Count and clear a FIFO0 overrun (FOVR0, rc_w1): at least one frame was lost.
+ * @param[in,out] can  the driver state; NULL or not configured: nothing, false.
+ * @return true when FOVR0 was set (rx_overruns counted).
+ */
+bool f4_can_rx_overrun(f4_can_t *can);
+
+/**
+ * @brief  Whether FIFO0 holds a frame (FMP0 != 0).
+ * @param[in] can  the driver state; NULL or not configured: false.
+ * @return true when at least one frame is pending.
+ */
+bool f4_can_pending(const f4_can_t *can);
+
+/**
+ * @brief  Take the oldest frame of FIFO0 as it came (11- or 29-bit, remote flag, DLC
+ *         0..15, the eight data bytes), release its mailbox (RFOM0) and count it in
+ *         rx_frames. Nothing is validated here (cs_rx_frame() does that).
+ * @param[in,out] can  the driver state; NULL or not configured: false.
+ * @param[out]    f    the frame; NULL: false, nothing read.
+ * @return true when a frame was taken; false when FIFO0 is empty.
+ */
+bool f4_can_read(f4_can_t *can, cs_can_frame_t *f);
+
+/**
+ * @brief  MCU-in-the-loop build: activate filter bank 1 (SENSOR_A, SENSOR_B to FIFO0,
+ *         written by f4_can_init()) next to bank 0, under FINIT.
+ * @param[in,out] can  the driver state after f4_can_init(); NULL or not configured
+ *                     (F4_CAN_OFF, F4_CAN_INIT_TIMEOUT): nothing.
+ */
+void f4_can_enable_sensors(f4_can_t *can);
 
 /**
  * @brief  Tick (the context of ecu_config_poll()): empty the handover slot.

@@ -250,6 +250,7 @@
 #define F4_CAN1_FFA1R           (F4_CAN1_BASE + 0x214U)  /* bit n: bank n to FIFO1   */
 #define F4_CAN1_FA1R            (F4_CAN1_BASE + 0x21CU)  /* bit n: bank n active     */
 #define F4_CAN1_FA1R_FACT0         0x00000001U
+#define F4_CAN1_FA1R_FACT1         0x00000002U
 #define F4_CAN1_F0R1            (F4_CAN1_BASE + 0x240U)
 #define F4_CAN1_F0R2            (F4_CAN1_BASE + 0x244U)
 #define F4_CAN1_F1R1            (F4_CAN1_BASE + 0x248U)

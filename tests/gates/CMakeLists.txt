@@ -4,6 +4,7 @@
 #   gate_no_float     the Cortex-M4 image and libcabsusp_fw.a use no soft-float helper;
 #                     firmware/ and hal/ have no float/double token (tests/gates/no_float.py)
 #   gate_no_float_stm32f4  the same for the STM32F4 image (with the CAN contract linked in)
+#   gate_no_float_stm32f4_mil  the same for its MCU-in-the-loop image (with hal/host)
 #   gate_misra        cppcheck + MISRA C:2012 addon over firmware/, hal/ and can/ (but the
 #                     adopted code of the register, can/generated/), zero findings outside
 #                     the register firmware/MISRA.md (tests/gates/misra_gate.py)
@@ -18,6 +19,9 @@
 #   gate_no_ldiv_stm32f4  the same walk on the STM32F4 image from f4_systick_handler
 #                     through ecu_tick and ecu_config_poll (its CAN receive, which links
 #                     one, runs in the background loop: hal/stm32f4/README.md)
+#   gate_no_ldiv_stm32f4_mil  the same on the MCU-in-the-loop image from ecu_tick,
+#                     ecu_config_poll (which its background loop runs after the frame
+#                     receive) and f4_systick_handler (ms and watchdog)
 #   ctl_bitexact_*    cabsusp_add_ctl_bitexact_test(): host cabsusp-ctl vs cabsusp-ctl.elf
 #   ctl_bigendian_*   the same cases: host cabsusp-ctl vs a big-endian PowerPC build under
 #                     qemu-ppc-static (ctl_ppc.cmake)
@@ -59,6 +63,12 @@ add_test(NAME gate_no_float_stm32f4
     --elf ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4.elf
     --src ${CMAKE_SOURCE_DIR}/hal/stm32f4)
 
+add_test(NAME gate_no_float_stm32f4_mil
+  COMMAND Python3::Interpreter ${_gates}/no_float.py
+    --nm ${CABSUSP_ARM_NM}
+    --elf ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4-mil.elf
+    --src ${CMAKE_SOURCE_DIR}/hal/stm32f4)
+
 add_test(NAME gate_misra
   COMMAND Python3::Interpreter ${_gates}/misra_gate.py
     --root ${CMAKE_SOURCE_DIR}
@@ -92,11 +102,22 @@ add_test(NAME gate_no_ldiv_stm32f4
     --elf ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4.elf
     --root f4_systick_handler --via ecu_tick --via ecu_config_poll)
 
+# MCU-in-the-loop image: the ECU ticks in the background loop, after the frame receive
+# (which links the division); its tick path is ecu_tick and ecu_config_poll with the
+# port's ops, and the SysTick handler keeps ms and the watchdog.
+add_test(NAME gate_no_ldiv_stm32f4_mil
+  COMMAND Python3::Interpreter ${_gates}/no_ldiv_reach.py
+    --objdump ${CABSUSP_ARM_OBJDUMP}
+    --elf ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4-mil.elf
+    --root f4_systick_handler --root ecu_tick --root ecu_config_poll
+    --via f4_mil_systick --via f4_mil_adc_read --via f4_mil_diag_publish --via f4_mil_send)
+
 add_test(NAME gate_no_ldiv_detects
   COMMAND sh ${_gates}/no_ldiv_selftest.sh $<TARGET_FILE:Python3::Interpreter> ${_gates})
 
-set_tests_properties(gate_no_float gate_no_float_stm32f4 gate_misra gate_qemu_runner gate_target_smoke
-  gate_no_ldiv gate_no_ldiv_stm32f4 gate_no_ldiv_detects PROPERTIES LABELS gates)
+set_tests_properties(gate_no_float gate_no_float_stm32f4 gate_no_float_stm32f4_mil gate_misra
+  gate_qemu_runner gate_target_smoke gate_no_ldiv gate_no_ldiv_stm32f4 gate_no_ldiv_stm32f4_mil
+  gate_no_ldiv_detects PROPERTIES LABELS gates)
 set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
 
 # cabsusp_add_ctl_bitexact_test(<name> INPUT <csv> [ARGS <arg>...])

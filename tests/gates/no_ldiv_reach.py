@@ -3,12 +3,13 @@
 """no_ldiv_reach.py — gate_no_ldiv: no 64-bit division is reachable from the 200 Hz tick.
 
     no_ldiv_reach.py --objdump arm-none-eabi-objdump --elf ELF
-                     [--root SysTick_Handler] [--via ecu_tick]...
+                     [--root SysTick_Handler]... [--via ecu_tick]...
     no_ldiv_reach.py --disasm FILE [--root ...] [--via ...]...   (objdump -d text)
 
 Disassembles the Cortex-M4 image (`objdump -d`), builds its call graph and walks it from
---root (default SysTick_Handler, the interrupt that runs the ECU task); every --via
-function (default ecu_tick) must be reached, or the walk is not the one meant.
+--root (default SysTick_Handler, the interrupt that runs the ECU task; given more than
+once, from each: a tick path entered in more than one place); every --via function
+(default ecu_tick) must be reached, or the walk is not the one meant.
 
 Edges: the direct branches that leave a function (bl, blx, b/b.w tail calls to another
 symbol); a long-branch veneer (a function named X_veneer) leads to X and to the function
@@ -127,10 +128,11 @@ def main():
     src.add_argument("--elf")
     src.add_argument("--disasm")
     ap.add_argument("--objdump", default="arm-none-eabi-objdump")
-    ap.add_argument("--root", default="SysTick_Handler")
+    ap.add_argument("--root", action="append", default=None)
     ap.add_argument("--via", action="append", default=None)
     a = ap.parse_args()
     via = a.via if a.via is not None else ["ecu_tick"]
+    roots = a.root if a.root is not None else ["SysTick_Handler"]
     name = a.elf or a.disasm
     try:
         if a.elf:
@@ -143,13 +145,13 @@ def main():
         print(f"no_ldiv_reach: {name}: cannot disassemble: {e}", file=sys.stderr)
         return 2
     calls, indirect, taken = parse(text)
-    for fn in [a.root] + via:
+    for fn in roots + via:
         if fn not in calls:
             print(f"no_ldiv_reach: {name}: no function '{fn}'", file=sys.stderr)
             return 2
     # Breadth first: the path found to each function is a shortest one.
-    parent = {a.root: None}
-    queue = collections.deque([a.root])
+    parent = {r: None for r in roots}
+    queue = collections.deque(roots)
     failures = []
     while queue:
         f = queue.popleft()
@@ -171,7 +173,7 @@ def main():
 
     for fn in via:
         if fn not in parent:
-            failures.append(f"{fn} not reachable from {a.root}")
+            failures.append(f"{fn} not reachable from {', '.join(roots)}")
     for fn in sorted(parent, key=lambda f: (path(f).count(" -> "), f)):
         if any(bad in fn for bad in FORBIDDEN):
             failures.append(f"{fn} reachable: {path(fn)}")
@@ -179,7 +181,7 @@ def main():
         print(f"no_ldiv_reach: {name}: {msg}", file=sys.stderr)
     if failures:
         return 1
-    print(f"no_ldiv_reach: {len(parent)} functions reachable from {a.root}, no 64-bit "
+    print(f"no_ldiv_reach: {len(parent)} functions reachable from {', '.join(roots)}, no 64-bit "
           f"division among them (an indirect branch counts as a call to each of the "
           f"{len(taken)} address-taken functions: {', '.join(taken)})")
     return 0

@@ -5,7 +5,8 @@
 # veneer paths (a helper's veneer by name, a long-branch veneer followed to its target)
 # and the two address-taken paths behind blx r3, and not the helper only the vector table
 # reaches; `ldr.w pc, [r3, #4]` and `mov pc, r2` must count as indirect branches, and the
-# returns `ldr.w pc, [sp], #4` and `ldmia.w sp!, {..., pc}` must not.
+# returns `ldr.w pc, [sp], #4` and `ldmia.w sp!, {..., pc}` must not; with two --root, a
+# path from the second is found.
 #   usage: no_ldiv_selftest.sh PYTHON GATES_DIR
 set -u
 py=$1
@@ -42,6 +43,10 @@ echo "$err" | grep -q 'port_op\|table_op' && fail "ldr.w pc, [sp], #4 counted as
 
 run --root ret_only --via ret_only; rc=$?
 [ "$rc" = 0 ] || fail "ldmia.w sp!, {r4, pc} counted as an indirect branch (exit $rc)"
+
+run --root ret_only --root jumper --via ret_only --via jumper; rc=$?
+[ "$rc" = 1 ] || fail "two roots: exit status $rc, want 1 (jumper's path)"
+has 'jumper -> table_op -> __moddi3$' "a path from the second --root is not named"
 
 run --via nowhere; rc=$?
 [ "$rc" = 2 ] || fail "an unknown --via name: exit status $rc, want 2"

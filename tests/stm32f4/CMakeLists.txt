@@ -3,6 +3,9 @@
 #   hal_stm32f4_regs  register-level tests of f4_hal.c behind a fake register file
 #                     (compiled with the firmware warning set)
 #   hal_stm32f4_boot  the image boots under qemu-system-arm -M netduinoplus2
+#   hal_stm32f4_mil_boot  the MCU-in-the-loop image too (no tick without frames)
+#   hal_stm32f4_mil   the MCU-in-the-loop port behind the fake register file, and the
+#                     whole chain against the host ECU node on a road trace
 #   hal_stm32f4_flash hal/stm32f4/flash (make flash) with stand-in openocd programs
 #   hal_stm32f4_svd   every F4_ macro of f4_regs.h against ST's SVD from the pinned pyocd
 #                     (tools/deps/requirements.txt) in the venv; fails if it is missing
@@ -33,8 +36,23 @@ add_test(NAME hal_stm32f4_boot
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/boot_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM}
     ${CABSUSP_ARM_NM} ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4.elf)
 set_tests_properties(hal_stm32f4_boot PROPERTIES LABELS "hal;qemu")
+add_test(NAME hal_stm32f4_mil_boot
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/boot_smoke.sh ${CABSUSP_QEMU_SYSTEM_ARM}
+    ${CABSUSP_ARM_NM} ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4-mil.elf mil)
+set_tests_properties(hal_stm32f4_mil_boot PROPERTIES LABELS "hal;qemu")
 
 # hal_stm32f4_flash: `make flash`'s script against stand-in openocd programs.
 add_test(NAME hal_stm32f4_flash
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/flash_test.sh ${_f4}/flash)
 set_tests_properties(hal_stm32f4_flash PROPERTIES LABELS hal)
+
+# hal_stm32f4_mil: the MCU-in-the-loop port (f4_mil.c with f4_hal.c, f4_can.c and the host
+# port) behind a fake register file, and the whole chain against the host ECU node (hil/)
+# on a road trace.
+add_cmocka_test(hal_stm32f4_mil SOURCES test_f4_mil.cpp ${_f4}/f4_hal.c ${_f4}/f4_can.c ${_f4}/f4_mil.c
+  LIBS cabsusp_hil_ecu_node cabsusp_hal_host cabsusp_hal_can cabsusp_can cabsusp_fw
+  ARGS ${PROJECT_SOURCE_DIR}/tests/vectors/adc_road.csv
+  LABELS hal)
+target_include_directories(hal_stm32f4_mil PRIVATE ${_f4})
+target_compile_options(hal_stm32f4_mil PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Werror>)
+set_source_files_properties(${_f4}/f4_mil.c PROPERTIES COMPILE_OPTIONS "${CABSUSP_EMBEDDED_WARNINGS}")

@@ -18,9 +18,13 @@
 #     f4_hal_board_t.can at byte 96, checked by test_board_layout too)
 # qemu's SysTick counts its own 168 MHz clock, not the 16 MHz the port set up, so the
 # tick rate here is not the board's (a board proves 1 kHz; README.md).
-#   boot_smoke.sh QEMU_SYSTEM_ARM NM ELF
+# With "mil" (hal_stm32f4_mil_boot, the cabsusp-stm32f4-mil.elf MCU-in-the-loop image):
+# the same boot, clock and CAN checks, SysTick counting ms with no overrun, and, as no
+# SENSOR frame can come without bxCAN, no ECU tick (diag_count = 0: the ECU ticks on the
+# frames' arrival, never on SysTick) and both DACs at 0 (this build never drives them).
+#   boot_smoke.sh QEMU_SYSTEM_ARM NM ELF [mil]
 set -u
-qemu=$1; nm=$2; elf=$3
+qemu=$1; nm=$2; elf=$3; mode=${4:-}
 out=$(sh "$(dirname "$0")/../gates/qemu_peek.sh" "$qemu" "$nm" "$elf" s_f4_board 26 -M netduinoplus2)
 rc=$?
 if [ $rc != 0 ]; then echo "$out"; exit $rc; fi
@@ -37,12 +41,22 @@ fail=0
 [ "$timeouts" = 2 ] && [ "$clock" = 2 ] && [ "$hz" = 16000000 ] ||
     { echo "clock set-up: want HSE and PLL timed out, HSI 16 MHz"; fail=1; }
 [ "$ms" -ge 200 ] || { echo "SysTick: only $ms ticks"; fail=1; }
-d=$((diag - ms / 5))
-[ "$d" -ge -1 ] && [ "$d" -le 1 ] || { echo "control steps $diag for $ms ticks, want ms/5"; fail=1; }
 [ "$overruns" = 0 ] || { echo "$overruns ticks overran"; fail=1; }
-[ "$dac_l" = 2048 ] && [ "$dac_r" = 2048 ] ||
-    { echo "DAC codes $dac_l,$dac_r, want 2048 (1 A fail-safe on stale inputs)"; fail=1; }
+if [ "$mode" = mil ]; then
+    [ "$diag" = 0 ] || { echo "$diag control steps without a SENSOR frame, want 0"; fail=1; }
+    [ "$dac_l" = 0 ] && [ "$dac_r" = 0 ] ||
+        { echo "DAC codes $dac_l,$dac_r, want 0 (MCU-in-the-loop never drives them)"; fail=1; }
+else
+    d=$((diag - ms / 5))
+    [ "$d" -ge -1 ] && [ "$d" -le 1 ] || { echo "control steps $diag for $ms ticks, want ms/5"; fail=1; }
+    [ "$dac_l" = 2048 ] && [ "$dac_r" = 2048 ] ||
+        { echo "DAC codes $dac_l,$dac_r, want 2048 (1 A fail-safe on stale inputs)"; fail=1; }
+fi
 [ "$can_state" = 2 ] && [ "$can_timeouts" = 1 ] ||
     { echo "CAN set-up: state $can_state, timeouts $can_timeouts; want 2 (init timeout), 1"; fail=1; }
-[ $fail = 0 ] && echo "stm32f4 image on netduinoplus2: boot, clock timeouts, SysTick, 200 Hz control, fail-safe, CAN init timeout: ok"
+if [ $fail = 0 ] && [ "$mode" = mil ]; then
+    echo "stm32f4 MCU-in-the-loop image on netduinoplus2: boot, clock timeouts, SysTick, no tick without frames, DACs at 0, CAN init timeout: ok"
+elif [ $fail = 0 ]; then
+    echo "stm32f4 image on netduinoplus2: boot, clock timeouts, SysTick, 200 Hz control, fail-safe, CAN init timeout: ok"
+fi
 exit $fail
