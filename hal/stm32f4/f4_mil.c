@@ -168,17 +168,19 @@ uint32_t f4_mil_poll(f4_mil_t *mil)
     return what;
 }
 
-void f4_mil_systick(f4_mil_t *mil)
+bool f4_mil_alive(f4_mil_t *mil)
 {
+    bool alive = false;
+
     if (mil != NULL) {
         const uint32_t passes = mil->passes;
 
-        f4_hal_tick_begin(mil->board);
-        if (passes != mil->passes_seen) {
+        alive = (passes != mil->passes_seen);
+        if (alive) {
             mil->passes_seen = passes;
-            f4_hal_tick_end(mil->board);
         } else {
             mil->watchdog_held++;
         }
     }
+    return alive;
 }

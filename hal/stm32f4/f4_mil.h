@@ -42,6 +42,7 @@
 #ifndef F4_MIL_H
 #define F4_MIL_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include "hal.h"
 #include "hal_host.h"
@@ -93,12 +94,13 @@ void f4_mil_init(f4_mil_t *mil, hal_port_t *port, f4_hal_board_t *board);
 uint32_t f4_mil_poll(f4_mil_t *mil);
 
 /**
- * @brief  SysTick handler of this build: advance the millisecond count; if the
- *         background loop made a pass since the previous call, count an overrun if the
- *         next tick is already pending and reload the watchdog (f4_hal_tick_end());
- *         otherwise leave the watchdog to run out (watchdog_held counted).
- * @param[in,out] mil  the state; NULL: nothing (the watchdog is not reloaded).
+ * @brief  SysTick handler of this build (between f4_hal_tick_begin() and, when true,
+ *         f4_hal_tick_end(), which reloads the watchdog): whether the background loop made
+ *         a pass since the previous call; false is counted in watchdog_held, and the
+ *         watchdog, not reloaded, resets the MCU if the loop stays stuck (50 ms).
+ * @param[in,out] mil  the state; NULL: false.
+ * @return true when f4_mil_poll() ran since the previous call.
  */
-void f4_mil_systick(f4_mil_t *mil);
+bool f4_mil_alive(f4_mil_t *mil);
 
 #endif /* F4_MIL_H */

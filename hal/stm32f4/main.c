@@ -19,10 +19,11 @@
 #include "f4_mil.h"
 #endif
 
-static ecu_t s_f4_ecu;
 static f4_hal_board_t s_f4_board;
 
 #ifndef CABSUSP_F4_MIL
+
+static ecu_t s_f4_ecu;
 
 void f4_main(void)
 {
@@ -53,28 +54,33 @@ static f4_mil_t s_f4_mil;
 void f4_main(void)
 {
     static hal_port_t port;     /* must outlive ecu_init(): the ECU keeps a pointer */
+    static ecu_t ecu;           /* only this loop runs the ECU in this build */
 
     f4_hal_board_init(&s_f4_board);
     f4_mil_init(&s_f4_mil, &port, &s_f4_board);
-    ecu_init(&s_f4_ecu, &port);
+    ecu_init(&ecu, &port);
     f4_hal_ticks_start(&s_f4_board);
     for (;;) {
         /* No sleep: FIFO0 must be emptied within 333 us of back-to-back frames. */
         const uint32_t what = f4_mil_poll(&s_f4_mil);
 
         if (what == F4_MIL_TICK) {
-            ecu_tick(&s_f4_ecu);
+            ecu_tick(&ecu);
         } else if (what == F4_MIL_CONFIG) {
-            (void)ecu_config_poll(&s_f4_ecu, NULL);
+            (void)ecu_config_poll(&ecu, NULL);
         } else {
             /* nothing due */
         }
     }
 }
 
+/* ms and the watchdog only; the watchdog waits for the loop's next pass. */
 void f4_systick_handler(void)
 {
-    f4_mil_systick(&s_f4_mil);
+    f4_hal_tick_begin(&s_f4_board);
+    if (f4_mil_alive(&s_f4_mil)) {
+        f4_hal_tick_end(&s_f4_board);
+    }
 }
 
 #endif /* CABSUSP_F4_MIL */

@@ -110,7 +110,7 @@ add_test(NAME gate_no_ldiv_stm32f4_mil
     --objdump ${CABSUSP_ARM_OBJDUMP}
     --elf ${CABSUSP_M4_BUILD_DIR}/hal/stm32f4/cabsusp-stm32f4-mil.elf
     --root f4_systick_handler --root ecu_tick --root ecu_config_poll
-    --via f4_mil_systick --via f4_mil_adc_read --via f4_mil_diag_publish --via f4_mil_send)
+    --via f4_mil_alive --via f4_mil_adc_read --via f4_mil_diag_publish --via f4_mil_send)
 
 add_test(NAME gate_no_ldiv_detects
   COMMAND sh ${_gates}/no_ldiv_selftest.sh $<TARGET_FILE:Python3::Interpreter> ${_gates})

@@ -462,21 +462,28 @@ int kr_reloads() {
   return n;
 }
 
+// main.c's SysTick handler of this build
+void systick() {
+  f4_hal_tick_begin(&board);
+  if (f4_mil_alive(&mil)) f4_hal_tick_end(&board);
+}
+
 void test_mil_watchdog_needs_the_loop(void** state) {
   (void)state;
   wlog.clear();
   (void)f4_mil_poll(&mil);
-  f4_mil_systick(&mil);
+  systick();
   assert_int_equal(kr_reloads(), 1);                          // a pass since: reloaded
-  f4_mil_systick(&mil);
-  f4_mil_systick(&mil);
+  systick();
+  systick();
   assert_int_equal(kr_reloads(), 1);                          // loop hung: left to run out
   assert_int_equal(mil.watchdog_held, 2U);
   (void)f4_mil_poll(&mil);
-  f4_mil_systick(&mil);
+  systick();
   assert_int_equal(kr_reloads(), 2);
   assert_int_equal(board.ms, 4U);                             // ms counted every tick
   assert_int_equal(mil.ticks, 0U);                            // SysTick never ticks the ECU
+  assert_false(f4_mil_alive(nullptr));
 }
 
 // ---- the chain against the host ECU node ------------------------------------------------
