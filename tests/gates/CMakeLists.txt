@@ -11,6 +11,7 @@
 #   gate_qemu_runner  the semihosted qemu image support and tools/qemu-m4-run
 #   gate_target_smoke the reference port (start-up, SysTick, ECU, ADC/DAC) runs in qemu
 #   gate_ecu_cycles   the Cortex-M4 instruction counter of `make bench` (ecu-cycles.elf)
+#   gate_mil_cycles   the same for the STM32F4 MCU-in-the-loop path (mil-cycles.elf)
 #   gate_no_ldiv      no 64-bit division helper (__aeabi_uldivmod/__aeabi_ldivmod, libgcc's
 #                     __udivdi3 ..., or a veneer of one) is reachable from SysTick_Handler
 #                     (through ecu_tick) in the Cortex-M4 image (call-graph walk over its
@@ -118,7 +119,12 @@ add_test(NAME gate_no_ldiv_detects
 set_tests_properties(gate_no_float gate_no_float_stm32f4 gate_no_float_stm32f4_mil gate_misra
   gate_qemu_runner gate_target_smoke gate_no_ldiv gate_no_ldiv_stm32f4 gate_no_ldiv_stm32f4_mil
   gate_no_ldiv_detects PROPERTIES LABELS gates)
-set_tests_properties(gate_ecu_cycles PROPERTIES LABELS "gates;qemu")
+add_test(NAME gate_mil_cycles
+  COMMAND sh ${_gates}/mil_cycles_test.sh ${CABSUSP_QEMU_M4_RUN}
+    ${CABSUSP_M4_BUILD_DIR}/tools/bench/mil-cycles.elf
+    ${CMAKE_SOURCE_DIR}/tests/vectors/adc_road.csv)
+
+set_tests_properties(gate_ecu_cycles gate_mil_cycles PROPERTIES LABELS "gates;qemu")
 
 # cabsusp_add_ctl_bitexact_test(<name> INPUT <csv> [ARGS <arg>...])
 #   Registers ctl_bitexact_<name>: host cabsusp-ctl and the Cortex-M4 cabsusp-ctl.elf
