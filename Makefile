@@ -9,6 +9,7 @@
 #   make report  the full ride matrix (tools/ride-report --matrix full) into report/
 #   make size    Cortex-M4 flash/RAM table and deepest stack
 #   make flash   build the STM32F4 image and write it through an ST-Link (hal/stm32f4/README.md)
+#   make flash-mil  the same for its MCU-in-the-loop image (hal/stm32f4/README.md)
 #   make bench   deps + build, then tools/bench/run: instruction counts, sizes, plant and
 #                closed-loop speed, the VM run and the full ride matrix into BENCHMARKS.md
 #                (~16 min on 2 quiet cores; tools/bench/README.md)
@@ -24,7 +25,7 @@ VENV    := $(BUILD)/venv
 JOBS    ?= $(shell nproc)
 CMAKE_GEN := -G Ninja
 
-.PHONY: all deps build host m4 check test sanitize coverage demo report size bench clean flash
+.PHONY: all deps build host m4 check test sanitize coverage demo report size bench clean flash flash-mil
 .PHONY: fuzz-build fuzz-smoke fuzz
 
 all: build
@@ -90,6 +91,10 @@ size: deps
 flash: $(M4)/build.ninja
 	cmake --build $(M4) -j $(JOBS) --target cabsusp-stm32f4
 	hal/stm32f4/flash $(M4)/hal/stm32f4/cabsusp-stm32f4.elf
+
+flash-mil: $(M4)/build.ninja
+	cmake --build $(M4) -j $(JOBS) --target cabsusp-stm32f4-mil
+	hal/stm32f4/flash $(M4)/hal/stm32f4/cabsusp-stm32f4-mil.elf
 
 bench: deps
 	$(MAKE) build

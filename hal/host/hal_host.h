@@ -9,6 +9,8 @@
  * ECU's state (hal.h); the frames' meaning to the ECU is hal/can/hal_can.h. Every received frame
  * goes through a cs_rx_t (CS_RX_SUB_ECU), so each rejection is counted under one reason.
  * The port sends through a callback given at init (the bus belongs to the caller).
+ * The STM32F4's MCU-in-the-loop image runs this port on the board (hal/stm32f4/f4_mil.h:
+ * HAL_HOST_LOCKSTEP, no frame times, sending through bxCAN1's mailboxes).
  *
  * Channels per frame: SENSOR_A = LLV, RLV, VREL_L (HAL_CH 0..2, mask 0x07);
  *                     SENSOR_B = VREL_R, ACC_L, ACC_R (HAL_CH 3..5, mask 0x38).

@@ -31,8 +31,10 @@
  * FIFO0 into a software ring, then does one unit of work: one ECU tick due, or one frame
  * from the ring through the host port. FIFO0 holds three frames, the 4th overruns it:
  * back-to-back 8-byte frames at 1 Mbit/s come every 111 us at the least (135 us stuffed),
- * so the FIFO must be emptied within 333 us; one pass's unit is a tick, worst 2 720
- * instructions (ecu.h), about 33 us at 168 MHz even at 2 cycles each. The ring absorbs
+ * so the FIFO must be emptied within 333 us; one pass's unit is at most a control tick,
+ * 3 680 instructions with its two transmits (tools/bench/mil_cycles.c), 44 us at 168 MHz
+ * even at 2 cycles each; a sample's whole work, 5 360 at worst, takes 64 us of the 222 us
+ * its two frames take on the bus. The ring absorbs
  * the frames that arrive while ticks run (a SEQ gap of g samples is g ticks in a row);
  * full, frames stay in FIFO0 and an overrun there is counted (can.rx_overruns).
  *
