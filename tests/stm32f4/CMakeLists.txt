@@ -48,10 +48,10 @@ set_tests_properties(hal_stm32f4_flash PROPERTIES LABELS hal)
 
 # hal_stm32f4_mil: the MCU-in-the-loop port (f4_mil.c with f4_hal.c, f4_can.c and the host
 # port) behind a fake register file, and the whole chain against the host ECU node (hil/)
-# on a road trace.
+# on a road trace and in the closed loop with the lockstep plant node.
 add_cmocka_test(hal_stm32f4_mil SOURCES test_f4_mil.cpp ${_f4}/f4_hal.c ${_f4}/f4_can.c ${_f4}/f4_mil.c
-  LIBS cabsusp_hil_ecu_node cabsusp_hal_host cabsusp_hal_can cabsusp_can cabsusp_fw
-  ARGS ${PROJECT_SOURCE_DIR}/tests/vectors/adc_road.csv
+  LIBS cabsusp_plant_node cabsusp_hil_ecu_node cabsusp_hal_host cabsusp_hal_can cabsusp_can cabsusp_fw
+  ARGS ${PROJECT_SOURCE_DIR}/tests/vectors/adc_road.csv ${CMAKE_CURRENT_BINARY_DIR}/mil_loop
   LABELS hal)
 target_include_directories(hal_stm32f4_mil PRIVATE ${_f4})
 target_compile_options(hal_stm32f4_mil PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Werror>)

@@ -11,9 +11,15 @@
 //
 // The reference for the whole chain is the host ECU node (hil/node/ecu_node.cpp, lockstep,
 // the firmware behind hal/host): the same frames into both, the same frames must come out
-// of both, byte for byte (the DAMPER_CMD currents first of all), with faults in the stream.
-//   test_f4_mil ADC_CSV   (tests/vectors/adc_road.csv: six counts per row, a road trace)
+// of both, byte for byte (the DAMPER_CMD currents first of all), with faults in the stream;
+// and the closed loop with the lockstep plant node (hil/node/plant_node.cpp, as
+// `cabsusp-plant hil` runs it) on an in-process bus: the board in place of the host node
+// gives the same bus.log and trace.csv, byte for byte.
+//   test_f4_mil ADC_CSV OUT_DIR   (tests/vectors/adc_road.csv: six counts per row, a road
+//                                  trace; OUT_DIR: the closed loops' files)
 #include <array>
+#include <atomic>
+#include <iterator>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -23,8 +29,13 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include "cabsusp/hil/ecu_node.hpp"
+#include "cabsusp/hil/plant_node.hpp"
 #include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/params.hpp"
+#include "cabsusp/plant/scenario.hpp"
 
 #include <stdarg.h>
 #include <stddef.h>
@@ -155,6 +166,7 @@ f4_hal_board_t board;
 f4_mil_t mil;
 hal_port_t port;
 const char* g_csv = nullptr;
+std::filesystem::path g_dir;
 
 void setup() {
   reset_fake();
@@ -595,6 +607,88 @@ void compare_with_host(bool faults, std::size_t burst) {
   }
 }
 
+// ---- the closed loop with the plant node -------------------------------------------------
+
+namespace ch = cabsusp::hil;
+namespace cp = cabsusp::plant;
+
+ch::PlantNodeConfig loop_config(const std::string& tag) {
+  ch::PlantNodeConfig cfg;
+  cfg.params = cp::load_params(cp::resolve_data_file("table-3.2", "params"));
+  cfg.scenario = cp::load_scenario(cp::resolve_data_file("road-bump-35mph", "scenarios"));
+  cfg.controller = ch::Controller::hsac;
+  cfg.duration_s = 2.0;
+  cfg.answer_timeout = std::chrono::milliseconds(500);
+  cfg.bus_log_path = (g_dir / (tag + ".log")).string();
+  cfg.trace_path = (g_dir / (tag + ".csv")).string();
+  return cfg;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return s;
+}
+
+// The plant node against the board (fake registers): each frame for the board arrives in
+// FIFO0 and main.c's loop runs until nothing is due; what the mailboxes sent goes on the bus.
+void test_mil_closed_loop_equals_host_node(void** state) {
+  (void)state;
+  static ecu_t ecu;
+  setup();
+  ecu_init(&ecu, &port);
+  {
+    ch::InprocBus bus;
+    auto plant_ep = bus.endpoint();
+    auto board_ep = bus.endpoint();
+    ch::PlantNode plant(*plant_ep, loop_config("board"));
+    plant.drive_peer([&] {
+      while (auto f = board_ep->receive(std::chrono::nanoseconds::zero())) {
+        arrive(*f);
+        for (;;) {
+          const std::uint32_t w = f4_mil_poll(&mil);
+          if (w == F4_MIL_TICK) {
+            ecu_tick(&ecu);
+          } else if (w == F4_MIL_CONFIG) {
+            (void)ecu_config_poll(&ecu, nullptr);
+          } else if (mil.ring_count == 0U && fifo.empty()) {
+            break;
+          }
+        }
+        for (const cs_can_frame_t& out : sent) board_ep->send(out);
+        sent.clear();
+      }
+    });
+    std::atomic<bool> stop{false};
+    const ch::PlantNodeResult r = plant.run(stop);
+    assert_true(r.status == ch::PlantNodeResult::Status::ok);
+    assert_int_equal(plant.stats().faults(), 0);
+    plant.commit();
+  }
+  {
+    ch::InprocBus bus;
+    auto plant_ep = bus.endpoint();
+    auto ecu_ep = bus.endpoint();
+    ch::EcuNode node(*ecu_ep);
+    ch::PlantNode plant(*plant_ep, loop_config("host"));
+    plant.drive_peer([&] { node.poll(std::chrono::nanoseconds::zero()); });
+    std::atomic<bool> stop{false};
+    assert_true(plant.run(stop).status == ch::PlantNodeResult::Status::ok);
+    plant.commit();
+  }
+  const std::string board_log = slurp(g_dir / "board.log"), host_log = slurp(g_dir / "host.log");
+  const std::string board_csv = slurp(g_dir / "board.csv"), host_csv = slurp(g_dir / "host.csv");
+  std::size_t cmds = 0;
+  for (std::size_t at = board_log.find(" 100#"); at != std::string::npos; at = board_log.find(" 100#", at + 1)) ++cmds;
+  assert_int_equal(cmds, 400U);                               // a DAMPER_CMD per control step
+  assert_true(board_log == host_log);
+  assert_true(board_csv == host_csv);
+  // samples 0..2000 sent; the plant waits (and so runs its peer) last for the answer to
+  // sample 1999: the board ticked 2000, as the host node
+  assert_int_equal(mil.ticks, 2000U);
+  assert_int_equal(board.can.rx_overruns, 0U);
+}
+
 void test_mil_equals_host_node(void** state) {
   (void)state;
   compare_with_host(false, 1U);
@@ -609,11 +703,13 @@ void test_mil_equals_host_node_faults_bursts(void** state) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: test_f4_mil ADC_CSV\n");
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: test_f4_mil ADC_CSV OUT_DIR\n");
     return 2;
   }
   g_csv = argv[1];
+  g_dir = argv[2];
+  std::filesystem::create_directories(g_dir);
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_mil_filters),
       cmocka_unit_test_setup(test_mil_dacs_stay_zero, setup_mil),
@@ -628,6 +724,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test_setup(test_mil_watchdog_needs_the_loop, setup_mil),
       cmocka_unit_test(test_mil_equals_host_node),
       cmocka_unit_test(test_mil_equals_host_node_faults_bursts),
+      cmocka_unit_test(test_mil_closed_loop_equals_host_node),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);
 }
