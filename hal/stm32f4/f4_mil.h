@@ -27,16 +27,17 @@
  *
  * Context: everything (FIFO0, validation, the ECU tick, its transmits) runs in the
  * background loop, which does not sleep; the SysTick handler touches only ms, overruns,
- * passes_seen and the IWDG. One loop pass (f4_mil_poll()) moves every frame pending in
- * FIFO0 into a software ring, then does one unit of work: one ECU tick due, or one frame
- * from the ring through the host port. FIFO0 holds three frames, the 4th overruns it:
- * back-to-back 8-byte frames at 1 Mbit/s come every 111 us at the least (135 us stuffed),
- * so the FIFO must be emptied within 333 us; one pass's unit is at most a control tick,
- * 3 680 instructions with its two transmits (tools/bench/mil_cycles.c), 44 us at 168 MHz
- * even at 2 cycles each; a sample's whole work, 5 360 at worst, takes 64 us of the 222 us
- * its two frames take on the bus. The ring absorbs
- * the frames that arrive while ticks run (a SEQ gap of g samples is g ticks in a row);
- * full, frames stay in FIFO0 and an overrun there is counted (can.rx_overruns).
+ * passes_seen, watchdog_held and the IWDG (passes, volatile, is the one word both see).
+ * One loop pass (f4_mil_poll()) moves every frame pending in FIFO0 into a software ring,
+ * then does one unit of work: one ECU tick due, or one frame from the ring through the
+ * host port. FIFO0 holds three frames, the 4th overruns it: back-to-back 8-byte frames at
+ * 1 Mbit/s come every 111 us at the least (135 us stuffed), so the FIFO must be emptied
+ * within 333 us. Between two drains run at most a pass and a tick, less than a sample's
+ * whole work: 5 360 instructions at worst (a control tick with its two transmits;
+ * tools/bench/mil_cycles.c), 64 us at 168 MHz even at 2 cycles each, also within the
+ * 222 us a sample's two frames take on the bus. The ring absorbs the frames that arrive
+ * while ticks run in a row (a SEQ gap of g samples is g ticks); full, frames stay in
+ * FIFO0 and an overrun there is counted (can.rx_overruns).
  *
  * C99, integers only, no dynamic memory, no globals: the state is one caller-owned
  * f4_mil_t (main.c).
