@@ -327,6 +327,25 @@ void test_mil_missing_sample(void** state) {
   assert_int_equal(mil.host.rx.counts[CS_MSG_SENSOR_A].lost, 1U);
 }
 
+// A frame older than the newest of its stream (SEQ 1 after 2) is refused as late and
+// counted; its sample was ticked with nothing fresh already, nothing is due.
+void test_mil_late_frame(void** state) {
+  (void)state;
+  std::uint16_t c[6], got[6];
+  for (std::uint8_t s : {std::uint8_t{0}, std::uint8_t{2}}) {
+    counts_of(s, c);
+    arrive(sensor(0, s, c));
+    arrive(sensor(1, s, c));
+    while (!drain().empty()) (void)port.adc_read(port.ctx, got);
+  }
+  assert_int_equal(mil.ticks, 3U);                            // 0, 1 (missing), 2
+  counts_of(1, c);
+  arrive(sensor(0, 1, c));
+  assert_true(drain().empty());
+  assert_int_equal(mil.host.rx.counts[CS_MSG_SENSOR_A].late, 1U);
+  assert_int_equal(mil.ticks, 3U);
+}
+
 void test_mil_fifo_overrun(void** state) {
   (void)state;
   std::uint16_t c[6], got[6];
@@ -717,6 +736,7 @@ int main(int argc, char** argv) {
       cmocka_unit_test_setup(test_mil_bad_crc_is_stale, setup_mil),
       cmocka_unit_test_setup(test_mil_repeated_counter, setup_mil),
       cmocka_unit_test_setup(test_mil_missing_sample, setup_mil),
+      cmocka_unit_test_setup(test_mil_late_frame, setup_mil),
       cmocka_unit_test_setup(test_mil_fifo_overrun, setup_mil),
       cmocka_unit_test_setup(test_mil_ring_full, setup_mil),
       cmocka_unit_test_setup(test_mil_damper_cmd_mailboxes, setup_mil),
