@@ -754,6 +754,14 @@ static void test_can_init_timeout(void **state)
     assert_false(f4_can_send(&board.can, &f));
     assert_int_equal(board.can.tx_not_running, 1U);
     assert_int_equal(peek(CAN1_TIR(0)), 0U);
+    /* FIFO0 is not read, its overrun flag not cleared: the controller is not set up */
+    can_push(&f);
+    can_fovr = 1;
+    f4_hal_background(&board);
+    assert_int_equal(can_fifo_n, 1U);
+    assert_int_equal(can_fovr, 1);
+    assert_int_equal(board.can.rx_frames, 0U);
+    assert_int_equal(board.can.rx_overruns, 0U);
 }
 
 static void test_can_sync_timeout(void **state)

@@ -230,8 +230,15 @@ void test_mil_filters(void** state) {
   assert_int_equal(board.can.state, F4_CAN_INIT_TIMEOUT);
   wlog.clear();
   f4_mil_init(&mil, &port, &board);
+  std::uint16_t c[6];
+  counts_of(0, c);
+  arrive(sensor(0, 0, c));                                    // what the registers would show
+  fovr = true;
   assert_int_equal(f4_mil_poll(&mil), F4_MIL_IDLE);
   for (const auto& w : wlog) assert_true(w.first < 0x40006400U || w.first > 0x400067FFU);
+  assert_int_equal(board.can.rx_frames, 0U);
+  assert_int_equal(board.can.rx_overruns, 0U);
+  assert_int_equal(mil.ring_count, 0U);
 }
 
 void test_mil_dacs_stay_zero(void** state) {
@@ -483,6 +490,50 @@ void test_mil_config(void** state) {
   assert_int_equal(cs_rx_frame(&rx, &sent[0], &m), CS_RX_OK);
   assert_int_equal(m.u.ecu_config_ack.req_id, 1U);
   assert_int_equal(m.u.ecu_config_ack.bsky_nspm, 50000U);
+}
+
+// A CRC-valid ECU_CONFIG outside its DBC range (MODE raw 7, range 0..4) is handed to the
+// ECU as malformed: answered with a refusal, never applied.
+void test_mil_config_out_of_range(void** state) {
+  (void)state;
+  static ecu_t ecu;
+  ecu_init(&ecu, &port);
+  cs_tx_t tx;
+  cs_tx_init(&tx);
+  const cs_ecu_config_t req = {9U, 4U, 50000U, 100U, 1500U, 1000U};
+  cs_can_frame_t f{};
+  assert_int_equal(cs_enc_ecu_config(&tx, &req, &f), CS_FR_OK);
+  f.data[0] = static_cast<std::uint8_t>(f.data[0] | 0x07U);  // MODE: bits 0..2
+  cs_frame_seal(&f);
+  arrive(f);
+  assert_true(drain() == std::vector<std::uint32_t>{F4_MIL_CONFIG});
+  (void)ecu_config_poll(&ecu, nullptr);
+  assert_int_equal(mil.host.rx.counts[CS_MSG_ECU_CONFIG].out_of_range, 1U);
+  assert_int_equal(sent.size(), 1U);
+  cs_rx_t rx;
+  cs_rx_init(&rx, CS_RX_SUB_PLANT);
+  cs_rx_msg_t m{};
+  assert_int_equal(cs_rx_frame(&rx, &sent[0], &m), CS_RX_OK);
+  assert_int_equal(m.msg, CS_MSG_ECU_CONFIG_ACK);
+  assert_int_equal(m.u.ecu_config_ack.req_id, 9U);
+  assert_int_not_equal(m.u.ecu_config_ack.result, 0U);       // refused
+  assert_int_not_equal(m.u.ecu_config_ack.mode, 7U);         // not applied
+}
+
+// The CAN error state is read at every published step (f4_can_status()), as on the plain
+// image: a bus-off seen in ESR is counted once.
+void test_mil_can_status_each_step(void** state) {
+  (void)state;
+  constexpr std::uint32_t CAN1_ESR = 0x40006418U;
+  hal_diag_t d{};
+  d.m_mean_q16[0] = d.m_mean_q16[1] = 65536;
+  d.m_peak_q16[0] = d.m_peak_q16[1] = 65536;
+  regs[CAN1_ESR] = 1U << 2;                                   // BOFF
+  port.diag_publish(port.ctx, &d);
+  port.diag_publish(port.ctx, &d);
+  assert_true(board.can.bus_off);
+  assert_int_equal(board.can.bus_off_events, 1U);
+  assert_int_equal(board.can.esr, 1U << 2);
 }
 
 // ---- SysTick: ms and the watchdog -----------------------------------------------------
@@ -741,6 +792,8 @@ int main(int argc, char** argv) {
       cmocka_unit_test_setup(test_mil_ring_full, setup_mil),
       cmocka_unit_test_setup(test_mil_damper_cmd_mailboxes, setup_mil),
       cmocka_unit_test_setup(test_mil_config, setup_mil),
+      cmocka_unit_test_setup(test_mil_config_out_of_range, setup_mil),
+      cmocka_unit_test_setup(test_mil_can_status_each_step, setup_mil),
       cmocka_unit_test_setup(test_mil_watchdog_needs_the_loop, setup_mil),
       cmocka_unit_test(test_mil_equals_host_node),
       cmocka_unit_test(test_mil_equals_host_node_faults_bursts),
