@@ -22,14 +22,20 @@
  *           range [BIQUAD_STATE_MIN, BIQUAD_STATE_MAX] = [-2^24, 2^24 - 2^-4] units;
  *           the fractions dropped by the last two requantisations, uint32 in units of
  *           2^-36 (each in [0, 1) state LSB).
- *           A stored word is read modulo 2^29 into the int29 range: every word this
- *           module writes is in range and reads back unchanged; a corrupted one is
- *           brought into the format, so no stored value can overflow the arithmetic.
+ *           Every word this module writes is in that range. A stored word outside it
+ *           (a corrupted state) is read as it is: the products are exact for any int32
+ *           and the two sums below are taken modulo 2^64 and 2^32, so no stored value
+ *           can overflow the arithmetic (no undefined behaviour); the output and y0 stay
+ *           saturated, and every state word is rewritten in the format within two
+ *           samples (x1, y1 at once, x2, y2 on the next sample).
  * Arithmetic, one sample:
- *     acc = b0 x0 + b1 x1 + b2 x2 - d1 y1 - d2 y2 + 2 e1 - e2     int64, Q36, exact:
- *                                          |acc| <= 5 * 2^31 * 2^28 + 2^33 < 2^62
- *     y0  = 2 y1 - y2 + floor(acc / 2^32)  int32, exact (|.| < 3 * 2^28 + 5 * 2^27 + 2),
- *                                          then saturated to the int29 state range
+ *     acc = b0 x0 + b1 x1 + b2 x2 - d1 y1 - d2 y2 + 2 e1 - e2     Q36, summed as uint64
+ *                                          (modulo 2^64), exact for a state in the
+ *                                          format: |acc| <= 5 * 2^31 * 2^28 + 2^33 < 2^62
+ *     y0  = 2 y1 - y2 + floor(acc / 2^32)  summed as uint32 (modulo 2^32), exact for a
+ *                                          state in the format (|.| < 3 * 2^28 + 5 * 2^27
+ *                                          + 2 < 2^31), then saturated to the int29 state
+ *                                          range
  *     e0  = acc - 2^32 floor(acc / 2^32)   the fraction the floor drops, fed back on the
  *                                          next two samples (second-order error
  *                                          feedback: the requantisation error is shaped
@@ -38,7 +44,9 @@
  *     y   = y0 / 2^4, rounded half away from zero (the only rounding at the output),
  *           as floor((y0 + 8 - [y0 < 0]) / 16): no sign branch.
  * floor(acc / 2^32) and e0 are the high and low words of acc: no shift, no rounding
- * step inside the loop. Saturate, never wrap, for any coefficients and any input.
+ * step inside the loop. Saturate, never wrap, for any coefficients and any input (the
+ * modular sums are exact wherever the state is in the format: only a corrupted word is
+ * read through them, for at most two samples).
  *
  * Error bound against a filter computed in real arithmetic with the unquantised design
  * coefficients on the same input (no saturation active; tests/firmware/test_biquad.c
@@ -54,7 +62,8 @@
  * exactly that constant once the transient has decayed, and a zero input brings the
  * output back to exactly 0 (the requantisation error stays below 0.16 LSB).
  * Cost: 5 multiply-accumulates 32 x 32 -> 64 bit and one for the error feedback, no
- * division, no 64-bit shift, O(1); about 37 Cortex-M4 instructions inline (45 as a call).
+ * division, no 64-bit shift, no check of the stored words (the modular sums above), O(1);
+ * about 33 Cortex-M4 instructions inline.
  */
 #ifndef BIQUAD_H
 #define BIQUAD_H
@@ -143,34 +152,34 @@ static inline int32_t biquad_process(biquad_t *f, int32_t x)
     if (f != NULL) {
         const uint32_t in_one_u = (uint32_t)1U << BIQUAD_STATE_FRAC_BITS;
         const int32_t in_one = (int32_t)in_one_u;   /* 1 unit in the state format */
-        /* Every operand of a product is in the int29 range, every coefficient an int32,
-         * each error term < 2^32: |acc| < 2^62 (biquad.h). */
         const int32_t x0 = fx_clamp_s32(x, BIQUAD_IN_MIN, BIQUAD_IN_MAX) * in_one;
-        const int32_t x1 = fx_wrap_s32(f->x1_q4, BIQUAD_STATE_BITS);
-        const int32_t x2 = fx_wrap_s32(f->x2_q4, BIQUAD_STATE_BITS);
-        const int32_t y1 = fx_wrap_s32(f->y1_q4, BIQUAD_STATE_BITS);
-        const int32_t y2 = fx_wrap_s32(f->y2_q4, BIQUAD_STATE_BITS);
-        const int64_t acc = ((int64_t)f->b0 * (int64_t)x0)
-                            + ((int64_t)f->b1 * (int64_t)x1)
-                            + ((int64_t)f->b2 * (int64_t)x2)
-                            + ((int64_t)f->neg_d1 * (int64_t)y1)
-                            + ((int64_t)f->neg_d2 * (int64_t)y2)
-                            + (2 * (int64_t)f->e1) - (int64_t)f->e2;
-        /* floor(acc / 2^32) is the high word of acc's two's complement bits read as a
-         * signed value (C99 6.3.1.3 defines the conversion to uint64); |.| < 5 * 2^27 + 2. */
-        const uint64_t acc_bits = (uint64_t)acc;
+        /* Each product of two int32 is exact in int64 (|.| <= 2^62), whatever the stored
+         * words hold; their sum is taken modulo 2^64 (uint64: C99 6.3.1.3 defines each
+         * conversion), which is the exact sum wherever the state is in the format
+         * (|acc| < 2^62, biquad.h). Reading the words as they are instead of modulo 2^29
+         * costs nothing per sample: a corrupted word is rewritten within two samples. */
+        const int64_t p0 = (int64_t)f->b0 * (int64_t)x0;
+        const int64_t p1 = (int64_t)f->b1 * (int64_t)f->x1_q4;
+        const int64_t p2 = (int64_t)f->b2 * (int64_t)f->x2_q4;
+        const int64_t p3 = (int64_t)f->neg_d1 * (int64_t)f->y1_q4;
+        const int64_t p4 = (int64_t)f->neg_d2 * (int64_t)f->y2_q4;
+        const uint64_t acc_bits = ((((((uint64_t)p0 + (uint64_t)p1) + (uint64_t)p2)
+                                     + (uint64_t)p3) + (uint64_t)p4)
+                                   + (2U * (uint64_t)f->e1)) - (uint64_t)f->e2;
+        /* floor(acc / 2^32) is the high word of acc's two's complement bits; 2 y1 - y2
+         * plus it, modulo 2^32: exact for a state in the format (|.| < 2^31, biquad.h),
+         * read back as a signed value without an implementation-defined conversion. */
         const uint32_t hi = (uint32_t)(acc_bits >> 32U);
-        const uint32_t not_hi = ~hi;
-        const int32_t step = (hi >= 0x80000000U) ? (-(int32_t)not_hi - 1) : (int32_t)hi;
-        /* |2 y1 - y2| <= 3 * 2^28: the sum is exact in int32. */
-        const int32_t y0 = fx_clamp_s32(((2 * y1) - y2) + step, BIQUAD_STATE_MIN,
-                                        BIQUAD_STATE_MAX);
+        const uint32_t sum_u = ((2U * (uint32_t)f->y1_q4) - (uint32_t)f->y2_q4) + hi;
+        const uint32_t not_sum = ~sum_u;
+        const int32_t sum = (sum_u >= 0x80000000U) ? (-(int32_t)not_sum - 1) : (int32_t)sum_u;
+        const int32_t y0 = fx_clamp_s32(sum, BIQUAD_STATE_MIN, BIQUAD_STATE_MAX);
 
         f->e2 = f->e1;
         f->e1 = (uint32_t)acc_bits;
-        f->x2_q4 = x1;
+        f->x2_q4 = f->x1_q4;
         f->x1_q4 = x0;
-        f->y2_q4 = y1;
+        f->y2_q4 = f->y1_q4;
         f->y1_q4 = y0;
         /* Rounded half away from zero without a branch: floor((y0 + 8 - neg) / 16), where
          * neg = 1 for y0 < 0 moves only an exact negative tie down (|y0| < 2^28: no

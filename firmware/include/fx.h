@@ -2,10 +2,11 @@
 /* fx.h — saturating fixed-point helpers; the only place in firmware/ where arithmetic
  * that can overflow is done. Every other module calls these.
  *
- * Conventions: saturate, never wrap (one exception: a filter's stored state word, in
- * biquad and leaky_int, is read modulo its format by fx_wrap_s32/_s64, so that a
- * corrupted word cannot overflow the arithmetic; every word they write is in the format
- * and reads back unchanged); 64-bit intermediates; rounding is half away from
+ * Conventions: saturate, never wrap (two exceptions, both for a filter's stored state:
+ * leaky_int reads its state word modulo its format by fx_wrap_s64, and biquad sums its
+ * products modulo 2^64 and 2^32, so that a corrupted word cannot overflow the arithmetic;
+ * every word they write is in the format, where both are exact); 64-bit intermediates;
+ * rounding is half away from
  * zero (symmetric, so a negated input gives the negated result), except in the 1 kHz
  * velocity estimator (leaky_int, vabs_est), which rounds half up through
  * fx_floor_shift_s64 (same 0.5 LSB bound, no sign branch; each module's header says
@@ -295,7 +296,7 @@ static inline int32_t fx_floor_shift_s32(int32_t x, uint32_t shift)
  * @param[in] x     any int64.
  * @param[in] bits  width of the format, 1..63; 0 or >= 64 return x unchanged (int64 itself
  *                  is the format, read modulo 2^64).
- * @return x mod 2^bits as a signed bits-wide value (wraps by design: the one exception to
+ * @return x mod 2^bits as a signed bits-wide value (wraps by design: an exception to
  *         saturation, see the conventions above).
  */
 static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
@@ -307,26 +308,6 @@ static inline int64_t fx_wrap_s64(int64_t x, uint32_t bits)
         const uint64_t mask = (sign << 1U) - 1U;
         const uint64_t offset = ((uint64_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
         r = (int64_t)offset - (int64_t)sign;
-    }
-    return r;
-}
-
-/**
- * @brief  32-bit counterpart of fx_wrap_s64: x read modulo 2^bits into
- *         [-2^(bits-1), 2^(bits-1) - 1]. For the biquad's state words (int29 in an int32):
- *         one SBFX on the Cortex-M4 for a constant width.
- * @param[in] x     any int32.
- * @param[in] bits  width of the format, 1..31; 0 or >= 32 return x unchanged.
- * @return x mod 2^bits as a signed bits-wide value (wraps by design, as fx_wrap_s64).
- */
-static inline int32_t fx_wrap_s32(int32_t x, uint32_t bits)
-{
-    int32_t r = x;
-    if ((bits != 0U) && (bits < 32U)) {
-        const uint32_t sign = (uint32_t)1U << (bits - 1U);
-        const uint32_t mask = (sign << 1U) - 1U;
-        const uint32_t offset = ((uint32_t)x & mask) ^ sign;   /* x + 2^(bits-1) mod 2^bits */
-        r = (int32_t)offset - (int32_t)sign;
     }
     return r;
 }

@@ -10,7 +10,9 @@
  * Cost: constant time, no loops. sa: one division of a 64-bit value by a 32-bit one; nj:
  * at most three (tanh argument, first-chord remainder, force to current), each by
  * fx_divmod_u64_u32 (32-bit divisions only, no 64-bit division helper; one 32-bit division
- * for a dividend below 2^32). The force-to-current division is skipped where the force is
+ * for a dividend below 2^32), except the tanh argument for V_o below 16.8 m/s (every V_o
+ * hsac passes): five 32-bit divisions inline, an exact long division in base 2^8 (no
+ * call). The force-to-current division is skipped where the force is
  * at least (CS_I_MAX_MA + 1) * 1000 K_F: the current saturates whatever the rounding. The
  * tanh and force-to-current helpers are inline in skyhook.c. No state, no RAM.
  * Flash: one 449-entry uint32 table (1796 bytes) for tanh.

@@ -58,22 +58,6 @@ void sigcond_init(sigcond_t *s)
     }
 }
 
-/* Track the run of rail samples of accelerometer side (0 left, 1 right); true while the
- * sample is a rail sample within the first SIGCOND_OVERRANGE_MAX_SAMPLES of its run. */
-static bool sigcond_accel_overrange(sigcond_t *s, uint32_t side, uint16_t counts)
-{
-    bool overrange = false;
-    if (adc_cal_is_rail(counts)) {
-        if (s->rail_run[side] < UINT8_MAX) {
-            s->rail_run[side]++;
-        }
-        overrange = ((uint32_t)s->rail_run[side] <= SIGCOND_OVERRANGE_MAX_SAMPLES);
-    } else {
-        s->rail_run[side] = 0U;
-    }
-    return overrange;
-}
-
 void sigcond_reset_side_velocity(sigcond_t *s, uint32_t side)
 {
     if ((s != NULL) && (side < CS_NUM_SIDES)) {
@@ -99,24 +83,27 @@ static inline int32_t sigcond_channel(sigcond_t *s, uint32_t ch, uint16_t counts
 }
 
 /* One accelerometer channel (side 0 left, 1 right): a rail sample is an over-range, used
- * as read, until the run is longer than SIGCOND_OVERRANGE_MAX_SAMPLES; then a fault, and
- * the last non-rail value is held. Returns the filtered value. */
+ * as read, until the run is longer than SIGCOND_OVERRANGE_MAX_SAMPLES (rail_run counts it,
+ * saturating at 255); then a fault, and the last non-rail value is held. Returns the
+ * filtered value. */
 static inline int32_t sigcond_accel(sigcond_t *s, uint32_t ch, uint16_t counts, int32_t eu_per_v)
 {
     const uint32_t side = ch - HAL_CH_ACC_L;
     const uint8_t bit = (uint8_t)(1U << ch);
-    int32_t x = s->last_good[ch];
+    int32_t x = adc_cal_counts_to_eu(counts, eu_per_v);
     if (!adc_cal_is_rail(counts)) {
-        x = adc_cal_counts_to_eu(counts, eu_per_v);
         s->last_good[ch] = x;
-    }
-    if (sigcond_accel_overrange(s, side, counts)) {
-        x = adc_cal_counts_to_eu(counts, eu_per_v);
-        s->overrange_mask = (uint8_t)(s->overrange_mask | bit);
-    } else if (adc_cal_is_rail(counts)) {
-        s->fault_mask = (uint8_t)(s->fault_mask | bit);
+        s->rail_run[side] = 0U;
     } else {
-        /* in range */
+        if (s->rail_run[side] < UINT8_MAX) {
+            s->rail_run[side]++;
+        }
+        if ((uint32_t)s->rail_run[side] <= SIGCOND_OVERRANGE_MAX_SAMPLES) {
+            s->overrange_mask = (uint8_t)(s->overrange_mask | bit);
+        } else {
+            s->fault_mask = (uint8_t)(s->fault_mask | bit);
+            x = s->last_good[ch];
+        }
     }
     return biquad_process(&s->lp[ch], x);
 }

@@ -178,6 +178,42 @@ static inline uint16_t skyhook_force_to_ma(uint64_t f_un, uint16_t k_f_n_per_a)
     return r;
 }
 
+/* The tanh argument floor(a * 2^32 / den) for a < 8 den (the table's range), exact. A
+ * divisor below 2^24 (V_o below 16.8 m/s: every V_o that hsac passes, at most
+ * CFG_VO_MAX_MMPS) takes the integer part by one 32-bit division and the 32 fraction
+ * bits by long division in four base-2^8 digits: each remainder is below den < 2^24, so
+ * remainder * 2^8 fits 32 bits and each digit is below 2^8 (no wide division helper, no
+ * call). A larger divisor takes fx_divmod_u64_u32 (a * 2^32 < 2^61 either way). */
+#define SKYHOOK_DIGIT_BITS     8U
+#define SKYHOOK_DIGIT_DEN_MAX  ((uint32_t)1U << (32U - SKYHOOK_DIGIT_BITS))
+
+/* One base-2^8 digit of the long division: floor(r * 2^8 / den), *r its remainder. */
+static inline uint32_t skyhook_digit(uint32_t *r, uint32_t den_umps)
+{
+    const uint32_t num = *r << SKYHOOK_DIGIT_BITS;   /* r < den < 2^24: < 2^32 */
+    const uint32_t digit = num / den_umps;           /* < 2^8 */
+    *r = num - (digit * den_umps);
+    return digit;
+}
+
+static inline uint64_t skyhook_arg_q32(uint32_t a_umps, uint32_t den_umps)
+{
+    uint64_t x_q32;
+    if (den_umps < SKYHOOK_DIGIT_DEN_MAX) {
+        const uint32_t q = a_umps / den_umps;           /* 0..7 */
+        uint32_t r = a_umps - (q * den_umps);
+        const uint32_t d3 = skyhook_digit(&r, den_umps);
+        const uint32_t d2 = skyhook_digit(&r, den_umps);
+        const uint32_t d1 = skyhook_digit(&r, den_umps);
+        const uint32_t d0 = skyhook_digit(&r, den_umps);
+        const uint32_t frac = (d3 << 24U) | (d2 << 16U) | (d1 << SKYHOOK_DIGIT_BITS) | d0;
+        x_q32 = ((uint64_t)q << 32U) | (uint64_t)frac;
+    } else {
+        x_q32 = fx_divmod_u64_u32((uint64_t)a_umps << 32U, den_umps, NULL);
+    }
+    return x_q32;
+}
+
 /* p_un * tanh(a / den) for a / den < 1/128 by the table's first chord:
  * p * a * T[1] / (den * 2^23), saturated to UINT64_MAX where the current must saturate. */
 static uint64_t skyhook_force_first_chord(uint64_t p_un, uint32_t a_umps, uint32_t den_umps)
@@ -242,8 +278,7 @@ uint16_t skyhook_nj_current_ma(uint32_t bsky_nspm, uint16_t vo_mmps, uint16_t k_
                     f_un = skyhook_force_first_chord(p_un, a_umps, den_umps);
                 } else {
                     /* a < 8 * den < 2^29, so a * 2^32 < 2^61. */
-                    uint32_t rem;
-                    uint64_t x_q32 = fx_divmod_u64_u32((uint64_t)a_umps << 32U, den_umps, &rem);
+                    uint64_t x_q32 = skyhook_arg_q32(a_umps, den_umps);
                     uint64_t t = (uint64_t)skyhook_tanh_q30(x_q32);
                     uint64_t mask = (((uint64_t)1U) << SKYHOOK_Q30_SHIFT) - 1U;
                     /* p < 2^63: (p >> 30) * t <= 2^63 and the low part adds <= 2^30. */

@@ -386,8 +386,9 @@ static void assert_state_in_format(const biquad_t *bq)
     }
 }
 
-/* Any coefficients and any stored state: defined, bounded output and state (the
- * sanitiser build of this test traps any signed overflow). */
+/* Any coefficients and any stored state: defined, bounded output, and the state back in
+ * the format from the second sample on (biquad.h; the sanitiser build of this test traps
+ * any signed overflow). */
 static void test_arbitrary_coeffs_and_state(void **state)
 {
     (void)state;
@@ -409,7 +410,9 @@ static void test_arbitrary_coeffs_and_state(void **state)
         for (int n = 0; n < 8; n++) {
             int32_t y = biquad_process(&bq, lcg_range(INT32_MIN, INT32_MAX));
             assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
-            assert_state_in_format(&bq);
+            if (n >= 1) {
+                assert_state_in_format(&bq);
+            }
         }
     }
 }
@@ -433,29 +436,32 @@ static void test_output_rounds_state_half_away(void **state)
     assert_true(ties > 500);
 }
 
-/* A stored word outside the state format is read as its low 29 bits (biquad.h): a
- * filter whose words differ by multiples of 2^29 gives the same outputs. */
-static void test_state_words_read_in_format(void **state)
+/* A stored word outside the state format (a corrupted state) is read as it is and
+ * rewritten within two samples (biquad.h): after the first sample x1 and y1 are in the
+ * format, after the second every word is, and the output stays in range throughout. */
+static void test_corrupted_state_rewritten_in_two_samples(void **state)
 {
     (void)state;
     for (int k = 0; k < 2000; k++) {
-        biquad_t a;
         biquad_t b;
         const int32_t wrap = 1 << 29;
-        fx_init(&a);
+        fx_init(&b);
         for (int n = 0; n < 50; n++) {
-            (void)biquad_process(&a, lcg_range(-CHAIN_MAX, CHAIN_MAX));
+            (void)biquad_process(&b, lcg_range(-CHAIN_MAX, CHAIN_MAX));
         }
-        b = a;
         b.x1_q4 = (b.x1_q4 < 0) ? b.x1_q4 + wrap : b.x1_q4 - wrap;
-        b.x2_q4 = (b.x2_q4 < 0) ? b.x2_q4 + 3 * wrap : b.x2_q4 - 2 * wrap;
-        b.y1_q4 = (b.y1_q4 < 0) ? b.y1_q4 + 2 * wrap : b.y1_q4 - 3 * wrap;
+        b.x2_q4 = (k % 3 == 0) ? INT32_MIN : lcg_range(INT32_MIN, INT32_MAX);
+        b.y1_q4 = (k % 2 == 0) ? INT32_MAX : lcg_range(INT32_MIN, INT32_MAX);
         b.y2_q4 = (b.y2_q4 < 0) ? b.y2_q4 + wrap : b.y2_q4 - wrap;
         for (int n = 0; n < 20; n++) {
-            int32_t x = lcg_range(-CHAIN_MAX, CHAIN_MAX);
-            assert_int_equal(biquad_process(&a, x), biquad_process(&b, x));
+            const int32_t y = biquad_process(&b, lcg_range(-CHAIN_MAX, CHAIN_MAX));
+            assert_true((y >= -(1 << 24)) && (y <= (1 << 24)));
+            assert_true((b.x1_q4 >= BIQUAD_STATE_MIN) && (b.x1_q4 <= BIQUAD_STATE_MAX));
+            assert_true((b.y1_q4 >= BIQUAD_STATE_MIN) && (b.y1_q4 <= BIQUAD_STATE_MAX));
+            if (n >= 1) {
+                assert_state_in_format(&b);
+            }
         }
-        assert_state_in_format(&b);
     }
 }
 
@@ -522,7 +528,7 @@ int main(void)
         cmocka_unit_test(test_extreme_inputs),
         cmocka_unit_test(test_arbitrary_coeffs_and_state),
         cmocka_unit_test(test_output_rounds_state_half_away),
-        cmocka_unit_test(test_state_words_read_in_format),
+        cmocka_unit_test(test_corrupted_state_rewritten_in_two_samples),
         cmocka_unit_test(test_zero_input_returns_to_zero),
         cmocka_unit_test(test_reset_and_null),
     };

@@ -211,17 +211,12 @@ static void test_floor_shift_and_wrap(void **state)
     for (uint32_t s = 0; s <= 70; s++) {
         const uint32_t es = (s > 63U) ? 63U : s;
         const uint32_t es32 = (s > 31U) ? 31U : s;
-        /* wrap widths 0 and >= 64 (>= 32) are the whole type: the identity */
+        /* wrap widths 0 and >= 64 are the whole type: the identity */
         const uint32_t eb = ((s == 0U) || (s > 63U)) ? 64U : s;
-        const uint32_t eb32 = ((s == 0U) || (s > 31U)) ? 32U : s;
         for (size_t i = 0; i < N_EDGE; i++) {
             const int64_t x = edge_s64[i];
             assert_true((i128)fx_floor_shift_s64(x, s) == ref_floor_shift(x, es));
             assert_true((i128)fx_wrap_s64(x, s) == ref_wrap(x, eb));
-        }
-        for (size_t i = 0; i < N_EDGE; i++) {
-            const int32_t x32 = (int32_t)(uint32_t)(uint64_t)edge_s64[i];
-            assert_true((i128)fx_wrap_s32(x32, s) == ref_wrap(x32, eb32));
         }
         for (int k = 0; k < 2000; k++) {
             const int64_t x = (int64_t)lcg_next();
@@ -229,10 +224,7 @@ static void test_floor_shift_and_wrap(void **state)
             assert_true((i128)fx_floor_shift_s64(x, s) == ref_floor_shift(x, es));
             assert_true((i128)fx_floor_shift_s32(x32, s) == ref_floor_shift(x32, es32));
             assert_true((i128)fx_wrap_s64(x, s) == ref_wrap(x, eb));
-            assert_true((i128)fx_wrap_s32(x32, s) == ref_wrap(x32, eb32));
         }
-        assert_true((i128)fx_wrap_s32(INT32_MIN, s) == ref_wrap(INT32_MIN, eb32));
-        assert_true((i128)fx_wrap_s32(INT32_MAX, s) == ref_wrap(INT32_MAX, eb32));
         assert_true((i128)fx_floor_shift_s32(INT32_MIN, s) == ref_floor_shift(INT32_MIN, es32));
         assert_true((i128)fx_floor_shift_s32(INT32_MAX, s) == ref_floor_shift(INT32_MAX, es32));
         assert_true((i128)fx_floor_shift_s32(-1, s) == ref_floor_shift(-1, es32));
@@ -244,12 +236,9 @@ static void test_floor_shift_and_wrap(void **state)
     /* in range: unchanged; one past the top: the bottom */
     assert_true(fx_wrap_s64(((int64_t)1 << 38) - 1, 39U) == ((int64_t)1 << 38) - 1);
     assert_true(fx_wrap_s64((int64_t)1 << 38, 39U) == -((int64_t)1 << 38));
-    assert_int_equal(fx_wrap_s32((1 << 28) - 1, 29U), (1 << 28) - 1);
-    assert_int_equal(fx_wrap_s32(1 << 28, 29U), -(1 << 28));
     /* the whole type: every int64 / int32 unchanged, the extremes included */
     assert_true(fx_wrap_s64(INT64_MIN, 64U) == INT64_MIN);
     assert_true(fx_wrap_s64(INT64_MAX, 64U) == INT64_MAX);
-    assert_int_equal(fx_wrap_s32(INT32_MIN, 32U), INT32_MIN);
 }
 
 static void test_divmod_u64_u32(void **state)
