@@ -152,7 +152,9 @@ int32_t schedule_peak_multiplier_q16(uint32_t peaks);
  *         within the slew limits above.
  * @param[in,out] m_q16       applied multiplier, Q16; NULL returns 1.0. A value out of
  *                            [1.0, SCHED_M_MAX_Q16] (a corrupted state) is clipped first.
- * @param[in]     target_q16  m_mean * m_peak, Q16, clipped to [1.0, SCHED_M_MAX_Q16].
+ * @param[in]     target_q16  m_mean * m_peak, Q16, in [1.0, SCHED_M_MAX_Q16] (not checked:
+ *                            the product of two multipliers as schedule_step_mult gives
+ *                            them, 1.0..20.0 and 1.0..3.0, always is).
  * @return the new *m_q16: m + min(target - m, floor(m / 128)) when rising, m -
  *         min(m - target, floor(m / 1024)) when falling (exact integers).
  */
@@ -161,8 +163,9 @@ static inline int32_t schedule_slew_q16(int32_t *m_q16, int32_t target_q16)
     int32_t r = SCHED_Q16_ONE;
     if (m_q16 != NULL) {
         const int32_t m = fx_clamp_s32(*m_q16, SCHED_Q16_ONE, SCHED_M_MAX_Q16);
-        const int32_t t = fx_clamp_s32(target_q16, SCHED_Q16_ONE, SCHED_M_MAX_Q16);
-        /* m >= 65536: both steps are at least 64; m + rise <= 2^22: no overflow. */
+        const int32_t t = target_q16;   /* in [1.0, SCHED_M_MAX_Q16]: the contract */
+        /* m >= 65536: both steps are at least 64; m + rise <= 2^22 and |t - m| < 2^22: no
+         * overflow. */
         const uint32_t m_u = (uint32_t)m;
         const uint32_t rise_u = m_u >> SCHED_RISE_SHIFT_INV;
         const uint32_t fall_u = m_u >> SCHED_FALL_SHIFT_INV;

@@ -120,11 +120,12 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
 
         schedule_step_mult(&side->sched, d_um, &sched);
         {
-            /* Both multipliers are >= 1.0 (0 if corrupted negative): the Q16 product of
-             * m_mean <= 20 and m_peak <= 3 is < 2^38, its >> 16 < 2^22. */
-            const uint32_t mm = (sched.m_mean_q16 > 0) ? (uint32_t)sched.m_mean_q16 : 0U;
-            const uint32_t mp = (sched.m_peak_q16 > 0) ? (uint32_t)sched.m_peak_q16 : 0U;
-            /* 32 x 32 -> 64 bits: one multiply. */
+            /* schedule_step_mult's multipliers (table values, not state): m_mean in
+             * [1.0, 20.0], m_peak in [1.0, 3.0] (schedule.h), so their Q16 product >> 16
+             * lies in [1.0, 60.0] = [SCHED_Q16_ONE, SCHED_M_MAX_Q16], as the slew requires
+             * (< 2^38 before the shift: 32 x 32 -> 64 bits, one multiply). */
+            const uint32_t mm = (uint32_t)sched.m_mean_q16;
+            const uint32_t mp = (uint32_t)sched.m_peak_q16;
             const uint64_t target = ((uint64_t)mm * (uint64_t)mp) >> 16U;
             m_q16 = schedule_slew_q16(&side->m_q16, (int32_t)target);
         }

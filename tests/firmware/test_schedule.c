@@ -636,11 +636,14 @@ static void test_slew(void **state)
     print_message("  3 -> 1 in %d steps (ln 3 / -ln(1 - 1/1024) = %.1f)\n", k + 1,
                   log(3.0) / -log(1.0 - 1.0 / 1024.0));
     assert_true(abs(k + 1 - (int)ceil(log(3.0) / -log(1.0 - 1.0 / 1024.0))) <= 5);
-    /* Clips: a corrupted state and out-of-range targets stay within [1, 60]. */
+    /* Clip: a corrupted state is brought into [1, 60] first (the target is in range by
+     * contract). */
     m = -5;
-    assert_int_equal(schedule_slew_q16(&m, INT32_MIN), 65536);
+    assert_int_equal(schedule_slew_q16(&m, 65536), 65536);
     m = INT32_MAX;
-    assert_int_equal(schedule_slew_q16(&m, INT32_MAX), SCHED_M_MAX_Q16);
+    assert_int_equal(schedule_slew_q16(&m, SCHED_M_MAX_Q16), SCHED_M_MAX_Q16);
+    m = INT32_MIN;
+    assert_int_equal(schedule_slew_q16(&m, 2 * 65536), 65536 + 512);   /* 1.0 + 1/128 */
     assert_int_equal(schedule_slew_q16(NULL, 5 * 65536), 65536);
 }
 
