@@ -364,6 +364,56 @@ static void test_nj_continuous_across_surfaces(void **state)
     printf("nj: largest step between adjacent v_rel: %u mA\n", worst);
 }
 
+/* ---- the no-jerk tanh argument ------------------------------------------------------- */
+
+/* skyhook_arg_q32 against the host's own 64-bit division, floor(a * 2^32 / den): exact for
+ * every V_o (den = 1000 V_o, both the base-2^8 long division below 2^24 and the wide
+ * division above it), at the edges of each integer part and at random a < 8 den. */
+static void check_arg(uint32_t a, uint32_t den)
+{
+    const uint64_t ref = ((uint64_t)a << 32U) / (uint64_t)den;
+    const uint64_t got = skyhook_arg_q32(a, den);
+    if (got != ref) {
+        print_error("arg a=%u den=%u: got %llu ref %llu\n", a, den, (unsigned long long)got,
+                    (unsigned long long)ref);
+    }
+    assert_true(got == ref);
+}
+
+static void test_nj_arg_exact(void **state)
+{
+    uint32_t vo;
+    uint32_t den;
+    (void)state;
+    for (vo = 1U; vo <= 65535U; vo++) {
+        const uint32_t d = vo * 1000U;
+        uint32_t q;
+        int k;
+        for (q = 0U; q < 8U; q++) {
+            check_arg(q * d, d);
+            check_arg((q * d) + 1U, d);
+            check_arg(((q + 1U) * d) - 1U, d);
+        }
+        check_arg(d / 128U, d);
+        for (k = 0; k < 8; k++) {
+            check_arg((uint32_t)(lcg_next() % (8ULL * d)), d);
+        }
+    }
+    /* Every a for small divisors; both sides of the 2^24 switch to the wide division. */
+    for (den = 1U; den <= 300U; den++) {
+        uint32_t a;
+        for (a = 0U; a < 8U * den; a++) {
+            check_arg(a, den);
+        }
+    }
+    for (den = (1U << 24U) - 4U; den <= (1U << 24U) + 4U; den++) {
+        check_arg(0U, den);
+        check_arg(den - 1U, den);
+        check_arg((8U * den) - 1U, den);
+        check_arg((uint32_t)(lcg_next() % (8ULL * den)), den);
+    }
+}
+
 /* ---- saturation ------------------------------------------------------------------------ */
 
 static void test_saturation_2000(void **state)
@@ -397,6 +447,7 @@ int main(void)
         cmocka_unit_test(test_random_unclipped),
         cmocka_unit_test(test_nj_dense_vrel_sweep),
         cmocka_unit_test(test_nj_continuous_across_surfaces),
+        cmocka_unit_test(test_nj_arg_exact),
         cmocka_unit_test(test_saturation_2000),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
