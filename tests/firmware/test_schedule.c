@@ -544,6 +544,42 @@ static void test_corrupted_state_stays_in_bounds(void **state)
     }
 }
 
+/* hsac slews toward m_mean * m_peak without clipping it (schedule_slew_q16's contract):
+ * whatever the state holds (random sums, counts and bits, indices in or out of range),
+ * the multipliers schedule_step_mult gives stay within Tables 8.3 and 8.4, 1.0..20.0 and
+ * 1.0..3.0, so their product is within [1.0, 60.0]. */
+static void test_mult_in_range_for_any_state(void **state)
+{
+    uint64_t x = 0x243F6A8885A308D3ULL;   /* xorshift64 */
+    int k;
+    (void)state;
+    for (k = 0; k < 20000; k++) {
+        schedule_mult_t m;
+        size_t i;
+        uint8_t *bytes = (uint8_t *)&st;
+        int64_t prod;
+        for (i = 0; i < sizeof st; i++) {
+            x ^= x << 13U;
+            x ^= x >> 7U;
+            x ^= x << 17U;
+            bytes[i] = (uint8_t)x;
+        }
+        if ((k % 4) != 0) {
+            st.head = (uint16_t)(st.head % SCHED_WINDOW_STEPS);   /* sums kept as they are */
+            st.edge_pos = (uint8_t)(st.edge_pos % SCHED_PEAK_MEMORY_STEPS);
+        }
+        if ((k % 8) == 1) {
+            st.sum_pos_um = ((k % 16) == 1) ? INT32_MIN : INT32_MAX;
+            st.sum_neg_um = INT32_MIN;
+        }
+        schedule_step_mult(&st, (int32_t)(uint32_t)x, &m);
+        assert_true((m.m_mean_q16 >= 65536) && (m.m_mean_q16 <= 20 * 65536));
+        assert_true((m.m_peak_q16 >= 65536) && (m.m_peak_q16 <= 3 * 65536));
+        prod = ((int64_t)m.m_mean_q16 * m.m_peak_q16) / 65536;
+        assert_true((prod >= 65536) && (prod <= SCHED_M_MAX_Q16));
+    }
+}
+
 static void test_null_and_reset(void **state)
 {
     schedule_out_t o;
@@ -664,6 +700,7 @@ int main(void)
         cmocka_unit_test(test_slew),
         cmocka_unit_test(test_saturation_huge_inputs),
         cmocka_unit_test(test_corrupted_state_stays_in_bounds),
+        cmocka_unit_test(test_mult_in_range_for_any_state),
         cmocka_unit_test(test_null_and_reset),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
