@@ -120,7 +120,9 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
 
         schedule_step_mult(&side->sched, d_um, &sched);
         {
-            /* schedule_step_mult's multipliers (table values, not state): m_mean in
+            /* schedule_step_mult's multipliers are table look-ups bounded for any state
+             * (Table 8.3 is flat beyond its ends for every |sum|, Table 8.4's index is
+             * clipped for every count; test_schedule.c checks random states): m_mean in
              * [1.0, 20.0], m_peak in [1.0, 3.0] (schedule.h), so their Q16 product >> 16
              * lies in [1.0, 60.0] = [SCHED_Q16_ONE, SCHED_M_MAX_Q16], as the slew requires
              * (< 2^38 before the shift: 32 x 32 -> 64 bits, one multiply). */
