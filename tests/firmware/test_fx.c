@@ -236,7 +236,7 @@ static void test_floor_shift_and_wrap(void **state)
     /* in range: unchanged; one past the top: the bottom */
     assert_true(fx_wrap_s64(((int64_t)1 << 38) - 1, 39U) == ((int64_t)1 << 38) - 1);
     assert_true(fx_wrap_s64((int64_t)1 << 38, 39U) == -((int64_t)1 << 38));
-    /* the whole type: every int64 / int32 unchanged, the extremes included */
+    /* the whole type: every int64 unchanged, the extremes included */
     assert_true(fx_wrap_s64(INT64_MIN, 64U) == INT64_MIN);
     assert_true(fx_wrap_s64(INT64_MAX, 64U) == INT64_MAX);
 }
