@@ -89,8 +89,9 @@ std::string describe(const std::string& call, int flag, double t_s, const std::s
 // the table). Each gives the library's result bit for bit: the same operations in the same
 // order (a linear combination z_j = c_0 x_0j, then + c_i x_ij for i = 1, 2, ...; a linear
 // sum a x + b y, or a (x + y) and a (x - y) where the library takes those for a = b and
-// a = -b, a not +-1; the weighted sum of squares in index order). Its other special cases
-// (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x, x + y = y + x.
+// a = -b, a not +-1; the weighted sum of squares in index order; |x| and 1/x). Its other
+// special cases (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x,
+// x + y = y + x.
 void scale(sunrealtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   const sunrealtype* const xd = NV_DATA_S(x);
@@ -128,16 +129,48 @@ int linear_combination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
     // partial sum. Not how ARKODE or CVODE call it; handed on to keep its result anyway.
     if (x[i] == z) return N_VLinearCombination_Serial(nvec, c, x, z);
   }
+  // Four elements at a time, their partial sums kept in registers (z_j is written once; the
+  // library stores and reloads it after every vector, the same sums in the same order).
   const sunindextype n = NV_LENGTH_S(z);
   sunrealtype* const zd = NV_DATA_S(z);
   const sunrealtype* const x0 = NV_DATA_S(x[0]);
-  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
-  for (int i = 1; i < nvec; ++i) {
-    const sunrealtype ci = c[i];
-    const sunrealtype* const xi = NV_DATA_S(x[i]);
-    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
+  sunindextype j = 0;
+  for (; j + 4 <= n; j += 4) {
+    sunrealtype a0 = c[0] * x0[j], a1 = c[0] * x0[j + 1], a2 = c[0] * x0[j + 2], a3 = c[0] * x0[j + 3];
+    for (int i = 1; i < nvec; ++i) {
+      const sunrealtype ci = c[i];
+      const sunrealtype* const xi = NV_DATA_S(x[i]) + j;
+      a0 += ci * xi[0];
+      a1 += ci * xi[1];
+      a2 += ci * xi[2];
+      a3 += ci * xi[3];
+    }
+    zd[j] = a0;
+    zd[j + 1] = a1;
+    zd[j + 2] = a2;
+    zd[j + 3] = a3;
+  }
+  for (; j < n; ++j) {
+    sunrealtype a = c[0] * x0[j];
+    for (int i = 1; i < nvec; ++i) a += c[i] * NV_DATA_S(x[i])[j];
+    zd[j] = a;
   }
   return 0;
+}
+
+// |x| and 1/x, exact in IEEE arithmetic (the error weights, every step).
+void abs_value(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = std::fabs(xd[j]);
+}
+
+void inverse(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = 1.0 / xd[j];
 }
 
 sunrealtype wrms_norm(N_Vector x, N_Vector w) {
@@ -164,8 +197,10 @@ struct CvodeCallbacks {
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
-      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
-      double* const d = N_VGetArrayPointer(ydot);
+      // NV_DATA_S: every vector here is serial (ours and the integrators' clones of them);
+      // N_VGetArrayPointer is a call into the library per vector and per evaluation.
+      Eigen::Map<const Eigen::VectorXd> x(NV_DATA_S(y), s->n_);
+      double* const d = NV_DATA_S(ydot);
       Eigen::Map<Eigen::VectorXd> xd(d, s->n_);
       s->rhs_(t, x, xd);
       // A plain loop: Eigen's allFinite on a dynamic-size map costs more than the model here.
@@ -197,7 +232,7 @@ struct CvodeCallbacks {
   static int roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
-      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
+      Eigen::Map<const Eigen::VectorXd> x(NV_DATA_S(y), s->n_);
       Eigen::Map<Eigen::VectorXd> g(gout, s->num_roots_);
       s->roots_(t, x, g);
       return 0;
@@ -229,6 +264,8 @@ void CvodeSolver::use_compiled_kernels(N_Vector v) {
   v->ops->nvlinearsum = &linear_sum;
   v->ops->nvlinearcombination = &linear_combination;
   v->ops->nvwrmsnorm = &wrms_norm;
+  v->ops->nvabs = &abs_value;
+  v->ops->nvinv = &inverse;
 }
 
 void CvodeSolver::check(int flag, const char* call) {

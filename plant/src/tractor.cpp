@@ -78,6 +78,37 @@ TractorParams load_tractor_params(const std::string& path) {
   return p;
 }
 
+namespace {
+// y = A x, every row summed over the columns in order from 0: the order (and so the rounding)
+// of Eigen's matrix-vector kernel for these sizes, without its per-call cost (blocking and
+// packet-size dispatch: the products were half of the precompute). B rows at a time, their
+// sums in registers.
+template <int B, int R, int C>
+void mat_vec_rows(const Eigen::Matrix<double, R, C>& a, const double* x, int i,
+                  Eigen::Matrix<double, R, 1>& y) {
+  Eigen::Matrix<double, B, 1> s = Eigen::Matrix<double, B, 1>::Zero();
+  for (int k = 0; k < C; ++k) s += a.template block<B, 1>(i, k) * x[k];
+  y.template segment<B>(i) = s;
+}
+
+template <int R, int C>
+Eigen::Matrix<double, R, 1> mat_vec(const Eigen::Matrix<double, R, C>& a, const double* x) {
+  Eigen::Matrix<double, R, 1> y;
+  int i = 0;
+  for (; i + 8 <= R; i += 8) mat_vec_rows<8>(a, x, i, y);
+  if (i + 4 <= R) {
+    mat_vec_rows<4>(a, x, i, y);
+    i += 4;
+  }
+  if (i + 2 <= R) {
+    mat_vec_rows<2>(a, x, i, y);
+    i += 2;
+  }
+  if (i < R) mat_vec_rows<1>(a, x, i, y);
+  return y;
+}
+}  // namespace
+
 double FrameBeaming::shape(double x_m) const {
   // First free-free mode of a uniform Euler-Bernoulli beam: bl the first non-zero root of
   // cosh(bl) cos(bl) = 1; this sigma makes the shear and the moment vanish at both ends.
@@ -222,16 +253,21 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
     const auto qpos = x.head<dof>();
     const auto qvel = x.tail<dof>();
     q_.col(j) << qpos.head<3>(), qpos[TractorModel::kBeaming];
-    const Eigen::Matrix<double, dof, 1> qdd =
-        -mk * qpos - mc * qvel + mku * in.z_m + mcu * in.zdot_mps +
-        mfw * Eigen::Vector2d(in.lateral_mps2, in.braking_mps2);
+    // -mk q - mc qd + mku u + mcu udot + mfw w, term by term in that order; the first as
+    // 0 - mk q (the kernel adds -1 times its sum to a zeroed result: +0 at rest, not -0).
+    Eigen::Matrix<double, dof, 1> qdd = (0.0 - mat_vec(mk, x.data()).array()).matrix();
+    qdd -= mat_vec(mc, x.data() + dof);
+    qdd.noalias() += mku * in.z_m;
+    qdd.noalias() += mcu * in.zdot_mps;
+    qdd.noalias() += mfw * Eigen::Vector2d(in.lateral_mps2, in.braking_mps2);
     v_.col(j) = rows * qvel;
     a_.col(j) = rows * qdd;
     z_.col(j) = rows * qpos;
     if (j + 1 == count) break;
     const TractorInput next = input(static_cast<double>(j + 1) * h_);
     const Eigen::Matrix<double, mu, 1> un = pack(next);
-    x = exx * x + exu * u + exs * ((un - u) / h_);
+    const Eigen::Matrix<double, mu, 1> slope = (un - u) / h_;
+    x = mat_vec(exx, x.data()) + mat_vec(exu, u.data()) + mat_vec(exs, slope.data());
     in = next;
     u = un;
   }

@@ -2,9 +2,10 @@
 // test_vector_kernels.cpp — the compiled vector kernels CvodeSolver puts in the SUNDIALS
 // vectors' operation tables (plant/src/cvode_solver.cpp) against the library's own serial
 // kernels (N_VScale_Serial, N_VLinearSum_Serial, N_VLinearCombination_Serial,
-// N_VWrmsNorm_Serial), bit for bit: random vectors with zeros, signed zeros and both signs,
-// the coefficients the library treats apart (1, -1, 0, a = b, a = -b), outputs that alias an
-// input, and 1 to 5 vectors in a combination.
+// N_VWrmsNorm_Serial, N_VAbs_Serial, N_VInv_Serial), bit for bit: random vectors with zeros,
+// signed zeros and both signs, the coefficients the library treats apart (1, -1, 0, a = b,
+// a = -b), outputs that alias an input, 1 to 7 vectors in a combination, and lengths that are
+// and are not a multiple of the combination's block of four.
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -29,8 +30,8 @@ struct Fixture {
   Fixture() { assert_int_equal(SUNContext_Create(nullptr, &ctx), 0); }
   ~Fixture() { SUNContext_Free(&ctx); }
   // A vector with the compiled kernels (patched) or the library's (plain).
-  N_Vector make(bool patched) {
-    N_Vector v = N_VNew_Serial(kN, ctx);
+  N_Vector make(bool patched, sunindextype n = kN) {
+    N_Vector v = N_VNew_Serial(n, ctx);
     assert_non_null(v);
     assert_int_equal(N_VEnableFusedOps_Serial(v, SUNTRUE), 0);
     if (patched) cp::CvodeSolver::use_compiled_kernels(v);
@@ -39,7 +40,7 @@ struct Fixture {
   void fill(N_Vector v) {
     std::uniform_real_distribution<double> u(-2.0, 2.0);
     double* d = NV_DATA_S(v);
-    for (sunindextype j = 0; j < kN; ++j) {
+    for (sunindextype j = 0; j < NV_LENGTH_S(v); ++j) {
       const auto pick = rng() % 8U;
       d[j] = pick == 0 ? 0.0 : pick == 1 ? -0.0 : u(rng) * (pick == 2 ? 1e-300 : pick == 3 ? 1e300 : 1.0);
     }
@@ -47,11 +48,12 @@ struct Fixture {
 };
 
 bool same_bits(N_Vector a, N_Vector b) {
-  return std::memcmp(NV_DATA_S(a), NV_DATA_S(b), sizeof(double) * kN) == 0;
+  const auto n = static_cast<std::size_t>(NV_LENGTH_S(a));
+  return NV_LENGTH_S(b) == NV_LENGTH_S(a) && std::memcmp(NV_DATA_S(a), NV_DATA_S(b), sizeof(double) * n) == 0;
 }
 
 void copy(N_Vector from, N_Vector to) {
-  std::memcpy(NV_DATA_S(to), NV_DATA_S(from), sizeof(double) * kN);
+  std::memcpy(NV_DATA_S(to), NV_DATA_S(from), sizeof(double) * static_cast<std::size_t>(NV_LENGTH_S(from)));
 }
 
 const double kCoefficients[] = {1.0, -1.0, 0.0, -0.0, 0.5, -0.5, 3.0, 1e-7, -2.5e5};
@@ -68,6 +70,10 @@ static void test_patched_table(void** state) {
   assert_ptr_equal(q->ops->nvlinearcombination, p->ops->nvlinearcombination);
   assert_ptr_equal(q->ops->nvscale, p->ops->nvscale);
   assert_ptr_equal(q->ops->nvwrmsnorm, p->ops->nvwrmsnorm);
+  assert_ptr_not_equal(p->ops->nvabs, N_VAbs_Serial);
+  assert_ptr_not_equal(p->ops->nvinv, N_VInv_Serial);
+  assert_ptr_equal(q->ops->nvabs, p->ops->nvabs);
+  assert_ptr_equal(q->ops->nvinv, p->ops->nvinv);
   N_VDestroy(q);
   N_VDestroy(p);
 }
@@ -92,6 +98,12 @@ static void test_scale_and_linear_sum(void** state) {
           N_VScale(a, y, zz);
           N_VScale_Serial(a, yl, zzl);
           assert_true(same_bits(zz, zzl));
+          N_VAbs(y, zz);
+          N_VAbs_Serial(yl, zzl);
+          assert_true(same_bits(zz, zzl));
+          N_VInv(y, zz);  // signed zeros included: 1/±0 = ±inf
+          N_VInv_Serial(yl, zzl);
+          assert_true(same_bits(zz, zzl));
           ++cases;
         }
       }
@@ -101,17 +113,17 @@ static void test_scale_and_linear_sum(void** state) {
   for (N_Vector v : {x, y, z, xl, yl, zl}) N_VDestroy(v);
 }
 
-static void test_linear_combination_and_norm(void** state) {
-  (void)state;
+static void linear_combination_and_norm(sunindextype n, int reps) {
   Fixture f;
+  constexpr int kMaxVec = 7;  // ERKStep's default table: up to 6 (5 stages and the state)
   std::vector<N_Vector> xs, xl;
-  for (int i = 0; i < 5; ++i) { xs.push_back(f.make(true)); xl.push_back(f.make(false)); }
-  N_Vector z = f.make(true), zl = f.make(false), w = f.make(true), wl = f.make(false);
+  for (int i = 0; i < kMaxVec; ++i) { xs.push_back(f.make(true, n)); xl.push_back(f.make(false, n)); }
+  N_Vector z = f.make(true, n), zl = f.make(false, n), w = f.make(true, n), wl = f.make(false, n);
   std::uniform_int_distribution<int> pick(0, sizeof kCoefficients / sizeof kCoefficients[0] - 1);
-  for (int rep = 0; rep < 4000; ++rep) {
-    for (int nvec = 1; nvec <= 5; ++nvec) {
+  for (int rep = 0; rep < reps; ++rep) {
+    for (int nvec = 1; nvec <= kMaxVec; ++nvec) {
       for (int alias = 0; alias < 3; ++alias) {     // z apart, z = x[0], z = x[last]
-        double c[5];
+        double c[kMaxVec];
         for (int i = 0; i < nvec; ++i) {
           c[i] = kCoefficients[pick(f.rng)];
           f.fill(xs[i]);
@@ -133,6 +145,13 @@ static void test_linear_combination_and_norm(void** state) {
   }
   for (std::size_t i = 0; i < xs.size(); ++i) { N_VDestroy(xs[i]); N_VDestroy(xl[i]); }
   for (N_Vector v : {z, zl, w, wl}) N_VDestroy(v);
+}
+
+static void test_linear_combination_and_norm(void** state) {
+  (void)state;
+  linear_combination_and_norm(kN, 4000);
+  // Lengths off the block of four (the remainder loop) and shorter than one block.
+  for (sunindextype n : {1, 3, 5, 10, 11}) linear_combination_and_norm(n, 500);
 }
 
 int main() {

@@ -93,9 +93,9 @@ class CvodeSolver {
   long num_jac_evals() const;
   Method method() const noexcept { return method_; }
 
-  // Puts the compiled scale, linear sum, linear combination and WRMS norm in a serial
-  // vector's operation table (its clones inherit them); each gives the library's result
-  // bit for bit (cvode_solver.cpp; tests/plant/test_vector_kernels.cpp).
+  // Puts the compiled scale, linear sum, linear combination, WRMS norm, abs and inverse in a
+  // serial vector's operation table (its clones inherit them); each gives the library's
+  // result bit for bit (cvode_solver.cpp; tests/plant/test_vector_kernels.cpp).
   static void use_compiled_kernels(N_Vector v);
 
  private:
