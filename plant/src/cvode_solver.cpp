@@ -186,6 +186,14 @@ sunrealtype wrms_norm(N_Vector x, N_Vector w) {
   return mean <= 0.0 ? 0.0 : std::sqrt(mean);
 }
 
+// A plain loop: Eigen's allFinite on a dynamic-size vector costs more than the model here.
+bool all_finite(const Eigen::VectorXd& v) {
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k])) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CvodeError::CvodeError(std::string call, int flag, double t_s, const std::string& detail)
@@ -212,6 +220,21 @@ struct CvodeCallbacks {
       s->pending_ = std::current_exception();
       return -1;
     }
+  }
+
+  // ERKStep's error weights 1 / (rtol |y| + atol), in one compiled loop: the library's
+  // (ERKStepSVtolerances) are the same operations through four vector calls, every step.
+  static int error_weights(N_Vector y, N_Vector ewt, void* user) {
+    const auto* s = static_cast<const CvodeSolver*>(user);
+    const sunrealtype* const yd = NV_DATA_S(y);
+    const sunrealtype* const ad = s->atol_.data();
+    sunrealtype* const wd = NV_DATA_S(ewt);
+    for (Eigen::Index k = 0; k < s->n_; ++k) {
+      const sunrealtype w = s->rtol_ * std::fabs(yd[k]) + ad[k];
+      if (!(w > 0.0)) return -1;  // as the library: a weight must be positive
+      wd[k] = 1.0 / w;
+    }
+    return 0;
   }
 
   static int jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
@@ -294,6 +317,7 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
       roots_(std::move(roots)),
       y_(x0),
       atol_(options.atol),
+      rtol_(options.rtol),
       t_(t0) {
   if (n_ <= 0 || atol_.size() != n_ || !(atol_.array() > 0.0).all() || !(options.rtol > 0.0) ||
       !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_)) {
@@ -366,7 +390,7 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
   check(ERKStepSetErrHandlerFn(mem, &CvodeCallbacks::error, this), "ERKStepSetErrHandlerFn");
 #endif
   check(ERKStepSetUserData(mem, this), "ERKStepSetUserData");
-  check(ERKStepSVtolerances(mem, options.rtol, nv_atol_.get()), "ERKStepSVtolerances");
+  check(ERKStepWFtolerances(mem, &CvodeCallbacks::error_weights), "ERKStepWFtolerances");
   check(ERKStepSetMaxNumSteps(mem, options.max_steps), "ERKStepSetMaxNumSteps");
   if (num_roots_ > 0) {
     check(ERKStepRootInit(mem, num_roots_, &CvodeCallbacks::roots), "ERKStepRootInit");
@@ -419,7 +443,7 @@ CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
       sunrealtype tret = t_;
       const int flag = ERKStepEvolve(mem, tstop, nv_step_.get(), &tret, ARK_ONE_STEP);
       check(flag, "ERKStepEvolve");
-      if (!step_y_.allFinite()) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
+      if (!all_finite(step_y_)) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
       step_t_ = integrator_t();
       after_root_ = flag == ARK_ROOT_RETURN;
       if (after_root_) {
@@ -431,7 +455,7 @@ CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
       continue;
     }
     check(ERKStepGetDky(mem, tout, 0, nv_y_.get()), "ERKStepGetDky");
-    if (!y_.allFinite()) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
+    if (!all_finite(y_)) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
     t_ = tout;
     return Stop::reached;
   }

@@ -122,6 +122,7 @@ class CvodeSolver {
   RootFn roots_;
   Eigen::VectorXd y_;
   Eigen::VectorXd atol_;
+  double rtol_;
   double t_;
   std::exception_ptr pending_;
   // erk: the state at the end of the last step (or at a root found in it) and that step's
