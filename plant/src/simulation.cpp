@@ -18,6 +18,8 @@ std::optional<Integrator> integrator_from_name(const std::string& name) {
 
 const char* integrator_name(Integrator i) { return i == Integrator::erk ? "erk" : "cvode"; }
 
+double erk_default_rtol(DamperKind damper) { return damper == DamperKind::mr ? 3e-7 : 3e-6; }
+
 namespace {
 // The model's check of the sleeper load (positive mass and inertia with the params' cab)
 // named as the scenario key or the option that set it.
@@ -62,7 +64,7 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
   CvodeSolver::Options so;
   const bool erk = options_.integrator == Integrator::erk;
   so.method = erk ? CvodeSolver::Method::erk : CvodeSolver::Method::bdf;
-  so.rtol = erk ? options_.erk_rtol : options_.rtol;
+  so.rtol = !erk ? options_.rtol : options_.erk_rtol > 0.0 ? options_.erk_rtol : erk_default_rtol(damper);
   so.atol = so.rtol * atol;
 
   // The integrated states with the currents of the closed form at t (full_state): the

@@ -41,16 +41,21 @@ enum class Integrator { cvode, erk };
 std::optional<Integrator> integrator_from_name(const std::string& name);  // "cvode", "erk"
 const char* integrator_name(Integrator i);
 
+// erk's default relative tolerance for a damper: 3e-7 with the MR damper (at 1e-6 the
+// interpolated samples reached half an ADC count of cvode's at 1e-10 in its tanh
+// transitions), 3e-6 with the stock one (linear: the same bound holds with four in ten of the
+// steps). Both keep the traces, dense output included, within a third of a count
+// (plant/MODEL.md "Integration").
+double erk_default_rtol(DamperKind damper);
+
 struct SimulationOptions {
   double sample_s = 1e-3;
   Integrator integrator = Integrator::cvode;
   // Relative tolerance, cvode's and erk's. Absolute tolerances are the relative one times
   // these scales (velocity 1 m/s on the inertias, deflection 1 mm, preload 1 N), so atol
-  // stays well below resolution. erk's default keeps its traces, dense output included,
-  // within a quarter of an ADC count of cvode's at 1e-10 (plant/MODEL.md "Integration"; at
-  // 1e-6 the interpolated samples reached half a count with the MR damper).
+  // stays well below resolution. erk_rtol 0: the damper's default, erk_default_rtol().
   double rtol = 1e-8;
-  double erk_rtol = 3e-7;
+  double erk_rtol = 0.0;
   bool analytic_jacobian = true;  // cvode
   // erk: current commands come at multiples of this (the ECU's control period; 0: only the
   // initial one), where the integrator stops exactly; between them it steps freely.
