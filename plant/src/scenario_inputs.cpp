@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <utility>
@@ -17,6 +18,29 @@ namespace cabsusp::plant {
 namespace {
 constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
 constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
+
+// Bisection for the first time the steer axle's distance (non-decreasing) reaches d_m on
+// [0, t_max]: distance(lo) < d_m <= distance(hi). lo = -inf if it is there at t = 0; hi = +inf
+// if it is not by t_max (then lo = t_max).
+void bracket_distance(const SpeedProfile& sp, double d_m, double t_max, double& lo, double& hi) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (sp.distance_m(0.0) >= d_m) {
+    lo = -inf;
+    hi = 0.0;
+    return;
+  }
+  lo = 0.0;
+  hi = t_max;
+  if (sp.distance_m(t_max) < d_m) {
+    lo = t_max;
+    hi = inf;
+    return;
+  }
+  for (int k = 0; k < 200 && hi - lo > 1e-9; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (sp.distance_m(mid) < d_m ? lo : hi) = mid;
+  }
+}
 }  // namespace
 
 double Trapezoid::value(double t) const {
@@ -74,6 +98,16 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
   if (s_.kind == Scenario::Kind::road) {
     const RoadScenario& rd = s_.road;
     speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
+    if (rd.crown.cross_slope != 0.0) {
+      // 1 mm of road either side of the ramp: far more than the distance's rounding.
+      constexpr double margin_m = 1e-3;
+      const double cg_m = rd.tractor.axles[0].x_m, t_max = end_s_ + 1.0;
+      double lo = 0.0, hi = 0.0;
+      bracket_distance(speed_, rd.crown.start_m + cg_m - margin_m, t_max, lo, hi);
+      crown_t0_s_ = lo;
+      bracket_distance(speed_, rd.crown.start_m + rd.crown.ramp_m + cg_m + margin_m, t_max, lo, hi);
+      crown_t1_s_ = hi;
+    }
     road_ = std::make_shared<const RoadProfile>(make_road_profile(s_, end_s_));
     frame_ = FrameMotion(rd.tractor, end_s_, kRoadStep_s,
                          [this](double t) { return tractor_input(t); });
@@ -144,9 +178,15 @@ double ScenarioInputs::lateral_mps2(double t) const {
     for (const Trapezoid& tz : rd.turns) a += tz.value(t);
     // Crown: gravity's component along the tilted y axis, g sin(slope) ~ g slope toward the
     // low side, acts like a lateral acceleration toward the high side (evaluated at the
-    // frame CG, x_steer behind the steer axle).
-    a += kRoadGravity_mps2 * rd.crown.cross_slope *
-         rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+    // frame CG, x_steer behind the steer axle). Off the ramp its factor is 0 or 1 without
+    // the distance (the same values Crown::factor gives there).
+    double f = 0.0;
+    if (t > crown_t1_s_) {
+      f = 1.0;
+    } else if (t > crown_t0_s_) {
+      f = rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+    }
+    a += kRoadGravity_mps2 * rd.crown.cross_slope * f;
   }
   return a;
 }

@@ -2,7 +2,10 @@
 // test_road_cab.cpp — the cab on the road (model.cpp, scenario_inputs.cpp road inputs through
 // simulation.cpp): B-post accelerations are the rigid-body kinematics of the state
 // derivatives; the front bushings follow the front frame input; the crowned road gives the
-// static roll offset (right side low); road runs stay finite and start at rest.
+// static roll offset (right side low); its lateral input is g x cross slope x the crown's
+// factor at the frame CG, exactly, on and off the ramp; road runs stay finite and start at
+// rest.
+#include <cstring>
 #include <random>
 
 #include "cabsusp/plant/model.hpp"
@@ -114,10 +117,36 @@ static void road_runs_start_at_rest_and_stay_finite(void** state) {
   assert_true(low.sample().phys.d_m[0] < -0.005 && low.sample().phys.d_m[1] < -0.005);
 }
 
+// ScenarioInputs evaluates the crown's distance only on the ramp (it brackets the ramp's
+// times once): every value must be the direct one, g cross_slope factor(s(t) - x_steer),
+// bit for bit, also where the ramp falls in a speed change, a stop included.
+static void crown_lateral_input_is_the_direct_formula(void** state) {
+  (void)state;
+  cp::Scenario s = cp::load_scenario(cp::resolve_data_file("road-crowned", "scenarios"));
+  cp::Scenario slowed = s;  // 55 mph to a stop on the ramp (20..50 m at 24.6 m/s), then on
+  slowed.road.speed_changes = {{0.5, 1.5, 0.0}, {2.5, 3.0, 10.0}};
+  for (const cp::Scenario* sc : {&s, &slowed}) {
+    const cp::ScenarioInputs in(*sc);
+    const cp::RoadScenario& rd = sc->road;
+    long on_ramp = 0;
+    for (double t = 0.0; t <= sc->duration_s; t += 1.37e-4) {
+      const double f = rd.crown.factor(in.distance_m(t) - rd.tractor.axles[0].x_m);
+      double want = sc->lateral_mps2.value(t);
+      for (const cp::Trapezoid& tz : rd.turns) want += tz.value(t);
+      want += cp::kRoadGravity_mps2 * rd.crown.cross_slope * f;
+      const double got = in.lateral_mps2(t);
+      if (std::memcmp(&got, &want, sizeof got) != 0) fail_msg("t = %.6f s: %.17g, direct %.17g", t, got, want);
+      on_ramp += f > 0.0 && f < 1.0;
+    }
+    assert_true(on_ramp > 1000);  // the ramp itself was crossed, not only its ends
+  }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(bpost_is_rigid_body_kinematics),
       cmocka_unit_test(crowned_road_leans_right_by_the_static_roll),
+      cmocka_unit_test(crown_lateral_input_is_the_direct_formula),
       cmocka_unit_test(road_runs_start_at_rest_and_stay_finite),
   };
   return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -7,6 +7,7 @@
 #define CABSUSP_PLANT_SCENARIO_INPUTS_HPP
 
 #include <Eigen/Dense>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -78,6 +79,10 @@ class ScenarioInputs {
   std::vector<double> breakpoints_;
   // road
   SpeedProfile speed_;
+  // The crown's factor at the frame CG is exactly 0 up to crown_t0_s_ and exactly 1 after
+  // crown_t1_s_ (+inf: never): lateral_mps2 needs the distance only between them.
+  double crown_t0_s_ = std::numeric_limits<double>::infinity();
+  double crown_t1_s_ = std::numeric_limits<double>::infinity();
   std::shared_ptr<const RoadProfile> road_;  // immutable once built; shared by copies
   FrameMotion frame_;
 };
