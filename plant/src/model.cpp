@@ -108,6 +108,11 @@ double Model::damper_dfdv(int c, double vrel, double i) const {
 
 void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
                 Eigen::Ref<Eigen::VectorXd> xdot) const {
+  rhs_forces(x, u, xdot, nullptr);
+}
+
+void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
+                       Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Vector2d* rear_damper_n) const {
   const Eigen::Vector3d rdot = m_inv_ * x.segment<3>(P_Z);
   const Eigen::Vector2d base = beam(u.frame_velocity_mps);
   // Front bushing seats: the frame under them (0 in the lab: on ground).
@@ -120,7 +125,9 @@ void Model::rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u
     const double q = x[Q_FL + c];
     const double vrel = a_[ci].dot(rdot) - base_v[c];
     const double i = c >= RL ? x[I_L + (c - RL)] : 0.0;
-    double f = f_pre_[ci] - p_.k_n_per_m[ci] * q - damper_force(c, vrel, i);
+    const double f_damper = damper_force(c, vrel, i);
+    if (rear_damper_n && c >= RL) (*rear_damper_n)[c - RL] = f_damper;
+    double f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
     if (c == FL) f += f_bar;
     if (c == FR) f -= f_bar;
     if (c >= RL) f += x[DP] + bump_stop_force_n(p_.bump, q);
@@ -186,7 +193,8 @@ void Model::jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInpu
 
 ModelOutputs Model::outputs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u) const {
   Vec xdot;
-  rhs(x, u, xdot);
+  Eigen::Vector2d rear_damper_n;  // the rear dampers' forces as rhs computed them (MR: tanh)
+  rhs_forces(x, u, xdot, &rear_damper_n);
   ModelOutputs o;
   o.rdot = m_inv_ * x.segment<3>(P_Z);
   const Eigen::Vector3d rddot = m_inv_ * xdot.segment<3>(P_Z);
@@ -200,7 +208,7 @@ ModelOutputs Model::outputs(const Eigen::Ref<const Eigen::VectorXd>& x, const Mo
     o.vrel_mps[s] = xdot[Q_FL + c];
     o.acc_mps2[s] = a_[ci].dot(rddot);
     o.current_a[s] = x[I_L + s];
-    o.damper_force_n[s] = -damper_force(c, o.vrel_mps[s], x[I_L + s]);
+    o.damper_force_n[s] = -rear_damper_n[s];
     o.bump_force_n[s] = bump_stop_force_n(p_.bump, x[Q_FL + c]);
   }
   return o;

@@ -112,6 +112,10 @@ class Model {
   double anti_roll_force_fl_n(double q_fl_m, double q_fr_m) const;
 
  private:
+  // rhs(), and the rear dampers' forces on the way (F, not yet the force on the cab) if
+  // rear_damper_n is not null: outputs() needs them, and the MR law is two tanh each.
+  void rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
+                  Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Vector2d* rear_damper_n) const;
   double damper_force(int corner, double vrel, double i) const;
   double damper_dfdv(int corner, double vrel, double i) const;
 
