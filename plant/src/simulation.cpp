@@ -64,7 +64,8 @@ Simulation::Simulation(const Params& p, const Scenario& s, DamperKind damper,
   CvodeSolver::Options so;
   const bool erk = options_.integrator == Integrator::erk;
   so.method = erk ? CvodeSolver::Method::erk : CvodeSolver::Method::bdf;
-  so.rtol = !erk ? options_.rtol : options_.erk_rtol > 0.0 ? options_.erk_rtol : erk_default_rtol(damper);
+  so.rtol = options_.rtol;
+  if (erk) so.rtol = options_.erk_rtol > 0.0 ? options_.erk_rtol : erk_default_rtol(damper);
   so.atol = so.rtol * atol;
 
   // The integrated states with the currents of the closed form at t (full_state): the
