@@ -92,6 +92,9 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
     ps_l_.resize(n);
     pc_r_.resize(n);
     ps_r_.resize(n);
+    const auto points = static_cast<std::size_t>(std::floor(end_s_ / kHermiteStep_s)) + 2;
+    grid_v_.reserve(points);
+    grid_a_.reserve(points);
   }
 
   std::vector<double> b{0.0};
@@ -130,44 +133,49 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
   }
 }
 
-void ScenarioInputs::random_grid(long j) const {
-  // Phasors at t_j = j h: advanced from t_(j-1) by one rotation when stepping forward (the
-  // usual case), recomputed exactly every 1024 points and on any jump, so rounding drift
-  // stays at the 1e-13 level.
-  const double t = static_cast<double>(j) * kHermiteStep_s;
+void ScenarioInputs::extend_random_grid(long j) const {
+  // The grid points in order, once each: the phasors at t_k = k h advanced from t_(k-1) by
+  // one rotation, re-anchored exactly every 1024 points (rounding drift stays at the 1e-13
+  // level). A point's value does not depend on the order in which the integrator asks for
+  // times, nor does a step of several grid intervals, or one back, cost a re-anchoring.
   const bool independent = s_.pattern == Scenario::Pattern::independent;
-  if (grid_valid_ && j == grid_j_ + 1 && (j % 1024) != 0) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      const double c = pc_l_[k], sn = ps_l_[k];
-      pc_l_[k] = c * rot_c_[k] - sn * rot_s_[k];
-      ps_l_[k] = sn * rot_c_[k] + c * rot_s_[k];
-      if (independent) {
-        const double cr = pc_r_[k], sr = ps_r_[k];
-        pc_r_[k] = cr * rot_c_[k] - sr * rot_s_[k];
-        ps_r_[k] = sr * rot_c_[k] + cr * rot_s_[k];
+  while (static_cast<long>(grid_v_.size()) <= j) {
+    const long k = static_cast<long>(grid_v_.size());
+    if (k % 1024 != 0) {
+      for (Eigen::Index i = 0; i < omega_.size(); ++i) {
+        const double c = pc_l_[i], sn = ps_l_[i];
+        pc_l_[i] = c * rot_c_[i] - sn * rot_s_[i];
+        ps_l_[i] = sn * rot_c_[i] + c * rot_s_[i];
+        if (independent) {
+          const double cr = pc_r_[i], sr = ps_r_[i];
+          pc_r_[i] = cr * rot_c_[i] - sr * rot_s_[i];
+          ps_r_[i] = sr * rot_c_[i] + cr * rot_s_[i];
+        }
+      }
+    } else {
+      const double t = static_cast<double>(k) * kHermiteStep_s;
+      for (Eigen::Index i = 0; i < omega_.size(); ++i) {
+        pc_l_[i] = std::cos(omega_[i] * t + phase_l_[i]);
+        ps_l_[i] = std::sin(omega_[i] * t + phase_l_[i]);
+        if (independent) {
+          pc_r_[i] = std::cos(omega_[i] * t + phase_r_[i]);
+          ps_r_[i] = std::sin(omega_[i] * t + phase_r_[i]);
+        }
       }
     }
-  } else if (!grid_valid_ || j != grid_j_) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      pc_l_[k] = std::cos(omega_[k] * t + phase_l_[k]);
-      ps_l_[k] = std::sin(omega_[k] * t + phase_l_[k]);
-      if (independent) {
-        pc_r_[k] = std::cos(omega_[k] * t + phase_r_[k]);
-        ps_r_[k] = std::sin(omega_[k] * t + phase_r_[k]);
-      }
+    Eigen::Vector2d v, a;
+    v[0] = wa_.dot(pc_l_);
+    a[0] = -w2a_.dot(ps_l_);
+    if (independent) {
+      v[1] = wa_.dot(pc_r_);
+      a[1] = -w2a_.dot(ps_r_);
+    } else {
+      const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
+      v[1] = sign * v[0];
+      a[1] = sign * a[0];
     }
-  }
-  grid_j_ = j;
-  grid_valid_ = true;
-  v1_[0] = wa_.dot(pc_l_);
-  a1_[0] = -w2a_.dot(ps_l_);
-  if (independent) {
-    v1_[1] = wa_.dot(pc_r_);
-    a1_[1] = -w2a_.dot(ps_r_);
-  } else {
-    const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
-    v1_[1] = sign * v1_[0];
-    a1_[1] = sign * a1_[0];
+    grid_v_.push_back(v);
+    grid_a_.push_back(a);
   }
 }
 
@@ -248,37 +256,16 @@ Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
       // The sum of hundreds of sines is evaluated exactly (velocity and its derivative) at the
       // 1 ms grid and interpolated by a cubic Hermite in between: C1, and within ~(w h)^4/384
       // (2e-7 relative at 15 Hz) of the exact sum, at a fraction of the cost per RHS call.
-      const long j = static_cast<long>(std::floor(t / kHermiteStep_s));
-      if (prev_valid_ && j == prev_index_ && cache_valid_ && j != cache_index_) {
-        std::swap(prev_index_, cache_index_);
-        std::swap(pv0_, v0_);
-        std::swap(pv1_, v1_);
-        std::swap(pa0_, a0_);
-        std::swap(pa1_, a1_);
-      } else if (!cache_valid_ || j != cache_index_) {
-        prev_valid_ = cache_valid_;
-        prev_index_ = cache_index_;
-        pv0_ = v0_;
-        pv1_ = v1_;
-        pa0_ = a0_;
-        pa1_ = a1_;
-        if (cache_valid_ && j == cache_index_ + 1) {
-          v0_ = v1_;
-          a0_ = a1_;
-        } else {
-          random_grid(j);
-          v0_ = v1_;
-          a0_ = a1_;
-        }
-        random_grid(j + 1);
-        cache_index_ = j;
-        cache_valid_ = true;
-      }
       const double h = kHermiteStep_s;
-      const double u = (t - static_cast<double>(j) * h) / h;
+      const bool before_start = t < 0.0;  // the value at t = 0
+      const long j = before_start ? 0L : static_cast<long>(std::floor(t / h));
+      extend_random_grid(j + 1);
+      const auto ju = static_cast<std::size_t>(j);
+      const double u = before_start ? 0.0 : (t - static_cast<double>(j) * h) / h;
       const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
       const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-      return h00 * v0_ + h10 * h * a0_ + h01 * v1_ + h11 * h * a1_;
+      return h00 * grid_v_[ju] + h10 * h * grid_a_[ju] + h01 * grid_v_[ju + 1] +
+             h11 * h * grid_a_[ju + 1];
     }
     case Scenario::Kind::bump: {
       Eigen::Vector2d v(0.0, 0.0);

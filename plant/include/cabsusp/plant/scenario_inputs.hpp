@@ -56,26 +56,18 @@ class ScenarioInputs {
   const Scenario& scenario() const { return s_; }
 
  private:
-  void random_grid(long j) const;  // v1_, a1_ at grid point j (phasors advanced or re-anchored)
+  void extend_random_grid(long j) const;  // grid_v_, grid_a_ up to grid point j
   Scenario s_;
   double end_s_;
   // random: component angular frequencies, amplitudes and phases (left, right)
   Eigen::VectorXd omega_, amp_, phase_l_, phase_r_;
   Eigen::VectorXd wa_, w2a_;       // omega amp, omega^2 amp
   Eigen::VectorXd rot_c_, rot_s_;  // cos, sin of omega h (one grid step)
-  // random: phasors cos/sin(omega t_j + phase) at grid point grid_j_, left and right
+  // random: phasors cos/sin(omega t_k + phase) at the last grid point computed, left and right
   mutable Eigen::VectorXd pc_l_, ps_l_, pc_r_, ps_r_;
-  mutable bool grid_valid_ = false;
-  mutable long grid_j_ = 0;
-  // random: cubic Hermite cache of velocity over one 1 ms interval [j, j+1]
-  mutable bool cache_valid_ = false;
-  mutable long cache_index_ = 0;
-  mutable Eigen::Vector2d v0_, v1_, a0_, a1_;
-  // The interval before the present one (an explicit Runge-Kutta step ends a rounding
-  // error short of the grid point it stops at: its last stage falls back into it).
-  mutable bool prev_valid_ = false;
-  mutable long prev_index_ = 0;
-  mutable Eigen::Vector2d pv0_, pv1_, pa0_, pa1_;
+  // random: velocity and its time derivative at the grid points 0, 1, ... computed so far
+  // (the cubic Hermite's nodes; computed in order as the run reaches them)
+  mutable std::vector<Eigen::Vector2d> grid_v_, grid_a_;
   std::vector<double> breakpoints_;
   // road
   SpeedProfile speed_;
