@@ -118,7 +118,8 @@ def measure(ctx):
                   "RHS evaluations", "Jacobian evaluations", "restarts", "command"], rows)
     body += ["", "Solver counts are deterministic: every run (at least two) gave the value "
              "shown, or all the values are listed. cvode: CVODE BDF at rtol 1e-8 (the "
-             "reference); erk: ARKODE ERKStep at rtol 1e-6 (the fast path). csv / npy: the "
+             "reference); erk: ARKODE ERKStep at its default rtol, 3e-6 with the stock "
+             "damper and 3e-7 with the MR damper (the fast path). csv / npy: the "
              "trace's format (`--out` by extension).", "",
              f"Accuracy of erk against CVODE at rtol 1e-10 (`{ACCURACY_TEST}`, every scenario "
              "family, stock and MR 1 A, and the closed loop with hsac; plant/MODEL.md "
