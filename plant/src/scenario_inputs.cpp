@@ -17,6 +17,7 @@ namespace cabsusp::plant {
 
 namespace {
 constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
+constexpr long kAnchorPoints = 1024;      // random input: grid points per exact re-anchoring
 constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
 
 // Bisection for the first time the steer axle's distance (non-decreasing) reaches d_m on
@@ -92,9 +93,8 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
     ps_l_.resize(n);
     pc_r_.resize(n);
     ps_r_.resize(n);
-    const auto points = static_cast<std::size_t>(std::floor(end_s_ / kHermiteStep_s)) + 2;
-    grid_v_.reserve(points);
-    grid_a_.reserve(points);
+    grid_v_.reserve(2 * kAnchorPoints);
+    grid_a_.reserve(2 * kAnchorPoints);
   }
 
   std::vector<double> b{0.0};
@@ -133,15 +133,30 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
   }
 }
 
-void ScenarioInputs::extend_random_grid(long j) const {
+void ScenarioInputs::random_nodes(long j) const {
   // The grid points in order, once each: the phasors at t_k = k h advanced from t_(k-1) by
-  // one rotation, re-anchored exactly every 1024 points (rounding drift stays at the 1e-13
-  // level). A point's value does not depend on the order in which the integrator asks for
-  // times, nor does a step of several grid intervals, or one back, cost a re-anchoring.
+  // one rotation, re-anchored exactly every kAnchorPoints points (rounding drift stays at the
+  // 1e-13 level). A point's value follows from its block's anchor alone, so it does not
+  // depend on the order in which the integrator asks for times, nor does a step of several
+  // grid intervals, or one back, cost a re-anchoring. Kept: the present block and the one
+  // before (memory bounded whatever the duration); before them, or past the next block's
+  // anchor, the grid restarts at j's anchor with the same values.
   const bool independent = s_.pattern == Scenario::Pattern::independent;
-  while (static_cast<long>(grid_v_.size()) <= j) {
-    const long k = static_cast<long>(grid_v_.size());
-    if (k % 1024 != 0) {
+  const long next = grid_first_ + static_cast<long>(grid_v_.size());
+  const long anchor = j - j % kAnchorPoints;
+  if (j < grid_first_ || anchor > next) {
+    grid_first_ = anchor;
+    grid_v_.clear();
+    grid_a_.clear();
+  }
+  while (grid_first_ + static_cast<long>(grid_v_.size()) <= j + 1) {
+    const long k = grid_first_ + static_cast<long>(grid_v_.size());
+    if (k % kAnchorPoints == 0 && k - grid_first_ >= 2 * kAnchorPoints) {
+      grid_v_.erase(grid_v_.begin(), grid_v_.begin() + kAnchorPoints);
+      grid_a_.erase(grid_a_.begin(), grid_a_.begin() + kAnchorPoints);
+      grid_first_ += kAnchorPoints;
+    }
+    if (k % kAnchorPoints != 0) {
       for (Eigen::Index i = 0; i < omega_.size(); ++i) {
         const double c = pc_l_[i], sn = ps_l_[i];
         pc_l_[i] = c * rot_c_[i] - sn * rot_s_[i];
@@ -259,8 +274,8 @@ Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
       const double h = kHermiteStep_s;
       const bool before_start = t < 0.0;  // the value at t = 0
       const long j = before_start ? 0L : static_cast<long>(std::floor(t / h));
-      extend_random_grid(j + 1);
-      const auto ju = static_cast<std::size_t>(j);
+      random_nodes(j);
+      const auto ju = static_cast<std::size_t>(j - grid_first_);
       const double u = before_start ? 0.0 : (t - static_cast<double>(j) * h) / h;
       const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
       const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);

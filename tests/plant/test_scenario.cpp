@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // test_scenario.cpp — plant/src/scenario_inputs.cpp input time functions: the random input's
-// rms, band limit, seeding and smooth interpolation; sine and bump pulse shapes; trapezoids.
+// rms, band limit, seeding and smooth interpolation (the same values in any query order);
+// sine and bump pulse shapes; trapezoids.
 #include <complex>
+#include <cstring>
 #include <vector>
 
 #include "plant_test.hpp"  // last: cmocka.h
@@ -81,6 +83,34 @@ static void random_velocity_is_the_derivative(void** state) {
   assert_true(worst < 1e-6 * std::max(vmax, 0.01) + 1e-8);
 }
 
+// The random input's value at t does not depend on the times asked before it (the grid's
+// nodes follow from their block's exact anchor), and what is kept stays bounded: times
+// asked in order and the same times asked jumping ahead by several seconds, back by more
+// than the nodes kept, and to and fro within a step, agree bit for bit.
+static void random_input_is_independent_of_the_query_order(void** state) {
+  (void)state;
+  const cp::ScenarioInputs ordered(random_scenario(7, cp::Scenario::Pattern::independent));
+  const cp::ScenarioInputs jumping(random_scenario(7, cp::Scenario::Pattern::independent));
+  std::vector<double> ts;
+  for (double t = 0.0; t < 12.0; t += 3.3e-4) ts.push_back(t);
+  std::vector<Eigen::Vector2d> want;
+  for (double t : ts) want.push_back(ordered.frame_velocity(t));
+  // Jumps first (ahead by blocks, back past the nodes kept, within a step), then every time
+  // in reverse order.
+  std::vector<std::size_t> order;
+  for (double t : {11.0, 0.2, 6.0, 5.9995, 3.0, 9.0, 0.0, 11.9}) {
+    order.push_back(static_cast<std::size_t>(t / 3.3e-4));
+  }
+  for (std::size_t k = ts.size(); k-- > 0;) order.push_back(k);
+  for (std::size_t k : order) {
+    const Eigen::Vector2d got = jumping.frame_velocity(ts[k]);
+    if (std::memcmp(got.data(), want[k].data(), sizeof(double) * 2) != 0) {
+      fail_msg("t = %.6f s: %.17g %.17g, in order %.17g %.17g", ts[k], got[0], got[1],
+               want[k][0], want[k][1]);
+    }
+  }
+}
+
 static void sine_and_bump_shapes(void** state) {
   (void)state;
   cp::Scenario s = plant_test::still(5.0, false);
@@ -127,6 +157,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(random_input_rms_band_and_seed),
       cmocka_unit_test(random_velocity_is_the_derivative),
+      cmocka_unit_test(random_input_is_independent_of_the_query_order),
       cmocka_unit_test(sine_and_bump_shapes),
       cmocka_unit_test(trapezoid_profile),
   };

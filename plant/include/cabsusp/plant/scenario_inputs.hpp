@@ -56,7 +56,7 @@ class ScenarioInputs {
   const Scenario& scenario() const { return s_; }
 
  private:
-  void extend_random_grid(long j) const;  // grid_v_, grid_a_ up to grid point j
+  void random_nodes(long j) const;  // grid_v_, grid_a_ holding grid points j and j + 1
   Scenario s_;
   double end_s_;
   // random: component angular frequencies, amplitudes and phases (left, right)
@@ -65,8 +65,10 @@ class ScenarioInputs {
   Eigen::VectorXd rot_c_, rot_s_;  // cos, sin of omega h (one grid step)
   // random: phasors cos/sin(omega t_k + phase) at the last grid point computed, left and right
   mutable Eigen::VectorXd pc_l_, ps_l_, pc_r_, ps_r_;
-  // random: velocity and its time derivative at the grid points 0, 1, ... computed so far
-  // (the cubic Hermite's nodes; computed in order as the run reaches them)
+  // random: velocity and its time derivative at the grid points grid_first_, grid_first_ + 1,
+  // ... computed so far (the cubic Hermite's nodes; computed in order from an anchor as the
+  // run reaches them; at most two anchor blocks kept)
+  mutable long grid_first_ = 0;
   mutable std::vector<Eigen::Vector2d> grid_v_, grid_a_;
   std::vector<double> breakpoints_;
   // road
