@@ -82,7 +82,8 @@ namespace {
 // y = A x, every row summed over the columns in order from 0: the order (and so the rounding)
 // of Eigen's matrix-vector kernel for these sizes, without its per-call cost (blocking and
 // packet-size dispatch: the products were half of the precompute). B rows at a time, their
-// sums in registers.
+// sums in registers. Bit for bit only without FMA: with it Eigen's kernel fuses each
+// multiply-add, and these loops (-ffp-contract=off) do not (plant/MODEL.md).
 template <int B, int R, int C>
 void mat_vec_rows(const Eigen::Matrix<double, R, C>& a, const double* x, int i,
                   Eigen::Matrix<double, R, 1>& y) {
