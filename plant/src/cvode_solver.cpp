@@ -89,8 +89,9 @@ std::string describe(const std::string& call, int flag, double t_s, const std::s
 // the table). Each gives the library's result bit for bit: the same operations in the same
 // order (a linear combination z_j = c_0 x_0j, then + c_i x_ij for i = 1, 2, ...; a linear
 // sum a x + b y, or a (x + y) and a (x - y) where the library takes those for a = b and
-// a = -b, a not +-1; the weighted sum of squares in index order). Its other special cases
-// (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x, x + y = y + x.
+// a = -b, a not +-1; the weighted sum of squares in index order; |x| and 1/x). Its other
+// special cases (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x,
+// x + y = y + x.
 void scale(sunrealtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   const sunrealtype* const xd = NV_DATA_S(x);
@@ -128,16 +129,48 @@ int linear_combination(int nvec, sunrealtype* c, N_Vector* x, N_Vector z) {
     // partial sum. Not how ARKODE or CVODE call it; handed on to keep its result anyway.
     if (x[i] == z) return N_VLinearCombination_Serial(nvec, c, x, z);
   }
+  // Four elements at a time, their partial sums kept in registers (z_j is written once; the
+  // library stores and reloads it after every vector, the same sums in the same order).
   const sunindextype n = NV_LENGTH_S(z);
   sunrealtype* const zd = NV_DATA_S(z);
   const sunrealtype* const x0 = NV_DATA_S(x[0]);
-  for (sunindextype j = 0; j < n; ++j) zd[j] = c[0] * x0[j];
-  for (int i = 1; i < nvec; ++i) {
-    const sunrealtype ci = c[i];
-    const sunrealtype* const xi = NV_DATA_S(x[i]);
-    for (sunindextype j = 0; j < n; ++j) zd[j] += ci * xi[j];
+  sunindextype j = 0;
+  for (; j + 4 <= n; j += 4) {
+    sunrealtype a0 = c[0] * x0[j], a1 = c[0] * x0[j + 1], a2 = c[0] * x0[j + 2], a3 = c[0] * x0[j + 3];
+    for (int i = 1; i < nvec; ++i) {
+      const sunrealtype ci = c[i];
+      const sunrealtype* const xi = NV_DATA_S(x[i]) + j;
+      a0 += ci * xi[0];
+      a1 += ci * xi[1];
+      a2 += ci * xi[2];
+      a3 += ci * xi[3];
+    }
+    zd[j] = a0;
+    zd[j + 1] = a1;
+    zd[j + 2] = a2;
+    zd[j + 3] = a3;
+  }
+  for (; j < n; ++j) {
+    sunrealtype a = c[0] * x0[j];
+    for (int i = 1; i < nvec; ++i) a += c[i] * NV_DATA_S(x[i])[j];
+    zd[j] = a;
   }
   return 0;
+}
+
+// |x| and 1/x, exact in IEEE arithmetic (the error weights, every step).
+void abs_value(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = std::fabs(xd[j]);
+}
+
+void inverse(N_Vector x, N_Vector z) {
+  const sunindextype n = NV_LENGTH_S(z);
+  const sunrealtype* const xd = NV_DATA_S(x);
+  sunrealtype* const zd = NV_DATA_S(z);
+  for (sunindextype j = 0; j < n; ++j) zd[j] = 1.0 / xd[j];
 }
 
 sunrealtype wrms_norm(N_Vector x, N_Vector w) {
@@ -153,6 +186,14 @@ sunrealtype wrms_norm(N_Vector x, N_Vector w) {
   return mean <= 0.0 ? 0.0 : std::sqrt(mean);
 }
 
+// A plain loop: Eigen's allFinite on a dynamic-size vector costs more than the model here.
+bool all_finite(const Eigen::VectorXd& v) {
+  for (Eigen::Index k = 0; k < v.size(); ++k) {
+    if (!std::isfinite(v[k])) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 CvodeError::CvodeError(std::string call, int flag, double t_s, const std::string& detail)
@@ -164,8 +205,10 @@ struct CvodeCallbacks {
   static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
-      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
-      double* const d = N_VGetArrayPointer(ydot);
+      // NV_DATA_S: every vector here is serial (ours and the integrators' clones of them);
+      // N_VGetArrayPointer is a call into the library per vector and per evaluation.
+      Eigen::Map<const Eigen::VectorXd> x(NV_DATA_S(y), s->n_);
+      double* const d = NV_DATA_S(ydot);
       Eigen::Map<Eigen::VectorXd> xd(d, s->n_);
       s->rhs_(t, x, xd);
       // A plain loop: Eigen's allFinite on a dynamic-size map costs more than the model here.
@@ -177,6 +220,21 @@ struct CvodeCallbacks {
       s->pending_ = std::current_exception();
       return -1;
     }
+  }
+
+  // ERKStep's error weights 1 / (rtol |y| + atol), in one compiled loop: the library's
+  // (ERKStepSVtolerances) are the same operations through four vector calls, every step.
+  static int error_weights(N_Vector y, N_Vector ewt, void* user) {
+    const auto* s = static_cast<const CvodeSolver*>(user);
+    const sunrealtype* const yd = NV_DATA_S(y);
+    const sunrealtype* const ad = s->atol_.data();
+    sunrealtype* const wd = NV_DATA_S(ewt);
+    for (Eigen::Index k = 0; k < s->n_; ++k) {
+      const sunrealtype w = s->rtol_ * std::fabs(yd[k]) + ad[k];
+      if (!(w > 0.0)) return -1;  // as the library: a weight must be positive
+      wd[k] = 1.0 / w;
+    }
+    return 0;
   }
 
   static int jac(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix J, void* user,
@@ -197,7 +255,7 @@ struct CvodeCallbacks {
   static int roots(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {
     auto* s = static_cast<CvodeSolver*>(user);
     try {
-      Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), s->n_);
+      Eigen::Map<const Eigen::VectorXd> x(NV_DATA_S(y), s->n_);
       Eigen::Map<Eigen::VectorXd> g(gout, s->num_roots_);
       s->roots_(t, x, g);
       return 0;
@@ -229,6 +287,8 @@ void CvodeSolver::use_compiled_kernels(N_Vector v) {
   v->ops->nvlinearsum = &linear_sum;
   v->ops->nvlinearcombination = &linear_combination;
   v->ops->nvwrmsnorm = &wrms_norm;
+  v->ops->nvabs = &abs_value;
+  v->ops->nvinv = &inverse;
 }
 
 void CvodeSolver::check(int flag, const char* call) {
@@ -257,6 +317,7 @@ CvodeSolver::CvodeSolver(double t0, const Eigen::VectorXd& x0, RhsFn rhs, JacFn 
       roots_(std::move(roots)),
       y_(x0),
       atol_(options.atol),
+      rtol_(options.rtol),
       t_(t0) {
   if (n_ <= 0 || atol_.size() != n_ || !(atol_.array() > 0.0).all() || !(options.rtol > 0.0) ||
       !y_.allFinite() || !rhs_ || (num_roots_ > 0 && !roots_)) {
@@ -329,7 +390,7 @@ void CvodeSolver::create_erk(double t0, const Options& options) {
   check(ERKStepSetErrHandlerFn(mem, &CvodeCallbacks::error, this), "ERKStepSetErrHandlerFn");
 #endif
   check(ERKStepSetUserData(mem, this), "ERKStepSetUserData");
-  check(ERKStepSVtolerances(mem, options.rtol, nv_atol_.get()), "ERKStepSVtolerances");
+  check(ERKStepWFtolerances(mem, &CvodeCallbacks::error_weights), "ERKStepWFtolerances");
   check(ERKStepSetMaxNumSteps(mem, options.max_steps), "ERKStepSetMaxNumSteps");
   if (num_roots_ > 0) {
     check(ERKStepRootInit(mem, num_roots_, &CvodeCallbacks::roots), "ERKStepRootInit");
@@ -382,7 +443,7 @@ CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
       sunrealtype tret = t_;
       const int flag = ERKStepEvolve(mem, tstop, nv_step_.get(), &tret, ARK_ONE_STEP);
       check(flag, "ERKStepEvolve");
-      if (!step_y_.allFinite()) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
+      if (!all_finite(step_y_)) throw CvodeError("ERKStepEvolve", flag, tret, "non-finite state after the step");
       step_t_ = integrator_t();
       after_root_ = flag == ARK_ROOT_RETURN;
       if (after_root_) {
@@ -394,7 +455,7 @@ CvodeSolver::Stop CvodeSolver::advance_erk(double tout, double tstop) {
       continue;
     }
     check(ERKStepGetDky(mem, tout, 0, nv_y_.get()), "ERKStepGetDky");
-    if (!y_.allFinite()) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
+    if (!all_finite(y_)) throw CvodeError("ERKStepGetDky", 0, tout, "non-finite interpolated state");
     t_ = tout;
     return Stop::reached;
   }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <random>
 #include <utility>
@@ -16,7 +17,31 @@ namespace cabsusp::plant {
 
 namespace {
 constexpr double kHermiteStep_s = 1e-3;  // random input: Hermite interpolation interval
+constexpr long kAnchorPoints = 1024;      // random input: grid points per exact re-anchoring
 constexpr double kRoadStep_s = 1e-3;     // road: tractor frame motion grid
+
+// Bisection for the first time the steer axle's distance (non-decreasing) reaches d_m on
+// [0, t_max]: distance(lo) < d_m <= distance(hi). lo = -inf if it is there at t = 0; hi = +inf
+// if it is not by t_max (then lo = t_max).
+void bracket_distance(const SpeedProfile& sp, double d_m, double t_max, double& lo, double& hi) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  if (sp.distance_m(0.0) >= d_m) {
+    lo = -inf;
+    hi = 0.0;
+    return;
+  }
+  lo = 0.0;
+  hi = t_max;
+  if (sp.distance_m(t_max) < d_m) {
+    lo = t_max;
+    hi = inf;
+    return;
+  }
+  for (int k = 0; k < 200 && hi - lo > 1e-9; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (sp.distance_m(mid) < d_m ? lo : hi) = mid;
+  }
+}
 }  // namespace
 
 double Trapezoid::value(double t) const {
@@ -68,12 +93,24 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
     ps_l_.resize(n);
     pc_r_.resize(n);
     ps_r_.resize(n);
+    grid_v_.reserve(2 * kAnchorPoints);
+    grid_a_.reserve(2 * kAnchorPoints);
   }
 
   std::vector<double> b{0.0};
   if (s_.kind == Scenario::Kind::road) {
     const RoadScenario& rd = s_.road;
     speed_ = SpeedProfile(rd.speed_mps, rd.speed_changes);
+    if (rd.crown.cross_slope != 0.0) {
+      // 1 mm of road either side of the ramp: far more than the distance's rounding.
+      constexpr double margin_m = 1e-3;
+      const double cg_m = rd.tractor.axles[0].x_m, t_max = end_s_ + 1.0;
+      double lo = 0.0, hi = 0.0;
+      bracket_distance(speed_, rd.crown.start_m + cg_m - margin_m, t_max, lo, hi);
+      crown_t0_s_ = lo;
+      bracket_distance(speed_, rd.crown.start_m + rd.crown.ramp_m + cg_m + margin_m, t_max, lo, hi);
+      crown_t1_s_ = hi;
+    }
     road_ = std::make_shared<const RoadProfile>(make_road_profile(s_, end_s_));
     frame_ = FrameMotion(rd.tractor, end_s_, kRoadStep_s,
                          [this](double t) { return tractor_input(t); });
@@ -96,44 +133,64 @@ ScenarioInputs::ScenarioInputs(const Scenario& s, double end_s)
   }
 }
 
-void ScenarioInputs::random_grid(long j) const {
-  // Phasors at t_j = j h: advanced from t_(j-1) by one rotation when stepping forward (the
-  // usual case), recomputed exactly every 1024 points and on any jump, so rounding drift
-  // stays at the 1e-13 level.
-  const double t = static_cast<double>(j) * kHermiteStep_s;
+void ScenarioInputs::random_nodes(long j) const {
+  // The grid points in order, once each: the phasors at t_k = k h advanced from t_(k-1) by
+  // one rotation, re-anchored exactly every kAnchorPoints points (rounding drift stays at the
+  // 1e-13 level). A point's value follows from its block's anchor alone, so it does not
+  // depend on the order in which the integrator asks for times, nor does a step of several
+  // grid intervals, or one back, cost a re-anchoring. Kept: the present block and the one
+  // before (memory bounded whatever the duration); before them, or past the next block's
+  // anchor, the grid restarts at j's anchor with the same values.
   const bool independent = s_.pattern == Scenario::Pattern::independent;
-  if (grid_valid_ && j == grid_j_ + 1 && (j % 1024) != 0) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      const double c = pc_l_[k], sn = ps_l_[k];
-      pc_l_[k] = c * rot_c_[k] - sn * rot_s_[k];
-      ps_l_[k] = sn * rot_c_[k] + c * rot_s_[k];
-      if (independent) {
-        const double cr = pc_r_[k], sr = ps_r_[k];
-        pc_r_[k] = cr * rot_c_[k] - sr * rot_s_[k];
-        ps_r_[k] = sr * rot_c_[k] + cr * rot_s_[k];
-      }
-    }
-  } else if (!grid_valid_ || j != grid_j_) {
-    for (Eigen::Index k = 0; k < omega_.size(); ++k) {
-      pc_l_[k] = std::cos(omega_[k] * t + phase_l_[k]);
-      ps_l_[k] = std::sin(omega_[k] * t + phase_l_[k]);
-      if (independent) {
-        pc_r_[k] = std::cos(omega_[k] * t + phase_r_[k]);
-        ps_r_[k] = std::sin(omega_[k] * t + phase_r_[k]);
-      }
-    }
+  const long next = grid_first_ + static_cast<long>(grid_v_.size());
+  const long anchor = j - j % kAnchorPoints;
+  if (j < grid_first_ || anchor > next) {
+    grid_first_ = anchor;
+    grid_v_.clear();
+    grid_a_.clear();
   }
-  grid_j_ = j;
-  grid_valid_ = true;
-  v1_[0] = wa_.dot(pc_l_);
-  a1_[0] = -w2a_.dot(ps_l_);
-  if (independent) {
-    v1_[1] = wa_.dot(pc_r_);
-    a1_[1] = -w2a_.dot(ps_r_);
-  } else {
-    const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
-    v1_[1] = sign * v1_[0];
-    a1_[1] = sign * a1_[0];
+  while (grid_first_ + static_cast<long>(grid_v_.size()) <= j + 1) {
+    const long k = grid_first_ + static_cast<long>(grid_v_.size());
+    if (k % kAnchorPoints == 0 && k - grid_first_ >= 2 * kAnchorPoints) {
+      grid_v_.erase(grid_v_.begin(), grid_v_.begin() + kAnchorPoints);
+      grid_a_.erase(grid_a_.begin(), grid_a_.begin() + kAnchorPoints);
+      grid_first_ += kAnchorPoints;
+    }
+    if (k % kAnchorPoints != 0) {
+      for (Eigen::Index i = 0; i < omega_.size(); ++i) {
+        const double c = pc_l_[i], sn = ps_l_[i];
+        pc_l_[i] = c * rot_c_[i] - sn * rot_s_[i];
+        ps_l_[i] = sn * rot_c_[i] + c * rot_s_[i];
+        if (independent) {
+          const double cr = pc_r_[i], sr = ps_r_[i];
+          pc_r_[i] = cr * rot_c_[i] - sr * rot_s_[i];
+          ps_r_[i] = sr * rot_c_[i] + cr * rot_s_[i];
+        }
+      }
+    } else {
+      const double t = static_cast<double>(k) * kHermiteStep_s;
+      for (Eigen::Index i = 0; i < omega_.size(); ++i) {
+        pc_l_[i] = std::cos(omega_[i] * t + phase_l_[i]);
+        ps_l_[i] = std::sin(omega_[i] * t + phase_l_[i]);
+        if (independent) {
+          pc_r_[i] = std::cos(omega_[i] * t + phase_r_[i]);
+          ps_r_[i] = std::sin(omega_[i] * t + phase_r_[i]);
+        }
+      }
+    }
+    Eigen::Vector2d v, a;
+    v[0] = wa_.dot(pc_l_);
+    a[0] = -w2a_.dot(ps_l_);
+    if (independent) {
+      v[1] = wa_.dot(pc_r_);
+      a[1] = -w2a_.dot(ps_r_);
+    } else {
+      const double sign = s_.pattern == Scenario::Pattern::roll ? -1.0 : 1.0;
+      v[1] = sign * v[0];
+      a[1] = sign * a[0];
+    }
+    grid_v_.push_back(v);
+    grid_a_.push_back(a);
   }
 }
 
@@ -144,9 +201,15 @@ double ScenarioInputs::lateral_mps2(double t) const {
     for (const Trapezoid& tz : rd.turns) a += tz.value(t);
     // Crown: gravity's component along the tilted y axis, g sin(slope) ~ g slope toward the
     // low side, acts like a lateral acceleration toward the high side (evaluated at the
-    // frame CG, x_steer behind the steer axle).
-    a += kRoadGravity_mps2 * rd.crown.cross_slope *
-         rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+    // frame CG, x_steer behind the steer axle). Off the ramp its factor is 0 or 1 without
+    // the distance (the same values Crown::factor gives there).
+    double f = 0.0;
+    if (t > crown_t1_s_) {
+      f = 1.0;
+    } else if (t > crown_t0_s_) {
+      f = rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+    }
+    a += kRoadGravity_mps2 * rd.crown.cross_slope * f;
   }
   return a;
 }
@@ -208,37 +271,16 @@ Eigen::Vector2d ScenarioInputs::frame_velocity(double t) const {
       // The sum of hundreds of sines is evaluated exactly (velocity and its derivative) at the
       // 1 ms grid and interpolated by a cubic Hermite in between: C1, and within ~(w h)^4/384
       // (2e-7 relative at 15 Hz) of the exact sum, at a fraction of the cost per RHS call.
-      const long j = static_cast<long>(std::floor(t / kHermiteStep_s));
-      if (prev_valid_ && j == prev_index_ && cache_valid_ && j != cache_index_) {
-        std::swap(prev_index_, cache_index_);
-        std::swap(pv0_, v0_);
-        std::swap(pv1_, v1_);
-        std::swap(pa0_, a0_);
-        std::swap(pa1_, a1_);
-      } else if (!cache_valid_ || j != cache_index_) {
-        prev_valid_ = cache_valid_;
-        prev_index_ = cache_index_;
-        pv0_ = v0_;
-        pv1_ = v1_;
-        pa0_ = a0_;
-        pa1_ = a1_;
-        if (cache_valid_ && j == cache_index_ + 1) {
-          v0_ = v1_;
-          a0_ = a1_;
-        } else {
-          random_grid(j);
-          v0_ = v1_;
-          a0_ = a1_;
-        }
-        random_grid(j + 1);
-        cache_index_ = j;
-        cache_valid_ = true;
-      }
       const double h = kHermiteStep_s;
-      const double u = (t - static_cast<double>(j) * h) / h;
+      const bool before_start = t < 0.0;  // the value at t = 0
+      const long j = before_start ? 0L : static_cast<long>(std::floor(t / h));
+      random_nodes(j);
+      const auto ju = static_cast<std::size_t>(j - grid_first_);
+      const double u = before_start ? 0.0 : (t - static_cast<double>(j) * h) / h;
       const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
       const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
-      return h00 * v0_ + h10 * h * a0_ + h01 * v1_ + h11 * h * a1_;
+      return h00 * grid_v_[ju] + h10 * h * grid_a_[ju] + h01 * grid_v_[ju + 1] +
+             h11 * h * grid_a_[ju + 1];
     }
     case Scenario::Kind::bump: {
       Eigen::Vector2d v(0.0, 0.0);
