@@ -11,9 +11,8 @@
  * hal/stm32f4/main.c, reading SysTick around the two passes of f4_mil_poll() that take a
  * sample's frames (FIFO0 reads and releases, cs_rx_frame(), the sample assembly), its
  * ecu_tick() (the ECU; at a control step DAMPER_CMD and ECU_STATUS into the mailboxes)
- * and the idle pass after it (the loop's period with nothing to do). Under `-icount shift=0` one
- * instruction is 1 ns and one SysTick count 40 instructions (as ecu-cycles, which this
- * calibrates the same way). The stand-in accessors cost a call and a compare chain each,
+ * and the idle pass after it (the loop's period with nothing to do). One SysTick count is
+ * 40 instructions under `-icount shift=0` (icount.h, calibrated as ecu-cycles is). The stand-in accessors cost a call and a compare chain each,
  * about what f4_mmio.c's volatile accessors cost, so the figures are of the real code path.
  *
  * Output (stdout), instructions:
@@ -28,26 +27,18 @@
 #include <stdbool.h>
 #include <stdint.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include "cm4_regs.h"
-#include "csv_row.h"
 #include "ecu.h"
 #include "cs_frames.h"
 #include "f4_can.h"
 #include "f4_hal.h"
 #include "f4_mil.h"
 #include "f4_regs.h"
+#include "icount.h"
 
 #define MIL_EXIT_OK        0
 #define MIL_EXIT_FAIL      1
-#define MIL_EXIT_INPUT     2
 #define MIL_MAX_SAMPLES    10000U
-#define MIL_LINE_MAX       256U
-#define MIL_SYST_MASK      0x00FFFFFFUL
-#define MIL_CAL_LOOPS      10000U
-#define MIL_INSN_PER_COUNT 40U
-
-static const char mil_adc_header[] = "llv,rlv,vrel_l,vrel_r,acc_l,acc_r";
 
 static uint16_t mil_rows[MIL_MAX_SAMPLES][HAL_ADC_CHANNELS];
 static uint32_t mil_rx_counts[MIL_MAX_SAMPLES];
@@ -118,107 +109,6 @@ static void mil_arrive(const cs_can_frame_t *f)
     mil_fifo_n++;
 }
 
-/* ---- SysTick as an instruction counter (as ecu-cycles) -------------------------- */
-static void mil_systick_start(void)
-{
-    cm4_reg_write(CM4_SYST_CSR, 0U);
-    cm4_reg_write(CM4_SYST_RVR, CM4_SYST_RVR_MAX);
-    cm4_reg_write(CM4_SYST_CVR, 0U);
-    cm4_reg_write(CM4_SYST_CSR, CM4_SYST_CSR_ENABLE | CM4_SYST_CSR_CLKSOURCE);
-}
-
-static uint32_t mil_elapsed(uint32_t start, uint32_t end)
-{
-    return (start - end) & MIL_SYST_MASK;
-}
-
-static uint32_t mil_loop_counts(uint32_t loops)
-{
-    uint32_t n = loops;
-    const uint32_t t0 = cm4_reg_read(CM4_SYST_CVR);
-    __asm__ volatile("1: subs %0, %0, #1\n\t"
-                     "bne 1b"
-                     : "+l"(n)
-                     :
-                     : "cc");
-    return mil_elapsed(t0, cm4_reg_read(CM4_SYST_CVR));
-}
-
-static bool mil_icount_ok(void)
-{
-    const uint32_t short_counts = mil_loop_counts(MIL_CAL_LOOPS);
-    const uint32_t long_counts = mil_loop_counts(3U * MIL_CAL_LOOPS);
-    const uint32_t want = 4U * MIL_CAL_LOOPS / MIL_INSN_PER_COUNT;
-    const uint32_t diff = long_counts - short_counts;
-    return (long_counts > short_counts) && (diff + 2U >= want) && (diff <= want + 2U);
-}
-
-static int mil_compare(const void *a, const void *b)
-{
-    const uint32_t x = *(const uint32_t *)a;
-    const uint32_t y = *(const uint32_t *)b;
-    return (x > y) - (x < y);
-}
-
-static void mil_print_stats(const char *name, const uint32_t counts[], uint32_t n)
-{
-    uint64_t sum = 0U;
-    uint32_t worst = 0U;
-    for (uint32_t i = 0U; i < n; i++) {
-        sum += counts[i];
-        worst = (counts[i] > worst) ? counts[i] : worst;
-        mil_sort_buf[i] = counts[i];
-    }
-    qsort(mil_sort_buf, n, sizeof mil_sort_buf[0], mil_compare);
-    const uint64_t mean_tenths = ((sum * MIL_INSN_PER_COUNT * 10U) + (n / 2U)) / n;
-    printf("%s median=%lu worst=%lu mean=%lu.%lu\n", name,
-           (unsigned long)(mil_sort_buf[n / 2U] * MIL_INSN_PER_COUNT),
-           (unsigned long)(worst * MIL_INSN_PER_COUNT), (unsigned long)(mean_tenths / 10U),
-           (unsigned long)(mean_tenths % 10U));
-}
-
-static int mil_read(uint32_t *n_rows)
-{
-    char line[MIL_LINE_MAX];
-    unsigned long line_no = 0U;
-    int status = MIL_EXIT_OK;
-
-    *n_rows = 0U;
-    while ((status == MIL_EXIT_OK) && (fgets(line, (int)sizeof line, stdin) != NULL)) {
-        int64_t v[HAL_ADC_CHANNELS];
-        line_no++;
-        if (line_no == 1U) {
-            if (!csv_row_is_header(line, mil_adc_header)) {
-                fprintf(stderr, "line 1: expected header \"%s\"\n", mil_adc_header);
-                status = MIL_EXIT_INPUT;
-            }
-        } else if ((line[0] == '\n') || (line[0] == '\r')) {
-            /* trailing blank lines */
-        } else if (*n_rows >= MIL_MAX_SAMPLES) {
-            fprintf(stderr, "line %lu: more than %u samples\n", line_no, MIL_MAX_SAMPLES);
-            status = MIL_EXIT_INPUT;
-        } else {
-            const csv_row_result_t r = csv_row_parse(line, HAL_ADC_CHANNELS, 0, 65535, v);
-            if (r.status != CSV_ROW_OK) {
-                fprintf(stderr, "line %lu: field %lu: not 6 ADC counts 0..65535\n", line_no,
-                        (unsigned long)r.field + 1UL);
-                status = MIL_EXIT_INPUT;
-            } else {
-                for (uint32_t ch = 0U; ch < HAL_ADC_CHANNELS; ch++) {
-                    mil_rows[*n_rows][ch] = (uint16_t)v[ch];
-                }
-                (*n_rows)++;
-            }
-        }
-    }
-    if ((status == MIL_EXIT_OK) && (*n_rows < SIGCOND_DECIMATION)) {
-        fprintf(stderr, "%lu samples, need at least %u (one control step)\n",
-                (unsigned long)*n_rows, SIGCOND_DECIMATION);
-        status = MIL_EXIT_INPUT;
-    }
-    return status;
-}
-
 int main(void)
 {
     static f4_hal_board_t board;
@@ -227,14 +117,14 @@ int main(void)
     hal_port_t port;
     uint32_t n_rows = 0U;
 
-    mil_systick_start();
-    if (!mil_icount_ok()) {
+    icount_start();
+    if (!icount_ok()) {
         fprintf(stderr, "mil-cycles: SysTick does not count %u instructions per count: run "
                 "under qemu -icount shift=0 (QEMU_M4_ICOUNT=1 tools/qemu-m4-run)\n",
-                MIL_INSN_PER_COUNT);
+                ICOUNT_INSN_PER_COUNT);
         return MIL_EXIT_FAIL;
     }
-    const int status = mil_read(&n_rows);
+    const int status = icount_read_adc_rows(mil_rows, MIL_MAX_SAMPLES, &n_rows);
     if (status != MIL_EXIT_OK) {
         return status;
     }
@@ -265,13 +155,13 @@ int main(void)
                     (unsigned long)w_idle);
             return MIL_EXIT_FAIL;
         }
-        mil_rx_counts[k] = mil_elapsed(t0, t1) + mil_elapsed(t1, t2);
-        mil_tick_counts[k] = mil_elapsed(t2, t3);
-        mil_idle_counts[k] = mil_elapsed(t3, t4);
+        mil_rx_counts[k] = icount_elapsed(t0, t1) + icount_elapsed(t1, t2);
+        mil_tick_counts[k] = icount_elapsed(t2, t3);
+        mil_idle_counts[k] = icount_elapsed(t3, t4);
         mil_sample_counts[k] = mil_rx_counts[k] + mil_tick_counts[k];
     }
     printf("mil-cycles: resolution_insn=%u samples=%lu control_steps=%lu damper_cmds=%lu\n",
-           MIL_INSN_PER_COUNT, (unsigned long)n_rows, (unsigned long)board.diag_count,
+           ICOUNT_INSN_PER_COUNT, (unsigned long)n_rows, (unsigned long)board.diag_count,
            (unsigned long)mil_sent_cmds);
     if ((mil.host.samples_complete != n_rows) || (mil_sent_cmds != board.diag_count) ||
         (board.diag_count != n_rows / SIGCOND_DECIMATION)) {
@@ -280,9 +170,9 @@ int main(void)
                 (unsigned long)n_rows);
         return MIL_EXIT_FAIL;
     }
-    mil_print_stats("receive", mil_rx_counts, n_rows);
-    mil_print_stats("tick", mil_tick_counts, n_rows);
-    mil_print_stats("idle_pass", mil_idle_counts, n_rows);
-    mil_print_stats("sample", mil_sample_counts, n_rows);
+    icount_print_stats("receive", mil_rx_counts, n_rows, mil_sort_buf);
+    icount_print_stats("tick", mil_tick_counts, n_rows, mil_sort_buf);
+    icount_print_stats("idle_pass", mil_idle_counts, n_rows, mil_sort_buf);
+    icount_print_stats("sample", mil_sample_counts, n_rows, mil_sort_buf);
     return MIL_EXIT_OK;
 }
