@@ -38,8 +38,9 @@
 /* Caller-owned state; initialise with schedule_init. Fields are private to schedule.c. */
 typedef struct {
     int32_t ring_um[SCHED_WINDOW_STEPS];    /* d_j, um (saturated to +-SCHED_D_LIMIT_UM) */
-    int32_t sum_pos_um;                     /* sum of max(ring, 0), exact              */
-    int32_t sum_neg_um;                     /* sum of min(ring, 0), exact              */
+    uint32_t pos_sum_um;                    /* sum of max(ring, 0), modulo 2^32: exact,
+                                               <= 1000 * 1e6, for a window in its format */
+    uint32_t neg_sum_mag_um;                /* sum of -min(ring, 0), the same          */
     uint16_t head;                          /* ring slot of the next (oldest) sample   */
     uint16_t fill;                          /* steps since init/reset, at most the window:
                                                a slot not written since then reads 0 */
@@ -197,21 +198,21 @@ static inline int32_t schedule_slew_q16(int32_t *m_q16, int32_t target_q16)
 /**
  * @brief  The positive part of a window sample: max(x, 0).
  * @param[in] x  any int32.
- * @return max(x, 0), exact.
+ * @return max(x, 0), exact (0 .. 2^31 - 1).
  */
-static inline int32_t schedule_pos_part(int32_t x)
+static inline uint32_t schedule_pos_part_u32(int32_t x)
 {
-    return (x > 0) ? x : 0;
+    return (x > 0) ? (uint32_t)x : 0U;
 }
 
 /**
- * @brief  The negative part of a window sample: min(x, 0).
+ * @brief  The magnitude of a window sample's negative part: -min(x, 0).
  * @param[in] x  any int32.
- * @return min(x, 0), exact.
+ * @return -min(x, 0), exact (0 .. 2^31, as uint32: INT32_MIN's too).
  */
-static inline int32_t schedule_neg_part(int32_t x)
+static inline uint32_t schedule_neg_part_mag_u32(int32_t x)
 {
-    return (x < 0) ? x : 0;
+    return (x < 0) ? (0U - (uint32_t)x) : 0U;
 }
 
 /**
@@ -220,8 +221,8 @@ static inline int32_t schedule_neg_part(int32_t x)
  */
 static inline void schedule_clear(schedule_state_t *s)
 {
-    s->sum_pos_um = 0;
-    s->sum_neg_um = 0;
+    s->pos_sum_um = 0U;
+    s->neg_sum_mag_um = 0U;
     s->head = 0U;
     s->fill = 0U;
     s->edge_pos = 0U;
@@ -311,7 +312,9 @@ static inline void schedule_check_indices(schedule_state_t *s)
 
 /**
  * @brief  Push clip(d, +-SCHED_D_LIMIT_UM) into the window and update the two running sums
- *         (exact: both stay within +-1000 * 1e6 < 2^31).
+ *         modulo 2^32 (exact: both stay within 1000 * 1e6 < 2^32 for a window in its
+ *         format; a corrupted sum or slot wraps, defined, where int32 sums would overflow,
+ *         undefined, and the look-ups are bounded for any sum).
  * @param[in,out] s     state, not NULL, indices checked (schedule_check_indices).
  * @param[in]     d_um  relative displacement, um, any int32.
  */
@@ -323,9 +326,9 @@ static inline void schedule_window_push(schedule_state_t *s, int32_t d_um)
     /* Slots not written since init/reset (head walks from 0 with fill) hold 0. */
     int32_t out_um = ((uint32_t)s->fill >= SCHED_WINDOW_STEPS) ? s->ring_um[head] : 0;
     uint32_t next = head + 1U;
-    /* Both sums stay within +-1000 * 1e6 < 2^31: no overflow. */
-    s->sum_pos_um = (s->sum_pos_um - schedule_pos_part(out_um)) + schedule_pos_part(in_um);
-    s->sum_neg_um = (s->sum_neg_um - schedule_neg_part(out_um)) + schedule_neg_part(in_um);
+    s->pos_sum_um = (s->pos_sum_um - schedule_pos_part_u32(out_um)) + schedule_pos_part_u32(in_um);
+    s->neg_sum_mag_um = (s->neg_sum_mag_um - schedule_neg_part_mag_u32(out_um))
+                        + schedule_neg_part_mag_u32(in_um);
     s->ring_um[head] = in_um;
     if (next >= SCHED_WINDOW_STEPS) {
         next = 0U;
@@ -397,8 +400,8 @@ static inline void schedule_step_mult(schedule_state_t *s, int32_t d_um, schedul
         schedule_peak_push(s, d_um);
         schedule_window_push(s, d_um);
         count = s->edge_count;
-        pos_mag = fx_abs_u32(s->sum_pos_um);
-        neg_mag = fx_abs_u32(s->sum_neg_um);
+        pos_mag = s->pos_sum_um;
+        neg_mag = s->neg_sum_mag_um;
         m_mean = schedule_mean_lookup_q16((pos_mag > neg_mag) ? pos_mag : neg_mag);
     }
     if (out != NULL) {

@@ -10,12 +10,16 @@
 
 #define SCHED_SUM_PER_UM     1000   /* window sum (um) per um of mean: the window length */
 
-/* Window sum (um) -> mean in um: sum / 1000, rounded half away from zero on the
- * magnitude (|sum| <= 1e9: the 32-bit sum with the half cannot overflow). */
-static int32_t schedule_mean_um(int32_t sum_um)
+/* A window sum's magnitude (um) -> the mean's magnitude in um: sum / 1000, rounded half
+ * up (half away from zero on the signed mean). Any uint32 (a corrupted sum): the quotient
+ * and remainder do not overflow, and the result, < 2^32 / 1000 + 1, fits int32. */
+static int32_t schedule_mean_mag_um(uint32_t sum_mag_um)
 {
-    const uint32_t mag = (fx_abs_u32(sum_um) + (SCHED_WINDOW_STEPS / 2U)) / SCHED_WINDOW_STEPS;
-    return (sum_um < 0) ? -(int32_t)mag : (int32_t)mag;
+    uint32_t mag = sum_mag_um / SCHED_WINDOW_STEPS;
+    if ((sum_mag_um % SCHED_WINDOW_STEPS) >= (SCHED_WINDOW_STEPS / 2U)) {
+        mag += 1U;
+    }
+    return (int32_t)mag;
 }
 
 void schedule_init(schedule_state_t *s)
@@ -58,8 +62,8 @@ void schedule_step(schedule_state_t *s, int32_t d_um, uint32_t bsky_nominal_nspm
     schedule_mult_t m;
     schedule_step_mult(s, d_um, &m);
     if (out != NULL) {
-        out->ma_pos_um = (s != NULL) ? schedule_mean_um(s->sum_pos_um) : 0;
-        out->ma_neg_um = (s != NULL) ? schedule_mean_um(s->sum_neg_um) : 0;
+        out->ma_pos_um = (s != NULL) ? schedule_mean_mag_um(s->pos_sum_um) : 0;
+        out->ma_neg_um = (s != NULL) ? -schedule_mean_mag_um(s->neg_sum_mag_um) : 0;
         out->peak_count = m.peak_count;
         out->m_mean_q16 = m.m_mean_q16;
         out->m_peak_q16 = m.m_peak_q16;

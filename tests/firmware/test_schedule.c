@@ -506,28 +506,28 @@ static void test_corrupted_state_stays_in_bounds(void **state)
      * the mean is that of the one new sample. */
     schedule_init(&st);
     st.fill = SCHED_WINDOW_STEPS;
-    st.sum_pos_um = 123456789;
-    st.sum_neg_um = -987654321;
+    st.pos_sum_um = 123456789U;
+    st.neg_sum_mag_um = 987654321U;
     st.head = 60000U;
     schedule_step(&st, 20000, 50000U, &last);
     assert_int_equal(st.head, 1);
     assert_int_equal(st.edge_pos, 1);
     assert_int_equal(st.fill, 1);
-    assert_int_equal(st.sum_pos_um, 20000);
-    assert_int_equal(st.sum_neg_um, 0);
+    assert_int_equal(st.pos_sum_um, 20000);
+    assert_int_equal(st.neg_sum_mag_um, 0);
     assert_int_equal(last.ma_pos_um, 20);      /* 20000 um / 1000 steps */
     assert_int_equal(last.ma_neg_um, 0);
     assert_int_equal(last.peak_count, 1);      /* the sample's own rising edge */
     /* The same for a bitmap index out of range. */
     st.fill = SCHED_WINDOW_STEPS;
-    st.sum_neg_um = -5;
+    st.neg_sum_mag_um = 5U;
     st.edge_pos = 250U;
     schedule_step(&st, -20000, 50000U, &last);
     assert_int_equal(st.head, 1);
     assert_int_equal(st.edge_pos, 1);
     assert_int_equal(st.fill, 1);
-    assert_int_equal(st.sum_pos_um, 0);
-    assert_int_equal(st.sum_neg_um, -20000);
+    assert_int_equal(st.pos_sum_um, 0);
+    assert_int_equal(st.neg_sum_mag_um, 20000);
     assert_int_equal(last.peak_count, 1);
     /* A full window (the stale-bit branch is live) with an edge bit set but a count of
      * 0: the expiring edge must not wrap the count below 0 (to 200 after the clamp). */
@@ -569,8 +569,8 @@ static void test_mult_in_range_for_any_state(void **state)
             st.edge_pos = (uint8_t)(st.edge_pos % SCHED_PEAK_MEMORY_STEPS);
         }
         if ((k % 8) == 1) {
-            st.sum_pos_um = ((k % 16) == 1) ? INT32_MIN : INT32_MAX;
-            st.sum_neg_um = INT32_MIN;
+            st.pos_sum_um = ((k % 16) == 1) ? UINT32_MAX : 0x80000000U;
+            st.neg_sum_mag_um = UINT32_MAX;
         }
         schedule_step_mult(&st, (int32_t)(uint32_t)x, &m);
         assert_true((m.m_mean_q16 >= 65536) && (m.m_mean_q16 <= 20 * 65536));
@@ -578,6 +578,42 @@ static void test_mult_in_range_for_any_state(void **state)
         prod = ((int64_t)m.m_mean_q16 * m.m_peak_q16) / 65536;
         assert_true((prod >= 65536) && (prod <= SCHED_M_MAX_Q16));
     }
+}
+
+/* A corrupted ring slot or sum: the running sums wrap modulo 2^32 (defined; the int32
+ * sums they replace overflowed, undefined, here) and MA+/MA- are their magnitudes / 1000,
+ * rounded half up, from a 64-bit reference. */
+static void test_corrupted_sums_wrap_defined(void **state)
+{
+    const uint64_t two32 = 4294967296ULL;
+    uint64_t neg_ref;
+    int64_t ma_ref;
+    (void)state;
+    schedule_init(&st);
+    st.fill = SCHED_WINDOW_STEPS;
+    st.ring_um[0] = INT32_MIN;             /* leaves the window now: |min(x, 0)| = 2^31 */
+    st.neg_sum_mag_um = 5U;
+    schedule_step(&st, 20000, 50000U, &last);
+    neg_ref = ((uint64_t)5U + two32 - 2147483648ULL) % two32;
+    assert_int_equal(st.neg_sum_mag_um, neg_ref);
+    assert_int_equal(st.pos_sum_um, 20000);
+    ma_ref = -(int64_t)((neg_ref + 500U) / 1000U);
+    assert_int_equal(last.ma_neg_um, ma_ref);
+    assert_int_equal(last.ma_pos_um, 20);
+    assert_true((last.m_mean_q16 >= 65536) && (last.m_mean_q16 <= 20 * 65536));
+    /* A positive sum past 2^32 wraps too; the largest magnitude's mean, rounded. */
+    schedule_init(&st);
+    st.fill = SCHED_WINDOW_STEPS;
+    st.ring_um[0] = -7;
+    st.pos_sum_um = UINT32_MAX;
+    schedule_step(&st, 1000, 50000U, &last);
+    assert_int_equal(st.pos_sum_um, ((uint64_t)UINT32_MAX + 1000U) % two32);
+    assert_int_equal(st.neg_sum_mag_um, (two32 - 7U) % two32);
+    assert_int_equal(last.ma_neg_um, -(int64_t)(((two32 - 7U) + 500U) / 1000U));
+    st.pos_sum_um = UINT32_MAX;            /* 4294967.295: rounds down */
+    st.fill = 0U;
+    schedule_step(&st, 0, 50000U, &last);
+    assert_int_equal(last.ma_pos_um, 4294967);
 }
 
 static void test_null_and_reset(void **state)
@@ -701,6 +737,7 @@ int main(void)
         cmocka_unit_test(test_saturation_huge_inputs),
         cmocka_unit_test(test_corrupted_state_stays_in_bounds),
         cmocka_unit_test(test_mult_in_range_for_any_state),
+        cmocka_unit_test(test_corrupted_sums_wrap_defined),
         cmocka_unit_test(test_null_and_reset),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
