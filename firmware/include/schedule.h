@@ -50,10 +50,10 @@ typedef struct {
     uint8_t prev_above;                     /* 1 if |d_{k-1}| > threshold              */
 } schedule_state_t;
 
-/* Result of one step; every field is also reported on ECU_STATUS. */
+/* Result of one step (hsac reports the multipliers and the count on ECU_STATUS). */
 typedef struct {
-    int32_t ma_pos_um;      /* MA+, um, >= 0                                          */
-    int32_t ma_neg_um;      /* MA-, um, <= 0                                          */
+    int32_t ma_pos_um;      /* MA+, um, 0 .. 1e6 (a corrupted sum: up to 4294967)      */
+    int32_t ma_neg_um;      /* MA-, um, -1e6 .. 0 (a corrupted sum: down to -4294967)  */
     uint8_t peak_count;     /* edges in the last 200 steps, this one included         */
     int32_t m_mean_q16;     /* mean multiplier, Q16 (65536 = 1.0), 1.0 .. 20.0       */
     int32_t m_peak_q16;     /* peak multiplier, Q16, 1.0 .. 3.0                      */
@@ -96,6 +96,8 @@ void schedule_reset(schedule_state_t *s);
  * Formats and rounding:
  *   ma_pos_um / ma_neg_um = (window sum, um) / 1000, rounded half away from zero: within
  *   0.5 um of the mean of the stored samples (of d itself for |d| <= SCHED_D_LIMIT_UM).
+ *   A corrupted state (a sum or a slot not written by the window): the magnitude sum
+ *   modulo 2^32 / 1000, the same rounding, |MA| <= 4294967; never undefined.
  *   m_mean_q16 = max(T8.3(MA+), T8.3(MA-)) evaluated on the exact window sums (not on
  *   the rounded ma_*_um), so it is within 0.5 Q16 LSB of the table at the exact mean of
  *   the stored samples.
@@ -234,8 +236,9 @@ static inline void schedule_clear(schedule_state_t *s)
  * @brief  Table 8.3 with the mean given as the window sum (um): mean_um = sum / 1000, so
  *         the breakpoints are the table's (um) times 1000. Interpolating on the exact sum
  *         keeps the multiplier exact to its Q16 rounding (a mean rounded to 1 um first would
- *         cost up to 1e-3 of the multiplier on the table's steepest segment). |sum| <= 1e9
- *         < 2^31. The table is symmetric, so it is looked up at |sum| in its positive half:
+ *         cost up to 1e-3 of the multiplier on the table's steepest segment). The sum's
+ *         magnitude is <= 1e9 for a window in its format, any uint32 for a corrupted one.
+ *         The table is symmetric, so it is looked up at |sum| in its positive half:
  *         the same value at every negative sum, as no interpolated step is a rounding tie
  *         there (the slopes are 6144/40625 and 2048/40625 Q16 LSB per um: a tie at dx would
  *         need the even 2 * 6144 * dx or 2 * 2048 * dx to be an odd multiple of the odd
@@ -249,7 +252,7 @@ static inline int32_t schedule_mean_lookup_q16(uint32_t sum_mag_um)
     if (sum_mag_um <= SCHED_MEAN_X0_SUM) {
         r = SCHED_Q16_ONE;
     } else if (sum_mag_um >= SCHED_MEAN_X2_SUM) {
-        /* Flat beyond 13 mm (a magnitude beyond int32, |INT32_MIN|, included). */
+        /* Flat beyond 13 mm (any magnitude up to UINT32_MAX, a corrupted sum's, included). */
         r = SCHED_MEAN_Y2_Q16;
     } else {
         /* y0 + round(dx * slope / SCHED_MEAN_SLOPE_DEN): the rising step dy * dx / span

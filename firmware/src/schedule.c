@@ -12,7 +12,7 @@
 
 /* A window sum's magnitude (um) -> the mean's magnitude in um: sum / 1000, rounded half
  * up (half away from zero on the signed mean). Any uint32 (a corrupted sum): the quotient
- * and remainder do not overflow, and the result, < 2^32 / 1000 + 1, fits int32. */
+ * and remainder do not overflow, and the result, at most 4294967, fits int32. */
 static int32_t schedule_mean_mag_um(uint32_t sum_mag_um)
 {
     uint32_t mag = sum_mag_um / SCHED_WINDOW_STEPS;

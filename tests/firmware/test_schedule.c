@@ -600,7 +600,17 @@ static void test_corrupted_sums_wrap_defined(void **state)
     ma_ref = -(int64_t)((neg_ref + 500U) / 1000U);
     assert_int_equal(last.ma_neg_um, ma_ref);
     assert_int_equal(last.ma_pos_um, 20);
-    assert_true((last.m_mean_q16 >= 65536) && (last.m_mean_q16 <= 20 * 65536));
+    /* Table 8.3 is flat beyond 13 mm for any magnitude: 2^31 + 5 um reads 20.0. */
+    assert_int_equal(last.m_mean_q16, 20 * 65536);
+    /* The positive sum wraps on the sample leaving too. */
+    schedule_init(&st);
+    st.fill = SCHED_WINDOW_STEPS;
+    st.ring_um[0] = INT32_MAX;
+    st.pos_sum_um = 5U;
+    schedule_step(&st, 0, 50000U, &last);
+    assert_int_equal(st.pos_sum_um, ((uint64_t)5U + two32 - 2147483647ULL) % two32);
+    assert_int_equal(last.ma_pos_um,
+                     (int64_t)((((uint64_t)5U + two32 - 2147483647ULL) % two32 + 500U) / 1000U));
     /* A positive sum past 2^32 wraps too; the largest magnitude's mean, rounded. */
     schedule_init(&st);
     st.fill = SCHED_WINDOW_STEPS;
@@ -613,7 +623,7 @@ static void test_corrupted_sums_wrap_defined(void **state)
     st.pos_sum_um = UINT32_MAX;            /* 4294967.295: rounds down */
     st.fill = 0U;
     schedule_step(&st, 0, 50000U, &last);
-    assert_int_equal(last.ma_pos_um, 4294967);
+    assert_int_equal(last.ma_pos_um, 4294967);   /* the largest MA there is */
 }
 
 static void test_null_and_reset(void **state)
