@@ -46,6 +46,10 @@ if(TARGET cabsusp-hil)
   # 70-140 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib)
   set_tests_properties(ride_report PROPERTIES TIMEOUT 300)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
+  # 4-13 s in the plain and sanitizer trees; the gcov tree's Debug binaries take 72 s
+  # alone at load 3 and ran past 120 s beside a build on 2 cores: the timeout guards a
+  # hang, not the speed
+  set_tests_properties(ride_physics PROPERTIES TIMEOUT 300)
   # The model's calibration (plant/MODEL.md "Route calibration"): stock on route over 10
   # road seeds, two runs at a time (about 1-2 min on 2 cores). Plain build only: under the
   # sanitizers or gcov the same physics runs several times slower and checks no new code.
