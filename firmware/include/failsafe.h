@@ -33,8 +33,10 @@
 /* Fault-free control steps needed to leave fail-safe (1 s at 200 Hz). */
 #define FAILSAFE_RECOVERY_STEPS   200U
 
+/* The flag is a uint8_t, not a bool: a corrupted byte (2..255) read as _Bool is undefined
+ * behaviour, read as uint8_t it is a defined "active" (tested != 0). */
 typedef struct {
-    bool active;            /* side on the fallback current                */
+    uint8_t active;         /* 1: side on the fallback current; 0: on its controller */
     uint16_t good_steps;    /* consecutive fault-free steps while active   */
     uint16_t diag;          /* FAILSAFE_DIAG_* bits                        */
 } failsafe_t;
@@ -64,7 +66,7 @@ void failsafe_init(failsafe_t *fs);
 static inline uint8_t failsafe_peek(const failsafe_t *fs, uint16_t fault_bits)
 {
     uint8_t evt = 0U;
-    if ((fs != NULL) && fs->active && (fault_bits == 0U)) {
+    if ((fs != NULL) && (fs->active != 0U) && (fault_bits == 0U)) {
         if (fs->good_steps == 0U) {
             evt = (uint8_t)(evt | FAILSAFE_EVT_CLEARED);
         }
@@ -92,10 +94,10 @@ static inline uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16
     uint16_t current_ma = fallback_ma;
     if (fs != NULL) {
         if (fault_bits != 0U) {
-            fs->active = true;
+            fs->active = 1U;
             fs->good_steps = 0U;
             fs->diag = (uint16_t)((fs->diag | fault_bits) & (uint16_t)~FAILSAFE_DIAG_RECOVERING);
-        } else if (fs->active) {
+        } else if (fs->active != 0U) {
             fs->good_steps++;
             if (fs->good_steps >= FAILSAFE_RECOVERY_STEPS) {
                 failsafe_init(fs);
@@ -105,7 +107,7 @@ static inline uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16
         } else {
             /* healthy and staying so */
         }
-        current_ma = fs->active ? fallback_ma : controller_ma;
+        current_ma = (fs->active != 0U) ? fallback_ma : controller_ma;
     }
     return current_ma;
 }

@@ -78,7 +78,8 @@ typedef struct {
     uint32_t sched_scale_q16; /* scale of the schedule's excess, Q16, 0 .. 4.0 */
     int32_t m_q16;            /* slewed schedule multiplier, Q16, 1.0 .. 60.0  */
     int32_t vrel_prev_umps;   /* v_rel of the previous step, um/s               */
-    bool vrel_prev_valid;     /* false until one step after init/reset          */
+    uint8_t vrel_prev_valid;  /* 0 until one step after init/reset, then 1 (not a
+                                 bool: a corrupted byte must read as defined) */
     ceiling_t ceiling;        /* passive-force ceiling (c_ref kept by reset)    */
     bump_event_t bump;        /* the frame's excursion beyond the rattle space  */
 } hsac_side_t;

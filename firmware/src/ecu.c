@@ -154,8 +154,9 @@ void ecu_control_step(ecu_t *ecu)
             ecu->diag.m_mean_q16[side] = out.m_mean_q16;
             ecu->diag.m_peak_q16[side] = out.m_peak_q16;
             ecu->diag.peak_count[side] = out.peak_count;
-            ecu->diag.endstop_active[side] = out.endstop_active && !ecu->failsafe[side].active;
-            ecu->diag.failsafe_active[side] = ecu->failsafe[side].active;
+            ecu->diag.endstop_active[side] = out.endstop_active
+                                             && (ecu->failsafe[side].active == 0U);
+            ecu->diag.failsafe_active[side] = (ecu->failsafe[side].active != 0U);
             ecu->diag.diag_code[side] = ecu->failsafe[side].diag;
             ecu_note_overrange(ecu, side);
         }

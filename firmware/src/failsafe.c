@@ -6,7 +6,7 @@
 void failsafe_init(failsafe_t *fs)
 {
     if (fs != NULL) {
-        fs->active = false;
+        fs->active = 0U;
         fs->good_steps = 0U;
         fs->diag = 0U;
     }

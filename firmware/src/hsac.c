@@ -14,7 +14,7 @@ static void hsac_clear(hsac_side_t *side)
     freq_gain_init(&side->fgain);
     side->m_q16 = HSAC_Q16_ONE;
     side->vrel_prev_umps = 0;
-    side->vrel_prev_valid = false;
+    side->vrel_prev_valid = 0U;
     ceiling_restart(&side->ceiling);
     bump_event_init(&side->bump);
 }
@@ -77,7 +77,7 @@ static int32_t hsac_near_weight_q16(int32_t dpred_um, int32_t zone_um)
 static int32_t hsac_vrel_pred_umps(const hsac_side_t *side, int32_t vrel_umps)
 {
     int32_t r = vrel_umps;
-    if (side->vrel_prev_valid) {
+    if (side->vrel_prev_valid != 0U) {
         const int32_t prev = side->vrel_prev_umps;
         /* Only a stroke that keeps its direction and speeds up: a reversal (at a stop,
          * or a sensor step) is not extrapolated. v_pred = v + 10 (v - v_prev) is further
@@ -220,7 +220,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
         }
 
         side->vrel_prev_umps = vrel_umps;
-        side->vrel_prev_valid = true;
+        side->vrel_prev_valid = 1U;
         out->current_ma = (i_ma > (uint16_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : i_ma;
         out->bsky_nspm = bsky_nspm;
         out->m_mean_q16 = sched.m_mean_q16;

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <setjmp.h>
 #include <cmocka.h>
+#include <string.h>
 #include "failsafe.h"
 
 enum { CTRL_MA = 1700, FALLBACK_MA = 1000, RECOVERY = 200 };
@@ -96,12 +97,31 @@ static void test_constants_match_design(void **state)
     assert_int_equal(FAILSAFE_STALE_SAMPLES, 5);      /* one control period at 1 kHz */
 }
 
+/* A corrupted flag (a byte of 2, a bit flip away from 0) reads as "active", defined (the
+ * flag is a uint8_t; as a bool the load would be undefined, which the sanitizer build
+ * catches): the fallback current, and recovery after 200 good steps as from a fault. */
+static void test_corrupted_flag_is_active(void **state)
+{
+    (void)state;
+    failsafe_t fs;
+    const unsigned char two = 2U;
+    failsafe_init(&fs);
+    memcpy(&fs.active, &two, 1U);
+    assert_int_equal(failsafe_peek(&fs, 0U), FAILSAFE_EVT_CLEARED);
+    for (int k = 1; k < RECOVERY; k++) {
+        assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), FALLBACK_MA);
+    }
+    assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), CTRL_MA);
+    assert_int_equal(fs.active, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_healthy_passes_controller),
         cmocka_unit_test(test_fault_falls_back_at_once_and_recovers_after_1s),
         cmocka_unit_test(test_fault_during_recovery_restarts_count),
+        cmocka_unit_test(test_corrupted_flag_is_active),
         cmocka_unit_test(test_peek_events),
         cmocka_unit_test(test_null_gives_fallback),
         cmocka_unit_test(test_constants_match_design),

@@ -481,6 +481,25 @@ static void test_rattle_on_predicted_velocity(void **state)
     assert_int_equal(out.current_ma, 0U);
 }
 
+/* A corrupted history flag (a byte of 2, a bit flip away from 0) reads as "valid", defined
+ * (the flag is a uint8_t; as a bool the load would be undefined, which the sanitizer build
+ * catches): the same extrapolated 2 A as with the flag at 1. */
+static void test_corrupted_history_flag_is_defined(void **state)
+{
+    (void)state;
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    const unsigned char two = 2U;
+    config_defaults(&cfg);
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
+    memcpy(&side.vrel_prev_valid, &two, 1U);
+    hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* speeding up: 0.6 m/s */
+    assert_int_equal(out.current_ma, 2000U);
+    assert_int_equal(side.vrel_prev_valid, 1);
+}
+
 /* The weight's clips: a zone far out (100 mm) ramps over at most 65.5 mm and is 1.0
  * beyond it; a zone at or below 12 mm is a step at the zone. With no motion f = 1 and
  * the slewed multiplier 1.0 + its first rise from the 7 mm offset of the window. */
@@ -902,6 +921,7 @@ int main(void)
         cmocka_unit_test(test_schedule_acts_near_the_stops),
         cmocka_unit_test(test_entering_zone2_never_drops_current),
         cmocka_unit_test(test_rattle_on_predicted_velocity),
+        cmocka_unit_test(test_corrupted_history_flag_is_defined),
         cmocka_unit_test(test_ceiling_road_and_resonance),
         cmocka_unit_test(test_ceiling_spares_the_endstop),
         cmocka_unit_test(test_bump_event_floor),
