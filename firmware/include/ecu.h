@@ -12,7 +12,7 @@
  * --runs 1: ecu-cycles.elf under qemu -icount, tests/vectors/adc_road.csv, default
  * configuration, hsac on both sides, the scripted HAL port; to 40 instructions): sample
  * step median 480, worst 560 (mean 499); control step (both sides) median 1800-1840, worst
- * 2040 (mean 1769; the median sits on a count's edge: the counter's own code moving by a few
+ * 2000 (mean 1769; the median sits on a count's edge: the counter's own code moving by a few
  * instructions moves it by a count); one 1 kHz tick worst 2560 instructions. The per-step work of the modules is
  * inline where a call cost a fair part of it (fx.h, biquad.h, leaky_int.h, vabs_est.h,
  * ceiling.h, endstop.h, bump_event.h, failsafe.h, freq_gain.h, schedule.h, skyhook.h); no
