@@ -98,10 +98,13 @@ static inline uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16
             fs->good_steps = 0U;
             fs->diag = (uint16_t)((fs->diag | fault_bits) & (uint16_t)~FAILSAFE_DIAG_RECOVERING);
         } else if (fs->active != 0U) {
-            fs->good_steps++;
-            if (fs->good_steps >= FAILSAFE_RECOVERY_STEPS) {
+            /* Counted in 32 bits, as failsafe_peek does: a corrupted count of 65535 hands
+             * over as peek said, rather than wrap to 0 and stay. */
+            const uint32_t good = (uint32_t)fs->good_steps + 1U;
+            if (good >= FAILSAFE_RECOVERY_STEPS) {
                 failsafe_init(fs);
             } else {
+                fs->good_steps = (uint16_t)good;
                 fs->diag = (uint16_t)(fs->diag | FAILSAFE_DIAG_RECOVERING);
             }
         } else {

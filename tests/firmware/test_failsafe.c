@@ -99,7 +99,8 @@ static void test_constants_match_design(void **state)
 
 /* A corrupted flag (a byte of 2, a bit flip away from 0) reads as "active", defined (the
  * flag is a uint8_t; as a bool the load would be undefined, which the sanitizer build
- * catches): the fallback current, and recovery after 200 good steps as from a fault. */
+ * catches): the fallback current, and recovery after 200 good steps as from a fault.
+ * A corrupted count hands over when failsafe_peek says it will. */
 static void test_corrupted_flag_is_active(void **state)
 {
     (void)state;
@@ -111,6 +112,12 @@ static void test_corrupted_flag_is_active(void **state)
     for (int k = 1; k < RECOVERY; k++) {
         assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), FALLBACK_MA);
     }
+    assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), CTRL_MA);
+    assert_int_equal(fs.active, 0);
+    /* A corrupted count at its maximum: the step hands over, as failsafe_peek says. */
+    fs.active = 1U;
+    fs.good_steps = UINT16_MAX;
+    assert_int_equal(failsafe_peek(&fs, 0U), FAILSAFE_EVT_HANDOVER);
     assert_int_equal(failsafe_step(&fs, 0U, CTRL_MA, FALLBACK_MA), CTRL_MA);
     assert_int_equal(fs.active, 0);
 }
