@@ -32,7 +32,7 @@
  * shifted denominator, 1/1310 from the numerator, 1/2621 from the ratio's truncation,
  * halved by the square root, plus the root's floor: within 7e-4 relative + 1 Q16 LSB.
  * Cost: 2 squares and 2 multiplies 64 x 32 bit, one 32-bit division, an integer square
- * root (fx_isqrt_u32: at most 6 32-bit divisions); no 64-bit division. The step is inline
+ * root (fx_isqrt_u32: two 32-bit divisions, no loop); no 64-bit division. The step is inline
  * here (hsac calls it once per side and control step).
  */
 #ifndef FREQ_GAIN_H

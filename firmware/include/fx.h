@@ -27,8 +27,8 @@
 /* The helpers of the per-sample and per-control-step paths are static inline here, so
  * that each call compiles to the few instructions it needs (no call, no 64-bit helper
  * call where the operands are 32-bit): every saturating helper, the two-factor Q16
- * product and the 64-by-32-bit division's 32-bit case; the rest (the division's wide
- * case and the square root) is in fx.c. */
+ * product, the 64-by-32-bit division's 32-bit case and the square root; the division's
+ * wide case and the square root's start table are in fx.c. */
 
 /**
  * @brief  Narrow an int64 to int32, saturating.
@@ -507,14 +507,43 @@ static inline uint64_t fx_div_round_u64_u32(uint64_t num, uint32_t den)
     return r;
 }
 
+/* fx_isqrt_u32's start (fx.c): entry i is isqrt((i + 17) * 2^26 - 1), the largest floor of
+ * the square root of a word in [2^30, 2^32) whose top six bits are i + FX_ISQRT_TOP_MIN. */
+#define FX_ISQRT_TABLE_N   48U
+#define FX_ISQRT_TOP_SHIFT 26U
+#define FX_ISQRT_TOP_MIN   16U
+extern const uint16_t fx_isqrt_start_table[FX_ISQRT_TABLE_N];
+
 /**
- * @brief  floor(sqrt(x)): Newton's iteration y <- (y + x / y) / 2 in integers from
- *         2^ceil(bits(x) / 2) >= sqrt(x), which falls monotonically to the floor and stops
- *         when it would rise: one 32-bit division per step, at most 6 divisions (measured
- *         over every uint32 x; the worst is x = 16785408).
+ * @brief  floor(sqrt(x)): a start from a 48-entry table by x's top six bits after an even
+ *         normalising shift (CLZ), at most 3.1 % above sqrt(x), then exactly two Newton
+ *         steps y <- (y + x / y) / 2 in integers, which leave y at the floor or one above,
+ *         and one 32 x 32 -> 64-bit square that decides: two 32-bit divisions, no loop
+ *         (checked against the definition over every uint32 x). Inline: freq_gain calls it
+ *         once per side and control step.
  * @param[in] x  any uint32.
  * @return floor(sqrt(x)), exact, 0..65535.
  */
-uint32_t fx_isqrt_u32(uint32_t x);
+static inline uint32_t fx_isqrt_u32(uint32_t x)
+{
+    uint32_t y = 0U;
+    if (x != 0U) {
+        /* x * 4^k in [2^30, 2^32): its top six bits pick a start y0 >= isqrt(x * 4^k), so
+         * y0 >> k >= isqrt(x) (>= 1), at most 3.1 % above sqrt(x) (plus the table's
+         * rounding). Two Newton steps y <- (y + x / y) / 2 from above keep y >= isqrt(x)
+         * (AM-GM on the floors) and bring the excess below 1.2e-7 * sqrt(x) < 1, so y is
+         * isqrt(x) or isqrt(x) + 1: the square decides (y <= 65536: exact in 64 bits). y +
+         * x / y < 2^18: no overflow. */
+        const uint32_t shift = fx_clz_u32(x) & ~1U;
+        const uint32_t top = (x << shift) >> FX_ISQRT_TOP_SHIFT;
+        y = (uint32_t)fx_isqrt_start_table[top - FX_ISQRT_TOP_MIN] >> (shift / 2U);
+        y = (y + (x / y)) >> 1U;
+        y = (y + (x / y)) >> 1U;
+        if (((uint64_t)y * (uint64_t)y) > (uint64_t)x) {
+            y -= 1U;
+        }
+    }
+    return y;
+}
 
 #endif /* FX_H */

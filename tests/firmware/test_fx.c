@@ -444,6 +444,24 @@ static void test_isqrt(void **state)
         lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
         check_isqrt((uint32_t)(lcg >> 32));
     }
+    /* the start table is what its comment says: entry i is isqrt((i + 17) * 2^26 - 1) */
+    for (uint32_t i = 0U; i < FX_ISQRT_TABLE_N; i++) {
+        const uint64_t top_max = (((uint64_t)i + FX_ISQRT_TOP_MIN + 1U) << FX_ISQRT_TOP_SHIFT) - 1U;
+        const uint64_t r = fx_isqrt_start_table[i];
+        assert_true((r * r <= top_max) && ((r + 1U) * (r + 1U) > top_max));
+    }
+    /* freq_gain's whole domain: a Q16 ratio times 2^16 */
+    for (uint32_t r = 0U; r <= 0xFFFFU; r++) {
+        check_isqrt(r << 16U);
+    }
+    /* the edges of the start table's buckets: top six bits 16..63 after an even shift */
+    for (uint32_t k = 0U; k <= 30U; k += 2U) {
+        for (uint64_t top = 16U; top <= 64U; top++) {
+            const uint64_t edge = ((top << 26U) - 1U) >> k;
+            check_isqrt((uint32_t)edge);
+            check_isqrt((uint32_t)(edge + 1U));
+        }
+    }
     /* every perfect square and its neighbours (where a Newton step could stop short) */
     for (uint32_t k = 1U; k <= 65535U; k++) {
         check_isqrt(k * k);
