@@ -432,14 +432,16 @@ static inline uint32_t fx_div_round_u32(uint32_t num, uint32_t den)
  */
 static inline uint32_t fx_mul2_q16_sat_u32(uint32_t x, int32_t a_q16, int32_t b_q16)
 {
-    const uint64_t a = (a_q16 > 0) ? (uint64_t)a_q16 : 0U;
-    const uint64_t b = (b_q16 > 0) ? (uint64_t)b_q16 : 0U;
-    /* x * a < 2^63 exactly; with p = hi * 2^32 + lo, (p * b + 2^31) / 2^32 is
-     * hi * b + (lo * b + 2^31) / 2^32 (floors), each term below 2^63: no overflow. */
-    const uint64_t p = (uint64_t)x * a;
-    const uint64_t hi = p >> 32U;
-    const uint64_t lo = p & 0xFFFFFFFFU;
-    const uint64_t r = (hi * b) + (((lo * b) + ((uint64_t)1U << 31U)) >> 32U);
+    const uint32_t a = (a_q16 > 0) ? (uint32_t)a_q16 : 0U;
+    const uint32_t b = (b_q16 > 0) ? (uint32_t)b_q16 : 0U;
+    /* x * a < 2^63 exactly; with p = hi * 2^32 + lo (hi < 2^31), (p * b + 2^31) / 2^32 is
+     * hi * b + (lo * b + 2^31) / 2^32 (floors), each term below 2^63: no overflow. Every
+     * factor is 32 bits wide, so each product is one 32 x 32 -> 64-bit multiply. */
+    const uint64_t p = (uint64_t)x * (uint64_t)a;
+    const uint32_t hi = (uint32_t)(p >> 32U);
+    const uint32_t lo = (uint32_t)p;
+    const uint64_t r = ((uint64_t)hi * (uint64_t)b)
+                       + ((((uint64_t)lo * (uint64_t)b) + ((uint64_t)1U << 31U)) >> 32U);
     return (r > (uint64_t)UINT32_MAX) ? UINT32_MAX : (uint32_t)r;
 }
 

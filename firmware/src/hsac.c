@@ -154,16 +154,7 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             const int32_t dpred_um = endstop_predict_um(&side->endstop, d_um, vrel_umps);
             const int32_t vpred_umps = hsac_vrel_pred_umps(side, vrel_umps);
             const int32_t w_q16 = hsac_near_weight_q16(dpred_um, side->endstop.zone_um);
-            /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16, s <= 2^18:
-             * the product < 2^56, the result < 2^24. */
-            const int32_t excess_q16 = m_q16 - HSAC_Q16_ONE;
-            const uint32_t excess = (uint32_t)excess_q16;
-            const uint32_t scale = (side->sched_scale_q16 > HSAC_SCHED_SCALE_MAX_Q16)
-                                   ? HSAC_SCHED_SCALE_MAX_Q16 : side->sched_scale_q16;
-            /* (m - 1) * w < 2^38 by one 32 x 32 multiply, times s by a 64 x 32 one. */
-            const uint64_t excess_w = (uint64_t)excess * (uint64_t)(uint32_t)w_q16;
-            const uint64_t scaled = (excess_w * (uint64_t)scale) >> 32U;
-            const int32_t m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
+            int32_t m_app_q16 = HSAC_Q16_ONE;   /* w = 0 (most steps): 1.0, no products */
             /* The reference passive damper's current: the ceiling's base, Eq. 8.2's cap,
              * the extension floor and the bump event's floor. */
             const uint16_t passive_ma = ceiling_passive_ma(&side->ceiling, vrel_umps,
@@ -172,6 +163,18 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                                                      cfg->k_f_n_per_a);
             uint16_t i_nj_ma;
             uint16_t i_es_ma;
+            if (w_q16 != 0) {
+                /* 0 <= m - 1 < 2^22 (the slew keeps m >= 1.0), 0 <= w <= 2^16, s <= 2^18:
+                 * the product < 2^56, the result < 2^24. */
+                const int32_t excess_q16 = m_q16 - HSAC_Q16_ONE;
+                const uint32_t excess = (uint32_t)excess_q16;
+                const uint32_t scale = (side->sched_scale_q16 > HSAC_SCHED_SCALE_MAX_Q16)
+                                       ? HSAC_SCHED_SCALE_MAX_Q16 : side->sched_scale_q16;
+                /* (m - 1) * w < 2^38 by one 32 x 32 multiply, times s by a 64 x 32 one. */
+                const uint64_t excess_w = (uint64_t)excess * (uint64_t)(uint32_t)w_q16;
+                const uint64_t scaled = (excess_w * (uint64_t)scale) >> 32U;
+                m_app_q16 = HSAC_Q16_ONE + (int32_t)scaled;
+            }
             bsky_nspm = fx_mul2_q16_sat_u32(cfg->bsky_nspm, m_app_q16, f_q16);
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
