@@ -34,23 +34,33 @@ static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t st
     return bits;
 }
 
-/* Flag an accelerometer over-range of this control step in the side's diagnostic word
- * and count each run of over-range steps as one event. */
-static void ecu_note_overrange(ecu_t *ecu, uint32_t side)
+/* The accelerometers sit on adjacent channels, left then right: their over-range bits,
+ * shifted down by HAL_CH_ACC_L, are a bit per side. */
+#if (HAL_CH_ACC_R != (HAL_CH_ACC_L + 1U)) || (CS_SIDE_L != 0) || (CS_SIDE_R != 1)
+#error "ecu.c: the over-range bits per side need HAL_CH_ACC_R = HAL_CH_ACC_L + 1, sides 0 and 1"
+#endif
+
+/* Flag an accelerometer over-range of this control step in each side's diagnostic word
+ * and count each run of over-range steps as one event. Both sides at once: the usual step
+ * has no over-range, one test. */
+static void ecu_note_overrange(ecu_t *ecu)
 {
-    const uint32_t ch_bit = 1UL << (HAL_CH_ACC_L + side);
-    const uint8_t side_bit = (uint8_t)(1U << side);
-    if (((uint32_t)ecu->sig_out.overrange_mask & ch_bit) != 0U) {
-        ecu->diag.diag_code[side] = (uint16_t)(ecu->diag.diag_code[side] |
-                                               FAILSAFE_DIAG_OVERRANGE_ACC);
-        if (((ecu->overrange_sides & side_bit) == 0U) &&
-            (ecu->diag.overrange_events[side] < UINT16_MAX)) {
-            ecu->diag.overrange_events[side]++;
+    const uint32_t over_sides = ((uint32_t)ecu->sig_out.overrange_mask >> HAL_CH_ACC_L) & 3U;
+    if (over_sides != 0U) {
+        uint32_t side;
+        for (side = 0U; side < CS_NUM_SIDES; side++) {
+            const uint32_t side_bit = 1UL << side;
+            if ((over_sides & side_bit) != 0U) {
+                ecu->diag.diag_code[side] = (uint16_t)(ecu->diag.diag_code[side] |
+                                                       FAILSAFE_DIAG_OVERRANGE_ACC);
+                if ((((uint32_t)ecu->overrange_sides & side_bit) == 0U) &&
+                    (ecu->diag.overrange_events[side] < UINT16_MAX)) {
+                    ecu->diag.overrange_events[side]++;
+                }
+            }
         }
-        ecu->overrange_sides = (uint8_t)(ecu->overrange_sides | side_bit);
-    } else {
-        ecu->overrange_sides = (uint8_t)(ecu->overrange_sides & (uint8_t)~side_bit);
     }
+    ecu->overrange_sides = (uint8_t)over_sides;
 }
 
 void ecu_init(ecu_t *ecu, const hal_port_t *port)
@@ -157,8 +167,8 @@ void ecu_control_step(ecu_t *ecu)
             ecu->diag.endstop_active[side] = out.endstop_active && !ecu->failsafe[side].active;
             ecu->diag.failsafe_active[side] = ecu->failsafe[side].active;
             ecu->diag.diag_code[side] = ecu->failsafe[side].diag;
-            ecu_note_overrange(ecu, side);
         }
+        ecu_note_overrange(ecu);
         ecu->diag.mode = (uint8_t)ecu->config.mode;
         ecu->rail_mask = 0U;
         ecu->stale_mask = 0U;
