@@ -35,7 +35,7 @@
  * inline, 6 count conversions (one multiply-accumulate each, inline with the channel's
  * constant sensitivity: one call per channel, no channel loop), no division. Measured: the
  * 1 kHz sample step (ecu_sample_step, the scripted HAL port's read included) takes median
- * 480, worst 560 (mean 498) Cortex-M4 instructions on tests/vectors/adc_road.csv, to 40
+ * 480, worst 560 (mean 499) Cortex-M4 instructions on tests/vectors/adc_road.csv, to 40
  * instructions (tools/bench/run --only m4 --runs 1, which prints the sample step).
  */
 #ifndef SIGCOND_H
