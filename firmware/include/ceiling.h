@@ -38,8 +38,9 @@
  *               over K_F rounded half up (32-bit divisions only). Error vs c_ref |v| /
  *               K_F: at most c_ref / (2 K_F) + 0.5 mA (2.9 mA at the defaults), before the
  *               clip to CS_I_MAX_MA. cap = I_cap + ((I_max - I_cap) * w >> 16), truncated.
- * Cost: two 32-bit divisions for the cap, one for the weight; no 64-bit arithmetic. The
- * per-step functions are inline (hsac calls them once per side and control step).
+ * Cost: two 32-bit divisions for the cap, one for the weight (none while the ceiling is
+ * fully held, w = 0: the road); no 64-bit arithmetic. The per-step functions are inline
+ * (hsac calls them once per side and control step).
  */
 #ifndef CEILING_H
 #define CEILING_H
@@ -165,9 +166,14 @@ static inline uint16_t ceiling_cap_ma(const ceiling_t *c, uint16_t passive_ma, u
                                             CEILING_ONE_Q15);
         const int32_t span = CEILING_F_HI_Q15 - CEILING_F_LO_Q15;
         const int32_t above = fx_clamp_s32(f_slow - CEILING_F_LO_Q15, 0, span);
-        /* above <= span = 6553, times 2^16 < 2^29. */
-        const uint32_t w_q16 = ((uint32_t)above << 16U) / (uint32_t)span;
-        r = ceiling_lift_ma(passive_ma, w_q16);
+        if (above == 0) {
+            /* Fully held (the road: f_slow at or below 0.7): w = 0, the lift adds nothing. */
+            r = (passive_ma > (uint16_t)CS_I_MAX_MA) ? (uint16_t)CS_I_MAX_MA : passive_ma;
+        } else {
+            /* above <= span = 6553, times 2^16 < 2^29. */
+            const uint32_t w_q16 = ((uint32_t)above << 16U) / (uint32_t)span;
+            r = ceiling_lift_ma(passive_ma, w_q16);
+        }
     }
     return r;
 }

@@ -84,6 +84,33 @@ static void test_cap_against_model(void **state)
     }
 }
 
+/* The cap's formats exactly (ceiling.h): w = floor(clip(f_slow - 0.7, 0, 0.2) * 2^16 / 0.2)
+ * in Q15/Q16, cap = p + ((2000 - p) * w >> 16) with p = min(passive, 2000), at every f_slow
+ * (the corrupted values beyond [F_MIN, 1.0] included: clipped first) and passive currents
+ * across the range: the fully held ceiling (w = 0) and the smallest lifts beside it. */
+static void test_cap_formats_exact(void **state)
+{
+    (void)state;
+    static const uint16_t passives[] = { 0U, 1U, 483U, 1000U, 1999U, 2000U, 2001U, 65535U };
+    const int32_t span = CEILING_F_HI_Q15 - CEILING_F_LO_Q15;
+    for (uint32_t f = 0U; f <= 65535U; f++) {
+        const int32_t f_slow = (f < (uint32_t)CEILING_F_MIN_Q15) ? CEILING_F_MIN_Q15
+                               : ((f > (uint32_t)CEILING_ONE_Q15) ? CEILING_ONE_Q15 : (int32_t)f);
+        const int32_t above = (f_slow <= CEILING_F_LO_Q15) ? 0
+                              : ((f_slow >= CEILING_F_HI_Q15) ? span : (f_slow - CEILING_F_LO_Q15));
+        const uint32_t w = ((uint32_t)above * 65536U) / (uint32_t)span;
+        const ceiling_t c = { 5800U, (uint16_t)f };
+        for (size_t i = 0; i < sizeof passives / sizeof passives[0]; i++) {
+            const uint32_t p = (passives[i] > 2000U) ? 2000U : passives[i];
+            const uint32_t want = p + (((2000U - p) * w) >> 16U);
+            const uint16_t got = ceiling_cap_ma(&c, passives[i], 1200U);
+            if (got != want) {
+                fail_msg("f_slow %u passive %u: %u mA, want %u", f, passives[i], got, want);
+            }
+        }
+    }
+}
+
 /* The unlifted passive current (hsac's extension floor) against min(c_ref |v| / K_F, 2 A),
  * whatever f_slow: within c_ref / (2 K_F) + 0.5 mA (ceiling.h); 0 without a reference. */
 static void test_passive_against_model(void **state)
@@ -208,6 +235,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_init_and_restart),
         cmocka_unit_test(test_cap_against_model),
+        cmocka_unit_test(test_cap_formats_exact),
         cmocka_unit_test(test_passive_against_model),
         cmocka_unit_test(test_lift),
         cmocka_unit_test(test_defaults_road_and_resonance),
