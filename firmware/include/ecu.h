@@ -12,7 +12,7 @@
  * --runs 1: ecu-cycles.elf under qemu -icount, tests/vectors/adc_road.csv, default
  * configuration, hsac on both sides, the scripted HAL port; to 40 instructions): sample
  * step median 480, worst 560 (mean 499); control step (both sides) median 1760, worst 1920
- * (mean 1681; the mean moves by some 10 instructions with the code's layout alone, the
+ * (mean 1684; the mean moves by some 10 instructions with the code's layout alone, the
  * median by a count where it sits on a count's edge); one 1 kHz tick worst 2480
  * instructions. The per-step work of the modules is inline where a call cost a fair part
  * of it (fx.h, biquad.h, leaky_int.h, vabs_est.h, ceiling.h, endstop.h, bump_event.h,
