@@ -85,8 +85,10 @@ static inline uint8_t failsafe_peek(const failsafe_t *fs, uint16_t fault_bits)
  *                               side (0 = healthy).
  * @param[in]     controller_ma  the controller's current, mA.
  * @param[in]     fallback_ma    the fail-safe current, mA.
- * @return mA: fallback_ma while active (this step included), else controller_ma (passed
- *         through unchanged: no arithmetic).
+ * @return mA: fallback_ma while active (active != 0: a corrupted flag byte reads as
+ *         active; this step included), else controller_ma (passed through unchanged: no
+ *         arithmetic). The recovery count is taken in 32 bits, so a corrupted count at
+ *         UINT16_MAX hands over, as failsafe_peek announces.
  */
 static inline uint16_t failsafe_step(failsafe_t *fs, uint16_t fault_bits, uint16_t controller_ma,
                                      uint16_t fallback_ma)

@@ -36,8 +36,9 @@ static uint16_t ecu_side_fault_bits(uint32_t side, uint8_t rail_mask, uint8_t st
 
 /* The accelerometers sit on adjacent channels, left then right: their over-range bits,
  * shifted down by HAL_CH_ACC_L, are a bit per side. */
-#if (HAL_CH_ACC_R != (HAL_CH_ACC_L + 1U)) || (CS_SIDE_L != 0) || (CS_SIDE_R != 1)
-#error "ecu.c: the over-range bits per side need HAL_CH_ACC_R = HAL_CH_ACC_L + 1, sides 0 and 1"
+#if (HAL_CH_ACC_R != (HAL_CH_ACC_L + 1U)) || (CS_SIDE_L != 0) || (CS_SIDE_R != 1) \
+    || (CS_NUM_SIDES != 2U)
+#error "ecu.c: the over-range bits per side need HAL_CH_ACC_R = HAL_CH_ACC_L + 1, two sides 0 and 1"
 #endif
 
 /* Flag an accelerometer over-range of this control step in each side's diagnostic word
@@ -49,7 +50,7 @@ static void ecu_note_overrange(ecu_t *ecu)
     if (over_sides != 0U) {
         uint32_t side;
         for (side = 0U; side < CS_NUM_SIDES; side++) {
-            const uint32_t side_bit = 1UL << side;
+            const uint32_t side_bit = (uint32_t)1U << side;
             if ((over_sides & side_bit) != 0U) {
                 ecu->diag.diag_code[side] = (uint16_t)(ecu->diag.diag_code[side] |
                                                        FAILSAFE_DIAG_OVERRANGE_ACC);

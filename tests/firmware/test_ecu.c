@@ -257,6 +257,48 @@ static void test_accel_overrange_is_not_a_fault(void **state)
     assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], 3);
 }
 
+/* The over-range bookkeeping per side: a burst on the left alone, both sides in the same
+ * steps, the left's run going on after the right's ended (one event, not two), then the
+ * right alone; each side's diagnostic word and event count its own. */
+static void test_accel_overrange_each_side(void **state)
+{
+    (void)state;
+    configure_mode(CS_MODE_ON, 50000U);
+    set_physical(0.0, 0.0, 0.0);
+    run_samples(500);
+    sp.counts[HAL_CH_ACC_L] = 65535U;
+    run_samples(20);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], FAILSAFE_DIAG_OVERRANGE_ACC);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_R], 0);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_L], 1);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], 0);
+    set_physical(0.0, 0.0, 0.0);
+    run_samples(5);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], 0);
+    sp.counts[HAL_CH_ACC_L] = 65535U;
+    sp.counts[HAL_CH_ACC_R] = 0U;
+    run_samples(20);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], FAILSAFE_DIAG_OVERRANGE_ACC);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_R], FAILSAFE_DIAG_OVERRANGE_ACC);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_L], 2);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], 1);
+    set_physical(0.0, 0.0, 0.0);
+    sp.counts[HAL_CH_ACC_L] = 65535U;                           /* the left's run goes on */
+    run_samples(10);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], FAILSAFE_DIAG_OVERRANGE_ACC);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_R], 0);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_L], 2);
+    set_physical(0.0, 0.0, 0.0);
+    run_samples(5);
+    sp.counts[HAL_CH_ACC_R] = 65535U;
+    run_samples(10);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_L], 0);
+    assert_int_equal(sp.diag.diag_code[CS_SIDE_R], FAILSAFE_DIAG_OVERRANGE_ACC);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_L], 2);
+    assert_int_equal(sp.diag.overrange_events[CS_SIDE_R], 2);
+    assert_false(sp.diag.failsafe_active[CS_SIDE_L] || sp.diag.failsafe_active[CS_SIDE_R]);
+}
+
 /* After a fault the side must not act on what it made of held samples. An acceleration
  * channel at its rail for 1 s while the cab was accelerating at 0.97 g: at the handover
  * the velocity estimate restarts from rest, so with the cab still the skyhook current is
@@ -428,6 +470,7 @@ int main(void)
         cmocka_unit_test_setup(test_mode_on_is_constant, setup),
         cmocka_unit_test_setup(test_rail_fault_one_side, setup),
         cmocka_unit_test_setup(test_accel_overrange_is_not_a_fault, setup),
+        cmocka_unit_test_setup(test_accel_overrange_each_side, setup),
         cmocka_unit_test_setup(test_stale_channel, setup),
         cmocka_unit_test_setup(test_configuration, setup),
         cmocka_unit_test_setup(test_config_poll, setup),

@@ -491,12 +491,23 @@ static void test_corrupted_history_flag_is_defined(void **state)
     cs_config_t cfg;
     hsac_out_t out;
     const unsigned char two = 2U;
+    static hsac_side_t valid;
+    hsac_out_t out_valid;
     config_defaults(&cfg);
     hsac_init(&side);
+    hsac_init(&valid);
     hsac_step(&side, &cfg, 0, 50000, 0, 0, &out);
+    hsac_step(&valid, &cfg, 0, 50000, 0, 0, &out_valid);
+    assert_int_equal(valid.vrel_prev_valid, 1);
     memcpy(&side.vrel_prev_valid, &two, 1U);
     hsac_step(&side, &cfg, 0, 100000, 0, 0, &out);      /* speeding up: 0.6 m/s */
+    hsac_step(&valid, &cfg, 0, 100000, 0, 0, &out_valid);
     assert_int_equal(out.current_ma, 2000U);
+    assert_int_equal(out.current_ma, out_valid.current_ma);
+    assert_int_equal(out.bsky_nspm, out_valid.bsky_nspm);
+    assert_int_equal(out.m_q16, out_valid.m_q16);
+    assert_int_equal(out.f_q16, out_valid.f_q16);
+    assert_int_equal(out.endstop_active, out_valid.endstop_active);
     assert_int_equal(side.vrel_prev_valid, 1);
 }
 
