@@ -10,17 +10,8 @@
 #   ecu_cycles_test.sh QEMU_M4_RUN ECU_CYCLES_ELF ADC_CSV
 set -u
 run=$1; elf=$2; csv=$3
-if [ ! -f "$elf" ]; then
-    echo "$elf: not built (build the Cortex-M4 tree first, or set CABSUSP_M4_BUILD_DIR)"
-    exit 2
-fi
-tmp=${TMPDIR:-/tmp}/ecu_cycles_test.$$
-trap 'rm -f "$tmp".*' EXIT
-rows=$(($(wc -l < "$csv") - 1))
-QEMU_M4_ICOUNT=1 "$run" "$elf" < "$csv" > "$tmp.out"
-st=$?
-cat "$tmp.out"
-[ "$st" -eq 0 ] || { echo "FAIL: exit $st"; exit 1; }
+. "$(dirname "$0")/icount_gate.sh"
+icount_gate_run ecu_cycles_test "$run" "$elf" "$csv"
 awk -v rows="$rows" '
   function field(line, key,   n, i, kv) {
     n = split(line, kv, /[ =]/)
