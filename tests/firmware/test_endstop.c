@@ -8,6 +8,8 @@
  * Also compares Eq. 8.2 (as the firmware computes it) with Marcu's exponential Eq. 8.1
  *   I = 2 (exp((d - 0.015)/0.005) + exp((-0.015 - d)/0.005) - 1) A, clipped to [0, 2] A,
  * over Zone 2 up to saturation, and reports the largest difference.
+ * The predicted travel, the rattle term and the stop's need against double-precision
+ * references of their formulas (below), within the bounds endstop.h states.
  */
 #include <stdarg.h>
 #include <stddef.h>
@@ -377,6 +379,245 @@ static void test_rattle_physics(void **state)
     assert_true(endstop_rattle_current_ma(&cfg, INT32_MAX, INT32_MAX, 65535U) <= CS_I_MAX_MA);
 }
 
+/* ---- the stop's need: double-precision reference ------------------------------ */
+
+/* The closed form of endstop.h in SI units (N/m, N/m^3, m, m/s, J), on the clipped inputs:
+ * e = clip(|d| - 25 mm, 0, 50 mm), |v| <= 1.4 m/s, m <= 2000 kg; T = W(e) + m v^2 / 2,
+ * y = e_f^2 = (sqrt(k1^2 + 4 k3 T) - k1) / k3, F = sqrt(y) (k1 + k3 y) - (k1 e + k3 e^3);
+ * I = F / K_F clipped to [0, I_sat]. */
+static double ref_stop_force_n(double m_kg, double e_m, double v_mps)
+{
+    const double k1 = 2e5;   /* N/m, plant/params/table-3.2.toml [bump_stop] k_linear */
+    const double k3 = 2e9;   /* N/m^3, k_cubic */
+    const double t = (k1 * e_m * e_m / 2.0) + (k3 * e_m * e_m * e_m * e_m / 4.0)
+                     + (m_kg * v_mps * v_mps / 2.0);
+    const double y = (sqrt(k1 * k1 + 4.0 * k3 * t) - k1) / k3;
+    return sqrt(y) * (k1 + k3 * y) - (k1 * e_m + k3 * e_m * e_m * e_m);
+}
+
+static double ref_stop_need_ma(const endstop_cfg_t *c, int32_t d, int32_t v, double kf)
+{
+    const double isat = fmin((double)c->i_sat_ma, 2000.0);
+    double e, f;
+    if ((c->rattle_mass_kg == 0U) || (v == 0)) {
+        return 0.0;
+    }
+    if (kf == 0.0) {
+        return isat;
+    }
+    e = fmin(fmax(fabs((double)d) - 25000.0, 0.0), 50000.0) * 1e-6;
+    f = ref_stop_force_n(fmin((double)c->rattle_mass_kg, 2000.0), e,
+                         fmin(fabs((double)v), 1.4e6) * 1e-6);
+    return fmin(fmax(f, 0.0) / kf * 1000.0, isat);
+}
+
+/* The bound endstop.h states: 0.5 N of force plus the final 0.5 mA. */
+static double stop_need_tol_ma(uint16_t kf)
+{
+    return 500.0 / (double)kf + 0.5 + 1e-9;
+}
+
+typedef struct {
+    double worst_ma;      /* largest |I - I_ref| */
+    double worst_ratio;   /* largest |I - I_ref| / bound */
+    double worst_n;       /* largest (|I - I_ref| - 0.5) K_F / 1000: force seen beyond rounding */
+    long inside;          /* cases with 0 < I_ref < I_sat - 1 */
+} stop_stats_t;
+
+static void stop_check(stop_stats_t *st, const endstop_cfg_t *cfg, int32_t d, int32_t v,
+                       uint16_t kf)
+{
+    const double ref = ref_stop_need_ma(cfg, d, v, (double)kf);
+    const uint16_t got = endstop_stop_need_ma(cfg, d, v, kf);
+    const double err = fabs((double)got - ref);
+    if (err > stop_need_tol_ma(kf)) {
+        fail_msg("d %d v %d kf %u m %u isat %u: got %u ref %.4f", d, v, kf,
+                 cfg->rattle_mass_kg, cfg->i_sat_ma, got, ref);
+    }
+    assert_true(got <= CS_I_MAX_MA);
+    st->worst_ma = fmax(st->worst_ma, err);
+    st->worst_ratio = fmax(st->worst_ratio, err / stop_need_tol_ma(kf));
+    st->worst_n = fmax(st->worst_n, (err - 0.5) * (double)kf / 1000.0);
+    if ((ref > 0.0) && (ref < (fmin((double)cfg->i_sat_ma, 2000.0) - 1.0))) {
+        st->inside++;
+    }
+}
+
+/* Dense grid: |d| 0..85 mm (e from -25 mm, below the gap, to 60 mm, beyond the 50 mm
+ * clip) both signs, v -1.5..1.5 m/s (beyond the 1.4 m/s clip), masses 1..2000 kg, K_F
+ * 100..20000 N/A; a fine grid of small e and v (where F ~ sqrt(2 k1 KE) is most sensitive);
+ * then random inputs over the same ranges, configurations varied. */
+static void test_stop_need_vs_reference(void **state)
+{
+    static const uint16_t masses[] = { 1U, 37U, 300U, 926U, 1500U, 2000U, 2001U, 65535U };
+    static const uint16_t kfs[] = { 100U, 1200U, 4567U, 20000U };
+    static const int32_t small_v[] = { 1, -1, 2, 3, 7, 10, -30, 100, 999, 1000, 1999, -3000 };
+    endstop_cfg_t cfg;
+    stop_stats_t st = { 0.0, 0.0, 0.0, 0L };
+    uint64_t lcg = 0x2545F4914F6CDD1DULL;
+    (void)state;
+    endstop_init(&cfg);
+    for (size_t im = 0U; im < sizeof masses / sizeof masses[0]; im++) {
+        cfg.rattle_mass_kg = masses[im];
+        for (int32_t i = 0; i <= 340; i++) {
+            const int32_t d = ((i % 2) == 0) ? (i * 250) : -(i * 250);
+            for (int32_t v = -1500000; v <= 1500000; v += 25000) {
+                for (size_t ik = 0U; ik < sizeof kfs / sizeof kfs[0]; ik++) {
+                    stop_check(&st, &cfg, d, v + 1, kfs[ik]);
+                }
+            }
+        }
+        for (int32_t d = 24990; d <= 25300; d++) {
+            for (size_t iv = 0U; iv < sizeof small_v / sizeof small_v[0]; iv++) {
+                stop_check(&st, &cfg, d, small_v[iv], 100U);
+                stop_check(&st, &cfg, -d, small_v[iv], 1200U);
+            }
+        }
+    }
+    endstop_init(&cfg);
+    for (int n = 0; n < 400000; n++) {
+        int32_t d, v;
+        uint16_t kf;
+        lcg = lcg * 6364136223846793005ULL + 1442695040888963407ULL;
+        d = (int32_t)((lcg >> 33) % 170001U) - 85000;
+        v = (int32_t)((lcg >> 13) % 3000001U) - 1500000;
+        if ((n % 7) == 0) {
+            v /= 1000;                     /* slow strokes: 0..1.5 mm/s */
+        }
+        kf = (uint16_t)(100U + (uint16_t)((lcg >> 50) % 19901U));
+        if ((n % 1000) == 0) {
+            cfg.rattle_mass_kg = (uint16_t)(1U + (uint16_t)((lcg >> 20) % 2000U));
+            cfg.i_sat_ma = (uint16_t)(((lcg >> 40) % 4U) == 0U ? 750U : 2000U);
+        }
+        stop_check(&st, &cfg, d, v, kf);
+    }
+    print_message("  stop need: worst |fixed - double| %.4f mA, %.3f of the bound, %.4f N beyond "
+                  "the 0.5 mA rounding; %ld cases strictly inside\n",
+                  st.worst_ma, st.worst_ratio, st.worst_n, st.inside);
+    assert_true(st.inside > 100000L);
+}
+
+/* The force itself, resolved to 1 mN with K_F = 1 N/A (I = F * 1000 mA, up to 2 N): the
+ * small-energy end, where the square roots' errors weigh most (F ~ sqrt(2 k1 KE)). */
+static void test_stop_need_small_force(void **state)
+{
+    endstop_cfg_t cfg;
+    double worst = 0.0;
+    (void)state;
+    endstop_init(&cfg);
+    for (uint16_t m = 1U; m <= 2000U; m = (uint16_t)(m * 3U)) {
+        cfg.rattle_mass_kg = m;
+        for (int32_t e = 0; e <= 2000; e++) {
+            for (int32_t v = 1; v <= 3000; v = (v * 5) / 4 + 1) {
+                const double ref = ref_stop_need_ma(&cfg, 25000 + e, v, 1.0);
+                const double got = (double)endstop_stop_need_ma(&cfg, 25000 + e, v, 1U);
+                worst = fmax(worst, fabs(got - ref));
+                if (fabs(got - ref) > 500.5) {
+                    fail_msg("m %u e %d v %d: got %.0f ref %.3f mN", m, e, v, got, ref);
+                }
+            }
+        }
+    }
+    print_message("  stop need, F < 2 N: worst |fixed - double| %.1f mN\n", worst);
+}
+
+static void test_stop_need_cases(void **state)
+{
+    endstop_cfg_t cfg;
+    uint16_t i;
+    (void)state;
+    endstop_init(&cfg);
+    assert_int_equal(cfg.rattle_mass_kg, 926U);
+    /* The sanity figures (double model): m 926 kg from the gap's edge at 0.38 m/s, KE
+     * 66.9 J: e_f 16.7 mm, F = F_free = 12.67 kN; 2 A at K_F 1200, 633 mA at 20000. */
+    assert_int_equal(endstop_stop_need_ma(&cfg, 25000, 380000, 1200U), 2000U);
+    i = endstop_stop_need_ma(&cfg, 25000, 380000, 20000U);
+    assert_true((i >= 632U) && (i <= 634U));
+    /* e 8.3 mm at 0.05 m/s: 250.4 N, 208.7 mA at K_F 1200; e 12 mm at 0.1 m/s: 826.8 N. */
+    i = endstop_stop_need_ma(&cfg, 33300, 50000, 1200U);
+    assert_true((i >= 208U) && (i <= 209U));
+    i = endstop_stop_need_ma(&cfg, -37000, -100000, 1200U);
+    assert_true((i >= 688U) && (i <= 690U));
+    i = endstop_stop_need_ma(&cfg, 37000, 100000, 1000U);    /* 826.8 mA */
+    assert_true((i >= 826U) && (i <= 828U));
+    /* Neither direction nor side is looked at: only |d| and |v|. */
+    assert_int_equal(endstop_stop_need_ma(&cfg, 37000, -100000, 1000U), i);
+    assert_int_equal(endstop_stop_need_ma(&cfg, -37000, 100000, 1000U), i);
+    /* Below the gap e = 0: the strike from the gap's edge. */
+    assert_int_equal(endstop_stop_need_ma(&cfg, 0, 380000, 20000U),
+                     endstop_stop_need_ma(&cfg, 25000, 380000, 20000U));
+    assert_int_equal(endstop_stop_need_ma(&cfg, -24999, 380000, 20000U),
+                     endstop_stop_need_ma(&cfg, 25000, 380000, 20000U));
+    /* Deep on the stop and slow: little to add (50 mm, 0.01 m/s: 2.71 N, 2.3 mA). */
+    i = endstop_stop_need_ma(&cfg, 75000, 10000, 1200U);
+    assert_true((i >= 2U) && (i <= 3U));
+    /* No motion, no configuration, no mass: nothing; K_F 0: I_sat. */
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 0, 1200U), 0U);
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 0, 0U), 0U);
+    assert_int_equal(endstop_stop_need_ma(NULL, 30000, 380000, 1200U), 0U);
+    assert_int_equal(endstop_stop_need_ma(NULL, 30000, 380000, 0U), 0U);
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 1, 0U), 2000U);
+    cfg.i_sat_ma = 1000U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 1, 0U), 1000U);
+    /* I_sat below the driver limit: respected (12.67 kN / 1200 would be 10.6 A). */
+    assert_int_equal(endstop_stop_need_ma(&cfg, 25000, 380000, 1200U), 1000U);
+    i = endstop_stop_need_ma(&cfg, 33300, 50000, 1200U);
+    assert_true((i >= 208U) && (i <= 209U));
+    cfg.i_sat_ma = 0U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, 25000, 380000, 1200U), 0U);
+    cfg.i_sat_ma = 65535U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, 25000, 380000, 1200U), 2000U);
+    endstop_init(&cfg);
+    cfg.rattle_mass_kg = 0U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 380000, 1200U), 0U);
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 380000, 0U), 0U);
+    /* The mass clip: above 2000 kg as 2000 kg. */
+    cfg.rattle_mass_kg = 65535U;
+    i = endstop_stop_need_ma(&cfg, 30000, 100000, 20000U);
+    cfg.rattle_mass_kg = 2000U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, 30000, 100000, 20000U), i);
+}
+
+/* Integer extremes: defined (the sanitizer tree runs these), in range, and equal to the
+ * clipped inputs' results (|d| beyond 75 mm is e = 50 mm, |v| beyond 1.4 m/s is 1.4 m/s). */
+static void test_stop_need_extremes(void **state)
+{
+    static const int32_t ds[] = { INT32_MIN, INT32_MIN + 1, -75001, -75000, -25000, -1, 0, 1,
+                                  24999, 25000, 75000, 75001, INT32_MAX - 1, INT32_MAX };
+    static const int32_t vs[] = { INT32_MIN, INT32_MIN + 1, -1400001, -1, 0, 1, 1400000,
+                                  INT32_MAX };
+    static const uint16_t kfs[] = { 0U, 1U, 100U, 1200U, 65535U };
+    static const uint16_t masses[] = { 0U, 1U, 926U, 2000U, 65535U };
+    endstop_cfg_t cfg;
+    stop_stats_t st = { 0.0, 0.0, 0.0, 0L };
+    (void)state;
+    endstop_init(&cfg);
+    for (size_t im = 0U; im < sizeof masses / sizeof masses[0]; im++) {
+        cfg.rattle_mass_kg = masses[im];
+        for (size_t i = 0U; i < sizeof ds / sizeof ds[0]; i++) {
+            for (size_t j = 0U; j < sizeof vs / sizeof vs[0]; j++) {
+                for (size_t k = 0U; k < sizeof kfs / sizeof kfs[0]; k++) {
+                    if (kfs[k] == 0U) {
+                        const uint16_t got = endstop_stop_need_ma(&cfg, ds[i], vs[j], 0U);
+                        assert_true(fabs((double)got - ref_stop_need_ma(&cfg, ds[i], vs[j], 0.0))
+                                    < 1e-9);
+                    } else {
+                        stop_check(&st, &cfg, ds[i], vs[j], kfs[k]);
+                    }
+                }
+            }
+        }
+    }
+    cfg.rattle_mass_kg = 2000U;
+    assert_int_equal(endstop_stop_need_ma(&cfg, INT32_MIN, INT32_MIN, 65535U),
+                     endstop_stop_need_ma(&cfg, 75000, 1400000, 65535U));
+    assert_int_equal(endstop_stop_need_ma(&cfg, INT32_MAX, INT32_MAX, 65535U),
+                     endstop_stop_need_ma(&cfg, 75000, 1400000, 65535U));
+    /* The largest force on the clipped inputs, 107.9 kN (2000 kg at 1.4 m/s, 50 mm in):
+     * 1646 mA at K_F 65535. */
+    assert_true(abs((int)endstop_stop_need_ma(&cfg, INT32_MIN, INT32_MAX, 65535U) - 1646) <= 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -391,6 +632,10 @@ int main(void)
         cmocka_unit_test(test_predict_vs_reference),
         cmocka_unit_test(test_rattle_vs_reference),
         cmocka_unit_test(test_rattle_physics),
+        cmocka_unit_test(test_stop_need_vs_reference),
+        cmocka_unit_test(test_stop_need_small_force),
+        cmocka_unit_test(test_stop_need_cases),
+        cmocka_unit_test(test_stop_need_extremes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
