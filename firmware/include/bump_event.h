@@ -14,7 +14,11 @@
  * the frame still moves fast, |v_f| >= BUMP_EVENT_VF_UMPS (0.15 m/s: the calibrated road's
  * long waves move the frame by as much, but slowly), and holds BUMP_EVENT_HOLD_STEPS (0.5 s)
  * from the last such step. While it holds, hsac damps the stroke at least at
- * 1.5 x the stock damper's force (bump_event_floor_ma), never on the stop (change 8).
+ * 1.5 x the stock damper's force (bump_event_floor_ma), and at I_sat while |z_f| is beyond
+ * the stops, |z_f| >= BUMP_EVENT_BEYOND_UM (bump_event_beyond_stops: the frame moves
+ * further than the cab can move on it, so the cab follows the frame with the damper's
+ * largest force, the current of the ideal bound; change 11); never on the stop, where
+ * hsac's stop rule decides (changes 8 and 11).
  * After a fault the ECU restarts v_abs from rest and hsac_restart_velocity clears z_f; until
  * the estimate has caught up, v_f reads about -v_rel, so a large stroke then may start an
  * event: at worst 0.5 s of 1.5 x the stock damper's force, a passive ride.
@@ -43,6 +47,7 @@
 #define BUMP_EVENT_VF_UMPS       150000      /* |v_f| needed with it (0.15 m/s)             */
 #define BUMP_EVENT_HOLD_STEPS    100U        /* 0.5 s from the last step that starts one    */
 #define BUMP_EVENT_VF_MAX_UMPS   4194304     /* |v_f| clip (2^22 um/s = 4.2 m/s)            */
+#define BUMP_EVENT_BEYOND_UM     28000       /* |z_f| beyond the stops: the event at I_sat  */
 
 typedef struct {
     int32_t zf_nm;         /* the frame's high-passed excursion, nm              */
@@ -93,6 +98,18 @@ static inline bool bump_event_step(bump_event_t *ev, int32_t vabs_umps, int32_t 
         }
     }
     return active;
+}
+
+/**
+ * @brief  Whether the frame's excursion is beyond the stops: |z_f| >= BUMP_EVENT_BEYOND_UM.
+ *         hsac asks it only while an event holds (bump_event_step's result).
+ * @param[in] ev  state; NULL gives false.
+ * @return true where |z_f| (after this step's update) >= BUMP_EVENT_BEYOND_UM * 1000 nm
+ *         (exact: |z_f| as uint32, INT32_MIN included).
+ */
+static inline bool bump_event_beyond_stops(const bump_event_t *ev)
+{
+    return (ev != NULL) && (fx_abs_u32(ev->zf_nm) >= ((uint32_t)BUMP_EVENT_BEYOND_UM * 1000U));
 }
 
 /**

@@ -97,6 +97,23 @@ static int32_t hsac_vrel_pred_umps(const hsac_side_t *side, int32_t vrel_umps)
     return r;
 }
 
+/* The stroke's velocity HSAC_STOP_VPRED_STEPS steps ahead, v + 5 (v - v_prev), for the
+ * stop rule: 0 where the prediction is 0 or has v's opposite sign (the stroke will have
+ * ended by then), else clipped to +-ENDSTOP_VREL_MAX_UMPS (see hsac.h). */
+static int32_t hsac_vrel_stop_pred_umps(const hsac_side_t *side, int32_t vrel_umps)
+{
+    int64_t vp = (int64_t)vrel_umps;
+    if (side->vrel_prev_valid != 0U) {
+        /* |v - v_prev| < 2^32, times 5 < 2^35, plus v: exact in 64 bits. */
+        const int64_t dv = (int64_t)vrel_umps - (int64_t)side->vrel_prev_umps;
+        vp += dv * (int64_t)HSAC_STOP_VPRED_STEPS;
+    }
+    const bool same_sign = ((vrel_umps > 0) && (vp > 0)) || ((vrel_umps < 0) && (vp < 0));
+    return same_sign ? (int32_t)fx_clamp_s64(vp, -(int64_t)ENDSTOP_VREL_MAX_UMPS,
+                                             (int64_t)ENDSTOP_VREL_MAX_UMPS)
+                     : 0;
+}
+
 /* round(V_o * 2^16 / max(f, 1/4)), half up, at most CFG_VO_MAX_MMPS. */
 static uint16_t hsac_vo(uint16_t vo_mmps, int32_t f_q16)
 {
@@ -179,13 +196,24 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
             /* Near the stops the schedule's weight lifts the ceiling on the skyhook level
-             * too: there the travel, not the ride, is what the current is for. */
-            i_nj_ma = fx_min_u16(i_nj_ma, ceiling_lift_ma(i_cap_ma, (uint32_t)w_q16));
+             * too, on a stroke toward the stop: there the travel, not the ride, is what
+             * the current is for. Moving away from the stop the current would only hold
+             * the cab near it (docs/CONTROLLER.md, change 11). */
+            {
+                const uint32_t w_lift_q16 = endstop_toward_stop(d_um, vrel_umps)
+                                            ? (uint32_t)w_q16 : 0U;
+                i_nj_ma = fx_min_u16(i_nj_ma, ceiling_lift_ma(i_cap_ma, w_lift_q16));
+            }
             if (endstop_on_stop(d_um, vrel_umps)) {
-                /* On the stop the elastomer brakes the cab; the MR damper's yield force,
-                 * which does not fade as the cab comes to rest there, would only add to
-                 * the stop's peak force (docs/CONTROLLER.md, change 8). */
-                i_es_ma = 0U;
+                /* On the stop the damper adds only what keeps the strike at or below the
+                 * elastomer's own, on the state predicted over the loop's lag: all of it
+                 * while the cab carries more than the elastomer takes without a harder
+                 * strike, nothing as it comes to rest there, where the MR damper's yield
+                 * force, which does not fade with the velocity, would only add to the
+                 * stop's peak force (docs/CONTROLLER.md, changes 8 and 11). */
+                i_es_ma = endstop_stop_need_ma(&side->endstop, dpred_um,
+                                               hsac_vrel_stop_pred_umps(side, vrel_umps),
+                                               cfg->k_f_n_per_a);
             } else {
                 /* The stroke's kinetic need, from where the cab is to the stop itself. */
                 uint16_t i_rattle_ma = endstop_rattle_current_ma(&side->endstop, d_um,
@@ -210,7 +238,12 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
                 /* An excursion of the frame beyond the rattle space: the cab follows it
                  * (bump_event.h; docs/CONTROLLER.md, change 9). */
                 if (bump) {
-                    i_es_ma = fx_max_u16(i_es_ma, bump_event_floor_ma(passive_ma));
+                    /* Beyond the stops the cab follows the frame with the damper's largest
+                     * force (docs/CONTROLLER.md, change 11). */
+                    const uint16_t event_ma = bump_event_beyond_stops(&side->bump)
+                                              ? endstop_i_sat(&side->endstop)
+                                              : bump_event_floor_ma(passive_ma);
+                    i_es_ma = fx_max_u16(i_es_ma, event_ma);
                 }
             }
             endstop_active = (i_es_ma > i_nj_ma);

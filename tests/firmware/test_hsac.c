@@ -126,6 +126,20 @@ static double ref_rattle_a(double dp, double vrel)
     return ref_clip_a((m * v * v / (2.0 * sp) - k * (xlim + x) / 2.0) / 1200.0);
 }
 
+/* The stop's need (endstop.h): on the stop, the damper force that keeps the strike at or
+ * below the elastomer's alone, F_stop(e_f) - F_stop(e) with W(e_f) = W(e) + m v^2 / 2,
+ * F_stop = k1 e + k3 e^3, W = k1 e^2 / 2 + k3 e^4 / 4, over K_F, SI units; e from d_pred. */
+static double ref_stop_need_a(double dp, double v)
+{
+    const double m = 926.0, k1 = 2e5, k3 = 2e9;
+    const double e = fmin(fmax(fabs(dp) - 0.025, 0.0), 0.05);
+    const double vc = fmin(fabs(v), 1.4);
+    const double t = k1 * e * e / 2.0 + k3 * e * e * e * e / 4.0 + m * vc * vc / 2.0;
+    const double y = (sqrt(k1 * k1 + 4.0 * k3 * t) - k1) / k3;
+    const double ef = sqrt(y);
+    return ref_clip_a((ef * (k1 + k3 * y) - e * (k1 + k3 * e * e)) / 1200.0);
+}
+
 /* Frequency factor (freq_gain.h) and slewed multiplier (schedule.h), in double. */
 typedef struct { double ms_v, ms_a, m, f_slow, zf; int hold; } ref_hsac_t;
 
@@ -219,7 +233,8 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     int endstop_steps = 0, scheduled_steps = 0, scaled_steps = 0, predicted_steps = 0;
     int capped_steps = 0, lifted_steps = 0, ramp_steps = 0, released_steps = 0;
     int floored_steps = 0, event_steps = 0, undecided_steps = 0, undecided_left = 0;
-    int eq82_capped_steps = 0;
+    int eq82_capped_steps = 0, need_full_steps = 0, need_graded_steps = 0, beyond_steps = 0;
+    int unlifted_steps = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -249,7 +264,9 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
             want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
             const double i_nj_free = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
-            const double cap_nj = cap_a + (2.0 - cap_a) * w;   /* lifted near the stops */
+            /* lifted near the stops, on a stroke toward the stop (measured d) */
+            const double w_lift = (dq * vq > 0.0) ? w : 0.0;
+            const double cap_nj = cap_a + (2.0 - cap_a) * w_lift;
             i_nj = fmin(i_nj_free, cap_nj);
             /* the stroke 50 ms ahead where it speeds up (hsac.h), not on the first step */
             const double vp = vq + 10.0 * (vq - v_prev);
@@ -259,21 +276,36 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             /* the rattle term from the measured d, capped inside 8 mm of d_pred */
             const double i_rattle = (fabs(dp) < 0.008) ? fmin(ref_rattle_a(dq, vr), cap_a)
                                                        : ref_rattle_a(dq, vr);
-            /* On the stop and moving into it (measured d): no endstop current; a
-             * free-running extension beyond 10 mm of d_pred: at least the passive current. */
+            /* On the stop and moving into it (measured d): the stop's need on d_pred and on
+             * the stroke 25 ms ahead, v + 5 (v - v_prev), 0 where that has reversed (not
+             * extrapolated on the first step); a free-running extension beyond 10 mm of
+             * d_pred: at least the passive current. */
             const bool on_stop = (abs(d_um) >= 25000) && (dq * vq > 0.0);
+            const double vs_raw = (k > 0) ? vq + 5.0 * (vq - v_prev) : vq;
+            const double vs = (vs_raw * vq > 0.0) ? fmin(fmax(vs_raw, -4.194304), 4.194304) : 0.0;
+            const double i_need = on_stop ? ref_stop_need_a(dp, vs) : 0.0;
             /* the boundaries in integer um, as the firmware has them (25000e-6 < 0.025) */
             const long dp_um = d_um + lround(vrel_umps * 0.025);
             const double i_pass = fmin(5800.0 * fabs(vq) / 1200.0, 2.0);
             const double i_floor = ((dp_um >= 10000L) && (vq > 0.0)) ? i_pass : 0.0;
-            /* a bump event, off the stop: at least 1.5 x the passive current (rounded down) */
-            const double i_event = event ? fmin(floor(1.5 * fmin(5800.0 * fabs(vq) / 1.2,
+            /* a bump event, off the stop: at least 1.5 x the passive current (rounded
+             * down), 2 A while |z_f| >= 28 mm (the excursion beyond the stops) */
+            const bool beyond = event && (fabs(rh.zf) >= 0.028);
+            const double i_event = beyond ? 2.0
+                                 : event ? fmin(floor(1.5 * fmin(5800.0 * fabs(vq) / 1.2,
                                                                  2000.0)) / 1000.0, 2.0)
                                          : 0.0;
+            if (event && (fabs(fabs(rh.zf) - 0.028) <= 30e-9)) {
+                undecided_left = (undecided_left > 1) ? undecided_left : 1;
+            }
             /* Eq. 8.2 up to the passive current (hsac.h, change 10) */
             const double i_es_82 = fmax(fmin(ref_es_a(dp, vq), i_pass), i_rattle);
-            i_es = on_stop ? 0.0 : fmax(fmax(i_es_82, i_floor), i_event);
-            released_steps += (on_stop && (i_es_82 > i_nj + 0.01)) ? 1 : 0;
+            i_es = on_stop ? i_need : fmax(fmax(i_es_82, i_floor), i_event);
+            released_steps += (on_stop && (i_es_82 > fmax(i_need, i_nj) + 0.01)) ? 1 : 0;
+            need_full_steps += (on_stop && (i_need >= 1.999)) ? 1 : 0;
+            need_graded_steps += (on_stop && (i_need > 0.01) && (i_need < 1.99)) ? 1 : 0;
+            beyond_steps += (!on_stop && beyond && (i_nj < 1.99)) ? 1 : 0;
+            unlifted_steps += ((w > 0.0) && (w_lift == 0.0) && (i_nj_free > cap_nj + 0.01)) ? 1 : 0;
             floored_steps += (!on_stop && (i_floor > fmax(i_es_82, i_nj) + 0.01)) ? 1 : 0;
             event_steps += (!on_stop && (i_event > fmax(fmax(i_es_82, i_floor), i_nj) + 0.01))
                            ? 1 : 0;
@@ -288,6 +320,9 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             tol_ma += 5800.0 / 2400.0 + 1.65;
             /* the event's 1.5 x the passive current's bound, and its floor */
             tol_ma += event ? 1.5 * (5800.0 / 2400.0 + 0.5) + 1.0 : 0.0;
+            /* the stop's need: its bound (endstop.h, 5000 / K_F + 0.5 mA), and d_pred's
+             * rounding to 1 um at the elastomer's stiffest, k1 + 3 k3 (50 mm)^2 < 1.6e4 N/mm */
+            tol_ma += on_stop ? 5000.0 / 1200.0 + 0.5 + 16.0 / 1.2 : 0.0;
             if ((rh.f_slow > 0.7 - 2.7e-3) && (rh.f_slow < 0.9 + 2.7e-3)) {
                 tol_ma += 0.0135 * (2000.0 - fmin(5800.0 * fabs(vq) / 1.2, 2000.0));
                 ramp_steps++;
@@ -333,13 +368,17 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
                       " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, released on"
-                      " the stop %d, extension floor %d, bump event %d, Eq. 8.2 capped %d"
-                      " (undecided %d) steps of 6000\n",
+                      " the stop %d (the stop's need 2 A %d, graded %d), extension floor %d,"
+                      " bump event %d (beyond the stops %d), Eq. 8.2 capped %d, lift off"
+                      " moving away %d (undecided %d) steps of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
-                      capped_steps, lifted_steps, ramp_steps, released_steps, floored_steps,
-                      event_steps, eq82_capped_steps, undecided_steps);
+                      capped_steps, lifted_steps, ramp_steps, released_steps, need_full_steps,
+                      need_graded_steps, floored_steps, event_steps, beyond_steps,
+                      eq82_capped_steps, unlifted_steps, undecided_steps);
         assert_true(eq82_capped_steps > 5);
         assert_true(event_steps > 20);
+        assert_true(beyond_steps > 20);
+        assert_true(unlifted_steps > 20);
         assert_true(released_steps > 20);
         assert_true(floored_steps > 20);
         assert_true(capped_steps > 20);
@@ -787,7 +826,9 @@ static void test_ceiling_spares_the_endstop(void **state)
  * compression, d = 5 mm, v_rel = -0.1 m/s (v_abs * v_rel < 0: no skyhook current; d_pred
  * 2.5 mm: no Eq. 8.2, no rattle term, no extension floor) gets 1.5 x 483 mA = 724 mA, where
  * without the event it gets 0; on the compression stop moving into it (d = -26 mm) the
- * endstop level is released, event or not; hsac_restart_velocity forgets the event. */
+ * stop's need decides, event or not (d_pred -28.5 mm, e 3.5 mm, 0.1 m/s: e_f 6.92 mm,
+ * 1259.8 N: 1050 mA, in double); once z_f is beyond the stops (28 mm, two more steps of
+ * v_f 0.4 m/s) the same compression gets I_sat; hsac_restart_velocity forgets the event. */
 static void test_bump_event_floor(void **state)
 {
     (void)state;
@@ -813,9 +854,17 @@ static void test_bump_event_floor(void **state)
     assert_int_equal(out.current_ma, 724U);
     assert_true(out.endstop_active);
     hsac_step(&side, &cfg, -26000, -100000, 300000, 0, &out);
-    assert_int_equal(out.current_ma, 0U);                 /* released on the stop */
+    assert_true(abs((int)out.current_ma - 1050) <= 5);    /* the stop's need */
     hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
     assert_int_equal(out.current_ma, 724U);
+    assert_true(side.bump.zf_nm < 28000000);
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_int_equal(out.current_ma, 724U);
+    assert_true(side.bump.zf_nm < 28000000);
+    hsac_step(&side, &cfg, 5000, -100000, 300000, 0, &out);
+    assert_true(side.bump.zf_nm >= 28000000);
+    assert_int_equal(out.current_ma, 2000U);              /* beyond the stops: I_sat */
+    assert_true(out.endstop_active);
     hsac_restart_velocity(&side);
     assert_int_equal(side.bump.hold_steps, 0U);
     assert_int_equal(side.bump.zf_nm, 0);
@@ -846,10 +895,30 @@ static uint16_t steady_ma(int32_t d_um, int32_t vrel_umps, int32_t vabs_umps)
     return steady_cref_ma(d_um, vrel_umps, vabs_umps, (uint16_t)CEILING_C_REF_NSPM_DEFAULT);
 }
 
+/* Two hsac steps at d_um after init, the stroke at v0 then v1 (the cab against it: no
+ * skyhook current); the second step's current. */
+static uint16_t two_steps_ma(int32_t d_um, int32_t v0_umps, int32_t v1_umps)
+{
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out = { 0 };
+    config_defaults(&cfg);
+    cfg.mode = CS_MODE_HSAC;
+    hsac_init(&side);
+    hsac_step(&side, &cfg, d_um, v0_umps, (v0_umps > 0) ? -100000 : 100000, 0, &out);
+    hsac_step(&side, &cfg, d_um, v1_umps, (v1_umps > 0) ? -100000 : 100000, 0, &out);
+    return out.current_ma;
+}
+
 /* The two ends of the travel (hsac.h), worked by hand with the skyhook level at 0 (the cab
- * moves against the stroke). On the stop and moving into it the endstop level is
- * released, though Eq. 8.2 alone would saturate; 1 um short of the stop it is not (the
- * rattle term: 1 um from the stop, under rattle_min, I_sat). Leaving the stop, the rattle
+ * moves against the stroke). On the stop and moving into it the endstop level is the
+ * stop's need on d_pred and on v + 5 (v - v_prev) (endstop.h; in double): at 0.3 m/s
+ * from 26 mm (d_pred 33.5 mm, e 8.5 mm) the elastomer alone would strike at e_f 15.4 mm,
+ * 7.4 kN more than it makes now: I_sat; from 25.000 mm too. A slow stroke, 0.05 m/s at
+ * 33 mm (d_pred 34.25 mm, e 9.25 mm, F_stop 3433 N): e_f 9.58 mm, 238.5 N: 199 mA; the
+ * same stroke slowing from 0.055 m/s (v_pred 0.025 m/s): e_f 9.33 mm, 60.0 N: 50 mA; from
+ * 0.1 m/s (v_pred -0.2 m/s: it will have ended) nothing. 1 um short of the stop it is the
+ * rattle term (1 um from the stop, under rattle_min, I_sat). Leaving the stop, the rattle
  * term brakes the stroke toward the other one from the measured d: x = -26 mm, s = 51 mm,
  * 926 * 0.3^2 / 0.102 = 817 N, and the spring's mean over the stroke (-0.5 mm: 33 * -1 / 2
  * = -16.5 N) helps it: 834 N / 1200 N/A = 695 mA. The extension floor: d_pred = 10 + 2.5 =
@@ -863,9 +932,15 @@ static void test_stop_release_and_extension_floor(void **state)
     (void)state;
     endstop_init(&es);
     assert_int_equal(endstop_current_ma(&es, 33500, 300000), 2000U);
-    assert_int_equal(steady_ma(26000, 300000, -100000), 0U);
-    assert_int_equal(steady_ma(-26000, -300000, 100000), 0U);
-    assert_int_equal(steady_ma(25000, 300000, -100000), 0U);
+    assert_int_equal(steady_ma(26000, 300000, -100000), 2000U);
+    assert_int_equal(steady_ma(-26000, -300000, 100000), 2000U);
+    assert_int_equal(steady_ma(25000, 300000, -100000), 2000U);
+    assert_true(abs((int)steady_ma(33000, 50000, -100000) - 199) <= 5);
+    assert_true(abs((int)steady_ma(-33000, -50000, 100000) - 199) <= 5);
+    assert_true(abs((int)two_steps_ma(33000, 55000, 50000) - 50) <= 5);
+    assert_true(abs((int)two_steps_ma(-33000, -55000, -50000) - 50) <= 5);
+    assert_int_equal(two_steps_ma(33000, 100000, 50000), 0U);
+    assert_int_equal(two_steps_ma(-33000, -100000, -50000), 0U);
     assert_int_equal(steady_ma(24999, 300000, -100000), 2000U);
     assert_int_equal(steady_ma(-24999, -300000, 100000), 2000U);
     assert_int_equal(steady_ma(26000, -300000, 100000), 695U);
