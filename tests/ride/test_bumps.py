@@ -10,8 +10,8 @@ tracks: the first four are the sizes hsac's changes 7 and 8 were designed on; th
 other speeds were added after them, and change 9 was designed on the 65 mph one; the next
 five were written while change 9 was, five after it; change 10 was designed on the 45 and
 58 mph ones, and five were written after change 10: nothing was tuned on them; change 11
-was designed on the 62 mph one, and the last eight were written once its event level was
-fixed), and route-events.
+was designed on the 62 mph one, eight were written once its event level was fixed, and the
+last ten were drawn at random after it), and route-events.
 
 Per bump, asserted:
   impacts  hsac has no more bump-stop impacts than stock; where every fixed current has
@@ -93,12 +93,27 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
             ("road-bump-55mph", 0.145, 10.0, "both", 64),
             ("road-bump-55mph", 0.100, 8.0, "both", 57),
             ("road-bump-55mph", 0.130, 9.0, "left", 61),
-            ("road-bump-55mph", 0.150, 11.0, "both", 66)]
+            ("road-bump-55mph", 0.150, 11.0, "both", 66),
+            # drawn at random once change 11 was fixed (heights 60-150 mm, lengths 2-12 m,
+            # 30-70 mph, the track and the shipped file at random; Python's
+            # random.Random(20261218)) and run once: nothing tuned on them
+            ("road-bump-55mph", 0.061, 7.8, "left", 32),
+            ("road-bump-55mph", 0.142, 8.6, "right", 39),
+            ("road-bump-55mph", 0.141, 6.8, "left", 42),
+            ("road-bump-35mph", 0.071, 5.0, "left", 55),
+            ("road-bump-55mph", 0.102, 10.1, "left", 43),
+            ("road-bump-35mph", 0.108, 3.4, "both", 55),
+            ("road-bump-55mph", 0.126, 5.7, "left", 68),
+            ("road-bump-35mph", 0.149, 5.8, "left", 38),
+            ("road-bump-35mph", 0.111, 8.9, "left", 67),
+            ("road-bump-35mph", 0.124, 7.1, "right", 36)]
 CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
 MARGIN = 1.10
 CRITERIA = ("impacts", "travel", "peak a")
-# Criteria hsac misses today: (bump, one of CRITERIA). None since change 11.
-SHORT = set()
+# Criteria hsac misses today: (bump, one of CRITERIA); docs/CONTROLLER.md says why.
+SHORT = {("road-bump-55mph-h61-l7.8-left-at32mph", "peak a"),
+         ("road-bump-55mph-h61-l7.8-left-at32mph", "travel"),
+         ("road-bump-55mph-h126-l5.7-left-at68mph", "peak a")}
 
 
 def ride_report(scenarios, out):
