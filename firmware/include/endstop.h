@@ -45,8 +45,9 @@
  *     F = sqrt(y) (k1 + k3 y) - F_stop(e),   I = F / K_F, clipped to [0, I_sat].
  * In Y = k1 + k3 e^2 (the secant stiffness F_stop(e) / e) the energy balance is linear,
  * Y_f^2 = Y_e^2 + 4 k3 m v^2 / 2, and F = e_f Y_f - e Y_e; the firmware evaluates it so,
- * in integers exact up to two square roots and the final roundings (endstop_stop_need_ma). The caller (hsac, on the predicted
- * travel and velocity) applies it only on the stop and moving into it. Cost: constant, no
+ * in integers exact up to two square roots and the final roundings (endstop_stop_need_ma).
+ * The caller (hsac, on the predicted travel and velocity) applies it only on the stop and
+ * moving into it. Cost: constant, no
  * loops, eight 32-bit divisions (fx_isqrt_u32's two per root, three correction terms, the
  * current) and a few 32 x 32 -> 64-bit products; no 64-bit division.
  */
@@ -91,7 +92,8 @@
 /* zone_um: start of Zone 2, um, compared with |d| (zone_um <= 0: always Zone 2).
  * i_sat_ma: I_sat of Eq. 8.2, mA; the output never exceeds min(i_sat_ma, CS_I_MAX_MA).
  * lookahead_ms (0..ENDSTOP_LOOKAHEAD_MS_MAX, larger is clipped), rattle_mass_kg
- * (0..ENDSTOP_RATTLE_MASS_KG_MAX; 0 switches the rattle term off), rattle_k_n_per_mm
+ * (0..ENDSTOP_RATTLE_MASS_KG_MAX; 0 switches the rattle term and the stop's need off: 0 mA
+ * on the stop), rattle_k_n_per_mm
  * (0..ENDSTOP_RATTLE_K_N_PER_MM_MAX), rattle_limit_um (0..ENDSTOP_RATTLE_LIMIT_MAX_UM),
  * rattle_min_um (>= ENDSTOP_RATTLE_MIN_UM_MIN): see above; out-of-range values are
  * clipped to these ranges where they are used. */

@@ -25,20 +25,19 @@
  *   |d_pred| < CEILING_RATTLE_INNER_UM, at the current of a passive damper c_ref |v_rel|
  *   (lifted at the cab's resonance; on I_nj also lifted by the schedule's weight w near
  *   the stops: cap + (I_max - cap) * w, truncated); Eq. 8.2 only by I_pass above;
- *   the lift applies only on a stroke toward the stop (endstop_toward_stop on the
- *   measured d: moving away, the current would hold the cab near the stop; change 11);
  *   two exceptions at the ends of the travel (docs/CONTROLLER.md, changes 8 and 11): on
  *   the stop and still moving into it (endstop_on_stop, on the measured d) I_es is the
  *   stop's need (endstop_stop_need_ma: what the damper may add without a harder strike
  *   than the elastomer's alone) on d_pred and on the velocity predicted
- *   HSAC_STOP_VPRED_STEPS steps ahead (0 where that prediction has reversed);
+ *   HSAC_STOP_VPRED_STEPS steps ahead (0 where that prediction has reversed), and I_nj
+ *   is capped by it, so the need is the whole command there;
  *   while d_pred >= HSAC_EXT_FLOOR_UM and v_rel > 0 (a
  *   free-running extension, off the stop) I_es is at least ceiling_passive_ma, the
  *   stock damper's current (none with c_ref 0); and while a bump event holds
  *   (bump_event.h: the frame's excursion beyond the rattle space; docs/CONTROLLER.md,
  *   change 9), off the stop, I_es is at least bump_event_floor_ma of that current
- *   (1.5 x, rounded down), and I_sat while the excursion is beyond the stops
- *   (bump_event_beyond_stops; change 11);
+ *   (1.5 x, rounded down; none with c_ref 0), and I_sat while the excursion is beyond
+ *   the stops (bump_event_beyond_stops; change 11; with c_ref 0 too);
  *   I = max(I_nj, I_es), so the endstop level never lowers the current.
  * The schedule, the slew, the frequency factor, the ceiling's slowed factor and the bump
  * event's excursion run in every mode, so they are warm
@@ -62,7 +61,8 @@
 
 /* The stop rule's velocity prediction: HSAC_STOP_VPRED_STEPS control steps (25 ms, the
  * endstop's default lookahead, ENDSTOP_LOOKAHEAD_MS_DEFAULT: filter, period and coil lag),
- * decelerating or not: on the stop the stroke ends within a few steps. */
+ * decelerating or not: on the stop the stroke ends within a few steps. A build-time
+ * constant: a lookahead_ms configured otherwise moves d_pred, not this. */
 #define HSAC_STOP_VPRED_STEPS  5
 
 /* The schedule starts to act at this |d_pred| and acts fully at the endstop zone (a

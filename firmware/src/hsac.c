@@ -196,24 +196,20 @@ void hsac_step(hsac_side_t *side, const cs_config_t *cfg, int32_t d_um,
             i_nj_ma = skyhook_nj_current_ma(bsky_nspm, hsac_vo(cfg->vo_mmps, f_q16),
                                             cfg->k_f_n_per_a, vabs_umps, vrel_umps);
             /* Near the stops the schedule's weight lifts the ceiling on the skyhook level
-             * too, on a stroke toward the stop: there the travel, not the ride, is what
-             * the current is for. Moving away from the stop the current would only hold
-             * the cab near it (docs/CONTROLLER.md, change 11). */
-            {
-                const uint32_t w_lift_q16 = endstop_toward_stop(d_um, vrel_umps)
-                                            ? (uint32_t)w_q16 : 0U;
-                i_nj_ma = fx_min_u16(i_nj_ma, ceiling_lift_ma(i_cap_ma, w_lift_q16));
-            }
+             * too: there the travel, not the ride, is what the current is for. */
+            i_nj_ma = fx_min_u16(i_nj_ma, ceiling_lift_ma(i_cap_ma, (uint32_t)w_q16));
             if (endstop_on_stop(d_um, vrel_umps)) {
                 /* On the stop the damper adds only what keeps the strike at or below the
                  * elastomer's own, on the state predicted over the loop's lag: all of it
                  * while the cab carries more than the elastomer takes without a harder
                  * strike, nothing as it comes to rest there, where the MR damper's yield
                  * force, which does not fade with the velocity, would only add to the
-                 * stop's peak force (docs/CONTROLLER.md, changes 8 and 11). */
+                 * stop's peak force. The need caps the skyhook level too: the whole
+                 * command is the need (docs/CONTROLLER.md, changes 8 and 11). */
                 i_es_ma = endstop_stop_need_ma(&side->endstop, dpred_um,
                                                hsac_vrel_stop_pred_umps(side, vrel_umps),
                                                cfg->k_f_n_per_a);
+                i_nj_ma = fx_min_u16(i_nj_ma, i_es_ma);
             } else {
                 /* The stroke's kinetic need, from where the cab is to the stop itself. */
                 uint16_t i_rattle_ma = endstop_rattle_current_ma(&side->endstop, d_um,

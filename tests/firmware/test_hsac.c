@@ -234,7 +234,7 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     int capped_steps = 0, lifted_steps = 0, ramp_steps = 0, released_steps = 0;
     int floored_steps = 0, event_steps = 0, undecided_steps = 0, undecided_left = 0;
     int eq82_capped_steps = 0, need_full_steps = 0, need_graded_steps = 0, beyond_steps = 0;
-    int unlifted_steps = 0;
+    int nj_cut_steps = 0;
     double v_prev = 0.0;
     for (long k = 0; k < 6000; k++) {
         double d, vrel, vabs, acc;
@@ -264,10 +264,9 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             const double vo_eff = fmin(vo / fmax(f, 0.25), 10000.0);
             want_bsky = bsky * (1.0 + (m - 1.0) * w) * f;
             const double i_nj_free = ref_nj_a(want_bsky, vo_eff * 1e-3, 1200.0, aq, vq);
-            /* lifted near the stops, on a stroke toward the stop (measured d) */
-            const double w_lift = (dq * vq > 0.0) ? w : 0.0;
-            const double cap_nj = cap_a + (2.0 - cap_a) * w_lift;
+            const double cap_nj = cap_a + (2.0 - cap_a) * w;   /* lifted near the stops */
             i_nj = fmin(i_nj_free, cap_nj);
+            const double i_nj_uncut = i_nj;
             /* the stroke 50 ms ahead where it speeds up (hsac.h), not on the first step */
             const double vp = vq + 10.0 * (vq - v_prev);
             const double vr = ((k > 0) && (((vq > 0.0) && (v_prev > 0.0) && (vp > vq))
@@ -301,11 +300,12 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             /* Eq. 8.2 up to the passive current (hsac.h, change 10) */
             const double i_es_82 = fmax(fmin(ref_es_a(dp, vq), i_pass), i_rattle);
             i_es = on_stop ? i_need : fmax(fmax(i_es_82, i_floor), i_event);
+            i_nj = on_stop ? fmin(i_nj, i_need) : i_nj;   /* the need is the whole command */
             released_steps += (on_stop && (i_es_82 > fmax(i_need, i_nj) + 0.01)) ? 1 : 0;
             need_full_steps += (on_stop && (i_need >= 1.999)) ? 1 : 0;
             need_graded_steps += (on_stop && (i_need > 0.01) && (i_need < 1.99)) ? 1 : 0;
             beyond_steps += (!on_stop && beyond && (i_nj < 1.99)) ? 1 : 0;
-            unlifted_steps += ((w > 0.0) && (w_lift == 0.0) && (i_nj_free > cap_nj + 0.01)) ? 1 : 0;
+            nj_cut_steps += (on_stop && (i_nj_uncut > i_need + 0.01)) ? 1 : 0;
             floored_steps += (!on_stop && (i_floor > fmax(i_es_82, i_nj) + 0.01)) ? 1 : 0;
             event_steps += (!on_stop && (i_event > fmax(fmax(i_es_82, i_floor), i_nj) + 0.01))
                            ? 1 : 0;
@@ -320,9 +320,10 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
             tol_ma += 5800.0 / 2400.0 + 1.65;
             /* the event's 1.5 x the passive current's bound, and its floor */
             tol_ma += event ? 1.5 * (5800.0 / 2400.0 + 0.5) + 1.0 : 0.0;
-            /* the stop's need: its bound (endstop.h, 5000 / K_F + 0.5 mA), and d_pred's
-             * rounding to 1 um at the elastomer's stiffest, k1 + 3 k3 (50 mm)^2 < 1.6e4 N/mm */
-            tol_ma += on_stop ? 5000.0 / 1200.0 + 0.5 + 16.0 / 1.2 : 0.0;
+            /* the stop's need: its bound (endstop.h, 500 / K_F + 0.5 mA), and d_pred's
+             * rounding by at most 0.5 um, which moves the need by at most k1 * 0.5 um =
+             * 0.1 N where it is below I_sat (its slope in e is at most k1, at e = 0) */
+            tol_ma += on_stop ? 500.0 / 1200.0 + 0.5 + 0.1 / 1.2 : 0.0;
             if ((rh.f_slow > 0.7 - 2.7e-3) && (rh.f_slow < 0.9 + 2.7e-3)) {
                 tol_ma += 0.0135 * (2000.0 - fmin(5800.0 * fabs(vq) / 1.2, 2000.0));
                 ramp_steps++;
@@ -367,18 +368,18 @@ static void run_mode(cs_mode_t mode, uint32_t bsky, uint16_t vo)
     if (mode == CS_MODE_HSAC) {
         /* the trajectory exercises every level */
         print_message("  hsac: endstop %d, scheduled %d, frequency-scaled %d, velocity-predicted"
-                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, released on"
-                      " the stop %d (the stop's need 2 A %d, graded %d), extension floor %d,"
-                      " bump event %d (beyond the stops %d), Eq. 8.2 capped %d, lift off"
-                      " moving away %d (undecided %d) steps of 6000\n",
+                      " %d, skyhook capped %d, ceiling lifted %d, in its ramp %d, on the stop"
+                      " below Eq. 8.2 %d (the stop's need 2 A %d, graded %d; skyhook cut to"
+                      " it %d), extension floor %d, bump event %d (beyond the stops %d),"
+                      " Eq. 8.2 capped %d (undecided %d) steps of 6000\n",
                       endstop_steps, scheduled_steps, scaled_steps, predicted_steps,
                       capped_steps, lifted_steps, ramp_steps, released_steps, need_full_steps,
-                      need_graded_steps, floored_steps, event_steps, beyond_steps,
-                      eq82_capped_steps, unlifted_steps, undecided_steps);
+                      need_graded_steps, nj_cut_steps, floored_steps, event_steps, beyond_steps,
+                      eq82_capped_steps, undecided_steps);
         assert_true(eq82_capped_steps > 5);
         assert_true(event_steps > 20);
-        assert_true(beyond_steps > 20);
-        assert_true(unlifted_steps > 20);
+        assert_true(beyond_steps > 10);
+
         assert_true(released_steps > 20);
         assert_true(floored_steps > 20);
         assert_true(capped_steps > 20);
@@ -953,6 +954,70 @@ static void test_stop_release_and_extension_floor(void **state)
     assert_int_equal(steady_ma(-7400, -100000, 100000), 0U);
 }
 
+/* On the stop and moving into it the whole command is the stop's need (hsac.h), whatever
+ * the skyhook level asks: random strokes onto either stop (d 25-60 mm, 1 mm/s to 1.5 m/s
+ * into it, the previous step's velocity within 0.3 m/s of it, either sign; the cab's
+ * velocity of either sign, so that the skyhook level asks for up to 2 A on half of them),
+ * two steps from init, against the double model of the need on d_pred and on
+ * v + 5 (v - v_prev) (0 where that reverses), within its bound (500 / K_F + 0.5 mA) and
+ * d_pred's rounding (0.1 N). By hand: the first step after init has no history (v itself);
+ * a schedule at 10 and a cab moving with the stroke ask the skyhook level for 2 A, and the
+ * need, 199 mA, is what is commanded. */
+static void test_stop_need_is_the_command(void **state)
+{
+    static hsac_side_t side;
+    cs_config_t cfg;
+    hsac_out_t out;
+    (void)state;
+    config_defaults(&cfg);
+    cfg.mode = CS_MODE_HSAC;
+    srand(11U);
+    int asked = 0, graded = 0, zero = 0;
+    for (int k = 0; k < 20000; k++) {
+        const double sgn = (rand() & 1) ? 1.0 : -1.0;
+        const double d = sgn * (0.025 + 0.035 * rand() / (double)RAND_MAX);
+        const double v = sgn * (0.001 + 1.499 * rand() / (double)RAND_MAX);
+        const double v0 = v + 0.6 * (rand() / (double)RAND_MAX - 0.5);
+        const double vabs = 2.0 * (rand() / (double)RAND_MAX - 0.5);
+        const int32_t d_um = (int32_t)lround(d * 1e6);
+        const int32_t v_umps = (int32_t)lround(v * 1e6);
+        const int32_t v0_umps = (int32_t)lround(v0 * 1e6);
+        const int32_t vabs_umps = (int32_t)lround(vabs * 1e6);
+        if (abs(d_um) < 25000) {
+            continue;
+        }
+        hsac_init(&side);
+        hsac_step(&side, &cfg, d_um, v0_umps, vabs_umps, 0, &out);
+        hsac_step(&side, &cfg, d_um, v_umps, vabs_umps, 0, &out);
+        const double vq = v_umps * 1e-6, v0q = v0_umps * 1e-6;
+        const double dp = (d_um + lround(v_umps * 0.025)) * 1e-6;
+        const double vs = vq + 5.0 * (vq - v0q);
+        const double want_ma = 1000.0 * ((vs * vq > 0.0) ? ref_stop_need_a(dp, vs) : 0.0);
+        if (fabs(out.current_ma - want_ma) > 500.0 / 1200.0 + 0.5 + 0.1 / 1.2) {
+            fail_msg("case %d: d %d um, v %d um/s (before %d), v_abs %d: got %u mA, want %.2f",
+                     k, (int)d_um, (int)v_umps, (int)v0_umps, (int)vabs_umps,
+                     out.current_ma, want_ma);
+        }
+        asked += (vabs * vq > 0.0) ? 1 : 0;
+        graded += ((want_ma > 1.0) && (want_ma < 1999.0)) ? 1 : 0;
+        zero += (want_ma == 0.0) ? 1 : 0;
+    }
+    assert_true(asked > 5000);
+    assert_true(graded > 1000);
+    assert_true(zero > 1000);
+    /* the first step after init: v_pred = v, 0.05 m/s at d_pred 34.25 mm: 199 mA */
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 33000, 50000, -100000, 0, &out);
+    assert_true(abs((int)out.current_ma - 199) <= 1);
+    /* the skyhook level asks for 2 A (schedule 10, the cab moving with the stroke) */
+    hsac_init(&side);
+    hsac_step(&side, &cfg, 33000, 50000, 200000, 0, &out);
+    side.m_q16 = 10 * 65536;
+    hsac_step(&side, &cfg, 33000, 50000, 200000, 0, &out);
+    assert_true(abs((int)out.current_ma - 199) <= 1);
+    assert_int_equal(out.endstop_active, 0);
+}
+
 /* c_ref is configuration: kept by hsac_reset, reloaded by hsac_init. The ceiling runs in
  * every mode, so after 5 s of no-jerk on a 1.2 Hz cab the first hsac step is capped
  * (242 mA, as in test_ceiling_road_and_resonance). The 8 mm bound of the rattle cap, both
@@ -1013,6 +1078,7 @@ int main(void)
         cmocka_unit_test(test_bump_event_floor),
         cmocka_unit_test(test_ceiling_config_modes_and_bound),
         cmocka_unit_test(test_stop_release_and_extension_floor),
+        cmocka_unit_test(test_stop_need_is_the_command),
         cmocka_unit_test(test_schedule_weight_clips),
         cmocka_unit_test(test_extreme_velocity_steps),
         cmocka_unit_test(test_null_and_bad_mode),

@@ -60,8 +60,8 @@ if(TARGET cabsusp-hil)
     # over 10 road seeds (30 runs, about 5 min on 2 cores) and the lab resonance cut.
     add_ride_test(acceptance "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
     set_tests_properties(ride_acceptance PROPERTIES TIMEOUT 1800)
-    # The bump events (docs/CONTROLLER.md "Bumps"): ten bumps and route-events, stock and
-    # hsac, and the open-loop plant at 11 fixed currents per bump, about a minute on 2 cores.
+    # The bump events (docs/CONTROLLER.md "Bumps"): 56 bumps and route-events, stock and
+    # hsac, and the open-loop plant at 11 fixed currents per bump, about 40 s on 2 cores.
     add_ride_test(bumps "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>"
                   "CABSUSP_PLANT=$<TARGET_FILE:cabsusp-plant>")
     set_tests_properties(ride_bumps PROPERTIES TIMEOUT 900)

@@ -10,8 +10,9 @@ tracks: the first four are the sizes hsac's changes 7 and 8 were designed on; th
 other speeds were added after them, and change 9 was designed on the 65 mph one; the next
 five were written while change 9 was, five after it; change 10 was designed on the 45 and
 58 mph ones, and five were written after change 10: nothing was tuned on them; change 11
-was designed on the 62 mph one, eight were written once its event level was fixed, and the
-last ten were drawn at random after it), and route-events.
+was designed on the 62 mph one, eight were written once its event level was fixed, ten
+were drawn at random and made us drop a third part of it, and the last ten were drawn at
+random once it was fixed and run once), and route-events.
 
 Per bump, asserted:
   impacts  hsac has no more bump-stop impacts than stock; where every fixed current has
@@ -94,9 +95,10 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
             ("road-bump-55mph", 0.100, 8.0, "both", 57),
             ("road-bump-55mph", 0.130, 9.0, "left", 61),
             ("road-bump-55mph", 0.150, 11.0, "both", 66),
-            # drawn at random once change 11 was fixed (heights 60-150 mm, lengths 2-12 m,
-            # 30-70 mph, the track and the shipped file at random; Python's
-            # random.Random(20261218)) and run once: nothing tuned on them
+            # drawn at random (heights 60-150 mm, lengths 2-12 m, 30-70 mph, the track and
+            # the shipped file at random; Python's random.Random(20261218)) and run on a
+            # first form of change 11, whose third part (the ceiling's lift only toward the
+            # stop) two of them then made us drop: not held out any more
             ("road-bump-55mph", 0.061, 7.8, "left", 32),
             ("road-bump-55mph", 0.142, 8.6, "right", 39),
             ("road-bump-55mph", 0.141, 6.8, "left", 42),
@@ -106,14 +108,28 @@ VARIANTS = [("road-bump-35mph", 0.045, 2.0, "both", None),
             ("road-bump-55mph", 0.126, 5.7, "left", 68),
             ("road-bump-35mph", 0.149, 5.8, "left", 38),
             ("road-bump-35mph", 0.111, 8.9, "left", 67),
-            ("road-bump-35mph", 0.124, 7.1, "right", 36)]
+            ("road-bump-35mph", 0.124, 7.1, "right", 36),
+            # drawn the same way (random.Random(20261219)) once change 11 was fixed, run once
+            ("road-bump-55mph", 0.137, 9.1, "right", 50),
+            ("road-bump-35mph", 0.122, 10.9, "both", 53),
+            ("road-bump-55mph", 0.074, 7.0, "right", 37),
+            ("road-bump-55mph", 0.146, 3.9, "left", 47),
+            ("road-bump-35mph", 0.101, 9.5, "left", 67),
+            ("road-bump-35mph", 0.081, 4.2, "right", 60),
+            ("road-bump-35mph", 0.123, 10.5, "both", 57),
+            ("road-bump-35mph", 0.077, 6.0, "left", 65),
+            ("road-bump-35mph", 0.102, 4.7, "right", 50),
+            ("road-bump-55mph", 0.101, 9.9, "both", 64)]
 CURRENTS_A = [round(0.2 * k, 1) for k in range(11)]
 MARGIN = 1.10
 CRITERIA = ("impacts", "travel", "peak a")
 # Criteria hsac misses today: (bump, one of CRITERIA); docs/CONTROLLER.md says why.
 SHORT = {("road-bump-55mph-h61-l7.8-left-at32mph", "peak a"),
-         ("road-bump-55mph-h61-l7.8-left-at32mph", "travel"),
-         ("road-bump-55mph-h126-l5.7-left-at68mph", "peak a")}
+         ("road-bump-55mph-h74-l7-right-at37mph", "peak a"),
+         ("road-bump-55mph-h146-l3.9-left-at47mph", "peak a"),
+         ("road-bump-55mph-h146-l3.9-left-at47mph", "travel"),
+         ("road-bump-35mph-h81-l4.2-right-at60mph", "peak a"),
+         ("road-bump-35mph-h77-l6-left-at65mph", "peak a")}
 
 
 def ride_report(scenarios, out):

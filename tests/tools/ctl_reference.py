@@ -39,11 +39,10 @@ RATTLE = dict(m=926.0, k=33000.0, xlim=0.025, smin=0.001)
 # 0.2 while <v^2> < (5 mm/s)^2, from 1.0.
 C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
 # The ends of the travel (hsac.h): on the 25 mm stops while moving into them, the stop's
-# need (the damper force that keeps the strike at or below the elastomer's alone,
-# F = k1 e + k3 e^3 beyond the gap) on d_pred and on v + 5 (v - v_prev); at least the
-# passive current C_REF |v| / K_F while d_pred >= 10 mm and extending.
+# need (not modelled here: law_road.csv never reaches the stops; tests/firmware/test_hsac.c
+# checks it); at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and
+# extending.
 STOP_UM, EXT_FLOOR_UM = 25000, 10000
-STOP_K1, STOP_K3 = 2e5, 2e9        # N/m, N/m^3 (plant/params/table-3.2.toml)
 # The bump event (bump_event.h): z_f += 5 ms v_f - z_f / 60, v_f = v_abs - v_rel; an event
 # where |z_f| >= 20 mm with |v_f| >= 0.15 m/s, held 100 steps; then, off the stop, at least
 # 1.5 x the passive current (rounded down), 2 A while |z_f| >= 28 mm (beyond the stops).
@@ -66,7 +65,6 @@ class Side:
         self.ms_v = 0.0
         self.ms_a = 0.0
         self.v_prev = None
-        self.v_before = None
         self.f_slow = 1.0
         self.zf = 0.0
         self.hold = 0
@@ -75,7 +73,6 @@ class Side:
     def vpred(self, vrel):
         """The stroke's velocity 50 ms ahead where it speeds up (hsac.h), else vrel."""
         prev, self.v_prev = self.v_prev, vrel
-        self.v_before = prev
         if prev is None:
             return vrel
         vp = vrel + 10 * (vrel - prev)
@@ -158,15 +155,6 @@ def rattle(dp, vrel):
     return clip((RATTLE["m"] * v * v / (2 * s) - RATTLE["k"] * (RATTLE["xlim"] + x) / 2) / KF)
 
 
-def stop_need(dp, v):
-    """The stop's need, A: F_stop(e_f) - F_stop(e), W(e_f) = W(e) + m v^2 / 2 (endstop.h)."""
-    e = min(max(abs(dp) - STOP_UM * 1e-6, 0.0), 0.05)
-    v = min(abs(v), 1.4)
-    t = STOP_K1 * e * e / 2 + STOP_K3 * e ** 4 / 4 + RATTLE["m"] * v * v / 2
-    y = (math.sqrt(STOP_K1 ** 2 + 4 * STOP_K3 * t) - STOP_K1) / STOP_K3
-    return clip((math.sqrt(y) * (STOP_K1 + STOP_K3 * y) - e * (STOP_K1 + STOP_K3 * e * e)) / KF)
-
-
 def eq82(d, vrel):
     return clip(2.0 * (8750 * d * d - 2.0)) if abs(d) >= 0.015 and d * vrel > 0 else 0.0
 
@@ -224,18 +212,15 @@ def main():
                 i_rattle = rattle(d, vr)            # from the measured d (hsac.h)
                 if abs(dp) < CEIL_INNER_M:
                     i_rattle = min(i_rattle, cap)
-                # lifted near the stops, as the schedule, on a stroke toward the stop
-                cap_nj = cap + (2.0 - cap) * (w if d * vrel > 0 else 0.0)
+                cap_nj = cap + (2.0 - cap) * w      # lifted near the stops, as the schedule
                 # the boundaries in integer um, as the firmware has them (25000e-6 < 0.025);
                 # law_road.csv never reaches the stops (tests/firmware/test_hsac.c does)
                 d_um, v_umps = v_int[4 * s], v_int[4 * s + 1]
                 dp_um = d_um + round_half_away(v_umps * 25 / 1000)
                 if abs(d_um) >= STOP_UM and d * vrel > 0:
-                    # on the stop, moving into it: the stop's need, on the stroke 25 ms ahead
-                    prev = sides[s].v_before
-                    vs = vrel if prev is None else vrel + 5 * (vrel - prev)
-                    i_es = stop_need(dp, vs) if vs * vrel > 0 else 0.0
-                    tol_stop = 5000 / KF + 0.5 + 16 / 1.2
+                    print(f"input line {n} side {'LR'[s]}: on the stop, which this model "
+                          "leaves to tests/firmware/test_hsac.c")
+                    return 1
                 else:
                     i_pass = min(C_REF * abs(vrel) / KF, 2.0)
                     i_es = max(min(eq82(dp, vrel), i_pass), i_rattle)  # Eq. 8.2 up to I_pass
@@ -247,9 +232,8 @@ def main():
                                                               2000.0)), 2000.0) / 1000.0)
                         i_es = max(i_es, i_ev)
                         events += 1
-                    tol_stop = 0.0
                 want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj), i_es)
-                tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff) + tol_stop
+                tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
                 # the ceiling's bounds (ceiling.h): the cap within c_ref / (2 K_F) + 0.5 mA
                 # plus 1 for its truncations; near its ramp, f_slow's 2.7e-3 over the 0.2
                 tol += C_REF / (2 * KF) + 1.65
