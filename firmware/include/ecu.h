@@ -11,10 +11,11 @@
  * Cost, measured on the Cortex-M4 image (arm-none-eabi-gcc -O2; tools/bench/run --only m4
  * --runs 1: ecu-cycles.elf under qemu -icount, tests/vectors/adc_road.csv, default
  * configuration, hsac on both sides, the scripted HAL port; to 40 instructions): sample
- * step median 480, worst 560 (mean 499); control step (both sides) median 1760, worst 1920
- * (mean 1684; the mean moves by some 10 instructions with the code's layout alone, the
- * median by a count where it sits on a count's edge); one 1 kHz tick worst 2480
- * instructions. The per-step work of the modules is inline where a call cost a fair part
+ * step median 480, worst 560 (mean 500); control step (both sides) median 1760, worst 1960
+ * (mean 1702; the mean moves by some 10 instructions with the code's layout alone, the
+ * median by a count where it sits on a count's edge); one 1 kHz tick worst 2520
+ * instructions. adc_road.csv never reaches the bump stops: there hsac adds the stop's need
+ * (endstop.h, about 180 instructions a side). The per-step work of the modules is inline where a call cost a fair part
  * of it (fx.h, biquad.h, leaky_int.h, vabs_est.h, ceiling.h, endstop.h, bump_event.h,
  * failsafe.h, freq_gain.h, schedule.h, skyhook.h); no path from ecu_tick calls a 64-bit
  * division helper (gate_no_ldiv) or clears the 5 s window (an ECU-driven reset,

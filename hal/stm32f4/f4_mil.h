@@ -33,7 +33,7 @@
  * host port. FIFO0 holds three frames, the 4th overruns it: back-to-back 8-byte frames at
  * 1 Mbit/s come every 111 us at the least (135 us stuffed), so the FIFO must be emptied
  * within 333 us. Between two drains run at most a pass and a tick, less than a sample's
- * whole work: 5 120 instructions at worst (a control tick with its two transmits;
+ * whole work: 5 160 instructions at worst (a control tick with its two transmits;
  * tools/bench/mil_cycles.c), 61 us at 168 MHz even at 2 cycles each, also within the
  * 222 us a sample's two frames take on the bus. The ring absorbs the frames that arrive
  * while ticks run in a row (a SEQ gap of g samples is g ticks); full, frames stay in
