@@ -22,8 +22,8 @@
  * After a fault the ECU restarts v_abs from rest and hsac_restart_velocity clears z_f; until
  * the estimate has caught up, v_f reads about -v_rel, so a large stroke then may start an
  * event: at worst 0.5 s of 1.5 x the stock damper's force, a passive ride, or of I_sat
- * while |z_f| reads beyond the stops (a stroke of 0.3 m/s from rest gets there in about
- * 24 steps), a firm one.
+ * while |z_f| reads beyond the stops (a stroke of 0.3 m/s from rest gets there in 23
+ * steps), a firm one.
  *
  * Formats:
  *   v_f     um/s, int32: v_abs - v_rel in 64 bits, clipped to +-BUMP_EVENT_VF_MAX_UMPS.

@@ -38,7 +38,8 @@
  *   change 9), off the stop, I_es is at least bump_event_floor_ma of that current
  *   (1.5 x, rounded down; none with c_ref 0), and I_sat while the excursion is beyond
  *   the stops (bump_event_beyond_stops; change 11; with c_ref 0 too);
- *   I = max(I_nj, I_es), so the endstop level never lowers the current.
+ *   I = max(I_nj, I_es): off the stop the endstop level never lowers the current; on
+ *   the stop the need, which caps I_nj there, is the whole command.
  * The schedule, the slew, the frequency factor, the ceiling's slowed factor and the bump
  * event's excursion run in every mode, so they are warm
  * when the mode changes to hsac. In the other modes the b_sky in use is the nominal one.
@@ -103,7 +104,7 @@ typedef struct {
     int32_t m_q16;            /* slewed product of both, Q16                    */
     int32_t f_q16;            /* frequency factor, Q16                          */
     uint8_t peak_count;       /* peaks remembered in the last second            */
-    bool endstop_active;      /* hsac: the endstop level set the current        */
+    bool endstop_active;      /* hsac: the endstop level raised the current     */
 } hsac_out_t;
 
 /**
