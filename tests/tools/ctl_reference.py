@@ -38,13 +38,17 @@ RATTLE = dict(m=926.0, k=33000.0, xlim=0.025, smin=0.001)
 # rattle term capped inside 8 mm of predicted travel; f_slow a mean over 64 steps of f, of
 # 0.2 while <v^2> < (5 mm/s)^2, from 1.0.
 C_REF, CEIL_LO, CEIL_HI, CEIL_INNER_M = 5800.0, 0.7, 0.9, 0.008
-# The ends of the travel (hsac.h): no endstop current on the 25 mm stops while moving into
-# them; at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and extending.
+# The ends of the travel (hsac.h): on the 25 mm stops while moving into them, the stop's
+# need (not modelled here: law_road.csv never reaches the stops; tests/firmware/test_hsac.c
+# checks it); at least the passive current C_REF |v| / K_F while d_pred >= 10 mm and
+# extending.
 STOP_UM, EXT_FLOOR_UM = 25000, 10000
 # The bump event (bump_event.h): z_f += 5 ms v_f - z_f / 60, v_f = v_abs - v_rel; an event
 # where |z_f| >= 20 mm with |v_f| >= 0.15 m/s, held 100 steps; then, off the stop, at least
-# 1.5 x the passive current (rounded down). The firmware's z_f is within 30 nm of this.
+# 1.5 x the passive current (rounded down), 2 A while |z_f| >= 28 mm (beyond the stops).
+# The firmware's z_f is within 30 nm of this.
 EVENT_Z_M, EVENT_VF_MPS, EVENT_HOLD, EVENT_BAND_M = 0.020, 0.15, 100, 30e-9
+EVENT_BEYOND_M = 0.028
 
 
 def round_half_away(x):
@@ -104,6 +108,8 @@ class Side:
         if fast and abs(self.zf) >= EVENT_Z_M:
             self.hold = EVENT_HOLD
         active = self.hold > 0
+        if active and abs(abs(self.zf) - EVENT_BEYOND_M) <= EVENT_BAND_M:
+            self.undecided = max(self.undecided, 1)   # beyond the stops: either way
         self.hold = max(self.hold - 1, 0)
         return active
 
@@ -212,15 +218,19 @@ def main():
                 d_um, v_umps = v_int[4 * s], v_int[4 * s + 1]
                 dp_um = d_um + round_half_away(v_umps * 25 / 1000)
                 if abs(d_um) >= STOP_UM and d * vrel > 0:
-                    i_es = 0.0                      # on the stop, moving into it: released
+                    print(f"input line {n} side {'LR'[s]}: on the stop, which this model "
+                          "leaves to tests/firmware/test_hsac.c")
+                    return 1
                 else:
                     i_pass = min(C_REF * abs(vrel) / KF, 2.0)
                     i_es = max(min(eq82(dp, vrel), i_pass), i_rattle)  # Eq. 8.2 up to I_pass
                     if dp_um >= EXT_FLOOR_UM and vrel > 0:   # a free-running extension
                         i_es = max(i_es, i_pass)
                     if event:                       # the frame's excursion: follow it
-                        i_es = max(i_es, min(math.floor(1.5 * min(1000 * C_REF * abs(vrel)
-                                                                  / KF, 2000.0)), 2000.0) / 1000.0)
+                        i_ev = (2.0 if abs(sides[s].zf) >= EVENT_BEYOND_M
+                                else min(math.floor(1.5 * min(1000 * C_REF * abs(vrel) / KF,
+                                                              2000.0)), 2000.0) / 1000.0)
+                        i_es = max(i_es, i_ev)
                         events += 1
                 want_ma = 1000 * max(min(current("nj", b, vo_eff, d, vrel, vabs), cap_nj), i_es)
                 tol = 3.0 + want_ma * (2.5e-3 + 0.6e-3 / vo_eff)
