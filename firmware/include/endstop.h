@@ -165,6 +165,31 @@ static inline uint16_t endstop_i_sat(const endstop_cfg_t *cfg)
 }
 
 /**
+ * @brief  The configuration's apparent mass clipped: min(rattle_mass_kg,
+ *         ENDSTOP_RATTLE_MASS_KG_MAX), the m of the rattle term and of the stop's need.
+ * @param[in] cfg  configuration, not NULL (not checked).
+ * @return kg, 0..ENDSTOP_RATTLE_MASS_KG_MAX.
+ */
+static inline uint32_t endstop_mass_kg(const endstop_cfg_t *cfg)
+{
+    return (cfg->rattle_mass_kg > (uint16_t)ENDSTOP_RATTLE_MASS_KG_MAX)
+           ? ENDSTOP_RATTLE_MASS_KG_MAX : (uint32_t)cfg->rattle_mass_kg;
+}
+
+/**
+ * @brief  A stroke's speed clipped: min(|v|, ENDSTOP_RATTLE_V_MAX_UMPS), the v of the
+ *         rattle term and of the stop's need (their products' bounds assume it).
+ * @param[in] vrel_umps  um/s, any int32 (INT32_MIN included).
+ * @return um/s, 0..ENDSTOP_RATTLE_V_MAX_UMPS, widened for the caller's square.
+ */
+static inline uint64_t endstop_speed_umps(int32_t vrel_umps)
+{
+    const uint32_t v_umps = fx_abs_u32(vrel_umps);
+    return (v_umps > (uint32_t)ENDSTOP_RATTLE_V_MAX_UMPS)
+           ? (uint64_t)ENDSTOP_RATTLE_V_MAX_UMPS : (uint64_t)v_umps;
+}
+
+/**
  * @brief  Set the defaults: Marcu's zone 15000 um and I_sat 2000 mA, and the *_DEFAULT
  *         values of the two additions.
  * @param[out] cfg  configuration to fill; NULL is ignored.
@@ -286,13 +311,10 @@ static inline uint16_t endstop_rattle_current_ma(const endstop_cfg_t *cfg, int32
         if ((s_um < s_min) || (k_f_n_per_a == 0U)) {
             r = i_sat;
         } else {
-            const uint32_t m_kg = (cfg->rattle_mass_kg > (uint16_t)ENDSTOP_RATTLE_MASS_KG_MAX)
-                                  ? ENDSTOP_RATTLE_MASS_KG_MAX : (uint32_t)cfg->rattle_mass_kg;
+            const uint32_t m_kg = endstop_mass_kg(cfg);
             const uint32_t k = (cfg->rattle_k_n_per_mm > (uint16_t)ENDSTOP_RATTLE_K_N_PER_MM_MAX)
                                ? ENDSTOP_RATTLE_K_N_PER_MM_MAX : (uint32_t)cfg->rattle_k_n_per_mm;
-            const uint32_t v_umps = fx_abs_u32(vrel_umps);
-            const uint64_t v = (v_umps > (uint32_t)ENDSTOP_RATTLE_V_MAX_UMPS)
-                               ? (uint64_t)ENDSTOP_RATTLE_V_MAX_UMPS : (uint64_t)v_umps;
+            const uint64_t v = endstop_speed_umps(vrel_umps);
             /* v^2 < 2^41, times 2^20.1 < 2^62; v_mm2 <= 1.96e6. */
             const uint32_t v_mm2 = (uint32_t)(((v * v) * (uint64_t)ENDSTOP_UM2_TO_MM2_Q40) >> 40U);
             /* m v^2 <= 2000 * 1.96e6 = 3.92e9; 2 s <= 2.2e6: the rounded quotient's sum
@@ -427,11 +449,8 @@ static inline uint16_t endstop_stop_need_ma(const endstop_cfg_t *cfg, int32_t dp
                                     ? (a_um - (uint32_t)ENDSTOP_STOP_UM) : 0U;
             const uint32_t e_um = (pen_um > (uint32_t)ENDSTOP_STOP_E_MAX_UM)
                                   ? (uint32_t)ENDSTOP_STOP_E_MAX_UM : pen_um;
-            const uint32_t m_kg = (cfg->rattle_mass_kg > (uint16_t)ENDSTOP_RATTLE_MASS_KG_MAX)
-                                  ? ENDSTOP_RATTLE_MASS_KG_MAX : (uint32_t)cfg->rattle_mass_kg;
-            const uint32_t v_umps = fx_abs_u32(vpred_umps);
-            const uint64_t v = (v_umps > (uint32_t)ENDSTOP_RATTLE_V_MAX_UMPS)
-                               ? (uint64_t)ENDSTOP_RATTLE_V_MAX_UMPS : (uint64_t)v_umps;
+            const uint32_t m_kg = endstop_mass_kg(cfg);
+            const uint64_t v = endstop_speed_umps(vpred_umps);
             /* Z_e = k1 / k3 + e^2, um^2: e^2 <= 2.5e9, Z_e <= 2.6e9 < 2^32. */
             const uint32_t z_e = ENDSTOP_STOP_Z1_UM2 + (e_um * e_um);
             /* 4 KE / k3 = 1000 m v^2, um^4: v^2 <= 1.96e12, m v^2 <= 3.92e15, P <= 3.92e18. */

@@ -531,7 +531,8 @@ static inline uint32_t fx_isqrt_u32(uint32_t x)
     uint32_t y = 0U;
     if (x != 0U) {
         /* x * 4^k in [2^30, 2^32): its top six bits pick a start y0 >= isqrt(x * 4^k), so
-         * y0 >> k >= isqrt(x) (>= 1), at most 3.1 % above sqrt(x). Two Newton steps y <- (y + x / y) / 2 from above keep y >= isqrt(x)
+         * y0 >> k >= isqrt(x) (>= 1), at most 3.1 % above sqrt(x). Two Newton steps
+         * y <- (y + x / y) / 2 from above keep y >= isqrt(x)
          * (AM-GM on the floors) and bring the excess below 1.2e-7 * sqrt(x) < 1, so y is
          * isqrt(x) or isqrt(x) + 1: the square decides (y <= 65536: exact in 64 bits). y +
          * x / y < 2^18: no overflow. */
