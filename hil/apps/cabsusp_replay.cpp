@@ -18,7 +18,10 @@
 // frames are fed, in log order and with the log's timestamps (so a gap longer than the
 // 8-bit SEQ can tell is still a gap: hal/host/hal_host.h), to the firmware (EcuNode,
 // lockstep), and every DAMPER_CMD it produces is compared with the recorded DAMPER_CMD of
-// the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps).
+// the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps);
+// a command produced for the log's last frame would be answered after the log's end: no
+// difference. A replay that differs names the causes the log shows (real-time timing,
+// duplicated frames, or for a current alone the build settings).
 // --kf/--endstop-zone-mm/--schedule-scale: the firmware's build-time settings, as the run
 // that made the log had them (cabsusp-hil run's summary: ecu_build=...; not on CAN).
 // Each difference is printed, then what the firmware made of the log (frames read,
@@ -39,6 +42,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -46,6 +50,7 @@
 #include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cs_candump.h"
+#include "cs_types.h"
 
 namespace {
 
@@ -276,8 +281,16 @@ class Matcher {
     prod_.push_back(c);
     match(false);
   }
-  void finish() { match(true); }
-  unsigned long compared = 0, differ = 0, missing = 0, extra = 0;
+  // LAST_LINE: the log's last frame. A command produced for it would be answered after
+  // the log ends (a log cut there): not recorded, and no difference.
+  void finish(unsigned long last_line) {
+    last_line_ = last_line;
+    match(true);
+  }
+  unsigned long compared = 0, differ = 0, missing = 0, extra = 0, after_end = 0;
+  // Differences in the current or endstop flags alone, in a mode that uses K_F: the only
+  // ones other build settings (--kf, --endstop-zone-mm, --schedule-scale) can make.
+  unsigned long by_build = 0;
 
  private:
   void not_produced(const Cmd& r) {
@@ -301,10 +314,20 @@ class Matcher {
         ++compared;
         if (!same_cmd(rec_[k].c, p.c)) {
           ++differ;
+          const cs_damper_cmd_t& a = rec_[k].c;
+          if (a.mode == p.c.mode && a.mode >= CS_MODE_SA && a.failsafe[0] == p.c.failsafe[0] &&
+              a.failsafe[1] == p.c.failsafe[1]) {
+            ++by_build;
+          }
           std::printf("SEQ %u: recorded %s (line %lu), produced %s\n", p.c.seq,
                       cmd_text(rec_[k].c).c_str(), rec_[k].line, cmd_text(p.c).c_str());
         }
         rec_.erase(rec_.begin(), rec_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        prod_.pop_front();
+      } else if (final && p.line >= last_line_) {
+        ++after_end;
+        std::printf("SEQ %u: produced %s (after line %lu), not recorded (after the log's end)\n",
+                    p.c.seq, cmd_text(p.c).c_str(), p.line);
         prod_.pop_front();
       } else if (final || rec_.size() >= kWindow || prod_.size() > kWindow) {
         ++extra;
@@ -317,6 +340,7 @@ class Matcher {
     }
   }
   std::deque<Cmd> rec_, prod_;
+  unsigned long last_line_ = 0;
 };
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -338,10 +362,18 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
   unsigned long fed = 0, recorded = 0, unreadable = 0, filtered = 0;
   std::map<std::string, unsigned long> not_fed;  // by what they are
   std::uint64_t refused_before = 0;
+  // What the log says about how it was made. A lockstep ECU (and this replay) makes its
+  // control step on every fifth sample, so each recorded DAMPER_CMD answers the SEQ 5 after
+  // the one before; a real-time ECU ticks on its own clock and answers whichever sample
+  // had arrived when its step fell. And a DAMPER_CMD byte for byte the one before it: a
+  // duplicated frame.
+  std::optional<cs_can_frame_t> last_cmd;
+  unsigned long off_cadence = 0, duplicated = 0, last_line = 0;
   cs_candump_rec_t r;
   cs_candump_status_t got;
   while ((got = log.next(r)) == CS_CANDUMP_OK) {
     const cs_can_frame_t& f = r.frame;
+    last_line = log.line();
     if (only != nullptr && only->count(f.id) == 0U) {
       ++filtered;
       continue;
@@ -369,6 +401,12 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
       const char* why = nullptr;
       if (decode_cmd(f, c, why)) {
         ++recorded;
+        if (last_cmd && std::memcmp(last_cmd->data, f.data, f.len) == 0) {
+          ++duplicated;
+        } else if (last_cmd && c.seq != static_cast<std::uint8_t>(last_cmd->data[4] + 5U)) {  // SEQ
+          ++off_cadence;
+        }
+        last_cmd = f;
         match.recorded(Cmd{c, log.line()});
       } else {
         ++unreadable;
@@ -385,7 +423,7 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
     }
   }
   if (got != CS_CANDUMP_END) return 2;
-  match.finish();
+  match.finish(last_line);
   log.print_warning_totals();
   const cabsusp::hil::EcuNodeStats& s = node.stats();
   std::printf("cabsusp-replay: --ecu: %s: %lu lines, %lu frames read", name.c_str(), log.line(), log.frames());
@@ -412,10 +450,11 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
   const char* verdict = match.compared == 0 ? "NOTHING COMPARED" : same ? "identical" : "DIFFERENT";
   std::printf("cabsusp-replay: --ecu: %lu frames fed, %llu samples, %llu DAMPER_CMD "
               "produced, %lu recorded (%lu unreadable): %lu compared, %lu differ, "
-              "%lu not produced, %lu not recorded: %s\n",
+              "%lu not produced, %lu not recorded (%lu after the log's end): %s\n",
               fed, static_cast<unsigned long long>(s.samples),
               static_cast<unsigned long long>(s.control_steps), recorded + unreadable, unreadable,
-              match.compared, match.differ, match.missing, match.extra, verdict);
+              match.compared, match.differ, match.missing, match.extra + match.after_end,
+              match.after_end, verdict);
   std::fflush(stdout);
   if (match.compared == 0) {
     std::fprintf(stderr,
@@ -427,7 +466,30 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
                                   : "no recorded DAMPER_CMD answers a sample the firmware ticked");
     return 2;
   }
-  if (!same) {
+  // The causes the log shows, each said where it applies. bus.log records nothing of the
+  // build (cabsusp-hil run's summary does): it is suspected only for the differences it
+  // can make, and not in a real-time log, where the timing explains them.
+  if (!same && off_cadence != 0) {
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: %lu of the %lu recorded DAMPER_CMDs do not answer "
+                 "the fifth sample after the one before, as a lockstep ECU's do (or frames were "
+                 "lost): a real-time log (cabsusp-hil run --realtime, a live bus) is not "
+                 "expected to replay identically. There the "
+                 "ECU ticked on its own 1 kHz clock: its control steps took whichever sample "
+                 "had arrived (not every fifth), and a tick without a new whole sample (before "
+                 "the first, or a deadline missed on a busy host) made its inputs stale and its "
+                 "current the fail-safe one; the log has the frames, not those ticks, and the "
+                 "replay ticks once per sample\n",
+                 name.c_str(), off_cadence, recorded);
+  }
+  if (!same && duplicated != 0) {
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: %lu recorded DAMPER_CMDs are byte for byte the one "
+                 "before: the log holds duplicated frames (the firmware rejects a repeated "
+                 "sample, so a copy is not produced)\n",
+                 name.c_str(), duplicated);
+  }
+  if (match.by_build != 0 && off_cadence == 0) {
     const std::string b = cabsusp::hil::ecu_build_options(build);
     std::fprintf(stderr,
                  "cabsusp-replay: --ecu: %s: the firmware here was built with %s; a log of a run "

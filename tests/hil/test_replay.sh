@@ -93,9 +93,27 @@ ecu)
     grep -q '1 differ' out.txt || fail "summary"
     # without the config the firmware runs another mode from sample 1234: differences
     grep -v ' 200#' loop.log > noconfig.log
-    "$replay" --log noconfig.log --ecu --quiet > out.txt; rc=$?
+    "$replay" --log noconfig.log --ecu --quiet > out.txt 2> err.txt; rc=$?
     [ "$rc" -eq 1 ] || fail "--ecu without the ECU_CONFIG: exit $rc, want 1"
-    echo "OK: --ecu reproduces all 600 DAMPER_CMD of a $lines-line loop log; a 1 mA change and a missing ECU_CONFIG are found"
+    ! grep -q 'built with' err.txt || fail "build hint for a log that lost its ECU_CONFIG: $(cat err.txt)"
+    # a log cut just before its last DAMPER_CMD: the command answering the last frame would
+    # be recorded after the log's end: no difference, and no hint at the build
+    cut=$(grep -n ' 100#' loop.log | tail -n 1 | cut -d: -f1)
+    head -n $((cut - 1)) loop.log > cut.log
+    "$replay" --log cut.log --ecu > out.txt 2> err.txt; rc=$?
+    [ "$rc" -eq 0 ] || fail "--ecu on a log cut at line $((cut - 1)): exit $rc, want 0: $(tail -n 1 out.txt)"
+    grep -q "^SEQ [0-9]*: produced .*(after line $((cut - 1))), not recorded (after the log's end)$" out.txt &&
+        grep -q ' 599 compared, 0 differ, 0 not produced, 1 not recorded (1 after the log.s end): identical' out.txt ||
+        fail "cut log: $(grep -v '^  ' out.txt)"
+    [ ! -s err.txt ] || fail "cut log: stderr: $(cat err.txt)"
+    # every line twice: the copies are not produced (the firmware rejects a repeated
+    # sample); the hint names the duplicated frames, not the build
+    awk '{ print; print }' loop.log > twice.log
+    "$replay" --log twice.log --ecu > out.txt 2> err.txt; rc=$?
+    [ "$rc" -eq 1 ] && grep -q '600 recorded DAMPER_CMDs are byte for byte the one before: the log holds duplicated frames' err.txt ||
+        fail "duplicated lines: exit $rc: $(cat err.txt)"
+    ! grep -q 'built with' err.txt || fail "duplicated lines: a hint at the build: $(cat err.txt)"
+    echo "OK: --ecu reproduces all 600 DAMPER_CMD of a $lines-line loop log; a 1 mA change and a missing ECU_CONFIG are found; a cut log is identical; duplicated frames are named"
     ;;
 hilrun)
     # the colleague's closed loop: cabsusp-hil run writes bus.log; --ecu must reproduce it
@@ -129,6 +147,19 @@ hilrun)
     "$replay" --log run_kf/bus.log --ecu --schedule-scale 1.5 > out.txt 2> err.txt; rc=$?
     [ "$rc" -eq 1 ] && grep -q 'built with --schedule-scale 1.5;' err.txt ||
         fail "--ecu --schedule-scale 1.5 without --kf: exit $rc: $(cat err.txt)"
+    # a real-time run: its ECU ticked on its own clock, so its log is not expected to replay
+    # identically; a replay that differs says so and does not blame the build
+    "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
+        --params "$plant/params/table-3.2.toml" --duration 1 --realtime --out run_rt > run.txt ||
+        fail "cabsusp-hil run --realtime: $(cat run.txt)"
+    "$replay" --log run_rt/bus.log --ecu > out.txt 2> err.txt; rc=$?
+    if [ "$rc" -eq 1 ]; then
+        grep -q 'recorded DAMPER_CMDs do not answer the fifth sample after the one before.*a real-time log .* is not expected to replay identically' err.txt ||
+            fail "--ecu on a real-time log: no timing hint: $(cat err.txt)"
+        ! grep -q 'built with' err.txt || fail "--ecu on a real-time log: a hint at the build: $(cat err.txt)"
+    else
+        [ "$rc" -eq 0 ] || fail "--ecu on a real-time log: exit $rc: $(cat err.txt)"
+    fi
     echo "OK: cabsusp-replay --ecu reproduces every DAMPER_CMD of cabsusp-hil run (hsac, nj;"
     echo "    hsac with --kf 1400 --schedule-scale 1.5 given the same options, not without)"
     ;;
