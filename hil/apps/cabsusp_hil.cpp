@@ -127,7 +127,7 @@ int cmd_run(int argc, char** argv) {
   }
   if (cli.help) {
     std::fputs(kUsage, stdout);
-    std::fputs(ch::kHilCliOptions, stdout);
+    std::fputs(ch::hil_cli_options(ch::HilProgram::hil_run).c_str(), stdout);
     return 0;
   }
   if (cli.check) {
@@ -259,13 +259,14 @@ int main(int argc, char** argv) {
     const std::string c = argv[1];
     if (c == "--help" || c == "-h") {
       std::fputs(kUsage, stdout);
-      std::fputs(ch::kHilCliOptions, stdout);
+      std::fputs(ch::hil_cli_options(ch::HilProgram::hil_run).c_str(), stdout);
       return 0;
     }
     if (c != "run") throw Usage("unknown command '" + c + "'");
     return cmd_run(argc, argv);
   } catch (const Usage& e) {
-    std::fprintf(stderr, "cabsusp-hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
+    std::fprintf(stderr, "cabsusp-hil: %s\n%s%s", e.what(), kUsage,
+                 ch::hil_cli_options(ch::HilProgram::hil_run).c_str());
     return 2;
   } catch (const cp::InputError& e) {
     std::fprintf(stderr, "cabsusp-hil: %s\n", e.what());

@@ -32,6 +32,7 @@ const char* const kUsage =
     "                         [--duration S] [--speed-mph V] [--sleeper-mass-kg M]\n"
     "                         [--trace-format csv|npy] [--integrator cvode|erk]\n"
     "                         [--rtol X] [--timeout-ms N] [--out DIR]\n"
+    "       cabsusp-plant hil --check ...   (validate the options and files; no bus opened)\n"
     "\n"
     "The plant as a node on a SocketCAN bus: configures the ECU there (ECU_CONFIG/ACK), then\n"
     "sends SENSOR_A/B at 1 kHz and applies the DAMPER_CMDs, lockstep (waiting for each\n"
@@ -59,7 +60,7 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
     cli = ch::parse_hil_cli(argc, argv, 1);
     if (cli.help) {
       std::fputs(kUsage, stdout);
-      std::fputs(ch::kHilCliOptions, stdout);
+      std::fputs(ch::hil_cli_options(ch::HilProgram::plant_hil).c_str(), stdout);
       return 0;
     }
     if (cli.ecu.kf_n_per_a || cli.ecu.endstop_zone_um || cli.ecu.sched_scale_q16) {
@@ -71,8 +72,20 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
       throw ch::HilUsage("option --bus: inproc needs both nodes in one process (cabsusp-hil run); "
                          "give a SocketCAN interface");
     }
+    if (cli.check) {
+      // All but the bus: opening it would need the interface up and an ECU there.
+      ch::check_plant_node_config(cli.node);
+      std::printf("cabsusp-plant hil: check ok: scenario %s, params %s, controller %s, %.3f s, "
+                  "bus %s not opened%s\n",
+                  cli.node.scenario.name.c_str(), cli.node.params.name.c_str(),
+                  ch::controller_name(cli.node.controller),
+                  cli.node.duration_s >= 0.0 ? cli.node.duration_s : cli.node.scenario.duration_s,
+                  cli.bus.c_str(), ch::scenario_overrides_field(cli.overrides).c_str());
+      return 0;
+    }
   } catch (const ch::HilUsage& e) {
-    std::fprintf(stderr, "cabsusp-plant hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
+    std::fprintf(stderr, "cabsusp-plant hil: %s\n%s%s", e.what(), kUsage,
+                 ch::hil_cli_options(ch::HilProgram::plant_hil).c_str());
     return 2;
   } catch (const cabsusp::plant::InputError& e) {
     std::fprintf(stderr, "cabsusp-plant hil: %s\n", e.what());

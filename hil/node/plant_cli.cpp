@@ -27,14 +27,18 @@ namespace cabsusp::hil {
 
 namespace cp = cabsusp::plant;
 
-const char* const kHilCliOptions =
+namespace {
+// The options both programs take, in --help order: the scenario and the controller, the
+// ECU's build (cabsusp-hil run only: its ECU node), then the run and its files.
+const char* const kPlantOptions =
     "  --scenario NAME|FILE   scenario (plant/scenarios/NAME.toml or a path), required\n"
     "  --params NAME|FILE     plant parameters (default table-3.2)\n"
     "  --controller C         stock|off|on|sa|nj|hsac (default hsac); stock: passive plant,\n"
     "                         ECU in mode off, its commands logged but not applied\n"
     "  --bsky N               nominal b_sky, N*s/m, 1000..1000000 in steps of 250 (50000);\n"
     "                         sa, nj and hsac only\n"
-    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100); nj and hsac only\n"
+    "  --vo V                 no-jerk V_o, mm/s, 1..10000 (100); nj and hsac only\n";
+const char* const kEcuNodeOptions =
     "  --kf N                 the ECU's K_F, damper force per ampere, N/A, 100..20000\n"
     "                         (1200); sa, nj and hsac only. A build-time setting of the\n"
     "                         firmware (CFG_DEFAULT_KF_N_PER_A): not on CAN, the ECU node\n"
@@ -45,7 +49,8 @@ const char* const kHilCliOptions =
     "  --schedule-scale X     the ECU's scale of the b_sky schedule's excess over 1.0\n"
     "                         (Tables 8.3/8.4: 1 + X (m - 1)), 0..4, taken to the nearest\n"
     "                         1/65536 (1); hsac only. Build time as --kf\n"
-    "                         (HSAC_SCHED_SCALE_Q16_DEFAULT, Q16)\n"
+    "                         (HSAC_SCHED_SCALE_Q16_DEFAULT, Q16)\n";
+const char* const kRunOptions =
     "  --speed-mph V          the road speed at t = 0 instead of the scenario's [input]\n"
     "                         speed_mph, 0..90 mph (its speed changes keep their to_mph);\n"
     "                         road scenarios only\n"
@@ -54,7 +59,7 @@ const char* const kHilCliOptions =
     "                         x_m, y_m, z_m), -500..2000 kg; scenarios with a [sleeper]\n"
     "                         table only. Either is checked as the file's key would be and\n"
     "                         named in the summary line (scenario_overrides=)\n"
-    "  --bus B                inproc or a SocketCAN interface (vcan0, can0)\n"
+    "%s"
     "  --realtime             pace to the wall clock (default: lockstep)\n"
     "  --duration S           simulated seconds, 0.005 (one control period) up to the\n"
     "                         scenario's duration_s (default: all of it)\n"
@@ -64,7 +69,7 @@ const char* const kHilCliOptions =
     "  --out DIR              write DIR/bus.log (candump) and DIR/trace.csv: as .partial\n"
     "                         files, renamed when the run succeeds (a failed or stopped run\n"
     "                         leaves the files there before as they were); DIR is created\n"
-    "                         if missing, its parent must exist\n"
+    "                         if missing, its parent must exist%s\n"
     "  --trace-format F       csv (default: DIR/trace.csv) or npy (DIR/trace.npy: NumPy\n"
     "                         .npy, one float64 field per column, the same names)\n"
     "  --integrator I         cvode (default; CVODE BDF, the reference) or erk (the fast\n"
@@ -72,9 +77,25 @@ const char* const kHilCliOptions =
     "  --rtol X               the integrator's relative tolerance (1e-8 cvode; erk 3e-6\n"
     "                         with the stock damper, 3e-7 with the MR damper)\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
-    "  --check                check the options and files (the model built, --duration\n"
-    "                         against the scenario, --out's parent), run nothing, write\n"
-    "                         nothing: exit 0 if a run would start, else 2\n";
+    "%s";
+}  // namespace
+
+std::string hil_cli_options(HilProgram program) {
+  const bool run = program == HilProgram::hil_run;
+  const char* const bus = run ? "  --bus B                inproc (default) or a SocketCAN interface (vcan0, can0)\n"
+                              : "  --bus IFACE            the SocketCAN interface the ECU is on (vcan0, can0)\n";
+  char tail[4096];
+  const char* const check =
+      run ? "  --check                check the options and files (the model built, --duration\n"
+            "                         against the scenario, --out's parent), run nothing, write\n"
+            "                         nothing: exit 0 if a run would start, else 2\n"
+          : "  --check                check the options and files (the model built, --duration\n"
+            "                         against the scenario, --out's parent; the bus is not\n"
+            "                         opened), run nothing, write nothing: exit 0 if a run\n"
+            "                         would start, else 2\n";
+  std::snprintf(tail, sizeof tail, kRunOptions, bus, run ? "; required" : "", check);
+  return std::string(kPlantOptions) + (run ? kEcuNodeOptions : "") + tail;
+}
 
 namespace {
 std::string fmt_s(double s) {

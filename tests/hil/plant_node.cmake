@@ -6,7 +6,7 @@ target_include_directories(hil_plant_node PRIVATE ${PROJECT_SOURCE_DIR}/tests/pl
 target_compile_options(hil_plant_node PRIVATE -Wall -Wextra -Werror)
 
 # End to end: cabsusp-hil run (EcuNode + PlantNode over inproc) and cabsusp-plant hil.
-foreach(case deterministic protocol stock decode sigint usage build scenario replay_ecu realtime)
+foreach(case deterministic protocol stock decode sigint usage check build scenario replay_ecu realtime)
   add_test(NAME hil_run_${case}
            COMMAND ${HIL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_hil_run.py ${case}
                    --hil $<TARGET_FILE:cabsusp-hil> --plant $<TARGET_FILE:cabsusp-plant>

@@ -19,7 +19,11 @@ Cases (one ctest each, hil_run_<case>):
                  bus.log.partial and trace.csv.partial parseable up to there (every line whole)
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file (the build options
-                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help: exit 0
+                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help:
+                 exit 0, listing only the options its program takes
+  check          cabsusp-plant hil --check: exit 0
+                 without opening the bus, 2 for a bad scenario, duration or --out, nothing
+                 written
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
   build          --kf, --endstop-zone-mm, --schedule-scale (the ECU's build-time K_F,
                  endstop zone and schedule scale; the scale on the 55 mph bump):
@@ -344,7 +348,41 @@ def case_usage(args):
                        ([args.plant, "--help"], "cabsusp-plant hil")):
         r = subprocess.run(argv, capture_output=True, text=True, check=False)
         check(r.returncode == 0 and what in r.stdout, f"{argv[1:]}: exit {r.returncode}")
-    print("ok: bad usage and input exit 2 naming it; --help exits 0")
+    # each --help lists only the options its program takes: cabsusp-plant hil refuses the
+    # ECU node's build and --bus inproc (its ECU runs elsewhere)
+    r = subprocess.run([args.plant, "hil", "--help"], capture_output=True, text=True, check=False)
+    for absent in ("--kf", "--endstop-zone-mm", "--schedule-scale", "inproc", "in this process"):
+        check(absent not in r.stdout, f"cabsusp-plant hil --help lists {absent!r}, which it refuses")
+    check("--check" in r.stdout and "the bus is not\n                         opened" in r.stdout,
+          "cabsusp-plant hil --help: --check does not say the bus is not opened")
+    r = subprocess.run([h, "run", "--help"], capture_output=True, text=True, check=False)
+    for present in ("--kf", "--endstop-zone-mm", "--schedule-scale", "inproc"):
+        check(present in r.stdout, f"cabsusp-hil run --help does not list {present!r}")
+    print("ok: bad usage and input exit 2 naming it; --help exits 0 listing its program's options")
+
+
+def case_check(args):
+    """--check: cabsusp-plant hil's without opening the bus."""
+    h, out = args.hil, os.path.join(args.workdir, "check-out")
+
+    def expect(argv, code, what):
+        r = subprocess.run(argv, capture_output=True, text=True, check=False)
+        check(r.returncode == code and what in (r.stdout if code == 0 else r.stderr),
+              f"{argv[1:]}: exit {r.returncode}, want {code} with {what!r}\n{r.stdout}{r.stderr}")
+    expect([h, "run", "--check", "--scenario", "still", "--out", out], 0, "check ok")
+    # no CAN here: without --check it would fail opening vcan0 (exit 1); with it nothing
+    # is opened or written
+    plant_hil = [args.plant, "hil", "--bus", "vcan0", "--check"]
+    expect(plant_hil + ["--scenario", "still", "--out", out], 0, "check ok")
+    expect(plant_hil + ["--scenario", "still"], 0, "bus vcan0 not opened")
+    expect(plant_hil + ["--scenario", "no-such-scenario"], 2, "no-such-scenario")
+    expect(plant_hil + ["--scenario", "still", "--duration", "11"], 2, "past the end of scenario")
+    afile = os.path.join(args.workdir, "check-afile")
+    with open(afile, "w", encoding="ascii") as f:
+        f.write("x\n")
+    expect(plant_hil + ["--scenario", "still", "--out", os.path.join(afile, "sub")], 2, "option --out")
+    check(not os.path.exists(out), "--check wrote --out")
+    print("ok: cabsusp-plant hil --check opens no bus")
 
 
 def case_build(args):

@@ -42,8 +42,11 @@ HilCli parse_hil_cli(int argc, char** argv, int first);
 // The summary lines' field for --speed-mph/--sleeper-mass-kg:
 // " scenario_overrides=speed_mph:55,sleeper_mass_kg:120"; "" without them (the line as before).
 std::string scenario_overrides_field(const plant::ScenarioOverrides& ov);
-// The options text for --help.
-extern const char* const kHilCliOptions;
+// The two programs on this command line: each --help lists only the options it accepts
+// (cabsusp-plant hil refuses the ECU node's build and --bus inproc: its ECU runs elsewhere).
+enum class HilProgram { hil_run, plant_hil };
+// The options text of PROGRAM's --help.
+std::string hil_cli_options(HilProgram program);
 
 }  // namespace cabsusp::hil
 
