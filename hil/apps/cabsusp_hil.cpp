@@ -130,6 +130,8 @@ int cmd_run(int argc, char** argv) {
     std::fputs(ch::hil_cli_options(ch::HilProgram::hil_run).c_str(), stdout);
     return 0;
   }
+  // Before --check: a check passes only for the options a run would start with.
+  if (cli.out_dir.empty()) throw Usage("run: --out is required");
   if (cli.check) {
     ch::check_plant_node_config(cli.node);  // InputError: exit 2 (in main)
     std::printf("cabsusp-hil: check ok: scenario %s, params %s, controller %s, %.3f s%s\n",
@@ -139,7 +141,6 @@ int cmd_run(int argc, char** argv) {
                 ch::scenario_overrides_field(cli.overrides).c_str());
     return 0;
   }
-  if (cli.out_dir.empty()) throw Usage("run: --out is required");
 
   SignalWatch signals;
   // Declared before the endpoints and nodes: destroyed after them.

@@ -87,8 +87,8 @@ std::string hil_cli_options(HilProgram program) {
   char tail[4096];
   const char* const check =
       run ? "  --check                check the options and files (the model built, --duration\n"
-            "                         against the scenario, --out's parent), run nothing, write\n"
-            "                         nothing: exit 0 if a run would start, else 2\n"
+            "                         against the scenario, --out given and its parent), run\n"
+            "                         nothing, write nothing: exit 0 if a run would start, else 2\n"
           : "  --check                check the options and files (the model built, --duration\n"
             "                         against the scenario, --out's parent; the bus is not\n"
             "                         opened), run nothing, write nothing: exit 0 if a run\n"

@@ -21,7 +21,7 @@ Cases (one ctest each, hil_run_<case>):
   usage          bad usage or input: exit 2 naming the option or file (the build options
                  of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help:
                  exit 0, listing only the options its program takes
-  check          cabsusp-plant hil --check: exit 0
+  check          --check: exit 2 without --out as a run; cabsusp-plant hil --check: exit 0
                  without opening the bus, 2 for a bad scenario, duration or --out, nothing
                  written
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
@@ -362,13 +362,14 @@ def case_usage(args):
 
 
 def case_check(args):
-    """--check: cabsusp-plant hil's without opening the bus."""
+    """--check: what a run needs (--out too), cabsusp-plant hil's without opening the bus."""
     h, out = args.hil, os.path.join(args.workdir, "check-out")
 
     def expect(argv, code, what):
         r = subprocess.run(argv, capture_output=True, text=True, check=False)
         check(r.returncode == code and what in (r.stdout if code == 0 else r.stderr),
               f"{argv[1:]}: exit {r.returncode}, want {code} with {what!r}\n{r.stdout}{r.stderr}")
+    expect([h, "run", "--check", "--scenario", "still"], 2, "--out is required")
     expect([h, "run", "--check", "--scenario", "still", "--out", out], 0, "check ok")
     # no CAN here: without --check it would fail opening vcan0 (exit 1); with it nothing
     # is opened or written
@@ -382,7 +383,7 @@ def case_check(args):
         f.write("x\n")
     expect(plant_hil + ["--scenario", "still", "--out", os.path.join(afile, "sub")], 2, "option --out")
     check(not os.path.exists(out), "--check wrote --out")
-    print("ok: cabsusp-plant hil --check opens no bus")
+    print("ok: --check needs --out, cabsusp-plant hil --check opens no bus")
 
 
 def case_build(args):
@@ -508,8 +509,9 @@ def case_scenario(args):
     farm = copy_with("road-sleeper-heavy", "mass_kg = 120.0\nx_m = -0.8\ny_m = 0.2\nz_m = 0.3",
                      "mass_kg = -500.0\nx_m = 3.0\ny_m = 1.5\nz_m = 2.0")
     expect2(["--scenario", farm], "-copy.toml:sleeper.mass_kg: sleeper load: -500")
-    r = subprocess.run([args.hil, "run", "--check"] + heavy + ["--speed-mph", "50",
-                        "--sleeper-mass-kg", "80"], capture_output=True, text=True, check=False)
+    r = subprocess.run([args.hil, "run", "--check", "--out", os.path.join(args.workdir, "scen-check")]
+                       + heavy + ["--speed-mph", "50", "--sleeper-mass-kg", "80"],
+                       capture_output=True, text=True, check=False)
     check(r.returncode == 0 and r.stdout.rstrip("\n").endswith(
         "scenario_overrides=speed_mph:50,sleeper_mass_kg:80"), f"--check: {r.stdout}{r.stderr}")
     print("ok: --speed-mph/--sleeper-mass-kg: the file's value identical, another value the "

@@ -725,15 +725,16 @@ def write_row_whole(f, writer, cells):
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
-def check_runs(hil, runs, duration, jobs):
+def check_runs(hil, runs, duration, jobs, out):
     """Everything cabsusp-hil can check before a run (files, the model, --duration against
-    each scenario), once per scenario and parameter set, before anything is written.
-    UsageError with cabsusp-hil's own message on the first refusal."""
+    each scenario), once per scenario and parameter set, before anything is written; OUT
+    (checked by check_out) as the --out a run needs. UsageError with cabsusp-hil's own
+    message on the first refusal."""
     pairs = list(dict.fromkeys((s, p) for s, p, _ in runs))
 
     def one(pair):
         s, p = pair
-        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", p]
+        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", p, "--out", out]
         if duration is not None:
             cmd += ["--duration", f"{duration:g}"]
         r = subprocess.run(cmd, capture_output=True, text=True)
@@ -826,7 +827,7 @@ def main(argv=None):
         hil = find_hil(a.build)
         if hil is None:
             raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
-        check_runs(hil, runs, a.duration, a.jobs)
+        check_runs(hil, runs, a.duration, a.jobs, a.out)
         jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
         # the handlers first: a signal while the cluster starts closes what it started
         previous = catch_stop_signals()

@@ -357,12 +357,13 @@ def _override_key(first):
     return None if m is None else "axes." + (m[1] or m[2])[2:].replace("-", "_")
 
 
-def check(hil, path, sweep):
-    """cabsusp-hil run --check once per scenario, params, speed and sleeper mass: FILE:KEY
-    on a refusal."""
+def check(hil, path, sweep, out):
+    """cabsusp-hil run --check once per scenario, params, speed and sleeper mass (OUT, the
+    tool's checked --out, as the --out a run needs): FILE:KEY on a refusal."""
     for s, pp, opts in dict.fromkeys((r["scenario"], r["params"], tuple(scenario_options(r)))
                                      for r in sweep["runs"]):
-        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp, *opts]
+        cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp,
+               "--out", out, *opts]
         if sweep["duration_s"] is not None:
             cmd += ["--duration", f"{sweep['duration_s']:g}"]
         r = subprocess.run(cmd, capture_output=True, text=True)
@@ -569,7 +570,7 @@ def tool_setup(a, sw):
     hil = find_hil(a.build)
     if hil is None:
         raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
-    check(hil, a.file, sw)
+    check(hil, a.file, sw, a.out)
     return hil
 
 
