@@ -668,9 +668,7 @@ int main(int argc, char** argv) {
       if (!parse_ids(v, only)) return bad_usage("--only needs hex IDs, e.g. 110,111");
       have_only = true;
     } else if (a == "--max-gap") {
-      char* end = nullptr;
-      max_gap_s = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
+      if (!cabsusp::hil::plain_decimal(v, max_gap_s) || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
         return bad_usage("--max-gap: a number of seconds in (0, 86400], got '" + v + "'");
       }
     } else if (build_option) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iterator>
@@ -77,7 +76,10 @@ const char* const kRunOptions =
     "  --rtol X               the integrator's relative tolerance (1e-8 cvode; erk 3e-6\n"
     "                         with the stock damper, 3e-7 with the MR damper)\n"
     "  --timeout-ms N         lockstep wait for the ECU's answer (default 2000)\n"
-    "%s";
+    "%s"
+    "  Numbers: integers are digits only; the other values are plain decimals (digits, an\n"
+    "  optional fraction; a minus for --sleeper-mass-kg), except --rtol, which may have an\n"
+    "  exponent (1e-8); no blank, plus sign, hex, inf or nan\n";
 }  // namespace
 
 std::string hil_cli_options(HilProgram program) {
@@ -104,11 +106,14 @@ std::string fmt_s(double s) {
   return os.str();
 }
 
+// Digits only, as --kf and --road-seed: strtoll alone would also take a blank or a sign.
 long long integer_value(const std::string& opt, const std::string& v, long long lo, long long hi) {
   char* end = nullptr;
   errno = 0;
   const long long x = std::strtoll(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno != 0) throw HilUsage("option " + opt + ": not an integer: '" + v + "'");
+  if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos || *end != '\0' || errno != 0) {
+    throw HilUsage("option " + opt + ": not an integer: '" + v + "'");
+  }
   if (x < lo || x > hi) {
     throw HilUsage("option " + opt + ": " + v + " is outside [" + std::to_string(lo) + ", " +
                    std::to_string(hi) + "]");
@@ -190,10 +195,8 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       }
       cli.bus = v;
     } else if (o == "--duration") {
-      char* end = nullptr;
-      duration = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(duration)) {
-        throw HilUsage("option --duration: not a number of seconds: '" + v + "'");
+      if (!plain_decimal(v, duration)) {
+        throw HilUsage("option --duration: not a plain decimal number of seconds: '" + v + "'");
       }
       if (!(duration >= kMinRunDuration_s)) {
         throw HilUsage("option --duration: " + v + " s is shorter than one control period (" +
@@ -225,9 +228,8 @@ HilCli parse_hil_cli(int argc, char** argv, int first) {
       if (!integ) throw HilUsage("option --integrator: must be erk or cvode, got '" + v + "'");
       cli.node.simulation.integrator = *integ;
     } else if (o == "--rtol") {
-      char* end = nullptr;
-      const double r = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(r >= 1e-13 && r <= 1e-3)) {
+      double r = 0.0;
+      if (!plain_decimal(v, r, false, true) || !(r >= 1e-13 && r <= 1e-3)) {
         throw HilUsage("option --rtol: not a number in [1e-13, 1e-3]: '" + v + "'");
       }
       rtol = r;

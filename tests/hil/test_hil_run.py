@@ -23,7 +23,7 @@ Cases (one ctest each, hil_run_<case>):
                  exit 0, listing only the options its program takes
   check          --check: exit 2 without --out as a run; cabsusp-plant hil --check: exit 0
                  without opening the bus, 2 for a bad scenario, duration or --out, nothing
-                 written
+                 written; a table of accepted and refused spellings per numeric option
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
   build          --kf, --endstop-zone-mm, --schedule-scale (the ECU's build-time K_F,
                  endstop zone and schedule scale; the scale on the 55 mph bump):
@@ -362,7 +362,8 @@ def case_usage(args):
 
 
 def case_check(args):
-    """--check: what a run needs (--out too), cabsusp-plant hil's without opening the bus."""
+    """--check: what a run needs (--out too), cabsusp-plant hil's without opening the bus,
+    and one number grammar for every numeric option (a table of spellings per option)."""
     h, out = args.hil, os.path.join(args.workdir, "check-out")
 
     def expect(argv, code, what):
@@ -383,7 +384,37 @@ def case_check(args):
         f.write("x\n")
     expect(plant_hil + ["--scenario", "still", "--out", os.path.join(afile, "sub")], 2, "option --out")
     check(not os.path.exists(out), "--check wrote --out")
-    print("ok: --check needs --out, cabsusp-plant hil --check opens no bus")
+    # option, scenario, accepted spellings, refused spellings, the refusal's words: integers
+    # are digits only, the rest plain decimals (a minus for the mass, an exponent for --rtol)
+    ints = (" 5", "5 ", "+5", "-5", "5e0", "0x5", "5.0", "")
+    table = (
+        ("--bsky", "still", ("50000", "1000", "1000000"), ints + ("5e4",), "option --bsky: not an integer"),
+        ("--vo", "still", ("100", "1", "10000"), ints, "option --vo: not an integer"),
+        ("--kf", "still", ("1200", "100"), ints + ("1.2e3",), "option --kf: not an integer"),
+        ("--timeout-ms", "still", ("2000", "1"), ints, "option --timeout-ms: not an integer"),
+        ("--road-seed", "road-rough-iso-c", ("5", "0"), ints, "option --road-seed: not an integer"),
+        ("--duration", "still", ("1", "1.5", "0.005", "10"),
+         (" 1", "1 ", "+1", "-1", "0x1p0", "1e0", "1E0", "1.", ".5", "inf", "nan", ""),
+         "option --duration: not a plain decimal"),
+        ("--endstop-zone-mm", "still", ("14.5", "15", "15.000", "1"), (" 15", "+15", "0xF", "1.5e1"),
+         "option --endstop-zone-mm: not a number"),
+        ("--schedule-scale", "still", ("1.5", "0", "4"), (" 1", "+1", "0x1", "1e0"),
+         "option --schedule-scale: not a number"),
+        ("--speed-mph", "road-bump-35mph", ("35", "40.5"), (" 35", "+35", "0x23", "1e1", "3.5e1"),
+         "option --speed-mph: not a plain decimal"),
+        ("--sleeper-mass-kg", "road-sleeper-heavy", ("120", "-100", "0.5"), (" 120", "+120", "1.2e2", "-0x1"),
+         "option --sleeper-mass-kg: not a plain decimal"),
+        ("--rtol", "still", ("1e-8", "0.0001", "1e-10", "5e-4"),
+         (" 1e-8", "1e-8 ", "+1e-8", "1E-8", "1e+-8", "1e", "e-8", "1.e-8", "0x1p-20", "inf", "-1e-8", ""),
+         "option --rtol: not a number"),
+    )
+    for opt, scen, good, bad, msg in table:
+        for v in good:
+            expect([h, "run", "--check", "--scenario", scen, "--out", out, opt, v], 0, "check ok")
+        for v in bad:
+            expect([h, "run", "--check", "--scenario", scen, "--out", out, opt, v], 2, msg)
+    print(f"ok: --check needs --out, cabsusp-plant hil --check opens no bus; "
+          f"{sum(len(t[2]) + len(t[3]) for t in table)} spellings of {len(table)} numeric options")
 
 
 def case_build(args):

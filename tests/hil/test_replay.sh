@@ -33,6 +33,17 @@ malformed)
     [ "$rc" -eq 2 ] || fail "--ecu with --bus: exit $rc"
     "$replay" --frobnicate 2> err.txt; rc=$?
     [ "$rc" -eq 2 ] || fail "unknown option: exit $rc"
+    # --max-gap is a plain decimal, as every real-valued option (hil/README.md)
+    printf '(1700000000.000000) vcan0 110#00\n(1700000000.001000) vcan0 110#01\n' > two.log
+    for v in ' 1' '1 ' '+1' '1e1' '0x1' '.5' '1.' inf nan 0 ''; do
+        "$replay" --log two.log --fast --bus inproc --max-gap "$v" 2> err.txt; rc=$?
+        [ "$rc" -eq 2 ] && grep -q -- "--max-gap: a number of seconds in (0, 86400], got '$v'" err.txt ||
+            fail "--max-gap '$v': exit $rc $(cat err.txt)"
+    done
+    for v in 0.5 10 86400; do
+        "$replay" --log two.log --fast --bus inproc --max-gap "$v" > out.txt 2> err.txt ||
+            fail "--max-gap $v: $(cat err.txt)"
+    done
     "$replay" --help > help.txt; rc=$?
     [ "$rc" -eq 0 ] && grep -q -- '--ecu' help.txt || fail "--help: exit $rc"
     echo "OK: malformed input and bad usage exit 2 with FILE:LINE"

@@ -94,9 +94,11 @@ bool is_ecu_build_option(const std::string& opt);
 // OPT's VALUE into build; std::invalid_argument "option OPT: what is wrong" otherwise.
 void parse_ecu_build_option(const std::string& opt, const std::string& value, EcuBuild& build);
 // A plain decimal into x: digits, then optionally '.' and digits (and a leading '-' if
-// allow_minus); false for what strtod alone would also take (a blank, '+', hex, an
-// exponent, inf/nan). The command-line numbers of the ECU build and the scenario overrides.
-bool plain_decimal(const std::string& v, double& x, bool allow_minus = false);
+// allow_minus, an exponent 'e', an optional '-' and digits if allow_exponent: tolerances,
+// 1e-8); false for what strtod alone would also take (a blank, '+', hex, another
+// exponent, inf/nan, ".5", "5."). The grammar of every real-valued option of the HIL
+// programs (the ECU build, the scenario overrides, --duration, --rtol, --max-gap).
+bool plain_decimal(const std::string& v, double& x, bool allow_minus = false, bool allow_exponent = false);
 // The options that give build ("--kf 1400 --schedule-scale 1.5"; "" for none set).
 std::string ecu_build_options(const EcuBuild& build);
 // --help text of the three options for a program where every controller takes them.
