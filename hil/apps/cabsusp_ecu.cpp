@@ -83,7 +83,12 @@ int main(int argc, char** argv) {
       usage(stderr);
       return 2;
     }
-    if (a == "--bus" && i + 1 < argc) {
+    if ((a == "--bus" || build_option) && i + 1 >= argc) {
+      std::fprintf(stderr, "cabsusp-ecu: option %s needs a value\n", a.c_str());
+      usage(stderr);
+      return 2;
+    }
+    if (a == "--bus") {
       bus_name = argv[++i];
       if (bus_name.empty() || bus_name.size() >= 16 || bus_name.find_first_of(" \t/") != std::string::npos) {
         std::fprintf(stderr, "cabsusp-ecu: --bus: bad interface name '%s' (1..15 characters, no blanks)\n",
@@ -91,7 +96,7 @@ int main(int argc, char** argv) {
         usage(stderr);
         return 2;
       }
-    } else if (build_option && i + 1 < argc) {
+    } else if (build_option) {
       try {
         cabsusp::hil::parse_ecu_build_option(a, argv[++i], build);
       } catch (const std::invalid_argument& e) {

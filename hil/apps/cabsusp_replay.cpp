@@ -123,11 +123,13 @@ bool is_data11(const cs_can_frame_t& f, std::uint32_t id) {
 
 // ---- Reading the log ------------------------------------------------------------------
 
-// The log, read a line at a time; counts what it skips and warns about its timestamps.
+// The log, read a line at a time; counts what it skips and warns about its timestamps
+// (saying how the replay waits only when it is paced: --fast and --ecu wait for nothing).
 class LogReader {
  public:
-  LogReader(std::FILE* fp, const std::string& name, double max_gap_s, bool warn)
-      : name_(name), max_gap_us_(static_cast<std::int64_t>(max_gap_s * 1e6)), warn_(warn) {
+  LogReader(std::FILE* fp, const std::string& name, double max_gap_s, bool warn, bool paced)
+      : name_(name), max_gap_us_(static_cast<std::int64_t>(max_gap_s * 1e6)), warn_(warn),
+        paced_(paced) {
     cs_candump_reader_init(&reader_, fp, name_.c_str());
   }
 
@@ -197,16 +199,18 @@ class LogReader {
       have_time_ = true;
     } else if (t < last_us_) {
       if (warn_ && ++backwards_ <= kMaxWarnings) {
-        std::fprintf(stderr, "%s:%lu: warning: time goes backwards by %.6f s (not waited)\n",
-                     name_.c_str(), reader_.line, static_cast<double>(last_us_ - t) * 1e-6);
+        std::fprintf(stderr, "%s:%lu: warning: time goes backwards by %.6f s%s\n", name_.c_str(),
+                     reader_.line, static_cast<double>(last_us_ - t) * 1e-6,
+                     paced_ ? " (not waited)" : "");
       }
     } else {
       wait_us_ = t - last_us_;
       if (wait_us_ > max_gap_us_) {
         if (warn_ && ++long_gaps_ <= kMaxWarnings) {
           std::fprintf(stderr, "%s:%lu: warning: a gap of %.6f s after the previous frame, more "
-                       "than --max-gap %.6g s (waited as that)\n", name_.c_str(), reader_.line,
-                       static_cast<double>(wait_us_) * 1e-6, static_cast<double>(max_gap_us_) * 1e-6);
+                       "than --max-gap %.6g s%s\n", name_.c_str(), reader_.line,
+                       static_cast<double>(wait_us_) * 1e-6, static_cast<double>(max_gap_us_) * 1e-6,
+                       paced_ ? " (waited as that)" : "");
         }
         wait_us_ = max_gap_us_;
       }
@@ -217,7 +221,7 @@ class LogReader {
   std::string name_;
   cs_candump_reader_t reader_;
   std::int64_t max_gap_us_;
-  bool warn_;
+  bool warn_, paced_;
   bool have_time_ = false;
   std::int64_t first_us_ = 0, last_us_ = 0, wait_us_ = 0, pending_us_ = 0;
   unsigned long lines_with_frames_ = 0, backwards_ = 0, long_gaps_ = 0;
@@ -531,7 +535,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
   std::set<std::string> names;
   unsigned long n_frames = 0, filtered = 0;
   std::int64_t paced_us = 0;
-  LogReader check(fp, name, max_gap_s, true);
+  LogReader check(fp, name, max_gap_s, true, !o.fast);
   cs_candump_rec_t r;
   cs_candump_status_t got;
   while ((got = check.next(r)) == CS_CANDUMP_OK) {
@@ -569,7 +573,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
       std::fprintf(stderr, "%s: cannot read it again: %s\n", name.c_str(), std::strerror(errno));
       return 2;
     }
-    LogReader send(fp, name, max_gap_s, false);
+    LogReader send(fp, name, max_gap_s, false, !o.fast);
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     std::int64_t at_us = 0;  // the schedule: the sum of the (clamped) gaps
@@ -719,7 +723,7 @@ int main(int argc, char** argv) {
   }
   int status;
   if (ecu) {
-    LogReader reader(fp, log, max_gap_s, true);
+    LogReader reader(fp, log, max_gap_s, true, false);
     status = run_ecu(reader, log, o.only, build);
   } else {
     status = run_replay(fp, log, max_gap_s, o);

@@ -19,8 +19,9 @@ Cases (one ctest each, hil_run_<case>):
                  bus.log.partial and trace.csv.partial parseable up to there (every line whole)
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file (the build options
-                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help:
-                 exit 0, listing only the options its program takes
+                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike), an option
+                 without its value in every program; --help: exit 0, listing only the
+                 options its program takes
   check          --check: exit 2 without --out as a run; cabsusp-plant hil --check: exit 0
                  without opening the bus, 2 for a bad scenario, duration or --out, nothing
                  written; a table of accepted and refused spellings per numeric option
@@ -358,6 +359,14 @@ def case_usage(args):
     r = subprocess.run([h, "run", "--help"], capture_output=True, text=True, check=False)
     for present in ("--kf", "--endstop-zone-mm", "--schedule-scale", "inproc"):
         check(present in r.stdout, f"cabsusp-hil run --help does not list {present!r}")
+    # an option given last without its value is named as such, in every program
+    for prog, opts in (([h, "run", "--scenario", "still", "--out", out], ("--duration", "--bsky", "--kf")),
+                       ([args.plant, "hil", "--bus", "vcan0", "--scenario", "still"], ("--duration", "--out")),
+                       ([args.ecu, "--bus", "vcan0"], ("--kf", "--endstop-zone-mm", "--schedule-scale")),
+                       ([args.ecu], ("--bus",)),
+                       ([args.replay, "--log", out], ("--bus", "--max-gap", "--kf"))):
+        for opt in opts:
+            expect2(prog + [opt], f"option {opt} needs a value")
     print("ok: bad usage and input exit 2 naming it; --help exits 0 listing its program's options")
 
 

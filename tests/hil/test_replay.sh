@@ -44,6 +44,11 @@ malformed)
         "$replay" --log two.log --fast --bus inproc --max-gap "$v" > out.txt 2> err.txt ||
             fail "--max-gap $v: $(cat err.txt)"
     done
+    # an option given last without its value is named
+    for o in --log --bus --map --only --max-gap --kf; do
+        "$replay" "$o" 2> err.txt; rc=$?
+        [ "$rc" -eq 2 ] && grep -q -- "option $o needs a value" err.txt || fail "$o without a value: exit $rc"
+    done
     "$replay" --help > help.txt; rc=$?
     [ "$rc" -eq 0 ] && grep -q -- '--ecu' help.txt || fail "--help: exit $rc"
     echo "OK: malformed input and bad usage exit 2 with FILE:LINE"
@@ -84,7 +89,29 @@ LOG
     wall=$(sed -n 's/^cabsusp-replay: 4 frames replayed in \([0-9.]*\) s.*paced.*/\1/p' out.txt)
     [ -n "$wall" ] || fail "paced: $(cat out.txt)"
     awk -v w="$wall" 'BEGIN { exit !(w >= 0.3 && w < 1.3) }' || fail "paced: 0.3 s log took $wall s"
-    echo "OK: --fast, --only, --map, paced replay ($wall s for 0.3 s of log)"
+    # a long gap and time going backwards: warned about, and how they are waited said only
+    # where something waits (paced), not with --fast or --ecu
+    cat > gaps.log <<'LOG'
+(1700000000.000000) vcan0 110#00
+(1700000000.300000) vcan0 110#01
+(1700000000.200000) vcan0 110#02
+LOG
+    "$replay" --log gaps.log --bus inproc --max-gap 0.1 > out.txt 2> err.txt || fail "gaps paced: $(cat err.txt)"
+    grep -q '^gaps.log:2: warning: a gap of 0.300000 s .*--max-gap 0.1 s (waited as that)$' err.txt &&
+        grep -q '^gaps.log:3: warning: time goes backwards by 0.100000 s (not waited)$' err.txt ||
+        fail "paced warnings: $(cat err.txt)"
+    for mode in --fast --ecu; do
+        if [ "$mode" = --fast ]; then
+            "$replay" --log gaps.log --bus inproc --fast --max-gap 0.1 > out.txt 2> err.txt
+        else
+            "$replay" --log gaps.log --ecu --max-gap 0.1 > out.txt 2> err.txt
+        fi
+        grep -q '^gaps.log:2: warning: a gap of 0.300000 s .*--max-gap 0.1 s$' err.txt &&
+            grep -q '^gaps.log:3: warning: time goes backwards by 0.100000 s$' err.txt ||
+            fail "$mode warnings: $(cat err.txt)"
+        ! grep -q 'waited' err.txt || fail "$mode: a warning says how it waited: $(cat err.txt)"
+    done
+    echo "OK: --fast, --only, --map, paced replay ($wall s for 0.3 s of log), gap warnings"
     ;;
 ecu)
     "$looplog" loop.log 3000 --config-at 1234 || fail "hil_loop_log"
