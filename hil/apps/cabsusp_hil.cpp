@@ -127,9 +127,11 @@ int cmd_run(int argc, char** argv) {
   }
   if (cli.help) {
     std::fputs(kUsage, stdout);
-    std::fputs(ch::kHilCliOptions, stdout);
+    std::fputs(ch::hil_cli_options(ch::HilProgram::hil_run).c_str(), stdout);
     return 0;
   }
+  // Before --check: a check passes only for the options a run would start with.
+  if (cli.out_dir.empty()) throw Usage("run: --out is required");
   if (cli.check) {
     ch::check_plant_node_config(cli.node);  // InputError: exit 2 (in main)
     std::printf("cabsusp-hil: check ok: scenario %s, params %s, controller %s, %.3f s%s\n",
@@ -139,7 +141,6 @@ int cmd_run(int argc, char** argv) {
                 ch::scenario_overrides_field(cli.overrides).c_str());
     return 0;
   }
-  if (cli.out_dir.empty()) throw Usage("run: --out is required");
 
   SignalWatch signals;
   // Declared before the endpoints and nodes: destroyed after them.
@@ -259,13 +260,14 @@ int main(int argc, char** argv) {
     const std::string c = argv[1];
     if (c == "--help" || c == "-h") {
       std::fputs(kUsage, stdout);
-      std::fputs(ch::kHilCliOptions, stdout);
+      std::fputs(ch::hil_cli_options(ch::HilProgram::hil_run).c_str(), stdout);
       return 0;
     }
     if (c != "run") throw Usage("unknown command '" + c + "'");
     return cmd_run(argc, argv);
   } catch (const Usage& e) {
-    std::fprintf(stderr, "cabsusp-hil: %s\n%s%s", e.what(), kUsage, ch::kHilCliOptions);
+    std::fprintf(stderr, "cabsusp-hil: %s\n%s%s", e.what(), kUsage,
+                 ch::hil_cli_options(ch::HilProgram::hil_run).c_str());
     return 2;
   } catch (const cp::InputError& e) {
     std::fprintf(stderr, "cabsusp-hil: %s\n", e.what());

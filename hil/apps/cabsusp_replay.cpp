@@ -18,7 +18,10 @@
 // frames are fed, in log order and with the log's timestamps (so a gap longer than the
 // 8-bit SEQ can tell is still a gap: hal/host/hal_host.h), to the firmware (EcuNode,
 // lockstep), and every DAMPER_CMD it produces is compared with the recorded DAMPER_CMD of
-// the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps).
+// the same SEQ (matched in order within a window of 64 commands: SEQ is 8-bit and wraps);
+// a command produced for the log's last frame would be answered after the log's end: no
+// difference. A replay that differs names the causes the log shows (real-time timing,
+// duplicated frames, or for a current alone the build settings).
 // --kf/--endstop-zone-mm/--schedule-scale: the firmware's build-time settings, as the run
 // that made the log had them (cabsusp-hil run's summary: ecu_build=...; not on CAN).
 // Each difference is printed, then what the firmware made of the log (frames read,
@@ -39,6 +42,7 @@
 #include <deque>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -46,6 +50,7 @@
 #include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
 #include "cs_candump.h"
+#include "cs_types.h"
 
 namespace {
 
@@ -118,11 +123,13 @@ bool is_data11(const cs_can_frame_t& f, std::uint32_t id) {
 
 // ---- Reading the log ------------------------------------------------------------------
 
-// The log, read a line at a time; counts what it skips and warns about its timestamps.
+// The log, read a line at a time; counts what it skips and warns about its timestamps
+// (saying how the replay waits only when it is paced: --fast and --ecu wait for nothing).
 class LogReader {
  public:
-  LogReader(std::FILE* fp, const std::string& name, double max_gap_s, bool warn)
-      : name_(name), max_gap_us_(static_cast<std::int64_t>(max_gap_s * 1e6)), warn_(warn) {
+  LogReader(std::FILE* fp, const std::string& name, double max_gap_s, bool warn, bool paced)
+      : name_(name), max_gap_us_(static_cast<std::int64_t>(max_gap_s * 1e6)), warn_(warn),
+        paced_(paced) {
     cs_candump_reader_init(&reader_, fp, name_.c_str());
   }
 
@@ -192,16 +199,18 @@ class LogReader {
       have_time_ = true;
     } else if (t < last_us_) {
       if (warn_ && ++backwards_ <= kMaxWarnings) {
-        std::fprintf(stderr, "%s:%lu: warning: time goes backwards by %.6f s (not waited)\n",
-                     name_.c_str(), reader_.line, static_cast<double>(last_us_ - t) * 1e-6);
+        std::fprintf(stderr, "%s:%lu: warning: time goes backwards by %.6f s%s\n", name_.c_str(),
+                     reader_.line, static_cast<double>(last_us_ - t) * 1e-6,
+                     paced_ ? " (not waited)" : "");
       }
     } else {
       wait_us_ = t - last_us_;
       if (wait_us_ > max_gap_us_) {
         if (warn_ && ++long_gaps_ <= kMaxWarnings) {
           std::fprintf(stderr, "%s:%lu: warning: a gap of %.6f s after the previous frame, more "
-                       "than --max-gap %.6g s (waited as that)\n", name_.c_str(), reader_.line,
-                       static_cast<double>(wait_us_) * 1e-6, static_cast<double>(max_gap_us_) * 1e-6);
+                       "than --max-gap %.6g s%s\n", name_.c_str(), reader_.line,
+                       static_cast<double>(wait_us_) * 1e-6, static_cast<double>(max_gap_us_) * 1e-6,
+                       paced_ ? " (waited as that)" : "");
         }
         wait_us_ = max_gap_us_;
       }
@@ -212,7 +221,7 @@ class LogReader {
   std::string name_;
   cs_candump_reader_t reader_;
   std::int64_t max_gap_us_;
-  bool warn_;
+  bool warn_, paced_;
   bool have_time_ = false;
   std::int64_t first_us_ = 0, last_us_ = 0, wait_us_ = 0, pending_us_ = 0;
   unsigned long lines_with_frames_ = 0, backwards_ = 0, long_gaps_ = 0;
@@ -276,8 +285,16 @@ class Matcher {
     prod_.push_back(c);
     match(false);
   }
-  void finish() { match(true); }
-  unsigned long compared = 0, differ = 0, missing = 0, extra = 0;
+  // LAST_LINE: the log's last frame. A command produced for it would be answered after
+  // the log ends (a log cut there): not recorded, and no difference.
+  void finish(unsigned long last_line) {
+    last_line_ = last_line;
+    match(true);
+  }
+  unsigned long compared = 0, differ = 0, missing = 0, extra = 0, after_end = 0;
+  // Differences in the current or endstop flags alone, in a mode that uses K_F: the only
+  // ones other build settings (--kf, --endstop-zone-mm, --schedule-scale) can make.
+  unsigned long by_build = 0;
 
  private:
   void not_produced(const Cmd& r) {
@@ -301,10 +318,20 @@ class Matcher {
         ++compared;
         if (!same_cmd(rec_[k].c, p.c)) {
           ++differ;
+          const cs_damper_cmd_t& a = rec_[k].c;
+          if (a.mode == p.c.mode && a.mode >= CS_MODE_SA && a.failsafe[0] == p.c.failsafe[0] &&
+              a.failsafe[1] == p.c.failsafe[1]) {
+            ++by_build;
+          }
           std::printf("SEQ %u: recorded %s (line %lu), produced %s\n", p.c.seq,
                       cmd_text(rec_[k].c).c_str(), rec_[k].line, cmd_text(p.c).c_str());
         }
         rec_.erase(rec_.begin(), rec_.begin() + static_cast<std::ptrdiff_t>(k) + 1);
+        prod_.pop_front();
+      } else if (final && p.line >= last_line_) {
+        ++after_end;
+        std::printf("SEQ %u: produced %s (after line %lu), not recorded (after the log's end)\n",
+                    p.c.seq, cmd_text(p.c).c_str(), p.line);
         prod_.pop_front();
       } else if (final || rec_.size() >= kWindow || prod_.size() > kWindow) {
         ++extra;
@@ -317,6 +344,7 @@ class Matcher {
     }
   }
   std::deque<Cmd> rec_, prod_;
+  unsigned long last_line_ = 0;
 };
 
 void print_counts(const char* name, const cs_rx_counts_t& c) {
@@ -338,10 +366,18 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
   unsigned long fed = 0, recorded = 0, unreadable = 0, filtered = 0;
   std::map<std::string, unsigned long> not_fed;  // by what they are
   std::uint64_t refused_before = 0;
+  // What the log says about how it was made. A lockstep ECU (and this replay) makes its
+  // control step on every fifth sample, so each recorded DAMPER_CMD answers the SEQ 5 after
+  // the one before; a real-time ECU ticks on its own clock and answers whichever sample
+  // had arrived when its step fell. And a DAMPER_CMD byte for byte the one before it: a
+  // duplicated frame.
+  std::optional<cs_can_frame_t> last_cmd;
+  unsigned long off_cadence = 0, duplicated = 0, last_line = 0;
   cs_candump_rec_t r;
   cs_candump_status_t got;
   while ((got = log.next(r)) == CS_CANDUMP_OK) {
     const cs_can_frame_t& f = r.frame;
+    last_line = log.line();
     if (only != nullptr && only->count(f.id) == 0U) {
       ++filtered;
       continue;
@@ -369,6 +405,12 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
       const char* why = nullptr;
       if (decode_cmd(f, c, why)) {
         ++recorded;
+        if (last_cmd && std::memcmp(last_cmd->data, f.data, f.len) == 0) {
+          ++duplicated;
+        } else if (last_cmd && c.seq != static_cast<std::uint8_t>(last_cmd->data[4] + 5U)) {  // SEQ
+          ++off_cadence;
+        }
+        last_cmd = f;
         match.recorded(Cmd{c, log.line()});
       } else {
         ++unreadable;
@@ -385,7 +427,7 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
     }
   }
   if (got != CS_CANDUMP_END) return 2;
-  match.finish();
+  match.finish(last_line);
   log.print_warning_totals();
   const cabsusp::hil::EcuNodeStats& s = node.stats();
   std::printf("cabsusp-replay: --ecu: %s: %lu lines, %lu frames read", name.c_str(), log.line(), log.frames());
@@ -412,10 +454,11 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
   const char* verdict = match.compared == 0 ? "NOTHING COMPARED" : same ? "identical" : "DIFFERENT";
   std::printf("cabsusp-replay: --ecu: %lu frames fed, %llu samples, %llu DAMPER_CMD "
               "produced, %lu recorded (%lu unreadable): %lu compared, %lu differ, "
-              "%lu not produced, %lu not recorded: %s\n",
+              "%lu not produced, %lu not recorded (%lu after the log's end): %s\n",
               fed, static_cast<unsigned long long>(s.samples),
               static_cast<unsigned long long>(s.control_steps), recorded + unreadable, unreadable,
-              match.compared, match.differ, match.missing, match.extra, verdict);
+              match.compared, match.differ, match.missing, match.extra + match.after_end,
+              match.after_end, verdict);
   std::fflush(stdout);
   if (match.compared == 0) {
     std::fprintf(stderr,
@@ -427,7 +470,30 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
                                   : "no recorded DAMPER_CMD answers a sample the firmware ticked");
     return 2;
   }
-  if (!same) {
+  // The causes the log shows, each said where it applies. bus.log records nothing of the
+  // build (cabsusp-hil run's summary does): it is suspected only for the differences it
+  // can make, and not in a real-time log, where the timing explains them.
+  if (!same && off_cadence != 0) {
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: %lu of the %lu recorded DAMPER_CMDs do not answer "
+                 "the fifth sample after the one before, as a lockstep ECU's do (or frames were "
+                 "lost): a real-time log (cabsusp-hil run --realtime, a live bus) is not "
+                 "expected to replay identically. There the "
+                 "ECU ticked on its own 1 kHz clock: its control steps took whichever sample "
+                 "had arrived (not every fifth), and a tick without a new whole sample (before "
+                 "the first, or a deadline missed on a busy host) made its inputs stale and its "
+                 "current the fail-safe one; the log has the frames, not those ticks, and the "
+                 "replay ticks once per sample\n",
+                 name.c_str(), off_cadence, recorded);
+  }
+  if (!same && duplicated != 0) {
+    std::fprintf(stderr,
+                 "cabsusp-replay: --ecu: %s: %lu recorded DAMPER_CMDs are byte for byte the one "
+                 "before: the log holds duplicated frames (the firmware rejects a repeated "
+                 "sample, so a copy is not produced)\n",
+                 name.c_str(), duplicated);
+  }
+  if (match.by_build != 0 && off_cadence == 0) {
     const std::string b = cabsusp::hil::ecu_build_options(build);
     std::fprintf(stderr,
                  "cabsusp-replay: --ecu: %s: the firmware here was built with %s; a log of a run "
@@ -469,7 +535,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
   std::set<std::string> names;
   unsigned long n_frames = 0, filtered = 0;
   std::int64_t paced_us = 0;
-  LogReader check(fp, name, max_gap_s, true);
+  LogReader check(fp, name, max_gap_s, true, !o.fast);
   cs_candump_rec_t r;
   cs_candump_status_t got;
   while ((got = check.next(r)) == CS_CANDUMP_OK) {
@@ -507,7 +573,7 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
       std::fprintf(stderr, "%s: cannot read it again: %s\n", name.c_str(), std::strerror(errno));
       return 2;
     }
-    LogReader send(fp, name, max_gap_s, false);
+    LogReader send(fp, name, max_gap_s, false, !o.fast);
     struct timespec t0;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     std::int64_t at_us = 0;  // the schedule: the sum of the (clamped) gaps
@@ -606,9 +672,7 @@ int main(int argc, char** argv) {
       if (!parse_ids(v, only)) return bad_usage("--only needs hex IDs, e.g. 110,111");
       have_only = true;
     } else if (a == "--max-gap") {
-      char* end = nullptr;
-      max_gap_s = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
+      if (!cabsusp::hil::plain_decimal(v, max_gap_s) || !(max_gap_s > 0.0) || max_gap_s > 86400.0) {
         return bad_usage("--max-gap: a number of seconds in (0, 86400], got '" + v + "'");
       }
     } else if (build_option) {
@@ -659,7 +723,7 @@ int main(int argc, char** argv) {
   }
   int status;
   if (ecu) {
-    LogReader reader(fp, log, max_gap_s, true);
+    LogReader reader(fp, log, max_gap_s, true, false);
     status = run_ecu(reader, log, o.only, build);
   } else {
     status = run_replay(fp, log, max_gap_s, o);

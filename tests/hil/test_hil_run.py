@@ -19,7 +19,12 @@ Cases (one ctest each, hil_run_<case>):
                  bus.log.partial and trace.csv.partial parseable up to there (every line whole)
                  and ending at the same sample
   usage          bad usage or input: exit 2 naming the option or file (the build options
-                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike); --help: exit 0
+                 of cabsusp-hil run, cabsusp-ecu and cabsusp-replay --ecu alike), an option
+                 without its value in every program; --help: exit 0, listing only the
+                 options its program takes
+  check          --check: exit 2 without --out as a run; cabsusp-plant hil --check: exit 0
+                 without opening the bus, 2 for a bad scenario, duration or --out, nothing
+                 written; a table of accepted and refused spellings per numeric option
   replay_ecu     cabsusp-replay --log bus.log --ecu reproduces every DAMPER_CMD
   build          --kf, --endstop-zone-mm, --schedule-scale (the ECU's build-time K_F,
                  endstop zone and schedule scale; the scale on the 55 mph bump):
@@ -344,7 +349,81 @@ def case_usage(args):
                        ([args.plant, "--help"], "cabsusp-plant hil")):
         r = subprocess.run(argv, capture_output=True, text=True, check=False)
         check(r.returncode == 0 and what in r.stdout, f"{argv[1:]}: exit {r.returncode}")
-    print("ok: bad usage and input exit 2 naming it; --help exits 0")
+    # each --help lists only the options its program takes: cabsusp-plant hil refuses the
+    # ECU node's build and --bus inproc (its ECU runs elsewhere)
+    r = subprocess.run([args.plant, "hil", "--help"], capture_output=True, text=True, check=False)
+    for absent in ("--kf", "--endstop-zone-mm", "--schedule-scale", "inproc", "in this process"):
+        check(absent not in r.stdout, f"cabsusp-plant hil --help lists {absent!r}, which it refuses")
+    check("--check" in r.stdout and "the bus is not\n                         opened" in r.stdout,
+          "cabsusp-plant hil --help: --check does not say the bus is not opened")
+    r = subprocess.run([h, "run", "--help"], capture_output=True, text=True, check=False)
+    for present in ("--kf", "--endstop-zone-mm", "--schedule-scale", "inproc"):
+        check(present in r.stdout, f"cabsusp-hil run --help does not list {present!r}")
+    # an option given last without its value is named as such, in every program
+    for prog, opts in (([h, "run", "--scenario", "still", "--out", out], ("--duration", "--bsky", "--kf")),
+                       ([args.plant, "hil", "--bus", "vcan0", "--scenario", "still"], ("--duration", "--out")),
+                       ([args.ecu, "--bus", "vcan0"], ("--kf", "--endstop-zone-mm", "--schedule-scale")),
+                       ([args.ecu], ("--bus",)),
+                       ([args.replay, "--log", out], ("--bus", "--max-gap", "--kf"))):
+        for opt in opts:
+            expect2(prog + [opt], f"option {opt} needs a value")
+    print("ok: bad usage and input exit 2 naming it; --help exits 0 listing its program's options")
+
+
+def case_check(args):
+    """--check: what a run needs (--out too), cabsusp-plant hil's without opening the bus,
+    and one number grammar for every numeric option (a table of spellings per option)."""
+    h, out = args.hil, os.path.join(args.workdir, "check-out")
+
+    def expect(argv, code, what):
+        r = subprocess.run(argv, capture_output=True, text=True, check=False)
+        check(r.returncode == code and what in (r.stdout if code == 0 else r.stderr),
+              f"{argv[1:]}: exit {r.returncode}, want {code} with {what!r}\n{r.stdout}{r.stderr}")
+    expect([h, "run", "--check", "--scenario", "still"], 2, "--out is required")
+    expect([h, "run", "--check", "--scenario", "still", "--out", out], 0, "check ok")
+    # no CAN here: without --check it would fail opening vcan0 (exit 1); with it nothing
+    # is opened or written
+    plant_hil = [args.plant, "hil", "--bus", "vcan0", "--check"]
+    expect(plant_hil + ["--scenario", "still", "--out", out], 0, "check ok")
+    expect(plant_hil + ["--scenario", "still"], 0, "bus vcan0 not opened")
+    expect(plant_hil + ["--scenario", "no-such-scenario"], 2, "no-such-scenario")
+    expect(plant_hil + ["--scenario", "still", "--duration", "11"], 2, "past the end of scenario")
+    afile = os.path.join(args.workdir, "check-afile")
+    with open(afile, "w", encoding="ascii") as f:
+        f.write("x\n")
+    expect(plant_hil + ["--scenario", "still", "--out", os.path.join(afile, "sub")], 2, "option --out")
+    check(not os.path.exists(out), "--check wrote --out")
+    # option, scenario, accepted spellings, refused spellings, the refusal's words: integers
+    # are digits only, the rest plain decimals (a minus for the mass, an exponent for --rtol)
+    ints = (" 5", "5 ", "+5", "-5", "5e0", "0x5", "5.0", "")
+    table = (
+        ("--bsky", "still", ("50000", "1000", "1000000"), ints + ("5e4",), "option --bsky: not an integer"),
+        ("--vo", "still", ("100", "1", "10000"), ints, "option --vo: not an integer"),
+        ("--kf", "still", ("1200", "100"), ints + ("1.2e3",), "option --kf: not an integer"),
+        ("--timeout-ms", "still", ("2000", "1"), ints, "option --timeout-ms: not an integer"),
+        ("--road-seed", "road-rough-iso-c", ("5", "0"), ints, "option --road-seed: not an integer"),
+        ("--duration", "still", ("1", "1.5", "0.005", "10"),
+         (" 1", "1 ", "+1", "-1", "0x1p0", "1e0", "1E0", "1.", ".5", "inf", "nan", ""),
+         "option --duration: not a plain decimal"),
+        ("--endstop-zone-mm", "still", ("14.5", "15", "15.000", "1"), (" 15", "+15", "0xF", "1.5e1"),
+         "option --endstop-zone-mm: not a number"),
+        ("--schedule-scale", "still", ("1.5", "0", "4"), (" 1", "+1", "0x1", "1e0"),
+         "option --schedule-scale: not a number"),
+        ("--speed-mph", "road-bump-35mph", ("35", "40.5"), (" 35", "+35", "0x23", "1e1", "3.5e1"),
+         "option --speed-mph: not a plain decimal"),
+        ("--sleeper-mass-kg", "road-sleeper-heavy", ("120", "-100", "0.5"), (" 120", "+120", "1.2e2", "-0x1"),
+         "option --sleeper-mass-kg: not a plain decimal"),
+        ("--rtol", "still", ("1e-8", "0.0001", "1e-10", "5e-4"),
+         (" 1e-8", "1e-8 ", "+1e-8", "1E-8", "1e+-8", "1e", "e-8", "1.e-8", "0x1p-20", "inf", "-1e-8", ""),
+         "option --rtol: not a number"),
+    )
+    for opt, scen, good, bad, msg in table:
+        for v in good:
+            expect([h, "run", "--check", "--scenario", scen, "--out", out, opt, v], 0, "check ok")
+        for v in bad:
+            expect([h, "run", "--check", "--scenario", scen, "--out", out, opt, v], 2, msg)
+    print(f"ok: --check needs --out, cabsusp-plant hil --check opens no bus; "
+          f"{sum(len(t[2]) + len(t[3]) for t in table)} spellings of {len(table)} numeric options")
 
 
 def case_build(args):
@@ -470,8 +549,9 @@ def case_scenario(args):
     farm = copy_with("road-sleeper-heavy", "mass_kg = 120.0\nx_m = -0.8\ny_m = 0.2\nz_m = 0.3",
                      "mass_kg = -500.0\nx_m = 3.0\ny_m = 1.5\nz_m = 2.0")
     expect2(["--scenario", farm], "-copy.toml:sleeper.mass_kg: sleeper load: -500")
-    r = subprocess.run([args.hil, "run", "--check"] + heavy + ["--speed-mph", "50",
-                        "--sleeper-mass-kg", "80"], capture_output=True, text=True, check=False)
+    r = subprocess.run([args.hil, "run", "--check", "--out", os.path.join(args.workdir, "scen-check")]
+                       + heavy + ["--speed-mph", "50", "--sleeper-mass-kg", "80"],
+                       capture_output=True, text=True, check=False)
     check(r.returncode == 0 and r.stdout.rstrip("\n").endswith(
         "scenario_overrides=speed_mph:50,sleeper_mass_kg:80"), f"--check: {r.stdout}{r.stderr}")
     print("ok: --speed-mph/--sleeper-mass-kg: the file's value identical, another value the "
