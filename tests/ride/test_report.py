@@ -70,6 +70,21 @@ class Usage(unittest.TestCase):
         self.assertEqual(report("--help").returncode, 0)
 
 
+class Percentages(unittest.TestCase):
+    def test_no_percentage_of_nothing(self):
+        # Marcu's lab lines divide by MR on's RMS too: a base of 0 is n/a there as well
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from ride import report as rr
+        self.assertEqual(rr.change_pct(1.5, 1.0), 50.0)
+        for x, base in ((1.0, 0.0), (0.0, 0.0), (float("nan"), 1.0), (1.0, None)):
+            self.assertIsNone(rr.change_pct(x, base), (x, base))
+        m = {"accel.a_L_mps2.rms_mps2": 0.0, "displacement.peak_abs_m": 0.0}
+        for scen in ("lab-heave-3.5hz", "lab-heave-7hz"):
+            lines = rr.marcu_lines(scen, [{"config": c, "metrics": m} for c in ("on", "sa")],
+                                   rr.load_marcu())
+            self.assertTrue(any("n/a" in line for line in lines), lines)
+
+
 @unittest.skipUnless(HIL and os.access(HIL, os.X_OK), "CABSUSP_HIL not set")
 class Runs(unittest.TestCase):
     def test_tiny_matrix(self):
@@ -127,6 +142,20 @@ class Runs(unittest.TestCase):
         self.assertIn(f"{max(turn):.3f}", worst_row.replace("*", ""))
         self.assertTrue(os.path.isdir(os.path.join(
             out, "runs", "road-turn-left-25mph__table-3.2__stock__seed2")))
+
+    def test_a_base_of_zero_is_no_percentage(self):
+        # stock's rear-cab RMS is exactly 0 where nothing moved (the cab at rest, a bump
+        # not reached yet): the report is written, the change against it n/a
+        for scen, dur in (("still", "0.3"), ("road-bump-35mph", "0.5")):
+            with self.subTest(scenario=scen):
+                out = tempfile.mkdtemp(prefix="ride_report_")
+                p = self.run_report(out, "--scenarios", scen, "--controllers", "stock,hsac",
+                                    "--duration", dur, "--jobs", "1")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertNotIn("Traceback", p.stderr)
+                with open(os.path.join(out, "README.md")) as f:
+                    self.assertIn("Rear-cab RMS L against stock: hsac n/a.", f.read())
+                self.assertFalse(os.path.exists(os.path.join(out, "partial")))
 
     def test_calibration_files(self):
         out = tempfile.mkdtemp(prefix="ride_report_")

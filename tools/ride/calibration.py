@@ -12,6 +12,7 @@ that per-seed mean, so every row is one statistic of one per-seed quantity.
 """
 
 import csv
+import math
 import os
 import statistics
 
@@ -59,7 +60,7 @@ def table(results, figures):
         for side in ("L", "R", "L/R mean"):
             med, lo, hi = _stats(ours[side])
             tol = cal["mean_tolerance_pct"] if side == "L/R mean" else cal["side_tolerance_pct"]
-            ratio = med / meas[side]
+            ratio = med / meas[side] if meas[side] else math.nan   # no figure: no verdict
             rows.append({"quantity": label, "table": "Table " + tkey[6:].replace("_", "."),
                          "side": side, "unit": unit, "measured": meas[side], "median": med,
                          "min": lo, "max": hi, "ratio": ratio, "tolerance_pct": tol,

@@ -294,6 +294,20 @@ TABLES = [
 ]
 
 
+def change_pct(x, base):
+    """100 (x / base - 1), x against base in percent; None where there is nothing to
+    compare with: a base of 0 (a run that did not move, e.g. a bump not reached in a short
+    --duration) or a value that is not a finite number."""
+    nums = [v for v in (x, base) if isinstance(v, (int, float)) and math.isfinite(v)]
+    if len(nums) < 2 or base == 0:
+        return None
+    return 100.0 * (x / base - 1.0)
+
+
+def _pct(v, fmt="+.1f"):
+    return "n/a" if v is None else f"{v:{fmt}} %"
+
+
 def _best(values, better):
     vals = [v for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
     if not vals or better is None:
@@ -383,18 +397,20 @@ def marcu_lines(scen, rows, marcu):
                 if c not in by:
                     continue
                 v = by[c]["accel.a_L_mps2.rms_mps2"]
-                cut = 100.0 * (1.0 - v / b)
+                change = change_pct(v, b)
+                cut = None if change is None else -change
                 dd = by[c]["displacement.peak_abs_m"] * 1e3
                 db = base["displacement.peak_abs_m"] * 1e3
-                out.append(f"| {c} | {v:.3f} | {cut:.1f} % | {lo:g}–{hi:g} % | "
-                           f"{cut / mid:.2f} | {dd:.1f} vs {db:.1f} |")
+                ratio = "n/a" if cut is None else f"{cut / mid:.2f}"
+                out.append(f"| {c} | {v:.3f} | {_pct(cut, '.1f')} | {lo:g}–{hi:g} % | "
+                           f"{ratio} | {dd:.1f} vs {db:.1f} |")
     for key in ("lab_above", "lab_random"):
         s = marcu[key]
         if scen in s["scenarios"]:
             out.append(f"Marcu (2009) {s['source']}: {s['claim']}.")
             if "on" in by:
                 b = by["on"]["accel.a_L_mps2.rms_mps2"]
-                parts = [f"{c} {100 * (by[c]['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+                parts = [f"{c} {_pct(change_pct(by[c]['accel.a_L_mps2.rms_mps2'], b))}"
                          for c in ("off", "stock", "sa", "nj10", "nj100", "hsac") if c in by]
                 out.append(f"- Ours, rear-cab RMS L against MR on: {', '.join(parts)}.")
     for key in ("bump_35mph", "bump_55mph", "turns"):
@@ -405,7 +421,8 @@ def marcu_lines(scen, rows, marcu):
         if "peak_abs_d_mm" in s:
             ref = s["peak_abs_d_mm"]
             parts = [f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm "
-                     f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})"
+                     f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})" if ref else
+                     f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm (ratio n/a)"
                      for c in s["peak_abs_d_configs"] if c in by]
             if parts:
                 out.append(f"- Marcu (2009): at most {ref:g} mm of stroke; ours, peak abs(d): "
@@ -444,7 +461,7 @@ def marcu_lines(scen, rows, marcu):
                             m[pre + "peak_neg_mps2"]]
                 cells = []
                 for o, s in zip(ours, vals):
-                    cells += [f"{o:.2f}", f"{s:.2f}", f"{o / s:.2f}" if s else "–"]
+                    cells += [f"{o:.2f}", f"{s:.2f}", f"{o / s:.2f}" if s else "n/a"]
                 out.append(f"| {ch} | {c} | " + " | ".join(cells) + " |")
     return out
 
@@ -536,7 +553,8 @@ def headline(groups):
                                                           else "stock")), None)
         if base is not None:
             b = base["metrics"]["accel.a_L_mps2.rms_mps2"]
-            parts = [f"{r['config']} {100 * (r['metrics']['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+            parts = [f"{r['config']} "
+                     f"{_pct(change_pct(r['metrics']['accel.a_L_mps2.rms_mps2'], b))}"
                      for r in rows if r is not base]
             out.append("")
             out.append(f"Rear-cab RMS L against {base['config']}: " + ", ".join(parts) + ".")
