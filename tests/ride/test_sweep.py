@@ -727,6 +727,40 @@ class BadInput(unittest.TestCase):
         self.check(ok + f'params = ["table-3.2", "{params}"]\n',
                    "FILE:axes.params:", "both named 'table-3.2'")
 
+    def test_not_utf8(self):
+        # a file of another encoding: exit 2 naming FILE:LINE, no traceback
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "latin1.toml")
+            with open(path, "wb") as f:
+                f.write(b'[axes]\nscenarios = ["still"] # caf\xe9\ncontrollers = ["stock"]\n')
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                rc = sweep.main([path, "--out", os.path.join(d, "out")])
+            self.assertEqual(rc, 2, err.getvalue())
+            self.assertEqual(err.getvalue(), f"ride-sweep: {path}:2: not UTF-8 (byte 0xE9)\n")
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+    @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+    def test_results_not_utf8(self):
+        # the results table of a sweep to resume: refused and kept, before any run
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ok.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 0.1\n[axes]\nscenarios = ["still"]\n'
+                        'controllers = ["stock"]\n')
+            out = os.path.join(d, "out")
+            os.makedirs(out)
+            table = os.path.join(out, "results.csv")
+            text = (",".join(sweep.HEAD) + "\nx\xe9\n").encode("latin-1")
+            with open(table, "wb") as f:
+                f.write(text)
+            p = run_sweep(path, out)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(f"{table}:2: not UTF-8 (byte 0xE9)", p.stderr)
+            self.assertNotIn("Traceback", p.stderr)
+            with open(table, "rb") as f:
+                self.assertEqual(f.read(), text)
+
     @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
     def test_duration_past_the_end_and_the_cli(self):
         with tempfile.TemporaryDirectory() as d:

@@ -301,6 +301,12 @@ class BadFiles(unittest.TestCase):
         self.edit_line(4, "t_s", "0.0025")
         self.assertTraceError("column t_s: non-uniform sampling")
 
+    def test_not_utf8(self):
+        with open(self.path, "wb") as f:
+            f.write(b"t_s,a_L_mps2\n0,1\n0.001,caf\xe9\n")
+        self.assertEqual(self.assertTraceError(":3: not UTF-8"),
+                         f"{self.path}:3: not UTF-8 (byte 0xE9)")
+
     def test_unreadable(self):
         absent = os.path.join(self.tmp.name, "absent.csv")
         self.assertTraceError("cannot read", lambda: tracefile.read_trace(absent), absent)

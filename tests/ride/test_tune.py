@@ -625,6 +625,40 @@ class BadInput(unittest.TestCase):
                 self.assertEqual(rc, 2, err.getvalue())
                 self.assertIn(f"{out}/search.json: missing", err.getvalue())
 
+    def test_not_utf8(self):
+        # the tune file, a trials.csv or a search.json of another encoding: exit 2 naming
+        # FILE:LINE, the files kept
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "latin1.toml")
+            with open(path, "wb") as f:
+                f.write(self.OK.replace("[search]", "[search] # caf\xe9").encode("latin-1"))
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                rc = tune.main([path, "--out", os.path.join(d, "out")])
+            self.assertEqual(rc, 2, err.getvalue())
+            self.assertEqual(err.getvalue(), f"ride-tune: {path}:4: not UTF-8 (byte 0xE9)\n")
+            with open(path, "w") as f:
+                f.write(self.OK)
+            out = os.path.join(d, "out")
+            os.makedirs(out)
+            record = os.path.join(out, "search.json")
+            tune.write_record(record, tune.search_record(*tune.load(path)))
+            trials = os.path.join(out, "trials.csv")
+            for name, text in ((trials, ",".join(tune.HEAD) + "\n0,x\xe9\n"),
+                               (record, '{"run": "caf\xe9"}\n')):
+                with open(trials, "w") as f:
+                    f.write(",".join(tune.HEAD) + "\n")
+                with open(name, "wb") as f:
+                    f.write(text.encode("latin-1"))
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err):
+                    rc = tune.main([path, "--out", out])
+                self.assertEqual(rc, 2, err.getvalue())
+                line = 2 if name == trials else 1
+                self.assertIn(f"{name}:{line}: not UTF-8 (byte 0xE9)", err.getvalue())
+                with open(name, "rb") as f:
+                    self.assertEqual(f.read(), text.encode("latin-1"))
+
     def test_a_foreign_table_is_kept(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "ok.toml")

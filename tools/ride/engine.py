@@ -77,7 +77,8 @@ def execute(cmd, timeout_s, keep_dir, post, post_arg):
     t0 = time.monotonic()
     try:
         try:
-            p = subprocess.run(full, capture_output=True, text=True, timeout=timeout_s,
+            p = subprocess.run(full, capture_output=True, text=True, errors="replace",
+                               timeout=timeout_s,
                                preexec_fn=_die_with_parent if sys.platform == "linux"
                                else None)
             res.update(returncode=p.returncode, stderr=p.stderr, summary=p.stdout.strip())

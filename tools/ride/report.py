@@ -35,6 +35,7 @@ file, --duration past a scenario's end, named), nothing written.
 import argparse
 import concurrent.futures as cf
 import csv
+import functools
 import math
 import os
 import shutil
@@ -103,6 +104,22 @@ DIAG_OVERRANGE_ACC = 0x008
 
 class UsageError(Exception):
     pass
+
+
+def utf8_text(path, data, error=UsageError):
+    """The bytes of the file at path as text; error("PATH:LINE: not UTF-8 ...") if they
+    are not UTF-8 (every file the ride tools read is)."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise error(f"{path}:{line}: not UTF-8 (byte 0x{data[e.start]:02X})") from None
+
+
+def read_text(path, error=UsageError):
+    """The file at path as UTF-8 text (newlines as they are, as csv wants them)."""
+    with open(path, "rb") as f:
+        return utf8_text(path, f.read(), error)
 
 
 def default_params(scenario):
@@ -369,9 +386,16 @@ def clipping_lines(rows):
     return lines
 
 
+@functools.cache
 def load_marcu():
-    with open(MARCU_FIGURES, "rb") as f:
-        return tomllib.load(f)
+    """marcu_figures.toml; UsageError naming it if it cannot be read (checked before any
+    run: the report and the calibration need it at the end)."""
+    try:
+        return tomllib.loads(read_text(MARCU_FIGURES))
+    except OSError as e:
+        raise UsageError(f"{MARCU_FIGURES}: cannot read: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise UsageError(f"{MARCU_FIGURES}: not TOML: {e}") from None
 
 
 def marcu_lines(scen, rows, marcu):
@@ -754,7 +778,7 @@ def check_runs(hil, runs, duration, jobs):
         cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", p]
         if duration is not None:
             cmd += ["--duration", f"{duration:g}"]
-        r = subprocess.run(cmd, capture_output=True, text=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace")
         return pair, r
 
     with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
@@ -811,9 +835,9 @@ def main(argv=None):
     except SystemExit as e:      # argparse: --help 0, bad option 2
         return 0 if not e.code else 2
     split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
-    cal = load_marcu()["calibration"] if a.calibration else None
     previous = {}
     try:
+        cal = load_marcu()["calibration"] if a.calibration else None
         if cal:
             mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
                      if o in given]

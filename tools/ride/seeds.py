@@ -69,7 +69,7 @@ def has_iso_components(path):
     try:
         with open(path, "rb") as f:
             doc = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError):
+    except (OSError, ValueError):   # TOMLDecodeError, UnicodeDecodeError
         return False
     road = doc.get("road")
     return isinstance(road, dict) and bool(road.get("iso8608"))

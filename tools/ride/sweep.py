@@ -63,7 +63,7 @@ import numpy as np
 from . import engine, metrics, seeds
 from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, Stopped, UsageError, _exists,
                      _scenario_path, catch_stop_signals, default_params, expand_configs,
-                     extra_metrics, find_hil, restore_signals, scenario_name,
+                     extra_metrics, find_hil, read_text, restore_signals, scenario_name,
                      write_row_whole)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
@@ -157,8 +157,7 @@ def load(path, tables=()):
     in a stable order (scenario, params, configuration, seed); `tables`: other top-level
     tables a caller reads itself (ride-tune's [search]). SweepError naming FILE:KEY."""
     try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
+        doc = tomllib.loads(read_text(path, SweepError))
     except OSError as e:
         raise SweepError(f"{path}: cannot read: {e.strerror}") from None
     except tomllib.TOMLDecodeError as e:
@@ -306,7 +305,7 @@ def scenario_takes(path):
     try:
         with open(path, "rb") as f:
             doc = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError):
+    except (OSError, ValueError):   # TOMLDecodeError, UnicodeDecodeError
         doc = {}
     inp = doc.get("input")
     return {"speed_mph": isinstance(inp, dict) and inp.get("kind") == "road",
@@ -365,7 +364,7 @@ def check(hil, path, sweep):
         cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", pp, *opts]
         if sweep["duration_s"] is not None:
             cmd += ["--duration", f"{sweep['duration_s']:g}"]
-        r = subprocess.run(cmd, capture_output=True, text=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace")
         if r.returncode != 0:
             first = next((l for l in r.stderr.splitlines() if l.strip()), "")
             key = ("run.duration_s" if "past the end" in first else
@@ -388,8 +387,7 @@ def read_results(path):
     rows = {}
     if not os.path.exists(path):
         return rows
-    with open(path, newline="") as f:
-        text = f.read()
+    text = read_text(path, SweepError)
     if not text.endswith("\n"):      # a row cut short by a crash: its last value may be too
         text = text[:text.rfind("\n") + 1]
     r = csv.reader(text.splitlines(keepends=True))

@@ -6,6 +6,7 @@ column names, then one line per sample of comma-separated numbers, all the same 
 Lines starting with '#' before the header and blank lines are skipped.
 NPY (`--out F.npy`, `cabsusp-hil run --trace-format npy`; a path ending in .npy): a
 one-dimensional structured array, one numeric field per column, named as in the CSV.
+A CSV file is UTF-8 (`FILE:LINE: not UTF-8` otherwise).
 Either way column `t_s` (time, s) is required and must increase with a uniform step
 (within 1 %); every value must be a finite number. Errors are `TraceError`s whose text is
 `FILE: what` or `FILE:LINE: what` (CSV: LINE counts from 1, the header included; NPY:
@@ -156,10 +157,15 @@ def read_trace(path, required=()):
         names, data, numbers = _read_npy(path, required)
         return _checked_time(path, names, data, numbers)
     try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except (OSError, UnicodeDecodeError) as e:
-        raise TraceError(path, f"cannot read: {getattr(e, 'strerror', None) or e}") from None
+        with open(path, "rb") as f:
+            raw = f.read()
+    except OSError as e:
+        raise TraceError(path, f"cannot read: {e.strerror}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise TraceError(path, f"not UTF-8 (byte 0x{raw[e.start]:02X})",
+                         raw.count(b"\n", 0, e.start) + 1) from None
     lines = text.splitlines()
     header_line, names = _header(path, lines)
     for name in (TIME_COLUMN,) + tuple(required):

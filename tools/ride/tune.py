@@ -60,7 +60,7 @@ import time
 import numpy as np
 
 from . import ecu_config, engine, sweep
-from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
+from .report import Stopped, catch_stop_signals, read_text, restore_signals, write_row_whole
 
 SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale")
 SEARCH_KEYS = {"trials", "batch", "impact_penalty_mps2", "sampler_seed", *SEARCHED}
@@ -195,8 +195,7 @@ def pareto_front(points):
 
 def read_trials(path):
     """DIR/trials.csv -> [row dict]; a row cut short by a crash is dropped."""
-    with open(path, newline="") as f:
-        text = f.read()
+    text = read_text(path, sweep.SweepError)
     if not text.endswith("\n"):
         text = text[:text.rfind("\n") + 1]
     r = csv.reader(text.splitlines(keepends=True))
@@ -263,8 +262,7 @@ def check_record(path, record):
     """DIR/search.json against this search's record (as JSON: a TOML value the same way):
     SweepError naming PATH:KEY of the first that differs, or if it is missing or bad."""
     try:
-        with open(path) as f:
-            old = json.load(f)
+        old = json.loads(read_text(path, sweep.SweepError))
     except FileNotFoundError:
         raise sweep.SweepError(f"{path}: missing: the trials.csv beside it cannot be checked "
                                "to be of this search; use another --out") from None
