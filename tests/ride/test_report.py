@@ -50,6 +50,27 @@ class Usage(unittest.TestCase):
                 self.assertIn("--road-seeds", p.stderr)
                 self.assertIn(what, p.stderr)
 
+    def test_empty_lists_and_items(self):
+        # '' is no list (it ran the whole matrix), 'a,' has an empty item, 'a,a' a repeat;
+        # an empty path or interface names nothing
+        for opt, text, what in (("--scenarios", "", "--scenarios: empty list"),
+                                ("--controllers", "", "--controllers: empty list"),
+                                ("--params", " , ", "--params: empty list"),
+                                ("--controllers", "stock,", "--controllers 'stock,': an empty"),
+                                ("--scenarios", "still,,route", "an empty item"),
+                                ("--controllers", "stock,stock", "'stock' given twice"),
+                                ("--road-seeds", "", "--road-seeds: empty seed list"),
+                                ("--road-seeds", "1,", "--road-seeds: '' is not a seed"),
+                                ("--bus", "", "--bus: empty"), ("--out", "", "--out: empty"),
+                                ("--scheduler", "", "--scheduler: empty")):
+            with self.subTest(opt=opt, text=text):
+                args = [opt, text] + ([] if opt == "--out" else ["--out", tempfile.mkdtemp()])
+                p = report(*args)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(p.stderr, f"ride-report: {p.stderr[13:]}")
+                self.assertIn(what, p.stderr)
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+
     def test_two_scenarios_of_one_name(self):
         # "route" and a path to route.toml would be one run key and one run folder
         path = os.path.join(ROOT, "plant", "scenarios", "route.toml")

@@ -727,6 +727,23 @@ class BadInput(unittest.TestCase):
         self.check(ok + f'params = ["table-3.2", "{params}"]\n',
                    "FILE:axes.params:", "both named 'table-3.2'")
 
+    def test_empty_options(self):
+        # an --out of '' would be the working directory; '' names no build or cluster
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ok.toml")
+            with open(path, "w") as f:
+                f.write('[axes]\nscenarios = ["still"]\ncontrollers = ["stock"]\n')
+            for opt in ("--out", "--build", "--scheduler", "--scheduler-file"):
+                with self.subTest(opt=opt):
+                    args = [path, opt, ""] + ([] if opt == "--out" else
+                                              ["--out", os.path.join(d, "out")])
+                    err = io.StringIO()
+                    with contextlib.redirect_stderr(err):
+                        rc = sweep.main(args)
+                    self.assertEqual(rc, 2, err.getvalue())
+                    self.assertEqual(err.getvalue(), f"ride-sweep: {opt}: empty\n")
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
     def test_not_utf8(self):
         # a file of another encoding: exit 2 naming FILE:LINE, no traceback
         with tempfile.TemporaryDirectory() as d:

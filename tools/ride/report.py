@@ -14,7 +14,9 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
 report the median and the worst over the road seeds (tools/ride/seeds.py). --calibration runs
 stock on route (table-3.2) over road seeds 1-10 (or --road-seeds) and prints the table
 against Marcu (2009) Tables 7.6/7.7, also OUT/calibration.md and .csv
-(tools/ride/calibration.py). A malformed seed list exits 2.
+(tools/ride/calibration.py). A malformed seed list exits 2, as does a comma list
+(--scenarios, --controllers, --params) that is empty, has an empty item ('a,') or an
+item twice, and an empty --out, --bus, --build or --scheduler.
 
 The runs go to the run engine (tools/ride/engine.py, dask.distributed): a LocalCluster of
 --jobs workers by default, or an existing cluster with --scheduler tcp://HOST:PORT or
@@ -694,6 +696,30 @@ def find_hil(build):
     return None
 
 
+def split_list(option, text):
+    """A comma list option -> [item], or None when the option is not given. UsageError on
+    an empty list, an empty item ('a,', 'a,,b') or an item given twice: each would
+    otherwise stand for something not asked (the whole matrix, a run twice)."""
+    if text is None:
+        return None
+    items = [x.strip() for x in text.split(",")]
+    if not any(items):
+        raise UsageError(f"{option}: empty list")
+    if not all(items):
+        raise UsageError(f"{option} {text!r}: an empty item")
+    twice = next((x for i, x in enumerate(items) if x in items[:i]), None)
+    if twice is not None:
+        raise UsageError(f"{option}: {twice!r} given twice")
+    return items
+
+
+def nonempty(option, text):
+    """An option's value that names something: UsageError if it is empty."""
+    if text is not None and not text.strip():
+        raise UsageError(f"{option}: empty")
+    return text
+
+
 def parse_args(argv):
     paras = __doc__.split("\n\n")
     ap = argparse.ArgumentParser(prog="ride-report", description=paras[0],
@@ -834,9 +860,12 @@ def main(argv=None):
         a = parse_args(argv)
     except SystemExit as e:      # argparse: --help 0, bad option 2
         return 0 if not e.code else 2
-    split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
     previous = {}
     try:
+        for opt, v in (("--out", a.out), ("--bus", a.bus), ("--build", a.build),
+                       ("--matrix", a.matrix), ("--scheduler", a.scheduler),
+                       ("--scheduler-file", a.scheduler_file)):
+            nonempty(opt, v)
         cal = load_marcu()["calibration"] if a.calibration else None
         if cal:
             mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
@@ -846,8 +875,9 @@ def main(argv=None):
                                  f"({cal['params']}); it takes no {mixed[0]}")
             runs = build_matrix("full", [cal["scenario"]], [cal["config"]], [cal["params"]])
         else:
-            runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers),
-                                split(a.params))
+            runs = build_matrix(a.matrix, split_list("--scenarios", a.scenarios),
+                                split_list("--controllers", a.controllers),
+                                split_list("--params", a.params))
         seed_list = None
         if a.road_seeds is not None or cal:
             try:

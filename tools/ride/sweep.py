@@ -555,6 +555,15 @@ def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
     return ap
 
 
+def tool_options(a):
+    """The options both tools check first: a path or address given empty names nothing
+    (an --out of '' would be the working directory's files). SweepError."""
+    for opt, v in (("--out", a.out), ("--build", a.build), ("--scheduler", a.scheduler),
+                   ("--scheduler-file", a.scheduler_file)):
+        if v is not None and not v.strip():
+            raise SweepError(f"{opt}: empty")
+
+
 def tool_setup(a, sw):
     """What both tools check before anything runs: --jobs, --out, the cabsusp-hil binary
     and its --check of every scenario. Returns the binary; SweepError otherwise."""
@@ -586,6 +595,7 @@ def main(argv=None):
     except SystemExit as e:
         return 0 if not e.code else 2
     try:
+        tool_options(a)
         sweep = load(a.file)
         hil = tool_setup(a, sweep)
         out = a.out

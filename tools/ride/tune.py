@@ -459,6 +459,7 @@ def main(argv=None):
     except SystemExit as e:
         return 0 if not e.code else 2
     try:
+        sweep.tool_options(a)
         sw, cfg = load(a.file)
         path = os.path.join(a.out, "trials.csv")
         record = search_record(sw, cfg)
