@@ -84,6 +84,10 @@ class Usage(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("--calibration runs stock on route", p.stderr)
         self.assertIn("--scenarios", p.stderr)
+        # nor a shorter run: Marcu's figures are of the whole route
+        p = report("--calibration", "--duration", "5", "--out", tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("it takes no --duration", p.stderr)
 
     def test_unknown_matrix_and_option(self):
         self.assertEqual(report("--matrix", "huge").returncode, 2)
@@ -180,8 +184,7 @@ class Runs(unittest.TestCase):
 
     def test_calibration_files(self):
         out = tempfile.mkdtemp(prefix="ride_report_")
-        p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--duration", "1",
-                            "--jobs", "2")
+        p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--jobs", "2")
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(os.path.join(out, "calibration.csv")) as f:
             rows = list(csv.DictReader(f))

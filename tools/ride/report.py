@@ -8,6 +8,7 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
                       [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
                       [--keep-traces] [--road-seeds LIST] [--scheduler ADDR]
     tools/ride-report --calibration [--road-seeds LIST] [--out DIR] [--jobs N]
+                      (no --duration: Marcu's figures are of whole runs)
 
 --road-seeds LIST (1-10, 1,2,5) runs each scenario with ISO 8608 components once per
 `--road-seed` (the others once, with a note); summary.csv has a road_seed column, the
@@ -868,8 +869,10 @@ def main(argv=None):
             nonempty(opt, v)
         cal = load_marcu()["calibration"] if a.calibration else None
         if cal:
-            mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
-                     if o in given]
+            # --duration too: Marcu's figures are of whole runs, a shorter one is no
+            # calibration
+            mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params",
+                                 "--duration") if o in given]
             if mixed:
                 raise UsageError(f"--calibration runs {cal['config']} on {cal['scenario']} "
                                  f"({cal['params']}); it takes no {mixed[0]}")
