@@ -182,6 +182,26 @@ class Runs(unittest.TestCase):
                     self.assertIn("Rear-cab RMS L against stock: hsac n/a.", f.read())
                 self.assertFalse(os.path.exists(os.path.join(out, "partial")))
 
+    def test_which_cabsusp_hil(self):
+        # an explicit --build wins over $CABSUSP_HIL; a $CABSUSP_HIL that is not an
+        # executable is refused, not passed over for build/host's binary
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        args = ("--scenarios", "still", "--controllers", "stock", "--duration", "0.1",
+                "--jobs", "1")
+        for bad in ("/nonexist/hil", out, ""):
+            with self.subTest(env=bad):
+                p = self.run_report(out, *args, hil=bad)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(p.stderr, f"ride-report: $CABSUSP_HIL {bad!r}: not an "
+                                 "executable file (unset it to use build/host, or give "
+                                 "--build)\n")
+        build = os.path.dirname(os.path.dirname(os.path.abspath(HIL)))
+        p = self.run_report(out, *args, "--build", build, hil="/nonexist/hil")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = self.run_report(out, *args, "--build", out)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(f"--build {out}: no cabsusp-hil in {out}/hil", p.stderr)
+
     def test_calibration_files(self):
         out = tempfile.mkdtemp(prefix="ride_report_")
         p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--jobs", "2")
@@ -237,7 +257,7 @@ class Runs(unittest.TestCase):
     def run_report(self, out, *args, hil=None):
         return subprocess.run([sys.executable, TOOL, *args, "--out", out, "--quiet"],
                               capture_output=True, text=True, timeout=120,
-                              env={**os.environ, "CABSUSP_HIL": hil or HIL})
+                              env={**os.environ, "CABSUSP_HIL": HIL if hil is None else hil})
 
     def old_report(self):
         out = tempfile.mkdtemp(prefix="ride_report_")

@@ -742,6 +742,14 @@ class BadInput(unittest.TestCase):
                         rc = sweep.main(args)
                     self.assertEqual(rc, 2, err.getvalue())
                     self.assertEqual(err.getvalue(), f"ride-sweep: {opt}: empty\n")
+            # a $CABSUSP_HIL that is not an executable is refused, not passed over
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err), \
+                    unittest.mock.patch.dict(os.environ, {"CABSUSP_HIL": "/nonexist/hil"}):
+                rc = sweep.main([path, "--out", os.path.join(d, "out")])
+            self.assertEqual(rc, 2, err.getvalue())
+            self.assertIn("$CABSUSP_HIL '/nonexist/hil': not an executable file",
+                          err.getvalue())
             self.assertFalse(os.path.exists(os.path.join(d, "out")))
 
     def test_not_utf8(self):

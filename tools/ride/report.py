@@ -690,11 +690,35 @@ def progress(done, total, failed, t0, last):
     sys.stderr.flush()
 
 
-def find_hil(build):
-    for cand in (os.environ.get("CABSUSP_HIL"), os.path.join(build, "hil", "cabsusp-hil")):
-        if cand and os.access(cand, os.X_OK):
-            return cand
-    return None
+DEFAULT_BUILD = os.path.join(ROOT, "build", "host")
+
+
+def _executable(path):
+    return os.path.isfile(path) and os.access(path, os.X_OK)
+
+
+def find_hil(build, error=UsageError):
+    """The cabsusp-hil to run: BUILD/hil/cabsusp-hil of an explicit --build, else
+    $CABSUSP_HIL when it is set, else build/host's. error(...) naming where it looked
+    when that one is not an executable file (no fallback to another binary: a run of
+    the wrong build is worse than none)."""
+    if build is not None:
+        cand = os.path.join(build, "hil", "cabsusp-hil")
+        if not _executable(cand):
+            raise error(f"--build {build}: no cabsusp-hil in {build}/hil (build first: "
+                        "make build)")
+        return cand
+    env = os.environ.get("CABSUSP_HIL")
+    if env is not None:
+        if not _executable(env):
+            raise error(f"$CABSUSP_HIL {env!r}: not an executable file (unset it to use "
+                        "build/host, or give --build)")
+        return env
+    cand = os.path.join(DEFAULT_BUILD, "hil", "cabsusp-hil")
+    if not _executable(cand):
+        raise error(f"no cabsusp-hil in {DEFAULT_BUILD}/hil (build first: make build; or "
+                    "--build DIR, $CABSUSP_HIL)")
+    return cand
 
 
 def split_list(option, text):
@@ -740,8 +764,8 @@ def parse_args(argv):
     ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
     ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
                     "kernel has it (runs one at a time: one bus), or auto")
-    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
-                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
+                    "$CABSUSP_HIL if set, else build/host)")
     ap.add_argument("--keep-traces", action="store_true",
                     help="keep every run's trace.npy and bus.log under OUT/runs/")
     ap.add_argument("--quiet", action="store_true", help="no headline on stdout")
@@ -899,8 +923,6 @@ def main(argv=None):
             raise UsageError(f"--bus {bus}: no such interface on this kernel (use inproc)")
         check_out(a.out)
         hil = find_hil(a.build)
-        if hil is None:
-            raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
         check_runs(hil, runs, a.duration, a.jobs)
         jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
         # the handlers first: a signal while the cluster starts closes what it started

@@ -61,7 +61,7 @@ import tomllib
 import numpy as np
 
 from . import engine, metrics, seeds
-from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, Stopped, UsageError, _exists,
+from .report import (CONFIGS, PARAMS_DIR, SCENARIO_DIR, Stopped, UsageError, _exists,
                      _scenario_path, catch_stop_signals, default_params, expand_configs,
                      extra_metrics, find_hil, read_text, restore_signals, scenario_name,
                      write_row_whole)
@@ -549,8 +549,8 @@ def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
-                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
+                    "$CABSUSP_HIL if set, else build/host)")
     ap.add_argument("--quiet", action="store_true", help=quiet_help)
     return ap
 
@@ -573,9 +573,7 @@ def tool_setup(a, sw):
         raise SweepError(f"--out {a.out}: exists and is not a directory")
     if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
         raise SweepError(f"--out {a.out}: its parent directory does not exist")
-    hil = find_hil(a.build)
-    if hil is None:
-        raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+    hil = find_hil(a.build, SweepError)
     check(hil, a.file, sw)
     return hil
 
