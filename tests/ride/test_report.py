@@ -71,6 +71,15 @@ class Usage(unittest.TestCase):
                 self.assertIn(what, p.stderr)
                 self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
 
+    def test_duration_too_short_for_the_metrics(self):
+        # refused before any run: a trace of 6 samples has no PSD, every run would fail
+        for d in ("0.005", "0.0069"):
+            p = report("--scenarios", "still", "--controllers", "stock", "--duration", d,
+                       "--out", tempfile.mkdtemp())
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(p.stderr, f"ride-report: --duration: {d} s is too short: at least "
+                             "0.007 s (the metrics need 8 samples of 1 ms)\n")
+
     def test_two_scenarios_of_one_name(self):
         # "route" and a path to route.toml would be one run key and one run folder
         path = os.path.join(ROOT, "plant", "scenarios", "route.toml")

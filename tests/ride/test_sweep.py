@@ -697,6 +697,9 @@ class BadInput(unittest.TestCase):
         self.check(ok + "[sweep]\n", "FILE:sweep: unknown key")
         self.check(ok + "[run]\nduraton_s = 1\n", "FILE:run.duraton_s: unknown key")
         self.check(ok + "[run]\nduration_s = -1\n", "FILE:run.duration_s:")
+        # a trace of 6 samples has no PSD: every run would fail its metrics
+        self.check(ok + "[run]\nduration_s = 0.005\n", "FILE:run.duration_s: 0.005 s is too "
+                   "short: at least 0.007 s (the metrics need 8 samples of 1 ms)")
         self.check(ok.replace("lab-heave-3.5hz", "no-such-road"),
                    "FILE:axes.scenarios: unknown scenario 'no-such-road'")
         self.check(ok.replace('"stock"', '"skyhook"'), "FILE:axes.controllers: unknown")

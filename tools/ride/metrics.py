@@ -165,6 +165,7 @@ def comfort_reaction(aw_mps2):
 # --- power spectral density ------------------------------------------------------------
 
 PSD_SEGMENT_S = 4.096  # Welch segment: 4096 samples at 1 kHz, 0.244 Hz resolution
+PSD_MIN_SAMPLES = 8    # the shortest record welch_psd takes (a shorter one has no spectrum)
 
 
 def welch_psd(x, fs_hz, segment_s=PSD_SEGMENT_S):
@@ -178,7 +179,7 @@ def welch_psd(x, fs_hz, segment_s=PSD_SEGMENT_S):
     """
     x = np.asarray(x, dtype=float)
     nperseg = min(x.size, int(round(segment_s * fs_hz)))
-    if nperseg < 8:
+    if nperseg < PSD_MIN_SAMPLES:
         raise ValueError(f"record of {x.size} samples is too short for a PSD")
     f, p = signal.welch(x, fs=fs_hz, window="hann", nperseg=nperseg,
                         noverlap=nperseg // 2, detrend="constant",

@@ -32,7 +32,8 @@ missing (its parent must exist).
 Exit status: 0 ok; 1 a run failed (named, with the tail of its stderr; OUT is left as it
 was, the report of the runs that worked is in OUT/partial) or a signal stopped it (OUT left
 as it was); 2 bad usage or bad input (unknown scenario, params or configuration, a bad
-file, --duration past a scenario's end, named), nothing written.
+file, --duration past a scenario's end or under 0.007 s, the shortest trace the metrics
+take: 8 samples of 1 ms, named), nothing written.
 """
 
 import argparse
@@ -103,6 +104,23 @@ ADC_RAIL = 65535
 # ECU_STATUS DIAG bit "accelerometer over range" (FAILSAFE_DIAG_OVERRANGE_ACC): the side
 # stays on its controller; every other bit is a fault or a recovery (fail-safe)
 DIAG_OVERRANGE_ACC = 0x008
+
+
+# cabsusp-hil traces one row per 1 ms sample (hil/README.md, "Lockstep"): the shortest
+# --duration whose trace the metrics take (run_metrics: a PSD per channel)
+HIL_SAMPLE_S = 0.001
+MIN_DURATION_S = (metrics.PSD_MIN_SAMPLES - 1) * HIL_SAMPLE_S
+
+
+def duration_error(value):
+    """What is wrong with a --duration / run.duration_s of `value` s, or None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and value > 0):
+        return "a number of seconds > 0"
+    if value < MIN_DURATION_S - 1e-12:
+        return (f"{value:g} s is too short: at least {MIN_DURATION_S:g} s (the metrics need "
+                f"{metrics.PSD_MIN_SAMPLES} samples of {HIL_SAMPLE_S * 1e3:g} ms)")
+    return None
 
 
 class UsageError(Exception):
@@ -761,7 +779,9 @@ def parse_args(argv):
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                     help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
-    ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
+    ap.add_argument("--duration", type=float, help="simulated seconds per run (override; at "
+                    f"least {MIN_DURATION_S:g} s: the metrics need "
+                    f"{metrics.PSD_MIN_SAMPLES} samples)")
     ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
                     "kernel has it (runs one at a time: one bus), or auto")
     ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
@@ -914,8 +934,8 @@ def main(argv=None):
                 raise UsageError(f"--road-seeds: {e}") from None
         if a.jobs < 1:
             raise UsageError("--jobs must be at least 1")
-        if a.duration is not None and not (math.isfinite(a.duration) and a.duration > 0):
-            raise UsageError("--duration must be a number of seconds > 0")
+        if a.duration is not None and duration_error(a.duration):
+            raise UsageError(f"--duration: {duration_error(a.duration)}")
         bus = a.bus
         if bus == "auto":
             bus = "vcan0" if os.path.exists("/sys/class/net/vcan0") else "inproc"

@@ -9,7 +9,8 @@ configuration. See tools/ride/README.md ("Sweeps").
 The sweep file:
 
     [run]                            # optional
-    duration_s = 2.0                 # --duration of every run (default: the scenario's)
+    duration_s = 2.0                 # --duration of every run (default: the scenario's;
+                                     # at least 0.007: the metrics need 8 samples)
     timeout_s = 600                  # per run (default 3600): past it the run fails
     [axes]
     scenarios = ["road-bump-35mph", "route"]   # names in plant/scenarios or paths
@@ -62,9 +63,9 @@ import numpy as np
 
 from . import engine, metrics, seeds
 from .report import (CONFIGS, PARAMS_DIR, SCENARIO_DIR, Stopped, UsageError, _exists,
-                     _scenario_path, catch_stop_signals, default_params, expand_configs,
-                     extra_metrics, find_hil, read_text, restore_signals, scenario_name,
-                     write_row_whole)
+                     _scenario_path, catch_stop_signals, default_params, duration_error,
+                     expand_configs, extra_metrics, find_hil, read_text, restore_signals,
+                     scenario_name, write_row_whole)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
 METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
@@ -187,6 +188,8 @@ def load(path, tables=()):
                               or not math.isfinite(v) or v <= 0):
             raise SweepError(f"{p}:run.{k}: a number of seconds > 0")
         out[k] = None if v is None else float(v)
+    if out["duration_s"] is not None and duration_error(out["duration_s"]):
+        raise SweepError(f"{p}:run.duration_s: {duration_error(out['duration_s'])}")
     try:
         scen = _list(axes, "scenarios", "axes", str)
         ctl = _list(axes, "controllers", "axes", str)
