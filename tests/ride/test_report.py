@@ -14,6 +14,7 @@ the ctest registration); skipped without it.
 
 import csv
 import os
+import stat
 import subprocess
 import sys
 import tempfile
@@ -97,6 +98,24 @@ class Usage(unittest.TestCase):
         p = report("--calibration", "--duration", "5", "--out", tempfile.mkdtemp())
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("it takes no --duration", p.stderr)
+
+    def test_help_not_written(self):
+        # --help to a full device (one made here, c 1 7) or a closed stdout: exit 1, one
+        # line (argparse alone drops it and exits 0)
+        d = tempfile.mkdtemp()
+        full = os.path.join(d, "full")
+        try:
+            os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        except OSError as e:
+            self.skipTest(f"mknod: {e.strerror}")
+        self.addCleanup(os.remove, full)   # no device node left behind
+        for tool in ("ride-report", "ride-sweep", "ride-tune"):
+            with self.subTest(tool=tool), open(full, "w") as f:
+                p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", tool), "--help"],
+                                   stdout=f, stderr=subprocess.PIPE, text=True, timeout=60)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertEqual(p.stderr, f"{tool}: stdout: No space left on device "
+                                 "(help lost)\n")
 
     def test_unknown_matrix_and_option(self):
         self.assertEqual(report("--matrix", "huge").returncode, 2)
@@ -190,6 +209,24 @@ class Runs(unittest.TestCase):
                 with open(os.path.join(out, "README.md")) as f:
                     self.assertIn("Rear-cab RMS L against stock: hsac n/a.", f.read())
                 self.assertFalse(os.path.exists(os.path.join(out, "partial")))
+
+    def test_headline_not_written(self):
+        # stdout a full device: the report is written, one line says the headline is lost
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        full = os.path.join(out, "full")
+        os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        self.addCleanup(os.remove, full)
+        rep = os.path.join(out, "r")
+        with open(full, "w") as f:
+            p = subprocess.run([sys.executable, TOOL, "--scenarios", "still", "--controllers",
+                                "stock", "--duration", "0.1", "--jobs", "1", "--out", rep],
+                               stdout=f, stderr=subprocess.PIPE, text=True, timeout=120,
+                               env={**os.environ, "CABSUSP_HIL": HIL})
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertEqual(p.stderr.splitlines()[-1], "ride-report: stdout: No space left on "
+                         f"device (the headline is lost; {rep} is written)")
+        self.assertNotIn("Traceback", p.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(rep, "README.md")))
 
     def test_which_cabsusp_hil(self):
         # an explicit --build wins over $CABSUSP_HIL; a $CABSUSP_HIL that is not an

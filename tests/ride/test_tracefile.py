@@ -23,6 +23,7 @@ these 20 s records); the crest factor is bounded (the transient overshoots 3-9 %
 import json
 import math
 import os
+import stat
 import subprocess
 import sys
 import tempfile
@@ -337,6 +338,7 @@ class Npy(unittest.TestCase):
         msg = str(cm.exception)
         self.assertTrue(msg.startswith(self.path + ": "), msg)
         self.assertIn(text, msg)
+        return msg
 
     def test_same_metrics_as_csv(self):
         c = synthetic()
@@ -374,7 +376,8 @@ class Npy(unittest.TestCase):
         bad["d_L_m"] = c["d_L_m"].copy()
         bad["d_L_m"][7] = np.inf
         write_npy(self.path, bad)
-        self.assertTraceError("row 7: column d_L_m: not finite")
+        msg = self.assertTraceError("row 7: column d_L_m: not finite")
+        self.assertTrue(msg.endswith("row 7: column d_L_m: not finite: inf"), msg)
         bad = dict(c)
         bad["t_s"] = c["t_s"].copy()
         bad["t_s"][4] = bad["t_s"][3]
@@ -384,6 +387,17 @@ class Npy(unittest.TestCase):
         self.assertTraceError("no rows")
         write_text(self.path, "t_s\n0\n")
         self.assertTraceError("cannot read as .npy")
+
+
+def full_device(test, folder):
+    """A character device like /dev/full (c 1 7) made in folder, or the test skipped."""
+    path = os.path.join(folder, "full")
+    if not os.path.exists(path):
+        try:
+            os.mknod(path, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        except OSError as e:
+            test.skipTest(f"mknod: {e.strerror}")
+    return path
 
 
 class Cli(unittest.TestCase):
@@ -434,6 +448,35 @@ class Cli(unittest.TestCase):
         self.assertEqual(p.stdout, "")
         self.assertEqual(p.stderr.strip(),
                          f"ride-metrics: {self.bad}:5: column f_bump_L_N: not a number: 'x1'")
+
+    def test_stdout_not_written(self):
+        # a full device (one made here: c 1 7), a closed stdout, a closed pipe: one line
+        # 'stdout: what' and exit 1, no traceback; the same for --help
+        full = full_device(self, self.tmp.name)
+        cases = [("full", [self.good], "No space left on device (output lost)"),
+                 ("full", ["--help"], "No space left on device (help lost)"),
+                 ("closed", [self.good], "closed (output lost)"),
+                 ("pipe", [self.good], "Broken pipe (output lost)")]
+        for how, args, what in cases:
+            with self.subTest(how=how, args=args):
+                if how == "full":
+                    with open(full, "w") as f:
+                        p = subprocess.run([self.SCRIPT, *args], stdout=f, stderr=subprocess.PIPE,
+                                           text=True, timeout=60)
+                    err = p.stderr
+                elif how == "closed":
+                    p = subprocess.run(["sh", "-c", 'exec "$0" "$@" >&-', self.SCRIPT, *args],
+                                       stderr=subprocess.PIPE, text=True, timeout=60)
+                    err = p.stderr
+                else:
+                    r, w = os.pipe()
+                    os.close(r)
+                    p = subprocess.run([self.SCRIPT, *args], stdout=w, stderr=subprocess.PIPE,
+                                       text=True, timeout=60)
+                    os.close(w)
+                    err = p.stderr
+                self.assertEqual(p.returncode, 1, err)
+                self.assertEqual(err, f"ride-metrics: stdout: {what}\n")
 
     def test_usage(self):
         self.assertEqual(self.main_in_process()[0], 2)

@@ -5,17 +5,17 @@
 
 Prints metrics.run_metrics(TRACE) as Markdown tables (accelerations, relative
 displacement, dampers) or as JSON (the nested dict; NaN as null).
-Exit status: 0 printed, 1 the output could not be written (a closed pipe), 2 bad usage
+Exit status: 0 printed, 1 the output could not be written (stdout closed, a full
+device, a closed pipe: `ride-metrics: stdout: what` on stderr), 2 bad usage
 or bad input (message `FILE: what` or `FILE:LINE: what` on stderr). Reads only.
 """
 
-import argparse
 import json
 import math
-import os
 import sys
 
 from . import metrics
+from .report import Parser, write_stdout
 from .tracefile import TraceError, read_trace
 
 
@@ -83,11 +83,11 @@ def to_markdown(m):
 
 
 def main(argv=None, prog="ride-metrics"):
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog=prog, description="Ride metrics (ISO 2631-1, Marcu 2009 Tables 7.5-7.7) of a "
                                "cabsusp trace CSV.",
-        epilog="Exit status: 0 ok, 1 the output could not be written (a closed pipe), 2 bad "
-               "usage or bad input (FILE:LINE: what).")
+        epilog="Exit status: 0 ok, 1 the output could not be written (stdout closed, a full "
+               "device, a closed pipe), 2 bad usage or bad input (FILE:LINE: what).")
     parser.add_argument("trace", metavar="TRACE.csv", help="trace from cabsusp-plant run "
                                                            "--out (or the HIL)")
     fmt = parser.add_mutually_exclusive_group()
@@ -104,14 +104,6 @@ def main(argv=None, prog="ride-metrics"):
     except ValueError as e:  # a trace too short for a metric
         print(f"{prog}: {args.trace}: {e}", file=sys.stderr)
         return 2
-    try:
-        if args.fmt == "json":
-            sys.stdout.write(json.dumps(_clean(m), indent=2, allow_nan=False) + "\n")
-        else:
-            sys.stdout.write(to_markdown(m))
-        sys.stdout.flush()
-    except BrokenPipeError:
-        sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
-        print(f"{prog}: stdout: broken pipe (output lost)", file=sys.stderr)
-        return 1
-    return 0
+    text = (json.dumps(_clean(m), indent=2, allow_nan=False) + "\n" if args.fmt == "json"
+            else to_markdown(m))
+    return 0 if write_stdout(prog, text) else 1

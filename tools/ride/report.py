@@ -39,6 +39,7 @@ take: 8 samples of 1 ms, named), nothing written.
 import argparse
 import concurrent.futures as cf
 import csv
+import errno
 import functools
 import math
 import os
@@ -739,6 +740,39 @@ def find_hil(build, error=UsageError):
     return cand
 
 
+def write_stdout(prog, text, lost="output lost"):
+    """text on stdout, flushed. True, or False after one line on stderr: 'PROG: stdout:
+    what (LOST)' when stdout is closed, a full device or a closed pipe (the caller exits
+    1; stdout is dropped, so that nothing fails again at exit)."""
+    try:
+        if sys.stdout is None:   # started with stdout closed
+            raise OSError(errno.EBADF, "closed")
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return True
+    except OSError as e:
+        sys.stdout = None
+        print(f"{prog}: stdout: {e.strerror or e} ({lost})", file=sys.stderr)
+        return False
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, its --help through write_stdout: a help that cannot be written exits 1
+    (argparse itself would drop it and exit 0)."""
+
+    def print_help(self, file=None):
+        if file is not None:
+            return super().print_help(file)
+        if not write_stdout(self.prog, self.format_help(), "help lost"):
+            self.exit(1)
+        return None
+
+
+def usage_exit(e):
+    """The exit status of argparse's SystemExit: 0 --help, 1 a help not written, else 2."""
+    return e.code if e.code in (0, 1) else 0 if e.code is None else 2
+
+
 def split_list(option, text):
     """A comma list option -> [item], or None when the option is not given. UsageError on
     an empty list, an empty item ('a,', 'a,,b') or an item given twice: each would
@@ -765,9 +799,8 @@ def nonempty(option, text):
 
 def parse_args(argv):
     paras = __doc__.split("\n\n")
-    ap = argparse.ArgumentParser(prog="ride-report", description=paras[0],
-                                 epilog="\n\n".join(paras[2:]),
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(prog="ride-report", description=paras[0], epilog="\n\n".join(paras[2:]),
+                formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--matrix", default="full", help="full (default) or demo")
     ap.add_argument("--scenarios", help="comma list: names in plant/scenarios or paths")
     ap.add_argument("--controllers", help="comma list of configurations: " + ", ".join(CONFIGS)
@@ -904,7 +937,7 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:      # argparse: --help 0, bad option 2
-        return 0 if not e.code else 2
+        return usage_exit(e)
     previous = {}
     try:
         for opt, v in (("--out", a.out), ("--bus", a.bus), ("--build", a.build),
@@ -1039,17 +1072,14 @@ def main(argv=None):
         eng.close()   # a no-op after `with eng`; a signal before it: the cluster too
         restore_signals(previous)
     where = out if not failed else staging
+    stdout_lost = False   # stdout could not be written
     if not a.quiet:
-        try:
-            print("\n".join(head))
-            extra = f", {where}/calibration.md, {where}/calibration.csv" if cal else ""
-            print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
-                  f"{where}/summary.csv, {len(figures)} PNG{extra}", flush=True)
-        except BrokenPipeError:
-            sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
-            print(f"ride-report: stdout: broken pipe (the headline is lost; {where} is "
-                  "written)", file=sys.stderr)
-            return 1
+        extra = f", {where}/calibration.md, {where}/calibration.csv" if cal else ""
+        if not write_stdout("ride-report", "\n".join(head) + "\n"
+                            f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
+                            f"{where}/summary.csv, {len(figures)} PNG{extra}\n",
+                            f"the headline is lost; {where} is written"):
+            stdout_lost = True
     for r in failed:
         tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
         seed = "" if r["road_seed"] is None else f" road seed {r['road_seed']}"
@@ -1059,4 +1089,4 @@ def main(argv=None):
     if failed:
         print(f"ride-report: {len(failed)} of {len(work)} runs failed: {out} is left as it "
               f"was; the report of the {len(ok)} that ran is in {staging}", file=sys.stderr)
-    return 1 if failed else 0
+    return 1 if failed or stdout_lost else 0

@@ -64,8 +64,9 @@ import numpy as np
 from . import engine, metrics, seeds
 from .report import (CONFIGS, PARAMS_DIR, SCENARIO_DIR, Stopped, UsageError, _exists,
                      _scenario_path, catch_stop_signals, default_params, duration_error,
-                     expand_configs, extra_metrics, find_hil, read_text, restore_signals,
-                     scenario_name, write_row_whole)
+                     expand_configs, extra_metrics, find_hil, Parser, read_text,
+                     restore_signals, scenario_name, usage_exit, write_row_whole,
+                     write_stdout)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
 METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
@@ -543,9 +544,8 @@ def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
     """The options ride-sweep and ride-tune share (the file, --out, the engine's, --build,
     --quiet); the --help text from the module docstring."""
     paras = doc.split("\n\n")
-    ap = argparse.ArgumentParser(prog=prog, description=paras[0],
-                                 epilog="\n\n".join(paras[1:]),
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(prog=prog, description=paras[0], epilog="\n\n".join(paras[1:]),
+                formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("file", metavar=file_metavar)
     ap.add_argument("--out", required=True, help=f"output folder: {out_help} (created if "
                     "missing; its parent must exist)")
@@ -594,7 +594,7 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:
-        return 0 if not e.code else 2
+        return usage_exit(e)
     try:
         tool_options(a)
         sweep = load(a.file)
@@ -676,7 +676,9 @@ def main(argv=None):
     write_summary(out, [done[r["key"]] for r in runs])
     if not a.quiet:
         rate = f", {n_new / wall:.2f} runs/s" if n_new and wall > 0 else ""
-        print(f"ride-sweep: {len(runs)} runs ({n_new} now, {skipped} resumed) in "
-              f"{wall:.1f} s{rate} -> {out}/results.csv, {out}/summary.csv, "
-              f"{out}/boxplot.png")
+        if not write_stdout("ride-sweep", f"ride-sweep: {len(runs)} runs ({n_new} now, "
+                            f"{skipped} resumed) in {wall:.1f} s{rate} -> {out}/results.csv, "
+                            f"{out}/summary.csv, {out}/boxplot.png\n",
+                            f"the summary line is lost; {out} is written"):
+            return 1
     return 0

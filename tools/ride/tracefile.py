@@ -141,7 +141,8 @@ def _read_npy(path, required):
     bad = ~np.isfinite(data)
     if bad.any():
         row, col = (int(v[0]) for v in np.nonzero(bad))
-        raise TraceError(path, f"row {row}: column {names[col]}: not finite: {data[row, col]!r}")
+        raise TraceError(path, f"row {row}: column {names[col]}: not finite: "
+                               f"{float(data[row, col])!r}")
     return tuple(names), data, None
 
 

@@ -60,7 +60,8 @@ import time
 import numpy as np
 
 from . import ecu_config, engine, sweep
-from .report import Stopped, catch_stop_signals, read_text, restore_signals, write_row_whole
+from .report import (Stopped, catch_stop_signals, read_text, restore_signals, usage_exit,
+                     write_row_whole, write_stdout)
 
 SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale")
 SEARCH_KEYS = {"trials", "batch", "impact_penalty_mps2", "sampler_seed", *SEARCHED}
@@ -457,7 +458,7 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:
-        return 0 if not e.code else 2
+        return usage_exit(e)
     try:
         sweep.tool_options(a)
         sw, cfg = load(a.file)
@@ -532,10 +533,11 @@ def main(argv=None):
                      params_of(row, cfg["space"]), row)
     with open(os.path.join(a.out, "best.txt"), "w") as f:
         f.write(text)
-    print(text, end="")
-    print(f"ride-tune: {len(rows)} trials in {time.monotonic() - t0:.0f} s -> {path}, "
-          f"{a.out}/pareto.csv ({len(front)} on the front), {a.out}/pareto.png, "
-          f"{a.out}/best.txt")
+    if not write_stdout("ride-tune", text + f"ride-tune: {len(rows)} trials in "
+                        f"{time.monotonic() - t0:.0f} s -> {path}, {a.out}/pareto.csv "
+                        f"({len(front)} on the front), {a.out}/pareto.png, {a.out}/best.txt\n",
+                        f"the best trial is in {a.out}/best.txt"):
+        return 1
     return 0
 
 
