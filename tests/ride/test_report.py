@@ -72,6 +72,13 @@ class Usage(unittest.TestCase):
                 self.assertIn(what, p.stderr)
                 self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
 
+    def test_jobs_capped(self):
+        most = 4 * (os.cpu_count() or 1)
+        p = report("--scenarios", "still", "--jobs", "1000", "--out", tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr, f"ride-report: --jobs 1000: at most {most} (4 per core of "
+                         f"{os.cpu_count() or 1})\n")
+
     def test_duration_too_short_for_the_metrics(self):
         # refused before any run: a trace of 6 samples has no PSD, every run would fail
         for d in ("0.005", "0.0069"):

@@ -533,7 +533,8 @@ class ScenarioAxes(unittest.TestCase):
                    "bpost_total.av_mps2", "displacement.peak_abs_m", "impacts",
                    "dampers.L.endstop_time_s", "dampers.R.endstop_time_s",
                    "dampers.L.current_mean_a", "dampers.R.current_mean_a"]
-            row = {h: "" for h in old} | {"key": "k1", "status": "ok", "scenario": "route"}
+            row = ({h: "" for h in old} | {m: "1.0" for m in sweep.METRICS}
+                   | {"key": "k1", "status": "ok", "scenario": "route"})
             with open(path, "w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(old)
@@ -547,6 +548,54 @@ class ScenarioAxes(unittest.TestCase):
             back = dict(zip(sweep.HEAD, rows[1]))
             self.assertEqual((back["key"], back["scenario"], back["speed_mph"]),
                              ("k1", "route", ""))
+
+
+    def test_a_row_with_a_metric_not_finite_is_no_finished_run(self):
+        # resume: an ok row whose headline metric is NaN, inf or empty is run again (its
+        # row kept until the new one follows), not summarised with that metric left out
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "results.csv")
+            m = sweep.METRICS[2]
+            with open(path, "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(sweep.HEAD)
+                for key, v in (("k1", "0.5"), ("k2", "nan"), ("k3", "inf"), ("k4", "")):
+                    row = {h: "" for h in sweep.HEAD} | {h: "1.0" for h in sweep.METRICS}
+                    w.writerow([(row | {"key": key, "status": "ok", m: v})[h]
+                                for h in sweep.HEAD])
+            t = sweep.Results(path)
+            t.close()
+            self.assertEqual(list(t.done), ["k1"])
+            self.assertEqual(t.redo, [("k2", m, "nan"), ("k3", m, "inf"), ("k4", m, "")])
+            self.assertEqual(sorted(sweep.read_results(path)), ["k1", "k2", "k3", "k4"])
+
+    @unittest.skipUnless(HIL, "CABSUSP_HIL not set (needs the built cabsusp-hil)")
+    def test_a_nan_row_is_run_again(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.toml")
+            with open(path, "w") as f:
+                f.write('[run]\nduration_s = 0.1\n[axes]\nscenarios = ["still"]\n'
+                        'controllers = ["stock"]\n')
+            out = os.path.join(d, "out")
+            self.assertEqual(run_sweep(path, out).returncode, 0)
+            rows = rows_of(out)
+            m = "accel.a_L_mps2.wrms_mps2"
+            good = rows[0][m]
+            rows[0][m] = "nan"
+            with open(os.path.join(out, "results.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, sweep.HEAD)
+                w.writeheader()
+                w.writerows(rows)
+            p = run_sweep(path, out)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn(f"{rows[0]['key']}: {m} 'nan' is not a finite number: not a "
+                          "finished run, run again", p.stderr)
+            self.assertIn("1 runs (1 now, 0 resumed)", p.stdout)
+            after = rows_of(out)
+            self.assertEqual(after[-1][m], good)
+            with open(os.path.join(out, "summary.csv"), newline="") as f:
+                summ = {r["metric"]: r for r in csv.DictReader(f)}
+            self.assertEqual(summ[m]["n"], "1")
 
 
 class OverrideErrors(unittest.TestCase):
@@ -753,6 +802,20 @@ class BadInput(unittest.TestCase):
             self.assertEqual(rc, 2, err.getvalue())
             self.assertIn("$CABSUSP_HIL '/nonexist/hil': not an executable file",
                           err.getvalue())
+            self.assertFalse(os.path.exists(os.path.join(d, "out")))
+
+    def test_jobs_capped(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ok.toml")
+            with open(path, "w") as f:
+                f.write('[axes]\nscenarios = ["still"]\ncontrollers = ["stock"]\n')
+            most = 4 * (os.cpu_count() or 1)
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                rc = sweep.main([path, "--out", os.path.join(d, "out"), "--jobs",
+                                 str(most + 1)])
+            self.assertEqual(rc, 2, err.getvalue())
+            self.assertIn(f"--jobs {most + 1}: at most {most} (4 per core", err.getvalue())
             self.assertFalse(os.path.exists(os.path.join(d, "out")))
 
     def test_not_utf8(self):

@@ -659,6 +659,32 @@ class BadInput(unittest.TestCase):
                 with open(name, "rb") as f:
                     self.assertEqual(f.read(), text.encode("latin-1"))
 
+    def test_a_bad_number_names_its_column(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "ok.toml")
+            with open(path, "w") as f:
+                f.write(self.OK)
+            trials = os.path.join(d, "out", "trials.csv")
+            os.makedirs(os.path.dirname(trials))
+            good = {h: "" for h in tune.HEAD} | {"trial": "0", "bsky_nspm": "50000",
+                                                  "objective": "0.5", "median_aw_mps2": "0.4",
+                                                  "median_impacts": "2", "runs": "1",
+                                                  "failed": "0"}
+            for col, v in (("bsky_nspm", "abc"), ("bsky_nspm", "50000.5"),
+                           ("objective", "x"), ("median_aw_mps2", "0,4"),
+                           ("median_impacts", "two")):
+                with self.subTest(col=col, v=v):
+                    with open(trials, "w", newline="") as f:
+                        w = csv.DictWriter(f, tune.HEAD)
+                        w.writeheader()
+                        w.writerow(good | {col: v})
+                    err = io.StringIO()
+                    with contextlib.redirect_stderr(err):
+                        rc = tune.main([path, "--out", os.path.join(d, "out")])
+                    self.assertEqual(rc, 2, err.getvalue())
+                    self.assertEqual(err.getvalue(),
+                                     f"ride-tune: {trials}:2: {col}: not a number: {v!r}\n")
+
     def test_a_foreign_table_is_kept(self):
         with tempfile.TemporaryDirectory() as d:
             path = os.path.join(d, "ok.toml")

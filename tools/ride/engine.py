@@ -39,6 +39,26 @@ from .tracefile import read_trace
 TRACE_FILES = ("trace.npy", "bus.log")
 
 
+# The most workers a LocalCluster is given: more than a few per core only compete for
+# the cores (each run is one cabsusp-hil process), and a typo such as --jobs 1000 would
+# start a thousand Python processes
+MAX_JOBS_PER_CORE = 4
+
+
+def max_jobs():
+    return MAX_JOBS_PER_CORE * (os.cpu_count() or 1)
+
+
+def jobs_error(jobs):
+    """What is wrong with --jobs N, or None."""
+    if jobs < 1:
+        return "--jobs must be at least 1"
+    if jobs > max_jobs():
+        return (f"--jobs {jobs}: at most {max_jobs()} ({MAX_JOBS_PER_CORE} per core of "
+                f"{os.cpu_count() or 1})")
+    return None
+
+
 class EngineError(Exception):
     """The cluster could not be reached or started (a usage error for the tools)."""
 
@@ -124,6 +144,9 @@ def _lost(key, exc):
 
 def add_arguments(ap):
     """The engine's options on a tool's argparse parser."""
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="workers of the LocalCluster (default: one per core; at most "
+                    f"{MAX_JOBS_PER_CORE} per core)")
     ap.add_argument("--scheduler", metavar="tcp://HOST:PORT",
                     help="run on this existing dask.distributed scheduler instead of a "
                     "LocalCluster (its workers need this checkout at the same path and "

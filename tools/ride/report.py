@@ -809,8 +809,6 @@ def parse_args(argv):
                     "table-3.2 for the road")
     ap.add_argument("--out", default="report", help="output folder (default report; created "
                     "if missing, its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                    help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
     ap.add_argument("--duration", type=float, help="simulated seconds per run (override; at "
                     f"least {MIN_DURATION_S:g} s: the metrics need "
@@ -965,8 +963,8 @@ def main(argv=None):
                                                   else cal["road_seeds"])
             except seeds.SeedListError as e:
                 raise UsageError(f"--road-seeds: {e}") from None
-        if a.jobs < 1:
-            raise UsageError("--jobs must be at least 1")
+        if engine.jobs_error(a.jobs):
+            raise UsageError(engine.jobs_error(a.jobs))
         if a.duration is not None and duration_error(a.duration):
             raise UsageError(f"--duration: {duration_error(a.duration)}")
         bus = a.bus

@@ -35,7 +35,8 @@ scenario takes them (road-bump-35mph__table-3.2__stock__speed55).
 DIR/results.csv gets one row per key as each run ends (flushed): status ok or failed
 (after one retry; with the error), the run's settings, its wall time and worker, and the
 headline metrics at full precision. A re-run of the same sweep skips every key already
-ok there and runs the rest (failed ones again): stop it (Ctrl-C) or lose it at any point
+ok there and runs the rest (failed ones again, and an ok row with a metric that is not a
+finite number, with a note): stop it (Ctrl-C) or lose it at any point
 and no finished run is lost. When every key is in, DIR/summary.csv has per scenario,
 params and configuration the median, 5th and 95th percentile and the worst over the road
 seeds of each headline metric and of its improvement over stock on the same road
@@ -415,9 +416,15 @@ class Results:
     def __init__(self, path):
         self.path = path
         old = read_results(path)
-        self.done = {k: r for k, r in old.items() if r["status"] == "ok"}
+        # an ok row with a headline metric that is not a finite number (an edited or
+        # damaged table: a run's metrics are finite) is no finished run: run again
+        self.redo = [(k, m, r[m]) for k, r in old.items() if r["status"] == "ok"
+                     for m in [next((m for m in METRICS if _num(r[m]) is None), None)]
+                     if m is not None]
+        bad = {k for k, _, _ in self.redo}
+        self.done = {k: r for k, r in old.items() if r["status"] == "ok" and k not in bad}
         # the ok rows first, as they were: a resumed table starts with its finished runs
-        keep = list(self.done.values()) + [r for r in old.values() if r["status"] != "ok"]
+        keep = list(self.done.values()) + [r for k, r in old.items() if k not in self.done]
         tmp = path + ".tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -549,8 +556,6 @@ def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
     ap.add_argument("file", metavar=file_metavar)
     ap.add_argument("--out", required=True, help=f"output folder: {out_help} (created if "
                     "missing; its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                    help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
     ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
                     "$CABSUSP_HIL if set, else build/host)")
@@ -570,8 +575,8 @@ def tool_options(a):
 def tool_setup(a, sw):
     """What both tools check before anything runs: --jobs, --out, the cabsusp-hil binary
     and its --check of every scenario. Returns the binary; SweepError otherwise."""
-    if a.jobs < 1:
-        raise SweepError("--jobs must be at least 1")
+    if engine.jobs_error(a.jobs):
+        raise SweepError(engine.jobs_error(a.jobs))
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         raise SweepError(f"--out {a.out}: exists and is not a directory")
     if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
@@ -606,6 +611,9 @@ def main(argv=None):
     except (SweepError, engine.EngineError) as e:
         print(f"ride-sweep: {e}", file=sys.stderr)
         return 2
+    for key, m, v in table.redo:
+        print(f"ride-sweep: note: {table.path}: {key}: {m} {v!r} is not a finite number: "
+              "not a finished run, run again", file=sys.stderr)
     for name in sweep["fixed"]:
         print(f"ride-sweep: note: {name} has no ISO 8608 component: one run on its file's "
               "road, not one per road seed", file=sys.stderr)
@@ -640,7 +648,11 @@ def main(argv=None):
                          worker=res["worker"])
                 if res["returncode"] == 0:
                     r.update(res["data"])
-                else:
+                    bad = next((m for m in METRICS if _num(_cell(r[m])) is None), None)
+                    if bad is not None:   # no finished run either (see Results)
+                        r.update(status="failed", error=f"{bad}: not a finite number "
+                                 f"({r[bad]!r})")
+                if r["status"] == "failed":
                     failed.append(r)
                 try:
                     table.add(r)

@@ -224,12 +224,15 @@ def resume_rows(path, cfg):
                 raise sweep.SweepError(
                     f"{where}: {k} {'missing' if k in space else 'searched'}: a search "
                     f"of other quantities than {', '.join(space)}; use another --out")
-        try:
-            p = params_of(r, space)
-            if r["objective"] != "":
-                float(r["objective"])
-        except ValueError:
-            raise sweep.SweepError(f"{where}: not a number") from None
+        for k in (*space, "objective", "median_aw_mps2", "median_impacts"):
+            try:
+                if k in space:
+                    params_of(r, {k: space[k]})
+                elif r[k] != "":   # empty: a failed trial's
+                    float(r[k])
+            except ValueError:
+                raise sweep.SweepError(f"{where}: {k}: not a number: {r[k]!r}") from None
+        p = params_of(r, space)
         for k, (lo, hi, st, _) in space.items():
             if not lo <= p[k] <= hi or abs((p[k] - lo) / st - round((p[k] - lo) / st)) > 1e-6:
                 raise sweep.SweepError(f"{where}: {k} {p[k]} is off this search's range "
