@@ -235,6 +235,34 @@ class Runs(unittest.TestCase):
         self.assertNotIn("Traceback", p.stderr)
         self.assertTrue(os.path.isfile(os.path.join(rep, "README.md")))
 
+    def test_readme_commands_pass_their_checks(self):
+        # every ride-report command of tools/ride/README.md gets past its up-front checks
+        # (options, names, cabsusp-hil run --check of each scenario and duration): one
+        # documented with --duration 10 for a 6 s scenario exited 2
+        import shlex
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from ride import report as rr
+        with open(os.path.join(ROOT, "tools", "ride", "README.md")) as f:
+            text = f.read().replace("\\\n", " ")
+        cmds = [shlex.split(line, comments=True)[1:] for line in text.splitlines()
+                if line.startswith("tools/ride-report --")]
+        self.assertGreaterEqual(len(cmds), 5)
+        for args in cmds:
+            with self.subTest(args=" ".join(args)):
+                a = rr.parse_args(args)
+                if a.calibration:
+                    cal = rr.load_marcu()["calibration"]
+                    runs = rr.build_matrix("full", [cal["scenario"]], [cal["config"]],
+                                           [cal["params"]])
+                else:
+                    runs = rr.build_matrix(a.matrix, rr.split_list("--scenarios", a.scenarios),
+                                           rr.split_list("--controllers", a.controllers),
+                                           rr.split_list("--params", a.params))
+                if a.road_seeds:
+                    rr.seeds.parse_seed_list(a.road_seeds)
+                self.assertIsNone(rr.duration_error(a.duration) if a.duration else None)
+                rr.check_runs(HIL, runs, a.duration, 2)
+
     def test_which_cabsusp_hil(self):
         # an explicit --build wins over $CABSUSP_HIL; a $CABSUSP_HIL that is not an
         # executable is refused, not passed over for build/host's binary
