@@ -14,6 +14,7 @@ the ctest registration); skipped without it.
 
 import csv
 import os
+import stat
 import subprocess
 import sys
 import tempfile
@@ -50,6 +51,43 @@ class Usage(unittest.TestCase):
                 self.assertIn("--road-seeds", p.stderr)
                 self.assertIn(what, p.stderr)
 
+    def test_empty_lists_and_items(self):
+        # '' is no list (it ran the whole matrix), 'a,' has an empty item, 'a,a' a repeat;
+        # an empty path or interface names nothing
+        for opt, text, what in (("--scenarios", "", "--scenarios: empty list"),
+                                ("--controllers", "", "--controllers: empty list"),
+                                ("--params", " , ", "--params: empty list"),
+                                ("--controllers", "stock,", "--controllers 'stock,': an empty"),
+                                ("--scenarios", "still,,route", "an empty item"),
+                                ("--controllers", "stock,stock", "'stock' given twice"),
+                                ("--road-seeds", "", "--road-seeds: empty seed list"),
+                                ("--road-seeds", "1,", "--road-seeds: '' is not a seed"),
+                                ("--bus", "", "--bus: empty"), ("--out", "", "--out: empty"),
+                                ("--scheduler", "", "--scheduler: empty")):
+            with self.subTest(opt=opt, text=text):
+                args = [opt, text] + ([] if opt == "--out" else ["--out", tempfile.mkdtemp()])
+                p = report(*args)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(p.stderr, f"ride-report: {p.stderr[13:]}")
+                self.assertIn(what, p.stderr)
+                self.assertEqual(len(p.stderr.splitlines()), 1, p.stderr)
+
+    def test_jobs_capped(self):
+        most = 4 * (os.cpu_count() or 1)
+        p = report("--scenarios", "still", "--jobs", "1000", "--out", tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertEqual(p.stderr, f"ride-report: --jobs 1000: at most {most} (4 per core of "
+                         f"{os.cpu_count() or 1})\n")
+
+    def test_duration_too_short_for_the_metrics(self):
+        # refused before any run: a trace of 6 samples has no PSD, every run would fail
+        for d in ("0.005", "0.0069"):
+            p = report("--scenarios", "still", "--controllers", "stock", "--duration", d,
+                       "--out", tempfile.mkdtemp())
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertEqual(p.stderr, f"ride-report: --duration: {d} s is too short: at least "
+                             "0.007 s (the metrics need 8 samples of 1 ms)\n")
+
     def test_two_scenarios_of_one_name(self):
         # "route" and a path to route.toml would be one run key and one run folder
         path = os.path.join(ROOT, "plant", "scenarios", "route.toml")
@@ -63,11 +101,48 @@ class Usage(unittest.TestCase):
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("--calibration runs stock on route", p.stderr)
         self.assertIn("--scenarios", p.stderr)
+        # nor a shorter run: Marcu's figures are of the whole route
+        p = report("--calibration", "--duration", "5", "--out", tempfile.mkdtemp())
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn("it takes no --duration", p.stderr)
+
+    def test_help_not_written(self):
+        # --help to a full device (one made here, c 1 7) or a closed stdout: exit 1, one
+        # line (argparse alone drops it and exits 0)
+        d = tempfile.mkdtemp()
+        full = os.path.join(d, "full")
+        try:
+            os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        except OSError as e:
+            self.skipTest(f"mknod: {e.strerror}")
+        self.addCleanup(os.remove, full)   # no device node left behind
+        for tool in ("ride-report", "ride-sweep", "ride-tune"):
+            with self.subTest(tool=tool), open(full, "w") as f:
+                p = subprocess.run([sys.executable, os.path.join(ROOT, "tools", tool), "--help"],
+                                   stdout=f, stderr=subprocess.PIPE, text=True, timeout=60)
+                self.assertEqual(p.returncode, 1, p.stderr)
+                self.assertEqual(p.stderr, f"{tool}: stdout: No space left on device "
+                                 "(help lost)\n")
 
     def test_unknown_matrix_and_option(self):
         self.assertEqual(report("--matrix", "huge").returncode, 2)
         self.assertEqual(report("--frobnicate").returncode, 2)
         self.assertEqual(report("--help").returncode, 0)
+
+
+class Percentages(unittest.TestCase):
+    def test_no_percentage_of_nothing(self):
+        # Marcu's lab lines divide by MR on's RMS too: a base of 0 is n/a there as well
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from ride import report as rr
+        self.assertEqual(rr.change_pct(1.5, 1.0), 50.0)
+        for x, base in ((1.0, 0.0), (0.0, 0.0), (float("nan"), 1.0), (1.0, None)):
+            self.assertIsNone(rr.change_pct(x, base), (x, base))
+        m = {"accel.a_L_mps2.rms_mps2": 0.0, "displacement.peak_abs_m": 0.0}
+        for scen in ("lab-heave-3.5hz", "lab-heave-7hz"):
+            lines = rr.marcu_lines(scen, [{"config": c, "metrics": m} for c in ("on", "sa")],
+                                   rr.load_marcu())
+            self.assertTrue(any("n/a" in line for line in lines), lines)
 
 
 @unittest.skipUnless(HIL and os.access(HIL, os.X_OK), "CABSUSP_HIL not set")
@@ -128,10 +203,89 @@ class Runs(unittest.TestCase):
         self.assertTrue(os.path.isdir(os.path.join(
             out, "runs", "road-turn-left-25mph__table-3.2__stock__seed2")))
 
+    def test_a_base_of_zero_is_no_percentage(self):
+        # stock's rear-cab RMS is exactly 0 where nothing moved (the cab at rest, a bump
+        # not reached yet): the report is written, the change against it n/a
+        for scen, dur in (("still", "0.3"), ("road-bump-35mph", "0.5")):
+            with self.subTest(scenario=scen):
+                out = tempfile.mkdtemp(prefix="ride_report_")
+                p = self.run_report(out, "--scenarios", scen, "--controllers", "stock,hsac",
+                                    "--duration", dur, "--jobs", "1")
+                self.assertEqual(p.returncode, 0, p.stderr)
+                self.assertNotIn("Traceback", p.stderr)
+                with open(os.path.join(out, "README.md")) as f:
+                    self.assertIn("Rear-cab RMS L against stock: hsac n/a.", f.read())
+                self.assertFalse(os.path.exists(os.path.join(out, "partial")))
+
+    def test_headline_not_written(self):
+        # stdout a full device: the report is written, one line says the headline is lost
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        full = os.path.join(out, "full")
+        os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        self.addCleanup(os.remove, full)
+        rep = os.path.join(out, "r")
+        with open(full, "w") as f:
+            p = subprocess.run([sys.executable, TOOL, "--scenarios", "still", "--controllers",
+                                "stock", "--duration", "0.1", "--jobs", "1", "--out", rep],
+                               stdout=f, stderr=subprocess.PIPE, text=True, timeout=120,
+                               env={**os.environ, "CABSUSP_HIL": HIL})
+        self.assertEqual(p.returncode, 1, p.stderr)
+        self.assertEqual(p.stderr.splitlines()[-1], "ride-report: stdout: No space left on "
+                         f"device (the headline is lost; {rep} is written)")
+        self.assertNotIn("Traceback", p.stderr)
+        self.assertTrue(os.path.isfile(os.path.join(rep, "README.md")))
+
+    def test_readme_commands_pass_their_checks(self):
+        # every ride-report command of tools/ride/README.md gets past its up-front checks
+        # (options, names, cabsusp-hil run --check of each scenario and duration): one
+        # documented with --duration 10 for a 6 s scenario exited 2
+        import shlex
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from ride import report as rr
+        with open(os.path.join(ROOT, "tools", "ride", "README.md")) as f:
+            text = f.read().replace("\\\n", " ")
+        cmds = [shlex.split(line, comments=True)[1:] for line in text.splitlines()
+                if line.startswith("tools/ride-report --")]
+        self.assertGreaterEqual(len(cmds), 5)
+        for args in cmds:
+            with self.subTest(args=" ".join(args)):
+                a = rr.parse_args(args)
+                if a.calibration:
+                    cal = rr.load_marcu()["calibration"]
+                    runs = rr.build_matrix("full", [cal["scenario"]], [cal["config"]],
+                                           [cal["params"]])
+                else:
+                    runs = rr.build_matrix(a.matrix, rr.split_list("--scenarios", a.scenarios),
+                                           rr.split_list("--controllers", a.controllers),
+                                           rr.split_list("--params", a.params))
+                if a.road_seeds:
+                    rr.seeds.parse_seed_list(a.road_seeds)
+                self.assertIsNone(rr.duration_error(a.duration) if a.duration else None)
+                rr.check_runs(HIL, runs, a.duration, 2)
+
+    def test_which_cabsusp_hil(self):
+        # an explicit --build wins over $CABSUSP_HIL; a $CABSUSP_HIL that is not an
+        # executable is refused, not passed over for build/host's binary
+        out = tempfile.mkdtemp(prefix="ride_report_")
+        args = ("--scenarios", "still", "--controllers", "stock", "--duration", "0.1",
+                "--jobs", "1")
+        for bad in ("/nonexist/hil", out, ""):
+            with self.subTest(env=bad):
+                p = self.run_report(out, *args, hil=bad)
+                self.assertEqual(p.returncode, 2, p.stderr)
+                self.assertEqual(p.stderr, f"ride-report: $CABSUSP_HIL {bad!r}: not an "
+                                 "executable file (unset it to use build/host, or give "
+                                 "--build)\n")
+        build = os.path.dirname(os.path.dirname(os.path.abspath(HIL)))
+        p = self.run_report(out, *args, "--build", build, hil="/nonexist/hil")
+        self.assertEqual(p.returncode, 0, p.stderr)
+        p = self.run_report(out, *args, "--build", out)
+        self.assertEqual(p.returncode, 2, p.stderr)
+        self.assertIn(f"--build {out}: no cabsusp-hil in {out}/hil", p.stderr)
+
     def test_calibration_files(self):
         out = tempfile.mkdtemp(prefix="ride_report_")
-        p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--duration", "1",
-                            "--jobs", "2")
+        p = self.run_report(out, "--calibration", "--road-seeds", "3,4", "--jobs", "2")
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(os.path.join(out, "calibration.csv")) as f:
             rows = list(csv.DictReader(f))
@@ -184,7 +338,7 @@ class Runs(unittest.TestCase):
     def run_report(self, out, *args, hil=None):
         return subprocess.run([sys.executable, TOOL, *args, "--out", out, "--quiet"],
                               capture_output=True, text=True, timeout=120,
-                              env={**os.environ, "CABSUSP_HIL": hil or HIL})
+                              env={**os.environ, "CABSUSP_HIL": HIL if hil is None else hil})
 
     def old_report(self):
         out = tempfile.mkdtemp(prefix="ride_report_")

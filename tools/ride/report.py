@@ -8,13 +8,16 @@ figure beside ours) and one PNG per scenario (rear-cab acceleration, time and We
                       [--params P] [--out DIR] [--jobs N] [--duration S] [--bus B]
                       [--keep-traces] [--road-seeds LIST] [--scheduler ADDR]
     tools/ride-report --calibration [--road-seeds LIST] [--out DIR] [--jobs N]
+                      (no --duration: Marcu's figures are of whole runs)
 
 --road-seeds LIST (1-10, 1,2,5) runs each scenario with ISO 8608 components once per
 `--road-seed` (the others once, with a note); summary.csv has a road_seed column, the
 report the median and the worst over the road seeds (tools/ride/seeds.py). --calibration runs
 stock on route (table-3.2) over road seeds 1-10 (or --road-seeds) and prints the table
 against Marcu (2009) Tables 7.6/7.7, also OUT/calibration.md and .csv
-(tools/ride/calibration.py). A malformed seed list exits 2.
+(tools/ride/calibration.py). A malformed seed list exits 2, as does a comma list
+(--scenarios, --controllers, --params) that is empty, has an empty item ('a,') or an
+item twice, and an empty --out, --bus, --build or --scheduler.
 
 The runs go to the run engine (tools/ride/engine.py, dask.distributed): a LocalCluster of
 --jobs workers by default, or an existing cluster with --scheduler tcp://HOST:PORT or
@@ -29,12 +32,15 @@ missing (its parent must exist).
 Exit status: 0 ok; 1 a run failed (named, with the tail of its stderr; OUT is left as it
 was, the report of the runs that worked is in OUT/partial) or a signal stopped it (OUT left
 as it was); 2 bad usage or bad input (unknown scenario, params or configuration, a bad
-file, --duration past a scenario's end, named), nothing written.
+file, --duration past a scenario's end or under 0.007 s, the shortest trace the metrics
+take: 8 samples of 1 ms, named), nothing written.
 """
 
 import argparse
 import concurrent.futures as cf
 import csv
+import errno
+import functools
 import math
 import os
 import shutil
@@ -101,8 +107,41 @@ ADC_RAIL = 65535
 DIAG_OVERRANGE_ACC = 0x008
 
 
+# cabsusp-hil traces one row per 1 ms sample (hil/README.md, "Lockstep"): the shortest
+# --duration whose trace the metrics take (run_metrics: a PSD per channel)
+HIL_SAMPLE_S = 0.001
+MIN_DURATION_S = (metrics.PSD_MIN_SAMPLES - 1) * HIL_SAMPLE_S
+
+
+def duration_error(value):
+    """What is wrong with a --duration / run.duration_s of `value` s, or None."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
+            math.isfinite(value) and value > 0):
+        return "a number of seconds > 0"
+    if value < MIN_DURATION_S - 1e-12:
+        return (f"{value:g} s is too short: at least {MIN_DURATION_S:g} s (the metrics need "
+                f"{metrics.PSD_MIN_SAMPLES} samples of {HIL_SAMPLE_S * 1e3:g} ms)")
+    return None
+
+
 class UsageError(Exception):
     pass
+
+
+def utf8_text(path, data, error=UsageError):
+    """The bytes of the file at path as text; error("PATH:LINE: not UTF-8 ...") if they
+    are not UTF-8 (every file the ride tools read is)."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        raise error(f"{path}:{line}: not UTF-8 (byte 0x{data[e.start]:02X})") from None
+
+
+def read_text(path, error=UsageError):
+    """The file at path as UTF-8 text (newlines as they are, as csv wants them)."""
+    with open(path, "rb") as f:
+        return utf8_text(path, f.read(), error)
 
 
 def default_params(scenario):
@@ -294,6 +333,20 @@ TABLES = [
 ]
 
 
+def change_pct(x, base):
+    """100 (x / base - 1), x against base in percent; None where there is nothing to
+    compare with: a base of 0 (a run that did not move, e.g. a bump not reached in a short
+    --duration) or a value that is not a finite number."""
+    nums = [v for v in (x, base) if isinstance(v, (int, float)) and math.isfinite(v)]
+    if len(nums) < 2 or base == 0:
+        return None
+    return 100.0 * (x / base - 1.0)
+
+
+def _pct(v, fmt="+.1f"):
+    return "n/a" if v is None else f"{v:{fmt}} %"
+
+
 def _best(values, better):
     vals = [v for v in values if isinstance(v, (int, float)) and math.isfinite(v)]
     if not vals or better is None:
@@ -355,9 +408,16 @@ def clipping_lines(rows):
     return lines
 
 
+@functools.cache
 def load_marcu():
-    with open(MARCU_FIGURES, "rb") as f:
-        return tomllib.load(f)
+    """marcu_figures.toml; UsageError naming it if it cannot be read (checked before any
+    run: the report and the calibration need it at the end)."""
+    try:
+        return tomllib.loads(read_text(MARCU_FIGURES))
+    except OSError as e:
+        raise UsageError(f"{MARCU_FIGURES}: cannot read: {e.strerror}") from None
+    except tomllib.TOMLDecodeError as e:
+        raise UsageError(f"{MARCU_FIGURES}: not TOML: {e}") from None
 
 
 def marcu_lines(scen, rows, marcu):
@@ -383,18 +443,20 @@ def marcu_lines(scen, rows, marcu):
                 if c not in by:
                     continue
                 v = by[c]["accel.a_L_mps2.rms_mps2"]
-                cut = 100.0 * (1.0 - v / b)
+                change = change_pct(v, b)
+                cut = None if change is None else -change
                 dd = by[c]["displacement.peak_abs_m"] * 1e3
                 db = base["displacement.peak_abs_m"] * 1e3
-                out.append(f"| {c} | {v:.3f} | {cut:.1f} % | {lo:g}–{hi:g} % | "
-                           f"{cut / mid:.2f} | {dd:.1f} vs {db:.1f} |")
+                ratio = "n/a" if cut is None else f"{cut / mid:.2f}"
+                out.append(f"| {c} | {v:.3f} | {_pct(cut, '.1f')} | {lo:g}–{hi:g} % | "
+                           f"{ratio} | {dd:.1f} vs {db:.1f} |")
     for key in ("lab_above", "lab_random"):
         s = marcu[key]
         if scen in s["scenarios"]:
             out.append(f"Marcu (2009) {s['source']}: {s['claim']}.")
             if "on" in by:
                 b = by["on"]["accel.a_L_mps2.rms_mps2"]
-                parts = [f"{c} {100 * (by[c]['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+                parts = [f"{c} {_pct(change_pct(by[c]['accel.a_L_mps2.rms_mps2'], b))}"
                          for c in ("off", "stock", "sa", "nj10", "nj100", "hsac") if c in by]
                 out.append(f"- Ours, rear-cab RMS L against MR on: {', '.join(parts)}.")
     for key in ("bump_35mph", "bump_55mph", "turns"):
@@ -405,7 +467,8 @@ def marcu_lines(scen, rows, marcu):
         if "peak_abs_d_mm" in s:
             ref = s["peak_abs_d_mm"]
             parts = [f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm "
-                     f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})"
+                     f"(ratio {by[c]['displacement.peak_abs_m'] * 1e3 / ref:.2f})" if ref else
+                     f"{c} {by[c]['displacement.peak_abs_m'] * 1e3:.1f} mm (ratio n/a)"
                      for c in s["peak_abs_d_configs"] if c in by]
             if parts:
                 out.append(f"- Marcu (2009): at most {ref:g} mm of stroke; ours, peak abs(d): "
@@ -444,7 +507,7 @@ def marcu_lines(scen, rows, marcu):
                             m[pre + "peak_neg_mps2"]]
                 cells = []
                 for o, s in zip(ours, vals):
-                    cells += [f"{o:.2f}", f"{s:.2f}", f"{o / s:.2f}" if s else "–"]
+                    cells += [f"{o:.2f}", f"{s:.2f}", f"{o / s:.2f}" if s else "n/a"]
                 out.append(f"| {ch} | {c} | " + " | ".join(cells) + " |")
     return out
 
@@ -536,7 +599,8 @@ def headline(groups):
                                                           else "stock")), None)
         if base is not None:
             b = base["metrics"]["accel.a_L_mps2.rms_mps2"]
-            parts = [f"{r['config']} {100 * (r['metrics']['accel.a_L_mps2.rms_mps2'] / b - 1):+.1f} %"
+            parts = [f"{r['config']} "
+                     f"{_pct(change_pct(r['metrics']['accel.a_L_mps2.rms_mps2'], b))}"
                      for r in rows if r is not base]
             out.append("")
             out.append(f"Rear-cab RMS L against {base['config']}: " + ", ".join(parts) + ".")
@@ -645,18 +709,98 @@ def progress(done, total, failed, t0, last):
     sys.stderr.flush()
 
 
-def find_hil(build):
-    for cand in (os.environ.get("CABSUSP_HIL"), os.path.join(build, "hil", "cabsusp-hil")):
-        if cand and os.access(cand, os.X_OK):
-            return cand
-    return None
+DEFAULT_BUILD = os.path.join(ROOT, "build", "host")
+
+
+def _executable(path):
+    return os.path.isfile(path) and os.access(path, os.X_OK)
+
+
+def find_hil(build, error=UsageError):
+    """The cabsusp-hil to run: BUILD/hil/cabsusp-hil of an explicit --build, else
+    $CABSUSP_HIL when it is set, else build/host's. error(...) naming where it looked
+    when that one is not an executable file (no fallback to another binary: a run of
+    the wrong build is worse than none)."""
+    if build is not None:
+        cand = os.path.join(build, "hil", "cabsusp-hil")
+        if not _executable(cand):
+            raise error(f"--build {build}: no cabsusp-hil in {build}/hil (build first: "
+                        "make build)")
+        return cand
+    env = os.environ.get("CABSUSP_HIL")
+    if env is not None:
+        if not _executable(env):
+            raise error(f"$CABSUSP_HIL {env!r}: not an executable file (unset it to use "
+                        "build/host, or give --build)")
+        return env
+    cand = os.path.join(DEFAULT_BUILD, "hil", "cabsusp-hil")
+    if not _executable(cand):
+        raise error(f"no cabsusp-hil in {DEFAULT_BUILD}/hil (build first: make build; or "
+                    "--build DIR, $CABSUSP_HIL)")
+    return cand
+
+
+def write_stdout(prog, text, lost="output lost"):
+    """text on stdout, flushed. True, or False after one line on stderr: 'PROG: stdout:
+    what (LOST)' when stdout is closed, a full device or a closed pipe (the caller exits
+    1; stdout is dropped, so that nothing fails again at exit)."""
+    try:
+        if sys.stdout is None:   # started with stdout closed
+            raise OSError(errno.EBADF, "closed")
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return True
+    except OSError as e:
+        sys.stdout = None
+        print(f"{prog}: stdout: {e.strerror or e} ({lost})", file=sys.stderr)
+        return False
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse, its --help through write_stdout: a help that cannot be written exits 1
+    (argparse itself would drop it and exit 0)."""
+
+    def print_help(self, file=None):
+        if file is not None:
+            return super().print_help(file)
+        if not write_stdout(self.prog, self.format_help(), "help lost"):
+            self.exit(1)
+        return None
+
+
+def usage_exit(e):
+    """The exit status of argparse's SystemExit: 0 --help, 1 a help not written, else 2."""
+    return e.code if e.code in (0, 1) else 0 if e.code is None else 2
+
+
+def split_list(option, text):
+    """A comma list option -> [item], or None when the option is not given. UsageError on
+    an empty list, an empty item ('a,', 'a,,b') or an item given twice: each would
+    otherwise stand for something not asked (the whole matrix, a run twice)."""
+    if text is None:
+        return None
+    items = [x.strip() for x in text.split(",")]
+    if not any(items):
+        raise UsageError(f"{option}: empty list")
+    if not all(items):
+        raise UsageError(f"{option} {text!r}: an empty item")
+    twice = next((x for i, x in enumerate(items) if x in items[:i]), None)
+    if twice is not None:
+        raise UsageError(f"{option}: {twice!r} given twice")
+    return items
+
+
+def nonempty(option, text):
+    """An option's value that names something: UsageError if it is empty."""
+    if text is not None and not text.strip():
+        raise UsageError(f"{option}: empty")
+    return text
 
 
 def parse_args(argv):
     paras = __doc__.split("\n\n")
-    ap = argparse.ArgumentParser(prog="ride-report", description=paras[0],
-                                 epilog="\n\n".join(paras[2:]),
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(prog="ride-report", description=paras[0], epilog="\n\n".join(paras[2:]),
+                formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--matrix", default="full", help="full (default) or demo")
     ap.add_argument("--scenarios", help="comma list: names in plant/scenarios or paths")
     ap.add_argument("--controllers", help="comma list of configurations: " + ", ".join(CONFIGS)
@@ -665,14 +809,14 @@ def parse_args(argv):
                     "table-3.2 for the road")
     ap.add_argument("--out", default="report", help="output folder (default report; created "
                     "if missing, its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                    help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
-    ap.add_argument("--duration", type=float, help="simulated seconds per run (override)")
+    ap.add_argument("--duration", type=float, help="simulated seconds per run (override; at "
+                    f"least {MIN_DURATION_S:g} s: the metrics need "
+                    f"{metrics.PSD_MIN_SAMPLES} samples)")
     ap.add_argument("--bus", default="inproc", help="inproc (default), vcan0 where the "
                     "kernel has it (runs one at a time: one bus), or auto")
-    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
-                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
+                    "$CABSUSP_HIL if set, else build/host)")
     ap.add_argument("--keep-traces", action="store_true",
                     help="keep every run's trace.npy and bus.log under OUT/runs/")
     ap.add_argument("--quiet", action="store_true", help="no headline on stdout")
@@ -737,7 +881,7 @@ def check_runs(hil, runs, duration, jobs, out):
         cmd = [hil, "run", "--check", "--scenario", _scenario_path(s), "--params", p, "--out", out]
         if duration is not None:
             cmd += ["--duration", f"{duration:g}"]
-        r = subprocess.run(cmd, capture_output=True, text=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace")
         return pair, r
 
     with cf.ThreadPoolExecutor(max_workers=max(1, jobs)) as ex:
@@ -792,21 +936,27 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:      # argparse: --help 0, bad option 2
-        return 0 if not e.code else 2
-    split = (lambda s: [x.strip() for x in s.split(",") if x.strip()] if s else None)
-    cal = load_marcu()["calibration"] if a.calibration else None
+        return usage_exit(e)
     previous = {}
     try:
+        for opt, v in (("--out", a.out), ("--bus", a.bus), ("--build", a.build),
+                       ("--matrix", a.matrix), ("--scheduler", a.scheduler),
+                       ("--scheduler-file", a.scheduler_file)):
+            nonempty(opt, v)
+        cal = load_marcu()["calibration"] if a.calibration else None
         if cal:
-            mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params")
-                     if o in given]
+            # --duration too: Marcu's figures are of whole runs, a shorter one is no
+            # calibration
+            mixed = [o for o in ("--matrix", "--scenarios", "--controllers", "--params",
+                                 "--duration") if o in given]
             if mixed:
                 raise UsageError(f"--calibration runs {cal['config']} on {cal['scenario']} "
                                  f"({cal['params']}); it takes no {mixed[0]}")
             runs = build_matrix("full", [cal["scenario"]], [cal["config"]], [cal["params"]])
         else:
-            runs = build_matrix(a.matrix, split(a.scenarios), split(a.controllers),
-                                split(a.params))
+            runs = build_matrix(a.matrix, split_list("--scenarios", a.scenarios),
+                                split_list("--controllers", a.controllers),
+                                split_list("--params", a.params))
         seed_list = None
         if a.road_seeds is not None or cal:
             try:
@@ -814,10 +964,10 @@ def main(argv=None):
                                                   else cal["road_seeds"])
             except seeds.SeedListError as e:
                 raise UsageError(f"--road-seeds: {e}") from None
-        if a.jobs < 1:
-            raise UsageError("--jobs must be at least 1")
-        if a.duration is not None and not (math.isfinite(a.duration) and a.duration > 0):
-            raise UsageError("--duration must be a number of seconds > 0")
+        if engine.jobs_error(a.jobs):
+            raise UsageError(engine.jobs_error(a.jobs))
+        if a.duration is not None and duration_error(a.duration):
+            raise UsageError(f"--duration: {duration_error(a.duration)}")
         bus = a.bus
         if bus == "auto":
             bus = "vcan0" if os.path.exists("/sys/class/net/vcan0") else "inproc"
@@ -825,8 +975,6 @@ def main(argv=None):
             raise UsageError(f"--bus {bus}: no such interface on this kernel (use inproc)")
         check_out(a.out)
         hil = find_hil(a.build)
-        if hil is None:
-            raise UsageError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
         check_runs(hil, runs, a.duration, a.jobs, a.out)
         jobs = a.jobs if bus == "inproc" else 1   # two runs on one vcan would hear each other
         # the handlers first: a signal while the cluster starts closes what it started
@@ -923,17 +1071,14 @@ def main(argv=None):
         eng.close()   # a no-op after `with eng`; a signal before it: the cluster too
         restore_signals(previous)
     where = out if not failed else staging
+    stdout_lost = False   # stdout could not be written
     if not a.quiet:
-        try:
-            print("\n".join(head))
-            extra = f", {where}/calibration.md, {where}/calibration.csv" if cal else ""
-            print(f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
-                  f"{where}/summary.csv, {len(figures)} PNG{extra}", flush=True)
-        except BrokenPipeError:
-            sys.stdout = open(os.devnull, "w")   # nothing more to a closed pipe at exit
-            print(f"ride-report: stdout: broken pipe (the headline is lost; {where} is "
-                  "written)", file=sys.stderr)
-            return 1
+        extra = f", {where}/calibration.md, {where}/calibration.csv" if cal else ""
+        if not write_stdout("ride-report", "\n".join(head) + "\n"
+                            f"ride-report: {len(ok)} runs in {wall:.1f} s -> {where}/README.md, "
+                            f"{where}/summary.csv, {len(figures)} PNG{extra}\n",
+                            f"the headline is lost; {where} is written"):
+            stdout_lost = True
     for r in failed:
         tail = "\n".join(r["stderr"].strip().splitlines()[-8:])
         seed = "" if r["road_seed"] is None else f" road seed {r['road_seed']}"
@@ -943,4 +1088,4 @@ def main(argv=None):
     if failed:
         print(f"ride-report: {len(failed)} of {len(work)} runs failed: {out} is left as it "
               f"was; the report of the {len(ok)} that ran is in {staging}", file=sys.stderr)
-    return 1 if failed else 0
+    return 1 if failed or stdout_lost else 0

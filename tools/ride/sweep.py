@@ -9,7 +9,8 @@ configuration. See tools/ride/README.md ("Sweeps").
 The sweep file:
 
     [run]                            # optional
-    duration_s = 2.0                 # --duration of every run (default: the scenario's)
+    duration_s = 2.0                 # --duration of every run (default: the scenario's;
+                                     # at least 0.007: the metrics need 8 samples)
     timeout_s = 600                  # per run (default 3600): past it the run fails
     [axes]
     scenarios = ["road-bump-35mph", "route"]   # names in plant/scenarios or paths
@@ -34,7 +35,8 @@ scenario takes them (road-bump-35mph__table-3.2__stock__speed55).
 DIR/results.csv gets one row per key as each run ends (flushed): status ok or failed
 (after one retry; with the error), the run's settings, its wall time and worker, and the
 headline metrics at full precision. A re-run of the same sweep skips every key already
-ok there and runs the rest (failed ones again): stop it (Ctrl-C) or lose it at any point
+ok there and runs the rest (failed ones again, and an ok row with a metric that is not a
+finite number, with a note): stop it (Ctrl-C) or lose it at any point
 and no finished run is lost. When every key is in, DIR/summary.csv has per scenario,
 params and configuration the median, 5th and 95th percentile and the worst over the road
 seeds of each headline metric and of its improvement over stock on the same road
@@ -61,10 +63,11 @@ import tomllib
 import numpy as np
 
 from . import engine, metrics, seeds
-from .report import (CONFIGS, PARAMS_DIR, ROOT, SCENARIO_DIR, Stopped, UsageError, _exists,
-                     _scenario_path, catch_stop_signals, default_params, expand_configs,
-                     extra_metrics, find_hil, restore_signals, scenario_name,
-                     write_row_whole)
+from .report import (CONFIGS, PARAMS_DIR, SCENARIO_DIR, Stopped, UsageError, _exists,
+                     _scenario_path, catch_stop_signals, default_params, duration_error,
+                     expand_configs, extra_metrics, find_hil, Parser, read_text,
+                     restore_signals, scenario_name, usage_exit, write_row_whole,
+                     write_stdout)
 
 # The headline metrics of a sweep (all: smaller is better); ride-report has every metric.
 METRICS = ["accel.a_L_mps2.rms_mps2", "accel.a_R_mps2.rms_mps2",
@@ -157,8 +160,7 @@ def load(path, tables=()):
     in a stable order (scenario, params, configuration, seed); `tables`: other top-level
     tables a caller reads itself (ride-tune's [search]). SweepError naming FILE:KEY."""
     try:
-        with open(path, "rb") as f:
-            doc = tomllib.load(f)
+        doc = tomllib.loads(read_text(path, SweepError))
     except OSError as e:
         raise SweepError(f"{path}: cannot read: {e.strerror}") from None
     except tomllib.TOMLDecodeError as e:
@@ -188,6 +190,8 @@ def load(path, tables=()):
                               or not math.isfinite(v) or v <= 0):
             raise SweepError(f"{p}:run.{k}: a number of seconds > 0")
         out[k] = None if v is None else float(v)
+    if out["duration_s"] is not None and duration_error(out["duration_s"]):
+        raise SweepError(f"{p}:run.duration_s: {duration_error(out['duration_s'])}")
     try:
         scen = _list(axes, "scenarios", "axes", str)
         ctl = _list(axes, "controllers", "axes", str)
@@ -306,7 +310,7 @@ def scenario_takes(path):
     try:
         with open(path, "rb") as f:
             doc = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError):
+    except (OSError, ValueError):   # TOMLDecodeError, UnicodeDecodeError
         doc = {}
     inp = doc.get("input")
     return {"speed_mph": isinstance(inp, dict) and inp.get("kind") == "road",
@@ -366,7 +370,7 @@ def check(hil, path, sweep, out):
                "--out", out, *opts]
         if sweep["duration_s"] is not None:
             cmd += ["--duration", f"{sweep['duration_s']:g}"]
-        r = subprocess.run(cmd, capture_output=True, text=True)
+        r = subprocess.run(cmd, capture_output=True, text=True, errors="replace")
         if r.returncode != 0:
             first = next((l for l in r.stderr.splitlines() if l.strip()), "")
             key = ("run.duration_s" if "past the end" in first else
@@ -389,8 +393,7 @@ def read_results(path):
     rows = {}
     if not os.path.exists(path):
         return rows
-    with open(path, newline="") as f:
-        text = f.read()
+    text = read_text(path, SweepError)
     if not text.endswith("\n"):      # a row cut short by a crash: its last value may be too
         text = text[:text.rfind("\n") + 1]
     r = csv.reader(text.splitlines(keepends=True))
@@ -414,9 +417,15 @@ class Results:
     def __init__(self, path):
         self.path = path
         old = read_results(path)
-        self.done = {k: r for k, r in old.items() if r["status"] == "ok"}
+        # an ok row with a headline metric that is not a finite number (an edited or
+        # damaged table: a run's metrics are finite) is no finished run: run again
+        self.redo = [(k, m, r[m]) for k, r in old.items() if r["status"] == "ok"
+                     for m in [next((m for m in METRICS if _num(r[m]) is None), None)]
+                     if m is not None]
+        bad = {k for k, _, _ in self.redo}
+        self.done = {k: r for k, r in old.items() if r["status"] == "ok" and k not in bad}
         # the ok rows first, as they were: a resumed table starts with its finished runs
-        keep = list(self.done.values()) + [r for r in old.values() if r["status"] != "ok"]
+        keep = list(self.done.values()) + [r for k, r in old.items() if k not in self.done]
         tmp = path + ".tmp"
         with open(tmp, "w", newline="") as f:
             w = csv.writer(f)
@@ -543,33 +552,37 @@ def tool_parser(prog, doc, file_metavar, out_help, quiet_help):
     """The options ride-sweep and ride-tune share (the file, --out, the engine's, --build,
     --quiet); the --help text from the module docstring."""
     paras = doc.split("\n\n")
-    ap = argparse.ArgumentParser(prog=prog, description=paras[0],
-                                 epilog="\n\n".join(paras[1:]),
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = Parser(prog=prog, description=paras[0], epilog="\n\n".join(paras[1:]),
+                formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("file", metavar=file_metavar)
     ap.add_argument("--out", required=True, help=f"output folder: {out_help} (created if "
                     "missing; its parent must exist)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
-                    help="workers of the LocalCluster (default: one per core)")
     engine.add_arguments(ap)
-    ap.add_argument("--build", default=os.path.join(ROOT, "build", "host"),
-                    help="host build tree holding hil/cabsusp-hil (or $CABSUSP_HIL)")
+    ap.add_argument("--build", help="host build tree holding hil/cabsusp-hil (default: "
+                    "$CABSUSP_HIL if set, else build/host)")
     ap.add_argument("--quiet", action="store_true", help=quiet_help)
     return ap
+
+
+def tool_options(a):
+    """The options both tools check first: a path or address given empty names nothing
+    (an --out of '' would be the working directory's files). SweepError."""
+    for opt, v in (("--out", a.out), ("--build", a.build), ("--scheduler", a.scheduler),
+                   ("--scheduler-file", a.scheduler_file)):
+        if v is not None and not v.strip():
+            raise SweepError(f"{opt}: empty")
 
 
 def tool_setup(a, sw):
     """What both tools check before anything runs: --jobs, --out, the cabsusp-hil binary
     and its --check of every scenario. Returns the binary; SweepError otherwise."""
-    if a.jobs < 1:
-        raise SweepError("--jobs must be at least 1")
+    if engine.jobs_error(a.jobs):
+        raise SweepError(engine.jobs_error(a.jobs))
     if os.path.exists(a.out) and not os.path.isdir(a.out):
         raise SweepError(f"--out {a.out}: exists and is not a directory")
     if not os.path.isdir(os.path.dirname(os.path.abspath(a.out))):
         raise SweepError(f"--out {a.out}: its parent directory does not exist")
-    hil = find_hil(a.build)
-    if hil is None:
-        raise SweepError(f"no cabsusp-hil in {a.build}/hil (build first: make build)")
+    hil = find_hil(a.build, SweepError)
     check(hil, a.file, sw, a.out)
     return hil
 
@@ -587,8 +600,9 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:
-        return 0 if not e.code else 2
+        return usage_exit(e)
     try:
+        tool_options(a)
         sweep = load(a.file)
         hil = tool_setup(a, sweep)
         out = a.out
@@ -598,6 +612,9 @@ def main(argv=None):
     except (SweepError, engine.EngineError) as e:
         print(f"ride-sweep: {e}", file=sys.stderr)
         return 2
+    for key, m, v in table.redo:
+        print(f"ride-sweep: note: {table.path}: {key}: {m} {v!r} is not a finite number: "
+              "not a finished run, run again", file=sys.stderr)
     for name in sweep["fixed"]:
         print(f"ride-sweep: note: {name} has no ISO 8608 component: one run on its file's "
               "road, not one per road seed", file=sys.stderr)
@@ -632,7 +649,11 @@ def main(argv=None):
                          worker=res["worker"])
                 if res["returncode"] == 0:
                     r.update(res["data"])
-                else:
+                    bad = next((m for m in METRICS if _num(_cell(r[m])) is None), None)
+                    if bad is not None:   # no finished run either (see Results)
+                        r.update(status="failed", error=f"{bad}: not a finite number "
+                                 f"({r[bad]!r})")
+                if r["status"] == "failed":
                     failed.append(r)
                 try:
                     table.add(r)
@@ -668,7 +689,9 @@ def main(argv=None):
     write_summary(out, [done[r["key"]] for r in runs])
     if not a.quiet:
         rate = f", {n_new / wall:.2f} runs/s" if n_new and wall > 0 else ""
-        print(f"ride-sweep: {len(runs)} runs ({n_new} now, {skipped} resumed) in "
-              f"{wall:.1f} s{rate} -> {out}/results.csv, {out}/summary.csv, "
-              f"{out}/boxplot.png")
+        if not write_stdout("ride-sweep", f"ride-sweep: {len(runs)} runs ({n_new} now, "
+                            f"{skipped} resumed) in {wall:.1f} s{rate} -> {out}/results.csv, "
+                            f"{out}/summary.csv, {out}/boxplot.png\n",
+                            f"the summary line is lost; {out} is written"):
+            return 1
     return 0

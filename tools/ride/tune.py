@@ -60,7 +60,8 @@ import time
 import numpy as np
 
 from . import ecu_config, engine, sweep
-from .report import Stopped, catch_stop_signals, restore_signals, write_row_whole
+from .report import (Stopped, catch_stop_signals, read_text, restore_signals, usage_exit,
+                     write_row_whole, write_stdout)
 
 SEARCHED = ("bsky_nspm", "vo_mmps", "kf_n_per_a", "endstop_zone_mm", "schedule_scale")
 SEARCH_KEYS = {"trials", "batch", "impact_penalty_mps2", "sampler_seed", *SEARCHED}
@@ -195,8 +196,7 @@ def pareto_front(points):
 
 def read_trials(path):
     """DIR/trials.csv -> [row dict]; a row cut short by a crash is dropped."""
-    with open(path, newline="") as f:
-        text = f.read()
+    text = read_text(path, sweep.SweepError)
     if not text.endswith("\n"):
         text = text[:text.rfind("\n") + 1]
     r = csv.reader(text.splitlines(keepends=True))
@@ -224,12 +224,15 @@ def resume_rows(path, cfg):
                 raise sweep.SweepError(
                     f"{where}: {k} {'missing' if k in space else 'searched'}: a search "
                     f"of other quantities than {', '.join(space)}; use another --out")
-        try:
-            p = params_of(r, space)
-            if r["objective"] != "":
-                float(r["objective"])
-        except ValueError:
-            raise sweep.SweepError(f"{where}: not a number") from None
+        for k in (*space, "objective", "median_aw_mps2", "median_impacts"):
+            try:
+                if k in space:
+                    params_of(r, {k: space[k]})
+                elif r[k] != "":   # empty: a failed trial's
+                    float(r[k])
+            except ValueError:
+                raise sweep.SweepError(f"{where}: {k}: not a number: {r[k]!r}") from None
+        p = params_of(r, space)
         for k, (lo, hi, st, _) in space.items():
             if not lo <= p[k] <= hi or abs((p[k] - lo) / st - round((p[k] - lo) / st)) > 1e-6:
                 raise sweep.SweepError(f"{where}: {k} {p[k]} is off this search's range "
@@ -263,8 +266,7 @@ def check_record(path, record):
     """DIR/search.json against this search's record (as JSON: a TOML value the same way):
     SweepError naming PATH:KEY of the first that differs, or if it is missing or bad."""
     try:
-        with open(path) as f:
-            old = json.load(f)
+        old = json.loads(read_text(path, sweep.SweepError))
     except FileNotFoundError:
         raise sweep.SweepError(f"{path}: missing: the trials.csv beside it cannot be checked "
                                "to be of this search; use another --out") from None
@@ -459,8 +461,9 @@ def main(argv=None):
     try:
         a = parse_args(argv)
     except SystemExit as e:
-        return 0 if not e.code else 2
+        return usage_exit(e)
     try:
+        sweep.tool_options(a)
         sw, cfg = load(a.file)
         path = os.path.join(a.out, "trials.csv")
         record = search_record(sw, cfg)
@@ -533,10 +536,11 @@ def main(argv=None):
                      params_of(row, cfg["space"]), row)
     with open(os.path.join(a.out, "best.txt"), "w") as f:
         f.write(text)
-    print(text, end="")
-    print(f"ride-tune: {len(rows)} trials in {time.monotonic() - t0:.0f} s -> {path}, "
-          f"{a.out}/pareto.csv ({len(front)} on the front), {a.out}/pareto.png, "
-          f"{a.out}/best.txt")
+    if not write_stdout("ride-tune", text + f"ride-tune: {len(rows)} trials in "
+                        f"{time.monotonic() - t0:.0f} s -> {path}, {a.out}/pareto.csv "
+                        f"({len(front)} on the front), {a.out}/pareto.png, {a.out}/best.txt\n",
+                        f"the best trial is in {a.out}/best.txt"):
+        return 1
     return 0
 
 
