@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -85,7 +84,8 @@ const char* kUsage =
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
-    "existing TRACE.csv as it was. The directory must exist.\n"
+    "existing TRACE.csv as it was. The directory must exist. road writes ROAD.csv the same\n"
+    "way (CSV only: a ROAD ending in .npy is refused).\n"
     "Exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
     "not be printed); 2 bad usage or bad input (FILE:KEY: what, or the option), nothing\n"
     "written.\n";
@@ -292,18 +292,42 @@ int cmd_road(const Args& a) {
   }
   const cp::RoadProfile road = cp::make_road_profile(sc);
   const std::string out_path = a.opt.at("--out");
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp(std::fopen(out_path.c_str(), "w"),
-                                                           &std::fclose);
-  if (!fp) throw Usage("option --out: " + out_path + ": cannot write: " + std::strerror(errno));
-  std::fputs("s_m,z_L_m,z_R_m,slope_L,slope_R\n", fp.get());
-  // The last node is the table's end (the profile is 0 from there on): not written.
-  for (long c = 0; c + 1 < road.nodes(); ++c) {
-    const double s = static_cast<double>(road.first_node() + c) * cp::RoadProfile::kGrid_m;
-    const Eigen::Vector2d z = road.height_m(s), g = road.slope(s);
-    std::fprintf(fp.get(), "%.3f,%.9g,%.9g,%.9g,%.9g\n", s, z[0], z[1], g[0], g[1]);
+  if (cp::trace_format_of(out_path) == cp::TraceFormat::npy) {
+    throw Usage("option --out: " + out_path + ": road writes CSV only, not .npy");
   }
-  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get())) {
-    std::fprintf(stderr, "cabsusp-plant: %s: write error\n", out_path.c_str());
+  std::unique_ptr<cp::OutputFile> out;
+  try {
+    out = std::make_unique<cp::OutputFile>(out_path);
+  } catch (const cp::InputError& e) {
+    throw Usage(std::string("option --out: ") + e.what());
+  }
+  cp::install_stop_handler(on_signal);
+  std::string failure;
+  double s = 0.0;
+  try {
+    out->write(std::string("s_m,z_L_m,z_R_m,slope_L,slope_R\n"));
+    // The last node is the table's end (the profile is 0 from there on): not written.
+    for (long c = 0; c + 1 < road.nodes() && !g_stop; ++c) {
+      s = static_cast<double>(road.first_node() + c) * cp::RoadProfile::kGrid_m;
+      const Eigen::Vector2d z = road.height_m(s), g = road.slope(s);
+      char line[128];  // five %.9g values take at most 5 * 16 characters, and the commas
+      const int n = std::snprintf(line, sizeof line, "%.3f,%.9g,%.9g,%.9g,%.9g\n", s, z[0], z[1], g[0], g[1]);
+      out->write(line, static_cast<std::size_t>(n));  // one whole row
+    }
+    if (!g_stop) out->commit();
+  } catch (const cp::RunError& e) {
+    failure = e.what();
+  }
+  if (!out->committed()) {
+    try {
+      out->flush();
+    } catch (const cp::RunError& e) {
+      failure = e.what();
+    }
+    const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "road failed: " + failure;
+    std::fprintf(stderr, "cabsusp-plant: %s at s_m=%.3f; the profile up to there is in %s (%s %s)\n",
+                 what.c_str(), s, out->partial_path().c_str(), out_path.c_str(),
+                 std::filesystem::exists(out_path) ? "left as it was" : "not written");
     return 1;
   }
   std::printf("nodes=%ld s_from_m=%.3f s_to_m=%.3f\n", road.nodes() - 1,

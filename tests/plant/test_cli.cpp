@@ -222,7 +222,16 @@ static void road_writes_the_profile(void** state) {
   assert_true(contains(bad.err, "--out"));
   bad = run("road --scenario road-rough-iso-c --out '" + (g_dir / "no" / "such" / "dir.csv").string() + "'");
   assert_int_equal(bad.status, 2);
-  assert_true(contains(bad.err, "cannot write"));
+  assert_true(contains(bad.err, "does not exist"));
+  // Written as run writes its trace: ROAD.partial renamed on success (none left), and the
+  // format by the name: CSV only, so a .npy is refused, not filled with CSV text.
+  assert_false(fs::exists(csv.string() + ".partial"));
+  const fs::path npy = g_dir / "road.npy";
+  bad = run("road --scenario road-rough-iso-c --out '" + npy.string() + "'");
+  print_message("%s", bad.err.c_str());
+  assert_int_equal(bad.status, 2);
+  assert_true(contains(bad.err, "option --out: " + npy.string() + ": road writes CSV only"));
+  assert_false(fs::exists(npy) || fs::exists(npy.string() + ".partial"));
   // An isotropic component without its track width: FILE:KEY, exit 2 (road and run alike).
   const fs::path nowidth = g_dir / "nowidth.toml";
   std::ofstream(nowidth) << "name = \"x\"\nduration_s = 1.0\n[input]\nkind = \"road\"\n"
