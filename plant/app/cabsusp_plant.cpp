@@ -42,6 +42,13 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;  // the stop signal received, 0 = none
 extern "C" void on_signal(int sig) { g_stop = sig; }
 
+// Where the output of a failed or stopped run is, for its message.
+std::string kept_text(const std::string& what, const std::string& partial, const std::string& out) {
+  if (partial == out) return what + " up to there went to " + out;  // a device or a FIFO
+  return what + " up to there is in " + partial + " (" + out + " " +
+         (std::filesystem::exists(out) ? "left as it was" : "not written") + ")";
+}
+
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
     "       cabsusp-plant run [--params NAME|FILE] --scenario NAME|FILE [--damper stock|mr]\n"
@@ -84,8 +91,11 @@ const char* kUsage =
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
-    "existing TRACE.csv as it was. The directory must exist. road writes ROAD.csv the same\n"
-    "way (CSV only: a ROAD ending in .npy is refused).\n"
+    "existing TRACE.csv as it was. The directory must exist. A symbolic link is\n"
+    "followed (the file it names is replaced, the link kept); a character device or a FIFO\n"
+    "is written as it is, no .partial (--out /dev/null discards the trace; a .npy needs a\n"
+    "file it can seek in, not a FIFO); a socket or block device is refused. road writes\n"
+    "ROAD.csv the same way (CSV only: a ROAD ending in .npy is refused).\n"
     "Exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
     "not be printed); 2 bad usage or bad input (FILE:KEY: what, or the option), nothing\n"
     "written.\n";
@@ -257,9 +267,8 @@ int cmd_run(const Args& a) {
       failure += (failure.empty() ? "" : "; ") + std::string(e.what());
     }
     const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "run failed: " + failure;
-    std::fprintf(stderr, "cabsusp-plant: %s at t=%.3f s; the trace up to there is in %s (%s %s)\n",
-                 what.c_str(), sim.t(), trace->partial_path().c_str(), out_path.c_str(),
-                 std::filesystem::exists(out_path) ? "left as it was" : "not written");
+    std::fprintf(stderr, "cabsusp-plant: %s at t=%.3f s; %s\n", what.c_str(), sim.t(),
+                 kept_text("the trace", trace->partial_path(), out_path).c_str());
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -325,9 +334,8 @@ int cmd_road(const Args& a) {
       failure = e.what();
     }
     const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "road failed: " + failure;
-    std::fprintf(stderr, "cabsusp-plant: %s at s_m=%.3f; the profile up to there is in %s (%s %s)\n",
-                 what.c_str(), s, out->partial_path().c_str(), out_path.c_str(),
-                 std::filesystem::exists(out_path) ? "left as it was" : "not written");
+    std::fprintf(stderr, "cabsusp-plant: %s at s_m=%.3f; %s\n", what.c_str(), s,
+                 kept_text("the profile", out->partial_path(), out_path).c_str());
     return 1;
   }
   std::printf("nodes=%ld s_from_m=%.3f s_to_m=%.3f\n", road.nodes() - 1,

@@ -22,18 +22,44 @@ fs::path parent_of(std::string path) {
   const fs::path p = fs::path(path).parent_path();
   return p.empty() ? fs::path(".") : p;
 }
+
+// What a file that exists and is not a regular file is, for the message refusing it.
+const char* kind_of(mode_t m) {
+  if (S_ISSOCK(m)) return "a socket";
+  if (S_ISBLK(m)) return "a block device";
+  return "not a regular file";
+}
 }  // namespace
 
 OutputFile::OutputFile(std::string path, std::size_t auto_flush_bytes)
-    : path_(std::move(path)), partial_(path_ + kPartialSuffix), auto_flush_bytes_(auto_flush_bytes),
+    : path_(std::move(path)), target_(path_), auto_flush_bytes_(auto_flush_bytes),
       fp_(nullptr, &std::fclose) {
   if (path_.empty()) throw InputError("empty output file name");
   std::error_code ec;
-  if (fs::is_directory(path_, ec)) throw InputError(path_ + ": is a directory, not a file");
-  const fs::path dir = parent_of(path_);
+  // A link is kept and the file it names (which may not exist yet) replaced, as a shell's >
+  // would write it.
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(target_, ec)); ++hops) {
+    const fs::path to = fs::read_symlink(target_, ec);
+    if (ec || hops == 40) {
+      throw InputError(path_ + ": cannot follow the symbolic link: " + (ec ? ec.message() : "a loop"));
+    }
+    target_ = to.is_absolute() ? to.string() : (parent_of(target_) / to).string();
+  }
+  struct stat st {};
+  if (::stat(target_.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) throw InputError(path_ + ": is a directory, not a file");
+    // A device or FIFO cannot be replaced by a rename without destroying it: written as it is.
+    direct_ = S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode);
+    if (!direct_ && !S_ISREG(st.st_mode)) {
+      throw InputError(path_ + ": is " + kind_of(st.st_mode) +
+                       " (an output is a regular file, a character device or a FIFO)");
+    }
+  }
+  const fs::path dir = parent_of(target_);
   if (!fs::is_directory(dir, ec)) {
     throw InputError(path_ + ": directory " + dir.string() + " does not exist (it is not created)");
   }
+  partial_ = direct_ ? target_ : target_ + kPartialSuffix;
   fp_.reset(std::fopen(partial_.c_str(), "w"));
   if (!fp_) throw InputError(path_ + ": cannot write " + partial_ + ": " + std::strerror(errno));
   std::setvbuf(fp_.get(), nullptr, _IONBF, 0);  // buffer_ is the buffer: one write per flush
@@ -63,6 +89,8 @@ void OutputFile::flush() {
   buffer_.clear();
 }
 
+bool OutputFile::seekable() const { return fp_ && ::lseek(::fileno(fp_.get()), 0, SEEK_CUR) >= 0; }
+
 void OutputFile::overwrite(std::size_t offset, const char* data, std::size_t n) {
   if (!fp_) fail("write after commit");
   const ssize_t w = ::pwrite(::fileno(fp_.get()), data, n, static_cast<off_t>(offset));
@@ -76,8 +104,8 @@ void OutputFile::commit() {
   flush();
   std::FILE* f = fp_.release();
   if (std::fclose(f) != 0) fail(std::string("close: ") + std::strerror(errno));
-  if (std::rename(partial_.c_str(), path_.c_str()) != 0) {
-    fail("cannot rename to " + path_ + ": " + std::strerror(errno));
+  if (!direct_ && std::rename(partial_.c_str(), target_.c_str()) != 0) {
+    fail("cannot rename to " + target_ + ": " + std::strerror(errno));
   }
   committed_ = true;
 }

@@ -199,6 +199,9 @@ TraceWriter::TraceWriter(const std::string& path, TraceFormat format,
   // %.9g takes at most 16 characters; a longer text (a huge fixed-point extra) is refused.
   line_.resize(64 * (names_.size() + 1));
   if (format_ == TraceFormat::npy) {
+    if (!out_.seekable()) {
+      throw InputError(path + ": a .npy trace needs a file it can seek in (a FIFO is not)");
+    }
     out_.write(npy_header(0));
   } else {
     std::string header;

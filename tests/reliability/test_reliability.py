@@ -15,8 +15,11 @@ import argparse
 import os
 import shutil
 import signal
+import socket
+import stat
 import subprocess
 import sys
+import threading
 import time
 
 ARGS = None
@@ -784,6 +787,110 @@ def case_replay_streams():
         grow = rss[(40, mode)] - rss[(2, mode)]
         check(grow < 4096, f"{mode}: {grow} kB more memory for a 20 times longer log")
     print("ok: replay streams its log")
+
+
+# ---- an --out that is not a regular file -----------------------------------------------------
+
+def drain(path, got):
+    """A reader for the FIFO at path (the program opens it as a shell would, waiting for one)."""
+    def read():
+        with open(path, "rb") as f:
+            got.append(f.read())
+    t = threading.Thread(target=read, daemon=True)
+    t.start()
+    return t
+
+
+def case_special_outputs():
+    """An --out that existed and was not a regular file was replaced by one (as root, --out
+    /dev/null destroyed the device). Now a character device or a FIFO is written as it is (no
+    .partial, no rename; a FIFO's reader gets the bytes a file would hold), a symbolic link
+    is followed (the file it names replaced, the link kept), and a socket or a block device
+    is refused naming it, before anything is written. Devices made here, never the system's."""
+    d = work("special_outputs")
+    ref = os.path.join(d, "ref.csv")
+    run([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", ref], expect=0)
+    ref_road = os.path.join(d, "ref_road.csv")
+    run([ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", ref_road], expect=0)
+    null = os.path.join(d, "null")
+    os.mknod(null, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    hil_dir = os.path.join(d, "hil")
+    os.makedirs(hil_dir)
+    for n in ("bus.log", "trace.csv"):
+        os.mknod(os.path.join(hil_dir, n), 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+
+    def still_null(path):
+        st = os.lstat(path)
+        check(stat.S_ISCHR(st.st_mode) and st.st_rdev == os.makedev(1, 3), f"{path} is no longer the device")
+        check(not os.path.exists(path + ".partial"), f"{path}.partial was written")
+
+    for argv in ([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", null],
+                 [ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", null + ".npy"],
+                 [ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", null]):
+        if argv[-1].endswith(".npy"):
+            os.mknod(argv[-1], 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+        run(argv, expect=0)
+        still_null(argv[-1])
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", hil_dir], expect=0)
+    for n in ("bus.log", "trace.csv"):
+        still_null(os.path.join(hil_dir, n))
+    # FIFOs: the reader gets what the file would have held, the FIFO stays.
+    fifo = os.path.join(d, "fifo.csv")
+    for argv, want in (([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", fifo], ref),
+                       ([ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", fifo], ref_road)):
+        os.mkfifo(fifo)
+        got = []
+        t = drain(fifo, got)
+        run(argv, expect=0, timeout=60)
+        t.join(30)
+        check(got and got[0] == open(want, "rb").read(), f"{argv[1]}: the FIFO's reader did not get the output")
+        check(stat.S_ISFIFO(os.lstat(fifo).st_mode) and not os.path.exists(fifo + ".partial"),
+              f"{argv[1]}: the FIFO was replaced")
+        os.remove(fifo)
+    fifo_dir = os.path.join(d, "hil_fifo")
+    os.makedirs(fifo_dir)
+    os.mkfifo(os.path.join(fifo_dir, "trace.csv"))
+    got = []
+    t = drain(os.path.join(fifo_dir, "trace.csv"), got)
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", fifo_dir], expect=0, timeout=60)
+    t.join(30)
+    check(got and len(got[0].decode().splitlines()) == 102, "hil: the FIFO's reader did not get the 101 rows")
+    check(stat.S_ISFIFO(os.lstat(os.path.join(fifo_dir, "trace.csv")).st_mode), "hil: the FIFO was replaced")
+    # A .npy into a FIFO cannot have its row count rewritten: refused (its reader sees EOF).
+    npy_fifo = os.path.join(d, "fifo.npy")
+    os.mkfifo(npy_fifo)
+    got = []
+    t = drain(npy_fifo, got)
+    expect_bad([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", npy_fifo],
+               npy_fifo, "seek")
+    t.join(30)
+    # Symbolic links: followed; the file named is replaced, the link stays, no partial left.
+    real = write(os.path.join(d, "real.csv"), "old\n")
+    for link, target in ((os.path.join(d, "link.csv"), "real.csv"),
+                         (os.path.join(d, "dangling.csv"), "new.csv")):
+        os.symlink(target, link)
+        run([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", link], expect=0)
+        check(os.path.islink(link) and os.readlink(link) == target, f"{link}: the link was replaced")
+        check(open(os.path.join(d, target), "rb").read() == open(ref, "rb").read(),
+              f"{link}: {target} does not hold the trace")
+        check(not os.path.exists(link + ".partial") and not os.path.exists(os.path.join(d, target) + ".partial"),
+              f"{link}: a partial file is left")
+    check(open(real).read() != "old\n", "the link's target was not replaced")
+    # A socket and a block device: refused, named, left as they are.
+    sock_path = os.path.join(d, "sock")
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind(sock_path)
+    blk = os.path.join(d, "blk")
+    os.mknod(blk, 0o600 | stat.S_IFBLK, os.makedev(7, 0))
+    for path, what in ((sock_path, "is a socket"), (blk, "is a block device")):
+        for cmd in ("run", "road"):
+            scen = "still" if cmd == "run" else "road-rough-iso-c"
+            expect_bad([ARGS.plant, cmd, "--scenario", scen, "--out", path], "option --out", path, what)
+        mode = os.lstat(path).st_mode
+        check(stat.S_ISSOCK(mode) or stat.S_ISBLK(mode), f"{path} was replaced")
+        check(not os.path.exists(path + ".partial"), f"{path}.partial was written")
+    sock.close()
+    print("ok: devices and FIFOs written as they are, links followed, sockets and block devices refused")
 
 
 def main():

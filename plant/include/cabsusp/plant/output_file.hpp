@@ -5,13 +5,18 @@
 // Written under PATH.partial, in the same directory (so the rename stays on one file
 // system), and renamed over PATH by commit(). A run that fails or is stopped never touches
 // an existing PATH: what it wrote stays in PATH.partial and the program says so.
+// What PATH is decides where the bytes go: a symbolic link is followed (TARGET.partial
+// beside the file it names, renamed onto that file; the link stays); a character device or
+// a FIFO is written as it is, directly (no .partial, no rename: /dev/null discards the
+// output and stays a device; a FIFO is opened as a shell would, waiting for its reader);
+// any other file that is not a regular one (a socket, a block device) is refused.
 // The file buffers what write() is given and hands it to the kernel in one write per
 // flush(), so the file on disk always ends where a write() call ended: callers write
 // whole records (lines, rows), and even a process killed without warning leaves whole
-// records. flush() happens by itself once auto_flush_bytes are buffered (0: only when
-// called, e.g. to keep two files at the same simulated time). Everything that can be checked before the first byte
-// is checked by the constructor: PATH is not a directory, its directory exists (nothing
-// is created), PATH.partial can be written.
+// records. flush() happens by itself once auto_flush_bytes are buffered
+// (0: only when called, e.g. to keep two files at the same simulated time). Everything that
+// can be checked before the first byte is checked by the constructor: PATH is not a
+// directory, its directory exists (nothing is created), PATH.partial can be written.
 #ifndef CABSUSP_PLANT_OUTPUT_FILE_HPP
 #define CABSUSP_PLANT_OUTPUT_FILE_HPP
 
@@ -41,18 +46,21 @@ class OutputFile {
   // follows it, e.g. a row count); the file's end stays where it was. RunError on failure.
   void overwrite(std::size_t offset, const char* data, std::size_t n);
   std::size_t buffered() const { return buffer_.size(); }
-  // Flush, close and rename PATH.partial to PATH. RunError on failure (the partial file
-  // then stays). Idempotent.
+  bool seekable() const;                      // overwrite() can work (a FIFO cannot)
+  // Flush, close and rename PATH.partial to PATH (a device or FIFO: flush and close).
+  // RunError on failure (the partial file then stays). Idempotent.
   void commit();
 
   const std::string& path() const { return path_; }
-  const std::string& partial_path() const { return partial_; }
+  const std::string& partial_path() const { return partial_; }  // a device, FIFO: PATH
   bool committed() const { return committed_; }
 
  private:
   [[noreturn]] void fail(const std::string& what) const;
   std::string path_;
+  std::string target_;   // the file renamed over: path_, or the file a link at path_ names
   std::string partial_;
+  bool direct_ = false;
   std::size_t auto_flush_bytes_;
   std::string buffer_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp_;

@@ -22,7 +22,8 @@
 // The trace goes to PATH.partial and replaces PATH only on commit() (output_file.hpp): a
 // run that fails or is stopped leaves an existing PATH as it was. Rows are buffered and
 // written whole (auto_flush_bytes at a time, or at each flush()), so the partial file, even
-// of a process killed without warning, ends with a complete row.
+// of a process killed without warning, ends with a complete row. A device or a FIFO is
+// written directly (output_file.hpp); a .npy needs a file it can seek in (not a FIFO).
 #ifndef CABSUSP_PLANT_TRACE_HPP
 #define CABSUSP_PLANT_TRACE_HPP
 
