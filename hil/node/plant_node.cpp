@@ -247,9 +247,20 @@ struct PlantNode::Impl {
   }
 
   // Both files out to the same sample (the log first: the trace never runs ahead of it).
+  // If either cannot be written, both stay at the sample of the last sync: the failed one
+  // is cut back by its own flush, the log cut back to where it was, and neither is written
+  // again.
   void sync_files() {
-    if (log) log->flush();
-    if (trace) trace->flush();
+    if ((log && log->failed()) || (trace && trace->failed())) return;
+    const std::size_t log_at = log ? log->written() : 0;
+    try {
+      if (log) log->flush();
+      if (trace) trace->flush();
+    } catch (const cp::RunError&) {
+      if (log) log->stop_at(log_at);
+      if (trace) trace->stop();
+      throw;
+    }
   }
 
   void send(const cs_can_frame_t& f, long long stamp_us) {

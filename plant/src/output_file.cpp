@@ -66,27 +66,47 @@ OutputFile::OutputFile(std::string path, std::size_t auto_flush_bytes)
 }
 
 OutputFile::~OutputFile() {
-  if (!fp_ || buffer_.empty()) return;
-  // Errors were reported by flush() if the user called it; here only what is left goes out.
-  (void)std::fwrite(buffer_.data(), 1, buffer_.size(), fp_.get());
+  try {
+    flush();  // errors were reported by flush() if the user called it; here only what is left
+  } catch (const RunError&) {
+  }
 }
 
 void OutputFile::fail(const std::string& what) const { throw RunError(partial_ + ": " + what); }
 
 void OutputFile::write(const char* data, std::size_t n) {
   if (!fp_) fail("write after commit");
+  if (failed_) fail("write after a write error");
   buffer_.append(data, n);
   if (auto_flush_bytes_ != 0 && buffer_.size() >= auto_flush_bytes_) flush();
 }
 
 void OutputFile::flush() {
-  if (!fp_ || buffer_.empty()) return;
+  if (!fp_ || failed_ || buffer_.empty()) return;
   const std::size_t n = std::fwrite(buffer_.data(), 1, buffer_.size(), fp_.get());
   if (n != buffer_.size() || std::ferror(fp_.get())) {
-    buffer_.erase(0, n);
-    fail(std::string("write error: ") + std::strerror(errno));
+    std::string why = std::string("write error: ") + std::strerror(errno);
+    // The part of the buffer that went out may end mid-record: cut it off again.
+    failed_ = true;
+    buffer_.clear();
+    if (!direct_ && ::ftruncate(::fileno(fp_.get()), static_cast<off_t>(written_)) != 0) {
+      why += std::string(" (and cannot cut it back to its last whole record: ") + std::strerror(errno) + ")";
+    }
+    fail(why);
   }
+  written_ += n;
   buffer_.clear();
+}
+
+void OutputFile::stop_at(std::size_t size) {
+  if (!fp_) return;
+  failed_ = true;
+  buffer_.clear();
+  if (direct_ || size >= written_) return;
+  if (::ftruncate(::fileno(fp_.get()), static_cast<off_t>(size)) != 0) {
+    fail(std::string("cannot cut back to ") + std::to_string(size) + " bytes: " + std::strerror(errno));
+  }
+  written_ = size;
 }
 
 bool OutputFile::seekable() const { return fp_ && ::lseek(::fileno(fp_.get()), 0, SEEK_CUR) >= 0; }
@@ -101,6 +121,7 @@ void OutputFile::overwrite(std::size_t offset, const char* data, std::size_t n) 
 
 void OutputFile::commit() {
   if (committed_) return;
+  if (failed_) fail("not renamed: its output was cut short");
   flush();
   std::FILE* f = fp_.release();
   if (std::fclose(f) != 0) fail(std::string("close: ") + std::strerror(errno));

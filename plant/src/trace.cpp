@@ -299,6 +299,7 @@ void TraceWriter::row_csv(const Simulation& sim, const double* extra) {
 
 void TraceWriter::flush() {
   out_.flush();
+  if (out_.failed()) return;  // the header keeps the count of the rows the file holds
   if (format_ == TraceFormat::npy && rows_out_ != rows_) {
     const std::string h = npy_header(rows_);
     out_.overwrite(0, h.data(), h.size());

@@ -13,10 +13,12 @@ the table these cases check.
 """
 import argparse
 import os
+import resource
 import shutil
 import signal
 import socket
 import stat
+import struct
 import subprocess
 import sys
 import threading
@@ -891,6 +893,75 @@ def case_special_outputs():
         check(not os.path.exists(path + ".partial"), f"{path}.partial was written")
     sock.close()
     print("ok: devices and FIFOs written as they are, links followed, sockets and block devices refused")
+
+
+# ---- a write that fails (file size limit) -----------------------------------------------------
+
+def file_limit(limit):
+    """preexec_fn: a file size limit of limit bytes (as ulimit -f; SIGXFSZ as the shell leaves it)."""
+    def set_limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return set_limit
+
+
+def npy_rows(path, row_bytes):
+    """The row count in a .npy's header, checked against the bytes after it."""
+    data = open(path, "rb").read()
+    check(data[:6] == b"\x93NUMPY", f"{path}: not a .npy")
+    (hlen,) = struct.unpack("<H", data[8:10])
+    header = data[10:10 + hlen].decode("latin1")
+    rows = int(header.split("'shape': (")[1].split(",")[0])
+    check(len(data) - 10 - hlen == rows * row_bytes,
+          f"{path}: {len(data) - 10 - hlen} bytes of data for the {rows} rows its header counts")
+    return rows
+
+
+def case_write_error():
+    """A write that failed (ulimit -f) left the .partial cut mid-row (14 of 28 fields), the
+    message said twice, and in hil a bus.log.partial past the trace's last sample. Now the
+    failed write is cut back off the file (a .npy keeps a header counting its whole rows), the
+    message says it once, and the two files of hil end at the same sample; the old files stay."""
+    d = work("write_error")
+    limit = 300_000   # not a multiple of the 64 kB writes: the limit falls inside one
+    outs = {}
+    for name, argv in (("run.csv", ["run", "--scenario", "random-15hz", "--duration", "3"]),
+                       ("run.npy", ["run", "--scenario", "random-15hz", "--duration", "3"]),
+                       ("road.csv", ["road", "--scenario", "route"])):
+        out = os.path.join(d, name)
+        run([ARGS.plant] + argv + ["--out", out], expect=0)
+        old = open(out, "rb").read()
+        check(len(old) > limit, f"{name}: too short for the test")
+        r = run([ARGS.plant] + argv + ["--out", out], expect=1, preexec_fn=file_limit(limit))
+        check(open(out, "rb").read() == old, f"{name}: the old file was changed")
+        said = r.stderr.count("write error: File too large")
+        check(said == 1 and len(r.stderr.strip().splitlines()) == 1,
+              f"{name}: the write error is not said once on one line:\n{r.stderr}")
+        check(out + ".partial" in r.stderr and "left as it was" in r.stderr, f"{name}: where the data is not said")
+        part = open(out + ".partial", "rb").read()
+        check(0 < len(part) <= limit, f"{name}.partial: {len(part)} bytes")
+        if name.endswith(".npy"):
+            rows = npy_rows(out + ".partial", 28 * 8)
+            check(rows > 100, f"{name}.partial: {rows} rows")
+        else:
+            lines = part.decode().split("\n")
+            check(lines[-1] == "", f"{name}.partial: the last row is cut: {lines[-1][:60]!r}")
+            fields = len(lines[0].split(","))
+            check(all(len(x.split(",")) == fields for x in lines[1:-1]), f"{name}.partial: a row is not whole")
+        outs[name] = len(part)
+    # hil: both files whole and at the same sample (the trace fills up first).
+    hil_dir = os.path.join(d, "hil")
+    r = run([ARGS.hil, "run", "--scenario", "random-15hz", "--duration", "8", "--out", hil_dir],
+            expect=1, preexec_fn=file_limit(limit))
+    check(r.stderr.count("File too large") == 1, f"hil: the write error is not said once:\n{r.stderr}")
+    log = open(os.path.join(hil_dir, "bus.log.partial")).read()
+    trace = open(os.path.join(hil_dir, "trace.csv.partial")).read()
+    check(log.endswith("\n") and trace.endswith("\n"), "hil: a partial file ends mid-line")
+    rows = trace.splitlines()
+    check(all(len(x.split(",")) == len(rows[0].split(",")) for x in rows[1:]), "hil: a trace row is not whole")
+    t_last = float(rows[-1].split(",")[0])
+    last_sample = max(float(x[1:x.index(")")]) for x in log.splitlines() if " 110#" in x)
+    check(abs(last_sample - t_last) < 1e-9, f"hil: the log ends at sample {last_sample}, the trace at {t_last}")
+    print(f"ok: partial files of whole rows ({outs}), hil's both at t={t_last:.3f} s, said once")
 
 
 def main():

@@ -123,7 +123,8 @@ class PlantNode {
   // failure. The .partial files are complete (whole lines, both up to the same sample)
   // when it returns: in real time they are written out together every control period; in
   // lockstep at the control period where 64 kB of either have gathered, and at the end
-  // (a stop signal ends the run there too).
+  // (a stop signal ends the run there too). A write that fails leaves both at the sample
+  // of the last write out before it (the failed part cut back off).
   PlantNodeResult run(const std::atomic<bool>& stop);
   // The run succeeded: rename the .partial files to bus.log and trace.csv. RunError on
   // failure. Not called, the files there before are left as they were.

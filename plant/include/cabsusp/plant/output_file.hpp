@@ -13,7 +13,9 @@
 // The file buffers what write() is given and hands it to the kernel in one write per
 // flush(), so the file on disk always ends where a write() call ended: callers write
 // whole records (lines, rows), and even a process killed without warning leaves whole
-// records. flush() happens by itself once auto_flush_bytes are buffered
+// records. A write that fails (a full disk, the file size limit) is cut back off the file,
+// so it ends at the last whole flush; nothing more is written to it after that (a device or
+// a FIFO keeps what went out). flush() happens by itself once auto_flush_bytes are buffered
 // (0: only when called, e.g. to keep two files at the same simulated time). Everything that
 // can be checked before the first byte is checked by the constructor: PATH is not a
 // directory, its directory exists (nothing is created), PATH.partial can be written.
@@ -40,12 +42,18 @@ class OutputFile {
   // Append n bytes (a whole record). RunError "PATH.partial: write error: why" on failure.
   void write(const char* data, std::size_t n);
   void write(const std::string& s) { write(s.data(), s.size()); }
-  // Hand the buffered bytes to the kernel. RunError on failure.
+  // Hand the buffered bytes to the kernel. RunError on failure, said once: the file is cut
+  // back to where it was before this flush and later flushes write nothing.
   void flush();
   // Replace n bytes already handed to the kernel at offset (a header that records what
   // follows it, e.g. a row count); the file's end stays where it was. RunError on failure.
   void overwrite(std::size_t offset, const char* data, std::size_t n);
   std::size_t buffered() const { return buffer_.size(); }
+  std::size_t written() const { return written_; }  // bytes handed to the kernel
+  // Cut the file back to size bytes (a whole record's end, size <= written()) and write
+  // nothing more: a file kept at the same point as another that could not be written.
+  void stop_at(std::size_t size);
+  bool failed() const { return failed_; }     // a write failed or stop_at(): no more output
   bool seekable() const;                      // overwrite() can work (a FIFO cannot)
   // Flush, close and rename PATH.partial to PATH (a device or FIFO: flush and close).
   // RunError on failure (the partial file then stays). Idempotent.
@@ -61,6 +69,8 @@ class OutputFile {
   std::string target_;   // the file renamed over: path_, or the file a link at path_ names
   std::string partial_;
   bool direct_ = false;
+  bool failed_ = false;
+  std::size_t written_ = 0;
   std::size_t auto_flush_bytes_;
   std::string buffer_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp_;

@@ -22,7 +22,8 @@
 // The trace goes to PATH.partial and replaces PATH only on commit() (output_file.hpp): a
 // run that fails or is stopped leaves an existing PATH as it was. Rows are buffered and
 // written whole (auto_flush_bytes at a time, or at each flush()), so the partial file, even
-// of a process killed without warning, ends with a complete row. A device or a FIFO is
+// of a process killed without warning, ends with a complete row; a write that fails is cut
+// back off the file (a .npy's header still counts the rows it holds). A device or a FIFO is
 // written directly (output_file.hpp); a .npy needs a file it can seek in (not a FIFO).
 #ifndef CABSUSP_PLANT_TRACE_HPP
 #define CABSUSP_PLANT_TRACE_HPP
@@ -82,6 +83,9 @@ class TraceWriter {
   TraceFormat format() const { return format_; }
   long rows() const { return rows_; }
   std::size_t buffered() const { return out_.buffered(); }  // bytes not yet written out
+  bool failed() const { return out_.failed(); }
+  // Write nothing more: the file stays as it is (to end where another file ended).
+  void stop() { out_.stop_at(out_.written()); }
 
  private:
   std::string npy_header(long rows) const;
