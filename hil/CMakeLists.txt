@@ -51,7 +51,7 @@ target_link_libraries(cabsusp-ecu PRIVATE cabsusp_hil_ecu_node cabsusp_stop_sign
 target_compile_options(cabsusp-ecu PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
 
 add_executable(cabsusp-replay apps/cabsusp_replay.cpp)
-target_link_libraries(cabsusp-replay PRIVATE cabsusp_hil_ecu_node cabsusp_candump)
+target_link_libraries(cabsusp-replay PRIVATE cabsusp_hil_ecu_node cabsusp_candump cabsusp_stop_signals)
 target_compile_options(cabsusp-replay PRIVATE ${CABSUSP_HIL_CXX_WARNINGS})
 
 # ---- The plant node's programs: cabsusp-hil (both nodes, one process) and `cabsusp-plant hil`.

@@ -177,8 +177,9 @@ int main(int argc, char** argv) {
     print_counts("ECU_CONFIG", s.rx.counts[CS_MSG_ECU_CONFIG]);
     std::printf("other        unknown_id %u bad_kind %u ignored %u\n", s.rx.unknown_id,
                 s.rx.bad_kind, s.rx.ignored);
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-      std::fprintf(stderr, "cabsusp-ecu: stdout: %s (statistics lost)\n", std::strerror(EPIPE));
+    const std::string lost = cabsusp::plant::stdout_error();
+    if (!lost.empty()) {
+      std::fprintf(stderr, "cabsusp-ecu: stdout: %s (statistics lost)\n", lost.c_str());
       status = 1;
     }
   }

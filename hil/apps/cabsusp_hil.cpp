@@ -221,7 +221,7 @@ int cmd_run(int argc, char** argv) {
               static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
               ch::percentile(s.rtt_us, 99.0), build_field(cli.ecu).c_str(),
               ch::scenario_overrides_field(cli.overrides).c_str());
-  const bool printed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+  const std::string stdout_lost = cp::stdout_error();
   const std::string kept = "; " + plant.partial_files() + " hold the run up to there (" +
                            cli.node.bus_log_path + " and " + cli.node.trace_path + " left as they were)";
   auto report = [](const char* who, const std::exception_ptr& e) {
@@ -246,9 +246,9 @@ int cmd_run(int argc, char** argv) {
     std::fprintf(stderr, "cabsusp-hil: run failed: %s%s\n", r.message.c_str(), kept.c_str());
     return 1;
   }
-  if (!printed) {
+  if (!stdout_lost.empty()) {
     std::fprintf(stderr, "cabsusp-hil: stdout: %s (the summary is lost; %s and %s are written)\n",
-                 std::strerror(EPIPE), cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
+                 stdout_lost.c_str(), cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
     return 1;
   }
   return 0;

@@ -24,7 +24,7 @@
 // Each difference is printed, then what the firmware made of the log (frames read,
 // accepted, rejected by reason, skipped by kind, configurations refused) and the summary.
 // FD, XL and raw-DLC frames are skipped and counted in both modes (classic CAN only).
-// Exit status: 0 replayed / identical; 1 bus failure / DAMPER_CMDs differ; 2 bad usage,
+// Exit status: 0 replayed / identical; 1 bus failure / DAMPER_CMDs differ / stdout lost; 2 bad usage,
 // unreadable file, a malformed line ("FILE:LINE: what"), nothing to replay, or (--ecu)
 // nothing compared: a log without a recorded DAMPER_CMD the firmware answered is not a
 // regression test that passed.
@@ -45,6 +45,7 @@
 
 #include "cabsusp/hil/ecu_node.hpp"
 #include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/stop_signals.hpp"
 #include "cs_candump.h"
 
 namespace {
@@ -84,7 +85,8 @@ void usage(std::FILE* out) {
                "                 counts and the summary)\n"
                "  With --ecu only:\n"
                "%s"
-               "  Exit status: 0 ok / identical; 1 bus failure / differences; 2 bad usage or\n"
+               "  Exit status: 0 ok / identical; 1 bus failure / differences / stdout not\n"
+               "  written (\"stdout: why\"); 2 bad usage or\n"
                "  bad input (FILE:LINE: what), a log with nothing to replay, or, with --ecu,\n"
                "  one where nothing could be compared (no recorded DAMPER_CMD answered by the\n"
                "  firmware: an empty or foreign log is not a pass).\n",
@@ -416,7 +418,11 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
               fed, static_cast<unsigned long long>(s.samples),
               static_cast<unsigned long long>(s.control_steps), recorded + unreadable, unreadable,
               match.compared, match.differ, match.missing, match.extra, verdict);
-  std::fflush(stdout);
+  const std::string lost = cabsusp::plant::stdout_error();
+  if (!lost.empty()) {
+    std::fprintf(stderr, "cabsusp-replay: --ecu: stdout: %s (the report is lost)\n", lost.c_str());
+    return 1;
+  }
   if (match.compared == 0) {
     std::fprintf(stderr,
                  "cabsusp-replay: --ecu: %s: nothing compared (%s): not a log of the cabsusp contract "
@@ -543,6 +549,12 @@ int run_replay(std::FILE* fp, const std::string& name, double max_gap_s, const R
       if (check.skipped() != 0) std::printf("; skipped (not classic CAN): %s", check.skipped_text().c_str());
       if (filtered != 0) std::printf("; %lu not in --only", filtered);
       std::printf("\n");
+      const std::string lost = cabsusp::plant::stdout_error();
+      if (!lost.empty()) {
+        std::fprintf(stderr, "cabsusp-replay: stdout: %s (the summary is lost; the frames were sent)\n",
+                     lost.c_str());
+        return 1;
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cabsusp-replay: %s\n", e.what());

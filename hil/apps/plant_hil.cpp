@@ -101,9 +101,10 @@ int cabsusp_plant_hil_main(int argc, char** argv) {
       std::fprintf(stderr, "cabsusp-plant hil: %s%s%s\n", r.message.c_str(), by.c_str(), kept.c_str());
       return 1;
     }
-    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    const std::string lost = cabsusp::plant::stdout_error();
+    if (!lost.empty()) {
       std::fprintf(stderr, "cabsusp-plant hil: stdout: %s (the summary is lost; the files are written)\n",
-                   std::strerror(EPIPE));
+                   lost.c_str());
       return 1;
     }
     return 0;

@@ -2,7 +2,6 @@
 // cabsusp-plant — the plant, open loop: modal analysis, scenario runs and road profiles.
 // Exit status: 0 ok, 1 the run failed, 2 bad usage or bad input (message names FILE:KEY or
 // the option).
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -41,6 +40,13 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;  // the stop signal received, 0 = none
 extern "C" void on_signal(int sig) { g_stop = sig; }
+
+// stdout is the product (a table, a summary): false, and said on stderr, if it is lost.
+bool stdout_ok(const std::string& lost) {
+  const std::string why = cp::stdout_error();
+  if (!why.empty()) std::fprintf(stderr, "cabsusp-plant: stdout: %s (%s)\n", why.c_str(), lost.c_str());
+  return why.empty();
+}
 
 // Where the output of a failed or stopped run is, for its message.
 std::string kept_text(const std::string& what, const std::string& partial, const std::string& out) {
@@ -202,7 +208,7 @@ int cmd_modes(const Args& a) {
   const double total = model.stiffness_matrix()(1, 1), bar = s.params.anti_roll_n_m_per_rad;
   std::printf("stiffness=roll springs_n_m_per_rad=%.6g bar_n_m_per_rad=%.6g total_n_m_per_rad=%.6g\n",
               total - bar, bar, total);
-  return 0;
+  return stdout_ok("the table is lost") ? 0 : 1;
 }
 
 int cmd_run(const Args& a) {
@@ -285,12 +291,7 @@ int cmd_run(const Args& a) {
               "jac_evals=%ld restarts=%ld integrator=%s trace=%s\n",
               sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, cv.steps, cv.rhs_evals, cv.jac_evals,
               sim.restarts(), cp::integrator_name(so.integrator), cp::trace_format_name(trace->format()));
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "cabsusp-plant: stdout: %s (the summary is lost; %s is written)\n",
-                 std::strerror(errno), out_path.c_str());
-    return 1;
-  }
-  return 0;
+  return stdout_ok("the summary is lost; " + out_path + " is written") ? 0 : 1;
 }
 
 int cmd_road(const Args& a) {
@@ -342,7 +343,7 @@ int cmd_road(const Args& a) {
   std::printf("nodes=%ld s_from_m=%.3f s_to_m=%.3f\n", road.nodes() - 1,
               static_cast<double>(road.first_node()) * cp::RoadProfile::kGrid_m,
               static_cast<double>(road.first_node() + road.nodes() - 2) * cp::RoadProfile::kGrid_m);
-  return 0;
+  return stdout_ok("the summary is lost; " + out_path + " is written") ? 0 : 1;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // stop_signals.cpp — see stop_signals.hpp.
 #include "cabsusp/plant/stop_signals.hpp"
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
 
 namespace cabsusp::plant {
@@ -39,6 +41,14 @@ std::string signal_text(int sig) {
                                                         : "signal " + std::to_string(sig);
   if (desc) t += std::string(" (") + desc + ")";
   return t;
+}
+
+std::string stdout_error() {
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (flushed && !std::ferror(stdout)) return "";
+  // A write that failed earlier, with nothing left for fflush to retry, leaves no errno.
+  return errno != 0 ? std::strerror(errno) : "write error";
 }
 
 }  // namespace cabsusp::plant

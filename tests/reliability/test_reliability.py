@@ -964,6 +964,39 @@ def case_write_error():
     print(f"ok: partial files of whole rows ({outs}), hil's both at t={t_last:.3f} s, said once")
 
 
+# ---- a stdout that cannot be written ----------------------------------------------------------
+
+def case_stdout_errors():
+    """Programs whose stdout is their product exited 0 when it could not be written (modes,
+    road, cabsusp-replay --ecu), or named the wrong error (EPIPE for ENOSPC). Now each exits 1
+    with one line naming stdout and the real error: a full device (one made here, as
+    /dev/full) and a closed stdout."""
+    d = work("stdout_errors")
+    full = os.path.join(d, "full")
+    os.mknod(full, 0o666 | stat.S_IFCHR, os.makedev(1, 7))
+    hil_dir = os.path.join(d, "hil")
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.2", "--out", hil_dir], expect=0)
+    bus_log = os.path.join(hil_dir, "bus.log")
+    for argv in ([ARGS.plant, "modes"],
+                 [ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", os.path.join(d, "road.csv")],
+                 [ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", os.path.join(d, "t.csv")],
+                 [ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", os.path.join(d, "h")],
+                 [ARGS.replay, "--log", bus_log, "--ecu"],
+                 [ARGS.replay, "--log", bus_log, "--bus", "inproc", "--fast"]):
+        for how, why in (("full", "stdout: No space left on device"), ("closed", "stdout: Bad file descriptor")):
+            if how == "full":
+                with open(full, "w") as f:
+                    r = subprocess.run(argv, stdout=f, stderr=subprocess.PIPE, text=True, check=False, timeout=120)
+            else:
+                r = subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                   check=False, timeout=120, preexec_fn=lambda: os.close(1))
+            print("$ " + " ".join(argv) + f" ({how} stdout) -> {r.returncode}\n  " + r.stderr.strip())
+            check(r.returncode == 1, f"{argv[0]} {argv[1]} ({how} stdout): exit {r.returncode}, want 1")
+            check(why in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+                  f"{argv[0]} {argv[1]} ({how} stdout): not one line saying {why!r}")
+    print("ok: a stdout that cannot be written fails the program, naming stdout and why")
+
+
 def main():
     global ARGS
     ap = argparse.ArgumentParser()

@@ -1,7 +1,8 @@
 #!/bin/sh
 # SPDX-License-Identifier: Apache-2.0
 # cabsusp-ctl's command-line contract: bad options and malformed rows exit 2 with a
-# message naming the option or "line N:", and the rows before a bad one stay printed.
+# message naming the option or "line N:", and the rows before a bad one stay printed; a
+# stdout that cannot be written exits 1.
 set -u
 ctl=$1
 fails=0
@@ -68,6 +69,27 @@ input="$A""32768,32768,32768,32768,32768,32768\n32768,32768,32768,32768,32768,32
 expect adc-negative-after-a-step 2 'line 7: field 1: out of range' 1 -- --input adc
 input="$H""$(printf '%0300d' 1),2,3,4,5,6,7,8\n"
 expect line-too-long 2 'line 2: longer than' 0 --
+# A stdout that cannot take the rows fails the run (exit 1), naming stdout and why: a
+# device like /dev/full made here (we may be root: never the system's), a closed stdout.
+input="$H""1,2,3,4,5,6,7,8\n"
+stdout_fails() {  # stdout_fails NAME WANT_STDERR_PATTERN (stdout already redirected)
+  got=$1 name=$2 pattern=$3
+  if [ "$got" -ne 1 ] || ! grep -q -- "$pattern" err.$$ || [ "$(wc -l <err.$$)" -ne 1 ]; then
+    echo "FAIL $name: status $got (want 1), stderr: $(cat err.$$)"
+    fails=$((fails + 1))
+  else
+    echo "ok   $name"
+  fi
+}
+if mknod full.$$ c 1 7 2>/dev/null; then
+  printf '%b' "$input" | "$ctl" >full.$$ 2>err.$$
+  stdout_fails $? stdout-full 'cabsusp-ctl: stdout: No space left on device'
+  rm -f full.$$
+else
+  echo "skip stdout-full: mknod needs root"
+fi
+printf '%b' "$input" | "$ctl" >&- 2>err.$$
+stdout_fails $? stdout-closed 'cabsusp-ctl: stdout: Bad file descriptor'
 rm -f out.$$ err.$$
 echo "$fails failed"
 [ "$fails" -eq 0 ]

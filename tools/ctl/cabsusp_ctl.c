@@ -9,9 +9,10 @@
  *                 (one per control step; the controller of each side, no sensor chain)
  *   --input adc   rows llv,rlv,vrel_l,vrel_r,acc_l,acc_r in ADC counts (one per 1 kHz
  *                 sample; the whole ECU task through the scripted HAL port)
- * Exit: 0 ok, 2 bad usage or bad input ("line N: what" on stderr; rows already
- * printed stay printed).
+ * Exit: 0 ok, 1 stdout could not be written ("cabsusp-ctl: stdout: why"), 2 bad usage
+ * or bad input ("line N: what" on stderr; rows already printed stay printed).
  */
+#include <errno.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,8 +23,9 @@
 #include "hsac.h"
 #include "csv_row.h"
 
-#define CTL_EXIT_OK    0
-#define CTL_EXIT_USAGE 2
+#define CTL_EXIT_OK     0
+#define CTL_EXIT_FAILED 1
+#define CTL_EXIT_USAGE  2
 #define CTL_LINE_MAX   256U
 
 static const char ctl_law_header[] =
@@ -63,7 +65,8 @@ static void ctl_usage(FILE *f)
           "  --vo         no-jerk shaping velocity, mm/s (default 100)\n"
           "  --on-ma      current of mode on, mA (default 1000)\n"
           "output: i_L_mA,i_R_mA,bsky_L,bsky_R, one row per control step\n"
-          "exit status: 0 ok; 2 bad usage (an unknown option, a value out of range, an\n"
+          "exit status: 0 ok; 1 stdout could not be written (cabsusp-ctl: stdout: why);\n"
+          "2 bad usage (an unknown option, a value out of range, an\n"
           "option given twice) or bad input (line N: field M: what; rows already printed\n"
           "stay printed)\n", f);
 }
@@ -110,10 +113,15 @@ static int ctl_bad_range(const char *opt, unsigned long min, unsigned long max,
     return CTL_EXIT_USAGE;
 }
 
-static void ctl_print_row(uint16_t i_l, uint16_t i_r, uint32_t bsky_l, uint32_t bsky_r)
+/* Prints one output row; *out_err gets errno of the first write to stdout that failed (the
+ * C library may drop the rows it could not write, so a later fflush cannot say why). */
+static void ctl_print_row(int *out_err, uint16_t i_l, uint16_t i_r, uint32_t bsky_l,
+                          uint32_t bsky_r)
 {
-    printf("%u,%u,%lu,%lu\n", (unsigned)i_l, (unsigned)i_r, (unsigned long)bsky_l,
-           (unsigned long)bsky_r);
+    if ((printf("%u,%u,%lu,%lu\n", (unsigned)i_l, (unsigned)i_r, (unsigned long)bsky_l,
+                (unsigned long)bsky_r) < 0) && (*out_err == 0)) {
+        *out_err = errno;
+    }
 }
 
 static const char *ctl_row_error(csv_row_status_t st)
@@ -142,6 +150,7 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
     unsigned long line_no = 0U;
     unsigned long blank_line_no = 0U;   /* first blank line seen, 0 = none */
     int status = CTL_EXIT_OK;
+    int out_err = 0;   /* errno of the first write to stdout that failed, 0 = none */
     const char *header = (input == CTL_INPUT_LAW) ? ctl_law_header : ctl_adc_header;
 
     hal_scripted_init(&scripted, &port);
@@ -202,7 +211,7 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                           (int32_t)v[3], &out_l);
                 hsac_step(&sides[CS_SIDE_R], cfg, (int32_t)v[4], (int32_t)v[5], (int32_t)v[6],
                           (int32_t)v[7], &out_r);
-                ctl_print_row(out_l.current_ma, out_r.current_ma, out_l.bsky_nspm,
+                ctl_print_row(&out_err, out_l.current_ma, out_r.current_ma, out_l.bsky_nspm,
                               out_r.bsky_nspm);
             } else {
                 uint32_t ch;
@@ -212,7 +221,8 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
                 scripted.tick_ms++;
                 if (ecu_sample_step(&ecu)) {
                     ecu_control_step(&ecu);
-                    ctl_print_row(scripted.current_ma[CS_SIDE_L], scripted.current_ma[CS_SIDE_R],
+                    ctl_print_row(&out_err, scripted.current_ma[CS_SIDE_L],
+                                  scripted.current_ma[CS_SIDE_R],
                                   scripted.diag.bsky_nspm[CS_SIDE_L],
                                   scripted.diag.bsky_nspm[CS_SIDE_R]);
                 }
@@ -224,7 +234,18 @@ static int ctl_run(ctl_input_t input, const cs_config_t *cfg)
         fprintf(stderr, "line 1: empty input, expected header \"%s\"\n", header);
         status = CTL_EXIT_USAGE;
     }
-    fflush(stdout);
+    /* The rows are the product: a stdout that could not take them all fails the run. */
+    errno = 0;
+    if (fflush(stdout) != 0) {
+        out_err = errno;
+    }
+    if ((out_err != 0) || (ferror(stdout) != 0)) {
+        fprintf(stderr, "cabsusp-ctl: stdout: %s\n",
+                (out_err != 0) ? strerror(out_err) : "write error");
+        if (status == CTL_EXIT_OK) {
+            status = CTL_EXIT_FAILED;
+        }
+    }
     return status;
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // stop_signals.hpp — the signals that stop a run cleanly, the same in every program that
-// writes files (cabsusp-plant, cabsusp-hil, cabsusp-ecu).
+// writes files (cabsusp-plant, cabsusp-hil, cabsusp-ecu), and the check of their stdout.
 //
 // Every catchable signal whose default action would end the process: HUP, INT, QUIT, TERM,
 // PIPE, ALRM, USR1, USR2, VTALRM, PROF, XCPU, XFSZ, IO, PWR, STKFLT and the real-time
@@ -25,6 +25,10 @@ sigset_t stop_signal_set();
 void install_stop_handler(void (*handler)(int));
 // "SIGHUP (Hangup)" for a signal number; "" for 0.
 std::string signal_text(int sig);
+// Flush stdout, where a program prints its product (a table, a summary): "" if all of it
+// went out, else why not (strerror: "No space left on device", "Broken pipe", "Bad file
+// descriptor"), for the one-line message naming stdout before the program exits 1.
+std::string stdout_error();
 
 }  // namespace cabsusp::plant
 
