@@ -51,7 +51,10 @@ const char* const kUsage =
     "     succeeds. A signal that would end the program (SIGINT, SIGTERM, SIGHUP, SIGPIPE,\n"
     "     SIGQUIT, ...) stops both nodes: the .partial files are whole, both up to the same\n"
     "     sample, and the bus.log and trace.csv there before are left as they were; so are\n"
-    "     they when the run fails.\n"
+    "     they when the run fails (a write that fails, e.g. a full disk, is cut back off its\n"
+    "     file and the other file cut back to the same sample). A file there that is a\n"
+    "     device or a FIFO is written as it is, a symbolic link followed (cabsusp-plant\n"
+    "     --help, --out).\n"
     "exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
     "     not be printed); 2 bad usage or bad input (the option, or FILE:KEY: what), nothing\n"
     "     written.\n"
@@ -219,7 +222,7 @@ int cmd_run(int argc, char** argv) {
               static_cast<unsigned long long>(es.deadline_misses), ch::percentile(s.rtt_us, 50.0),
               ch::percentile(s.rtt_us, 99.0), build_field(cli.ecu).c_str(),
               ch::scenario_overrides_field(cli.overrides).c_str());
-  const bool printed = std::fflush(stdout) == 0 && !std::ferror(stdout);
+  const std::string stdout_lost = cp::stdout_error();
   const std::string kept = "; " + plant.partial_files() + " hold the run up to there (" +
                            cli.node.bus_log_path + " and " + cli.node.trace_path + " left as they were)";
   auto report = [](const char* who, const std::exception_ptr& e) {
@@ -244,9 +247,9 @@ int cmd_run(int argc, char** argv) {
     std::fprintf(stderr, "cabsusp-hil: run failed: %s%s\n", r.message.c_str(), kept.c_str());
     return 1;
   }
-  if (!printed) {
+  if (!stdout_lost.empty()) {
     std::fprintf(stderr, "cabsusp-hil: stdout: %s (the summary is lost; %s and %s are written)\n",
-                 std::strerror(EPIPE), cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
+                 stdout_lost.c_str(), cli.node.bus_log_path.c_str(), cli.node.trace_path.c_str());
     return 1;
   }
   return 0;

@@ -2,14 +2,12 @@
 // cabsusp-plant — the plant, open loop: modal analysis, scenario runs and road profiles.
 // Exit status: 0 ok, 1 the run failed, 2 bad usage or bad input (message names FILE:KEY or
 // the option).
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -42,6 +40,20 @@ namespace {
 
 volatile std::sig_atomic_t g_stop = 0;  // the stop signal received, 0 = none
 extern "C" void on_signal(int sig) { g_stop = sig; }
+
+// stdout is the product (a table, a summary): false, and said on stderr, if it is lost.
+bool stdout_ok(const std::string& lost) {
+  const std::string why = cp::stdout_error();
+  if (!why.empty()) std::fprintf(stderr, "cabsusp-plant: stdout: %s (%s)\n", why.c_str(), lost.c_str());
+  return why.empty();
+}
+
+// Where the output of a failed or stopped run is, for its message.
+std::string kept_text(const std::string& what, const std::string& partial, const std::string& out) {
+  if (partial == out) return what + " up to there went to " + out;  // a device or a FIFO
+  return what + " up to there is in " + partial + " (" + out + " " +
+         (std::filesystem::exists(out) ? "left as it was" : "not written") + ")";
+}
 
 const char* kUsage =
     "usage: cabsusp-plant modes [--params NAME|FILE] [--damper stock|mr] [--current-a X]\n"
@@ -85,7 +97,12 @@ const char* kUsage =
     "--out: the trace is written to TRACE.csv.partial and renamed to TRACE.csv when the run\n"
     "succeeds; a run that fails or is stopped (SIGINT, SIGTERM, SIGHUP, SIGPIPE, ... : every\n"
     "signal that would end it) keeps its rows, whole, in TRACE.csv.partial and leaves an\n"
-    "existing TRACE.csv as it was. The directory must exist.\n"
+    "existing TRACE.csv as it was; a write that fails (a full disk, the file size limit)\n"
+    "is cut back to the last whole row. The directory must exist. A symbolic link is\n"
+    "followed (the file it names is replaced, the link kept); a character device or a FIFO\n"
+    "is written as it is, no .partial (--out /dev/null discards the trace; a .npy needs a\n"
+    "file it can seek in, not a FIFO); a socket or block device is refused. road writes\n"
+    "ROAD.csv the same way (CSV only: a ROAD ending in .npy is refused).\n"
     "Exit status: 0 ok; 1 the run failed or was stopped by a signal (or the summary could\n"
     "not be printed); 2 bad usage or bad input (FILE:KEY: what, or the option), nothing\n"
     "written.\n";
@@ -191,7 +208,7 @@ int cmd_modes(const Args& a) {
   const double total = model.stiffness_matrix()(1, 1), bar = s.params.anti_roll_n_m_per_rad;
   std::printf("stiffness=roll springs_n_m_per_rad=%.6g bar_n_m_per_rad=%.6g total_n_m_per_rad=%.6g\n",
               total - bar, bar, total);
-  return 0;
+  return stdout_ok("the table is lost") ? 0 : 1;
 }
 
 int cmd_run(const Args& a) {
@@ -257,9 +274,8 @@ int cmd_run(const Args& a) {
       failure += (failure.empty() ? "" : "; ") + std::string(e.what());
     }
     const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "run failed: " + failure;
-    std::fprintf(stderr, "cabsusp-plant: %s at t=%.3f s; the trace up to there is in %s (%s %s)\n",
-                 what.c_str(), sim.t(), trace->partial_path().c_str(), out_path.c_str(),
-                 std::filesystem::exists(out_path) ? "left as it was" : "not written");
+    std::fprintf(stderr, "cabsusp-plant: %s at t=%.3f s; %s\n", what.c_str(), sim.t(),
+                 kept_text("the trace", trace->partial_path(), out_path).c_str());
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -275,12 +291,7 @@ int cmd_run(const Args& a) {
               "jac_evals=%ld restarts=%ld integrator=%s trace=%s\n",
               sim.t(), wall, wall > 0 ? sim.t() / wall : 0.0, cv.steps, cv.rhs_evals, cv.jac_evals,
               sim.restarts(), cp::integrator_name(so.integrator), cp::trace_format_name(trace->format()));
-  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::fprintf(stderr, "cabsusp-plant: stdout: %s (the summary is lost; %s is written)\n",
-                 std::strerror(errno), out_path.c_str());
-    return 1;
-  }
-  return 0;
+  return stdout_ok("the summary is lost; " + out_path + " is written") ? 0 : 1;
 }
 
 int cmd_road(const Args& a) {
@@ -292,24 +303,47 @@ int cmd_road(const Args& a) {
   }
   const cp::RoadProfile road = cp::make_road_profile(sc);
   const std::string out_path = a.opt.at("--out");
-  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> fp(std::fopen(out_path.c_str(), "w"),
-                                                           &std::fclose);
-  if (!fp) throw Usage("option --out: " + out_path + ": cannot write: " + std::strerror(errno));
-  std::fputs("s_m,z_L_m,z_R_m,slope_L,slope_R\n", fp.get());
-  // The last node is the table's end (the profile is 0 from there on): not written.
-  for (long c = 0; c + 1 < road.nodes(); ++c) {
-    const double s = static_cast<double>(road.first_node() + c) * cp::RoadProfile::kGrid_m;
-    const Eigen::Vector2d z = road.height_m(s), g = road.slope(s);
-    std::fprintf(fp.get(), "%.3f,%.9g,%.9g,%.9g,%.9g\n", s, z[0], z[1], g[0], g[1]);
+  if (cp::trace_format_of(out_path) == cp::TraceFormat::npy) {
+    throw Usage("option --out: " + out_path + ": road writes CSV only, not .npy");
   }
-  if (std::fflush(fp.get()) != 0 || std::ferror(fp.get())) {
-    std::fprintf(stderr, "cabsusp-plant: %s: write error\n", out_path.c_str());
+  std::unique_ptr<cp::OutputFile> out;
+  try {
+    out = std::make_unique<cp::OutputFile>(out_path);
+  } catch (const cp::InputError& e) {
+    throw Usage(std::string("option --out: ") + e.what());
+  }
+  cp::install_stop_handler(on_signal);
+  std::string failure;
+  double s = 0.0;
+  try {
+    out->write(std::string("s_m,z_L_m,z_R_m,slope_L,slope_R\n"));
+    // The last node is the table's end (the profile is 0 from there on): not written.
+    for (long c = 0; c + 1 < road.nodes() && !g_stop; ++c) {
+      s = static_cast<double>(road.first_node() + c) * cp::RoadProfile::kGrid_m;
+      const Eigen::Vector2d z = road.height_m(s), g = road.slope(s);
+      char line[128];  // five %.9g values take at most 5 * 16 characters, and the commas
+      const int n = std::snprintf(line, sizeof line, "%.3f,%.9g,%.9g,%.9g,%.9g\n", s, z[0], z[1], g[0], g[1]);
+      out->write(line, static_cast<std::size_t>(n));  // one whole row
+    }
+    if (!g_stop) out->commit();
+  } catch (const cp::RunError& e) {
+    failure = e.what();
+  }
+  if (!out->committed()) {
+    try {
+      out->flush();
+    } catch (const cp::RunError& e) {
+      failure = e.what();
+    }
+    const std::string what = failure.empty() ? "interrupted by " + cp::signal_text(g_stop) : "road failed: " + failure;
+    std::fprintf(stderr, "cabsusp-plant: %s at s_m=%.3f; %s\n", what.c_str(), s,
+                 kept_text("the profile", out->partial_path(), out_path).c_str());
     return 1;
   }
   std::printf("nodes=%ld s_from_m=%.3f s_to_m=%.3f\n", road.nodes() - 1,
               static_cast<double>(road.first_node()) * cp::RoadProfile::kGrid_m,
               static_cast<double>(road.first_node() + road.nodes() - 2) * cp::RoadProfile::kGrid_m);
-  return 0;
+  return stdout_ok("the summary is lost; " + out_path + " is written") ? 0 : 1;
 }
 
 }  // namespace

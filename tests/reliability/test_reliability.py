@@ -13,10 +13,15 @@ the table these cases check.
 """
 import argparse
 import os
+import resource
 import shutil
 import signal
+import socket
+import stat
+import struct
 import subprocess
 import sys
+import threading
 import time
 
 ARGS = None
@@ -784,6 +789,212 @@ def case_replay_streams():
         grow = rss[(40, mode)] - rss[(2, mode)]
         check(grow < 4096, f"{mode}: {grow} kB more memory for a 20 times longer log")
     print("ok: replay streams its log")
+
+
+# ---- an --out that is not a regular file -----------------------------------------------------
+
+def drain(path, got):
+    """A reader for the FIFO at path (the program opens it as a shell would, waiting for one)."""
+    def read():
+        with open(path, "rb") as f:
+            got.append(f.read())
+    t = threading.Thread(target=read, daemon=True)
+    t.start()
+    return t
+
+
+def case_special_outputs():
+    """An --out that existed and was not a regular file was replaced by one (as root, --out
+    /dev/null destroyed the device). Now a character device or a FIFO is written as it is (no
+    .partial, no rename; a FIFO's reader gets the bytes a file would hold), a symbolic link
+    is followed (the file it names replaced, the link kept), and a socket or a block device
+    is refused naming it, before anything is written. Devices made here, never the system's."""
+    d = work("special_outputs")
+    ref = os.path.join(d, "ref.csv")
+    run([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", ref], expect=0)
+    ref_road = os.path.join(d, "ref_road.csv")
+    run([ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", ref_road], expect=0)
+    null = os.path.join(d, "null")
+    os.mknod(null, 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+    hil_dir = os.path.join(d, "hil")
+    os.makedirs(hil_dir)
+    for n in ("bus.log", "trace.csv"):
+        os.mknod(os.path.join(hil_dir, n), 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+
+    def still_null(path):
+        st = os.lstat(path)
+        check(stat.S_ISCHR(st.st_mode) and st.st_rdev == os.makedev(1, 3), f"{path} is no longer the device")
+        check(not os.path.exists(path + ".partial"), f"{path}.partial was written")
+
+    for argv in ([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", null],
+                 [ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", null + ".npy"],
+                 [ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", null]):
+        if argv[-1].endswith(".npy"):
+            os.mknod(argv[-1], 0o666 | stat.S_IFCHR, os.makedev(1, 3))
+        run(argv, expect=0)
+        still_null(argv[-1])
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", hil_dir], expect=0)
+    for n in ("bus.log", "trace.csv"):
+        still_null(os.path.join(hil_dir, n))
+    # FIFOs: the reader gets what the file would have held, the FIFO stays.
+    fifo = os.path.join(d, "fifo.csv")
+    for argv, want in (([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", fifo], ref),
+                       ([ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", fifo], ref_road)):
+        os.mkfifo(fifo)
+        got = []
+        t = drain(fifo, got)
+        run(argv, expect=0, timeout=60)
+        t.join(30)
+        check(got and got[0] == open(want, "rb").read(), f"{argv[1]}: the FIFO's reader did not get the output")
+        check(stat.S_ISFIFO(os.lstat(fifo).st_mode) and not os.path.exists(fifo + ".partial"),
+              f"{argv[1]}: the FIFO was replaced")
+        os.remove(fifo)
+    fifo_dir = os.path.join(d, "hil_fifo")
+    os.makedirs(fifo_dir)
+    os.mkfifo(os.path.join(fifo_dir, "trace.csv"))
+    got = []
+    t = drain(os.path.join(fifo_dir, "trace.csv"), got)
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", fifo_dir], expect=0, timeout=60)
+    t.join(30)
+    check(got and len(got[0].decode().splitlines()) == 102, "hil: the FIFO's reader did not get the 101 rows")
+    check(stat.S_ISFIFO(os.lstat(os.path.join(fifo_dir, "trace.csv")).st_mode), "hil: the FIFO was replaced")
+    # A .npy into a FIFO cannot have its row count rewritten: refused (its reader sees EOF).
+    npy_fifo = os.path.join(d, "fifo.npy")
+    os.mkfifo(npy_fifo)
+    got = []
+    t = drain(npy_fifo, got)
+    expect_bad([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", npy_fifo],
+               npy_fifo, "seek")
+    t.join(30)
+    # Symbolic links: followed; the file named is replaced, the link stays, no partial left.
+    real = write(os.path.join(d, "real.csv"), "old\n")
+    for link, target in ((os.path.join(d, "link.csv"), "real.csv"),
+                         (os.path.join(d, "dangling.csv"), "new.csv")):
+        os.symlink(target, link)
+        run([ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", link], expect=0)
+        check(os.path.islink(link) and os.readlink(link) == target, f"{link}: the link was replaced")
+        check(open(os.path.join(d, target), "rb").read() == open(ref, "rb").read(),
+              f"{link}: {target} does not hold the trace")
+        check(not os.path.exists(link + ".partial") and not os.path.exists(os.path.join(d, target) + ".partial"),
+              f"{link}: a partial file is left")
+    check(open(real).read() != "old\n", "the link's target was not replaced")
+    # A socket and a block device: refused, named, left as they are.
+    sock_path = os.path.join(d, "sock")
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind(sock_path)
+    blk = os.path.join(d, "blk")
+    os.mknod(blk, 0o600 | stat.S_IFBLK, os.makedev(7, 0))
+    for path, what in ((sock_path, "is a socket"), (blk, "is a block device")):
+        for cmd in ("run", "road"):
+            scen = "still" if cmd == "run" else "road-rough-iso-c"
+            expect_bad([ARGS.plant, cmd, "--scenario", scen, "--out", path], "option --out", path, what)
+        mode = os.lstat(path).st_mode
+        check(stat.S_ISSOCK(mode) or stat.S_ISBLK(mode), f"{path} was replaced")
+        check(not os.path.exists(path + ".partial"), f"{path}.partial was written")
+    sock.close()
+    print("ok: devices and FIFOs written as they are, links followed, sockets and block devices refused")
+
+
+# ---- a write that fails (file size limit) -----------------------------------------------------
+
+def file_limit(limit):
+    """preexec_fn: a file size limit of limit bytes (as ulimit -f; SIGXFSZ as the shell leaves it)."""
+    def set_limit():
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return set_limit
+
+
+def npy_rows(path, row_bytes):
+    """The row count in a .npy's header, checked against the bytes after it."""
+    data = open(path, "rb").read()
+    check(data[:6] == b"\x93NUMPY", f"{path}: not a .npy")
+    (hlen,) = struct.unpack("<H", data[8:10])
+    header = data[10:10 + hlen].decode("latin1")
+    rows = int(header.split("'shape': (")[1].split(",")[0])
+    check(len(data) - 10 - hlen == rows * row_bytes,
+          f"{path}: {len(data) - 10 - hlen} bytes of data for the {rows} rows its header counts")
+    return rows
+
+
+def case_write_error():
+    """A write that failed (ulimit -f) left the .partial cut mid-row (14 of 28 fields), the
+    message said twice, and in hil a bus.log.partial past the trace's last sample. Now the
+    failed write is cut back off the file (a .npy keeps a header counting its whole rows), the
+    message says it once, and the two files of hil end at the same sample; the old files stay."""
+    d = work("write_error")
+    limit = 300_000   # not a multiple of the 64 kB writes: the limit falls inside one
+    outs = {}
+    for name, argv in (("run.csv", ["run", "--scenario", "random-15hz", "--duration", "3"]),
+                       ("run.npy", ["run", "--scenario", "random-15hz", "--duration", "3"]),
+                       ("road.csv", ["road", "--scenario", "route"])):
+        out = os.path.join(d, name)
+        run([ARGS.plant] + argv + ["--out", out], expect=0)
+        old = open(out, "rb").read()
+        check(len(old) > limit, f"{name}: too short for the test")
+        r = run([ARGS.plant] + argv + ["--out", out], expect=1, preexec_fn=file_limit(limit))
+        check(open(out, "rb").read() == old, f"{name}: the old file was changed")
+        said = r.stderr.count("write error: File too large")
+        check(said == 1 and len(r.stderr.strip().splitlines()) == 1,
+              f"{name}: the write error is not said once on one line:\n{r.stderr}")
+        check(out + ".partial" in r.stderr and "left as it was" in r.stderr, f"{name}: where the data is not said")
+        part = open(out + ".partial", "rb").read()
+        check(0 < len(part) <= limit, f"{name}.partial: {len(part)} bytes")
+        if name.endswith(".npy"):
+            rows = npy_rows(out + ".partial", 28 * 8)
+            check(rows > 100, f"{name}.partial: {rows} rows")
+        else:
+            lines = part.decode().split("\n")
+            check(lines[-1] == "", f"{name}.partial: the last row is cut: {lines[-1][:60]!r}")
+            fields = len(lines[0].split(","))
+            check(all(len(x.split(",")) == fields for x in lines[1:-1]), f"{name}.partial: a row is not whole")
+        outs[name] = len(part)
+    # hil: both files whole and at the same sample (the trace fills up first).
+    hil_dir = os.path.join(d, "hil")
+    r = run([ARGS.hil, "run", "--scenario", "random-15hz", "--duration", "8", "--out", hil_dir],
+            expect=1, preexec_fn=file_limit(limit))
+    check(r.stderr.count("File too large") == 1, f"hil: the write error is not said once:\n{r.stderr}")
+    log = open(os.path.join(hil_dir, "bus.log.partial")).read()
+    trace = open(os.path.join(hil_dir, "trace.csv.partial")).read()
+    check(log.endswith("\n") and trace.endswith("\n"), "hil: a partial file ends mid-line")
+    rows = trace.splitlines()
+    check(all(len(x.split(",")) == len(rows[0].split(",")) for x in rows[1:]), "hil: a trace row is not whole")
+    t_last = float(rows[-1].split(",")[0])
+    last_sample = max(float(x[1:x.index(")")]) for x in log.splitlines() if " 110#" in x)
+    check(abs(last_sample - t_last) < 1e-9, f"hil: the log ends at sample {last_sample}, the trace at {t_last}")
+    print(f"ok: partial files of whole rows ({outs}), hil's both at t={t_last:.3f} s, said once")
+
+
+# ---- a stdout that cannot be written ----------------------------------------------------------
+
+def case_stdout_errors():
+    """Programs whose stdout is their product exited 0 when it could not be written (modes,
+    road, cabsusp-replay --ecu), or named the wrong error (EPIPE for ENOSPC). Now each exits 1
+    with one line naming stdout and the real error: a full device (one made here, as
+    /dev/full) and a closed stdout."""
+    d = work("stdout_errors")
+    full = os.path.join(d, "full")
+    os.mknod(full, 0o666 | stat.S_IFCHR, os.makedev(1, 7))
+    hil_dir = os.path.join(d, "hil")
+    run([ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.2", "--out", hil_dir], expect=0)
+    bus_log = os.path.join(hil_dir, "bus.log")
+    for argv in ([ARGS.plant, "modes"],
+                 [ARGS.plant, "road", "--scenario", "road-rough-iso-c", "--out", os.path.join(d, "road.csv")],
+                 [ARGS.plant, "run", "--scenario", "still", "--duration", "0.1", "--out", os.path.join(d, "t.csv")],
+                 [ARGS.hil, "run", "--scenario", "bump-rear", "--duration", "0.1", "--out", os.path.join(d, "h")],
+                 [ARGS.replay, "--log", bus_log, "--ecu"],
+                 [ARGS.replay, "--log", bus_log, "--bus", "inproc", "--fast"]):
+        for how, why in (("full", "stdout: No space left on device"), ("closed", "stdout: Bad file descriptor")):
+            if how == "full":
+                with open(full, "w") as f:
+                    r = subprocess.run(argv, stdout=f, stderr=subprocess.PIPE, text=True, check=False, timeout=120)
+            else:
+                r = subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                   check=False, timeout=120, preexec_fn=lambda: os.close(1))
+            print("$ " + " ".join(argv) + f" ({how} stdout) -> {r.returncode}\n  " + r.stderr.strip())
+            check(r.returncode == 1, f"{argv[0]} {argv[1]} ({how} stdout): exit {r.returncode}, want 1")
+            check(why in r.stderr and len(r.stderr.strip().splitlines()) == 1,
+                  f"{argv[0]} {argv[1]} ({how} stdout): not one line saying {why!r}")
+    print("ok: a stdout that cannot be written fails the program, naming stdout and why")
 
 
 def main():
