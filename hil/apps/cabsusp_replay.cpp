@@ -463,8 +463,7 @@ int run_ecu(LogReader& log, const std::string& name, const std::set<std::uint32_
               match.after_end, verdict);
   const std::string lost = cabsusp::plant::stdout_error();
   if (!lost.empty()) {
-    std::fprintf(stderr, "cabsusp-replay: --ecu: stdout: %s (the report is lost)
-", lost.c_str());
+    std::fprintf(stderr, "cabsusp-replay: --ecu: stdout: %s (the report is lost)\n", lost.c_str());
     return 1;
   }
   if (match.compared == 0) {
