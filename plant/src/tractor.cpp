@@ -3,6 +3,7 @@
 #include "cabsusp/plant/tractor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -106,6 +107,15 @@ Eigen::Matrix<double, R, 1> mat_vec(const Eigen::Matrix<double, R, C>& a, const 
     i += 2;
   }
   if (i < R) mat_vec_rows<1>(a, x, i, y);
+  return y;
+}
+
+// rows f: each row from its first product on, in column order, as Eigen's product of these
+// fixed sizes sums it. Leaving out point_row's zero columns changes no bit: the first term is
+// 1 times a frame coordinate, never -0, and adding +-0 to anything but -0 is exact.
+Eigen::Vector4d mounts(const Eigen::Matrix4d& rows, const Eigen::Vector4d& f) {
+  Eigen::Vector4d y = rows.col(0) * f[0];
+  for (int i = 1; i < 4; ++i) y += rows.col(i) * f[i];
   return y;
 }
 }  // namespace
@@ -222,14 +232,23 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   using MatX = Eigen::Matrix<double, n, n>;
   using MatU = Eigen::Matrix<double, n, mu>;
   using MatQ = Eigen::Matrix<double, dof, dof>;
-  using MatW = Eigen::Matrix<double, dof, TractorModel::kWheels>;
   const MatX exx = e.topLeftCorner(n, n);
   const MatU exu = e.block(0, n, n, mu);
   const MatU exs = e.block(0, n + mu, n, mu);
-  // qdd = M^-1 (-K q - C qd + Ku u + Cu udot + Fw w), for the mount accelerations.
+  // qdd = M^-1 (-K q - C qd + Ku u + Cu udot + Fw w), for the mount accelerations. A frame
+  // point moves with the frame DOFs alone (point_row), so only their rows of qdd are needed;
+  // the tires act on the axles alone, so Ku and Cu have nothing in those rows.
   const MatQ mk = minv * model.stiffness(), mc = minv * model.damping();
-  const MatW mku = minv * model.input_stiffness(), mcu = minv * model.input_damping();
   const Eigen::Matrix<double, dof, 2> mfw = minv * model.accel_forcing();
+  constexpr std::array<int, 4> frame_dofs = {0, 1, 2, TractorModel::kBeaming};
+  Eigen::Matrix<double, 4, dof> mk_f, mc_f;
+  Eigen::Matrix<double, 4, 2> mfw_f;
+  for (int i = 0; i < 4; ++i) {
+    const int r = frame_dofs[static_cast<std::size_t>(i)];
+    mk_f.row(i) = mk.row(r);
+    mc_f.row(i) = mc.row(r);
+    mfw_f.row(i) = mfw.row(r);
+  }
 
   const long count = static_cast<long>(std::floor(duration_s / h_ + 1e-9)) + 2;
   q_.resize(4, count);
@@ -239,8 +258,12 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   const double mx[4] = {p.cab_rear_x_m, p.cab_rear_x_m, p.cab_front_x_m, p.cab_front_x_m};
   const double my[4] = {p.cab_rear_half_width_m, -p.cab_rear_half_width_m,
                         p.cab_front_half_width_m, -p.cab_front_half_width_m};
-  Eigen::Matrix<double, 4, dof> rows;
-  for (int m = 0; m < 4; ++m) rows.row(m) = model.point_row(mx[m], my[m]);
+  // The mounts' rows over the frame DOFs (point_row's other entries are 0).
+  Eigen::Matrix4d rows;
+  for (int m = 0; m < 4; ++m) {
+    const Eigen::RowVectorXd r = model.point_row(mx[m], my[m]);
+    for (int i = 0; i < 4; ++i) rows(m, i) = r[frame_dofs[static_cast<std::size_t>(i)]];
+  }
 
   auto pack = [](const TractorInput& in) {
     Eigen::Matrix<double, mu, 1> u;
@@ -251,19 +274,20 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
   TractorInput in = input(0.0);
   Eigen::Matrix<double, mu, 1> u = pack(in);
   for (long j = 0; j < count; ++j) {
-    const auto qpos = x.head<dof>();
-    const auto qvel = x.tail<dof>();
-    q_.col(j) << qpos.head<3>(), qpos[TractorModel::kBeaming];
-    // -mk q - mc qd + mku u + mcu udot + mfw w, term by term in that order; the first as
-    // 0 - mk q (the kernel adds -1 times its sum to a zeroed result: +0 at rest, not -0).
-    Eigen::Matrix<double, dof, 1> qdd = (0.0 - mat_vec(mk, x.data()).array()).matrix();
-    qdd -= mat_vec(mc, x.data() + dof);
-    qdd.noalias() += mku * in.z_m;
-    qdd.noalias() += mcu * in.zdot_mps;
-    qdd.noalias() += mfw * Eigen::Vector2d(in.lateral_mps2, in.braking_mps2);
-    v_.col(j) = rows * qvel;
-    a_.col(j) = rows * qdd;
-    z_.col(j) = rows * qpos;
+    Eigen::Vector4d qf, vf;  // frame DOFs: position, velocity
+    for (int i = 0; i < 4; ++i) {
+      const int r = frame_dofs[static_cast<std::size_t>(i)];
+      qf[i] = x[r];
+      vf[i] = x[dof + r];
+    }
+    // -mk q - mc qd + mfw w, term by term in that order; the first as 0 - mk q (the kernel
+    // added -1 times its sum to a zeroed result: +0 at rest, not -0).
+    Eigen::Vector4d af = (0.0 - mat_vec(mk_f, x.data()).array()).matrix() - mat_vec(mc_f, x.data() + dof);
+    af += mfw_f.col(0) * in.lateral_mps2 + mfw_f.col(1) * in.braking_mps2;
+    q_.col(j) = qf;
+    v_.col(j) = mounts(rows, vf);
+    a_.col(j) = mounts(rows, af);
+    z_.col(j) = mounts(rows, qf);
     if (j + 1 == count) break;
     const TractorInput next = input(static_cast<double>(j + 1) * h_);
     const Eigen::Matrix<double, mu, 1> un = pack(next);
