@@ -176,7 +176,7 @@ void RoadProfile::iso_at(double s, Eigen::Vector2d& z, Eigen::Vector2d& dz) cons
   dz.setZero();
   const double x = s / kGrid_m - static_cast<double>(node0_);
   if (!(x >= 0.0) || x >= static_cast<double>(n_ - 1)) return;
-  const long j = static_cast<long>(std::floor(x));
+  const long j = static_cast<long>(x);  // x >= 0: the floor, without the call
   const double u = x - static_cast<double>(j), h = kGrid_m;
   const double h00 = (1 + 2 * u) * (1 - u) * (1 - u), h10 = u * (1 - u) * (1 - u);
   const double h01 = u * u * (3 - 2 * u), h11 = u * u * (u - 1);
@@ -217,14 +217,14 @@ Eigen::Vector2d RoadProfile::slope(double s) const {
   return dz;
 }
 
-double RoadProfile::crown_height_m(double s, double y) const {
-  return crown_.cross_slope * y * crown_.factor(s);
-}
-
-double RoadProfile::crown_slope(double s, double y) const {
+void RoadProfile::crown(double s, double y, Eigen::Vector2d& height_m, Eigen::Vector2d& slope) const {
   const Crown& c = crown_;
-  if (c.cross_slope == 0.0 || s <= c.start_m || s >= c.start_m + c.ramp_m) return 0.0;
-  return c.cross_slope * y * 0.5 * kPi / c.ramp_m * std::sin(kPi * (s - c.start_m) / c.ramp_m);
+  const double f = c.factor(s);
+  height_m = {c.cross_slope * y * f, c.cross_slope * -y * f};
+  slope = {0.0, 0.0};
+  if (c.cross_slope == 0.0 || s <= c.start_m || s >= c.start_m + c.ramp_m) return;
+  const double g = std::sin(kPi * (s - c.start_m) / c.ramp_m);
+  slope = {c.cross_slope * y * 0.5 * kPi / c.ramp_m * g, c.cross_slope * -y * 0.5 * kPi / c.ramp_m * g};
 }
 
 SpeedProfile::SpeedProfile(double v0_mps, std::vector<SpeedChange> changes)
@@ -284,6 +284,25 @@ double SpeedProfile::distance_m(double t) const {
     t_end = c.start_s + T;
   }
   return s + v * (t - t_end);
+}
+
+SpeedProfile::State SpeedProfile::at(double t) const {
+  // speed_mps, accel_mps2 and distance_m in one pass, their expressions unchanged.
+  double v = v0_, s = 0.0, t_end = 0.0;
+  for (std::size_t i = 0; i < c_.size(); ++i) {
+    const SpeedChange& c = c_[i];
+    if (t <= c.start_s) break;
+    const double tau = t - c.start_s, T = c.duration_s, v0 = v_before_[i], v1 = c.to_mps;
+    if (tau < T) {
+      const double arg = kPi * tau / T;
+      return {s_before_[i] + v0 * tau + 0.5 * (v1 - v0) * (tau - T / kPi * std::sin(arg)),
+              v0 + (v1 - v0) * 0.5 * (1.0 - std::cos(arg)), (v1 - v0) * 0.5 * kPi / T * std::sin(arg)};
+    }
+    s = s_before_[i] + 0.5 * (v0 + v1) * T;
+    v = v1;
+    t_end = c.start_s + T;
+  }
+  return {s + v * (t - t_end), v, 0.0};
 }
 
 void SpeedProfile::breakpoints(std::vector<double>& out) const {

@@ -195,6 +195,11 @@ void ScenarioInputs::random_nodes(long j) const {
 }
 
 double ScenarioInputs::lateral_mps2(double t) const {
+  return lateral_at(t, [&] { return speed_.distance_m(t); });
+}
+
+template <class Distance>
+double ScenarioInputs::lateral_at(double t, Distance distance_m) const {
   double a = s_.lateral_mps2.value(t);
   if (road_) {
     const RoadScenario& rd = s_.road;
@@ -207,7 +212,7 @@ double ScenarioInputs::lateral_mps2(double t) const {
     if (t > crown_t1_s_) {
       f = 1.0;
     } else if (t > crown_t0_s_) {
-      f = rd.crown.factor(speed_.distance_m(t) - rd.tractor.axles[0].x_m);
+      f = rd.crown.factor(distance_m() - rd.tractor.axles[0].x_m);
     }
     a += kRoadGravity_mps2 * rd.crown.cross_slope * f;
   }
@@ -224,19 +229,21 @@ TractorInput ScenarioInputs::tractor_input(double t) const {
   TractorInput in;
   if (!road_) return in;
   const RoadScenario& rd = s_.road;
-  const double s = speed_.distance_m(t), v = speed_.speed_mps(t);
+  const SpeedProfile::State sp = speed_.at(t);
+  const double v = sp.speed_mps;
   for (int a = 0; a < 3; ++a) {
-    const double sa = s - rd.tractor.axle_offset_m(a);  // wheelbase delay: same road, later
+    const double sa = sp.distance_m - rd.tractor.axle_offset_m(a);  // wheelbase delay: same road, later
     const double yt = rd.tractor.axles[static_cast<std::size_t>(a)].tire_half_track_m;
-    Eigen::Vector2d z, dz;
+    Eigen::Vector2d z, dz, cz, cdz;
     road_->surface(sa, z, dz);
-    in.z_m[2 * a] = z[0] + road_->crown_height_m(sa, yt);
-    in.z_m[2 * a + 1] = z[1] + road_->crown_height_m(sa, -yt);
-    in.zdot_mps[2 * a] = v * (dz[0] + road_->crown_slope(sa, yt));
-    in.zdot_mps[2 * a + 1] = v * (dz[1] + road_->crown_slope(sa, -yt));
+    road_->crown(sa, yt, cz, cdz);
+    in.z_m[2 * a] = z[0] + cz[0];
+    in.z_m[2 * a + 1] = z[1] + cz[1];
+    in.zdot_mps[2 * a] = v * (dz[0] + cdz[0]);
+    in.zdot_mps[2 * a + 1] = v * (dz[1] + cdz[1]);
   }
-  in.lateral_mps2 = lateral_mps2(t);
-  in.braking_mps2 = braking_mps2(t);
+  in.lateral_mps2 = lateral_at(t, [&] { return sp.distance_m; });
+  in.braking_mps2 = s_.braking_mps2.value(t) - sp.accel_mps2;  // braking_mps2(t)
   return in;
 }
 

@@ -366,10 +366,18 @@ static void identical_tracks_seed_and_shapes(void** state) {
   c.start_m = 5.0;
   c.ramp_m = 10.0;
   const cp::RoadProfile crown({}, {}, c, -10.0, 50.0);
-  ASSERT_NEAR(crown.crown_height_m(30.0, 1.0), 0.02, 1e-15);
-  ASSERT_NEAR(crown.crown_height_m(30.0, -1.0), -0.02, 1e-15);
-  ASSERT_NEAR(crown.crown_height_m(10.0, 1.0), 0.01, 1e-15);
-  ASSERT_NEAR(crown.crown_height_m(4.0, 1.0), 0.0, 0.0);
+  Eigen::Vector2d z, dz;
+  crown.crown(30.0, 1.0, z, dz);
+  ASSERT_NEAR(z[0], 0.02, 1e-15);
+  ASSERT_NEAR(z[1], -0.02, 1e-15);
+  ASSERT_NEAR(dz[0], 0.0, 0.0);
+  crown.crown(10.0, 1.0, z, dz);
+  ASSERT_NEAR(z[0], 0.01, 1e-15);
+  ASSERT_NEAR(dz[0], 0.02 * M_PI / 20.0, 1e-15);  // mid-ramp: sigma (pi / 2) / ramp
+  ASSERT_NEAR(dz[1], -dz[0], 0.0);
+  crown.crown(4.0, 1.0, z, dz);
+  ASSERT_NEAR(z[0], 0.0, 0.0);
+  ASSERT_NEAR(dz[0], 0.0, 0.0);
 }
 
 static void speed_profile_closed_form(void** state) {
@@ -386,6 +394,13 @@ static void speed_profile_closed_form(void** state) {
   for (double t = 0.0; t < 12.0 - 1e-12; t += h) s += 0.5 * h * (sp.speed_mps(t) + sp.speed_mps(t + h));
   ASSERT_NEAR(sp.distance_m(12.0), s, 1e-6);
   ASSERT_NEAR(sp.distance_m(12.0), 2.0 * 20.0 + 4.0 * 15.0 + 2.0 * 10.0 + 2.0 * 5.0, 1e-9);
+  // at(): the three, bit for bit, before, in, between and after the changes.
+  for (double t = -1.0; t < 13.0; t += 0.01) {
+    const cp::SpeedProfile::State st = sp.at(t);
+    ASSERT_NEAR(st.distance_m, sp.distance_m(t), 0.0);
+    ASSERT_NEAR(st.speed_mps, sp.speed_mps(t), 0.0);
+    ASSERT_NEAR(st.accel_mps2, sp.accel_mps2(t), 0.0);
+  }
 }
 
 int main(void) {

@@ -109,9 +109,9 @@ class RoadProfile {
   Eigen::Vector2d slope(double s_m) const;
   // Both at once (one table lookup): what the tractor's input needs at every grid point.
   void surface(double s_m, Eigen::Vector2d& z_m, Eigen::Vector2d& dz) const;
-  // Height of the crowned surface at lateral offset y (left +), m, and its d/ds.
-  double crown_height_m(double s_m, double y_m) const;
-  double crown_slope(double s_m, double y_m) const;
+  // The crowned surface at lateral offsets +y and -y (an axle's left and right wheel): its
+  // heights, m, and their d/ds, from one evaluation of the transition.
+  void crown(double s_m, double y_m, Eigen::Vector2d& height_m, Eigen::Vector2d& slope) const;
   const Crown& crown() const { return crown_; }
   // The table's nodes: first_node() .. first_node() + nodes() - 1, at s = node kGrid_m.
   long first_node() const { return node0_; }
@@ -142,6 +142,12 @@ class SpeedProfile {
   double speed_mps(double t) const;
   double accel_mps2(double t) const;   // dv/dt (negative when braking)
   double distance_m(double t) const;   // from t = 0, closed form
+  // The three at once, bit for bit (one search of the changes, one sine and cosine): the
+  // tractor's input needs them at every grid point.
+  struct State {
+    double distance_m, speed_mps, accel_mps2;
+  };
+  State at(double t) const;
   void breakpoints(std::vector<double>& out) const;
 
  private:

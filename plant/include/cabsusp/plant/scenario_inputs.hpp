@@ -57,6 +57,10 @@ class ScenarioInputs {
 
  private:
   void random_nodes(long j) const;  // grid_v_, grid_a_ holding grid points j and j + 1
+  // lateral_mps2(t), asking distance_m() for the steer axle's distance at t only on the
+  // crown's ramp (tractor_input has it already).
+  template <class Distance>
+  double lateral_at(double t, Distance distance_m) const;
   Scenario s_;
   double end_s_;
   // random: component angular frequencies, amplitudes and phases (left, right)
