@@ -3,7 +3,10 @@
 #include "cabsusp/plant/sensor_chain.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <string>
 
 #include "cabsusp/plant/errors.hpp"
 #include "cs_sensor_cal.h"  // the single source of the calibration (firmware/include)
@@ -11,20 +14,24 @@
 
 namespace cabsusp::plant {
 
+namespace {
+// Physical units per sensor volt, by channel (the calibration's, in SI units).
+constexpr std::array<double, kNumChannels> kUnitsPerVolt = {
+    CS_CAL_DISP_UM_PER_V * 1e-6,   CS_CAL_DISP_UM_PER_V * 1e-6,   CS_CAL_VREL_UMPS_PER_V * 1e-6,
+    CS_CAL_VREL_UMPS_PER_V * 1e-6, CS_CAL_ACC_UMPS2_PER_V * 1e-6, CS_CAL_ACC_UMPS2_PER_V * 1e-6};
+
+// std::round for 0 <= x < 2^52 without its libm call: the fraction x - trunc(x) is exact.
+double round_non_negative(double x) {
+  const double t = static_cast<double>(static_cast<std::int64_t>(x));
+  return x - t >= 0.5 ? t + 1.0 : t;
+}
+}  // namespace
+
 double SensorChain::units_per_volt(int channel) {
-  switch (channel) {
-    case LLV:
-    case RLV:
-      return CS_CAL_DISP_UM_PER_V * 1e-6;
-    case VREL_L:
-    case VREL_R:
-      return CS_CAL_VREL_UMPS_PER_V * 1e-6;
-    case ACC_L:
-    case ACC_R:
-      return CS_CAL_ACC_UMPS2_PER_V * 1e-6;
-    default:
-      throw RunError("SensorChain: no channel " + std::to_string(channel));
+  if (channel < 0 || channel >= kNumChannels) {
+    throw RunError("SensorChain: no channel " + std::to_string(channel));
   }
+  return kUnitsPerVolt[static_cast<std::size_t>(channel)];
 }
 
 double SensorChain::highpass_corner_hz() { return CS_CAL_ACC_HIGHPASS_MHZ * 1e-3; }
@@ -36,7 +43,8 @@ std::uint16_t SensorChain::counts_from_sensor_volts(double v_s, bool* clipped) {
   if (clip) v_s = std::isnan(v_s) ? 0.0 : std::clamp(v_s, -limit_v, limit_v);
   const double v_adc = v_s / CS_CAL_BOX_DIVIDER + CS_CAL_BOX_OFFSET_MV * 1e-3;
   const double full_scale = static_cast<double>(1L << CS_CAL_ADC_COUNTS_LOG2);
-  const double counts = std::round(v_adc / (CS_CAL_ADC_FULL_SCALE_MV * 1e-3) * full_scale);
+  // v_adc is 0..5 V here (V_s clipped to +-10 V), so the rounding's argument is not negative.
+  const double counts = round_non_negative(v_adc / (CS_CAL_ADC_FULL_SCALE_MV * 1e-3) * full_scale);
   return static_cast<std::uint16_t>(std::clamp(counts, 0.0, static_cast<double>(CS_CAL_ADC_MAX_COUNTS)));
 }
 
@@ -59,7 +67,7 @@ SensorSample SensorChain::sample(const std::array<double, kNumChannels>& physica
   SensorSample out;
   for (int ch = 0; ch < kNumChannels; ++ch) {
     const auto i = static_cast<std::size_t>(ch);
-    double v = physical[i] / units_per_volt(ch);
+    double v = physical[i] / kUnitsPerVolt[i];
     if (ch >= ACC_L) {
       const auto k = static_cast<std::size_t>(ch - ACC_L);
       const double y = hp_b_ * (v - hp_x_[k]) - hp_a_ * hp_y_[k];

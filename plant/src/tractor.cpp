@@ -297,6 +297,7 @@ FrameMotion::FrameMotion(const TractorParams& p, double duration_s, double h_s,
     u = un;
   }
   if (!q_.allFinite() || !v_.allFinite()) throw RunError("FrameMotion: non-finite tractor state");
+  t_max_s_ = end_s() * (1.0 + 1e-12);
 }
 
 namespace {
@@ -315,14 +316,14 @@ double FrameMotion::end_s() const { return q_.cols() < 2 ? 0.0 : static_cast<dou
 long FrameMotion::interval(double t, double& u) const {
   // Past the last grid point the Hermite would extrapolate (a cubic running away): the
   // table ends there, and so does every input built on it.
-  if (!(t <= end_s() * (1.0 + 1e-12))) {
+  if (!(t <= t_max_s_)) {
     std::ostringstream os;
     os << "FrameMotion: t = " << t << " s is past the end of the tractor's frame motion, "
        << end_s() << " s (precomputed for the scenario's duration_s)";
     throw RunError(os.str());
   }
   const double xt = std::max(0.0, t / h_);  // before the start: the state at t = 0
-  const long j = std::min(static_cast<long>(std::floor(xt)), size() - 2);
+  const long j = std::min(static_cast<long>(xt), size() - 2);  // xt >= 0: the floor
   u = std::min(1.0, xt - static_cast<double>(j));
   return j;
 }

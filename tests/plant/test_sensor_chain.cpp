@@ -2,7 +2,9 @@
 // test_sensor_chain.cpp — plant/src/sensor_chain.cpp: physical value -> ADC counts.
 // Reference: docs/design.md §4 chain written out here; the sensitivities come from
 // cs_sensor_cal.h (the single source) and are checked against the design numbers once.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <complex>
 
 #include "cabsusp/plant/sensor_chain.hpp"
@@ -53,6 +55,23 @@ static void known_values_map_to_expected_counts(void** state) {
     bool clipped = true;
     assert_int_equal(SensorChain::counts_from_sensor_volts(v, &clipped), ref_counts(v));
     assert_false(clipped);
+  }
+}
+
+// The counts are std::round of the converter's argument (half a count away from zero), at
+// the half-count ties and next to them, over the whole range.
+static void counts_round_half_up(void** state) {
+  (void)state;
+  for (long k = 0; k < 65536; k += 7) {
+    for (double off : {-1e-7, 0.0, 1e-7}) {
+      const double v_s = ((static_cast<double>(k) + 0.5 + off) / 65536.0 * 5.0 - 2.5) * 4.0;
+      if (v_s < -10.0 || v_s > 10.0) continue;
+      const double arg = (v_s / CS_CAL_BOX_DIVIDER + CS_CAL_BOX_OFFSET_MV * 1e-3) /
+                         (CS_CAL_ADC_FULL_SCALE_MV * 1e-3) * 65536.0;
+      const long want = static_cast<long>(std::min(65535.0, std::round(arg)));
+      bool clipped = true;
+      assert_int_equal(SensorChain::counts_from_sensor_volts(v_s, &clipped), want);
+    }
   }
 }
 
@@ -141,6 +160,7 @@ int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(calibration_header_matches_design),
       cmocka_unit_test(known_values_map_to_expected_counts),
+      cmocka_unit_test(counts_round_half_up),
       cmocka_unit_test(clipping_at_the_rails),
       cmocka_unit_test(ac_coupling_corner),
       cmocka_unit_test(noise_is_seeded_and_scaled),

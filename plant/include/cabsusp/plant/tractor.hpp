@@ -134,6 +134,7 @@ class FrameMotion {
  private:
   long interval(double t, double& u) const;  // grid interval of t and the fraction in it
   double h_ = 1e-3;
+  double t_max_s_ = 0.0;  // the last time interval() serves: end_s() and its rounding
   Eigen::Matrix<double, 4, Eigen::Dynamic> q_;        // frame z, phi, theta, q_b
   Eigen::Matrix<double, 4, Eigen::Dynamic> v_, a_, z_;  // mounts: velocity, accel, displacement
 };
