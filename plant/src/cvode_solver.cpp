@@ -92,11 +92,17 @@ std::string describe(const std::string& call, int flag, double t_s, const std::s
 // a = -b, a not +-1; the weighted sum of squares in index order; |x| and 1/x). Its other
 // special cases (copies, negation, axpy) are exact in IEEE arithmetic: 1 x = x, -1 x = -x,
 // x + y = y + x.
+// Four elements as two SSE2 packets (the compiler leaves the loop scalar): each element the
+// same product.
+using Four = Eigen::Array4d;
+
 void scale(sunrealtype c, N_Vector x, N_Vector z) {
   const sunindextype n = NV_LENGTH_S(z);
   const sunrealtype* const xd = NV_DATA_S(x);
   sunrealtype* const zd = NV_DATA_S(z);
-  for (sunindextype j = 0; j < n; ++j) zd[j] = c * xd[j];
+  sunindextype j = 0;
+  for (; j + 4 <= n; j += 4) Eigen::Map<Four>(zd + j) = c * Eigen::Map<const Four>(xd + j);
+  for (; j < n; ++j) zd[j] = c * xd[j];
 }
 
 void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y, N_Vector z) {
