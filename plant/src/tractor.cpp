@@ -89,7 +89,14 @@ template <int B, int R, int C>
 void mat_vec_rows(const Eigen::Matrix<double, R, C>& a, const double* x, int i,
                   Eigen::Matrix<double, R, 1>& y) {
   Eigen::Matrix<double, B, 1> s = Eigen::Matrix<double, B, 1>::Zero();
-  for (int k = 0; k < C; ++k) s += a.template block<B, 1>(i, k) * x[k];
+  int k = 0;
+  for (; k + 4 <= C; k += 4) {  // four columns a turn: a quarter of the loop's own instructions
+    s += a.template block<B, 1>(i, k) * x[k];
+    s += a.template block<B, 1>(i, k + 1) * x[k + 1];
+    s += a.template block<B, 1>(i, k + 2) * x[k + 2];
+    s += a.template block<B, 1>(i, k + 3) * x[k + 3];
+  }
+  for (; k < C; ++k) s += a.template block<B, 1>(i, k) * x[k];
   y.template segment<B>(i) = s;
 }
 
