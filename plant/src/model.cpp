@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "cabsusp/plant/errors.hpp"
 
@@ -120,20 +121,30 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
                             base[1]};
   const double f_bar = anti_roll_force_fl_n(x[Q_FL], x[Q_FR]);
   Eigen::Vector3d pdot = Eigen::Vector3d::Zero();
-  for (int c = 0; c < 4; ++c) {
-    const auto ci = static_cast<std::size_t>(c);
+  // One corner, its kind known at compile time (the loop over the four with its tests cost a
+  // third of the model's evaluation); FL, FR, RL, RR in that order.
+  auto corner = [&](auto corner_index) {
+    constexpr int c = decltype(corner_index)::value;
+    constexpr auto ci = static_cast<std::size_t>(c);
     const double q = x[Q_FL + c];
     const double vrel = a_[ci].dot(rdot) - base_v[c];
-    const double i = c >= RL ? x[I_L + (c - RL)] : 0.0;
-    const double f_damper = damper_force(c, vrel, i);
-    if (rear_damper_n && c >= RL) (*rear_damper_n)[c - RL] = f_damper;
-    double f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
-    if (c == FL) f += f_bar;
-    if (c == FR) f -= f_bar;
-    if (c >= RL) f += x[DP] + bump_stop_force_n(p_.bump, q);
+    double f = 0.0;
+    if constexpr (c >= RL) {
+      const double f_damper = damper_force(c, vrel, x[I_L + (c - RL)]);
+      if (rear_damper_n) (*rear_damper_n)[c - RL] = f_damper;
+      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
+      f += x[DP] + bump_stop_force_n(p_.bump, q);
+    } else {
+      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - damper_force(c, vrel, 0.0);
+      f += c == FL ? f_bar : -f_bar;
+    }
     pdot += a_[ci] * f;
     xdot[Q_FL + c] = vrel;
-  }
+  };
+  corner(std::integral_constant<int, FL>{});
+  corner(std::integral_constant<int, FR>{});
+  corner(std::integral_constant<int, RL>{});
+  corner(std::integral_constant<int, RR>{});
   pdot[0] -= p_.mass_kg * p_.g_mps2;
   pdot -= sleeper_.mass_kg * p_.g_mps2 * a_sleeper_;
   pdot[1] += m_h_ * u.lateral_mps2;  // inertial side force at the CG height -> roll moment

@@ -122,7 +122,9 @@ Eigen::Matrix<double, R, 1> mat_vec(const Eigen::Matrix<double, R, C>& a, const 
 // 1 times a frame coordinate, never -0, and adding +-0 to anything but -0 is exact.
 Eigen::Vector4d mounts(const Eigen::Matrix4d& rows, const Eigen::Vector4d& f) {
   Eigen::Vector4d y = rows.col(0) * f[0];
-  for (int i = 1; i < 4; ++i) y += rows.col(i) * f[i];
+  y += rows.col(1) * f[1];
+  y += rows.col(2) * f[2];
+  y += rows.col(3) * f[3];
   return y;
 }
 }  // namespace
