@@ -10,10 +10,17 @@
 
 namespace cabsusp::plant {
 
-double mr_force_n(const MrDamperParams& mr, double v, double i) {
-  const double fy = mr.fy0_n + mr.fy1_n * std::tanh(mr.fy_gain_per_a * i);
+double mr_yield_force_n(const MrDamperParams& mr, double i) {
+  return mr.fy0_n + mr.fy1_n * std::tanh(mr.fy_gain_per_a * i);
+}
+
+double mr_force_n(const MrDamperParams& mr, double v, double i, double fy) {
   const double c = mr.c0_n_s_per_m + mr.c1_n_s_per_m_per_a * i;
   return fy * std::tanh(v / mr.v0_m_per_s) + c * v;
+}
+
+double mr_force_n(const MrDamperParams& mr, double v, double i) {
+  return mr_force_n(mr, v, i, mr_yield_force_n(mr, i));
 }
 
 double mr_dforce_dv(const MrDamperParams& mr, double v, double i) {
@@ -98,7 +105,16 @@ Eigen::Vector2d Model::beam(const Eigen::Vector2d& v) const {
 }
 
 double Model::damper_force(int c, double vrel, double i) const {
-  if (c >= RL && damper_ == DamperKind::mr) return mr_force_n(p_.mr, vrel, i);
+  if (c >= RL && damper_ == DamperKind::mr) {
+    // The current stays put between commands (with a constant one, in every evaluation):
+    // its tanh is computed once per current value and side.
+    YieldMemo& m = yield_memo_[static_cast<std::size_t>(c - RL)];
+    if (!(i == m.current_a && std::signbit(i) == std::signbit(m.current_a))) {
+      m.current_a = i;
+      m.force_n = mr_yield_force_n(p_.mr, i);
+    }
+    return mr_force_n(p_.mr, vrel, i, m.force_n);
+  }
   return p_.c_n_s_per_m[static_cast<std::size_t>(c)] * vrel;
 }
 
@@ -160,6 +176,9 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
 Eigen::Vector2d Model::coil_current(const Eigen::Vector2d& i0_a, const Eigen::Vector2d& cmd_a,
                                     double dt_s) const {
   const Eigen::Vector2d c = cmd_a.cwiseMax(0.0).cwiseMin(p_.mr.i_max_a);
+  // Settled (i0 = c): (i0 - c) exp(-dt/tau) is +0 for dt >= 0, so the sum is c + 0 without
+  // the exp (a constant command: every evaluation).
+  if (i0_a == c && dt_s >= 0.0) return c + Eigen::Vector2d::Zero();
   return c + (i0_a - c) * std::exp(-dt_s / p_.mr.tau_current_s);
 }
 

@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <limits>
 #include <string>
 
 #include "cabsusp/plant/params.hpp"
@@ -24,6 +25,9 @@ enum class DamperKind { stock, mr };
 // Force the MR damper law gives (docs/design.md §7), positive for extension (v > 0): the force on
 // the cab is minus this.  F = (fy0 + fy1 tanh(k I)) tanh(v/v0) + (c0 + c1 I) v.
 double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a);
+// Its two parts: the yield force fy0 + fy1 tanh(k I), and F given it.
+double mr_yield_force_n(const MrDamperParams& mr, double i_a);
+double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a, double yield_force_n);
 // dF/dv and dF/dI of mr_force_n.
 double mr_dforce_dv(const MrDamperParams& mr, double v_mps, double i_a);
 double mr_dforce_di(const MrDamperParams& mr, double v_mps, double i_a);
@@ -131,6 +135,12 @@ class Model {
   double m_total_;
   double m_h_;                        // sum of mass x CG height (lateral/braking moments)
   double g_lev_ = 0.0;
+  // Per rear side, the last current's MR yield force (damper_force; one Model per thread).
+  struct YieldMemo {
+    double current_a = std::numeric_limits<double>::quiet_NaN();
+    double force_n = 0.0;
+  };
+  mutable std::array<YieldMemo, 2> yield_memo_{};
 };
 
 }  // namespace cabsusp::plant
