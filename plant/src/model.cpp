@@ -104,18 +104,15 @@ Eigen::Vector2d Model::beam(const Eigen::Vector2d& v) const {
   return {heave + roll, heave - roll};
 }
 
-double Model::damper_force(int c, double vrel, double i) const {
-  if (c >= RL && damper_ == DamperKind::mr) {
-    // The current stays put between commands (with a constant one, in every evaluation):
-    // its tanh is computed once per current value and side.
-    YieldMemo& m = yield_memo_[static_cast<std::size_t>(c - RL)];
-    if (!(i == m.current_a && std::signbit(i) == std::signbit(m.current_a))) {
-      m.current_a = i;
-      m.force_n = mr_yield_force_n(p_.mr, i);
-    }
-    return mr_force_n(p_.mr, vrel, i, m.force_n);
+double Model::mr_damper_force(int side, double vrel, double i) const {
+  // The current stays put between commands (with a constant one, in every evaluation): its
+  // tanh is computed once per current value and side.
+  YieldMemo& m = yield_memo_[static_cast<std::size_t>(side)];
+  if (!(i == m.current_a && std::signbit(i) == std::signbit(m.current_a))) {
+    m.current_a = i;
+    m.force_n = mr_yield_force_n(p_.mr, i);
   }
-  return p_.c_n_s_per_m[static_cast<std::size_t>(c)] * vrel;
+  return mr_force_n(p_.mr, vrel, i, m.force_n);
 }
 
 double Model::damper_dfdv(int c, double vrel, double i) const {
@@ -146,12 +143,13 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
     const double vrel = a_[ci].dot(rdot) - base_v[c];
     double f = 0.0;
     if constexpr (c >= RL) {
-      const double f_damper = damper_force(c, vrel, x[I_L + (c - RL)]);
+      const double f_damper = damper_ == DamperKind::mr ? mr_damper_force(c - RL, vrel, x[I_L + (c - RL)])
+                                                        : p_.c_n_s_per_m[ci] * vrel;
       if (rear_damper_n) (*rear_damper_n)[c - RL] = f_damper;
       f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
       f += x[DP] + bump_stop_force_n(p_.bump, q);
     } else {
-      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - damper_force(c, vrel, 0.0);
+      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - p_.c_n_s_per_m[ci] * vrel;
       f += c == FL ? f_bar : -f_bar;
     }
     pdot += a_[ci] * f;

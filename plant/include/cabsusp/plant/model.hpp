@@ -120,7 +120,7 @@ class Model {
   // rear_damper_n is not null: outputs() needs them, and the MR law is two tanh each.
   void rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Vector2d* rear_damper_n) const;
-  double damper_force(int corner, double vrel, double i) const;
+  double mr_damper_force(int side, double vrel, double i) const;  // rear side 0 L, 1 R
   double damper_dfdv(int corner, double vrel, double i) const;
 
   Params p_;
