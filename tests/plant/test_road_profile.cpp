@@ -394,12 +394,20 @@ static void speed_profile_closed_form(void** state) {
   for (double t = 0.0; t < 12.0 - 1e-12; t += h) s += 0.5 * h * (sp.speed_mps(t) + sp.speed_mps(t + h));
   ASSERT_NEAR(sp.distance_m(12.0), s, 1e-6);
   ASSERT_NEAR(sp.distance_m(12.0), 2.0 * 20.0 + 4.0 * 15.0 + 2.0 * 10.0 + 2.0 * 5.0, 1e-9);
-  // at(): the three, bit for bit, before, in, between and after the changes.
-  for (double t = -1.0; t < 13.0; t += 0.01) {
-    const cp::SpeedProfile::State st = sp.at(t);
-    ASSERT_NEAR(st.distance_m, sp.distance_m(t), 0.0);
-    ASSERT_NEAR(st.speed_mps, sp.speed_mps(t), 0.0);
-    ASSERT_NEAR(st.accel_mps2, sp.accel_mps2(t), 0.0);
+  // at(): the three, bit for bit, before, in, between and after the changes, and at their
+  // ends. The second profile's durations are not powers of two (with 4 s and 2 s, a
+  // reordered product or quotient in at() can give the same bits).
+  const cp::SpeedProfile odd(17.3, {{1.3, 3.7, 9.1}, {6.1, 2.9, 23.7}, {9.0, 1.1, 0.0}});
+  for (const cp::SpeedProfile* p : {&sp, &odd}) {
+    std::vector<double> ts;
+    p->breakpoints(ts);
+    for (double t = -1.0; t < 13.0; t += 0.01) ts.push_back(t);
+    for (const double t : ts) {
+      const cp::SpeedProfile::State st = p->at(t);
+      ASSERT_NEAR(st.distance_m, p->distance_m(t), 0.0);
+      ASSERT_NEAR(st.speed_mps, p->speed_mps(t), 0.0);
+      ASSERT_NEAR(st.accel_mps2, p->accel_mps2(t), 0.0);
+    }
   }
 }
 
