@@ -58,9 +58,10 @@ target_compile_definitions(cabsusp_plant PRIVATE
   CABSUSP_PLANT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_compile_options(cabsusp_plant PRIVATE ${CABSUSP_PLANT_WARNINGS})
 set_source_files_properties(src/trace.cpp PROPERTIES COMPILE_OPTIONS -Werror)
-# The vector kernels give the library's results only with each product rounded on its own:
-# no fused multiply-add (GCC contracts a*x + b*y into one where the target has FMA).
-set_source_files_properties(src/cvode_solver.cpp PROPERTIES COMPILE_OPTIONS
+# The vector kernels give the library's results, and the tractor's mat_vec loops Eigen's
+# unfused kernel's (plant/MODEL.md), only with each product rounded on its own: no fused
+# multiply-add (GCC contracts a*x + b*y into one where the target has FMA).
+set_source_files_properties(src/cvode_solver.cpp src/tractor.cpp PROPERTIES COMPILE_OPTIONS
   $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 
 add_executable(cabsusp-plant app/cabsusp_plant.cpp)
