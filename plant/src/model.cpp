@@ -174,8 +174,8 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
 Eigen::Vector2d Model::coil_current(const Eigen::Vector2d& i0_a, const Eigen::Vector2d& cmd_a,
                                     double dt_s) const {
   const Eigen::Vector2d c = cmd_a.cwiseMax(0.0).cwiseMin(p_.mr.i_max_a);
-  // Settled (i0 = c): (i0 - c) exp(-dt/tau) is +0 for dt >= 0, so the sum is c + 0 without
-  // the exp (a constant command: every evaluation).
+  // Settled (i0 = c): (i0 - c) exp(-dt/tau) is +-0 for dt >= 0 (tau > 0; -0 only for i0 = -0,
+  // c = +0), so the sum is c + 0 without the exp (a constant command: every evaluation).
   if (i0_a == c && dt_s >= 0.0) return c + Eigen::Vector2d::Zero();
   return c + (i0_a - c) * std::exp(-dt_s / p_.mr.tau_current_s);
 }

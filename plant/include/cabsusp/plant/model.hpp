@@ -78,6 +78,8 @@ class Model {
 
   Model(const Params& p, DamperKind damper, bool leveling, const SleeperLoad& sleeper = {});
 
+  // rhs() and outputs(), const, keep the MR yield force of the last current (a private memo):
+  // one Model is not for two threads at once (a copy is).
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
            Eigen::Ref<Eigen::VectorXd> xdot) const;
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
@@ -117,7 +119,7 @@ class Model {
 
  private:
   // rhs(), and the rear dampers' forces on the way (F, not yet the force on the cab) if
-  // rear_damper_n is not null: outputs() needs them, and the MR law is two tanh each.
+  // rear_damper_n is not null: outputs() needs them, and the MR law costs a tanh each.
   void rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Vector2d* rear_damper_n) const;
   double mr_damper_force(int side, double vrel, double i) const;  // rear side 0 L, 1 R
@@ -135,7 +137,8 @@ class Model {
   double m_total_;
   double m_h_;                        // sum of mass x CG height (lateral/braking moments)
   double g_lev_ = 0.0;
-  // Per rear side, the last current's MR yield force (damper_force; one Model per thread).
+  // Per rear side, the last current's MR yield force (mr_damper_force). Written by the const
+  // rhs() and outputs(): one Model must not be evaluated by two threads at once.
   struct YieldMemo {
     double current_a = std::numeric_limits<double>::quiet_NaN();
     double force_n = 0.0;
