@@ -4,15 +4,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "cabsusp/plant/errors.hpp"
 
 namespace cabsusp::plant {
 
-double mr_force_n(const MrDamperParams& mr, double v, double i) {
-  const double fy = mr.fy0_n + mr.fy1_n * std::tanh(mr.fy_gain_per_a * i);
+double mr_yield_force_n(const MrDamperParams& mr, double i) {
+  return mr.fy0_n + mr.fy1_n * std::tanh(mr.fy_gain_per_a * i);
+}
+
+double mr_force_n(const MrDamperParams& mr, double v, double i, double fy) {
   const double c = mr.c0_n_s_per_m + mr.c1_n_s_per_m_per_a * i;
   return fy * std::tanh(v / mr.v0_m_per_s) + c * v;
+}
+
+double mr_force_n(const MrDamperParams& mr, double v, double i) {
+  return mr_force_n(mr, v, i, mr_yield_force_n(mr, i));
 }
 
 double mr_dforce_dv(const MrDamperParams& mr, double v, double i) {
@@ -96,9 +104,15 @@ Eigen::Vector2d Model::beam(const Eigen::Vector2d& v) const {
   return {heave + roll, heave - roll};
 }
 
-double Model::damper_force(int c, double vrel, double i) const {
-  if (c >= RL && damper_ == DamperKind::mr) return mr_force_n(p_.mr, vrel, i);
-  return p_.c_n_s_per_m[static_cast<std::size_t>(c)] * vrel;
+double Model::mr_damper_force(int side, double vrel, double i) const {
+  // The current stays put between commands (with a constant one, in every evaluation): its
+  // tanh is computed once per current value and side.
+  YieldMemo& m = yield_memo_[static_cast<std::size_t>(side)];
+  if (!(i == m.current_a && std::signbit(i) == std::signbit(m.current_a))) {
+    m.current_a = i;
+    m.force_n = mr_yield_force_n(p_.mr, i);
+  }
+  return mr_force_n(p_.mr, vrel, i, m.force_n);
 }
 
 double Model::damper_dfdv(int c, double vrel, double i) const {
@@ -120,20 +134,31 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
                             base[1]};
   const double f_bar = anti_roll_force_fl_n(x[Q_FL], x[Q_FR]);
   Eigen::Vector3d pdot = Eigen::Vector3d::Zero();
-  for (int c = 0; c < 4; ++c) {
-    const auto ci = static_cast<std::size_t>(c);
+  // One corner, its kind known at compile time (the loop over the four with its tests cost a
+  // third of the model's evaluation); FL, FR, RL, RR in that order.
+  auto corner = [&](auto corner_index) {
+    constexpr int c = decltype(corner_index)::value;
+    constexpr auto ci = static_cast<std::size_t>(c);
     const double q = x[Q_FL + c];
     const double vrel = a_[ci].dot(rdot) - base_v[c];
-    const double i = c >= RL ? x[I_L + (c - RL)] : 0.0;
-    const double f_damper = damper_force(c, vrel, i);
-    if (rear_damper_n && c >= RL) (*rear_damper_n)[c - RL] = f_damper;
-    double f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
-    if (c == FL) f += f_bar;
-    if (c == FR) f -= f_bar;
-    if (c >= RL) f += x[DP] + bump_stop_force_n(p_.bump, q);
+    double f = 0.0;
+    if constexpr (c >= RL) {
+      const double f_damper = damper_ == DamperKind::mr ? mr_damper_force(c - RL, vrel, x[I_L + (c - RL)])
+                                                        : p_.c_n_s_per_m[ci] * vrel;
+      if (rear_damper_n) (*rear_damper_n)[c - RL] = f_damper;
+      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - f_damper;
+      f += x[DP] + bump_stop_force_n(p_.bump, q);
+    } else {
+      f = f_pre_[ci] - p_.k_n_per_m[ci] * q - p_.c_n_s_per_m[ci] * vrel;
+      f += c == FL ? f_bar : -f_bar;
+    }
     pdot += a_[ci] * f;
     xdot[Q_FL + c] = vrel;
-  }
+  };
+  corner(std::integral_constant<int, FL>{});
+  corner(std::integral_constant<int, FR>{});
+  corner(std::integral_constant<int, RL>{});
+  corner(std::integral_constant<int, RR>{});
   pdot[0] -= p_.mass_kg * p_.g_mps2;
   pdot -= sleeper_.mass_kg * p_.g_mps2 * a_sleeper_;
   pdot[1] += m_h_ * u.lateral_mps2;  // inertial side force at the CG height -> roll moment
@@ -149,6 +174,9 @@ void Model::rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelIn
 Eigen::Vector2d Model::coil_current(const Eigen::Vector2d& i0_a, const Eigen::Vector2d& cmd_a,
                                     double dt_s) const {
   const Eigen::Vector2d c = cmd_a.cwiseMax(0.0).cwiseMin(p_.mr.i_max_a);
+  // Settled (i0 = c): (i0 - c) exp(-dt/tau) is +-0 for dt >= 0 (tau > 0; -0 only for i0 = -0,
+  // c = +0), so the sum is c + 0 without the exp (a constant command: every evaluation).
+  if (i0_a == c && dt_s >= 0.0) return c + Eigen::Vector2d::Zero();
   return c + (i0_a - c) * std::exp(-dt_s / p_.mr.tau_current_s);
 }
 

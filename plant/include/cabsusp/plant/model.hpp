@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 #include <array>
+#include <limits>
 #include <string>
 
 #include "cabsusp/plant/params.hpp"
@@ -24,6 +25,9 @@ enum class DamperKind { stock, mr };
 // Force the MR damper law gives (docs/design.md §7), positive for extension (v > 0): the force on
 // the cab is minus this.  F = (fy0 + fy1 tanh(k I)) tanh(v/v0) + (c0 + c1 I) v.
 double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a);
+// Its two parts: the yield force fy0 + fy1 tanh(k I), and F given it.
+double mr_yield_force_n(const MrDamperParams& mr, double i_a);
+double mr_force_n(const MrDamperParams& mr, double v_mps, double i_a, double yield_force_n);
 // dF/dv and dF/dI of mr_force_n.
 double mr_dforce_dv(const MrDamperParams& mr, double v_mps, double i_a);
 double mr_dforce_di(const MrDamperParams& mr, double v_mps, double i_a);
@@ -74,6 +78,8 @@ class Model {
 
   Model(const Params& p, DamperKind damper, bool leveling, const SleeperLoad& sleeper = {});
 
+  // rhs() and outputs(), const, keep the MR yield force of the last current (a private memo):
+  // one Model is not for two threads at once (a copy is).
   void rhs(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
            Eigen::Ref<Eigen::VectorXd> xdot) const;
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
@@ -113,10 +119,10 @@ class Model {
 
  private:
   // rhs(), and the rear dampers' forces on the way (F, not yet the force on the cab) if
-  // rear_damper_n is not null: outputs() needs them, and the MR law is two tanh each.
+  // rear_damper_n is not null: outputs() needs them, and the MR law costs a tanh each.
   void rhs_forces(const Eigen::Ref<const Eigen::VectorXd>& x, const ModelInputs& u,
                   Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Vector2d* rear_damper_n) const;
-  double damper_force(int corner, double vrel, double i) const;
+  double mr_damper_force(int side, double vrel, double i) const;  // rear side 0 L, 1 R
   double damper_dfdv(int corner, double vrel, double i) const;
 
   Params p_;
@@ -131,6 +137,13 @@ class Model {
   double m_total_;
   double m_h_;                        // sum of mass x CG height (lateral/braking moments)
   double g_lev_ = 0.0;
+  // Per rear side, the last current's MR yield force (mr_damper_force). Written by the const
+  // rhs() and outputs(): one Model must not be evaluated by two threads at once.
+  struct YieldMemo {
+    double current_a = std::numeric_limits<double>::quiet_NaN();
+    double force_n = 0.0;
+  };
+  mutable std::array<YieldMemo, 2> yield_memo_{};
 };
 
 }  // namespace cabsusp::plant
