@@ -14,7 +14,7 @@ target_compile_options(cabsusp_candump PRIVATE ${CABSUSP_EMBEDDED_WARNINGS})
 # plant node's parser (cabsusp-hil run), cabsusp-ecu and cabsusp-replay --ecu.
 add_library(cabsusp_hil_ecu_build STATIC node/ecu_build.cpp)
 target_include_directories(cabsusp_hil_ecu_build PUBLIC include)
-target_link_libraries(cabsusp_hil_ecu_build PUBLIC cabsusp_can cabsusp_fw)
+target_link_libraries(cabsusp_hil_ecu_build PUBLIC cabsusp_can cabsusp_fw cabsusp_number_text)
 target_compile_options(cabsusp_hil_ecu_build PRIVATE -Wall -Wextra -Werror -Wpedantic -Wshadow)
 
 # ---- The plant node: the CAN-free plant library on a Transport (hil/node/plant_node.cpp), the

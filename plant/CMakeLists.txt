@@ -28,6 +28,13 @@ target_compile_features(cabsusp_stop_signals PUBLIC cxx_std_17)
 target_include_directories(cabsusp_stop_signals PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(cabsusp_stop_signals PRIVATE ${CABSUSP_PLANT_WARNINGS} -Werror)
 
+# The grammar of the programs' real-valued options (number_text.hpp): the HIL's ECU side
+# takes it too, without the rest of the plant.
+add_library(cabsusp_number_text STATIC src/number_text.cpp)
+target_compile_features(cabsusp_number_text PUBLIC cxx_std_17)
+target_include_directories(cabsusp_number_text PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(cabsusp_number_text PRIVATE ${CABSUSP_PLANT_WARNINGS} -Werror)
+
 add_library(cabsusp_plant STATIC
   src/cvode_solver.cpp
   src/model.cpp
@@ -52,7 +59,7 @@ if(CABSUSP_CVODE_INCLUDE_DIR)
   target_include_directories(cabsusp_plant SYSTEM PUBLIC ${CABSUSP_CVODE_INCLUDE_DIR})
 endif()
 target_link_libraries(cabsusp_plant
-  PUBLIC Eigen3::Eigen ${CABSUSP_SUNDIALS_LIBS} cabsusp_stop_signals
+  PUBLIC Eigen3::Eigen ${CABSUSP_SUNDIALS_LIBS} cabsusp_stop_signals cabsusp_number_text
   PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(cabsusp_plant PRIVATE
   CABSUSP_PLANT_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -21,6 +21,7 @@
 
 #include "cabsusp/plant/errors.hpp"
 #include "cabsusp/plant/modal.hpp"
+#include "cabsusp/plant/number_text.hpp"
 #include "cabsusp/plant/params.hpp"
 #include "cabsusp/plant/scenario.hpp"
 #include "cabsusp/plant/scenario_inputs.hpp"
@@ -149,11 +150,10 @@ Args parse(int argc, char** argv) {
 double number_option(const Args& a, const std::string& name, double lo, double hi, double dflt) {
   auto it = a.opt.find(name);
   if (it == a.opt.end()) return dflt;
-  const char* s = it->second.c_str();
-  char* end = nullptr;
-  const double v = std::strtod(s, &end);
-  if (end == s || *end != '\0' || !std::isfinite(v)) {
-    throw Usage("option " + name + ": not a number: '" + it->second + "'");
+  // The HIL programs' grammar (number_text.hpp): a tolerance alone may take an exponent.
+  double v = 0.0;
+  if (!cp::plain_decimal(it->second, v, false, name == "--rtol")) {
+    throw Usage("option " + name + ": not a plain decimal number: '" + it->second + "'");
   }
   if (v < lo || v > hi) {
     std::ostringstream range;

@@ -125,7 +125,7 @@ def case_duration_past_end():
     d = work("duration_past_end")
     hil_out = os.path.join(d, "hil")
     for scen, dur, past in (("road-bump-35mph", 6.0, ("60", "6.001", "40")),
-                            ("bump-rear", 5.0, ("5.5", "1e6")),
+                            ("bump-rear", 5.0, ("5.5", "1000000")),
                             ("route", 90.0, ("90.5",)),
                             ("lab-heave-3.5hz", 20.0, ("21",))):
         for p in past:
@@ -229,17 +229,22 @@ def case_output_kept():
 def case_duration_zero():
     """cabsusp-hil run --duration 0 (0.0001, -0) ran one row and exited 0. Durations
     shorter than one control period (cabsusp-hil, cabsusp-plant hil) or one sample
-    (cabsusp-plant run), negative, NaN or not numbers: exit 2 naming --duration."""
+    (cabsusp-plant run), negative, NaN or not plain decimals (blanks, signs, hex,
+    exponents): exit 2 naming --duration."""
     d = work("duration_zero")
     out = os.path.join(d, "o")
     for v in ("0", "0.0", "-0", "0.0001", "0.004", "-1", "nan", "inf", "-inf", "1e-300", "",
-              "5x", "0x10"):
+              "5x", "0x10", "1e6"):
         expect_bad([ARGS.hil, "run", "--scenario", "still", "--duration", v, "--out", out], "--duration")
         expect_bad([ARGS.plant, "hil", "--bus", "vcan0", "--scenario", "still", "--duration", v],
                    "--duration")
-    for v in ("0", "-0", "0.0001", "-1", "nan", "inf", ""):
+    for v in ("0", "-0", "0.0001", "-1", "nan", "inf", "", " 1", "+1", "0x1p0", "1e0", ".5", "1."):
         expect_bad([ARGS.plant, "run", "--scenario", "still", "--duration", v, "--out",
                     os.path.join(d, "t.csv")], "--duration")
+    # cabsusp-plant's own numbers in the HIL programs' grammar (number_text.hpp)
+    for v in ("0x1p0", " 1", "+1", "1e0"):
+        expect_bad([ARGS.plant, "modes", "--damper", "mr", "--current-a", v], "--current-a")
+    run([ARGS.plant, "modes", "--damper", "mr", "--current-a", "1.5"], expect=0)
     expect_bad([sys.executable, os.path.join(ARGS.root, "tools", "ride-report"), "--scenarios",
                 "still", "--controllers", "stock", "--duration", "0", "--out", out], "--duration")
     check(not os.path.exists(out), "a refused run created its folder")

@@ -221,7 +221,10 @@ class Runs(unittest.TestCase):
         # stdout a full device: the report is written, one line says the headline is lost
         out = tempfile.mkdtemp(prefix="ride_report_")
         full = os.path.join(out, "full")
-        os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        try:
+            os.mknod(full, 0o600 | stat.S_IFCHR, os.makedev(1, 7))
+        except OSError as e:
+            self.skipTest(f"mknod: {e.strerror}")
         self.addCleanup(os.remove, full)
         rep = os.path.join(out, "r")
         with open(full, "w") as f:
@@ -261,7 +264,7 @@ class Runs(unittest.TestCase):
                 if a.road_seeds:
                     rr.seeds.parse_seed_list(a.road_seeds)
                 self.assertIsNone(rr.duration_error(a.duration) if a.duration else None)
-                rr.check_runs(HIL, runs, a.duration, 2)
+                rr.check_runs(HIL, runs, a.duration, 2, a.out)
 
     def test_which_cabsusp_hil(self):
         # an explicit --build wins over $CABSUSP_HIL; a $CABSUSP_HIL that is not an

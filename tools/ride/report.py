@@ -758,7 +758,11 @@ def write_stdout(prog, text, lost="output lost"):
 
 class Parser(argparse.ArgumentParser):
     """argparse, its --help through write_stdout: a help that cannot be written exits 1
-    (argparse itself would drop it and exit 0)."""
+    (argparse itself would drop it and exit 0); no abbreviated options (the checks on the
+    options given, twice or together, read their full names)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, allow_abbrev=False, **kwargs)
 
     def print_help(self, file=None):
         if file is not None:

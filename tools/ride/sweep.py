@@ -427,14 +427,14 @@ class Results:
         # the ok rows first, as they were: a resumed table starts with its finished runs
         keep = list(self.done.values()) + [r for k, r in old.items() if k not in self.done]
         tmp = path + ".tmp"
-        with open(tmp, "w", newline="") as f:
+        with open(tmp, "w", newline="", encoding="utf-8") as f:
             w = csv.writer(f)
             w.writerow(HEAD)
             w.writerows([r[h] for h in HEAD] for r in keep)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
-        self.f = open(path, "a", newline="")
+        self.f = open(path, "a", newline="", encoding="utf-8")
         self.w = csv.writer(self.f)
 
     def add(self, row):

@@ -284,7 +284,7 @@ def check_record(path, record):
 
 def write_record(path, record):
     """DIR/search.json, replaced at once."""
-    with open(path + ".tmp", "w") as f:
+    with open(path + ".tmp", "w", encoding="utf-8") as f:
         json.dump(record, f, indent=1, sort_keys=True, default=str)
         f.write("\n")
     os.replace(path + ".tmp", path)
@@ -491,14 +491,14 @@ def main(argv=None):
         # an earlier search's table, compacted to its whole rows (replaced at once), and
         # continued
         tmp = path + ".tmp"
-        with open(tmp, "w", newline="") as t:
+        with open(tmp, "w", newline="", encoding="utf-8") as t:
             tw = csv.writer(t)
             tw.writerow(HEAD)
             tw.writerows([r[h] for h in HEAD] for r in earlier or [])
             t.flush()
             os.fsync(t.fileno())
         os.replace(tmp, path)
-        f = open(path, "a", newline="")
+        f = open(path, "a", newline="", encoding="utf-8")
         w = csv.writer(f)
         with (engine.Engine(a.jobs, a.scheduler, a.scheduler_file)
               if len(told) < cfg["trials"] else contextlib.nullcontext()) as eng:

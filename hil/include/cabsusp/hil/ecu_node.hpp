@@ -47,6 +47,7 @@
 #include <string>
 
 #include "cabsusp/hil/transport.hpp"
+#include "cabsusp/plant/number_text.hpp"
 #include "cs_frames.h"
 
 namespace cabsusp::hil {
@@ -93,12 +94,8 @@ constexpr std::uint32_t kSchedScaleMax_q16 = 262144;
 bool is_ecu_build_option(const std::string& opt);
 // OPT's VALUE into build; std::invalid_argument "option OPT: what is wrong" otherwise.
 void parse_ecu_build_option(const std::string& opt, const std::string& value, EcuBuild& build);
-// A plain decimal into x: digits, then optionally '.' and digits (and a leading '-' if
-// allow_minus, an exponent 'e', an optional '-' and digits if allow_exponent: tolerances,
-// 1e-8); false for what strtod alone would also take (a blank, '+', hex, another
-// exponent, inf/nan, ".5", "5."). The grammar of every real-valued option of the HIL
-// programs (the ECU build, the scenario overrides, --duration, --rtol, --max-gap).
-bool plain_decimal(const std::string& v, double& x, bool allow_minus = false, bool allow_exponent = false);
+// The real-valued options' grammar (number_text.hpp): every HIL program's too.
+using cabsusp::plant::plain_decimal;
 // The options that give build ("--kf 1400 --schedule-scale 1.5"; "" for none set).
 std::string ecu_build_options(const EcuBuild& build);
 // --help text of the three options for a program where every controller takes them.
