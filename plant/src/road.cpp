@@ -241,53 +241,15 @@ SpeedProfile::SpeedProfile(double v0_mps, std::vector<SpeedChange> changes)
   }
 }
 
-double SpeedProfile::speed_mps(double t) const {
-  double v = v0_;
-  for (std::size_t i = 0; i < c_.size(); ++i) {
-    const SpeedChange& c = c_[i];
-    if (t <= c.start_s) break;
-    const double tau = t - c.start_s;
-    if (tau < c.duration_s) {
-      return v_before_[i] +
-             (c.to_mps - v_before_[i]) * 0.5 * (1.0 - std::cos(kPi * tau / c.duration_s));
-    }
-    v = c.to_mps;
-  }
-  return v;
-}
+double SpeedProfile::speed_mps(double t) const { return at(t).speed_mps; }
 
-double SpeedProfile::accel_mps2(double t) const {
-  for (std::size_t i = 0; i < c_.size(); ++i) {
-    const SpeedChange& c = c_[i];
-    if (t <= c.start_s) break;
-    const double tau = t - c.start_s;
-    if (tau < c.duration_s) {
-      return (c.to_mps - v_before_[i]) * 0.5 * kPi / c.duration_s *
-             std::sin(kPi * tau / c.duration_s);
-    }
-  }
-  return 0.0;
-}
+double SpeedProfile::accel_mps2(double t) const { return at(t).accel_mps2; }
 
-double SpeedProfile::distance_m(double t) const {
-  double v = v0_, s = 0.0, t_end = 0.0;
-  for (std::size_t i = 0; i < c_.size(); ++i) {
-    const SpeedChange& c = c_[i];
-    if (t <= c.start_s) break;
-    const double tau = t - c.start_s, T = c.duration_s, v0 = v_before_[i], v1 = c.to_mps;
-    if (tau < T) {
-      return s_before_[i] + v0 * tau +
-             0.5 * (v1 - v0) * (tau - T / kPi * std::sin(kPi * tau / T));
-    }
-    s = s_before_[i] + 0.5 * (v0 + v1) * T;
-    v = v1;
-    t_end = c.start_s + T;
-  }
-  return s + v * (t - t_end);
-}
+double SpeedProfile::distance_m(double t) const { return at(t).distance_m; }
 
 SpeedProfile::State SpeedProfile::at(double t) const {
-  // speed_mps, accel_mps2 and distance_m in one pass, their expressions unchanged.
+  // The three in one pass: the speed a raised cosine over each change, the acceleration
+  // its derivative, the distance its integral.
   double v = v0_, s = 0.0, t_end = 0.0;
   for (std::size_t i = 0; i < c_.size(); ++i) {
     const SpeedChange& c = c_[i];

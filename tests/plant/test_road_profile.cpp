@@ -394,20 +394,34 @@ static void speed_profile_closed_form(void** state) {
   for (double t = 0.0; t < 12.0 - 1e-12; t += h) s += 0.5 * h * (sp.speed_mps(t) + sp.speed_mps(t + h));
   ASSERT_NEAR(sp.distance_m(12.0), s, 1e-6);
   ASSERT_NEAR(sp.distance_m(12.0), 2.0 * 20.0 + 4.0 * 15.0 + 2.0 * 10.0 + 2.0 * 5.0, 1e-9);
-  // at(): the three, bit for bit, before, in, between and after the changes, and at their
-  // ends. The second profile's durations are not powers of two (with 4 s and 2 s, a
-  // reordered product or quotient in at() can give the same bits).
+  // A profile whose durations are not powers of two, against a model written here: the
+  // speed a raised cosine over each change, the acceleration its central difference, the
+  // distance its integral (trapezoids); at() is the same state as the three.
   const cp::SpeedProfile odd(17.3, {{1.3, 3.7, 9.1}, {6.1, 2.9, 23.7}, {9.0, 1.1, 0.0}});
-  for (const cp::SpeedProfile* p : {&sp, &odd}) {
-    std::vector<double> ts;
-    p->breakpoints(ts);
-    for (double t = -1.0; t < 13.0; t += 0.01) ts.push_back(t);
-    for (const double t : ts) {
-      const cp::SpeedProfile::State st = p->at(t);
-      ASSERT_NEAR(st.distance_m, p->distance_m(t), 0.0);
-      ASSERT_NEAR(st.speed_mps, p->speed_mps(t), 0.0);
-      ASSERT_NEAR(st.accel_mps2, p->accel_mps2(t), 0.0);
+  const double change[3][3] = {{1.3, 3.7, 9.1}, {6.1, 2.9, 23.7}, {9.0, 1.1, 0.0}};
+  auto speed_ref = [&](double t) {
+    double v = 17.3;
+    for (const auto& c : change) {
+      if (t <= c[0]) break;
+      if (t < c[0] + c[1]) return v + (c[2] - v) * 0.5 * (1.0 - std::cos(M_PI * (t - c[0]) / c[1]));
+      v = c[2];
     }
+    return v;
+  };
+  double dist = 0.0;
+  const double hd = 1e-4;
+  for (int k = 0; k < 120000; ++k) {
+    const double t = k * hd;
+    if (k % 1000 == 0) {
+      const cp::SpeedProfile::State st = odd.at(t);
+      ASSERT_NEAR(odd.speed_mps(t), speed_ref(t), 1e-12);
+      ASSERT_NEAR(odd.distance_m(t), dist, 1e-6);
+      ASSERT_NEAR(odd.accel_mps2(t), (speed_ref(t + 1e-6) - speed_ref(t - 1e-6)) / 2e-6, 1e-4);
+      ASSERT_NEAR(st.speed_mps, odd.speed_mps(t), 0.0);
+      ASSERT_NEAR(st.accel_mps2, odd.accel_mps2(t), 0.0);
+      ASSERT_NEAR(st.distance_m, odd.distance_m(t), 0.0);
+    }
+    dist += 0.5 * hd * (speed_ref(t) + speed_ref(t + hd));
   }
 }
 
