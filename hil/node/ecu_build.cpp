@@ -32,6 +32,21 @@ std::string number_text(double x) {
   os << x;
   return os.str();
 }
+
+// x in fixed notation with `places` decimals, trailing zeros dropped: the plain decimal
+// the options' grammar takes back (1/65536 is 0.0000152587890625, not 1.52587890625e-05).
+std::string plain_text(double x, int places) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(places);
+  os << x;
+  std::string t = os.str();
+  if (t.find('.') != std::string::npos) {
+    t.erase(t.find_last_not_of('0') + 1);
+    if (t.back() == '.') t.pop_back();
+  }
+  return t;
+}
 }  // namespace
 
 bool is_ecu_build_option(const std::string& opt) {
@@ -73,11 +88,11 @@ void parse_ecu_build_option(const std::string& opt, const std::string& v, EcuBui
 }
 
 std::string ecu_build_options(const EcuBuild& build) {
+  // The zone in um and the scale in 1/65536 print exactly in 3 and 16 decimals.
   std::ostringstream os;
-  os.precision(10);
   if (build.kf_n_per_a) os << " --kf " << *build.kf_n_per_a;
-  if (build.endstop_zone_um) os << " --endstop-zone-mm " << *build.endstop_zone_um / 1000.0;
-  if (build.sched_scale_q16) os << " --schedule-scale " << *build.sched_scale_q16 / 65536.0;
+  if (build.endstop_zone_um) os << " --endstop-zone-mm " << plain_text(*build.endstop_zone_um / 1000.0, 3);
+  if (build.sched_scale_q16) os << " --schedule-scale " << plain_text(*build.sched_scale_q16 / 65536.0, 16);
   const std::string s = os.str();
   return s.empty() ? s : s.substr(1);
 }

@@ -185,6 +185,18 @@ hilrun)
     "$replay" --log run_kf/bus.log --ecu --schedule-scale 1.5 > out.txt 2> err.txt; rc=$?
     [ "$rc" -eq 1 ] && grep -q 'built with --schedule-scale 1.5;' err.txt ||
         fail "--ecu --schedule-scale 1.5 without --kf: exit $rc: $(cat err.txt)"
+    # the smallest scale and an odd zone: the summary prints them as plain decimals, which
+    # the replay takes back (the options' grammar has no exponent) and replays identically
+    "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
+        --params "$plant/params/table-3.2.toml" --controller hsac --duration 1 \
+        --schedule-scale 0.0000152587890625 --endstop-zone-mm 14.125 --out run_small > run.txt ||
+        fail "cabsusp-hil run --schedule-scale 1/65536: $(cat run.txt)"
+    grep -q ' ecu_build=endstop-zone-mm:14.125,schedule-scale:0.0000152587890625$' run.txt ||
+        fail "summary ecu_build of 1/65536: $(cat run.txt)"
+    "$replay" --log run_small/bus.log --ecu --endstop-zone-mm 14.125 \
+        --schedule-scale 0.0000152587890625 > out.txt; rc=$?
+    [ "$rc" -eq 0 ] && grep -q ' 0 differ.*identical' out.txt ||
+        fail "--ecu with the summary's 1/65536: exit $rc: $(tail -1 out.txt)"
     # a real-time run: its ECU ticked on its own clock, so its log is not expected to replay
     # identically; a replay that differs says so and does not blame the build
     "$hil" run --scenario "$plant/scenarios/road-bump-35mph.toml" \
