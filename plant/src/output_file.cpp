@@ -57,7 +57,8 @@ OutputFile::OutputFile(std::string path, std::size_t auto_flush_bytes)
   }
   const fs::path dir = parent_of(target_);
   if (!fs::is_directory(dir, ec)) {
-    throw InputError(path_ + ": directory " + dir.string() + " does not exist (it is not created)");
+    throw InputError(path_ + ": directory " + dir.string() +
+                     (fs::exists(dir, ec) ? " is not a directory" : " does not exist (it is not created)"));
   }
   partial_ = direct_ ? target_ : target_ + kPartialSuffix;
   fp_.reset(std::fopen(partial_.c_str(), "w"));
@@ -139,7 +140,8 @@ bool check_output_dir(const std::string& dir) {
   const fs::path parent = parent_of(dir);
   if (!fs::is_directory(parent, ec)) {
     throw InputError(dir + ": parent directory " + parent.string() +
-                     " does not exist (only the last level is created)");
+                     (fs::exists(parent, ec) ? " is not a directory"
+                                             : " does not exist (only the last level is created)"));
   }
   return false;
 }

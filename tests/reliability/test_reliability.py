@@ -433,6 +433,11 @@ def case_out_parent():
     blocker = write(os.path.join(d, "file"), "x")
     expect_bad([ARGS.hil, "run", "--scenario", "still", "--duration", "0.1", "--out", blocker],
                "not a directory")
+    # a file where the parent should be: named as such, not as missing
+    for argv in ([ARGS.hil, "run", "--scenario", "still", "--duration", "0.1", "--out",
+                  os.path.join(blocker, "sub")],
+                 [ARGS.plant, "run", "--scenario", "still", "--out", os.path.join(blocker, "t.csv")]):
+        expect_bad(argv, blocker + " is not a directory")
     # One level is created.
     run([ARGS.hil, "run", "--scenario", "still", "--duration", "0.1", "--out",
          os.path.join(d, "new") + "/"], expect=0)
