@@ -926,6 +926,12 @@ def npy_rows(path, row_bytes):
     return rows
 
 
+def own_lines(stderr):
+    """The program's own lines of stderr: under the coverage build, the file-size limit also
+    stops libgcov's .gcda writes at exit, and it says so ("libgcov profiling error: ...")."""
+    return [l for l in stderr.strip().splitlines() if not l.startswith("libgcov profiling error:")]
+
+
 def case_write_error():
     """A write that failed (ulimit -f) left the .partial cut mid-row (14 of 28 fields), the
     message said twice, and in hil a bus.log.partial past the trace's last sample. Now the
@@ -944,7 +950,7 @@ def case_write_error():
         r = run([ARGS.plant] + argv + ["--out", out], expect=1, preexec_fn=file_limit(limit))
         check(open(out, "rb").read() == old, f"{name}: the old file was changed")
         said = r.stderr.count("write error: File too large")
-        check(said == 1 and len(r.stderr.strip().splitlines()) == 1,
+        check(said == 1 and len(own_lines(r.stderr)) == 1,
               f"{name}: the write error is not said once on one line:\n{r.stderr}")
         check(out + ".partial" in r.stderr and "left as it was" in r.stderr, f"{name}: where the data is not said")
         part = open(out + ".partial", "rb").read()
