@@ -43,8 +43,10 @@ endif()
 # lab-3.5hz (test_physics.py says which hold with the model and which do not).
 if(TARGET cabsusp-hil)
   add_ride_test(report "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
-  # 70-140 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib)
-  set_tests_properties(ride_report PROPERTIES TIMEOUT 300)
+  # 100-200 s on 2 shared cores, each case a ride-report process (numpy, scipy, matplotlib);
+  # the gcov tree's Debug binaries ran past 300 s beside other work: the timeout guards a
+  # hang, not the speed
+  set_tests_properties(ride_report PROPERTIES TIMEOUT 600)
   add_ride_test(physics "CABSUSP_HIL=$<TARGET_FILE:cabsusp-hil>")
   # 4-13 s in the plain and sanitizer trees; the gcov tree's Debug binaries take 72 s
   # alone at load 3 and ran past 120 s beside a build on 2 cores: the timeout guards a
